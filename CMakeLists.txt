@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+project(thicket VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: thicket is a renderer, and debug builds are 10x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(THICKET_WERROR "Treat warnings as errors" ON)
+option(THICKET_BUILD_TESTS "Build the unit and comparison tests" ON)
+
+# Warnings apply to thicket's own code only; third-party headers come in through
+# imported targets, which CMake includes as SYSTEM.
+add_library(thicket_warnings INTERFACE)
+target_compile_options(thicket_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+                       $<$<BOOL:${THICKET_WERROR}>:-Werror>)
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+# OpenMesh before CGAL: CGAL puts its own FindOpenMesh.cmake on the module path.
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(CGAL REQUIRED)
+include(CGAL_Eigen3_support)
+find_package(embree 3 REQUIRED)
+# OpenImageIO's CMake config is broken on Debian 12 (it lists a missing opencv4 path).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# THICKET_MODULES lets one module be built and tested alone (hybrid needs all).
+set(THICKET_MODULES "stochastic;meshlod;render;hybrid" CACHE STRING "Modules to build")
+foreach(module IN LISTS THICKET_MODULES)
+  add_subdirectory(${module})
+endforeach()
+
+if(THICKET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

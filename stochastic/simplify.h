@@ -1,0 +1,40 @@
+// Stochastic simplification of one aggregate for one detail level: read the first elements in
+// priority order, enlarge them to keep the area, pull their colours toward their group's mean
+// to keep the contrast, and fade the last ones over the transition band.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "stochastic/aggregate.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::stochastic {
+
+struct SimplifySettings {
+  double lambda = 1.0;             // fraction kept, in (0, 1] (Eq 1)
+  double transition = 0.1;         // half-width of the fade band (section 3.5; the paper's 0.1)
+  bool area_correction = true;     // Eq 3: enlarge kept elements by 1/lambda
+  bool depth_correction = true;    // Eq 6 in place of Eq 3, with the asset's r
+  bool contrast_correction = true; // Eq 13 with alpha below
+  double alpha = 1.0;              // Eq 23 (contrast_alpha), from the renderer's k_max and b
+};
+
+// Triangles ready for a renderer: kept elements, scaled and recoloured.
+struct SimplifiedAggregate {
+  std::vector<float> positions;     // 3 per vertex
+  std::vector<uint32_t> indices;    // 3 per triangle
+  std::vector<float> face_colors;   // 3 per triangle
+  size_t elements_read = 0;         // the prefix that was touched: (lambda + t) N
+  size_t elements_rendered = 0;     // those with a non-zero scale
+};
+
+// `prioritized` must be stored in priority order (see reorder()); `statistics` are those of the
+// whole asset (group means, r). Only elements [0, elements_read) are accessed. Each kept element
+// is scaled about its vertex centroid by sqrt(s) in both directions of its plane, so its area
+// is multiplied by s. Throws std::invalid_argument for lambda outside (0, 1].
+SimplifiedAggregate simplify(const Aggregate& prioritized, const AggregateStatistics& statistics,
+                             const SimplifySettings& settings);
+
+}  // namespace thicket::stochastic

@@ -1,0 +1,31 @@
+// Per-asset statistics the method needs, computed once when the asset is imported or packed.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "stochastic/aggregate.h"
+#include "stochastic/contrast.h"
+
+namespace thicket::stochastic {
+
+struct AggregateStatistics {
+  size_t element_count = 0;
+  std::vector<GroupColorStatistics> groups;
+  double mean_element_area = 0;  // a: one-sided area of an element, mean over elements
+  double element_size = 0;       // sqrt(a): the element's linear size
+  std::array<float, 3> bounds_min{0, 0, 0}, bounds_max{0, 0, 0};
+  // r = a/V = D/N (section 3.3), estimated geometrically for a view from a random direction: a
+  // flat element's mean projected area is a/2, and by Cauchy's formula a convex body's mean
+  // projected area is its surface area / 4, here that of the bounding box. Clamped to [0, 1].
+  double r = 0;
+  // k1 (section 3.4): elements per pixel at b = 1, where an element is one pixel (element_size)
+  // across: N / (pixels covered) = N a / V_bbox. An estimate; a coverage render refines it.
+  double k1 = 1;
+  double max_extent() const;  // the bounding box's largest side
+};
+
+// Throws std::invalid_argument if the aggregate is inconsistent (see validate()).
+AggregateStatistics compute_statistics(const Aggregate& aggregate);
+
+}  // namespace thicket::stochastic
