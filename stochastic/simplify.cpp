@@ -21,7 +21,9 @@ SimplifiedAggregate simplify(const Aggregate& a, const AggregateStatistics& st,
   SimplifiedAggregate out;
   out.elements_read = band.elements_read(n);
   const size_t read = out.elements_read;
-  out.positions.reserve(3 * size_t{a.vertex_offsets[read]});
+  // One spare float: renderers that load vertices 16 bytes at a time (Embree) can then share
+  // the buffer instead of copying it.
+  out.positions.reserve(3 * size_t{a.vertex_offsets[read]} + 1);
   out.indices.reserve(3 * size_t{a.triangle_offsets[read]});
   out.face_colors.reserve(3 * size_t{a.triangle_offsets[read]});
 

@@ -11,6 +11,12 @@ foreach(module IN LISTS THICKET_MODULES)
                           thicket_warnings)
     target_compile_definitions(thicket_${module}_tests PRIVATE
                                THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(module STREQUAL "hybrid")
+      # The CLI tests run the real executable.
+      target_compile_definitions(thicket_hybrid_tests PRIVATE
+                                 THICKET_EXECUTABLE="$<TARGET_FILE:thicket>")
+      add_dependencies(thicket_hybrid_tests thicket)
+    endif()
     gtest_discover_tests(thicket_${module}_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS ${module})
   endif()

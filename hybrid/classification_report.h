@@ -1,0 +1,17 @@
+// `thicket classify`'s report of one object.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "hybrid/classify.h"
+#include "hybrid/triangle_soup.h"
+
+namespace thicket::hybrid {
+
+// {"components": N, "element_detail": [{"faces": F, "vertices": V}, ...],
+//  "aggregate": {"elements": E, "groups": [{"count": C, "mean_color": [r, g, b]}, ...]},
+//  "reasons": [...]}; element_detail lists each element-detail component.
+nlohmann::json classification_report(const TriangleSoup& soup,
+                                     const ClassificationSettings& settings);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,191 @@
+#include "hybrid/mesh_import.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hybrid/input_error.h"
+
+namespace thicket::hybrid {
+namespace {
+
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+void check_soup(const std::string& path, const TriangleSoup& soup) {
+  for (size_t i = 0; i < soup.positions.size(); ++i) {
+    if (!std::isfinite(soup.positions[i])) {
+      throw InputError(path + ": vertex " + std::to_string(i / 3 + 1) +
+                       " has a non-finite coordinate");
+    }
+  }
+  if (soup.face_count() == 0) throw InputError(path + ": the mesh has no faces");
+}
+
+TriangleSoup load_obj(const std::string& path) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) {
+    std::string message = reader.Error();
+    while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) {
+      message.pop_back();
+    }
+    throw InputError(path + ": " + (message.empty() ? "cannot read the OBJ file" : message));
+  }
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  const auto& materials = reader.GetMaterials();
+  TriangleSoup soup;
+  soup.positions = attrib.vertices;
+  const size_t vertex_count = soup.vertex_count();
+  const bool has_materials = !materials.empty();
+  if (has_materials) {
+    for (const auto& m : materials) soup.group_names.push_back(m.name);
+    soup.group_names.push_back("(no material)");
+  }
+  for (const auto& shape : reader.GetShapes()) {
+    const auto& mesh = shape.mesh;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+      if (mesh.num_face_vertices[f] != 3) {
+        throw InputError(path + ": face " + std::to_string(f + 1) + " of '" + shape.name +
+                         "' could not be triangulated");
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.indices[3 * f + k].vertex_index;
+        if (v < 0 || static_cast<size_t>(v) >= vertex_count) {
+          throw InputError(path + ": face " + std::to_string(f + 1) + " of '" + shape.name +
+                           "' uses vertex " + std::to_string(v + 1) + " of " +
+                           std::to_string(vertex_count));
+        }
+        soup.indices.push_back(static_cast<uint32_t>(v));
+      }
+      if (has_materials) {
+        const int m = mesh.material_ids[f];
+        const bool valid = m >= 0 && static_cast<size_t>(m) < materials.size();
+        const uint32_t group = valid ? static_cast<uint32_t>(m)
+                                     : static_cast<uint32_t>(materials.size());
+        soup.face_groups.push_back(group);
+        // MTL diffuse colours are taken as linear albedo.
+        const float* kd = valid ? materials[m].diffuse : nullptr;
+        soup.face_colors.insert(soup.face_colors.end(),
+                                {kd ? kd[0] : 0.5f, kd ? kd[1] : 0.5f, kd ? kd[2] : 0.5f});
+      }
+    }
+  }
+  check_soup(path, soup);
+  return soup;
+}
+
+// OFF and COFF (Princeton's Object File Format, as used by CGAL's data set). Lines may carry
+// '#' comments; a face line may end with an RGB colour in 0..1 or 0..255.
+TriangleSoup load_off(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the file");
+  const auto file_size = std::filesystem::file_size(path);
+  size_t line_number = 0;
+  std::string line;
+  // Reads the next line that is not empty or a comment into `tokens`.
+  auto next_line = [&](std::istringstream& tokens) {
+    while (std::getline(in, line)) {
+      ++line_number;
+      const size_t hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      tokens.clear();
+      tokens.str(line);
+      return true;
+    }
+    return false;
+  };
+  auto fail = [&](const std::string& what) -> InputError {
+    return InputError(path + ":" + std::to_string(line_number) + ": " + what);
+  };
+  std::istringstream tokens;
+  if (!next_line(tokens)) throw InputError(path + ": empty file");
+  std::string header;
+  tokens >> header;
+  if (header.size() < 3 || header.compare(header.size() - 3, 3, "OFF") != 0) {
+    throw fail("expected an OFF header, found '" + header + "'");
+  }
+  long long nv = -1, nf = -1, ne = 0;
+  if (!(tokens >> nv)) {  // counts may follow the header on the same line
+    if (!next_line(tokens)) throw fail("missing vertex and face counts");
+    tokens >> nv;
+  }
+  if (!(tokens >> nf)) throw fail("missing the face count");
+  tokens >> ne;
+  // Each vertex needs at least 6 bytes ("0 0 0\n") and each face 8: counts beyond what the file
+  // can hold are rejected before anything is allocated from them.
+  if (nv < 0 || nf < 0 || static_cast<unsigned long long>(nv) * 6 > file_size ||
+      static_cast<unsigned long long>(nf) * 8 > file_size) {
+    throw fail("counts " + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+               " faces do not fit in a file of " + std::to_string(file_size) + " bytes");
+  }
+  TriangleSoup soup;
+  soup.positions.reserve(3 * static_cast<size_t>(nv));
+  for (long long v = 0; v < nv; ++v) {
+    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(v) + " of " +
+                                       std::to_string(nv) + " vertices");
+    double x, y, z;
+    if (!(tokens >> x >> y >> z)) throw fail("expected three vertex coordinates");
+    soup.positions.insert(soup.positions.end(), {static_cast<float>(x), static_cast<float>(y),
+                                                 static_cast<float>(z)});
+  }
+  bool any_color = false;
+  std::vector<float> colors;
+  for (long long f = 0; f < nf; ++f) {
+    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(f) + " of " +
+                                       std::to_string(nf) + " faces");
+    long long count;
+    if (!(tokens >> count) || count < 3 || count > 1000000) {
+      throw fail("expected a face with at least 3 vertices");
+    }
+    std::vector<uint32_t> polygon(static_cast<size_t>(count));
+    for (auto& index : polygon) {
+      long long i;
+      if (!(tokens >> i)) throw fail("face has fewer indices than its count");
+      if (i < 0 || i >= nv) throw fail("vertex index " + std::to_string(i) + " out of range");
+      index = static_cast<uint32_t>(i);
+    }
+    float rgb[3] = {0.5f, 0.5f, 0.5f};
+    double c[3];
+    if (tokens >> c[0] >> c[1] >> c[2]) {
+      const bool bytes = c[0] > 1 || c[1] > 1 || c[2] > 1;
+      for (int k = 0; k < 3; ++k) rgb[k] = static_cast<float>(bytes ? c[k] / 255.0 : c[k]);
+      any_color = true;
+    }
+    for (size_t k = 1; k + 1 < polygon.size(); ++k) {  // fan triangulation
+      soup.indices.insert(soup.indices.end(), {polygon[0], polygon[k], polygon[k + 1]});
+      colors.insert(colors.end(), rgb, rgb + 3);
+    }
+  }
+  if (any_color) soup.face_colors = std::move(colors);
+  check_soup(path, soup);
+  return soup;
+}
+
+}  // namespace
+
+TriangleSoup load_mesh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path + ": no such file");
+  }
+  const std::string ext = lowercase_extension(path);
+  if (ext == ".obj") return load_obj(path);
+  if (ext == ".off") return load_off(path);
+  throw InputError(path + ": unsupported mesh format '" + ext + "' (expected .obj or .off)");
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,106 @@
+#include "hybrid/pipeline.h"
+
+#include <chrono>
+
+#include "meshlod/decimate.h"
+#include "stochastic/simplify.h"
+
+namespace thicket::hybrid {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+render::TriangleMesh to_render_mesh(const meshlod::Mesh& mesh, const PreparedObject& o) {
+  render::TriangleMesh out;
+  out.positions.reserve(mesh.positions.size() + 1);  // spare float: Embree shares the buffer
+  out.positions = mesh.positions;
+  out.indices = mesh.indices;
+  out.vertex_colors = mesh.vertex_colors;
+  out.color = o.color;
+  out.object_id = o.id;
+  return out;
+}
+
+}  // namespace
+
+FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                         bool simplify) {
+  FrameResult frame;
+  const auto start = std::chrono::steady_clock::now();
+  SimplificationSettings settings = scene.simplification;
+  settings.enabled = settings.enabled && simplify;
+  const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+  render::Scene render_scene;
+  for (PreparedObject& o : objects) {
+    ObjectPlan plan = plan_object(o, scene.camera, settings, spp);
+    if (plan.mesh) {
+      MeshPlan& m = *plan.mesh;
+      if (m.decimated) {
+        auto level = o.levels.find(m.face_budget);
+        if (level == o.levels.end()) {
+          // A new level is once-per-asset work (kept for later frames), timed apart from the
+          // frame. It starts from the smallest cached level that is still finer, so a camera
+          // moving away decimates a shrinking mesh instead of the full one each time.
+          const auto level_start = std::chrono::steady_clock::now();
+          auto finer = o.levels.upper_bound(m.face_budget);
+          const meshlod::Mesh& source = finer == o.levels.end() ? o.mesh : finer->second;
+          meshlod::DecimationSettings d;
+          d.target_faces = m.face_budget;
+          level = o.levels.emplace(m.face_budget, meshlod::decimate(source, d).mesh).first;
+          frame.new_level_seconds += seconds_since(level_start);
+        }
+        render_scene.meshes.push_back(to_render_mesh(level->second, o));
+      } else {
+        render_scene.meshes.push_back(to_render_mesh(o.mesh, o));
+      }
+      m.faces_rendered = render_scene.meshes.back().triangle_count();
+    }
+    if (plan.aggregate) {
+      AggregatePlan& a = *plan.aggregate;
+      stochastic::SimplifySettings s;
+      s.lambda = a.lambda;
+      s.transition = settings.transition;
+      s.area_correction = settings.area;
+      s.depth_correction = settings.depth;
+      s.contrast_correction = settings.contrast;
+      s.alpha = a.alpha;
+      stochastic::SimplifiedAggregate simplified = stochastic::simplify(o.aggregate, o.statistics, s);
+      a.elements_read = simplified.elements_read;
+      a.elements_rendered = simplified.elements_rendered;
+      render::TriangleMesh mesh;
+      mesh.positions = std::move(simplified.positions);
+      mesh.indices = std::move(simplified.indices);
+      mesh.face_colors = std::move(simplified.face_colors);
+      mesh.object_id = o.id;
+      render_scene.meshes.push_back(std::move(mesh));
+    }
+    frame.plans.push_back(std::move(plan));
+  }
+  for (const auto& m : render_scene.meshes) frame.triangles += m.triangle_count();
+  frame.simplify_seconds = seconds_since(start) - frame.new_level_seconds;
+  frame.image = render::render(render_scene, scene.camera, scene.lighting, scene.render,
+                               &frame.render_stats);
+  frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
+  return frame;
+}
+
+nlohmann::json to_json(const FrameResult& f) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const auto& p : f.plans) objects.push_back(to_json(p));
+  const render::RenderStats& r = f.render_stats;
+  return {{"objects", objects},
+          {"triangles", f.triangles},
+          {"simplify_seconds", f.simplify_seconds},
+          {"new_level_seconds", f.new_level_seconds},
+          {"build_seconds", r.build_seconds},
+          {"trace_seconds", r.trace_seconds},
+          {"rays", r.rays},
+          {"rays_per_second", r.rays_per_second},
+          {"geometry_bytes", r.geometry_bytes},
+          {"embree_peak_bytes", r.embree_peak_bytes},
+          {"scene_bytes", f.scene_bytes}};
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,34 @@
+// One frame, end to end: plan every object, simplify what needs it, render the result.
+#pragma once
+
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hybrid/planner.h"
+#include "hybrid/prepared_object.h"
+#include "hybrid/scene.h"
+#include "render/image.h"
+#include "render/renderer.h"
+
+namespace thicket::hybrid {
+
+struct FrameResult {
+  render::Image image;
+  render::RenderStats render_stats;
+  std::vector<ObjectPlan> plans;
+  double simplify_seconds = 0;   // planning, stochastic simplification, cached mesh levels
+  double new_level_seconds = 0;  // decimating mesh levels not cached yet (once per asset)
+  size_t triangles = 0;         // triangles handed to the renderer
+  size_t scene_bytes = 0;       // geometry buffers + Embree's peak: the frame's own memory
+};
+
+// Renders the scene as planned for its camera. With simplify = false every object is rendered
+// whole (the reference). Decimated mesh levels are cached in `objects`.
+FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                         bool simplify);
+
+// The stats file's content: settings, per-object decisions and the renderer's numbers.
+nlohmann::json to_json(const FrameResult& frame);
+
+}  // namespace thicket::hybrid

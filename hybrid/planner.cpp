@@ -1,0 +1,154 @@
+#include "hybrid/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "meshlod/screen_budget.h"
+#include "stochastic/contrast.h"
+#include "stochastic/detail_level.h"
+#include "stochastic/transition.h"
+
+namespace thicket::hybrid {
+
+ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
+                                 const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
+  ScreenFootprint f;
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  int behind = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const render::Vec3f p{corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
+                          corner & 4 ? hi[2] : lo[2]};
+    float px, py, depth;
+    if (!camera.project(p, px, py, depth)) {
+      ++behind;
+      continue;
+    }
+    x0 = std::min<double>(x0, px), x1 = std::max<double>(x1, px);
+    y0 = std::min<double>(y0, py), y1 = std::max<double>(y1, py);
+  }
+  if (behind == 8) {
+    // Wholly behind the camera: off screen, but it may cast shadows into the view. Its size is
+    // what it would have at the same distance in front, so it is simplified by its own size.
+    double extent = 0, distance2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      extent = std::max<double>(extent, hi[a] - lo[a]);
+      const double centre = 0.5 * (double(lo[a]) + hi[a]) - camera.eye[a];
+      distance2 += centre * centre;
+    }
+    const double pixels_per_unit_at_1 =
+        camera.height / (2.0 * std::tan(camera.vertical_fov_degrees * M_PI / 360.0));
+    f.in_front = false;
+    f.on_screen = false;
+    f.width = f.height = extent * pixels_per_unit_at_1 / std::max(std::sqrt(distance2), 1e-30);
+    return f;
+  }
+  if (behind > 0) {
+    // The box straddles the eye plane: it surrounds or touches the camera. It covers the view
+    // and is as large as can be (never simplified).
+    f.in_front = false;
+    f.width = f.height = 1e30;
+    return f;
+  }
+  f.width = x1 - x0;
+  f.height = y1 - y0;
+  f.on_screen = x1 >= 0 && y1 >= 0 && x0 <= camera.width && y0 <= camera.height;
+  return f;
+}
+
+ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& camera,
+                       const SimplificationSettings& settings, int samples_per_pixel) {
+  ObjectPlan plan;
+  plan.id = o.id;
+  plan.name = o.name;
+  const bool allowed = settings.enabled && o.simplify;
+  bool any_on_screen = false;
+
+  if (o.has_aggregate()) {
+    const stochastic::AggregateStatistics& st = o.statistics;
+    const ScreenFootprint f = screen_footprint(camera, st.bounds_min, st.bounds_max);
+    any_on_screen |= f.on_screen;
+    AggregatePlan a;
+    a.elements = st.element_count;
+    a.B = f.size();
+    a.B0 = st.element_size > 0 ? st.max_extent() / st.element_size : 1.0;
+    a.b = a.B / std::max(a.B0, 1e-30);
+    a.k1 = st.k1;
+    a.k_max = samples_per_pixel;
+    if (!allowed) {
+      a.decision = "no simplification: disabled";
+    } else if (a.b >= 1.0) {
+      a.decision = "no simplification: b >= 1";
+    } else {
+      // Eq 2 (lambda_blur = 1 until the camera reports blur), clamped so one element remains.
+      a.lambda = stochastic::combined_lambda(
+          stochastic::lambda_size(std::max(a.b, 1e-300), settings.h), 1.0,
+          static_cast<double>(a.elements));
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.simplified = a.lambda < 1.0;
+      a.decision = a.simplified ? "stochastic simplification" : "no simplification: lambda = 1";
+    }
+    a.elements_read = stochastic::TransitionBand(a.lambda, settings.transition)
+                          .elements_read(a.elements);
+    if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
+    plan.aggregate = a;
+  }
+
+  if (o.has_mesh()) {
+    const ScreenFootprint f = screen_footprint(camera, o.mesh_min, o.mesh_max);
+    any_on_screen |= f.on_screen;
+    MeshPlan m;
+    m.faces = o.mesh.face_count();
+    m.screen_area = f.in_front || !f.on_screen ? f.area() : std::numeric_limits<double>::infinity();
+    meshlod::ScreenBudgetSettings budget;
+    budget.faces_per_pixel = settings.faces_per_pixel;
+    m.face_budget = allowed ? meshlod::face_budget_for_screen(m.faces, m.screen_area, budget)
+                            : m.faces;
+    if (!allowed) {
+      m.decision = "no decimation: disabled";
+    } else if (m.face_budget >= m.faces) {
+      m.decision = "no decimation: large on screen";
+    } else {
+      // Budgets are rounded up to a power of two so that nearby frames share one level.
+      size_t level = 64;
+      while (level < m.face_budget) level *= 2;
+      m.face_budget = std::min(level, m.faces);
+      m.decimated = m.face_budget < m.faces;
+      m.decision = m.decimated ? "decimated to the screen-size budget"
+                               : "no decimation: large on screen";
+    }
+    if (!f.on_screen) m.decision = "off screen, kept for shadows; " + m.decision;
+    plan.mesh = m;
+  }
+  plan.on_screen = any_on_screen;
+  return plan;
+}
+
+nlohmann::json to_json(const ObjectPlan& p) {
+  nlohmann::json j = {{"id", p.id}, {"name", p.name}, {"on_screen", p.on_screen}};
+  if (p.aggregate) {
+    const AggregatePlan& a = *p.aggregate;
+    j["aggregate"] = {{"decision", a.decision},
+                      {"B", a.B},
+                      {"B0", a.B0},
+                      {"b", a.b},
+                      {"lambda", a.lambda},
+                      {"alpha", a.alpha},
+                      {"k1", a.k1},
+                      {"k_max", a.k_max},
+                      {"elements", a.elements},
+                      {"elements_read", a.elements_read},
+                      {"elements_rendered", a.elements_rendered}};
+  }
+  if (p.mesh) {
+    const MeshPlan& m = *p.mesh;
+    j["mesh"] = {{"decision", m.decision},
+                 {"screen_area", std::isfinite(m.screen_area) ? m.screen_area : -1.0},
+                 {"faces", m.faces},
+                 {"face_budget", m.face_budget},
+                 {"faces_rendered", m.faces_rendered}};
+  }
+  return j;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,62 @@
+// The per-frame planner: for each object, what this frame needs of it, and why.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "hybrid/prepared_object.h"
+#include "render/camera.h"
+
+namespace thicket::hybrid {
+
+// Where an axis-aligned box lands on screen.
+struct ScreenFootprint {
+  bool in_front = true;   // all corners in front of the camera
+  bool on_screen = true;  // the projected rectangle overlaps the image
+  // The projected rectangle in pixels; 1e30 when the box straddles the eye plane; for a box
+  // wholly behind the camera, the size it would have at the same distance in front.
+  double width = 0, height = 0;
+  double size() const { return width > height ? width : height; }  // B, in pixels
+  double area() const { return width * height; }
+};
+ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
+                                 const std::array<float, 3>& lo, const std::array<float, 3>& hi);
+
+struct AggregatePlan {
+  double B = 0;       // bounding-box size on screen, pixels
+  double B0 = 0;      // size where an element is about a pixel: max extent / element size
+  double b = 0;       // B / B0
+  double lambda = 1;  // Eq 1-2
+  double alpha = 1;   // Eq 23
+  double k1 = 1, k_max = 1;
+  size_t elements = 0, elements_read = 0, elements_rendered = 0;
+  bool simplified = false;
+  std::string decision;
+};
+
+struct MeshPlan {
+  double screen_area = 0;  // pixels
+  size_t faces = 0, face_budget = 0, faces_rendered = 0;
+  bool decimated = false;
+  std::string decision;
+};
+
+struct ObjectPlan {
+  uint32_t id = 0;
+  std::string name;
+  bool on_screen = true;
+  std::optional<AggregatePlan> aggregate;
+  std::optional<MeshPlan> mesh;
+};
+
+// Decides lambda, alpha and the mesh budget; does no geometry work. Objects off screen are kept
+// (they may cast shadows into the view) and planned by their own size.
+ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
+                       const SimplificationSettings& settings, int samples_per_pixel);
+
+nlohmann::json to_json(const ObjectPlan& plan);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,75 @@
+#include "hybrid/prepared_object.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "hybrid/mesh_import.h"
+#include "stochastic/priority_order.h"
+
+namespace thicket::hybrid {
+
+PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uint32_t id,
+                              const ClassificationSettings& classification) {
+  PreparedObject o;
+  o.id = id;
+  o.name = d.name;
+  o.simplify = d.simplify;
+  o.color = d.color;
+  const Classification c = classify(soup, classification);
+  o.component_count = c.components.size();
+  o.reasons = c.reasons;
+  o.mesh = extract_element_detail(soup, c);
+  if (o.has_mesh()) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    o.mesh_min = {kInf, kInf, kInf};
+    o.mesh_max = {-kInf, -kInf, -kInf};
+    for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
+      for (int a = 0; a < 3; ++a) {
+        o.mesh_min[a] = std::min(o.mesh_min[a], o.mesh.positions[3 * v + a]);
+        o.mesh_max[a] = std::max(o.mesh_max[a], o.mesh.positions[3 * v + a]);
+      }
+    }
+  }
+  stochastic::Aggregate imported = extract_aggregate(soup, c, d.color, &o.group_names);
+  if (imported.element_count() > 0) {
+    // The priority order is fixed per asset (its own seed, not the render seed), so the same
+    // elements are excluded in every frame and animation stays coherent (section 3.2).
+    o.aggregate = stochastic::reorder(
+        imported, stochastic::random_priority_order(imported.element_count(), d.order_seed));
+    o.statistics = stochastic::compute_statistics(o.aggregate);
+  }
+  return o;
+}
+
+PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
+                              const ClassificationSettings& classification) {
+  TriangleSoup soup;
+  if (!d.mesh.empty()) {
+    soup = load_mesh(d.mesh);
+  } else if (d.sagebrush) {
+    soup = generate_sagebrush(*d.sagebrush);
+  } else if (d.terrain) {
+    soup = generate_terrain(*d.terrain);
+  } else if (d.rock) {
+    soup = generate_rock(*d.rock);
+  }
+  for (size_t v = 0; v < soup.vertex_count(); ++v) {
+    for (int a = 0; a < 3; ++a) {
+      float& p = soup.positions[3 * v + a];
+      p = d.position[a] + d.scale * p;
+    }
+  }
+  return prepare_object(d, std::move(soup), id, classification);
+}
+
+std::vector<PreparedObject> prepare_scene(const SceneDescription& scene) {
+  std::vector<PreparedObject> objects;
+  objects.reserve(scene.objects.size());
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    objects.push_back(prepare_object(scene.objects[i], static_cast<uint32_t>(i),
+                                     scene.simplification.classification));
+  }
+  return objects;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,51 @@
+// An object after import: its geometry classified and made ready for per-frame planning. This
+// is the work done once per asset, reused across frames.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hybrid/scene.h"
+#include "meshlod/mesh.h"
+#include "stochastic/aggregate.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::hybrid {
+
+struct PreparedObject {
+  uint32_t id = 0;  // the renderer's object id
+  std::string name;
+  bool simplify = true;
+  size_t component_count = 0;
+  std::vector<std::string> reasons;  // the classification's reasons
+
+  // Element detail: one mesh of every connected component classified as element detail.
+  meshlod::Mesh mesh;
+  std::array<float, 3> mesh_min{}, mesh_max{};
+  std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // when the mesh has no vertex colours
+  // Decimated levels by face budget, so frames that need the same level decimate once.
+  std::map<size_t, meshlod::Mesh> levels;
+
+  // Aggregate detail: elements stored in their fixed priority order, with whole-asset statistics.
+  stochastic::Aggregate aggregate;
+  stochastic::AggregateStatistics statistics;
+  std::vector<std::string> group_names;
+
+  bool has_mesh() const { return mesh.face_count() > 0; }
+  bool has_aggregate() const { return aggregate.element_count() > 0; }
+};
+
+// Loads or generates the object's geometry, applies its position and scale, classifies it and
+// prepares both parts. Throws InputError for unreadable or invalid files.
+PreparedObject prepare_object(const ObjectDescription& description, uint32_t id,
+                              const ClassificationSettings& classification);
+// The same for geometry already in memory (already placed in world space).
+PreparedObject prepare_object(const ObjectDescription& description, TriangleSoup soup,
+                              uint32_t id, const ClassificationSettings& classification);
+
+std::vector<PreparedObject> prepare_scene(const SceneDescription& scene);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,341 @@
+#include "hybrid/scene.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "hybrid/input_error.h"
+
+namespace thicket::hybrid {
+namespace {
+
+using nlohmann::json;
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Reads one JSON object, checking that every key it has is one it knows.
+class Reader {
+ public:
+  Reader(const json& j, std::string source, std::string path)
+      : j_(j), source_(std::move(source)), path_(std::move(path)) {
+    if (!j_.is_object()) fail("", "must be an object");
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(source_ + ": " + (key.empty() ? path_ : at(key)) + " " + what);
+  }
+  std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return j_.contains(key);
+  }
+  const json& raw(const std::string& key) {
+    known_.insert(key);
+    return j_.at(key);
+  }
+
+  template <typename T>
+  void get(const std::string& key, T& value) {
+    if (!has(key)) return;
+    const json& v = j_.at(key);
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v.is_boolean()) fail(key, "must be true or false");
+      value = v.get<bool>();
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      if (!v.is_string()) fail(key, "must be a string");
+      value = v.get<std::string>();
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!v.is_number_integer() || (std::is_unsigned_v<T> && v.get<long long>() < 0)) {
+        fail(key, std::is_unsigned_v<T> ? "must be a non-negative integer" : "must be an integer");
+      }
+      value = v.get<T>();
+    } else {
+      if (!v.is_number()) fail(key, "must be a number");
+      value = v.get<T>();
+      if (!std::isfinite(static_cast<double>(value))) fail(key, "must be finite");
+    }
+  }
+  void get(const std::string& key, std::array<float, 3>& value) {
+    if (!has(key)) return;
+    const json& v = j_.at(key);
+    if (!v.is_array() || v.size() != 3 || !std::all_of(v.begin(), v.end(), [](const json& x) {
+          return x.is_number();
+        })) {
+      fail(key, "must be an array of three numbers");
+    }
+    for (int i = 0; i < 3; ++i) {
+      value[i] = v[i].get<float>();
+      if (!std::isfinite(value[i])) fail(key, "must hold finite numbers");
+    }
+  }
+  template <typename T>
+  void require_range(const std::string& key, T value, T lo, T hi, const std::string& what) {
+    if (!(value >= lo && value <= hi)) fail(key, what);
+  }
+
+  // Reports the first key that nothing asked for, with the nearest known key as a suggestion.
+  void finish() const {
+    for (const auto& item : j_.items()) {
+      if (known_.count(item.key())) continue;
+      std::string best;
+      size_t best_distance = 3;  // suggest only near misses
+      for (const auto& k : known_) {
+        const size_t d = edit_distance(item.key(), k);
+        if (d < best_distance) best_distance = d, best = k;
+      }
+      throw InputError(source_ + ": unknown key '" + at(item.key()) + "'" +
+                       (best.empty() ? "" : " (did you mean '" + best + "'?)"));
+    }
+  }
+
+ private:
+  const json& j_;
+  std::string source_, path_;
+  std::set<std::string> known_;
+};
+
+void read_generator(Reader& parent, ObjectDescription& object, const std::string& source) {
+  Reader g(parent.raw("generator"), source, parent.at("generator"));
+  std::string type;
+  g.get("type", type);
+  if (type == "sagebrush") {
+    SagebrushSettings s;
+    g.get("seed", s.seed);
+    g.get("leaves", s.leaves);
+    g.get("height", s.height);
+    g.get("width", s.width);
+    g.get("leaf_length", s.leaf_length);
+    g.get("leaf_width", s.leaf_width);
+    g.get("flower_fraction", s.flower_fraction);
+    g.get("leaves_per_twig", s.leaves_per_twig);
+    g.require_range("leaves", s.leaves, 1u, 400000000u, "must be in [1, 4e8]");
+    g.require_range("leaves_per_twig", s.leaves_per_twig, 1u, 1000000u, "must be positive");
+    for (auto [key, v] : {std::pair{"height", s.height}, {"width", s.width},
+                          {"leaf_length", s.leaf_length}, {"leaf_width", s.leaf_width}}) {
+      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
+    }
+    g.require_range("flower_fraction", s.flower_fraction, 0.f, 1.f, "must be in [0, 1]");
+    object.sagebrush = s;
+  } else if (type == "terrain") {
+    TerrainSettings t;
+    g.get("seed", t.seed);
+    g.get("size", t.size);
+    g.get("resolution", t.resolution);
+    g.get("height", t.height);
+    g.get("flat_radius", t.flat_radius);
+    g.require_range("resolution", t.resolution, 2u, 20000u, "must be in [2, 20000]");
+    g.require_range("size", t.size, 1e-30f, 1e30f, "must be positive");
+    object.terrain = t;
+  } else if (type == "rock") {
+    RockSettings r;
+    g.get("seed", r.seed);
+    g.get("radius", r.radius);
+    g.get("segments", r.segments);
+    g.get("rings", r.rings);
+    g.get("roughness", r.roughness);
+    g.get("color", r.color);
+    g.require_range("segments", r.segments, 3u, 20000u, "must be in [3, 20000]");
+    g.require_range("rings", r.rings, 2u, 20000u, "must be in [2, 20000]");
+    g.require_range("radius", r.radius, 1e-30f, 1e30f, "must be positive");
+    g.require_range("roughness", r.roughness, 0.f, 1.f, "must be in [0, 1]");
+    object.rock = r;
+  } else {
+    g.fail("type", "must be \"sagebrush\", \"terrain\" or \"rock\" (got \"" + type + "\")");
+  }
+  g.finish();
+}
+
+}  // namespace
+
+SceneDescription parse_scene(const json& j, const std::string& source,
+                             const std::string& base_folder) {
+  SceneDescription scene;
+  scene.source = source;
+  Reader root(j, source, "");
+  if (root.has("camera")) {
+    Reader c(root.raw("camera"), source, "camera");
+    c.get("eye", scene.camera.eye);
+    c.get("look_at", scene.camera.look_at);
+    c.get("up", scene.camera.up);
+    c.get("fov", scene.camera.vertical_fov_degrees);
+    c.require_range("fov", scene.camera.vertical_fov_degrees, 0.01f, 179.f,
+                    "must be in (0, 180) degrees");
+    c.finish();
+  }
+  if (root.has("render")) {
+    Reader r(root.raw("render"), source, "render");
+    r.get("width", scene.camera.width);
+    r.get("height", scene.camera.height);
+    r.require_range("width", scene.camera.width, 1, 65536, "must be in [1, 65536]");
+    r.require_range("height", scene.camera.height, 1, 65536, "must be in [1, 65536]");
+    int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+    r.get("spp", spp);
+    const int n = static_cast<int>(std::lround(std::sqrt(std::max(spp, 0))));
+    if (spp < 1 || n * n != spp) r.fail("spp", "must be a perfect square (1, 4, 9, 16, ...)");
+    scene.render.samples_per_axis = n;
+    r.get("seed", scene.render.seed);
+    r.get("threads", scene.render.threads);
+    r.get("shadows", scene.render.shadows);
+    r.get("sky_samples", scene.render.sky_samples);
+    r.require_range("sky_samples", scene.render.sky_samples, 0, 1024, "must be in [0, 1024]");
+    r.finish();
+  }
+  if (root.has("lights")) {
+    Reader l(root.raw("lights"), source, "lights");
+    if (l.has("sun")) {
+      Reader s(l.raw("sun"), source, "lights.sun");
+      s.get("direction", scene.lighting.sun_direction);
+      s.get("irradiance", scene.lighting.sun_irradiance);
+      s.finish();
+    }
+    if (l.has("sky")) {
+      Reader s(l.raw("sky"), source, "lights.sky");
+      s.get("radiance", scene.lighting.sky_radiance);
+      s.finish();
+    }
+    l.finish();
+  }
+  if (root.has("simplification")) {
+    Reader s(root.raw("simplification"), source, "simplification");
+    SimplificationSettings& x = scene.simplification;
+    s.get("enabled", x.enabled);
+    s.get("h", x.h);
+    s.require_range("h", x.h, 1e-12, 0.5, "must be in (0, 1/2] (the paper: h > 1/2 never)");
+    s.get("transition", x.transition);
+    s.require_range("transition", x.transition, 0.0, 0.5, "must be in [0, 0.5]");
+    s.get("area", x.area);
+    s.get("depth", x.depth);
+    s.get("contrast", x.contrast);
+    s.get("faces_per_pixel", x.faces_per_pixel);
+    s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
+    s.get("max_element_faces", x.classification.max_element_faces);
+    s.get("max_element_relative_size", x.classification.max_element_relative_size);
+    s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
+    s.finish();
+  }
+  if (root.has("objects")) {
+    const json& list = root.raw("objects");
+    if (!list.is_array()) root.fail("objects", "must be an array");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "objects[" + std::to_string(i) + "]";
+      Reader o(list[i], source, path);
+      ObjectDescription object;
+      object.name = "object" + std::to_string(i);
+      o.get("name", object.name);
+      o.get("mesh", object.mesh);
+      if (o.has("generator")) read_generator(o, object, source);
+      if (object.mesh.empty() == !(object.sagebrush || object.terrain || object.rock)) {
+        o.fail("", "needs exactly one of \"mesh\" or \"generator\"");
+      }
+      if (!object.mesh.empty() && std::filesystem::path(object.mesh).is_relative()) {
+        object.mesh = (std::filesystem::path(base_folder) / object.mesh).string();
+      }
+      o.get("color", object.color);
+      o.get("position", object.position);
+      o.get("scale", object.scale);
+      o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
+      o.get("simplify", object.simplify);
+      o.get("order_seed", object.order_seed);
+      o.finish();
+      scene.objects.push_back(std::move(object));
+    }
+  }
+  root.finish();
+  return scene;
+}
+
+SceneDescription load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message carries the line and column ("at line 3, column 5").
+    throw InputError(path + ": " + e.what());
+  }
+  const auto folder = std::filesystem::path(path).parent_path().string();
+  return parse_scene(j, path, folder.empty() ? "." : folder);
+}
+
+namespace {
+// Floats as the shortest decimal that reads back as the same float, so written scene files say
+// 0.35 rather than 0.3499999940395355.
+double tidy(float f) {
+  char text[32];
+  for (int digits = 6; digits < 10; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(f));
+    if (std::strtof(text, nullptr) == f) break;
+  }
+  return std::strtod(text, nullptr);
+}
+json tidy(const std::array<float, 3>& v) { return json::array({tidy(v[0]), tidy(v[1]), tidy(v[2])}); }
+}  // namespace
+
+json to_json(const SceneDescription& s) {
+  json j;
+  j["camera"] = {{"eye", tidy(s.camera.eye)}, {"look_at", tidy(s.camera.look_at)}, {"up", tidy(s.camera.up)},
+                 {"fov", tidy(s.camera.vertical_fov_degrees)}};
+  j["render"] = {{"width", s.camera.width},
+                 {"height", s.camera.height},
+                 {"spp", s.render.samples_per_axis * s.render.samples_per_axis},
+                 {"seed", s.render.seed},
+                 {"shadows", s.render.shadows},
+                 {"sky_samples", s.render.sky_samples}};
+  j["lights"] = {{"sun", {{"direction", tidy(s.lighting.sun_direction)},
+                          {"irradiance", tidy(s.lighting.sun_irradiance)}}},
+                 {"sky", {{"radiance", tidy(s.lighting.sky_radiance)}}}};
+  const SimplificationSettings& x = s.simplification;
+  j["simplification"] = {{"enabled", x.enabled},   {"h", x.h},
+                         {"transition", x.transition}, {"area", x.area},
+                         {"depth", x.depth},       {"contrast", x.contrast},
+                         {"faces_per_pixel", x.faces_per_pixel}};
+  j["objects"] = json::array();
+  for (const auto& o : s.objects) {
+    json object = {{"name", o.name}, {"color", tidy(o.color)}, {"position", tidy(o.position)},
+                   {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
+    if (!o.mesh.empty()) object["mesh"] = o.mesh;
+    if (o.sagebrush) {
+      const auto& g = *o.sagebrush;
+      object["generator"] = {{"type", "sagebrush"},        {"seed", g.seed},
+                             {"leaves", g.leaves},         {"height", tidy(g.height)},
+                             {"width", tidy(g.width)},           {"leaf_length", tidy(g.leaf_length)},
+                             {"leaf_width", tidy(g.leaf_width)}, {"flower_fraction", tidy(g.flower_fraction)},
+                             {"leaves_per_twig", g.leaves_per_twig}};
+    }
+    if (o.terrain) {
+      const auto& g = *o.terrain;
+      object["generator"] = {{"type", "terrain"},     {"seed", g.seed},
+                             {"size", tidy(g.size)},        {"resolution", g.resolution},
+                             {"height", tidy(g.height)},    {"flat_radius", tidy(g.flat_radius)}};
+    }
+    if (o.rock) {
+      const auto& g = *o.rock;
+      object["generator"] = {{"type", "rock"},         {"seed", g.seed},
+                             {"radius", tidy(g.radius)},     {"segments", g.segments},
+                             {"rings", g.rings},       {"roughness", tidy(g.roughness)},
+                             {"color", tidy(g.color)}};
+    }
+    j["objects"].push_back(object);
+  }
+  return j;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,61 @@
+// The scene description: what a scene file says, parsed and checked, before anything is loaded.
+// The JSON format is documented in README.md ("Scene files").
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hybrid/classify.h"
+#include "hybrid/generators.h"
+#include "render/camera.h"
+#include "render/lighting.h"
+#include "render/renderer.h"
+
+namespace thicket::hybrid {
+
+struct SimplificationSettings {
+  bool enabled = true;
+  double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
+  double transition = 0.1;   // section 3.5: half-width of the fade band
+  bool area = true;          // Eq 3
+  bool depth = true;         // Eq 6
+  bool contrast = true;      // Eq 23
+  double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
+  ClassificationSettings classification;
+};
+
+struct ObjectDescription {
+  std::string name;
+  std::string mesh;  // path to a mesh file, resolved against the scene file's folder; or empty
+  std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
+  std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
+  std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}
+  std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // used when the mesh has no colours
+  std::array<float, 3> position{0, 0, 0};
+  float scale = 1.0f;
+  bool simplify = true;     // per-object override of simplification.enabled
+  uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
+};
+
+struct SceneDescription {
+  std::string source;  // the file it came from (for messages); may be "<demo>"
+  render::PinholeCamera camera;
+  render::Lighting lighting;
+  render::RenderSettings render;  // samples_per_axis from "spp" (a perfect square)
+  SimplificationSettings simplification;
+  std::vector<ObjectDescription> objects;
+};
+
+// Throws InputError naming the file and the JSON path of the offending key: syntax errors with
+// their line, unknown or misspelled keys (with a suggestion), wrong types, out-of-range values.
+SceneDescription load_scene(const std::string& path);
+SceneDescription parse_scene(const nlohmann::json& json, const std::string& source,
+                             const std::string& base_folder);
+// The inverse of parse_scene (mesh paths as given): for writing the demo's scene file.
+nlohmann::json to_json(const SceneDescription& scene);
+
+}  // namespace thicket::hybrid

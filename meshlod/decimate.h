@@ -1,0 +1,61 @@
+// thicket::meshlod: quadric-error decimation of connected meshes (OpenMesh DecimaterT).
+//
+// Halfedge collapses ordered by the quadric error metric of
+//   M. Garland, P. Heckbert, "Surface Simplification Using Quadric Error Metrics", SIGGRAPH 1997:
+// OpenMesh's ModQuadricT (area-weighted face quadrics) plus the paper's boundary planes, which
+// ModQuadricT lacks, so open meshes do not erode from their edges. No optimal placement: a
+// collapse moves a vertex onto a neighbour, so every output vertex is an input vertex.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "meshlod/mesh.h"
+
+namespace thicket::meshlod {
+
+struct DecimationSettings {
+  // Stop when the mesh has at most this many faces. 0 = collapse as far as the constraints allow.
+  // A target >= the input's face count returns the input untouched (no import, no collapse).
+  size_t target_faces = 0;
+  // Normal-flip protection: a collapse is refused if it turns a remaining face's normal by more
+  // than this many degrees from its current normal (OpenMesh ModNormalFlippingT) or from the
+  // normal that face had in the input (cumulative, so faces cannot drift over in steps). On a
+  // heightfield whose input normals tilt at most T from up, T + this < 90 guarantees no face of
+  // the output points down. In (0, 180]; 180 disables both checks.
+  double max_normal_deviation_degrees = 45.0;
+  // Triangle-quality limit (OpenMesh ModAspectRatioT; aspect = longest edge / its height, 1.15 for
+  // an equilateral triangle, 2 for a grid's right triangle): a collapse is refused if it makes the
+  // worst triangle around it worse than this and worse than before, so an input without worse
+  // triangles gives an output without them. 0 = no limit; otherwise >= 1.2.
+  // Default 20: on the test terrain it cuts the worst output aspect from 85 to 19 at 10 % of the
+  // faces, with the same Hausdorff and RMS error; slivers hurt shading and ray-tracing BVHs.
+  double max_aspect_ratio = 20.0;
+  // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
+  // boundary is decimated too and, having no quadric planes of its own, may erode.
+  bool lock_boundary = false;
+};
+
+struct DecimationResult {
+  Mesh mesh;  // vertex_colors is filled iff the input had colours
+  size_t faces_before = 0, faces_after = 0;
+  double seconds = 0;  // wall-clock time of the whole call (import, decimation, export)
+  // Input triangles OpenMesh could not import: degenerate (a repeated index) or at a non-manifold
+  // ("complex") vertex or edge. They are absent from the output; faces_before counts them.
+  size_t faces_rejected_on_import = 0;
+  // For each output vertex, the index of the input vertex it is (collapses keep input vertices,
+  // so positions and colours are copied exactly). Use it to carry any other per-vertex attribute.
+  std::vector<uint32_t> source_vertex;
+};
+
+// Decimates `mesh` to at most settings.target_faces faces, unless the constraints (normal flips,
+// aspect ratio, locked boundary) or the topology run out of legal collapses first: then
+// faces_after > target_faces, and that is the best this mesh allows under these settings. On a
+// closed manifold every collapse removes 2 faces, so faces_after is target_faces or one less.
+// Output vertices are the input vertices still referenced by a face, in input order.
+// Deterministic. Distinct calls may run concurrently.
+// Throws std::invalid_argument for malformed input (see validate_mesh) or invalid settings.
+DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings);
+
+}  // namespace thicket::meshlod

@@ -1,0 +1,24 @@
+// The renderer's output: linear float channels, row-major from the top row.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace thicket::render {
+
+// Object id written where no sample of the pixel hit geometry.
+inline constexpr uint32_t kNoObject = 0xFFFFFFFFu;
+
+// Channels other than rgb may be empty (e.g. an image read from a PNG has no depth); when present
+// each holds width * height values.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgb;           // 3 per pixel, linear, row-major from the top
+  std::vector<float> alpha;         // coverage: fraction of the pixel's samples that hit geometry
+  std::vector<float> depth;         // hit distance along the ray averaged over hit samples; +inf if
+                                    // none
+  std::vector<uint32_t> object_id;  // object id of the most frequent hit object in the pixel (ties:
+                                    // the smallest id); kNoObject if none
+};
+
+}  // namespace thicket::render

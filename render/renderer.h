@@ -1,0 +1,50 @@
+// render(): builds an Embree scene from plain meshes and traces it with stratified jittered
+// samples in parallel tiles. The image depends only on (scene, camera, lighting, settings), never
+// on the thread count or tile order.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/lighting.h"
+#include "render/mesh.h"
+
+namespace thicket::render {
+
+struct RenderSettings {
+  int samples_per_axis = 4;  // N: N x N stratified jittered samples per pixel (k_max = N*N for the
+                             // paper's Eq 23); >= 1
+  uint64_t seed = 0;         // every random number is a hash of (seed, pixel, sample, dimension)
+  int tile_size = 16;        // pixels per tile side; >= 1; affects speed only, never the image
+  bool shadows = true;       // false: the sun is never occluded
+  int sky_samples = 1;  // cosine-weighted sky-visibility rays per camera sample; 0 = unoccluded
+                        // sky (visibility exactly 1)
+  int threads = 0;      // 0 = all cores (tbb::task_arena); affects speed only
+};
+
+struct RenderStats {
+  double build_seconds = 0, trace_seconds = 0;
+  size_t geometry_bytes = 0;     // vertex + index buffers handed to Embree
+  size_t embree_peak_bytes = 0;  // peak from the Embree device memory monitor callback
+  uint64_t rays = 0;             // all rays traced (camera + shadow + sky)
+  double rays_per_second = 0;    // rays / trace_seconds
+  size_t triangles = 0;
+  size_t copied_geometry_bytes = 0;  // vertex bytes copied because positions had no spare capacity
+                                     // for Embree's 16-byte reads (see mesh.h); 0 = all shared
+};
+
+// Shading is Lambertian and two-sided: at a hit with albedo rho and normal n (facing the ray),
+//   L = rho/pi * E_sun * max(0, n.l) * V_sun + rho * L_sky * V_sky,
+// V_sun = sun visibility (1 if !shadows), V_sky = fraction of cosine-weighted sky rays unoccluded
+// (1 if sky_samples == 0). Camera rays that miss return sky_radiance. Pixels average their
+// samples (box filter).
+//
+// Throws std::invalid_argument for invalid settings, camera or meshes (sizes, out-of-range
+// indices; the message names the mesh) and std::runtime_error with Embree's message if Embree
+// fails. `stats` may be null.
+Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& lighting,
+             const RenderSettings& settings, RenderStats* stats = nullptr);
+
+}  // namespace thicket::render

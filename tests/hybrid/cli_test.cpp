@@ -1,0 +1,130 @@
+// The thicket executable, run as a user would: exit codes, messages, outputs.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& arguments) {
+  const std::string command = std::string(THICKET_EXECUTABLE) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string temp(const std::string& name) { return testing::TempDir() + "/cli_" + name; }
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+const char* kSmallScene = R"({
+  "camera": {"eye": [3, 2, 8], "look_at": [0, 0.5, 0], "fov": 30},
+  "render": {"width": 64, "height": 48, "spp": 4, "seed": 3},
+  "objects": [
+    {"name": "plant", "generator": {"type": "sagebrush", "leaves": 3000, "seed": 2}},
+    {"name": "ground", "generator": {"type": "terrain", "resolution": 40, "size": 10}}
+  ]
+})";
+
+TEST(Cli, RenderWritesTheImageAndStats) {
+  write(temp("scene.json"), kSmallScene);
+  const Outcome r = run("render " + temp("scene.json") + " -o " + temp("out.png") + " --stats " +
+                    temp("stats.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(std::filesystem::file_size(temp("out.png")), 100u);
+  const auto stats = nlohmann::json::parse(std::ifstream(temp("stats.json")));
+  ASSERT_EQ(stats["objects"].size(), 2u);
+  EXPECT_EQ(stats["objects"][0]["name"], "plant");
+  EXPECT_TRUE(stats["objects"][0].contains("aggregate"));
+  EXPECT_TRUE(stats["objects"][1].contains("mesh"));
+  EXPECT_GT(stats["triangles"].get<int>(), 0);
+}
+
+TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
+  write(temp("typo.json"), R"({"render": {"widht": 10}})");
+  Outcome r = run("render " + temp("typo.json") + " -o " + temp("typo.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(temp("typo.json") + ": unknown key 'render.widht' (did you mean "
+                          "'width'?)"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(temp("typo.png")));
+
+  r = run("render " + temp("missing.json") + " -o " + temp("x.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("missing.json: cannot open"), std::string::npos) << r.output;
+
+  write(temp("scene.json"), kSmallScene);
+  r = run("render " + temp("scene.json") + " -o /nonexistent-folder/x.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+
+  r = run("render " + temp("scene.json") + " -o " + temp("x.png") + " --spp 5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("perfect square"), std::string::npos) << r.output;
+
+  EXPECT_EQ(run("render").code, 2);         // missing arguments
+  EXPECT_EQ(run("no-such-command").code, 2);
+  EXPECT_EQ(run("--help").code, 0);
+}
+
+TEST(Cli, FailedRenderKeepsTheEarlierImage) {
+  write(temp("scene.json"), kSmallScene);
+  ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("keep.png")).code, 0);
+  const auto before = std::filesystem::file_size(temp("keep.png"));
+  write(temp("bad.json"), R"({"objects": [{"mesh": "nowhere.obj"}]})");
+  EXPECT_EQ(run("render " + temp("bad.json") + " -o " + temp("keep.png")).code, 2);
+  EXPECT_EQ(std::filesystem::file_size(temp("keep.png")), before);
+}
+
+TEST(Cli, ClassifyJsonHasTheDocumentedShape) {
+  // A 10-leaf-per-twig soup with two materials, written as OBJ.
+  std::ofstream mtl(temp("plant.mtl"));
+  mtl << "newmtl leaf\nKd 0.2 0.5 0.1\nnewmtl flower\nKd 0.9 0.8 0.1\n";
+  mtl.close();
+  std::ofstream obj(temp("plant.obj"));
+  obj << "mtllib cli_plant.mtl\n";
+  // One big quad grid (element detail) and 150 separate small triangles (aggregate).
+  for (int j = 0; j < 11; ++j)
+    for (int i = 0; i < 11; ++i) obj << "v " << i << " 0 " << j << "\n";
+  obj << "usemtl leaf\n";
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i)
+      obj << "f " << j * 11 + i + 1 << " " << j * 11 + i + 2 << " " << (j + 1) * 11 + i + 2 << " "
+          << (j + 1) * 11 + i + 1 << "\n";
+  for (int e = 0; e < 150; ++e) {
+    const double x = e % 10, z = e / 10.0;
+    obj << "v " << x << " 2 " << z << "\nv " << x + 0.1 << " 2 " << z << "\nv " << x << " 2.1 "
+        << z << "\n";
+  }
+  for (int e = 0; e < 150; ++e) {
+    obj << (e % 3 == 0 ? "usemtl flower\n" : "usemtl leaf\n");
+    obj << "f " << 122 + 3 * e << " " << 123 + 3 * e << " " << 124 + 3 * e << "\n";
+  }
+  obj.close();
+  const Outcome r = run("classify " + temp("plant.obj") + " --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["components"], 151);
+  ASSERT_EQ(j["element_detail"].size(), 1u);
+  EXPECT_EQ(j["element_detail"][0]["faces"], 200);  // 100 quads, triangulated
+  EXPECT_EQ(j["element_detail"][0]["vertices"], 121);
+  EXPECT_EQ(j["aggregate"]["elements"], 150);
+  ASSERT_EQ(j["aggregate"]["groups"].size(), 2u);
+  EXPECT_EQ(j["aggregate"]["groups"][0]["count"], 50);  // flowers come first
+  EXPECT_NEAR(j["aggregate"]["groups"][0]["mean_color"][0].get<double>(), 0.9, 1e-6);
+  EXPECT_EQ(j["aggregate"]["groups"][1]["count"], 100);
+}
+
+}  // namespace

@@ -1,0 +1,93 @@
+#include "hybrid/planner.h"
+
+#include <gtest/gtest.h>
+
+#include "hybrid/demo.h"
+#include "hybrid/prepared_object.h"
+#include "stochastic/detail_level.h"
+
+namespace thicket::hybrid {
+namespace {
+
+class Planner : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    SceneDescription s = demo_scene(3.0);
+    s.objects[0].sagebrush->leaves = 20000;
+    s.objects[1].rock->segments = 64;
+    s.objects[1].rock->rings = 32;
+    s.objects[2].terrain->resolution = 128;
+    objects_ = new std::vector<PreparedObject>(prepare_scene(s));
+  }
+  static void TearDownTestSuite() { delete objects_; }
+  static ObjectPlan plan(size_t object, double distance, bool enabled = true) {
+    SceneDescription s = demo_scene(distance);
+    s.simplification.enabled = enabled;
+    return plan_object((*objects_)[object], s.camera, s.simplification, 16);
+  }
+  static std::vector<PreparedObject>* objects_;
+};
+std::vector<PreparedObject>* Planner::objects_ = nullptr;
+
+TEST_F(Planner, NearPlantIsNotSimplified) {
+  const ObjectPlan p = plan(0, 0.5);
+  ASSERT_TRUE(p.aggregate);
+  EXPECT_GE(p.aggregate->b, 1.0);
+  EXPECT_EQ(p.aggregate->lambda, 1.0);
+  EXPECT_EQ(p.aggregate->decision, "no simplification: b >= 1");
+  EXPECT_FALSE(p.mesh);  // the plant has no element detail
+}
+
+TEST_F(Planner, FarPlantFollowsEq2AndEq23) {
+  const ObjectPlan p = plan(0, 60.0);
+  const AggregatePlan& a = *p.aggregate;
+  ASSERT_LT(a.b, 1.0);
+  EXPECT_TRUE(a.simplified);
+  EXPECT_DOUBLE_EQ(a.lambda, stochastic::lambda_size(a.b, 0.5));  // h = 1/2: lambda = b
+  EXPECT_NEAR(a.lambda, a.b, 1e-12);
+  EXPECT_LT(a.alpha, 1.0);
+  EXPECT_EQ(a.decision, "stochastic simplification");
+  // Twice as far: B halves, and so does b (perspective).
+  const ObjectPlan q = plan(0, 120.0);
+  EXPECT_NEAR(q.aggregate->b / a.b, 0.5, 0.02);
+}
+
+TEST_F(Planner, MeshLargeOnScreenIsNotDecimated) {
+  // The terrain fills the view: its projected area asks for more faces than it has.
+  const ObjectPlan near = plan(2, 3.0);
+  ASSERT_TRUE(near.mesh);
+  EXPECT_FALSE(near.mesh->decimated);
+  EXPECT_EQ(near.mesh->decision, "no decimation: large on screen");
+  // The rock far away covers a few pixels: decimated to the budget (a power of two >= 64).
+  const ObjectPlan far = plan(1, 300.0);
+  EXPECT_TRUE(far.mesh->decimated);
+  EXPECT_LT(far.mesh->face_budget, far.mesh->faces);
+  EXPECT_GE(far.mesh->face_budget, 64u);
+  EXPECT_GE(far.mesh->face_budget, 0.5 * far.mesh->screen_area);  // faces_per_pixel = 0.5
+  EXPECT_EQ(plan(1, 300.0, false).mesh->decision, "no decimation: disabled");
+}
+
+TEST_F(Planner, ObjectBehindTheCameraIsSimplifiedByItsOwnSize) {
+  // Turned around: the plant is behind the camera, off screen, but may still cast shadows into
+  // the view. It is kept, with the detail it would have at the same distance in front.
+  SceneDescription s = demo_scene(40.0);
+  const ObjectPlan ahead = plan_object((*objects_)[0], s.camera, s.simplification, 16);
+  s.camera.look_at = {s.camera.eye[0] * 2, s.camera.eye[1] * 2 - 0.5f, s.camera.eye[2] * 2};
+  const ObjectPlan behind = plan_object((*objects_)[0], s.camera, s.simplification, 16);
+  EXPECT_FALSE(behind.on_screen);
+  EXPECT_EQ(behind.aggregate->decision, "off screen, kept for shadows; stochastic simplification");
+  // The rectangle of a box seen in front is a little larger than its largest side: within 50 %.
+  EXPECT_NEAR(behind.aggregate->lambda / ahead.aggregate->lambda, 1.0, 0.5);
+}
+
+TEST_F(Planner, CameraInsideTheObjectMeansFullDetail) {
+  SceneDescription s = demo_scene(1.0);
+  s.camera.eye = {0.f, 0.5f, 0.f};  // inside the plant's bounding box
+  s.camera.look_at = {1.f, 0.5f, 0.f};
+  const ObjectPlan p = plan_object((*objects_)[0], s.camera, s.simplification, 16);
+  EXPECT_TRUE(p.on_screen);
+  EXPECT_EQ(p.aggregate->lambda, 1.0);
+}
+
+}  // namespace
+}  // namespace thicket::hybrid

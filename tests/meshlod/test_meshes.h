@@ -1,0 +1,102 @@
+// Procedural meshes for the meshlod tests: generated in the test, no files.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "meshlod/mesh.h"
+
+namespace thicket::meshlod::test_meshes {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// UV sphere of `radius` centred at the origin: `rings` latitude bands, `segments` longitude
+// steps, one vertex at each pole. Closed manifold, outward (counter-clockwise) winding.
+// Faces: 2 * segments * (rings - 1). Vertices: segments * (rings - 1) + 2.
+// With segments a multiple of 4 the bounding box is exactly [-r, r]^3 (diagonal 2*sqrt(3)*r).
+inline Mesh uv_sphere(double radius, int rings, int segments) {
+  Mesh m;
+  auto add = [&](double x, double y, double z) {
+    m.positions.push_back(static_cast<float>(radius * x));
+    m.positions.push_back(static_cast<float>(radius * y));
+    m.positions.push_back(static_cast<float>(radius * z));
+  };
+  add(0, 0, 1);  // north pole, vertex 0
+  for (int i = 1; i < rings; ++i) {
+    const double theta = kPi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * kPi * j / segments;
+      add(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+    }
+  }
+  add(0, 0, -1);  // south pole
+  const uint32_t south = static_cast<uint32_t>(m.vertex_count() - 1);
+  auto ring = [&](int i, int j) {  // vertex j of latitude ring i (1..rings-1)
+    return static_cast<uint32_t>(1 + (i - 1) * segments + (j % segments));
+  };
+  auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+    m.indices.insert(m.indices.end(), {a, b, c});
+  };
+  for (int j = 0; j < segments; ++j) {
+    tri(0, ring(1, j), ring(1, j + 1));
+    for (int i = 1; i + 1 < rings; ++i) {
+      tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+      tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+    }
+    tri(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+  }
+  return m;
+}
+
+// Height of the bumpy terrain at (x, y) in [0, 1]^2: two octaves of ridges and a bump,
+// amplitude ~0.03. The steepest input face tilts 39.5 degrees from up (measured by the tests):
+// steep enough that unconstrained collapses fold faces over, gentle enough that a 45-degree
+// normal constraint provably cannot (39.5 + 45 < 90).
+inline double terrain_height(double x, double y) {
+  return 0.02 * std::sin(6 * kPi * x) * std::cos(4 * kPi * y) +
+         0.008 * std::sin(17 * kPi * (x + 0.3 * y)) +
+         0.012 * std::exp(-60 * ((x - 0.3) * (x - 0.3) + (y - 0.6) * (y - 0.6)));
+}
+
+// n x n grid heightfield over [0, 1]^2, z = terrain_height: open mesh with a square boundary.
+// Every face's normal points up (+z). Faces: 2 (n - 1)^2.
+inline Mesh terrain(int n) {
+  Mesh m;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = double(j) / (n - 1), y = double(i) / (n - 1);
+      m.positions.insert(m.positions.end(), {static_cast<float>(x), static_cast<float>(y),
+                                             static_cast<float>(terrain_height(x, y))});
+    }
+  auto v = [&](int i, int j) { return static_cast<uint32_t>(i * n + j); };
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = 0; j + 1 < n; ++j) {
+      m.indices.insert(m.indices.end(), {v(i, j), v(i, j + 1), v(i + 1, j + 1)});
+      m.indices.insert(m.indices.end(), {v(i, j), v(i + 1, j + 1), v(i + 1, j)});
+    }
+  return m;
+}
+
+// z component of the (unnormalised) normal of triangle t: > 0 means it faces up.
+inline double face_normal_z(const Mesh& m, size_t t) {
+  const float* a = &m.positions[3 * m.indices[3 * t]];
+  const float* b = &m.positions[3 * m.indices[3 * t + 1]];
+  const float* c = &m.positions[3 * m.indices[3 * t + 2]];
+  const double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - a[0], vy = c[1] - a[1];
+  return ux * vy - uy * vx;
+}
+
+// Colour as a function of position (linear RGB in [0, 1] for points in [-1, 1]^3); evaluated the
+// same way by the test on input and output, so an exact comparison is fair.
+inline void color_of(const float* p, float* rgb) {
+  for (int c = 0; c < 3; ++c) rgb[c] = 0.5f + 0.5f * p[c];
+}
+
+inline void paint_by_position(Mesh& m) {
+  m.vertex_colors.resize(m.positions.size());
+  for (size_t v = 0; v < m.vertex_count(); ++v)
+    color_of(&m.positions[3 * v], &m.vertex_colors[3 * v]);
+}
+
+}  // namespace thicket::meshlod::test_meshes

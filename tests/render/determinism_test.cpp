@@ -1,0 +1,103 @@
+// The image depends only on (scene, camera, lighting, settings): never on threads or tile order.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "render/renderer.h"
+#include "test_scenes.h"
+
+namespace thicket::render {
+namespace {
+
+// A floor, a cloud of small random triangles in several meshes (face colours, vertex colours,
+// plain), so that shadows, sky rays, edges and object ids all vary across the image.
+Scene cluttered_scene() {
+  Scene scene;
+  scene.meshes.push_back(testing::horizontal_quad(-10.f, 10.f, -10.f, 10.f, -1.f));
+  scene.meshes.back().object_id = 100;
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<float> pos(-1.5f, 1.5f), off(-0.3f, 0.3f), col(0.f, 1.f);
+  for (int m = 0; m < 3; ++m) {
+    TriangleMesh mesh;
+    mesh.object_id = static_cast<uint32_t>(m + 1);
+    for (int t = 0; t < 200; ++t) {
+      const float cx = pos(rng), cy = pos(rng), cz = pos(rng);
+      for (int v = 0; v < 3; ++v) {
+        mesh.positions.insert(mesh.positions.end(), {cx + off(rng), cy + off(rng), cz + off(rng)});
+        mesh.indices.push_back(static_cast<uint32_t>(3 * t + v));
+        if (m == 1)
+          mesh.vertex_colors.insert(mesh.vertex_colors.end(), {col(rng), col(rng), col(rng)});
+      }
+      if (m == 0) mesh.face_colors.insert(mesh.face_colors.end(), {col(rng), col(rng), col(rng)});
+    }
+    scene.meshes.push_back(mesh);
+  }
+  return scene;
+}
+
+PinholeCamera test_camera() {
+  PinholeCamera camera;
+  camera.eye = {0.5f, 1.f, 5.f};
+  camera.width = 45;  // not a multiple of any tile size used below
+  camera.height = 37;
+  return camera;
+}
+
+bool identical(const Image& a, const Image& b) {
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  return a.width == b.width && a.height == b.height && same(a.rgb, b.rgb) &&
+         same(a.alpha, b.alpha) && same(a.depth, b.depth) && same(a.object_id, b.object_id);
+}
+
+TEST(Determinism, BitIdenticalForAnyThreadCountAndTileSize) {
+  const Scene scene = cluttered_scene();
+  RenderSettings settings;
+  settings.samples_per_axis = 3;
+  settings.sky_samples = 2;
+  settings.threads = 1;
+  RenderStats stats1, stats2;
+  const Image one_thread = render(scene, test_camera(), Lighting{}, settings, &stats1);
+  settings.threads = 2;
+  const Image two_threads = render(scene, test_camera(), Lighting{}, settings, &stats2);
+  settings.tile_size = 7;
+  settings.threads = 0;
+  const Image other_tiles = render(scene, test_camera(), Lighting{}, settings);
+  EXPECT_TRUE(identical(one_thread, two_threads));
+  EXPECT_TRUE(identical(one_thread, other_tiles));
+  EXPECT_EQ(stats1.rays, stats2.rays);
+
+  // The scene really exercises the renderer: several objects, partial coverage, shadows.
+  int partial = 0, objects_seen[4] = {0, 0, 0, 0};
+  for (size_t p = 0; p < one_thread.alpha.size(); ++p) {
+    if (one_thread.alpha[p] > 0.f && one_thread.alpha[p] < 1.f) ++partial;
+    if (one_thread.object_id[p] >= 1 && one_thread.object_id[p] <= 3) {
+      ++objects_seen[one_thread.object_id[p]];
+    }
+  }
+  EXPECT_GT(partial, 0);
+  EXPECT_GT(objects_seen[1], 0);
+  EXPECT_GT(objects_seen[2], 0);
+  EXPECT_GT(objects_seen[3], 0);
+}
+
+TEST(Determinism, SeedChangesTheImage) {
+  const Scene scene = cluttered_scene();
+  RenderSettings settings;
+  settings.samples_per_axis = 2;
+  const Image a = render(scene, test_camera(), Lighting{}, settings);
+  const Image again = render(scene, test_camera(), Lighting{}, settings);
+  settings.seed = 1;
+  const Image b = render(scene, test_camera(), Lighting{}, settings);
+  EXPECT_TRUE(identical(a, again));
+  EXPECT_FALSE(identical(a, b));
+  size_t differing = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) differing += a.rgb[i] != b.rgb[i];
+  EXPECT_GT(differing, a.rgb.size() / 10);  // jitter and sky rays change most pixels
+}
+
+}  // namespace
+}  // namespace thicket::render
