@@ -33,6 +33,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# meshoptimizer: a comparison anchor in the meshlod benchmarks only.
+find_package(meshoptimizer CONFIG REQUIRED)
 
 # THICKET_MODULES lets one module be built and tested alone (hybrid needs all).
 set(THICKET_MODULES "stochastic;meshlod;render;hybrid" CACHE STRING "Modules to build")

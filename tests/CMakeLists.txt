@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest binary per module: every tests/<module>/*_test.cpp goes into
@@ -19,5 +20,19 @@ foreach(module IN LISTS THICKET_MODULES)
     endif()
     gtest_discover_tests(thicket_${module}_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS ${module})
+  endif()
+endforeach()
+
+# Benchmarks (Google Benchmark), not tests: every tests/<module>/*_bench.cpp goes into
+# thicket_<module>_bench. They are built with the tests but never run by CTest; results and the
+# commands that regenerate them are recorded in bench/README.md.
+foreach(module IN LISTS THICKET_MODULES)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_bench.cpp)
+  if(bench_sources)
+    add_executable(thicket_${module}_bench ${bench_sources})
+    target_link_libraries(thicket_${module}_bench PRIVATE thicket::${module} benchmark::benchmark
+                          thicket_warnings)
+    target_compile_definitions(thicket_${module}_bench PRIVATE
+                               THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
