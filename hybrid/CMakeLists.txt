@@ -9,5 +9,6 @@ target_link_libraries(thicket_hybrid
   PUBLIC thicket::stochastic thicket::meshlod thicket::render nlohmann_json::nlohmann_json
   PRIVATE tinyobjloader::tinyobjloader TBB::tbb thicket_warnings)
 
-add_executable(thicket main.cpp)
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(thicket main.cpp ${cli_sources})
 target_link_libraries(thicket PRIVATE thicket::hybrid CLI11::CLI11 thicket_warnings)

@@ -1,0 +1,40 @@
+#include "hybrid/cli/classify_command.h"
+
+#include <iostream>
+#include <memory>
+
+#include "hybrid/classification_report.h"
+#include "hybrid/mesh_import.h"
+
+namespace thicket::hybrid::cli {
+
+Command add_classify_command(CLI::App& parent) {
+  struct Options {
+    std::string mesh;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "classify", "Classify a mesh's geometry into element and aggregate detail");
+  app->add_option("mesh", o->mesh, "Mesh file (.obj or .off)")->required();
+  app->add_flag("--json", o->json, "Print one JSON object");
+  return {app, [o] {
+            const TriangleSoup soup = load_mesh(o->mesh);
+            const nlohmann::json report = classification_report(soup, ClassificationSettings{});
+            if (o->json) {
+              std::cout << report.dump() << "\n";
+              return 0;
+            }
+            std::cout << o->mesh << ": " << report["components"] << " connected components\n";
+            for (const auto& reason : report["reasons"]) {
+              std::cout << "  " << reason.get<std::string>() << "\n";
+            }
+            std::cout << "  element detail: " << report["element_detail"].size()
+                      << " component(s)\n  aggregate: " << report["aggregate"]["elements"]
+                      << " elements in " << report["aggregate"]["groups"].size()
+                      << " group(s)\n";
+            return 0;
+          }};
+}
+
+}  // namespace thicket::hybrid::cli
