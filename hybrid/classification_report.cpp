@@ -1,5 +1,6 @@
 #include "hybrid/classification_report.h"
 
+#include "hybrid/grouping.h"
 #include "stochastic/contrast.h"
 
 namespace thicket::hybrid {
@@ -13,7 +14,8 @@ nlohmann::json classification_report(const TriangleSoup& soup,
         {{"faces", c.components[id].faces}, {"vertices", c.components[id].vertices}});
   }
   std::vector<std::string> names;
-  const stochastic::Aggregate a = extract_aggregate(soup, c, {0.5f, 0.5f, 0.5f}, &names);
+  stochastic::Aggregate a = extract_aggregate(soup, c, {0.5f, 0.5f, 0.5f}, &names);
+  group_by_appearance(a, GroupingSettings{}, &names);
   nlohmann::json groups = nlohmann::json::array();
   if (a.element_count() > 0) {
     const auto stats = stochastic::group_color_statistics(a.colors, a.groups, a.group_count);

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "hybrid/input_error.h"
+#include "hybrid/mesh_import_formats.h"
+#include "hybrid/weld.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -83,7 +85,6 @@ TriangleSoup load_obj(const std::string& path) {
       }
     }
   }
-  check_soup(path, soup);
   return soup;
 }
 
@@ -171,7 +172,6 @@ TriangleSoup load_off(const std::string& path) {
     }
   }
   if (any_color) soup.face_colors = std::move(colors);
-  check_soup(path, soup);
   return soup;
 }
 
@@ -183,9 +183,22 @@ TriangleSoup load_mesh(const std::string& path) {
     throw InputError(path + ": no such file");
   }
   const std::string ext = lowercase_extension(path);
-  if (ext == ".obj") return load_obj(path);
-  if (ext == ".off") return load_off(path);
-  throw InputError(path + ": unsupported mesh format '" + ext + "' (expected .obj or .off)");
+  TriangleSoup soup;
+  if (ext == ".obj") {
+    soup = load_obj(path);
+  } else if (ext == ".off") {
+    soup = load_off(path);
+  } else if (ext == ".ply") {
+    soup = load_ply(path);
+  } else if (ext == ".stl") {
+    soup = load_stl(path);
+  } else {
+    throw InputError(path + ": unsupported mesh format '" + ext +
+                     "' (expected .obj, .ply, .off or .stl)");
+  }
+  check_soup(path, soup);
+  weld_vertices(soup);
+  return soup;
 }
 
 }  // namespace thicket::hybrid

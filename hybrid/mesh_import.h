@@ -8,8 +8,8 @@
 namespace thicket::hybrid {
 
 // Reads .obj (with its .mtl materials: each material becomes a group and its diffuse colour the
-// faces' colour; polygons are triangulated) or .off (COFF face colours too). The format is
-// chosen by the file extension. Throws InputError naming the file and, where it can, the line:
+// faces' colour), .ply (per-face or per-vertex colours), .off (COFF face colours) or .stl, chosen
+// by the file extension. Polygons are triangulated; coincident vertices are welded (weld.h). Throws InputError naming the file and, where it can, the line:
 // missing file, malformed or truncated content, indices out of range, non-finite coordinates,
 // no faces at all.
 TriangleSoup load_mesh(const std::string& path);

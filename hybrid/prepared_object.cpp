@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "hybrid/grouping.h"
 #include "hybrid/mesh_import.h"
 #include "stochastic/priority_order.h"
 
@@ -32,6 +33,7 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
   }
   stochastic::Aggregate imported = extract_aggregate(soup, c, d.color, &o.group_names);
   if (imported.element_count() > 0) {
+    group_by_appearance(imported, GroupingSettings{}, &o.group_names);
     // The priority order is fixed per asset (its own seed, not the render seed), so the same
     // elements are excluded in every frame and animation stays coherent (section 3.2).
     o.aggregate = stochastic::reorder(
