@@ -1,6 +1,8 @@
 #include "hybrid/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "meshlod/decimate.h"
 #include "stochastic/simplify.h"
@@ -23,6 +25,23 @@ render::TriangleMesh to_render_mesh(const meshlod::Mesh& mesh, const PreparedObj
   return out;
 }
 
+// The diagonal of the box around every object: no shadow reaches farther than that.
+float scene_extent(const std::vector<PreparedObject>& objects) {
+  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  for (const PreparedObject& o : objects) {
+    for (int a = 0; a < 3; ++a) {
+      if (o.has_mesh()) lo[a] = std::min(lo[a], o.mesh_min[a]), hi[a] = std::max(hi[a], o.mesh_max[a]);
+      if (o.has_aggregate()) {
+        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
+        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
+      }
+    }
+  }
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) d2 += hi[a] > lo[a] ? double(hi[a] - lo[a]) * (hi[a] - lo[a]) : 0.0;
+  return static_cast<float>(std::sqrt(d2));
+}
+
 }  // namespace
 
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
@@ -33,8 +52,15 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   settings.enabled = settings.enabled && simplify;
   const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
   render::Scene render_scene;
+  ShadowQuery shadows;
+  shadows.sun_direction = scene.lighting.sun_direction;
+  shadows.reach = scene_extent(objects);
   for (PreparedObject& o : objects) {
-    ObjectPlan plan = plan_object(o, scene.camera, settings, spp);
+    ObjectPlan plan = plan_object(o, scene.camera, settings, spp, &shadows);
+    if (plan.skipped) {
+      frame.plans.push_back(std::move(plan));
+      continue;  // nothing of it is simplified, copied or traced
+    }
     if (plan.mesh) {
       MeshPlan& m = *plan.mesh;
       if (m.decimated) {
@@ -52,6 +78,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
           frame.new_level_seconds += seconds_since(level_start);
         }
         render_scene.meshes.push_back(to_render_mesh(level->second, o));
+        ++frame.decimated_objects;
       } else {
         render_scene.meshes.push_back(to_render_mesh(o.mesh, o));
       }
@@ -67,6 +94,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
       s.contrast_correction = settings.contrast;
       s.alpha = a.alpha;
       stochastic::SimplifiedAggregate simplified = stochastic::simplify(o.aggregate, o.statistics, s);
+      ++frame.stochastic_objects;
       a.elements_read = simplified.elements_read;
       a.elements_rendered = simplified.elements_rendered;
       render::TriangleMesh mesh;
@@ -92,6 +120,8 @@ nlohmann::json to_json(const FrameResult& f) {
   const render::RenderStats& r = f.render_stats;
   return {{"objects", objects},
           {"triangles", f.triangles},
+          {"stochastic_objects", f.stochastic_objects},
+          {"decimated_objects", f.decimated_objects},
           {"simplify_seconds", f.simplify_seconds},
           {"new_level_seconds", f.new_level_seconds},
           {"build_seconds", r.build_seconds},

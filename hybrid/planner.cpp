@@ -57,7 +57,8 @@ ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
 }
 
 ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& camera,
-                       const SimplificationSettings& settings, int samples_per_pixel) {
+                       const SimplificationSettings& settings, int samples_per_pixel,
+                       const ShadowQuery* shadows) {
   ObjectPlan plan;
   plan.id = o.id;
   plan.name = o.name;
@@ -121,11 +122,40 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     plan.mesh = m;
   }
   plan.on_screen = any_on_screen;
+  if (!any_on_screen && shadows) {
+    // The swept box: the union of the object's box and the same box moved by -reach along the
+    // sun's direction contains every point its shadow can darken within the scene.
+    std::array<float, 3> lo{o.has_mesh() ? o.mesh_min : o.statistics.bounds_min};
+    std::array<float, 3> hi{o.has_mesh() ? o.mesh_max : o.statistics.bounds_max};
+    if (o.has_mesh() && o.has_aggregate()) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
+        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
+      }
+    }
+    const double length = std::sqrt(double(shadows->sun_direction[0]) * shadows->sun_direction[0] +
+                                    double(shadows->sun_direction[1]) * shadows->sun_direction[1] +
+                                    double(shadows->sun_direction[2]) * shadows->sun_direction[2]);
+    for (int a = 0; a < 3; ++a) {
+      const float shift =
+          length > 0 ? static_cast<float>(-shadows->sun_direction[a] / length * shadows->reach) : 0.f;
+      lo[a] = std::min(lo[a], lo[a] + shift);
+      hi[a] = std::max(hi[a], hi[a] + shift);
+    }
+    if (screen_footprint(camera, lo, hi).on_screen) {
+      plan.decision = "off screen, casts shadows into the view: kept";
+    } else {
+      plan.skipped = true;
+      plan.decision = "off screen, no shadow: skipped";
+    }
+  }
   return plan;
 }
 
 nlohmann::json to_json(const ObjectPlan& p) {
-  nlohmann::json j = {{"id", p.id}, {"name", p.name}, {"on_screen", p.on_screen}};
+  nlohmann::json j = {{"id", p.id}, {"name", p.name}, {"on_screen", p.on_screen},
+                      {"skipped", p.skipped}};
+  if (!p.decision.empty()) j["decision"] = p.decision;
   if (p.aggregate) {
     const AggregatePlan& a = *p.aggregate;
     j["aggregate"] = {{"decision", a.decision},

@@ -48,14 +48,25 @@ struct ObjectPlan {
   uint32_t id = 0;
   std::string name;
   bool on_screen = true;
+  bool skipped = false;  // off screen and casting no shadow into the view: nothing is rendered
+  std::string decision;  // for the object as a whole, when it is not rendered
   std::optional<AggregatePlan> aggregate;
   std::optional<MeshPlan> mesh;
 };
 
-// Decides lambda, alpha and the mesh budget; does no geometry work. Objects off screen are kept
-// (they may cast shadows into the view) and planned by their own size.
+// Where shadows fall: toward -sun_direction, at most `reach` scene units (the scene's extent).
+struct ShadowQuery {
+  render::Vec3f sun_direction{0, 1, 0};
+  float reach = 0;
+};
+
+// Decides lambda, alpha and the mesh budget; does no geometry work. An object off screen is
+// kept, planned by its own size, when its shadow can fall into the view (its bounding box swept
+// toward the ground along the sun's direction, over `reach`, overlaps the view); otherwise it is
+// skipped. Without a ShadowQuery, off-screen objects are always kept.
 ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
-                       const SimplificationSettings& settings, int samples_per_pixel);
+                       const SimplificationSettings& settings, int samples_per_pixel,
+                       const ShadowQuery* shadows = nullptr);
 
 nlohmann::json to_json(const ObjectPlan& plan);
 

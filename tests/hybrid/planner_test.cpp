@@ -91,3 +91,29 @@ TEST_F(Planner, CameraInsideTheObjectMeansFullDetail) {
 
 }  // namespace
 }  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+TEST(PlannerShadows, OffScreenObjectIsKeptOnlyIfItsShadowCanFallIntoView) {
+  SceneDescription s = demo_scene(3.0);
+  s.objects.resize(1);
+  s.objects[0].sagebrush->leaves = 2000;
+  const std::vector<PreparedObject> objects = prepare_scene(s);
+  // Look at the ground 3 units to the +x side of the plant, with the plant just out of view.
+  s.camera.eye = {3.f, 3.f, 0.f};
+  s.camera.look_at = {3.f, 0.f, 0.01f};
+  s.camera.vertical_fov_degrees = 20.f;
+  ShadowQuery toward_view{{-1.f, 1.f, 0.f}, 10.f};  // low sun in -x: shadows fall toward +x
+  ShadowQuery away{{1.f, 1.f, 0.f}, 10.f};          // shadows fall toward -x, away from the view
+  const ObjectPlan kept = plan_object(objects[0], s.camera, s.simplification, 16, &toward_view);
+  EXPECT_FALSE(kept.on_screen);
+  EXPECT_FALSE(kept.skipped);
+  EXPECT_EQ(kept.decision, "off screen, casts shadows into the view: kept");
+  const ObjectPlan skipped = plan_object(objects[0], s.camera, s.simplification, 16, &away);
+  EXPECT_TRUE(skipped.skipped);
+  EXPECT_EQ(skipped.decision, "off screen, no shadow: skipped");
+}
+
+}  // namespace
+}  // namespace thicket::hybrid

@@ -1,0 +1,67 @@
+// Nothing runs that a scene does not need.
+#include "hybrid/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "hybrid/demo.h"
+#include "stochastic/transition.h"
+
+namespace thicket::hybrid {
+namespace {
+
+SceneDescription small_scene(double distance) {
+  SceneDescription s = demo_scene(distance);
+  s.camera.width = 64;
+  s.camera.height = 48;
+  s.render.samples_per_axis = 1;
+  s.objects[0].sagebrush->leaves = 3000;
+  s.objects[1].rock->segments = 96;
+  s.objects[1].rock->rings = 64;
+  s.objects[2].terrain->resolution = 64;
+  return s;
+}
+
+TEST(Pipeline, SceneWithoutAggregatesNeverTouchesTheStochasticPath) {
+  SceneDescription s = small_scene(40.0);
+  s.objects.erase(s.objects.begin());  // rock and terrain only
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FrameResult f = render_frame(objects, s, true);
+  EXPECT_EQ(f.stochastic_objects, 0u);
+  for (const ObjectPlan& p : f.plans) EXPECT_FALSE(p.aggregate);
+}
+
+TEST(Pipeline, MeshLargeOnScreenIsNotDecimatedAndFarOneIs) {
+  SceneDescription near = small_scene(1.0);
+  near.objects = {near.objects[1]};  // the rock alone, filling the view
+  near.camera.look_at = {-1.2f, 0.3f, -0.3f};
+  near.camera.eye = {-1.2f, 0.6f, 1.0f};
+  // 320 x 240 pixels: the rock's 12,096 faces are fewer than its budget of half a face per pixel
+  // of its projected area, so it needs them all.
+  near.camera.width = 320;
+  near.camera.height = 240;
+  std::vector<PreparedObject> objects = prepare_scene(near);
+  const FrameResult close = render_frame(objects, near, true);
+  EXPECT_EQ(close.decimated_objects, 0u);
+  EXPECT_TRUE(objects[0].levels.empty());  // no decimation ran at all
+  EXPECT_EQ(close.triangles, objects[0].mesh.face_count());
+
+  SceneDescription far = near;
+  far.camera.eye = {-1.2f, 10.f, 200.f};
+  const FrameResult distant = render_frame(objects, far, true);
+  EXPECT_EQ(distant.decimated_objects, 1u);
+  EXPECT_LT(distant.triangles, objects[0].mesh.face_count() / 4);
+}
+
+TEST(Pipeline, UnsimplifiedRenderReadsEverything) {
+  SceneDescription s = small_scene(120.0);
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FrameResult full = render_frame(objects, s, false);
+  const FrameResult simple = render_frame(objects, s, true);
+  EXPECT_EQ(full.plans[0].aggregate->elements_read, 3000u);
+  EXPECT_LT(simple.plans[0].aggregate->elements_read, 3000u);
+  EXPECT_EQ(simple.plans[0].aggregate->elements_read,
+            stochastic::TransitionBand(simple.plans[0].aggregate->lambda, 0.1).elements_read(3000));
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
