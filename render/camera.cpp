@@ -16,15 +16,12 @@ using detail::operator*;
 
 constexpr float kPi = 3.14159265358979323846f;
 
-// An orthonormal camera frame plus the focal length in pixels. Recomputed per call: it is a few
-// dozen flops and keeps PinholeCamera a plain aggregate that callers may edit freely.
-struct Frame {
-  Vec3f forward, right, up;
-  float focal_pixels;  // height / (2 tan(fov/2)): pixels per unit of lateral offset at depth 1
-};
+}  // namespace
 
-Frame make_frame(const PinholeCamera& camera) {
-  Frame f;
+// PinholeCamera's own methods recompute the frame per call: it is a few dozen flops and keeps
+// PinholeCamera a plain aggregate that callers may edit freely. Per-ray users call camera_frame().
+CameraFrame camera_frame(const PinholeCamera& camera) {
+  CameraFrame f;
   f.forward = normalize(camera.look_at - camera.eye);
   Vec3f right = cross(f.forward, camera.up);
   if (detail::length(right) < 1e-6f * detail::length(camera.up)) {
@@ -44,10 +41,8 @@ Frame make_frame(const PinholeCamera& camera) {
   return f;
 }
 
-}  // namespace
-
 float PinholeCamera::screen_size(const Vec3f& point, float size) const {
-  const Frame f = make_frame(*this);
+  const CameraFrame f = camera_frame(*this);
   const float depth = dot(point - eye, f.forward);
   if (!(depth > 1e-20f)) return 1e30f;
   const float s = std::fabs(size) * f.focal_pixels / depth;
@@ -55,7 +50,7 @@ float PinholeCamera::screen_size(const Vec3f& point, float size) const {
 }
 
 bool PinholeCamera::project(const Vec3f& point, float& px, float& py, float& depth) const {
-  const Frame f = make_frame(*this);
+  const CameraFrame f = camera_frame(*this);
   const Vec3f v = point - eye;
   const float d = dot(v, f.forward);
   if (!(d > 0.f)) return false;
@@ -66,7 +61,7 @@ bool PinholeCamera::project(const Vec3f& point, float& px, float& py, float& dep
 }
 
 void PinholeCamera::generate_ray(float px, float py, Vec3f& origin, Vec3f& direction) const {
-  const Frame f = make_frame(*this);
+  const CameraFrame f = camera_frame(*this);
   const float x = (px - 0.5f * static_cast<float>(width)) / f.focal_pixels;
   const float y = (0.5f * static_cast<float>(height) - py) / f.focal_pixels;
   origin = eye;

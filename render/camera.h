@@ -2,7 +2,7 @@
 // the planner's level-of-detail choices and the rendered pixels agree exactly.
 #pragma once
 
-#include "render/mesh.h"
+#include "render/vec3.h"
 
 namespace thicket::render {
 
@@ -33,5 +33,13 @@ struct PinholeCamera {
   // the eye; direction is unit length.
   void generate_ray(float px, float py, Vec3f& origin, Vec3f& direction) const;
 };
+
+// The camera's orthonormal frame and focal length. Building it takes a normalisation and two cross
+// products: callers tracing many rays compute it once (the renderer does) instead of per ray.
+struct CameraFrame {
+  Vec3f forward, right, up;  // unit; right = image +x, up = image -y
+  float focal_pixels;        // height / (2 tan(fov/2)): pixels per unit of lateral offset at depth 1
+};
+CameraFrame camera_frame(const PinholeCamera& camera);
 
 }  // namespace thicket::render

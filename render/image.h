@@ -19,6 +19,10 @@ struct Image {
                                     // none
   std::vector<uint32_t> object_id;  // object id of the most frequent hit object in the pixel (ties:
                                     // the smallest id); kNoObject if none
+  std::vector<float> lambda;        // detail level of the hits: the mean of the hit samples'
+                                    // geometry lambda (each hit weighs its coverage, 1/spp, and
+                                    // the sum is divided by alpha); 0 if none. The paper's
+                                    // Figure 14 heat map, see heat_map.h
 };
 
 }  // namespace thicket::render

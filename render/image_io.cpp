@@ -45,9 +45,9 @@ void validate(const Image& image) {
   }
   auto optional_ok = [pixels](size_t n) { return n == 0 || n == pixels; };
   if (!optional_ok(image.alpha.size()) || !optional_ok(image.depth.size()) ||
-      !optional_ok(image.object_id.size())) {
+      !optional_ok(image.object_id.size()) || !optional_ok(image.lambda.size())) {
     throw std::invalid_argument(
-        "write_image: alpha, depth and object_id must be empty or hold "
+        "write_image: alpha, depth, object_id and lambda must be empty or hold "
         "one value per pixel");
   }
 }
@@ -65,7 +65,7 @@ PixelData exr_pixels(const Image& image) {
   std::vector<std::string> names = {"R", "G", "B"};
   std::vector<OIIO::TypeDesc> formats(3, OIIO::TypeDesc::FLOAT);
   const bool has_alpha = !image.alpha.empty(), has_depth = !image.depth.empty(),
-             has_id = !image.object_id.empty();
+             has_id = !image.object_id.empty(), has_lambda = !image.lambda.empty();
   auto add = [&](const char* name, OIIO::TypeDesc format) {
     names.push_back(name);
     formats.push_back(format);
@@ -73,6 +73,7 @@ PixelData exr_pixels(const Image& image) {
   if (has_alpha) add("A", OIIO::TypeDesc::FLOAT);
   if (has_depth) add("Z", OIIO::TypeDesc::FLOAT);
   if (has_id) add("id", OIIO::TypeDesc::UINT32);
+  if (has_lambda) add("lambda", OIIO::TypeDesc::FLOAT);
   const int channels = static_cast<int>(names.size());
 
   PixelData data;
@@ -90,6 +91,7 @@ PixelData exr_pixels(const Image& image) {
     if (has_alpha) std::memcpy(&out[c++], &image.alpha[p], sizeof(float));
     if (has_depth) std::memcpy(&out[c++], &image.depth[p], sizeof(float));
     if (has_id) out[c++] = image.object_id[p];
+    if (has_lambda) std::memcpy(&out[c++], &image.lambda[p], sizeof(float));
   }
   data.format = OIIO::TypeDesc::UNKNOWN;  // per-channel native formats
   return data;
@@ -212,6 +214,10 @@ Image read_image(const std::string& path) {
   if (const int z = find("Z"); z >= 0) {
     image.depth.resize(pixels);
     read_channel(z, OIIO::TypeDesc::FLOAT, image.depth.data());
+  }
+  if (const int l = find("lambda"); l >= 0) {
+    image.lambda.resize(pixels);
+    read_channel(l, OIIO::TypeDesc::FLOAT, image.lambda.data());
   }
   if (const int id = find("id"); id >= 0) {
     image.object_id.resize(pixels);

@@ -8,8 +8,8 @@
 namespace thicket::render {
 
 // The format follows the extension:
-//   .exr: 32-bit float R,G,B plus A, Z (depth) and id (32-bit unsigned) for each channel the
-//         image has (non-empty); lossless (zip), so floats round-trip exactly.
+//   .exr: 32-bit float R,G,B plus A, Z (depth), id (32-bit unsigned) and lambda (float) for each
+//         channel the image has (non-empty); lossless (zip), so floats round-trip exactly.
 //   .png: 8-bit sRGB RGB (standard sRGB transfer curve; values clamped to [0, 1], NaN -> 0).
 //   anything else OpenImageIO can write: float RGB.
 // The image is written to a temporary file in the same folder and renamed into place, so a failed
@@ -19,8 +19,8 @@ namespace thicket::render {
 void write_image(const std::string& path, const Image& image);
 
 // Reads any format OpenImageIO reads. rgb is linear (8/16-bit PNGs are decoded from sRGB; one
-// channel is replicated to grey); alpha, depth and object_id are filled when the file has channels
-// A, Z and id, otherwise left empty. Throws std::runtime_error naming the path and the problem.
+// channel is replicated to grey); alpha, depth, object_id and lambda are filled when the file has
+// channels A, Z, id and lambda, otherwise left empty. Throws std::runtime_error naming the path and the problem.
 Image read_image(const std::string& path);
 
 }  // namespace thicket::render

@@ -2,7 +2,7 @@
 // visibility rays. Radiometric units are arbitrary but consistent (radiance = irradiance / sr).
 #pragma once
 
-#include "render/mesh.h"
+#include "render/vec3.h"
 
 namespace thicket::render {
 

@@ -1,5 +1,5 @@
-// render(): builds an Embree scene from plain meshes and traces it with stratified jittered
-// samples in parallel tiles. The image depends only on (scene, camera, lighting, settings), never
+// render(): builds an Embree scene from plain geometry (triangles, quads, curves, instances of
+// prototypes) and traces it with stratified jittered samples in parallel tiles. The image depends only on (scene, camera, lighting, settings), never
 // on the thread count or tile order.
 #pragma once
 
@@ -10,6 +10,7 @@
 #include "render/image.h"
 #include "render/lighting.h"
 #include "render/mesh.h"
+#include "render/thin_lens_camera.h"
 
 namespace thicket::render {
 
@@ -22,6 +23,8 @@ struct RenderSettings {
   int sky_samples = 1;  // cosine-weighted sky-visibility rays per camera sample; 0 = unoccluded
                         // sky (visibility exactly 1)
   int threads = 0;      // 0 = all cores (tbb::task_arena); affects speed only
+  bool progress = true;  // a progress bar on stderr, drawn only when stderr is a terminal and the
+                         // render has run for a second; never changes the image
 };
 
 struct RenderStats {
@@ -32,7 +35,11 @@ struct RenderStats {
   double rays_per_second = 0;    // rays / trace_seconds
   size_t triangles = 0;
   size_t copied_geometry_bytes = 0;  // vertex bytes copied because positions had no spare capacity
-                                     // for Embree's 16-byte reads (see mesh.h); 0 = all shared
+                                     // for Embree's 16-byte reads (see triangle_mesh.h), plus
+                                     // curve control points (always interleaved); 0 = all shared
+  size_t quads = 0, curve_segments = 0;  // top level plus each used prototype once
+  size_t instances = 0;                  // instances traced (a BVH leaf each, no geometry copy)
+  uint64_t primary_rays = 0;             // camera rays alone (rays - primary_rays = shadow + sky)
 };
 
 // Shading is Lambertian and two-sided: at a hit with albedo rho and normal n (facing the ray),
@@ -45,6 +52,11 @@ struct RenderStats {
 // indices; the message names the mesh) and std::runtime_error with Embree's message if Embree
 // fails. `stats` may be null.
 Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& lighting,
+             const RenderSettings& settings, RenderStats* stats = nullptr);
+
+// The same with depth of field and motion blur (thin_lens_camera.h). The pinhole overload is this
+// one with lens_radius 0 and a closed shutter at frame time 0, and gives the same image.
+Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& lighting,
              const RenderSettings& settings, RenderStats* stats = nullptr);
 
 }  // namespace thicket::render

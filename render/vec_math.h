@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "render/mesh.h"
+#include "render/vec3.h"
 
 namespace thicket::render::detail {
 

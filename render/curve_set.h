@@ -1,0 +1,41 @@
+// Curves for grass blades, hairs and thin leaves: Embree's flat (ray-facing ribbon) and round
+// (swept circle) curves, linear or cubic Bezier, with a width per control point.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "render/vec3.h"
+
+namespace thicket::render {
+
+enum class CurveBasis {
+  kLinear,  // segment i joins control points indices[i] and indices[i] + 1
+  kBezier,  // segment i is the cubic Bezier of control points indices[i] ... indices[i] + 3
+};
+
+enum class CurveShape {
+  kFlat,   // a ribbon that always faces the ray: the cheapest, right for curves thinner than a
+           // pixel (hair, far grass), where the missing roundness cannot be seen
+  kRound,  // a tube: right when the curve is wide enough on screen for its shading to show
+};
+
+// The renderer copies positions and widths into one interleaved Embree buffer (x, y, z, radius),
+// reported in RenderStats::copied_geometry_bytes; `indices` is shared with Embree until render()
+// returns.
+struct CurveSet {
+  CurveBasis basis = CurveBasis::kLinear;
+  CurveShape shape = CurveShape::kFlat;
+  std::vector<float> positions;       // 3 floats per control point (world space), frame time 0
+  std::vector<float> widths;          // full width (2 x radius, world units) per control point
+  std::vector<uint32_t> indices;      // first control point of each segment (see CurveBasis)
+  std::vector<float> segment_colors;  // linear RGB albedo, 3 per segment; or empty
+  Vec3f color{0.5f, 0.5f, 0.5f};      // used when segment_colors is empty
+  uint32_t object_id = 0;             // written to the object-id channel
+  float lambda = 1.f;                 // detail level, for the lambda channel only
+  std::vector<float> positions_end;   // 3 floats per control point at frame time 1; or empty
+  size_t segment_count() const { return indices.size(); }
+};
+
+}  // namespace thicket::render
