@@ -8,6 +8,7 @@
 #include "hybrid/cli/classify_command.h"
 #include "hybrid/cli/demo_command.h"
 #include "hybrid/cli/render_command.h"
+#include "hybrid/cli/simplify_command.h"
 #include "hybrid/input_error.h"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_render_command(app));
   commands.push_back(cli::add_classify_command(app));
   commands.push_back(cli::add_demo_command(app));
+  commands.push_back(cli::add_simplify_command(app));
 
   try {
     app.parse(argc, argv);

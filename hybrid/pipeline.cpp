@@ -4,25 +4,13 @@
 #include <chrono>
 #include <cmath>
 
-#include "meshlod/decimate.h"
-#include "stochastic/simplify.h"
+#include "hybrid/simplify_object.h"
 
 namespace thicket::hybrid {
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-render::TriangleMesh to_render_mesh(const meshlod::Mesh& mesh, const PreparedObject& o) {
-  render::TriangleMesh out;
-  out.positions.reserve(mesh.positions.size() + 1);  // spare float: Embree shares the buffer
-  out.positions = mesh.positions;
-  out.indices = mesh.indices;
-  out.vertex_colors = mesh.vertex_colors;
-  out.color = o.color;
-  out.object_id = o.id;
-  return out;
 }
 
 // The diagonal of the box around every object: no shadow reaches farther than that.
@@ -56,55 +44,21 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   shadows.sun_direction = scene.lighting.sun_direction;
   shadows.reach = scene_extent(objects);
   for (PreparedObject& o : objects) {
-    ObjectPlan plan = plan_object(o, scene.camera, settings, spp, &shadows);
-    if (plan.skipped) {
-      frame.plans.push_back(std::move(plan));
-      continue;  // nothing of it is simplified, copied or traced
-    }
-    if (plan.mesh) {
-      MeshPlan& m = *plan.mesh;
-      if (m.decimated) {
-        auto level = o.levels.find(m.face_budget);
-        if (level == o.levels.end()) {
-          // A new level is once-per-asset work (kept for later frames), timed apart from the
-          // frame. It starts from the smallest cached level that is still finer, so a camera
-          // moving away decimates a shrinking mesh instead of the full one each time.
-          const auto level_start = std::chrono::steady_clock::now();
-          auto finer = o.levels.upper_bound(m.face_budget);
-          const meshlod::Mesh& source = finer == o.levels.end() ? o.mesh : finer->second;
-          meshlod::DecimationSettings d;
-          d.target_faces = m.face_budget;
-          level = o.levels.emplace(m.face_budget, meshlod::decimate(source, d).mesh).first;
-          frame.new_level_seconds += seconds_since(level_start);
-        }
-        render_scene.meshes.push_back(to_render_mesh(level->second, o));
-        ++frame.decimated_objects;
-      } else {
-        render_scene.meshes.push_back(to_render_mesh(o.mesh, o));
-      }
-      m.faces_rendered = render_scene.meshes.back().triangle_count();
-    }
-    if (plan.aggregate) {
-      AggregatePlan& a = *plan.aggregate;
-      stochastic::SimplifySettings s;
-      s.lambda = a.lambda;
-      s.transition = settings.transition;
-      s.area_correction = settings.area;
-      s.depth_correction = settings.depth;
-      s.contrast_correction = settings.contrast;
-      s.alpha = a.alpha;
-      stochastic::SimplifiedAggregate simplified = stochastic::simplify(o.aggregate, o.statistics, s);
-      ++frame.stochastic_objects;
-      a.elements_read = simplified.elements_read;
-      a.elements_rendered = simplified.elements_rendered;
+    SimplifiedObject simplified = simplify_object(o, scene.camera, settings, spp, &shadows);
+    frame.new_level_seconds += simplified.new_level_seconds;
+    if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
+    if (simplified.plan.aggregate) ++frame.stochastic_objects;
+    for (SimplifiedPart& part : simplified.parts) {
       render::TriangleMesh mesh;
-      mesh.positions = std::move(simplified.positions);
-      mesh.indices = std::move(simplified.indices);
-      mesh.face_colors = std::move(simplified.face_colors);
+      mesh.positions = std::move(part.positions);
+      mesh.indices = std::move(part.indices);
+      mesh.face_colors = std::move(part.face_colors);
+      mesh.vertex_colors = std::move(part.vertex_colors);
+      mesh.color = o.color;
       mesh.object_id = o.id;
       render_scene.meshes.push_back(std::move(mesh));
     }
-    frame.plans.push_back(std::move(plan));
+    frame.plans.push_back(std::move(simplified.plan));
   }
   for (const auto& m : render_scene.meshes) frame.triangles += m.triangle_count();
   frame.simplify_seconds = seconds_since(start) - frame.new_level_seconds;

@@ -128,3 +128,49 @@ TEST(Cli, ClassifyJsonHasTheDocumentedShape) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, SimplifyMeshAndAggregateEachTheirOwnWay) {
+  // A 20x20 grid (800 faces, element detail) and 400 loose triangles (aggregate), as OBJ.
+  std::ofstream obj(temp("mixed.obj"));
+  for (int j = 0; j <= 20; ++j)
+    for (int i = 0; i <= 20; ++i) obj << "v " << i << " 0 " << j << "\n";
+  for (int e = 0; e < 400; ++e) {
+    const double x = e % 20, z = e / 20;
+    obj << "v " << x << " 3 " << z << "\nv " << x + 0.1 << " 3 " << z << "\nv " << x << " 3.1 "
+        << z << "\n";
+  }
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i)
+      obj << "f " << j * 21 + i + 1 << " " << j * 21 + i + 2 << " " << (j + 1) * 21 + i + 2
+          << " " << (j + 1) * 21 + i + 1 << "\n";
+  for (int e = 0; e < 400; ++e) {
+    obj << "f " << 442 + 3 * e << " " << 443 + 3 * e << " " << 444 + 3 * e << "\n";
+  }
+  obj.close();
+  const Outcome r = run("simplify " + temp("mixed.obj") + " -o " + temp("mixed.ply") +
+                        " --faces 200 --lambda 0.25");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Outcome c = run("classify " + temp("mixed.ply") + " --json");
+  ASSERT_EQ(c.code, 0) << c.output;
+  const auto j = nlohmann::json::parse(c.output);
+  ASSERT_EQ(j["element_detail"].size(), 1u);
+  EXPECT_LE(j["element_detail"][0]["faces"].get<int>(), 200);
+  EXPECT_GE(j["element_detail"][0]["faces"].get<int>(), 180);  // decimation stops at the target
+  // lambda = 0.25 with the band's t = 0.1: elements with x < 0.35 are kept, 140 of 400.
+  EXPECT_EQ(j["aggregate"]["elements"], 140);
+}
+
+TEST(Cli, SimplifySceneWritesOnePlyPerObject) {
+  write(temp("scene.json"), kSmallScene);
+  std::filesystem::remove_all(temp("frame"));
+  const Outcome r = run("simplify " + temp("scene.json") + " -o " + temp("frame"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(temp("frame") + "/plant.ply"));
+  EXPECT_TRUE(std::filesystem::exists(temp("frame") + "/ground.ply"));
+  EXPECT_EQ(run("simplify " + temp("scene.json") + " -o " + temp("frame") + " --faces 10").code, 2);
+  EXPECT_EQ(run("simplify " + temp("nothing.obj") + " -o " + temp("x.ply")).code, 2);
+}
+
+}  // namespace

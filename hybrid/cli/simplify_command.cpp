@@ -1,0 +1,131 @@
+#include "hybrid/cli/simplify_command.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "hybrid/input_error.h"
+#include "hybrid/mesh_export.h"
+#include "hybrid/prepared_object.h"
+#include "hybrid/scene.h"
+#include "hybrid/simplify_object.h"
+#include "meshlod/decimate.h"
+#include "stochastic/contrast.h"
+#include "stochastic/simplify.h"
+
+namespace thicket::hybrid::cli {
+namespace {
+
+struct Options {
+  std::string input, out;
+  long long faces = -1;
+  double lambda = -1;
+  bool no_simplify = false;
+};
+
+// A mesh or element soup: classified, then each part simplified its own way.
+int simplify_mesh(const Options& o) {
+  ObjectDescription description;
+  description.name = std::filesystem::path(o.input).stem().string();
+  description.mesh = o.input;
+  PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
+  std::vector<SimplifiedPart> parts;
+  if (object.has_mesh()) {
+    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}};
+    const meshlod::Mesh* mesh = &object.mesh;
+    meshlod::DecimationResult decimated;
+    if (o.faces >= 0 && static_cast<size_t>(o.faces) < object.mesh.face_count()) {
+      meshlod::DecimationSettings settings;
+      settings.target_faces = static_cast<size_t>(o.faces);
+      decimated = meshlod::decimate(object.mesh, settings);
+      mesh = &decimated.mesh;
+    }
+    std::cerr << "element detail: " << object.mesh.face_count() << " -> " << mesh->face_count()
+              << " faces\n";
+    part.positions = mesh->positions;
+    part.indices = mesh->indices;
+    part.vertex_colors = mesh->vertex_colors;
+    parts.push_back(std::move(part));
+  }
+  if (object.has_aggregate()) {
+    stochastic::SimplifySettings settings;
+    if (o.lambda > 0) {
+      settings.lambda = o.lambda;
+      settings.alpha = std::sqrt(o.lambda);  // Eq 22: no renderer limit is known here
+    }
+    stochastic::SimplifiedAggregate s = stochastic::simplify(object.aggregate, object.statistics,
+                                                             settings);
+    std::cerr << "aggregate: " << object.aggregate.element_count() << " -> " << s.elements_rendered
+              << " elements (lambda " << settings.lambda << ")\n";
+    SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(s.positions),
+                        std::move(s.indices), std::move(s.face_colors), {}, {}};
+    for (size_t e = 0; e < s.elements_read && s.elements_read == s.elements_rendered; ++e) {
+      part.face_groups.insert(part.face_groups.end(),
+                              object.aggregate.triangle_offsets[e + 1] -
+                                  object.aggregate.triangle_offsets[e],
+                              object.aggregate.groups[e]);
+    }
+    parts.push_back(std::move(part));
+  }
+  std::vector<const SimplifiedPart*> pointers;
+  for (const auto& p : parts) pointers.push_back(&p);
+  write_parts(o.out, pointers, object.color);
+  return 0;
+}
+
+// A scene: every object simplified for the scene's camera, one PLY per object in a folder.
+int simplify_scene(const Options& o) {
+  if (o.faces >= 0 || o.lambda > 0) {
+    throw InputError(o.input + ": --faces and --lambda apply to a mesh; a scene's camera decides");
+  }
+  const SceneDescription scene = load_scene(o.input);
+  std::filesystem::create_directories(o.out);
+  std::vector<PreparedObject> objects = prepare_scene(scene);
+  SimplificationSettings settings = scene.simplification;
+  settings.enabled = settings.enabled && !o.no_simplify;
+  const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+  for (PreparedObject& object : objects) {
+    SimplifiedObject s = simplify_object(object, scene.camera, settings, spp);
+    if (s.parts.empty()) {
+      std::cerr << object.name << ": " << s.plan.decision << "\n";
+      continue;
+    }
+    std::vector<const SimplifiedPart*> pointers;
+    for (const auto& p : s.parts) pointers.push_back(&p);
+    const std::string path = o.out + "/" + object.name + ".ply";
+    write_parts(path, pointers, object.color);
+    std::cerr << path << ":";
+    if (s.plan.mesh) std::cerr << " mesh " << s.plan.mesh->decision;
+    if (s.plan.aggregate) {
+      std::cerr << " aggregate " << s.plan.aggregate->decision << " (lambda "
+                << s.plan.aggregate->lambda << ")";
+    }
+    std::cerr << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_simplify_command(CLI::App& parent) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "simplify",
+      "Simplify geometry for another renderer: a mesh or element soup is classified and each "
+      "part simplified its own way into one file; a scene is simplified for its camera into one "
+      "PLY per object");
+  app->add_option("input", o->input, "Mesh (.obj .ply .off .stl) or scene (.json)")->required();
+  app->add_option("-o,--output", o->out, "Output mesh (.ply .obj .off), or folder for a scene")
+      ->required();
+  app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces");
+  app->add_option("--lambda", o->lambda, "Aggregates: keep this fraction (alpha = sqrt(lambda))")
+      ->check(CLI::Range(1e-12, 1.0));
+  app->add_flag("--no-simplify", o->no_simplify, "Scene: write every object whole");
+  return {app, [o] {
+            const bool scene = std::filesystem::path(o->input).extension() == ".json";
+            return scene ? simplify_scene(*o) : simplify_mesh(*o);
+          }};
+}
+
+}  // namespace thicket::hybrid::cli

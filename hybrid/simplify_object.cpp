@@ -1,0 +1,81 @@
+#include "hybrid/simplify_object.h"
+
+#include <chrono>
+
+#include "meshlod/decimate.h"
+#include "stochastic/simplify.h"
+
+namespace thicket::hybrid {
+
+SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera& camera,
+                                 const SimplificationSettings& settings, int samples_per_pixel,
+                                 const ShadowQuery* shadows) {
+  SimplifiedObject out;
+  out.plan = plan_object(o, camera, settings, samples_per_pixel, shadows);
+  if (out.plan.skipped) return out;  // nothing of it is simplified, copied or traced
+
+  if (out.plan.mesh) {
+    MeshPlan& m = *out.plan.mesh;
+    const meshlod::Mesh* mesh = &o.mesh;
+    if (m.decimated) {
+      auto level = o.levels.find(m.face_budget);
+      if (level == o.levels.end()) {
+        // A new level is once-per-asset work, kept for later frames and timed apart. Starting
+        // from the smallest finer cached level, a camera moving away decimates a shrinking mesh
+        // instead of the full one each time.
+        const auto start = std::chrono::steady_clock::now();
+        auto finer = o.levels.upper_bound(m.face_budget);
+        meshlod::DecimationSettings d;
+        d.target_faces = m.face_budget;
+        level = o.levels
+                    .emplace(m.face_budget,
+                             meshlod::decimate(finer == o.levels.end() ? o.mesh : finer->second, d)
+                                 .mesh)
+                    .first;
+        out.new_level_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+      mesh = &level->second;
+    }
+    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}};
+    // One spare float: renderers that read vertices 16 bytes at a time (Embree) can then share
+    // the buffer instead of copying it.
+    part.positions.reserve(mesh->positions.size() + 1);
+    part.positions = mesh->positions;
+    part.indices = mesh->indices;
+    part.vertex_colors = mesh->vertex_colors;
+    m.faces_rendered = mesh->face_count();
+    out.parts.push_back(std::move(part));
+  }
+
+  if (out.plan.aggregate) {
+    AggregatePlan& a = *out.plan.aggregate;
+    stochastic::SimplifySettings s;
+    s.lambda = a.lambda;
+    s.transition = settings.transition;
+    s.area_correction = settings.area;
+    s.depth_correction = settings.depth;
+    s.contrast_correction = settings.contrast;
+    s.alpha = a.alpha;
+    stochastic::SimplifiedAggregate simplified = stochastic::simplify(o.aggregate, o.statistics, s);
+    a.elements_read = simplified.elements_read;
+    a.elements_rendered = simplified.elements_rendered;
+    SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
+                        std::move(simplified.indices), std::move(simplified.face_colors), {}, {}};
+    // Each triangle's group. Every element read has a positive scale (s(x) > 0 for x < lambda + t),
+    // so the output is the read prefix's triangles in order; if simplify ever dropped one, the
+    // mapping would be lost, and the groups are left out rather than guessed.
+    if (simplified.elements_rendered == simplified.elements_read) {
+      part.face_groups.reserve(part.indices.size() / 3);
+      for (size_t e = 0; e < simplified.elements_read; ++e) {
+        part.face_groups.insert(part.face_groups.end(),
+                                o.aggregate.triangle_offsets[e + 1] - o.aggregate.triangle_offsets[e],
+                                o.aggregate.groups[e]);
+      }
+    }
+    out.parts.push_back(std::move(part));
+  }
+  return out;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,36 @@
+// The library's main entry point: one imported object, simplified for one camera. The pipeline
+// calls it per object and frame; `thicket simplify` and library users call it directly.
+#pragma once
+
+#include <vector>
+
+#include "hybrid/planner.h"
+#include "hybrid/prepared_object.h"
+#include "render/camera.h"
+
+namespace thicket::hybrid {
+
+// Plain triangles, ready for any renderer (thicket's own, or written out as PLY).
+struct SimplifiedPart {
+  enum class Kind { kElementDetail, kAggregate } kind;
+  std::vector<float> positions;      // 3 per vertex
+  std::vector<uint32_t> indices;     // 3 per triangle
+  std::vector<float> face_colors;    // 3 per triangle, or empty (then vertex_colors or color)
+  std::vector<float> vertex_colors;  // 3 per vertex, or empty
+  std::vector<uint32_t> face_groups; // aggregate parts: the group of each triangle's element
+};
+
+struct SimplifiedObject {
+  ObjectPlan plan;                   // what was decided, and why
+  std::vector<SimplifiedPart> parts; // empty when the plan skipped the object
+  double new_level_seconds = 0;      // time spent decimating levels not cached before
+};
+
+// Plans the object for the camera (plan_object) and produces what the plan says: the mesh part
+// at its level (decimated levels are cached in `object`, each new one made from the smallest
+// finer cached level), the aggregate's first (lambda + t) N elements scaled and recoloured.
+SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCamera& camera,
+                                 const SimplificationSettings& settings, int samples_per_pixel,
+                                 const ShadowQuery* shadows = nullptr);
+
+}  // namespace thicket::hybrid
