@@ -5,6 +5,8 @@
 // collapses.
 #include "meshlod/decimate.h"
 
+#include "meshlod/collapse_engine.h"
+
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
@@ -158,6 +160,12 @@ void validate_settings(const DecimationSettings& s) {
 
 }  // namespace
 
+namespace detail {
+void validate_decimation_settings(const DecimationSettings& settings) {
+  validate_settings(settings);
+}
+}  // namespace detail
+
 DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   validate_mesh(mesh, "decimate: input mesh");
@@ -179,6 +187,12 @@ DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) 
     result.source_vertex.resize(mesh.vertex_count());
     for (size_t i = 0; i < result.source_vertex.size(); ++i)
       result.source_vertex[i] = static_cast<uint32_t>(i);
+    result.seconds = elapsed();
+    return result;
+  }
+
+  if (settings.placement == Placement::optimal) {
+    detail::decimate_optimal(mesh, settings, result);
     result.seconds = elapsed();
     return result;
   }

@@ -1,10 +1,15 @@
-// thicket::meshlod: quadric-error decimation of connected meshes (OpenMesh DecimaterT).
+// thicket::meshlod: quadric-error decimation of connected meshes (OpenMesh).
 //
-// Halfedge collapses ordered by the quadric error metric of
+// Edge collapses ordered by the quadric error metric of
 //   M. Garland, P. Heckbert, "Surface Simplification Using Quadric Error Metrics", SIGGRAPH 1997:
-// OpenMesh's ModQuadricT (area-weighted face quadrics) plus the paper's boundary planes, which
-// ModQuadricT lacks, so open meshes do not erode from their edges. No optimal placement: a
-// collapse moves a vertex onto a neighbour, so every output vertex is an input vertex.
+// face-plane quadrics plus the paper's boundary planes (so open meshes do not erode from their
+// edges). Two placements of the vertex a collapse keeps:
+// - Placement::optimal (default): the point minimising the summed quadric (the paper's 3x3 solve),
+//   or the best point on the edge when that system is ill-conditioned. Own collapse loop on
+//   OpenMesh's TriMesh (collapse.cpp), using OpenMesh's halfedge collapse and its legality test.
+// - Placement::input_vertex: OpenMesh's DecimaterT (decimate.cpp) with area-weighted quadrics; a
+//   collapse moves a vertex onto a neighbour, so every output vertex is an input vertex (see
+//   DecimationResult::source_vertex).
 #pragma once
 
 #include <cstddef>
@@ -14,6 +19,11 @@
 #include "meshlod/mesh.h"
 
 namespace thicket::meshlod {
+
+enum class Placement {
+  optimal,       // quadric-optimal position; colours interpolated along the collapsed edge
+  input_vertex,  // OpenMesh DecimaterT: kept vertices stay where they were
+};
 
 struct DecimationSettings {
   // Stop when the mesh has at most this many faces. 0 = collapse as far as the constraints allow.
@@ -35,17 +45,26 @@ struct DecimationSettings {
   // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
   // boundary is decimated too and, having no quadric planes of its own, may erode.
   bool lock_boundary = false;
+  Placement placement = Placement::optimal;
+  // Placement::optimal only. false: every face plane (and boundary plane) counts once, as in
+  // Garland & Heckbert's paper and CGAL's GarlandHeckbert_plane_policies. true: planes weighted by
+  // their face's area, which favours large faces (RMS ~10 % lower) but lets small, sharply curved
+  // details go first (Hausdorff higher). Measured on armadillo at 50 / 10 / 1 % (bench/meshlod.md):
+  // Hausdorff 6.5e-4 / 3.0e-3 / 2.0e-2 unweighted, 8.5e-4 / 3.5e-3 / 2.1e-2 area-weighted.
+  bool area_weighted_quadrics = false;
 };
 
 struct DecimationResult {
   Mesh mesh;  // vertex_colors is filled iff the input had colours
   size_t faces_before = 0, faces_after = 0;
   double seconds = 0;  // wall-clock time of the whole call (import, decimation, export)
-  // Input triangles OpenMesh could not import: degenerate (a repeated index) or at a non-manifold
-  // ("complex") vertex or edge. They are absent from the output; faces_before counts them.
+  // Input triangles OpenMesh could not import: degenerate (a repeated index), duplicate (optimal
+  // placement only: see repair_mesh) or at a non-manifold ("complex") vertex or edge. They are
+  // absent from the output; faces_before counts them.
   size_t faces_rejected_on_import = 0;
-  // For each output vertex, the index of the input vertex it is (collapses keep input vertices,
-  // so positions and colours are copied exactly). Use it to carry any other per-vertex attribute.
+  // Placement::input_vertex, or a pass-through (empty otherwise): for each output vertex, the index of the input
+  // vertex it is (collapses keep input vertices, so positions and colours are copied exactly).
+  // Use it to carry any other per-vertex attribute.
   std::vector<uint32_t> source_vertex;
 };
 
@@ -53,9 +72,13 @@ struct DecimationResult {
 // aspect ratio, locked boundary) or the topology run out of legal collapses first: then
 // faces_after > target_faces, and that is the best this mesh allows under these settings. On a
 // closed manifold every collapse removes 2 faces, so faces_after is target_faces or one less.
-// Output vertices are the input vertices still referenced by a face, in input order.
+// Placement::input_vertex: output vertices are the input vertices still referenced by a face, in
+// input order. Placement::optimal: the input is first cleaned by repair_mesh (its non-manifold
+// limit applies); output faces keep the input's order and winding; the output is the same mesh
+// extract_level(build_progressive_mesh(mesh, settings), faces_after) gives, up to vertex order.
 // Deterministic. Distinct calls may run concurrently.
-// Throws std::invalid_argument for malformed input (see validate_mesh) or invalid settings.
+// Throws std::invalid_argument for malformed input (see validate_mesh and repair_mesh) or invalid
+// settings.
 DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings);
 
 }  // namespace thicket::meshlod

@@ -1,4 +1,5 @@
-// Sampled symmetric Hausdorff and RMS distance between two triangle meshes, with CGAL:
+// Sampled symmetric Hausdorff and RMS distance between two triangle meshes, and manifoldness and
+// self-intersection checks, with CGAL:
 // Polygon_mesh_processing::sample_triangle_soup (grid sampling) for the samples and an AABB tree
 // of the other mesh's triangles for the point-to-surface distances. This is the only translation
 // unit of thicket that includes CGAL: its headers cost ~25 s and 1.5 GB to compile.
@@ -8,7 +9,10 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -137,6 +141,34 @@ MeshError measure_error(const Mesh& reference, const Mesh& simplified) {
   e.hausdorff = std::sqrt(max_d2) / e.diagonal;
   e.rms = std::sqrt(sum_d2 / n) / e.diagonal;
   return e;
+}
+
+MeshCheck check_mesh(const Mesh& mesh) {
+  validate_mesh(mesh, "check_mesh: mesh");
+  using SurfaceMesh = CGAL::Surface_mesh<Point>;
+  using VI = SurfaceMesh::Vertex_index;
+  SurfaceMesh sm;
+  sm.reserve(SurfaceMesh::size_type(mesh.vertex_count()), SurfaceMesh::size_type(3 * mesh.face_count()),
+             SurfaceMesh::size_type(mesh.face_count()));
+  // Only referenced vertices: an unused vertex (meshopt_simplify keeps the whole vertex buffer)
+  // is not part of the surface, though is_valid_polygon_mesh would reject it.
+  std::vector<uint32_t> remap(mesh.vertex_count(), std::numeric_limits<uint32_t>::max());
+  for (const uint32_t v : mesh.indices) remap[v] = 0;
+  for (size_t v = 0; v < mesh.vertex_count(); ++v)
+    if (remap[v] == 0)
+      remap[v] = uint32_t(sm.add_vertex(
+          Point(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2])));
+  MeshCheck c;
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] ||
+        sm.add_face(VI(remap[t[0]]), VI(remap[t[1]]), VI(remap[t[2]])) ==
+            SurfaceMesh::null_face())
+      ++c.faces_not_added;
+  }
+  c.manifold = c.faces_not_added == 0 && CGAL::is_valid_polygon_mesh(sm);
+  c.self_intersects = CGAL::Polygon_mesh_processing::does_self_intersect(sm);
+  return c;
 }
 
 }  // namespace thicket::meshlod

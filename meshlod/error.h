@@ -31,4 +31,18 @@ struct MeshError {
 // non-zero area, or the reference's bounding box has zero diagonal.
 MeshError measure_error(const Mesh& reference, const Mesh& simplified);
 
+struct MeshCheck {
+  // Every triangle could be added to a CGAL::Surface_mesh (no third face on an edge, consistent
+  // orientation, no complex vertex) and CGAL::is_valid_polygon_mesh accepts the result.
+  bool manifold = false;
+  size_t faces_not_added = 0;  // triangles Surface_mesh refused (degenerate or non-manifold)
+  // CGAL::Polygon_mesh_processing::does_self_intersect on the faces that were added: two
+  // triangles meet other than at a shared edge or vertex (exact predicates).
+  bool self_intersects = false;
+};
+
+// Manifoldness and self-intersection of `mesh` with CGAL, for tests and benchmarks of decimation
+// output. Vertices no triangle references are ignored. Throws std::invalid_argument if the mesh is malformed (validate_mesh).
+MeshCheck check_mesh(const Mesh& mesh);
+
 }  // namespace thicket::meshlod

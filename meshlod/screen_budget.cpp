@@ -24,4 +24,21 @@ size_t face_budget_for_screen(size_t face_count, double screen_area_pixels,
   return std::min(face_count, std::max(budget, s.min_faces));
 }
 
+double object_space_tolerance(double pixels, double distance, double vertical_fov_radians,
+                              double image_height_pixels) {
+  auto fail = [](const char* what, double v, const char* rule) {
+    throw std::invalid_argument(std::string("thicket::meshlod::object_space_tolerance: ") + what +
+                                " = " + std::to_string(v) + " " + rule);
+  };
+  if (!(pixels >= 0) || std::isinf(pixels)) fail("pixels", pixels, "must be finite and >= 0");
+  if (!(distance >= 0) || std::isinf(distance))
+    fail("distance", distance, "must be finite and >= 0");
+  if (!(vertical_fov_radians > 0 && vertical_fov_radians < 3.14159265358979323846))
+    fail("vertical_fov_radians", vertical_fov_radians, "must be in (0, pi)");
+  if (!(image_height_pixels > 0) || std::isinf(image_height_pixels))
+    fail("image_height_pixels", image_height_pixels, "must be finite and > 0");
+  // The image plane at `distance` is 2 d tan(fov/2) tall and image_height pixels high.
+  return pixels * 2.0 * distance * std::tan(0.5 * vertical_fov_radians) / image_height_pixels;
+}
+
 }  // namespace thicket::meshlod

@@ -22,4 +22,16 @@ struct ScreenBudgetSettings {
 size_t face_budget_for_screen(size_t face_count, double screen_area_pixels,
                               const ScreenBudgetSettings& s = {});
 
+// Screen-space tolerance -> object-space error bound: the world-space length that projects to
+// `pixels` pixels at `distance` from a pinhole camera with vertical field of view
+// `vertical_fov_radians` rendering `image_height_pixels` rows:
+//   pixels * 2 * distance * tan(fov / 2) / image_height.
+// (At the centre of the image; towards the edges a length projects slightly larger, so this is
+// the conservative value for objects off-centre too.) Pass it to level_for_error
+// (progressive_mesh.h) with the distance from the camera to the mesh's nearest point.
+// Throws std::invalid_argument unless pixels >= 0, distance >= 0, fov in (0, pi) and
+// image_height_pixels > 0 (all finite).
+double object_space_tolerance(double pixels, double distance, double vertical_fov_radians,
+                              double image_height_pixels);
+
 }  // namespace thicket::meshlod

@@ -36,3 +36,12 @@ foreach(module IN LISTS THICKET_MODULES)
                                THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+# meshlod's benchmarks compare against CGAL, meshoptimizer and OpenMesh's stock decimater
+# (tests/meshlod/anchors_bench.cpp); OpenMesh's VectorT trips GCC 12's -Wmaybe-uninitialized once
+# inlined (see meshlod/CMakeLists.txt).
+if(TARGET thicket_meshlod_bench)
+  target_link_libraries(thicket_meshlod_bench PRIVATE meshoptimizer::meshoptimizer CGAL::CGAL
+                        CGAL::Eigen3_support OpenMeshCore OpenMeshTools)
+  target_compile_options(thicket_meshlod_bench PRIVATE -Wno-maybe-uninitialized)
+endif()

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -121,10 +123,12 @@ TEST(Decimate, ErrorGrowsAsBudgetFalls) {
   EXPECT_LT(at_half.hausdorff, 1e-3);
 }
 
-TEST(Decimate, CarriesColoursOnInputVertices) {
+TEST(Decimate, InputVertexPlacementCarriesColoursOnInputVertices) {
   Mesh in = sphere();
   test_meshes::paint_by_position(in);
-  const DecimationResult r = decimate_to(in, in.face_count() / 10);
+  DecimationSettings settings;
+  settings.placement = Placement::input_vertex;
+  const DecimationResult r = decimate_to(in, in.face_count() / 10, settings);
   ASSERT_EQ(r.mesh.vertex_colors.size(), r.mesh.positions.size());
   ASSERT_EQ(r.source_vertex.size(), r.mesh.vertex_count());
   for (size_t v = 0; v < r.mesh.vertex_count(); ++v) {
@@ -190,9 +194,14 @@ TEST(Decimate, NoNormalFlipsOnTerrain) {
 
 // Without normal-flip protection (180 degrees disables it) quadric collapses do fold this terrain
 // over: evidence that NoNormalFlipsOnTerrain can fail, and that the setting reaches OpenMesh.
+// (With the default optimal placement this terrain does not fold even unprotected: the optimal
+// point stays near the surface, and a collapse creating a zero-area face is always refused. So
+// this shows the setting on the DecimaterT path; the optimal path's checks are the same test in
+// collapse.cpp, and NoNormalFlipsOnTerrain holds them to the bound.)
 TEST(Decimate, FlipProtectionIsWhatPreventsFlips) {
   DecimationSettings unprotected;
   unprotected.max_normal_deviation_degrees = 180.0;
+  unprotected.placement = Placement::input_vertex;
   const Mesh& in = bumpy_terrain();
   const DecimationResult r = decimate_to(in, in.face_count() / 10, unprotected);
   size_t down = 0;
@@ -219,15 +228,24 @@ TEST(Decimate, LockBoundaryKeepsTerrainEdges) {
   DecimationSettings s;
   s.lock_boundary = true;
   const DecimationResult r = decimate_to(in, in.face_count() / 20, s);
-  // The 151 x 151 grid has 600 boundary vertices; each must survive with its position.
-  std::vector<bool> kept(in.vertex_count(), false);
-  for (uint32_t v : r.source_vertex) kept[v] = true;
+  // The 151 x 151 grid has 600 boundary vertices; each must survive with its exact position
+  // (optimal placement moves kept vertices, so survival is by position, not by index).
+  auto positions_of = [](const Mesh& m) {
+    std::set<std::array<float, 3>> p;
+    for (size_t v = 0; v < m.vertex_count(); ++v)
+      p.insert({m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]});
+    return p;
+  };
+  const auto kept = positions_of(r.mesh);
+  auto present = [](const std::set<std::array<float, 3>>& set, const float* p) {
+    return set.count({p[0], p[1], p[2]}) != 0;
+  };
   size_t boundary = 0, lost = 0;
   for (size_t v = 0; v < in.vertex_count(); ++v) {
     const float x = in.positions[3 * v], y = in.positions[3 * v + 1];
     if (x == 0.f || x == 1.f || y == 0.f || y == 1.f) {
       ++boundary;
-      if (!kept[v]) ++lost;
+      if (!present(kept, &in.positions[3 * v])) ++lost;
     }
   }
   EXPECT_EQ(boundary, 600u);
@@ -237,12 +255,12 @@ TEST(Decimate, LockBoundaryKeepsTerrainEdges) {
   // Without the lock, boundary vertices are collapsed too (along the edge, where the boundary
   // planes make it cheap), so the lock is what keeps them.
   const DecimationResult free = decimate_to(in, in.face_count() / 20);
-  std::vector<bool> kept_free(in.vertex_count(), false);
-  for (uint32_t v : free.source_vertex) kept_free[v] = true;
+  const auto kept_free = positions_of(free.mesh);
   size_t lost_free = 0;
   for (size_t v = 0; v < in.vertex_count(); ++v) {
     const float x = in.positions[3 * v], y = in.positions[3 * v + 1];
-    if ((x == 0.f || x == 1.f || y == 0.f || y == 1.f) && !kept_free[v]) ++lost_free;
+    if ((x == 0.f || x == 1.f || y == 0.f || y == 1.f) && !present(kept_free, &in.positions[3 * v]))
+      ++lost_free;
   }
   EXPECT_GT(lost_free, 0u);
 }

@@ -1,0 +1,559 @@
+// Edge collapses with quadric-optimal placement, and mesh repair, on OpenMesh's TriMesh:
+//   M. Garland, P. Heckbert, "Surface Simplification Using Quadric Error Metrics", SIGGRAPH 1997:
+//   face-plane quadrics (unweighted as in the paper, or area-weighted), boundary constraint
+//   planes (section 6.1), and the optimal
+//   position of section 4 (solve A v = -b; when A is ill-conditioned, the best point on the edge).
+//   H. Hoppe, "Progressive Meshes", SIGGRAPH 1996: the collapse sequence is recorded so that
+//   progressive_mesh.cpp can turn it into vertex splits.
+// OpenMesh provides the halfedge structure, the collapse and its topological legality test
+// (is_collapse_ok, plus the extra tests of its DecimaterT); the loop, the priority queue and the
+// geometric vetoes (normal flips, input normals, aspect ratio) are here because OpenMesh's
+// DecimaterT evaluates a collapse at one of the edge's endpoints only.
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "meshlod/collapse_engine.h"
+#include "meshlod/repair.h"
+
+namespace thicket::meshlod {
+namespace {
+
+// Double precision: quadrics are sums of squares, and float loses them on large meshes.
+struct Traits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
+using Vec3 = OpenMesh::Vec3d;
+using VH = OmMesh::VertexHandle;
+using FH = OmMesh::FaceHandle;
+using HH = OmMesh::HalfedgeHandle;
+using EH = OmMesh::EdgeHandle;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A Garland-Heckbert quadric: Q(p) = p^T A p + 2 b.p + c, A symmetric.
+struct Quadric {
+  double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0, c = 0;
+
+  // w * (squared distance to the plane n.p + d = 0), n of unit length.
+  static Quadric plane(const Vec3& n, double d, double w) {
+    Quadric q;
+    q.a00 = w * n[0] * n[0];
+    q.a01 = w * n[0] * n[1];
+    q.a02 = w * n[0] * n[2];
+    q.a11 = w * n[1] * n[1];
+    q.a12 = w * n[1] * n[2];
+    q.a22 = w * n[2] * n[2];
+    q.b0 = w * d * n[0];
+    q.b1 = w * d * n[1];
+    q.b2 = w * d * n[2];
+    q.c = w * d * d;
+    return q;
+  }
+  Quadric& operator+=(const Quadric& o) {
+    a00 += o.a00, a01 += o.a01, a02 += o.a02, a11 += o.a11, a12 += o.a12, a22 += o.a22;
+    b0 += o.b0, b1 += o.b1, b2 += o.b2, c += o.c;
+    return *this;
+  }
+  Vec3 a_times(const Vec3& v) const {
+    return Vec3(a00 * v[0] + a01 * v[1] + a02 * v[2], a01 * v[0] + a11 * v[1] + a12 * v[2],
+                a02 * v[0] + a12 * v[1] + a22 * v[2]);
+  }
+  double operator()(const Vec3& p) const {
+    return (p | a_times(p)) + 2.0 * (b0 * p[0] + b1 * p[1] + b2 * p[2]) + c;
+  }
+  // The minimiser of Q, solving A x = -b by the adjugate. False when A is close to singular
+  // (a flat or cylindrical neighbourhood, where the minimiser is a plane or a line and the solve
+  // would pick an arbitrary, possibly far, point on it): det(A) <= kSingular * trace(A)^3.
+  // det / trace^3 = l1 l2 l3 / (l1 + l2 + l3)^3 for eigenvalues l1 >= l2 >= l3 >= 0; a smooth
+  // surface with normals spread by an angle t over the neighbourhood gives ~t^4, so 1e-12 still
+  // solves spreads of ~1e-3 rad and falls back on exactly flat ones (rounding gives ~1e-16).
+  bool minimiser(Vec3& x) const {
+    constexpr double kSingular = 1e-12;
+    const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22,
+                 c02 = a01 * a12 - a02 * a11;
+    const double det = a00 * c00 + a01 * c01 + a02 * c02;
+    const double trace = a00 + a11 + a22;
+    if (!(trace > 0) || !(det > kSingular * trace * trace * trace)) return false;
+    const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12,
+                 c22 = a00 * a11 - a01 * a01;
+    x = Vec3(-(c00 * b0 + c01 * b1 + c02 * b2) / det, -(c01 * b0 + c11 * b1 + c12 * b2) / det,
+             -(c02 * b0 + c12 * b1 + c22 * b2) / det);
+    return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
+  }
+};
+
+// Longest edge squared over twice the area: longest edge / its height, the aspect ratio of
+// OpenMesh's ModAspectRatioT. Infinite for a zero-area triangle.
+double aspect(const Vec3& p0, const Vec3& p1, const Vec3& p2, double twice_area) {
+  const double longest2 = std::max({(p1 - p0).sqrnorm(), (p2 - p1).sqrnorm(), (p0 - p2).sqrnorm()});
+  return twice_area > 0 ? longest2 / twice_area : std::numeric_limits<double>::infinity();
+}
+
+class Engine {
+ public:
+  Engine(const Mesh& mesh, const DecimationSettings& s, bool record) : s_(s), record_(record) {
+    om_.request_vertex_status();
+    om_.request_edge_status();
+    om_.request_halfedge_status();
+    om_.request_face_status();
+    const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
+    // Quadrics are evaluated around the bounding-box centre: far from the origin (terrain tiles)
+    // the constant terms would otherwise cancel catastrophically.
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (size_t v = 0; v < nv; ++v)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], double(mesh.positions[3 * v + c]));
+        hi[c] = std::max(hi[c], double(mesh.positions[3 * v + c]));
+      }
+    centre_ = nv ? 0.5 * (lo + hi) : Vec3(0.0);
+    om_.reserve(nv, 3 * nf, nf);
+    for (size_t v = 0; v < nv; ++v)
+      om_.add_vertex(Vec3(mesh.positions[3 * v], mesh.positions[3 * v + 1],
+                          mesh.positions[3 * v + 2]) -
+                     centre_);
+    // Output positions in float: a vertex no collapse moved keeps its input bits exactly (the
+    // round trip through the centred doubles does not preserve tiny coordinates).
+    positions_ = mesh.positions;
+    corners_ = mesh.indices;
+    for (size_t f = 0; f < nf; ++f) {
+      const uint32_t* t = &mesh.indices[3 * f];
+      const FH fh = om_.add_face(VH(int(t[0])), VH(int(t[1])), VH(int(t[2])));
+      if (!fh.is_valid() || size_t(fh.idx()) != f)
+        throw std::logic_error(
+            "thicket::meshlod: collapse engine given a mesh repair_mesh would change (face " +
+            std::to_string(f) + ")");
+    }
+    faces_alive_ = nf;
+    has_colors_ = !mesh.vertex_colors.empty();
+    colors_ = mesh.vertex_colors;
+    cos_max_ = s.max_normal_deviation_degrees < 180.0
+                   ? std::cos(s.max_normal_deviation_degrees * kPi / 180.0)
+                   : -2.0;  // below any cosine: no check
+
+    quadric_.assign(nv, Quadric());
+    input_normal_.assign(nf, Vec3(0.0));
+    for (const FH fh : om_.faces()) {
+      const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+      const Vec3 p0 = point(t[0]), p1 = point(t[1]), p2 = point(t[2]);
+      Vec3 n = (p1 - p0) % (p2 - p0);
+      const double twice_area = n.norm();
+      if (!(twice_area > 0)) continue;  // zero area: no plane, no normal to keep
+      n /= twice_area;
+      input_normal_[size_t(fh.idx())] = n;
+      const Quadric q = Quadric::plane(n, -(p0 | n), s.area_weighted_quadrics ? 0.5 * twice_area : 1.0);
+      for (int k = 0; k < 3; ++k) quadric_[t[k]] += q;
+    }
+    // Boundary planes: through the edge, perpendicular to its face; weighted like a face plane (1,
+    // or the squared edge length, which scales like an area).
+    for (const HH hh : om_.halfedges()) {
+      if (!om_.is_boundary(hh)) continue;
+      const FH face = om_.face_handle(om_.opposite_halfedge_handle(hh));
+      const VH a = om_.from_vertex_handle(hh), b = om_.to_vertex_handle(hh);
+      const Vec3 pa = om_.point(a), edge = om_.point(b) - pa;
+      Vec3 n = edge % input_normal_[size_t(face.idx())];
+      const double length = n.norm();
+      if (!(length > 0)) continue;
+      n /= length;
+      const Quadric q = Quadric::plane(n, -(pa | n), s.area_weighted_quadrics ? edge.sqrnorm() : 1.0);
+      quadric_[size_t(a.idx())] += q;
+      quadric_[size_t(b.idx())] += q;
+    }
+    if (s.lock_boundary)
+      for (const VH vh : om_.vertices())
+        if (om_.is_boundary(vh)) om_.status(vh).set_locked(true);
+
+    const size_t ne = om_.n_edges();
+    stamp_.assign(ne, 0);
+    blocked_.assign(ne, 0);
+    target_.assign(ne, Vec3(0.0));
+    remove_from_.assign(ne, 0);
+    std::vector<Candidate> initial;
+    initial.reserve(ne);
+    for (const EH eh : om_.edges()) {
+      Candidate c;
+      if (evaluate(eh, c)) initial.push_back(c);
+    }
+    heap_ = Heap(std::greater<Candidate>(), std::move(initial));
+  }
+
+  void run(size_t target_faces) {
+    while (faces_alive_ > target_faces && !heap_.empty()) {
+      const Candidate c = heap_.top();
+      heap_.pop();
+      if (c.stamp != stamp_[c.edge]) continue;  // superseded by a later evaluation
+      const EH eh(int(c.edge));
+      if (om_.status(eh).deleted()) continue;
+      HH hh = om_.halfedge_handle(eh, remove_from_[c.edge]);
+      const Vec3& x = target_[c.edge];
+      bool ok = legal(hh, x);
+      if (!ok && free_direction(eh)) {
+        hh = om_.opposite_halfedge_handle(hh);
+        ok = legal(hh, x);
+      }
+      if (!ok) {
+        blocked_[c.edge] = 1;  // looked at again when its neighbourhood changes
+        continue;
+      }
+      collapse(hh, x, c.cost);
+    }
+  }
+
+  detail::CollapseRun finish() {
+    detail::CollapseRun r = std::move(run_);
+    const size_t nv = om_.n_vertices(), nf = om_.n_faces();
+    r.vertex_alive.resize(nv);
+    for (size_t v = 0; v < nv; ++v) r.vertex_alive[v] = !om_.status(VH(int(v))).deleted();
+    r.positions = std::move(positions_);
+    r.colors = std::move(colors_);
+    r.corners = std::move(corners_);
+    r.face_alive.resize(nf);
+    for (size_t f = 0; f < nf; ++f) r.face_alive[f] = !om_.status(FH(int(f))).deleted();
+    r.faces_alive = faces_alive_;
+    return r;
+  }
+
+ private:
+  struct Candidate {
+    double cost;
+    uint32_t edge, stamp;
+    // Ties broken by edge index: the order, hence the output, is deterministic.
+    bool operator>(const Candidate& o) const {
+      return cost > o.cost || (cost == o.cost && edge > o.edge);
+    }
+  };
+  using Heap = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>;
+
+  Vec3 point(uint32_t v) const { return om_.point(VH(int(v))); }
+  bool locked(VH v) const { return om_.status(v).locked(); }
+
+  // Either endpoint may be removed unless a lock or the boundary decides it.
+  bool free_direction(EH eh) const {
+    const VH a = om_.to_vertex_handle(om_.halfedge_handle(eh, 0));
+    const VH b = om_.from_vertex_handle(om_.halfedge_handle(eh, 0));
+    return !locked(a) && !locked(b) && om_.is_boundary(a) == om_.is_boundary(b);
+  }
+
+  // Cost and position of collapsing `eh`; false if it can never be collapsed (both ends locked).
+  bool evaluate(EH eh, Candidate& out) {
+    const uint32_t e = uint32_t(eh.idx());
+    const HH h0 = om_.halfedge_handle(eh, 0);
+    const VH a = om_.from_vertex_handle(h0), b = om_.to_vertex_handle(h0);
+    ++stamp_[e];
+    blocked_[e] = 0;
+    const bool la = locked(a), lb = locked(b);
+    if (la && lb) return false;
+    Quadric q = quadric_[size_t(a.idx())];
+    q += quadric_[size_t(b.idx())];
+    const Vec3 pa = om_.point(a), pb = om_.point(b);
+    Vec3 x;
+    // Halfedge 0 runs a -> b and removes a; halfedge 1 removes b.
+    int remove = 0;
+    if (la || lb) {
+      x = la ? pa : pb;
+      remove = la ? 1 : 0;
+    } else {
+      const bool ba = om_.is_boundary(a), bb = om_.is_boundary(b);
+      if (ba != bb) remove = ba ? 1 : 0;  // keep the boundary vertex (OpenMesh's rule)
+      const Vec3 edge = pb - pa, mid = 0.5 * (pa + pb);
+      // The solve's point is trusted within one edge length of the edge's midpoint; farther, a
+      // nearly singular A is pulling it along a nearly flat direction, where it gains little.
+      if (!q.minimiser(x) || (x - mid).sqrnorm() > edge.sqrnorm()) {
+        // Best point on the edge: Q(pa + t e) is quadratic in t.
+        const double eae = edge | q.a_times(edge);
+        const double slope = (q.a_times(pa) + Vec3(q.b0, q.b1, q.b2)) | edge;
+        const double t = eae > 0 ? std::clamp(-slope / eae, 0.0, 1.0) : 0.5;
+        x = pa + t * edge;
+      }
+    }
+    target_[e] = x;
+    remove_from_[e] = uint8_t(remove);
+    out.cost = std::max(0.0, q(x));
+    out.edge = e;
+    out.stamp = stamp_[e];
+    return true;
+  }
+
+  void reevaluate(EH eh) {
+    Candidate c;
+    if (evaluate(eh, c)) heap_.push(c);
+  }
+
+  // OpenMesh's topological tests (those of BaseDecimaterT::is_collapse_legal) and the geometric
+  // vetoes of DecimationSettings, for removing from_vertex(hh) into a vertex at x.
+  bool legal(HH hh, const Vec3& x) {
+    const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
+    if (locked(v0)) return false;
+    if (locked(v1) && !(x == om_.point(v1))) return false;  // a locked vertex does not move
+    if (!om_.is_collapse_ok(hh)) return false;
+    const HH oh = om_.opposite_halfedge_handle(hh);
+    const FH fl = om_.face_handle(hh), fr = om_.face_handle(oh);
+    const VH vl = fl.is_valid() ? om_.to_vertex_handle(om_.next_halfedge_handle(hh)) : VH();
+    const VH vr = fr.is_valid() ? om_.to_vertex_handle(om_.next_halfedge_handle(oh)) : VH();
+    if (vl.is_valid() && vr.is_valid() && om_.find_halfedge(vl, vr).is_valid() &&
+        om_.valence(vl) == 3 && om_.valence(vr) == 3)
+      return false;  // would leave a doubled triangle
+    if (om_.is_boundary(v0)) {
+      if (!om_.is_boundary(v1)) return false;
+      if (vl.is_valid() && vr.is_valid()) return false;
+    }
+    if (om_.cw_rotated_halfedge_handle(om_.cw_rotated_halfedge_handle(hh)) == hh)
+      return false;  // v0 has a single face
+
+    double worst_before = 0, worst_after = 0;
+    for (const VH v : {v0, v1})
+      for (const FH fh : om_.vf_range(v)) {
+        const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+        const Vec3 p0 = point(t[0]), p1 = point(t[1]), p2 = point(t[2]);
+        const Vec3 n = (p1 - p0) % (p2 - p0);
+        const double before = n.norm();
+        worst_before = std::max(worst_before, aspect(p0, p1, p2, before));
+        if (fh == fl || fh == fr) continue;  // deleted by the collapse
+        Vec3 q[3] = {p0, p1, p2};
+        for (int k = 0; k < 3; ++k)
+          if (t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx())) q[k] = x;
+        const Vec3 m = (q[1] - q[0]) % (q[2] - q[0]);
+        const double after = m.norm();
+        if (!(after > 0)) return false;  // a collapse must not create a zero-area face
+        if (before > 0 && (m | n) < cos_max_ * after * before) return false;  // flips
+        const Vec3& n_in = input_normal_[size_t(fh.idx())];
+        if ((m | n_in) < cos_max_ * after && n_in.sqrnorm() > 0) return false;  // drifts
+        worst_after = std::max(worst_after, aspect(q[0], q[1], q[2], after));
+      }
+    if (s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio &&
+        worst_after > worst_before)
+      return false;
+    return true;
+  }
+
+  void collapse(HH hh, const Vec3& x, double cost) {
+    const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
+    const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
+    const FH fl = om_.face_handle(hh), fr = om_.face_handle(om_.opposite_halfedge_handle(hh));
+    const Vec3 p0 = om_.point(v0), p1 = om_.point(v1);
+    if (record_) {
+      detail::Collapse c;
+      c.removed = i0;
+      c.kept = i1;
+      for (int k = 0; k < 3; ++k) {
+        c.removed_position[k] = positions_[3 * i0 + k];
+        c.kept_position[k] = positions_[3 * i1 + k];
+        if (has_colors_) {
+          c.removed_color[k] = colors_[3 * i0 + k];
+          c.kept_color[k] = colors_[3 * i1 + k];
+        }
+      }
+      int n = 0;
+      for (const FH f : {fl, fr})
+        if (f.is_valid()) c.faces[n++] = uint32_t(f.idx());
+      c.cost = cost;
+      run_.collapses.push_back(c);
+    }
+    for (const FH fh : om_.vf_range(v0)) {
+      if (fh == fl || fh == fr) continue;
+      for (int k = 0; k < 3; ++k) {
+        uint32_t& corner = corners_[3 * size_t(fh.idx()) + k];
+        if (corner != i0) continue;
+        corner = i1;
+        if (record_) run_.changed_corners.push_back(uint32_t(3 * fh.idx() + k));
+      }
+    }
+    if (record_) run_.change_begin.push_back(uint32_t(run_.changed_corners.size()));
+    faces_alive_ -= size_t(fl.is_valid()) + size_t(fr.is_valid());
+
+    om_.collapse(hh);
+    om_.set_point(v1, x);
+    // x is often one of the ends (locks, the edge fallback): then copy that end's float exactly.
+    if (x == p0)
+      std::copy(&positions_[3 * i0], &positions_[3 * i0] + 3, &positions_[3 * i1]);
+    else if (!(x == p1))
+      for (int k = 0; k < 3; ++k) positions_[3 * i1 + k] = static_cast<float>(x[k] + centre_[k]);
+    quadric_[i1] += quadric_[i0];
+    if (has_colors_) {
+      // The colour of x's projection onto the edge, linearly between the two ends.
+      const Vec3 e = p0 - p1;
+      const double t = e.sqrnorm() > 0 ? std::clamp(((x - p1) | e) / e.sqrnorm(), 0.0, 1.0) : 0.0;
+      for (int k = 0; k < 3; ++k)
+        colors_[3 * i1 + k] = static_cast<float>((1 - t) * colors_[3 * i1 + k] +
+                                                 t * colors_[3 * i0 + k]);
+    }
+    // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
+    // changed shape, so collapses vetoed there may have become legal.
+    for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
+    for (const VH w : om_.vv_range(v1))
+      for (const EH eh : om_.ve_range(w))
+        if (blocked_[size_t(eh.idx())]) reevaluate(eh);
+  }
+
+  DecimationSettings s_;
+  bool record_;
+  OmMesh om_;
+  Vec3 centre_;
+  std::vector<uint32_t> corners_;
+  std::vector<float> positions_, colors_;
+  bool has_colors_ = false;
+  double cos_max_ = -2.0;
+  size_t faces_alive_ = 0;
+  std::vector<Quadric> quadric_;
+  std::vector<Vec3> input_normal_;
+  std::vector<uint32_t> stamp_;
+  std::vector<uint8_t> blocked_, remove_from_;
+  std::vector<Vec3> target_;
+  Heap heap_;
+  detail::CollapseRun run_;
+};
+
+}  // namespace
+
+RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
+  validate_mesh(mesh, "repair_mesh: input mesh");
+  if (!(settings.max_nonmanifold_fraction >= 0.0 && settings.max_nonmanifold_fraction <= 1.0))
+    throw std::invalid_argument("thicket::meshlod::repair_mesh: max_nonmanifold_fraction = " +
+                                std::to_string(settings.max_nonmanifold_fraction) +
+                                " is outside [0, 1]");
+  RepairedMesh out;
+  RepairReport& report = out.report;
+  const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
+
+  // Degenerate and duplicate triangles first, so that a duplicate is not mistaken for a third
+  // face on its edges.
+  std::vector<uint32_t> kept_faces;
+  kept_faces.reserve(nf);
+  struct TripleHash {
+    size_t operator()(const std::array<uint32_t, 3>& t) const {
+      uint64_t h = 1469598103934665603ull;
+      for (uint32_t v : t) h = (h ^ v) * 1099511628211ull;
+      return size_t(h);
+    }
+  };
+  std::unordered_set<std::array<uint32_t, 3>, TripleHash> seen;
+  seen.reserve(nf);
+  for (size_t f = 0; f < nf; ++f) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
+      ++report.degenerate_faces;
+      continue;
+    }
+    std::array<uint32_t, 3> key = {t[0], t[1], t[2]};
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) {
+      ++report.duplicate_faces;
+      continue;
+    }
+    kept_faces.push_back(uint32_t(f));
+  }
+
+  // What OpenMesh refuses is non-manifold (a third face on an edge, a face whose orientation
+  // disagrees with a neighbour's, a fan that would make a vertex complex).
+  OmMesh om;
+  om.reserve(nv, 3 * kept_faces.size(), kept_faces.size());
+  for (size_t v = 0; v < nv; ++v) om.add_vertex(Vec3(0.0));
+  for (const uint32_t f : kept_faces) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    if (om.add_face(VH(int(t[0])), VH(int(t[1])), VH(int(t[2]))).is_valid())
+      out.source_face.push_back(f);
+    else
+      ++report.nonmanifold_faces;
+  }
+  if (report.nonmanifold_faces > settings.max_nonmanifold_fraction * double(nf))
+    throw std::invalid_argument(
+        "thicket::meshlod::repair_mesh: " + std::to_string(report.nonmanifold_faces) + " of " +
+        std::to_string(nf) +
+        " triangles lie on non-manifold edges or vertices (more than max_nonmanifold_fraction = " +
+        std::to_string(settings.max_nonmanifold_fraction) +
+        "): not a surface that can be decimated safely");
+  if (out.source_face.empty())
+    throw std::invalid_argument("thicket::meshlod::repair_mesh: no usable triangle (" +
+                                std::to_string(nf) + " triangles, " +
+                                std::to_string(report.degenerate_faces) + " degenerate)");
+  for (const auto hh : om.halfedges())
+    if (om.is_boundary(hh)) ++report.boundary_edges;
+
+  constexpr uint32_t unused = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> remap(nv, unused);
+  for (const uint32_t f : out.source_face)
+    for (int k = 0; k < 3; ++k) remap[mesh.indices[3 * f + k]] = 0;
+  for (size_t v = 0; v < nv; ++v) {
+    if (remap[v] == unused) {
+      ++report.isolated_vertices;
+      continue;
+    }
+    remap[v] = uint32_t(out.source_vertex.size());
+    out.source_vertex.push_back(uint32_t(v));
+  }
+  Mesh& m = out.mesh;
+  const bool colors = !mesh.vertex_colors.empty();
+  m.positions.reserve(3 * out.source_vertex.size());
+  for (const uint32_t v : out.source_vertex)
+    for (int c = 0; c < 3; ++c) {
+      m.positions.push_back(mesh.positions[3 * v + c]);
+      if (colors) m.vertex_colors.push_back(mesh.vertex_colors[3 * v + c]);
+    }
+  m.indices.reserve(3 * out.source_face.size());
+  for (const uint32_t f : out.source_face)
+    for (int k = 0; k < 3; ++k) m.indices.push_back(remap[mesh.indices[3 * f + k]]);
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    const float* a = &m.positions[3 * m.indices[3 * f]];
+    const float* b = &m.positions[3 * m.indices[3 * f + 1]];
+    const float* c = &m.positions[3 * m.indices[3 * f + 2]];
+    const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    const double w[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                         u[0] * w[1] - u[1] * w[0]};
+    if (n[0] == 0 && n[1] == 0 && n[2] == 0) ++report.zero_area_faces;
+  }
+  return out;
+}
+
+namespace detail {
+
+CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, size_t target_faces,
+                          bool record) {
+  Engine engine(mesh, settings, record);
+  engine.run(target_faces);
+  return engine.finish();
+}
+
+void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
+                      DecimationResult& result) {
+  RepairedMesh repaired = repair_mesh(mesh);
+  result.faces_before = mesh.face_count();
+  result.faces_rejected_on_import = repaired.report.faces_removed();
+  result.source_vertex.clear();
+  const CollapseRun run = run_collapses(repaired.mesh, settings, settings.target_faces, false);
+  const size_t nv = repaired.mesh.vertex_count();
+  std::vector<uint32_t> remap(nv, kNone);
+  Mesh& out = result.mesh;
+  out = Mesh();
+  out.indices.reserve(3 * run.faces_alive);
+  for (size_t f = 0; f < run.face_alive.size(); ++f) {
+    if (!run.face_alive[f]) continue;
+    for (int k = 0; k < 3; ++k) out.indices.push_back(run.corners[3 * f + k]);
+  }
+  for (const uint32_t v : out.indices) remap[v] = 0;
+  uint32_t next = 0;
+  const bool colors = !run.colors.empty();
+  for (size_t v = 0; v < nv; ++v) {
+    if (remap[v] == kNone) continue;
+    remap[v] = next++;
+    for (int c = 0; c < 3; ++c) {
+      out.positions.push_back(run.positions[3 * v + c]);
+      if (colors) out.vertex_colors.push_back(run.colors[3 * v + c]);
+    }
+  }
+  for (uint32_t& v : out.indices) v = remap[v];
+  result.faces_after = out.face_count();
+}
+
+}  // namespace detail
+}  // namespace thicket::meshlod

@@ -1,0 +1,48 @@
+#include "meshlod/simplify.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "meshlod/progressive_mesh.h"
+
+namespace thicket::meshlod {
+
+SimplifyResult simplify(const Mesh& mesh, const SimplifyRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool by_faces = request.target_faces > 0, by_error = request.target_error != 0;
+  if (by_faces == by_error)
+    throw std::invalid_argument(
+        "thicket::meshlod::simplify: give exactly one of target_faces (--faces) and target_error "
+        "(--error)");
+  if (by_error && !(request.target_error > 0 && std::isfinite(request.target_error)))
+    throw std::invalid_argument("thicket::meshlod::simplify: target_error = " +
+                                std::to_string(request.target_error) + " must be finite and > 0");
+  SimplifyResult r;
+  r.faces_before = mesh.face_count();
+  DecimationSettings d = request.decimation;
+  d.placement = Placement::optimal;
+  if (by_faces) {
+    d.target_faces = request.target_faces;
+    // decimate() passes a mesh already within the budget through untouched, unrepaired; simplify
+    // always returns a repaired mesh.
+    RepairedMesh repaired = repair_mesh(mesh);
+    r.repair = repaired.report;
+    DecimationResult dr = decimate(repaired.mesh, d);
+    r.mesh = std::move(dr.mesh);
+  } else {
+    ProgressiveSettings ps;
+    ps.decimation = d;
+    const ProgressiveMesh pm = build_progressive_mesh(mesh, ps);
+    r.repair = pm.repair;
+    const size_t level = level_for_error(pm, request.target_error * pm.diagonal);
+    r.mesh = extract_level(pm, level);
+    r.error_bound = pm.diagonal > 0 ? pm.level_error[level] / pm.diagonal : 0.0;
+  }
+  r.faces_after = r.mesh.face_count();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace thicket::meshlod
