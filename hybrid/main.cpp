@@ -7,6 +7,7 @@
 
 #include "hybrid/cli/classify_command.h"
 #include "hybrid/cli/demo_command.h"
+#include "hybrid/cli/pack_command.h"
 #include "hybrid/cli/render_command.h"
 #include "hybrid/cli/simplify_command.h"
 #include "hybrid/input_error.h"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_classify_command(app));
   commands.push_back(cli::add_demo_command(app));
   commands.push_back(cli::add_simplify_command(app));
+  commands.push_back(cli::add_pack_command(app));
 
   try {
     app.parse(argc, argv);

@@ -24,6 +24,13 @@ void validate(const Aggregate& a) {
       a.triangle_offsets.back() != a.indices.size() / 3) {
     fail("offsets do not span the vertex and triangle arrays");
   }
+  if (!a.scaling.empty() && a.scaling.size() != n) {
+    fail("scaling kinds for " + std::to_string(a.scaling.size()) + " elements, colours for " +
+         std::to_string(n));
+  }
+  for (ElementScaling s : a.scaling) {
+    if (s != ElementScaling::area && s != ElementScaling::width) fail("unknown scaling kind");
+  }
   for (float p : a.positions) {
     if (!std::isfinite(p)) fail("non-finite vertex coordinate");
   }
@@ -57,6 +64,7 @@ Aggregate reorder(const Aggregate& in, const std::vector<uint32_t>& order) {
   out.triangle_offsets.reserve(n + 1);
   out.colors.reserve(n);
   out.groups.reserve(n);
+  if (!in.scaling.empty()) out.scaling.reserve(n);
   for (uint32_t e : order) {
     if (e >= n || seen[e]) fail("order is not a permutation");
     seen[e] = true;
@@ -72,8 +80,24 @@ Aggregate reorder(const Aggregate& in, const std::vector<uint32_t>& order) {
     out.triangle_offsets.push_back(static_cast<uint32_t>(out.indices.size() / 3));
     out.colors.push_back(in.colors[e]);
     out.groups.push_back(in.groups[e]);
+    if (!in.scaling.empty()) out.scaling.push_back(in.scaling[e]);
   }
   return out;
+}
+
+AggregateView view_of(const Aggregate& a) {
+  AggregateView v;
+  v.total_elements = a.element_count();
+  v.available = a.element_count();
+  v.group_count = a.group_count;
+  v.positions = a.positions.data();
+  v.indices = a.indices.data();
+  v.vertex_offsets = a.vertex_offsets.data();
+  v.triangle_offsets = a.triangle_offsets.data();
+  v.colors = a.colors.data();
+  v.groups = a.groups.data();
+  v.scaling = a.scaling.empty() ? nullptr : a.scaling.data();
+  return v;
 }
 
 }  // namespace thicket::stochastic

@@ -1,5 +1,6 @@
 #include "stochastic/area.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,7 +32,8 @@ double area_scale_eq6(double lambda, double r) {
 }
 
 double depth_correction(double lambda, double r) {
-  return lambda * area_scale_eq6(lambda, r);  // Eq 7: s_hat = lambda * s
+  // Eq 7: s_hat = lambda * s, <= 1 exactly; the product can round to 1 + 1 ulp for r -> 0.
+  return std::min(1.0, lambda * area_scale_eq6(lambda, r));
 }
 
 }  // namespace thicket::stochastic

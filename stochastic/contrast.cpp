@@ -18,10 +18,13 @@ double contrast_alpha(double lambda, double k1, double b, double k_max) {
                                 ", k_max=" + std::to_string(k_max) + ")");
   }
   if (b >= 1.0 && lambda >= 1.0) return 1.0;
-  const double k_unsimplified = k1 / b;          // Eq 22's k_unsimplified
-  const double k_simplified = lambda * k1 / b;   // Eq 22's k_simplified
-  // Eq 23; both terms are >= min(., 1) > 0, so the ratio is finite and in (0, 1].
-  return std::sqrt(std::min(k_simplified, k_max) / std::min(k_unsimplified, k_max));
+  const double k_unsimplified = k1 / b;  // Eq 22's k_unsimplified
+  // Eq 23 by cases, so that no ratio of two underflowed (k1/b -> 0) or overflowed (b -> 0)
+  // terms is ever formed: both minima are k/b terms, or the simplified one is, or neither.
+  if (k_unsimplified <= k_max) return std::sqrt(lambda);  // Eq 22: lambda k1/b <= k1/b <= k_max
+  const double k_simplified = lambda * k_unsimplified;     // Eq 22's k_simplified
+  if (k_simplified >= k_max) return 1.0;                   // both clipped at k_max
+  return std::sqrt(k_simplified / k_max);                  // in (0, 1): k_simplified < k_max
 }
 
 std::vector<GroupColorStatistics> group_color_statistics(const std::vector<Color>& colors,

@@ -31,6 +31,14 @@ double lambda_blur(double blur_relative, double h_blur) {
 }
 
 double combined_lambda(double lambda_size_value, double lambda_blur_value, double element_count) {
+  if (!(lambda_size_value >= 0.0 && lambda_size_value <= 1.0) ||
+      !(lambda_blur_value >= 0.0 && lambda_blur_value <= 1.0) || !(element_count >= 0.0)) {
+    throw std::invalid_argument("combined_lambda: lambda_size and lambda_blur must be in [0, 1] "
+                                "and the element count >= 0 (got " +
+                                std::to_string(lambda_size_value) + ", " +
+                                std::to_string(lambda_blur_value) + ", " +
+                                std::to_string(element_count) + ")");
+  }
   const double lambda = lambda_size_value * lambda_blur_value;  // Eq 1
   if (element_count < 1.0) return 1.0;
   return std::clamp(lambda, 1.0 / element_count, 1.0);

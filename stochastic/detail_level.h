@@ -22,7 +22,8 @@ double lambda_size(double b, double h);
 double lambda_blur(double blur_relative, double h_blur);
 
 // Eq 1: lambda = lambda_size * lambda_blur, clamped to [1/N, 1] so that at least one element
-// of an object with N elements is kept (a visible object never disappears entirely).
+// of an object with N elements is kept (a visible object never disappears entirely). Throws
+// std::invalid_argument for factors outside [0, 1] or a negative or NaN element count.
 double combined_lambda(double lambda_size_value, double lambda_blur_value, double element_count);
 
 }  // namespace thicket::stochastic

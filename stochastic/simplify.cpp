@@ -12,20 +12,34 @@ namespace thicket::stochastic {
 
 SimplifiedAggregate simplify(const Aggregate& a, const AggregateStatistics& st,
                              const SimplifySettings& settings) {
+  return simplify(view_of(a), st, settings);
+}
+
+SimplifiedAggregate simplify(const AggregateView& a, const AggregateStatistics& st,
+                             const SimplifySettings& settings) {
   const TransitionBand band(settings.lambda, settings.transition);  // validates lambda
   if (st.groups.size() < a.group_count) {
     throw std::invalid_argument("simplify: statistics have " + std::to_string(st.groups.size()) +
                                 " groups, the aggregate " + std::to_string(a.group_count));
   }
-  const size_t n = a.element_count();
+  const size_t n = a.total_elements;
   SimplifiedAggregate out;
   out.elements_read = band.elements_read(n);
   const size_t read = out.elements_read;
-  // One spare float: renderers that load vertices 16 bytes at a time (Embree) can then share
-  // the buffer instead of copying it.
-  out.positions.reserve(3 * size_t{a.vertex_offsets[read]} + 1);
-  out.indices.reserve(3 * size_t{a.triangle_offsets[read]});
-  out.face_colors.reserve(3 * size_t{a.triangle_offsets[read]});
+  if (read > a.available) {
+    throw std::invalid_argument("simplify: lambda " + std::to_string(settings.lambda) +
+                                " needs the first " + std::to_string(read) +
+                                " elements, the view holds " + std::to_string(a.available));
+  }
+  if (read == 0) return out;
+  const size_t vertices = a.vertex_offsets[read], triangles = a.triangle_offsets[read];
+  // Every element read has x < lambda + t, where s(x) > 0, so the output has exactly the
+  // prefix's size: sized once, written in place (no per-element reallocation). One spare float:
+  // renderers that load vertices 16 bytes at a time (Embree) can then share the buffer.
+  out.positions.reserve(3 * vertices + 1);
+  out.positions.resize(3 * vertices);
+  out.indices.resize(3 * triangles);
+  out.face_colors.resize(3 * triangles);
 
   // The band's s(x) contains Eq 3's 1/lambda. Eq 6 replaces it by multiplying with
   // s_hat = lambda * s_Eq6 (Eq 7); without area correction the 1/lambda is divided out again,
@@ -38,33 +52,29 @@ SimplifiedAggregate simplify(const Aggregate& a, const AggregateStatistics& st,
   }
   const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
 
+  size_t vertex_cursor = 0, triangle_cursor = 0;
   for (size_t e = 0; e < read; ++e) {
     const double s = factor * band.scale_at(TransitionBand::position(e, n));
-    if (!(s > 0.0)) continue;
+    if (!(s > 0.0)) continue;  // only if factor underflows: the element vanishes
     ++out.elements_rendered;
     const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
-    double centroid[3] = {0, 0, 0};
-    for (uint32_t v = v0; v < v1; ++v) {
-      for (int c = 0; c < 3; ++c) centroid[c] += a.positions[3 * size_t{v} + c];
-    }
-    const double count = std::max<double>(1.0, v1 - v0);
-    for (double& c : centroid) c /= count;
-    // Scaling both in-plane directions by sqrt(s) multiplies the area by s (section 3.3).
-    const double linear = std::sqrt(s);
-    const uint32_t base = static_cast<uint32_t>(out.positions.size() / 3);
-    for (uint32_t v = v0; v < v1; ++v) {
-      for (int c = 0; c < 3; ++c) {
-        const double p = a.positions[3 * size_t{v} + c];
-        out.positions.push_back(static_cast<float>(centroid[c] + linear * (p - centroid[c])));
-      }
-    }
+    const ElementScaling kind = a.scaling ? a.scaling[e] : ElementScaling::area;
+    scale_element(&a.positions[3 * size_t{v0}], v1 - v0, s, kind,
+                  &out.positions[3 * vertex_cursor]);
     const Color color = correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha);
-    for (size_t i = 3 * size_t{a.triangle_offsets[e]}; i < 3 * size_t{a.triangle_offsets[e + 1]};
-         i += 3) {
-      for (int k = 0; k < 3; ++k) out.indices.push_back(a.indices[i + k] - v0 + base);
-      out.face_colors.insert(out.face_colors.end(), color.begin(), color.end());
+    const uint32_t shift = static_cast<uint32_t>(vertex_cursor) - v0;
+    for (size_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        out.indices[3 * triangle_cursor + k] = a.indices[3 * t + k] + shift;
+        out.face_colors[3 * triangle_cursor + k] = color[k];
+      }
+      ++triangle_cursor;
     }
+    vertex_cursor += v1 - v0;
   }
+  out.positions.resize(3 * vertex_cursor);
+  out.indices.resize(3 * triangle_cursor);
+  out.face_colors.resize(3 * triangle_cursor);
   return out;
 }
 

@@ -32,9 +32,18 @@ struct SimplifiedAggregate {
 
 // `prioritized` must be stored in priority order (see reorder()); `statistics` are those of the
 // whole asset (group means, r). Only elements [0, elements_read) are accessed. Each kept element
-// is scaled about its vertex centroid by sqrt(s) in both directions of its plane, so its area
-// is multiplied by s. Throws std::invalid_argument for lambda outside (0, 1].
+// is scaled about its vertex centroid so that its area is multiplied by s: by sqrt(s) in both
+// directions of its plane, or by s across its length for elements whose scaling kind is
+// ElementScaling::width (element_scaling.h). Throws std::invalid_argument for lambda outside
+// (0, 1].
 SimplifiedAggregate simplify(const Aggregate& prioritized, const AggregateStatistics& statistics,
+                             const SimplifySettings& settings);
+
+// The same from a view (an Aggregate, or the prefix of a memory-mapped element file). The view
+// must hold at least TransitionBand(lambda, transition).elements_read(total_elements) elements;
+// throws std::invalid_argument otherwise.
+SimplifiedAggregate simplify(const AggregateView& prioritized,
+                             const AggregateStatistics& statistics,
                              const SimplifySettings& settings);
 
 }  // namespace thicket::stochastic

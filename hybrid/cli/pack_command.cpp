@@ -1,0 +1,118 @@
+#include "hybrid/cli/pack_command.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "hybrid/classify.h"
+#include "hybrid/generators.h"
+#include "hybrid/input_error.h"
+#include "hybrid/mesh_import.h"
+#include "stochastic/element_file.h"
+#include "stochastic/element_scaling.h"
+#include "stochastic/priority_order.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::hybrid::cli {
+namespace {
+
+struct PackOptions {
+  std::string input, out, order = "random", generator;
+  long long seed = 1;
+  long long leaves = -1;
+  long long chunk = 4096;
+};
+
+int run(const PackOptions& o) {
+  if (o.input.empty() == o.generator.empty()) {
+    throw InputError("pack: give either an input file or --generator (not both, not neither)");
+  }
+  if (o.order != "random" && o.order != "stratified") {
+    throw InputError("pack: --order must be random or stratified (got '" + o.order + "')");
+  }
+  if (o.seed < 0) throw InputError("pack: --seed must be >= 0");
+  if (o.chunk < 1 || o.chunk > UINT32_MAX) {
+    throw InputError("pack: --chunk must be in [1, 2^32 - 1] (got " + std::to_string(o.chunk) +
+                     ")");
+  }
+  if (o.leaves >= 0 && o.generator.empty()) {
+    throw InputError("pack: --leaves is a setting of --generator sagebrush; it was given "
+                     "without a generator");
+  }
+  const auto parent = std::filesystem::path(o.out).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    throw InputError(o.out + ": the output folder " + parent.string() + " does not exist");
+  }
+
+  TriangleSoup soup;
+  std::string source = o.input;
+  if (!o.generator.empty()) {
+    if (o.generator != "sagebrush") {
+      throw InputError("pack: unknown --generator '" + o.generator + "' (known: sagebrush)");
+    }
+    SagebrushSettings s;
+    if (o.leaves >= 0) {
+      if (o.leaves < 1 || o.leaves > UINT32_MAX) {
+        throw InputError("pack: --leaves must be in [1, 2^32 - 1]");
+      }
+      s.leaves = static_cast<uint32_t>(o.leaves);
+    }
+    soup = generate_sagebrush(s);
+    source = "sagebrush generator";
+  } else {
+    soup = load_mesh(o.input);  // throws InputError naming the file and line
+  }
+  const Classification c = classify(soup);
+  stochastic::Aggregate imported = extract_aggregate(soup, c, {0.5f, 0.5f, 0.5f});
+  if (imported.element_count() == 0) {
+    throw InputError(source + ": no aggregate detail to pack (" +
+                     std::to_string(c.components.size()) +
+                     " connected components; an aggregate needs at least " +
+                     std::to_string(ClassificationSettings{}.min_aggregate_elements) +
+                     " small ones)");
+  }
+  imported.scaling = stochastic::choose_scaling(imported);
+  const uint64_t seed = static_cast<uint64_t>(o.seed);
+  const bool stratified = o.order == "stratified";
+  const std::vector<uint32_t> order =
+      stratified ? stochastic::stratified_priority_order(imported, seed)
+                 : stochastic::random_priority_order(imported.element_count(), seed);
+  const stochastic::Aggregate prioritized = stochastic::reorder(imported, order);
+  const stochastic::AggregateStatistics statistics = stochastic::compute_statistics(prioritized);
+  stochastic::ElementFileSettings settings;
+  settings.order = stratified ? stochastic::PriorityOrderKind::stratified
+                              : stochastic::PriorityOrderKind::random;
+  settings.order_seed = seed;
+  settings.chunk_elements = static_cast<uint32_t>(o.chunk);
+  stochastic::write_element_file(o.out, prioritized, statistics, settings);
+
+  size_t width_scaled = 0;
+  for (auto k : prioritized.scaling) width_scaled += k == stochastic::ElementScaling::width;
+  std::cerr << "packed " << o.out << ": " << prioritized.element_count() << " elements ("
+            << width_scaled << " width-scaled), " << prioritized.triangle_count()
+            << " triangles, " << prioritized.group_count << " groups, " << o.order
+            << " order (seed " << seed << "), r = " << statistics.r
+            << ", k1 = " << statistics.k1 << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_pack_command(CLI::App& parent) {
+  auto o = std::make_shared<PackOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "pack", "Pack an aggregate (OBJ/OFF element soup or a generator) into a priority-ordered "
+              "element file");
+  app->add_option("input", o->input, "Element soup (.obj or .off)");
+  app->add_option("-o,--output", o->out, "Element file to write")->required();
+  app->add_option("--order", o->order, "Priority order: random or stratified (default random)");
+  app->add_option("--seed", o->seed, "Seed of the priority order (default 1)");
+  app->add_option("--chunk", o->chunk, "Elements per checksummed chunk (default 4096)");
+  app->add_option("--generator", o->generator, "Generate the asset instead: sagebrush");
+  app->add_option("--leaves", o->leaves, "Leaves of the sagebrush generator (default 320000)");
+  return {app, [o] { return run(*o); }};
+}
+
+}  // namespace thicket::hybrid::cli

@@ -1,0 +1,137 @@
+// The priority-ordered element file (section 3.2: "the elements are stored in the file in
+// priority order ... so that only the first lambda*N elements need to be read"): an aggregate
+// asset packed once, then memory-mapped for every frame, with only the prefix that frame needs
+// ever touched. The per-asset statistics the method needs (section 3.3's r, section 3.4's k1 and
+// group means) are computed at pack time and stored in the header, so a frame needs nothing
+// from the tail of the file.
+//
+// Format, version 1. Little-endian; every section starts at a multiple of 64 bytes (zero
+// padding), and its offset follows from the counts alone, so a reader checks the layout
+// against the file size before it trusts any count.
+//
+//   header (128 bytes)
+//     0  char[8] magic "THKTELEM"        8  u32 version = 1        12 u32 header bytes = 128
+//    16  u64 N elements                 24  u64 V vertices        32  u64 T triangles
+//    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
+//    48  u32 order (0 random, 1 stratified, 2 other)              52  u32 reserved = 0
+//    56  u64 order seed                 64  u64 file bytes
+//    72  u64 checksum of the statistics block and the chunk table
+//    80  u64 checksum of header bytes [0, 80)                     88  zero to 128
+//   statistics block (64 + 32 G bytes)
+//     f64 a (mean element area), f64 element size sqrt(a), f64 r, f64 k1,
+//     f32[3] bounds min, f32[3] bounds max, zero to 64;
+//     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population)
+//   chunk table: u64 checksum per chunk of C elements, ceil(N / C) entries
+//   sections, in priority order:
+//     u32 vertex offsets [N + 1]  u32 triangle offsets [N + 1]  f32 colours [3N] (linear RGB)
+//     u32 group ids [N]           u8 scaling kinds [N] (element_scaling.h)
+//     f32 positions [3V]          u32 triangle vertex indices [3T] (global, within the element)
+//
+// Element e owns vertices [vo[e], vo[e+1]) and triangles [to[e], to[e+1]), as in Aggregate;
+// a quad is an element of 4 vertices and 2 triangles. Chunk c (elements [cC, min(N, cC + C)))
+// is checksummed over its slices of every section, offsets entries [cC, end] included, so a
+// reader verifies exactly the chunks it reads. The checksum is a 64-bit multiply-rotate hash
+// over 8-byte words (detects corruption, not tampering).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "stochastic/aggregate.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::stochastic {
+
+// Any problem with an element file: the message starts with the file's path and says what is
+// wrong ("truncated: 1000 bytes, the header says 4096", "chunk 3 checksum mismatch").
+class ElementFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class PriorityOrderKind : uint32_t { random = 0, stratified = 1, other = 2 };
+
+struct ElementFileSettings {
+  PriorityOrderKind order = PriorityOrderKind::other;  // recorded, not applied: the caller
+  uint64_t order_seed = 0;                             // stores the aggregate already ordered
+  uint32_t chunk_elements = 4096;  // the read granularity: a prefix is rounded up to chunks
+};
+
+// The format's checksum: a 64-bit multiply-rotate hash of `bytes` bytes chained from `h`
+// (0 for the header and the metadata; a chunk chains its sections from its first element's
+// index). Exposed because it is part of the format.
+uint64_t element_file_checksum(const void* data, size_t bytes, uint64_t h);
+
+// Writes `prioritized` (already in priority order) and its statistics to a temporary file
+// beside `path`, then renames it into place: a failed write never leaves a partial file or
+// destroys an earlier one. Throws std::invalid_argument for an inconsistent aggregate or
+// statistics that do not match it, ElementFileError if the file cannot be written.
+void write_element_file(const std::string& path, const Aggregate& prioritized,
+                        const AggregateStatistics& statistics,
+                        const ElementFileSettings& settings = {});
+
+// What a reader has touched so far, to prove that excluded elements are never read.
+struct ElementFileCounters {
+  size_t elements_verified = 0;  // elements of the chunks read (a multiple of C, or N)
+  size_t bytes_touched = 0;      // header, statistics, chunk table and the verified chunks
+  size_t file_bytes = 0;
+};
+
+// A memory-mapped element file. Opening reads and checks only the header, statistics and chunk
+// table; prefix() then verifies (checksums, offsets, indices, group ids) and exposes the chunks
+// holding the first elements, never anything past them. Move-only; not thread-safe.
+class ElementFile {
+ public:
+  // Throws ElementFileError naming the path: missing, not an element file, another version,
+  // truncated or padded, counts whose layout does not match the file size (checked before
+  // anything is allocated from them), a corrupted header or statistics block.
+  explicit ElementFile(const std::string& path);
+  ~ElementFile();
+  ElementFile(ElementFile&& other) noexcept;
+  ElementFile& operator=(ElementFile&& other) noexcept;
+  ElementFile(const ElementFile&) = delete;
+  ElementFile& operator=(const ElementFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  size_t element_count() const { return n_; }
+  size_t vertex_count() const { return v_; }
+  size_t triangle_count() const { return t_; }
+  size_t group_count() const { return g_; }
+  PriorityOrderKind order() const { return order_; }
+  uint64_t order_seed() const { return order_seed_; }
+  uint32_t chunk_elements() const { return c_; }
+  const AggregateStatistics& statistics() const { return statistics_; }
+
+  // A view of the first `count` elements (count <= N; total_elements = N), valid while this
+  // object lives. Verifies the chunks not verified before; throws ElementFileError if one is
+  // corrupted.
+  AggregateView prefix(size_t count);
+  // The prefix simplify() needs for this lambda and band: TransitionBand(lambda, transition)
+  // .elements_read(N) elements, i.e. (lambda + t) N.
+  AggregateView prefix_for(double lambda, double transition);
+
+  ElementFileCounters counters() const;
+
+ private:
+  void verify_chunk(size_t chunk);
+  [[noreturn]] void fail(const std::string& what) const;
+  void release() noexcept;
+
+  std::string path_;
+  const unsigned char* data_ = nullptr;
+  size_t size_ = 0;
+  size_t n_ = 0, v_ = 0, t_ = 0, g_ = 0;
+  uint32_t c_ = 1;
+  PriorityOrderKind order_ = PriorityOrderKind::other;
+  uint64_t order_seed_ = 0;
+  AggregateStatistics statistics_;
+  size_t section_[7] = {};      // byte offsets of the seven sections
+  size_t table_offset_ = 0;     // chunk table
+  size_t chunks_verified_ = 0;  // chunks [0, chunks_verified_) are checked
+  size_t bytes_touched_ = 0;
+};
+
+}  // namespace thicket::stochastic

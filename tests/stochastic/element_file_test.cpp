@@ -1,0 +1,280 @@
+#include "stochastic/element_file.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "stochastic/priority_order.h"
+#include "stochastic/simplify.h"
+#include "stochastic/transition.h"
+#include "test_aggregates.h"
+
+namespace thicket::stochastic {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ElementFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("thicket_element_file_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // 1000 leaves in random priority order, packed with chunks of 50 elements.
+  std::string pack(const std::string& name, size_t n = 1000, uint32_t chunk = 50) {
+    aggregate_ = reorder(testing::make_square_leaves(n, 11), random_priority_order(n, 5));
+    aggregate_.scaling = choose_scaling(aggregate_);
+    statistics_ = compute_statistics(aggregate_);
+    ElementFileSettings settings;
+    settings.order = PriorityOrderKind::random;
+    settings.order_seed = 5;
+    settings.chunk_elements = chunk;
+    write_element_file(path(name), aggregate_, statistics_, settings);
+    return path(name);
+  }
+
+  static std::vector<char> read_bytes(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  static void write_bytes(const std::string& p, const std::vector<char>& bytes) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  // The error message of opening (and reading all of) a file, or "" if it succeeds.
+  static std::string error_of(const std::string& p) {
+    try {
+      ElementFile file(p);
+      file.prefix(file.element_count());
+    } catch (const ElementFileError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+  Aggregate aggregate_;
+  AggregateStatistics statistics_;
+};
+
+TEST_F(ElementFileTest, RoundTripKeepsElementsStatisticsAndProvenance) {
+  const std::string p = pack("leaves.thk");
+  ElementFile file(p);
+  EXPECT_EQ(file.element_count(), 1000u);
+  EXPECT_EQ(file.vertex_count(), 4000u);
+  EXPECT_EQ(file.triangle_count(), 2000u);
+  EXPECT_EQ(file.group_count(), 2u);
+  EXPECT_EQ(file.order(), PriorityOrderKind::random);
+  EXPECT_EQ(file.order_seed(), 5u);
+  const AggregateStatistics& st = file.statistics();
+  EXPECT_EQ(st.r, statistics_.r);  // stored bit for bit
+  EXPECT_EQ(st.k1, statistics_.k1);
+  EXPECT_EQ(st.mean_element_area, statistics_.mean_element_area);
+  EXPECT_EQ(st.bounds_max, statistics_.bounds_max);
+  ASSERT_EQ(st.groups.size(), 2u);
+  EXPECT_EQ(st.groups[1].count, 500u);
+  EXPECT_EQ(st.groups[1].mean, statistics_.groups[1].mean);
+  EXPECT_EQ(st.groups[0].variance, statistics_.groups[0].variance);
+
+  const AggregateView all = file.prefix(1000);
+  EXPECT_EQ(0, std::memcmp(all.positions, aggregate_.positions.data(), 4000 * 12));
+  EXPECT_EQ(0, std::memcmp(all.indices, aggregate_.indices.data(), 2000 * 12));
+  EXPECT_EQ(0, std::memcmp(all.colors, aggregate_.colors.data(), 1000 * 12));
+  EXPECT_EQ(0, std::memcmp(all.groups, aggregate_.groups.data(), 1000 * 4));
+  EXPECT_EQ(0, std::memcmp(all.scaling, aggregate_.scaling.data(), 1000));
+  EXPECT_EQ(file.counters().elements_verified, 1000u);
+  // Every byte of the file except alignment padding is covered by some checksum and counted.
+  EXPECT_LE(file.counters().bytes_touched, file.counters().file_bytes);
+  EXPECT_GT(file.counters().bytes_touched + 7 * 64, file.counters().file_bytes);
+}
+
+TEST_F(ElementFileTest, SimplifyingTheMappedPrefixEqualsSimplifyingInMemory) {
+  const std::string p = pack("leaves.thk");
+  ElementFile file(p);
+  SimplifySettings settings;
+  settings.lambda = 0.13;
+  settings.alpha = 0.6;
+  const SimplifiedAggregate from_file =
+      simplify(file.prefix_for(settings.lambda, settings.transition), file.statistics(), settings);
+  const SimplifiedAggregate in_memory = simplify(aggregate_, statistics_, settings);
+  EXPECT_EQ(from_file.positions, in_memory.positions);  // the same arithmetic on the same bytes
+  EXPECT_EQ(from_file.indices, in_memory.indices);
+  EXPECT_EQ(from_file.face_colors, in_memory.face_colors);
+  EXPECT_EQ(from_file.elements_read, 230u);  // x < lambda + t = 0.23
+}
+
+TEST_F(ElementFileTest, TouchesOnlyTheChunksOfThePrefix) {
+  const std::string p = pack("leaves.thk");
+  ElementFile file(p);
+  const size_t at_open = file.counters().bytes_touched;
+  EXPECT_LT(at_open, 1024u);  // header, 2 groups and a 20-entry chunk table
+  EXPECT_EQ(file.counters().elements_verified, 0u);
+  // lambda = 0.02: (0.02 + 0.02) * 1000 = 40 elements, inside the first chunk of 50.
+  file.prefix_for(0.02, 0.1);
+  EXPECT_EQ(file.counters().elements_verified, 50u);
+  // Each element is 4 + 4 (offsets) + 12 (colour) + 4 (group) + 1 (kind) + 48 (4 vertices)
+  // + 24 (2 triangles) = 97 bytes; a chunk adds one more entry of each offset array.
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 50u * 97 + 8);
+  file.prefix(120);  // chunks 1 and 2 are new; chunk 0 is not verified again
+  EXPECT_EQ(file.counters().elements_verified, 150u);
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 150u * 97 + 3 * 8);
+}
+
+TEST_F(ElementFileTest, PoisonedTailIsNeverRead) {
+  const std::string p = pack("leaves.thk");
+  std::vector<char> bytes = read_bytes(p);
+  {
+    // The file ends with the last triangle's indices, so an address in the mapping sits at
+    // file offset size - (end of indices - address).
+    ElementFile reference(p);
+    const AggregateView v = reference.prefix(0);
+    const char* end = reinterpret_cast<const char*>(v.indices + 3 * 2000);
+    auto offset_of = [&](const void* address) {
+      return bytes.size() - static_cast<size_t>(end - static_cast<const char*>(address));
+    };
+    // Overwrite the vertices, triangles and colours of elements 100..999 with 0xFF bytes, a
+    // NaN as a float and an out-of-range index as a u32: a reader that touched them would fail
+    // its checksum, and a simplify that used them would output NaNs.
+    std::memset(&bytes[offset_of(v.positions + 3 * 400)], 0xFF, 12 * 3600);
+    std::memset(&bytes[offset_of(v.indices + 3 * 200)], 0xFF, 12 * 1800);
+    std::memset(&bytes[offset_of(v.colors + 100)], 0xFF, 12 * 900);
+  }
+  const std::string poisoned = path("poisoned.thk");
+  write_bytes(poisoned, bytes);
+  ElementFile file(poisoned);
+  SimplifySettings settings;
+  settings.lambda = 0.05;  // reads (0.05 + 0.05) * 1000 = 100 elements: chunks 0 and 1
+  const SimplifiedAggregate out =
+      simplify(file.prefix_for(settings.lambda, settings.transition), file.statistics(), settings);
+  EXPECT_EQ(out.elements_read, 100u);
+  for (float x : out.positions) ASSERT_TRUE(std::isfinite(x));
+  EXPECT_EQ(file.counters().elements_verified, 100u);
+  // Reading one element more reaches the poison, and the chunk is rejected by name.
+  try {
+    file.prefix(101);
+    FAIL() << "the poisoned chunk was accepted";
+  } catch (const ElementFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("poisoned.thk: chunk 2 (elements 100-149)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(ElementFileTest, TruncatedFilesAreRejectedBeforeAnyAllocation) {
+  const std::string p = pack("leaves.thk");
+  const std::vector<char> bytes = read_bytes(p);
+  const std::string cut = path("cut.thk");
+  write_bytes(cut, {bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() - 1)});
+  EXPECT_NE(error_of(cut).find("cut.thk: truncated: " + std::to_string(bytes.size() - 1) +
+                               " bytes"),
+            std::string::npos)
+      << error_of(cut);
+  write_bytes(cut, {bytes.begin(), bytes.begin() + 100});
+  EXPECT_NE(error_of(cut).find("cut.thk: truncated: 100 bytes, an element file starts with a "
+                               "128-byte header"),
+            std::string::npos)
+      << error_of(cut);
+  std::vector<char> longer = bytes;
+  longer.push_back(0);
+  write_bytes(cut, longer);
+  EXPECT_NE(error_of(cut).find("1 unexpected bytes past the end"), std::string::npos);
+  write_bytes(cut, {});
+  EXPECT_NE(error_of(cut).find("truncated: 0 bytes"), std::string::npos);
+}
+
+TEST_F(ElementFileTest, HugeCountsInAShortFileAreRejectedNotAllocated) {
+  // A crafted header (valid checksum) claiming 4 billion groups would need 128 GB of
+  // statistics: the layout check must fail on the file size before anything is resized from
+  // the count (which would throw bad_alloc, or worse, succeed).
+  const std::string p = pack("leaves.thk");
+  const std::vector<char> bytes = read_bytes(p);
+  auto forge = [&](size_t at, const void* value, size_t size) {
+    std::vector<char> b = bytes;
+    std::memcpy(&b[at], value, size);
+    const uint64_t h = element_file_checksum(b.data(), 80, 0);
+    std::memcpy(&b[80], &h, 8);
+    write_bytes(path("forged.thk"), b);
+    return error_of(path("forged.thk"));
+  };
+  const uint32_t groups = 0xFFFFFFF0u;
+  EXPECT_NE(forge(40, &groups, 4).find("forged.thk: header records " +
+                                       std::to_string(bytes.size()) + " bytes, its counts need"),
+            std::string::npos);
+  const uint64_t elements = 0xFFFFFFFFull;
+  EXPECT_NE(forge(16, &elements, 8).find("counts out of range: 4294967295 elements"),
+            std::string::npos);
+  // Counts and recorded size forged together: the real size is what disagrees.
+  std::vector<char> b = bytes;
+  const uint64_t vertices = 4000 + 1000000, recorded = bytes.size() + 12 * 1000000;
+  std::memcpy(&b[24], &vertices, 8);
+  std::memcpy(&b[64], &recorded, 8);
+  const uint64_t h = element_file_checksum(b.data(), 80, 0);
+  std::memcpy(&b[80], &h, 8);
+  write_bytes(path("forged.thk"), b);
+  EXPECT_NE(error_of(path("forged.thk")).find("truncated: " + std::to_string(bytes.size()) +
+                                              " bytes, the header's counts (1000 elements, "
+                                              "1004000 vertices"),
+            std::string::npos)
+      << error_of(path("forged.thk"));
+}
+
+TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
+  const std::string p = pack("leaves.thk");
+  const std::vector<char> bytes = read_bytes(p);
+  auto corrupt_at = [&](size_t at) {
+    std::vector<char> b = bytes;
+    b[at] = static_cast<char>(b[at] ^ 0x10);
+    write_bytes(path("bad.thk"), b);
+    return error_of(path("bad.thk"));
+  };
+  EXPECT_NE(corrupt_at(0).find("not a thicket element file"), std::string::npos);
+  EXPECT_NE(corrupt_at(8).find("format version 17, this reader reads version 1"),
+            std::string::npos);
+  EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
+  EXPECT_NE(corrupt_at(130).find("statistics or chunk table checksum mismatch"),
+            std::string::npos);
+  // The last byte is in the last triangle's indices: the last chunk.
+  EXPECT_NE(corrupt_at(bytes.size() - 1).find("chunk 19 (elements 950-999): checksum mismatch"),
+            std::string::npos);
+  EXPECT_NE(error_of(path("missing.thk")).find("missing.thk: cannot open"), std::string::npos);
+}
+
+TEST_F(ElementFileTest, WritingReplacesAtomically) {
+  const std::string p = pack("leaves.thk");
+  pack("leaves.thk", 300, 7);  // rewrite the same path with another asset
+  ElementFile file(p);
+  EXPECT_EQ(file.element_count(), 300u);
+  EXPECT_EQ(file.chunk_elements(), 7u);
+  size_t entries = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) entries += entry.is_regular_file();
+  EXPECT_EQ(entries, 1u);  // no temporary file left behind
+  EXPECT_THROW(write_element_file(path("no/such/dir/x.thk"), aggregate_, statistics_),
+               ElementFileError);
+  AggregateStatistics wrong = statistics_;
+  wrong.groups.pop_back();
+  EXPECT_THROW(write_element_file(path("x.thk"), aggregate_, wrong), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(path("x.thk")));
+}
+
+TEST_F(ElementFileTest, EmptyAggregateRoundTrips) {
+  Aggregate empty;
+  empty.group_count = 0;
+  write_element_file(path("empty.thk"), empty, compute_statistics(empty));
+  ElementFile file(path("empty.thk"));
+  EXPECT_EQ(file.element_count(), 0u);
+  EXPECT_EQ(file.prefix(0).available, 0u);
+}
+
+}  // namespace
+}  // namespace thicket::stochastic
