@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hybrid/cli/classify_command.h"
+#include "hybrid/cli/compare_command.h"
 #include "hybrid/cli/demo_command.h"
 #include "hybrid/cli/pack_command.h"
 #include "hybrid/cli/render_command.h"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   std::vector<cli::Command> commands;
   commands.push_back(cli::add_render_command(app));
   commands.push_back(cli::add_classify_command(app));
+  commands.push_back(cli::add_compare_command(app));
   commands.push_back(cli::add_demo_command(app));
   commands.push_back(cli::add_simplify_command(app));
   commands.push_back(cli::add_pack_command(app));

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "render/ssim.h"
+
 namespace thicket::render {
 namespace {
 
@@ -74,6 +76,39 @@ Sums sums_by_hand(const Image& a, const Image& b, const std::vector<uint8_t>& ma
   return s;
 }
 
+// One plane of the image: channel 0-2, or 3 for the Rec. 709 luminance.
+std::vector<float> plane(const Image& image, int channel) {
+  const size_t pixels = image.rgb.size() / 3;
+  std::vector<float> out(pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    const float* c = &image.rgb[3 * p];
+    out[p] = channel < 3 ? c[channel] : 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+  }
+  return out;
+}
+
+// mean_ssim, restricted to window centres the mask selects.
+double masked_ssim(const std::vector<float>& a, const std::vector<float>& b, int width, int height,
+                   const std::vector<uint8_t>& mask) {
+  const std::vector<double> map = ssim_map(a, b, width, height);
+  const int margin = width >= 11 && height >= 11 ? 5 : 0;  // as mean_ssim
+  double sum = 0;
+  size_t count = 0;
+  for (int y = margin; y < height - margin; ++y) {
+    for (int x = margin; x < width - margin; ++x) {
+      const size_t p = static_cast<size_t>(y) * width + x;
+      if (!mask[p]) continue;
+      sum += map[p];
+      ++count;
+    }
+  }
+  return count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+}
+
+double psnr_of(double rmse) {
+  return rmse > 0 ? 20.0 * std::log10(1.0 / rmse) : std::numeric_limits<double>::infinity();
+}
+
 double population_stddev(double sum, double sum2, double n) {
   const double mean = sum / n;
   return std::sqrt(std::max(0.0, sum2 / n - mean * mean));  // clamp: rounding can go below 0
@@ -100,6 +135,7 @@ Comparison compare(const Image& a, const Image& b, const std::vector<uint8_t>* m
   result.pixels = static_cast<size_t>(s.n);
   if (result.pixels == 0) {
     result.psnr = std::numeric_limits<double>::infinity();
+    for (ChannelComparison& ch : result.channels) ch.psnr = result.psnr;
     return result;
   }
   double total_d2 = 0;
@@ -110,12 +146,52 @@ Comparison compare(const Image& a, const Image& b, const std::vector<uint8_t>* m
     ch.stddev_a = population_stddev(s.a[c], s.a2[c], s.n);
     ch.stddev_b = population_stddev(s.b[c], s.b2[c], s.n);
     ch.rmse = std::sqrt(s.d2[c] / s.n);
+    ch.psnr = psnr_of(ch.rmse);
     total_d2 += s.d2[c];
   }
   result.rmse = std::sqrt(total_d2 / (3 * s.n));
-  result.psnr = result.rmse > 0 ? 20.0 * std::log10(1.0 / result.rmse)
-                                : std::numeric_limits<double>::infinity();
+  result.psnr = psnr_of(result.rmse);
+  for (int c = 0; c < 4; ++c) {
+    const std::vector<float> pa = plane(a, c), pb = plane(b, c);
+    const double value =
+        mask ? masked_ssim(pa, pb, a.width, a.height, *mask) : mean_ssim(pa, pb, a.width, a.height);
+    (c < 3 ? result.channels[c].ssim : result.ssim) = value;
+  }
   return result;
+}
+
+bool region_inside(const Region& r, int width, int height) {
+  return r.x0 >= 0 && r.y0 >= 0 && r.x0 < r.x1 && r.y0 < r.y1 && r.x1 <= width && r.y1 <= height;
+}
+
+Image crop(const Image& image, const Region& r) {
+  require(region_inside(r, image.width, image.height),
+          "the region is empty or not inside the image");
+  const size_t pixels = pixel_count(image);
+  require(image.rgb.size() == 3 * pixels, "rgb must hold 3 floats per pixel");
+  Image out;
+  out.width = r.x1 - r.x0;
+  out.height = r.y1 - r.y0;
+  auto copy_rows = [&](const auto& in, auto& dst, size_t per_pixel) {
+    if (in.size() != per_pixel * pixels) return;  // an absent (or inconsistent) channel stays empty
+    for (int y = r.y0; y < r.y1; ++y) {
+      const auto first =
+          in.begin() +
+          static_cast<ptrdiff_t>(per_pixel * (static_cast<size_t>(y) * image.width + r.x0));
+      dst.insert(dst.end(), first, first + static_cast<ptrdiff_t>(per_pixel * out.width));
+    }
+  };
+  copy_rows(image.rgb, out.rgb, 3);
+  copy_rows(image.alpha, out.alpha, 1);
+  copy_rows(image.depth, out.depth, 1);
+  copy_rows(image.object_id, out.object_id, 1);
+  copy_rows(image.lambda, out.lambda, 1);
+  return out;
+}
+
+Comparison compare(const Image& a, const Image& b, const Region& region) {
+  require(a.width == b.width && a.height == b.height, "image sizes differ");
+  return compare(crop(a, region), crop(b, region));
 }
 
 Image side_by_side(const std::vector<const Image*>& images, int gap_pixels) {
