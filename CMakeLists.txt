@@ -46,3 +46,35 @@ if(THICKET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Installation: headers under include/thicket/<module>/, the four libraries and the executable,
+# and a CMake package so that find_package(thicket) works (see examples/simplify_for_camera).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(THICKET_LIBRARIES thicket_stochastic thicket_meshlod thicket_render thicket_hybrid)
+foreach(library IN LISTS THICKET_LIBRARIES)
+  if(TARGET ${library})
+    string(REPLACE "thicket_" "" name ${library})
+    # The modules declare the source tree as their include root; installed, it is include/thicket.
+    set_target_properties(${library} PROPERTIES EXPORT_NAME ${name}
+      INTERFACE_INCLUDE_DIRECTORIES
+      "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>;$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/thicket>")
+    install(DIRECTORY ${name} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/thicket
+            FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+  endif()
+endforeach()
+if(TARGET thicket_hybrid)
+  install(TARGETS ${THICKET_LIBRARIES} thicket_warnings EXPORT thicketTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(TARGETS thicket RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT thicketTargets NAMESPACE thicket::
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/thicket)
+  configure_package_config_file(cmake/thicketConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/thicketConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/thicket)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/thicketConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/thicketConfig.cmake
+          ${PROJECT_BINARY_DIR}/thicketConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/thicket)
+endif()

@@ -8,7 +8,10 @@
 namespace thicket::hybrid {
 namespace {
 
-constexpr int kFeatures = 4;  // r, g, b, log(area)
+// Chromaticity (r and g over r+g+b), log luminance and log area. Shading and per-element shade
+// variation scale a colour, which moves only its luminance: chromaticity keeps green leaves and
+// yellow flowers apart however their brightness varies.
+constexpr int kFeatures = 4;
 using Feature = std::array<double, kFeatures>;
 
 double distance2(const Feature& a, const Feature& b) {
@@ -30,31 +33,11 @@ double element_area(const stochastic::Aggregate& a, size_t e) {
   return area;
 }
 
-// Tries to split `members` in two; returns false (leaving `members` whole) unless the data has
-// two populations with a clear gap between them.
-bool try_split(const std::vector<Feature>& x, const std::vector<uint32_t>& members,
-               const GroupingSettings& s, std::vector<uint32_t>& first,
-               std::vector<uint32_t>& second) {
-  if (members.size() < 2 * s.min_group_elements) return false;
-  Feature mean{};
-  for (uint32_t i : members) {
-    for (int k = 0; k < kFeatures; ++k) mean[k] += x[i][k];
-  }
-  for (double& m : mean) m /= static_cast<double>(members.size());
-  // Farthest-point seeding: deterministic, and it starts from the extremes of the spread.
-  auto farthest_from = [&](const Feature& from) {
-    uint32_t best = members[0];
-    double best_d = -1;
-    for (uint32_t i : members) {
-      const double d = distance2(x[i], from);
-      if (d > best_d) best_d = d, best = i;
-    }
-    return best;
-  };
-  Feature c1 = x[farthest_from(mean)];
-  Feature c2 = x[farthest_from(c1)];
-  std::vector<uint8_t> side(members.size());
-  for (int iteration = 0; iteration < 20; ++iteration) {  // Lloyd's iterations
+// 2-means on `members` from the given seeds (Lloyd's iterations). side[m] = 1 for the second.
+void two_means(const std::vector<Feature>& x, const std::vector<uint32_t>& members, Feature c1,
+               Feature c2, std::vector<uint8_t>& side, Feature& out1, Feature& out2) {
+  side.assign(members.size(), 0);
+  for (int iteration = 0; iteration < 20; ++iteration) {
     Feature s1{}, s2{};
     size_t n1 = 0, n2 = 0;
     bool changed = false;
@@ -67,16 +50,23 @@ bool try_split(const std::vector<Feature>& x, const std::vector<uint32_t>& membe
       (now ? n2 : n1)++;
       for (int k = 0; k < kFeatures; ++k) sum[k] += f[k];
     }
-    if (n1 == 0 || n2 == 0) return false;
+    if (n1 == 0 || n2 == 0) break;
     for (int k = 0; k < kFeatures; ++k) c1[k] = s1[k] / n1, c2[k] = s2[k] / n2;
     if (!changed && iteration > 0) break;
   }
-  // Density along the axis c1 -> c2: t = 0 at c1, 1 at c2. A histogram over [-0.5, 1.5] with
-  // 40 bins puts c1 in bin 10 and c2 in bin 30.
+  out1 = c1, out2 = c2;
+}
+
+// How clearly the split c1 | c2 separates two populations: the density along the axis c1 -> c2
+// at its lowest point between them, relative to the smaller of the two peaks (0 = a clean gap,
+// 1 or more = no dip at all). t = 0 at c1 and 1 at c2; a histogram over [-0.5, 1.5] with 40 bins
+// puts c1 in bin 10 and c2 in bin 30.
+double valley_ratio(const std::vector<Feature>& x, const std::vector<uint32_t>& members,
+                    const Feature& c1, const Feature& c2) {
   Feature axis;
   double length2 = 0;
   for (int k = 0; k < kFeatures; ++k) axis[k] = c2[k] - c1[k], length2 += axis[k] * axis[k];
-  if (!(length2 > 1e-12)) return false;
+  if (!(length2 > 1e-12)) return 1e30;
   std::array<size_t, 40> histogram{};
   for (uint32_t i : members) {
     double t = 0;
@@ -88,12 +78,53 @@ bool try_split(const std::vector<Feature>& x, const std::vector<uint32_t>& membe
   const size_t peak1 = *std::max_element(histogram.begin() + 5, histogram.begin() + 16);
   const size_t peak2 = *std::max_element(histogram.begin() + 25, histogram.begin() + 36);
   const size_t valley = *std::min_element(histogram.begin() + 12, histogram.begin() + 29);
-  if (static_cast<double>(valley) > s.max_valley_ratio * static_cast<double>(std::min(peak1, peak2))) {
-    return false;
+  const size_t peak = std::min(peak1, peak2);
+  return peak == 0 ? 1e30 : static_cast<double>(valley) / static_cast<double>(peak);
+}
+
+// Tries to split `members` in two; returns false (leaving `members` whole) unless the data has
+// two populations with a clear gap between them. 2-means can settle on a cut through one
+// spread-out population while a second population sits elsewhere, so it is started from several
+// seed pairs (the farthest points, and the extremes of each feature) and the split with the
+// deepest valley is kept.
+bool try_split(const std::vector<Feature>& x, const std::vector<uint32_t>& members,
+               const GroupingSettings& s, std::vector<uint32_t>& first,
+               std::vector<uint32_t>& second) {
+  if (members.size() < 2 * s.min_group_elements) return false;
+  Feature mean{};
+  for (uint32_t i : members) {
+    for (int k = 0; k < kFeatures; ++k) mean[k] += x[i][k];
   }
+  for (double& m : mean) m /= static_cast<double>(members.size());
+  auto farthest_from = [&](const Feature& from) {
+    uint32_t best = members[0];
+    double best_d = -1;
+    for (uint32_t i : members) {
+      const double d = distance2(x[i], from);
+      if (d > best_d) best_d = d, best = i;
+    }
+    return best;
+  };
+  std::vector<std::pair<Feature, Feature>> seeds;
+  const Feature far1 = x[farthest_from(mean)];
+  seeds.push_back({far1, x[farthest_from(far1)]});
+  for (int k = 0; k < kFeatures; ++k) {
+    const auto [lo, hi] = std::minmax_element(members.begin(), members.end(),
+                                              [&](uint32_t a, uint32_t b) { return x[a][k] < x[b][k]; });
+    if (x[*hi][k] > x[*lo][k]) seeds.push_back({x[*lo], x[*hi]});
+  }
+  double best_ratio = 1e30;
+  std::vector<uint8_t> side, best_side;
+  for (const auto& [seed1, seed2] : seeds) {
+    Feature c1, c2;
+    two_means(x, members, seed1, seed2, side, c1, c2);
+    const double ratio = valley_ratio(x, members, c1, c2);
+    if (ratio < best_ratio) best_ratio = ratio, best_side = side;
+  }
+  if (best_ratio > s.max_valley_ratio) return false;
   first.clear();
   second.clear();
-  for (size_t m = 0; m < members.size(); ++m) (side[m] ? second : first).push_back(members[m]);
+  for (size_t m = 0; m < members.size(); ++m) (best_side[m] ? second : first).push_back(members[m]);
   return first.size() >= s.min_group_elements && second.size() >= s.min_group_elements;
 }
 
@@ -106,7 +137,10 @@ void group_by_appearance(stochastic::Aggregate& a, const GroupingSettings& s,
   // Features scaled to unit variance over the object, so colour and size weigh alike.
   std::vector<Feature> x(n);
   for (size_t e = 0; e < n; ++e) {
-    x[e] = {a.colors[e][0], a.colors[e][1], a.colors[e][2],
+    const auto& c = a.colors[e];
+    const double sum = std::max(double(c[0]) + c[1] + c[2], 1e-6);
+    const double luminance = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    x[e] = {c[0] / sum, c[1] / sum, std::log(std::max(luminance, 1e-6)),
             std::log(std::max(element_area(a, e), 1e-300))};
   }
   for (int k = 0; k < kFeatures; ++k) {

@@ -22,8 +22,8 @@ struct GroupingSettings {
 };
 
 // Reassigns aggregate.groups (and group_count) so that every group is one material and one
-// appearance population. Features: linear RGB colour and log element area, each scaled to unit
-// variance over the object. Bisecting 2-means, deterministic (farthest-point seeding). names, if
+// appearance population. Features: chromaticity, log luminance and log element area, each scaled
+// to unit variance over the object. Bisecting 2-means, deterministic (farthest-point seeding). names, if
 // given, holds a name per input group and receives one per output group ("leaf", "leaf/2", ...).
 void group_by_appearance(stochastic::Aggregate& aggregate, const GroupingSettings& settings = {},
                          std::vector<std::string>* names = nullptr);

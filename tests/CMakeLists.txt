@@ -36,3 +36,12 @@ foreach(module IN LISTS THICKET_MODULES)
                                THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+# The installed CMake package, used by a program outside the build tree.
+if(TARGET thicket)
+  add_test(NAME package.example_builds_against_installed_thicket
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+                   -DTHICKET=$<TARGET_FILE:thicket> -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_example.cmake)
+  set_tests_properties(package.example_builds_against_installed_thicket PROPERTIES LABELS package)
+endif()

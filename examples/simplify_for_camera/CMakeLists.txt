@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.20)
+project(simplify_for_camera LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(thicket REQUIRED)
+add_executable(simplify_for_camera main.cpp)
+target_link_libraries(simplify_for_camera PRIVATE thicket::hybrid)
