@@ -45,3 +45,12 @@ if(TARGET thicket_meshlod_bench)
                         CGAL::Eigen3_support OpenMeshCore OpenMeshTools)
   target_compile_options(thicket_meshlod_bench PRIVATE -Wno-maybe-uninitialized)
 endif()
+
+# The installed CMake package, used by a program outside the build tree.
+if(TARGET thicket)
+  add_test(NAME package.example_builds_against_installed_thicket
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+                   -DTHICKET=$<TARGET_FILE:thicket> -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_example.cmake)
+  set_tests_properties(package.example_builds_against_installed_thicket PROPERTIES LABELS package)
+endif()
