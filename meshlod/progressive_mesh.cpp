@@ -128,10 +128,8 @@ ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettin
   // Errors measured at checkpoints (base, then ~F/2, F/4, ...), made non-increasing from fine to
   // coarse, and each level given the error of the nearest checkpoint at or below it.
   std::vector<size_t> checkpoints = {0};
-  for (size_t faces = nf / 2; faces > pm.base_face_count; faces /= 2) {
-    const size_t level = level_for_faces(pm, faces);
-    if (level > checkpoints.back()) checkpoints.push_back(level);
-  }
+  for (size_t faces = nf / 2; faces > pm.base_face_count; faces /= 2)
+    checkpoints.push_back(level_for_faces(pm, faces));
   std::sort(checkpoints.begin(), checkpoints.end());
   checkpoints.erase(std::unique(checkpoints.begin(), checkpoints.end()), checkpoints.end());
   std::vector<double> error(checkpoints.size(), 0.0);

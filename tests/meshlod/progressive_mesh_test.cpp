@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +16,7 @@
 
 #include "meshlod/decimate.h"
 #include "meshlod/error.h"
+#include "meshlod/screen_budget.h"
 #include "test_meshes.h"
 
 namespace thicket::meshlod {
@@ -160,6 +162,28 @@ TEST(ProgressiveMesh, MeasuredLevelErrorsBoundTheChosenLevel) {
   EXPECT_THROW(level_for_error(pm, -1.0), std::invalid_argument);
   EXPECT_EQ(level_for_error(pm, 1e9), 0u);  // anything goes: the base mesh
   EXPECT_EQ(level_for_error(pm, 0.0), pm.split_count());
+}
+
+// A pixel tolerance becomes an object-space bound from the distance; farther means coarser, and
+// the chosen level stays within the bound.
+TEST(ProgressiveMesh, ScreenSpaceToleranceChoosesCoarserLevelsFartherAway) {
+  ProgressiveSettings s;
+  const Mesh in = uv_sphere(1.0, 40, 80);
+  const ProgressiveMesh pm = build_progressive_mesh(in, s);
+  const double fov = 0.8;  // radians
+  size_t previous_faces = in.face_count() + 1;
+  for (const double distance : {2.0, 8.0, 32.0, 128.0}) {
+    const double bound = object_space_tolerance(1.0, distance, fov, 1080);
+    const size_t level = level_for_error(pm, bound);
+    const Mesh m = extract_level(pm, level);
+    const MeshError e = measure_error(in, m);
+    std::printf("distance %5.0f: 1 px = %.2e, %zu faces, measured %.2e\n", distance, bound,
+                m.face_count(), e.hausdorff * e.diagonal);
+    EXPECT_LE(m.face_count(), previous_faces);
+    previous_faces = m.face_count();
+    EXPECT_LE(e.hausdorff * e.diagonal, 1.05 * bound);  // 5 %: two measurements' samples differ
+  }
+  EXPECT_LT(previous_faces, in.face_count() / 10);  // far away, far fewer faces
 }
 
 std::string temp_path(const std::string& name) {

@@ -60,3 +60,36 @@ TEST(FaceBudgetForScreen, RejectsInvalidInput) {
 
 }  // namespace
 }  // namespace thicket::meshlod
+
+namespace thicket::meshlod {
+namespace {
+
+TEST(ObjectSpaceTolerance, OnePixelAtTheImagePlane) {
+  // 90 degree vertical fov: at distance 10 the image plane is 2 * 10 * tan(45) = 20 units tall;
+  // 1000 rows make a pixel 0.02 units.
+  const double fov = 3.14159265358979323846 / 2;
+  EXPECT_NEAR(object_space_tolerance(1.0, 10.0, fov, 1000), 0.02, 1e-15);
+  // Linear in pixels and distance, inverse in the image height.
+  EXPECT_NEAR(object_space_tolerance(2.5, 10.0, fov, 1000), 0.05, 1e-15);
+  EXPECT_NEAR(object_space_tolerance(1.0, 40.0, fov, 1000), 0.08, 1e-15);
+  EXPECT_NEAR(object_space_tolerance(1.0, 10.0, fov, 500), 0.04, 1e-15);
+  // 60 degrees: tan(30) = 1/sqrt(3).
+  EXPECT_NEAR(object_space_tolerance(1.0, 10.0, fov / 1.5, 1000), 0.02 / std::sqrt(3.0), 1e-15);
+  EXPECT_EQ(object_space_tolerance(0.0, 10.0, fov, 1000), 0.0);
+  EXPECT_EQ(object_space_tolerance(1.0, 0.0, fov, 1000), 0.0);  // camera on the surface
+}
+
+TEST(ObjectSpaceTolerance, RejectsInvalidInput) {
+  const double fov = 1.0;
+  EXPECT_THROW(object_space_tolerance(-1.0, 10.0, fov, 1000), std::invalid_argument);
+  EXPECT_THROW(object_space_tolerance(std::nan(""), 10.0, fov, 1000), std::invalid_argument);
+  EXPECT_THROW(object_space_tolerance(1.0, -1.0, fov, 1000), std::invalid_argument);
+  EXPECT_THROW(object_space_tolerance(1.0, std::numeric_limits<double>::infinity(), fov, 1000),
+               std::invalid_argument);
+  EXPECT_THROW(object_space_tolerance(1.0, 10.0, 0.0, 1000), std::invalid_argument);
+  EXPECT_THROW(object_space_tolerance(1.0, 10.0, 3.2, 1000), std::invalid_argument);
+  EXPECT_THROW(object_space_tolerance(1.0, 10.0, fov, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace thicket::meshlod

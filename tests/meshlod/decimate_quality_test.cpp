@@ -1,0 +1,155 @@
+// Properties of the default (optimal-placement) decimation beyond reaching the face count: valid
+// output (CGAL checks), lower error than keeping input vertices, colours interpolated; and the
+// simplify() entry point of `thicket simplify`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "meshlod/decimate.h"
+#include "meshlod/error.h"
+#include "meshlod/simplify.h"
+#include "test_meshes.h"
+
+namespace thicket::meshlod {
+namespace {
+
+using test_meshes::terrain;
+using test_meshes::uv_sphere;
+
+// Two triangles crossing each other through their interiors.
+Mesh crossing_triangles() {
+  Mesh m;
+  m.positions = {0, 0, 0, 2, 0, 0, 1, 2, 0,  // in z = 0
+                 1, 1, -1, 1, 1, 1, 1, -1, 0};  // in x = 1, piercing the first
+  m.indices = {0, 1, 2, 3, 4, 5};
+  return m;
+}
+
+TEST(CheckMesh, DetectsSelfIntersectionAndNonManifoldness) {
+  const MeshCheck crossing = check_mesh(crossing_triangles());
+  EXPECT_TRUE(crossing.self_intersects);
+  EXPECT_TRUE(crossing.manifold);  // two separate triangles are a valid (open) surface
+  const MeshCheck sphere = check_mesh(uv_sphere(1.0, 10, 20));
+  EXPECT_TRUE(sphere.manifold);
+  EXPECT_FALSE(sphere.self_intersects);
+  Mesh fin = uv_sphere(1.0, 10, 20);
+  fin.positions.insert(fin.positions.end(), {3.f, 3.f, 3.f});
+  fin.indices.insert(fin.indices.end(), {fin.indices[0], fin.indices[1], 10 * 20 - 20 + 2});
+  const MeshCheck c = check_mesh(fin);
+  EXPECT_FALSE(c.manifold);
+  EXPECT_EQ(c.faces_not_added, 1u);
+}
+
+TEST(DecimateQuality, OutputIsManifoldAndFreeOfSelfIntersections) {
+  const Mesh sphere = uv_sphere(1.0, 60, 120);
+  const Mesh ground = terrain(101);
+  for (const Mesh* in : {&sphere, &ground})
+    for (const double fraction : {0.5, 0.1, 0.01}) {
+      DecimationSettings s;
+      s.target_faces = static_cast<size_t>(fraction * double(in->face_count()));
+      const DecimationResult r = decimate(*in, s);
+      const MeshCheck c = check_mesh(r.mesh);
+      EXPECT_TRUE(c.manifold) << fraction;
+      EXPECT_FALSE(c.self_intersects) << fraction;
+    }
+}
+
+TEST(DecimateQuality, OptimalPlacementHasLowerErrorThanKeepingInputVertices) {
+  const Mesh in = terrain(151);
+  for (const double fraction : {0.1, 0.01}) {
+    DecimationSettings s;
+    s.target_faces = static_cast<size_t>(fraction * double(in.face_count()));
+    const MeshError optimal = measure_error(in, decimate(in, s).mesh);
+    s.placement = Placement::input_vertex;
+    const MeshError kept = measure_error(in, decimate(in, s).mesh);
+    std::printf("terrain at %4.1f %%: hausdorff %.3e optimal, %.3e input vertices; rms %.3e / %.3e\n",
+                100 * fraction, optimal.hausdorff, kept.hausdorff, optimal.rms, kept.rms);
+    // The whole point of optimal placement: 0.9 asks for a real gain, not a sampling
+    // fluctuation. Measured: RMS 42 % lower at 10 %, 61 % at 1 %; Hausdorff 30 % lower at 10 %
+    // but only 6 % at 1 %, where the worst point is a ridge that 450 faces cannot follow with
+    // either placement, so at 1 % the Hausdorff error is only required not to be worse.
+    EXPECT_LT(optimal.rms, 0.9 * kept.rms) << fraction;
+    EXPECT_LT(optimal.hausdorff, (fraction > 0.05 ? 0.9 : 1.0) * kept.hausdorff) << fraction;
+  }
+}
+
+TEST(DecimateQuality, ColoursAreInterpolatedAtTheNewPositions) {
+  // Colour = 0.5 + 0.5 * position (linear). A kept vertex gets the colour of its new position's
+  // projection onto the collapsed edge, so it drifts from color_of(position) by half the distance
+  // of the new position from the edge, accumulated over the collapses a vertex takes part in.
+  Mesh in = uv_sphere(1.0, 60, 120);
+  test_meshes::paint_by_position(in);
+  DecimationSettings s;
+  s.target_faces = in.face_count() / 10;
+  const DecimationResult r = decimate(in, s);
+  ASSERT_EQ(r.mesh.vertex_colors.size(), r.mesh.positions.size());
+  double worst = 0, moved = 0;
+  for (size_t v = 0; v < r.mesh.vertex_count(); ++v) {
+    float expected[3];
+    test_meshes::color_of(&r.mesh.positions[3 * v], expected);
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, double(std::fabs(r.mesh.vertex_colors[3 * v + c] - expected[c])));
+    // Distance from the sphere: optimal placement leaves it (input vertices are on it).
+    const float* p = &r.mesh.positions[3 * v];
+    moved = std::max(moved, std::fabs(std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] +
+                                                double(p[2]) * p[2]) - 1.0));
+  }
+  std::printf("worst colour error %.2e, worst distance off the sphere %.2e\n", worst, moved);
+  EXPECT_GT(moved, 1e-5);  // vertices did move off the input: interpolation was needed
+  // Edges here are ~0.05-0.2 long and placements stay within ~1e-3 of them (the sphere's
+  // curvature); 0.01 is far below a visible colour step (1/255 = 0.004 is one 8-bit step at most
+  // 2.5x over) and far above interpolation rounding; copying an endpoint's colour instead gives
+  // errors of half an edge length, ~0.05.
+  EXPECT_LT(worst, 0.01);
+}
+
+TEST(Simplify, ToAFaceCount) {
+  const Mesh in = uv_sphere(1.0, 40, 80);
+  SimplifyRequest q;
+  q.target_faces = 1000;
+  const SimplifyResult r = simplify(in, q);
+  EXPECT_EQ(r.faces_before, in.face_count());
+  EXPECT_LE(r.faces_after, 1000u);
+  EXPECT_GE(r.faces_after, 998u);  // closed mesh: 2 faces per collapse, none blocked on a sphere
+  EXPECT_EQ(r.faces_after, r.mesh.face_count());
+  EXPECT_EQ(r.error_bound, 0.0);
+}
+
+TEST(Simplify, ToAnErrorBound) {
+  const Mesh in = uv_sphere(1.0, 40, 80);
+  for (const double bound : {1e-3, 1e-2}) {
+    SimplifyRequest q;
+    q.target_error = bound;
+    const SimplifyResult r = simplify(in, q);
+    const MeshError e = measure_error(in, r.mesh);
+    std::printf("--error %.0e: %zu faces, recorded %.3e, measured %.3e\n", bound, r.faces_after,
+                r.error_bound, e.hausdorff);
+    EXPECT_LE(r.error_bound, bound);
+    // The recorded error is measure_error's own at the checkpoint levels, and the chosen level is
+    // one: equal up to the samples of two separate measurements (5 %).
+    EXPECT_LE(e.hausdorff, 1.05 * bound);
+    EXPECT_LT(r.faces_after, in.face_count());  // it did simplify
+  }
+}
+
+TEST(Simplify, RejectsAmbiguousRequests) {
+  const Mesh in = uv_sphere(1.0, 8, 8);
+  SimplifyRequest neither;
+  EXPECT_THROW(simplify(in, neither), std::invalid_argument);
+  SimplifyRequest both;
+  both.target_faces = 10;
+  both.target_error = 0.01;
+  EXPECT_THROW(simplify(in, both), std::invalid_argument);
+  SimplifyRequest negative;
+  negative.target_error = -0.01;
+  EXPECT_THROW(simplify(in, negative), std::invalid_argument);
+  SimplifyRequest nan;
+  nan.target_error = std::nan("");
+  EXPECT_THROW(simplify(in, nan), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace thicket::meshlod
