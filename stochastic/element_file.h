@@ -57,7 +57,9 @@ enum class PriorityOrderKind : uint32_t { random = 0, stratified = 1, other = 2 
 struct ElementFileSettings {
   PriorityOrderKind order = PriorityOrderKind::other;  // recorded, not applied: the caller
   uint64_t order_seed = 0;                             // stores the aggregate already ordered
-  uint32_t chunk_elements = 4096;  // the read granularity: a prefix is rounded up to chunks
+  // The read granularity: a prefix is rounded up to whole chunks. 1024 elements (about 100 KB
+  // of leaves) keeps the smallest read small; the chunk table costs 8 bytes per chunk.
+  uint32_t chunk_elements = 1024;
 };
 
 // The format's checksum: a 64-bit multiply-rotate hash of `bytes` bytes chained from `h`

@@ -24,18 +24,29 @@ std::vector<uint32_t> random_priority_order(size_t n, uint64_t seed) {
 
 namespace {
 
-constexpr int kMortonBits = 10;  // per feature: 6 x 10 = 60 bits of the key
+// Position decides first: 16 bits per axis interleaved (48 bits) as the key's high part, so
+// the coarse levels of the bisection, the ones that short prefixes see, split space. Normal and
+// colour (5 bits each, interleaved, 15 bits) order the elements within the finest cells, which
+// is where elements at the same place differ. 63 bits in all.
+constexpr int kPositionBits = 16;
+constexpr int kAttributeBits = 5;
+
+uint32_t quantize(float x, int bits) {
+  const float clamped = std::isfinite(x) ? std::clamp(x, 0.0f, 1.0f) : 0.0f;
+  return std::min<uint32_t>(static_cast<uint32_t>(clamped * static_cast<float>(1u << bits)),
+                            (1u << bits) - 1);
+}
 
 uint64_t morton_key(const StratificationFeatures& f) {
-  uint32_t q[6];
-  for (int d = 0; d < 6; ++d) {
-    const float x = std::isfinite(f[d]) ? std::clamp(f[d], 0.0f, 1.0f) : 0.0f;
-    q[d] = std::min<uint32_t>(static_cast<uint32_t>(x * (1u << kMortonBits)),
-                              (1u << kMortonBits) - 1);
-  }
   uint64_t key = 0;
-  for (int b = kMortonBits - 1; b >= 0; --b) {
-    for (int d = 0; d < 6; ++d) key = (key << 1) | ((q[d] >> b) & 1u);
+  uint32_t q[6];
+  for (int d = 0; d < 3; ++d) q[d] = quantize(f[d], kPositionBits);
+  for (int d = 3; d < 6; ++d) q[d] = quantize(f[d], kAttributeBits);
+  for (int b = kPositionBits - 1; b >= 0; --b) {
+    for (int d = 0; d < 3; ++d) key = (key << 1) | ((q[d] >> b) & 1u);
+  }
+  for (int b = kAttributeBits - 1; b >= 0; --b) {
+    for (int d = 3; d < 6; ++d) key = (key << 1) | ((q[d] >> b) & 1u);
   }
   return key;
 }

@@ -26,8 +26,9 @@ using StratificationFeatures = std::array<float, 6>;
 std::vector<StratificationFeatures> stratification_features(const Aggregate& aggregate);
 
 // Stratified order (section 3.2: "stratified or Poisson-disk ordering keeps similar elements
-// apart in the order"). Elements are sorted along a Morton (Z-order) curve through the six
-// feature dimensions, so neighbours in the sorted list are similar; the list is then bisected
+// apart in the order"). Elements are sorted along a Morton (Z-order) curve through position,
+// then normal and colour within the finest position cells (an element is most like those next
+// to it), so neighbours in the sorted list are similar; the list is then bisected
 // recursively and the two halves of every range interleaved, the half that goes first chosen
 // by the seed (a randomly flipped bit-reversal). Any prefix of length m therefore takes one
 // element from every run of about N/m consecutive similar elements: exactly one from each

@@ -17,13 +17,20 @@ SimplifiedAggregate simplify(const Aggregate& a, const AggregateStatistics& st,
 
 SimplifiedAggregate simplify(const AggregateView& a, const AggregateStatistics& st,
                              const SimplifySettings& settings) {
+  SimplifiedAggregate out;
+  simplify_into(a, st, settings, out);
+  return out;
+}
+
+void simplify_into(const AggregateView& a, const AggregateStatistics& st,
+                   const SimplifySettings& settings, SimplifiedAggregate& out) {
   const TransitionBand band(settings.lambda, settings.transition);  // validates lambda
   if (st.groups.size() < a.group_count) {
     throw std::invalid_argument("simplify: statistics have " + std::to_string(st.groups.size()) +
                                 " groups, the aggregate " + std::to_string(a.group_count));
   }
   const size_t n = a.total_elements;
-  SimplifiedAggregate out;
+  out.elements_rendered = 0;
   out.elements_read = band.elements_read(n);
   const size_t read = out.elements_read;
   if (read > a.available) {
@@ -31,7 +38,12 @@ SimplifiedAggregate simplify(const AggregateView& a, const AggregateStatistics& 
                                 " needs the first " + std::to_string(read) +
                                 " elements, the view holds " + std::to_string(a.available));
   }
-  if (read == 0) return out;
+  if (read == 0) {
+    out.positions.clear();
+    out.indices.clear();
+    out.face_colors.clear();
+    return;
+  }
   const size_t vertices = a.vertex_offsets[read], triangles = a.triangle_offsets[read];
   // Every element read has x < lambda + t, where s(x) > 0, so the output has exactly the
   // prefix's size: sized once, written in place (no per-element reallocation). One spare float:
@@ -75,7 +87,6 @@ SimplifiedAggregate simplify(const AggregateView& a, const AggregateStatistics& 
   out.positions.resize(3 * vertex_cursor);
   out.indices.resize(3 * triangle_cursor);
   out.face_colors.resize(3 * triangle_cursor);
-  return out;
 }
 
 }  // namespace thicket::stochastic

@@ -46,4 +46,10 @@ SimplifiedAggregate simplify(const AggregateView& prioritized,
                              const AggregateStatistics& statistics,
                              const SimplifySettings& settings);
 
+// The same into `out`, reusing its buffers' capacity: a renderer that keeps one
+// SimplifiedAggregate per object across frames allocates (and page-faults) only when an object
+// grows, which is most of the cost of a fresh output on large prefixes (bench/stochastic.md).
+void simplify_into(const AggregateView& prioritized, const AggregateStatistics& statistics,
+                   const SimplifySettings& settings, SimplifiedAggregate& out);
+
 }  // namespace thicket::stochastic

@@ -22,7 +22,7 @@ struct PackOptions {
   std::string input, out, order = "random", generator;
   long long seed = 1;
   long long leaves = -1;
-  long long chunk = 4096;
+  long long chunk = 1024;
 };
 
 int run(const PackOptions& o) {
@@ -109,7 +109,7 @@ Command add_pack_command(CLI::App& parent) {
   app->add_option("-o,--output", o->out, "Element file to write")->required();
   app->add_option("--order", o->order, "Priority order: random or stratified (default random)");
   app->add_option("--seed", o->seed, "Seed of the priority order (default 1)");
-  app->add_option("--chunk", o->chunk, "Elements per checksummed chunk (default 4096)");
+  app->add_option("--chunk", o->chunk, "Elements per checksummed chunk (default 1024)");
   app->add_option("--generator", o->generator, "Generate the asset instead: sagebrush");
   app->add_option("--leaves", o->leaves, "Leaves of the sagebrush generator (default 320000)");
   return {app, [o] { return run(*o); }};

@@ -112,6 +112,14 @@ TEST_F(ElementFileTest, SimplifyingTheMappedPrefixEqualsSimplifyingInMemory) {
   EXPECT_EQ(from_file.indices, in_memory.indices);
   EXPECT_EQ(from_file.face_colors, in_memory.face_colors);
   EXPECT_EQ(from_file.elements_read, 230u);  // x < lambda + t = 0.23
+  // Reusing an output that held a larger frame gives the same result, nothing left over.
+  SimplifiedAggregate reused = simplify(aggregate_, statistics_, SimplifySettings{});
+  simplify_into(file.prefix_for(settings.lambda, settings.transition), file.statistics(),
+                settings, reused);
+  EXPECT_EQ(reused.positions, in_memory.positions);
+  EXPECT_EQ(reused.indices, in_memory.indices);
+  EXPECT_EQ(reused.face_colors, in_memory.face_colors);
+  EXPECT_EQ(reused.elements_rendered, in_memory.elements_rendered);
 }
 
 TEST_F(ElementFileTest, TouchesOnlyTheChunksOfThePrefix) {

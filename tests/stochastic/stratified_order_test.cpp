@@ -76,18 +76,25 @@ TEST(StratifiedOrder, EveryPrefixCoversSpaceEvenly) {
 }
 
 TEST(StratifiedOrder, SeparatesColoursAtTheSamePlace) {
-  // Two colour populations at the same positions: the stratified order alternates between
-  // them, so every prefix of even length has exactly half of each (a random order drifts).
+  // 512 places on a line, two elements of different colour at each. Position decides the
+  // coarse strata and colour the finest, so the two at one place are siblings at the deepest
+  // level of the bisection: their priorities differ by exactly N/2 = 512, the farthest apart
+  // two elements can be that still leaves every prefix of N/2 covering every place once.
   std::vector<StratificationFeatures> f;
   for (int i = 0; i < 1024; ++i) {
     const float x = static_cast<float>(i / 2) / 512.0f;
     f.push_back({x, 0.5f, 0.5f, 0.5f, 0.5f, (i % 2) ? 1.0f : 0.0f});
   }
-  const auto order = stratified_priority_order(f, 11);
-  for (size_t m : {2, 16, 128, 512}) {
-    size_t bright = 0;
-    for (size_t i = 0; i < m; ++i) bright += order[i] % 2;
-    EXPECT_EQ(bright, m / 2) << "prefix " << m;
+  for (uint64_t seed : {11, 12}) {
+    const auto order = stratified_priority_order(f, seed);
+    std::vector<int> rank(1024);
+    for (int i = 0; i < 1024; ++i) rank[order[i]] = i;
+    for (int place = 0; place < 512; ++place) {
+      ASSERT_EQ(std::abs(rank[2 * place] - rank[2 * place + 1]), 512) << "place " << place;
+    }
+    std::set<int> places;
+    for (int i = 0; i < 512; ++i) places.insert(static_cast<int>(order[i]) / 2);
+    EXPECT_EQ(places.size(), 512u);
   }
 }
 

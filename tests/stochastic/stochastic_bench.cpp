@@ -1,0 +1,160 @@
+// Throughput of the stochastic path: simplify() in memory, and reading a prefix of a
+// memory-mapped element file, for N from 1e4 to 1e7 and lambda from 1e-4 to 1, beside the
+// machine's memcpy bandwidth measured in the same run. Results: bench/stochastic.md.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "stochastic/element_file.h"
+#include "stochastic/simplify.h"
+#include "stochastic/statistics.h"
+#include "test_aggregates.h"
+
+namespace thicket::stochastic {
+namespace {
+
+struct Asset {
+  Aggregate aggregate;
+  AggregateStatistics statistics;
+  std::string file;
+};
+
+// One asset per N, built once and kept for the whole run (the largest is about 1 GB).
+Asset& asset(size_t n) {
+  static std::map<size_t, std::unique_ptr<Asset>> assets;
+  auto& slot = assets[n];
+  if (!slot) {
+    slot = std::make_unique<Asset>();
+    slot->aggregate = testing::make_square_leaves(n, 1);  // random positions: a random order
+    slot->statistics = compute_statistics(slot->aggregate);
+    slot->file = (std::filesystem::temp_directory_path() /
+                  ("thicket_bench_" + std::to_string(::getpid()) + "_" + std::to_string(n) +
+                   ".thk"))
+                     .string();
+    write_element_file(slot->file, slot->aggregate, slot->statistics);
+  }
+  return *slot;
+}
+
+struct Cleanup {
+  ~Cleanup() {
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("thicket_bench_" + std::to_string(::getpid()) + "_", 0) == 0) {
+        std::filesystem::remove(entry.path());
+      }
+    }
+  }
+} cleanup;
+
+// Bytes simplify() reads and writes per kept element of the test asset: reads 4 vertices (48),
+// 2 triangles (24), colour (12), group (4), offsets (8); writes 48 + 24 + 2 x 12 face colours.
+constexpr double kBytesPerElement = 48 + 24 + 12 + 4 + 8 + 48 + 24 + 24;
+
+double lambda_of(const benchmark::State& state) { return 1.0 / static_cast<double>(state.range(1)); }
+
+void BM_Memcpy(benchmark::State& state) {
+  const size_t bytes = static_cast<size_t>(state.range(0));
+  std::vector<char> from(bytes, 1), to(bytes, 0);
+  for (auto _ : state) {
+    std::memcpy(to.data(), from.data(), bytes);
+    benchmark::DoNotOptimize(to.data());
+    benchmark::ClobberMemory();
+  }
+  // Bytes moved = read + written, the same accounting as the simplify counters.
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 2 * bytes));
+}
+BENCHMARK(BM_Memcpy)->Arg(1 << 28)->Unit(benchmark::kMillisecond);
+
+// args: N, 1/lambda
+void BM_Simplify(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)));
+  SimplifySettings settings;
+  settings.lambda = lambda_of(state);
+  settings.alpha = 0.5;
+  size_t read = 0;
+  for (auto _ : state) {
+    const SimplifiedAggregate out = simplify(a.aggregate, a.statistics, settings);
+    read = out.elements_read;
+    benchmark::DoNotOptimize(out.positions.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * read));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * read * kBytesPerElement));
+  state.counters["read"] = static_cast<double>(read);
+}
+
+// The same with one output kept across iterations, as a renderer keeps one per object across
+// frames: no allocation, no page faults once the buffers have grown.
+void BM_SimplifyInto(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)));
+  SimplifySettings settings;
+  settings.lambda = lambda_of(state);
+  settings.alpha = 0.5;
+  SimplifiedAggregate out;
+  const AggregateView view = view_of(a.aggregate);
+  for (auto _ : state) {
+    simplify_into(view, a.statistics, settings, out);
+    benchmark::DoNotOptimize(out.positions.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * out.elements_read));
+  state.SetBytesProcessed(
+      static_cast<int64_t>(state.iterations() * out.elements_read * kBytesPerElement));
+}
+
+// Open the mapped file and verify the prefix a frame at this lambda needs (warm page cache).
+void BM_FilePrefix(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)));
+  size_t touched = 0, read = 0;
+  for (auto _ : state) {
+    ElementFile file(a.file);
+    const AggregateView v = file.prefix_for(lambda_of(state), 0.1);
+    benchmark::DoNotOptimize(v.positions);
+    touched = file.counters().bytes_touched;
+    read = v.available;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * read));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * touched));
+  state.counters["touched_MB"] = static_cast<double>(touched) / 1e6;
+  state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(a.file)) / 1e6;
+}
+
+// A whole frame from disk: open, verify the prefix, simplify it into a reused output.
+void BM_FileSimplify(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)));
+  SimplifySettings settings;
+  settings.lambda = lambda_of(state);
+  settings.alpha = 0.5;
+  SimplifiedAggregate out;
+  for (auto _ : state) {
+    ElementFile file(a.file);
+    simplify_into(file.prefix_for(settings.lambda, settings.transition), file.statistics(),
+                  settings, out);
+    benchmark::DoNotOptimize(out.positions.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * out.elements_read));
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (int64_t n : {10000, 100000, 1000000, 10000000}) {
+    for (int64_t inverse_lambda : {10000, 1000, 100, 10, 1}) {
+      if (n / inverse_lambda >= 1) b->Args({n, inverse_lambda});
+    }
+  }
+  b->ArgNames({"N", "inv_lambda"})->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_Simplify)->Apply(sizes);
+BENCHMARK(BM_SimplifyInto)->Apply(sizes);
+BENCHMARK(BM_FilePrefix)->Apply(sizes);
+BENCHMARK(BM_FileSimplify)->Apply(sizes);
+
+}  // namespace
+}  // namespace thicket::stochastic
+
+BENCHMARK_MAIN();
