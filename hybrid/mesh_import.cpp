@@ -60,14 +60,16 @@ TriangleSoup load_obj(const std::string& path) {
     const auto& mesh = shape.mesh;
     for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
       if (mesh.num_face_vertices[f] != 3) {
-        throw InputError(path + ": face " + std::to_string(f + 1) + " of '" + shape.name +
-                         "' could not be triangulated");
+        throw InputError(path + ": face " + std::to_string(f + 1) +
+                         (shape.name.empty() ? "" : " of '" + shape.name + "'") +
+                         " could not be triangulated");
       }
       for (int k = 0; k < 3; ++k) {
         const int v = mesh.indices[3 * f + k].vertex_index;
         if (v < 0 || static_cast<size_t>(v) >= vertex_count) {
-          throw InputError(path + ": face " + std::to_string(f + 1) + " of '" + shape.name +
-                           "' uses vertex " + std::to_string(v + 1) + " of " +
+          throw InputError(path + ": face " + std::to_string(f + 1) +
+                           (shape.name.empty() ? "" : " of '" + shape.name + "'") +
+                           " uses vertex " + std::to_string(v + 1) + " of " +
                            std::to_string(vertex_count));
         }
         soup.indices.push_back(static_cast<uint32_t>(v));
@@ -175,6 +177,38 @@ TriangleSoup load_off(const std::string& path) {
   return soup;
 }
 
+// Faces with a repeated corner (after welding) or zero area draw nothing and break the
+// decimator's and the classifier's assumptions: they are dropped. A mesh with nothing else is
+// an error.
+void drop_degenerate_faces(const std::string& path, TriangleSoup& soup) {
+  size_t kept = 0;
+  const size_t n = soup.face_count();
+  const bool colors = !soup.face_colors.empty(), groups = !soup.face_groups.empty();
+  for (size_t f = 0; f < n; ++f) {
+    const uint32_t* t = &soup.indices[3 * f];
+    const float* p0 = &soup.positions[3 * size_t{t[0]}];
+    const float* p1 = &soup.positions[3 * size_t{t[1]}];
+    const float* p2 = &soup.positions[3 * size_t{t[2]}];
+    const double u[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+    const double v[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+    const double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2],
+                 cz = u[0] * v[1] - u[1] * v[0];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || cx * cx + cy * cy + cz * cz == 0.0) continue;
+    for (int k = 0; k < 3; ++k) soup.indices[3 * kept + k] = t[k];
+    if (colors) {
+      for (int k = 0; k < 3; ++k) soup.face_colors[3 * kept + k] = soup.face_colors[3 * f + k];
+    }
+    if (groups) soup.face_groups[kept] = soup.face_groups[f];
+    ++kept;
+  }
+  if (kept == 0) {
+    throw InputError(path + ": all " + std::to_string(n) + " faces are degenerate (zero area)");
+  }
+  soup.indices.resize(3 * kept);
+  if (colors) soup.face_colors.resize(3 * kept);
+  if (groups) soup.face_groups.resize(kept);
+}
+
 }  // namespace
 
 TriangleSoup load_mesh(const std::string& path) {
@@ -198,6 +232,7 @@ TriangleSoup load_mesh(const std::string& path) {
   }
   check_soup(path, soup);
   weld_vertices(soup);
+  drop_degenerate_faces(path, soup);
   return soup;
 }
 

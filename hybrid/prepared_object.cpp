@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hybrid/grouping.h"
+#include "hybrid/input_error.h"
 #include "hybrid/mesh_import.h"
 #include "stochastic/priority_order.h"
 
@@ -68,8 +69,17 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene) {
   std::vector<PreparedObject> objects;
   objects.reserve(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i) {
-    objects.push_back(prepare_object(scene.objects[i], static_cast<uint32_t>(i),
-                                     scene.simplification.classification));
+    try {
+      objects.push_back(prepare_object(scene.objects[i], static_cast<uint32_t>(i),
+                                       scene.simplification.classification));
+    } catch (const InputError& e) {
+      // Name the scene file and the object as well as the mesh file and its problem.
+      throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +
+                       scene.objects[i].name + "'): " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +
+                       scene.objects[i].name + "'): " + e.what());
+    }
   }
   return objects;
 }

@@ -39,7 +39,8 @@ class Reader {
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError(source_ + ": " + (key.empty() ? path_ : at(key)) + " " + what);
+    const std::string where = key.empty() ? path_ : at(key);
+    throw InputError(source_ + ": " + (where.empty() ? "the top level" : where) + " " + what);
   }
   std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   bool has(const std::string& key) {
@@ -258,6 +259,9 @@ SceneDescription parse_scene(const json& j, const std::string& source,
     }
   }
   root.finish();
+  if (scene.objects.empty()) {
+    throw InputError(source + ": the scene has no objects (\"objects\" is missing or empty)");
+  }
   return scene;
 }
 

@@ -1,6 +1,9 @@
 #include "hybrid/cli/render_command.h"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -31,6 +34,12 @@ void check_output_path(const std::string& path) {
   if (ext != ".png" && ext != ".exr") {
     throw InputError(path + ": output must be .png or .exr (got '" + ext + "')");
   }
+  // Find out now, not after a long render, whether the folder takes new files.
+  const std::string probe = path + ".probe" + std::to_string(::getpid());
+  if (!std::ofstream(probe)) {
+    throw InputError(path + ": cannot write to the output folder");
+  }
+  std::filesystem::remove(probe);
 }
 
 int run(const RenderOptions& o) {
@@ -48,12 +57,17 @@ int run(const RenderOptions& o) {
   if (o.threads >= 0) scene.render.threads = o.threads;
   std::vector<PreparedObject> objects = prepare_scene(scene);
   const FrameResult frame = render_frame(objects, scene, !o.no_simplify);
-  render::write_image(o.out, frame.image);
-  if (!o.stats.empty()) {
-    nlohmann::json stats = to_json(frame);
-    stats["scene"] = o.scene;
-    stats["image"] = o.out;
-    write_file_atomically(o.stats, stats.dump(2) + "\n");
+  // A path that cannot be written is the user's to fix: exit 2 like any other bad input.
+  try {
+    render::write_image(o.out, frame.image);
+    if (!o.stats.empty()) {
+      nlohmann::json stats = to_json(frame);
+      stats["scene"] = o.scene;
+      stats["image"] = o.out;
+      write_file_atomically(o.stats, stats.dump(2) + "\n");
+    }
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
   }
   std::cerr << "rendered " << o.out << ": " << frame.triangles << " triangles, "
             << frame.render_stats.trace_seconds << " s trace\n";
