@@ -38,7 +38,7 @@ struct PinholeCamera {
 // products: callers tracing many rays compute it once (the renderer does) instead of per ray.
 struct CameraFrame {
   Vec3f forward, right, up;  // unit; right = image +x, up = image -y
-  float focal_pixels;        // height / (2 tan(fov/2)): pixels per unit of lateral offset at depth 1
+  float focal_pixels;  // height / (2 tan(fov/2)): pixels per unit of lateral offset at depth 1
 };
 CameraFrame camera_frame(const PinholeCamera& camera);
 

@@ -20,7 +20,8 @@ void write_image(const std::string& path, const Image& image);
 
 // Reads any format OpenImageIO reads. rgb is linear (8/16-bit PNGs are decoded from sRGB; one
 // channel is replicated to grey); alpha, depth, object_id and lambda are filled when the file has
-// channels A, Z, id and lambda, otherwise left empty. Throws std::runtime_error naming the path and the problem.
+// channels A, Z, id and lambda, otherwise left empty. Throws std::runtime_error naming the path and
+// the problem.
 Image read_image(const std::string& path);
 
 }  // namespace thicket::render

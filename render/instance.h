@@ -33,7 +33,7 @@ using Transform3x4 = std::array<float, 12>;
 inline constexpr Transform3x4 kIdentityTransform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
 struct Instance {
-  uint32_t prototype = 0;                      // index into Scene::prototypes
+  uint32_t prototype = 0;                       // index into Scene::prototypes
   Transform3x4 transform = kIdentityTransform;  // at frame time 0
   // Rigid (or any affine) motion: the transform at frame time 1. Embree interpolates the matrix
   // entries linearly between the two, which is exact for translations and approximate for large

@@ -7,7 +7,7 @@
 namespace thicket::render::detail {
 namespace {
 
-constexpr double kDelaySeconds = 1.0;    // shorter renders print nothing
+constexpr double kDelaySeconds = 1.0;   // shorter renders print nothing
 constexpr double kRedrawSeconds = 0.1;  // faster redraws only cost terminal time
 constexpr int kBarWidth = 40;
 

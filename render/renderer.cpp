@@ -224,8 +224,7 @@ void validate(const CurveSet& c, const std::string& name) {
 }
 
 template <class Geometry>
-void validate_all(const std::vector<Geometry>& items, const std::string& prefix,
-                  const char* kind) {
+void validate_all(const std::vector<Geometry>& items, const std::string& prefix, const char* kind) {
   for (size_t i = 0; i < items.size(); ++i) {
     validate(items[i], prefix + kind + " " + std::to_string(i) + ": ");
   }
@@ -559,12 +558,13 @@ Transform3x4 transform_at(const Instance& inst, float t) {
   return m;
 }
 
-// An object-space normal to world space: the cofactor matrix of the linear part (det(M) M^-T),
-// which needs no division and keeps the direction (up to sign, which two-sided shading ignores).
+// An object-space normal (Embree reports instance hits' Ng in the prototype's space) to world
+// space: the cofactor matrix of the linear part, det(M) M^-T, which needs no division and keeps
+// the direction (up to sign, which two-sided shading ignores). With rows r0, r1, r2 of M, the
+// rows of det(M) M^-T are r1 x r2, r2 x r0 and r0 x r1.
 Vec3f transform_normal(const Transform3x4& m, const Vec3f& n) {
   const Vec3f r0{m[0], m[1], m[2]}, r1{m[4], m[5], m[6]}, r2{m[8], m[9], m[10]};
-  const Vec3f c0 = cross(r1, r2), c1 = cross(r2, r0), c2 = cross(r0, r1);
-  return n[0] * c0 + n[1] * c1 + n[2] * c2;
+  return {dot(cross(r1, r2), n), dot(cross(r2, r0), n), dot(cross(r0, r1), n)};
 }
 
 // The largest factor by which the transform stretches a length (a bound: the largest row norm
@@ -692,8 +692,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     valid[k] = k < count ? -1 : 0;
     if (k >= count) continue;
     const CameraSample cs = camera_sample(random, x, y, first + k, n);
-    tracer.camera.generate(cs.px, cs.py, cs.lens_u, cs.lens_v, cs.time_u, origins[k],
-                           directions[k], times[k]);
+    tracer.camera.generate(cs.px, cs.py, cs.lens_u, cs.lens_v, cs.time_u, origins[k], directions[k],
+                           times[k]);
     set_ray(rh.ray, k, origins[k], directions[k], 0.f, times[k]);
     rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
@@ -753,8 +753,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       sky_valid[k] = 0;
       if (k >= count || !hits[k].hit) continue;
       const uint32_t sample = static_cast<uint32_t>(first + k);
-      const Vec3f d = cosine_direction(hits[k].n, random.uniform(sample, dim),
-                                       random.uniform(sample, dim + 1));
+      const Vec3f d =
+          cosine_direction(hits[k].n, random.uniform(sample, dim), random.uniform(sample, dim + 1));
       set_ray(sky, k, hits[k].origin, d, hits[k].tnear, times[k]);
       sky_valid[k] = -1;
       any = true;
@@ -777,8 +777,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       continue;
     }
     const float sky_visibility =
-        sky_samples > 0 ? static_cast<float>(unoccluded[k]) / static_cast<float>(sky_samples)
-                        : 1.f;
+        sky_samples > 0 ? static_cast<float>(unoccluded[k]) / static_cast<float>(sky_samples) : 1.f;
     for (int c = 0; c < 3; ++c) {
       sums.rgb[c] += s.rho[c] * (sun_weight[k] * tracer.lighting.sun_irradiance[c] +
                                  tracer.lighting.sky_radiance[c] * sky_visibility);
@@ -811,8 +810,7 @@ uint64_t render_tile(const Tracer& tracer, int x0, int y0, int x1, int y1, Image
       sums = PixelSums{{0, 0, 0}, 0, 0, 0, std::move(sums.id_counts)};
       sums.id_counts.clear();
       for (int first = 0; first < samples; first += kPacket) {
-        rays += trace_packet(tracer, random, x, y, first, std::min(kPacket, samples - first),
-                             sums);
+        rays += trace_packet(tracer, random, x, y, first, std::min(kPacket, samples - first), sums);
       }
       const size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(image.width) + x;
       const double inv_samples = 1.0 / samples;
@@ -878,8 +876,9 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     local.curve_segments = built.result.curve_segments;
     local.instances = built.result.instances;
 
-    const Tracer tracer{embree.scene(), &built, CameraRays(camera),
-                        normalize(lighting.sun_direction), lighting, settings};
+    const Tracer tracer{embree.scene(),     &built,
+                        CameraRays(camera), normalize(lighting.sun_direction),
+                        lighting,           settings};
     const int ts = settings.tile_size;
     const int tiles_x = (width + ts - 1) / ts;
     const int tiles_y = (height + ts - 1) / ts;
@@ -890,16 +889,16 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
       FlushDenormalsScope tile_denormals;
       for (int t = range.begin(); t != range.end(); ++t) {
         const int x0 = (t % tiles_x) * ts, y0 = (t / tiles_x) * ts;
-        rays += render_tile(tracer, x0, y0, std::min(x0 + ts, width), std::min(y0 + ts, height),
-                            image);
+        rays +=
+            render_tile(tracer, x0, y0, std::min(x0 + ts, width), std::min(y0 + ts, height), image);
         progress.advance();
       }
     });
     local.trace_seconds = seconds_since(trace_start);
     embree.check("tracing");
     local.rays = rays.load();
-    local.primary_rays = static_cast<uint64_t>(pixels) * settings.samples_per_axis *
-                         settings.samples_per_axis;
+    local.primary_rays =
+        static_cast<uint64_t>(pixels) * settings.samples_per_axis * settings.samples_per_axis;
     local.rays_per_second = local.trace_seconds > 0 ? local.rays / local.trace_seconds : 0;
     local.embree_peak_bytes = embree.peak_bytes();
   });

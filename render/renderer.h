@@ -1,6 +1,6 @@
 // render(): builds an Embree scene from plain geometry (triangles, quads, curves, instances of
-// prototypes) and traces it with stratified jittered samples in parallel tiles. The image depends only on (scene, camera, lighting, settings), never
-// on the thread count or tile order.
+// prototypes) and traces it with stratified jittered samples in parallel tiles. The image depends
+// only on (scene, camera, lighting, settings), never on the thread count or tile order.
 #pragma once
 
 #include <cstddef>
@@ -20,9 +20,9 @@ struct RenderSettings {
   uint64_t seed = 0;         // every random number is a hash of (seed, pixel, sample, dimension)
   int tile_size = 16;        // pixels per tile side; >= 1; affects speed only, never the image
   bool shadows = true;       // false: the sun is never occluded
-  int sky_samples = 1;  // cosine-weighted sky-visibility rays per camera sample; 0 = unoccluded
-                        // sky (visibility exactly 1)
-  int threads = 0;      // 0 = all cores (tbb::task_arena); affects speed only
+  int sky_samples = 1;   // cosine-weighted sky-visibility rays per camera sample; 0 = unoccluded
+                         // sky (visibility exactly 1)
+  int threads = 0;       // 0 = all cores (tbb::task_arena); affects speed only
   bool progress = true;  // a progress bar on stderr, drawn only when stderr is a terminal and the
                          // render has run for a second; never changes the image
 };

@@ -34,8 +34,7 @@ class PixelRandom {
 // time sit far above so that adding sky rays never changes the lens or time of a sample (and
 // images without depth of field or motion keep the numbers they had before those existed).
 inline constexpr uint32_t kDimJitterX = 0, kDimJitterY = 1, kDimSkyFirst = 2;
-inline constexpr uint32_t kDimLensU = 0x40000000u, kDimLensV = 0x40000001u,
-                          kDimTime = 0x40000002u;
+inline constexpr uint32_t kDimLensU = 0x40000000u, kDimLensV = 0x40000001u, kDimTime = 0x40000002u;
 
 // One camera sample: an image position (pixels, continuous), a lens position in [0, 1)^2 and a
 // shutter position in [0, 1).

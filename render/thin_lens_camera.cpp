@@ -75,8 +75,8 @@ float ThinLensCamera::circle_of_confusion(const Vec3f& point) const {
   const float d = view_depth(mid, point);
   if (!(d > 1e-20f)) return kHuge;
   const float f = focus();
-  const float c = 2.f * std::fabs(lens_radius) * std::fabs(d - f) / d *
-                  camera_frame(mid).focal_pixels / f;
+  const float c =
+      2.f * std::fabs(lens_radius) * std::fabs(d - f) / d * camera_frame(mid).focal_pixels / f;
   return std::fmin(c, kHuge);
 }
 
@@ -95,8 +95,8 @@ CameraRays::CameraRays(const ThinLensCamera& camera)
       focus_(camera.focus()),
       open_(camera.shutter_open),
       close_(camera.shutter_close) {
-  const bool moving = close_ > open_ && (velocity_[0] != 0.f || velocity_[1] != 0.f ||
-                                         velocity_[2] != 0.f);
+  const bool moving =
+      close_ > open_ && (velocity_[0] != 0.f || velocity_[1] != 0.f || velocity_[2] != 0.f);
   coherent_ = lens_radius_ == 0.f && !moving;
 }
 

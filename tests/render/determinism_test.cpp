@@ -101,3 +101,70 @@ TEST(Determinism, SeedChangesTheImage) {
 
 }  // namespace
 }  // namespace thicket::render
+
+namespace thicket::render {
+namespace {
+
+// Every primitive and camera effect at once (quads, flat and round curves, moving instances,
+// deforming triangles, depth of field, a moving camera): still bit-identical for any thread count
+// and tile size, because packets hold one pixel's samples and every random number is a hash.
+TEST(Determinism, AllPrimitivesAndBlursBitIdentical) {
+  Scene scene = cluttered_scene();
+  scene.meshes[1].positions_end = scene.meshes[1].positions;
+  for (float& v : scene.meshes[1].positions_end) v += 0.05f;
+  QuadMesh quads;
+  quads.positions = {-2.f, -0.5f, -1.f, -1.f, -0.5f, -1.f, -1.f, 0.5f, -1.f, -2.f, 0.5f, -1.f};
+  quads.indices = {0, 1, 2, 3};
+  quads.object_id = 7;
+  scene.quads.push_back(quads);
+  for (CurveShape shape : {CurveShape::kFlat, CurveShape::kRound}) {
+    CurveSet curves;
+    curves.basis = CurveBasis::kBezier;
+    curves.shape = shape;
+    const float x = shape == CurveShape::kFlat ? 1.f : 1.5f;
+    curves.positions = {x, -1.f, 0.f, x + 0.2f, -0.3f, 0.f, x - 0.2f, 0.3f, 0.2f, x, 1.f, 0.f};
+    curves.widths = {0.1f, 0.08f, 0.05f, 0.02f};
+    curves.indices = {0};
+    curves.object_id = 8;
+    scene.curves.push_back(curves);
+  }
+  scene.prototypes.push_back(Prototype{{scene.meshes[2]}, {}, {}});
+  Instance moving;
+  moving.transform[3] = 0.7f;
+  Transform3x4 end = moving.transform;
+  end[7] = 0.3f;
+  moving.transform_end = end;
+  moving.object_id = 20;
+  scene.instances.push_back(moving);
+
+  ThinLensCamera camera;
+  camera.pinhole = test_camera();
+  camera.lens_radius = 0.05f;
+  camera.shutter_open = 0.1f;
+  camera.shutter_close = 0.6f;
+  camera.velocity = {0.1f, 0.f, 0.f};
+  RenderSettings settings;
+  settings.samples_per_axis = 5;  // 25 samples: two packets per pixel, the second part-filled
+  settings.sky_samples = 2;
+  settings.threads = 1;
+  const Image one_thread = render(scene, camera, Lighting{}, settings);
+  settings.threads = 2;
+  const Image two_threads = render(scene, camera, Lighting{}, settings);
+  settings.tile_size = 5;
+  const Image other_tiles = render(scene, camera, Lighting{}, settings);
+  EXPECT_TRUE(identical(one_thread, two_threads));
+  EXPECT_TRUE(identical(one_thread, other_tiles));
+  EXPECT_EQ(one_thread.lambda, other_tiles.lambda);
+  int seen[3] = {0, 0, 0};
+  for (uint32_t id : one_thread.object_id) {
+    seen[0] += id == 7;
+    seen[1] += id == 8;
+    seen[2] += id == 20;
+  }
+  EXPECT_GT(seen[0], 0);  // the test sees quads, curves and the instance
+  EXPECT_GT(seen[1], 0);
+  EXPECT_GT(seen[2], 0);
+}
+
+}  // namespace
+}  // namespace thicket::render

@@ -1,0 +1,145 @@
+// Curves: coverage against their analytic width, for every shape and basis, with a width per
+// control point; colours and object ids per curve set.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/renderer.h"
+
+namespace thicket::render {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+// The default eye (0, 0, 5) looking down -z; 64 x 64 pixels, 40 degrees: 87.9 pixels per unit
+// at depth 1, so 17.58 pixels per world unit on the plane z = 0.
+PinholeCamera curve_camera() {
+  PinholeCamera c;
+  c.width = c.height = 64;
+  c.vertical_fov_degrees = 40.f;
+  return c;
+}
+
+float pixels_per_unit(const PinholeCamera& c) {
+  return static_cast<float>(c.height) / (2.f * std::tan(20.f * kPi / 180.f)) / 5.f;
+}
+
+// A horizontal curve along x from -10 to 10 at y = 0, z = 0 (far beyond both image borders),
+// widths w0 at x = -10 and w1 at x = +10 (linear in x for every basis: the Bezier control points
+// are evenly spaced, so parameter and x agree).
+CurveSet horizontal_curve(CurveBasis basis, CurveShape shape, float w0, float w1) {
+  CurveSet c;
+  c.basis = basis;
+  c.shape = shape;
+  const int points = basis == CurveBasis::kBezier ? 4 : 2;
+  for (int i = 0; i < points; ++i) {
+    const float t = static_cast<float>(i) / static_cast<float>(points - 1);
+    c.positions.insert(c.positions.end(), {-10.f + 20.f * t, 0.f, 0.f});
+    c.widths.push_back(w0 + (w1 - w0) * t);
+  }
+  c.indices = {0};
+  c.color = {0.2f, 0.7f, 0.1f};
+  c.object_id = 9;
+  return c;
+}
+
+Image render_coverage(const Scene& scene) {
+  RenderSettings s;
+  s.samples_per_axis = 8;
+  s.shadows = false;
+  s.sky_samples = 0;
+  return render(scene, curve_camera(), Lighting{}, s);
+}
+
+// Coverage summed down column x: the curve's on-screen width there, in pixels.
+double column_width(const Image& image, int x) {
+  double sum = 0;
+  for (int y = 0; y < image.height; ++y) sum += image.alpha[y * image.width + x];
+  return sum;
+}
+
+TEST(Curves, CoverageEqualsAnalyticWidth) {
+  const PinholeCamera camera = curve_camera();
+  const float ppu = pixels_per_unit(camera);
+  for (CurveBasis basis : {CurveBasis::kLinear, CurveBasis::kBezier}) {
+    for (CurveShape shape : {CurveShape::kFlat, CurveShape::kRound}) {
+      Scene scene;
+      scene.curves.push_back(horizontal_curve(basis, shape, 0.2f, 0.2f));
+      const Image image = render_coverage(scene);
+      const double expected = 0.2 * ppu;  // 3.52 pixels
+      double mean = 0;
+      for (int x = 0; x < 64; ++x) mean += column_width(image, x) / 64;
+      // 8 x 8 stratified samples: each column's two edge pixels are estimated to within about
+      // one sub-cell row (1/8 px) each, errors independent across columns, so the mean over 64
+      // columns is good to ~0.02 px; 0.05 px (1.4 %) fails a width off by 2 % (as a radius
+      // mistaken for a width would be by 100 %). A round tube at distance 5 with radius 0.1 has a
+      // silhouette 2r / sqrt(1 - (r/5)^2), 0.02 % wider: within the tolerance.
+      EXPECT_NEAR(mean, expected, 0.05)
+          << "basis " << static_cast<int>(basis) << " shape " << static_cast<int>(shape);
+      EXPECT_EQ(image.object_id[32 * 64 + 10], 9u);
+    }
+  }
+}
+
+TEST(Curves, WidthPerControlPointInterpolates) {
+  const PinholeCamera camera = curve_camera();
+  const float ppu = pixels_per_unit(camera);
+  for (CurveBasis basis : {CurveBasis::kLinear, CurveBasis::kBezier}) {
+    Scene scene;
+    // Width 0.1 at x = -10 and 0.5 at x = +10: 0.3 + 0.02 x.
+    scene.curves.push_back(horizontal_curve(basis, CurveShape::kFlat, 0.1f, 0.5f));
+    const Image image = render_coverage(scene);
+    // Average 8 columns around x = 12 and x = 52 to shrink sampling noise (see above: ~0.05 px).
+    for (int x0 : {8, 48}) {
+      double measured = 0, expected = 0;
+      for (int x = x0; x < x0 + 8; ++x) {
+        measured += column_width(image, x) / 8;
+        const float world_x = (static_cast<float>(x) + 0.5f - 32.f) / ppu;
+        expected += (0.3 + 0.02 * world_x) * ppu / 8;
+      }
+      // A flat ribbon's width follows the radius to first order; along a sloped outline the
+      // ribbon's half-width normal to the axis differs from the vertical extent by the slope's
+      // cosine (slope 0.01: 5e-5), far inside 0.08 px (8 columns: ~1.5x the noise of 64 columns).
+      EXPECT_NEAR(measured, expected, 0.08) << "basis " << static_cast<int>(basis) << " x " << x0;
+    }
+  }
+}
+
+TEST(Curves, SegmentColoursAndShading) {
+  Scene scene;
+  CurveSet c = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.f, 1.f);
+  c.segment_colors = {1.f, 0.f, 0.f};
+  scene.curves.push_back(c);
+  RenderSettings s;
+  s.samples_per_axis = 2;
+  s.sky_samples = 0;
+  s.shadows = false;
+  Lighting light;
+  light.sky_radiance = {0.f, 0.f, 0.f};
+  light.sun_direction = {0.f, 0.f, 1.f};  // towards the camera: the tube's front is lit head-on
+  light.sun_irradiance = {kPi, kPi, kPi};
+  const Image image = render(scene, curve_camera(), light, s);
+  // The pixel at the tube's axis sees its front, normal along +z: rho/pi * E * cos = 1 * 1 in red
+  // (within 2 %: a 2 x 2 pixel's samples sit up to 1/4 px off the axis, where the normal tilts by
+  // asin(0.25 / 8.8) and the cosine drops by 0.04 %; float error is far smaller).
+  const size_t centre = 32 * 64 + 32;
+  EXPECT_NEAR(image.rgb[3 * centre], 1.f, 0.02f);
+  EXPECT_EQ(image.rgb[3 * centre + 1], 0.f);
+}
+
+TEST(Curves, InvalidCurvesAreRejected) {
+  Scene scene;
+  CurveSet bezier = horizontal_curve(CurveBasis::kBezier, CurveShape::kFlat, 0.1f, 0.1f);
+  bezier.indices = {1};  // needs control points 1 .. 4 of 4
+  scene.curves.push_back(bezier);
+  EXPECT_THROW(render_coverage(scene), std::invalid_argument);
+  scene.curves[0].indices = {0};
+  scene.curves[0].widths.pop_back();
+  EXPECT_THROW(render_coverage(scene), std::invalid_argument);
+  scene.curves[0].widths.push_back(-1.f);
+  EXPECT_THROW(render_coverage(scene), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace thicket::render
