@@ -526,15 +526,29 @@ CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, 
 
 void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
                       DecimationResult& result) {
-  RepairedMesh repaired = repair_mesh(mesh);
   result.faces_before = mesh.face_count();
-  result.faces_rejected_on_import = repaired.report.faces_removed();
   result.source_vertex.clear();
+  result.mesh = Mesh();
+  // decimate() has always dropped what OpenMesh cannot hold and reported the count, rather than
+  // rejecting the mesh: no non-manifold limit here (simplify and build_progressive_mesh have one).
+  // A mesh of degenerate triangles only decimates to nothing.
+  bool any_face = false;
+  for (size_t f = 0; f < mesh.face_count() && !any_face; ++f) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    any_face = t[0] != t[1] && t[1] != t[2] && t[2] != t[0];
+  }
+  if (!any_face) {
+    result.faces_rejected_on_import = mesh.face_count();
+    return;
+  }
+  RepairSettings lenient;
+  lenient.max_nonmanifold_fraction = 1.0;
+  RepairedMesh repaired = repair_mesh(mesh, lenient);
+  result.faces_rejected_on_import = repaired.report.faces_removed();
   const CollapseRun run = run_collapses(repaired.mesh, settings, settings.target_faces, false);
   const size_t nv = repaired.mesh.vertex_count();
   std::vector<uint32_t> remap(nv, kNone);
   Mesh& out = result.mesh;
-  out = Mesh();
   out.indices.reserve(3 * run.faces_alive);
   for (size_t f = 0; f < run.face_alive.size(); ++f) {
     if (!run.face_alive[f]) continue;

@@ -73,12 +73,13 @@ struct DecimationResult {
 // faces_after > target_faces, and that is the best this mesh allows under these settings. On a
 // closed manifold every collapse removes 2 faces, so faces_after is target_faces or one less.
 // Placement::input_vertex: output vertices are the input vertices still referenced by a face, in
-// input order. Placement::optimal: the input is first cleaned by repair_mesh (its non-manifold
-// limit applies); output faces keep the input's order and winding; the output is the same mesh
+// input order. Placement::optimal: the input is first cleaned by repair_mesh (without its
+// non-manifold limit: what OpenMesh cannot hold is dropped and counted in
+// faces_rejected_on_import, as on the DecimaterT path); output faces keep the input's order and
+// winding; the output is the same mesh
 // extract_level(build_progressive_mesh(mesh, settings), faces_after) gives, up to vertex order.
 // Deterministic. Distinct calls may run concurrently.
-// Throws std::invalid_argument for malformed input (see validate_mesh and repair_mesh) or invalid
-// settings.
+// Throws std::invalid_argument for malformed input (see validate_mesh) or invalid settings.
 DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings);
 
 }  // namespace thicket::meshlod

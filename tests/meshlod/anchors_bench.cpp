@@ -19,6 +19,7 @@
 #include <meshoptimizer.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -119,7 +120,7 @@ struct Row {
   std::string mesh, method;
   int percent;
   size_t faces_in, faces_out;
-  double ms, hausdorff, rms;
+  double ms, cpu_ms, hausdorff, rms;
   MeshCheck check;
 };
 std::vector<Row>& rows() {
@@ -133,10 +134,12 @@ void run(benchmark::State& state, const std::string& name, const Mesh& in, int p
          const std::string& method_name, const Method& method) {
   const size_t target = in.face_count() * size_t(percent) / 100;
   Mesh out;
-  double seconds = 0;
+  double seconds = 0, cpu_seconds = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     out = method(in, target);
+    cpu_seconds += double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     benchmark::DoNotOptimize(out.indices.data());
   }
@@ -150,7 +153,8 @@ void run(benchmark::State& state, const std::string& name, const Mesh& in, int p
   // Google Benchmark may run a benchmark more than once (to pick the iteration count): the last
   // run is the one it reports.
   Row row{name, method_name, percent, in.face_count(), out.face_count(),
-          1e3 * seconds / double(state.iterations()), e.hausdorff, e.rms, c};
+          1e3 * seconds / double(state.iterations()),
+          1e3 * cpu_seconds / double(state.iterations()), e.hausdorff, e.rms, c};
   for (Row& r : rows())
     if (r.mesh == name && r.method == method_name && r.percent == percent) {
       r = row;
@@ -202,11 +206,11 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
 
   if (rows().empty()) return 0;
-  std::printf("\n| mesh | faces in | target | method | faces out | ms | Hausdorff | RMS | "
-              "manifold | self-intersects |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("\n| mesh | faces in | target | method | faces out | wall ms | CPU ms | Hausdorff | "
+              "RMS | manifold | self-intersects |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows())
-    std::printf("| %s | %zu | %d %% | %s | %zu | %.1f | %.3e | %.3e | %s | %s |\n",
-                r.mesh.c_str(), r.faces_in, r.percent, r.method.c_str(), r.faces_out, r.ms,
+    std::printf("| %s | %zu | %d %% | %s | %zu | %.1f | %.1f | %.3e | %.3e | %s | %s |\n",
+                r.mesh.c_str(), r.faces_in, r.percent, r.method.c_str(), r.faces_out, r.ms, r.cpu_ms,
                 r.hausdorff, r.rms, r.check.manifold ? "yes" : "no",
                 r.check.self_intersects ? "yes" : "no");
   return 0;

@@ -145,9 +145,20 @@ TEST(RepairMesh, RejectsMostlyNonManifoldInput) {
   RepairSettings lenient;
   lenient.max_nonmanifold_fraction = 1.0;
   EXPECT_EQ(repair_mesh(fan, lenient).mesh.face_count(), 1u);
+  // decimate() keeps its contract (drop and count what OpenMesh cannot hold); the progressive
+  // mesh, built once per asset, refuses a mesh that is mostly not a surface.
   DecimationSettings s;
   s.target_faces = 1;
-  EXPECT_THROW(decimate(fan, s), std::invalid_argument);  // decimate uses the default limit
+  const DecimationResult d = decimate(fan, s);
+  EXPECT_EQ(d.faces_rejected_on_import, 19u);
+  EXPECT_EQ(d.faces_after, 1u);
+  EXPECT_THROW(build_progressive_mesh(fan), std::invalid_argument);
+  Mesh degenerate_only;
+  degenerate_only.positions = {0, 0, 0, 1, 0, 0};
+  degenerate_only.indices = {0, 0, 1};
+  const DecimationResult nothing = decimate(degenerate_only, DecimationSettings{});  // target 0
+  EXPECT_EQ(nothing.faces_after, 0u);
+  EXPECT_EQ(nothing.faces_rejected_on_import, 1u);
 }
 
 TEST(RepairMesh, RejectsMeshesWithNothingUsable) {
