@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -837,6 +838,12 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 }  // namespace
 
 Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& lighting,
@@ -885,6 +892,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     std::atomic<uint64_t> rays{0};
     detail::ProgressBar progress(static_cast<size_t>(tiles_x) * tiles_y, settings.progress);
     const auto trace_start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_seconds();
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const auto& range) {
       FlushDenormalsScope tile_denormals;
       for (int t = range.begin(); t != range.end(); ++t) {
@@ -895,6 +903,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
       }
     });
     local.trace_seconds = seconds_since(trace_start);
+    local.trace_cpu_seconds = process_cpu_seconds() - cpu_start;
     embree.check("tracing");
     local.rays = rays.load();
     local.primary_rays =

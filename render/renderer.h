@@ -40,6 +40,8 @@ struct RenderStats {
   size_t quads = 0, curve_segments = 0;  // top level plus each used prototype once
   size_t instances = 0;                  // instances traced (a BVH leaf each, no geometry copy)
   uint64_t primary_rays = 0;             // camera rays alone (rays - primary_rays = shadow + sky)
+  double trace_cpu_seconds = 0;  // CPU time of the whole process while tracing: on cores shared
+                                 // with other work this, not trace_seconds, measures the cost
 };
 
 // Shading is Lambertian and two-sided: at a hit with albedo rho and normal n (facing the ray),

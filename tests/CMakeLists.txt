@@ -54,3 +54,8 @@ if(TARGET thicket)
                    -DTHICKET=$<TARGET_FILE:thicket> -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_example.cmake)
   set_tests_properties(package.example_builds_against_installed_thicket PROPERTIES LABELS package)
 endif()
+
+# The render benchmark compares the renderer with a bare Embree loop (tests/render/render_bench.cpp).
+if(TARGET thicket_render_bench)
+  target_link_libraries(thicket_render_bench PRIVATE embree)
+endif()

@@ -1,0 +1,336 @@
+// Primary-ray throughput of render() against a bare Embree loop tracing exactly the same rays
+// (the same sample pattern, sampling.h, and the same camera, CameraRays) on the same Embree scene
+// (same geometry types, flags and build quality), one thread, 512 x 512 at 16 samples per pixel.
+// The bare loop comes in three forms: single rays (rtcIntersect1), one 16-ray packet per pixel
+// (rtcIntersect16, what the renderer does) and a coherent stream per 16 x 16 tile
+// (rtcIntersect1M). Also: the build time and Embree memory of 1,000 instances of a 100k-leaf
+// prototype. Results and the command: bench/render.md.
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "render/renderer.h"
+#include "render/sampling.h"
+#include "render/thin_lens_camera.h"
+
+namespace thicket::render {
+namespace {
+
+constexpr int kSize = 512, kSamplesPerAxis = 4;
+
+enum class Kind { kMesh, kLeaves, kCurves };
+
+// A connected 1M-triangle heightfield filling the view.
+Scene make_mesh() {
+  const int nx = 708, ny = 707;  // 2 * 708 * 707 = 1,001,112 triangles
+  TriangleMesh m;
+  m.positions.reserve(3 * static_cast<size_t>(nx + 1) * (ny + 1) + 1);
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const float x = -2.2f + 4.4f * i / nx, y = -2.2f + 4.4f * j / ny;
+      m.positions.insert(m.positions.end(), {x, y, 0.15f * std::sin(5 * x) * std::cos(4 * y)});
+    }
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const uint32_t a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+      m.indices.insert(m.indices.end(), {a, b, d, a, d, c});
+    }
+  }
+  Scene s;
+  s.meshes.push_back(std::move(m));
+  return s;
+}
+
+// 1M loose leaf triangles (about 0.04 units across) in a 3 x 3 x 3 box: aggregate detail.
+TriangleMesh make_leaves(int count, uint32_t seed, float half) {
+  TriangleMesh m;
+  m.positions.reserve(9 * static_cast<size_t>(count) + 1);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> pos(-half, half), off(-0.02f, 0.02f);
+  for (int t = 0; t < count; ++t) {
+    const float cx = pos(rng), cy = pos(rng), cz = pos(rng);
+    for (int v = 0; v < 3; ++v) {
+      m.positions.insert(m.positions.end(), {cx + off(rng), cy + off(rng), cz + off(rng)});
+      m.indices.push_back(static_cast<uint32_t>(3 * t + v));
+    }
+  }
+  return m;
+}
+
+// 1M flat cubic Bezier grass blades, 0.3 tall and 0.01 wide at the root, tapering, bent.
+Scene make_curves() {
+  const int count = 1000000;
+  CurveSet c;
+  c.basis = CurveBasis::kBezier;
+  c.shape = CurveShape::kFlat;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> pos(-2.f, 2.f), depth(-1.5f, 1.5f), bend(-0.08f, 0.08f);
+  for (int b = 0; b < count; ++b) {
+    const float x = pos(rng), y = pos(rng) - 0.15f, z = depth(rng), dx = bend(rng),
+                dz = bend(rng);
+    for (int k = 0; k < 4; ++k) {
+      const float t = k / 3.f;
+      c.positions.insert(c.positions.end(), {x + dx * t * t, y + 0.3f * t, z + dz * t * t});
+      c.widths.push_back(0.01f * (1.f - 0.8f * t));
+    }
+    c.indices.push_back(static_cast<uint32_t>(4 * b));
+  }
+  Scene s;
+  s.curves.push_back(std::move(c));
+  return s;
+}
+
+const Scene& scene(Kind kind) {
+  static std::map<Kind, std::unique_ptr<Scene>> scenes;
+  auto& slot = scenes[kind];
+  if (!slot) {
+    slot = std::make_unique<Scene>();
+    if (kind == Kind::kMesh) *slot = make_mesh();
+    if (kind == Kind::kLeaves) slot->meshes.push_back(make_leaves(1000000, 1, 1.5f));
+    if (kind == Kind::kCurves) *slot = make_curves();
+  }
+  return *slot;
+}
+
+ThinLensCamera bench_camera() {
+  ThinLensCamera c;  // the default eye (0, 0, 5) looking at the origin
+  c.pinhole.width = c.pinhole.height = kSize;
+  return c;
+}
+
+// ---- the renderer ---------------------------------------------------------------------------
+
+void BM_Renderer(benchmark::State& state, Kind kind) {
+  const Scene& s = scene(kind);
+  RenderSettings settings;
+  settings.samples_per_axis = kSamplesPerAxis;
+  settings.shadows = false;
+  settings.sky_samples = 0;  // primary rays only: what the bare loop traces
+  settings.threads = 1;
+  settings.progress = false;
+  double rays = 0, seconds = 0;
+  for (auto _ : state) {
+    RenderStats stats;
+    render(s, bench_camera(), Lighting{}, settings, &stats);
+    // The BVH build is not primary-ray time. CPU time, as Google Benchmark's rates for the bare
+    // loop: on shared cores wall time measures the neighbours.
+    state.SetIterationTime(stats.trace_cpu_seconds);
+    rays += static_cast<double>(stats.primary_rays);
+    seconds += stats.trace_cpu_seconds;
+  }
+  state.counters["Mrays/s"] = rays / seconds * 1e-6;  // per CPU second
+}
+
+// ---- the bare Embree loop -------------------------------------------------------------------
+
+// The same Embree scene as render() builds: robust traversal, medium build quality.
+class BareScene {
+ public:
+  explicit BareScene(const Scene& s) {
+    device_ = rtcNewDevice("threads=1,verbose=0");
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+    for (const TriangleMesh& m : s.meshes) {
+      RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                 m.positions.data(), 0, 12, m.positions.size() / 3);
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(),
+                                 0, 12, m.triangle_count());
+      commit(g);
+    }
+    for (const CurveSet& c : s.curves) {
+      RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE);
+      const size_t n = c.positions.size() / 3;
+      auto* v = static_cast<float*>(
+          rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, n));
+      for (size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) v[4 * i + k] = c.positions[3 * i + k];
+        v[4 * i + 3] = 0.5f * c.widths[i];
+      }
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, c.indices.data(), 0,
+                                 4, c.indices.size());
+      commit(g);
+    }
+    rtcCommitScene(scene_);
+    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw std::runtime_error("Embree failed");
+  }
+  ~BareScene() {
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+  }
+  RTCScene get() const { return scene_; }
+
+ private:
+  void commit(RTCGeometry g) {
+    rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_MEDIUM);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(scene_, g);
+    rtcReleaseGeometry(g);
+  }
+  RTCDevice device_;
+  RTCScene scene_;
+};
+
+const BareScene& bare_scene(Kind kind) {
+  static std::map<Kind, std::unique_ptr<BareScene>> scenes;
+  auto& slot = scenes[kind];
+  if (!slot) slot = std::make_unique<BareScene>(scene(kind));
+  return *slot;
+}
+
+enum class Mode { kSingle, kPacket, kStream };
+
+// The renderer's ray for sample `s` of pixel (x, y).
+void make_ray(const CameraRays& rays, const PixelRandom& random, int x, int y, int s,
+              RTCRayHit& rh) {
+  const CameraSample cs = camera_sample(random, x, y, s, kSamplesPerAxis);
+  Vec3f o, d;
+  float time;
+  rays.generate(cs.px, cs.py, cs.lens_u, cs.lens_v, cs.time_u, o, d, time);
+  rh.ray = RTCRay{o[0], o[1], o[2], 0.f, d[0], d[1], d[2], time, INFINITY, 0xFFFFFFFFu, 0, 0};
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// Traces every primary ray of the image once; returns the number of hits (kept, so the compiler
+// cannot drop the work).
+size_t trace_image(RTCScene scene, Mode mode) {
+  const CameraRays rays(bench_camera());
+  constexpr int kSpp = kSamplesPerAxis * kSamplesPerAxis;
+  static_assert(kSpp == 16, "one packet per pixel");
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  size_t hits = 0;
+  std::vector<RTCRayHit> stream(16 * 16 * kSpp);
+  for (int ty = 0; ty < kSize; ty += 16) {
+    for (int tx = 0; tx < kSize; tx += 16) {
+      size_t n = 0;
+      for (int y = ty; y < ty + 16; ++y) {
+        for (int x = tx; x < tx + 16; ++x) {
+          const PixelRandom random(0, static_cast<uint32_t>(x), static_cast<uint32_t>(y));
+          if (mode == Mode::kPacket) {
+            alignas(64) RTCRayHit16 packet;
+            alignas(64) int valid[16];
+            for (int s = 0; s < kSpp; ++s) {
+              RTCRayHit one;
+              make_ray(rays, random, x, y, s, one);
+              valid[s] = -1;
+              packet.ray.org_x[s] = one.ray.org_x;
+              packet.ray.org_y[s] = one.ray.org_y;
+              packet.ray.org_z[s] = one.ray.org_z;
+              packet.ray.tnear[s] = 0.f;
+              packet.ray.dir_x[s] = one.ray.dir_x;
+              packet.ray.dir_y[s] = one.ray.dir_y;
+              packet.ray.dir_z[s] = one.ray.dir_z;
+              packet.ray.time[s] = one.ray.time;
+              packet.ray.tfar[s] = INFINITY;
+              packet.ray.mask[s] = 0xFFFFFFFFu;
+              packet.ray.id[s] = static_cast<unsigned>(s);
+              packet.ray.flags[s] = 0;
+              packet.hit.geomID[s] = RTC_INVALID_GEOMETRY_ID;
+              packet.hit.instID[0][s] = RTC_INVALID_GEOMETRY_ID;
+            }
+            rtcIntersect16(valid, scene, &context, &packet);
+            for (int s = 0; s < kSpp; ++s) hits += packet.hit.geomID[s] != RTC_INVALID_GEOMETRY_ID;
+            continue;
+          }
+          for (int s = 0; s < kSpp; ++s) {
+            RTCRayHit& rh = stream[n++];
+            make_ray(rays, random, x, y, s, rh);
+            if (mode == Mode::kSingle) {
+              rtcIntersect1(scene, &context, &rh);
+              hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+              --n;
+            }
+          }
+        }
+      }
+      if (mode == Mode::kStream && n > 0) {
+        rtcIntersect1M(scene, &context, stream.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
+        for (size_t i = 0; i < n; ++i) hits += stream[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      }
+    }
+  }
+  return hits;
+}
+
+void BM_BareEmbree(benchmark::State& state, Kind kind, Mode mode) {
+  const RTCScene s = bare_scene(kind).get();
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  double rays = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(trace_image(s, mode));
+    rays += static_cast<double>(kSize) * kSize * kSamplesPerAxis * kSamplesPerAxis;
+  }
+  state.counters["Mrays/s"] =
+      benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsRate);  // per CPU second
+}
+
+// ---- instancing -----------------------------------------------------------------------------
+
+// 1,000 instances of a 100k-leaf prototype (or the prototype once): build time and Embree's peak
+// memory (device memory monitor), on all cores (threads = 0) and on one.
+void BM_InstancedBuild(benchmark::State& state) {
+  const int instances = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  static const TriangleMesh plant = make_leaves(100000, 7, 0.5f);
+  Scene s;
+  s.prototypes.push_back(Prototype{{plant}, {}, {}});
+  for (int i = 0; i < instances; ++i) {
+    Instance inst;
+    inst.transform[3] = static_cast<float>(i % 40) * 1.2f - 24.f;
+    inst.transform[11] = -static_cast<float>(i / 40) * 1.2f;
+    s.instances.push_back(inst);
+  }
+  ThinLensCamera camera = bench_camera();
+  camera.pinhole.width = camera.pinhole.height = 4;  // the build is measured, not the trace
+  RenderSettings settings;
+  settings.samples_per_axis = 1;
+  settings.threads = threads;
+  settings.progress = false;
+  RenderStats stats;
+  for (auto _ : state) {
+    render(s, camera, Lighting{}, settings, &stats);
+    state.SetIterationTime(stats.build_seconds);
+  }
+  state.counters["embree_MB"] = static_cast<double>(stats.embree_peak_bytes) * 1e-6;
+  state.counters["geometry_MB"] = static_cast<double>(stats.geometry_bytes) * 1e-6;
+  state.counters["triangles_traced"] = static_cast<double>(instances) * plant.triangle_count();
+}
+
+BENCHMARK_CAPTURE(BM_Renderer, mesh_1M, Kind::kMesh)->UseManualTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_BareEmbree, mesh_1M_single, Kind::kMesh, Mode::kSingle)->Iterations(3);
+BENCHMARK_CAPTURE(BM_BareEmbree, mesh_1M_packet16, Kind::kMesh, Mode::kPacket)->Iterations(3);
+BENCHMARK_CAPTURE(BM_BareEmbree, mesh_1M_stream, Kind::kMesh, Mode::kStream)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Renderer, leaves_1M, Kind::kLeaves)->UseManualTime()->Iterations(2);
+BENCHMARK_CAPTURE(BM_BareEmbree, leaves_1M_single, Kind::kLeaves, Mode::kSingle)->Iterations(2);
+BENCHMARK_CAPTURE(BM_BareEmbree, leaves_1M_packet16, Kind::kLeaves, Mode::kPacket)->Iterations(2);
+BENCHMARK_CAPTURE(BM_BareEmbree, leaves_1M_stream, Kind::kLeaves, Mode::kStream)->Iterations(2);
+BENCHMARK_CAPTURE(BM_Renderer, curves_1M, Kind::kCurves)->UseManualTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_single, Kind::kCurves, Mode::kSingle)->Iterations(1);
+BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_packet16, Kind::kCurves, Mode::kPacket)->Iterations(1);
+BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_stream, Kind::kCurves, Mode::kStream)->Iterations(1);
+BENCHMARK(BM_InstancedBuild)
+    ->Args({1, 0})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
+    ->UseManualTime()
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace thicket::render
+
+BENCHMARK_MAIN();
