@@ -18,6 +18,7 @@
 #include <queue>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -453,13 +454,74 @@ RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
     kept_faces.push_back(uint32_t(f));
   }
 
+  std::vector<uint8_t> flipped(nf, 0);
+  // The corners of input face f as repaired: (t0, t2, t1) if flipped.
+  auto corners_of = [&](uint32_t f) {
+    const uint32_t* t = &mesh.indices[3 * size_t(f)];
+    return flipped[f] ? std::array<uint32_t, 3>{t[0], t[2], t[1]}
+                      : std::array<uint32_t, 3>{t[0], t[1], t[2]};
+  };
+  // Consistent orientation: across every edge with exactly two faces the two must run it in
+  // opposite directions. A breadth-first walk over such edges decides which faces to flip; a
+  // part that cannot be oriented (Moebius-like) keeps its conflicts, which OpenMesh then refuses.
+  {
+    std::unordered_map<uint64_t, std::vector<uint32_t>> edge_faces;  // slots in kept_faces
+    edge_faces.reserve(3 * kept_faces.size() / 2);
+    auto key = [](uint32_t a, uint32_t b) {
+      return (uint64_t(std::min(a, b)) << 32) | uint64_t(std::max(a, b));
+    };
+    for (uint32_t i = 0; i < kept_faces.size(); ++i) {
+      const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
+      for (int k = 0; k < 3; ++k) edge_faces[key(t[k], t[(k + 1) % 3])].push_back(i);
+    }
+    // Does face slot i run the edge a -> b?
+    auto runs = [&](uint32_t i, uint32_t a, uint32_t b) {
+      const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
+      for (int k = 0; k < 3; ++k)
+        if (t[k] == a && t[(k + 1) % 3] == b) return true;
+      return false;
+    };
+    std::vector<int8_t> flip(kept_faces.size(), -1);
+    std::vector<uint32_t> part, queue;
+    for (uint32_t seed = 0; seed < kept_faces.size(); ++seed) {
+      if (flip[seed] >= 0) continue;
+      part.clear();
+      queue.assign(1, seed);
+      flip[seed] = 0;
+      for (size_t q = 0; q < queue.size(); ++q) {
+        const uint32_t i = queue[q];
+        part.push_back(i);
+        const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t a = t[k], b = t[(k + 1) % 3];
+          const auto& faces = edge_faces[key(a, b)];
+          if (faces.size() != 2) continue;  // boundary or non-manifold: no constraint
+          const uint32_t j = faces[0] == i ? faces[1] : faces[0];
+          // j must run b -> a once both are in their final orientation.
+          const int8_t want = int8_t(flip[i] ^ int8_t(runs(j, a, b)));
+          if (flip[j] < 0) {
+            flip[j] = want;
+            queue.push_back(j);
+          }
+        }
+      }
+      size_t flips = 0;
+      for (const uint32_t i : part) flips += size_t(flip[i]);
+      const bool invert = 2 * flips > part.size();  // keep the majority's orientation
+      for (const uint32_t i : part) flip[i] = int8_t(flip[i] ^ int8_t(invert));
+    }
+    for (uint32_t i = 0; i < kept_faces.size(); ++i)
+      if (flip[i] == 1) ++report.reoriented_faces;
+    for (uint32_t i = 0; i < kept_faces.size(); ++i) flipped[kept_faces[i]] = uint8_t(flip[i] == 1);
+  }
+
   // What OpenMesh refuses is non-manifold (a third face on an edge, a face whose orientation
   // disagrees with a neighbour's, a fan that would make a vertex complex).
   OmMesh om;
   om.reserve(nv, 3 * kept_faces.size(), kept_faces.size());
   for (size_t v = 0; v < nv; ++v) om.add_vertex(Vec3(0.0));
   for (const uint32_t f : kept_faces) {
-    const uint32_t* t = &mesh.indices[3 * f];
+    const std::array<uint32_t, 3> t = corners_of(f);
     if (om.add_face(VH(int(t[0])), VH(int(t[1])), VH(int(t[2]))).is_valid())
       out.source_face.push_back(f);
     else
@@ -482,7 +544,7 @@ RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
   constexpr uint32_t unused = std::numeric_limits<uint32_t>::max();
   std::vector<uint32_t> remap(nv, unused);
   for (const uint32_t f : out.source_face)
-    for (int k = 0; k < 3; ++k) remap[mesh.indices[3 * f + k]] = 0;
+    for (const uint32_t v : corners_of(f)) remap[v] = 0;
   for (size_t v = 0; v < nv; ++v) {
     if (remap[v] == unused) {
       ++report.isolated_vertices;
@@ -501,7 +563,7 @@ RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
     }
   m.indices.reserve(3 * out.source_face.size());
   for (const uint32_t f : out.source_face)
-    for (int k = 0; k < 3; ++k) m.indices.push_back(remap[mesh.indices[3 * f + k]]);
+    for (const uint32_t v : corners_of(f)) m.indices.push_back(remap[v]);
   for (size_t f = 0; f < m.face_count(); ++f) {
     const float* a = &m.positions[3 * m.indices[3 * f]];
     const float* b = &m.positions[3 * m.indices[3 * f + 1]];

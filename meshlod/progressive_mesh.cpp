@@ -18,7 +18,7 @@
 namespace thicket::meshlod {
 namespace {
 
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;  // 2: RepairReport::reoriented_faces
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 
@@ -316,8 +316,9 @@ void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path) {
   w.value(pm.diagonal);
   w.value(pm.source_fingerprint);
   const RepairReport& r = pm.repair;
-  for (const size_t v : {r.degenerate_faces, r.duplicate_faces, r.nonmanifold_faces,
-                         r.isolated_vertices, r.zero_area_faces, r.boundary_edges})
+  for (const size_t v : {r.degenerate_faces, r.duplicate_faces, r.reoriented_faces,
+                         r.nonmanifold_faces, r.isolated_vertices, r.zero_area_faces,
+                         r.boundary_edges})
     w.value(uint64_t(v));
   w.array(pm.positions);
   w.array(pm.colors);
@@ -391,8 +392,9 @@ ProgressiveMesh load_progressive_mesh(const std::string& path) {
   pm.diagonal = r.value<double>();
   pm.source_fingerprint = r.value<uint64_t>();
   RepairReport& rep = pm.repair;
-  for (size_t* v : {&rep.degenerate_faces, &rep.duplicate_faces, &rep.nonmanifold_faces,
-                    &rep.isolated_vertices, &rep.zero_area_faces, &rep.boundary_edges})
+  for (size_t* v : {&rep.degenerate_faces, &rep.duplicate_faces, &rep.reoriented_faces,
+                    &rep.nonmanifold_faces, &rep.isolated_vertices, &rep.zero_area_faces,
+                    &rep.boundary_edges})
     *v = r.value<uint64_t>();
   pm.positions = r.array<float>();
   pm.colors = r.array<float>();

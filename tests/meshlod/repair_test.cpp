@@ -214,3 +214,37 @@ TEST(RepairMesh, RandomSoupsNeverCrash) {
 
 }  // namespace
 }  // namespace thicket::meshlod
+
+namespace thicket::meshlod {
+namespace {
+
+TEST(RepairMesh, ReorientsFacesWoundAgainstTheirNeighbours) {
+  // A sphere with every third face flipped (like CGAL's cube-shuffled.off): OpenMesh would refuse
+  // a third of the faces; reorientation restores the whole closed surface, outward as most of its
+  // faces were.
+  const Mesh sphere = test_meshes::uv_sphere(1.0, 20, 40);
+  Mesh shuffled = sphere;
+  for (size_t f = 0; f < shuffled.face_count(); f += 3)
+    std::swap(shuffled.indices[3 * f + 1], shuffled.indices[3 * f + 2]);
+  ASSERT_FALSE(check_mesh(shuffled).manifold);
+  const RepairedMesh r = repair_mesh(shuffled);
+  EXPECT_EQ(r.report.reoriented_faces, (sphere.face_count() + 2) / 3);
+  EXPECT_EQ(r.report.nonmanifold_faces, 0u);
+  EXPECT_EQ(r.mesh.indices, sphere.indices);  // exactly the unshuffled sphere
+  // Mostly flipped: the majority decides, so the whole sphere comes back inward-facing.
+  Mesh inward = sphere;
+  for (size_t f = 0; f < inward.face_count(); ++f)
+    if (f % 3 != 0) std::swap(inward.indices[3 * f + 1], inward.indices[3 * f + 2]);
+  const RepairedMesh r2 = repair_mesh(inward);
+  EXPECT_EQ(r2.report.reoriented_faces, (sphere.face_count() + 2) / 3);
+  EXPECT_TRUE(check_mesh(r2.mesh).manifold);
+  for (size_t f = 0; f < sphere.face_count(); ++f) {
+    // Every face is the inward (flipped) copy of the sphere's.
+    const uint32_t* a = &sphere.indices[3 * f];
+    const uint32_t* b = &r2.mesh.indices[3 * f];
+    ASSERT_TRUE(b[0] == a[0] && b[1] == a[2] && b[2] == a[1]) << f;
+  }
+}
+
+}  // namespace
+}  // namespace thicket::meshlod
