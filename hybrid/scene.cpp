@@ -176,6 +176,27 @@ SceneDescription parse_scene(const json& j, const std::string& source,
     c.get("look_at", scene.camera.look_at);
     c.get("up", scene.camera.up);
     c.get("fov", scene.camera.vertical_fov_degrees);
+    if (c.has("path")) {
+      const json& keys = c.raw("path");
+      if (!keys.is_array() || keys.empty()) c.fail("path", "must be a non-empty array of keys");
+      for (size_t k = 0; k < keys.size(); ++k) {
+        Reader key(keys[k], source, "camera.path[" + std::to_string(k) + "]");
+        CameraKey ck;
+        ck.eye = scene.camera.eye;
+        ck.look_at = scene.camera.look_at;
+        ck.fov = scene.camera.vertical_fov_degrees;
+        key.get("frame", ck.frame);
+        key.get("eye", ck.eye);
+        key.get("look_at", ck.look_at);
+        key.get("fov", ck.fov);
+        key.require_range("fov", ck.fov, 0.01f, 179.f, "must be in (0, 180) degrees");
+        if (!scene.camera_path.empty() && !(ck.frame > scene.camera_path.back().frame)) {
+          key.fail("frame", "must be greater than the previous key's frame");
+        }
+        key.finish();
+        scene.camera_path.push_back(ck);
+      }
+    }
     c.require_range("fov", scene.camera.vertical_fov_degrees, 0.01f, 179.f,
                     "must be in (0, 180) degrees");
     c.finish();
@@ -265,6 +286,25 @@ SceneDescription parse_scene(const json& j, const std::string& source,
   return scene;
 }
 
+render::PinholeCamera camera_at(const SceneDescription& scene, double frame) {
+  render::PinholeCamera camera = scene.camera;
+  const auto& path = scene.camera_path;
+  if (path.empty()) return camera;
+  size_t k = 0;
+  while (k + 1 < path.size() && path[k + 1].frame <= frame) ++k;
+  const CameraKey& a = path[k];
+  const CameraKey& b = path[std::min(k + 1, path.size() - 1)];
+  const double t = b.frame > a.frame ? std::clamp((frame - a.frame) / (b.frame - a.frame), 0.0, 1.0)
+                                     : 0.0;
+  const float w = static_cast<float>(t);
+  for (int i = 0; i < 3; ++i) {
+    camera.eye[i] = a.eye[i] + w * (b.eye[i] - a.eye[i]);
+    camera.look_at[i] = a.look_at[i] + w * (b.look_at[i] - a.look_at[i]);
+  }
+  camera.vertical_fov_degrees = a.fov + w * (b.fov - a.fov);
+  return camera;
+}
+
 SceneDescription load_scene(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
@@ -297,6 +337,14 @@ json to_json(const SceneDescription& s) {
   json j;
   j["camera"] = {{"eye", tidy(s.camera.eye)}, {"look_at", tidy(s.camera.look_at)}, {"up", tidy(s.camera.up)},
                  {"fov", tidy(s.camera.vertical_fov_degrees)}};
+  if (!s.camera_path.empty()) {
+    json path = json::array();
+    for (const CameraKey& k : s.camera_path) {
+      path.push_back({{"frame", k.frame}, {"eye", tidy(k.eye)}, {"look_at", tidy(k.look_at)},
+                      {"fov", tidy(k.fov)}});
+    }
+    j["camera"]["path"] = path;
+  }
   j["render"] = {{"width", s.camera.width},
                  {"height", s.camera.height},
                  {"spp", s.render.samples_per_axis * s.render.samples_per_axis},

@@ -41,14 +41,26 @@ struct ObjectDescription {
   uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
 };
 
+// A camera key of an animated path: the camera at `frame` (frames between keys interpolate).
+struct CameraKey {
+  double frame = 0;
+  std::array<float, 3> eye{0, 0, 5}, look_at{0, 0, 0};
+  float fov = 40.f;
+};
+
 struct SceneDescription {
   std::string source;  // the file it came from (for messages); may be "<demo>"
-  render::PinholeCamera camera;
+  render::PinholeCamera camera;  // the still camera, and frame 0's when there is no path
+  std::vector<CameraKey> camera_path;  // "camera": {"path": [...]}: keys in increasing frame
   render::Lighting lighting;
   render::RenderSettings render;  // samples_per_axis from "spp" (a perfect square)
   SimplificationSettings simplification;
   std::vector<ObjectDescription> objects;
 };
+
+// The camera at a frame: the still camera without a path; on a path, eye, look_at and fov
+// interpolated linearly between the keys around the frame (held constant beyond the ends).
+render::PinholeCamera camera_at(const SceneDescription& scene, double frame);
 
 // Throws InputError naming the file and the JSON path of the offending key: syntax errors with
 // their line, unknown or misspelled keys (with a suggestion), wrong types, out-of-range values.

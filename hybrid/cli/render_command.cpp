@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <filesystem>
 #include <iostream>
@@ -19,7 +20,7 @@ namespace thicket::hybrid::cli {
 namespace {
 
 struct RenderOptions {
-  std::string scene, out, stats;
+  std::string scene, out, stats, frames;
   bool no_simplify = false;
   int spp = 0, threads = -1;
   long long seed = -1;
@@ -42,8 +43,44 @@ void check_output_path(const std::string& path) {
   std::filesystem::remove(probe);
 }
 
+// The output path of one frame of an animation: a run of '#' in the name becomes the frame
+// number, zero-padded to its length ("f####.png" -> "f0012.png"); without one, ".NNNN" goes
+// before the extension.
+std::string frame_path(const std::string& pattern, long frame) {
+  const size_t first = pattern.find('#');
+  char number[32];
+  if (first == std::string::npos) {
+    std::snprintf(number, sizeof number, ".%04ld", frame);
+    const std::filesystem::path p(pattern);
+    return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
+  }
+  size_t last = first;
+  while (last + 1 < pattern.size() && pattern[last + 1] == '#') ++last;
+  std::snprintf(number, sizeof number, "%0*ld", static_cast<int>(last - first + 1), frame);
+  return pattern.substr(0, first) + number + pattern.substr(last + 1);
+}
+
+std::pair<long, long> parse_frames(const std::string& text) {
+  const size_t colon = text.find(':');
+  try {
+    size_t used = 0;
+    const long a = std::stol(text.substr(0, colon), &used);
+    if (colon == std::string::npos) return {a, a};
+    const long b = std::stol(text.substr(colon + 1));
+    if (b < a) throw std::invalid_argument("empty range");
+    return {a, b};
+  } catch (const std::exception&) {
+    throw InputError("--frames " + text + ": expected A:B with integers A <= B");
+  }
+}
+
 int run(const RenderOptions& o) {
-  check_output_path(o.out);
+  // Outputs are checked first: a typo in -o should not cost a render.
+  const bool animation = !o.frames.empty();
+  const auto [first, last] = animation ? parse_frames(o.frames) : std::pair<long, long>{0, 0};
+  for (long frame = first; frame <= last; ++frame) {
+    check_output_path(animation ? frame_path(o.out, frame) : o.out);
+  }
   SceneDescription scene = load_scene(o.scene);
   if (o.spp > 0) {
     const int n = static_cast<int>(std::lround(std::sqrt(o.spp)));
@@ -55,22 +92,36 @@ int run(const RenderOptions& o) {
   }
   if (o.seed >= 0) scene.render.seed = static_cast<uint64_t>(o.seed);
   if (o.threads >= 0) scene.render.threads = o.threads;
+  // Import once; every frame reuses the classification, priority orders and mesh levels.
   std::vector<PreparedObject> objects = prepare_scene(scene);
-  const FrameResult frame = render_frame(objects, scene, !o.no_simplify);
-  // A path that cannot be written is the user's to fix: exit 2 like any other bad input.
-  try {
-    render::write_image(o.out, frame.image);
-    if (!o.stats.empty()) {
-      nlohmann::json stats = to_json(frame);
-      stats["scene"] = o.scene;
-      stats["image"] = o.out;
-      write_file_atomically(o.stats, stats.dump(2) + "\n");
+  nlohmann::json all_stats = nlohmann::json::array();
+  for (long frame = first; frame <= last; ++frame) {
+    SceneDescription at = scene;
+    at.camera = camera_at(scene, static_cast<double>(frame));
+    const std::string out = animation ? frame_path(o.out, frame) : o.out;
+    const FrameResult result = render_frame(objects, at, !o.no_simplify);
+    nlohmann::json stats = to_json(result);
+    stats["frame"] = frame;
+    stats["image"] = out;
+    all_stats.push_back(stats);
+    // A path that cannot be written is the user's to fix: exit 2 like any other bad input.
+    try {
+      render::write_image(out, result.image);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
     }
-  } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
+    std::cerr << "rendered " << out << ": " << result.triangles << " triangles, "
+              << result.render_stats.trace_seconds << " s trace\n";
   }
-  std::cerr << "rendered " << o.out << ": " << frame.triangles << " triangles, "
-            << frame.render_stats.trace_seconds << " s trace\n";
+  if (!o.stats.empty()) {
+    nlohmann::json stats = animation ? nlohmann::json{{"frames", all_stats}} : all_stats[0];
+    stats["scene"] = o.scene;
+    try {
+      write_file_atomically(o.stats, stats.dump(2) + "\n");
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+  }
   return 0;
 }
 
@@ -86,6 +137,9 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--seed", o->seed, "Sampling seed (overrides the scene)");
   app->add_option("--threads", o->threads, "Rendering threads, 0 = all (the image is the same)");
   app->add_option("--stats", o->stats, "Write per-object decisions and timings as JSON");
+  app->add_option("--frames", o->frames,
+                  "Render frames A:B along the camera path; '#'s in the output name become the "
+                  "frame number (f####.png)");
   return {app, [o] { return run(*o); }};
 }
 

@@ -174,3 +174,44 @@ TEST(Cli, SimplifySceneWritesOnePlyPerObject) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, FramesAlongTheCameraPath) {
+  // The camera recedes from 3 to 40 units over frames 0..4: the plant's lambda must fall.
+  write(temp("path.json"), R"({
+    "camera": {"look_at": [0, 0.5, 0], "fov": 30,
+               "path": [{"frame": 0, "eye": [0, 1, 3]}, {"frame": 4, "eye": [0, 1, 40]}]},
+    "render": {"width": 48, "height": 36, "spp": 1},
+    "objects": [{"name": "plant", "generator": {"type": "sagebrush", "leaves": 3000}}]
+  })");
+  const Outcome r = run("render " + temp("path.json") + " -o " + temp("f##.png") +
+                        " --frames 0:4 --stats " + temp("path-stats.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (int f = 0; f <= 4; ++f) {
+    EXPECT_TRUE(std::filesystem::exists(temp("f0" + std::to_string(f) + ".png"))) << f;
+  }
+  const auto stats = nlohmann::json::parse(std::ifstream(temp("path-stats.json")));
+  ASSERT_EQ(stats["frames"].size(), 5u);
+  double previous = 2.0;
+  for (const auto& frame : stats["frames"]) {
+    const double lambda = frame["objects"][0]["aggregate"]["lambda"].get<double>();
+    EXPECT_LE(lambda, previous);  // never more detail as the camera moves away
+    previous = lambda;
+  }
+  EXPECT_LT(previous, 0.5);
+  EXPECT_EQ(run("render " + temp("path.json") + " -o " + temp("g.png") + " --frames 3:1").code, 2);
+}
+
+TEST(Cli, SameImageOnOneAndTwoThreads) {
+  write(temp("scene.json"), kSmallScene);
+  ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("t1.exr") + " --threads 1").code, 0);
+  ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("t2.exr") + " --threads 2").code, 0);
+  std::ifstream a(temp("t1.exr"), std::ios::binary), b(temp("t2.exr"), std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(a)), {});
+  const std::string bytes_b((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_GT(bytes_a.size(), 1000u);
+  EXPECT_TRUE(bytes_a == bytes_b);  // the files, byte for byte
+}
+
+}  // namespace
