@@ -37,34 +37,42 @@ constexpr uint64_t kMaxCount = UINT32_MAX;  // offsets and indices are u32
 
 size_t align_up(size_t x) { return (x + kAlign - 1) / kAlign * kAlign; }
 
-// 64-bit checksum: four independent multiply-rotate lanes over 8-byte words (so it runs at
-// several bytes per cycle), folded with the length. Chained over slices through `h`.
+// 64-bit checksum: eight independent lanes h = rotl((h ^ w) * K, 31) over 8-byte words, so
+// that the multiplies overlap (several bytes per cycle), then folded through a full avalanche
+// with the length. Each step is a bijection of the word for a fixed lane state and of the
+// state for a fixed word, so a single corrupted word always changes its lane, and the
+// difference survives every later step. Chained over slices through `h`.
+constexpr uint64_t kLaneMultiplier = 0x9E3779B97F4A7C15ull;
 uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-uint64_t lane(uint64_t h, uint64_t w) {
-  return rotl(h ^ (w * 0x9E3779B97F4A7C15ull), 29) * 0xBF58476D1CE4E5B9ull;
+uint64_t lane(uint64_t h, uint64_t w) { return rotl((h ^ w) * kLaneMultiplier, 31); }
+uint64_t avalanche(uint64_t z) {  // SplitMix64's finaliser
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
 uint64_t checksum(const void* data, size_t bytes, uint64_t h) {
   const unsigned char* p = static_cast<const unsigned char*>(data);
-  uint64_t l[4] = {h ^ 0x243F6A8885A308D3ull, h ^ 0x13198A2E03707344ull,
-                   h ^ 0xA4093822299F31D0ull, h ^ 0x082EFA98EC4E6C89ull};
+  uint64_t l[8];
+  for (int k = 0; k < 8; ++k) l[k] = avalanche(h + static_cast<uint64_t>(k));
   size_t i = 0;
-  for (; i + 32 <= bytes; i += 32) {
-    uint64_t w[4];
-    std::memcpy(w, p + i, 32);
-    for (int k = 0; k < 4; ++k) l[k] = lane(l[k], w[k]);
+  for (; i + 64 <= bytes; i += 64) {
+    uint64_t w[8];
+    std::memcpy(w, p + i, 64);
+    for (int k = 0; k < 8; ++k) l[k] = lane(l[k], w[k]);
   }
-  for (; i + 8 <= bytes; i += 8) {
+  int k = 0;
+  for (; i + 8 <= bytes; i += 8, ++k) {
     uint64_t w;
     std::memcpy(&w, p + i, 8);
-    l[0] = lane(l[0], w);
+    l[k] = lane(l[k], w);
   }
   if (i < bytes) {
     uint64_t w = 0;
     std::memcpy(&w, p + i, bytes - i);
-    l[1] = lane(l[1], w);
+    l[k] = lane(l[k], w);  // a partial word; the length, folded in below, tells it apart
   }
-  uint64_t out = lane(lane(lane(lane(bytes, l[0]), l[1]), l[2]), l[3]);
-  out ^= out >> 31;
+  uint64_t out = avalanche(bytes);
+  for (int j = 0; j < 8; ++j) out = avalanche(out ^ l[j]);
   return out;
 }
 
@@ -466,8 +474,14 @@ AggregateView ElementFile::prefix(size_t count) {
     for (const auto& [offset, bytes] : ranges) {
       if (bytes == 0) continue;
       const size_t start = offset / page * page;
-      ::madvise(const_cast<unsigned char*>(data_) + start, offset + bytes - start,
-                MADV_WILLNEED);
+      void* at = const_cast<unsigned char*>(data_) + start;
+      const size_t length = offset + bytes - start;
+#ifdef MADV_POPULATE_READ
+      // Map the whole range in one call instead of one page fault per 4 KB (Linux 5.14+);
+      // older kernels refuse it, and read-ahead is the fallback.
+      if (::madvise(at, length, MADV_POPULATE_READ) == 0) continue;
+#endif
+      ::madvise(at, length, MADV_WILLNEED);
     }
     for (size_t k = chunks_verified_; k < chunks; ++k) verify_chunk(k);
   }
