@@ -44,7 +44,9 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   shadows.sun_direction = scene.lighting.sun_direction;
   shadows.reach = scene_extent(objects);
   for (PreparedObject& o : objects) {
-    SimplifiedObject simplified = simplify_object(o, scene.camera, settings, spp, &shadows);
+    SimplificationSettings own = o.simplification ? *o.simplification : settings;
+    own.enabled = own.enabled && simplify;
+    SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows);
     frame.new_level_seconds += simplified.new_level_seconds;
     if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
     if (simplified.plan.aggregate) ++frame.stochastic_objects;

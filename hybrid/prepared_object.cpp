@@ -16,6 +16,7 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
   o.id = id;
   o.name = d.name;
   o.simplify = d.simplify;
+  o.simplification = d.simplification;
   o.color = d.color;
   const Classification c = classify(soup, classification);
   o.component_count = c.components.size();
@@ -70,8 +71,10 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene) {
   objects.reserve(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     try {
-      objects.push_back(prepare_object(scene.objects[i], static_cast<uint32_t>(i),
-                                       scene.simplification.classification));
+      const ObjectDescription& d = scene.objects[i];
+      const SimplificationSettings& settings =
+          d.simplification ? *d.simplification : scene.simplification;
+      objects.push_back(prepare_object(d, static_cast<uint32_t>(i), settings.classification));
     } catch (const InputError& e) {
       // Name the scene file and the object as well as the mesh file and its problem.
       throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +

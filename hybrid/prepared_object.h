@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct PreparedObject {
   uint32_t id = 0;  // the renderer's object id
   std::string name;
   bool simplify = true;
+  std::optional<SimplificationSettings> simplification;  // the object's own override, if any
   size_t component_count = 0;
   std::vector<std::string> reasons;  // the classification's reasons
 

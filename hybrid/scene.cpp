@@ -163,6 +163,24 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
   g.finish();
 }
 
+// The keys of a "simplification" section, the scene's or an object's override of it.
+void read_simplification(Reader& s, SimplificationSettings& x) {
+  s.get("enabled", x.enabled);
+  s.get("h", x.h);
+  s.require_range("h", x.h, 1e-12, 0.5, "must be in (0, 1/2] (the paper: h > 1/2 never)");
+  s.get("transition", x.transition);
+  s.require_range("transition", x.transition, 0.0, 0.5, "must be in [0, 0.5]");
+  s.get("area", x.area);
+  s.get("depth", x.depth);
+  s.get("contrast", x.contrast);
+  s.get("faces_per_pixel", x.faces_per_pixel);
+  s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
+  s.get("max_element_faces", x.classification.max_element_faces);
+  s.get("max_element_relative_size", x.classification.max_element_relative_size);
+  s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
+  s.finish();
+}
+
 }  // namespace
 
 SceneDescription parse_scene(const json& j, const std::string& source,
@@ -235,22 +253,8 @@ SceneDescription parse_scene(const json& j, const std::string& source,
     l.finish();
   }
   if (root.has("simplification")) {
-    Reader s(root.raw("simplification"), source, "simplification");
-    SimplificationSettings& x = scene.simplification;
-    s.get("enabled", x.enabled);
-    s.get("h", x.h);
-    s.require_range("h", x.h, 1e-12, 0.5, "must be in (0, 1/2] (the paper: h > 1/2 never)");
-    s.get("transition", x.transition);
-    s.require_range("transition", x.transition, 0.0, 0.5, "must be in [0, 0.5]");
-    s.get("area", x.area);
-    s.get("depth", x.depth);
-    s.get("contrast", x.contrast);
-    s.get("faces_per_pixel", x.faces_per_pixel);
-    s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
-    s.get("max_element_faces", x.classification.max_element_faces);
-    s.get("max_element_relative_size", x.classification.max_element_relative_size);
-    s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
-    s.finish();
+    Reader section(root.raw("simplification"), source, "simplification");
+    read_simplification(section, scene.simplification);
   }
   if (root.has("objects")) {
     const json& list = root.raw("objects");
@@ -275,6 +279,13 @@ SceneDescription parse_scene(const json& j, const std::string& source,
       o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
       o.get("simplify", object.simplify);
       o.get("order_seed", object.order_seed);
+      if (o.has("simplification")) {
+        // Per-object override: the scene's settings with this object's keys on top.
+        Reader section(o.raw("simplification"), source, path + ".simplification");
+        SimplificationSettings own = scene.simplification;
+        read_simplification(section, own);
+        object.simplification = own;
+      }
       o.finish();
       scene.objects.push_back(std::move(object));
     }
@@ -354,16 +365,25 @@ json to_json(const SceneDescription& s) {
   j["lights"] = {{"sun", {{"direction", tidy(s.lighting.sun_direction)},
                           {"irradiance", tidy(s.lighting.sun_irradiance)}}},
                  {"sky", {{"radiance", tidy(s.lighting.sky_radiance)}}}};
-  const SimplificationSettings& x = s.simplification;
-  j["simplification"] = {{"enabled", x.enabled},   {"h", x.h},
-                         {"transition", x.transition}, {"area", x.area},
-                         {"depth", x.depth},       {"contrast", x.contrast},
-                         {"faces_per_pixel", x.faces_per_pixel}};
+  auto simplification_json = [](const SimplificationSettings& x) {
+    return json{{"enabled", x.enabled},
+                {"h", x.h},
+                {"transition", x.transition},
+                {"area", x.area},
+                {"depth", x.depth},
+                {"contrast", x.contrast},
+                {"faces_per_pixel", x.faces_per_pixel},
+                {"max_element_faces", x.classification.max_element_faces},
+                {"max_element_relative_size", x.classification.max_element_relative_size},
+                {"min_aggregate_elements", x.classification.min_aggregate_elements}};
+  };
+  j["simplification"] = simplification_json(s.simplification);
   j["objects"] = json::array();
   for (const auto& o : s.objects) {
     json object = {{"name", o.name}, {"color", tidy(o.color)}, {"position", tidy(o.position)},
                    {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
     if (!o.mesh.empty()) object["mesh"] = o.mesh;
+    if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
     if (o.sagebrush) {
       const auto& g = *o.sagebrush;
       object["generator"] = {{"type", "sagebrush"},        {"seed", g.seed},

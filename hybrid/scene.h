@@ -39,6 +39,8 @@ struct ObjectDescription {
   float scale = 1.0f;
   bool simplify = true;     // per-object override of simplification.enabled
   uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
+  // "simplification" inside an object: the scene's section with these keys replaced.
+  std::optional<SimplificationSettings> simplification;
 };
 
 // A camera key of an animated path: the camera at `frame` (frames between keys interpolate).

@@ -107,3 +107,44 @@ TEST(MeshImport, ObjWithMaterialsGivesGroupsAndColours) {
 
 }  // namespace
 }  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+TEST(Scene, PerObjectSimplificationOverridesTheScenes) {
+  const auto j = nlohmann::json::parse(R"({
+    "simplification": {"h": 0.4, "transition": 0.05},
+    "objects": [{"generator": {"type": "rock"}},
+                {"generator": {"type": "rock"}, "simplification": {"h": 0.2, "contrast": false}}]
+  })");
+  const SceneDescription s = parse_scene(j, "scene.json", ".");
+  EXPECT_FALSE(s.objects[0].simplification);
+  ASSERT_TRUE(s.objects[1].simplification);
+  EXPECT_EQ(s.objects[1].simplification->h, 0.2);
+  EXPECT_FALSE(s.objects[1].simplification->contrast);
+  EXPECT_EQ(s.objects[1].simplification->transition, 0.05);  // inherited from the scene
+  // Round trip through to_json keeps the override.
+  EXPECT_EQ(to_json(parse_scene(to_json(s), "again.json", ".")), to_json(s));
+  EXPECT_EQ(error_of(nlohmann::json::parse(
+                R"({"objects": [{"generator": {"type": "rock"}, "simplification": {"hh": 1}}]})")),
+            "scene.json: unknown key 'objects[0].simplification.hh' (did you mean 'h'?)");
+}
+
+TEST(Scene, CameraPathInterpolatesBetweenKeys) {
+  const auto j = nlohmann::json::parse(R"({
+    "camera": {"look_at": [0, 0, 0], "path": [{"frame": 0, "eye": [0, 0, 10], "fov": 30},
+                                              {"frame": 10, "eye": [0, 0, 30], "fov": 50}]},
+    "objects": [{"generator": {"type": "rock"}}]
+  })");
+  const SceneDescription s = parse_scene(j, "scene.json", ".");
+  EXPECT_FLOAT_EQ(camera_at(s, 5).eye[2], 20.f);
+  EXPECT_FLOAT_EQ(camera_at(s, 5).vertical_fov_degrees, 40.f);
+  EXPECT_FLOAT_EQ(camera_at(s, -3).eye[2], 10.f);  // held before the first key
+  EXPECT_FLOAT_EQ(camera_at(s, 99).eye[2], 30.f);  // and after the last
+  EXPECT_EQ(error_of(nlohmann::json::parse(R"({"camera": {"path": [{"frame": 2}, {"frame": 1}]},
+                                              "objects": [{"generator": {"type": "rock"}}]})")),
+            "scene.json: camera.path[1].frame must be greater than the previous key's frame");
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
