@@ -24,9 +24,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -568,8 +568,8 @@ Vec3f transform_normal(const Transform3x4& m, const Vec3f& n) {
   return {dot(cross(r1, r2), n), dot(cross(r2, r0), n), dot(cross(r0, r1), n)};
 }
 
-// The largest factor by which the transform stretches a length (a bound: the largest row norm
-// times sqrt 3 would be exact-safe; the largest column norm is enough for the curve skip).
+// How much the transform scales a curve's radius: the largest stretch of a unit axis (the largest
+// column norm of M), exact for rotations with uniform scale, an estimate for shears.
 float max_scale(const Transform3x4& m) {
   float s = 0.f;
   for (int c = 0; c < 3; ++c) {
@@ -585,6 +585,7 @@ struct Tracer {
   Vec3f sun_l;  // unit, towards the sun
   Lighting lighting;
   RenderSettings settings;
+  bool secondary_rays;  // shadows or sky rays: hits need a secondary-ray origin
 };
 
 // What a camera sample's hit needs for shading and the extra channels.
@@ -650,10 +651,12 @@ Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f& direct
   n = normalize(n);
   if (dot(n, direction) > 0.f) n = -1.f * n;
   s.n = n;
-  const Vec3f p = origin + tfar * direction;
-  const float scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])}) + tfar;
-  s.origin = p + (kRayOffset * scale) * n;
-  s.tnear = kCurveSkipRadii * radius;
+  if (tracer.secondary_rays) {  // primary-only renders skip this
+    const Vec3f p = origin + tfar * direction;
+    const float scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])}) + tfar;
+    s.origin = p + (kRayOffset * scale) * n;
+    s.tnear = kCurveSkipRadii * radius;
+  }
   return s;
 }
 
@@ -679,6 +682,12 @@ struct PixelSums {
   double distance = 0, lambda = 0;
   int hits = 0;
   std::vector<std::pair<uint32_t, int>> id_counts;  // (object id, hits)
+  void reset() {  // keeps id_counts' capacity: no allocation per pixel
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    distance = lambda = 0;
+    hits = 0;
+    id_counts.clear();
+  }
 };
 
 // Traces samples [first, first + count) of pixel (x, y), count <= kPacket, as packets.
@@ -808,8 +817,7 @@ uint64_t render_tile(const Tracer& tracer, int x0, int y0, int x1, int y1, Image
     for (int x = x0; x < x1; ++x) {
       const PixelRandom random(tracer.settings.seed, static_cast<uint32_t>(x),
                                static_cast<uint32_t>(y));
-      sums = PixelSums{{0, 0, 0}, 0, 0, 0, std::move(sums.id_counts)};
-      sums.id_counts.clear();
+      sums.reset();
       for (int first = 0; first < samples; first += kPacket) {
         rays += trace_packet(tracer, random, x, y, first, std::min(kPacket, samples - first), sums);
       }
@@ -883,9 +891,10 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     local.curve_segments = built.result.curve_segments;
     local.instances = built.result.instances;
 
-    const Tracer tracer{embree.scene(),     &built,
-                        CameraRays(camera), normalize(lighting.sun_direction),
-                        lighting,           settings};
+    const bool secondary = settings.shadows || settings.sky_samples > 0;
+    const Tracer tracer{
+        embree.scene(), &built,   CameraRays(camera), normalize(lighting.sun_direction),
+        lighting,       settings, secondary};
     const int ts = settings.tile_size;
     const int tiles_x = (width + ts - 1) / ts;
     const int tiles_y = (height + ts - 1) / ts;

@@ -48,7 +48,11 @@ struct RenderStats {
 //   L = rho/pi * E_sun * max(0, n.l) * V_sun + rho * L_sky * V_sky,
 // V_sun = sun visibility (1 if !shadows), V_sky = fraction of cosine-weighted sky rays unoccluded
 // (1 if sky_samples == 0). Camera rays that miss return sky_radiance. Pixels average their
-// samples (box filter).
+// samples (box filter). Every primitive is shaded alike: triangles and quads with their face (or
+// vertex) colours, curves with their segment colours and Embree's normal (a flat ribbon's faces
+// the ray), instances with their prototype's colours and normals transformed to world space.
+// Secondary rays from a curve skip a few of its radii, so a ribbon never shadows itself.
+// Shadow and sky rays of a sample see the scene at the sample's time.
 //
 // Throws std::invalid_argument for invalid settings, camera or meshes (sizes, out-of-range
 // indices; the message names the mesh) and std::runtime_error with Embree's message if Embree

@@ -128,6 +128,26 @@ TEST(Curves, SegmentColoursAndShading) {
   EXPECT_EQ(image.rgb[3 * centre + 1], 0.f);
 }
 
+// A ribbon turns to face every ray, so a shadow ray leaving its surface would meet it again at
+// once; the renderer skips a few radii (kCurveSkipRadii). Lit from the camera's side, nothing can
+// shadow the curve's front: with shadow rays on, every pixel must equal the unshadowed render.
+TEST(Curves, CurvesDoNotShadowThemselves) {
+  for (CurveShape shape : {CurveShape::kFlat, CurveShape::kRound}) {
+    Scene scene;
+    scene.curves.push_back(horizontal_curve(CurveBasis::kBezier, shape, 0.5f, 0.5f));
+    RenderSettings s;
+    s.samples_per_axis = 2;
+    s.sky_samples = 0;
+    Lighting light;
+    light.sun_direction = {0.f, 0.3f, 1.f};
+    s.shadows = false;
+    const Image unshadowed = render(scene, curve_camera(), light, s);
+    s.shadows = true;
+    const Image shadowed = render(scene, curve_camera(), light, s);
+    EXPECT_EQ(shadowed.rgb, unshadowed.rgb) << "shape " << static_cast<int>(shape);
+  }
+}
+
 TEST(Curves, InvalidCurvesAreRejected) {
   Scene scene;
   CurveSet bezier = horizontal_curve(CurveBasis::kBezier, CurveShape::kFlat, 0.1f, 0.1f);

@@ -10,7 +10,9 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -75,8 +77,7 @@ Scene make_curves() {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> pos(-2.f, 2.f), depth(-1.5f, 1.5f), bend(-0.08f, 0.08f);
   for (int b = 0; b < count; ++b) {
-    const float x = pos(rng), y = pos(rng) - 0.15f, z = depth(rng), dx = bend(rng),
-                dz = bend(rng);
+    const float x = pos(rng), y = pos(rng) - 0.15f, z = depth(rng), dx = bend(rng), dz = bend(rng);
     for (int k = 0; k < 4; ++k) {
       const float t = k / 3.f;
       c.positions.insert(c.positions.end(), {x + dx * t * t, y + 0.3f * t, z + dz * t * t});
@@ -144,8 +145,8 @@ class BareScene {
       RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
       rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                  m.positions.data(), 0, 12, m.positions.size() / 3);
-      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(),
-                                 0, 12, m.triangle_count());
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(), 0,
+                                 12, m.triangle_count());
       commit(g);
     }
     for (const CurveSet& c : s.curves) {
@@ -278,6 +279,49 @@ void BM_BareEmbree(benchmark::State& state, Kind kind, Mode mode) {
       benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsRate);  // per CPU second
 }
 
+// ---- the ratio, measured interleaved ---------------------------------------------------------
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Each iteration traces the image once with render() and once with each bare packet and stream
+// loop, back to back, so that the neighbours' load on the shared cores hits all three alike; the
+// counter "renderer/bare" is the renderer's primary-ray rate over the faster bare loop's, from the
+// CPU time of the same iterations.
+void BM_PrimaryRatio(benchmark::State& state, Kind kind) {
+  const Scene& s = scene(kind);
+  const RTCScene bare = bare_scene(kind).get();
+  RenderSettings settings;
+  settings.samples_per_axis = kSamplesPerAxis;
+  settings.shadows = false;
+  settings.sky_samples = 0;
+  settings.threads = 1;
+  settings.progress = false;
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  double renderer = 0, packet = 0, stream = 0;
+  for (auto _ : state) {
+    RenderStats stats;
+    render(s, bench_camera(), Lighting{}, settings, &stats);
+    renderer += stats.trace_cpu_seconds;
+    double t0 = process_cpu_seconds();
+    benchmark::DoNotOptimize(trace_image(bare, Mode::kPacket));
+    packet += process_cpu_seconds() - t0;
+    t0 = process_cpu_seconds();
+    benchmark::DoNotOptimize(trace_image(bare, Mode::kStream));
+    stream += process_cpu_seconds() - t0;
+  }
+  const double rays =
+      static_cast<double>(state.iterations()) * kSize * kSize * kSamplesPerAxis * kSamplesPerAxis;
+  state.counters["renderer_Mrays/s"] = rays / renderer * 1e-6;
+  state.counters["packet_Mrays/s"] = rays / packet * 1e-6;
+  state.counters["stream_Mrays/s"] = rays / stream * 1e-6;
+  state.counters["renderer/bare"] = std::min(packet, stream) / renderer;
+}
+
 // ---- instancing -----------------------------------------------------------------------------
 
 // 1,000 instances of a 100k-leaf prototype (or the prototype once): build time and Embree's peak
@@ -322,6 +366,13 @@ BENCHMARK_CAPTURE(BM_Renderer, curves_1M, Kind::kCurves)->UseManualTime()->Itera
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_single, Kind::kCurves, Mode::kSingle)->Iterations(1);
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_packet16, Kind::kCurves, Mode::kPacket)->Iterations(1);
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_stream, Kind::kCurves, Mode::kStream)->Iterations(1);
+BENCHMARK_CAPTURE(BM_PrimaryRatio, mesh_1M, Kind::kMesh)->Iterations(5)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_PrimaryRatio, leaves_1M, Kind::kLeaves)
+    ->Iterations(3)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_PrimaryRatio, curves_1M, Kind::kCurves)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 BENCHMARK(BM_InstancedBuild)
     ->Args({1, 0})
     ->Args({1000, 0})
