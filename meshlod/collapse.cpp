@@ -101,6 +101,34 @@ double aspect(const Vec3& p0, const Vec3& p1, const Vec3& p2, double twice_area)
   return twice_area > 0 ? longest2 / twice_area : std::numeric_limits<double>::infinity();
 }
 
+// Separating-axis test: true if the triangles a and b (3 points each) overlap, touching included.
+// Axes: both normals, the nine edge-edge cross products and, for (nearly) coplanar pairs, the six
+// in-plane edge normals; an axis of zero length separates nothing and is skipped.
+bool triangles_overlap(const Vec3* a, const Vec3* b) {
+  const Vec3 ea[3] = {a[1] - a[0], a[2] - a[1], a[0] - a[2]};
+  const Vec3 eb[3] = {b[1] - b[0], b[2] - b[1], b[0] - b[2]};
+  const Vec3 na = ea[0] % ea[1], nb = eb[0] % eb[1];
+  auto separates = [&](const Vec3& axis) {
+    if (axis.sqrnorm() == 0) return false;
+    double amin = axis | a[0], amax = amin, bmin = axis | b[0], bmax = bmin;
+    for (int k = 1; k < 3; ++k) {
+      const double pa = axis | a[k], pb = axis | b[k];
+      amin = std::min(amin, pa), amax = std::max(amax, pa);
+      bmin = std::min(bmin, pb), bmax = std::max(bmax, pb);
+    }
+    return amax < bmin || bmax < amin;
+  };
+  if (separates(na) || separates(nb)) return false;
+  for (const Vec3& u : ea)
+    for (const Vec3& v : eb)
+      if (separates(u % v)) return false;
+  for (const Vec3& u : ea)
+    if (separates(na % u)) return false;
+  for (const Vec3& v : eb)
+    if (separates(nb % v)) return false;
+  return true;
+}
+
 class Engine {
  public:
   Engine(const Mesh& mesh, const DecimationSettings& s, bool record) : s_(s), record_(record) {
@@ -136,6 +164,7 @@ class Engine {
             std::to_string(f) + ")");
     }
     faces_alive_ = nf;
+    face_visit_.assign(nf, 0);
     has_colors_ = !mesh.vertex_colors.empty();
     colors_ = mesh.vertex_colors;
     cos_max_ = s.max_normal_deviation_degrees < 180.0
@@ -334,7 +363,65 @@ class Engine {
     if (s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio &&
         worst_after > worst_before)
       return false;
-    return true;
+    return !(s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x));
+  }
+
+  // Would a face around the merged vertex at x cut through a face of the surrounding 2-ring that
+  // shares no vertex with it? The flip tests above catch folds between neighbours; this catches a
+  // moved fan passing through the faces one ring further out (measured on CGAL's joint.off,
+  // rotor.off and femur.off, whose 10 % outputs self-intersected without it).
+  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
+    const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
+    fan_.clear();
+    for (const VH v : {v0, v1})
+      for (const FH fh : om_.vf_range(v)) {
+        if (fh == fl || fh == fr) continue;
+        FanFace f;
+        const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+        for (int k = 0; k < 3; ++k) {
+          f.v[k] = t[k] == i0 ? i1 : t[k];
+          f.p[k] = f.v[k] == i1 ? x : point(t[k]);
+        }
+        f.lo = f.hi = f.p[0];
+        for (int k = 1; k < 3; ++k) f.lo.minimize(f.p[k]), f.hi.maximize(f.p[k]);
+        f.face = uint32_t(fh.idx());
+        fan_.push_back(f);
+      }
+    ++visit_stamp_;
+    for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
+    for (const VH v : {v0, v1})
+      for (const VH w : om_.vv_range(v))
+        for (const FH fh : om_.vf_range(w)) {
+          const uint32_t g = uint32_t(fh.idx());
+          if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
+          face_visit_[g] = visit_stamp_;
+          const uint32_t* t = &corners_[3 * size_t(g)];
+          Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
+          Vec3 lo = q[0], hi = q[0];
+          for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
+          for (const FanFace& f : fan_) {
+            if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
+                f.hi[2] < lo[2] || hi[2] < f.lo[2])
+              continue;
+            bool shares = false;
+            for (int k = 0; k < 3 && !shares; ++k)
+              shares = t[k] == f.v[0] || t[k] == f.v[1] || t[k] == f.v[2];
+            if (!shares) {
+              if (triangles_overlap(f.p, q)) return true;
+              continue;
+            }
+            // Neighbours touch at their shared corners: shrink both a little towards their
+            // centroids, so that only a real crossing (a fold through the other face) overlaps.
+            Vec3 a[3], b[3];
+            const Vec3 ca = (f.p[0] + f.p[1] + f.p[2]) / 3.0, cb = (q[0] + q[1] + q[2]) / 3.0;
+            for (int k = 0; k < 3; ++k) {
+              a[k] = f.p[k] + kShrink * (ca - f.p[k]);
+              b[k] = q[k] + kShrink * (cb - q[k]);
+            }
+            if (triangles_overlap(a, b)) return true;
+          }
+        }
+    return false;
   }
 
   void collapse(HH hh, const Vec3& x, double cost) {
@@ -396,6 +483,17 @@ class Engine {
         if (blocked_[size_t(eh.idx())]) reevaluate(eh);
   }
 
+  // 1e-4 of the way to the centroid: far above rounding, far below a visible fold.
+  static constexpr double kShrink = 1e-4;
+  struct FanFace {
+    uint32_t v[3];
+    Vec3 p[3];
+    Vec3 lo, hi;
+    uint32_t face;
+  };
+  std::vector<FanFace> fan_;
+  std::vector<uint32_t> face_visit_;
+  uint32_t visit_stamp_ = 0;
   DecimationSettings s_;
   bool record_;
   OmMesh om_;
@@ -578,6 +676,12 @@ RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
 }
 
 namespace detail {
+
+bool triangles_overlap(const double* a, const double* b) {
+  const Vec3 pa[3] = {Vec3(a[0], a[1], a[2]), Vec3(a[3], a[4], a[5]), Vec3(a[6], a[7], a[8])};
+  const Vec3 pb[3] = {Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5]), Vec3(b[6], b[7], b[8])};
+  return meshlod::triangles_overlap(pa, pb);
+}
 
 CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, size_t target_faces,
                           bool record) {

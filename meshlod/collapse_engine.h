@@ -48,6 +48,10 @@ CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, 
 void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
                       DecimationResult& result);
 
+// The separating-axis overlap test behind DecimationSettings::prevent_local_intersections:
+// true if triangles a and b (9 coordinates each) share any point, touching included.
+bool triangles_overlap(const double* a, const double* b);
+
 // Throws std::invalid_argument naming the setting if `settings` is invalid (decimate.cpp).
 void validate_decimation_settings(const DecimationSettings& settings);
 

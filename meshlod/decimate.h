@@ -30,20 +30,23 @@ struct DecimationSettings {
   // A target >= the input's face count returns the input untouched (no import, no collapse).
   size_t target_faces = 0;
   // Normal-flip protection: a collapse is refused if it turns a remaining face's normal by more
-  // than this many degrees from its current normal (OpenMesh ModNormalFlippingT) or from the
-  // normal that face had in the input (cumulative, so faces cannot drift over in steps). On a
+  // than this many degrees from its current normal (OpenMesh ModNormalFlippingT; the same test in
+  // collapse.cpp for Placement::optimal, which also refuses any collapse creating a zero-area
+  // face) or from the normal that face had in the input (cumulative, so faces cannot drift over in steps). On a
   // heightfield whose input normals tilt at most T from up, T + this < 90 guarantees no face of
   // the output points down. In (0, 180]; 180 disables both checks.
   double max_normal_deviation_degrees = 45.0;
-  // Triangle-quality limit (OpenMesh ModAspectRatioT; aspect = longest edge / its height, 1.15 for
+  // Triangle-quality limit (OpenMesh ModAspectRatioT, or its rule in collapse.cpp for
+  // Placement::optimal; aspect = longest edge / its height, 1.15 for
   // an equilateral triangle, 2 for a grid's right triangle): a collapse is refused if it makes the
   // worst triangle around it worse than this and worse than before, so an input without worse
   // triangles gives an output without them. 0 = no limit; otherwise >= 1.2.
-  // Default 20: on the test terrain it cuts the worst output aspect from 85 to 19 at 10 % of the
-  // faces, with the same Hausdorff and RMS error; slivers hurt shading and ray-tracing BVHs.
+  // Default 20: on the test terrain it cuts the worst output aspect from 85 to 19 (DecimaterT) and
+  // from 48 to 19 (optimal placement) at 10 % of the faces, with the same Hausdorff and RMS
+  // error; slivers hurt shading and ray-tracing BVHs.
   double max_aspect_ratio = 20.0;
   // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
-  // boundary is decimated too and, having no quadric planes of its own, may erode.
+  // boundary is decimated too, held near its place by the boundary planes but not exactly.
   bool lock_boundary = false;
   Placement placement = Placement::optimal;
   // Placement::optimal only. false: every face plane (and boundary plane) counts once, as in
@@ -52,6 +55,13 @@ struct DecimationSettings {
   // details go first (Hausdorff higher). Measured on armadillo at 50 / 10 / 1 % (bench/meshlod.md):
   // Hausdorff 6.5e-4 / 3.0e-3 / 2.0e-2 unweighted, 8.5e-4 / 3.5e-3 / 2.1e-2 area-weighted.
   bool area_weighted_quadrics = false;
+  // Placement::optimal only: refuse a collapse whose new faces would cut through a face of the
+  // surrounding two rings (separating-axis test; neighbours sharing a corner are shrunk by 1e-4
+  // towards their centroids first, so only real crossings count). Not a global guarantee (faces
+  // farther apart are not tested) but, with the normal tests, it kept every output in
+  // bench/meshlod.md and all 100+ meshes of CGAL's data set tried free of new self-intersections
+  // (without it: joint.off, rotor.off, femur.off at 10 %). Costs ~1.5-2x the decimation time.
+  bool prevent_local_intersections = true;
 };
 
 struct DecimationResult {

@@ -54,6 +54,7 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   f.value(uint8_t(d.lock_boundary));
   f.value(uint8_t(d.placement));
   f.value(uint8_t(d.area_weighted_quadrics));
+  f.value(uint8_t(d.prevent_local_intersections));
   f.value(uint8_t(settings.measure_errors));
   return f.h;
 }

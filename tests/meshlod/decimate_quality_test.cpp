@@ -153,3 +153,47 @@ TEST(Simplify, RejectsAmbiguousRequests) {
 
 }  // namespace
 }  // namespace thicket::meshlod
+
+#include "meshlod/collapse_engine.h"
+#include "off_reader.h"
+
+namespace thicket::meshlod {
+namespace {
+
+TEST(TrianglesOverlap, SeparatingAxisCases) {
+  const double base[9] = {0, 0, 0, 2, 0, 0, 0, 2, 0};  // in z = 0
+  const double piercing[9] = {0.5, 0.5, -1, 0.5, 0.5, 1, 0.6, -1, 0};  // crosses base's interior
+  const double above[9] = {0, 0, 0.1, 2, 0, 0.1, 0, 2, 0.1};          // parallel, 0.1 above
+  const double beside[9] = {2, 2, 0, 3, 2, 0, 2, 3, 0};               // coplanar, apart
+  const double overlapping[9] = {0.5, 0.5, 0, 3, 0.5, 0, 0.5, 3, 0};  // coplanar, overlapping
+  const double edge_neighbour[9] = {2, 0, 0, 0, 2, 0, 2, 2, 0};       // shares base's long edge
+  EXPECT_TRUE(detail::triangles_overlap(base, piercing));
+  EXPECT_TRUE(detail::triangles_overlap(piercing, base));
+  EXPECT_FALSE(detail::triangles_overlap(base, above));
+  EXPECT_FALSE(detail::triangles_overlap(base, beside));  // caught only by the in-plane axes
+  EXPECT_TRUE(detail::triangles_overlap(base, overlapping));
+  EXPECT_TRUE(detail::triangles_overlap(base, edge_neighbour));  // touching counts (the engine
+                                                                 // shrinks neighbours first)
+}
+
+// On real meshes of CGAL's data set where, without the local intersection veto, the 10 % output
+// self-intersects (measured: joint.off, rotor.off, femur.off); with it none does. Needs
+// THICKET_MESH_DIR (see bench/meshlod.md); skipped without it.
+TEST(DecimateQuality, LocalIntersectionVetoOnRealMeshes) {
+  const std::string dir = test_meshes::mesh_dir();
+  if (dir.empty()) GTEST_SKIP() << "THICKET_MESH_DIR not set";
+  size_t intersecting_without = 0;
+  for (const char* name : {"joint.off", "rotor.off", "femur.off"}) {
+    const Mesh in = test_meshes::read_off(dir + "/" + name);
+    ASSERT_FALSE(check_mesh(in).self_intersects) << name;
+    DecimationSettings s;
+    s.target_faces = in.face_count() / 10;
+    EXPECT_FALSE(check_mesh(decimate(in, s).mesh).self_intersects) << name;
+    s.prevent_local_intersections = false;
+    intersecting_without += check_mesh(decimate(in, s).mesh).self_intersects;
+  }
+  EXPECT_GT(intersecting_without, 0u) << "the veto is what keeps these outputs clean";
+}
+
+}  // namespace
+}  // namespace thicket::meshlod
