@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
+#include "hybrid/input_error.h"
 #include "hybrid/simplify_object.h"
 
 namespace thicket::hybrid {
@@ -32,8 +34,20 @@ float scene_extent(const std::vector<PreparedObject>& objects) {
 
 }  // namespace
 
+size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
+                            const std::vector<ObjectPlan>& plans) {
+  double triangles = 0;
+  for (size_t i = 0; i < plans.size(); ++i) {
+    const ObjectPlan& p = plans[i];
+    if (p.skipped) continue;
+    if (p.mesh) triangles += static_cast<double>(p.mesh->decimated ? p.mesh->face_budget : p.mesh->faces);
+    if (p.aggregate) triangles += objects[i].aggregate.triangle_offsets[p.aggregate->elements_read];
+  }
+  return static_cast<size_t>(triangles * kBytesPerTriangle);
+}
+
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                         bool simplify) {
+                         bool simplify, size_t max_bytes) {
   FrameResult frame;
   const auto start = std::chrono::steady_clock::now();
   SimplificationSettings settings = scene.simplification;
@@ -43,9 +57,40 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   ShadowQuery shadows;
   shadows.sun_direction = scene.lighting.sun_direction;
   shadows.reach = scene_extent(objects);
-  for (PreparedObject& o : objects) {
+  auto settings_of = [&](const PreparedObject& o, double detail_scale) {
     SimplificationSettings own = o.simplification ? *o.simplification : settings;
     own.enabled = own.enabled && simplify;
+    own.detail_scale = detail_scale;
+    return own;
+  };
+  if (max_bytes > 0) {
+    // Plans are cheap (no geometry work): shrink the detail until the estimate fits.
+    auto estimate = [&](double detail_scale) {
+      std::vector<ObjectPlan> plans;
+      for (const PreparedObject& o : objects) {
+        plans.push_back(plan_object(o, scene.camera, settings_of(o, detail_scale), spp, &shadows));
+      }
+      return estimate_frame_bytes(objects, plans);
+    };
+    size_t needed = estimate(1.0);
+    while (needed > max_bytes && frame.detail_scale > 1e-12) {
+      // Detail and memory are about proportional: aim a little under the budget.
+      frame.detail_scale *= std::clamp(0.9 * double(max_bytes) / double(needed), 1e-3, 0.9);
+      needed = estimate(frame.detail_scale);
+    }
+    if (needed > max_bytes) {
+      auto size = [](size_t bytes) {
+        char text[32];
+        std::snprintf(text, sizeof text, bytes < (1u << 20) ? "%.1f KB" : "%.1f MB",
+                      double(bytes) / (bytes < (1u << 20) ? 1024.0 : 1024.0 * 1024.0));
+        return std::string(text);
+      };
+      throw InputError(scene.source + ": the frame needs at least " + size(needed) +
+                       " at its coarsest, more than the memory budget of " + size(max_bytes));
+    }
+  }
+  for (PreparedObject& o : objects) {
+    const SimplificationSettings own = settings_of(o, frame.detail_scale);
     SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows);
     frame.new_level_seconds += simplified.new_level_seconds;
     if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
@@ -86,7 +131,8 @@ nlohmann::json to_json(const FrameResult& f) {
           {"rays_per_second", r.rays_per_second},
           {"geometry_bytes", r.geometry_bytes},
           {"embree_peak_bytes", r.embree_peak_bytes},
-          {"scene_bytes", f.scene_bytes}};
+          {"scene_bytes", f.scene_bytes},
+          {"detail_scale", f.detail_scale}};
 }
 
 }  // namespace thicket::hybrid

@@ -23,12 +23,22 @@ struct FrameResult {
   size_t stochastic_objects = 0;  // objects that went through stochastic::simplify
   size_t decimated_objects = 0;   // objects rendered from a decimated level
   size_t scene_bytes = 0;       // geometry buffers + Embree's peak: the frame's own memory
+  double detail_scale = 1.0;    // < 1 when a memory budget reduced the detail
 };
 
 // Renders the scene as planned for its camera. With simplify = false every object is rendered
 // whole (the reference). Decimated mesh levels are cached in `objects`.
+// max_bytes > 0 is a memory budget for the frame's geometry and BVH: when the plan would need
+// more, every lambda and mesh budget is scaled down (FrameResult::detail_scale) until it fits;
+// when even the coarsest plan does not fit, throws InputError saying how much it needs.
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                         bool simplify);
+                         bool simplify, size_t max_bytes = 0);
+
+// The memory a frame planned this way will take: geometry buffers and Embree's BVH, from the
+// triangles each plan keeps (kBytesPerTriangle, measured on the demo scene with margin).
+inline constexpr double kBytesPerTriangle = 160.0;
+size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
+                            const std::vector<ObjectPlan>& plans);
 
 // The stats file's content: settings, per-object decisions and the renderer's numbers.
 nlohmann::json to_json(const FrameResult& frame);

@@ -89,6 +89,14 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
       a.simplified = a.lambda < 1.0;
       a.decision = a.simplified ? "stochastic simplification" : "no simplification: lambda = 1";
     }
+    if (allowed && settings.detail_scale < 1.0) {
+      // A memory budget asks for less than the screen size does (Eq 1 gains a factor).
+      a.lambda = stochastic::combined_lambda(a.lambda, settings.detail_scale,
+                                             static_cast<double>(a.elements));
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.simplified = a.lambda < 1.0;
+      a.decision += "; lambda scaled to fit the memory budget";
+    }
     a.elements_read = stochastic::TransitionBand(a.lambda, settings.transition)
                           .elements_read(a.elements);
     if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
@@ -117,6 +125,15 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
       m.decimated = m.face_budget < m.faces;
       m.decision = m.decimated ? "decimated to the screen-size budget"
                                : "no decimation: large on screen";
+    }
+    if (allowed && settings.detail_scale < 1.0) {
+      size_t level = 64;  // the same power-of-two levels as above, so frames share them
+      while (level < settings.detail_scale * static_cast<double>(m.face_budget)) level *= 2;
+      if (level < m.face_budget) {
+        m.face_budget = level;
+        m.decimated = true;
+        m.decision = "decimated to fit the memory budget";
+      }
     }
     if (!f.on_screen) m.decision = "off screen, kept for shadows; " + m.decision;
     plan.mesh = m;

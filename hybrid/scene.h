@@ -19,6 +19,9 @@ namespace thicket::hybrid {
 
 struct SimplificationSettings {
   bool enabled = true;
+  // Not read from scene files: a factor on every lambda and mesh budget, below 1 when a memory
+  // budget (thicket render --max-memory) asks for less detail than the screen size does.
+  double detail_scale = 1.0;
   double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
   double transition = 0.1;   // section 3.5: half-width of the fade band
   bool area = true;          // Eq 3

@@ -20,7 +20,7 @@ namespace thicket::hybrid::cli {
 namespace {
 
 struct RenderOptions {
-  std::string scene, out, stats, frames;
+  std::string scene, out, stats, frames, max_memory;
   bool no_simplify = false;
   int spp = 0, threads = -1;
   long long seed = -1;
@@ -60,6 +60,24 @@ std::string frame_path(const std::string& pattern, long frame) {
   return pattern.substr(0, first) + number + pattern.substr(last + 1);
 }
 
+// "512M", "2G", "1.5G", "300000000": bytes, with an optional K, M or G (powers of 1024).
+size_t parse_size(const std::string& text) {
+  try {
+    size_t used = 0;
+    const double value = std::stod(text, &used);
+    const std::string unit = text.substr(used);
+    double factor = 1;
+    if (unit == "K" || unit == "k") factor = 1024.0;
+    else if (unit == "M" || unit == "m") factor = 1024.0 * 1024;
+    else if (unit == "G" || unit == "g") factor = 1024.0 * 1024 * 1024;
+    else if (!unit.empty()) throw std::invalid_argument("unit");
+    if (!(value > 0) || !std::isfinite(value)) throw std::invalid_argument("value");
+    return static_cast<size_t>(value * factor);
+  } catch (const std::exception&) {
+    throw InputError("--max-memory " + text + ": expected a size such as 512M or 2G");
+  }
+}
+
 std::pair<long, long> parse_frames(const std::string& text) {
   const size_t colon = text.find(':');
   try {
@@ -81,6 +99,7 @@ int run(const RenderOptions& o) {
   for (long frame = first; frame <= last; ++frame) {
     check_output_path(animation ? frame_path(o.out, frame) : o.out);
   }
+  const size_t max_bytes = o.max_memory.empty() ? 0 : parse_size(o.max_memory);
   SceneDescription scene = load_scene(o.scene);
   if (o.spp > 0) {
     const int n = static_cast<int>(std::lround(std::sqrt(o.spp)));
@@ -99,7 +118,7 @@ int run(const RenderOptions& o) {
     SceneDescription at = scene;
     at.camera = camera_at(scene, static_cast<double>(frame));
     const std::string out = animation ? frame_path(o.out, frame) : o.out;
-    const FrameResult result = render_frame(objects, at, !o.no_simplify);
+    const FrameResult result = render_frame(objects, at, !o.no_simplify, max_bytes);
     nlohmann::json stats = to_json(result);
     stats["frame"] = frame;
     stats["image"] = out;
@@ -137,6 +156,9 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--seed", o->seed, "Sampling seed (overrides the scene)");
   app->add_option("--threads", o->threads, "Rendering threads, 0 = all (the image is the same)");
   app->add_option("--stats", o->stats, "Write per-object decisions and timings as JSON");
+  app->add_option("--max-memory", o->max_memory,
+                  "Memory budget for each frame's geometry and BVH (512M, 2G): detail is reduced "
+                  "to fit, or the render is refused with the size it needs");
   app->add_option("--frames", o->frames,
                   "Render frames A:B along the camera path; '#'s in the output name become the "
                   "frame number (f####.png)");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "hybrid/demo.h"
+#include "hybrid/input_error.h"
 #include "stochastic/transition.h"
 
 namespace thicket::hybrid {
@@ -61,6 +62,35 @@ TEST(Pipeline, UnsimplifiedRenderReadsEverything) {
   EXPECT_LT(simple.plans[0].aggregate->elements_read, 3000u);
   EXPECT_EQ(simple.plans[0].aggregate->elements_read,
             stochastic::TransitionBand(simple.plans[0].aggregate->lambda, 0.1).elements_read(3000));
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+TEST(Pipeline, MemoryBudgetIsRespectedBySimplifyingHarderOrRefused) {
+  SceneDescription s = small_scene(3.0);  // near: nothing needs simplifying for its size
+  s.objects[0].sagebrush->leaves = 40000;
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FrameResult unlimited = render_frame(objects, s, true);
+  EXPECT_EQ(unlimited.detail_scale, 1.0);
+  const size_t budget = unlimited.scene_bytes / 3;
+  const FrameResult limited = render_frame(objects, s, true, budget);
+  EXPECT_LT(limited.detail_scale, 1.0);
+  // The promise: what Embree and the geometry buffers really took stays within the budget.
+  EXPECT_LE(limited.scene_bytes, budget);
+  EXPECT_LT(limited.triangles, unlimited.triangles);
+  EXPECT_NE(limited.plans[0].aggregate->decision.find("memory budget"), std::string::npos);
+  // A budget below the coarsest plan (one leaf, 64-face meshes) is refused, with the need.
+  try {
+    render_frame(objects, s, true, 1000);
+    FAIL() << "a 1000-byte budget was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at its coarsest, more than the memory budget"),
+              std::string::npos);
+  }
 }
 
 }  // namespace
