@@ -49,8 +49,8 @@ struct RenderStats {
 // V_sun = sun visibility (1 if !shadows), V_sky = fraction of cosine-weighted sky rays unoccluded
 // (1 if sky_samples == 0). Camera rays that miss return sky_radiance. Pixels average their
 // samples (box filter). Every primitive is shaded alike: triangles and quads with their face (or
-// vertex) colours, curves with their segment colours and Embree's normal (a flat ribbon's faces
-// the ray), instances with their prototype's colours and normals transformed to world space.
+// vertex) colours, curves with their segment colours and Embree's normal (a flat ribbon's normal
+// faces the ray), instances with their prototype's colours and normals transformed to world space.
 // Secondary rays from a curve skip a few of its radii, so a ribbon never shadows itself.
 // Shadow and sky rays of a sample see the scene at the sample's time.
 //
