@@ -202,7 +202,6 @@ void write_element_file(const std::string& path, const Aggregate& a,
     put(metadata.data() + (l.table - l.statistics) + 8 * k,
         chunk_checksum(arrays, k * c, std::min(n, (k + 1) * c), nullptr));
   }
-  const size_t metadata_bytes = (l.table - l.statistics) + 8 * l.chunks;
   unsigned char header[kHeaderBytes] = {};
   std::memcpy(header, kMagic, 8);
   put(header + 8, kVersion);
@@ -215,7 +214,9 @@ void write_element_file(const std::string& path, const Aggregate& a,
   put(header + 48, static_cast<uint32_t>(settings.order));
   put(header + 56, settings.order_seed);
   put(header + 64, static_cast<uint64_t>(l.total));
-  put(header + 72, checksum(metadata.data(), metadata_bytes, 0));
+  // The statistics only: a chunk's table entry is checked by that chunk's own verification
+  // (a corrupted entry fails it), so opening never reads a table that grows with N.
+  put(header + 72, checksum(metadata.data(), l.statistics_bytes, 0));
   put(header + 80, checksum(header, kHeaderChecksummed, 0));
 
   const std::string temporary = path + ".tmp" + std::to_string(::getpid());
@@ -321,9 +322,8 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     if (size_ > l.total) {
       fail(std::to_string(size_ - l.total) + " unexpected bytes past the end of the data");
     }
-    const size_t metadata_bytes = (l.table - l.statistics) + 8 * l.chunks;
-    if (get<uint64_t>(h + 72) != checksum(data_ + l.statistics, metadata_bytes, 0)) {
-      fail("statistics or chunk table checksum mismatch: the file is corrupted");
+    if (get<uint64_t>(h + 72) != checksum(data_ + l.statistics, l.statistics_bytes, 0)) {
+      fail("statistics checksum mismatch: the file is corrupted");
     }
     n_ = n, v_ = v, t_ = t, g_ = g, c_ = c;
     order_ = static_cast<PriorityOrderKind>(order);
@@ -360,7 +360,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     if (counted != n) {
       fail("group counts add up to " + std::to_string(counted) + ", not " + std::to_string(n));
     }
-    bytes_touched_ = kHeaderBytes + metadata_bytes;
+    bytes_touched_ = kHeaderBytes + l.statistics_bytes;
   } catch (...) {
     release();
     throw;
@@ -448,7 +448,7 @@ void ElementFile::verify_chunk(size_t chunk) {
       }
     }
   }
-  bytes_touched_ += bytes;
+  bytes_touched_ += bytes + 8;  // the chunk's slices and its table entry
   chunks_verified_ = chunk + 1;
 }
 

@@ -15,7 +15,7 @@
 //    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
 //    48  u32 order (0 random, 1 stratified, 2 other)              52  u32 reserved = 0
 //    56  u64 order seed                 64  u64 file bytes
-//    72  u64 checksum of the statistics block and the chunk table
+//    72  u64 checksum of the statistics block (a chunk's table entry is checked by the chunk)
 //    80  u64 checksum of header bytes [0, 80)                     88  zero to 128
 //   statistics block (64 + 32 G bytes)
 //     f64 a (mean element area), f64 element size sqrt(a), f64 r, f64 k1,
@@ -78,12 +78,13 @@ void write_element_file(const std::string& path, const Aggregate& prioritized,
 // What a reader has touched so far, to prove that excluded elements are never read.
 struct ElementFileCounters {
   size_t elements_verified = 0;  // elements of the chunks read (a multiple of C, or N)
-  size_t bytes_touched = 0;      // header, statistics, chunk table and the verified chunks
+  size_t bytes_touched = 0;      // header, statistics, and the verified chunks with their
+                                 // chunk table entries
   size_t file_bytes = 0;
 };
 
-// A memory-mapped element file. Opening reads and checks only the header, statistics and chunk
-// table; prefix() then verifies (checksums, offsets, indices, group ids) and exposes the chunks
+// A memory-mapped element file. Opening reads and checks only the header and statistics
+// (O(groups), not O(N)); prefix() then verifies (checksums, offsets, indices, group ids) and exposes the chunks
 // holding the first elements, never anything past them. Move-only; not thread-safe.
 class ElementFile {
  public:

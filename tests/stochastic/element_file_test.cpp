@@ -126,17 +126,17 @@ TEST_F(ElementFileTest, TouchesOnlyTheChunksOfThePrefix) {
   const std::string p = pack("leaves.thk");
   ElementFile file(p);
   const size_t at_open = file.counters().bytes_touched;
-  EXPECT_LT(at_open, 1024u);  // header, 2 groups and a 20-entry chunk table
+  EXPECT_EQ(at_open, 128u + 64 + 2 * 32);  // header and statistics of 2 groups, nothing more
   EXPECT_EQ(file.counters().elements_verified, 0u);
   // lambda = 0.02: (0.02 + 0.02) * 1000 = 40 elements, inside the first chunk of 50.
   file.prefix_for(0.02, 0.1);
   EXPECT_EQ(file.counters().elements_verified, 50u);
   // Each element is 4 + 4 (offsets) + 12 (colour) + 4 (group) + 1 (kind) + 48 (4 vertices)
   // + 24 (2 triangles) = 97 bytes; a chunk adds one more entry of each offset array.
-  EXPECT_EQ(file.counters().bytes_touched - at_open, 50u * 97 + 8);
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 50u * 97 + 8 + 8);  // + table entry
   file.prefix(120);  // chunks 1 and 2 are new; chunk 0 is not verified again
   EXPECT_EQ(file.counters().elements_verified, 150u);
-  EXPECT_EQ(file.counters().bytes_touched - at_open, 150u * 97 + 3 * 8);
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 150u * 97 + 3 * (8 + 8));
 }
 
 TEST_F(ElementFileTest, PoisonedTailIsNeverRead) {
@@ -250,7 +250,10 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
   EXPECT_NE(corrupt_at(8).find("format version 17, this reader reads version 1"),
             std::string::npos);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
-  EXPECT_NE(corrupt_at(130).find("statistics or chunk table checksum mismatch"),
+  EXPECT_NE(corrupt_at(130).find("statistics checksum mismatch"), std::string::npos);
+  // The chunk table starts at 256 (128 + 64 + 2 groups x 32, aligned to 64): entry 3 belongs
+  // to chunk 3, and corrupting it fails that chunk only.
+  EXPECT_NE(corrupt_at(256 + 8 * 3 + 2).find("chunk 3 (elements 150-199): checksum mismatch"),
             std::string::npos);
   // The last byte is in the last triangle's indices: the last chunk.
   EXPECT_NE(corrupt_at(bytes.size() - 1).find("chunk 19 (elements 950-999): checksum mismatch"),

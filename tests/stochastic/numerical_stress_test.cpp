@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -80,13 +81,17 @@ TEST(NumericalStress, Eq6AreaScaleAndEq4EqualsEq5) {
         // Eq 4 = Eq 5: N elements cover what lambda N elements scaled by s cover.
         const double eq4 = coverage(r, n), eq5 = coverage(r * s, lambda * n);
         worst = std::max(worst, std::abs(eq5 - eq4) / std::max(eq4, 1e-300));
-        // Relative 1e-11: r*s carries a few ulp, amplified at most by lambda*N*(1-rs)^(lambda
-        // N - 1) * rs / coverage <= ~1/coverage * ... which the sweep shows stays below 1e-12.
-        ASSERT_NEAR(eq5, eq4, 1e-11 * eq4) << "N=" << n << " r=" << r << " lambda=" << lambda;
+        // Both sides are expm1/log1p chains of a few correctly rounded steps: the worst over
+        // this sweep is 4e-16 relative (recorded below); 1e-14, about 50 ulp, leaves room for
+        // another libm's expm1/log1p without hiding a real loss of digits (the naive form of
+        // Eq 6 loses all of them at r = 1e-15).
+        ASSERT_NEAR(eq5, eq4, 1e-14 * eq4) << "N=" << n << " r=" << r << " lambda=" << lambda;
       }
     }
   }
-  RecordProperty("worst_relative_eq4_eq5", std::to_string(worst));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_relative_eq4_eq5", text);
   // Exact limits: lambda = 1 gives 1; r -> 0 gives Eq 3; r = 1 gives 1; lambda -> 0 gives 1/r.
   EXPECT_EQ(area_scale_eq6(1.0, 1e-15), 1.0);
   EXPECT_EQ(area_scale_eq6(1.0, 0.7), 1.0);

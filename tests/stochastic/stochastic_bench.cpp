@@ -99,6 +99,7 @@ void BM_SimplifyInto(benchmark::State& state) {
   settings.alpha = 0.5;
   SimplifiedAggregate out;
   const AggregateView view = view_of(a.aggregate);
+  simplify_into(view, a.statistics, settings, out);  // grow the buffers once, untimed
   for (auto _ : state) {
     simplify_into(view, a.statistics, settings, out);
     benchmark::DoNotOptimize(out.positions.data());
@@ -132,6 +133,7 @@ void BM_FileSimplify(benchmark::State& state) {
   settings.lambda = lambda_of(state);
   settings.alpha = 0.5;
   SimplifiedAggregate out;
+  simplify_into(view_of(a.aggregate), a.statistics, settings, out);  // grow once, untimed
   for (auto _ : state) {
     ElementFile file(a.file);
     simplify_into(file.prefix_for(settings.lambda, settings.transition), file.statistics(),
