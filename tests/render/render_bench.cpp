@@ -205,13 +205,13 @@ void make_ray(const CameraRays& rays, const PixelRandom& random, int x, int y, i
 
 // Traces every primary ray of the image once; returns the number of hits (kept, so the compiler
 // cannot drop the work).
-size_t trace_image(RTCScene scene, Mode mode) {
-  const CameraRays rays(bench_camera());
+size_t trace_image(RTCScene scene, Mode mode, const ThinLensCamera& camera = bench_camera()) {
+  const CameraRays rays(camera);
   constexpr int kSpp = kSamplesPerAxis * kSamplesPerAxis;
   static_assert(kSpp == 16, "one packet per pixel");
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  if (rays.coherent()) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // as render()
   size_t hits = 0;
   std::vector<RTCRayHit> stream(16 * 16 * kSpp);
   for (int ty = 0; ty < kSize; ty += 16) {
@@ -291,8 +291,18 @@ double process_cpu_seconds() {
 // loop, back to back, so that the neighbours' load on the shared cores hits all three alike; the
 // counter "renderer/bare" is the renderer's primary-ray rate over the faster bare loop's, from the
 // CPU time of the same iterations.
-void BM_PrimaryRatio(benchmark::State& state, Kind kind) {
+// Depth of field: a lens of radius 0.05 focused at depth 4.5 (the heightfield is at 5): a circle
+// of confusion of about 1.2 pixels, rays no longer from one point.
+ThinLensCamera lens_camera() {
+  ThinLensCamera c = bench_camera();
+  c.lens_radius = 0.05f;
+  c.focus_distance = 4.5f;
+  return c;
+}
+
+void BM_PrimaryRatio(benchmark::State& state, Kind kind, bool lens) {
   const Scene& s = scene(kind);
+  const ThinLensCamera camera = lens ? lens_camera() : bench_camera();
   const RTCScene bare = bare_scene(kind).get();
   RenderSettings settings;
   settings.samples_per_axis = kSamplesPerAxis;
@@ -305,13 +315,13 @@ void BM_PrimaryRatio(benchmark::State& state, Kind kind) {
   double renderer = 0, packet = 0, stream = 0;
   for (auto _ : state) {
     RenderStats stats;
-    render(s, bench_camera(), Lighting{}, settings, &stats);
+    render(s, camera, Lighting{}, settings, &stats);
     renderer += stats.trace_cpu_seconds;
     double t0 = process_cpu_seconds();
-    benchmark::DoNotOptimize(trace_image(bare, Mode::kPacket));
+    benchmark::DoNotOptimize(trace_image(bare, Mode::kPacket, camera));
     packet += process_cpu_seconds() - t0;
     t0 = process_cpu_seconds();
-    benchmark::DoNotOptimize(trace_image(bare, Mode::kStream));
+    benchmark::DoNotOptimize(trace_image(bare, Mode::kStream, camera));
     stream += process_cpu_seconds() - t0;
   }
   const double rays =
@@ -321,6 +331,64 @@ void BM_PrimaryRatio(benchmark::State& state, Kind kind) {
   state.counters["stream_Mrays/s"] = rays / stream * 1e-6;
   state.counters["renderer/bare"] = std::min(packet, stream) / renderer;
 }
+
+// ---- motion blur ----------------------------------------------------------------------------
+
+enum class Motion { kNone, kDeforming, kMovingInstance, kMovingCamera };
+
+// The renderer alone on the 1M-triangle mesh with a full-frame shutter and 0.05 units of motion
+// (1.4 pixels): vertices at two time steps, or the mesh as a prototype under a moving instance
+// transform, or a moving camera.
+void BM_RendererMotion(benchmark::State& state, Motion motion) {
+  static const Scene moving = [] {
+    Scene m = scene(Kind::kMesh);
+    TriangleMesh& mesh = m.meshes[0];
+    mesh.positions_end = mesh.positions;
+    mesh.positions_end.reserve(mesh.positions.size() + 1);
+    for (size_t i = 0; i < mesh.positions_end.size(); i += 3) mesh.positions_end[i] += 0.05f;
+    return m;
+  }();
+  static const Scene instanced = [] {
+    Scene m;
+    m.prototypes.push_back(Prototype{{scene(Kind::kMesh).meshes[0]}, {}, {}});
+    Instance inst;
+    Transform3x4 end = kIdentityTransform;
+    end[3] = 0.05f;
+    inst.transform_end = end;
+    m.instances.push_back(inst);
+    return m;
+  }();
+  const Scene& s = motion == Motion::kDeforming        ? moving
+                   : motion == Motion::kMovingInstance ? instanced
+                                                       : scene(Kind::kMesh);
+  ThinLensCamera camera = bench_camera();
+  if (motion != Motion::kNone) camera.shutter_close = 1.f;
+  if (motion == Motion::kMovingCamera) camera.velocity = {-0.05f, 0.f, 0.f};
+  RenderSettings settings;
+  settings.samples_per_axis = kSamplesPerAxis;
+  settings.shadows = false;
+  settings.sky_samples = 0;
+  settings.threads = 1;
+  settings.progress = false;
+  double rays = 0, seconds = 0;
+  for (auto _ : state) {
+    RenderStats stats;
+    render(s, camera, Lighting{}, settings, &stats);
+    state.SetIterationTime(stats.trace_cpu_seconds);
+    rays += static_cast<double>(stats.primary_rays);
+    seconds += stats.trace_cpu_seconds;
+  }
+  state.counters["Mrays/s"] = rays / seconds * 1e-6;  // per CPU second
+}
+
+BENCHMARK_CAPTURE(BM_RendererMotion, none, Motion::kNone)->UseManualTime()->Iterations(2);
+BENCHMARK_CAPTURE(BM_RendererMotion, deforming, Motion::kDeforming)->UseManualTime()->Iterations(2);
+BENCHMARK_CAPTURE(BM_RendererMotion, moving_instance, Motion::kMovingInstance)
+    ->UseManualTime()
+    ->Iterations(2);
+BENCHMARK_CAPTURE(BM_RendererMotion, moving_camera, Motion::kMovingCamera)
+    ->UseManualTime()
+    ->Iterations(2);
 
 // ---- instancing -----------------------------------------------------------------------------
 
@@ -366,11 +434,16 @@ BENCHMARK_CAPTURE(BM_Renderer, curves_1M, Kind::kCurves)->UseManualTime()->Itera
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_single, Kind::kCurves, Mode::kSingle)->Iterations(1);
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_packet16, Kind::kCurves, Mode::kPacket)->Iterations(1);
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_stream, Kind::kCurves, Mode::kStream)->Iterations(1);
-BENCHMARK_CAPTURE(BM_PrimaryRatio, mesh_1M, Kind::kMesh)->Iterations(5)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_PrimaryRatio, leaves_1M, Kind::kLeaves)
+BENCHMARK_CAPTURE(BM_PrimaryRatio, mesh_1M, Kind::kMesh, false)
+    ->Iterations(5)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_PrimaryRatio, leaves_1M, Kind::kLeaves, false)
     ->Iterations(3)
     ->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_PrimaryRatio, curves_1M, Kind::kCurves)
+BENCHMARK_CAPTURE(BM_PrimaryRatio, mesh_1M_depth_of_field, Kind::kMesh, true)
+    ->Iterations(3)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_PrimaryRatio, curves_1M, Kind::kCurves, false)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK(BM_InstancedBuild)
