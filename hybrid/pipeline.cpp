@@ -57,6 +57,14 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   ShadowQuery shadows;
   shadows.sun_direction = scene.lighting.sun_direction;
   shadows.reach = scene_extent(objects);
+  render::ThinLensCamera lens;
+  lens.pinhole = scene.camera;
+  lens.lens_radius = scene.lens.lens_radius;
+  lens.focus_distance = scene.lens.focus_distance;
+  lens.shutter_open = scene.lens.shutter_open;
+  lens.shutter_close = scene.lens.shutter_close;
+  lens.velocity = {scene.lens.velocity[0], scene.lens.velocity[1], scene.lens.velocity[2]};
+  const render::ThinLensCamera* blurring = scene.lens.blurs() ? &lens : nullptr;
   auto settings_of = [&](const PreparedObject& o, double detail_scale) {
     SimplificationSettings own = o.simplification ? *o.simplification : settings;
     own.enabled = own.enabled && simplify;
@@ -68,7 +76,8 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
     auto estimate = [&](double detail_scale) {
       std::vector<ObjectPlan> plans;
       for (const PreparedObject& o : objects) {
-        plans.push_back(plan_object(o, scene.camera, settings_of(o, detail_scale), spp, &shadows));
+        plans.push_back(
+            plan_object(o, scene.camera, settings_of(o, detail_scale), spp, &shadows, blurring));
       }
       return estimate_frame_bytes(objects, plans);
     };
@@ -91,7 +100,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   }
   for (PreparedObject& o : objects) {
     const SimplificationSettings own = settings_of(o, frame.detail_scale);
-    SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows);
+    SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows, blurring);
     frame.new_level_seconds += simplified.new_level_seconds;
     if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
     if (simplified.plan.aggregate) ++frame.stochastic_objects;
@@ -109,8 +118,10 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   }
   for (const auto& m : render_scene.meshes) frame.triangles += m.triangle_count();
   frame.simplify_seconds = seconds_since(start) - frame.new_level_seconds;
-  frame.image = render::render(render_scene, scene.camera, scene.lighting, scene.render,
-                               &frame.render_stats);
+  frame.image = blurring ? render::render(render_scene, lens, scene.lighting, scene.render,
+                                          &frame.render_stats)
+                         : render::render(render_scene, scene.camera, scene.lighting,
+                                          scene.render, &frame.render_stats);
   frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
   return frame;
 }

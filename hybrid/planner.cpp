@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "meshlod/screen_budget.h"
+#include "stochastic/blur.h"
 #include "stochastic/contrast.h"
 #include "stochastic/detail_level.h"
 #include "stochastic/transition.h"
@@ -58,7 +59,7 @@ ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
 
 ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
-                       const ShadowQuery* shadows) {
+                       const ShadowQuery* shadows, const render::ThinLensCamera* lens) {
   ObjectPlan plan;
   plan.id = o.id;
   plan.name = o.name;
@@ -96,6 +97,26 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
       a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
       a.simplified = a.lambda < 1.0;
       a.decision += "; lambda scaled to fit the memory budget";
+    }
+    if (allowed && lens) {
+      // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
+      // measured at the aggregate's centre, relative to one element's size on screen.
+      const render::Vec3f centre{0.5f * (st.bounds_min[0] + st.bounds_max[0]),
+                                 0.5f * (st.bounds_min[1] + st.bounds_max[1]),
+                                 0.5f * (st.bounds_min[2] + st.bounds_max[2])};
+      stochastic::BlurAmounts blur;
+      blur.motion = std::min(1e30f, lens->screen_motion(centre));
+      blur.defocus = std::min(1e30f, lens->circle_of_confusion(centre));
+      blur.element = std::max(1e-9, double(lens->screen_size(centre, float(st.element_size))));
+      a.blur = stochastic::relative_blur(blur);
+      a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
+      if (a.lambda_blur < 1.0) {
+        a.lambda = stochastic::combined_lambda(a.lambda, a.lambda_blur,
+                                               static_cast<double>(a.elements));  // Eq 1
+        a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+        a.simplified = a.lambda < 1.0;
+        a.decision += "; blurred (lambda_blur " + std::to_string(a.lambda_blur) + ")";
+      }
     }
     a.elements_read = stochastic::TransitionBand(a.lambda, settings.transition)
                           .elements_read(a.elements);
@@ -181,6 +202,8 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"b", a.b},
                       {"lambda", a.lambda},
                       {"alpha", a.alpha},
+                      {"blur", a.blur},
+                      {"lambda_blur", a.lambda_blur},
                       {"k1", a.k1},
                       {"k_max", a.k_max},
                       {"elements", a.elements},

@@ -9,6 +9,7 @@
 
 #include "hybrid/prepared_object.h"
 #include "render/camera.h"
+#include "render/thin_lens_camera.h"
 
 namespace thicket::hybrid {
 
@@ -32,6 +33,8 @@ struct AggregatePlan {
   double lambda = 1;  // Eq 1-2
   double alpha = 1;   // Eq 23
   double k1 = 1, k_max = 1;
+  double blur = 0;         // motion and defocus blur over the element's screen size
+  double lambda_blur = 1;  // section 3.1, from `blur` (1 without a blurring camera)
   size_t elements = 0, elements_read = 0, elements_rendered = 0;
   bool simplified = false;
   std::string decision;
@@ -64,9 +67,12 @@ struct ShadowQuery {
 // kept, planned by its own size, when its shadow can fall into the view (its bounding box swept
 // toward the ground along the sun's direction, over `reach`, overlaps the view); otherwise it is
 // skipped. Without a ShadowQuery, off-screen objects are always kept.
+// With a thin-lens camera (`lens`, whose pinhole is `camera`), its motion blur and circle of
+// confusion at the aggregate's centre give lambda_blur, which multiplies lambda (Eq 1).
 ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
-                       const ShadowQuery* shadows = nullptr);
+                       const ShadowQuery* shadows = nullptr,
+                       const render::ThinLensCamera* lens = nullptr);
 
 nlohmann::json to_json(const ObjectPlan& plan);
 

@@ -175,6 +175,8 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("contrast", x.contrast);
   s.get("faces_per_pixel", x.faces_per_pixel);
   s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
+  s.get("h_blur", x.h_blur);
+  s.require_range("h_blur", x.h_blur, 1e-12, 0.5, "must be in (0, 1/2]");
   s.get("max_element_faces", x.classification.max_element_faces);
   s.get("max_element_relative_size", x.classification.max_element_relative_size);
   s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
@@ -194,6 +196,23 @@ SceneDescription parse_scene(const json& j, const std::string& source,
     c.get("look_at", scene.camera.look_at);
     c.get("up", scene.camera.up);
     c.get("fov", scene.camera.vertical_fov_degrees);
+    c.get("lens_radius", scene.lens.lens_radius);
+    c.require_range("lens_radius", scene.lens.lens_radius, 0.f, 1e30f, "must be >= 0");
+    c.get("focus_distance", scene.lens.focus_distance);
+    c.require_range("focus_distance", scene.lens.focus_distance, 0.f, 1e30f, "must be >= 0");
+    if (c.has("shutter")) {
+      std::array<float, 3> shutter{0, 0, 0};
+      const json& v = c.raw("shutter");
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+        c.fail("shutter", "must be [open, close] in frame time");
+      }
+      shutter[0] = v[0].get<float>(), shutter[1] = v[1].get<float>();
+      if (!(0 <= shutter[0] && shutter[0] <= shutter[1] && shutter[1] <= 1)) {
+        c.fail("shutter", "must satisfy 0 <= open <= close <= 1");
+      }
+      scene.lens.shutter_open = shutter[0], scene.lens.shutter_close = shutter[1];
+    }
+    c.get("velocity", scene.lens.velocity);
     if (c.has("path")) {
       const json& keys = c.raw("path");
       if (!keys.is_array() || keys.empty()) c.fail("path", "must be a non-empty array of keys");
@@ -348,6 +367,12 @@ json to_json(const SceneDescription& s) {
   json j;
   j["camera"] = {{"eye", tidy(s.camera.eye)}, {"look_at", tidy(s.camera.look_at)}, {"up", tidy(s.camera.up)},
                  {"fov", tidy(s.camera.vertical_fov_degrees)}};
+  if (s.lens.blurs() || s.lens.focus_distance > 0) {
+    j["camera"]["lens_radius"] = tidy(s.lens.lens_radius);
+    j["camera"]["focus_distance"] = tidy(s.lens.focus_distance);
+    j["camera"]["shutter"] = json::array({tidy(s.lens.shutter_open), tidy(s.lens.shutter_close)});
+    j["camera"]["velocity"] = tidy(s.lens.velocity);
+  }
   if (!s.camera_path.empty()) {
     json path = json::array();
     for (const CameraKey& k : s.camera_path) {
@@ -373,6 +398,7 @@ json to_json(const SceneDescription& s) {
                 {"depth", x.depth},
                 {"contrast", x.contrast},
                 {"faces_per_pixel", x.faces_per_pixel},
+                {"h_blur", x.h_blur},
                 {"max_element_faces", x.classification.max_element_faces},
                 {"max_element_relative_size", x.classification.max_element_relative_size},
                 {"min_aggregate_elements", x.classification.min_aggregate_elements}};

@@ -22,6 +22,7 @@ struct SimplificationSettings {
   // Not read from scene files: a factor on every lambda and mesh budget, below 1 when a memory
   // budget (thicket render --max-memory) asks for less detail than the screen size does.
   double detail_scale = 1.0;
+  double h_blur = 0.5;  // lambda_blur's h (section 3.1): half the elements at 1/h_blur elements of blur
   double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
   double transition = 0.1;   // section 3.5: half-width of the fade band
   bool area = true;          // Eq 3
@@ -53,10 +54,24 @@ struct CameraKey {
   float fov = 40.f;
 };
 
+// Depth of field and motion blur (render/thin_lens_camera.h): "camera": {"lens_radius",
+// "focus_distance", "shutter": [open, close], "velocity"}. All zero: a pinhole, no blur.
+struct LensDescription {
+  float lens_radius = 0.f;
+  float focus_distance = 0.f;  // 0: the distance to look_at
+  float shutter_open = 0.f, shutter_close = 0.f;
+  std::array<float, 3> velocity{0, 0, 0};  // camera motion per frame
+  bool blurs() const {
+    return lens_radius > 0.f ||
+           (shutter_close > shutter_open && (velocity[0] != 0 || velocity[1] != 0 || velocity[2] != 0));
+  }
+};
+
 struct SceneDescription {
   std::string source;  // the file it came from (for messages); may be "<demo>"
   render::PinholeCamera camera;  // the still camera, and frame 0's when there is no path
   std::vector<CameraKey> camera_path;  // "camera": {"path": [...]}: keys in increasing frame
+  LensDescription lens;
   render::Lighting lighting;
   render::RenderSettings render;  // samples_per_axis from "spp" (a perfect square)
   SimplificationSettings simplification;

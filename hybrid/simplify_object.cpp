@@ -9,9 +9,9 @@ namespace thicket::hybrid {
 
 SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
-                                 const ShadowQuery* shadows) {
+                                 const ShadowQuery* shadows, const render::ThinLensCamera* lens) {
   SimplifiedObject out;
-  out.plan = plan_object(o, camera, settings, samples_per_pixel, shadows);
+  out.plan = plan_object(o, camera, settings, samples_per_pixel, shadows, lens);
   if (out.plan.skipped) return out;  // nothing of it is simplified, copied or traced
 
   if (out.plan.mesh) {

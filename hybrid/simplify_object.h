@@ -31,6 +31,7 @@ struct SimplifiedObject {
 // finer cached level), the aggregate's first (lambda + t) N elements scaled and recoloured.
 SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
-                                 const ShadowQuery* shadows = nullptr);
+                                 const ShadowQuery* shadows = nullptr,
+                                 const render::ThinLensCamera* lens = nullptr);
 
 }  // namespace thicket::hybrid

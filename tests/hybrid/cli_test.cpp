@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "render/image_io.h"
+
 namespace {
 
 struct Outcome {
@@ -207,11 +209,12 @@ TEST(Cli, SameImageOnOneAndTwoThreads) {
   write(temp("scene.json"), kSmallScene);
   ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("t1.exr") + " --threads 1").code, 0);
   ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("t2.exr") + " --threads 2").code, 0);
-  std::ifstream a(temp("t1.exr"), std::ios::binary), b(temp("t2.exr"), std::ios::binary);
-  const std::string bytes_a((std::istreambuf_iterator<char>(a)), {});
-  const std::string bytes_b((std::istreambuf_iterator<char>(b)), {});
-  EXPECT_GT(bytes_a.size(), 1000u);
-  EXPECT_TRUE(bytes_a == bytes_b);  // the files, byte for byte
+  // Every channel bit for bit (the files differ only in OpenEXR's DateTime header).
+  const thicket::render::Image a = thicket::render::read_image(temp("t1.exr"));
+  const thicket::render::Image b = thicket::render::read_image(temp("t2.exr"));
+  ASSERT_EQ(a.rgb.size(), 64u * 48 * 3);
+  EXPECT_TRUE(a.rgb == b.rgb);
+  EXPECT_TRUE(a.alpha == b.alpha);
 }
 
 }  // namespace

@@ -117,3 +117,43 @@ TEST(PlannerShadows, OffScreenObjectIsKeptOnlyIfItsShadowCanFallIntoView) {
 
 }  // namespace
 }  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+TEST(PlannerBlur, DefocusAndMotionLowerLambdaThroughEq1) {
+  SceneDescription s = demo_scene(12.0);
+  s.objects.resize(1);
+  s.objects[0].sagebrush->leaves = 5000;
+  const std::vector<PreparedObject> objects = prepare_scene(s);
+  const ObjectPlan sharp = plan_object(objects[0], s.camera, s.simplification, 16);
+  render::ThinLensCamera lens;
+  lens.pinhole = s.camera;
+  // Focused far behind the plant with a wide aperture: the plant is badly out of focus.
+  lens.lens_radius = 0.5f;
+  lens.focus_distance = 200.f;
+  const ObjectPlan defocused = plan_object(objects[0], s.camera, s.simplification, 16, nullptr, &lens);
+  const AggregatePlan& a = *sharp.aggregate;
+  const AggregatePlan& d = *defocused.aggregate;
+  EXPECT_GT(d.blur, 1.0);
+  EXPECT_LT(d.lambda_blur, 1.0);
+  // Eq 1: lambda = lambda_size * lambda_blur (neither clamp is active here).
+  EXPECT_NEAR(d.lambda, a.lambda * d.lambda_blur, 1e-12);
+  EXPECT_NE(d.decision.find("blurred"), std::string::npos);
+  // In focus at the plant, the same aperture changes nothing.
+  lens.focus_distance = 0.f;  // focus at look_at, the plant's centre
+  const ObjectPlan focused = plan_object(objects[0], s.camera, s.simplification, 16, nullptr, &lens);
+  EXPECT_EQ(focused.aggregate->lambda, a.lambda);
+  // A fast camera pan over the shutter blurs it too.
+  render::ThinLensCamera moving;
+  moving.pinhole = s.camera;
+  moving.shutter_open = 0.f;
+  moving.shutter_close = 1.f;
+  moving.velocity = {3.f, 0.f, 0.f};
+  const ObjectPlan panned = plan_object(objects[0], s.camera, s.simplification, 16, nullptr, &moving);
+  EXPECT_LT(panned.aggregate->lambda_blur, 1.0);
+  EXPECT_LT(panned.aggregate->lambda, a.lambda);
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
