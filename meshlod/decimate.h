@@ -59,8 +59,9 @@ struct DecimationSettings {
   // surrounding two rings (separating-axis test; neighbours sharing a corner are shrunk by 1e-4
   // towards their centroids first, so only real crossings count). Not a global guarantee (faces
   // farther apart are not tested) but, with the normal tests, it kept every output in
-  // bench/meshlod.md and all 100+ meshes of CGAL's data set tried free of new self-intersections
-  // (without it: joint.off, rotor.off, femur.off at 10 %). Costs ~1.5-2x the decimation time.
+  // bench/meshlod.md, and 92 clean meshes of CGAL's data set at 50 / 10 / 1 %, free of
+  // self-intersections (without it: joint.off, rotor.off, femur.off at 10 %). Costs ~1.5-2x the
+  // decimation time.
   bool prevent_local_intersections = true;
 };
 
