@@ -28,4 +28,14 @@ struct AggregateStatistics {
 // Throws std::invalid_argument if the aggregate is inconsistent (see validate()).
 AggregateStatistics compute_statistics(const Aggregate& aggregate);
 
+// r = a/V = D/N measured the way section 3.3 suggests, by rendering: the aggregate is
+// rasterised orthographically along `axis` (0 = x, 1 = y, 2 = z) onto resolution x resolution
+// sample points over its bounding box; V is the covered area (the fraction of points covered
+// by any element, times the box's projected area) and a the mean projected element area, so
+// that a/V = (total projected area / V) / N = D/N. Unlike compute_statistics' geometric
+// estimate it sees clumping (elements hiding each other) and holes. Returns 0 when nothing is
+// covered (every element edge-on). Throws std::invalid_argument for axis > 2, resolution < 1
+// or an inconsistent aggregate.
+double coverage_r(const Aggregate& aggregate, int axis, int resolution = 512);
+
 }  // namespace thicket::stochastic

@@ -8,6 +8,7 @@
 
 #include "stochastic/area.h"
 #include "stochastic/random.h"
+#include "stochastic/statistics.h"
 
 namespace thicket::stochastic {
 namespace {
@@ -64,6 +65,56 @@ TEST(Coverage, Eq6KeepsTheVisibleFractionEq3DoesNot) {
   // here: it must be measurably too large, as Figure 8 says.
   EXPECT_GT(eq3 - eq4, 4 * se_eq3) << "eq3=" << eq3 << " eq4=" << eq4 << " se=" << se_eq3;
   EXPECT_NEAR(eq3, -std::expm1(kept * std::log1p(-r / lambda)), 4 * se_eq3);
+}
+
+// A k x k tiling of unit squares in the plane z = 0, `layers` times over at z = 0, 1, ...
+Aggregate tiling(int k, int layers) {
+  Aggregate a;
+  a.group_count = 1;
+  for (int l = 0; l < layers; ++l) {
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i < k; ++i) {
+        const uint32_t b = static_cast<uint32_t>(a.positions.size() / 3);
+        const float x = static_cast<float>(i), y = static_cast<float>(j), z = static_cast<float>(l);
+        a.positions.insert(a.positions.end(), {x, y, z, x + 1, y, z, x + 1, y + 1, z, x, y + 1, z});
+        a.indices.insert(a.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+        a.vertex_offsets.push_back(b + 4);
+        a.triangle_offsets.push_back(static_cast<uint32_t>(a.indices.size() / 3));
+        a.colors.push_back({1, 1, 1});
+        a.groups.push_back(0);
+      }
+    }
+  }
+  return a;
+}
+
+TEST(Coverage, CoverageREstimatesDOverN) {
+  // One layer of 10 x 10 unit squares seen along z: D = 1, N = 100, r = 0.01 exactly (the
+  // squares tile the box, and half-open edges count every sample once). Three layers: D = 3,
+  // N = 300, still r = 0.01. Seen along x, every square is edge-on: nothing covered, 0.
+  EXPECT_DOUBLE_EQ(coverage_r(tiling(10, 1), 2, 200), 0.01);
+  EXPECT_NEAR(coverage_r(tiling(10, 3), 2, 200), 0.01, 1e-15);
+  EXPECT_EQ(coverage_r(tiling(10, 1), 0, 200), 0.0);
+  // Half of the tiling: squares with i < 5 only; V halves with a, r stays 1/N = 1/50.
+  Aggregate half;
+  half.group_count = 1;
+  const Aggregate full = tiling(10, 1);
+  std::vector<uint32_t> keep;
+  for (uint32_t e = 0; e < 100; ++e) {
+    if (e % 10 < 5) keep.push_back(e);
+  }
+  for (uint32_t e : keep) {
+    const uint32_t b = static_cast<uint32_t>(half.positions.size() / 3);
+    half.positions.insert(half.positions.end(), full.positions.begin() + 12 * e,
+                          full.positions.begin() + 12 * e + 12);
+    half.indices.insert(half.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+    half.vertex_offsets.push_back(b + 4);
+    half.triangle_offsets.push_back(static_cast<uint32_t>(half.indices.size() / 3));
+    half.colors.push_back({1, 1, 1});
+    half.groups.push_back(0);
+  }
+  EXPECT_DOUBLE_EQ(coverage_r(half, 2, 200), 1.0 / 50);
+  EXPECT_THROW(coverage_r(half, 3, 200), std::invalid_argument);
 }
 
 }  // namespace
