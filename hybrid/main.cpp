@@ -5,6 +5,7 @@
 #include <iostream>
 #include <vector>
 
+#include "hybrid/cli/bench_command.h"
 #include "hybrid/cli/classify_command.h"
 #include "hybrid/cli/compare_command.h"
 #include "hybrid/cli/demo_command.h"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_demo_command(app));
   commands.push_back(cli::add_simplify_command(app));
   commands.push_back(cli::add_pack_command(app));
+  commands.push_back(cli::add_bench_command(app));
 
   try {
     app.parse(argc, argv);

@@ -79,6 +79,14 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     a.k_max = samples_per_pixel;
     if (!allowed) {
       a.decision = "no simplification: disabled";
+    } else if (settings.lambda_override != 0.0) {
+      // A fixed lambda (experiments), clamped as Eq 1 clamps; combined_lambda rejects values
+      // outside [0, 1].
+      a.lambda = stochastic::combined_lambda(settings.lambda_override, 1.0,
+                                             static_cast<double>(a.elements));
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.simplified = a.lambda < 1.0;
+      a.decision = "stochastic simplification: lambda fixed by the settings";
     } else if (a.b >= 1.0) {
       a.decision = "no simplification: b >= 1";
     } else {

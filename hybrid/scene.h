@@ -29,6 +29,10 @@ struct SimplificationSettings {
   bool depth = true;         // Eq 6
   bool contrast = true;      // Eq 23
   double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
+  // Not read from scene files: 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for
+  // every aggregate that may be simplified, whatever its size on screen (alpha still follows
+  // Eq 23 for it). For experiments such as the paper's Figure 2 (thicket bench).
+  double lambda_override = 0;
   ClassificationSettings classification;
 };
 

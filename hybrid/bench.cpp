@@ -1,0 +1,1300 @@
+// The benchmark suites behind `thicket bench` (see bench.h for what each measures). Each
+// experiment renders a frame unsimplified first, then the variants at the same camera and
+// sampling seed, so every error is the simplification's alone and every ratio is within one run.
+
+#include "hybrid/bench.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "hybrid/atomic_file.h"
+#include "hybrid/demo.h"
+#include "hybrid/input_error.h"
+#include "hybrid/pipeline.h"
+#include "hybrid/prepared_object.h"
+#include "render/compare.h"
+#include "render/image_io.h"
+#include "stochastic/element_file.h"
+
+namespace thicket::hybrid {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double megabytes(size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
+
+std::string format(const char* fmt, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, fmt, value);
+  return text;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Memory
+
+// Linux resets VmHWM to the current RSS when "5" is written to /proc/self/clear_refs (since
+// 4.0); false where that is not allowed, and the peak then covers the whole process.
+bool reset_peak_rss() {
+  std::ofstream file("/proc/self/clear_refs");
+  if (!file) return false;
+  file << "5";
+  file.flush();
+  return static_cast<bool>(file);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Suite sizes
+
+struct SuiteConfig {
+  SagebrushSettings plant;
+  int width = 480, height = 360, samples_per_axis = 4;
+  std::vector<double> receding_b;
+  double figure2_b = 0.15;
+  int figure2_samples_per_axis = 8;
+  int figure2_zoom = 4;
+  std::vector<double> tradeoff_b;
+  std::vector<double> h_values;
+  int dolly_frames = 60;
+  double dolly_b0 = 0.5, dolly_b1 = 0.2;
+  int dolly_width = 320, dolly_height = 240;
+};
+
+SuiteConfig receding_config() {
+  SuiteConfig c;  // the demo plant: 320,000 leaves, the paper's Figure 2 and 11 plant
+  c.receding_b = {1.0, 0.7, 0.5, 0.3, 0.2, 0.1, 0.07, 0.05, 0.03, 0.02, 0.01};
+  c.tradeoff_b = {0.3, 0.1, 0.03};
+  c.h_values = {0.5, 0.35, 0.2, 0.1};
+  return c;
+}
+
+// Small enough for CI (seconds): 6,000 leaves twice the demo's size, so the crown stays closed
+// and b = 1 falls at ~75 px (B0 = extent / leaf size); images of 128 x 96 pixels.
+SuiteConfig quick_config() {
+  SuiteConfig c;
+  c.plant.leaves = 6000;
+  c.plant.leaf_length = 0.04f;
+  c.plant.leaf_width = 0.016f;
+  c.plant.leaves_per_twig = 32;
+  c.width = 128;
+  c.height = 96;
+  c.receding_b = {1.0, 0.3, 0.1, 0.03};
+  c.figure2_b = 0.4;
+  c.figure2_zoom = 3;
+  c.tradeoff_b = {0.3, 0.1};
+  c.h_values = {0.5, 0.2};
+  c.dolly_frames = 24;
+  c.dolly_b0 = 0.6;
+  c.dolly_b1 = 0.3;
+  c.dolly_width = 128;
+  c.dolly_height = 96;
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes and cameras
+
+// The demo's viewing direction (demo_scene): from a little above, toward the plant's middle.
+void place_camera(SceneDescription& s, double distance) {
+  const float d = static_cast<float>(distance);
+  s.camera.look_at = {0.f, 0.5f, 0.f};
+  s.camera.eye = {0.3f * d, 0.5f + 0.25f * d, 0.92f * d};
+}
+
+SceneDescription plant_scene(const SuiteConfig& c) {
+  SceneDescription s = demo_scene(10.0);
+  s.source = "<bench>";
+  s.objects.resize(1);  // the plant alone against the sky, as in the paper's Figure 11
+  s.objects[0].sagebrush = c.plant;
+  s.camera.width = c.width;
+  s.camera.height = c.height;
+  s.render.samples_per_axis = c.samples_per_axis;
+  s.render.progress = false;  // the bench draws its own progress
+  return s;
+}
+
+double b_at(const PreparedObject& object, const SceneDescription& s) {
+  const int spp = s.render.samples_per_axis * s.render.samples_per_axis;
+  return plan_object(object, s.camera, s.simplification, spp).aggregate->b;
+}
+
+// The camera distance along the demo's path at which the object's b (Eq 2) is `target`. b is
+// about proportional to 1/distance once the object is a few sizes away, so d *= b / target
+// converges in a few steps; the loop stops at 1e-6 relative.
+double distance_for_b(const PreparedObject& object, SceneDescription s, double target) {
+  double d = 10.0;
+  for (int step = 0; step < 60; ++step) {
+    place_camera(s, d);
+    const double b = b_at(object, s);
+    if (std::abs(b / target - 1.0) < 1e-6) break;
+    d *= std::clamp(b / target, 0.25, 4.0);
+  }
+  return d;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Measuring one frame
+
+// Every aggregate of a scene packed into a priority-ordered element file, so a frame's load is
+// what a renderer streaming its assets would read. Removed with the runner.
+class Packs {
+ public:
+  explicit Packs(const std::string& tag) {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("thicket-bench-" + std::to_string(::getpid()) + "-" + tag);
+    std::filesystem::create_directories(dir_);
+  }
+  ~Packs() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  Packs(const Packs&) = delete;
+  Packs& operator=(const Packs&) = delete;
+
+  void add(const PreparedObject& o) {
+    if (!o.has_aggregate()) return;
+    const std::string path = (dir_ / ("object-" + std::to_string(o.id) + ".thkel")).string();
+    stochastic::ElementFileSettings settings;
+    settings.order = stochastic::PriorityOrderKind::random;
+    stochastic::write_element_file(path, o.aggregate, o.statistics, settings);
+    paths_[o.id] = path;
+  }
+  const std::string* path(uint32_t id) const {
+    const auto it = paths_.find(id);
+    return it == paths_.end() ? nullptr : &it->second;
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::map<uint32_t, std::string> paths_;
+};
+
+struct Measured {
+  FrameResult frame;
+  double load_seconds = 0;
+  size_t load_bytes = 0;
+  size_t peak_rss = 0;
+  bool peak_rss_per_frame = false;
+};
+
+Measured measure(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                 bool simplify, const Packs* packs) {
+  Measured m;
+  m.peak_rss_per_frame = reset_peak_rss();
+  m.frame = render_frame(objects, scene, simplify);
+  m.peak_rss = peak_rss_bytes();
+  if (packs) {
+    for (const ObjectPlan& plan : m.frame.plans) {
+      const std::string* path = packs->path(plan.id);
+      if (!path || !plan.aggregate || plan.skipped) continue;
+      // A fresh open per frame, as a new render process would: header, statistics, chunk table,
+      // then the chunks of the prefix, each verified (checksums, offsets, indices).
+      const auto start = Clock::now();
+      stochastic::ElementFile file(*path);
+      file.prefix(plan.aggregate->elements_read);
+      m.load_seconds += seconds_since(start);
+      m.load_bytes += file.counters().bytes_touched;
+    }
+  }
+  return m;
+}
+
+// Pixels showing any of `ids` in either image.
+std::vector<uint8_t> object_mask(const render::Image& a, const render::Image& b,
+                                 const std::set<uint32_t>& ids) {
+  std::vector<uint8_t> mask(a.object_id.size());
+  for (size_t i = 0; i < mask.size(); ++i) {
+    mask[i] = ids.count(a.object_id[i]) || ids.count(b.object_id[i]);
+  }
+  return mask;
+}
+
+struct LumaStats {
+  double mean = kNaN, stddev = kNaN;
+  size_t pixels = 0;
+};
+// Rec. 709 luminance Y = 0.2126 R + 0.7152 G + 0.0722 B (as render/compare.h's SSIM), population
+// standard deviation, over the masked pixels.
+LumaStats luma_stats(const render::Image& image, const std::vector<uint8_t>& mask) {
+  double sum = 0, sum2 = 0;
+  size_t n = 0;
+  for (size_t p = 0; p < mask.size(); ++p) {
+    if (!mask[p]) continue;
+    const double y = 0.2126 * image.rgb[3 * p] + 0.7152 * image.rgb[3 * p + 1] +
+                     0.0722 * image.rgb[3 * p + 2];
+    sum += y, sum2 += y * y, ++n;
+  }
+  LumaStats s;
+  s.pixels = n;
+  if (n == 0) return s;
+  s.mean = sum / n;
+  s.stddev = std::sqrt(std::max(0.0, sum2 / n - s.mean * s.mean));
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The runner: rows, progress
+
+class Runner {
+ public:
+  Runner(std::string suite, const BenchOptions& options)
+      : suite_(std::move(suite)), options_(options), start_(Clock::now()) {}
+
+  // The row of `m` compared with `reference` over the pixels of `ids` (reference null: no
+  // comparison, error fields NaN). b, lambda and alpha are those of the first object in `ids`.
+  BenchRow& add(const std::string& scene, const std::string& setting, int frame,
+                double distance, const SceneDescription& s, const Measured& m,
+                const FrameResult* reference, const std::set<uint32_t>& ids,
+                double prepare_seconds) {
+    BenchRow r;
+    r.suite = suite_;
+    r.scene = scene;
+    r.setting = setting;
+    r.frame = frame;
+    r.distance = distance;
+    r.h = s.simplification.h;
+    r.transition = s.simplification.transition;
+    const FrameResult& f = m.frame;
+    bool first = true;
+    for (const ObjectPlan& plan : f.plans) {
+      if (!ids.count(plan.id) || !plan.aggregate) continue;
+      const AggregatePlan& a = *plan.aggregate;
+      if (first) r.b = a.b, r.lambda = a.lambda, r.alpha = a.alpha, first = false;
+      r.elements += a.elements;
+      if (!plan.skipped) r.elements_read += a.elements_read, r.elements_rendered += a.elements_rendered;
+    }
+    if (first) r.b = r.lambda = r.alpha = kNaN;
+    r.prepare_seconds = prepare_seconds;
+    r.load_seconds = m.load_seconds;
+    r.load_bytes = m.load_bytes;
+    r.simplify_seconds = f.simplify_seconds;
+    r.new_level_seconds = f.new_level_seconds;
+    r.build_seconds = f.render_stats.build_seconds;
+    r.trace_seconds = f.render_stats.trace_seconds;
+    r.geometry_bytes = f.render_stats.geometry_bytes;
+    r.embree_peak_bytes = f.render_stats.embree_peak_bytes;
+    r.scene_bytes = f.scene_bytes;
+    r.peak_rss_bytes = m.peak_rss;
+    r.peak_rss_per_frame = m.peak_rss_per_frame;
+    r.faces_rendered = f.triangles;
+    if (reference) {
+      const auto mask = object_mask(reference->image, f.image, ids);
+      const render::Comparison object = render::compare(reference->image, f.image, &mask);
+      const render::Comparison image = render::compare(reference->image, f.image);
+      r.object_pixels = object.pixels;
+      r.rmse = object.rmse;
+      r.ssim = object.ssim;
+      r.rmse_image = image.rmse;
+      r.ssim_image = image.ssim;
+      for (int c = 0; c < 3; ++c) {
+        r.mean[c] = object.channels[c].mean_b;
+        r.stddev[c] = object.channels[c].stddev_b;
+        r.reference_mean[c] = object.channels[c].mean_a;
+        r.reference_stddev[c] = object.channels[c].stddev_a;
+      }
+    } else {
+      r.rmse = r.ssim = r.rmse_image = r.ssim_image = kNaN;
+      r.mean = r.stddev = r.reference_mean = r.reference_stddev = {kNaN, kNaN, kNaN};
+    }
+    r.frame_difference = kNaN;
+    rows_.push_back(r);
+    if (options_.progress) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "bench %s [%zu frames, %.0f s] %s %s frame %d: b %.3g, %zu triangles, "
+                    "%.2f s, %.1f MB\n",
+                    suite_.c_str(), rows_.size(), seconds_since(start_), scene.c_str(),
+                    setting.c_str(), frame, r.b, r.faces_rendered, r.frame_seconds(),
+                    megabytes(r.scene_bytes));
+      *options_.progress << line << std::flush;
+    }
+    return rows_.back();
+  }
+
+  void note(const std::string& text) {
+    if (options_.progress) *options_.progress << "bench " << suite_ << ": " << text << "\n" << std::flush;
+  }
+
+  // A file name inside the output folder, or empty when nothing is written.
+  std::string output(const std::string& name) {
+    if (options_.out_dir.empty()) return {};
+    files_.push_back(name);
+    return (std::filesystem::path(options_.out_dir) / name).string();
+  }
+
+  const std::string& suite() const { return suite_; }
+  std::vector<BenchRow>& rows() { return rows_; }
+  std::vector<std::string>& files() { return files_; }
+  std::ostringstream& summary() { return summary_; }
+
+ private:
+  std::string suite_;
+  BenchOptions options_;
+  Clock::time_point start_;
+  std::vector<BenchRow> rows_;
+  std::vector<std::string> files_;
+  std::ostringstream summary_;
+};
+
+struct Timed {
+  std::vector<PreparedObject> objects;
+  double seconds = 0;
+};
+Timed prepare_timed(const SceneDescription& scene) {
+  const auto start = Clock::now();
+  Timed t;
+  t.objects = prepare_scene(scene);
+  t.seconds = seconds_since(start);
+  return t;
+}
+
+const BenchRow* find_row(const std::vector<BenchRow>& rows, const std::string& scene,
+                         const std::string& setting, int frame) {
+  for (const BenchRow& r : rows) {
+    if (r.scene == scene && r.setting == setting && r.frame == frame) return &r;
+  }
+  return nullptr;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plot colours (linear RGB; the PNG writer applies the sRGB curve)
+
+constexpr std::array<float, 3> kBlack{0.f, 0.f, 0.f};
+constexpr std::array<float, 3> kRed{0.75f, 0.03f, 0.02f};
+constexpr std::array<float, 3> kBlue{0.02f, 0.12f, 0.70f};
+constexpr std::array<float, 3> kGreen{0.02f, 0.40f, 0.04f};
+constexpr std::array<float, 3> kOrange{0.90f, 0.35f, 0.0f};
+constexpr std::array<float, 3> kGrey{0.35f, 0.35f, 0.35f};
+constexpr std::array<float, 3> kPurple{0.35f, 0.03f, 0.50f};
+
+// ---------------------------------------------------------------------------------------------
+// Figure 11: receding
+
+void receding(Runner& run, const SuiteConfig& c) {
+  SceneDescription scene = plant_scene(c);
+  run.note("preparing a " + std::to_string(c.plant.leaves) + "-leaf plant");
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  Packs packs(run.suite() + "-receding");
+  packs.add(objects[0]);
+  std::vector<PreparedObject> none;  // the plant removed: the floor of every frame
+  const std::set<uint32_t> plant{objects[0].id};
+
+  for (size_t i = 0; i < c.receding_b.size(); ++i) {
+    const int frame = static_cast<int>(i);
+    const double d = distance_for_b(objects[0], scene, c.receding_b[i]);
+    place_camera(scene, d);
+    const Measured full = measure(objects, scene, false, &packs);
+    run.add("receding", "full", frame, d, scene, full, &full.frame, plant, prepared.seconds);
+    const Measured simplified = measure(objects, scene, true, &packs);
+    run.add("receding", "simplified", frame, d, scene, simplified, &full.frame, plant,
+            prepared.seconds);
+    // The renderer's own noise: another sampling seed of the unsimplified plant. A simplified
+    // plant is another random subset of its leaves, so this is the error to compare it with.
+    SceneDescription other = scene;
+    other.render.seed = scene.render.seed + 98;
+    const Measured noise = measure(objects, other, false, &packs);
+    run.add("receding", "other seed", frame, d, other, noise, &full.frame, plant,
+            prepared.seconds);
+    const Measured removed = measure(none, scene, false, nullptr);
+    run.add("receding", "removed", frame, d, scene, removed, nullptr, plant, prepared.seconds);
+  }
+
+  // Table and plot: percentages of the unsimplified frame at the same b.
+  const std::vector<BenchRow>& rows = run.rows();
+  std::ostringstream& out = run.summary();
+  out << "### Receding plant (Figure 11)\n\n"
+      << c.plant.leaves << " leaves, " << c.width << " x " << c.height << " pixels, "
+      << c.samples_per_axis * c.samples_per_axis
+      << " samples per pixel, the plant alone against the sky. *time* is load + simplify + "
+         "build + trace; *removed* is the same frame without the plant.\n\n"
+      << "| b | distance | lambda | leaves | triangles | full (s) | simplified (s) | removed (s) "
+         "| time % | floor % | build full / simplified (s) | full (MB) | simplified (MB) | "
+         "memory % | RSS full / simplified (MB) | RMSE plant | noise RMSE | SSIM plant |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  PlotSeries time_s{"simplified: time", kRed, {}, {}, true, true, {}};
+  PlotSeries memory_s{"simplified: memory", kBlue, {}, {}, true, true, {}};
+  PlotSeries time_floor{"plant removed: time (floor)", kOrange, {}, {}, true, true, {}};
+  for (size_t i = 0; i < c.receding_b.size(); ++i) {
+    const int frame = static_cast<int>(i);
+    const BenchRow* full = find_row(rows, "receding", "full", frame);
+    const BenchRow* simple = find_row(rows, "receding", "simplified", frame);
+    const BenchRow* noise = find_row(rows, "receding", "other seed", frame);
+    const BenchRow* removed = find_row(rows, "receding", "removed", frame);
+    const double tp = 100.0 * simple->frame_seconds() / full->frame_seconds();
+    const double fp = 100.0 * removed->frame_seconds() / full->frame_seconds();
+    const double mp = 100.0 * double(simple->scene_bytes) / double(full->scene_bytes);
+    time_s.x.push_back(simple->b), time_s.y.push_back(tp);
+    memory_s.x.push_back(simple->b), memory_s.y.push_back(mp);
+    time_floor.x.push_back(simple->b), time_floor.y.push_back(fp);
+    char line[640];
+    std::snprintf(line, sizeof line,
+                  "| %.3g | %.1f | %.3g | %zu | %zu | %.3f | %.3f | %.3f | %.1f | %.1f | "
+                  "%.3f / %.3f | %.1f | %.2f | %.2f | %.0f / %.0f | %.4f | %.4f | %.3f |\n",
+                  simple->b, simple->distance, simple->lambda, simple->elements_rendered,
+                  simple->faces_rendered, full->frame_seconds(), simple->frame_seconds(),
+                  removed->frame_seconds(), tp, fp, full->build_seconds, simple->build_seconds,
+                  megabytes(full->scene_bytes), megabytes(simple->scene_bytes), mp,
+                  megabytes(full->peak_rss_bytes), megabytes(simple->peak_rss_bytes),
+                  simple->rmse, noise->rmse, simple->ssim);
+    out << line;
+  }
+  const BenchRow* near_full = find_row(rows, "receding", "full", 0);
+  const int last = static_cast<int>(c.receding_b.size()) - 1;
+  const BenchRow* far_simple = find_row(rows, "receding", "simplified", last);
+  const BenchRow* far_full = find_row(rows, "receding", "full", last);
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "\nNear (b = %.3g) to far (b = %.3g): scene memory %.1f MB -> %.2f MB (%.2f %%; "
+                "the paper: 409.3 MB -> 3.4 MB, 0.83 %%), frame time %.3f s -> %.3f s (%.2f %% "
+                "of the unsimplified far frame's %.3f s; the paper: 239.3 s -> 1.7 s, 0.71 %%).\n\n",
+                near_full->b, far_simple->b, megabytes(near_full->scene_bytes),
+                megabytes(far_simple->scene_bytes),
+                100.0 * double(far_simple->scene_bytes) / double(near_full->scene_bytes),
+                near_full->frame_seconds(), far_simple->frame_seconds(),
+                100.0 * far_simple->frame_seconds() / far_full->frame_seconds(),
+                far_full->frame_seconds());
+  out << line;
+  const std::string path = run.output(run.suite() + "-figure11.png");
+  if (!path.empty()) {
+    Plot plot;
+    plot.title = "Receding plant (Figure 11): % of the unsimplified frame (plant removed: 0 bytes)";
+    plot.x_label = "b (size on screen / size where a leaf is a pixel)";
+    plot.y_label = "% of unsimplified";
+    plot.log_x = plot.log_y = true;
+    plot.series = {time_s, memory_s, time_floor};
+    write_plot(path, plot);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figure 2: lambda = 0.1, the corrections one by one
+
+render::Image zoom(const render::Image& in, int factor) {
+  render::Image out;
+  out.width = in.width * factor;
+  out.height = in.height * factor;
+  out.rgb.resize(3 * size_t(out.width) * out.height);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      const size_t src = 3 * (size_t(y / factor) * in.width + x / factor);
+      const size_t dst = 3 * (size_t(y) * out.width + x);
+      for (int k = 0; k < 3; ++k) out.rgb[dst + k] = in.rgb[src + k];
+    }
+  }
+  return out;
+}
+
+// Draws text into the image's rgb (OpenImageIO render_text); false without a usable font.
+bool draw_text(render::Image& image, int x, int y, const std::string& text, int size,
+               const std::array<float, 3>& color);
+
+void figure2(Runner& run, const SuiteConfig& c) {
+  SceneDescription scene = plant_scene(c);
+  scene.render.samples_per_axis = c.figure2_samples_per_axis;
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  const std::set<uint32_t> plant{objects[0].id};
+  const double d = distance_for_b(objects[0], scene, c.figure2_b);
+  place_camera(scene, d);
+
+  struct Variant {
+    const char* setting;
+    const char* caption;
+    bool area, contrast;
+  };
+  const Variant variants[] = {{"subset", "(b) 90% excluded", false, false},
+                              {"area", "(c) area corrected", true, false},
+                              {"area+contrast", "(d) area + contrast", true, true}};
+  const Measured full = measure(objects, scene, false, nullptr);
+  run.add("figure2", "full", 0, d, scene, full, &full.frame, plant, prepared.seconds);
+  std::vector<Measured> frames;
+  for (const Variant& v : variants) {
+    SceneDescription s = scene;
+    // Exactly lambda N leaves: no transition band, so (b) is a plain 10 % subset.
+    s.simplification.lambda_override = 0.1;
+    s.simplification.transition = 0.0;
+    s.simplification.area = s.simplification.depth = v.area;
+    s.simplification.contrast = v.contrast;
+    frames.push_back(measure(objects, s, true, nullptr));
+    run.add("figure2", v.setting, 0, d, s, frames.back(), &full.frame, plant, prepared.seconds);
+  }
+
+  // Luminance statistics over the plant's pixels in the unsimplified image or this one.
+  std::ostringstream& out = run.summary();
+  out << "### Figure 2: the plant far away, lambda = 0.1\n\n"
+      << c.plant.leaves << " leaves at b = " << format("%.3g", c.figure2_b) << " ("
+      << c.width << " x " << c.height << " pixels, "
+      << c.figure2_samples_per_axis * c.figure2_samples_per_axis
+      << " samples per pixel), no transition band; luminance Y (linear Rec. 709) over the "
+         "plant's pixels in either image.\n\n"
+      << "| image | leaves | alpha | mean Y | std Y | mean RGB | std RGB | RMSE | SSIM |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<const render::Image*> images{&full.frame.image};
+  for (const Measured& m : frames) images.push_back(&m.frame.image);
+  const char* captions[] = {"(a) unsimplified", variants[0].caption, variants[1].caption,
+                            variants[2].caption};
+  const char* settings[] = {"full", "subset", "area", "area+contrast"};
+  std::vector<std::string> labels;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const auto mask = object_mask(full.frame.image, *images[i], plant);
+    const LumaStats y = luma_stats(*images[i], mask);
+    const BenchRow* r = find_row(run.rows(), "figure2", settings[i], 0);
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "| %s | %zu | %.3f | %.4f | %.4f | %.4f %.4f %.4f | %.4f %.4f %.4f | %.4f | "
+                  "%.3f |\n",
+                  captions[i], r->elements_rendered, r->alpha, y.mean, y.stddev, r->mean[0],
+                  r->mean[1], r->mean[2], r->stddev[0], r->stddev[1], r->stddev[2], r->rmse,
+                  r->ssim);
+    out << line;
+    char label[96];
+    std::snprintf(label, sizeof label, "mean %.4f  std %.4f", y.mean, y.stddev);
+    labels.push_back(label);
+  }
+  out << "\n";
+
+  const std::string path = run.output(run.suite() + "-figure2.png");
+  if (path.empty()) return;
+  // Crop every image to the plant's box in the unsimplified one (plus a margin), enlarge.
+  int x0 = c.width, y0 = c.height, x1 = -1, y1 = -1;
+  const render::Image& ref = full.frame.image;
+  for (int y = 0; y < ref.height; ++y) {
+    for (int x = 0; x < ref.width; ++x) {
+      if (!plant.count(ref.object_id[size_t(y) * ref.width + x])) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  const int margin = 4;
+  render::Region region{std::max(0, x0 - margin), std::max(0, y0 - margin),
+                        std::min(c.width, x1 + 1 + margin), std::min(c.height, y1 + 1 + margin)};
+  if (x1 < 0) region = {0, 0, c.width, c.height};
+  // Panels at least 200 px wide so the captions fit.
+  const int w = region.x1 - region.x0;
+  const int factor = std::max(c.figure2_zoom, (200 + w - 1) / w);
+  std::vector<render::Image> panels;
+  for (const render::Image* image : images) {
+    render::Image panel = zoom(render::crop(*image, region), factor);
+    // A caption strip below the image.
+    const int strip = 40;
+    panel.rgb.resize(3 * size_t(panel.width) * (panel.height + strip), 0.f);
+    panel.height += strip;
+    panels.push_back(std::move(panel));
+  }
+  for (size_t i = 0; i < panels.size(); ++i) {
+    render::Image& p = panels[i];
+    draw_text(p, 6, p.height - 24, captions[i], 14, {1.f, 1.f, 1.f});
+    draw_text(p, 6, p.height - 7, labels[i], 13, {1.f, 1.f, 1.f});
+  }
+  std::vector<const render::Image*> list;
+  for (const render::Image& p : panels) list.push_back(&p);
+  render::Image sheet = render::side_by_side(list);
+  sheet.alpha.clear(), sheet.depth.clear(), sheet.object_id.clear(), sheet.lambda.clear();
+  render::write_image(path, sheet);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Time against error
+
+struct Mode {
+  const char* name;
+  bool area, contrast;
+};
+constexpr Mode kModes[] = {{"subset", false, false}, {"area", true, false},
+                           {"area+contrast", true, true}};
+
+std::string h_setting(const char* mode, double h) { return std::string(mode) + " h=" + format("%g", h); }
+
+// Points on the front of (time, error): no other point is at least as good in both and better
+// in one.
+std::vector<bool> pareto_front(const std::vector<double>& time, const std::vector<double>& error) {
+  std::vector<bool> front(time.size(), true);
+  for (size_t i = 0; i < time.size(); ++i) {
+    for (size_t j = 0; j < time.size(); ++j) {
+      if (i != j && time[j] <= time[i] && error[j] <= error[i] &&
+          (time[j] < time[i] || error[j] < error[i])) {
+        front[i] = false;
+      }
+    }
+  }
+  return front;
+}
+
+// One point per setting: its frame time summed over the experiment's frames as % of the
+// unsimplified frames' sum, and its error (`error_of`) averaged over them.
+struct TradeoffPoint {
+  std::string setting;
+  double time_percent = 0, error = 0, scene_percent = 0;
+};
+std::vector<TradeoffPoint> tradeoff_points(const std::vector<BenchRow>& rows,
+                                           const std::string& scene,
+                                           const std::vector<std::string>& settings,
+                                           const std::function<double(const BenchRow&)>& error_of) {
+  double full_time = 0, full_bytes = 0;
+  for (const BenchRow& r : rows) {
+    if (r.scene == scene && r.setting == "full") full_time += r.frame_seconds(), full_bytes += r.scene_bytes;
+  }
+  std::vector<TradeoffPoint> points;
+  for (const std::string& setting : settings) {
+    TradeoffPoint p;
+    p.setting = setting;
+    double time = 0, bytes = 0;
+    int n = 0;
+    for (const BenchRow& r : rows) {
+      if (r.scene != scene || r.setting != setting) continue;
+      time += r.frame_seconds(), bytes += r.scene_bytes, p.error += error_of(r), ++n;
+    }
+    p.time_percent = 100.0 * time / full_time;
+    p.scene_percent = 100.0 * bytes / full_bytes;
+    p.error /= std::max(n, 1);
+    points.push_back(p);
+  }
+  return points;
+}
+
+void tradeoff_summary(Runner& run, const std::string& title, const std::string& scene,
+                      const std::vector<std::string>& settings, const std::string& default_setting,
+                      const std::function<double(const BenchRow&)>& error_of,
+                      const std::string& error_name, const std::string& plot_name,
+                      const std::function<std::array<float, 3>(const std::string&)>& colour_of,
+                      const std::function<std::string(const std::string&)>& series_of) {
+  const std::vector<TradeoffPoint> points = tradeoff_points(run.rows(), scene, settings, error_of);
+  std::vector<double> t, e;
+  for (const TradeoffPoint& p : points) t.push_back(p.time_percent), e.push_back(p.error);
+  const std::vector<bool> front = pareto_front(t, e);
+  std::ostringstream& out = run.summary();
+  out << "| setting | frame time % | scene memory % | " << error_name << " | on the front |\n"
+      << "|---|---|---|---|---|\n";
+  bool default_on_front = false;
+  for (size_t i = 0; i < points.size(); ++i) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s%s | %.1f | %.1f | %.4f | %s |\n",
+                  points[i].setting.c_str(),
+                  points[i].setting == default_setting ? " (default)" : "", points[i].time_percent,
+                  points[i].scene_percent, points[i].error, front[i] ? "yes" : "");
+    out << line;
+    if (points[i].setting == default_setting) default_on_front = front[i];
+  }
+  out << "\nThe default (" << default_setting << ") is "
+      << (default_on_front ? "on" : "NOT on") << " the front of (time, error).\n\n";
+
+  const std::string path = run.output(run.suite() + "-" + plot_name + ".png");
+  if (path.empty()) return;
+  Plot plot;
+  plot.title = title;
+  plot.x_label = "frame time, % of unsimplified";
+  plot.y_label = error_name;
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::string name = series_of(points[i].setting);
+    if (!index.count(name)) {
+      index[name] = plot.series.size();
+      plot.series.push_back(PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+    }
+    PlotSeries& s = plot.series[index[name]];
+    s.x.push_back(points[i].time_percent);
+    s.y.push_back(points[i].error);
+    const std::string& label = points[i].setting;
+    const size_t h = label.find("h=");
+    s.point_labels.push_back((h == std::string::npos ? "" : label.substr(h)) +
+                             (label == default_setting ? " (default)" : ""));
+  }
+  write_plot(path, plot);
+}
+
+void tradeoff(Runner& run, const SuiteConfig& c) {
+  SceneDescription scene = plant_scene(c);
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  Packs packs(run.suite() + "-tradeoff");
+  packs.add(objects[0]);
+  const std::set<uint32_t> plant{objects[0].id};
+  std::vector<std::string> settings;
+  for (const Mode& m : kModes) {
+    for (double h : c.h_values) settings.push_back(h_setting(m.name, h));
+  }
+  for (size_t i = 0; i < c.tradeoff_b.size(); ++i) {
+    const int frame = static_cast<int>(i);
+    const double d = distance_for_b(objects[0], scene, c.tradeoff_b[i]);
+    place_camera(scene, d);
+    const Measured full = measure(objects, scene, false, &packs);
+    run.add("tradeoff", "full", frame, d, scene, full, &full.frame, plant, prepared.seconds);
+    for (const Mode& m : kModes) {
+      for (double h : c.h_values) {
+        SceneDescription s = scene;
+        s.simplification.h = h;
+        s.simplification.area = s.simplification.depth = m.area;
+        s.simplification.contrast = m.contrast;
+        const Measured simplified = measure(objects, s, true, &packs);
+        run.add("tradeoff", h_setting(m.name, h), frame, d, s, simplified, &full.frame, plant,
+                prepared.seconds);
+      }
+    }
+  }
+  std::ostringstream& out = run.summary();
+  out << "### Time against error: the receding plant\n\n"
+      << "Each setting at b = ";
+  for (size_t i = 0; i < c.tradeoff_b.size(); ++i) out << (i ? ", " : "") << c.tradeoff_b[i];
+  out << " (transition band 0.1): frame time and scene memory summed over those frames as % of "
+         "the unsimplified frames, plant RMSE averaged over them.\n\n";
+  tradeoff_summary(
+      run, "Receding plant: time against error", "tradeoff", settings, "area+contrast h=0.5",
+      [](const BenchRow& r) { return r.rmse; }, "plant RMSE", "tradeoff",
+      [](const std::string& s) {
+        return s.rfind("subset", 0) == 0 ? kRed : s.rfind("area+contrast", 0) == 0 ? kBlue : kGreen;
+      },
+      [](const std::string& s) { return s.substr(0, s.find(' ')); });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Smooth animation: a dolly along the receding path
+
+// A popping pixel: its luminance (Rec. 709) jumps by more than `jump` between two frames.
+size_t popping_pixels(const render::Image& a, const render::Image& b,
+                      const std::vector<uint8_t>& mask, double jump) {
+  size_t n = 0;
+  for (size_t p = 0; p < mask.size(); ++p) {
+    if (!mask[p]) continue;
+    double y = 0;
+    const double w[3] = {0.2126, 0.7152, 0.0722};
+    for (int k = 0; k < 3; ++k) y += w[k] * (b.rgb[3 * p + k] - a.rgb[3 * p + k]);
+    n += std::abs(y) > jump;
+  }
+  return n;
+}
+
+void dolly(Runner& run, const SuiteConfig& c) {
+  SceneDescription scene = plant_scene(c);
+  scene.camera.width = c.dolly_width;
+  scene.camera.height = c.dolly_height;
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  const std::set<uint32_t> plant{objects[0].id};
+  const double d0 = distance_for_b(objects[0], scene, c.dolly_b0);
+  const double d1 = distance_for_b(objects[0], scene, c.dolly_b1);
+  const double d_held = std::sqrt(d0 * d1);
+  // A pixel pops when its luminance jumps by more than 10 % of the unsimplified plant's mean
+  // luminance in one frame: a change of that size in one place is what the eye catches as a
+  // flicker in a still region (for a plant of mean luminance 0.06, about 8/255 in sRGB).
+  double pop_jump = 0;
+  struct Sequence {
+    const char* scene;
+    const char* setting;
+    bool simplify, held;
+    double transition;
+    std::vector<double> difference;
+    std::vector<size_t> popping;
+    render::Image previous;
+  };
+  std::vector<Sequence> sequences = {{"dolly", "full", false, false, 0.1, {}, {}, {}},
+                                     {"dolly", "band 0.1", true, false, 0.1, {}, {}, {}},
+                                     {"dolly", "band 0", true, false, 0.0, {}, {}, {}},
+                                     {"dolly held", "band 0.1", true, true, 0.1, {}, {}, {}},
+                                     {"dolly held", "band 0", true, true, 0.0, {}, {}, {}}};
+  SceneDescription held = scene;
+  place_camera(held, d_held);
+  const Measured held_full = measure(objects, held, false, nullptr);
+  run.add("dolly held", "full", 0, d_held, held, held_full, &held_full.frame, plant,
+          prepared.seconds);
+  {
+    const auto mask = object_mask(held_full.frame.image, held_full.frame.image, plant);
+    pop_jump = 0.1 * luma_stats(held_full.frame.image, mask).mean;
+  }
+  for (int f = 0; f < c.dolly_frames; ++f) {
+    // Geometric steps: b (about 1/distance) falls by the same factor every frame.
+    const double u = c.dolly_frames > 1 ? double(f) / (c.dolly_frames - 1) : 0.0;
+    const double d = d0 * std::pow(d1 / d0, u);
+    place_camera(scene, d);
+    Measured full;
+    double lambda = 1;  // the dolly's lambda at this frame, which the held camera replays
+    for (Sequence& q : sequences) {
+      SceneDescription s = q.held ? held : scene;
+      s.simplification.transition = q.transition;
+      if (q.held) s.simplification.lambda_override = lambda;
+      Measured m = measure(objects, s, q.simplify, nullptr);
+      if (!q.simplify) full = m;
+      const FrameResult& reference = q.held ? held_full.frame : full.frame;
+      BenchRow& row = run.add(q.scene, q.setting, f, q.held ? d_held : d, s, m, &reference, plant,
+                              prepared.seconds);
+      if (!q.held && q.simplify) lambda = row.lambda;
+      if (f > 0) {
+        auto mask = object_mask(q.previous, m.frame.image, plant);
+        row.frame_difference = render::compare(q.previous, m.frame.image, &mask).rmse;
+        row.popping_pixels = popping_pixels(q.previous, m.frame.image, mask, pop_jump);
+        q.difference.push_back(row.frame_difference);
+        q.popping.push_back(row.popping_pixels);
+      }
+      q.previous = std::move(m.frame.image);
+    }
+  }
+
+  // A spike: a frame whose difference is more than 1.5 x the unsimplified sequence's at the same
+  // step (moving camera; the unsimplified sequence changes smoothly, by the camera's motion
+  // alone), or, with the camera held, more than 1.5 x the band's median difference.
+  constexpr double kSpike = 1.5;
+  std::ostringstream& out = run.summary();
+  char head[1024];
+  std::snprintf(head, sizeof head,
+                "### Smooth animation: a dolly from b = %g to b = %g\n\n"
+                "%d frames, %d x %d pixels; frame-to-frame RMSE over the plant's pixels. *dolly*: "
+                "the camera moves along the receding path; *dolly held*: the camera held at the "
+                "middle distance and lambda replaying the dolly's, so nothing but the changing "
+                "detail level changes the image (the unsimplified plant would not change at all). "
+                "*ratio*: a frame's difference over the unsimplified sequence's at the same step "
+                "(moving) or over the median of the band-0.1 sequence (held); a *spike* is a "
+                "ratio above %g. *popping pixels*: pixels whose luminance jumps by more than %.4f "
+                "(10 %% of the plant's mean) in one frame.\n\n"
+                "| sequence | mean difference | max difference | mean ratio | max ratio | spikes | "
+                "popping pixels per frame (mean / max) |\n|---|---|---|---|---|---|---|\n",
+                c.dolly_b0, c.dolly_b1, c.dolly_frames, c.dolly_width, c.dolly_height, kSpike,
+                pop_jump);
+  out << head;
+  Plot plot;
+  plot.title = "Dolly: frame-to-frame difference of the plant";
+  plot.x_label = "frame";
+  plot.y_label = "RMSE against the previous frame";
+  plot.log_y = true;
+  const std::array<float, 3> colours[] = {kBlack, kBlue, kRed, kGreen, kOrange};
+  std::vector<double> held_band = sequences[3].difference;
+  std::sort(held_band.begin(), held_band.end());
+  const double held_median = held_band.empty() ? 1.0 : held_band[held_band.size() / 2];
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    const Sequence& q = sequences[k];
+    double mean = 0, max = 0, mean_ratio = 0, max_ratio = 0, pops = 0;
+    size_t max_pops = 0;
+    int spikes = 0;
+    PlotSeries series{std::string(q.scene) + ": " + q.setting, colours[k], {}, {}, true, false, {}};
+    for (size_t i = 0; i < q.difference.size(); ++i) {
+      const double base = q.held ? held_median : sequences[0].difference[i];
+      const double ratio = q.difference[i] / base;
+      mean += q.difference[i], max = std::max(max, q.difference[i]);
+      mean_ratio += ratio, max_ratio = std::max(max_ratio, ratio);
+      spikes += ratio > kSpike;
+      pops += double(q.popping[i]), max_pops = std::max(max_pops, q.popping[i]);
+      series.x.push_back(double(i + 1));
+      series.y.push_back(q.difference[i]);
+    }
+    const double n = std::max<double>(1.0, double(q.difference.size()));
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s: %s | %.5f | %.5f | %.2f | %.2f | %d | %.1f / %zu |\n",
+                  q.scene, q.setting, mean / n, max, mean_ratio / n, max_ratio, spikes, pops / n,
+                  max_pops);
+    out << line;
+    plot.series.push_back(series);
+  }
+  out << "\n";
+  const std::string path = run.output(run.suite() + "-dolly.png");
+  if (!path.empty()) write_plot(path, plot);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mixed: the demo scene, both paths
+
+void mixed(Runner& run) {
+  SceneDescription scene = demo_scene(demo_distances().front());
+  scene.render.progress = false;
+  run.note("preparing the demo scene");
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;  // plant, rock, terrain
+  Packs packs(run.suite() + "-mixed");
+  for (const PreparedObject& o : objects) packs.add(o);
+  const std::set<uint32_t> simplified_objects{objects[0].id, objects[1].id};
+  const std::vector<double> h_values = {0.5, 0.35, 0.2, 0.1};
+  std::vector<std::string> settings = {"mesh only", "stochastic only"};
+  for (double h : h_values) settings.push_back(h_setting("both", h));
+  std::vector<double> distances = demo_distances();
+  for (size_t i = 0; i < distances.size(); ++i) {
+    const int frame = static_cast<int>(i);
+    scene = demo_scene(distances[i]);
+    scene.render.progress = false;
+    const Measured full = measure(objects, scene, false, &packs);
+    run.add("mixed", "full", frame, distances[i], scene, full, &full.frame, simplified_objects,
+            prepared.seconds);
+    for (const std::string& setting : settings) {
+      SceneDescription s = scene;
+      const bool stochastic = setting != "mesh only", mesh = setting != "stochastic only";
+      objects[0].simplify = stochastic;
+      objects[1].simplify = objects[2].simplify = mesh;
+      if (setting.rfind("both", 0) == 0) s.simplification.h = std::stod(setting.substr(7));
+      const Measured m = measure(objects, s, true, &packs);
+      run.add("mixed", setting, frame, distances[i], s, m, &full.frame, simplified_objects,
+              prepared.seconds);
+      for (PreparedObject& o : objects) o.simplify = true;
+    }
+  }
+  std::ostringstream& out = run.summary();
+  out << "### Mixed: the demo scene\n\n"
+      << "The demo's plant, rock and terrain at distances ";
+  for (size_t i = 0; i < distances.size(); ++i) out << (i ? ", " : "") << distances[i];
+  out << " (480 x 360, 16 samples per pixel). Per frame:\n\n"
+      << "| distance | setting | triangles | frame (s) | time % | new LOD (s) | scene (MB) | "
+         "memory % | RMSE image | SSIM image | RMSE plant+rock |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < distances.size(); ++i) {
+    const BenchRow* full = find_row(run.rows(), "mixed", "full", int(i));
+    std::vector<std::string> all{"full"};
+    all.insert(all.end(), settings.begin(), settings.end());
+    for (const std::string& setting : all) {
+      const BenchRow* r = find_row(run.rows(), "mixed", setting, int(i));
+      char line[400];
+      std::snprintf(line, sizeof line,
+                    "| %g | %s | %zu | %.3f | %.1f | %.2f | %.1f | %.1f | %.4f | %.4f | %.4f |\n",
+                    r->distance, setting.c_str(), r->faces_rendered, r->frame_seconds(),
+                    100.0 * r->frame_seconds() / full->frame_seconds(), r->new_level_seconds,
+                    megabytes(r->scene_bytes), 100.0 * double(r->scene_bytes) / double(full->scene_bytes),
+                    r->rmse_image, r->ssim_image, r->rmse);
+      out << line;
+    }
+  }
+  out << "\nOver all distances (time and memory summed, image RMSE averaged):\n\n";
+  tradeoff_summary(
+      run, "Demo scene: time against image error", "mixed", settings, "both h=0.5",
+      [](const BenchRow& r) { return r.rmse_image; }, "image RMSE", "mixed",
+      [](const std::string& s) {
+        return s == "mesh only" ? kOrange : s == "stochastic only" ? kGreen : kBlue;
+      },
+      [](const std::string& s) { return s.rfind("both", 0) == 0 ? std::string("both") : s; });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Landscape: many plants, each its own random variation
+
+void landscape(Runner& run) {
+  constexpr int kSide = 10;           // 10 x 10 plants
+  constexpr uint32_t kLeaves = 40000;  // 4 million leaves, 8 million triangles in all
+  SceneDescription scene = demo_scene(10.0);
+  scene.source = "<bench landscape>";
+  scene.render.progress = false;
+  scene.objects.clear();
+  ObjectDescription ground;
+  ground.name = "terrain";
+  TerrainSettings terrain;
+  terrain.size = 120.f;
+  terrain.resolution = 240;
+  terrain.height = 3.f;
+  terrain.flat_radius = 30.f;  // the field is flat, so plants placed at y = 0 stand on it
+  ground.terrain = terrain;
+  scene.objects.push_back(ground);
+  for (int i = 0; i < kSide * kSide; ++i) {
+    ObjectDescription plant;
+    plant.name = "plant-" + std::to_string(i);
+    SagebrushSettings s;
+    s.seed = 1000 + static_cast<uint64_t>(i);  // every plant its own random variation
+    s.leaves = kLeaves;
+    // A deterministic jitter of size and place, from the plant's index.
+    const double u = std::fmod(0.618034 * (i + 1), 1.0), v = std::fmod(0.754878 * (i + 1), 1.0);
+    s.height = static_cast<float>(0.8 + 0.5 * u);
+    s.width = static_cast<float>(1.0 + 0.5 * v);
+    plant.sagebrush = s;
+    plant.position = {static_cast<float>(2.5 * (i % kSide - kSide / 2) + 0.8 * (v - 0.5)), 0.f,
+                      static_cast<float>(-2.5 * (i / kSide) + 0.8 * (u - 0.5))};
+    plant.order_seed = 1 + static_cast<uint64_t>(i);
+    scene.objects.push_back(plant);
+  }
+  // Across the field from its near edge: near plants fill the view, far ones are small.
+  scene.camera.eye = {0.f, 2.5f, 6.f};
+  scene.camera.look_at = {0.f, 0.f, -12.f};
+  scene.camera.vertical_fov_degrees = 45.f;
+  run.note("preparing " + std::to_string(kSide * kSide) + " plants of " + std::to_string(kLeaves) +
+           " leaves");
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  Packs packs(run.suite() + "-landscape");
+  std::set<uint32_t> plants;
+  for (const PreparedObject& o : objects) {
+    packs.add(o);
+    if (o.has_aggregate()) plants.insert(o.id);
+  }
+  const Measured full = measure(objects, scene, false, &packs);
+  run.add("landscape", "full", 0, 0, scene, full, &full.frame, plants, prepared.seconds);
+  const Measured simple = measure(objects, scene, true, &packs);
+  run.add("landscape", "simplified", 0, 0, scene, simple, &full.frame, plants, prepared.seconds);
+  const BenchRow* f = find_row(run.rows(), "landscape", "full", 0);
+  const BenchRow* s = find_row(run.rows(), "landscape", "simplified", 0);
+  char text[1024];
+  std::snprintf(text, sizeof text,
+                "### Landscape: %d plants, %zu leaves, each plant its own generator seed\n\n"
+                "| setting | leaves rendered | triangles | load (s) | simplify (s) | build (s) | "
+                "trace (s) | frame (s) | scene (MB) | peak RSS (MB) | RMSE plants | SSIM image |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+                "| full | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | - | - |\n"
+                "| simplified | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | "
+                "%.4f | %.4f |\n\nImport (generation, classification, ordering) took %.1f s.\n\n",
+                kSide * kSide, f->elements, f->elements_rendered, f->faces_rendered,
+                f->load_seconds, f->simplify_seconds, f->build_seconds, f->trace_seconds,
+                f->frame_seconds(), megabytes(f->scene_bytes), megabytes(f->peak_rss_bytes),
+                s->elements_rendered, s->faces_rendered, s->load_seconds, s->simplify_seconds,
+                s->build_seconds, s->trace_seconds, s->frame_seconds(), megabytes(s->scene_bytes),
+                megabytes(s->peak_rss_bytes), s->rmse, s->ssim_image, prepared.seconds);
+  run.summary() << text;
+  const std::string path = run.output(run.suite() + "-landscape.png");
+  if (!path.empty()) {
+    render::write_image(path, render::side_by_side({&full.frame.image, &simple.frame.image}));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plots
+
+std::string find_font() {
+  for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+                           "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+                           "/usr/share/fonts/TTF/DejaVuSans.ttf",
+                           "/usr/share/fonts/dejavu/DejaVuSans.ttf"}) {
+    std::error_code error;
+    if (std::filesystem::exists(path, error)) return path;
+  }
+  return {};
+}
+
+bool draw_text_buf(OIIO::ImageBuf& buf, int x, int y, const std::string& text, int size,
+                   const std::array<float, 3>& color,
+                   OIIO::ImageBufAlgo::TextAlignX align_x = OIIO::ImageBufAlgo::TextAlignX::Left,
+                   OIIO::ImageBufAlgo::TextAlignY align_y =
+                       OIIO::ImageBufAlgo::TextAlignY::Baseline) {
+  static const std::string font = find_font();
+  if (font.empty() || text.empty()) return false;
+  const bool ok = OIIO::ImageBufAlgo::render_text(buf, x, y, text, size, font,
+                                                  OIIO::cspan<float>(color.data(), 3), align_x,
+                                                  align_y);
+  if (!ok) {
+    buf.geterror();    // fail soft: the plot is still useful without its text
+    OIIO::geterror();
+  }
+  return ok;
+}
+
+bool draw_text(render::Image& image, int x, int y, const std::string& text, int size,
+               const std::array<float, 3>& color) {
+  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
+  OIIO::ImageBuf buf(spec, image.rgb.data());  // draws straight into the image's memory
+  return draw_text_buf(buf, x, y, text, size, color);
+}
+
+// Axis ticks: 1, 2, 5 x 10^k inside [lo, hi]; on a log axis lo and hi are log10 values.
+std::vector<double> ticks(double lo, double hi, bool log) {
+  std::vector<double> out;
+  if (log) {
+    const double span = hi - lo;
+    for (int k = int(std::floor(lo)) - 1; k <= int(std::ceil(hi)); ++k) {
+      for (double m : {1.0, 2.0, 5.0}) {
+        if (span > 4 && m != 1.0) continue;  // decades only on a wide axis
+        const double v = std::log10(m) + k;
+        if (v >= lo - 1e-9 && v <= hi + 1e-9) out.push_back(v);
+      }
+    }
+    return out;
+  }
+  const double raw = (hi - lo) / 6.0;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * magnitude >= raw) {
+      step = m * magnitude;
+      break;
+    }
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
+    out.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
+  return out;
+}
+
+std::string tick_label(double v, bool log) {
+  const double value = log ? std::pow(10.0, v) : v;
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);  // four significant digits: 0.3, not 0.30000001
+  return text;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+size_t peak_rss_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;  // kB
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<size_t>(usage.ru_maxrss) * 1024;  // kilobytes on Linux
+}
+
+void write_plot(const std::string& path, const Plot& plot) {
+  const int W = plot.width, H = plot.height;
+  const int left = 80, right = 20, top = 52, bottom = 58;
+  const OIIO::ImageSpec spec(W, H, 3, OIIO::TypeDesc::FLOAT);
+  render::Image image;
+  image.width = W;
+  image.height = H;
+  image.rgb.assign(3 * size_t(W) * H, 1.f);  // white
+  OIIO::ImageBuf buf(spec, image.rgb.data());
+  namespace IBA = OIIO::ImageBufAlgo;
+
+  // Data range, in plot coordinates (log10 on log axes).
+  auto tx = [&](double v) { return plot.log_x ? std::log10(v) : v; };
+  auto ty = [&](double v) { return plot.log_y ? std::log10(v) : v; };
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const PlotSeries& s : plot.series) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double x = tx(s.x[i]), y = ty(s.y[i]);
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  if (x0 > x1) x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // no data: empty axes
+  if (!plot.log_y && y0 > 0) y0 = 0;           // linear value axes start at zero
+  auto pad = [](double& lo, double& hi) {
+    const double span = hi - lo > 0 ? hi - lo : std::max(std::abs(hi), 1.0);
+    lo -= 0.05 * span, hi += 0.05 * span;
+  };
+  pad(x0, x1), pad(y0, y1);
+  const int px0 = left, px1 = W - right, py0 = H - bottom, py1 = top;  // py grows downward
+  auto sx = [&](double x) { return int(std::lround(px0 + (x - x0) / (x1 - x0) * (px1 - px0))); };
+  auto sy = [&](double y) { return int(std::lround(py0 + (y - y0) / (y1 - y0) * (py1 - py0))); };
+
+  const float grid[3] = {0.85f, 0.85f, 0.85f}, black[3] = {0.f, 0.f, 0.f};
+  for (double t : ticks(x0, x1, plot.log_x)) {
+    IBA::render_line(buf, sx(t), py0, sx(t), py1, grid);
+    draw_text_buf(buf, sx(t), py0 + 18, tick_label(t, plot.log_x), 12, kBlack,
+                  IBA::TextAlignX::Center);
+  }
+  for (double t : ticks(y0, y1, plot.log_y)) {
+    IBA::render_line(buf, px0, sy(t), px1, sy(t), grid);
+    draw_text_buf(buf, px0 - 6, sy(t) + 4, tick_label(t, plot.log_y), 12, kBlack,
+                  IBA::TextAlignX::Right);
+  }
+  IBA::render_box(buf, px0, py1, px1, py0, black);
+  draw_text_buf(buf, W / 2, 20, plot.title, 16, kBlack, IBA::TextAlignX::Center);
+  draw_text_buf(buf, (px0 + px1) / 2, H - 14, plot.x_label, 13, kBlack, IBA::TextAlignX::Center);
+  draw_text_buf(buf, 8, top - 8, plot.y_label, 13, kBlack);
+
+  // Series: lines two pixels wide, points as filled squares; then the legend, top right, on
+  // white so that it stays readable over the data.
+  for (const PlotSeries& s : plot.series) {
+    const float* colour = s.color.data();
+    int last_x = 0, last_y = 0;
+    bool have_last = false;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double x = tx(s.x[i]), y = ty(s.y[i]);
+      if (!std::isfinite(x) || !std::isfinite(y)) {
+        have_last = false;
+        continue;
+      }
+      const int X = sx(x), Y = sy(y);
+      if (s.lines && have_last) {
+        IBA::render_line(buf, last_x, last_y, X, Y, {colour, 3});
+        IBA::render_line(buf, last_x, last_y + 1, X, Y + 1, {colour, 3});
+      }
+      if (s.points) IBA::render_box(buf, X - 3, Y - 3, X + 3, Y + 3, {colour, 3}, true);
+      if (i < s.point_labels.size()) draw_text_buf(buf, X + 6, Y - 5, s.point_labels[i], 11, s.color);
+      last_x = X, last_y = Y, have_last = true;
+    }
+  }
+  const float white[3] = {1.f, 1.f, 1.f};
+  const int legend_height = 17 * int(plot.series.size()) + 6;
+  IBA::render_box(buf, px1 - 208, py1 + 4, px1 - 4, py1 + 4 + legend_height, white, true);
+  IBA::render_box(buf, px1 - 208, py1 + 4, px1 - 4, py1 + 4 + legend_height, grid);
+  int legend_y = py1 + 18;
+  for (const PlotSeries& s : plot.series) {
+    const float* colour = s.color.data();
+    IBA::render_box(buf, px1 - 200, legend_y - 8, px1 - 188, legend_y + 1, {colour, 3}, true);
+    draw_text_buf(buf, px1 - 182, legend_y + 1, s.label, 12, kBlack);
+    legend_y += 17;
+  }
+  if (buf.has_error()) throw std::runtime_error("plot " + path + ": " + buf.geterror());
+  render::write_image(path, image);
+}
+
+std::vector<std::string> bench_suites() { return {"receding", "mixed", "landscape", "quick"}; }
+
+std::string bench_csv(const std::vector<BenchRow>& rows) {
+  std::ostringstream out;
+  out << "suite,scene,setting,frame,distance,b,lambda,alpha,h,transition,prepare_s,load_s,"
+         "simplify_s,new_level_s,build_s,trace_s,frame_s,load_bytes,geometry_bytes,"
+         "embree_peak_bytes,scene_bytes,peak_rss_bytes,peak_rss_per_frame,elements,"
+         "elements_read,elements_rendered,faces_rendered,object_pixels,rmse,ssim,rmse_image,"
+         "ssim_image,mean_r,mean_g,mean_b,std_r,std_g,std_b,ref_mean_r,ref_mean_g,ref_mean_b,"
+         "ref_std_r,ref_std_g,ref_std_b,frame_difference,popping_pixels\n";
+  auto num = [&](double v) {
+    if (std::isfinite(v)) out << format("%.6g", v);
+  };
+  for (const BenchRow& r : rows) {
+    out << r.suite << ',' << r.scene << ',' << r.setting << ',' << r.frame << ',';
+    for (double v : {r.distance, r.b, r.lambda, r.alpha, r.h, r.transition, r.prepare_seconds,
+                     r.load_seconds, r.simplify_seconds, r.new_level_seconds, r.build_seconds,
+                     r.trace_seconds, r.frame_seconds()}) {
+      num(v), out << ',';
+    }
+    out << r.load_bytes << ',' << r.geometry_bytes << ',' << r.embree_peak_bytes << ','
+        << r.scene_bytes << ',' << r.peak_rss_bytes << ',' << (r.peak_rss_per_frame ? 1 : 0)
+        << ',' << r.elements << ',' << r.elements_read << ',' << r.elements_rendered << ','
+        << r.faces_rendered << ',' << r.object_pixels << ',';
+    for (double v : {r.rmse, r.ssim, r.rmse_image, r.ssim_image}) num(v), out << ',';
+    for (const auto* a : {&r.mean, &r.stddev, &r.reference_mean, &r.reference_stddev}) {
+      for (double v : *a) num(v), out << ',';
+    }
+    num(r.frame_difference);
+    out << ',' << r.popping_pixels << '\n';
+  }
+  return out.str();
+}
+
+BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
+  const std::vector<std::string> suites = bench_suites();
+  if (std::find(suites.begin(), suites.end(), suite) == suites.end()) {
+    throw InputError("bench: unknown suite \"" + suite +
+                     "\" (receding, mixed, landscape or quick; hair needs curves and per-patch "
+                     "lambda in the pipeline, not there yet)");
+  }
+  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+  Runner run(suite, options);
+  run.summary() << "## Suite `" << suite << "`\n\n";
+  if (suite == "receding" || suite == "quick") {
+    const SuiteConfig c = suite == "quick" ? quick_config() : receding_config();
+    receding(run, c);
+    figure2(run, c);
+    tradeoff(run, c);
+    dolly(run, c);
+  } else if (suite == "mixed") {
+    mixed(run);
+  } else {
+    landscape(run);
+  }
+  BenchReport report;
+  report.suite = suite;
+  report.rows = run.rows();
+  report.summary = run.summary().str();
+  if (!options.out_dir.empty()) {
+    const std::string csv = run.output(suite + ".csv");
+    write_file_atomically(csv, bench_csv(report.rows));
+    const std::string md = run.output(suite + "-summary.md");
+    write_file_atomically(md, report.summary);
+  }
+  report.files = run.files();
+  return report;
+}
+
+}  // namespace thicket::hybrid

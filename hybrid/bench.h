@@ -1,0 +1,120 @@
+// Benchmarks: render time, memory and image error of simplified frames against the unsimplified
+// render of the same frame, in named suites (`thicket bench SUITE`). Every ratio a suite reports
+// is between frames of one run, so the machine's load and speed cancel out as far as possible.
+//
+// Suites (bench_suites()):
+//   receding   the 320,000-leaf demo plant alone against the sky, receding from b = 1 to
+//              b = 0.01 (the paper's Figure 11), each distance rendered unsimplified, simplified,
+//              with another sampling seed (the renderer's noise floor) and with the plant removed
+//              (the floor no simplification can beat); plus the paper's Figure 2 (lambda = 0.1:
+//              subset only, area, area and contrast), the time-against-error sweep over h and
+//              the corrections, and a dolly along the receding path with and without the
+//              transition band (popping).
+//   mixed      the demo scene (plant, rock, terrain) at the demo's distances: unsimplified, mesh
+//              decimation alone, stochastic simplification alone, both (h swept).
+//   landscape  a field of plants, each a random variation (its own generator seed), seen across
+//              the field: unsimplified against simplified.
+//   quick      the receding suite shrunk for CI: a few thousand larger leaves, tiny images.
+// A `hair` suite (hair grown per patch with motion blur and depth of field) needs curves and
+// per-patch lambda in the pipeline, which it does not have yet.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace thicket::hybrid {
+
+// One rendered frame of a suite. Times are seconds, memory bytes. Error fields compare this
+// frame with the unsimplified render of the same frame (same camera and sampling seed) over the
+// object's pixels (those that show it in either image); they are NaN where there is nothing to
+// compare (frames without the object).
+struct BenchRow {
+  std::string suite;
+  std::string scene;    // the experiment: "receding", "figure2", "tradeoff", "dolly", "mixed", ...
+  std::string setting;  // "full" (unsimplified), "simplified", "removed", "subset", ...
+  int frame = 0;        // position along the experiment's path
+  double distance = 0;  // camera to the object's look-at point, scene units
+  double b = 0, lambda = 1, alpha = 1;  // of the measured object (Eq 2, Eq 23)
+  double h = 0.5, transition = 0.1;     // the settings used
+  // Time. prepare: import of the scene (once per scene, shared by its rows). load: reading this
+  // frame's prefix of each packed aggregate from its element file (stochastic/element_file.h;
+  // warm page cache), as a renderer that streams assets from disk would. simplify, build (the
+  // BVH) and trace come from the pipeline; new_level: decimating mesh levels not cached before
+  // (once per asset and level), kept out of frame_seconds.
+  double prepare_seconds = 0, load_seconds = 0, simplify_seconds = 0, new_level_seconds = 0;
+  double build_seconds = 0, trace_seconds = 0;
+  double frame_seconds() const {
+    return load_seconds + simplify_seconds + build_seconds + trace_seconds;
+  }
+  // Memory. scene = geometry buffers handed to Embree + Embree's peak (its device memory
+  // monitor): the frame's own. peak_rss: the process's resident peak during this frame
+  // (VmHWM after resetting it through /proc/self/clear_refs; where that is not possible, the
+  // peak since the process started, getrusage's ru_maxrss).
+  size_t load_bytes = 0, geometry_bytes = 0, embree_peak_bytes = 0, scene_bytes = 0;
+  size_t peak_rss_bytes = 0;
+  bool peak_rss_per_frame = false;  // true when peak_rss_bytes is this frame's alone
+  // Work.
+  size_t elements = 0, elements_read = 0, elements_rendered = 0;  // of the measured object(s)
+  size_t faces_rendered = 0;                                       // triangles traced, all objects
+  // Error against the unsimplified frame.
+  size_t object_pixels = 0;
+  double rmse = 0, ssim = 1;              // over the object's pixels
+  double rmse_image = 0, ssim_image = 1;  // over the whole image
+  std::array<double, 3> mean{}, stddev{};                      // object's pixels, this frame
+  std::array<double, 3> reference_mean{}, reference_stddev{};  // the same pixels, unsimplified
+  // Dolly only: RMSE between this frame and the previous one of the same sequence, over the
+  // object's pixels in either (NaN for the first frame and elsewhere).
+  double frame_difference = 0;
+  // Dolly only: pixels of the object whose luminance jumps by more than 10 % of the object's
+  // mean luminance since the previous frame (a visible flicker).
+  size_t popping_pixels = 0;
+};
+
+struct BenchReport {
+  std::string suite;
+  std::vector<BenchRow> rows;
+  std::string summary;  // Markdown tables of the suite's results (the ratios, fronts, spikes)
+  std::vector<std::string> files;  // what was written to the output folder
+};
+
+struct BenchOptions {
+  std::string out_dir;               // CSV, plots, summary; empty: nothing is written
+  std::ostream* progress = nullptr;  // one line per frame (with the elapsed time), or none
+};
+
+// The suites' names, in the order of the header comment (without the missing `hair`).
+std::vector<std::string> bench_suites();
+
+// Runs the suite and, with an out_dir, writes SUITE.csv (bench_csv), SUITE-summary.md and the
+// plots SUITE-*.png into it. Throws InputError for an unknown suite name.
+BenchReport run_bench(const std::string& suite, const BenchOptions& options = {});
+
+// The CSV: a header line, then one line per row (NaN as an empty field).
+std::string bench_csv(const std::vector<BenchRow>& rows);
+
+// The process's resident peak in bytes (VmHWM from /proc/self/status, else ru_maxrss).
+size_t peak_rss_bytes();
+
+// Line and scatter plots, drawn with OpenImageIO (ImageBufAlgo::render_line, render_box and,
+// when a TrueType font is found, render_text; without one the plot has no text). Written as PNG.
+struct PlotSeries {
+  std::string label;
+  std::array<float, 3> color{0, 0, 0};  // linear RGB
+  std::vector<double> x, y;             // points with a non-finite coordinate are left out
+  bool lines = true, points = true;
+  std::vector<std::string> point_labels;  // optional, one per point, drawn beside it
+};
+struct Plot {
+  std::string title, x_label, y_label;
+  bool log_x = false, log_y = false;
+  std::vector<PlotSeries> series;
+  int width = 720, height = 480;
+};
+// Throws std::runtime_error naming the path if the image cannot be written.
+void write_plot(const std::string& path, const Plot& plot);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,38 @@
+#include "hybrid/cli/bench_command.h"
+
+#include <iostream>
+#include <memory>
+
+#include "hybrid/bench.h"
+
+namespace thicket::hybrid::cli {
+
+Command add_bench_command(CLI::App& parent) {
+  struct Options {
+    std::string suite;
+    std::string out = "thicket-bench";
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "bench", "Run a benchmark suite: render time, memory and image error of simplified frames "
+               "against unsimplified ones; writes SUITE.csv, SUITE-summary.md and plots");
+  app->add_option("suite", options->suite,
+                  "receding (Figures 2 and 11, time against error, dolly), mixed (the demo "
+                  "scene), landscape (many plants) or quick (small, for CI)")
+      ->required()
+      ->check(CLI::IsMember(bench_suites()));
+  app->add_option("--out", options->out, "Output folder");
+  return {app, [options] {
+            BenchOptions bench;
+            bench.out_dir = options->out;
+            bench.progress = &std::cerr;
+            const BenchReport report = run_bench(options->suite, bench);
+            std::cout << report.summary;
+            for (const std::string& file : report.files) {
+              std::cout << options->out << "/" << file << "\n";
+            }
+            return 0;
+          }};
+}
+
+}  // namespace thicket::hybrid::cli
