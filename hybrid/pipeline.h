@@ -18,7 +18,7 @@ struct FrameResult {
   render::RenderStats render_stats;
   std::vector<ObjectPlan> plans;
   double simplify_seconds = 0;   // planning, stochastic simplification, cached mesh levels
-  double new_level_seconds = 0;  // decimating mesh levels not cached yet (once per asset)
+  double new_level_seconds = 0;  // recording progressive meshes (once per asset, then cached)
   size_t triangles = 0;         // triangles handed to the renderer
   size_t stochastic_objects = 0;  // objects that went through stochastic::simplify
   size_t decimated_objects = 0;   // objects rendered from a decimated level
@@ -27,7 +27,7 @@ struct FrameResult {
 };
 
 // Renders the scene as planned for its camera. With simplify = false every object is rendered
-// whole (the reference). Decimated mesh levels are cached in `objects`.
+// whole (the reference). Progressive meshes are recorded into `objects` when first needed.
 // max_bytes > 0 is a memory budget for the frame's geometry and BVH: when the plan would need
 // more, every lambda and mesh budget is scaled down (FrameResult::detail_scale) until it fits;
 // when even the coarsest plan does not fit, throws InputError saying how much it needs.

@@ -63,7 +63,10 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
       p = d.position[a] + d.scale * p;
     }
   }
-  return prepare_object(d, std::move(soup), id, classification);
+  PreparedObject o = prepare_object(d, std::move(soup), id, classification);
+  // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
+  if (!d.mesh.empty()) o.progressive_cache = meshlod::progressive_cache_path(d.mesh);
+  return o;
 }
 
 std::vector<PreparedObject> prepare_scene(const SceneDescription& scene) {

@@ -5,12 +5,14 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "hybrid/scene.h"
 #include "meshlod/mesh.h"
+#include "meshlod/progressive_mesh.h"
 #include "stochastic/aggregate.h"
 #include "stochastic/statistics.h"
 
@@ -28,8 +30,11 @@ struct PreparedObject {
   meshlod::Mesh mesh;
   std::array<float, 3> mesh_min{}, mesh_max{};
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // when the mesh has no vertex colours
-  // Decimated levels by face budget, so frames that need the same level decimate once.
-  std::map<size_t, meshlod::Mesh> levels;
+  // The collapse sequence, recorded once on the first frame that needs a decimated level (null
+  // until then: a mesh large on screen in every frame is never decimated); every level after
+  // that is a prefix extracted in time proportional to its size.
+  std::shared_ptr<const meshlod::ProgressiveMesh> progressive;
+  std::string progressive_cache;  // where it is cached on disk ("" for generated meshes)
 
   // Aggregate detail: elements stored in their fixed priority order, with whole-asset statistics.
   stochastic::Aggregate aggregate;

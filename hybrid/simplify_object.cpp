@@ -1,8 +1,9 @@
 #include "hybrid/simplify_object.h"
 
 #include <chrono>
+#include <memory>
 
-#include "meshlod/decimate.h"
+#include "meshlod/progressive_mesh.h"
 #include "stochastic/simplify.h"
 
 namespace thicket::hybrid {
@@ -17,25 +18,23 @@ SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera&
   if (out.plan.mesh) {
     MeshPlan& m = *out.plan.mesh;
     const meshlod::Mesh* mesh = &o.mesh;
+    meshlod::Mesh level;
     if (m.decimated) {
-      auto level = o.levels.find(m.face_budget);
-      if (level == o.levels.end()) {
-        // A new level is once-per-asset work, kept for later frames and timed apart. Starting
-        // from the smallest finer cached level, a camera moving away decimates a shrinking mesh
-        // instead of the full one each time.
+      if (!o.progressive) {
+        // Once per object: record the collapse sequence (quadric errors only: the per-level
+        // CGAL measurement is for tools that choose levels by error, not by face budget).
         const auto start = std::chrono::steady_clock::now();
-        auto finer = o.levels.upper_bound(m.face_budget);
-        meshlod::DecimationSettings d;
-        d.target_faces = m.face_budget;
-        level = o.levels
-                    .emplace(m.face_budget,
-                             meshlod::decimate(finer == o.levels.end() ? o.mesh : finer->second, d)
-                                 .mesh)
-                    .first;
+        meshlod::ProgressiveSettings recording;
+        recording.measure_errors = false;
+        o.progressive = std::make_shared<const meshlod::ProgressiveMesh>(
+            o.progressive_cache.empty()
+                ? meshlod::build_progressive_mesh(o.mesh, recording)
+                : meshlod::load_or_build_progressive_mesh(o.mesh, recording, o.progressive_cache));
         out.new_level_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       }
-      mesh = &level->second;
+      level = meshlod::extract_for_faces(*o.progressive, m.face_budget);
+      mesh = &level;
     }
     SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}};
     // One spare float: renderers that read vertices 16 bytes at a time (Embree) can then share

@@ -23,12 +23,13 @@ struct SimplifiedPart {
 struct SimplifiedObject {
   ObjectPlan plan;                   // what was decided, and why
   std::vector<SimplifiedPart> parts; // empty when the plan skipped the object
-  double new_level_seconds = 0;      // time spent decimating levels not cached before
+  double new_level_seconds = 0;      // time spent recording the progressive mesh (once per object)
 };
 
 // Plans the object for the camera (plan_object) and produces what the plan says: the mesh part
-// at its level (decimated levels are cached in `object`, each new one made from the smallest
-// finer cached level), the aggregate's first (lambda + t) N elements scaled and recoloured.
+// at its level (extracted from the object's progressive mesh, which the first decimated frame
+// records and, for mesh files, caches on disk), the aggregate's first (lambda + t) N elements
+// scaled and recoloured.
 SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
                                  const ShadowQuery* shadows = nullptr,

@@ -10,9 +10,11 @@
 #include "hybrid/prepared_object.h"
 #include "hybrid/scene.h"
 #include "hybrid/simplify_object.h"
-#include "meshlod/decimate.h"
+#include "meshlod/simplify.h"
 #include "stochastic/contrast.h"
 #include "stochastic/simplify.h"
+
+#include <algorithm>
 
 namespace thicket::hybrid::cli {
 namespace {
@@ -20,7 +22,9 @@ namespace {
 struct Options {
   std::string input, out;
   long long faces = -1;
+  double error = -1;
   double lambda = -1;
+  double frame = 0;
   bool no_simplify = false;
 };
 
@@ -34,12 +38,25 @@ int simplify_mesh(const Options& o) {
   if (object.has_mesh()) {
     SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}};
     const meshlod::Mesh* mesh = &object.mesh;
-    meshlod::DecimationResult decimated;
-    if (o.faces >= 0 && static_cast<size_t>(o.faces) < object.mesh.face_count()) {
-      meshlod::DecimationSettings settings;
-      settings.target_faces = static_cast<size_t>(o.faces);
-      decimated = meshlod::decimate(object.mesh, settings);
+    if (o.faces >= 0 && o.error > 0) throw InputError("--faces and --error exclude each other");
+    meshlod::SimplifyResult decimated;
+    if ((o.faces >= 0 && static_cast<size_t>(o.faces) < object.mesh.face_count()) || o.error > 0) {
+      meshlod::SimplifyRequest request;
+      if (o.error > 0) {
+        request.target_error = o.error;  // relative to the bounding-box diagonal
+      } else {
+        request.target_faces = static_cast<size_t>(std::max<long long>(o.faces, 1));
+      }
+      try {
+        decimated = meshlod::simplify(object.mesh, request);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(o.input + ": " + e.what());
+      }
       mesh = &decimated.mesh;
+      if (o.error > 0) {
+        std::cerr << "element detail: level with Hausdorff error <= " << decimated.error_bound
+                  << " of the diagonal\n";
+      }
     }
     std::cerr << "element detail: " << object.mesh.face_count() << " -> " << mesh->face_count()
               << " faces\n";
@@ -76,8 +93,9 @@ int simplify_mesh(const Options& o) {
 
 // A scene: every object simplified for the scene's camera, one PLY per object in a folder.
 int simplify_scene(const Options& o) {
-  if (o.faces >= 0 || o.lambda > 0) {
-    throw InputError(o.input + ": --faces and --lambda apply to a mesh; a scene's camera decides");
+  if (o.faces >= 0 || o.lambda > 0 || o.error > 0) {
+    throw InputError(o.input +
+                     ": --faces, --error and --lambda apply to a mesh; a scene's camera decides");
   }
   const SceneDescription scene = load_scene(o.input);
   std::filesystem::create_directories(o.out);
@@ -85,8 +103,9 @@ int simplify_scene(const Options& o) {
   SimplificationSettings settings = scene.simplification;
   settings.enabled = settings.enabled && !o.no_simplify;
   const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+  const render::PinholeCamera camera = camera_at(scene, o.frame);
   for (PreparedObject& object : objects) {
-    SimplifiedObject s = simplify_object(object, scene.camera, settings, spp);
+    SimplifiedObject s = simplify_object(object, camera, settings, spp);
     if (s.parts.empty()) {
       std::cerr << object.name << ": " << s.plan.decision << "\n";
       continue;
@@ -119,9 +138,14 @@ Command add_simplify_command(CLI::App& parent) {
   app->add_option("-o,--output", o->out, "Output mesh (.ply .obj .off), or folder for a scene")
       ->required();
   app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces");
+  app->add_option("--error", o->error,
+                  "Element detail: the coarsest level whose Hausdorff error is at most E times "
+                  "the bounding-box diagonal (0.01 = 1 %)")
+      ->check(CLI::Range(1e-12, 1.0));
   app->add_option("--lambda", o->lambda, "Aggregates: keep this fraction (alpha = sqrt(lambda))")
       ->check(CLI::Range(1e-12, 1.0));
   app->add_flag("--no-simplify", o->no_simplify, "Scene: write every object whole");
+  app->add_option("--frame", o->frame, "Scene: the frame of the camera path to simplify for");
   return {app, [o] {
             const bool scene = std::filesystem::path(o->input).extension() == ".json";
             return scene ? simplify_scene(*o) : simplify_mesh(*o);

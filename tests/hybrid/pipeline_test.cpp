@@ -43,7 +43,7 @@ TEST(Pipeline, MeshLargeOnScreenIsNotDecimatedAndFarOneIs) {
   std::vector<PreparedObject> objects = prepare_scene(near);
   const FrameResult close = render_frame(objects, near, true);
   EXPECT_EQ(close.decimated_objects, 0u);
-  EXPECT_TRUE(objects[0].levels.empty());  // no decimation ran at all
+  EXPECT_EQ(objects[0].progressive, nullptr);  // no decimation ran at all
   EXPECT_EQ(close.triangles, objects[0].mesh.face_count());
 
   SceneDescription far = near;
