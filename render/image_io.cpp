@@ -83,6 +83,9 @@ PixelData exr_pixels(const Image& image) {
   data.spec.alpha_channel = has_alpha ? 3 : -1;
   data.spec.z_channel = has_depth ? (has_alpha ? 4 : 3) : -1;
   data.spec.attribute("compression", "zip");  // lossless: floats round-trip bit for bit
+  // OpenImageIO stamps EXRs with the current time unless told otherwise; an empty value leaves the
+  // attribute out, so the same image always gives the same file, byte for byte.
+  data.spec.attribute("DateTime", "");
   data.words.resize(pixels * channels);
   for (size_t p = 0; p < pixels; ++p) {
     uint32_t* out = &data.words[p * channels];

@@ -100,6 +100,14 @@ TEST_F(ImageIo, ExrRoundTripIsExact) {
 
 // 8-bit sRGB quantises to within half a code value in the encoded space; decoded back to linear
 // the error depends on the curve's slope, so compare in the encoded space.
+// The same image gives the same EXR file, byte for byte, whenever it is written: no time stamp
+// (OpenImageIO adds a DateTime attribute unless told not to), so renders can be compared as files.
+TEST_F(ImageIo, ExrFilesCarryNoTimeStamp) {
+  const Image image = random_image(5, 4, 0.f, 1.f, 2);
+  write_image(path("a.exr"), image);
+  EXPECT_EQ(contents(path("a.exr")).find("DateTime"), std::string::npos);
+}
+
 TEST_F(ImageIo, PngRoundTripWithinQuantisation) {
   Image image = random_image(17, 9, 0.f, 1.f, 2);
   image.rgb[0] = 0.5f;  // encodes to 0.7354 = code 187.5
