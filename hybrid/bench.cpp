@@ -78,6 +78,7 @@ struct SuiteConfig {
   int dolly_frames = 60;
   double dolly_b0 = 0.5, dolly_b1 = 0.2;
   int dolly_width = 320, dolly_height = 240;
+  int repeats = 2;  // timed frames (receding, tradeoff) rendered this often, the fastest kept
 };
 
 SuiteConfig receding_config() {
@@ -108,6 +109,7 @@ SuiteConfig quick_config() {
   c.dolly_b1 = 0.3;
   c.dolly_width = 128;
   c.dolly_height = 96;
+  c.repeats = 1;  // CI checks images, never times
   return c;
 }
 
@@ -197,23 +199,36 @@ struct Measured {
   bool peak_rss_per_frame = false;
 };
 
+// Renders the frame `repeats` times and keeps the fastest (the images are identical: renders
+// are deterministic): on a shared machine the minimum is the time least disturbed by others.
 Measured measure(std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                 bool simplify, const Packs* packs) {
+                 bool simplify, const Packs* packs, int repeats = 1) {
   Measured m;
   m.peak_rss_per_frame = reset_peak_rss();
   m.frame = render_frame(objects, scene, simplify);
   m.peak_rss = peak_rss_bytes();
+  auto seconds = [](const FrameResult& f) {
+    return f.simplify_seconds + f.render_stats.build_seconds + f.render_stats.trace_seconds;
+  };
+  for (int r = 1; r < repeats; ++r) {
+    FrameResult again = render_frame(objects, scene, simplify);
+    if (seconds(again) < seconds(m.frame)) m.frame = std::move(again);
+  }
   if (packs) {
     for (const ObjectPlan& plan : m.frame.plans) {
       const std::string* path = packs->path(plan.id);
       if (!path || !plan.aggregate || plan.skipped) continue;
       // A fresh open per frame, as a new render process would: header, statistics, chunk table,
       // then the chunks of the prefix, each verified (checksums, offsets, indices).
-      const auto start = Clock::now();
-      stochastic::ElementFile file(*path);
-      file.prefix(plan.aggregate->elements_read);
-      m.load_seconds += seconds_since(start);
-      m.load_bytes += file.counters().bytes_touched;
+      double best = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < repeats; ++r) {
+        const auto start = Clock::now();
+        stochastic::ElementFile file(*path);
+        file.prefix(plan.aggregate->elements_read);
+        best = std::min(best, seconds_since(start));
+        if (r == 0) m.load_bytes += file.counters().bytes_touched;
+      }
+      m.load_seconds += best;
     }
   }
   return m;
@@ -399,24 +414,28 @@ void receding(Runner& run, const SuiteConfig& c) {
   packs.add(objects[0]);
   std::vector<PreparedObject> none;  // the plant removed: the floor of every frame
   const std::set<uint32_t> plant{objects[0].id};
+  // A warm-up frame, not recorded: the first render of a process pays for page faults and
+  // Embree's and TBB's start-up.
+  place_camera(scene, distance_for_b(objects[0], scene, c.receding_b.front()));
+  measure(objects, scene, false, &packs);
 
   for (size_t i = 0; i < c.receding_b.size(); ++i) {
     const int frame = static_cast<int>(i);
     const double d = distance_for_b(objects[0], scene, c.receding_b[i]);
     place_camera(scene, d);
-    const Measured full = measure(objects, scene, false, &packs);
+    const Measured full = measure(objects, scene, false, &packs, c.repeats);
     run.add("receding", "full", frame, d, scene, full, &full.frame, plant, prepared.seconds);
-    const Measured simplified = measure(objects, scene, true, &packs);
+    const Measured simplified = measure(objects, scene, true, &packs, c.repeats);
     run.add("receding", "simplified", frame, d, scene, simplified, &full.frame, plant,
             prepared.seconds);
     // The renderer's own noise: another sampling seed of the unsimplified plant. A simplified
     // plant is another random subset of its leaves, so this is the error to compare it with.
     SceneDescription other = scene;
     other.render.seed = scene.render.seed + 98;
-    const Measured noise = measure(objects, other, false, &packs);
+    const Measured noise = measure(objects, other, false, &packs, c.repeats);
     run.add("receding", "other seed", frame, d, other, noise, &full.frame, plant,
             prepared.seconds);
-    const Measured removed = measure(none, scene, false, nullptr);
+    const Measured removed = measure(none, scene, false, nullptr, c.repeats);
     run.add("receding", "removed", frame, d, scene, removed, nullptr, plant, prepared.seconds);
   }
 
@@ -500,6 +519,26 @@ render::Image zoom(const render::Image& in, int factor) {
       const size_t src = 3 * (size_t(y / factor) * in.width + x / factor);
       const size_t dst = 3 * (size_t(y) * out.width + x);
       for (int k = 0; k < 3; ++k) out.rgb[dst + k] = in.rgb[src + k];
+    }
+  }
+  return out;
+}
+
+// Half the size, each pixel the mean of four (rgb only): rendered images small enough to commit.
+render::Image half(const render::Image& in) {
+  render::Image out;
+  out.width = in.width / 2;
+  out.height = in.height / 2;
+  out.rgb.resize(3 * size_t(out.width) * out.height);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      for (int k = 0; k < 3; ++k) {
+        float sum = 0;
+        for (int dy = 0; dy < 2; ++dy) {
+          for (int dx = 0; dx < 2; ++dx) sum += in.rgb[3 * ((size_t(2 * y + dy)) * in.width + 2 * x + dx) + k];
+        }
+        out.rgb[3 * (size_t(y) * out.width + x) + k] = 0.25f * sum;
+      }
     }
   }
   return out;
@@ -681,22 +720,33 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
   const std::vector<TradeoffPoint> points = tradeoff_points(run.rows(), scene, settings, error_of);
   std::vector<double> t, e;
   for (const TradeoffPoint& p : points) t.push_back(p.time_percent), e.push_back(p.error);
+  std::vector<double> m;
+  for (const TradeoffPoint& p : points) m.push_back(p.scene_percent);
   const std::vector<bool> front = pareto_front(t, e);
+  // Memory is deterministic (it follows the triangle count), time is not: settings that render
+  // the same triangles differ in time by noise alone, so the memory front is given beside it.
+  const std::vector<bool> memory_front = pareto_front(m, e);
   std::ostringstream& out = run.summary();
-  out << "| setting | frame time % | scene memory % | " << error_name << " | on the front |\n"
-      << "|---|---|---|---|---|\n";
-  bool default_on_front = false;
+  out << "| setting | frame time % | scene memory % | " << error_name
+      << " | on the time front | on the memory front |\n"
+      << "|---|---|---|---|---|---|\n";
+  bool default_on_front = false, default_on_memory_front = false;
   for (size_t i = 0; i < points.size(); ++i) {
     char line[256];
-    std::snprintf(line, sizeof line, "| %s%s | %.1f | %.1f | %.4f | %s |\n",
+    std::snprintf(line, sizeof line, "| %s%s | %.1f | %.1f | %.4f | %s | %s |\n",
                   points[i].setting.c_str(),
                   points[i].setting == default_setting ? " (default)" : "", points[i].time_percent,
-                  points[i].scene_percent, points[i].error, front[i] ? "yes" : "");
+                  points[i].scene_percent, points[i].error, front[i] ? "yes" : "",
+                  memory_front[i] ? "yes" : "");
     out << line;
-    if (points[i].setting == default_setting) default_on_front = front[i];
+    if (points[i].setting == default_setting) {
+      default_on_front = front[i];
+      default_on_memory_front = memory_front[i];
+    }
   }
-  out << "\nThe default (" << default_setting << ") is "
-      << (default_on_front ? "on" : "NOT on") << " the front of (time, error).\n\n";
+  out << "\nThe default (" << default_setting << ") is " << (default_on_front ? "on" : "NOT on")
+      << " the front of (time, error) and " << (default_on_memory_front ? "on" : "NOT on")
+      << " the front of (memory, error).\n\n";
 
   const std::string path = run.output(run.suite() + "-" + plot_name + ".png");
   if (path.empty()) return;
@@ -737,7 +787,8 @@ void tradeoff(Runner& run, const SuiteConfig& c) {
     const int frame = static_cast<int>(i);
     const double d = distance_for_b(objects[0], scene, c.tradeoff_b[i]);
     place_camera(scene, d);
-    const Measured full = measure(objects, scene, false, &packs);
+    if (i == 0) measure(objects, scene, false, &packs);  // warm-up, not recorded
+    const Measured full = measure(objects, scene, false, &packs, c.repeats);
     run.add("tradeoff", "full", frame, d, scene, full, &full.frame, plant, prepared.seconds);
     for (const Mode& m : kModes) {
       for (double h : c.h_values) {
@@ -745,7 +796,7 @@ void tradeoff(Runner& run, const SuiteConfig& c) {
         s.simplification.h = h;
         s.simplification.area = s.simplification.depth = m.area;
         s.simplification.contrast = m.contrast;
-        const Measured simplified = measure(objects, s, true, &packs);
+        const Measured simplified = measure(objects, s, true, &packs, c.repeats);
         run.add("tradeoff", h_setting(m.name, h), frame, d, s, simplified, &full.frame, plant,
                 prepared.seconds);
       }
@@ -927,7 +978,8 @@ void mixed(Runner& run) {
     const int frame = static_cast<int>(i);
     scene = demo_scene(distances[i]);
     scene.render.progress = false;
-    const Measured full = measure(objects, scene, false, &packs);
+    if (i == 0) measure(objects, scene, false, &packs);  // warm-up, not recorded
+    const Measured full = measure(objects, scene, false, &packs, 2);
     run.add("mixed", "full", frame, distances[i], scene, full, &full.frame, simplified_objects,
             prepared.seconds);
     for (const std::string& setting : settings) {
@@ -936,7 +988,7 @@ void mixed(Runner& run) {
       objects[0].simplify = stochastic;
       objects[1].simplify = objects[2].simplify = mesh;
       if (setting.rfind("both", 0) == 0) s.simplification.h = std::stod(setting.substr(7));
-      const Measured m = measure(objects, s, true, &packs);
+      const Measured m = measure(objects, s, true, &packs, 2);
       run.add("mixed", setting, frame, distances[i], s, m, &full.frame, simplified_objects,
               prepared.seconds);
       for (PreparedObject& o : objects) o.simplify = true;
@@ -1012,8 +1064,8 @@ void landscape(Runner& run) {
     scene.objects.push_back(plant);
   }
   // Across the field from its near edge: near plants fill the view, far ones are small.
-  scene.camera.eye = {0.f, 2.5f, 6.f};
-  scene.camera.look_at = {0.f, 0.f, -12.f};
+  scene.camera.eye = {0.f, 4.f, 11.f};
+  scene.camera.look_at = {0.f, 0.f, -13.f};
   scene.camera.vertical_fov_degrees = 45.f;
   run.note("preparing " + std::to_string(kSide * kSide) + " plants of " + std::to_string(kLeaves) +
            " leaves");
@@ -1049,7 +1101,10 @@ void landscape(Runner& run) {
   run.summary() << text;
   const std::string path = run.output(run.suite() + "-landscape.png");
   if (!path.empty()) {
-    render::write_image(path, render::side_by_side({&full.frame.image, &simple.frame.image}));
+    render::Image sheet = half(render::side_by_side({&full.frame.image, &simple.frame.image}));
+    draw_text(sheet, 6, 16, "unsimplified", 13, {1.f, 1.f, 1.f});
+    draw_text(sheet, full.frame.image.width / 2 + 8, 16, "simplified", 13, {1.f, 1.f, 1.f});
+    render::write_image(path, sheet);
   }
 }
 
