@@ -748,28 +748,35 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
       << " the front of (time, error) and " << (default_on_memory_front ? "on" : "NOT on")
       << " the front of (memory, error).\n\n";
 
-  const std::string path = run.output(run.suite() + "-" + plot_name + ".png");
-  if (path.empty()) return;
-  Plot plot;
-  plot.title = title;
-  plot.x_label = "frame time, % of unsimplified";
-  plot.y_label = error_name;
-  std::map<std::string, size_t> index;
-  for (size_t i = 0; i < points.size(); ++i) {
-    const std::string name = series_of(points[i].setting);
-    if (!index.count(name)) {
-      index[name] = plot.series.size();
-      plot.series.push_back(PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+  // Two plots: against time, and against memory (deterministic); the unsimplified frame is the
+  // point (100 %, 0).
+  for (const bool memory : {false, true}) {
+    const std::string path =
+        run.output(run.suite() + "-" + plot_name + (memory ? "-memory" : "") + ".png");
+    if (path.empty()) return;
+    Plot plot;
+    plot.title = title;
+    plot.x_label = memory ? "scene memory, % of unsimplified" : "frame time, % of unsimplified";
+    plot.y_label = error_name;
+    plot.series.push_back(PlotSeries{"unsimplified", kBlack, {100.0}, {0.0}, false, true, {}});
+    std::map<std::string, size_t> index;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const std::string name = series_of(points[i].setting);
+      if (!index.count(name)) {
+        index[name] = plot.series.size();
+        plot.series.push_back(
+            PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+      }
+      PlotSeries& series = plot.series[index[name]];
+      series.x.push_back(memory ? points[i].scene_percent : points[i].time_percent);
+      series.y.push_back(points[i].error);
+      const std::string& label = points[i].setting;
+      const size_t h = label.find("h=");
+      series.point_labels.push_back((h == std::string::npos ? "" : label.substr(h)) +
+                                    (label == default_setting ? " (default)" : ""));
     }
-    PlotSeries& s = plot.series[index[name]];
-    s.x.push_back(points[i].time_percent);
-    s.y.push_back(points[i].error);
-    const std::string& label = points[i].setting;
-    const size_t h = label.find("h=");
-    s.point_labels.push_back((h == std::string::npos ? "" : label.substr(h)) +
-                             (label == default_setting ? " (default)" : ""));
+    write_plot(path, plot);
   }
-  write_plot(path, plot);
 }
 
 void tradeoff(Runner& run, const SuiteConfig& c) {

@@ -75,7 +75,7 @@ TEST_F(QuickBench, WritesTheCsvSummaryAndSmallPlots) {
   size_t lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, report_->rows.size() + 1);  // the header, then one line per frame
-  for (const char* plot : {"figure11", "figure2", "tradeoff", "dolly"}) {
+  for (const char* plot : {"figure11", "figure2", "tradeoff", "tradeoff-memory", "dolly"}) {
     const std::string path = *out_ + "/quick-" + plot + ".png";
     ASSERT_TRUE(std::filesystem::exists(path)) << path;
     // Plots are committed to the repository: BENCHMARKS.md asks for under ~300 KB each.
