@@ -755,7 +755,7 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
         run.output(run.suite() + "-" + plot_name + (memory ? "-memory" : "") + ".png");
     if (path.empty()) return;
     Plot plot;
-    plot.title = title;
+    plot.title = memory ? title.substr(0, title.find(':')) + ": memory against error" : title;
     plot.x_label = memory ? "scene memory, % of unsimplified" : "frame time, % of unsimplified";
     plot.y_label = error_name;
     plot.series.push_back(PlotSeries{"unsimplified", kBlack, {100.0}, {0.0}, false, true, {}});
