@@ -1,6 +1,8 @@
 // Runs every file of tests/corpus through the CLI: each must give exit code 2, a message that
 // names the file and says what is wrong (tests/corpus/expected.json), and write no output.
 #include <gtest/gtest.h>
+
+#include "run_thicket.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -11,16 +13,6 @@
 
 namespace {
 
-std::pair<int, std::string> run(const std::string& arguments) {
-  const std::string command = std::string(THICKET_EXECUTABLE) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
@@ -42,7 +34,7 @@ TEST(BadInputCorpus, EveryFileIsRejectedWithExitTwoAndAMessage) {
     std::string arguments = replace_all(c["run"].get<std::string>(), "FILE", file);
     arguments = replace_all(arguments, "OUT", out + ".png");
     arguments = replace_all(arguments, "../corpus/", corpus + "/");
-    const auto [code, output] = run(arguments);
+    const auto [code, output] = thicket::test::run_thicket(arguments);
     SCOPED_TRACE(arguments);
     EXPECT_EQ(code, 2) << output;
     // The message names the file (or the output path) and then says what is wrong.

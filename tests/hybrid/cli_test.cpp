@@ -1,6 +1,8 @@
 // The thicket executable, run as a user would: exit codes, messages, outputs.
 #include <gtest/gtest.h>
 
+#include "run_thicket.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,21 +14,9 @@
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
+using thicket::test::Outcome;
 
-Outcome run(const std::string& arguments) {
-  const std::string command = std::string(THICKET_EXECUTABLE) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+Outcome run(const std::string& arguments) { return thicket::test::run_thicket(arguments); }
 
 std::string temp(const std::string& name) { return testing::TempDir() + "/cli_" + name; }
 
@@ -215,6 +205,34 @@ TEST(Cli, SameImageOnOneAndTwoThreads) {
   ASSERT_EQ(a.rgb.size(), 64u * 48 * 3);
   EXPECT_TRUE(a.rgb == b.rgb);
   EXPECT_TRUE(a.alpha == b.alpha);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, CompareReportsErrorsAndRejectsMismatchedImages) {
+  write(temp("scene.json"), kSmallScene);
+  ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("c1.exr")).code, 0);
+  ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("c2.exr") + " --seed 9").code, 0);
+  Outcome same = run("compare " + temp("c1.exr") + " " + temp("c1.exr") + " --json");
+  ASSERT_EQ(same.code, 0) << same.output;
+  const auto j = nlohmann::json::parse(same.output);
+  EXPECT_EQ(j["rmse"], 0.0);  // an image against itself
+  EXPECT_EQ(j["ssim"], 1.0);
+  Outcome other = run("compare " + temp("c1.exr") + " " + temp("c2.exr") + " --json --heatmap " +
+                      temp("heat.png"));
+  ASSERT_EQ(other.code, 0) << other.output;
+  EXPECT_GT(nlohmann::json::parse(other.output)["rmse"].get<double>(), 0.0);  // another seed
+  EXPECT_TRUE(std::filesystem::exists(temp("heat.png")));
+  ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("c3.png") + " --spp 1").code, 0);
+  write(temp("small.json"), R"({"render": {"width": 8, "height": 8},
+                               "objects": [{"generator": {"type": "rock"}}]})");
+  ASSERT_EQ(run("render " + temp("small.json") + " -o " + temp("c4.png")).code, 0);
+  Outcome mismatch = run("compare " + temp("c3.png") + " " + temp("c4.png"));
+  EXPECT_EQ(mismatch.code, 2);
+  EXPECT_NE(mismatch.output.find("differ in size"), std::string::npos) << mismatch.output;
+  EXPECT_EQ(run("compare " + temp("c1.exr") + " " + temp("none.exr")).code, 2);
 }
 
 }  // namespace

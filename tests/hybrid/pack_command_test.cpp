@@ -1,6 +1,8 @@
 // thicket pack, run as a user would: the element file it writes opens and holds the asset in
 // the requested order; bad input exits with 2 and names the problem.
 #include <gtest/gtest.h>
+
+#include "run_thicket.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -13,21 +15,8 @@
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Outcome run_thicket(const std::string& arguments) {
-  const std::string command = std::string(THICKET_EXECUTABLE) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using thicket::test::Outcome;
+using thicket::test::run_thicket;
 
 std::string temp(const std::string& name) { return testing::TempDir() + "/pack_" + name; }
 

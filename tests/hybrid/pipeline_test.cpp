@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "small_scene.h"
+
 #include "hybrid/demo.h"
 #include "hybrid/input_error.h"
 #include "stochastic/transition.h"
@@ -11,14 +13,14 @@ namespace thicket::hybrid {
 namespace {
 
 SceneDescription small_scene(double distance) {
-  SceneDescription s = demo_scene(distance);
-  s.camera.width = 64;
-  s.camera.height = 48;
-  s.render.samples_per_axis = 1;
+  SceneDescription s = thicket::test::small_demo_scene(distance);
   s.objects[0].sagebrush->leaves = 3000;
   s.objects[1].rock->segments = 96;
   s.objects[1].rock->rings = 64;
   s.objects[2].terrain->resolution = 64;
+  s.camera.width = 64;
+  s.camera.height = 48;
+  s.render.samples_per_axis = 1;
   return s;
 }
 

@@ -1,6 +1,8 @@
 // Determinism and numerical stability of the whole pipeline.
 #include <gtest/gtest.h>
 
+#include "small_scene.h"
+
 #include <cmath>
 
 #include "hybrid/demo.h"
@@ -10,15 +12,7 @@ namespace thicket::hybrid {
 namespace {
 
 SceneDescription small_scene(double distance) {
-  SceneDescription s = demo_scene(distance);
-  s.camera.width = 48;
-  s.camera.height = 36;
-  s.render.samples_per_axis = 2;
-  s.objects[0].sagebrush->leaves = 4000;
-  s.objects[1].rock->segments = 64;
-  s.objects[1].rock->rings = 32;
-  s.objects[2].terrain->resolution = 48;
-  return s;
+  return thicket::test::small_demo_scene(distance);
 }
 
 // No NaN, no infinity, no negative radiance anywhere in the image.

@@ -1,0 +1,28 @@
+// Runs the thicket executable as a user would, for the CLI tests.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace thicket::test {
+
+struct Outcome {
+  int code;            // the exit code (-1 if the process did not exit normally)
+  std::string output;  // stdout and stderr together
+};
+
+inline Outcome run_thicket(const std::string& arguments) {
+  const std::string command = std::string(THICKET_EXECUTABLE) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+}  // namespace thicket::test

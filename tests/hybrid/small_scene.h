@@ -1,0 +1,21 @@
+// The demo scene scaled down for fast pipeline tests: a 4,000-leaf plant, a coarse rock and
+// terrain, a 48 x 36 image.
+#pragma once
+
+#include "hybrid/demo.h"
+
+namespace thicket::test {
+
+inline hybrid::SceneDescription small_demo_scene(double distance) {
+  hybrid::SceneDescription s = hybrid::demo_scene(distance);
+  s.camera.width = 48;
+  s.camera.height = 36;
+  s.render.samples_per_axis = 2;
+  s.objects[0].sagebrush->leaves = 4000;
+  s.objects[1].rock->segments = 64;
+  s.objects[1].rock->rings = 32;
+  s.objects[2].terrain->resolution = 48;
+  return s;
+}
+
+}  // namespace thicket::test
