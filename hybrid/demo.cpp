@@ -10,6 +10,7 @@
 #include "hybrid/pipeline.h"
 #include "hybrid/prepared_object.h"
 #include "render/compare.h"
+#include "render/heat_map.h"
 #include "render/image_io.h"
 
 namespace thicket::hybrid {
@@ -101,6 +102,8 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
     render::write_image(stem + "-simplified.png", simple.image);
     render::write_image(stem + "-compare.png",
                         render::side_by_side({&full.image, &simple.image}));
+    // Lambda per pixel, like the paper's Figure 14 (right).
+    render::write_image(stem + "-lambda.png", render::lambda_heat_map(simple.image));
     auto mean_luma = [](const render::Comparison& c, bool second) {
       double sum = 0;
       for (const auto& ch : c.channels) sum += second ? ch.mean_b : ch.mean_a;

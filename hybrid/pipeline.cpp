@@ -112,6 +112,10 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
       mesh.vertex_colors = std::move(part.vertex_colors);
       mesh.color = o.color;
       mesh.object_id = o.id;
+      // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
+      if (part.kind == SimplifiedPart::Kind::kAggregate && simplified.plan.aggregate) {
+        mesh.lambda = static_cast<float>(simplified.plan.aggregate->lambda);
+      }
       render_scene.meshes.push_back(std::move(mesh));
     }
     frame.plans.push_back(std::move(simplified.plan));

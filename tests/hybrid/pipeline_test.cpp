@@ -97,3 +97,29 @@ TEST(Pipeline, MemoryBudgetIsRespectedBySimplifyingHarderOrRefused) {
 
 }  // namespace
 }  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+TEST(Pipeline, LambdaChannelShowsEachPixelsDetailLevel) {
+  SceneDescription s = small_scene(20.0);
+  s.objects.resize(1);  // the plant alone: every covered pixel is plant
+  s.camera.width = 160;
+  s.camera.height = 120;
+  s.camera.eye = {3.f, 2.f, 9.f};  // the plant ~60 px across, at b < 1
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FrameResult f = render_frame(objects, s, true);
+  const double lambda = f.plans[0].aggregate->lambda;
+  ASSERT_LT(lambda, 1.0);
+  size_t checked = 0;
+  for (size_t i = 0; i < f.image.alpha.size(); ++i) {
+    if (f.image.alpha[i] > 0.f) {  // every hit is the plant: the average of its hits is lambda
+      EXPECT_FLOAT_EQ(f.image.lambda[i], static_cast<float>(lambda));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10u);
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
