@@ -79,7 +79,7 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
   std::vector<PreparedObject> objects = prepare_scene(scene);
   const double prepare_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  log << "  " << objects[0].aggregate.element_count() << " leaves in "
+  log << "  " << objects[0].element_count() << " leaves in "
       << objects[0].statistics.groups.size() << " groups, rock " << objects[1].mesh.face_count()
       << " faces, terrain " << objects[2].mesh.face_count() << " faces, prepared in "
       << prepare_seconds << " s\n";

@@ -41,7 +41,14 @@ size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
     const ObjectPlan& p = plans[i];
     if (p.skipped) continue;
     if (p.mesh) triangles += static_cast<double>(p.mesh->decimated ? p.mesh->face_budget : p.mesh->faces);
-    if (p.aggregate) triangles += objects[i].aggregate.triangle_offsets[p.aggregate->elements_read];
+    if (p.aggregate) {
+      const PreparedObject& o = objects[i];
+      // An element file is not read for an estimate: its mean triangles per element stands in.
+      triangles += o.element_file
+                       ? double(p.aggregate->elements_read) * double(o.element_file->triangle_count()) /
+                             double(std::max<size_t>(o.element_file->element_count(), 1))
+                       : double(o.aggregate.triangle_offsets[p.aggregate->elements_read]);
+    }
   }
   return static_cast<size_t>(triangles * kBytesPerTriangle);
 }

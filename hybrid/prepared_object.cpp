@@ -47,6 +47,36 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
 
 PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
                               const ClassificationSettings& classification) {
+  if (!d.elements.empty()) {
+    // An element file: only its header and statistics are read now; frames read prefixes.
+    PreparedObject o;
+    o.id = id;
+    o.name = d.name;
+    o.simplify = d.simplify;
+    o.simplification = d.simplification;
+    o.color = d.color;
+    o.position = d.position;
+    o.scale = d.scale;
+    try {
+      o.element_file = std::make_shared<stochastic::ElementFile>(d.elements);
+    } catch (const stochastic::ElementFileError& e) {
+      throw InputError(e.what());
+    }
+    o.statistics = o.element_file->statistics();
+    // Place the statistics like the geometry: bounds move and scale; sizes scale; r and k1
+    // are ratios and do not change.
+    for (int a = 0; a < 3; ++a) {
+      o.statistics.bounds_min[a] = d.position[a] + d.scale * o.statistics.bounds_min[a];
+      o.statistics.bounds_max[a] = d.position[a] + d.scale * o.statistics.bounds_max[a];
+    }
+    o.statistics.element_size *= d.scale;
+    o.statistics.mean_element_area *= double(d.scale) * d.scale;
+    o.group_names.resize(o.statistics.groups.size());
+    for (size_t g = 0; g < o.group_names.size(); ++g) o.group_names[g] = "group " + std::to_string(g);
+    o.reasons.push_back(std::to_string(o.element_count()) + " elements from element file " +
+                        d.elements + ": aggregate detail");
+    return o;
+  }
   TriangleSoup soup;
   if (!d.mesh.empty()) {
     soup = load_mesh(d.mesh);

@@ -14,6 +14,7 @@
 #include "meshlod/mesh.h"
 #include "meshlod/progressive_mesh.h"
 #include "stochastic/aggregate.h"
+#include "stochastic/element_file.h"
 #include "stochastic/statistics.h"
 
 namespace thicket::hybrid {
@@ -36,13 +37,22 @@ struct PreparedObject {
   std::shared_ptr<const meshlod::ProgressiveMesh> progressive;
   std::string progressive_cache;  // where it is cached on disk ("" for generated meshes)
 
-  // Aggregate detail: elements stored in their fixed priority order, with whole-asset statistics.
+  // Aggregate detail: elements stored in their fixed priority order, with whole-asset statistics;
+  // in memory, or in a memory-mapped element file of which each frame reads only its prefix.
   stochastic::Aggregate aggregate;
+  std::shared_ptr<stochastic::ElementFile> element_file;
+  // The object's placement, applied to what is read from an element file (stored in its own
+  // space); in-memory aggregates are placed at import.
+  std::array<float, 3> position{0, 0, 0};
+  float scale = 1.0f;
   stochastic::AggregateStatistics statistics;
   std::vector<std::string> group_names;
 
   bool has_mesh() const { return mesh.face_count() > 0; }
-  bool has_aggregate() const { return aggregate.element_count() > 0; }
+  bool has_aggregate() const { return aggregate.element_count() > 0 || element_file != nullptr; }
+  size_t element_count() const {
+    return element_file ? element_file->element_count() : aggregate.element_count();
+  }
 };
 
 // Loads or generates the object's geometry, applies its position and scale, classifies it and

@@ -285,12 +285,17 @@ SceneDescription parse_scene(const json& j, const std::string& source,
       object.name = "object" + std::to_string(i);
       o.get("name", object.name);
       o.get("mesh", object.mesh);
+      o.get("elements", object.elements);
       if (o.has("generator")) read_generator(o, object, source);
-      if (object.mesh.empty() == !(object.sagebrush || object.terrain || object.rock)) {
-        o.fail("", "needs exactly one of \"mesh\" or \"generator\"");
+      const int sources = !object.mesh.empty() + !object.elements.empty() +
+                          (object.sagebrush || object.terrain || object.rock);
+      if (sources != 1) {
+        o.fail("", "needs exactly one of \"mesh\", \"elements\" or \"generator\"");
       }
-      if (!object.mesh.empty() && std::filesystem::path(object.mesh).is_relative()) {
-        object.mesh = (std::filesystem::path(base_folder) / object.mesh).string();
+      for (std::string* file : {&object.mesh, &object.elements}) {
+        if (!file->empty() && std::filesystem::path(*file).is_relative()) {
+          *file = (std::filesystem::path(base_folder) / *file).string();
+        }
       }
       o.get("color", object.color);
       o.get("position", object.position);
@@ -409,6 +414,7 @@ json to_json(const SceneDescription& s) {
     json object = {{"name", o.name}, {"color", tidy(o.color)}, {"position", tidy(o.position)},
                    {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
     if (!o.mesh.empty()) object["mesh"] = o.mesh;
+    if (!o.elements.empty()) object["elements"] = o.elements;
     if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
     if (o.sagebrush) {
       const auto& g = *o.sagebrush;

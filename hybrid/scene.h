@@ -39,6 +39,7 @@ struct SimplificationSettings {
 struct ObjectDescription {
   std::string name;
   std::string mesh;  // path to a mesh file, resolved against the scene file's folder; or empty
+  std::string elements;  // path to an element file (thicket pack): an aggregate read by prefix
   std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
   std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
   std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <memory>
 
+#include "hybrid/input_error.h"
 #include "meshlod/progressive_mesh.h"
 #include "stochastic/simplify.h"
 
@@ -56,7 +57,20 @@ SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera&
     s.depth_correction = settings.depth;
     s.contrast_correction = settings.contrast;
     s.alpha = a.alpha;
-    stochastic::SimplifiedAggregate simplified = stochastic::simplify(o.aggregate, o.statistics, s);
+    // From an element file only the prefix this lambda needs is mapped in and read.
+    stochastic::AggregateView view;
+    try {
+      view = o.element_file ? o.element_file->prefix_for(s.lambda, s.transition)
+                            : stochastic::view_of(o.aggregate);
+    } catch (const stochastic::ElementFileError& e) {
+      throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
+    }
+    stochastic::SimplifiedAggregate simplified = stochastic::simplify(view, o.statistics, s);
+    if (o.element_file && (o.scale != 1.0f || o.position != std::array<float, 3>{0, 0, 0})) {
+      for (size_t i = 0; i < simplified.positions.size(); ++i) {
+        simplified.positions[i] = o.position[i % 3] + o.scale * simplified.positions[i];
+      }
+    }
     a.elements_read = simplified.elements_read;
     a.elements_rendered = simplified.elements_rendered;
     SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
@@ -68,8 +82,8 @@ SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera&
       part.face_groups.reserve(part.indices.size() / 3);
       for (size_t e = 0; e < simplified.elements_read; ++e) {
         part.face_groups.insert(part.face_groups.end(),
-                                o.aggregate.triangle_offsets[e + 1] - o.aggregate.triangle_offsets[e],
-                                o.aggregate.groups[e]);
+                                view.triangle_offsets[e + 1] - view.triangle_offsets[e],
+                                view.groups[e]);
       }
     }
     out.parts.push_back(std::move(part));

@@ -27,6 +27,9 @@ endforeach()
 # thicket_<module>_bench. They are built with the tests but never run by CTest; results and the
 # commands that regenerate them are recorded in bench/README.md.
 foreach(module IN LISTS THICKET_MODULES)
+  if(NOT THICKET_BUILD_BENCHMARKS)
+    break()
+  endif()
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_bench.cpp)
   if(bench_sources)
     add_executable(thicket_${module}_bench ${bench_sources})

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -32,7 +33,11 @@ struct Options {
 int simplify_mesh(const Options& o) {
   ObjectDescription description;
   description.name = std::filesystem::path(o.input).stem().string();
-  description.mesh = o.input;
+  // An element file (thicket pack) is recognised by its magic; anything else is a mesh.
+  char magic[8] = {};
+  std::ifstream(o.input, std::ios::binary).read(magic, sizeof magic);
+  (std::string(magic, sizeof magic) == "THKTELEM" ? description.elements : description.mesh) =
+      o.input;
   PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
   std::vector<SimplifiedPart> parts;
   if (object.has_mesh()) {
@@ -71,17 +76,24 @@ int simplify_mesh(const Options& o) {
       settings.lambda = o.lambda;
       settings.alpha = std::sqrt(o.lambda);  // Eq 22: no renderer limit is known here
     }
-    stochastic::SimplifiedAggregate s = stochastic::simplify(object.aggregate, object.statistics,
-                                                             settings);
-    std::cerr << "aggregate: " << object.aggregate.element_count() << " -> " << s.elements_rendered
+    // From an element file only the prefix this lambda needs is read.
+    stochastic::AggregateView view;
+    try {
+      view = object.element_file
+                 ? object.element_file->prefix_for(settings.lambda, settings.transition)
+                 : stochastic::view_of(object.aggregate);
+    } catch (const stochastic::ElementFileError& e) {
+      throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
+    }
+    stochastic::SimplifiedAggregate s = stochastic::simplify(view, object.statistics, settings);
+    std::cerr << "aggregate: " << object.element_count() << " -> " << s.elements_rendered
               << " elements (lambda " << settings.lambda << ")\n";
     SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(s.positions),
                         std::move(s.indices), std::move(s.face_colors), {}, {}};
     for (size_t e = 0; e < s.elements_read && s.elements_read == s.elements_rendered; ++e) {
       part.face_groups.insert(part.face_groups.end(),
-                              object.aggregate.triangle_offsets[e + 1] -
-                                  object.aggregate.triangle_offsets[e],
-                              object.aggregate.groups[e]);
+                              view.triangle_offsets[e + 1] - view.triangle_offsets[e],
+                              view.groups[e]);
     }
     parts.push_back(std::move(part));
   }
@@ -134,7 +146,9 @@ Command add_simplify_command(CLI::App& parent) {
       "Simplify geometry for another renderer: a mesh or element soup is classified and each "
       "part simplified its own way into one file; a scene is simplified for its camera into one "
       "PLY per object");
-  app->add_option("input", o->input, "Mesh (.obj .ply .off .stl) or scene (.json)")->required();
+  app->add_option("input", o->input,
+                  "Mesh (.obj .ply .off .stl), element file (thicket pack) or scene (.json)")
+      ->required();
   app->add_option("-o,--output", o->out, "Output mesh (.ply .obj .off), or folder for a scene")
       ->required();
   app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces");

@@ -7,6 +7,7 @@
 
 #include "hybrid/demo.h"
 #include "hybrid/input_error.h"
+#include "stochastic/element_file.h"
 #include "stochastic/transition.h"
 
 namespace thicket::hybrid {
@@ -119,6 +120,41 @@ TEST(Pipeline, LambdaChannelShowsEachPixelsDetailLevel) {
     }
   }
   EXPECT_GT(checked, 10u);
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
+  // Pack the plant (elements in priority order, with its statistics) and use it from a scene.
+  SceneDescription s = small_scene(60.0);
+  s.objects[0].sagebrush->leaves = 20000;
+  const PreparedObject packed = prepare_object(s.objects[0], 0, {});
+  const std::string path = testing::TempDir() + "/pipeline_plant.elements";
+  stochastic::ElementFileSettings chunks;
+  chunks.chunk_elements = 256;
+  stochastic::write_element_file(path, packed.aggregate, packed.statistics, chunks);
+  s.objects[0].sagebrush.reset();
+  s.objects[0].elements = path;
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  ASSERT_TRUE(objects[0].element_file);
+  EXPECT_EQ(objects[0].element_file->counters().elements_verified, 0u);  // nothing read at import
+
+  const FrameResult far = render_frame(objects, s, true);
+  const AggregatePlan& a = *far.plans[0].aggregate;
+  ASSERT_LT(a.lambda, 0.5);
+  // What was read is the (lambda + t) N prefix rounded up to whole 256-element chunks.
+  const size_t verified = objects[0].element_file->counters().elements_verified;
+  EXPECT_EQ(verified, std::min<size_t>(20000, (a.elements_read + 255) / 256 * 256));
+  EXPECT_LT(verified, 20000u);
+  // And the frame is the same as from the in-memory aggregate.
+  SceneDescription in_memory = small_scene(60.0);
+  in_memory.objects[0].sagebrush->leaves = 20000;
+  std::vector<PreparedObject> memory_objects = prepare_scene(in_memory);
+  EXPECT_EQ(render_frame(memory_objects, in_memory, true).image.rgb, far.image.rgb);
 }
 
 }  // namespace
