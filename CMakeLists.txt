@@ -13,12 +13,30 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(THICKET_WERROR "Treat warnings as errors" ON)
 option(THICKET_BUILD_TESTS "Build the unit and comparison tests" ON)
+option(THICKET_BUILD_BENCHMARKS "Build the benchmarks (tests/<module>/*_bench.cpp)" ON)
 
 # Warnings apply to thicket's own code only; third-party headers come in through
 # imported targets, which CMake includes as SYSTEM.
 add_library(thicket_warnings INTERFACE)
-target_compile_options(thicket_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+target_compile_options(thicket_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                        $<$<BOOL:${THICKET_WERROR}>:-Werror>)
+
+# Reliability builds (scripts/test-sanitizers): AddressSanitizer and UndefinedBehaviorSanitizer
+# on everything, and libFuzzer targets (clang only) for every input parser.
+option(THICKET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(THICKET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(THICKET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(THICKET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "THICKET_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
@@ -45,6 +63,9 @@ endforeach()
 if(THICKET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(THICKET_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation: headers under include/thicket/<module>/, the four libraries and the executable,

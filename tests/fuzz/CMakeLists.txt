@@ -1,0 +1,14 @@
+# libFuzzer targets, one per input parser. scripts/test-sanitizers builds and runs each for a
+# bounded time on its seed corpus (tests/fuzz/corpus/<name>/); README.md documents longer runs.
+function(thicket_fuzzer name source)
+  add_executable(fuzz_${name} ${source})
+  target_link_libraries(fuzz_${name} PRIVATE thicket::hybrid)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${name} PRIVATE ${ARGN})
+endfunction()
+thicket_fuzzer(scene scene_fuzzer.cpp)
+thicket_fuzzer(obj mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".obj")
+thicket_fuzzer(off mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".off")
+thicket_fuzzer(ply mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".ply")
+thicket_fuzzer(stl mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".stl")
+thicket_fuzzer(elements element_fuzzer.cpp)
