@@ -18,7 +18,11 @@ using thicket::test::Outcome;
 
 Outcome run(const std::string& arguments) { return thicket::test::run_thicket(arguments); }
 
-std::string temp(const std::string& name) { return testing::TempDir() + "/cli_" + name; }
+// Per test, so that tests CTest runs in parallel never share a file.
+std::string temp(const std::string& name) {
+  return testing::TempDir() + "/cli_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -86,7 +90,7 @@ TEST(Cli, ClassifyJsonHasTheDocumentedShape) {
   mtl << "newmtl leaf\nKd 0.2 0.5 0.1\nnewmtl flower\nKd 0.9 0.8 0.1\n";
   mtl.close();
   std::ofstream obj(temp("plant.obj"));
-  obj << "mtllib cli_plant.mtl\n";
+  obj << "mtllib " << std::filesystem::path(temp("plant.mtl")).filename().string() << "\n";
   // One big quad grid (element detail) and 150 separate small triangles (aggregate).
   for (int j = 0; j < 11; ++j)
     for (int i = 0; i < 11; ++i) obj << "v " << i << " 0 " << j << "\n";

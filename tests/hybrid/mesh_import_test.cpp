@@ -11,7 +11,11 @@
 namespace thicket::hybrid {
 namespace {
 
-std::string temp(const std::string& name) { return testing::TempDir() + "/import_" + name; }
+// Per test, so that tests CTest runs in parallel never share a file.
+std::string temp(const std::string& name) {
+  return testing::TempDir() + "/import_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
 
 std::string error_of(const std::string& path) {
   try {

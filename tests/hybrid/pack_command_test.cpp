@@ -18,7 +18,11 @@ namespace {
 using thicket::test::Outcome;
 using thicket::test::run_thicket;
 
-std::string temp(const std::string& name) { return testing::TempDir() + "/pack_" + name; }
+// Per test, so that tests CTest runs in parallel never share a file.
+std::string temp(const std::string& name) {
+  return testing::TempDir() + "/pack_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
 
 TEST(PackCommand, GeneratorToElementFile) {
   for (const std::string order : {"random", "stratified"}) {
