@@ -7,7 +7,7 @@ add_library(thicket::hybrid ALIAS thicket_hybrid)
 target_include_directories(thicket_hybrid PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(thicket_hybrid
   PUBLIC thicket::stochastic thicket::meshlod thicket::render nlohmann_json::nlohmann_json
-  PRIVATE tinyobjloader::tinyobjloader CGAL::CGAL TBB::tbb thicket_warnings)
+  PRIVATE tinyobjloader::tinyobjloader CGAL::CGAL PkgConfig::OIIO TBB::tbb thicket_warnings)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(thicket main.cpp ${cli_sources})
