@@ -28,7 +28,7 @@ void check_ply_header(const std::string& path) {
   }
   const auto file_size = std::filesystem::file_size(path);
   size_t line_number = 1;
-  bool ended = false;
+  bool ended = false, any_element = false;
   while (std::getline(in, line)) {
     ++line_number;
     std::istringstream tokens(line);
@@ -38,7 +38,14 @@ void check_ply_header(const std::string& path) {
       ended = true;
       break;
     }
+    // CGAL 5.5's reader attaches a property to the last element without checking there is one
+    // (found by fuzz_ply): a header that declares a property first is rejected here.
+    if (keyword == "property" && !any_element) {
+      throw InputError(path + ":" + std::to_string(line_number) +
+                       ": a property before any element");
+    }
     if (keyword != "element") continue;
+    any_element = true;
     long long count = -1;
     tokens >> name >> count;
     // Every vertex or face takes at least 3 bytes (binary) even in the most compact encoding.
