@@ -112,9 +112,15 @@ TriangleSoup load_ply(const std::string& path) {
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
   std::vector<CGAL::IO::Color> face_colors, vertex_colors;
-  if (!CGAL::IO::read_PLY(in, points, polygons, face_colors, vertex_colors, false)) {
-    throw InputError(path + ": malformed or truncated PLY file");
+  // CGAL's reader throws for some malformed lists (a negative count: std::length_error; a huge
+  // one: std::bad_alloc; found by fuzz_ply): those are the file's fault too.
+  bool read = false;
+  try {
+    read = CGAL::IO::read_PLY(in, points, polygons, face_colors, vertex_colors, false);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": malformed PLY file (" + e.what() + ")");
   }
+  if (!read) throw InputError(path + ": malformed or truncated PLY file");
   return to_soup(path, points, polygons, face_colors, vertex_colors);
 }
 
@@ -122,8 +128,13 @@ TriangleSoup load_stl(const std::string& path) {
   std::vector<Point> points;
   std::vector<std::array<std::size_t, 3>> triangles;
   // CGAL accepts an ASCII file cut off inside its first facet as an empty mesh: say what it is.
-  if (!CGAL::IO::read_STL(path, points, triangles, CGAL::parameters::verbose(false)) ||
-      triangles.empty()) {
+  bool read = false;
+  try {
+    read = CGAL::IO::read_STL(path, points, triangles, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw InputError(path + ": malformed STL file (" + e.what() + ")");
+  }
+  if (!read || triangles.empty()) {
     throw InputError(path + ": malformed or truncated STL file (no complete facet)");
   }
   std::vector<std::vector<std::size_t>> polygons;
