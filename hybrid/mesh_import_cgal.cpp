@@ -35,6 +35,13 @@ void check_ply_header(const std::string& path) {
     std::string keyword, name;
     tokens >> keyword;
     if (keyword == "end_header") {
+      // CGAL ends the header only on a line that is exactly "end_header" and reads on past
+      // one with more on it; such a line is an error here, so both agree where the header ends.
+      std::string rest;
+      if (tokens >> rest) {
+        throw InputError(path + ":" + std::to_string(line_number) +
+                         ": text after end_header ('" + rest + "')");
+      }
       ended = true;
       break;
     }
