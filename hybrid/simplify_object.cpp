@@ -9,6 +9,24 @@
 
 namespace thicket::hybrid {
 
+SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
+                              const stochastic::AggregateView& view) {
+  SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
+                      std::move(simplified.indices), std::move(simplified.face_colors), {}, {}};
+  // Each triangle's group. Every element read has a positive scale (s(x) > 0 for x < lambda + t),
+  // so the output is the read prefix's triangles in order; if simplify ever dropped one, the
+  // mapping would be lost, and the groups are left out rather than guessed.
+  if (simplified.elements_rendered == simplified.elements_read) {
+    part.face_groups.reserve(part.indices.size() / 3);
+    for (size_t e = 0; e < simplified.elements_read; ++e) {
+      part.face_groups.insert(part.face_groups.end(),
+                              view.triangle_offsets[e + 1] - view.triangle_offsets[e],
+                              view.groups[e]);
+    }
+  }
+  return part;
+}
+
 SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
                                  const ShadowQuery* shadows, const render::ThinLensCamera* lens) {
@@ -73,19 +91,7 @@ SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera&
     }
     a.elements_read = simplified.elements_read;
     a.elements_rendered = simplified.elements_rendered;
-    SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
-                        std::move(simplified.indices), std::move(simplified.face_colors), {}, {}};
-    // Each triangle's group. Every element read has a positive scale (s(x) > 0 for x < lambda + t),
-    // so the output is the read prefix's triangles in order; if simplify ever dropped one, the
-    // mapping would be lost, and the groups are left out rather than guessed.
-    if (simplified.elements_rendered == simplified.elements_read) {
-      part.face_groups.reserve(part.indices.size() / 3);
-      for (size_t e = 0; e < simplified.elements_read; ++e) {
-        part.face_groups.insert(part.face_groups.end(),
-                                view.triangle_offsets[e + 1] - view.triangle_offsets[e],
-                                view.groups[e]);
-      }
-    }
+    SimplifiedPart part = aggregate_part(std::move(simplified), view);
     out.parts.push_back(std::move(part));
   }
   return out;

@@ -7,6 +7,8 @@
 #include "hybrid/planner.h"
 #include "hybrid/prepared_object.h"
 #include "render/camera.h"
+#include "stochastic/aggregate.h"
+#include "stochastic/simplify.h"
 
 namespace thicket::hybrid {
 
@@ -19,6 +21,11 @@ struct SimplifiedPart {
   std::vector<float> vertex_colors;  // 3 per vertex, or empty
   std::vector<uint32_t> face_groups; // aggregate parts: the group of each triangle's element
 };
+
+// An aggregate part from simplify()'s output: its triangles, colours, and each triangle's group,
+// taken from the elements of `view` that were read.
+SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
+                              const stochastic::AggregateView& view);
 
 struct SimplifiedObject {
   ObjectPlan plan;                   // what was decided, and why

@@ -88,13 +88,7 @@ int simplify_mesh(const Options& o) {
     stochastic::SimplifiedAggregate s = stochastic::simplify(view, object.statistics, settings);
     std::cerr << "aggregate: " << object.element_count() << " -> " << s.elements_rendered
               << " elements (lambda " << settings.lambda << ")\n";
-    SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(s.positions),
-                        std::move(s.indices), std::move(s.face_colors), {}, {}};
-    for (size_t e = 0; e < s.elements_read && s.elements_read == s.elements_rendered; ++e) {
-      part.face_groups.insert(part.face_groups.end(),
-                              view.triangle_offsets[e + 1] - view.triangle_offsets[e],
-                              view.groups[e]);
-    }
+    SimplifiedPart part = aggregate_part(std::move(s), view);
     parts.push_back(std::move(part));
   }
   std::vector<const SimplifiedPart*> pointers;
