@@ -27,9 +27,12 @@ namespace thicket::stochastic {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'K', 'T', 'E', 'L', 'E', 'M'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // written; versions 1 and 2 are read
 constexpr size_t kHeaderBytes = 128;
-constexpr size_t kHeaderChecksummed = 80;  // the header checksum covers bytes [0, 80)
+// The header checksum covers bytes [0, 120) and sits at 120; version 1's covered [0, 80) and
+// sat at 80.
+constexpr size_t kHeaderChecksummed = 120;
+constexpr size_t kHeaderChecksummedV1 = 80;
 constexpr size_t kStatisticsFixed = 64;
 constexpr size_t kGroupBytes = 32;
 constexpr size_t kAlign = 64;
@@ -76,55 +79,89 @@ uint64_t checksum(const void* data, size_t bytes, uint64_t h) {
   return out;
 }
 
+enum Section {
+  kVertexOffsets, kTriangleOffsets, kCurvePointOffsets, kCurveSegmentOffsets, kColors, kGroups,
+  kScaling, kPositions, kIndices, kCurvePoints, kCurveIndices, kSectionCount
+};
+static_assert(kSectionCount == 11, "ElementFile::section_ holds the eleven sections");
+constexpr bool is_curve_section(int s) {
+  return s == kCurvePointOffsets || s == kCurveSegmentOffsets || s == kCurvePoints ||
+         s == kCurveIndices;
+}
+
+// Sections in file order. The four curve sections are present only in a version 2 file with
+// curves (P > 0); an absent section takes no space and no alignment, so a file without curves
+// lays out its sections exactly as version 1 did.
 struct Layout {
   size_t statistics = kHeaderBytes, statistics_bytes = 0;
   size_t table = 0, chunks = 0;
-  size_t section[7] = {};
+  bool curves = false;
+  size_t section[kSectionCount] = {};  // byte offsets; 0 for an absent section
   size_t total = 0;
 };
 
-// Only called with N < 2^32, V, T <= 2^32 - 1, G < 2^32, C >= 1: every size below is < 2^40,
-// so no sum overflows 64 bits.
-Layout layout_of(uint64_t n, uint64_t v, uint64_t t, uint64_t g, uint64_t c) {
+// Only called with N < 2^32, V, T, P, S <= 2^32 - 1, G < 2^32, C >= 1: every size below is
+// < 2^40, so no sum overflows 64 bits.
+Layout layout_of(uint64_t n, uint64_t v, uint64_t t, uint64_t g, uint64_t c, uint64_t p,
+                 uint64_t s) {
   Layout l;
   l.statistics_bytes = kStatisticsFixed + kGroupBytes * g;
   l.table = align_up(l.statistics + l.statistics_bytes);
   l.chunks = (n + c - 1) / c;
-  const size_t sizes[7] = {4 * (n + 1), 4 * (n + 1), 12 * n, 4 * n, n, 12 * v, 12 * t};
+  l.curves = p > 0;
+  const size_t sizes[kSectionCount] = {4 * (n + 1), 4 * (n + 1), 4 * (n + 1), 4 * (n + 1),
+                                       12 * n,      4 * n,       n,           12 * v,
+                                       12 * t,      16 * p,      4 * s};
   size_t at = l.table + 8 * l.chunks;
-  for (int s = 0; s < 7; ++s) {
-    l.section[s] = align_up(at);
-    at = l.section[s] + sizes[s];
+  for (int k = 0; k < kSectionCount; ++k) {
+    if (is_curve_section(k) && !l.curves) continue;
+    l.section[k] = align_up(at);
+    at = l.section[k] + sizes[k];
   }
   l.total = at;
   return l;
 }
 
-enum Section { kVertexOffsets, kTriangleOffsets, kColors, kGroups, kScaling, kPositions, kIndices };
-
 struct Arrays {
   const uint32_t* vo;
   const uint32_t* to;
+  const uint32_t* cpo;  // the four curve arrays: null without curves
+  const uint32_t* cso;
   const float* colors;
   const uint32_t* groups;
   const uint8_t* scaling;
   const float* positions;
   const uint32_t* indices;
+  const float* curve_points;
+  const uint32_t* curve_indices;
 };
 
-// The checksum of elements [e0, e1) over their slices of every section, and the bytes covered.
+// The checksum of elements [e0, e1) over their slices of every section present, in file
+// order, and the bytes covered.
 uint64_t chunk_checksum(const Arrays& a, size_t e0, size_t e1, size_t* bytes) {
   const size_t v0 = a.vo[e0], v1 = a.vo[e1], t0 = a.to[e0], t1 = a.to[e1];
-  const std::pair<const void*, size_t> slices[7] = {
-      {a.vo + e0, 4 * (e1 - e0 + 1)},        {a.to + e0, 4 * (e1 - e0 + 1)},
-      {a.colors + 3 * e0, 12 * (e1 - e0)},   {a.groups + e0, 4 * (e1 - e0)},
-      {a.scaling + e0, e1 - e0},             {a.positions + 3 * v0, 12 * (v1 - v0)},
-      {a.indices + 3 * t0, 12 * (t1 - t0)}};
+  const size_t m = e1 - e0;
+  std::pair<const void*, size_t> slices[kSectionCount] = {
+      {a.vo + e0, 4 * (m + 1)},           {a.to + e0, 4 * (m + 1)},
+      {nullptr, 0},                       {nullptr, 0},
+      {a.colors + 3 * e0, 12 * m},        {a.groups + e0, 4 * m},
+      {a.scaling + e0, m},                {a.positions + 3 * v0, 12 * (v1 - v0)},
+      {a.indices + 3 * t0, 12 * (t1 - t0)}, {nullptr, 0},
+      {nullptr, 0}};
+  const bool curves = a.cpo != nullptr;
+  if (curves) {
+    const size_t p0 = a.cpo[e0], p1 = a.cpo[e1], s0 = a.cso[e0], s1 = a.cso[e1];
+    slices[kCurvePointOffsets] = {a.cpo + e0, 4 * (m + 1)};
+    slices[kCurveSegmentOffsets] = {a.cso + e0, 4 * (m + 1)};
+    slices[kCurvePoints] = {a.curve_points + 4 * p0, 16 * (p1 - p0)};
+    slices[kCurveIndices] = {a.curve_indices + s0, 4 * (s1 - s0)};
+  }
   uint64_t h = e0;
   size_t total = 0;
-  for (const auto& [data, size] : slices) {
-    h = checksum(data, size, h);
-    total += size;
+  for (int k = 0; k < kSectionCount; ++k) {
+    if (is_curve_section(k) && !curves) continue;  // absent: not part of the chain
+    h = checksum(slices[k].first, slices[k].second, h);
+    total += slices[k].second;
   }
   if (bytes) *bytes = total;
   return h;
@@ -171,29 +208,41 @@ void write_element_file(const std::string& path, const Aggregate& a,
                         const AggregateStatistics& st, const ElementFileSettings& settings) {
   validate(a);
   const size_t n = a.element_count(), v = a.positions.size() / 3, t = a.triangle_count();
+  const size_t p = a.has_curves() ? a.curve_point_count() : 0;
+  const size_t segments = p > 0 ? a.curve_segment_count() : 0;
   if (st.element_count != n || st.groups.size() != a.group_count) {
     throw std::invalid_argument("write_element_file: statistics for " +
                                 std::to_string(st.element_count) + " elements and " +
                                 std::to_string(st.groups.size()) + " groups, the aggregate has " +
                                 std::to_string(n) + " and " + std::to_string(a.group_count));
   }
-  if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || a.group_count > kMaxCount) {
+  if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || p > kMaxCount ||
+      segments > kMaxCount || a.group_count > kMaxCount) {
     throw std::invalid_argument("write_element_file: more than 2^32 - 1 elements, vertices, "
-                                "triangles or groups");
+                                "triangles, curve points, curve segments or groups");
   }
   if (settings.chunk_elements < 1) {
     throw std::invalid_argument("write_element_file: chunk_elements must be >= 1");
   }
   const size_t c = settings.chunk_elements;
-  const Layout l = layout_of(n, v, t, a.group_count, c);
+  const Layout l = layout_of(n, v, t, a.group_count, c, p, segments);
 
-  const std::vector<ElementScaling> area_everywhere(a.scaling.empty() ? n : 0,
-                                                    ElementScaling::area);
-  const std::vector<ElementScaling>& scaling = a.scaling.empty() ? area_everywhere : a.scaling;
+  // Without stored kinds: triangles scale in two dimensions, curves in width (validate() has
+  // checked that stored kinds say width for every curve).
+  std::vector<ElementScaling> defaults;
+  if (a.scaling.empty()) {
+    defaults.resize(n, ElementScaling::area);
+    for (size_t e = 0; e < n; ++e) {
+      if (a.is_curve(e)) defaults[e] = ElementScaling::width;
+    }
+  }
+  const std::vector<ElementScaling>& scaling = a.scaling.empty() ? defaults : a.scaling;
   const Arrays arrays{a.vertex_offsets.data(), a.triangle_offsets.data(),
+                      l.curves ? a.curve_point_offsets.data() : nullptr,
+                      l.curves ? a.curve_segment_offsets.data() : nullptr,
                       reinterpret_cast<const float*>(a.colors.data()), a.groups.data(),
                       reinterpret_cast<const uint8_t*>(scaling.data()), a.positions.data(),
-                      a.indices.data()};
+                      a.indices.data(), a.curve_points.data(), a.curve_indices.data()};
 
   // Statistics block and chunk table, then the header that checksums them.
   std::vector<unsigned char> metadata(l.section[0] - l.statistics, 0);
@@ -212,12 +261,15 @@ void write_element_file(const std::string& path, const Aggregate& a,
   put(header + 40, static_cast<uint32_t>(a.group_count));
   put(header + 44, static_cast<uint32_t>(c));
   put(header + 48, static_cast<uint32_t>(settings.order));
+  put(header + 52, static_cast<uint32_t>(a.curve_basis));
   put(header + 56, settings.order_seed);
   put(header + 64, static_cast<uint64_t>(l.total));
   // The statistics only: a chunk's table entry is checked by that chunk's own verification
   // (a corrupted entry fails it), so opening never reads a table that grows with N.
   put(header + 72, checksum(metadata.data(), l.statistics_bytes, 0));
-  put(header + 80, checksum(header, kHeaderChecksummed, 0));
+  put(header + 80, static_cast<uint64_t>(p));
+  put(header + 88, static_cast<uint64_t>(segments));
+  put(header + kHeaderChecksummed, checksum(header, kHeaderChecksummed, 0));
 
   const std::string temporary = path + ".tmp" + std::to_string(::getpid());
   {
@@ -226,17 +278,21 @@ void write_element_file(const std::string& path, const Aggregate& a,
     out.write(reinterpret_cast<const char*>(header), kHeaderBytes);
     out.write(reinterpret_cast<const char*>(metadata.data()),
               static_cast<std::streamsize>(metadata.size()));
-    const std::pair<const void*, size_t> sections[7] = {
-        {arrays.vo, 4 * (n + 1)},      {arrays.to, 4 * (n + 1)}, {arrays.colors, 12 * n},
-        {arrays.groups, 4 * n},        {arrays.scaling, n},      {arrays.positions, 12 * v},
-        {arrays.indices, 12 * t}};
+    const std::pair<const void*, size_t> sections[kSectionCount] = {
+        {arrays.vo, 4 * (n + 1)},          {arrays.to, 4 * (n + 1)},
+        {arrays.cpo, 4 * (n + 1)},         {arrays.cso, 4 * (n + 1)},
+        {arrays.colors, 12 * n},           {arrays.groups, 4 * n},
+        {arrays.scaling, n},               {arrays.positions, 12 * v},
+        {arrays.indices, 12 * t},          {arrays.curve_points, 16 * p},
+        {arrays.curve_indices, 4 * segments}};
     size_t at = l.section[0];
     const char zeros[kAlign] = {};
-    for (int s = 0; s < 7; ++s) {
-      out.write(zeros, static_cast<std::streamsize>(l.section[s] - at));  // alignment padding
-      out.write(static_cast<const char*>(sections[s].first),
-                static_cast<std::streamsize>(sections[s].second));
-      at = l.section[s] + sections[s].second;
+    for (int k = 0; k < kSectionCount; ++k) {
+      if (is_curve_section(k) && !l.curves) continue;
+      out.write(zeros, static_cast<std::streamsize>(l.section[k] - at));  // alignment padding
+      out.write(static_cast<const char*>(sections[k].first),
+                static_cast<std::streamsize>(sections[k].second));
+      at = l.section[k] + sections[k].second;
     }
     out.flush();
     if (!out) {
@@ -285,30 +341,48 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     const unsigned char* h = data_;
     if (std::memcmp(h, kMagic, 8) != 0) fail("not a thicket element file (bad magic)");
     const uint32_t version = get<uint32_t>(h + 8);
-    if (version != kVersion) {
-      fail("format version " + std::to_string(version) + ", this reader reads version " +
+    if (version != 1 && version != kVersion) {
+      fail("format version " + std::to_string(version) + ", this reader reads versions 1 and " +
            std::to_string(kVersion));
     }
-    if (get<uint64_t>(h + 80) != checksum(h, kHeaderChecksummed, 0)) {
+    const size_t checksummed = version == 1 ? kHeaderChecksummedV1 : kHeaderChecksummed;
+    if (get<uint64_t>(h + checksummed) != checksum(h, checksummed, 0)) {
       fail("header checksum mismatch: the header is corrupted");
     }
-    if (get<uint32_t>(h + 12) != kHeaderBytes || get<uint32_t>(h + 52) != 0) {
+    bool reserved_zero = true;
+    for (size_t k = 96; k < kHeaderChecksummed && version >= 2; ++k) reserved_zero &= h[k] == 0;
+    if (get<uint32_t>(h + 12) != kHeaderBytes || (version == 1 && get<uint32_t>(h + 52) != 0) ||
+        !reserved_zero) {
       fail("malformed header (header size or reserved field)");
     }
     const uint64_t n = get<uint64_t>(h + 16), v = get<uint64_t>(h + 24), t = get<uint64_t>(h + 32);
     const uint32_t g = get<uint32_t>(h + 40), c = get<uint32_t>(h + 44);
     const uint32_t order = get<uint32_t>(h + 48);
-    if (n >= kMaxCount || v > kMaxCount || t > kMaxCount) {
+    // Version 1 has no curves: its bytes 52 (reserved) and 80 (the header checksum) mean
+    // something else.
+    const uint32_t basis = version == 1 ? 0 : get<uint32_t>(h + 52);
+    const uint64_t points = version == 1 ? 0 : get<uint64_t>(h + 80);
+    const uint64_t segments = version == 1 ? 0 : get<uint64_t>(h + 88);
+    if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || points > kMaxCount ||
+        segments > kMaxCount) {
       fail("counts out of range: " + std::to_string(n) + " elements, " + std::to_string(v) +
-           " vertices, " + std::to_string(t) + " triangles (at most 2^32 - 1)");
+           " vertices, " + std::to_string(t) + " triangles, " + std::to_string(points) +
+           " curve points, " + std::to_string(segments) + " curve segments (at most 2^32 - 1)");
     }
     if (c < 1) fail("chunk size 0");
     if (order > static_cast<uint32_t>(PriorityOrderKind::other)) {
       fail("unknown priority order kind " + std::to_string(order));
     }
+    if (basis > static_cast<uint32_t>(CurveBasis::bspline)) {
+      fail("unknown curve basis " + std::to_string(basis));
+    }
+    if ((points == 0) != (segments == 0)) {
+      fail(std::to_string(points) + " curve control points but " + std::to_string(segments) +
+           " curve segments (both or neither are zero)");
+    }
     // The layout follows from the counts alone: check it against the real size before any
     // count is used to allocate or index.
-    const Layout l = layout_of(n, v, t, g, c);
+    const Layout l = layout_of(n, v, t, g, c, points, segments);
     const uint64_t recorded = get<uint64_t>(h + 64);
     if (recorded != l.total) {
       fail("header records " + std::to_string(recorded) + " bytes, its counts need " +
@@ -317,7 +391,8 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     if (size_ < l.total) {
       fail("truncated: " + std::to_string(size_) + " bytes, the header's counts (" +
            std::to_string(n) + " elements, " + std::to_string(v) + " vertices, " +
-           std::to_string(t) + " triangles) need " + std::to_string(l.total));
+           std::to_string(t) + " triangles, " + std::to_string(points) + " curve points, " +
+           std::to_string(segments) + " curve segments) need " + std::to_string(l.total));
     }
     if (size_ > l.total) {
       fail(std::to_string(size_ - l.total) + " unexpected bytes past the end of the data");
@@ -325,10 +400,13 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     if (get<uint64_t>(h + 72) != checksum(data_ + l.statistics, l.statistics_bytes, 0)) {
       fail("statistics checksum mismatch: the file is corrupted");
     }
-    n_ = n, v_ = v, t_ = t, g_ = g, c_ = c;
+    version_ = version;
+    n_ = n, v_ = v, t_ = t, g_ = g, c_ = c, p_ = points, s_ = segments;
     order_ = static_cast<PriorityOrderKind>(order);
+    basis_ = static_cast<CurveBasis>(basis);
     order_seed_ = get<uint64_t>(h + 56);
     table_offset_ = l.table;
+    curves_ = l.curves;
     std::copy(std::begin(l.section), std::end(l.section), section_);
 
     const unsigned char* s = data_ + l.statistics;
@@ -378,8 +456,11 @@ ElementFile::ElementFile(ElementFile&& o) noexcept
     : path_(std::move(o.path_)),
       data_(std::exchange(o.data_, nullptr)),
       size_(o.size_),
-      n_(o.n_), v_(o.v_), t_(o.t_), g_(o.g_), c_(o.c_),
+      version_(o.version_),
+      n_(o.n_), v_(o.v_), t_(o.t_), g_(o.g_), p_(o.p_), s_(o.s_), c_(o.c_),
+      curves_(o.curves_),
       order_(o.order_),
+      basis_(o.basis_),
       order_seed_(o.order_seed_),
       statistics_(std::move(o.statistics_)),
       table_offset_(o.table_offset_),
@@ -394,8 +475,11 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
     path_ = std::move(o.path_);
     data_ = std::exchange(o.data_, nullptr);
     size_ = o.size_;
-    n_ = o.n_, v_ = o.v_, t_ = o.t_, g_ = o.g_, c_ = o.c_;
+    version_ = o.version_;
+    n_ = o.n_, v_ = o.v_, t_ = o.t_, g_ = o.g_, p_ = o.p_, s_ = o.s_, c_ = o.c_;
+    curves_ = o.curves_;
     order_ = o.order_;
+    basis_ = o.basis_;
     order_seed_ = o.order_seed_;
     statistics_ = std::move(o.statistics_);
     std::copy(std::begin(o.section_), std::end(o.section_), section_);
@@ -406,9 +490,17 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
   return *this;
 }
 
+const uint32_t* ElementFile::u32_section(int section) const {
+  return curves_ || !is_curve_section(section)
+             ? reinterpret_cast<const uint32_t*>(data_ + section_[section])
+             : nullptr;
+}
+
 void ElementFile::verify_chunk(size_t chunk) {
-  const auto* vo = reinterpret_cast<const uint32_t*>(data_ + section_[kVertexOffsets]);
-  const auto* to = reinterpret_cast<const uint32_t*>(data_ + section_[kTriangleOffsets]);
+  const uint32_t* vo = u32_section(kVertexOffsets);
+  const uint32_t* to = u32_section(kTriangleOffsets);
+  const uint32_t* cpo = u32_section(kCurvePointOffsets);  // null without curves
+  const uint32_t* cso = u32_section(kCurveSegmentOffsets);
   const size_t e0 = chunk * c_, e1 = std::min(n_, e0 + c_);
   const std::string where = "chunk " + std::to_string(chunk) + " (elements " +
                             std::to_string(e0) + "-" + std::to_string(e1 - 1) + ")";
@@ -423,11 +515,26 @@ void ElementFile::verify_chunk(size_t chunk) {
   if (e1 == n_ && (vo[n_] != v_ || to[n_] != t_)) {
     fail(where + ": offsets do not end at the vertex and triangle counts");
   }
-  const Arrays arrays{vo, to, reinterpret_cast<const float*>(data_ + section_[kColors]),
-                      reinterpret_cast<const uint32_t*>(data_ + section_[kGroups]),
+  if (curves_) {
+    if (e0 == 0 && (cpo[0] != 0 || cso[0] != 0)) fail(where + ": curve offsets do not start at 0");
+    for (size_t e = e0; e < e1; ++e) {
+      if (cpo[e + 1] < cpo[e] || cso[e + 1] < cso[e] || cpo[e + 1] > p_ || cso[e + 1] > s_) {
+        fail(where + ": element " + std::to_string(e) + " has invalid curve offsets");
+      }
+    }
+    if (e1 == n_ && (cpo[n_] != p_ || cso[n_] != s_)) {
+      fail(where + ": curve offsets do not end at the control point and segment counts");
+    }
+  }
+  const Arrays arrays{vo, to, cpo, cso,
+                      reinterpret_cast<const float*>(data_ + section_[kColors]),
+                      u32_section(kGroups),
                       data_ + section_[kScaling],
                       reinterpret_cast<const float*>(data_ + section_[kPositions]),
-                      reinterpret_cast<const uint32_t*>(data_ + section_[kIndices])};
+                      u32_section(kIndices),
+                      curves_ ? reinterpret_cast<const float*>(data_ + section_[kCurvePoints])
+                              : nullptr,
+                      u32_section(kCurveIndices)};
   size_t bytes = 0;
   const uint64_t expected = get<uint64_t>(data_ + table_offset_ + 8 * chunk);
   if (chunk_checksum(arrays, e0, e1, &bytes) != expected) {
@@ -435,17 +542,30 @@ void ElementFile::verify_chunk(size_t chunk) {
   }
   // A matching checksum can still come from a crafted file: check what simplify() relies on
   // to stay inside the mapping.
+  const uint32_t k = curves_ ? points_per_segment(basis_) : 0;
   for (size_t e = e0; e < e1; ++e) {
-    if (arrays.groups[e] >= g_) fail(where + ": element " + std::to_string(e) + " has group " +
+    const std::string element = where + ": element " + std::to_string(e);
+    if (arrays.groups[e] >= g_) fail(element + " has group " +
                                      std::to_string(arrays.groups[e]) + " of " +
                                      std::to_string(g_));
     if (arrays.scaling[e] > static_cast<uint8_t>(ElementScaling::width)) {
-      fail(where + ": element " + std::to_string(e) + " has an unknown scaling kind");
+      fail(element + " has an unknown scaling kind");
     }
     for (size_t i = 3 * size_t{to[e]}; i < 3 * size_t{to[e + 1]}; ++i) {
       if (arrays.indices[i] < vo[e] || arrays.indices[i] >= vo[e + 1]) {
-        fail(where + ": element " + std::to_string(e) + " uses a vertex outside itself");
+        fail(element + " uses a vertex outside itself");
       }
+    }
+    if (!curves_ || (cpo[e + 1] == cpo[e] && cso[e + 1] == cso[e])) continue;
+    if (vo[e + 1] > vo[e] || to[e + 1] > to[e]) fail(element + " has both triangles and a curve");
+    if (cso[e + 1] == cso[e]) fail(element + " is a curve without segments");
+    for (size_t i = cso[e]; i < cso[e + 1]; ++i) {
+      if (arrays.curve_indices[i] < cpo[e] || size_t{arrays.curve_indices[i]} + k > cpo[e + 1]) {
+        fail(element + " has a curve segment reading control points outside itself");
+      }
+    }
+    if (arrays.scaling[e] != static_cast<uint8_t>(ElementScaling::width)) {
+      fail(element + " is a curve whose scaling kind is not width");
     }
   }
   bytes_touched_ += bytes + 8;  // the chunk's slices and its table entry
@@ -460,16 +580,36 @@ AggregateView ElementFile::prefix(size_t count) {
   const size_t chunks = (count + c_ - 1) / c_;
   if (chunks > chunks_verified_) {
     // Ask for the new ranges at once (the mapping is MADV_RANDOM): one sequential read each.
-    const auto* vo = reinterpret_cast<const uint32_t*>(data_ + section_[kVertexOffsets]);
-    const auto* to = reinterpret_cast<const uint32_t*>(data_ + section_[kTriangleOffsets]);
+    // Offsets are clamped to the counts: they are not verified yet.
+    const uint32_t* vo = u32_section(kVertexOffsets);
+    const uint32_t* to = u32_section(kTriangleOffsets);
     const size_t e0 = chunks_verified_ * c_, e1 = std::min(n_, chunks * c_);
-    const size_t v0 = std::min<size_t>(vo[e0], v_), v1 = std::min<size_t>(vo[e1], v_);
-    const size_t t0 = std::min<size_t>(to[e0], t_), t1 = std::min<size_t>(to[e1], t_);
-    const std::pair<size_t, size_t> ranges[7] = {
-        {section_[0] + 4 * e0, 4 * (e1 - e0 + 1)}, {section_[1] + 4 * e0, 4 * (e1 - e0 + 1)},
-        {section_[2] + 12 * e0, 12 * (e1 - e0)},   {section_[3] + 4 * e0, 4 * (e1 - e0)},
-        {section_[4] + e0, e1 - e0},               {section_[5] + 12 * v0, 12 * (v1 - v0)},
-        {section_[6] + 12 * t0, 12 * (t1 >= t0 ? t1 - t0 : 0)}};
+    auto range = [](const uint32_t* offsets, size_t a, size_t b, size_t limit) {
+      const size_t lo = std::min<size_t>(offsets[a], limit), hi = std::min<size_t>(offsets[b], limit);
+      return std::pair<size_t, size_t>{lo, hi >= lo ? hi - lo : 0};
+    };
+    const auto [v0, vn] = range(vo, e0, e1, v_);
+    const auto [t0, tn] = range(to, e0, e1, t_);
+    std::pair<size_t, size_t> ranges[kSectionCount] = {
+        {section_[kVertexOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
+        {section_[kTriangleOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
+        {0, 0},
+        {0, 0},
+        {section_[kColors] + 12 * e0, 12 * (e1 - e0)},
+        {section_[kGroups] + 4 * e0, 4 * (e1 - e0)},
+        {section_[kScaling] + e0, e1 - e0},
+        {section_[kPositions] + 12 * v0, 12 * vn},
+        {section_[kIndices] + 12 * t0, 12 * tn},
+        {0, 0},
+        {0, 0}};
+    if (curves_) {
+      const auto [p0, pn] = range(u32_section(kCurvePointOffsets), e0, e1, p_);
+      const auto [s0, sn] = range(u32_section(kCurveSegmentOffsets), e0, e1, s_);
+      ranges[kCurvePointOffsets] = {section_[kCurvePointOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
+      ranges[kCurveSegmentOffsets] = {section_[kCurveSegmentOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
+      ranges[kCurvePoints] = {section_[kCurvePoints] + 16 * p0, 16 * pn};
+      ranges[kCurveIndices] = {section_[kCurveIndices] + 4 * s0, 4 * sn};
+    }
     const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
     for (const auto& [offset, bytes] : ranges) {
       if (bytes == 0) continue;
@@ -489,13 +629,20 @@ AggregateView ElementFile::prefix(size_t count) {
   view.total_elements = n_;
   view.available = count;
   view.group_count = g_;
-  view.vertex_offsets = reinterpret_cast<const uint32_t*>(data_ + section_[kVertexOffsets]);
-  view.triangle_offsets = reinterpret_cast<const uint32_t*>(data_ + section_[kTriangleOffsets]);
+  view.vertex_offsets = u32_section(kVertexOffsets);
+  view.triangle_offsets = u32_section(kTriangleOffsets);
   view.colors = reinterpret_cast<const Color*>(data_ + section_[kColors]);
-  view.groups = reinterpret_cast<const uint32_t*>(data_ + section_[kGroups]);
+  view.groups = u32_section(kGroups);
   view.scaling = reinterpret_cast<const ElementScaling*>(data_ + section_[kScaling]);
   view.positions = reinterpret_cast<const float*>(data_ + section_[kPositions]);
-  view.indices = reinterpret_cast<const uint32_t*>(data_ + section_[kIndices]);
+  view.indices = u32_section(kIndices);
+  view.curve_basis = basis_;
+  if (curves_) {
+    view.curve_points = reinterpret_cast<const float*>(data_ + section_[kCurvePoints]);
+    view.curve_indices = u32_section(kCurveIndices);
+    view.curve_point_offsets = u32_section(kCurvePointOffsets);
+    view.curve_segment_offsets = u32_section(kCurveSegmentOffsets);
+  }
   return view;
 }
 

@@ -5,33 +5,47 @@
 // group means) are computed at pack time and stored in the header, so a frame needs nothing
 // from the tail of the file.
 //
-// Format, version 1. Little-endian; every section starts at a multiple of 64 bytes (zero
-// padding), and its offset follows from the counts alone, so a reader checks the layout
-// against the file size before it trusts any count.
+// Format, version 2 (version 1 files, which have no curves, are still read). Little-endian;
+// every section starts at a multiple of 64 bytes (zero padding), and its offset follows from
+// the counts alone, so a reader checks the layout against the file size before it trusts any
+// count.
 //
 //   header (128 bytes)
-//     0  char[8] magic "THKTELEM"        8  u32 version = 1        12 u32 header bytes = 128
+//     0  char[8] magic "THKTELEM"        8  u32 version = 2        12 u32 header bytes = 128
 //    16  u64 N elements                 24  u64 V vertices        32  u64 T triangles
 //    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
-//    48  u32 order (0 random, 1 stratified, 2 other)              52  u32 reserved = 0
+//    48  u32 order (0 random, 1 stratified, 2 other)
+//    52  u32 curve basis (0 linear, 1 Bezier, 2 B-spline: curves.h)
 //    56  u64 order seed                 64  u64 file bytes
 //    72  u64 checksum of the statistics block (a chunk's table entry is checked by the chunk)
-//    80  u64 checksum of header bytes [0, 80)                     88  zero to 128
+//    80  u64 P curve control points     88  u64 S curve segments (P and S both 0, or both > 0)
+//    96  zero to 120                   120  u64 checksum of header bytes [0, 120)
 //   statistics block (64 + 32 G bytes)
 //     f64 a (mean element area), f64 element size sqrt(a), f64 r, f64 k1,
 //     f32[3] bounds min, f32[3] bounds max, zero to 64;
 //     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population)
 //   chunk table: u64 checksum per chunk of C elements, ceil(N / C) entries
-//   sections, in priority order:
-//     u32 vertex offsets [N + 1]  u32 triangle offsets [N + 1]  f32 colours [3N] (linear RGB)
-//     u32 group ids [N]           u8 scaling kinds [N] (element_scaling.h)
-//     f32 positions [3V]          u32 triangle vertex indices [3T] (global, within the element)
+//   sections, in priority order; the four marked * only when P > 0 (a file without curves has
+//   none of them, and no padding for them):
+//     u32 vertex offsets [N + 1]        u32 triangle offsets [N + 1]
+//   * u32 curve point offsets [N + 1] * u32 curve segment offsets [N + 1]
+//     f32 colours [3N] (linear RGB)     u32 group ids [N]     u8 scaling kinds [N]
+//     f32 positions [3V]                u32 triangle vertex indices [3T] (global, within the element)
+//   * f32 curve control points [4P] (x, y, z, radius: Embree's RTC_FORMAT_FLOAT4 vertex buffer)
+//   * u32 curve segment first control points [S] (global: Embree's RTC_FORMAT_UINT index buffer)
 //
-// Element e owns vertices [vo[e], vo[e+1]) and triangles [to[e], to[e+1]), as in Aggregate;
-// a quad is an element of 4 vertices and 2 triangles. Chunk c (elements [cC, min(N, cC + C)))
-// is checksummed over its slices of every section, offsets entries [cC, end] included, so a
+// Element e owns vertices [vo[e], vo[e+1]), triangles [to[e], to[e+1]), control points
+// [cpo[e], cpo[e+1]) and segments [cso[e], cso[e+1]), as in Aggregate: either triangles or a
+// curve. A quad is an element of 4 vertices and 2 triangles; a hair is an element of 0
+// vertices and 0 triangles, and some control points and segments. A curve element's scaling
+// kind is 1 (width). Chunk c (elements [cC, min(N, cC + C))) is checksummed over its slices
+// of every section present, in the order above, offsets entries [cC, end] included, so a
 // reader verifies exactly the chunks it reads. The checksum is a 64-bit multiply-rotate hash
 // over 8-byte words (detects corruption, not tampering).
+//
+// Version 1 differs only in the header: bytes 52-55 are reserved (0), the header checksum
+// covers bytes [0, 80) and sits at 80, and there are no curve counts (P = S = 0): a version 1
+// file lays out exactly like a version 2 file without curves.
 #pragma once
 
 #include <cstddef>
@@ -88,7 +102,8 @@ struct ElementFileCounters {
 // holding the first elements, never anything past them. Move-only; not thread-safe.
 class ElementFile {
  public:
-  // Throws ElementFileError naming the path: missing, not an element file, another version,
+  // Throws ElementFileError naming the path: missing, not an element file, a version other
+  // than 1 or 2,
   // truncated or padded, counts whose layout does not match the file size (checked before
   // anything is allocated from them), a corrupted header or statistics block.
   explicit ElementFile(const std::string& path);
@@ -103,14 +118,18 @@ class ElementFile {
   size_t vertex_count() const { return v_; }
   size_t triangle_count() const { return t_; }
   size_t group_count() const { return g_; }
+  size_t curve_point_count() const { return p_; }    // P
+  size_t curve_segment_count() const { return s_; }  // S
+  CurveBasis curve_basis() const { return basis_; }
+  uint32_t version() const { return version_; }      // of the file read: 1 or 2
   PriorityOrderKind order() const { return order_; }
   uint64_t order_seed() const { return order_seed_; }
   uint32_t chunk_elements() const { return c_; }
   const AggregateStatistics& statistics() const { return statistics_; }
 
   // A view of the first `count` elements (count <= N; total_elements = N), valid while this
-  // object lives. Verifies the chunks not verified before; throws ElementFileError if one is
-  // corrupted.
+  // object lives, its curve arrays set when the file has curves (P > 0). Verifies the chunks
+  // not verified before; throws ElementFileError if one is corrupted.
   AggregateView prefix(size_t count);
   // The prefix simplify() needs for this lambda and band: TransitionBand(lambda, transition)
   // .elements_read(N) elements, i.e. (lambda + t) N.
@@ -120,18 +139,22 @@ class ElementFile {
 
  private:
   void verify_chunk(size_t chunk);
+  const uint32_t* u32_section(int section) const;  // null for an absent curve section
   [[noreturn]] void fail(const std::string& what) const;
   void release() noexcept;
 
   std::string path_;
   const unsigned char* data_ = nullptr;
   size_t size_ = 0;
-  size_t n_ = 0, v_ = 0, t_ = 0, g_ = 0;
+  uint32_t version_ = 0;
+  size_t n_ = 0, v_ = 0, t_ = 0, g_ = 0, p_ = 0, s_ = 0;
   uint32_t c_ = 1;
+  bool curves_ = false;  // P > 0: the four curve sections are present
   PriorityOrderKind order_ = PriorityOrderKind::other;
+  CurveBasis basis_ = CurveBasis::bezier;
   uint64_t order_seed_ = 0;
   AggregateStatistics statistics_;
-  size_t section_[7] = {};      // byte offsets of the seven sections
+  size_t section_[11] = {};     // byte offsets of the eleven sections (0: absent)
   size_t table_offset_ = 0;     // chunk table
   size_t chunks_verified_ = 0;  // chunks [0, chunks_verified_) are checked
   size_t bytes_touched_ = 0;

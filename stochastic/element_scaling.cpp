@@ -48,6 +48,10 @@ ElementScaling choose_scaling(const float* positions, size_t vertex_count, doubl
 std::vector<ElementScaling> choose_scaling(const Aggregate& a, double min_elongation) {
   std::vector<ElementScaling> out(a.element_count());
   for (size_t e = 0; e < a.element_count(); ++e) {
+    if (a.is_curve(e)) {
+      out[e] = ElementScaling::width;  // a curve is enlarged by its radius only
+      continue;
+    }
     double area = 0;
     for (size_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
       const float* p0 = &a.positions[3 * size_t{a.indices[3 * t]}];

@@ -30,7 +30,8 @@ double element_length_axis(const float* positions, size_t vertex_count, double a
 ElementScaling choose_scaling(const float* positions, size_t vertex_count, double area,
                               double min_elongation = 4.0);
 
-// choose_scaling for every element of an aggregate, from its triangles' areas.
+// choose_scaling for every element of an aggregate, from its triangles' areas; width for every
+// curve element (curves are scaled in one dimension, their radius: curves.h scale_curve).
 std::vector<ElementScaling> choose_scaling(const Aggregate& aggregate,
                                            double min_elongation = 4.0);
 

@@ -61,6 +61,7 @@ SimplifiedAggregate simplify_patches(const AggregateView& a,
                                 " levels for " + std::to_string(offsets.size() - 1) + " patches");
   }
   SimplifiedAggregate out, patch;
+  out.curve_basis = a.curve_basis;
   for (size_t p = 0; p + 1 < offsets.size(); ++p) {
     if (offsets[p + 1] < offsets[p]) {
       throw std::invalid_argument("simplify_patches: patch offsets decrease at patch " +
@@ -75,6 +76,10 @@ SimplifiedAggregate simplify_patches(const AggregateView& a,
     v.colors = a.colors + offsets[p];
     v.groups = a.groups + offsets[p];
     if (a.scaling) v.scaling = a.scaling + offsets[p];
+    if (a.has_curves()) {
+      v.curve_point_offsets = a.curve_point_offsets + offsets[p];
+      v.curve_segment_offsets = a.curve_segment_offsets + offsets[p];
+    }
     if (v.total_elements == 0) continue;
     SimplifySettings s = settings;
     s.lambda = levels[p].lambda;
@@ -85,6 +90,13 @@ SimplifiedAggregate simplify_patches(const AggregateView& a,
     for (uint32_t i : patch.indices) out.indices.push_back(i + base);
     out.face_colors.insert(out.face_colors.end(), patch.face_colors.begin(),
                            patch.face_colors.end());
+    const uint32_t curve_base = static_cast<uint32_t>(out.curve_points.size() / 4);
+    out.curve_points.insert(out.curve_points.end(), patch.curve_points.begin(),
+                            patch.curve_points.end());
+    for (uint32_t i : patch.curve_indices) out.curve_indices.push_back(i + curve_base);
+    out.curve_segment_colors.insert(out.curve_segment_colors.end(),
+                                    patch.curve_segment_colors.begin(),
+                                    patch.curve_segment_colors.end());
     out.elements_read += patch.elements_read;
     out.elements_rendered += patch.elements_rendered;
   }

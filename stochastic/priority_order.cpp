@@ -102,10 +102,15 @@ std::vector<StratificationFeatures> stratification_features(const Aggregate& a) 
   float lum_lo = kInf, lum_hi = -kInf;
   std::vector<float> luminance(n);
   for (size_t e = 0; e < n; ++e) {
-    const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+    const bool curve = a.is_curve(e);
+    // The centroid: of the vertices, or of a curve's control points.
+    const uint32_t v0 = curve ? a.curve_point_offsets[e] : a.vertex_offsets[e];
+    const uint32_t v1 = curve ? a.curve_point_offsets[e + 1] : a.vertex_offsets[e + 1];
+    const float* points = curve ? a.curve_points.data() : a.positions.data();
+    const size_t stride = curve ? 4 : 3;
     double c[3] = {0, 0, 0};
     for (uint32_t v = v0; v < v1; ++v) {
-      for (int k = 0; k < 3; ++k) c[k] += a.positions[3 * size_t{v} + k];
+      for (int k = 0; k < 3; ++k) c[k] += points[stride * v + k];
     }
     for (int k = 0; k < 3; ++k) {
       out[e][k] = static_cast<float>(c[k] / std::max<double>(1, v1 - v0));
@@ -113,7 +118,18 @@ std::vector<StratificationFeatures> stratification_features(const Aggregate& a) 
       hi[k] = std::max(hi[k], out[e][k]);
     }
     double normal[3] = {0, 1, 0};
-    if (a.triangle_offsets[e + 1] > a.triangle_offsets[e]) {
+    if (curve) {
+      // A curve has no normal; its direction (first to last control point) plays the part,
+      // folded the same way: a hair's orientation is what makes two hairs at one place alike.
+      const float* p0 = &a.curve_points[4 * size_t{v0}];
+      const float* p1 = &a.curve_points[4 * (size_t{v1} - 1)];
+      const double d[3] = {double{p1[0]} - p0[0], double{p1[1]} - p0[1], double{p1[2]} - p0[2]};
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (len > 0) {
+        const double sign = d[1] < 0 ? -1.0 : 1.0;
+        for (int k = 0; k < 3; ++k) normal[k] = sign * d[k] / len;
+      }
+    } else if (a.triangle_offsets[e + 1] > a.triangle_offsets[e]) {
       const uint32_t* t = &a.indices[3 * size_t{a.triangle_offsets[e]}];
       const float* p0 = &a.positions[3 * size_t{t[0]}];
       const float* p1 = &a.positions[3 * size_t{t[1]}];

@@ -20,9 +20,11 @@ std::vector<uint32_t> random_priority_order(size_t n, uint64_t seed);
 // normal (2) and colour (1). Elements close in all six should be far apart in the order.
 using StratificationFeatures = std::array<float, 6>;
 
-// The features of an aggregate's elements: vertex centroid relative to the aggregate's bounds;
-// the first triangle's normal folded onto the hemisphere n_y >= 0 (elements are two-sided),
-// its x and z mapped to [0, 1]; Rec. 709 luminance relative to the aggregate's range.
+// The features of an aggregate's elements: vertex centroid (a curve's: the mean of its control
+// points) relative to the aggregate's bounds; the first triangle's normal (a curve's: the unit
+// direction from its first to its last control point) folded onto the hemisphere n_y >= 0
+// (elements are two-sided), its x and z mapped to [0, 1]; Rec. 709 luminance relative to the
+// aggregate's range.
 std::vector<StratificationFeatures> stratification_features(const Aggregate& aggregate);
 
 // Stratified order (section 3.2: "stratified or Poisson-disk ordering keeps similar elements

@@ -38,13 +38,20 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
                                 " needs the first " + std::to_string(read) +
                                 " elements, the view holds " + std::to_string(a.available));
   }
+  out.curve_basis = a.curve_basis;
   if (read == 0) {
     out.positions.clear();
     out.indices.clear();
     out.face_colors.clear();
+    out.curve_points.clear();
+    out.curve_indices.clear();
+    out.curve_segment_colors.clear();
     return;
   }
   const size_t vertices = a.vertex_offsets[read], triangles = a.triangle_offsets[read];
+  const bool curves = a.has_curves();
+  const size_t points = curves ? a.curve_point_offsets[read] : 0;
+  const size_t segments = curves ? a.curve_segment_offsets[read] : 0;
   // Every element read has x < lambda + t, where s(x) > 0, so the output has exactly the
   // prefix's size: sized once, written in place (no per-element reallocation). One spare float:
   // renderers that load vertices 16 bytes at a time (Embree) can then share the buffer.
@@ -52,6 +59,9 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   out.positions.resize(3 * vertices);
   out.indices.resize(3 * triangles);
   out.face_colors.resize(3 * triangles);
+  out.curve_points.resize(4 * points);
+  out.curve_indices.resize(segments);
+  out.curve_segment_colors.resize(3 * segments);
 
   // The band's s(x) contains Eq 3's 1/lambda. Eq 6 replaces it by multiplying with
   // s_hat = lambda * s_Eq6 (Eq 7); without area correction the 1/lambda is divided out again,
@@ -64,11 +74,25 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   }
   const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
 
-  size_t vertex_cursor = 0, triangle_cursor = 0;
+  size_t vertex_cursor = 0, triangle_cursor = 0, point_cursor = 0, segment_cursor = 0;
   for (size_t e = 0; e < read; ++e) {
     const double s = factor * band.scale_at(TransitionBand::position(e, n));
     if (!(s > 0.0)) continue;  // only if factor underflows: the element vanishes
     ++out.elements_rendered;
+    if (curves && a.curve_point_offsets[e + 1] > a.curve_point_offsets[e]) {
+      // A curve: one-dimensional, its radii times s (a curve element has no triangles).
+      const uint32_t p0 = a.curve_point_offsets[e], p1 = a.curve_point_offsets[e + 1];
+      scale_curve(&a.curve_points[4 * size_t{p0}], p1 - p0, s, &out.curve_points[4 * point_cursor]);
+      const Color color = correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha);
+      const uint32_t shift = static_cast<uint32_t>(point_cursor) - p0;
+      for (size_t g = a.curve_segment_offsets[e]; g < a.curve_segment_offsets[e + 1]; ++g) {
+        out.curve_indices[segment_cursor] = a.curve_indices[g] + shift;
+        for (int k = 0; k < 3; ++k) out.curve_segment_colors[3 * segment_cursor + k] = color[k];
+        ++segment_cursor;
+      }
+      point_cursor += p1 - p0;
+      continue;
+    }
     const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
     const ElementScaling kind = a.scaling ? a.scaling[e] : ElementScaling::area;
     scale_element(&a.positions[3 * size_t{v0}], v1 - v0, s, kind,
@@ -87,6 +111,9 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   out.positions.resize(3 * vertex_cursor);
   out.indices.resize(3 * triangle_cursor);
   out.face_colors.resize(3 * triangle_cursor);
+  out.curve_points.resize(4 * point_cursor);
+  out.curve_indices.resize(segment_cursor);
+  out.curve_segment_colors.resize(3 * segment_cursor);
 }
 
 }  // namespace thicket::stochastic

@@ -21,21 +21,34 @@ struct SimplifySettings {
   double alpha = 1.0;              // Eq 23 (contrast_alpha), from the renderer's k_max and b
 };
 
-// Triangles ready for a renderer: kept elements, scaled and recoloured.
+// Triangles and curves ready for a renderer: kept elements, scaled and recoloured. The kept
+// elements appear in priority order, triangle elements in the triangle arrays and curve
+// elements in the curve arrays.
 struct SimplifiedAggregate {
   std::vector<float> positions;     // 3 per vertex
   std::vector<uint32_t> indices;    // 3 per triangle
   std::vector<float> face_colors;   // 3 per triangle
   size_t elements_read = 0;         // the prefix that was touched: (lambda + t) N
-  size_t elements_rendered = 0;     // those with a non-zero scale
+  size_t elements_rendered = 0;     // those with a non-zero scale (triangles and curves)
+  // Curves, in the layout of curves.h, ready to hand to Embree as they are: curve_points is
+  // an RTC_FORMAT_FLOAT4 vertex buffer (x, y, z, radius; the radius already scaled) and
+  // curve_indices an RTC_FORMAT_UINT index buffer (first control point of each segment, into
+  // curve_points) for the geometry type of curve_basis (flat or round: the renderer's choice).
+  // Empty when no curve element was kept.
+  CurveBasis curve_basis = CurveBasis::bezier;
+  std::vector<float> curve_points;          // 4 per control point
+  std::vector<uint32_t> curve_indices;      // 1 per segment
+  std::vector<float> curve_segment_colors;  // 3 per segment (linear RGB, contrast-corrected)
 };
 
 // `prioritized` must be stored in priority order (see reorder()); `statistics` are those of the
 // whole asset (group means, r). Only elements [0, elements_read) are accessed. Each kept element
-// is scaled about its vertex centroid so that its area is multiplied by s: by sqrt(s) in both
-// directions of its plane, or by s across its length for elements whose scaling kind is
-// ElementScaling::width (element_scaling.h). Throws std::invalid_argument for lambda outside
-// (0, 1].
+// is enlarged so that its area is multiplied by s (the band's s(x) times Eq 6's correction):
+// a triangle element about its vertex centroid, by sqrt(s) in both directions of its plane, or
+// by s across its length for elements whose scaling kind is ElementScaling::width
+// (element_scaling.h); a curve element by s in width, every radius times s (curves.h
+// scale_curve). Colours (per triangle, per curve segment) by Eq 13 toward the element's group
+// mean. Throws std::invalid_argument for lambda outside (0, 1].
 SimplifiedAggregate simplify(const Aggregate& prioritized, const AggregateStatistics& statistics,
                              const SimplifySettings& settings);
 

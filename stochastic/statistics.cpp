@@ -7,6 +7,9 @@
 #include <vector>
 
 namespace thicket::stochastic {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 double AggregateStatistics::max_extent() const {
   return std::max({bounds_max[0] - bounds_min[0], bounds_max[1] - bounds_min[1],
@@ -30,6 +33,16 @@ AggregateStatistics compute_statistics(const Aggregate& a) {
       st.bounds_max[c] = std::max(st.bounds_max[c], a.positions[3 * v + c]);
     }
   }
+  // Linear, Bezier and B-spline curves lie in the convex hull of their control points, and
+  // their radius is the same convex combination of the control radii, so the points widened
+  // by their radii bound the tubes.
+  for (size_t i = 0; i < a.curve_point_count(); ++i) {
+    const float* p = &a.curve_points[4 * i];
+    for (int c = 0; c < 3; ++c) {
+      st.bounds_min[c] = std::min(st.bounds_min[c], p[c] - p[3]);
+      st.bounds_max[c] = std::max(st.bounds_max[c], p[c] + p[3]);
+    }
+  }
   double total_area = 0;
   for (size_t t = 0; t < a.triangle_count(); ++t) {
     const float* p0 = &a.positions[3 * size_t{a.indices[3 * t]}];
@@ -42,8 +55,18 @@ AggregateStatistics compute_statistics(const Aggregate& a) {
     const double cz = e1[0] * e2[1] - e1[1] * e2[0];
     total_area += 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
   }
-  st.mean_element_area = total_area / static_cast<double>(n);
+  // A flat element of area a shows a |cos| of it from a random direction, a/2 on average; a
+  // curve of side-on area a = 2 r L (curves.h) shows a |sin| of it, pi/4 a on average.
+  const double curve_area =
+      a.has_curves() ? measure_curve(a.curve_basis, a.curve_points.data(), a.curve_indices.data(),
+                                     a.curve_segment_count())
+                           .area
+                     : 0.0;
+  st.mean_element_area = (total_area + curve_area) / static_cast<double>(n);
   st.element_size = std::sqrt(st.mean_element_area);
+  const double mean_projected =
+      curve_area > 0 ? (0.5 * total_area + 0.25 * kPi * curve_area) / static_cast<double>(n)
+                     : 0.5 * st.mean_element_area;
 
   const double dx = st.bounds_max[0] - st.bounds_min[0];
   const double dy = st.bounds_max[1] - st.bounds_min[1];
@@ -54,7 +77,7 @@ AggregateStatistics compute_statistics(const Aggregate& a) {
   const double sx = std::max(dx, e), sy = std::max(dy, e), sz = std::max(dz, e);
   const double box_surface = 2.0 * (sx * sy + sy * sz + sz * sx);
   const double mean_projected_box = box_surface / 4.0;  // Cauchy's formula
-  st.r = std::clamp(0.5 * st.mean_element_area / mean_projected_box, 0.0, 1.0);
+  st.r = std::clamp(mean_projected / mean_projected_box, 0.0, 1.0);
   st.k1 = std::max(1.0, static_cast<double>(n) * st.mean_element_area / mean_projected_box);
   return st;
 }
@@ -71,17 +94,18 @@ double coverage_r(const Aggregate& a, int axis, int resolution) {
   const double dv = std::max<double>(st.bounds_max[v] - v0, 1e-30) / resolution;
   std::vector<unsigned char> covered(size_t(resolution) * resolution, 0);
   double projected = 0;
-  for (size_t t = 0; t < a.triangle_count(); ++t) {
+  // Marks the samples inside the triangle q (image-plane coordinates, scene units) and adds its
+  // area to `projected`.
+  auto rasterise = [&](const double (&q)[3][2]) {
     double p[3][2];
     for (int k = 0; k < 3; ++k) {
-      const float* q = &a.positions[3 * size_t{a.indices[3 * t + k]}];
-      p[k][0] = (q[u] - u0) / du;  // in sample units: sample (i, j) sits at (i + 0.5, j + 0.5)
-      p[k][1] = (q[v] - v0) / dv;
+      p[k][0] = (q[k][0] - u0) / du;  // in sample units: sample (i, j) sits at (i + 0.5, j + 0.5)
+      p[k][1] = (q[k][1] - v0) / dv;
     }
     const double area2 = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
                          (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
     projected += 0.5 * std::abs(area2) * du * dv;
-    if (area2 == 0.0) continue;  // edge-on: covers no sample
+    if (area2 == 0.0) return;  // edge-on: covers no sample
     const double sign = area2 > 0 ? 1.0 : -1.0;
     const int i0 = std::max(0, static_cast<int>(std::floor(std::min({p[0][0], p[1][0], p[2][0]}))));
     const int i1 = std::min(resolution - 1,
@@ -102,6 +126,38 @@ double coverage_r(const Aggregate& a, int axis, int resolution) {
         }
         if (inside) covered[size_t(j) * resolution + i] = 1;
       }
+    }
+  };
+  for (size_t t = 0; t < a.triangle_count(); ++t) {
+    double q[3][2];
+    for (int k = 0; k < 3; ++k) {
+      const float* p = &a.positions[3 * size_t{a.indices[3 * t + k]}];
+      q[k][0] = p[u];
+      q[k][1] = p[v];
+    }
+    rasterise(q);
+  }
+  // A curve's silhouette along the axis, chord by chord (the chords of measure_curve): each
+  // chord a quad as wide as twice the radius at its ends, across its projected direction. A
+  // chord seen end-on has no direction and is left out (a tube's end cap, pi r^2, is ignored).
+  const int chords = a.curve_basis == CurveBasis::linear ? 1 : kChordsPerCubicSegment;
+  for (size_t s = 0; s < a.curve_segment_count(); ++s) {
+    const float* c = &a.curve_points[4 * size_t{a.curve_indices[s]}];
+    std::array<double, 4> from = evaluate_segment(a.curve_basis, c, 0.0);
+    for (int j = 1; j <= chords; ++j) {
+      const std::array<double, 4> to = evaluate_segment(a.curve_basis, c, double(j) / chords);
+      const double dx = to[u] - from[u], dy = to[v] - from[v];
+      const double length = std::sqrt(dx * dx + dy * dy);
+      if (length > 0) {
+        const double nx = -dy / length, ny = dx / length;
+        const double a0[2] = {from[u] + from[3] * nx, from[v] + from[3] * ny};
+        const double a1[2] = {from[u] - from[3] * nx, from[v] - from[3] * ny};
+        const double b0[2] = {to[u] + to[3] * nx, to[v] + to[3] * ny};
+        const double b1[2] = {to[u] - to[3] * nx, to[v] - to[3] * ny};
+        rasterise({{a0[0], a0[1]}, {a1[0], a1[1]}, {b1[0], b1[1]}});
+        rasterise({{a0[0], a0[1]}, {b1[0], b1[1]}, {b0[0], b0[1]}});
+      }
+      from = to;
     }
   }
   size_t hits = 0;

@@ -12,12 +12,18 @@ namespace thicket::stochastic {
 struct AggregateStatistics {
   size_t element_count = 0;
   std::vector<GroupColorStatistics> groups;
-  double mean_element_area = 0;  // a: one-sided area of an element, mean over elements
+  // a: one-sided area of an element, mean over elements. A curve's area is its length times
+  // twice its radius (the integral of 2 r ds, curves.h measure_curve): what it covers seen
+  // side-on, a tube's silhouette or a ray-facing ribbon.
+  double mean_element_area = 0;
   double element_size = 0;       // sqrt(a): the element's linear size
+  // Over the triangle vertices and the curve control points widened by their radii.
   std::array<float, 3> bounds_min{0, 0, 0}, bounds_max{0, 0, 0};
   // r = a/V = D/N (section 3.3), estimated geometrically for a view from a random direction: a
-  // flat element's mean projected area is a/2, and by Cauchy's formula a convex body's mean
-  // projected area is its surface area / 4, here that of the bounding box. Clamped to [0, 1].
+  // flat element's mean projected area is a/2 (a curve's pi/4 a: it shows |sin| of its
+  // side-on area where a flat element shows |cos|), and by Cauchy's formula a convex body's
+  // mean projected area is its surface area / 4, here that of the bounding box. Clamped to
+  // [0, 1].
   double r = 0;
   // k1 (section 3.4): elements per pixel at b = 1, where an element is one pixel (element_size)
   // across: N / (pixels covered) = N a / V_bbox. An estimate; a coverage render refines it.
@@ -31,7 +37,8 @@ AggregateStatistics compute_statistics(const Aggregate& aggregate);
 // r = a/V = D/N measured the way section 3.3 suggests, by rendering: the aggregate is
 // rasterised orthographically along `axis` (0 = x, 1 = y, 2 = z) onto resolution x resolution
 // sample points over its bounding box; V is the covered area (the fraction of points covered
-// by any element, times the box's projected area) and a the mean projected element area, so
+// by any element, times the box's projected area) and a the mean projected element area (a
+// curve drawn as the quads of its chords, measure_curve's, 2 r wide across their projection), so
 // that a/V = (total projected area / V) / N = D/N. Unlike compute_statistics' geometric
 // estimate it sees clumping (elements hiding each other) and holes. Returns 0 when nothing is
 // covered (every element edge-on). Throws std::invalid_argument for axis > 2, resolution < 1

@@ -1,6 +1,6 @@
 // The element file reader against damaged and crafted files: deterministic random mutations of
-// a valid file (byte flips, truncation, extreme header fields with the header checksum forged
-// so that the deeper checks are reached). Opening and reading must either succeed or throw
+// valid files (leaves; leaves and hairs; a version 1 file), by byte flips, truncation, extreme
+// header fields with the header checksum forged so that the deeper checks are reached. Opening and reading must either succeed or throw
 // ElementFileError; never crash, hang, allocate from a bad count or throw anything else.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stochastic/element_file.h"
@@ -20,24 +21,19 @@
 namespace thicket::stochastic {
 namespace {
 
-TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("thicket_fuzz_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  Aggregate a = reorder(testing::make_square_leaves(300, 3), random_priority_order(300, 1));
-  a.scaling = choose_scaling(a);
-  ElementFileSettings settings;
-  settings.chunk_elements = 32;
-  const std::string good = (dir / "good.thk").string(), bad = (dir / "bad.thk").string();
-  write_element_file(good, a, compute_statistics(a), settings);
-  std::vector<char> bytes;
-  {
-    std::ifstream in(good, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  Random random(2024);
-  int rejected = 0, accepted = 0;
-  for (int trial = 0; trial < 1200; ++trial) {
+std::vector<char> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Mutates `bytes` `trials` times and opens, reads and simplifies each result; returns how many
+// were rejected. header_checksum_at: where this version's header checksum sits (it covers the
+// bytes before it); fields: header fields (offset, size) worth setting to extreme values.
+int fuzz(const std::vector<char>& bytes, const std::string& bad, size_t header_checksum_at,
+         const std::vector<std::pair<size_t, size_t>>& fields, uint64_t seed, int trials) {
+  Random random(seed);
+  int rejected = 0;
+  for (int trial = 0; trial < trials; ++trial) {
     std::vector<char> b = bytes;
     const int kind = static_cast<int>(random.below(4));
     if (kind == 0) {  // flip bits anywhere
@@ -47,16 +43,14 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
     } else if (kind == 1) {  // truncate
       b.resize(random.below(b.size()));
     } else {  // a header field set to an extreme or random value, checksum forged
-      static const size_t fields[] = {12, 16, 24, 32, 40, 44, 48, 52, 64};
-      const size_t at = fields[random.below(9)];
-      const uint64_t values[] = {0, 1, 0xFFFFFFFFull, 0xFFFFFFFFFFFFFFFFull, 1ull << 31,
+      const auto [at, size] = fields[random.below(fields.size())];
+      const uint64_t values[] = {0, 1, 2, 0xFFFFFFFFull, 0xFFFFFFFFFFFFFFFFull, 1ull << 31,
                                  random.next_u64(), random.below(1000)};
-      const uint64_t v = values[random.below(7)];
-      const size_t size = (at == 12 || at == 40 || at == 44 || at == 48 || at == 52) ? 4 : 8;
+      const uint64_t v = values[random.below(8)];
       std::memcpy(&b[at], &v, size);
       if (kind == 3) b[128 + random.below(b.size() - 128)] ^= 0x55;  // and damage the body
-      const uint64_t h = element_file_checksum(b.data(), 80, 0);
-      std::memcpy(&b[80], &h, 8);
+      const uint64_t h = element_file_checksum(b.data(), header_checksum_at, 0);
+      std::memcpy(&b[header_checksum_at], &h, 8);
     }
     {
       std::ofstream out(bad, std::ios::binary | std::ios::trunc);
@@ -68,16 +62,60 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
       SimplifySettings s;
       s.lambda = 0.5;
       const SimplifiedAggregate out = simplify(v, file.statistics(), s);
-      ASSERT_LE(out.elements_read, file.element_count());
-      ++accepted;
+      EXPECT_LE(out.elements_read, file.element_count());
+      // What simplify wrote indexes what it wrote: a bad segment start never got through.
+      for (uint32_t first : out.curve_indices) {
+        EXPECT_LE(size_t{first} + points_per_segment(out.curve_basis), out.curve_points.size() / 4);
+      }
+      for (uint32_t i : out.indices) EXPECT_LT(size_t{i}, out.positions.size() / 3);
     } catch (const ElementFileError&) {
       ++rejected;
     }
   }
+  return rejected;
+}
+
+TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("thicket_fuzz_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string good = (dir / "good.thk").string(), bad = (dir / "bad.thk").string();
+  ElementFileSettings settings;
+  settings.chunk_elements = 32;
+  // Version 2 header fields: sizes, counts, chunk, order, curve basis, file bytes, P, S, and
+  // a reserved byte.
+  const std::vector<std::pair<size_t, size_t>> v2_fields = {
+      {12, 4}, {16, 8}, {24, 8}, {32, 8}, {40, 4}, {44, 4}, {48, 4},
+      {52, 4}, {64, 8}, {80, 8}, {88, 8}, {96, 8}};
+
+  // Leaves only (a version 2 file without curve sections).
+  Aggregate leaves = reorder(testing::make_square_leaves(300, 3), random_priority_order(300, 1));
+  leaves.scaling = choose_scaling(leaves);
+  write_element_file(good, leaves, compute_statistics(leaves), settings);
+  int rejected = fuzz(read_bytes(good), bad, 120, v2_fields, 2024, 1200);
+  // Nearly everything is rejected (1162 of 1200 when written); the few accepted files are
+  // harmless mutations (a seed or order kind changed with the checksum forged, a flip in
+  // alignment padding).
+  EXPECT_GT(rejected, 1000) << "leaves: " << 1200 - rejected << " accepted";
+
+  // Leaves and hairs mixed: every curve section present.
+  Aggregate mixed = reorder(testing::make_mixed(300, 4), random_priority_order(300, 2));
+  mixed.scaling = choose_scaling(mixed);
+  write_element_file(good, mixed, compute_statistics(mixed), settings);
+  rejected = fuzz(read_bytes(good), bad, 120, v2_fields, 2025, 1200);
+  // Also accepted: the curve basis changed between the two cubic bases (same layout, still
+  // 4 points per segment), checksum forged. 1164 of 1200 rejected when written.
+  EXPECT_GT(rejected, 1000) << "mixed: " << 1200 - rejected << " accepted";
+
+  // A version 1 file (written before curves): its header checksum covers [0, 80) at 80.
+  const std::vector<char> v1 =
+      read_bytes(std::string(THICKET_SOURCE_DIR) + "/tests/stochastic/data/leaves-v1.thk");
+  ASSERT_GT(v1.size(), 1000u);
+  rejected = fuzz(v1, bad, 80,
+                  {{12, 4}, {16, 8}, {24, 8}, {32, 8}, {40, 4}, {44, 4}, {48, 4}, {52, 4}, {64, 8}},
+                  2026, 600);
+  EXPECT_GT(rejected, 500) << "version 1: " << 600 - rejected << " accepted";
   fs::remove_all(dir);
-  // Nearly everything is rejected; the few accepted files are harmless mutations (a seed or
-  // order kind changed with the checksum forged, a flip in alignment padding).
-  EXPECT_GT(rejected, 1000) << accepted << " accepted";
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -51,6 +52,11 @@ class ElementFileTest : public ::testing::Test {
   static void write_bytes(const std::string& p, const std::vector<char>& bytes) {
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  // Version 2's header checksum: bytes [0, 120), stored at 120.
+  static void forge_header_checksum(std::vector<char>& b) {
+    const uint64_t h = element_file_checksum(b.data(), 120, 0);
+    std::memcpy(&b[120], &h, 8);
   }
   // The error message of opening (and reading all of) a file, or "" if it succeeds.
   static std::string error_of(const std::string& p) {
@@ -210,8 +216,7 @@ TEST_F(ElementFileTest, HugeCountsInAShortFileAreRejectedNotAllocated) {
   auto forge = [&](size_t at, const void* value, size_t size) {
     std::vector<char> b = bytes;
     std::memcpy(&b[at], value, size);
-    const uint64_t h = element_file_checksum(b.data(), 80, 0);
-    std::memcpy(&b[80], &h, 8);
+    forge_header_checksum(b);
     write_bytes(path("forged.thk"), b);
     return error_of(path("forged.thk"));
   };
@@ -227,8 +232,7 @@ TEST_F(ElementFileTest, HugeCountsInAShortFileAreRejectedNotAllocated) {
   const uint64_t vertices = 4000 + 1000000, recorded = bytes.size() + 12 * 1000000;
   std::memcpy(&b[24], &vertices, 8);
   std::memcpy(&b[64], &recorded, 8);
-  const uint64_t h = element_file_checksum(b.data(), 80, 0);
-  std::memcpy(&b[80], &h, 8);
+  forge_header_checksum(b);
   write_bytes(path("forged.thk"), b);
   EXPECT_NE(error_of(path("forged.thk")).find("truncated: " + std::to_string(bytes.size()) +
                                               " bytes, the header's counts (1000 elements, "
@@ -247,8 +251,9 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
     return error_of(path("bad.thk"));
   };
   EXPECT_NE(corrupt_at(0).find("not a thicket element file"), std::string::npos);
-  EXPECT_NE(corrupt_at(8).find("format version 17, this reader reads version 1"),
-            std::string::npos);
+  EXPECT_NE(corrupt_at(8).find("format version 18, this reader reads versions 1 and 2"),
+            std::string::npos)
+      << corrupt_at(8);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
   EXPECT_NE(corrupt_at(130).find("statistics checksum mismatch"), std::string::npos);
   // The chunk table starts at 256 (128 + 64 + 2 groups x 32, aligned to 64): entry 3 belongs
@@ -285,6 +290,281 @@ TEST_F(ElementFileTest, EmptyAggregateRoundTrips) {
   ElementFile file(path("empty.thk"));
   EXPECT_EQ(file.element_count(), 0u);
   EXPECT_EQ(file.prefix(0).available, 0u);
+}
+
+// ---- curves (format version 2) and version 1 files ----
+
+// The offset in `bytes` (the file) of an address in a mapped prefix, from the file's last
+// section: the file ends at `end`.
+size_t offset_in_file(const std::vector<char>& bytes, const void* end, const void* address) {
+  return bytes.size() - static_cast<size_t>(static_cast<const char*>(end) -
+                                            static_cast<const char*>(address));
+}
+
+TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
+  for (CurveBasis basis : {CurveBasis::bezier, CurveBasis::bspline, CurveBasis::linear}) {
+    Aggregate a = reorder(testing::make_mixed(1000, 21, basis), random_priority_order(1000, 8));
+    a.scaling = choose_scaling(a);
+    const AggregateStatistics st = compute_statistics(a);
+    ElementFileSettings settings;
+    settings.chunk_elements = 64;
+    write_element_file(path("mixed.thk"), a, st, settings);
+    ElementFile file(path("mixed.thk"));
+    EXPECT_EQ(file.version(), 2u);
+    EXPECT_EQ(file.curve_basis(), basis);
+    EXPECT_EQ(file.element_count(), 1000u);
+    EXPECT_EQ(file.vertex_count(), a.positions.size() / 3);
+    EXPECT_EQ(file.triangle_count(), a.triangle_count());
+    EXPECT_EQ(file.curve_point_count(), a.curve_point_count());
+    EXPECT_EQ(file.curve_segment_count(), a.curve_segment_count());
+    EXPECT_EQ(file.statistics().mean_element_area, st.mean_element_area);
+    EXPECT_EQ(file.statistics().r, st.r);
+    const AggregateView v = file.prefix(1000);
+    ASSERT_TRUE(v.has_curves());
+    EXPECT_EQ(v.curve_basis, basis);
+    EXPECT_EQ(0, std::memcmp(v.positions, a.positions.data(), 4 * a.positions.size()));
+    EXPECT_EQ(0, std::memcmp(v.indices, a.indices.data(), 4 * a.indices.size()));
+    EXPECT_EQ(0, std::memcmp(v.vertex_offsets, a.vertex_offsets.data(), 4 * 1001));
+    EXPECT_EQ(0, std::memcmp(v.triangle_offsets, a.triangle_offsets.data(), 4 * 1001));
+    EXPECT_EQ(0, std::memcmp(v.curve_points, a.curve_points.data(), 4 * a.curve_points.size()));
+    EXPECT_EQ(0, std::memcmp(v.curve_indices, a.curve_indices.data(), 4 * a.curve_indices.size()));
+    EXPECT_EQ(0, std::memcmp(v.curve_point_offsets, a.curve_point_offsets.data(), 4 * 1001));
+    EXPECT_EQ(0, std::memcmp(v.curve_segment_offsets, a.curve_segment_offsets.data(), 4 * 1001));
+    EXPECT_EQ(0, std::memcmp(v.colors, a.colors.data(), 12 * 1000));
+    EXPECT_EQ(0, std::memcmp(v.groups, a.groups.data(), 4 * 1000));
+    EXPECT_EQ(0, std::memcmp(v.scaling, a.scaling.data(), 1000));
+    // Simplifying the mapped prefix is the same arithmetic on the same bytes as in memory.
+    SimplifySettings s;
+    s.lambda = 0.17;
+    s.alpha = 0.7;
+    const SimplifiedAggregate from_file =
+        simplify(file.prefix_for(s.lambda, s.transition), file.statistics(), s);
+    const SimplifiedAggregate in_memory = simplify(a, st, s);
+    EXPECT_EQ(from_file.positions, in_memory.positions);
+    EXPECT_EQ(from_file.face_colors, in_memory.face_colors);
+    EXPECT_EQ(from_file.curve_points, in_memory.curve_points);
+    EXPECT_EQ(from_file.curve_indices, in_memory.curve_indices);
+    EXPECT_EQ(from_file.curve_segment_colors, in_memory.curve_segment_colors);
+    EXPECT_EQ(from_file.curve_basis, basis);
+    EXPECT_FALSE(from_file.curve_indices.empty());
+  }
+  // Without stored kinds the file records width for curves, area for triangles.
+  Aggregate plain = testing::make_mixed(30, 22);
+  write_element_file(path("plain.thk"), plain, compute_statistics(plain));
+  ElementFile file(path("plain.thk"));
+  const AggregateView v = file.prefix(30);
+  for (size_t e = 0; e < 30; ++e) {
+    EXPECT_EQ(v.scaling[e], e % 3 == 2 ? ElementScaling::width : ElementScaling::area) << e;
+  }
+}
+
+TEST_F(ElementFileTest, TriangleOnlyFilesHaveNoCurveSections) {
+  // A version 2 file without curves lays out like version 1: the same 97 bytes per leaf, and
+  // a view without curve arrays.
+  const std::string p = pack("leaves.thk");
+  ElementFile file(p);
+  EXPECT_EQ(file.version(), 2u);
+  EXPECT_EQ(file.curve_point_count(), 0u);
+  EXPECT_FALSE(file.prefix(10).has_curves());
+  file.prefix(1000);
+  // 20 chunks of 50 leaves: 97 bytes each, two offset entries and a table entry per chunk.
+  EXPECT_EQ(file.counters().bytes_touched, 128u + 64 + 2 * 32 + 1000 * 97 + 20 * (8 + 8));
+}
+
+TEST_F(ElementFileTest, PrefixOfACurveFileTouchesOnlyItsChunks) {
+  Aggregate hairs = reorder(testing::make_hairs(1000, 23), random_priority_order(1000, 2));
+  ElementFileSettings settings;
+  settings.chunk_elements = 50;
+  write_element_file(path("hairs.thk"), hairs, compute_statistics(hairs), settings);
+  ElementFile file(path("hairs.thk"));
+  const size_t at_open = file.counters().bytes_touched;
+  EXPECT_EQ(at_open, 128u + 64 + 2 * 32);
+  // lambda = 0.02: 40 hairs, inside the first chunk of 50.
+  const AggregateView v = file.prefix_for(0.02, 0.1);
+  EXPECT_EQ(file.counters().elements_verified, 50u);
+  // Each hair is 4 x 4 (vertex, triangle, curve point and segment offsets) + 12 (colour) + 4
+  // (group) + 1 (kind) + 7 x 16 (Bezier control points) + 2 x 4 (segments) = 153 bytes; a
+  // chunk adds one more entry of each of the 4 offset arrays and its table entry.
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 50u * 153 + 4 * 4 + 8);
+  EXPECT_EQ(v.curve_point_offsets[40], 7u * 40);
+  file.prefix(120);  // chunks 1 and 2
+  EXPECT_EQ(file.counters().elements_verified, 150u);
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 150u * 153 + 3 * (16 + 8));
+  file.prefix(1000);
+  EXPECT_EQ(file.counters().bytes_touched - at_open, 1000u * 153 + 20 * (16 + 8));
+  // Every byte but alignment padding (at most 63 before each of 11 sections) is counted.
+  EXPECT_GT(file.counters().bytes_touched + 11 * 64, file.counters().file_bytes);
+}
+
+TEST_F(ElementFileTest, PoisonedCurveTailIsNeverRead) {
+  const Aggregate hairs = reorder(testing::make_hairs(1000, 24), random_priority_order(1000, 3));
+  ElementFileSettings settings;
+  settings.chunk_elements = 50;
+  write_element_file(path("hairs.thk"), hairs, compute_statistics(hairs), settings);
+  std::vector<char> bytes = read_bytes(path("hairs.thk"));
+  {
+    ElementFile reference(path("hairs.thk"));
+    const AggregateView v = reference.prefix(0);
+    const void* end = v.curve_indices + 2000;  // the last section
+    // The control points and segments of hairs 100..999 become 0xFF: NaN radii and positions,
+    // segment starts far outside the file.
+    std::memset(&bytes[offset_in_file(bytes, end, v.curve_points + 4 * 700)], 0xFF, 16 * 6300);
+    std::memset(&bytes[offset_in_file(bytes, end, v.curve_indices + 200)], 0xFF, 4 * 1800);
+  }
+  write_bytes(path("poisoned.thk"), bytes);
+  ElementFile file(path("poisoned.thk"));
+  SimplifySettings s;
+  s.lambda = 0.05;  // reads 100 hairs: chunks 0 and 1
+  const SimplifiedAggregate out = simplify(file.prefix_for(0.05, 0.1), file.statistics(), s);
+  EXPECT_EQ(out.elements_read, 100u);
+  EXPECT_EQ(out.curve_indices.size(), 200u);
+  for (float x : out.curve_points) ASSERT_TRUE(std::isfinite(x));
+  EXPECT_NE(error_of(path("poisoned.thk")).find("chunk 2 (elements 100-149): checksum mismatch"),
+            std::string::npos);
+}
+
+TEST_F(ElementFileTest, CraftedCurveSegmentsAreRejectedDespiteAValidChecksum) {
+  // A segment start moved outside its hair, with the chunk's checksum recomputed: the reader
+  // must not rely on the checksum for what simplify() needs to stay inside the mapping.
+  Aggregate hairs = testing::make_hairs(40, 25);
+  ElementFileSettings settings;
+  settings.chunk_elements = 40;
+  write_element_file(path("hairs.thk"), hairs, compute_statistics(hairs), settings);
+  std::vector<char> bytes = read_bytes(path("hairs.thk"));
+  ElementFile reference(path("hairs.thk"));
+  const AggregateView v = reference.prefix(0);
+  const void* end = v.curve_indices + 80;
+  const uint32_t moved = 4;  // hair 0's second segment reads points 4-7; hair 0 owns 0-6
+  std::memcpy(&bytes[offset_in_file(bytes, end, v.curve_indices + 1)], &moved, 4);
+  // Chunk 0's checksum: every section's slice in file order, chained from element 0. Hairs
+  // have no vertices and no triangles: empty slices, chained all the same.
+  const std::pair<const void*, size_t> slices[] = {
+      {v.vertex_offsets, 4 * 41}, {v.triangle_offsets, 4 * 41}, {v.curve_point_offsets, 4 * 41},
+      {v.curve_segment_offsets, 4 * 41}, {v.colors, 12 * 40}, {v.groups, 4 * 40},
+      {v.scaling, 40}, {v.positions, 0}, {v.indices, 0}, {v.curve_points, 16 * 280},
+      {v.curve_indices, 4 * 80}};
+  uint64_t h = 0;
+  for (const auto& [address, size] : slices) {
+    h = element_file_checksum(&bytes[offset_in_file(bytes, end, address)], size, h);
+  }
+  std::memcpy(&bytes[256], &h, 8);  // the chunk table: 128 + 64 + 2 x 32, aligned
+  write_bytes(path("crafted.thk"), bytes);
+  EXPECT_NE(error_of(path("crafted.thk"))
+                .find("chunk 0 (elements 0-39): element 0 has a curve segment reading control "
+                      "points outside itself"),
+            std::string::npos)
+      << error_of(path("crafted.thk"));
+  // The same bytes without the move pass: the recomputed checksum is the format's.
+  std::memcpy(&bytes[offset_in_file(bytes, end, v.curve_indices + 1)], &hairs.curve_indices[1], 4);
+  h = 0;
+  for (const auto& [address, size] : slices) {
+    h = element_file_checksum(&bytes[offset_in_file(bytes, end, address)], size, h);
+  }
+  std::memcpy(&bytes[256], &h, 8);
+  write_bytes(path("crafted.thk"), bytes);
+  EXPECT_EQ(error_of(path("crafted.thk")), "");
+}
+
+TEST_F(ElementFileTest, CurveCountsAreCheckedBeforeAnyAllocation) {
+  Aggregate hairs = testing::make_hairs(100, 26);
+  write_element_file(path("hairs.thk"), hairs, compute_statistics(hairs));
+  const std::vector<char> bytes = read_bytes(path("hairs.thk"));
+  auto forged = [&](size_t at, uint64_t value, size_t size) {
+    std::vector<char> b = bytes;
+    std::memcpy(&b[at], &value, size);
+    forge_header_checksum(b);
+    write_bytes(path("forged.thk"), b);
+    return error_of(path("forged.thk"));
+  };
+  EXPECT_NE(forged(88, 0, 8).find("700 curve control points but 0 curve segments"),
+            std::string::npos) << forged(88, 0, 8);
+  EXPECT_NE(forged(52, 9, 4).find("unknown curve basis 9"), std::string::npos);
+  EXPECT_NE(forged(80, 0xFFFFFFFFFull, 8).find("counts out of range"), std::string::npos);
+  EXPECT_NE(forged(80, 701, 8).find("header records " + std::to_string(bytes.size()) +
+                                    " bytes, its counts need"),
+            std::string::npos) << forged(80, 701, 8);
+  EXPECT_NE(forged(100, 1, 1).find("malformed header"), std::string::npos);
+  const std::vector<char> cut(bytes.begin(), bytes.end() - 4);
+  write_bytes(path("cut.thk"), cut);
+  EXPECT_NE(error_of(path("cut.thk")).find("truncated: " + std::to_string(cut.size()) +
+                                           " bytes, the header's counts (100 elements, 0 "
+                                           "vertices, 0 triangles, 700 curve points, 200 curve "
+                                           "segments)"),
+            std::string::npos) << error_of(path("cut.thk"));
+  // A flip in the control points fails the chunk holding them.
+  std::vector<char> b = bytes;
+  b[b.size() - 4 * 200 - 1] ^= 0x08;  // the last control point's radius, just before segments
+  write_bytes(path("bad.thk"), b);
+  EXPECT_NE(error_of(path("bad.thk")).find("chunk 0 (elements 0-99): checksum mismatch"),
+            std::string::npos) << error_of(path("bad.thk"));
+}
+
+// tests/stochastic/data/leaves-v1.thk was written by the version 1 writer (before curves) from
+// make_square_leaves(100, 7) in random_priority_order(100, 3), with choose_scaling's kinds,
+// chunks of 16, order "random" seed 3.
+Aggregate leaves_v1_source() {
+  Aggregate a = reorder(testing::make_square_leaves(100, 7), random_priority_order(100, 3));
+  a.scaling = choose_scaling(a);
+  return a;
+}
+const std::string kLeavesV1 = std::string(THICKET_SOURCE_DIR) + "/tests/stochastic/data/leaves-v1.thk";
+
+TEST_F(ElementFileTest, Version1FilesStillRead) {
+  const Aggregate a = leaves_v1_source();
+  const AggregateStatistics st = compute_statistics(a);
+  ElementFile file(kLeavesV1);
+  EXPECT_EQ(file.version(), 1u);
+  EXPECT_EQ(file.element_count(), 100u);
+  EXPECT_EQ(file.chunk_elements(), 16u);
+  EXPECT_EQ(file.order(), PriorityOrderKind::random);
+  EXPECT_EQ(file.order_seed(), 3u);
+  EXPECT_EQ(file.curve_point_count(), 0u);
+  EXPECT_EQ(file.statistics().r, st.r);
+  EXPECT_EQ(file.statistics().mean_element_area, st.mean_element_area);
+  EXPECT_EQ(file.statistics().groups[1].mean, st.groups[1].mean);
+  const AggregateView v = file.prefix(100);
+  EXPECT_FALSE(v.has_curves());
+  EXPECT_EQ(0, std::memcmp(v.positions, a.positions.data(), 4 * a.positions.size()));
+  EXPECT_EQ(0, std::memcmp(v.indices, a.indices.data(), 4 * a.indices.size()));
+  EXPECT_EQ(0, std::memcmp(v.colors, a.colors.data(), 12 * 100));
+  EXPECT_EQ(0, std::memcmp(v.scaling, a.scaling.data(), 100));
+  EXPECT_EQ(file.counters().bytes_touched, 128u + 64 + 64 + 100 * 97 + 7 * (8 + 8));
+  SimplifySettings s;
+  s.lambda = 0.3;
+  const SimplifiedAggregate from_file = simplify(file.prefix_for(0.3, 0.1), file.statistics(), s);
+  EXPECT_EQ(from_file.positions, simplify(a, st, s).positions);
+  // Rewriting it gives a version 2 file with the same body.
+  write_element_file(path("v2.thk"), a, st, [] {
+    ElementFileSettings settings;
+    settings.chunk_elements = 16;
+    settings.order = PriorityOrderKind::random;
+    settings.order_seed = 3;
+    return settings;
+  }());
+  const std::vector<char> v1 = read_bytes(kLeavesV1), v2 = read_bytes(path("v2.thk"));
+  ASSERT_EQ(v1.size(), v2.size());
+  EXPECT_TRUE(std::equal(v1.begin() + 128, v1.end(), v2.begin() + 128));
+  // Version 1's checks still apply: its header checksum (at 80) and its chunks.
+  std::vector<char> b = v1;
+  b[20] ^= 0x01;
+  write_bytes(path("bad.thk"), b);
+  EXPECT_NE(error_of(path("bad.thk")).find("header checksum mismatch"), std::string::npos);
+  b = v1;
+  b[b.size() - 1] ^= 0x01;
+  write_bytes(path("bad.thk"), b);
+  EXPECT_NE(error_of(path("bad.thk")).find("chunk 6 (elements 96-99): checksum mismatch"),
+            std::string::npos) << error_of(path("bad.thk"));
+  b = v1;
+  b[52] = 1;  // version 1's reserved field, with its checksum forged
+  const uint64_t h = element_file_checksum(b.data(), 80, 0);
+  std::memcpy(&b[80], &h, 8);
+  write_bytes(path("bad.thk"), b);
+  EXPECT_NE(error_of(path("bad.thk")).find("malformed header"), std::string::npos);
+  // The fuzzing corpus's version 1 seed (a 300-leaf plant packed by thicket pack) reads too.
+  ElementFile plant(std::string(THICKET_SOURCE_DIR) +
+                    "/tests/fuzz/corpus/elements/plant-300.elements");
+  EXPECT_EQ(plant.version(), 1u);
+  EXPECT_EQ(plant.prefix(plant.element_count()).available, 300u);
 }
 
 }  // namespace
