@@ -5,6 +5,10 @@
 //   position of section 4 (solve A v = -b; when A is ill-conditioned, the best point on the edge).
 //   H. Hoppe, "Progressive Meshes", SIGGRAPH 1996: the collapse sequence is recorded so that
 //   progressive_mesh.cpp can turn it into vertex splits.
+// Vertex attributes (colours, normals, texture coordinates) do not enter the cost: the kept
+// vertex gets them by barycentric interpolation at the closest point to its new position on the
+// faces around the collapsed edge (the surface just before the collapse), and a collapse that
+// would fold a face over in texture space is refused like one that flips its normal.
 // OpenMesh provides the halfedge structure, the collapse and its topological legality test
 // (is_collapse_ok, plus the extra tests of its DecimaterT); the loop, the priority queue and the
 // geometric vetoes (normal flips, input normals, aspect ratio) are here because OpenMesh's
@@ -13,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -101,6 +106,52 @@ double aspect(const Vec3& p0, const Vec3& p1, const Vec3& p2, double twice_area)
   return twice_area > 0 ? longest2 / twice_area : std::numeric_limits<double>::infinity();
 }
 
+// The point of triangle (a, b, c) closest to p, as barycentric weights w; returns the squared
+// distance. C. Ericson, "Real-Time Collision Detection" (2005), section 5.1.5: Voronoi regions of
+// the corners, then the edges, then the interior. The triangle must have non-zero area.
+double closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, double w[3]) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab | ap, d2 = ac | ap;
+  auto set = [&](double w0, double w1, double w2) {
+    w[0] = w0, w[1] = w1, w[2] = w2;
+    return (p - (w0 * a + w1 * b + w2 * c)).sqrnorm();
+  };
+  if (d1 <= 0 && d2 <= 0) return set(1, 0, 0);
+  const Vec3 bp = p - b;
+  const double d3 = ab | bp, d4 = ac | bp;
+  if (d3 >= 0 && d4 <= d3) return set(0, 1, 0);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double t = d1 / (d1 - d3);
+    return set(1 - t, t, 0);
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab | cp, d6 = ac | cp;
+  if (d6 >= 0 && d5 <= d6) return set(0, 0, 1);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double t = d2 / (d2 - d6);
+    return set(1 - t, 0, t);
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return set(0, 1 - t, t);
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, t = vc * denom;
+  return set(1 - v - t, v, t);
+}
+
+// Twice the signed area of a triangle in texture space.
+double uv_area(const float* a, const float* b, const float* c) {
+  return (double(b[0]) - a[0]) * (double(c[1]) - a[1]) -
+         (double(c[0]) - a[0]) * (double(b[1]) - a[1]);
+}
+
+// Largest attribute stride (colour 3 + normal 3 + texcoord 2).
+constexpr int kMaxStride = 8;
+
 // Separating-axis test: true if the triangles a and b (3 points each) overlap, touching included.
 // Axes: both normals, the nine edge-edge cross products and, for (nearly) coplanar pairs, the six
 // in-plane edge normals; an axis of zero length separates nothing and is skipped.
@@ -165,8 +216,32 @@ class Engine {
     }
     faces_alive_ = nf;
     face_visit_.assign(nf, 0);
-    has_colors_ = !mesh.vertex_colors.empty();
-    colors_ = mesh.vertex_colors;
+    layout_ = detail::AttributeLayout(mesh);
+    attributes_ = layout_.interleave(mesh);
+    if (layout_.stride > 0) {
+      // The input surface, which every interpolation reads: each input face is owned by the
+      // current face it lies under (at first itself), and moves to a neighbour when that face
+      // changes or goes.
+      input_attributes_ = attributes_;
+      input_corners_ = mesh.indices;
+      input_points_.resize(nv);
+      for (size_t v = 0; v < nv; ++v) input_points_[v] = om_.point(VH(int(v)));
+      input_centroid_.resize(nf);
+      input_radius_.resize(nf);
+      input_usable_.resize(nf);
+      owned_head_.resize(nf);
+      owned_next_.assign(nf, detail::kNone);
+      for (size_t f = 0; f < nf; ++f) {
+        const uint32_t* t = &input_corners_[3 * f];
+        const Vec3 &a = input_points_[t[0]], &b = input_points_[t[1]], &c = input_points_[t[2]];
+        input_centroid_[f] = (a + b + c) / 3.0;
+        input_radius_[f] = std::sqrt(std::max({(a - input_centroid_[f]).sqrnorm(),
+                                               (b - input_centroid_[f]).sqrnorm(),
+                                               (c - input_centroid_[f]).sqrnorm()}));
+        input_usable_[f] = ((b - a) % (c - a)).sqrnorm() > 0;  // barycentric weights exist
+        owned_head_[f] = uint32_t(f);
+      }
+    }
     cos_max_ = s.max_normal_deviation_degrees < 180.0
                    ? std::cos(s.max_normal_deviation_degrees * kPi / 180.0)
                    : -2.0;  // below any cosine: no check
@@ -202,6 +277,14 @@ class Engine {
     if (s.lock_boundary)
       for (const VH vh : om_.vertices())
         if (om_.is_boundary(vh)) om_.status(vh).set_locked(true);
+    if (s.lock_seams) {
+      const std::vector<uint8_t> coincident = detail::coincident_vertices(mesh);
+      for (const VH vh : om_.vertices())
+        if (coincident[size_t(vh.idx())] && om_.is_boundary(vh)) {
+          om_.status(vh).set_locked(true);
+          ++seam_vertices_;
+        }
+    }
 
     const size_t ne = om_.n_edges();
     stamp_.assign(ne, 0);
@@ -245,7 +328,9 @@ class Engine {
     r.vertex_alive.resize(nv);
     for (size_t v = 0; v < nv; ++v) r.vertex_alive[v] = !om_.status(VH(int(v))).deleted();
     r.positions = std::move(positions_);
-    r.colors = std::move(colors_);
+    r.layout = layout_;
+    r.attributes = std::move(attributes_);
+    r.seam_vertices = seam_vertices_;
     r.corners = std::move(corners_);
     r.face_alive.resize(nf);
     for (size_t f = 0; f < nf; ++f) r.face_alive[f] = !om_.status(FH(int(f))).deleted();
@@ -340,6 +425,11 @@ class Engine {
     if (om_.cw_rotated_halfedge_handle(om_.cw_rotated_halfedge_handle(hh)) == hh)
       return false;  // v0 has a single face
 
+    // Texture coordinates the kept vertex would get, for the texture-space fold test below.
+    float attributes_x[kMaxStride];
+    const int uv = layout_.texcoord;
+    if (uv >= 0) attributes_at(v0, v1, x, attributes_x);
+
     double worst_before = 0, worst_after = 0;
     for (const VH v : {v0, v1})
       for (const FH fh : om_.vf_range(v)) {
@@ -359,6 +449,16 @@ class Engine {
         const Vec3& n_in = input_normal_[size_t(fh.idx())];
         if ((m | n_in) < cos_max_ * after && n_in.sqrnorm() > 0) return false;  // drifts
         worst_after = std::max(worst_after, aspect(q[0], q[1], q[2], after));
+        if (uv >= 0) {
+          // Folds over in texture space (or collapses to zero area there): the texture would be
+          // mirrored or smeared on this face. A face already without texture area is left alone.
+          const float* c[3];
+          for (int k = 0; k < 3; ++k) c[k] = &attributes_[stride() * t[k] + uv];
+          const double uv_before = uv_area(c[0], c[1], c[2]);
+          for (int k = 0; k < 3; ++k)
+            if (t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx())) c[k] = attributes_x + uv;
+          if (uv_before != 0 && !(uv_area(c[0], c[1], c[2]) * uv_before > 0)) return false;
+        }
       }
     if (s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio &&
         worst_after > worst_before)
@@ -424,6 +524,139 @@ class Engine {
     return false;
   }
 
+  size_t stride() const { return size_t(layout_.stride); }
+
+  // The faces around v0 and v1 before collapsing v0 into v1 (v1's, then v0's others), each once.
+  template <class F>
+  void for_each_fan_face(VH v0, VH v1, F&& f) const {
+    for (const FH fh : om_.vf_range(v1)) f(fh);
+    for (const FH fh : om_.vf_range(v0)) {
+      const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+      if (t[0] != uint32_t(v1.idx()) && t[1] != uint32_t(v1.idx()) && t[2] != uint32_t(v1.idx()))
+        f(fh);
+    }
+  }
+
+  // The attributes (stride() floats) a vertex placed at x by collapsing v0 into v1 gets: v1's or
+  // v0's own when x is that vertex's position (bit-exact, like the positions), otherwise the
+  // input's, interpolated with barycentric weights at the point nearest to x of the input faces
+  // owned by the faces of the two rings around v0 and v1 (ownership is approximate at the edge
+  // of a fan: the second ring catches input faces a neighbour took). From the input surface, not
+  // the current one, so that errors do not accumulate over the collapses a vertex takes part in:
+  // measured on the seamed sphere of tests/meshlod/attributes_test.cpp, the worst texture
+  // coordinate error fell from 1.9x / 0.66x the Hausdorff error (interpolating on the current
+  // faces around the edge) to 0.18x / 0.04x at 50 % / 10 % of the faces, and the values equal
+  // the input's at the nearest input point to rounding. A seam is a boundary, so faces beyond it
+  // are not in these rings and own no input face of this side (input faces only move between
+  // faces of one fan): the interpolation never mixes two charts. Normals are renormalised; a
+  // zero result (opposite normals) takes that input face's own normal.
+  void attributes_at(VH v0, VH v1, const Vec3& x, float* out) {
+    // legal() asks first (for the texture-space test), then collapse() for the same collapse.
+    if (cached_.valid && cached_.v0 == v0 && cached_.v1 == v1 && cached_.x == x) {
+      std::copy(cached_.values, cached_.values + stride(), out);
+      return;
+    }
+    interpolate_attributes(v0, v1, x, out);
+    cached_.valid = true;
+    cached_.v0 = v0, cached_.v1 = v1, cached_.x = x;
+    std::copy(out, out + stride(), cached_.values);
+  }
+
+  void interpolate_attributes(VH v0, VH v1, const Vec3& x, float* out) {
+    const size_t a = stride();
+    const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
+    if (x == om_.point(v1) || x == om_.point(v0)) {
+      const float* src = &attributes_[a * (x == om_.point(v1) ? i1 : i0)];
+      std::copy(src, src + a, out);
+      return;
+    }
+    double best = std::numeric_limits<double>::infinity(), w[3] = {0, 0, 0}, wi[3];
+    uint32_t nearest = detail::kNone;
+    ++visit_stamp_;
+    auto search = [&](FH fh) {
+      if (face_visit_[size_t(fh.idx())] == visit_stamp_) return;
+      face_visit_[size_t(fh.idx())] = visit_stamp_;
+      for (uint32_t f = owned_head_[size_t(fh.idx())]; f != detail::kNone; f = owned_next_[f]) {
+        if (!input_usable_[f]) continue;
+        // The face's bounding sphere is farther than the best so far: so is the face.
+        const double beyond = (x - input_centroid_[f]).norm() - input_radius_[f];
+        if (beyond > 0 && beyond * beyond >= best) continue;
+        const uint32_t* t = &input_corners_[3 * size_t(f)];
+        const double d =
+            closest_on_triangle(x, input_points_[t[0]], input_points_[t[1]], input_points_[t[2]], wi);
+        if (d < best) {
+          best = d;
+          std::copy(wi, wi + 3, w);
+          nearest = f;
+        }
+      }
+    };
+    for (const VH v : {v1, v0}) {
+      for (const FH fh : om_.vf_range(v)) search(fh);
+      for (const VH u : om_.vv_range(v))
+        for (const FH fh : om_.vf_range(u)) search(fh);
+    }
+    const float* from[3];
+    Vec3 face_normal(0.0);
+    if (nearest != detail::kNone) {
+      const uint32_t* t = &input_corners_[3 * size_t(nearest)];
+      for (int c = 0; c < 3; ++c) from[c] = &input_attributes_[a * t[c]];
+      const Vec3 &q0 = input_points_[t[0]], &q1 = input_points_[t[1]], &q2 = input_points_[t[2]];
+      face_normal = (q1 - q0) % (q2 - q0);
+    } else {
+      // Only zero-area input faces there: x's projection onto the edge, linearly.
+      const Vec3 p0 = om_.point(v0), p1 = om_.point(v1), e = p0 - p1;
+      const double t = e.sqrnorm() > 0 ? std::clamp(((x - p1) | e) / e.sqrnorm(), 0.0, 1.0) : 0.0;
+      w[0] = 1 - t, w[1] = t, w[2] = 0;
+      from[0] = &attributes_[a * i1], from[1] = from[2] = &attributes_[a * i0];
+    }
+    for (size_t k = 0; k < a; ++k) {
+      double value = 0;
+      for (int c = 0; c < 3; ++c) value += w[c] * from[c][k];
+      out[k] = static_cast<float>(value);
+    }
+    if (layout_.normal >= 0) {
+      float* n = out + layout_.normal;
+      double length = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);
+      Vec3 unit(n[0], n[1], n[2]);
+      if (length > 0) {
+        unit /= length;
+      } else if (face_normal.sqrnorm() > 0) {
+        unit = face_normal.normalized();
+      }
+      for (int c = 0; c < 3; ++c) n[c] = static_cast<float>(unit[c]);
+    }
+  }
+
+  // After a collapse into v1: the input faces owned by the old fan (gathered_) go to the face
+  // around v1 nearest to their centroid.
+  void reassign_input_faces(VH v1) {
+    fan_faces_.clear();
+    for (const FH fh : om_.vf_range(v1)) {
+      const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+      FanBound b;
+      b.face = uint32_t(fh.idx());
+      for (int k = 0; k < 3; ++k) b.p[k] = point(t[k]);
+      b.centroid = (b.p[0] + b.p[1] + b.p[2]) / 3.0;
+      b.radius = std::sqrt(std::max({(b.p[0] - b.centroid).sqrnorm(),
+                                     (b.p[1] - b.centroid).sqrnorm(),
+                                     (b.p[2] - b.centroid).sqrnorm()}));
+      fan_faces_.push_back(b);
+    }
+    for (const uint32_t f : gathered_) {
+      double best = std::numeric_limits<double>::infinity(), w[3];
+      uint32_t owner = fan_faces_[0].face;
+      for (const FanBound& g : fan_faces_) {
+        const double beyond = (input_centroid_[f] - g.centroid).norm() - g.radius;
+        if (beyond > 0 && beyond * beyond >= best) continue;
+        const double d = closest_on_triangle(input_centroid_[f], g.p[0], g.p[1], g.p[2], w);
+        if (d < best) best = d, owner = g.face;
+      }
+      owned_next_[f] = owned_head_[owner];
+      owned_head_[owner] = f;
+    }
+  }
+
   void collapse(HH hh, const Vec3& x, double cost) {
     const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
     const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
@@ -436,11 +669,11 @@ class Engine {
       for (int k = 0; k < 3; ++k) {
         c.removed_position[k] = positions_[3 * i0 + k];
         c.kept_position[k] = positions_[3 * i1 + k];
-        if (has_colors_) {
-          c.removed_color[k] = colors_[3 * i0 + k];
-          c.kept_color[k] = colors_[3 * i1 + k];
-        }
       }
+      const float* a0 = attributes_.data() + stride() * i0;
+      const float* a1 = attributes_.data() + stride() * i1;
+      run_.removed_attributes.insert(run_.removed_attributes.end(), a0, a0 + stride());
+      run_.kept_attributes.insert(run_.kept_attributes.end(), a1, a1 + stride());
       int n = 0;
       for (const FH f : {fl, fr})
         if (f.is_valid()) c.faces[n++] = uint32_t(f.idx());
@@ -459,22 +692,31 @@ class Engine {
     if (record_) run_.change_begin.push_back(uint32_t(run_.changed_corners.size()));
     faces_alive_ -= size_t(fl.is_valid()) + size_t(fr.is_valid());
 
+    // The kept vertex's attributes at x, and the input faces under the fan that is changing.
+    float attributes_x[kMaxStride];
+    if (stride() > 0) {
+      attributes_at(v0, v1, x, attributes_x);
+      gathered_.clear();
+      for_each_fan_face(v0, v1, [&](FH fh) {
+        uint32_t& head = owned_head_[size_t(fh.idx())];
+        for (uint32_t f = head; f != detail::kNone; f = owned_next_[f]) gathered_.push_back(f);
+        head = detail::kNone;
+      });
+    }
+    // corners_ of the fan now name v1 instead of v0; v1 moves to x below.
     om_.collapse(hh);
     om_.set_point(v1, x);
+    cached_.valid = false;  // the mesh changed
+    if (stride() > 0) {
+      std::copy(attributes_x, attributes_x + stride(), &attributes_[stride() * i1]);
+      reassign_input_faces(v1);
+    }
     // x is often one of the ends (locks, the edge fallback): then copy that end's float exactly.
     if (x == p0)
       std::copy(&positions_[3 * i0], &positions_[3 * i0] + 3, &positions_[3 * i1]);
     else if (!(x == p1))
       for (int k = 0; k < 3; ++k) positions_[3 * i1 + k] = static_cast<float>(x[k] + centre_[k]);
     quadric_[i1] += quadric_[i0];
-    if (has_colors_) {
-      // The colour of x's projection onto the edge, linearly between the two ends.
-      const Vec3 e = p0 - p1;
-      const double t = e.sqrnorm() > 0 ? std::clamp(((x - p1) | e) / e.sqrnorm(), 0.0, 1.0) : 0.0;
-      for (int k = 0; k < 3; ++k)
-        colors_[3 * i1 + k] = static_cast<float>((1 - t) * colors_[3 * i1 + k] +
-                                                 t * colors_[3 * i0 + k]);
-    }
     // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
     // changed shape, so collapses vetoed there may have become legal.
     for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
@@ -499,8 +741,31 @@ class Engine {
   OmMesh om_;
   Vec3 centre_;
   std::vector<uint32_t> corners_;
-  std::vector<float> positions_, colors_;
-  bool has_colors_ = false;
+  std::vector<float> positions_;
+  detail::AttributeLayout layout_;
+  std::vector<float> attributes_;  // layout_.stride per vertex
+  // The input surface (only with attributes): points (centred), corners, attributes, and the
+  // input faces each current face owns, as linked lists.
+  std::vector<Vec3> input_points_, input_centroid_;
+  std::vector<uint32_t> input_corners_;
+  std::vector<float> input_attributes_;
+  std::vector<double> input_radius_;  // of each input face's bounding sphere at its centroid
+  std::vector<uint8_t> input_usable_;
+  struct {
+    bool valid = false;
+    VH v0, v1;
+    Vec3 x;
+    float values[kMaxStride];
+  } cached_;
+  std::vector<uint32_t> owned_head_, owned_next_;  // per current face; per input face
+  struct FanBound {
+    uint32_t face;
+    Vec3 p[3], centroid;
+    double radius;
+  };
+  std::vector<uint32_t> gathered_;
+  std::vector<FanBound> fan_faces_;
+  size_t seam_vertices_ = 0;
   double cos_max_ = -2.0;
   size_t faces_alive_ = 0;
   std::vector<Quadric> quadric_;
@@ -652,13 +917,13 @@ RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
     out.source_vertex.push_back(uint32_t(v));
   }
   Mesh& m = out.mesh;
-  const bool colors = !mesh.vertex_colors.empty();
+  const detail::AttributeLayout layout(mesh);
+  const std::vector<float> attributes = layout.interleave(mesh);
   m.positions.reserve(3 * out.source_vertex.size());
-  for (const uint32_t v : out.source_vertex)
-    for (int c = 0; c < 3; ++c) {
-      m.positions.push_back(mesh.positions[3 * v + c]);
-      if (colors) m.vertex_colors.push_back(mesh.vertex_colors[3 * v + c]);
-    }
+  for (const uint32_t v : out.source_vertex) {
+    for (int c = 0; c < 3; ++c) m.positions.push_back(mesh.positions[3 * v + c]);
+    layout.append_to(m, attributes.data() + size_t(layout.stride) * v);
+  }
   m.indices.reserve(3 * out.source_face.size());
   for (const uint32_t f : out.source_face)
     for (const uint32_t v : corners_of(f)) m.indices.push_back(remap[v]);
@@ -676,6 +941,52 @@ RepairedMesh repair_mesh(const Mesh& mesh, const RepairSettings& settings) {
 }
 
 namespace detail {
+
+std::vector<float> AttributeLayout::interleave(const Mesh& m) const {
+  const size_t n = m.vertex_count(), a = size_t(stride);
+  std::vector<float> out(a * n);
+  auto put = [&](const std::vector<float>& values, int offset, size_t width) {
+    if (offset < 0) return;
+    for (size_t v = 0; v < n; ++v)
+      std::copy(&values[width * v], &values[width * v] + width, &out[a * v + size_t(offset)]);
+  };
+  put(m.vertex_colors, color, 3);
+  put(m.vertex_normals, normal, 3);
+  put(m.texcoords, texcoord, 2);
+  return out;
+}
+
+void AttributeLayout::append_to(Mesh& m, const float* a) const {
+  if (color >= 0) m.vertex_colors.insert(m.vertex_colors.end(), a + color, a + color + 3);
+  if (normal >= 0) m.vertex_normals.insert(m.vertex_normals.end(), a + normal, a + normal + 3);
+  if (texcoord >= 0) m.texcoords.insert(m.texcoords.end(), a + texcoord, a + texcoord + 2);
+}
+
+std::vector<uint8_t> coincident_vertices(const Mesh& mesh) {
+  struct Hash {
+    size_t operator()(const std::array<float, 3>& p) const {
+      uint64_t h = 1469598103934665603ull;
+      for (const float c : p) {
+        uint32_t bits;
+        std::memcpy(&bits, &c, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+      }
+      return size_t(h);
+    }
+  };
+  const size_t n = mesh.vertex_count();
+  std::unordered_map<std::array<float, 3>, uint32_t, Hash> first;  // position -> first vertex
+  first.reserve(n);
+  std::vector<uint8_t> out(n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    // + 0.0f turns -0 into +0, so that the two zeros (equal as numbers) hash alike.
+    const std::array<float, 3> p = {mesh.positions[3 * v] + 0.0f, mesh.positions[3 * v + 1] + 0.0f,
+                                    mesh.positions[3 * v + 2] + 0.0f};
+    const auto [it, inserted] = first.emplace(p, uint32_t(v));
+    if (!inserted) out[v] = out[it->second] = 1;
+  }
+  return out;
+}
 
 bool triangles_overlap(const double* a, const double* b) {
   const Vec3 pa[3] = {Vec3(a[0], a[1], a[2]), Vec3(a[3], a[4], a[5]), Vec3(a[6], a[7], a[8])};
@@ -722,17 +1033,16 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
   }
   for (const uint32_t v : out.indices) remap[v] = 0;
   uint32_t next = 0;
-  const bool colors = !run.colors.empty();
+  const size_t stride = size_t(run.layout.stride);
   for (size_t v = 0; v < nv; ++v) {
     if (remap[v] == kNone) continue;
     remap[v] = next++;
-    for (int c = 0; c < 3; ++c) {
-      out.positions.push_back(run.positions[3 * v + c]);
-      if (colors) out.vertex_colors.push_back(run.colors[3 * v + c]);
-    }
+    for (int c = 0; c < 3; ++c) out.positions.push_back(run.positions[3 * v + c]);
+    run.layout.append_to(out, run.attributes.data() + stride * v);
   }
   for (uint32_t& v : out.indices) v = remap[v];
   result.faces_after = out.face_count();
+  result.seam_vertices = run.seam_vertices;
 }
 
 }  // namespace detail

@@ -13,28 +13,50 @@ namespace thicket::meshlod::detail {
 
 constexpr uint32_t kNone = 0xffffffffu;
 
+// The per-vertex attributes of a Mesh, interleaved: [colour (3)] [normal (3)] [texcoord (2)],
+// each present iff the mesh has it.
+struct AttributeLayout {
+  int color = -1, normal = -1, texcoord = -1;  // offsets into one vertex's attributes, -1 = absent
+  int stride = 0;
+  explicit AttributeLayout(const Mesh& m) {
+    if (!m.vertex_colors.empty()) color = stride, stride += 3;
+    if (!m.vertex_normals.empty()) normal = stride, stride += 3;
+    if (!m.texcoords.empty()) texcoord = stride, stride += 2;
+  }
+  AttributeLayout() = default;
+  // The mesh's attributes interleaved, stride per vertex.
+  std::vector<float> interleave(const Mesh& m) const;
+  // Appends one vertex's interleaved attributes `a` to the mesh's attribute arrays.
+  void append_to(Mesh& m, const float* a) const;
+};
+
 // One edge collapse, in the order it happened. Ids are vertex and face indices of the mesh given
 // to run_collapses.
 struct Collapse {
   uint32_t removed = kNone, kept = kNone;
   float removed_position[3] = {0, 0, 0}, kept_position[3] = {0, 0, 0};  // before the collapse
-  float removed_color[3] = {0, 0, 0}, kept_color[3] = {0, 0, 0};        // before (if colours)
   uint32_t faces[2] = {kNone, kNone};  // deleted by this collapse (faces[1] = kNone on a border)
   double cost = 0;                     // quadric error of the collapse
 };
 
 struct CollapseRun {
+  AttributeLayout layout;
   std::vector<Collapse> collapses;
+  // The attributes of collapse i's removed and kept vertices before it, layout.stride each at
+  // layout.stride * i (empty without attributes).
+  std::vector<float> removed_attributes, kept_attributes;
   // Corners (3 * face + k) that changed from `removed` to `kept` in collapse i are
   // changed_corners[change_begin[i] .. change_begin[i + 1]).
   std::vector<uint32_t> change_begin{0};
   std::vector<uint32_t> changed_corners;
   // After the run: every vertex's and face's last state. A deleted face keeps the corners it had
-  // when it was deleted; a removed vertex keeps its position from before its collapse.
-  std::vector<float> positions, colors;
+  // when it was deleted; a removed vertex keeps its position and attributes from before its
+  // collapse.
+  std::vector<float> positions, attributes;
   std::vector<uint32_t> corners;
   std::vector<uint8_t> face_alive, vertex_alive;
   size_t faces_alive = 0;
+  size_t seam_vertices = 0;  // vertices locked by DecimationSettings::lock_seams
 };
 
 // Runs quadric collapses with optimal placement on `mesh`, which must be a repair_mesh output
@@ -51,6 +73,10 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
 // The separating-axis overlap test behind DecimationSettings::prevent_local_intersections:
 // true if triangles a and b (9 coordinates each) share any point, touching included.
 bool triangles_overlap(const double* a, const double* b);
+
+// For each vertex of `mesh`: 1 if another vertex has the same position (equal coordinates), the
+// copies an attribute seam makes (see Mesh). Seam vertices are those of them on the boundary.
+std::vector<uint8_t> coincident_vertices(const Mesh& mesh);
 
 // Throws std::invalid_argument naming the setting if `settings` is invalid (decimate.cpp).
 void validate_decimation_settings(const DecimationSettings& settings);

@@ -173,7 +173,6 @@ DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) 
 
   DecimationResult result;
   result.faces_before = mesh.face_count();
-  const bool has_colors = !mesh.vertex_colors.empty();
 
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -230,6 +229,15 @@ DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) 
   if (settings.lock_boundary)
     for (const auto vh : om.vertices())
       if (om.is_boundary(vh)) om.status(vh).set_locked(true);
+  if (settings.lock_seams) {
+    // A vertex no face could be imported for is isolated, not a boundary vertex: not locked.
+    const std::vector<uint8_t> coincident = detail::coincident_vertices(mesh);
+    for (const auto vh : om.vertices())
+      if (coincident[size_t(vh.idx())] && om.is_boundary(vh) && !om.is_isolated(vh)) {
+        om.status(vh).set_locked(true);
+        ++result.seam_vertices;
+      }
+  }
 
   {
     OpenMesh::Decimater::DecimaterT<OmMesh> decimater(om);
@@ -276,15 +284,14 @@ DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) 
 
   Mesh& out = result.mesh;
   out.positions.resize(3 * result.source_vertex.size());
-  if (has_colors) out.vertex_colors.resize(out.positions.size());
+  const detail::AttributeLayout layout(mesh);
+  const std::vector<float> attributes = layout.interleave(mesh);
   for (size_t i = 0; i < result.source_vertex.size(); ++i) {
     const size_t s = result.source_vertex[i];
     const OmMesh::Point& p = om.point(OmMesh::VertexHandle(static_cast<int>(s)));
-    for (int c = 0; c < 3; ++c) {
-      // A halfedge collapse never moves the vertex it keeps, so this float is the input's.
-      out.positions[3 * i + c] = static_cast<float>(p[c]);
-      if (has_colors) out.vertex_colors[3 * i + c] = mesh.vertex_colors[3 * s + c];
-    }
+    // A halfedge collapse never moves the vertex it keeps, so this float is the input's.
+    for (int c = 0; c < 3; ++c) out.positions[3 * i + c] = static_cast<float>(p[c]);
+    layout.append_to(out, attributes.data() + size_t(layout.stride) * s);
   }
   result.faces_after = out.face_count();
   result.seconds = elapsed();

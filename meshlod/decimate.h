@@ -10,6 +10,13 @@
 // - Placement::input_vertex: OpenMesh's DecimaterT (decimate.cpp) with area-weighted quadrics; a
 //   collapse moves a vertex onto a neighbour, so every output vertex is an input vertex (see
 //   DecimationResult::source_vertex).
+// Vertex attributes (Mesh: colours, normals, texture coordinates) do not change the collapse
+// order. With optimal placement a kept vertex that moves gets the input's attributes at the input
+// surface point nearest its new position (barycentric on that input triangle; normals
+// renormalised), and a collapse that would fold a face over in texture space (its uv triangle's
+// orientation flips or its uv area vanishes) is refused, like a normal flip. With input_vertex
+// placement attributes are copied. Attribute seams: see Mesh and DecimationSettings::lock_seams.
+// Cost of attributes: see bench/meshlod.md.
 #pragma once
 
 #include <cstddef>
@@ -21,7 +28,7 @@
 namespace thicket::meshlod {
 
 enum class Placement {
-  optimal,       // quadric-optimal position; colours interpolated along the collapsed edge
+  optimal,       // quadric-optimal position; attributes interpolated there (see Mesh)
   input_vertex,  // OpenMesh DecimaterT: kept vertices stay where they were
 };
 
@@ -48,6 +55,14 @@ struct DecimationSettings {
   // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
   // boundary is decimated too, held near its place by the boundary planes but not exactly.
   bool lock_boundary = false;
+  // Keep attribute seams closed (see Mesh): a boundary vertex whose position equals another
+  // vertex's (equal coordinates) is locked, so both sides of a UV seam or a split hard edge keep their
+  // input vertices and stay watertight. The seam's edges then stay as fine as in the input, which
+  // can stop decimation above target_faces when seams are a large part of the mesh. false: each
+  // side is decimated on its own like any open boundary, held near its place by the boundary
+  // planes only, so the sides drift apart and the seam opens into a crack of up to about the
+  // decimation error. Either way no attribute is interpolated across a seam.
+  bool lock_seams = true;
   Placement placement = Placement::optimal;
   // Placement::optimal only. false: every face plane (and boundary plane) counts once, as in
   // Garland & Heckbert's paper and CGAL's GarlandHeckbert_plane_policies. true: planes weighted by
@@ -66,7 +81,7 @@ struct DecimationSettings {
 };
 
 struct DecimationResult {
-  Mesh mesh;  // vertex_colors is filled iff the input had colours
+  Mesh mesh;  // each attribute (colours, normals, texcoords) is filled iff the input had it
   size_t faces_before = 0, faces_after = 0;
   double seconds = 0;  // wall-clock time of the whole call (import, decimation, export)
   // Input triangles OpenMesh could not import: degenerate (a repeated index), duplicate (optimal
@@ -74,9 +89,12 @@ struct DecimationResult {
   // absent from the output; faces_before counts them.
   size_t faces_rejected_on_import = 0;
   // Placement::input_vertex, or a pass-through (empty otherwise): for each output vertex, the index of the input
-  // vertex it is (collapses keep input vertices, so positions and colours are copied exactly).
+  // vertex it is (collapses keep input vertices, so positions and attributes are copied exactly).
   // Use it to carry any other per-vertex attribute.
   std::vector<uint32_t> source_vertex;
+  // Input vertices locked as seam vertices (DecimationSettings::lock_seams); 0 for a
+  // pass-through.
+  size_t seam_vertices = 0;
 };
 
 // Decimates `mesh` to at most settings.target_faces faces, unless the constraints (normal flips,

@@ -20,9 +20,18 @@ void validate_mesh(const Mesh& mesh, const char* what) {
   // OpenMesh handles are signed 32-bit ints.
   if (n > static_cast<size_t>(std::numeric_limits<int>::max()))
     fail(std::to_string(n) + " vertices is more than a 32-bit signed index can address");
-  if (!mesh.vertex_colors.empty() && mesh.vertex_colors.size() != mesh.positions.size())
-    fail("vertex_colors.size() = " + std::to_string(mesh.vertex_colors.size()) +
-         ", expected 0 or 3 per vertex = " + std::to_string(mesh.positions.size()));
+  auto check_attribute = [&](const std::vector<float>& values, size_t per_vertex,
+                             const char* field) {
+    if (!values.empty() && values.size() != per_vertex * n)
+      fail(std::string(field) + ".size() = " + std::to_string(values.size()) + ", expected 0 or " +
+           std::to_string(per_vertex) + " per vertex = " + std::to_string(per_vertex * n));
+    for (size_t i = 0; i < values.size(); ++i)
+      if (!std::isfinite(values[i]))
+        fail("vertex " + std::to_string(i / per_vertex) + " has a non-finite value in " + field);
+  };
+  check_attribute(mesh.vertex_colors, 3, "vertex_colors");
+  check_attribute(mesh.vertex_normals, 3, "vertex_normals");
+  check_attribute(mesh.texcoords, 2, "texcoords");
   for (size_t i = 0; i < mesh.positions.size(); ++i)
     if (!std::isfinite(mesh.positions[i]))
       fail("vertex " + std::to_string(i / 3) + " has a non-finite coordinate");

@@ -18,7 +18,9 @@
 namespace thicket::meshlod {
 namespace {
 
-constexpr uint32_t kFormatVersion = 2;  // 2: RepairReport::reoriented_faces
+// 2: RepairReport::reoriented_faces; 3: normals and texture coordinates (and lock_seams in the
+// fingerprint). Older files are refused as stale and rebuilt (load_or_build_progressive_mesh).
+constexpr uint32_t kFormatVersion = 3;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 
@@ -48,6 +50,8 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   f.array(mesh.positions);
   f.array(mesh.indices);
   f.array(mesh.vertex_colors);
+  f.array(mesh.vertex_normals);
+  f.array(mesh.texcoords);
   const DecimationSettings& d = settings.decimation;
   f.value(d.max_normal_deviation_degrees);
   f.value(d.max_aspect_ratio);
@@ -55,6 +59,7 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   f.value(uint8_t(d.placement));
   f.value(uint8_t(d.area_weighted_quadrics));
   f.value(uint8_t(d.prevent_local_intersections));
+  f.value(uint8_t(d.lock_seams));
   f.value(uint8_t(settings.measure_errors));
   return f.h;
 }
@@ -69,24 +74,26 @@ ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettin
   const Mesh& in = repaired.mesh;
   const detail::CollapseRun run = detail::run_collapses(in, settings.decimation, 0, true);
   const size_t nv = in.vertex_count(), nf = in.face_count(), n = run.collapses.size();
-  const bool colors = !in.vertex_colors.empty();
+  const detail::AttributeLayout& layout = run.layout;
+  const size_t stride = size_t(layout.stride);
 
   ProgressiveMesh pm;
   pm.repair = repaired.report;
   pm.source_fingerprint = progressive_fingerprint(mesh, settings);
   std::vector<uint32_t> vertex_id(nv, detail::kNone), face_id(nf, detail::kNone);
   pm.positions.resize(3 * nv);
-  if (colors) pm.colors.resize(3 * nv);
+  // Interleaved attributes (layout) of vertices and splits, split into pm's arrays at the end.
+  std::vector<float> vertex_attributes(stride * nv), split_attributes(stride * n);
   uint32_t next_vertex = 0, next_face = 0;
-  auto add_vertex = [&](uint32_t v, const float* p, const float* c) {
+  auto add_vertex = [&](uint32_t v, const float* p, const float* a) {
     vertex_id[v] = next_vertex;
     std::copy(p, p + 3, &pm.positions[3 * size_t(next_vertex)]);
-    if (colors) std::copy(c, c + 3, &pm.colors[3 * size_t(next_vertex)]);
+    std::copy(a, a + stride, vertex_attributes.data() + stride * next_vertex);
     ++next_vertex;
   };
   for (uint32_t v = 0; v < nv; ++v)
     if (run.vertex_alive[v])
-      add_vertex(v, &run.positions[3 * size_t(v)], colors ? &run.colors[3 * size_t(v)] : nullptr);
+      add_vertex(v, &run.positions[3 * size_t(v)], run.attributes.data() + stride * v);
   for (uint32_t f = 0; f < nf; ++f)
     if (run.face_alive[f]) face_id[f] = next_face++;
   pm.base_vertex_count = next_vertex;
@@ -95,11 +102,10 @@ ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettin
   // Split k undoes collapse n - 1 - k.
   pm.split_vertex.resize(n);
   pm.split_position.resize(3 * n);
-  if (colors) pm.split_color.resize(3 * n);
   pm.face_end.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const detail::Collapse& c = run.collapses[n - 1 - k];
-    add_vertex(c.removed, c.removed_position, c.removed_color);
+    add_vertex(c.removed, c.removed_position, run.removed_attributes.data() + stride * (n - 1 - k));
     for (const uint32_t f : c.faces)
       if (f != detail::kNone) face_id[f] = next_face++;
     pm.face_end[k] = next_face;
@@ -118,12 +124,24 @@ ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettin
     const detail::Collapse& c = run.collapses[ci];
     pm.split_vertex[k] = vertex_id[c.kept];
     std::copy(c.kept_position, c.kept_position + 3, &pm.split_position[3 * k]);
-    if (colors) std::copy(c.kept_color, c.kept_color + 3, &pm.split_color[3 * k]);
+    const float* kept = run.kept_attributes.data() + stride * ci;
+    std::copy(kept, kept + stride, split_attributes.data() + stride * k);
     for (uint32_t i = run.change_begin[ci]; i < run.change_begin[ci + 1]; ++i) {
       const uint32_t corner = run.changed_corners[i];
       pm.changed_corners.push_back(3 * face_id[corner / 3] + corner % 3);
     }
     pm.change_begin.push_back(uint32_t(pm.changed_corners.size()));
+  }
+  {
+    Mesh vertices, splits;  // only their attribute arrays are used
+    for (size_t v = 0; v < nv; ++v) layout.append_to(vertices, vertex_attributes.data() + stride * v);
+    for (size_t k = 0; k < n; ++k) layout.append_to(splits, split_attributes.data() + stride * k);
+    pm.colors = std::move(vertices.vertex_colors);
+    pm.normals = std::move(vertices.vertex_normals);
+    pm.texcoords = std::move(vertices.texcoords);
+    pm.split_color = std::move(splits.vertex_colors);
+    pm.split_normal = std::move(splits.vertex_normals);
+    pm.split_texcoord = std::move(splits.texcoords);
   }
 
   // Errors measured at checkpoints (base, then ~F/2, F/4, ...), made non-increasing from fine to
@@ -208,16 +226,29 @@ Mesh extract_level(const ProgressiveMesh& pm, size_t level) {
     throw std::out_of_range("thicket::meshlod::extract_level: level " + std::to_string(level) +
                             " past the last (" + std::to_string(pm.split_count()) + ")");
   const size_t nv = pm.vertex_count(level), nf = pm.face_count(level);
-  const bool colors = !pm.colors.empty();
   Mesh m;
   m.positions.assign(pm.positions.begin(), pm.positions.begin() + 3 * ptrdiff_t(nv));
-  if (colors) m.vertex_colors.assign(pm.colors.begin(), pm.colors.begin() + 3 * ptrdiff_t(nv));
+  // Each attribute: the first nv vertices' values, then each split's value for its vertex.
+  struct Attribute {
+    const std::vector<float>& of_vertex;
+    const std::vector<float>& of_split;
+    std::vector<float>& out;
+    size_t width;
+  };
+  Attribute attributes[] = {{pm.colors, pm.split_color, m.vertex_colors, 3},
+                            {pm.normals, pm.split_normal, m.vertex_normals, 3},
+                            {pm.texcoords, pm.split_texcoord, m.texcoords, 2}};
+  for (Attribute& a : attributes)
+    if (!a.of_vertex.empty())
+      a.out.assign(a.of_vertex.begin(), a.of_vertex.begin() + ptrdiff_t(a.width * nv));
   m.indices.assign(pm.indices.begin(), pm.indices.begin() + 3 * ptrdiff_t(nf));
   for (size_t k = 0; k < level; ++k) {
     const size_t v = pm.split_vertex[k];
     std::copy(&pm.split_position[3 * k], &pm.split_position[3 * k] + 3, &m.positions[3 * v]);
-    if (colors)
-      std::copy(&pm.split_color[3 * k], &pm.split_color[3 * k] + 3, &m.vertex_colors[3 * v]);
+    for (Attribute& a : attributes)
+      if (!a.of_vertex.empty())
+        std::copy(&a.of_split[a.width * k], &a.of_split[a.width * k] + a.width,
+                  &a.out[a.width * v]);
     const uint32_t created = uint32_t(pm.base_vertex_count + k);
     for (uint32_t i = pm.change_begin[k]; i < pm.change_begin[k + 1]; ++i)
       m.indices[pm.changed_corners[i]] = created;
@@ -281,9 +312,13 @@ void check_consistent(const ProgressiveMesh& pm, const Reader& r) {
   const size_t nf = pm.indices.size() / 3;
   if (pm.positions.size() != 3 * nv) r.fail("positions do not match the split count");
   if (!pm.colors.empty() && pm.colors.size() != pm.positions.size()) r.fail("colour count");
+  if (!pm.normals.empty() && pm.normals.size() != pm.positions.size()) r.fail("normal count");
+  if (!pm.texcoords.empty() && pm.texcoords.size() != 2 * nv) r.fail("texcoord count");
   if (pm.split_position.size() != 3 * n || pm.face_end.size() != n ||
       pm.change_begin.size() != n + 1 || pm.level_error.size() != n + 1 ||
-      pm.split_color.size() != (pm.colors.empty() ? 0 : 3 * n))
+      pm.split_color.size() != (pm.colors.empty() ? 0 : 3 * n) ||
+      pm.split_normal.size() != (pm.normals.empty() ? 0 : 3 * n) ||
+      pm.split_texcoord.size() != (pm.texcoords.empty() ? 0 : 2 * n))
     r.fail("split arrays of inconsistent sizes");
   if (pm.indices.size() % 3 || pm.base_face_count > nf) r.fail("face count");
   if (pm.change_begin[0] != 0 || pm.change_begin[n] != pm.changed_corners.size())
@@ -323,10 +358,14 @@ void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path) {
     w.value(uint64_t(v));
   w.array(pm.positions);
   w.array(pm.colors);
+  w.array(pm.normals);
+  w.array(pm.texcoords);
   w.array(pm.indices);
   w.array(pm.split_vertex);
   w.array(pm.split_position);
   w.array(pm.split_color);
+  w.array(pm.split_normal);
+  w.array(pm.split_texcoord);
   w.array(pm.face_end);
   w.array(pm.change_begin);
   w.array(pm.changed_corners);
@@ -376,7 +415,7 @@ ProgressiveMesh load_progressive_mesh(const std::string& path) {
   const uint32_t version = header.value<uint32_t>();
   if (version != kFormatVersion)
     header.fail("format version " + std::to_string(version) + ", this build reads " +
-                std::to_string(kFormatVersion));
+                std::to_string(kFormatVersion) + " (a stale cache: rebuild it)");
   if (header.value<uint32_t>() != kByteOrderMark) header.fail("written with another byte order");
   const uint64_t size = header.value<uint64_t>(), sum = header.value<uint64_t>();
   if (size != uint64_t(header.end - header.p))
@@ -399,10 +438,14 @@ ProgressiveMesh load_progressive_mesh(const std::string& path) {
     *v = r.value<uint64_t>();
   pm.positions = r.array<float>();
   pm.colors = r.array<float>();
+  pm.normals = r.array<float>();
+  pm.texcoords = r.array<float>();
   pm.indices = r.array<uint32_t>();
   pm.split_vertex = r.array<uint32_t>();
   pm.split_position = r.array<float>();
   pm.split_color = r.array<float>();
+  pm.split_normal = r.array<float>();
+  pm.split_texcoord = r.array<float>();
   pm.face_end = r.array<uint32_t>();
   pm.change_begin = r.array<uint32_t>();
   pm.changed_corners = r.array<uint32_t>();

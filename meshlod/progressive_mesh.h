@@ -36,21 +36,26 @@ struct ProgressiveSettings {
 };
 
 struct ProgressiveMesh {
-  // Vertices in creation order; vertex i's position (and colour) when it is created: for
-  // i < base_vertex_count its position in the base mesh.
+  // Vertices in creation order; vertex i's position (and attributes) when it is created: for
+  // i < base_vertex_count its position in the base mesh. Each attribute array is empty iff the
+  // input had no such attribute.
   std::vector<float> positions;  // 3 per vertex
   std::vector<float> colors;     // empty, or 3 per vertex
+  std::vector<float> normals;    // empty, or 3 per vertex
+  std::vector<float> texcoords;  // empty, or 2 per vertex
   // Faces in creation order, with the corners they have when created.
   std::vector<uint32_t> indices;  // 3 per face
   size_t base_vertex_count = 0, base_face_count = 0;
 
   // Split k creates vertex base_vertex_count + k and faces [face_end[k-1], face_end[k]) (face_end
   // of split -1 = base_face_count), moves vertex split_vertex[k] to split_position[3k..3k+2]
-  // (colour split_color), and points corners changed_corners[change_begin[k]..change_begin[k+1])
-  // (3 * face + corner) at the new vertex.
+  // (its attributes to split_color, split_normal, split_texcoord), and points corners
+  // changed_corners[change_begin[k]..change_begin[k+1]) (3 * face + corner) at the new vertex.
   std::vector<uint32_t> split_vertex;
   std::vector<float> split_position;  // 3 per split
   std::vector<float> split_color;     // empty, or 3 per split
+  std::vector<float> split_normal;    // empty, or 3 per split
+  std::vector<float> split_texcoord;  // empty, or 2 per split
   std::vector<uint32_t> face_end;     // 1 per split, increasing
   std::vector<uint32_t> change_begin{0};  // split_count() + 1
   std::vector<uint32_t> changed_corners;
@@ -83,7 +88,7 @@ size_t level_for_faces(const ProgressiveMesh& pm, size_t target_faces);
 size_t level_for_error(const ProgressiveMesh& pm, double max_error);
 
 // Level `level` (<= split_count()) as a plain mesh: vertex_count(level) vertices and
-// face_count(level) faces, colours iff the input had them. At level_for_faces(pm, n) it equals
+// face_count(level) faces, each attribute (colours, normals, texcoords) iff the input had it. At level_for_faces(pm, n) it equals
 // decimate(mesh, {target_faces = n}) with the same settings, up to the order of vertices.
 // O(output) time. Throws std::out_of_range for a level past the end.
 Mesh extract_level(const ProgressiveMesh& pm, size_t level);
@@ -97,6 +102,9 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
 // Cache file: versioned little-endian binary ("THKPM" magic, format version, sizes, FNV-1a
 // checksum of the payload). save writes `path`.tmp and renames it over `path`, so a reader never
 // sees a half-written file. Throws std::runtime_error naming the path on any I/O failure.
+// Format versions: 2 added RepairReport::reoriented_faces; 3 (current) normals and texture
+// coordinates. A file of another version is refused by load_progressive_mesh as stale, and
+// load_or_build_progressive_mesh then rebuilds it and overwrites it with the current version.
 void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path);
 // Throws std::runtime_error naming the path and the problem (missing, not a thicket cache, other
 // format version, truncated, checksum mismatch, inconsistent contents); never returns a

@@ -77,9 +77,10 @@ TEST(DecimateQuality, OptimalPlacementHasLowerErrorThanKeepingInputVertices) {
 }
 
 TEST(DecimateQuality, ColoursAreInterpolatedAtTheNewPositions) {
-  // Colour = 0.5 + 0.5 * position (linear). A kept vertex gets the colour of its new position's
-  // projection onto the collapsed edge, so it drifts from color_of(position) by half the distance
-  // of the new position from the edge, accumulated over the collapses a vertex takes part in.
+  // Colour = 0.5 + 0.5 * position (linear). A kept vertex gets the input's colour at the input
+  // surface point nearest to its new position, so it differs from color_of(position) by half its
+  // distance from the input surface (measured 1.4e-3; interpolating along the collapsed edge, as
+  // before normals and texcoords were carried, gave 2.6e-3).
   Mesh in = uv_sphere(1.0, 60, 120);
   test_meshes::paint_by_position(in);
   DecimationSettings s;
@@ -99,10 +100,9 @@ TEST(DecimateQuality, ColoursAreInterpolatedAtTheNewPositions) {
   }
   std::printf("worst colour error %.2e, worst distance off the sphere %.2e\n", worst, moved);
   EXPECT_GT(moved, 1e-5);  // vertices did move off the input: interpolation was needed
-  // Edges here are ~0.05-0.2 long and placements stay within ~1e-3 of them (the sphere's
-  // curvature); 0.01 is far below a visible colour step (1/255 = 0.004 is one 8-bit step at most
-  // 2.5x over) and far above interpolation rounding; copying an endpoint's colour instead gives
-  // errors of half an edge length, ~0.05.
+  // Placements stay within ~3e-3 of the sphere (printed above); 0.01 is far below a visible
+  // colour step (1/255 = 0.004 is one 8-bit step at most 2.5x over) and far above interpolation
+  // rounding; copying an endpoint's colour instead gives errors of half an edge length, ~0.05.
   EXPECT_LT(worst, 0.01);
 }
 

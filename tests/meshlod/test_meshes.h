@@ -1,6 +1,7 @@
 // Procedural meshes for the meshlod tests: generated in the test, no files.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -97,6 +98,73 @@ inline void paint_by_position(Mesh& m) {
   m.vertex_colors.resize(m.positions.size());
   for (size_t v = 0; v < m.vertex_count(); ++v)
     color_of(&m.positions[3 * v], &m.vertex_colors[3 * v]);
+}
+
+// Normals of a sphere centred at the origin: each vertex's position, normalised.
+inline void add_sphere_normals(Mesh& m) {
+  m.vertex_normals.resize(m.positions.size());
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    const float* p = &m.positions[3 * v];
+    const double r = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+    for (int c = 0; c < 3; ++c) m.vertex_normals[3 * v + c] = static_cast<float>(p[c] / r);
+  }
+}
+
+// The point of the unit sphere that the latitude-longitude map of uv_sphere_with_seam sends
+// (u, v) to: longitude phi = 2 pi u, polar angle theta = pi (1 - v).
+inline void sphere_point_of_uv(double u, double v, double out[3]) {
+  const double theta = kPi * (1 - v), phi = 2 * kPi * u;
+  out[0] = std::sin(theta) * std::cos(phi);
+  out[1] = std::sin(theta) * std::sin(phi);
+  out[2] = std::cos(theta);
+}
+
+// uv_sphere's geometry with latitude-longitude texture coordinates laid out as an exporter
+// writes them: u = phi / 2 pi, v = 1 - theta / pi. Where one surface point has several uvs it is
+// several vertices at the same position: the seam meridian phi = 0 (u = 0 on one side, u = 1 on
+// the other) and each pole (one copy per segment, u at the segment's middle). The mesh is a
+// topological disc whose boundary is the seam. Vertices: (segments + 1) (rings - 1) + 2 segments;
+// faces as uv_sphere's. Counter-clockwise seen from outside, and in uv space too.
+inline Mesh uv_sphere_with_seam(double radius, int rings, int segments) {
+  Mesh m;
+  auto add = [&](const float p[3], double u, double v) {
+    m.positions.insert(m.positions.end(), p, p + 3);
+    m.texcoords.push_back(static_cast<float>(u));
+    m.texcoords.push_back(static_cast<float>(v));
+  };
+  const float north[3] = {0, 0, static_cast<float>(radius)};
+  const float south[3] = {0, 0, static_cast<float>(-radius)};
+  for (int j = 0; j < segments; ++j) add(north, (j + 0.5) / segments, 1.0);  // 0 .. segments-1
+  auto ring = [&](int i, int j) {  // ring i (1..rings-1), column j (0..segments)
+    return static_cast<uint32_t>(segments + (i - 1) * (segments + 1) + j);
+  };
+  for (int i = 1; i < rings; ++i) {
+    const double theta = kPi * i / rings;
+    float first[3] = {0, 0, 0};
+    for (int j = 0; j <= segments; ++j) {
+      const double phi = 2 * kPi * j / segments;
+      float p[3] = {static_cast<float>(radius * std::sin(theta) * std::cos(phi)),
+                    static_cast<float>(radius * std::sin(theta) * std::sin(phi)),
+                    static_cast<float>(radius * std::cos(theta))};
+      if (j == 0) std::copy(p, p + 3, first);
+      if (j == segments) std::copy(first, first + 3, p);  // the same position, bit for bit
+      add(p, double(j) / segments, 1.0 - double(i) / rings);
+    }
+  }
+  const uint32_t south_base = static_cast<uint32_t>(m.vertex_count());
+  for (int j = 0; j < segments; ++j) add(south, (j + 0.5) / segments, 0.0);
+  auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+    m.indices.insert(m.indices.end(), {a, b, c});
+  };
+  for (int j = 0; j < segments; ++j) {
+    tri(static_cast<uint32_t>(j), ring(1, j), ring(1, j + 1));
+    for (int i = 1; i + 1 < rings; ++i) {
+      tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+      tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+    }
+    tri(south_base + static_cast<uint32_t>(j), ring(rings - 1, j + 1), ring(rings - 1, j));
+  }
+  return m;
 }
 
 }  // namespace thicket::meshlod::test_meshes
