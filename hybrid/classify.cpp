@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <unordered_map>
 
 namespace thicket::hybrid {
 namespace {
@@ -122,36 +124,121 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
   return c;
 }
 
-meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c) {
+meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c,
+                                     std::vector<std::string>* notes) {
   meshlod::Mesh mesh;
   if (c.element_detail.empty()) return mesh;
   std::vector<bool> wanted(c.components.size(), false);
   for (uint32_t id : c.element_detail) wanted[id] = true;
   const bool colored = !soup.face_colors.empty();
-  std::vector<uint32_t> remap(soup.vertex_count(), UINT32_MAX);
-  std::vector<double> color_sum;
+  const bool textured = !soup.texcoord_indices.empty();
+  bool normals = !soup.normal_indices.empty();
+  auto normal_of = [&](size_t corner) { return &soup.normals[3 * size_t{soup.normal_indices[corner]}]; };
+  auto texcoord_of = [&](size_t corner) {
+    return &soup.texcoords[2 * size_t{soup.texcoord_indices[corner]}];
+  };
+  if (normals) {
+    // Vertices whose corners disagree on the normal (compared by value: files repeat normals).
+    std::vector<uint32_t> first(soup.vertex_count(), UINT32_MAX);  // a corner of each vertex
+    std::vector<bool> split(soup.vertex_count(), false);
+    size_t used = 0, splits = 0;
+    for (size_t f = 0; f < soup.face_count(); ++f) {
+      if (!wanted[c.face_component[f]]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const size_t corner = 3 * f + k;
+        const uint32_t v = soup.indices[corner];
+        if (first[v] == UINT32_MAX) {
+          first[v] = static_cast<uint32_t>(corner);
+          ++used;
+        } else if (!split[v] && !std::equal(normal_of(corner), normal_of(corner) + 3,
+                                            normal_of(first[v]))) {
+          split[v] = true;
+          ++splits;
+        }
+      }
+    }
+    if (static_cast<double>(splits) > kMaxNormalSplitFraction * static_cast<double>(used)) {
+      normals = false;
+      if (notes) {
+        notes->push_back("normals dropped: " + std::to_string(splits) + " of " +
+                         std::to_string(used) +
+                         " vertices have several (a faceted mesh; shading follows its faces)");
+      }
+    }
+  }
+  // A mesh vertex per distinct (soup vertex, normal, uv), numbered in order of first use.
+  struct Key {
+    uint32_t vertex;
+    float values[5];
+    bool operator==(const Key& o) const {
+      return vertex == o.vertex && std::equal(values, values + 5, o.values);
+    }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = 1469598103934665603ull ^ k.vertex;
+      for (float v : k.values) {
+        uint32_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+      }
+      return static_cast<size_t>(h);
+    }
+  };
+  std::unordered_map<Key, uint32_t, KeyHash> index_of;
+  std::vector<uint32_t> soup_vertex;  // of each mesh vertex
+  std::vector<double> color_sum;      // per soup vertex
   std::vector<uint32_t> color_count;
+  if (colored) color_sum.assign(3 * soup.vertex_count(), 0.0), color_count.assign(soup.vertex_count(), 0);
   for (size_t f = 0; f < soup.face_count(); ++f) {
     if (!wanted[c.face_component[f]]) continue;
     for (int k = 0; k < 3; ++k) {
-      const uint32_t v = soup.indices[3 * f + k];
-      if (remap[v] == UINT32_MAX) {
-        remap[v] = static_cast<uint32_t>(mesh.vertex_count());
+      const size_t corner = 3 * f + k;
+      const uint32_t v = soup.indices[corner];
+      Key key{v, {0, 0, 0, 0, 0}};
+      // + 0.0f: -0 and +0 are one value.
+      if (normals) {
+        for (int a = 0; a < 3; ++a) key.values[a] = normal_of(corner)[a] + 0.0f;
+      }
+      if (textured) {
+        for (int a = 0; a < 2; ++a) key.values[3 + a] = texcoord_of(corner)[a] + 0.0f;
+      }
+      const auto [it, inserted] = index_of.emplace(key, static_cast<uint32_t>(soup_vertex.size()));
+      if (inserted) {
+        soup_vertex.push_back(v);
         mesh.positions.insert(mesh.positions.end(), &soup.positions[3 * size_t{v}],
                               &soup.positions[3 * size_t{v}] + 3);
-        if (colored) color_sum.insert(color_sum.end(), {0.0, 0.0, 0.0}), color_count.push_back(0);
+        if (normals) mesh.vertex_normals.insert(mesh.vertex_normals.end(), key.values, key.values + 3);
+        if (textured) mesh.texcoords.insert(mesh.texcoords.end(), key.values + 3, key.values + 5);
       }
-      mesh.indices.push_back(remap[v]);
+      mesh.indices.push_back(it->second);
       if (colored) {
-        for (int a = 0; a < 3; ++a) color_sum[3 * size_t{remap[v]} + a] += soup.face_colors[3 * f + a];
-        ++color_count[remap[v]];
+        for (int a = 0; a < 3; ++a) color_sum[3 * size_t{v} + a] += soup.face_colors[3 * f + a];
+        ++color_count[v];
       }
     }
   }
   if (colored) {
-    mesh.vertex_colors.resize(color_sum.size());
-    for (size_t i = 0; i < color_sum.size(); ++i) {
-      mesh.vertex_colors[i] = static_cast<float>(color_sum[i] / color_count[i / 3]);
+    // Every copy of a split vertex gets the colour of the whole vertex: colours have no seams.
+    mesh.vertex_colors.resize(mesh.positions.size());
+    for (size_t i = 0; i < soup_vertex.size(); ++i) {
+      const uint32_t v = soup_vertex[i];
+      for (int a = 0; a < 3; ++a) {
+        mesh.vertex_colors[3 * i + a] = static_cast<float>(color_sum[3 * size_t{v} + a] / color_count[v]);
+      }
+    }
+  }
+  if (notes && (normals || textured)) {
+    std::vector<bool> seen(soup.vertex_count(), false);
+    size_t distinct = 0;
+    for (uint32_t v : soup_vertex) {
+      if (!seen[v]) ++distinct;
+      seen[v] = true;
+    }
+    if (soup_vertex.size() > distinct) {
+      notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +
+                       (textured && normals ? "UV seams and hard edges" : textured ? "UV seams" : "hard edges") +
+                       " (kept in place when decimating)");
     }
   }
   return mesh;

@@ -46,7 +46,17 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
 
 // The element-detail components as one mesh (vertices compacted; face colours become vertex
 // colours by averaging over the faces around each vertex, when the soup has them).
-meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c);
+// Normals and texture coordinates (when the soup has them) become vertex attributes. A soup
+// vertex whose corners carry different values becomes one mesh vertex per distinct value, at
+// the same position: a UV seam or a hard edge is a boundary in the mesh's topology, which meshlod
+// keeps closed by locking it (meshlod::DecimationSettings::lock_seams). Texture coordinates are
+// always split so; normals are dropped instead when more than kMaxNormalSplitFraction of the
+// vertices have several (a faceted mesh, e.g. flat-shaded per-face normals: they follow the
+// faces, which a renderer reproduces from the geometry, and splitting every vertex would leave
+// nothing to decimate). `notes` (optional) receives what was split or dropped, in words.
+constexpr double kMaxNormalSplitFraction = 0.1;
+meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c,
+                                     std::vector<std::string>* notes = nullptr);
 
 // The aggregate components as elements, in import order: colour = area-weighted mean face
 // colour (default_color when the soup has none), group = the most common face group, with

@@ -44,18 +44,35 @@ void write_parts(const std::string& path, const std::vector<const SimplifiedPart
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   size_t vertices = 0, faces = 0;
   for (const SimplifiedPart* p : parts) vertices += p->positions.size() / 3, faces += p->indices.size() / 3;
+  auto has_normals = [](const SimplifiedPart* p) { return !p->vertex_normals.empty(); };
+  auto has_texcoords = [](const SimplifiedPart* p) { return !p->texcoords.empty(); };
   std::string out;
   if (ext == ".ply") {
+    // A PLY property is on every vertex or none: normals and uvs are written when every part
+    // has them.
+    const bool normals = !parts.empty() && std::all_of(parts.begin(), parts.end(), has_normals);
+    const bool texcoords = !parts.empty() && std::all_of(parts.begin(), parts.end(), has_texcoords);
     std::ostringstream header;
     header << "ply\nformat binary_little_endian 1.0\ncomment thicket simplified geometry\n"
            << "element vertex " << vertices << "\nproperty float x\nproperty float y\n"
-           << "property float z\nelement face " << faces
+           << "property float z\n";
+    if (normals) header << "property float nx\nproperty float ny\nproperty float nz\n";
+    if (texcoords) header << "property float s\nproperty float t\n";
+    header << "element face " << faces
            << "\nproperty list uchar uint vertex_indices\nproperty uchar red\n"
            << "property uchar green\nproperty uchar blue\nproperty int group\nend_header\n";
     out = header.str();
-    out.reserve(out.size() + 12 * vertices + 20 * faces);
+    out.reserve(out.size() + (12 + 12 * normals + 8 * texcoords) * vertices + 20 * faces);
     for (const SimplifiedPart* p : parts) {
-      for (float v : p->positions) put(out, v);
+      for (size_t v = 0; v < p->positions.size() / 3; ++v) {
+        for (int a = 0; a < 3; ++a) put(out, p->positions[3 * v + a]);
+        if (normals) {
+          for (int a = 0; a < 3; ++a) put(out, p->vertex_normals[3 * v + a]);
+        }
+        if (texcoords) {
+          for (int a = 0; a < 2; ++a) put(out, p->texcoords[2 * v + a]);
+        }
+      }
     }
     uint32_t base = 0;
     for (const SimplifiedPart* p : parts) {
@@ -92,13 +109,37 @@ void write_parts(const std::string& path, const std::vector<const SimplifiedPart
         text << "\n";
       }
     }
-    uint32_t base = 0;
+    // OBJ: vt and vn of every part that has them, one per vertex, so a face's corners index
+    // them like its positions (parts without them get plain "f v v v" faces).
+    if (obj) {
+      for (const SimplifiedPart* p : parts) {
+        for (size_t v = 0; v < p->texcoords.size() / 2; ++v) {
+          text << "vt " << p->texcoords[2 * v] << " " << p->texcoords[2 * v + 1] << "\n";
+        }
+      }
+      for (const SimplifiedPart* p : parts) {
+        for (size_t v = 0; v < p->vertex_normals.size() / 3; ++v) {
+          text << "vn " << p->vertex_normals[3 * v] << " " << p->vertex_normals[3 * v + 1] << " "
+               << p->vertex_normals[3 * v + 2] << "\n";
+        }
+      }
+    }
+    uint32_t base = 0, texcoord_base = 0, normal_base = 0;
     for (const SimplifiedPart* p : parts) {
+      const bool texcoords = has_texcoords(p), normals = has_normals(p);
       for (size_t f = 0; f < p->indices.size() / 3; ++f) {
         const uint32_t a = base + p->indices[3 * f], b = base + p->indices[3 * f + 1],
                        c = base + p->indices[3 * f + 2];
         if (obj) {
-          text << "f " << a + 1 << " " << b + 1 << " " << c + 1 << "\n";
+          text << "f";
+          for (int k = 0; k < 3; ++k) {
+            const uint32_t v = p->indices[3 * f + k];
+            text << " " << base + v + 1;
+            if (texcoords || normals) text << "/";
+            if (texcoords) text << texcoord_base + v + 1;
+            if (normals) text << "/" << normal_base + v + 1;
+          }
+          text << "\n";
         } else {
           text << "3 " << a << " " << b << " " << c;
           if (!vertex_colors) {
@@ -109,6 +150,8 @@ void write_parts(const std::string& path, const std::vector<const SimplifiedPart
         }
       }
       base += static_cast<uint32_t>(p->positions.size() / 3);
+      texcoord_base += static_cast<uint32_t>(p->texcoords.size() / 2);
+      normal_base += static_cast<uint32_t>(p->vertex_normals.size() / 3);
     }
     out = text.str();
   } else {

@@ -30,6 +30,23 @@ void check_soup(const std::string& path, const TriangleSoup& soup) {
                        " has a non-finite coordinate");
     }
   }
+  auto check = [&](const std::vector<float>& values, size_t width,
+                   const std::vector<uint32_t>& indices, const char* what) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i])) {
+        throw InputError(path + ": " + what + " " + std::to_string(i / width + 1) +
+                         " has a non-finite value");
+      }
+    }
+    for (uint32_t i : indices) {
+      if (size_t{i} >= values.size() / width) {
+        throw InputError(path + ": a face uses " + what + " " + std::to_string(i + 1) + " of " +
+                         std::to_string(values.size() / width));
+      }
+    }
+  };
+  check(soup.normals, 3, soup.normal_indices, "normal");
+  check(soup.texcoords, 2, soup.texcoord_indices, "texture coordinate");
   if (soup.face_count() == 0) throw InputError(path + ": the mesh has no faces");
 }
 
@@ -51,6 +68,9 @@ TriangleSoup load_obj(const std::string& path) {
   TriangleSoup soup;
   soup.positions = attrib.vertices;
   const size_t vertex_count = soup.vertex_count();
+  // Normals and texture coordinates are kept only if every corner has one (a file that gives
+  // them to some faces only has no usable per-vertex attribute).
+  bool normals = !attrib.normals.empty(), texcoords = !attrib.texcoords.empty();
   const bool has_materials = !materials.empty();
   if (has_materials) {
     for (const auto& m : materials) soup.group_names.push_back(m.name);
@@ -73,6 +93,12 @@ TriangleSoup load_obj(const std::string& path) {
                            std::to_string(vertex_count));
         }
         soup.indices.push_back(static_cast<uint32_t>(v));
+        const int n = mesh.indices[3 * f + k].normal_index;
+        const int t = mesh.indices[3 * f + k].texcoord_index;
+        normals = normals && n >= 0;
+        texcoords = texcoords && t >= 0;
+        if (normals) soup.normal_indices.push_back(static_cast<uint32_t>(n));
+        if (texcoords) soup.texcoord_indices.push_back(static_cast<uint32_t>(t));
       }
       if (has_materials) {
         const int m = mesh.material_ids[f];
@@ -86,6 +112,16 @@ TriangleSoup load_obj(const std::string& path) {
                                 {kd ? kd[0] : 0.5f, kd ? kd[1] : 0.5f, kd ? kd[2] : 0.5f});
       }
     }
+  }
+  if (normals) {
+    soup.normals = attrib.normals;
+  } else {
+    soup.normal_indices.clear();
+  }
+  if (texcoords) {
+    soup.texcoords = attrib.texcoords;
+  } else {
+    soup.texcoord_indices.clear();
   }
   return soup;
 }
@@ -184,6 +220,7 @@ void drop_degenerate_faces(const std::string& path, TriangleSoup& soup) {
   size_t kept = 0;
   const size_t n = soup.face_count();
   const bool colors = !soup.face_colors.empty(), groups = !soup.face_groups.empty();
+  const bool normals = !soup.normal_indices.empty(), texcoords = !soup.texcoord_indices.empty();
   for (size_t f = 0; f < n; ++f) {
     const uint32_t* t = &soup.indices[3 * f];
     const float* p0 = &soup.positions[3 * size_t{t[0]}];
@@ -199,6 +236,10 @@ void drop_degenerate_faces(const std::string& path, TriangleSoup& soup) {
       for (int k = 0; k < 3; ++k) soup.face_colors[3 * kept + k] = soup.face_colors[3 * f + k];
     }
     if (groups) soup.face_groups[kept] = soup.face_groups[f];
+    for (int k = 0; k < 3; ++k) {
+      if (normals) soup.normal_indices[3 * kept + k] = soup.normal_indices[3 * f + k];
+      if (texcoords) soup.texcoord_indices[3 * kept + k] = soup.texcoord_indices[3 * f + k];
+    }
     ++kept;
   }
   if (kept == 0) {
@@ -207,6 +248,8 @@ void drop_degenerate_faces(const std::string& path, TriangleSoup& soup) {
   soup.indices.resize(3 * kept);
   if (colors) soup.face_colors.resize(3 * kept);
   if (groups) soup.face_groups.resize(kept);
+  if (normals) soup.normal_indices.resize(3 * kept);
+  if (texcoords) soup.texcoord_indices.resize(3 * kept);
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
-// PLY and STL import through CGAL's polygon-soup readers (CGAL/IO/PLY.h, CGAL/IO/STL.h), kept in
-// this one translation unit because CGAL's headers are heavy to compile.
+// PLY and STL import through CGAL's readers (CGAL/IO/PLY.h, CGAL/IO/STL.h), kept in this one
+// translation unit because CGAL's headers are heavy to compile. For PLY, CGAL's header parser and
+// property readers drive a loop of our own (CGAL's polygon-soup read_PLY does not return vertex
+// normals or texture coordinates).
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 #include <CGAL/Simple_cartesian.h>
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <sstream>
 
@@ -65,6 +69,100 @@ void check_ply_header(const std::string& path) {
   if (!ended) throw InputError(path + ": PLY header has no end_header");
 }
 
+// What a PLY file gives: CGAL's polygon soup and colours, plus per-vertex normals and texture
+// coordinates when the vertex element has them.
+struct PlyContents {
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  std::vector<CGAL::IO::Color> face_colors, vertex_colors;
+  std::vector<float> normals;    // 3 per point, or empty
+  std::vector<float> texcoords;  // 2 per point, or empty
+};
+
+// CGAL::IO::internal::read_PLY (CGAL 5.5, CGAL/IO/PLY.h) for the vertex and face elements, with
+// the vertex element also read for nx ny nz and a texture coordinate pair: s t, u v, texture_u
+// texture_v or texture_s texture_t (float or double). Other elements (CGAL's own "halfedge" uvs
+// included) are read and ignored, as CGAL's reader does when not asked for them.
+bool read_ply(std::istream& is, PlyContents& out) {
+  namespace ply = CGAL::IO::internal;
+  if (!is.good()) return false;
+  ply::PLY_reader reader(false);
+  if (!reader.init(is)) {
+    is.setstate(std::ios::failbit);
+    return false;
+  }
+  for (std::size_t i = 0; i < reader.number_of_elements(); ++i) {
+    ply::PLY_element& element = reader.element(i);
+    auto read_item = [&] {
+      for (std::size_t k = 0; k < element.number_of_properties(); ++k) {
+        element.property(k)->get(is);
+        if (is.fail()) return false;
+      }
+      return true;
+    };
+    if (element.name() == "vertex" || element.name() == "vertices") {
+      auto has_byte = [&](const char* tag) { return element.has_property<std::uint8_t>(tag); };
+      const bool colors = (has_byte("red") || has_byte("r")) && (has_byte("green") || has_byte("g")) &&
+                          (has_byte("blue") || has_byte("b"));
+      const bool long_names = has_byte("red");
+      auto has_real = [&](const char* tag) { return element.has_property<double>(tag); };
+      const bool normals = has_real("nx") && has_real("ny") && has_real("nz");
+      const char* uv[2] = {nullptr, nullptr};
+      for (const auto& tags : {std::array<const char*, 2>{"s", "t"}, {"u", "v"},
+                               {"texture_u", "texture_v"}, {"texture_s", "texture_t"}}) {
+        if (!uv[0] && has_real(tags[0]) && has_real(tags[1])) uv[0] = tags[0], uv[1] = tags[1];
+      }
+      for (std::size_t j = 0; j < element.number_of_items(); ++j) {
+        if (!read_item()) return false;
+        double x, y, z;
+        element.assign(x, "x");
+        element.assign(y, "y");
+        element.assign(z, "z");
+        out.points.emplace_back(x, y, z);
+        if (colors) {
+          std::uint8_t r, g, b;
+          element.assign(r, long_names ? "red" : "r");
+          element.assign(g, long_names ? "green" : "g");
+          element.assign(b, long_names ? "blue" : "b");
+          out.vertex_colors.emplace_back(r, g, b);
+        }
+        if (normals) {
+          for (const char* tag : {"nx", "ny", "nz"}) {
+            double n;
+            element.assign(n, tag);
+            out.normals.push_back(static_cast<float>(n));
+          }
+        }
+        if (uv[0]) {
+          for (const char* tag : uv) {
+            double t;
+            element.assign(t, tag);
+            out.texcoords.push_back(static_cast<float>(t));
+          }
+        }
+      }
+    } else if (element.name() == "face" || element.name() == "faces") {
+      auto faces = std::back_inserter(out.face_colors);
+      bool read = false;
+      if (element.has_property<std::vector<std::int32_t>>("vertex_indices")) {
+        read = ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_indices");
+      } else if (element.has_property<std::vector<std::uint32_t>>("vertex_indices")) {
+        read = ply::read_PLY_faces<std::uint32_t>(is, element, out.polygons, faces, "vertex_indices");
+      } else if (element.has_property<std::vector<std::int32_t>>("vertex_index")) {
+        read = ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_index");
+      } else if (element.has_property<std::vector<std::uint32_t>>("vertex_index")) {
+        read = ply::read_PLY_faces<std::uint32_t>(is, element, out.polygons, faces, "vertex_index");
+      }
+      if (!read) return false;  // no vertex indices (or a failed read)
+    } else {
+      for (std::size_t j = 0; j < element.number_of_items(); ++j) {
+        if (!read_item()) return false;
+      }
+    }
+  }
+  return !is.fail();
+}
+
 TriangleSoup to_soup(const std::string& path, const std::vector<Point>& points,
                      const std::vector<std::vector<std::size_t>>& polygons,
                      const std::vector<CGAL::IO::Color>& face_colors,
@@ -116,19 +214,27 @@ TriangleSoup to_soup(const std::string& path, const std::vector<Point>& points,
 TriangleSoup load_ply(const std::string& path) {
   check_ply_header(path);
   std::ifstream in(path, std::ios::binary);
-  std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  std::vector<CGAL::IO::Color> face_colors, vertex_colors;
+  PlyContents ply;
   // CGAL's reader throws for some malformed lists (a negative count: std::length_error; a huge
   // one: std::bad_alloc; found by fuzz_ply): those are the file's fault too.
   bool read = false;
   try {
-    read = CGAL::IO::read_PLY(in, points, polygons, face_colors, vertex_colors, false);
+    read = read_ply(in, ply);
   } catch (const std::exception& e) {
     throw InputError(path + ": malformed PLY file (" + e.what() + ")");
   }
   if (!read) throw InputError(path + ": malformed or truncated PLY file");
-  return to_soup(path, points, polygons, face_colors, vertex_colors);
+  TriangleSoup soup = to_soup(path, ply.points, ply.polygons, ply.face_colors, ply.vertex_colors);
+  // Per-vertex attributes: each corner's is its vertex's (indices as read, before welding).
+  if (!ply.normals.empty()) {
+    soup.normals = std::move(ply.normals);
+    soup.normal_indices = soup.indices;
+  }
+  if (!ply.texcoords.empty()) {
+    soup.texcoords = std::move(ply.texcoords);
+    soup.texcoord_indices = soup.indices;
+  }
+  return soup;
 }
 
 TriangleSoup load_stl(const std::string& path) {

@@ -21,7 +21,7 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
   const Classification c = classify(soup, classification);
   o.component_count = c.components.size();
   o.reasons = c.reasons;
-  o.mesh = extract_element_detail(soup, c);
+  o.mesh = extract_element_detail(soup, c, &o.import_notes);
   if (o.has_mesh()) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
     o.mesh_min = {kInf, kInf, kInf};

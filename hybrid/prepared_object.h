@@ -26,8 +26,12 @@ struct PreparedObject {
   std::optional<SimplificationSettings> simplification;  // the object's own override, if any
   size_t component_count = 0;
   std::vector<std::string> reasons;  // the classification's reasons
+  // What import did with the mesh's normals and texture coordinates (split at seams, or
+  // dropped), in words; empty when there was nothing to say (see extract_element_detail).
+  std::vector<std::string> import_notes;
 
-  // Element detail: one mesh of every connected component classified as element detail.
+  // Element detail: one mesh of every connected component classified as element detail, with
+  // the file's normals and texture coordinates when it has them.
   meshlod::Mesh mesh;
   std::array<float, 3> mesh_min{}, mesh_max{};
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // when the mesh has no vertex colours

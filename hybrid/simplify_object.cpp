@@ -12,7 +12,8 @@ namespace thicket::hybrid {
 SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
                               const stochastic::AggregateView& view) {
   SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
-                      std::move(simplified.indices), std::move(simplified.face_colors), {}, {}};
+                      std::move(simplified.indices), std::move(simplified.face_colors), {}, {},
+                      {}, {}};
   // Each triangle's group. Every element read has a positive scale (s(x) > 0 for x < lambda + t),
   // so the output is the read prefix's triangles in order; if simplify ever dropped one, the
   // mapping would be lost, and the groups are left out rather than guessed.
@@ -55,13 +56,15 @@ SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera&
       level = meshlod::extract_for_faces(*o.progressive, m.face_budget);
       mesh = &level;
     }
-    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}};
+    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
     // One spare float: renderers that read vertices 16 bytes at a time (Embree) can then share
     // the buffer instead of copying it.
     part.positions.reserve(mesh->positions.size() + 1);
     part.positions = mesh->positions;
     part.indices = mesh->indices;
     part.vertex_colors = mesh->vertex_colors;
+    part.vertex_normals = mesh->vertex_normals;
+    part.texcoords = mesh->texcoords;
     m.faces_rendered = mesh->face_count();
     out.parts.push_back(std::move(part));
   }

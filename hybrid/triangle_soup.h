@@ -14,6 +14,15 @@ struct TriangleSoup {
   std::vector<float> face_colors;   // 3 per triangle (linear RGB albedo), or empty
   std::vector<uint32_t> face_groups;  // material / group id per triangle, or empty
   std::vector<std::string> group_names;
+  // Optional per-corner attributes, indexed as OBJ stores them: corner k of triangle t has the
+  // normal normals[3 * normal_indices[3t + k]..] and the texture coordinates
+  // texcoords[2 * texcoord_indices[3t + k]..]. Each index array is empty or has 3 per triangle;
+  // welding merges positions only, so a corner keeps its own normal and uv (extract_element_detail
+  // splits a vertex again where its corners' values differ: a UV seam or a hard edge).
+  std::vector<float> normals;  // 3 per normal
+  std::vector<uint32_t> normal_indices;
+  std::vector<float> texcoords;  // 2 per texture coordinate (u, v)
+  std::vector<uint32_t> texcoord_indices;
 
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return indices.size() / 3; }

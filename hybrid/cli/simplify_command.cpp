@@ -41,7 +41,7 @@ int simplify_mesh(const Options& o) {
   PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
   std::vector<SimplifiedPart> parts;
   if (object.has_mesh()) {
-    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}};
+    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
     const meshlod::Mesh* mesh = &object.mesh;
     if (o.faces >= 0 && o.error > 0) throw InputError("--faces and --error exclude each other");
     meshlod::SimplifyResult decimated;
@@ -65,9 +65,14 @@ int simplify_mesh(const Options& o) {
     }
     std::cerr << "element detail: " << object.mesh.face_count() << " -> " << mesh->face_count()
               << " faces\n";
+    for (const std::string& note : object.import_notes) {
+      std::cerr << "element detail: " << note << "\n";
+    }
     part.positions = mesh->positions;
     part.indices = mesh->indices;
     part.vertex_colors = mesh->vertex_colors;
+    part.vertex_normals = mesh->vertex_normals;
+    part.texcoords = mesh->texcoords;
     parts.push_back(std::move(part));
   }
   if (object.has_aggregate()) {
