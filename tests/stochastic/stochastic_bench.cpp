@@ -1,6 +1,7 @@
 // Throughput of the stochastic path: simplify() in memory, and reading a prefix of a
 // memory-mapped element file, for N from 1e4 to 1e7 and lambda from 1e-4 to 1, beside the
-// machine's memcpy bandwidth measured in the same run. Results: bench/stochastic.md.
+// machine's memcpy bandwidth measured in the same run; the same for curve elements (hairs,
+// N up to 1e6). Results: bench/stochastic.md.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stochastic/element_file.h"
@@ -25,17 +27,21 @@ struct Asset {
   std::string file;
 };
 
-// One asset per N, built once and kept for the whole run (the largest is about 1 GB).
-Asset& asset(size_t n) {
-  static std::map<size_t, std::unique_ptr<Asset>> assets;
-  auto& slot = assets[n];
+enum class Kind { leaves, hairs };
+
+// One asset per (kind, N), built once and kept for the whole run (the largest is about 1 GB).
+Asset& asset(size_t n, Kind kind = Kind::leaves) {
+  static std::map<std::pair<Kind, size_t>, std::unique_ptr<Asset>> assets;
+  auto& slot = assets[{kind, n}];
   if (!slot) {
     slot = std::make_unique<Asset>();
-    slot->aggregate = testing::make_square_leaves(n, 1);  // random positions: a random order
+    // Random positions: a random order.
+    slot->aggregate = kind == Kind::leaves ? testing::make_square_leaves(n, 1)
+                                           : testing::make_hairs(n, 1, CurveBasis::bezier);
     slot->statistics = compute_statistics(slot->aggregate);
     slot->file = (std::filesystem::temp_directory_path() /
-                  ("thicket_bench_" + std::to_string(::getpid()) + "_" + std::to_string(n) +
-                   ".thk"))
+                  ("thicket_bench_" + std::to_string(::getpid()) + "_" +
+                   (kind == Kind::leaves ? "leaves_" : "hairs_") + std::to_string(n) + ".thk"))
                      .string();
     write_element_file(slot->file, slot->aggregate, slot->statistics);
   }
@@ -57,6 +63,10 @@ struct Cleanup {
 // Bytes simplify() reads and writes per kept element of the test asset: reads 4 vertices (48),
 // 2 triangles (24), colour (12), group (4), offsets (8); writes 48 + 24 + 2 x 12 face colours.
 constexpr double kBytesPerElement = 48 + 24 + 12 + 4 + 8 + 48 + 24 + 24;
+// The same for a hair (a Bezier chain of 7 control points, 2 segments): reads 7 x 16 (points),
+// 2 x 4 (segments), colour (12), group (4), 4 offset arrays (16); writes 112 + 8 + 2 x 12
+// segment colours.
+constexpr double kBytesPerHair = 112 + 8 + 12 + 4 + 16 + 112 + 8 + 24;
 
 double lambda_of(const benchmark::State& state) { return 1.0 / static_cast<double>(state.range(1)); }
 
@@ -143,6 +153,61 @@ void BM_FileSimplify(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * out.elements_read));
 }
 
+// Curves: hairs (Bezier, 7 control points, 2 segments each) through simplify, a fresh output
+// and a reused one, and a whole frame from the element file. args: N, 1/lambda
+void BM_SimplifyCurves(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)), Kind::hairs);
+  SimplifySettings settings;
+  settings.lambda = lambda_of(state);
+  settings.alpha = 0.5;
+  size_t read = 0;
+  for (auto _ : state) {
+    const SimplifiedAggregate out = simplify(a.aggregate, a.statistics, settings);
+    read = out.elements_read;
+    benchmark::DoNotOptimize(out.curve_points.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * read));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * read * kBytesPerHair));
+  state.counters["read"] = static_cast<double>(read);
+}
+
+void BM_SimplifyIntoCurves(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)), Kind::hairs);
+  SimplifySettings settings;
+  settings.lambda = lambda_of(state);
+  settings.alpha = 0.5;
+  SimplifiedAggregate out;
+  const AggregateView view = view_of(a.aggregate);
+  simplify_into(view, a.statistics, settings, out);  // grow the buffers once, untimed
+  for (auto _ : state) {
+    simplify_into(view, a.statistics, settings, out);
+    benchmark::DoNotOptimize(out.curve_points.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * out.elements_read));
+  state.SetBytesProcessed(
+      static_cast<int64_t>(state.iterations() * out.elements_read * kBytesPerHair));
+}
+
+void BM_FileSimplifyCurves(benchmark::State& state) {
+  const Asset& a = asset(static_cast<size_t>(state.range(0)), Kind::hairs);
+  SimplifySettings settings;
+  settings.lambda = lambda_of(state);
+  settings.alpha = 0.5;
+  SimplifiedAggregate out;
+  simplify_into(view_of(a.aggregate), a.statistics, settings, out);  // grow once, untimed
+  size_t touched = 0;
+  for (auto _ : state) {
+    ElementFile file(a.file);
+    simplify_into(file.prefix_for(settings.lambda, settings.transition), file.statistics(),
+                  settings, out);
+    benchmark::DoNotOptimize(out.curve_points.data());
+    touched = file.counters().bytes_touched;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * out.elements_read));
+  state.counters["touched_MB"] = static_cast<double>(touched) / 1e6;
+  state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(a.file)) / 1e6;
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int64_t n : {10000, 100000, 1000000, 10000000}) {
     for (int64_t inverse_lambda : {10000, 1000, 100, 10, 1}) {
@@ -155,6 +220,19 @@ BENCHMARK(BM_Simplify)->Apply(sizes);
 BENCHMARK(BM_SimplifyInto)->Apply(sizes);
 BENCHMARK(BM_FilePrefix)->Apply(sizes);
 BENCHMARK(BM_FileSimplify)->Apply(sizes);
+
+// Hairs up to 1e6 (7 M control points, 112 MB in memory and as much on disk).
+void curve_sizes(benchmark::internal::Benchmark* b) {
+  for (int64_t n : {10000, 100000, 1000000}) {
+    for (int64_t inverse_lambda : {1000, 100, 10, 1}) {
+      if (n / inverse_lambda >= 1) b->Args({n, inverse_lambda});
+    }
+  }
+  b->ArgNames({"N", "inv_lambda"})->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_SimplifyCurves)->Apply(curve_sizes);
+BENCHMARK(BM_SimplifyIntoCurves)->Apply(curve_sizes);
+BENCHMARK(BM_FileSimplifyCurves)->Apply(curve_sizes);
 
 }  // namespace
 }  // namespace thicket::stochastic
