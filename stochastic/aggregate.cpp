@@ -59,8 +59,8 @@ void validate(const Aggregate& a) {
       }
       const float radius = a.curve_points[4 * i + 3];
       if (!(radius >= 0.0f && std::isfinite(radius))) {
-        fail("curve control point " + std::to_string(i) + " has radius " +
-             std::to_string(radius) + " (radii must be finite and >= 0)");
+        fail("curve control point " + std::to_string(i) + " has radius " + std::to_string(radius) +
+             " (radii must be finite and >= 0)");
       }
     }
   } else if (!a.curve_points.empty() || !a.curve_indices.empty()) {
@@ -123,8 +123,8 @@ void append_triangle_element(Aggregate& a, const float* positions, size_t vertex
   a.groups.push_back(group);
 }
 
-void append_curve_element(Aggregate& a, const float* points, size_t point_count,
-                          const Color& color, uint32_t group) {
+void append_curve_element(Aggregate& a, const float* points, size_t point_count, const Color& color,
+                          uint32_t group) {
   const std::vector<uint32_t> first = chain_segments(a.curve_basis, point_count);  // may throw
   if (!a.has_curves()) {
     a.curve_point_offsets.assign(a.element_count() + 1, 0);

@@ -106,8 +106,8 @@ struct AggregateView {
   const ElementScaling* scaling = nullptr;  // null: every triangle element two-dimensional
   // Curves: all four null when no element is a curve.
   CurveBasis curve_basis = CurveBasis::bezier;
-  const float* curve_points = nullptr;            // 4 per control point: x, y, z, radius
-  const uint32_t* curve_indices = nullptr;        // first control point per segment
+  const float* curve_points = nullptr;      // 4 per control point: x, y, z, radius
+  const uint32_t* curve_indices = nullptr;  // first control point per segment
   const uint32_t* curve_point_offsets = nullptr;
   const uint32_t* curve_segment_offsets = nullptr;
 

@@ -80,8 +80,18 @@ uint64_t checksum(const void* data, size_t bytes, uint64_t h) {
 }
 
 enum Section {
-  kVertexOffsets, kTriangleOffsets, kCurvePointOffsets, kCurveSegmentOffsets, kColors, kGroups,
-  kScaling, kPositions, kIndices, kCurvePoints, kCurveIndices, kSectionCount
+  kVertexOffsets,
+  kTriangleOffsets,
+  kCurvePointOffsets,
+  kCurveSegmentOffsets,
+  kColors,
+  kGroups,
+  kScaling,
+  kPositions,
+  kIndices,
+  kCurvePoints,
+  kCurveIndices,
+  kSectionCount
 };
 static_assert(kSectionCount == 11, "ElementFile::section_ holds the eleven sections");
 constexpr bool is_curve_section(int s) {
@@ -141,13 +151,17 @@ struct Arrays {
 uint64_t chunk_checksum(const Arrays& a, size_t e0, size_t e1, size_t* bytes) {
   const size_t v0 = a.vo[e0], v1 = a.vo[e1], t0 = a.to[e0], t1 = a.to[e1];
   const size_t m = e1 - e0;
-  std::pair<const void*, size_t> slices[kSectionCount] = {
-      {a.vo + e0, 4 * (m + 1)},           {a.to + e0, 4 * (m + 1)},
-      {nullptr, 0},                       {nullptr, 0},
-      {a.colors + 3 * e0, 12 * m},        {a.groups + e0, 4 * m},
-      {a.scaling + e0, m},                {a.positions + 3 * v0, 12 * (v1 - v0)},
-      {a.indices + 3 * t0, 12 * (t1 - t0)}, {nullptr, 0},
-      {nullptr, 0}};
+  std::pair<const void*, size_t> slices[kSectionCount] = {{a.vo + e0, 4 * (m + 1)},
+                                                          {a.to + e0, 4 * (m + 1)},
+                                                          {nullptr, 0},
+                                                          {nullptr, 0},
+                                                          {a.colors + 3 * e0, 12 * m},
+                                                          {a.groups + e0, 4 * m},
+                                                          {a.scaling + e0, m},
+                                                          {a.positions + 3 * v0, 12 * (v1 - v0)},
+                                                          {a.indices + 3 * t0, 12 * (t1 - t0)},
+                                                          {nullptr, 0},
+                                                          {nullptr, 0}};
   const bool curves = a.cpo != nullptr;
   if (curves) {
     const size_t p0 = a.cpo[e0], p1 = a.cpo[e1], s0 = a.cso[e0], s1 = a.cso[e1];
@@ -216,10 +230,11 @@ void write_element_file(const std::string& path, const Aggregate& a,
                                 std::to_string(st.groups.size()) + " groups, the aggregate has " +
                                 std::to_string(n) + " and " + std::to_string(a.group_count));
   }
-  if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || p > kMaxCount ||
-      segments > kMaxCount || a.group_count > kMaxCount) {
-    throw std::invalid_argument("write_element_file: more than 2^32 - 1 elements, vertices, "
-                                "triangles, curve points, curve segments or groups");
+  if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || p > kMaxCount || segments > kMaxCount ||
+      a.group_count > kMaxCount) {
+    throw std::invalid_argument(
+        "write_element_file: more than 2^32 - 1 elements, vertices, "
+        "triangles, curve points, curve segments or groups");
   }
   if (settings.chunk_elements < 1) {
     throw std::invalid_argument("write_element_file: chunk_elements must be >= 1");
@@ -237,12 +252,17 @@ void write_element_file(const std::string& path, const Aggregate& a,
     }
   }
   const std::vector<ElementScaling>& scaling = a.scaling.empty() ? defaults : a.scaling;
-  const Arrays arrays{a.vertex_offsets.data(), a.triangle_offsets.data(),
+  const Arrays arrays{a.vertex_offsets.data(),
+                      a.triangle_offsets.data(),
                       l.curves ? a.curve_point_offsets.data() : nullptr,
                       l.curves ? a.curve_segment_offsets.data() : nullptr,
-                      reinterpret_cast<const float*>(a.colors.data()), a.groups.data(),
-                      reinterpret_cast<const uint8_t*>(scaling.data()), a.positions.data(),
-                      a.indices.data(), a.curve_points.data(), a.curve_indices.data()};
+                      reinterpret_cast<const float*>(a.colors.data()),
+                      a.groups.data(),
+                      reinterpret_cast<const uint8_t*>(scaling.data()),
+                      a.positions.data(),
+                      a.indices.data(),
+                      a.curve_points.data(),
+                      a.curve_indices.data()};
 
   // Statistics block and chunk table, then the header that checksums them.
   std::vector<unsigned char> metadata(l.section[0] - l.statistics, 0);
@@ -279,11 +299,16 @@ void write_element_file(const std::string& path, const Aggregate& a,
     out.write(reinterpret_cast<const char*>(metadata.data()),
               static_cast<std::streamsize>(metadata.size()));
     const std::pair<const void*, size_t> sections[kSectionCount] = {
-        {arrays.vo, 4 * (n + 1)},          {arrays.to, 4 * (n + 1)},
-        {arrays.cpo, 4 * (n + 1)},         {arrays.cso, 4 * (n + 1)},
-        {arrays.colors, 12 * n},           {arrays.groups, 4 * n},
-        {arrays.scaling, n},               {arrays.positions, 12 * v},
-        {arrays.indices, 12 * t},          {arrays.curve_points, 16 * p},
+        {arrays.vo, 4 * (n + 1)},
+        {arrays.to, 4 * (n + 1)},
+        {arrays.cpo, 4 * (n + 1)},
+        {arrays.cso, 4 * (n + 1)},
+        {arrays.colors, 12 * n},
+        {arrays.groups, 4 * n},
+        {arrays.scaling, n},
+        {arrays.positions, 12 * v},
+        {arrays.indices, 12 * t},
+        {arrays.curve_points, 16 * p},
         {arrays.curve_indices, 4 * segments}};
     size_t at = l.section[0];
     const char zeros[kAlign] = {};
@@ -457,7 +482,13 @@ ElementFile::ElementFile(ElementFile&& o) noexcept
       data_(std::exchange(o.data_, nullptr)),
       size_(o.size_),
       version_(o.version_),
-      n_(o.n_), v_(o.v_), t_(o.t_), g_(o.g_), p_(o.p_), s_(o.s_), c_(o.c_),
+      n_(o.n_),
+      v_(o.v_),
+      t_(o.t_),
+      g_(o.g_),
+      p_(o.p_),
+      s_(o.s_),
+      c_(o.c_),
       curves_(o.curves_),
       order_(o.order_),
       basis_(o.basis_),
@@ -526,15 +557,18 @@ void ElementFile::verify_chunk(size_t chunk) {
       fail(where + ": curve offsets do not end at the control point and segment counts");
     }
   }
-  const Arrays arrays{vo, to, cpo, cso,
-                      reinterpret_cast<const float*>(data_ + section_[kColors]),
-                      u32_section(kGroups),
-                      data_ + section_[kScaling],
-                      reinterpret_cast<const float*>(data_ + section_[kPositions]),
-                      u32_section(kIndices),
-                      curves_ ? reinterpret_cast<const float*>(data_ + section_[kCurvePoints])
-                              : nullptr,
-                      u32_section(kCurveIndices)};
+  const Arrays arrays{
+      vo,
+      to,
+      cpo,
+      cso,
+      reinterpret_cast<const float*>(data_ + section_[kColors]),
+      u32_section(kGroups),
+      data_ + section_[kScaling],
+      reinterpret_cast<const float*>(data_ + section_[kPositions]),
+      u32_section(kIndices),
+      curves_ ? reinterpret_cast<const float*>(data_ + section_[kCurvePoints]) : nullptr,
+      u32_section(kCurveIndices)};
   size_t bytes = 0;
   const uint64_t expected = get<uint64_t>(data_ + table_offset_ + 8 * chunk);
   if (chunk_checksum(arrays, e0, e1, &bytes) != expected) {
@@ -545,9 +579,9 @@ void ElementFile::verify_chunk(size_t chunk) {
   const uint32_t k = curves_ ? points_per_segment(basis_) : 0;
   for (size_t e = e0; e < e1; ++e) {
     const std::string element = where + ": element " + std::to_string(e);
-    if (arrays.groups[e] >= g_) fail(element + " has group " +
-                                     std::to_string(arrays.groups[e]) + " of " +
-                                     std::to_string(g_));
+    if (arrays.groups[e] >= g_)
+      fail(element + " has group " + std::to_string(arrays.groups[e]) + " of " +
+           std::to_string(g_));
     if (arrays.scaling[e] > static_cast<uint8_t>(ElementScaling::width)) {
       fail(element + " has an unknown scaling kind");
     }
@@ -585,7 +619,8 @@ AggregateView ElementFile::prefix(size_t count) {
     const uint32_t* to = u32_section(kTriangleOffsets);
     const size_t e0 = chunks_verified_ * c_, e1 = std::min(n_, chunks * c_);
     auto range = [](const uint32_t* offsets, size_t a, size_t b, size_t limit) {
-      const size_t lo = std::min<size_t>(offsets[a], limit), hi = std::min<size_t>(offsets[b], limit);
+      const size_t lo = std::min<size_t>(offsets[a], limit),
+                   hi = std::min<size_t>(offsets[b], limit);
       return std::pair<size_t, size_t>{lo, hi >= lo ? hi - lo : 0};
     };
     const auto [v0, vn] = range(vo, e0, e1, v_);

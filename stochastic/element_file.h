@@ -30,7 +30,8 @@
 //     u32 vertex offsets [N + 1]        u32 triangle offsets [N + 1]
 //   * u32 curve point offsets [N + 1] * u32 curve segment offsets [N + 1]
 //     f32 colours [3N] (linear RGB)     u32 group ids [N]     u8 scaling kinds [N]
-//     f32 positions [3V]                u32 triangle vertex indices [3T] (global, within the element)
+//     f32 positions [3V]                u32 triangle vertex indices [3T] (global, within the
+//     element)
 //   * f32 curve control points [4P] (x, y, z, radius: Embree's RTC_FORMAT_FLOAT4 vertex buffer)
 //   * u32 curve segment first control points [S] (global: Embree's RTC_FORMAT_UINT index buffer)
 //
@@ -121,7 +122,7 @@ class ElementFile {
   size_t curve_point_count() const { return p_; }    // P
   size_t curve_segment_count() const { return s_; }  // S
   CurveBasis curve_basis() const { return basis_; }
-  uint32_t version() const { return version_; }      // of the file read: 1 or 2
+  uint32_t version() const { return version_; }  // of the file read: 1 or 2
   PriorityOrderKind order() const { return order_; }
   uint64_t order_seed() const { return order_seed_; }
   uint32_t chunk_elements() const { return c_; }

@@ -57,11 +57,11 @@ AggregateStatistics compute_statistics(const Aggregate& a) {
   }
   // A flat element of area a shows a |cos| of it from a random direction, a/2 on average; a
   // curve of side-on area a = 2 r L (curves.h) shows a |sin| of it, pi/4 a on average.
-  const double curve_area =
-      a.has_curves() ? measure_curve(a.curve_basis, a.curve_points.data(), a.curve_indices.data(),
-                                     a.curve_segment_count())
-                           .area
-                     : 0.0;
+  const double curve_area = a.has_curves()
+                                ? measure_curve(a.curve_basis, a.curve_points.data(),
+                                                a.curve_indices.data(), a.curve_segment_count())
+                                      .area
+                                : 0.0;
   st.mean_element_area = (total_area + curve_area) / static_cast<double>(n);
   st.element_size = std::sqrt(st.mean_element_area);
   const double mean_projected =
@@ -96,7 +96,7 @@ double coverage_r(const Aggregate& a, int axis, int resolution) {
   double projected = 0;
   // Marks the samples inside the triangle q (image-plane coordinates, scene units) and adds its
   // area to `projected`.
-  auto rasterise = [&](const double (&q)[3][2]) {
+  auto rasterise = [&](const double(&q)[3][2]) {
     double p[3][2];
     for (int k = 0; k < 3; ++k) {
       p[k][0] = (q[k][0] - u0) / du;  // in sample units: sample (i, j) sits at (i + 0.5, j + 0.5)

@@ -1,7 +1,5 @@
 // Curve elements (hair, grass blades): the basis, the aggregate's curve arrays and their
 // validation, and simplify's one-dimensional enlargement (every radius times the area scale).
-#include "stochastic/curves.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +11,7 @@
 
 #include "stochastic/aggregate.h"
 #include "stochastic/area.h"
+#include "stochastic/curves.h"
 #include "stochastic/patches.h"
 #include "stochastic/priority_order.h"
 #include "stochastic/simplify.h"
@@ -67,7 +66,8 @@ TEST(Curves, EvaluationAndMeasureOfAStraightHair) {
   const std::vector<float> p = straight(4);
   EXPECT_DOUBLE_EQ(evaluate_segment(CurveBasis::bezier, p.data(), 0.0)[0], 0.0);
   EXPECT_DOUBLE_EQ(evaluate_segment(CurveBasis::bezier, p.data(), 1.0)[0], 3.0);
-  EXPECT_NEAR(evaluate_segment(CurveBasis::bspline, p.data(), 0.0)[0], (0 + 4 * 1.0 + 2) / 6, 1e-12);
+  EXPECT_NEAR(evaluate_segment(CurveBasis::bspline, p.data(), 0.0)[0], (0 + 4 * 1.0 + 2) / 6,
+              1e-12);
   EXPECT_NEAR(evaluate_segment(CurveBasis::bspline, p.data(), 1.0)[0], 2.0, 1e-12);
   EXPECT_NEAR(evaluate_segment(CurveBasis::bezier, p.data(), 0.5)[3], 0.1, 1e-7);
   // Length 3 (Bezier, linear) and 1 (B-spline), area = length x 2 x radius. Straight chords
@@ -128,12 +128,14 @@ TEST(CurveAggregate, ValidateNamesEveryMalformation) {
   Aggregate a = good;
   a.curve_segment_offsets.pop_back();
   EXPECT_NE(problem(a).find("curve offset arrays must both be empty or have element count + 1"),
-            std::string::npos) << problem(a);
+            std::string::npos)
+      << problem(a);
   a = good;
   a.curve_indices[1] = 4;  // reads points 4-7, the next hair's first point
   EXPECT_NE(problem(a).find("segment 1 of curve element 2 reads control points 4-7, the element "
                             "owns 0-6"),
-            std::string::npos) << problem(a);
+            std::string::npos)
+      << problem(a);
   a = good;
   a.curve_points[4 * 3 + 3] = -0.01f;
   EXPECT_NE(problem(a).find("curve control point 3 has radius -0.01"), std::string::npos)
@@ -158,8 +160,8 @@ TEST(CurveAggregate, ValidateNamesEveryMalformation) {
   }
   a = good;
   a.curve_segment_offsets[3] = a.curve_segment_offsets[2];  // hair 2 loses its segments to 5
-  EXPECT_NE(problem(a).find("curve element 2 has control points but no segment"),
-            std::string::npos) << problem(a);
+  EXPECT_NE(problem(a).find("curve element 2 has control points but no segment"), std::string::npos)
+      << problem(a);
   a = good;
   a.scaling = choose_scaling(a);
   ASSERT_EQ(problem(a), "");
@@ -291,7 +293,8 @@ TEST(CurveSimplify, AreaPreservedInExpectationAcrossLambda) {
   for (size_t e = 0; e < n; ++e) {
     const uint32_t s0 = hairs.curve_segment_offsets[e], s1 = hairs.curve_segment_offsets[e + 1];
     const double a = measure_curve(hairs.curve_basis, hairs.curve_points.data(),
-                                   &hairs.curve_indices[s0], s1 - s0).area;
+                                   &hairs.curve_indices[s0], s1 - s0)
+                         .area;
     const double delta = a - mean;
     mean += delta / static_cast<double>(e + 1);
     m2 += delta * (a - mean);
@@ -315,8 +318,7 @@ TEST(CurveSimplify, AreaPreservedInExpectationAcrossLambda) {
   }
   // At lambda = 1 nothing changes: every radius and point as it was.
   settings.lambda = 1.0;
-  EXPECT_EQ(simplify(hairs, compute_statistics(hairs), settings).curve_points,
-            hairs.curve_points);
+  EXPECT_EQ(simplify(hairs, compute_statistics(hairs), settings).curve_points, hairs.curve_points);
 }
 
 TEST(CurveSimplify, MixedAggregateKeepsTrianglesAndCurvesApart) {
@@ -328,14 +330,15 @@ TEST(CurveSimplify, MixedAggregateKeepsTrianglesAndCurvesApart) {
   const SimplifiedAggregate out = simplify(mixed, st, settings);
   size_t curves = 0, triangles = 0;
   for (size_t e = 0; e < out.elements_read; ++e) {
-    curves += mixed.is_curve(e) ? mixed.curve_segment_offsets[e + 1] - mixed.curve_segment_offsets[e]
-                                : 0;
+    curves +=
+        mixed.is_curve(e) ? mixed.curve_segment_offsets[e + 1] - mixed.curve_segment_offsets[e] : 0;
     triangles += mixed.triangle_offsets[e + 1] - mixed.triangle_offsets[e];
   }
   EXPECT_EQ(out.curve_indices.size(), curves);
   EXPECT_EQ(out.indices.size(), 3 * triangles);
   EXPECT_GT(curves, 0u);
-  for (uint32_t first : out.curve_indices) ASSERT_LE(size_t{first} + 4, out.curve_points.size() / 4);
+  for (uint32_t first : out.curve_indices)
+    ASSERT_LE(size_t{first} + 4, out.curve_points.size() / 4);
   // Contrast per group, curves and triangles alike: exactly the two group means.
   std::set<std::array<float, 3>> colors;
   for (size_t i = 0; i < out.curve_segment_colors.size(); i += 3) {
@@ -451,7 +454,8 @@ TEST(CurvePatches, EachPatchSimplifiesItsOwnCurves) {
   }
   EXPECT_EQ(out.elements_read, 330u);
   EXPECT_EQ(out.curve_indices.size(), segments);
-  for (uint32_t first : out.curve_indices) ASSERT_LE(size_t{first} + 4, out.curve_points.size() / 4);
+  for (uint32_t first : out.curve_indices)
+    ASSERT_LE(size_t{first} + 4, out.curve_points.size() / 4);
   // Patch 0 at lambda 1 is unchanged: its curve points come first, as they were.
   const size_t patch0 = 4 * size_t{ordered.curve_point_offsets[300]};
   EXPECT_EQ(std::vector<float>(out.curve_points.begin(), out.curve_points.begin() + long(patch0)),

@@ -1,7 +1,8 @@
 // The element file reader against damaged and crafted files: deterministic random mutations of
 // valid files (leaves; leaves and hairs; a version 1 file), by byte flips, truncation, extreme
-// header fields with the header checksum forged so that the deeper checks are reached. Opening and reading must either succeed or throw
-// ElementFileError; never crash, hang, allocate from a bad count or throw anything else.
+// header fields with the header checksum forged so that the deeper checks are reached. Opening and
+// reading must either succeed or throw ElementFileError; never crash, hang, allocate from a bad
+// count or throw anything else.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -44,8 +45,14 @@ int fuzz(const std::vector<char>& bytes, const std::string& bad, size_t header_c
       b.resize(random.below(b.size()));
     } else {  // a header field set to an extreme or random value, checksum forged
       const auto [at, size] = fields[random.below(fields.size())];
-      const uint64_t values[] = {0, 1, 2, 0xFFFFFFFFull, 0xFFFFFFFFFFFFFFFFull, 1ull << 31,
-                                 random.next_u64(), random.below(1000)};
+      const uint64_t values[] = {0,
+                                 1,
+                                 2,
+                                 0xFFFFFFFFull,
+                                 0xFFFFFFFFFFFFFFFFull,
+                                 1ull << 31,
+                                 random.next_u64(),
+                                 random.below(1000)};
       const uint64_t v = values[random.below(8)];
       std::memcpy(&b[at], &v, size);
       if (kind == 3) b[128 + random.below(b.size() - 128)] ^= 0x55;  // and damage the body
@@ -84,9 +91,9 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
   settings.chunk_elements = 32;
   // Version 2 header fields: sizes, counts, chunk, order, curve basis, file bytes, P, S, and
   // a reserved byte.
-  const std::vector<std::pair<size_t, size_t>> v2_fields = {
-      {12, 4}, {16, 8}, {24, 8}, {32, 8}, {40, 4}, {44, 4}, {48, 4},
-      {52, 4}, {64, 8}, {80, 8}, {88, 8}, {96, 8}};
+  const std::vector<std::pair<size_t, size_t>> v2_fields = {{12, 4}, {16, 8}, {24, 8}, {32, 8},
+                                                            {40, 4}, {44, 4}, {48, 4}, {52, 4},
+                                                            {64, 8}, {80, 8}, {88, 8}, {96, 8}};
 
   // Leaves only (a version 2 file without curve sections).
   Aggregate leaves = reorder(testing::make_square_leaves(300, 3), random_priority_order(300, 1));

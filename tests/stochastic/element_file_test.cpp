@@ -297,8 +297,8 @@ TEST_F(ElementFileTest, EmptyAggregateRoundTrips) {
 // The offset in `bytes` (the file) of an address in a mapped prefix, from the file's last
 // section: the file ends at `end`.
 size_t offset_in_file(const std::vector<char>& bytes, const void* end, const void* address) {
-  return bytes.size() - static_cast<size_t>(static_cast<const char*>(end) -
-                                            static_cast<const char*>(address));
+  return bytes.size() -
+         static_cast<size_t>(static_cast<const char*>(end) - static_cast<const char*>(address));
 }
 
 TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
@@ -438,11 +438,17 @@ TEST_F(ElementFileTest, CraftedCurveSegmentsAreRejectedDespiteAValidChecksum) {
   std::memcpy(&bytes[offset_in_file(bytes, end, v.curve_indices + 1)], &moved, 4);
   // Chunk 0's checksum: every section's slice in file order, chained from element 0. Hairs
   // have no vertices and no triangles: empty slices, chained all the same.
-  const std::pair<const void*, size_t> slices[] = {
-      {v.vertex_offsets, 4 * 41}, {v.triangle_offsets, 4 * 41}, {v.curve_point_offsets, 4 * 41},
-      {v.curve_segment_offsets, 4 * 41}, {v.colors, 12 * 40}, {v.groups, 4 * 40},
-      {v.scaling, 40}, {v.positions, 0}, {v.indices, 0}, {v.curve_points, 16 * 280},
-      {v.curve_indices, 4 * 80}};
+  const std::pair<const void*, size_t> slices[] = {{v.vertex_offsets, 4 * 41},
+                                                   {v.triangle_offsets, 4 * 41},
+                                                   {v.curve_point_offsets, 4 * 41},
+                                                   {v.curve_segment_offsets, 4 * 41},
+                                                   {v.colors, 12 * 40},
+                                                   {v.groups, 4 * 40},
+                                                   {v.scaling, 40},
+                                                   {v.positions, 0},
+                                                   {v.indices, 0},
+                                                   {v.curve_points, 16 * 280},
+                                                   {v.curve_indices, 4 * 80}};
   uint64_t h = 0;
   for (const auto& [address, size] : slices) {
     h = element_file_checksum(&bytes[offset_in_file(bytes, end, address)], size, h);
@@ -477,26 +483,31 @@ TEST_F(ElementFileTest, CurveCountsAreCheckedBeforeAnyAllocation) {
     return error_of(path("forged.thk"));
   };
   EXPECT_NE(forged(88, 0, 8).find("700 curve control points but 0 curve segments"),
-            std::string::npos) << forged(88, 0, 8);
+            std::string::npos)
+      << forged(88, 0, 8);
   EXPECT_NE(forged(52, 9, 4).find("unknown curve basis 9"), std::string::npos);
   EXPECT_NE(forged(80, 0xFFFFFFFFFull, 8).find("counts out of range"), std::string::npos);
-  EXPECT_NE(forged(80, 701, 8).find("header records " + std::to_string(bytes.size()) +
-                                    " bytes, its counts need"),
-            std::string::npos) << forged(80, 701, 8);
+  EXPECT_NE(forged(80, 701, 8)
+                .find("header records " + std::to_string(bytes.size()) + " bytes, its counts need"),
+            std::string::npos)
+      << forged(80, 701, 8);
   EXPECT_NE(forged(100, 1, 1).find("malformed header"), std::string::npos);
   const std::vector<char> cut(bytes.begin(), bytes.end() - 4);
   write_bytes(path("cut.thk"), cut);
-  EXPECT_NE(error_of(path("cut.thk")).find("truncated: " + std::to_string(cut.size()) +
-                                           " bytes, the header's counts (100 elements, 0 "
-                                           "vertices, 0 triangles, 700 curve points, 200 curve "
-                                           "segments)"),
-            std::string::npos) << error_of(path("cut.thk"));
+  EXPECT_NE(error_of(path("cut.thk"))
+                .find("truncated: " + std::to_string(cut.size()) +
+                      " bytes, the header's counts (100 elements, 0 "
+                      "vertices, 0 triangles, 700 curve points, 200 curve "
+                      "segments)"),
+            std::string::npos)
+      << error_of(path("cut.thk"));
   // A flip in the control points fails the chunk holding them.
   std::vector<char> b = bytes;
   b[b.size() - 4 * 200 - 1] ^= 0x08;  // the last control point's radius, just before segments
   write_bytes(path("bad.thk"), b);
   EXPECT_NE(error_of(path("bad.thk")).find("chunk 0 (elements 0-99): checksum mismatch"),
-            std::string::npos) << error_of(path("bad.thk"));
+            std::string::npos)
+      << error_of(path("bad.thk"));
 }
 
 // tests/stochastic/data/leaves-v1.thk was written by the version 1 writer (before curves) from
@@ -507,7 +518,8 @@ Aggregate leaves_v1_source() {
   a.scaling = choose_scaling(a);
   return a;
 }
-const std::string kLeavesV1 = std::string(THICKET_SOURCE_DIR) + "/tests/stochastic/data/leaves-v1.thk";
+const std::string kLeavesV1 =
+    std::string(THICKET_SOURCE_DIR) + "/tests/stochastic/data/leaves-v1.thk";
 
 TEST_F(ElementFileTest, Version1FilesStillRead) {
   const Aggregate a = leaves_v1_source();
@@ -553,7 +565,8 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
   b[b.size() - 1] ^= 0x01;
   write_bytes(path("bad.thk"), b);
   EXPECT_NE(error_of(path("bad.thk")).find("chunk 6 (elements 96-99): checksum mismatch"),
-            std::string::npos) << error_of(path("bad.thk"));
+            std::string::npos)
+      << error_of(path("bad.thk"));
   b = v1;
   b[52] = 1;  // version 1's reserved field, with its checksum forged
   const uint64_t h = element_file_checksum(b.data(), 80, 0);
