@@ -231,6 +231,8 @@ class Engine {
       input_usable_.resize(nf);
       owned_head_.resize(nf);
       owned_next_.assign(nf, detail::kNone);
+      owned_centre_.resize(nf);
+      owned_radius_.resize(nf);
       for (size_t f = 0; f < nf; ++f) {
         const uint32_t* t = &input_corners_[3 * f];
         const Vec3 &a = input_points_[t[0]], &b = input_points_[t[1]], &c = input_points_[t[2]];
@@ -240,6 +242,8 @@ class Engine {
                                                (c - input_centroid_[f]).sqrnorm()}));
         input_usable_[f] = ((b - a) % (c - a)).sqrnorm() > 0;  // barycentric weights exist
         owned_head_[f] = uint32_t(f);
+        owned_centre_[f] = input_centroid_[f];
+        owned_radius_[f] = input_radius_[f];
       }
     }
     cos_max_ = s.max_normal_deviation_degrees < 180.0
@@ -574,8 +578,14 @@ class Engine {
     uint32_t nearest = detail::kNone;
     ++visit_stamp_;
     auto search = [&](FH fh) {
-      if (face_visit_[size_t(fh.idx())] == visit_stamp_) return;
-      face_visit_[size_t(fh.idx())] = visit_stamp_;
+      const size_t g = size_t(fh.idx());
+      if (face_visit_[g] == visit_stamp_) return;
+      face_visit_[g] = visit_stamp_;
+      if (owned_head_[g] == detail::kNone) return;
+      // All the input faces this face owns lie in one sphere: skip them together when it is
+      // farther than the best so far.
+      const double outside = (x - owned_centre_[g]).norm() - owned_radius_[g];
+      if (outside > 0 && outside * outside >= best) return;
       for (uint32_t f = owned_head_[size_t(fh.idx())]; f != detail::kNone; f = owned_next_[f]) {
         if (!input_usable_[f]) continue;
         // The face's bounding sphere is farther than the best so far: so is the face.
@@ -629,7 +639,8 @@ class Engine {
   }
 
   // After a collapse into v1: the input faces owned by the old fan (gathered_) go to the face
-  // around v1 nearest to their centroid.
+  // around v1 nearest to their centroid (the previous owner first: it usually stays nearest, and
+  // then the bounding spheres rule out the other faces without a distance computation).
   void reassign_input_faces(VH v1) {
     fan_faces_.clear();
     for (const FH fh : om_.vf_range(v1)) {
@@ -643,17 +654,41 @@ class Engine {
                                      (b.p[2] - b.centroid).sqrnorm()}));
       fan_faces_.push_back(b);
     }
-    for (const uint32_t f : gathered_) {
+    for (const auto [f, previous] : gathered_) {
       double best = std::numeric_limits<double>::infinity(), w[3];
       uint32_t owner = fan_faces_[0].face;
+      const Vec3& c = input_centroid_[f];
+      const FanBound* first = nullptr;
+      for (const FanBound& g : fan_faces_)
+        if (g.face == previous) first = &g;
+      if (first) {
+        best = closest_on_triangle(c, first->p[0], first->p[1], first->p[2], w);
+        owner = first->face;
+      }
       for (const FanBound& g : fan_faces_) {
-        const double beyond = (input_centroid_[f] - g.centroid).norm() - g.radius;
-        if (beyond > 0 && beyond * beyond >= best) continue;
-        const double d = closest_on_triangle(input_centroid_[f], g.p[0], g.p[1], g.p[2], w);
+        if (&g == first) continue;
+        // Outside the sphere by more than the best distance: cannot be nearer.
+        const double reach = g.radius + std::sqrt(best);
+        if ((c - g.centroid).sqrnorm() > reach * reach) continue;
+        const double d = closest_on_triangle(c, g.p[0], g.p[1], g.p[2], w);
         if (d < best) best = d, owner = g.face;
       }
       owned_next_[f] = owned_head_[owner];
       owned_head_[owner] = f;
+    }
+    // The bounding sphere of each fan face's input faces: centred at their centroids' mean.
+    for (const FanBound& g : fan_faces_) {
+      Vec3 centre(0.0);
+      size_t count = 0;
+      for (uint32_t f = owned_head_[g.face]; f != detail::kNone; f = owned_next_[f])
+        centre += input_centroid_[f], ++count;
+      if (count == 0) continue;
+      centre /= double(count);
+      double radius = 0;
+      for (uint32_t f = owned_head_[g.face]; f != detail::kNone; f = owned_next_[f])
+        radius = std::max(radius, (input_centroid_[f] - centre).norm() + input_radius_[f]);
+      owned_centre_[g.face] = centre;
+      owned_radius_[g.face] = radius;
     }
   }
 
@@ -699,7 +734,10 @@ class Engine {
       gathered_.clear();
       for_each_fan_face(v0, v1, [&](FH fh) {
         uint32_t& head = owned_head_[size_t(fh.idx())];
-        for (uint32_t f = head; f != detail::kNone; f = owned_next_[f]) gathered_.push_back(f);
+        // The previous owner, unless the collapse deletes it.
+        const uint32_t owner = fh == fl || fh == fr ? detail::kNone : uint32_t(fh.idx());
+        for (uint32_t f = head; f != detail::kNone; f = owned_next_[f])
+          gathered_.push_back({f, owner});
         head = detail::kNone;
       });
     }
@@ -758,12 +796,17 @@ class Engine {
     float values[kMaxStride];
   } cached_;
   std::vector<uint32_t> owned_head_, owned_next_;  // per current face; per input face
+  std::vector<Vec3> owned_centre_;      // per current face: a sphere around its input faces
+  std::vector<double> owned_radius_;
   struct FanBound {
     uint32_t face;
     Vec3 p[3], centroid;
     double radius;
   };
-  std::vector<uint32_t> gathered_;
+  struct Gathered {
+    uint32_t face, owner;  // an input face and the current face that owned it (or kNone)
+  };
+  std::vector<Gathered> gathered_;
   std::vector<FanBound> fan_faces_;
   size_t seam_vertices_ = 0;
   double cos_max_ = -2.0;

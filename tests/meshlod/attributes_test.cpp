@@ -302,6 +302,11 @@ TEST(Attributes, SeamedSphereAtTenPercent) {
   print("seamed sphere 10 %", r.faces_after, c);
   EXPECT_LE(r.faces_after, s.target_faces);
   expect_sphere_ok(c, "10 %");
+  // What the locked seams cost: the same sphere without seams (one vertex per position, no
+  // attributes) decimated to the same count.
+  const Mesh closed = test_meshes::uv_sphere(1.0, 60, 120);
+  const MeshError plain = measure_error(closed, decimate(closed, s).mesh);
+  std::printf("the sphere without seams at 10 %%: hausdorff %.2e\n", plain.hausdorff * plain.diagonal);
 
   // Unlocked, each side of the seam is decimated apart: it opens.
   s.lock_seams = false;
