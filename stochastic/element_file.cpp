@@ -1,6 +1,18 @@
-// The element file (element_file.h). POSIX mmap is the one non-standard facility used in
-// stochastic/: mapping is what lets a frame read a prefix of a large asset without reading,
-// or allocating for, the rest.
+// The element file (element_file.h). POSIX I/O (pread, an anonymous mmap reservation, madvise)
+// is the one non-standard facility used in stochastic/: it is what lets a frame read a prefix
+// of a large asset without reading, or allocating for, the rest.
+//
+// The file is not mapped: an ElementFile reserves address space for the whole file (untouched,
+// it costs nothing) and copies in, with pread, the byte ranges of the chunks a prefix needs, at
+// their file offsets. A view's pointers therefore never move as the prefix grows, and what was
+// verified is a private copy that a later change to the file cannot alter (a mapped file that
+// is truncated raises SIGBUS; here it is an ElementFileError). The copy is also what makes large
+// prefixes cheap: a mapped file is 4 KB page-cache pages, one page fault each on first touch
+// and, on the paravirtualised development VM, again whenever the hypervisor's shadow page
+// tables evict them (a second pass over a mapped 1 GB costs 0.35-0.7 s against 0.05-0.07 s for
+// the same bytes in huge pages); the copy goes into transparent huge pages (2 MB, one fault per
+// 512 pages) wherever a range is large, at the price of one memcpy from the page cache
+// (bench/stochastic.md: BM_Landscape, BM_FirstTouch).
 #include "stochastic/element_file.h"
 
 #include <fcntl.h>
@@ -339,30 +351,65 @@ void ElementFile::fail(const std::string& what) const {
   throw ElementFileError(path_ + ": " + what);
 }
 
+namespace {
+constexpr size_t kHugePage = size_t{2} << 20;
+// A range at least this long is read into transparent huge pages. On the development VM a
+// fresh 4 KB page costs about 12 us and zeroing a recycled 2 MB page about 0.2 ms, so a huge
+// page pays for itself from about 16 of the 4 KB pages it replaces; 128 KB leaves margin.
+// Shorter ranges (a one-chunk prefix reads 4-50 KB per section) keep 4 KB pages, so that a
+// short prefix of a large file does not allocate 2 MB per section. The price: each section's
+// last huge page is partly unused, up to 2 MB per section (BM_Landscape: 1e8 leaves in 313
+// files read at lambda 0.1 keep ~4 GB resident for 2 GB of prefixes).
+constexpr size_t kHugeRangeBytes = size_t{128} << 10;  // 32 pages
+}  // namespace
+
+void ElementFile::read_range(size_t offset, size_t bytes) {
+  unsigned char* to = data_ + offset;
+#ifdef MADV_HUGEPAGE
+  if (bytes >= kHugeRangeBytes) {
+    // Before the first touch, on the whole 2 MB pages the range spans (inside the
+    // reservation, which is 2 MB-aligned and rounded up to 2 MB): advice, refused without THP.
+    const size_t begin = offset / kHugePage * kHugePage;
+    const size_t end = std::min(region_bytes_, (offset + bytes + kHugePage - 1) / kHugePage *
+                                                   kHugePage);
+    ::madvise(data_ + begin, end - begin, MADV_HUGEPAGE);
+  }
+#endif
+  while (bytes > 0) {
+    const ssize_t got = ::pread(fd_, to, bytes, static_cast<off_t>(offset));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) fail(std::string("cannot read: ") + std::strerror(errno));
+    if (got == 0) fail("truncated while reading: the file shrank after it was opened");
+    to += got, offset += static_cast<size_t>(got), bytes -= static_cast<size_t>(got);
+  }
+}
+
 ElementFile::ElementFile(const std::string& path) : path_(path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(std::string("cannot open: ") + std::strerror(errno));
-  struct stat info;
-  if (::fstat(fd, &info) != 0) {
-    const int error = errno;
-    ::close(fd);
-    fail(std::string("cannot stat: ") + std::strerror(error));
-  }
-  size_ = static_cast<size_t>(info.st_size);
-  if (size_ < kHeaderBytes) {
-    ::close(fd);
-    fail("truncated: " + std::to_string(size_) + " bytes, an element file starts with a " +
-         std::to_string(kHeaderBytes) + "-byte header");
-  }
-  void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
-  const int map_error = errno;
-  ::close(fd);  // the mapping keeps the file open
-  if (map == MAP_FAILED) fail(std::string("cannot map: ") + std::strerror(map_error));
-  data_ = static_cast<const unsigned char*>(map);
-  // No read-ahead: pages are brought in only when a prefix asks for them (prefix() advises
-  // the ranges it will read), so the excluded tail is not read from disk either.
-  ::madvise(map, size_, MADV_RANDOM);
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) fail(std::string("cannot open: ") + std::strerror(errno));
   try {
+    struct stat info;
+    if (::fstat(fd_, &info) != 0) fail(std::string("cannot stat: ") + std::strerror(errno));
+    size_ = static_cast<size_t>(info.st_size);
+    if (size_ < kHeaderBytes) {
+      fail("truncated: " + std::to_string(size_) + " bytes, an element file starts with a " +
+           std::to_string(kHeaderBytes) + "-byte header");
+    }
+    // No read-ahead: a read brings in exactly the ranges a prefix asks for, so the excluded
+    // tail is not read from disk either.
+    ::posix_fadvise(fd_, 0, 0, POSIX_FADV_RANDOM);
+    // Address space for the whole file, 2 MB-aligned so that huge pages line up with it;
+    // MAP_NORESERVE: only the pages read into are ever allocated.
+    const size_t rounded = (size_ + kHugePage - 1) / kHugePage * kHugePage;
+    void* map = ::mmap(nullptr, rounded + kHugePage, PROT_READ | PROT_WRITE,
+                       MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (map == MAP_FAILED) fail(std::string("cannot reserve memory: ") + std::strerror(errno));
+    reservation_ = map;
+    reservation_bytes_ = rounded + kHugePage;
+    const uintptr_t at = reinterpret_cast<uintptr_t>(map);
+    data_ = reinterpret_cast<unsigned char*>((at + kHugePage - 1) / kHugePage * kHugePage);
+    region_bytes_ = rounded;
+    read_range(0, kHeaderBytes);
     const unsigned char* h = data_;
     if (std::memcmp(h, kMagic, 8) != 0) fail("not a thicket element file (bad magic)");
     const uint32_t version = get<uint32_t>(h + 8);
@@ -422,6 +469,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     if (size_ > l.total) {
       fail(std::to_string(size_ - l.total) + " unexpected bytes past the end of the data");
     }
+    read_range(l.statistics, l.statistics_bytes);
     if (get<uint64_t>(h + 72) != checksum(data_ + l.statistics, l.statistics_bytes, 0)) {
       fail("statistics checksum mismatch: the file is corrupted");
     }
@@ -473,13 +521,20 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
 ElementFile::~ElementFile() { release(); }
 
 void ElementFile::release() noexcept {
-  if (data_) ::munmap(const_cast<unsigned char*>(data_), size_);
+  if (reservation_) ::munmap(reservation_, reservation_bytes_);
+  if (fd_ >= 0) ::close(fd_);
+  reservation_ = nullptr;
   data_ = nullptr;
+  fd_ = -1;
 }
 
 ElementFile::ElementFile(ElementFile&& o) noexcept
     : path_(std::move(o.path_)),
+      fd_(std::exchange(o.fd_, -1)),
+      reservation_(std::exchange(o.reservation_, nullptr)),
+      reservation_bytes_(o.reservation_bytes_),
       data_(std::exchange(o.data_, nullptr)),
+      region_bytes_(o.region_bytes_),
       size_(o.size_),
       version_(o.version_),
       n_(o.n_),
@@ -504,7 +559,11 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
   if (this != &o) {
     release();
     path_ = std::move(o.path_);
+    fd_ = std::exchange(o.fd_, -1);
+    reservation_ = std::exchange(o.reservation_, nullptr);
+    reservation_bytes_ = o.reservation_bytes_;
     data_ = std::exchange(o.data_, nullptr);
+    region_bytes_ = o.region_bytes_;
     size_ = o.size_;
     version_ = o.version_;
     n_ = o.n_, v_ = o.v_, t_ = o.t_, g_ = o.g_, p_ = o.p_, s_ = o.s_, c_ = o.c_;
@@ -613,11 +672,21 @@ AggregateView ElementFile::prefix(size_t count) {
   }
   const size_t chunks = (count + c_ - 1) / c_;
   if (chunks > chunks_verified_) {
-    // Ask for the new ranges at once (the mapping is MADV_RANDOM): one sequential read each.
-    // Offsets are clamped to the counts: they are not verified yet.
+    // Copy in the new chunks' ranges, one read per section: their table entries and offsets
+    // first (the offsets say where their vertices, triangles and curves are), then the rest.
+    // Offsets are clamped to the counts: they are not verified yet; verify_chunk() checks them
+    // against what was read, and memory not read holds zeros, which fail the checksum.
+    const size_t e0 = chunks_verified_ * c_, e1 = std::min(n_, chunks * c_);
+    read_range(table_offset_ + 8 * chunks_verified_, 8 * (chunks - chunks_verified_));
+    // Entry e0 of each offsets section was read (and verified) with the previous chunk: not
+    // read again, so a verified value never changes under an earlier view.
+    const size_t first = e0 == 0 ? 0 : e0 + 1;
+    for (int k : {int{kVertexOffsets}, int{kTriangleOffsets}, int{kCurvePointOffsets},
+                  int{kCurveSegmentOffsets}}) {
+      if (!is_curve_section(k) || curves_) read_range(section_[k] + 4 * first, 4 * (e1 + 1 - first));
+    }
     const uint32_t* vo = u32_section(kVertexOffsets);
     const uint32_t* to = u32_section(kTriangleOffsets);
-    const size_t e0 = chunks_verified_ * c_, e1 = std::min(n_, chunks * c_);
     auto range = [](const uint32_t* offsets, size_t a, size_t b, size_t limit) {
       const size_t lo = std::min<size_t>(offsets[a], limit),
                    hi = std::min<size_t>(offsets[b], limit);
@@ -625,38 +694,16 @@ AggregateView ElementFile::prefix(size_t count) {
     };
     const auto [v0, vn] = range(vo, e0, e1, v_);
     const auto [t0, tn] = range(to, e0, e1, t_);
-    std::pair<size_t, size_t> ranges[kSectionCount] = {
-        {section_[kVertexOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
-        {section_[kTriangleOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
-        {0, 0},
-        {0, 0},
-        {section_[kColors] + 12 * e0, 12 * (e1 - e0)},
-        {section_[kGroups] + 4 * e0, 4 * (e1 - e0)},
-        {section_[kScaling] + e0, e1 - e0},
-        {section_[kPositions] + 12 * v0, 12 * vn},
-        {section_[kIndices] + 12 * t0, 12 * tn},
-        {0, 0},
-        {0, 0}};
+    read_range(section_[kColors] + 12 * e0, 12 * (e1 - e0));
+    read_range(section_[kGroups] + 4 * e0, 4 * (e1 - e0));
+    read_range(section_[kScaling] + e0, e1 - e0);
+    read_range(section_[kPositions] + 12 * v0, 12 * vn);
+    read_range(section_[kIndices] + 12 * t0, 12 * tn);
     if (curves_) {
       const auto [p0, pn] = range(u32_section(kCurvePointOffsets), e0, e1, p_);
       const auto [s0, sn] = range(u32_section(kCurveSegmentOffsets), e0, e1, s_);
-      ranges[kCurvePointOffsets] = {section_[kCurvePointOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
-      ranges[kCurveSegmentOffsets] = {section_[kCurveSegmentOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
-      ranges[kCurvePoints] = {section_[kCurvePoints] + 16 * p0, 16 * pn};
-      ranges[kCurveIndices] = {section_[kCurveIndices] + 4 * s0, 4 * sn};
-    }
-    const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
-    for (const auto& [offset, bytes] : ranges) {
-      if (bytes == 0) continue;
-      const size_t start = offset / page * page;
-      void* at = const_cast<unsigned char*>(data_) + start;
-      const size_t length = offset + bytes - start;
-#ifdef MADV_POPULATE_READ
-      // Map the whole range in one call instead of one page fault per 4 KB (Linux 5.14+);
-      // older kernels refuse it, and read-ahead is the fallback.
-      if (::madvise(at, length, MADV_POPULATE_READ) == 0) continue;
-#endif
-      ::madvise(at, length, MADV_WILLNEED);
+      read_range(section_[kCurvePoints] + 16 * p0, 16 * pn);
+      read_range(section_[kCurveIndices] + 4 * s0, 4 * sn);
     }
     for (size_t k = chunks_verified_; k < chunks; ++k) verify_chunk(k);
   }

@@ -1,6 +1,6 @@
 // The priority-ordered element file (section 3.2: "the elements are stored in the file in
 // priority order ... so that only the first lambda*N elements need to be read"): an aggregate
-// asset packed once, then memory-mapped for every frame, with only the prefix that frame needs
+// asset packed once, then opened for every frame, with only the prefix that frame needs
 // ever touched. The per-asset statistics the method needs (section 3.3's r, section 3.4's k1 and
 // group means) are computed at pack time and stored in the header, so a frame needs nothing
 // from the tail of the file.
@@ -98,9 +98,11 @@ struct ElementFileCounters {
   size_t file_bytes = 0;
 };
 
-// A memory-mapped element file. Opening reads and checks only the header and statistics
-// (O(groups), not O(N)); prefix() then verifies (checksums, offsets, indices, group ids) and exposes the chunks
-// holding the first elements, never anything past them. Move-only; not thread-safe.
+// An open element file. Opening reads and checks only the header and statistics (O(groups),
+// not O(N)); prefix() then reads into memory of this object's own (a copy laid out like the
+// file, so views stay valid as the prefix grows), verifies (checksums, offsets, indices, group
+// ids) and exposes the chunks holding the first elements, never anything past them.
+// Move-only; not thread-safe.
 class ElementFile {
  public:
   // Throws ElementFileError naming the path: missing, not an element file, a version other
@@ -140,12 +142,17 @@ class ElementFile {
 
  private:
   void verify_chunk(size_t chunk);
+  void read_range(size_t offset, size_t bytes);  // copies file bytes to data_ + offset
   const uint32_t* u32_section(int section) const;  // null for an absent curve section
   [[noreturn]] void fail(const std::string& what) const;
   void release() noexcept;
 
   std::string path_;
-  const unsigned char* data_ = nullptr;
+  int fd_ = -1;
+  void* reservation_ = nullptr;  // anonymous address space for the file and 2 MB of alignment
+  size_t reservation_bytes_ = 0;
+  unsigned char* data_ = nullptr;  // file offset 0, 2 MB-aligned: only the ranges read are set
+  size_t region_bytes_ = 0;        // from data_: the file size rounded up to 2 MB
   size_t size_ = 0;
   uint32_t version_ = 0;
   size_t n_ = 0, v_ = 0, t_ = 0, g_ = 0, p_ = 0, s_ = 0;

@@ -1,5 +1,7 @@
 #include "stochastic/simplify.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,6 +11,40 @@
 #include "stochastic/transition.h"
 
 namespace thicket::stochastic {
+namespace {
+
+// Fresh memory is the dominant cost of a large output: on the development VM (paravirtualised
+// page tables) the first touch of a 4 KB page costs about 12 us, 0.3 GB/s, against 10 GB/s for
+// 2 MB transparent huge pages and 20 GB/s for memory already faulted in (BM_FirstTouch in
+// bench/stochastic.md); a 1e8-leaf landscape frame writes 3 GB of outputs. THP is in madvise
+// mode on Debian's kernels, so a large buffer asks for it, on the 2 MB-aligned part of the new
+// allocation, before anything touches it (the vector is empty: reserve() copies nothing).
+constexpr size_t kHugePage = size_t{2} << 20;
+constexpr size_t kHugeAdviceBytes = kHugePage;  // smaller outputs keep 4 KB pages
+
+void advise_huge_pages(void* data, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  if (bytes < kHugeAdviceBytes) return;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHugePage - 1);
+  // Advice only: refused (no THP in this kernel) the buffer keeps 4 KB pages.
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data, (void)bytes;
+#endif
+}
+
+// Makes room for `n` elements in `v`, whose contents are about to be overwritten: a buffer
+// that must grow is freed first (nothing is copied) and the new one advised as above.
+template <class T>
+void make_room(std::vector<T>& v, size_t n) {
+  if (v.capacity() >= n) return;
+  std::vector<T>().swap(v);
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+}  // namespace
 
 SimplifiedAggregate simplify(const Aggregate& a, const AggregateStatistics& st,
                              const SimplifySettings& settings) {
@@ -55,7 +91,12 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   // Every element read has x < lambda + t, where s(x) > 0, so the output has exactly the
   // prefix's size: sized once, written in place (no per-element reallocation). One spare float:
   // renderers that load vertices 16 bytes at a time (Embree) can then share the buffer.
-  out.positions.reserve(3 * vertices + 1);
+  make_room(out.positions, 3 * vertices + 1);
+  make_room(out.indices, 3 * triangles);
+  make_room(out.face_colors, 3 * triangles);
+  make_room(out.curve_points, 4 * points);
+  make_room(out.curve_indices, segments);
+  make_room(out.curve_segment_colors, 3 * segments);
   out.positions.resize(3 * vertices);
   out.indices.resize(3 * triangles);
   out.face_colors.resize(3 * triangles);

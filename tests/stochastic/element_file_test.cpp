@@ -145,6 +145,28 @@ TEST_F(ElementFileTest, TouchesOnlyTheChunksOfThePrefix) {
   EXPECT_EQ(file.counters().bytes_touched - at_open, 150u * 97 + 3 * (8 + 8));
 }
 
+// A prefix is a private copy of what was verified: the file changing or shrinking on disk
+// afterwards alters no view (a mapped file would show the change, or raise SIGBUS), and a
+// later, longer prefix that reaches past the new end is an error, not a crash.
+TEST_F(ElementFileTest, VerifiedPrefixIsAPrivateCopy) {
+  const std::string p = pack("leaves.thk");
+  ElementFile file(p);
+  const AggregateView first = file.prefix(100);
+  const std::vector<float> before(first.positions, first.positions + 3 * first.vertex_offsets[100]);
+  {
+    // Overwrite the whole file in place (same inode, as a careless writer would), then cut it
+    // to half its length.
+    std::fstream out(p, std::ios::in | std::ios::out | std::ios::binary);
+    const std::vector<char> junk(file.counters().file_bytes, '\x5a');
+    out.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  fs::resize_file(p, file.counters().file_bytes / 2);
+  const AggregateView again = file.prefix(100);  // already verified: nothing is read
+  EXPECT_EQ(again.positions, first.positions);
+  EXPECT_TRUE(std::equal(before.begin(), before.end(), first.positions));
+  EXPECT_THROW(file.prefix(1000), ElementFileError);
+}
+
 TEST_F(ElementFileTest, PoisonedTailIsNeverRead) {
   const std::string p = pack("leaves.thk");
   std::vector<char> bytes = read_bytes(p);

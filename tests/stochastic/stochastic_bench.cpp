@@ -3,8 +3,10 @@
 // machine's memcpy bandwidth measured in the same run; the same for curve elements (hairs,
 // N up to 1e6). Results: bench/stochastic.md.
 #include <benchmark/benchmark.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -207,6 +209,105 @@ void BM_FileSimplifyCurves(benchmark::State& state) {
   state.counters["touched_MB"] = static_cast<double>(touched) / 1e6;
   state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(a.file)) / 1e6;
 }
+
+// A landscape frame (`thicket bench landscape`): K plants of 320k leaves, each its own element
+// file (here one file opened K times: every open is a new mapping with its own page faults,
+// as K files would be, while the page cache holds 31 MB instead of K x 31 MB), every plant's
+// output kept until the frame is done, as the renderer keeps them. K = 313 is N = 1e8 leaves.
+// args: K, 100 lambda, mode:
+//   0  today's pipeline: open K files, simplify() into a fresh output each, free it all
+//   1  the files opened per frame, the outputs kept across frames (simplify_into)
+//   2  steady state: files and outputs both kept across frames
+constexpr size_t kPlantLeaves = 320000;
+void BM_Landscape(benchmark::State& state) {
+  const Asset& a = asset(kPlantLeaves);
+  const size_t plants = static_cast<size_t>(state.range(0));
+  SimplifySettings settings;
+  settings.lambda = static_cast<double>(state.range(1)) / 100.0;
+  settings.alpha = 0.5;
+  const int mode = static_cast<int>(state.range(2));
+  std::vector<SimplifiedAggregate> kept(mode == 0 ? 0 : plants);
+  std::vector<ElementFile> open_files;
+  auto open_all = [&] {
+    open_files.clear();
+    for (size_t k = 0; k < plants; ++k) open_files.emplace_back(a.file);
+  };
+  if (mode != 0) {  // grow the kept outputs (and, in mode 2, map the prefixes) once, untimed
+    open_all();
+    for (size_t k = 0; k < plants; ++k) {
+      simplify_into(open_files[k].prefix_for(settings.lambda, settings.transition),
+                    a.statistics, settings, kept[k]);
+    }
+    if (mode == 1) open_files.clear();
+  }
+  size_t read = 0, touched = 0, output = 0;
+  for (auto _ : state) {
+    if (mode != 2) open_all();
+    std::vector<SimplifiedAggregate> fresh(mode == 0 ? plants : 0);
+    std::vector<SimplifiedAggregate>& outs = mode == 0 ? fresh : kept;
+    read = touched = output = 0;
+    for (size_t k = 0; k < plants; ++k) {
+      const AggregateView v = open_files[k].prefix_for(settings.lambda, settings.transition);
+      if (mode == 0) {
+        outs[k] = simplify(v, open_files[k].statistics(), settings);
+      } else {
+        simplify_into(v, open_files[k].statistics(), settings, outs[k]);
+      }
+      read += outs[k].elements_read;
+      touched += open_files[k].counters().bytes_touched;
+      output += 4 * (outs[k].positions.size() + outs[k].indices.size() +
+                     outs[k].face_colors.size());
+    }
+    benchmark::DoNotOptimize(outs.data());
+    if (mode != 2) open_files.clear();  // unmap, as the frame's end does
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * read));
+  state.counters["read_M"] = static_cast<double>(read) / 1e6;
+  state.counters["touched_GB"] = static_cast<double>(touched) / 1e9;
+  state.counters["output_GB"] = static_cast<double>(output) / 1e9;
+}
+BENCHMARK(BM_Landscape)
+    ->ArgNames({"plants", "lambda_pct", "mode"})
+    ->Args({313, 10, 0})
+    ->Args({313, 10, 1})
+    ->Args({313, 10, 2})
+    ->Args({100, 30, 0})
+    ->Args({100, 30, 1})
+    ->Args({100, 30, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5);
+
+// What fresh memory costs on this machine, beside memcpy: first touch of `bytes` of new
+// anonymous memory in 4 KB pages (mode 0), in transparent huge pages requested with
+// madvise(MADV_HUGEPAGE) before the first touch (1), and a second touch of memory already
+// faulted in (2). args: bytes, mode
+void BM_FirstTouch(benchmark::State& state) {
+  const size_t bytes = static_cast<size_t>(state.range(0));
+  const int mode = static_cast<int>(state.range(1));
+  constexpr size_t kHuge = size_t{2} << 20;
+  auto fresh = [&] {
+    void* p = std::aligned_alloc(kHuge, bytes);
+    if (mode == 1) ::madvise(p, bytes, MADV_HUGEPAGE);
+    return static_cast<char*>(p);
+  };
+  char* kept = mode == 2 ? fresh() : nullptr;
+  if (kept) std::memset(kept, 1, bytes);
+  for (auto _ : state) {
+    char* p = kept ? kept : fresh();
+    std::memset(p, 2, bytes);
+    benchmark::DoNotOptimize(p);
+    benchmark::ClobberMemory();
+    if (!kept) std::free(p);
+  }
+  std::free(kept);
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_FirstTouch)
+    ->ArgNames({"bytes", "mode"})
+    ->Args({1 << 28, 0})
+    ->Args({1 << 28, 1})
+    ->Args({1 << 28, 2})
+    ->Unit(benchmark::kMillisecond);
 
 void sizes(benchmark::internal::Benchmark* b) {
   for (int64_t n : {10000, 100000, 1000000, 10000000}) {
