@@ -133,7 +133,9 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   const bool colored = !soup.face_colors.empty();
   const bool textured = !soup.texcoord_indices.empty();
   bool normals = !soup.normal_indices.empty();
-  auto normal_of = [&](size_t corner) { return &soup.normals[3 * size_t{soup.normal_indices[corner]}]; };
+  auto normal_of = [&](size_t corner) {
+    return &soup.normals[3 * size_t{soup.normal_indices[corner]}];
+  };
   auto texcoord_of = [&](size_t corner) {
     return &soup.texcoords[2 * size_t{soup.texcoord_indices[corner]}];
   };
@@ -150,8 +152,8 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
         if (first[v] == UINT32_MAX) {
           first[v] = static_cast<uint32_t>(corner);
           ++used;
-        } else if (!split[v] && !std::equal(normal_of(corner), normal_of(corner) + 3,
-                                            normal_of(first[v]))) {
+        } else if (!split[v] &&
+                   !std::equal(normal_of(corner), normal_of(corner) + 3, normal_of(first[v]))) {
           split[v] = true;
           ++splits;
         }
@@ -189,7 +191,10 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   std::vector<uint32_t> soup_vertex;  // of each mesh vertex
   std::vector<double> color_sum;      // per soup vertex
   std::vector<uint32_t> color_count;
-  if (colored) color_sum.assign(3 * soup.vertex_count(), 0.0), color_count.assign(soup.vertex_count(), 0);
+  if (colored) {
+    color_sum.assign(3 * soup.vertex_count(), 0.0);
+    color_count.assign(soup.vertex_count(), 0);
+  }
   for (size_t f = 0; f < soup.face_count(); ++f) {
     if (!wanted[c.face_component[f]]) continue;
     for (int k = 0; k < 3; ++k) {
@@ -208,7 +213,8 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
         soup_vertex.push_back(v);
         mesh.positions.insert(mesh.positions.end(), &soup.positions[3 * size_t{v}],
                               &soup.positions[3 * size_t{v}] + 3);
-        if (normals) mesh.vertex_normals.insert(mesh.vertex_normals.end(), key.values, key.values + 3);
+        if (normals)
+          mesh.vertex_normals.insert(mesh.vertex_normals.end(), key.values, key.values + 3);
         if (textured) mesh.texcoords.insert(mesh.texcoords.end(), key.values + 3, key.values + 5);
       }
       mesh.indices.push_back(it->second);
@@ -224,7 +230,8 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
     for (size_t i = 0; i < soup_vertex.size(); ++i) {
       const uint32_t v = soup_vertex[i];
       for (int a = 0; a < 3; ++a) {
-        mesh.vertex_colors[3 * i + a] = static_cast<float>(color_sum[3 * size_t{v} + a] / color_count[v]);
+        mesh.vertex_colors[3 * i + a] =
+            static_cast<float>(color_sum[3 * size_t{v} + a] / color_count[v]);
       }
     }
   }
@@ -237,7 +244,9 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
     }
     if (soup_vertex.size() > distinct) {
       notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +
-                       (textured && normals ? "UV seams and hard edges" : textured ? "UV seams" : "hard edges") +
+                       (textured && normals ? "UV seams and hard edges"
+                        : textured          ? "UV seams"
+                                            : "hard edges") +
                        " (kept in place when decimating)");
     }
   }

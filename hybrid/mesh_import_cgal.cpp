@@ -9,8 +9,8 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <iterator>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "hybrid/input_error.h"
@@ -102,14 +102,17 @@ bool read_ply(std::istream& is, PlyContents& out) {
     };
     if (element.name() == "vertex" || element.name() == "vertices") {
       auto has_byte = [&](const char* tag) { return element.has_property<std::uint8_t>(tag); };
-      const bool colors = (has_byte("red") || has_byte("r")) && (has_byte("green") || has_byte("g")) &&
+      const bool colors = (has_byte("red") || has_byte("r")) &&
+                          (has_byte("green") || has_byte("g")) &&
                           (has_byte("blue") || has_byte("b"));
       const bool long_names = has_byte("red");
       auto has_real = [&](const char* tag) { return element.has_property<double>(tag); };
       const bool normals = has_real("nx") && has_real("ny") && has_real("nz");
       const char* uv[2] = {nullptr, nullptr};
-      for (const auto& tags : {std::array<const char*, 2>{"s", "t"}, {"u", "v"},
-                               {"texture_u", "texture_v"}, {"texture_s", "texture_t"}}) {
+      for (const auto& tags : {std::array<const char*, 2>{"s", "t"},
+                               {"u", "v"},
+                               {"texture_u", "texture_v"},
+                               {"texture_s", "texture_t"}}) {
         if (!uv[0] && has_real(tags[0]) && has_real(tags[1])) uv[0] = tags[0], uv[1] = tags[1];
       }
       for (std::size_t j = 0; j < element.number_of_items(); ++j) {
@@ -145,9 +148,11 @@ bool read_ply(std::istream& is, PlyContents& out) {
       auto faces = std::back_inserter(out.face_colors);
       bool read = false;
       if (element.has_property<std::vector<std::int32_t>>("vertex_indices")) {
-        read = ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_indices");
+        read =
+            ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_indices");
       } else if (element.has_property<std::vector<std::uint32_t>>("vertex_indices")) {
-        read = ply::read_PLY_faces<std::uint32_t>(is, element, out.polygons, faces, "vertex_indices");
+        read =
+            ply::read_PLY_faces<std::uint32_t>(is, element, out.polygons, faces, "vertex_indices");
       } else if (element.has_property<std::vector<std::int32_t>>("vertex_index")) {
         read = ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_index");
       } else if (element.has_property<std::vector<std::uint32_t>>("vertex_index")) {

@@ -11,9 +11,11 @@ namespace thicket::hybrid {
 
 SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
                               const stochastic::AggregateView& view) {
-  SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
-                      std::move(simplified.indices), std::move(simplified.face_colors), {}, {},
-                      {}, {}};
+  SimplifiedPart part{};
+  part.kind = SimplifiedPart::Kind::kAggregate;
+  part.positions = std::move(simplified.positions);
+  part.indices = std::move(simplified.indices);
+  part.face_colors = std::move(simplified.face_colors);
   // Each triangle's group. Every element read has a positive scale (s(x) > 0 for x < lambda + t),
   // so the output is the read prefix's triangles in order; if simplify ever dropped one, the
   // mapping would be lost, and the groups are left out rather than guessed.
@@ -56,7 +58,8 @@ SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera&
       level = meshlod::extract_for_faces(*o.progressive, m.face_budget);
       mesh = &level;
     }
-    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
+    SimplifiedPart part{};
+    part.kind = SimplifiedPart::Kind::kElementDetail;
     // One spare float: renderers that read vertices 16 bytes at a time (Embree) can then share
     // the buffer instead of copying it.
     part.positions.reserve(mesh->positions.size() + 1);

@@ -20,8 +20,8 @@ struct SimplifiedPart {
   std::vector<float> face_colors;    // 3 per triangle, or empty (then vertex_colors or color)
   std::vector<float> vertex_colors;  // 3 per vertex, or empty
   std::vector<uint32_t> face_groups; // aggregate parts: the group of each triangle's element
-  std::vector<float> vertex_normals; // element detail: 3 per vertex, or empty
-  std::vector<float> texcoords;      // element detail: 2 per vertex, or empty
+  std::vector<float> vertex_normals;  // element detail: 3 per vertex, or empty
+  std::vector<float> texcoords;       // element detail: 2 per vertex, or empty
 };
 
 // An aggregate part from simplify()'s output: its triangles, colours, and each triangle's group,

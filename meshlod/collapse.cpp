@@ -109,7 +109,8 @@ double aspect(const Vec3& p0, const Vec3& p1, const Vec3& p2, double twice_area)
 // The point of triangle (a, b, c) closest to p, as barycentric weights w; returns the squared
 // distance. C. Ericson, "Real-Time Collision Detection" (2005), section 5.1.5: Voronoi regions of
 // the corners, then the edges, then the interior. The triangle must have non-zero area.
-double closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, double w[3]) {
+double closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                           double w[3]) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab | ap, d2 = ac | ap;
   auto set = [&](double w0, double w1, double w2) {
@@ -237,9 +238,9 @@ class Engine {
         const uint32_t* t = &input_corners_[3 * f];
         const Vec3 &a = input_points_[t[0]], &b = input_points_[t[1]], &c = input_points_[t[2]];
         input_centroid_[f] = (a + b + c) / 3.0;
-        input_radius_[f] = std::sqrt(std::max({(a - input_centroid_[f]).sqrnorm(),
-                                               (b - input_centroid_[f]).sqrnorm(),
-                                               (c - input_centroid_[f]).sqrnorm()}));
+        input_radius_[f] = std::sqrt(
+            std::max({(a - input_centroid_[f]).sqrnorm(), (b - input_centroid_[f]).sqrnorm(),
+                      (c - input_centroid_[f]).sqrnorm()}));
         input_usable_[f] = ((b - a) % (c - a)).sqrnorm() > 0;  // barycentric weights exist
         owned_head_[f] = uint32_t(f);
         owned_centre_[f] = input_centroid_[f];
@@ -592,8 +593,8 @@ class Engine {
         const double beyond = (x - input_centroid_[f]).norm() - input_radius_[f];
         if (beyond > 0 && beyond * beyond >= best) continue;
         const uint32_t* t = &input_corners_[3 * size_t(f)];
-        const double d =
-            closest_on_triangle(x, input_points_[t[0]], input_points_[t[1]], input_points_[t[2]], wi);
+        const double d = closest_on_triangle(x, input_points_[t[0]], input_points_[t[1]],
+                                             input_points_[t[2]], wi);
         if (d < best) {
           best = d;
           std::copy(wi, wi + 3, w);
@@ -649,9 +650,9 @@ class Engine {
       b.face = uint32_t(fh.idx());
       for (int k = 0; k < 3; ++k) b.p[k] = point(t[k]);
       b.centroid = (b.p[0] + b.p[1] + b.p[2]) / 3.0;
-      b.radius = std::sqrt(std::max({(b.p[0] - b.centroid).sqrnorm(),
-                                     (b.p[1] - b.centroid).sqrnorm(),
-                                     (b.p[2] - b.centroid).sqrnorm()}));
+      b.radius =
+          std::sqrt(std::max({(b.p[0] - b.centroid).sqrnorm(), (b.p[1] - b.centroid).sqrnorm(),
+                              (b.p[2] - b.centroid).sqrnorm()}));
       fan_faces_.push_back(b);
     }
     for (const auto [f, previous] : gathered_) {
@@ -796,7 +797,7 @@ class Engine {
     float values[kMaxStride];
   } cached_;
   std::vector<uint32_t> owned_head_, owned_next_;  // per current face; per input face
-  std::vector<Vec3> owned_centre_;      // per current face: a sphere around its input faces
+  std::vector<Vec3> owned_centre_;  // per current face: a sphere around its input faces
   std::vector<double> owned_radius_;
   struct FanBound {
     uint32_t face;

@@ -56,10 +56,10 @@ struct DecimationSettings {
   // boundary is decimated too, held near its place by the boundary planes but not exactly.
   bool lock_boundary = false;
   // Keep attribute seams closed (see Mesh): a boundary vertex whose position equals another
-  // vertex's (equal coordinates) is locked, so both sides of a UV seam or a split hard edge keep their
-  // input vertices and stay watertight. The seam's edges then stay as fine as in the input, which
-  // can stop decimation above target_faces when seams are a large part of the mesh. false: each
-  // side is decimated on its own like any open boundary, held near its place by the boundary
+  // vertex's (equal coordinates) is locked, so both sides of a UV seam or a split hard edge keep
+  // their input vertices and stay watertight. The seam's edges then stay as fine as in the input,
+  // which can stop decimation above target_faces when seams are a large part of the mesh. false:
+  // each side is decimated on its own like any open boundary, held near its place by the boundary
   // planes only, so the sides drift apart and the seam opens into a crack of up to about the
   // decimation error. Either way no attribute is interpolated across a seam.
   bool lock_seams = true;
@@ -88,9 +88,9 @@ struct DecimationResult {
   // placement only: see repair_mesh) or at a non-manifold ("complex") vertex or edge. They are
   // absent from the output; faces_before counts them.
   size_t faces_rejected_on_import = 0;
-  // Placement::input_vertex, or a pass-through (empty otherwise): for each output vertex, the index of the input
-  // vertex it is (collapses keep input vertices, so positions and attributes are copied exactly).
-  // Use it to carry any other per-vertex attribute.
+  // Placement::input_vertex, or a pass-through (empty otherwise): for each output vertex, the index
+  // of the input vertex it is (collapses keep input vertices, so positions and attributes are
+  // copied exactly). Use it to carry any other per-vertex attribute.
   std::vector<uint32_t> source_vertex;
   // Input vertices locked as seam vertices (DecimationSettings::lock_seams); 0 for a
   // pass-through.

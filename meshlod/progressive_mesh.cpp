@@ -134,7 +134,8 @@ ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettin
   }
   {
     Mesh vertices, splits;  // only their attribute arrays are used
-    for (size_t v = 0; v < nv; ++v) layout.append_to(vertices, vertex_attributes.data() + stride * v);
+    for (size_t v = 0; v < nv; ++v)
+      layout.append_to(vertices, vertex_attributes.data() + stride * v);
     for (size_t k = 0; k < n; ++k) layout.append_to(splits, split_attributes.data() + stride * k);
     pm.colors = std::move(vertices.vertex_colors);
     pm.normals = std::move(vertices.vertex_normals);

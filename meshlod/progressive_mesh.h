@@ -88,9 +88,9 @@ size_t level_for_faces(const ProgressiveMesh& pm, size_t target_faces);
 size_t level_for_error(const ProgressiveMesh& pm, double max_error);
 
 // Level `level` (<= split_count()) as a plain mesh: vertex_count(level) vertices and
-// face_count(level) faces, each attribute (colours, normals, texcoords) iff the input had it. At level_for_faces(pm, n) it equals
-// decimate(mesh, {target_faces = n}) with the same settings, up to the order of vertices.
-// O(output) time. Throws std::out_of_range for a level past the end.
+// face_count(level) faces, each attribute (colours, normals, texcoords) iff the input had it. At
+// level_for_faces(pm, n) it equals decimate(mesh, {target_faces = n}) with the same settings, up to
+// the order of vertices. O(output) time. Throws std::out_of_range for a level past the end.
 Mesh extract_level(const ProgressiveMesh& pm, size_t level);
 // extract_level(pm, level_for_faces(pm, target_faces)).
 Mesh extract_for_faces(const ProgressiveMesh& pm, size_t target_faces);

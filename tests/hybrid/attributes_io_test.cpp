@@ -42,8 +42,8 @@ void write_textured_grid(const std::string& path, int n) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
-      obj << "f " << a << "/" << a << "/1 " << d << "/" << d << "/1 " << c << "/" << c << "/1 "
-          << b << "/" << b << "/1\n";
+      obj << "f " << a << "/" << a << "/1 " << d << "/" << d << "/1 " << c << "/" << c << "/1 " << b
+          << "/" << b << "/1\n";
     }
 }
 
@@ -99,8 +99,8 @@ TEST(AttributesImport, FacetedNormalsAreDroppedAndPartialOnesIgnored) {
   for (int j = 0, f = 1; j < 4; ++j)
     for (int i = 0; i < 4; ++i, ++f) {
       const int a = j * 5 + i + 1;
-      obj << "f " << a << "//" << f << " " << a + 5 << "//" << f << " " << a + 6 << "//" << f
-          << " " << a + 1 << "//" << f << "\n";
+      obj << "f " << a << "//" << f << " " << a + 5 << "//" << f << " " << a + 6 << "//" << f << " "
+          << a + 1 << "//" << f << "\n";
     }
   obj.close();
   std::vector<std::string> notes;
@@ -170,7 +170,8 @@ TEST(AttributesImport, PlyNormalsAndTexcoordsUnderEitherName) {
 }
 
 SimplifiedPart textured_part() {
-  SimplifiedPart p{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
+  SimplifiedPart p{};
+  p.kind = SimplifiedPart::Kind::kElementDetail;
   p.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
   p.indices = {0, 1, 2, 0, 2, 3};
   p.vertex_normals = {0, 0, 1, 0, 0.6f, 0.8f, 0, 0, 1, 0.6f, 0, 0.8f};
@@ -251,9 +252,10 @@ TEST(AttributesCli, SimplifyKeepsTexcoordsOnAFunctionOfPosition) {
   }
   EXPECT_LT(worst, 1e-5);  // 9 significant digits written; interpolation in double
   // The same through a PLY.
-  ASSERT_EQ(test::run_thicket("simplify " + temp("grid.obj") + " -o " + temp("out.ply") +
-                              " --faces 80").code,
-            0);
+  ASSERT_EQ(
+      test::run_thicket("simplify " + temp("grid.obj") + " -o " + temp("out.ply") + " --faces 80")
+          .code,
+      0);
   const TriangleSoup ply = load_mesh(temp("out.ply"));
   ASSERT_EQ(ply.texcoord_indices.size(), 3 * ply.face_count());
   ASSERT_EQ(ply.normal_indices.size(), 3 * ply.face_count());

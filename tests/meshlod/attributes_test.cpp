@@ -73,7 +73,9 @@ double closest_on_triangle(const float* pf, const Mesh& m, size_t t, double w[3]
     c[k] = m.positions[3 * m.indices[3 * t + 2] + k];
     p[k] = pf[k];
   }
-  auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  auto dot = [](const double* x, const double* y) {
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+  };
   auto sub = [](const double* x, const double* y, double* r) {
     for (int k = 0; k < 3; ++k) r[k] = x[k] - y[k];
   };
@@ -108,17 +110,17 @@ double closest_on_triangle(const float* pf, const Mesh& m, size_t t, double w[3]
 
 // What a decimated seamed sphere is checked for.
 struct SphereCheck {
-  double worst_uv = 0;       // largest |S(u, v) - p / |p||: where the uv sends the vertex, on the
-                             // unit sphere, against where it is (robust at the poles, where u is
-                             // arbitrary)
+  double worst_uv = 0;  // largest |S(u, v) - p / |p||: where the uv sends the vertex, on the
+                        // unit sphere, against where it is (robust at the poles, where u is
+                        // arbitrary)
   double worst_uv_vs_input = 0;  // the same against the input's interpolated uv at the nearest
                                  // point of the input surface, mapped by S likewise
-  double worst_normal = 0;   // degrees between the carried normal and the analytic p / |p|
-  double worst_length = 0;   // largest | |n| - 1 |
-  double widest_u = 0;       // largest u extent of one triangle (a triangle across the seam: ~1)
-  size_t folded_uv = 0;      // triangles whose uv area is not positive (the input's are)
-  size_t open_seam = 0;      // boundary edges with no boundary edge back between the same points
-  double hausdorff = 0;      // measure_error against the input, absolute (radius 1)
+  double worst_normal = 0;       // degrees between the carried normal and the analytic p / |p|
+  double worst_length = 0;       // largest | |n| - 1 |
+  double widest_u = 0;   // largest u extent of one triangle (a triangle across the seam: ~1)
+  size_t folded_uv = 0;  // triangles whose uv area is not positive (the input's are)
+  size_t open_seam = 0;  // boundary edges with no boundary edge back between the same points
+  double hausdorff = 0;  // measure_error against the input, absolute (radius 1)
 };
 
 SphereCheck check_sphere(const Mesh& in, const Mesh& out) {
@@ -150,9 +152,9 @@ SphereCheck check_sphere(const Mesh& in, const Mesh& out) {
       for (int a = 0; a < 2; ++a) ref[a] += w[k] * in.texcoords[2 * in.indices[3 * face + k] + a];
     double sr[3];
     test_meshes::sphere_point_of_uv(ref[0], ref[1], sr);
-    c.worst_uv_vs_input = std::max(
-        c.worst_uv_vs_input, std::sqrt((s[0] - sr[0]) * (s[0] - sr[0]) +
-                                       (s[1] - sr[1]) * (s[1] - sr[1]) + (s[2] - sr[2]) * (s[2] - sr[2])));
+    c.worst_uv_vs_input = std::max(c.worst_uv_vs_input, std::sqrt((s[0] - sr[0]) * (s[0] - sr[0]) +
+                                                                  (s[1] - sr[1]) * (s[1] - sr[1]) +
+                                                                  (s[2] - sr[2]) * (s[2] - sr[2])));
     const float* n = &out.vertex_normals[3 * v];
     c.worst_normal = std::max(c.worst_normal, angle_degrees(n, dir));
     c.worst_length = std::max(c.worst_length, std::fabs(length3(n) - 1.0));
@@ -192,8 +194,8 @@ void print(const char* what, size_t faces, const SphereCheck& c) {
       "%.2e, %.2fx), worst normal %.3f deg, "
       "| |n| - 1 | %.1e, widest u %.3f, folded uv %zu, open seam edges %zu\n",
       what, faces, c.hausdorff, c.worst_uv, c.worst_uv / c.hausdorff, c.worst_uv_vs_input,
-      c.worst_uv_vs_input / c.hausdorff, c.worst_normal,
-      c.worst_length, c.widest_u, c.folded_uv, c.open_seam);
+      c.worst_uv_vs_input / c.hausdorff, c.worst_normal, c.worst_length, c.widest_u, c.folded_uv,
+      c.open_seam);
 }
 
 // What every decimated level of the seamed sphere must satisfy. A kept vertex gets the input's
@@ -247,8 +249,7 @@ TEST(Attributes, ValidateMeshChecksSizesAndValues) {
       << message(nan_normal);
   Mesh inf_uv = m;
   inf_uv.texcoords[5] = INFINITY;
-  EXPECT_NE(message(inf_uv).find("vertex 2 has a non-finite value in texcoords"),
-            std::string::npos)
+  EXPECT_NE(message(inf_uv).find("vertex 2 has a non-finite value in texcoords"), std::string::npos)
       << message(inf_uv);
   DecimationSettings s;
   s.target_faces = 4;
@@ -276,9 +277,10 @@ TEST(Attributes, TerrainTexcoordsFollowThePlacedPositions) {
     }
     for (size_t t = 0; t < r.mesh.face_count(); ++t) folded += !(uv_area(r.mesh, t) > 0);
     const MeshError e = measure_error(in, r.mesh);
-    std::printf("terrain at %4.1f %%: %zu faces, hausdorff %.2e, worst |uv - (x, y)| %.2e, "
-                "worst height off the terrain %.2e, folded uv %zu\n",
-                100 * fraction, r.faces_after, e.hausdorff * e.diagonal, worst, moved, folded);
+    std::printf(
+        "terrain at %4.1f %%: %zu faces, hausdorff %.2e, worst |uv - (x, y)| %.2e, "
+        "worst height off the terrain %.2e, folded uv %zu\n",
+        100 * fraction, r.faces_after, e.hausdorff * e.diagonal, worst, moved, folded);
     EXPECT_GT(moved, 1e-4);  // vertices left the input surface: interpolation was needed
     EXPECT_EQ(folded, 0u);
     // A kept vertex gets the input's uv at its nearest input point, which is (x, y) of that
@@ -306,7 +308,8 @@ TEST(Attributes, SeamedSphereAtTenPercent) {
   // attributes) decimated to the same count.
   const Mesh closed = test_meshes::uv_sphere(1.0, 60, 120);
   const MeshError plain = measure_error(closed, decimate(closed, s).mesh);
-  std::printf("the sphere without seams at 10 %%: hausdorff %.2e\n", plain.hausdorff * plain.diagonal);
+  std::printf("the sphere without seams at 10 %%: hausdorff %.2e\n",
+              plain.hausdorff * plain.diagonal);
 
   // Unlocked, each side of the seam is decimated apart: it opens.
   s.lock_seams = false;
@@ -438,7 +441,8 @@ TEST(Attributes, VersionTwoCacheIsRebuilt) {
   array(pm.changed_corners);
   array(pm.level_error);
   uint64_t checksum = 1469598103934665603ull;
-  for (const char c : payload) checksum = (checksum ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  for (const char c : payload)
+    checksum = (checksum ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   const std::string path = temp_path("v2.thkpm");
   {
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
