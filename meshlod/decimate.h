@@ -15,7 +15,8 @@
 // surface point nearest its new position (barycentric on that input triangle; normals
 // renormalised), and a collapse that would fold a face over in texture space (its uv triangle's
 // orientation flips or its uv area vanishes) is refused, like a normal flip. With input_vertex
-// placement attributes are copied. Attribute seams: see Mesh and DecimationSettings::lock_seams.
+// placement attributes are copied (and there is no texture-space test: DecimaterT's modules see
+// positions only). Attribute seams: see Mesh and DecimationSettings::lock_seams.
 // Cost of attributes: see bench/meshlod.md.
 #pragma once
 
