@@ -10,7 +10,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +22,8 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +31,7 @@
 #include "hybrid/atomic_file.h"
 #include "hybrid/demo.h"
 #include "hybrid/input_error.h"
+#include "hybrid/pack.h"
 #include "hybrid/pipeline.h"
 #include "hybrid/prepared_object.h"
 #include "render/compare.h"
@@ -1036,11 +1042,105 @@ void mixed(Runner& run) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Landscape: many plants, each its own random variation
+// Landscape: many plants, each its own random variation, streamed from element files
 
-void landscape(Runner& run) {
-  constexpr int kSide = 10;           // 10 x 10 plants
-  constexpr uint32_t kLeaves = 40000;  // 4 million leaves, 8 million triangles in all
+// Where the landscape's packed plants live: the caller's folder (kept, so a second run reuses
+// them), or a temporary one removed afterwards.
+class PlantCache {
+ public:
+  explicit PlantCache(const std::string& dir) {
+    if (!dir.empty()) {
+      dir_ = dir;
+    } else {
+      dir_ = std::filesystem::temp_directory_path() /
+             ("thicket-bench-" + std::to_string(::getpid()) + "-plants");
+      temporary_ = true;
+    }
+    std::filesystem::create_directories(dir_);
+  }
+  ~PlantCache() {
+    std::error_code ignored;
+    if (temporary_) std::filesystem::remove_all(dir_, ignored);
+  }
+  PlantCache(const PlantCache&) = delete;
+  PlantCache& operator=(const PlantCache&) = delete;
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  std::filesystem::path dir_;
+  bool temporary_ = false;
+};
+
+struct LandscapePlant {
+  SagebrushSettings settings;
+  std::array<float, 3> position{};
+  std::string file;  // its element file
+};
+
+// The file name records every setting the plant's geometry depends on, so a cached file is
+// reused only for the plant it was packed from.
+std::string plant_file_name(const SagebrushSettings& s) {
+  char name[160];
+  std::snprintf(name, sizeof name, "sagebrush-s%llu-n%u-h%.4f-w%.4f-l%.4f-%.4f-f%.3f-t%u.thkel",
+                static_cast<unsigned long long>(s.seed), s.leaves, s.height, s.width,
+                s.leaf_length, s.leaf_width, s.flower_fraction, s.leaves_per_twig);
+  return name;
+}
+
+// A cached file is used when it opens (header, layout and statistics check out) and holds the
+// plant's leaf count in the order it would be packed in; anything else is packed anew.
+bool usable_pack(const std::string& path, const LandscapePlant& plant, uint64_t order_seed) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return false;
+  try {
+    const stochastic::ElementFile file(path);
+    return file.element_count() == plant.settings.leaves &&
+           file.order() == stochastic::PriorityOrderKind::random &&
+           file.order_seed() == order_seed;
+  } catch (const stochastic::ElementFileError&) {
+    return false;
+  }
+}
+
+// Opens every element file of the scene afresh, as a new render process would: nothing
+// verified, nothing counted yet.
+void reopen_element_files(std::vector<PreparedObject>& objects) {
+  for (PreparedObject& o : objects) {
+    if (o.element_file) {
+      o.element_file = std::make_shared<stochastic::ElementFile>(o.element_file->path());
+    }
+  }
+}
+
+size_t element_bytes_touched(const std::vector<PreparedObject>& objects) {
+  size_t bytes = 0;
+  for (const PreparedObject& o : objects) {
+    if (o.element_file) bytes += o.element_file->counters().bytes_touched;
+  }
+  return bytes;
+}
+
+size_t physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) : 0;
+}
+
+void landscape(Runner& run, const BenchOptions& options) {
+  // Plants of at most the paper's 320,000 leaves, at least 100 of them; every plant its own
+  // generator seed, size and place, so no two share geometry.
+  constexpr size_t kMaxLeavesPerPlant = 320000, kMinPlants = 100, kMinLeavesPerPlant = 1000;
+  const size_t total = options.landscape_leaves;
+  if (total < kMinPlants * kMinLeavesPerPlant) {
+    throw InputError("bench landscape: --leaves must be at least " +
+                     std::to_string(kMinPlants * kMinLeavesPerPlant) + " (100 plants of 1,000)");
+  }
+  const size_t plant_count =
+      std::max(kMinPlants, (total + kMaxLeavesPerPlant - 1) / kMaxLeavesPerPlant);
+  const auto leaves_per_plant = static_cast<uint32_t>((total + plant_count - 1) / plant_count);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(plant_count))));
+  constexpr float kSpacing = 2.5f;
+  const float field = kSpacing * static_cast<float>(side);
+
   SceneDescription scene = demo_scene(10.0);
   scene.source = "<bench landscape>";
   scene.render.progress = false;
@@ -1048,70 +1148,170 @@ void landscape(Runner& run) {
   ObjectDescription ground;
   ground.name = "terrain";
   TerrainSettings terrain;
-  terrain.size = 120.f;
+  terrain.size = std::max(120.f, 6.f * field);
   terrain.resolution = 240;
   terrain.height = 3.f;
-  terrain.flat_radius = 30.f;  // the field is flat, so plants placed at y = 0 stand on it
+  terrain.flat_radius = 1.2f * field;  // the field is flat: plants placed at y = 0 stand on it
   ground.terrain = terrain;
   scene.objects.push_back(ground);
-  for (int i = 0; i < kSide * kSide; ++i) {
+
+  std::vector<LandscapePlant> plants(plant_count);
+  for (size_t i = 0; i < plant_count; ++i) {
+    LandscapePlant& p = plants[i];
+    p.settings.seed = 1000 + static_cast<uint64_t>(i);
+    p.settings.leaves = leaves_per_plant;
+    // A deterministic jitter of size and place, from the plant's index.
+    const double u = std::fmod(0.618034 * static_cast<double>(i + 1), 1.0);
+    const double v = std::fmod(0.754878 * static_cast<double>(i + 1), 1.0);
+    p.settings.height = static_cast<float>(0.8 + 0.5 * u);
+    p.settings.width = static_cast<float>(1.0 + 0.5 * v);
+    const int column = static_cast<int>(i) % side, row = static_cast<int>(i) / side;
+    p.position = {kSpacing * static_cast<float>(column - side / 2) + 0.8f * static_cast<float>(v - 0.5),
+                  0.f, -kSpacing * static_cast<float>(row) + 0.8f * static_cast<float>(u - 0.5)};
+  }
+
+  // Pack every plant into its own priority-ordered element file, two at a time: generate,
+  // classify, order, write, free. Only one plant's soup per thread is ever in memory, however
+  // many leaves the landscape has.
+  PlantCache cache(options.cache_dir);
+  run.note("packing " + std::to_string(plant_count) + " plants of " +
+           std::to_string(leaves_per_plant) + " leaves into " +
+           (options.cache_dir.empty() ? std::string("a temporary folder") : options.cache_dir));
+  const auto pack_start = Clock::now();
+  std::atomic<size_t> reused{0}, done{0};
+  std::mutex progress;
+  tbb::parallel_for(size_t{0}, plant_count, [&](size_t i) {
+    LandscapePlant& p = plants[i];
+    p.file = cache.path(plant_file_name(p.settings));
+    const uint64_t order_seed = 1 + i;
+    if (usable_pack(p.file, p, order_seed)) {
+      ++reused;
+    } else {
+      PackSettings settings;
+      settings.seed = order_seed;
+      pack_elements(generate_sagebrush(p.settings), "landscape plant " + std::to_string(i),
+                    p.file, settings);
+    }
+    const size_t n = ++done;
+    if (n % 25 == 0 || n == plant_count) {
+      std::lock_guard<std::mutex> lock(progress);
+      run.note("packed " + std::to_string(n) + " of " + std::to_string(plant_count) + " plants (" +
+               format("%.0f s", seconds_since(pack_start)) + ")");
+    }
+  });
+  const double pack_seconds = seconds_since(pack_start);
+
+  for (size_t i = 0; i < plant_count; ++i) {
     ObjectDescription plant;
     plant.name = "plant-" + std::to_string(i);
-    SagebrushSettings s;
-    s.seed = 1000 + static_cast<uint64_t>(i);  // every plant its own random variation
-    s.leaves = kLeaves;
-    // A deterministic jitter of size and place, from the plant's index.
-    const double u = std::fmod(0.618034 * (i + 1), 1.0), v = std::fmod(0.754878 * (i + 1), 1.0);
-    s.height = static_cast<float>(0.8 + 0.5 * u);
-    s.width = static_cast<float>(1.0 + 0.5 * v);
-    plant.sagebrush = s;
-    plant.position = {static_cast<float>(2.5 * (i % kSide - kSide / 2) + 0.8 * (v - 0.5)), 0.f,
-                      static_cast<float>(-2.5 * (i / kSide) + 0.8 * (u - 0.5))};
-    plant.order_seed = 1 + static_cast<uint64_t>(i);
+    plant.elements = plants[i].file;
+    plant.position = plants[i].position;
     scene.objects.push_back(plant);
   }
   // Across the field from its near edge: near plants fill the view, far ones are small.
   scene.camera.eye = {0.f, 4.f, 11.f};
-  scene.camera.look_at = {0.f, 0.f, -13.f};
+  scene.camera.look_at = {0.f, 0.f, -1.3f * field};
   scene.camera.vertical_fov_degrees = 45.f;
-  run.note("preparing " + std::to_string(kSide * kSide) + " plants of " + std::to_string(kLeaves) +
-           " leaves");
   Timed prepared = prepare_timed(scene);
   std::vector<PreparedObject>& objects = prepared.objects;
-  Packs packs(run.suite() + "-landscape");
-  std::set<uint32_t> plants;
+  std::set<uint32_t> plant_ids;
+  size_t leaves = 0, file_bytes = 0, full_triangles = 0;
   for (const PreparedObject& o : objects) {
-    packs.add(o);
-    if (o.has_aggregate()) plants.insert(o.id);
+    if (o.element_file) {
+      plant_ids.insert(o.id);
+      leaves += o.element_file->element_count();
+      file_bytes += o.element_file->counters().file_bytes;
+      full_triangles += o.element_file->triangle_count();
+    }
+    full_triangles += o.mesh.face_count();
   }
-  const Measured full = measure(objects, scene, false, &packs);
-  run.add("landscape", "full", 0, 0, scene, full, &full.frame, plants, prepared.seconds);
-  const Measured simple = measure(objects, scene, true, &packs);
-  run.add("landscape", "simplified", 0, 0, scene, simple, &full.frame, plants, prepared.seconds);
-  const BenchRow* f = find_row(run.rows(), "landscape", "full", 0);
+  // The unsimplified frame is rendered when its geometry, BVH and the whole of every file it
+  // reads fit in 60 % of the machine's memory by the pipeline's own estimate; past that it
+  // would be killed or swap, which is the point of this suite.
+  const double full_estimate = static_cast<double>(full_triangles) * kBytesPerTriangle +
+                               static_cast<double>(file_bytes);
+  const bool render_full =
+      full_estimate < 0.6 * static_cast<double>(physical_memory_bytes());
+
+  std::optional<Measured> full;
+  if (render_full) {
+    reopen_element_files(objects);
+    full = measure(objects, scene, false, nullptr);
+    full->load_bytes = element_bytes_touched(objects);
+    run.add("landscape", "full", 0, 0, scene, *full, &full->frame, plant_ids, prepared.seconds);
+  } else {
+    run.note("unsimplified frame not rendered: it needs about " +
+             format("%.1f GB", full_estimate / 1e9) + " (geometry, BVH, files), more than 60 % " +
+             "of this machine's memory");
+  }
+  reopen_element_files(objects);
+  Measured simple = measure(objects, scene, true, nullptr);
+  simple.load_bytes = element_bytes_touched(objects);
+  run.add("landscape", "simplified", 0, 0, scene, simple, full ? &full->frame : nullptr,
+          plant_ids, prepared.seconds);
+
+  // How the plants' detail was spread: those at full detail (b >= 1), and lambda's quartiles.
+  std::vector<double> lambdas;
+  for (const ObjectPlan& plan : simple.frame.plans) {
+    if (!plant_ids.count(plan.id) || !plan.aggregate) continue;
+    lambdas.push_back(plan.skipped ? 0.0 : plan.aggregate->lambda);
+  }
+  std::sort(lambdas.begin(), lambdas.end());
+  const auto quantile = [&](double q) {
+    return lambdas.empty() ? kNaN : lambdas[static_cast<size_t>(q * static_cast<double>(lambdas.size() - 1))];
+  };
+  const size_t whole = static_cast<size_t>(std::count(lambdas.begin(), lambdas.end(), 1.0));
+  const size_t skipped = static_cast<size_t>(std::count(lambdas.begin(), lambdas.end(), 0.0));
+
   const BenchRow* s = find_row(run.rows(), "landscape", "simplified", 0);
-  char text[1024];
-  std::snprintf(text, sizeof text,
-                "### Landscape: %d plants, %zu leaves, each plant its own generator seed\n\n"
-                "| setting | leaves rendered | triangles | load (s) | simplify (s) | build (s) | "
-                "trace (s) | frame (s) | scene (MB) | peak RSS (MB) | RMSE plants | SSIM image |\n"
-                "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
-                "| full | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | - | - |\n"
-                "| simplified | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | "
-                "%.4f | %.4f |\n\nImport (generation, classification, ordering) took %.1f s.\n\n",
-                kSide * kSide, f->elements, f->elements_rendered, f->faces_rendered,
-                f->load_seconds, f->simplify_seconds, f->build_seconds, f->trace_seconds,
-                f->frame_seconds(), megabytes(f->scene_bytes), megabytes(f->peak_rss_bytes),
-                s->elements_rendered, s->faces_rendered, s->load_seconds, s->simplify_seconds,
-                s->build_seconds, s->trace_seconds, s->frame_seconds(), megabytes(s->scene_bytes),
-                megabytes(s->peak_rss_bytes), s->rmse, s->ssim_image, prepared.seconds);
-  run.summary() << text;
+  std::ostringstream text;
+  text << "### Landscape: " << plant_count << " plants, " << leaves
+       << " leaves, each plant its own generator seed\n\n"
+       << "Each plant packed into its own element file (" << format("%.2f", file_bytes / 1e9)
+       << " GB in all) in " << format("%.0f", pack_seconds) << " s (" << reused
+       << " reused from the cache); import (open and check every file, the terrain) "
+       << format("%.1f", prepared.seconds) << " s. Simplify includes reading each plant's prefix "
+       << "from its file (warm page cache).\n\n"
+       << "| setting | leaves rendered | triangles | read (MB) | simplify (s) | build (s) | "
+          "trace (s) | frame (s) | scene (MB) | peak RSS (MB) | RMSE plants | SSIM image |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto line = [&](const char* name, const BenchRow& r, bool compared) {
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "| %s | %zu | %zu | %.0f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %s | %s |\n",
+                  name, r.elements_rendered, r.faces_rendered, megabytes(r.load_bytes),
+                  r.simplify_seconds, r.build_seconds, r.trace_seconds, r.frame_seconds(),
+                  megabytes(r.scene_bytes), megabytes(r.peak_rss_bytes),
+                  compared && std::isfinite(r.rmse) ? format("%.4f", r.rmse).c_str() : "-",
+                  compared && std::isfinite(r.ssim_image) ? format("%.4f", r.ssim_image).c_str()
+                                                          : "-");
+    text << row;
+  };
+  if (const BenchRow* f = find_row(run.rows(), "landscape", "full", 0)) {
+    line("full", *f, false);
+  } else {
+    text << "| full | " << leaves << " | " << full_triangles
+         << " | not rendered: needs about " << format("%.1f", full_estimate / 1e9)
+         << " GB by the pipeline's estimate | | | | | | | | |\n";
+  }
+  line("simplified", *s, true);
+  text << "\nPlants at full detail (b >= 1): " << whole << "; skipped (off screen, no shadow): "
+       << skipped << "; lambda over the plants: quartiles " << format("%.3g", quantile(0.25))
+       << " / " << format("%.3g", quantile(0.5)) << " / " << format("%.3g", quantile(0.75))
+       << ", max " << format("%.3g", quantile(1.0)) << ".\n\n";
+  run.summary() << text.str();
   const std::string path = run.output(run.suite() + "-landscape.png");
   if (!path.empty()) {
-    render::Image sheet = half(render::side_by_side({&full.frame.image, &simple.frame.image}));
-    draw_text(sheet, 6, 16, "unsimplified", 13, {1.f, 1.f, 1.f});
-    draw_text(sheet, full.frame.image.width / 2 + 8, 16, "simplified", 13, {1.f, 1.f, 1.f});
-    render::write_image(path, sheet);
+    if (full) {
+      render::Image sheet = half(render::side_by_side({&full->frame.image, &simple.frame.image}));
+      draw_text(sheet, 6, 16, "unsimplified", 13, {1.f, 1.f, 1.f});
+      draw_text(sheet, full->frame.image.width / 2 + 8, 16, "simplified", 13, {1.f, 1.f, 1.f});
+      render::write_image(path, sheet);
+    } else {
+      render::Image image = half(simple.frame.image);
+      draw_text(image, 6, 16, "simplified", 13, {1.f, 1.f, 1.f});
+      render::write_image(path, image);
+    }
   }
 }
 
@@ -1343,7 +1543,7 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   } else if (suite == "mixed") {
     mixed(run);
   } else {
-    landscape(run);
+    landscape(run, options);
   }
   BenchReport report;
   report.suite = suite;

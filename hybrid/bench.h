@@ -13,7 +13,9 @@
 //   mixed      the demo scene (plant, rock, terrain) at the demo's distances: unsimplified, mesh
 //              decimation alone, stochastic simplification alone, both (h swept).
 //   landscape  a field of plants, each a random variation (its own generator seed), seen across
-//              the field: unsimplified against simplified.
+//              the field: unsimplified against simplified. Every plant is packed into its own
+//              element file and streamed from it, so the field can hold 100 million leaves and
+//              more; the unsimplified frame is left out when it would not fit in memory.
 //   quick      the receding suite shrunk for CI: a few thousand larger leaves, tiny images.
 // A `hair` suite (hair grown per patch with motion blur and depth of field) needs curves and
 // per-patch lambda in the pipeline, which it does not have yet.
@@ -84,6 +86,10 @@ struct BenchReport {
 struct BenchOptions {
   std::string out_dir;               // CSV, plots, summary; empty: nothing is written
   std::ostream* progress = nullptr;  // one line per frame (with the elapsed time), or none
+  // landscape: leaves in all (plants of at most 320,000, at least 100 plants), and the folder
+  // its plants are packed into (kept and reused by later runs; empty: a temporary folder).
+  size_t landscape_leaves = 4000000;
+  std::string cache_dir;
 };
 
 // The suites' names, in the order of the header comment (without the missing `hair`).

@@ -4,9 +4,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <tuple>
 
 #include "hybrid/input_error.h"
 #include "hybrid/simplify_object.h"
+#include "stochastic/contrast.h"
+#include "stochastic/transition.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -53,6 +60,147 @@ size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
   return static_cast<size_t>(triangles * kBytesPerTriangle);
 }
 
+namespace {
+
+render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& o,
+                                    const ObjectPlan& plan) {
+  render::TriangleMesh mesh;
+  mesh.positions = std::move(part.positions);
+  mesh.indices = std::move(part.indices);
+  mesh.face_colors = std::move(part.face_colors);
+  mesh.vertex_colors = std::move(part.vertex_colors);
+  mesh.color = o.color;
+  mesh.object_id = o.id;
+  // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
+  if (part.kind == SimplifiedPart::Kind::kAggregate && plan.aggregate) {
+    mesh.lambda = static_cast<float>(plan.aggregate->lambda);
+  }
+  return mesh;
+}
+
+// Leaves are quads split in two (hybrid/classify.h keeps each element's triangles together):
+// when every consecutive pair of an aggregate part's triangles is (a b c)(a c d) of one colour,
+// the part goes to Embree as the quads (b c d a), whose split (v0 v1 v3)(v2 v3 v1) is the same
+// two triangles: the same image with half the primitives, about half the BVH memory and build
+// time. Anything else stays triangles.
+std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
+  const std::vector<uint32_t>& t = mesh.indices;
+  const size_t triangles = t.size() / 3;
+  if (triangles == 0 || triangles % 2 != 0 || !mesh.vertex_colors.empty() ||
+      !mesh.positions_end.empty()) {
+    return std::nullopt;
+  }
+  const std::vector<float>& colors = mesh.face_colors;
+  for (size_t q = 0; q < triangles / 2; ++q) {
+    const uint32_t* a = &t[6 * q];
+    if (a[3] != a[0] || a[4] != a[2]) return std::nullopt;
+    if (!colors.empty() && !std::equal(&colors[6 * q], &colors[6 * q + 3], &colors[6 * q + 3])) {
+      return std::nullopt;
+    }
+  }
+  render::QuadMesh quads;
+  quads.indices.resize(4 * (triangles / 2));
+  if (!colors.empty()) quads.face_colors.resize(3 * (triangles / 2));
+  for (size_t q = 0; q < triangles / 2; ++q) {
+    const uint32_t* a = &t[6 * q];
+    uint32_t* out = &quads.indices[4 * q];
+    out[0] = a[1], out[1] = a[2], out[2] = a[5], out[3] = a[0];
+    if (!colors.empty()) std::copy_n(&colors[6 * q], 3, &quads.face_colors[3 * q]);
+  }
+  quads.color = mesh.color;
+  quads.object_id = mesh.object_id;
+  quads.lambda = mesh.lambda;
+  return quads;
+}
+
+// Adds the part to `scene` (the frame's top level, or an instance's prototype): an aggregate
+// part as quads where it can be (as_quads), anything else as triangles. Returns the triangles
+// it stands for.
+template <typename Target>
+size_t add_part(Target& scene, SimplifiedPart& part, const PreparedObject& o,
+                const ObjectPlan& plan) {
+  const bool aggregate = part.kind == SimplifiedPart::Kind::kAggregate;
+  render::TriangleMesh mesh = to_render_mesh(part, o, plan);
+  const size_t triangles = mesh.triangle_count();
+  std::optional<render::QuadMesh> quads;
+  if (aggregate) quads = as_quads(mesh);
+  if (quads) {
+    quads->positions = std::move(mesh.positions);
+    scene.quads.push_back(std::move(*quads));
+  } else {
+    scene.meshes.push_back(std::move(mesh));
+  }
+  return triangles;
+}
+
+// Instances of one object whose plans agree share one simplified copy. Agreeing means the same
+// mesh level (already powers of two) and the same lambda level: lambda rounded up to the next
+// of `levels` steps per halving, so an instance never gets fewer elements than its own plan
+// asks for (at most 2^(1/levels) times more). levels = 0 gives every instance its own copy.
+struct InstanceGroup {
+  size_t object = 0;
+  ObjectPlan plan;              // the representative's plan, at the shared level
+  std::vector<size_t> members;  // indices into the frame's instance plans
+};
+
+double lambda_level(double lambda, int levels) {
+  if (lambda >= 1.0 || levels <= 0) return lambda;
+  const double steps = std::floor(-std::log2(lambda) * levels);
+  return std::min(1.0, std::exp2(-steps / levels));  // >= lambda: steps <= -log2(lambda) levels
+}
+
+struct InstancePlans {
+  std::vector<ObjectPlan> plans;  // one per scene instance, in order
+  std::vector<InstanceGroup> groups;
+};
+
+InstancePlans plan_instances(const std::vector<PreparedObject>& objects,
+                             const SceneDescription& scene,
+                             const std::function<SimplificationSettings(const PreparedObject&)>& settings_of,
+                             int spp, const ShadowQuery& shadows,
+                             const render::ThinLensCamera* lens) {
+  InstancePlans out;
+  std::map<std::tuple<size_t, double, size_t, size_t>, size_t> group_of;
+  for (size_t k = 0; k < scene.instances.size(); ++k) {
+    const InstanceDescription& instance = scene.instances[k];
+    const PreparedObject& o = objects.at(instance.object);
+    const SimplificationSettings own = settings_of(o);
+    ObjectPlan plan = plan_object(o, scene.camera, own, spp, &shadows, lens, &instance.transform);
+    plan.id = static_cast<uint32_t>(objects.size() + k);
+    plan.name = instance.name.empty() ? "instance" + std::to_string(k) : instance.name;
+    double level = 1.0;
+    if (plan.aggregate && !plan.skipped) {
+      AggregatePlan& a = *plan.aggregate;
+      level = lambda_level(a.lambda, own.instance_levels);
+      if (level != a.lambda) {
+        a.lambda = level;
+        a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+        a.elements_read =
+            stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
+        a.simplified = a.lambda < 1.0;
+        a.decision += "; lambda rounded up to the level instances share";
+      }
+    }
+    out.plans.push_back(plan);
+    if (plan.skipped) continue;
+    const size_t faces = plan.mesh ? plan.mesh->face_budget : 0;
+    // Without sharing levels every instance is its own group.
+    const size_t unique = own.instance_levels > 0 ? 0 : k + 1;
+    const auto key = std::make_tuple(instance.object, level, faces, unique);
+    auto [it, inserted] = group_of.emplace(key, out.groups.size());
+    if (inserted) out.groups.push_back({instance.object, plan, {}});
+    InstanceGroup& group = out.groups[it->second];
+    group.members.push_back(k);
+    // The representative is the member largest on screen: alpha (Eq 23) follows its b.
+    if (plan.aggregate && group.plan.aggregate && plan.aggregate->b > group.plan.aggregate->b) {
+      group.plan = plan;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
                          bool simplify, size_t max_bytes) {
   FrameResult frame;
@@ -60,6 +208,10 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   SimplificationSettings settings = scene.simplification;
   settings.enabled = settings.enabled && simplify;
   const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+  if (!scene.instances.empty() && objects.size() != scene.objects.size()) {
+    throw std::invalid_argument("render_frame: a scene with instances needs one prepared object "
+                                "per scene object, in order");
+  }
   render::Scene render_scene;
   ShadowQuery shadows;
   shadows.sun_direction = scene.lighting.sun_direction;
@@ -72,21 +224,38 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   lens.shutter_close = scene.lens.shutter_close;
   lens.velocity = {scene.lens.velocity[0], scene.lens.velocity[1], scene.lens.velocity[2]};
   const render::ThinLensCamera* blurring = scene.lens.blurs() ? &lens : nullptr;
-  auto settings_of = [&](const PreparedObject& o, double detail_scale) {
+  auto settings_at = [&](const PreparedObject& o, double detail_scale) {
     SimplificationSettings own = o.simplification ? *o.simplification : settings;
     own.enabled = own.enabled && simplify;
     own.detail_scale = detail_scale;
     return own;
   };
+  std::vector<bool> prototype(objects.size(), false);
+  for (const InstanceDescription& i : scene.instances) prototype.at(i.object) = true;
   if (max_bytes > 0) {
     // Plans are cheap (no geometry work): shrink the detail until the estimate fits.
     auto estimate = [&](double detail_scale) {
       std::vector<ObjectPlan> plans;
       for (const PreparedObject& o : objects) {
         plans.push_back(
-            plan_object(o, scene.camera, settings_of(o, detail_scale), spp, &shadows, blurring));
+            plan_object(o, scene.camera, settings_at(o, detail_scale), spp, &shadows, blurring));
+        if (prototype[&o - objects.data()]) plans.back().skipped = true;
       }
-      return estimate_frame_bytes(objects, plans);
+      size_t bytes = estimate_frame_bytes(objects, plans);
+      if (!scene.instances.empty()) {
+        // Each shared copy once, planned for the object it copies.
+        const InstancePlans instanced = plan_instances(
+            objects, scene, [&](const PreparedObject& o) { return settings_at(o, detail_scale); },
+            spp, shadows, blurring);
+        std::vector<ObjectPlan> copies(objects.size());
+        for (ObjectPlan& p : copies) p.skipped = true;
+        for (const InstanceGroup& g : instanced.groups) {
+          copies[g.object] = g.plan;
+          bytes += estimate_frame_bytes(objects, copies);
+          copies[g.object].skipped = true;
+        }
+      }
+      return bytes;
     };
     size_t needed = estimate(1.0);
     while (needed > max_bytes && frame.detail_scale > 1e-12) {
@@ -105,29 +274,70 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
                        " at its coarsest, more than the memory budget of " + size(max_bytes));
     }
   }
-  for (PreparedObject& o : objects) {
-    const SimplificationSettings own = settings_of(o, frame.detail_scale);
-    SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows, blurring);
+  auto count = [&](const SimplifiedObject& simplified) {
     frame.new_level_seconds += simplified.new_level_seconds;
     if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
     if (simplified.plan.aggregate) ++frame.stochastic_objects;
+  };
+  for (size_t i = 0; i < objects.size(); ++i) {
+    PreparedObject& o = objects[i];
+    if (prototype[i]) {
+      // Nothing of a prototype is simplified or traced at its own place.
+      ObjectPlan plan;
+      plan.id = o.id;
+      plan.name = o.name;
+      plan.on_screen = false;
+      plan.skipped = true;
+      plan.decision = "prototype: rendered only through its instances";
+      frame.plans.push_back(std::move(plan));
+      continue;
+    }
+    const SimplificationSettings own = settings_at(o, frame.detail_scale);
+    SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows, blurring);
+    count(simplified);
     for (SimplifiedPart& part : simplified.parts) {
-      render::TriangleMesh mesh;
-      mesh.positions = std::move(part.positions);
-      mesh.indices = std::move(part.indices);
-      mesh.face_colors = std::move(part.face_colors);
-      mesh.vertex_colors = std::move(part.vertex_colors);
-      mesh.color = o.color;
-      mesh.object_id = o.id;
-      // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
-      if (part.kind == SimplifiedPart::Kind::kAggregate && simplified.plan.aggregate) {
-        mesh.lambda = static_cast<float>(simplified.plan.aggregate->lambda);
-      }
-      render_scene.meshes.push_back(std::move(mesh));
+      frame.triangles += add_part(render_scene, part, o, simplified.plan);
     }
     frame.plans.push_back(std::move(simplified.plan));
   }
-  for (const auto& m : render_scene.meshes) frame.triangles += m.triangle_count();
+  if (!scene.instances.empty()) {
+    InstancePlans instanced = plan_instances(
+        objects, scene, [&](const PreparedObject& o) { return settings_at(o, frame.detail_scale); },
+        spp, shadows, blurring);
+    for (InstanceGroup& group : instanced.groups) {
+      PreparedObject& o = objects[group.object];
+      SimplifiedObject simplified =
+          simplify_as_planned(o, group.plan, settings_at(o, frame.detail_scale));
+      count(simplified);
+      render::Prototype copy;
+      for (SimplifiedPart& part : simplified.parts) {
+        frame.triangles += add_part(copy, part, o, simplified.plan);
+      }
+      const auto prototype_index = static_cast<uint32_t>(render_scene.prototypes.size());
+      render_scene.prototypes.push_back(std::move(copy));
+      for (size_t k : group.members) {
+        ObjectPlan& plan = instanced.plans[k];
+        if (plan.aggregate && simplified.plan.aggregate) {
+          // What the shared copy holds (the representative's lambda, alpha and counts).
+          const AggregatePlan& shared = *simplified.plan.aggregate;
+          plan.aggregate->alpha = shared.alpha;
+          plan.aggregate->elements_read = shared.elements_read;
+          plan.aggregate->elements_rendered = shared.elements_rendered;
+        }
+        if (plan.mesh && simplified.plan.mesh) {
+          plan.mesh->faces_rendered = simplified.plan.mesh->faces_rendered;
+        }
+        render::Instance instance;
+        instance.prototype = prototype_index;
+        instance.transform = scene.instances[k].transform;
+        instance.object_id = plan.id;
+        render_scene.instances.push_back(instance);
+      }
+    }
+    frame.instances = render_scene.instances.size();
+    frame.instance_copies = render_scene.prototypes.size();
+    for (ObjectPlan& plan : instanced.plans) frame.plans.push_back(std::move(plan));
+  }
   frame.simplify_seconds = seconds_since(start) - frame.new_level_seconds;
   frame.image = blurring ? render::render(render_scene, lens, scene.lighting, scene.render,
                                           &frame.render_stats)
@@ -154,7 +364,9 @@ nlohmann::json to_json(const FrameResult& f) {
           {"geometry_bytes", r.geometry_bytes},
           {"embree_peak_bytes", r.embree_peak_bytes},
           {"scene_bytes", f.scene_bytes},
-          {"detail_scale", f.detail_scale}};
+          {"detail_scale", f.detail_scale},
+          {"instances", f.instances},
+          {"instance_copies", f.instance_copies}};
 }
 
 }  // namespace thicket::hybrid

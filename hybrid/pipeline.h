@@ -24,9 +24,14 @@ struct FrameResult {
   size_t decimated_objects = 0;   // objects rendered from a decimated level
   size_t scene_bytes = 0;       // geometry buffers + Embree's peak: the frame's own memory
   double detail_scale = 1.0;    // < 1 when a memory budget reduced the detail
+  // Scene instances (SceneDescription::instances): how many were traced, and how many distinct
+  // simplified copies they shared (one per object and level). `triangles` counts each copy once.
+  size_t instances = 0, instance_copies = 0;
 };
 
-// Renders the scene as planned for its camera. With simplify = false every object is rendered
+// Renders the scene as planned for its camera. Instances are planned one by one (plans follow
+// the objects' in FrameResult::plans, with ids from objects.size() on) and share simplified
+// copies by level; `objects` must then be prepare_scene(scene)'s, one per scene object. With simplify = false every object is rendered
 // whole (the reference). Progressive meshes are recorded into `objects` when first needed.
 // max_bytes > 0 is a memory budget for the frame's geometry and BVH: when the plan would need
 // more, every lambda and mesh budget is scaled down (FrameResult::detail_scale) until it fits;

@@ -57,23 +57,55 @@ ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
   return f;
 }
 
+void transform_box(const render::Transform3x4& m, std::array<float, 3>& lo,
+                   std::array<float, 3>& hi) {
+  std::array<float, 3> out_lo{1e30f, 1e30f, 1e30f}, out_hi{-1e30f, -1e30f, -1e30f};
+  for (int corner = 0; corner < 8; ++corner) {
+    const float p[3] = {corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
+                        corner & 4 ? hi[2] : lo[2]};
+    for (int r = 0; r < 3; ++r) {
+      const float x = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
+      out_lo[r] = std::min(out_lo[r], x), out_hi[r] = std::max(out_hi[r], x);
+    }
+  }
+  lo = out_lo, hi = out_hi;
+}
+
 ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
-                       const ShadowQuery* shadows, const render::ThinLensCamera* lens) {
+                       const ShadowQuery* shadows, const render::ThinLensCamera* lens,
+                       const render::Transform3x4* transform) {
   ObjectPlan plan;
   plan.id = o.id;
   plan.name = o.name;
   const bool allowed = settings.enabled && o.simplify;
   bool any_on_screen = false;
+  // Where the object is: as prepared, or where the instance's transform puts it.
+  std::array<float, 3> aggregate_lo = o.statistics.bounds_min, aggregate_hi = o.statistics.bounds_max;
+  std::array<float, 3> mesh_lo = o.mesh_min, mesh_hi = o.mesh_max;
+  double element_size = o.statistics.element_size;
+  if (transform) {
+    const auto& m = *transform;
+    const double det = double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
+                       double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
+                       double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
+    element_size *= std::cbrt(std::abs(det));
+    if (o.has_aggregate()) transform_box(m, aggregate_lo, aggregate_hi);
+    if (o.has_mesh()) transform_box(m, mesh_lo, mesh_hi);
+  }
 
   if (o.has_aggregate()) {
     const stochastic::AggregateStatistics& st = o.statistics;
-    const ScreenFootprint f = screen_footprint(camera, st.bounds_min, st.bounds_max);
+    const ScreenFootprint f = screen_footprint(camera, aggregate_lo, aggregate_hi);
     any_on_screen |= f.on_screen;
     AggregatePlan a;
     a.elements = st.element_count;
     a.B = f.size();
-    a.B0 = st.element_size > 0 ? st.max_extent() / st.element_size : 1.0;
+    double max_extent = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      max_extent = std::max(max_extent, double(aggregate_hi[axis]) - aggregate_lo[axis]);
+    }
+    a.B0 = element_size > 0 ? max_extent / element_size : 1.0;
     a.b = a.B / std::max(a.B0, 1e-30);
     a.k1 = st.k1;
     a.k_max = samples_per_pixel;
@@ -109,13 +141,13 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     if (allowed && lens) {
       // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
       // measured at the aggregate's centre, relative to one element's size on screen.
-      const render::Vec3f centre{0.5f * (st.bounds_min[0] + st.bounds_max[0]),
-                                 0.5f * (st.bounds_min[1] + st.bounds_max[1]),
-                                 0.5f * (st.bounds_min[2] + st.bounds_max[2])};
+      const render::Vec3f centre{0.5f * (aggregate_lo[0] + aggregate_hi[0]),
+                                 0.5f * (aggregate_lo[1] + aggregate_hi[1]),
+                                 0.5f * (aggregate_lo[2] + aggregate_hi[2])};
       stochastic::BlurAmounts blur;
       blur.motion = std::min(1e30f, lens->screen_motion(centre));
       blur.defocus = std::min(1e30f, lens->circle_of_confusion(centre));
-      blur.element = std::max(1e-9, double(lens->screen_size(centre, float(st.element_size))));
+      blur.element = std::max(1e-9, double(lens->screen_size(centre, float(element_size))));
       a.blur = stochastic::relative_blur(blur);
       a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
       if (a.lambda_blur < 1.0) {
@@ -133,7 +165,7 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
   }
 
   if (o.has_mesh()) {
-    const ScreenFootprint f = screen_footprint(camera, o.mesh_min, o.mesh_max);
+    const ScreenFootprint f = screen_footprint(camera, mesh_lo, mesh_hi);
     any_on_screen |= f.on_screen;
     MeshPlan m;
     m.faces = o.mesh.face_count();
@@ -171,12 +203,12 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
   if (!any_on_screen && shadows) {
     // The swept box: the union of the object's box and the same box moved by -reach along the
     // sun's direction contains every point its shadow can darken within the scene.
-    std::array<float, 3> lo{o.has_mesh() ? o.mesh_min : o.statistics.bounds_min};
-    std::array<float, 3> hi{o.has_mesh() ? o.mesh_max : o.statistics.bounds_max};
+    std::array<float, 3> lo{o.has_mesh() ? mesh_lo : aggregate_lo};
+    std::array<float, 3> hi{o.has_mesh() ? mesh_hi : aggregate_hi};
     if (o.has_mesh() && o.has_aggregate()) {
       for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
-        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
+        lo[a] = std::min(lo[a], aggregate_lo[a]);
+        hi[a] = std::max(hi[a], aggregate_hi[a]);
       }
     }
     const double length = std::sqrt(double(shadows->sun_direction[0]) * shadows->sun_direction[0] +

@@ -9,6 +9,7 @@
 
 #include "hybrid/prepared_object.h"
 #include "render/camera.h"
+#include "render/instance.h"
 #include "render/thin_lens_camera.h"
 
 namespace thicket::hybrid {
@@ -69,10 +70,18 @@ struct ShadowQuery {
 // skipped. Without a ShadowQuery, off-screen objects are always kept.
 // With a thin-lens camera (`lens`, whose pinhole is `camera`), its motion blur and circle of
 // confusion at the aggregate's centre give lambda_blur, which multiplies lambda (Eq 1).
+// With an instance's `transform`, the object is planned where the instance places it: its boxes
+// moved by the transform (the box around the moved corners) and its element size scaled by
+// the transform's length scale (the cube root of its determinant).
 ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
                        const ShadowQuery* shadows = nullptr,
-                       const render::ThinLensCamera* lens = nullptr);
+                       const render::ThinLensCamera* lens = nullptr,
+                       const render::Transform3x4* transform = nullptr);
+
+// The box around the eight corners of [lo, hi] moved by `transform`.
+void transform_box(const render::Transform3x4& transform, std::array<float, 3>& lo,
+                   std::array<float, 3>& hi);
 
 nlohmann::json to_json(const ObjectPlan& plan);
 

@@ -177,13 +177,92 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
   s.get("h_blur", x.h_blur);
   s.require_range("h_blur", x.h_blur, 1e-12, 0.5, "must be in (0, 1/2]");
+  s.get("instance_levels", x.instance_levels);
+  s.require_range("instance_levels", x.instance_levels, 0, 64, "must be in [0, 64]");
   s.get("max_element_faces", x.classification.max_element_faces);
   s.get("max_element_relative_size", x.classification.max_element_relative_size);
   s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
   s.finish();
 }
 
+// One entry of "instances": the object it places and its transform.
+InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescription>& objects,
+                                  size_t index) {
+  InstanceDescription instance;
+  instance.name = "instance" + std::to_string(index);
+  in.get("name", instance.name);
+  std::string object;
+  in.get("object", object);
+  if (object.empty()) in.fail("object", "must name one of the scene's objects");
+  const auto found = std::find_if(objects.begin(), objects.end(),
+                                  [&](const ObjectDescription& o) { return o.name == object; });
+  if (found == objects.end()) in.fail("object", "names no object of the scene (\"" + object + "\")");
+  instance.object = static_cast<size_t>(found - objects.begin());
+  if (std::count_if(objects.begin(), objects.end(),
+                    [&](const ObjectDescription& o) { return o.name == object; }) > 1) {
+    in.fail("object", "is ambiguous: two objects are named \"" + object + "\"");
+  }
+  const bool matrix = in.has("transform");
+  if (matrix) {
+    const json& v = in.raw("transform");
+    if (!v.is_array() || v.size() != 12 ||
+        !std::all_of(v.begin(), v.end(), [](const json& x) { return x.is_number(); })) {
+      in.fail("transform", "must be 12 numbers: a row-major 3x4 matrix [m00 m01 m02 t0 m10 ...]");
+    }
+    for (int k = 0; k < 12; ++k) instance.transform[k] = v[k].get<float>();
+  } else {
+    std::array<float, 3> position{0, 0, 0}, rotation{0, 0, 0}, scale{1, 1, 1};
+    in.get("position", position);
+    in.get("rotation", rotation);
+    if (in.has("scale")) {
+      const json& v = in.raw("scale");
+      if (v.is_number()) {
+        scale.fill(v.get<float>());
+      } else {
+        in.get("scale", scale);
+      }
+    }
+    instance.transform = compose_transform(position, rotation, scale);
+  }
+  if (matrix && (in.has("position") || in.has("rotation") || in.has("scale"))) {
+    in.fail("transform", "cannot be combined with position, rotation or scale");
+  }
+  for (float x : instance.transform) {
+    if (!std::isfinite(x)) in.fail(matrix ? "transform" : "", "must be finite");
+  }
+  const auto& m = instance.transform;
+  const double det = double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
+                     double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
+                     double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
+  if (!(std::abs(det) > 1e-30)) {
+    in.fail(matrix ? "transform" : "scale", "is singular: it flattens the object");
+  }
+  in.finish();
+  return instance;
+}
+
 }  // namespace
+
+std::array<float, 12> compose_transform(const std::array<float, 3>& position,
+                                        const std::array<float, 3>& rotation_degrees,
+                                        const std::array<float, 3>& scale) {
+  // R = Rz * Ry * Rx: a point is turned about x first, then y, then z.
+  double c[3], s[3];
+  for (int a = 0; a < 3; ++a) {
+    const double r = double(rotation_degrees[a]) * M_PI / 180.0;
+    c[a] = std::cos(r), s[a] = std::sin(r);
+  }
+  const double R[3][3] = {
+      {c[1] * c[2], s[0] * s[1] * c[2] - c[0] * s[2], c[0] * s[1] * c[2] + s[0] * s[2]},
+      {c[1] * s[2], s[0] * s[1] * s[2] + c[0] * c[2], c[0] * s[1] * s[2] - s[0] * c[2]},
+      {-s[1], s[0] * c[1], c[0] * c[1]}};
+  std::array<float, 12> m{};
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) m[4 * row + col] = static_cast<float>(R[row][col] * scale[col]);
+    m[4 * row + 3] = position[row];
+  }
+  return m;
+}
 
 SceneDescription parse_scene(const json& j, const std::string& source,
                              const std::string& base_folder) {
@@ -314,6 +393,14 @@ SceneDescription parse_scene(const json& j, const std::string& source,
       scene.objects.push_back(std::move(object));
     }
   }
+  if (root.has("instances")) {
+    const json& list = root.raw("instances");
+    if (!list.is_array()) root.fail("instances", "must be an array");
+    for (size_t i = 0; i < list.size(); ++i) {
+      Reader in(list[i], source, "instances[" + std::to_string(i) + "]");
+      scene.instances.push_back(read_instance(in, scene.objects, i));
+    }
+  }
   root.finish();
   if (scene.objects.empty()) {
     throw InputError(source + ": the scene has no objects (\"objects\" is missing or empty)");
@@ -404,6 +491,7 @@ json to_json(const SceneDescription& s) {
                 {"contrast", x.contrast},
                 {"faces_per_pixel", x.faces_per_pixel},
                 {"h_blur", x.h_blur},
+                {"instance_levels", x.instance_levels},
                 {"max_element_faces", x.classification.max_element_faces},
                 {"max_element_relative_size", x.classification.max_element_relative_size},
                 {"min_aggregate_elements", x.classification.min_aggregate_elements}};
@@ -438,6 +526,15 @@ json to_json(const SceneDescription& s) {
                              {"color", tidy(g.color)}};
     }
     j["objects"].push_back(object);
+  }
+  if (!s.instances.empty()) {
+    j["instances"] = json::array();
+    for (const InstanceDescription& i : s.instances) {
+      json transform = json::array();
+      for (float x : i.transform) transform.push_back(tidy(x));
+      j["instances"].push_back(
+          {{"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}});
+    }
   }
   return j;
 }

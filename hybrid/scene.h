@@ -33,6 +33,10 @@ struct SimplificationSettings {
   // every aggregate that may be simplified, whatever its size on screen (alpha still follows
   // Eq 23 for it). For experiments such as the paper's Figure 2 (thicket bench).
   double lambda_override = 0;
+  // Instances of one object share a simplified copy per lambda level: lambda rounded up to one
+  // of this many levels per halving (8: at most 9 % more elements than asked). 0 gives every
+  // instance its own copy at its own lambda (no sharing; smoothest animation).
+  int instance_levels = 8;
   ClassificationSettings classification;
 };
 
@@ -50,6 +54,20 @@ struct ObjectDescription {
   uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
   // "simplification" inside an object: the scene's section with these keys replaced.
   std::optional<SimplificationSettings> simplification;
+};
+
+// "instances": [...]: another placement of an object. An object named by any instance is a
+// prototype: it is rendered only through its instances, each the object (with its own position
+// and scale) moved by the instance's transform. Each instance is planned by its own size on
+// screen and blur; instances whose plans agree (the same lambda level, the same mesh level)
+// share one copy of the simplified geometry, so a forest of one plant costs one plant per level.
+struct InstanceDescription {
+  std::string name;     // "instanceK" unless given
+  size_t object = 0;    // index into SceneDescription::objects
+  // Row-major 3x4 affine transform (render/instance.h's layout): world = M * p + t. From the
+  // scene file's "transform" (12 numbers) or from "position", "rotation" (degrees about x, then
+  // y, then z) and "scale" (a number or three), composed as translate * rotate * scale.
+  std::array<float, 12> transform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 };
 
 // A camera key of an animated path: the camera at `frame` (frames between keys interpolate).
@@ -81,7 +99,19 @@ struct SceneDescription {
   render::RenderSettings render;  // samples_per_axis from "spp" (a perfect square)
   SimplificationSettings simplification;
   std::vector<ObjectDescription> objects;
+  std::vector<InstanceDescription> instances;
+  bool is_prototype(size_t object) const {
+    for (const InstanceDescription& i : instances) {
+      if (i.object == object) return true;
+    }
+    return false;
+  }
 };
+
+// translate * Rz * Ry * Rx * scale as a row-major 3x4 matrix (InstanceDescription::transform).
+std::array<float, 12> compose_transform(const std::array<float, 3>& position,
+                                        const std::array<float, 3>& rotation_degrees,
+                                        const std::array<float, 3>& scale);
 
 // The camera at a frame: the still camera without a path; on a path, eye, look_at and fov
 // interpolated linearly between the keys around the frame (held constant beyond the ends).

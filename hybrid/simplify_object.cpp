@@ -30,8 +30,14 @@ SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
 SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
                                  const ShadowQuery* shadows, const render::ThinLensCamera* lens) {
+  return simplify_as_planned(o, plan_object(o, camera, settings, samples_per_pixel, shadows, lens),
+                             settings);
+}
+
+SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
+                                     const SimplificationSettings& settings) {
   SimplifiedObject out;
-  out.plan = plan_object(o, camera, settings, samples_per_pixel, shadows, lens);
+  out.plan = std::move(plan);
   if (out.plan.skipped) return out;  // nothing of it is simplified, copied or traced
 
   if (out.plan.mesh) {

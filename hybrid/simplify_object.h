@@ -42,4 +42,9 @@ SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCa
                                  const ShadowQuery* shadows = nullptr,
                                  const render::ThinLensCamera* lens = nullptr);
 
+// What simplify_object does after planning: the geometry `plan` (from plan_object for this
+// object, possibly adjusted, e.g. a lambda rounded up to a level instances share) asks for.
+SimplifiedObject simplify_as_planned(PreparedObject& object, ObjectPlan plan,
+                                     const SimplificationSettings& settings);
+
 }  // namespace thicket::hybrid

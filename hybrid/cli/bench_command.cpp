@@ -11,6 +11,8 @@ Command add_bench_command(CLI::App& parent) {
   struct Options {
     std::string suite;
     std::string out = "thicket-bench";
+    double leaves = 4e6;
+    std::string cache;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -22,10 +24,18 @@ Command add_bench_command(CLI::App& parent) {
       ->required()
       ->check(CLI::IsMember(bench_suites()));
   app->add_option("--out", options->out, "Output folder");
+  app->add_option("--leaves", options->leaves,
+                  "landscape: leaves in all, e.g. 1e8 (default 4e6; plants of at most 320,000)")
+      ->check(CLI::Range(1e5, 1e11));
+  app->add_option("--cache", options->cache,
+                  "landscape: folder the plants are packed into, kept and reused by later runs "
+                  "(default: a temporary folder, removed)");
   return {app, [options] {
             BenchOptions bench;
             bench.out_dir = options->out;
             bench.progress = &std::cerr;
+            bench.landscape_leaves = static_cast<size_t>(options->leaves);
+            bench.cache_dir = options->cache;
             const BenchReport report = run_bench(options->suite, bench);
             std::cout << report.summary;
             for (const std::string& file : report.files) {

@@ -6,14 +6,11 @@
 #include <memory>
 #include <string>
 
-#include "hybrid/classify.h"
 #include "hybrid/generators.h"
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_import.h"
+#include "hybrid/pack.h"
 #include "stochastic/element_file.h"
-#include "stochastic/element_scaling.h"
-#include "stochastic/priority_order.h"
-#include "stochastic/statistics.h"
 
 namespace thicket::hybrid::cli {
 namespace {
@@ -64,37 +61,16 @@ int run(const PackOptions& o) {
   } else {
     soup = load_mesh(o.input);  // throws InputError naming the file and line
   }
-  const Classification c = classify(soup);
-  stochastic::Aggregate imported = extract_aggregate(soup, c, {0.5f, 0.5f, 0.5f});
-  if (imported.element_count() == 0) {
-    throw InputError(source + ": no aggregate detail to pack (" +
-                     std::to_string(c.components.size()) +
-                     " connected components; an aggregate needs at least " +
-                     std::to_string(ClassificationSettings{}.min_aggregate_elements) +
-                     " small ones)");
-  }
-  imported.scaling = stochastic::choose_scaling(imported);
-  const uint64_t seed = static_cast<uint64_t>(o.seed);
-  const bool stratified = o.order == "stratified";
-  const std::vector<uint32_t> order =
-      stratified ? stochastic::stratified_priority_order(imported, seed)
-                 : stochastic::random_priority_order(imported.element_count(), seed);
-  const stochastic::Aggregate prioritized = stochastic::reorder(imported, order);
-  const stochastic::AggregateStatistics statistics = stochastic::compute_statistics(prioritized);
-  stochastic::ElementFileSettings settings;
-  settings.order = stratified ? stochastic::PriorityOrderKind::stratified
-                              : stochastic::PriorityOrderKind::random;
-  settings.order_seed = seed;
+  PackSettings settings;
+  settings.order = o.order == "stratified" ? stochastic::PriorityOrderKind::stratified
+                                           : stochastic::PriorityOrderKind::random;
+  settings.seed = static_cast<uint64_t>(o.seed);
   settings.chunk_elements = static_cast<uint32_t>(o.chunk);
-  stochastic::write_element_file(o.out, prioritized, statistics, settings);
-
-  size_t width_scaled = 0;
-  for (auto k : prioritized.scaling) width_scaled += k == stochastic::ElementScaling::width;
-  std::cerr << "packed " << o.out << ": " << prioritized.element_count() << " elements ("
-            << width_scaled << " width-scaled), " << prioritized.triangle_count()
-            << " triangles, " << prioritized.group_count << " groups, " << o.order
-            << " order (seed " << seed << "), r = " << statistics.r
-            << ", k1 = " << statistics.k1 << "\n";
+  const PackResult packed = pack_elements(soup, source, o.out, settings);
+  std::cerr << "packed " << o.out << ": " << packed.elements << " elements ("
+            << packed.width_scaled << " width-scaled), " << packed.triangles << " triangles, "
+            << packed.groups << " groups, " << o.order << " order (seed " << settings.seed
+            << "), r = " << packed.statistics.r << ", k1 = " << packed.statistics.k1 << "\n";
   return 0;
 }
 

@@ -110,15 +110,27 @@ int simplify_scene(const Options& o) {
   settings.enabled = settings.enabled && !o.no_simplify;
   const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
   const render::PinholeCamera camera = camera_at(scene, o.frame);
-  for (PreparedObject& object : objects) {
-    SimplifiedObject s = simplify_object(object, camera, settings, spp);
+  auto write = [&](const std::string& name, const PreparedObject& object, SimplifiedObject& s,
+                   const render::Transform3x4* transform) {
     if (s.parts.empty()) {
-      std::cerr << object.name << ": " << s.plan.decision << "\n";
-      continue;
+      std::cerr << name << ": " << s.plan.decision << "\n";
+      return;
     }
     std::vector<const SimplifiedPart*> pointers;
-    for (const auto& p : s.parts) pointers.push_back(&p);
-    const std::string path = o.out + "/" + object.name + ".ply";
+    for (SimplifiedPart& p : s.parts) {
+      if (transform) {
+        // Written in world space: another renderer gets each instance where it stands.
+        const auto& m = *transform;
+        for (size_t v = 0; v + 2 < p.positions.size(); v += 3) {
+          const float x = p.positions[v], y = p.positions[v + 1], z = p.positions[v + 2];
+          for (int r = 0; r < 3; ++r) {
+            p.positions[v + r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
+          }
+        }
+      }
+      pointers.push_back(&p);
+    }
+    const std::string path = o.out + "/" + name + ".ply";
     write_parts(path, pointers, object.color);
     std::cerr << path << ":";
     if (s.plan.mesh) std::cerr << " mesh " << s.plan.mesh->decision;
@@ -127,6 +139,26 @@ int simplify_scene(const Options& o) {
                 << s.plan.aggregate->lambda << ")";
     }
     std::cerr << "\n";
+  };
+  for (size_t i = 0; i < objects.size(); ++i) {
+    PreparedObject& object = objects[i];
+    if (scene.is_prototype(i)) {
+      std::cerr << object.name << ": prototype, written through its instances\n";
+      continue;
+    }
+    SimplifiedObject s = simplify_object(object, camera, settings, spp);
+    write(object.name, object, s, nullptr);
+  }
+  // Each instance planned by its own size and written whole (no shared copies in a PLY folder).
+  for (size_t k = 0; k < scene.instances.size(); ++k) {
+    const InstanceDescription& instance = scene.instances[k];
+    PreparedObject& object = objects[instance.object];
+    SimplificationSettings own = object.simplification ? *object.simplification : settings;
+    own.enabled = own.enabled && !o.no_simplify;
+    SimplifiedObject s = simplify_as_planned(
+        object, plan_object(object, camera, own, spp, nullptr, nullptr, &instance.transform), own);
+    write(instance.name.empty() ? "instance" + std::to_string(k) : instance.name, object, s,
+          &instance.transform);
   }
   return 0;
 }

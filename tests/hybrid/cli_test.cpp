@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "hybrid/mesh_import.h"
 #include "render/image_io.h"
 
 namespace {
@@ -237,6 +238,45 @@ TEST(Cli, CompareReportsErrorsAndRejectsMismatchedImages) {
   EXPECT_EQ(mismatch.code, 2);
   EXPECT_NE(mismatch.output.find("differ in size"), std::string::npos) << mismatch.output;
   EXPECT_EQ(run("compare " + temp("c1.exr") + " " + temp("none.exr")).code, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// A scene of one shrub placed twice by instances: stats report each instance, and a simplified
+// frame writes each instance where it stands.
+TEST(Cli, InstancesRenderAndSimplifyOneByOne) {
+  write(temp("forest.json"), R"({
+    "camera": {"eye": [0, 2, 9], "look_at": [0, 0.5, 0], "fov": 30},
+    "render": {"width": 64, "height": 48, "spp": 4},
+    "objects": [{"name": "shrub", "generator": {"type": "sagebrush", "leaves": 3000}}],
+    "instances": [{"object": "shrub", "name": "near", "position": [-1, 0, 2]},
+                  {"object": "shrub", "name": "far", "position": [6, 0, -60], "rotation": [0, 90, 0]}]
+  })");
+  const Outcome r = run("render " + temp("forest.json") + " -o " + temp("forest.png") +
+                        " --stats " + temp("forest-stats.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(std::ifstream(temp("forest-stats.json")));
+  const auto& objects = stats["objects"];
+  ASSERT_EQ(objects.size(), 3u);
+  EXPECT_TRUE(objects[0]["skipped"].get<bool>());  // the prototype
+  EXPECT_EQ(objects[1]["name"], "near");
+  EXPECT_EQ(objects[2]["name"], "far");
+  EXPECT_GT(objects[1]["aggregate"]["lambda"].get<double>(),
+            objects[2]["aggregate"]["lambda"].get<double>());
+  EXPECT_EQ(stats["instances"].get<int>(), 2);
+
+  std::filesystem::remove_all(temp("forest"));
+  const Outcome s = run("simplify " + temp("forest.json") + " -o " + temp("forest"));
+  ASSERT_EQ(s.code, 0) << s.output;
+  EXPECT_FALSE(std::filesystem::exists(temp("forest") + "/shrub.ply"));
+  const thicket::hybrid::TriangleSoup far = thicket::hybrid::load_mesh(temp("forest") + "/far.ply");
+  const thicket::hybrid::TriangleSoup near = thicket::hybrid::load_mesh(temp("forest") + "/near.ply");
+  EXPECT_LT(far.face_count(), near.face_count());
+  // World space: the far shrub's leaves all lie around z = -60, the near one's around z = 2.
+  for (size_t v = 0; v < far.vertex_count(); ++v) EXPECT_NEAR(far.positions[3 * v + 2], -60.f, 1.f);
+  for (size_t v = 0; v < near.vertex_count(); ++v) EXPECT_NEAR(near.positions[3 * v + 2], 2.f, 1.f);
 }
 
 }  // namespace
