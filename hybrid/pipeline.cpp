@@ -49,12 +49,15 @@ size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
     if (p.skipped) continue;
     if (p.mesh) triangles += static_cast<double>(p.mesh->decimated ? p.mesh->face_budget : p.mesh->faces);
     if (p.aggregate) {
+      // Not read for an estimate: the mean primitives (triangles and curve segments, each
+      // about a triangle's memory in Embree) per element stand in for the elements planned.
       const PreparedObject& o = objects[i];
-      // An element file is not read for an estimate: its mean triangles per element stands in.
-      triangles += o.element_file
-                       ? double(p.aggregate->elements_read) * double(o.element_file->triangle_count()) /
-                             double(std::max<size_t>(o.element_file->element_count(), 1))
-                       : double(o.aggregate.triangle_offsets[p.aggregate->elements_read]);
+      const double elements = double(std::max<size_t>(o.element_count(), 1));
+      const double primitives =
+          o.element_file ? double(o.element_file->triangle_count() +
+                                  o.element_file->curve_segment_count())
+                         : double(o.aggregate.triangle_count() + o.aggregate.curve_segment_count());
+      triangles += double(p.aggregate->elements_read) * primitives / elements;
     }
   }
   return static_cast<size_t>(triangles * kBytesPerTriangle);
@@ -113,12 +116,66 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
   return quads;
 }
 
+// Curve elements as Embree flat curves (ribbons facing the ray: the curves' area statistic,
+// 2 r ds, is what a ribbon shows). Embree draws linear and Bezier curves as they are; a uniform
+// cubic B-spline segment is the Bezier segment with control points (P0 + 4 P1 + P2) / 6,
+// (2 P1 + P2) / 3, (P1 + 2 P2) / 3, (P1 + 4 P2 + P3) / 6 (radius included), so it is converted
+// exactly, segment by segment.
+render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
+                              const ObjectPlan& plan) {
+  render::CurveSet curves;
+  curves.shape = render::CurveShape::kFlat;
+  curves.color = o.color;
+  curves.object_id = o.id;
+  if (plan.aggregate) curves.lambda = static_cast<float>(plan.aggregate->lambda);
+  curves.segment_colors = std::move(part.curve_colors);
+  const std::vector<float>& points = part.curve_points;
+  auto emit = [&](const double p[4]) {
+    curves.positions.insert(curves.positions.end(),
+                            {float(p[0]), float(p[1]), float(p[2])});
+    curves.widths.push_back(float(2 * p[3]));
+  };
+  if (part.curve_basis == stochastic::CurveBasis::bspline) {
+    curves.basis = render::CurveBasis::kBezier;
+    for (uint32_t first : part.curve_indices) {
+      const float* P = &points[4 * size_t{first}];
+      curves.indices.push_back(static_cast<uint32_t>(curves.widths.size()));
+      for (int k = 0; k < 4; ++k) {
+        static constexpr double kWeights[4][4] = {
+            {1 / 6., 4 / 6., 1 / 6., 0}, {0, 2 / 3., 1 / 3., 0}, {0, 1 / 3., 2 / 3., 0},
+            {0, 1 / 6., 4 / 6., 1 / 6.}};
+        double q[4] = {0, 0, 0, 0};
+        for (int j = 0; j < 4; ++j) {
+          for (int c = 0; c < 4; ++c) q[c] += kWeights[k][j] * P[4 * j + c];
+        }
+        emit(q);
+      }
+    }
+    return curves;
+  }
+  curves.basis = part.curve_basis == stochastic::CurveBasis::linear ? render::CurveBasis::kLinear
+                                                                    : render::CurveBasis::kBezier;
+  curves.positions.resize(points.size() / 4 * 3);
+  curves.widths.resize(points.size() / 4);
+  for (size_t k = 0; k < points.size() / 4; ++k) {
+    std::copy_n(&points[4 * k], 3, &curves.positions[3 * k]);
+    curves.widths[k] = 2 * points[4 * k + 3];
+  }
+  curves.indices = std::move(part.curve_indices);
+  return curves;
+}
+
 // Adds the part to `scene` (the frame's top level, or an instance's prototype): an aggregate
-// part as quads where it can be (as_quads), anything else as triangles. Returns the triangles
-// it stands for.
+// part as quads where it can be (as_quads), anything else as triangles, and its curves as a
+// curve set. Returns the triangles it stands for.
 template <typename Target>
 size_t add_part(Target& scene, SimplifiedPart& part, const PreparedObject& o,
-                const ObjectPlan& plan) {
+                const ObjectPlan& plan, size_t& curve_segments) {
+  if (!part.curve_indices.empty()) {
+    scene.curves.push_back(to_curve_set(part, o, plan));
+    curve_segments += scene.curves.back().segment_count();
+  }
+  if (part.indices.empty()) return 0;
   const bool aggregate = part.kind == SimplifiedPart::Kind::kAggregate;
   render::TriangleMesh mesh = to_render_mesh(part, o, plan);
   const size_t triangles = mesh.triangle_count();
@@ -296,7 +353,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
     SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows, blurring);
     count(simplified);
     for (SimplifiedPart& part : simplified.parts) {
-      frame.triangles += add_part(render_scene, part, o, simplified.plan);
+      frame.triangles += add_part(render_scene, part, o, simplified.plan, frame.curve_segments);
     }
     frame.plans.push_back(std::move(simplified.plan));
   }
@@ -311,7 +368,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
       count(simplified);
       render::Prototype copy;
       for (SimplifiedPart& part : simplified.parts) {
-        frame.triangles += add_part(copy, part, o, simplified.plan);
+        frame.triangles += add_part(copy, part, o, simplified.plan, frame.curve_segments);
       }
       const auto prototype_index = static_cast<uint32_t>(render_scene.prototypes.size());
       render_scene.prototypes.push_back(std::move(copy));
@@ -365,6 +422,7 @@ nlohmann::json to_json(const FrameResult& f) {
           {"embree_peak_bytes", r.embree_peak_bytes},
           {"scene_bytes", f.scene_bytes},
           {"detail_scale", f.detail_scale},
+          {"curve_segments", f.curve_segments},
           {"instances", f.instances},
           {"instance_copies", f.instance_copies}};
 }

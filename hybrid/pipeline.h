@@ -20,6 +20,7 @@ struct FrameResult {
   double simplify_seconds = 0;   // planning, stochastic simplification, cached mesh levels
   double new_level_seconds = 0;  // recording progressive meshes (once per asset, then cached)
   size_t triangles = 0;         // triangles handed to the renderer
+  size_t curve_segments = 0;    // curve segments handed to the renderer (hair, grass)
   size_t stochastic_objects = 0;  // objects that went through stochastic::simplify
   size_t decimated_objects = 0;   // objects rendered from a decimated level
   size_t scene_bytes = 0;       // geometry buffers + Embree's peak: the frame's own memory

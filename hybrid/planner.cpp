@@ -160,6 +160,50 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     }
     a.elements_read = stochastic::TransitionBand(a.lambda, settings.transition)
                           .elements_read(a.elements);
+    if (allowed && settings.patches && settings.lambda_override == 0.0 && o.patch_count() > 1) {
+      // Lambda within the object (section 3.1): each patch by its own size on screen, its own
+      // blur and the memory budget's factor, exactly as the whole object would be planned.
+      a.patches.assign(o.patch_count(), stochastic::PatchLevel{});
+      double kept = 0;
+      size_t read = 0;
+      a.patch_lambda_min = 1, a.patch_lambda_max = 0;
+      for (size_t p = 0; p < o.patch_count(); ++p) {
+        const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
+        if (n == 0) continue;
+        std::array<float, 3> lo = o.patch_min[p], hi = o.patch_max[p];
+        if (transform) transform_box(*transform, lo, hi);
+        double extent = 0;
+        for (int axis = 0; axis < 3; ++axis) extent = std::max(extent, double(hi[axis]) - lo[axis]);
+        const double b = screen_footprint(camera, lo, hi).size() * element_size /
+                         std::max(extent, 1e-30);
+        double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
+        double factor = std::min(1.0, settings.detail_scale);
+        if (lens) {
+          const render::Vec3f centre{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]),
+                                     0.5f * (lo[2] + hi[2])};
+          stochastic::BlurAmounts blur;
+          blur.motion = std::min(1e30f, lens->screen_motion(centre));
+          blur.defocus = std::min(1e30f, lens->circle_of_confusion(centre));
+          blur.element = std::max(1e-9, double(lens->screen_size(centre, float(element_size))));
+          factor *= stochastic::lambda_blur(blur, settings.h_blur);
+        }
+        lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
+        stochastic::PatchLevel& level = a.patches[p];
+        level.lambda = lambda;
+        level.alpha = stochastic::contrast_alpha(lambda, a.k1, std::max(b, 1e-300), a.k_max);
+        kept += lambda * static_cast<double>(n);
+        read += stochastic::TransitionBand(lambda, settings.transition).elements_read(n);
+        a.patch_lambda_min = std::min(a.patch_lambda_min, lambda);
+        a.patch_lambda_max = std::max(a.patch_lambda_max, lambda);
+      }
+      a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
+      a.alpha = std::sqrt(a.lambda);  // for reports only: each patch uses its own
+      a.elements_read = read;
+      a.simplified = a.patch_lambda_min < 1.0;
+      a.decision = a.simplified ? "stochastic simplification per patch (" +
+                                      std::to_string(o.patch_count()) + " patches)"
+                                : "no simplification: every patch at b >= 1";
+    }
     if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
     plan.aggregate = a;
   }
@@ -249,6 +293,11 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"elements", a.elements},
                       {"elements_read", a.elements_read},
                       {"elements_rendered", a.elements_rendered}};
+    if (!a.patches.empty()) {
+      j["aggregate"]["patches"] = a.patches.size();
+      j["aggregate"]["patch_lambda_min"] = a.patch_lambda_min;
+      j["aggregate"]["patch_lambda_max"] = a.patch_lambda_max;
+    }
   }
   if (p.mesh) {
     const MeshPlan& m = *p.mesh;

@@ -4,10 +4,12 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hybrid/prepared_object.h"
+#include "stochastic/patches.h"
 #include "render/camera.h"
 #include "render/instance.h"
 #include "render/thin_lens_camera.h"
@@ -37,6 +39,11 @@ struct AggregatePlan {
   double blur = 0;         // motion and defocus blur over the element's screen size
   double lambda_blur = 1;  // section 3.1, from `blur` (1 without a blurring camera)
   size_t elements = 0, elements_read = 0, elements_rendered = 0;
+  // Objects grown in patches (PreparedObject::patch_offsets) with SimplificationSettings::
+  // patches: each patch's lambda and alpha (empty patches keep {1, 1}); lambda above is then the
+  // element-weighted mean and elements_read the sum over patches.
+  std::vector<stochastic::PatchLevel> patches;
+  double patch_lambda_min = 1, patch_lambda_max = 1;
   bool simplified = false;
   std::string decision;
 };

@@ -6,6 +6,7 @@
 #include "hybrid/grouping.h"
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_import.h"
+#include "stochastic/patches.h"
 #include "stochastic/priority_order.h"
 
 namespace thicket::hybrid {
@@ -45,8 +46,70 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
   return o;
 }
 
+namespace {
+
+// A curve generator's asset: the surface (if any) through classification like any soup, the
+// curves as the aggregate, patch by patch, each patch in its own stratified priority order.
+PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCurves g,
+                                        uint32_t id,
+                                        const ClassificationSettings& classification) {
+  // Placement: positions move and scale, radii scale.
+  for (size_t v = 0; v < g.surface.vertex_count(); ++v) {
+    for (int a = 0; a < 3; ++a) {
+      float& p = g.surface.positions[3 * v + a];
+      p = d.position[a] + d.scale * p;
+    }
+  }
+  std::vector<float>& points = g.curves.curve_points;
+  for (size_t k = 0; k < points.size(); k += 4) {
+    for (int a = 0; a < 3; ++a) points[k + a] = d.position[a] + d.scale * points[k + a];
+    points[k + 3] *= d.scale;
+  }
+  PreparedObject o;
+  if (g.surface.face_count() > 0) {
+    o = prepare_object(d, std::move(g.surface), id, classification);
+  } else {
+    o.id = id;
+    o.name = d.name;
+    o.simplify = d.simplify;
+    o.simplification = d.simplification;
+    o.color = d.color;
+  }
+  o.group_names = g.group_names;
+  o.aggregate = stochastic::reorder(
+      g.curves, stochastic::patch_priority_order(g.curves, g.patch_of_element, g.patch_count,
+                                                 d.order_seed, &o.patch_offsets));
+  o.statistics = stochastic::compute_statistics(o.aggregate);
+  o.reasons.push_back(std::to_string(o.aggregate.element_count()) + " generated curves in " +
+                      std::to_string(g.patch_count) + " patches: aggregate detail");
+  // Each patch's box, around its control points widened by their radii.
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const size_t patches = o.patch_count();
+  o.patch_min.assign(patches, {kInf, kInf, kInf});
+  o.patch_max.assign(patches, {-kInf, -kInf, -kInf});
+  const stochastic::Aggregate& a = o.aggregate;
+  for (size_t p = 0; p < patches; ++p) {
+    for (uint32_t e = o.patch_offsets[p]; e < o.patch_offsets[p + 1]; ++e) {
+      for (uint32_t k = a.curve_point_offsets[e]; k < a.curve_point_offsets[e + 1]; ++k) {
+        const float* q = &a.curve_points[4 * size_t{k}];
+        for (int axis = 0; axis < 3; ++axis) {
+          o.patch_min[p][axis] = std::min(o.patch_min[p][axis], q[axis] - q[3]);
+          o.patch_max[p][axis] = std::max(o.patch_max[p][axis], q[axis] + q[3]);
+        }
+      }
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
 PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
                               const ClassificationSettings& classification) {
+  if (d.grass) return prepare_generated_curves(d, generate_grass(*d.grass), id, classification);
+  if (d.furball) {
+    return prepare_generated_curves(d, generate_furball(*d.furball), id, classification);
+  }
   if (!d.elements.empty()) {
     // An element file: only its header and statistics are read now; frames read prefixes.
     PreparedObject o;

@@ -51,6 +51,13 @@ struct PreparedObject {
   float scale = 1.0f;
   stochastic::AggregateStatistics statistics;
   std::vector<std::string> group_names;
+  // Aggregates grown in patches (hybrid/curve_generators.h): the aggregate holds the patches one
+  // after another, each in its own priority order (stochastic/patches.h); patch p is elements
+  // [patch_offsets[p], patch_offsets[p + 1]) within the box [patch_min[p], patch_max[p]].
+  // Empty: one patch, the whole aggregate.
+  std::vector<uint32_t> patch_offsets;
+  std::vector<std::array<float, 3>> patch_min, patch_max;
+  size_t patch_count() const { return patch_offsets.empty() ? 0 : patch_offsets.size() - 1; }
 
   bool has_mesh() const { return mesh.face_count() > 0; }
   bool has_aggregate() const { return aggregate.element_count() > 0 || element_file != nullptr; }

@@ -157,8 +157,42 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
     g.require_range("radius", r.radius, 1e-30f, 1e30f, "must be positive");
     g.require_range("roughness", r.roughness, 0.f, 1.f, "must be in [0, 1]");
     object.rock = r;
+  } else if (type == "grass") {
+    GrassSettings x;
+    g.get("seed", x.seed);
+    g.get("blades", x.blades);
+    g.get("size", x.size);
+    g.get("height", x.height);
+    g.get("width", x.width);
+    g.get("seed_head_fraction", x.seed_head_fraction);
+    g.get("patches", x.patches);
+    g.require_range("blades", x.blades, 1u, 400000000u, "must be in [1, 4e8]");
+    g.require_range("patches", x.patches, 1u, 1024u, "must be in [1, 1024]");
+    for (auto [key, v] : {std::pair{"size", x.size}, {"height", x.height}, {"width", x.width}}) {
+      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
+    }
+    g.require_range("seed_head_fraction", x.seed_head_fraction, 0.f, 1.f, "must be in [0, 1]");
+    object.grass = x;
+  } else if (type == "furball") {
+    FurballSettings x;
+    g.get("seed", x.seed);
+    g.get("hairs", x.hairs);
+    g.get("radius", x.radius);
+    g.get("hair_length", x.hair_length);
+    g.get("hair_width", x.hair_width);
+    g.get("rings", x.rings);
+    g.get("segments", x.segments);
+    g.require_range("hairs", x.hairs, 1u, 400000000u, "must be in [1, 4e8]");
+    g.require_range("rings", x.rings, 1u, 1024u, "must be in [1, 1024]");
+    g.require_range("segments", x.segments, 1u, 1024u, "must be in [1, 1024]");
+    for (auto [key, v] : {std::pair{"radius", x.radius}, {"hair_length", x.hair_length},
+                          {"hair_width", x.hair_width}}) {
+      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
+    }
+    object.furball = x;
   } else {
-    g.fail("type", "must be \"sagebrush\", \"terrain\" or \"rock\" (got \"" + type + "\")");
+    g.fail("type", "must be \"sagebrush\", \"terrain\", \"rock\", \"grass\" or \"furball\" (got \"" +
+                       type + "\")");
   }
   g.finish();
 }
@@ -173,6 +207,7 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("area", x.area);
   s.get("depth", x.depth);
   s.get("contrast", x.contrast);
+  s.get("patches", x.patches);
   s.get("faces_per_pixel", x.faces_per_pixel);
   s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
   s.get("h_blur", x.h_blur);
@@ -367,7 +402,8 @@ SceneDescription parse_scene(const json& j, const std::string& source,
       o.get("elements", object.elements);
       if (o.has("generator")) read_generator(o, object, source);
       const int sources = !object.mesh.empty() + !object.elements.empty() +
-                          (object.sagebrush || object.terrain || object.rock);
+                          (object.sagebrush || object.terrain || object.rock || object.grass ||
+                            object.furball);
       if (sources != 1) {
         o.fail("", "needs exactly one of \"mesh\", \"elements\" or \"generator\"");
       }
@@ -489,6 +525,7 @@ json to_json(const SceneDescription& s) {
                 {"area", x.area},
                 {"depth", x.depth},
                 {"contrast", x.contrast},
+                {"patches", x.patches},
                 {"faces_per_pixel", x.faces_per_pixel},
                 {"h_blur", x.h_blur},
                 {"instance_levels", x.instance_levels},
@@ -517,6 +554,22 @@ json to_json(const SceneDescription& s) {
       object["generator"] = {{"type", "terrain"},     {"seed", g.seed},
                              {"size", tidy(g.size)},        {"resolution", g.resolution},
                              {"height", tidy(g.height)},    {"flat_radius", tidy(g.flat_radius)}};
+    }
+    if (o.grass) {
+      const auto& g = *o.grass;
+      object["generator"] = {{"type", "grass"},          {"seed", g.seed},
+                             {"blades", g.blades},       {"size", tidy(g.size)},
+                             {"height", tidy(g.height)}, {"width", tidy(g.width)},
+                             {"seed_head_fraction", tidy(g.seed_head_fraction)},
+                             {"patches", g.patches}};
+    }
+    if (o.furball) {
+      const auto& g = *o.furball;
+      object["generator"] = {{"type", "furball"},  {"seed", g.seed},
+                             {"hairs", g.hairs},   {"radius", tidy(g.radius)},
+                             {"hair_length", tidy(g.hair_length)},
+                             {"hair_width", tidy(g.hair_width)},
+                             {"rings", g.rings},   {"segments", g.segments}};
     }
     if (o.rock) {
       const auto& g = *o.rock;

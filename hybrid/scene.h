@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hybrid/classify.h"
+#include "hybrid/curve_generators.h"
 #include "hybrid/generators.h"
 #include "render/camera.h"
 #include "render/lighting.h"
@@ -28,6 +29,9 @@ struct SimplificationSettings {
   bool area = true;          // Eq 3
   bool depth = true;         // Eq 6
   bool contrast = true;      // Eq 23
+  // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
+  // size and blur (section 3.1); false plans the whole object at one lambda.
+  bool patches = true;
   double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
   // Not read from scene files: 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for
   // every aggregate that may be simplified, whatever its size on screen (alpha still follows
@@ -47,6 +51,8 @@ struct ObjectDescription {
   std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
   std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
   std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}
+  std::optional<GrassSettings> grass;          // "generator": {"type": "grass", ...}
+  std::optional<FurballSettings> furball;      // "generator": {"type": "furball", ...}
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // used when the mesh has no colours
   std::array<float, 3> position{0, 0, 0};
   float scale = 1.0f;

@@ -5,19 +5,27 @@
 
 #include "hybrid/input_error.h"
 #include "meshlod/progressive_mesh.h"
+#include "stochastic/patches.h"
 #include "stochastic/simplify.h"
 
 namespace thicket::hybrid {
 
 SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
-                              const stochastic::AggregateView& view) {
-  SimplifiedPart part{SimplifiedPart::Kind::kAggregate, std::move(simplified.positions),
-                      std::move(simplified.indices), std::move(simplified.face_colors), {}, {},
-                      {}, {}};
+                              const stochastic::AggregateView& view, bool prefix) {
+  SimplifiedPart part;
+  part.kind = SimplifiedPart::Kind::kAggregate;
+  part.positions = std::move(simplified.positions);
+  part.indices = std::move(simplified.indices);
+  part.face_colors = std::move(simplified.face_colors);
+  part.curve_basis = simplified.curve_basis;
+  part.curve_points = std::move(simplified.curve_points);
+  part.curve_indices = std::move(simplified.curve_indices);
+  part.curve_colors = std::move(simplified.curve_segment_colors);
   // Each triangle's group. Every element read has a positive scale (s(x) > 0 for x < lambda + t),
-  // so the output is the read prefix's triangles in order; if simplify ever dropped one, the
-  // mapping would be lost, and the groups are left out rather than guessed.
-  if (simplified.elements_rendered == simplified.elements_read) {
+  // so the output is the read prefix's triangles in order; if simplify ever dropped one, or read
+  // patch by patch rather than one prefix, the mapping would be lost, and the groups are left
+  // out rather than guessed.
+  if (simplified.elements_rendered == simplified.elements_read && prefix) {
     part.face_groups.reserve(part.indices.size() / 3);
     for (size_t e = 0; e < simplified.elements_read; ++e) {
       part.face_groups.insert(part.face_groups.end(),
@@ -62,7 +70,7 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
       level = meshlod::extract_for_faces(*o.progressive, m.face_budget);
       mesh = &level;
     }
-    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
+    SimplifiedPart part;  // element detail
     // One spare float: renderers that read vertices 16 bytes at a time (Embree) can then share
     // the buffer instead of copying it.
     part.positions.reserve(mesh->positions.size() + 1);
@@ -92,15 +100,25 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
     } catch (const stochastic::ElementFileError& e) {
       throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
     }
-    stochastic::SimplifiedAggregate simplified = stochastic::simplify(view, o.statistics, s);
+    const bool per_patch = !a.patches.empty();
+    stochastic::SimplifiedAggregate simplified =
+        per_patch ? stochastic::simplify_patches(view, o.patch_offsets, a.patches, o.statistics, s)
+                  : stochastic::simplify(view, o.statistics, s);
     if (o.element_file && (o.scale != 1.0f || o.position != std::array<float, 3>{0, 0, 0})) {
       for (size_t i = 0; i < simplified.positions.size(); ++i) {
         simplified.positions[i] = o.position[i % 3] + o.scale * simplified.positions[i];
       }
+      std::vector<float>& points = simplified.curve_points;  // x, y, z, radius
+      for (size_t k = 0; k + 3 < points.size(); k += 4) {
+        for (int axis = 0; axis < 3; ++axis) {
+          points[k + axis] = o.position[axis] + o.scale * points[k + axis];
+        }
+        points[k + 3] *= o.scale;
+      }
     }
     a.elements_read = simplified.elements_read;
     a.elements_rendered = simplified.elements_rendered;
-    SimplifiedPart part = aggregate_part(std::move(simplified), view);
+    SimplifiedPart part = aggregate_part(std::move(simplified), view, !per_patch);
     out.parts.push_back(std::move(part));
   }
   return out;

@@ -41,7 +41,7 @@ int simplify_mesh(const Options& o) {
   PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
   std::vector<SimplifiedPart> parts;
   if (object.has_mesh()) {
-    SimplifiedPart part{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
+    SimplifiedPart part;  // element detail
     const meshlod::Mesh* mesh = &object.mesh;
     if (o.faces >= 0 && o.error > 0) throw InputError("--faces and --error exclude each other");
     meshlod::SimplifyResult decimated;

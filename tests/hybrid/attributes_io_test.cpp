@@ -170,7 +170,7 @@ TEST(AttributesImport, PlyNormalsAndTexcoordsUnderEitherName) {
 }
 
 SimplifiedPart textured_part() {
-  SimplifiedPart p{SimplifiedPart::Kind::kElementDetail, {}, {}, {}, {}, {}, {}, {}};
+  SimplifiedPart p;  // element detail
   p.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
   p.indices = {0, 1, 2, 0, 2, 3};
   p.vertex_normals = {0, 0, 1, 0, 0.6f, 0.8f, 0, 0, 1, 0.6f, 0, 0.8f};
