@@ -1316,6 +1316,138 @@ void landscape(Runner& run, const BenchOptions& options) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Hair: a furry creature grown in patches, with motion blur and depth of field
+
+void hair(Runner& run) {
+  SceneDescription scene = demo_scene(10.0);
+  scene.source = "<bench hair>";
+  scene.render.progress = false;
+  scene.camera.width = 320;
+  scene.camera.height = 240;
+  scene.render.samples_per_axis = 4;  // 16 samples per pixel: k_max of Eq 23, and the blur's
+  ObjectDescription furball;
+  furball.name = "furball";
+  FurballSettings fur;  // 200,000 hairs of two Bezier segments, 96 patches
+  furball.furball = fur;
+  scene.objects = {furball};
+  run.note("preparing a furball of " + std::to_string(fur.hairs) + " hairs");
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  const std::set<uint32_t> ids{objects[0].id};
+
+  // Each camera: sharp, moving sideways during the shutter (motion blur), and focused in front
+  // of the creature (defocus); at two distances.
+  struct Camera {
+    std::string name;
+    LensDescription lens;
+  };
+  std::vector<Camera> cameras(3);
+  cameras[0].name = "sharp";
+  cameras[1].name = "motion blur";
+  cameras[1].lens.shutter_close = 1.f;
+  cameras[2].name = "defocus";
+  cameras[2].lens.lens_radius = 0.04f;
+  const std::vector<double> b_values = {0.4, 0.15};
+  // A warm-up frame, not recorded (start-up costs).
+  place_camera(scene, distance_for_b(objects[0], scene, b_values.front()));
+  render_frame(objects, scene, false);
+
+  struct Result {
+    std::string camera;
+    double b = 0, distance = 0;
+  };
+  std::vector<Result> results;
+  const std::vector<double> h_blur_values = {0.5, 0.35, 0.2};
+  int frame = 0;
+  for (double b : b_values) {
+    const double d = distance_for_b(objects[0], scene, b);
+    for (const Camera& camera : cameras) {
+      SceneDescription s = scene;
+      place_camera(s, d);
+      s.lens = camera.lens;
+      if (camera.name == "motion blur") {
+        // Sideways across the view by 3 % of the distance over the shutter: the creature
+        // smears over about a tenth of its own width.
+        s.lens.velocity = {0.03f * static_cast<float>(d), 0.f, -0.01f * static_cast<float>(d)};
+      }
+      if (camera.name == "defocus") s.lens.focus_distance = 0.6f * static_cast<float>(d);
+      Result r;
+      r.camera = camera.name;
+      r.b = b, r.distance = d;
+      const Measured full = measure(objects, s, false, nullptr, 2);
+      run.add("hair", "full", frame, d, s, full, &full.frame, ids, prepared.seconds);
+      SceneDescription whole = s;
+      whole.simplification.patches = false;
+      const Measured one = measure(objects, whole, true, nullptr, 2);
+      run.add("hair", "one lambda", frame, d, whole, one, &full.frame, ids, prepared.seconds);
+      const Measured per_patch = measure(objects, s, true, nullptr, 2);
+      run.add("hair", "per patch", frame, d, s, per_patch, &full.frame, ids, prepared.seconds);
+      if (s.lens.blurs()) {
+        for (double h_blur : h_blur_values) {
+          SceneDescription swept = s;
+          swept.simplification.h_blur = h_blur;
+          const Measured m = measure(objects, swept, true, nullptr, 1);
+          run.add("hair", "h_blur=" + format("%.2g", h_blur), frame, d, swept, m, &full.frame, ids,
+                  prepared.seconds);
+        }
+      }
+      results.push_back(r);
+      ++frame;
+    }
+  }
+  // The rows of each frame, found after all were added (the row vector grows).
+  const std::vector<BenchRow>& rows = run.rows();
+  std::ostringstream& out = run.summary();
+  out << "### Hair: " << fur.hairs << " hairs (two Bezier segments each) on a furball, "
+      << objects[0].patch_count() << " patches\n\n"
+      << scene.camera.width << " x " << scene.camera.height << " pixels, "
+      << scene.render.samples_per_axis * scene.render.samples_per_axis
+      << " samples per pixel. *one lambda* plans the whole creature at one lambda; *per patch* "
+         "gives every patch its own lambda from its own size and blur (section 3.1). Time is "
+         "simplify + build + trace; error over the creature's pixels against the unsimplified "
+         "frame with the same camera.\n\n"
+      << "| camera | b | setting | lambda | hairs rendered | frame (s) | time % | scene (MB) | "
+         "memory % | RMSE | SSIM |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  PlotSeries front{"per patch (h_blur 0.5)", kBlue, {}, {}, false, true, {}};
+  PlotSeries single{"one lambda", kOrange, {}, {}, false, true, {}};
+  PlotSeries sweep{"per patch, h_blur swept", kGreen, {}, {}, false, true, {}};
+  for (size_t i = 0; i < results.size(); ++i) {
+    const int f = static_cast<int>(i);
+    const BenchRow* full = nullptr;
+    for (const BenchRow& r : rows) {
+      if (r.frame == f && r.setting == "full") full = &r;
+    }
+    for (const BenchRow& r : rows) {
+      if (r.frame != f) continue;
+      const double tp = 100.0 * r.frame_seconds() / full->frame_seconds();
+      const double mp = 100.0 * double(r.scene_bytes) / double(full->scene_bytes);
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "| %s | %.2g | %s | %.3f | %zu | %.2f | %.0f | %.1f | %.0f | %s | %s |\n",
+                    results[i].camera.c_str(), results[i].b, r.setting.c_str(), r.lambda,
+                    r.elements_rendered, r.frame_seconds(), tp, megabytes(r.scene_bytes), mp,
+                    r.setting == "full" ? "-" : format("%.4f", r.rmse).c_str(),
+                    r.setting == "full" ? "-" : format("%.3f", r.ssim).c_str());
+      out << line;
+      if (r.setting == "per patch") front.x.push_back(tp), front.y.push_back(r.rmse);
+      if (r.setting == "one lambda") single.x.push_back(tp), single.y.push_back(r.rmse);
+      if (r.setting.rfind("h_blur", 0) == 0) sweep.x.push_back(tp), sweep.y.push_back(r.rmse);
+    }
+  }
+  out << "\n";
+  const std::string path = run.output(run.suite() + "-hair-tradeoff.png");
+  if (!path.empty()) {
+    Plot plot;
+    plot.title = "Hair: time against error";
+    plot.x_label = "frame time, % of unsimplified";
+    plot.y_label = "RMSE over the creature";
+    plot.series = {front, single, sweep};
+    write_plot(path, plot);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Plots
 
 std::string find_font() {
@@ -1490,7 +1622,9 @@ void write_plot(const std::string& path, const Plot& plot) {
   render::write_image(path, image);
 }
 
-std::vector<std::string> bench_suites() { return {"receding", "mixed", "landscape", "quick"}; }
+std::vector<std::string> bench_suites() {
+  return {"receding", "mixed", "landscape", "hair", "quick"};
+}
 
 std::string bench_csv(const std::vector<BenchRow>& rows) {
   std::ostringstream out;
@@ -1528,8 +1662,7 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   const std::vector<std::string> suites = bench_suites();
   if (std::find(suites.begin(), suites.end(), suite) == suites.end()) {
     throw InputError("bench: unknown suite \"" + suite +
-                     "\" (receding, mixed, landscape or quick; hair needs curves and per-patch "
-                     "lambda in the pipeline, not there yet)");
+                     "\" (receding, mixed, landscape, hair or quick)");
   }
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
   Runner run(suite, options);
@@ -1542,6 +1675,8 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
     dolly(run, c);
   } else if (suite == "mixed") {
     mixed(run);
+  } else if (suite == "hair") {
+    hair(run);
   } else {
     landscape(run, options);
   }

@@ -16,9 +16,10 @@
 //              the field: unsimplified against simplified. Every plant is packed into its own
 //              element file and streamed from it, so the field can hold 100 million leaves and
 //              more; the unsimplified frame is left out when it would not fit in memory.
+//   hair       a furball of 200,000 hairs grown in 96 patches, sharp, with motion blur and with
+//              defocus, at two sizes: unsimplified, one lambda for the whole creature, a lambda
+//              per patch (section 3.1), and h_blur swept where the camera blurs.
 //   quick      the receding suite shrunk for CI: a few thousand larger leaves, tiny images.
-// A `hair` suite (hair grown per patch with motion blur and depth of field) needs curves and
-// per-patch lambda in the pipeline, which it does not have yet.
 #pragma once
 
 #include <array>
@@ -92,7 +93,7 @@ struct BenchOptions {
   std::string cache_dir;
 };
 
-// The suites' names, in the order of the header comment (without the missing `hair`).
+// The suites' names, in the order of the header comment.
 std::vector<std::string> bench_suites();
 
 // Runs the suite and, with an out_dir, writes SUITE.csv (bench_csv), SUITE-summary.md and the

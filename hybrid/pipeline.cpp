@@ -217,7 +217,7 @@ InstancePlans plan_instances(const std::vector<PreparedObject>& objects,
                              int spp, const ShadowQuery& shadows,
                              const render::ThinLensCamera* lens) {
   InstancePlans out;
-  std::map<std::tuple<size_t, double, size_t, size_t>, size_t> group_of;
+  std::map<std::tuple<size_t, std::vector<double>, size_t, size_t>, size_t> group_of;
   for (size_t k = 0; k < scene.instances.size(); ++k) {
     const InstanceDescription& instance = scene.instances[k];
     const PreparedObject& o = objects.at(instance.object);
@@ -225,17 +225,36 @@ InstancePlans plan_instances(const std::vector<PreparedObject>& objects,
     ObjectPlan plan = plan_object(o, scene.camera, own, spp, &shadows, lens, &instance.transform);
     plan.id = static_cast<uint32_t>(objects.size() + k);
     plan.name = instance.name.empty() ? "instance" + std::to_string(k) : instance.name;
-    double level = 1.0;
+    std::vector<double> levels;  // the shared levels: the object's lambda, or each patch's
     if (plan.aggregate && !plan.skipped) {
       AggregatePlan& a = *plan.aggregate;
-      level = lambda_level(a.lambda, own.instance_levels);
-      if (level != a.lambda) {
-        a.lambda = level;
-        a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
-        a.elements_read =
-            stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
-        a.simplified = a.lambda < 1.0;
-        a.decision += "; lambda rounded up to the level instances share";
+      if (a.patches.empty()) {
+        const double level = lambda_level(a.lambda, own.instance_levels);
+        if (level != a.lambda) {
+          a.lambda = level;
+          a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+          a.elements_read =
+              stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
+          a.simplified = a.lambda < 1.0;
+          a.decision += "; lambda rounded up to the level instances share";
+        }
+        levels.push_back(a.lambda);
+      } else {
+        // Each patch rounded up to its level; alpha keeps each patch's own (Eq 23 at its b).
+        double kept = 0;
+        a.elements_read = 0;
+        for (size_t p = 0; p < a.patches.size(); ++p) {
+          const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
+          stochastic::PatchLevel& patch = a.patches[p];
+          patch.lambda = lambda_level(patch.lambda, own.instance_levels);
+          levels.push_back(patch.lambda);
+          kept += patch.lambda * static_cast<double>(n);
+          if (n > 0) {
+            a.elements_read +=
+                stochastic::TransitionBand(patch.lambda, own.transition).elements_read(n);
+          }
+        }
+        a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
       }
     }
     out.plans.push_back(plan);
@@ -243,7 +262,7 @@ InstancePlans plan_instances(const std::vector<PreparedObject>& objects,
     const size_t faces = plan.mesh ? plan.mesh->face_budget : 0;
     // Without sharing levels every instance is its own group.
     const size_t unique = own.instance_levels > 0 ? 0 : k + 1;
-    const auto key = std::make_tuple(instance.object, level, faces, unique);
+    const auto key = std::make_tuple(instance.object, levels, faces, unique);
     auto [it, inserted] = group_of.emplace(key, out.groups.size());
     if (inserted) out.groups.push_back({instance.object, plan, {}});
     InstanceGroup& group = out.groups[it->second];

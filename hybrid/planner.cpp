@@ -204,6 +204,21 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
                                       std::to_string(o.patch_count()) + " patches)"
                                 : "no simplification: every patch at b >= 1";
     }
+    if (a.patches.empty() && o.patch_count() > 1 && a.lambda < 1.0) {
+      // One lambda for a patched object: the aggregate is stored patch by patch, so its prefix
+      // would be the first patches whole and nothing of the rest; every patch keeps the same
+      // fraction of its own elements instead.
+      a.patches.assign(o.patch_count(), stochastic::PatchLevel{a.lambda, a.alpha});
+      a.elements_read = 0;
+      for (size_t p = 0; p < o.patch_count(); ++p) {
+        const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
+        if (n == 0) continue;
+        a.patches[p].lambda = stochastic::combined_lambda(a.lambda, 1.0, static_cast<double>(n));
+        a.elements_read +=
+            stochastic::TransitionBand(a.patches[p].lambda, settings.transition).elements_read(n);
+      }
+      a.patch_lambda_min = a.patch_lambda_max = a.lambda;
+    }
     if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
     plan.aggregate = a;
   }

@@ -20,7 +20,8 @@ Command add_bench_command(CLI::App& parent) {
                "against unsimplified ones; writes SUITE.csv, SUITE-summary.md and plots");
   app->add_option("suite", options->suite,
                   "receding (Figures 2 and 11, time against error, dolly), mixed (the demo "
-                  "scene), landscape (many plants) or quick (small, for CI)")
+                  "scene), landscape (many plants), hair (a furball with motion blur and "
+                  "defocus) or quick (small, for CI)")
       ->required()
       ->check(CLI::IsMember(bench_suites()));
   app->add_option("--out", options->out, "Output folder");

@@ -8,6 +8,7 @@
 #include "hybrid/input_error.h"
 #include "hybrid/pipeline.h"
 #include "hybrid/scene.h"
+#include "hybrid/simplify_object.h"
 #include "render/compare.h"
 #include "stochastic/aggregate.h"
 
@@ -104,8 +105,28 @@ TEST(CurvePatches, EachPatchIsPlannedByItsOwnSize) {
   SimplificationSettings whole = s.simplification;
   whole.patches = false;
   const ObjectPlan single = plan_object(objects[0], s.camera, whole, 4);
-  EXPECT_TRUE(single.aggregate->patches.empty());
   EXPECT_LT(a.elements_read, single.aggregate->elements_read);
+
+  // One lambda for a patched object still keeps that fraction of every patch: the aggregate is
+  // stored patch by patch, so a plain prefix would keep the first patches and none of the rest.
+  whole.lambda_override = 0.3;
+  const SimplifiedObject one = simplify_object(objects[0], s.camera, whole, 4);
+  ASSERT_EQ(one.plan.aggregate->patches.size(), 36u);
+  ASSERT_EQ(one.parts.size(), 1u);
+  const SimplifiedPart& kept = one.parts[0];
+  std::vector<size_t> per_patch(36, 0);
+  for (uint32_t first : kept.curve_indices) {
+    const float* root = &kept.curve_points[4 * size_t{first}];
+    const auto column = std::min(5, static_cast<int>((root[0] + 3.f) / 1.f));
+    const auto row = std::min(5, static_cast<int>((root[2] + 3.f) / 1.f));
+    ++per_patch[size_t(row * 6 + column)];
+  }
+  for (size_t p = 0; p < 36; ++p) {
+    const double n = objects[0].patch_offsets[p + 1] - objects[0].patch_offsets[p];
+    // The band keeps (lambda + t) N with a fading tail: between lambda N and (lambda + t) N.
+    EXPECT_GE(double(per_patch[p]), 0.3 * n - 1) << p;
+    EXPECT_LE(double(per_patch[p]), 0.4 * n + 1) << p;
+  }
 }
 
 TEST(CurvePatches, RenderedGrassKeepsItsCoverageAndColour) {
