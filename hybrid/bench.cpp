@@ -1376,6 +1376,11 @@ void hair(Runner& run) {
       r.b = b, r.distance = d;
       const Measured full = measure(objects, s, false, nullptr, 2);
       run.add("hair", "full", frame, d, s, full, &full.frame, ids, prepared.seconds);
+      // The renderer's own noise: the unsimplified creature with another sampling seed.
+      SceneDescription other = s;
+      other.render.seed = s.render.seed + 98;
+      const Measured noise = measure(objects, other, false, nullptr, 1);
+      run.add("hair", "other seed", frame, d, other, noise, &full.frame, ids, prepared.seconds);
       SceneDescription whole = s;
       whole.simplification.patches = false;
       const Measured one = measure(objects, whole, true, nullptr, 2);
@@ -1405,7 +1410,8 @@ void hair(Runner& run) {
       << " samples per pixel. *one lambda* plans the whole creature at one lambda; *per patch* "
          "gives every patch its own lambda from its own size and blur (section 3.1). Time is "
          "simplify + build + trace; error over the creature's pixels against the unsimplified "
-         "frame with the same camera.\n\n"
+         "frame with the same camera; *other seed* is the unsimplified creature sampled with "
+         "another seed, the renderer's own noise.\n\n"
       << "| camera | b | setting | lambda | hairs rendered | frame (s) | time % | scene (MB) | "
          "memory % | RMSE | SSIM |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -27,6 +27,20 @@ PackResult pack_elements(const TriangleSoup& soup, const std::string& source,
                      std::to_string(ClassificationSettings{}.min_aggregate_elements) +
                      " small ones)");
   }
+  PackResult result = pack_aggregate(std::move(imported), source, path, settings);
+  result.components = c.components.size();
+  return result;
+}
+
+PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& source,
+                          const std::string& path, const PackSettings& settings) {
+  using stochastic::PriorityOrderKind;
+  if (imported.element_count() == 0) throw InputError(source + ": no elements to pack");
+  if (settings.order != PriorityOrderKind::random &&
+      settings.order != PriorityOrderKind::stratified) {
+    throw InputError(source + ": the priority order must be random or stratified");
+  }
+  stochastic::validate(imported);
   imported.scaling = stochastic::choose_scaling(imported);
   const std::vector<uint32_t> order =
       settings.order == PriorityOrderKind::stratified
@@ -46,8 +60,11 @@ PackResult pack_elements(const TriangleSoup& soup, const std::string& source,
   result.elements = prioritized.element_count();
   result.triangles = prioritized.triangle_count();
   result.groups = prioritized.group_count;
-  result.components = c.components.size();
-  for (auto k : prioritized.scaling) result.width_scaled += k == stochastic::ElementScaling::width;
+  for (size_t e = 0; e < prioritized.element_count(); ++e) {
+    result.width_scaled += prioritized.is_curve(e) ||
+                           (!prioritized.scaling.empty() &&
+                            prioritized.scaling[e] == stochastic::ElementScaling::width);
+  }
   return result;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hybrid/triangle_soup.h"
+#include "stochastic/aggregate.h"
 #include "stochastic/element_file.h"
 #include "stochastic/statistics.h"
 
@@ -34,5 +35,11 @@ struct PackResult {
 // stochastic::ElementFileError when the file cannot be written.
 PackResult pack_elements(const TriangleSoup& soup, const std::string& source,
                          const std::string& path, const PackSettings& settings = {});
+
+// The same for elements already extracted (triangles, curves or both; any order): puts them in
+// the priority order and writes them with their statistics. Throws InputError for an empty
+// aggregate, std::invalid_argument for an inconsistent one.
+PackResult pack_aggregate(stochastic::Aggregate elements, const std::string& source,
+                          const std::string& path, const PackSettings& settings = {});
 
 }  // namespace thicket::hybrid

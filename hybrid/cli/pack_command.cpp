@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "hybrid/curve_generators.h"
 #include "hybrid/generators.h"
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_import.h"
@@ -35,38 +36,54 @@ int run(const PackOptions& o) {
                      ")");
   }
   if (o.leaves >= 0 && o.generator.empty()) {
-    throw InputError("pack: --leaves is a setting of --generator sagebrush; it was given "
-                     "without a generator");
+    throw InputError("pack: --leaves is a setting of --generator; it was given without one");
   }
   const auto parent = std::filesystem::path(o.out).parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent)) {
     throw InputError(o.out + ": the output folder " + parent.string() + " does not exist");
   }
 
-  TriangleSoup soup;
-  std::string source = o.input;
-  if (!o.generator.empty()) {
-    if (o.generator != "sagebrush") {
-      throw InputError("pack: unknown --generator '" + o.generator + "' (known: sagebrush)");
-    }
-    SagebrushSettings s;
-    if (o.leaves >= 0) {
-      if (o.leaves < 1 || o.leaves > UINT32_MAX) {
-        throw InputError("pack: --leaves must be in [1, 2^32 - 1]");
-      }
-      s.leaves = static_cast<uint32_t>(o.leaves);
-    }
-    soup = generate_sagebrush(s);
-    source = "sagebrush generator";
-  } else {
-    soup = load_mesh(o.input);  // throws InputError naming the file and line
-  }
   PackSettings settings;
   settings.order = o.order == "stratified" ? stochastic::PriorityOrderKind::stratified
                                            : stochastic::PriorityOrderKind::random;
   settings.seed = static_cast<uint64_t>(o.seed);
   settings.chunk_elements = static_cast<uint32_t>(o.chunk);
-  const PackResult packed = pack_elements(soup, source, o.out, settings);
+  if (o.leaves >= 0 && (o.leaves < 1 || o.leaves > UINT32_MAX)) {
+    throw InputError("pack: --leaves must be in [1, 2^32 - 1]");
+  }
+  const auto count = static_cast<uint32_t>(o.leaves);
+  PackResult packed;
+  if (o.generator == "grass" || o.generator == "furball") {
+    // Curves only: an element file holds one priority order over the whole asset (no patches:
+    // an object read from it gets one lambda), and not the furball's body, which is a mesh.
+    GeneratedCurves g;
+    if (o.generator == "grass") {
+      GrassSettings s;
+      if (o.leaves >= 0) s.blades = count;
+      g = generate_grass(s);
+    } else {
+      FurballSettings s;
+      if (o.leaves >= 0) s.hairs = count;
+      g = generate_furball(s);
+    }
+    packed = pack_aggregate(std::move(g.curves), o.generator + " generator", o.out, settings);
+  } else {
+    TriangleSoup soup;
+    std::string source = o.input;
+    if (!o.generator.empty()) {
+      if (o.generator != "sagebrush") {
+        throw InputError("pack: unknown --generator '" + o.generator +
+                         "' (known: sagebrush, grass, furball)");
+      }
+      SagebrushSettings s;
+      if (o.leaves >= 0) s.leaves = count;
+      soup = generate_sagebrush(s);
+      source = "sagebrush generator";
+    } else {
+      soup = load_mesh(o.input);  // throws InputError naming the file and line
+    }
+    packed = pack_elements(soup, source, o.out, settings);
+  }
   std::cerr << "packed " << o.out << ": " << packed.elements << " elements ("
             << packed.width_scaled << " width-scaled), " << packed.triangles << " triangles, "
             << packed.groups << " groups, " << o.order << " order (seed " << settings.seed
@@ -86,8 +103,10 @@ Command add_pack_command(CLI::App& parent) {
   app->add_option("--order", o->order, "Priority order: random or stratified (default random)");
   app->add_option("--seed", o->seed, "Seed of the priority order (default 1)");
   app->add_option("--chunk", o->chunk, "Elements per checksummed chunk (default 1024)");
-  app->add_option("--generator", o->generator, "Generate the asset instead: sagebrush");
-  app->add_option("--leaves", o->leaves, "Leaves of the sagebrush generator (default 320000)");
+  app->add_option("--generator", o->generator,
+                  "Generate the asset instead: sagebrush (leaves), grass or furball (curves)");
+  app->add_option("--leaves", o->leaves,
+                  "Elements of the generator: leaves (default 320000), blades or hairs (200000)");
   return {app, [o] { return run(*o); }};
 }
 

@@ -94,6 +94,11 @@ int simplify_mesh(const Options& o) {
     std::cerr << "aggregate: " << object.element_count() << " -> " << s.elements_rendered
               << " elements (lambda " << settings.lambda << ")\n";
     SimplifiedPart part = aggregate_part(std::move(s), view);
+    if (!part.curve_indices.empty()) {
+      // PLY, OBJ and OFF have no curve primitive; the kept curves are left out, and said so.
+      std::cerr << "note: " << part.curve_indices.size() << " curve segments of the kept "
+                << "elements are not written (" << o.out << " holds triangles only)\n";
+    }
     parts.push_back(std::move(part));
   }
   std::vector<const SimplifiedPart*> pointers;
