@@ -202,7 +202,7 @@ TEST_F(QuickBench, TheTransitionBandRemovesPopping) {
 }
 
 TEST(Bench, UnknownSuiteIsAnInputError) {
-  EXPECT_THROW(run_bench("hair"), InputError);
+  EXPECT_THROW(run_bench("forest"), InputError);
 }
 
 TEST(LambdaOverride, FixesLambdaWhereverTheObjectMayBeSimplified) {

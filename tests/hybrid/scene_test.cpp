@@ -43,8 +43,8 @@ TEST(Scene, WrongTypesAndRangesNameTheKey) {
   EXPECT_EQ(error_of(json::parse(R"({"objects": [{"name": "x"}]})")),
             "scene.json: objects[0] needs exactly one of \"mesh\", \"elements\" or \"generator\"");
   EXPECT_EQ(error_of(json::parse(R"({"objects": [{"generator": {"type": "tree"}}]})")),
-            "scene.json: objects[0].generator.type must be \"sagebrush\", \"terrain\" or \"rock\" "
-            "(got \"tree\")");
+            "scene.json: objects[0].generator.type must be \"sagebrush\", \"terrain\", \"rock\", "
+            "\"grass\" or \"furball\" (got \"tree\")");
 }
 
 TEST(Scene, SyntaxErrorsNameTheFileAndLine) {
