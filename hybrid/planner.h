@@ -4,11 +4,14 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hybrid/prepared_object.h"
+#include "stochastic/patches.h"
 #include "render/camera.h"
+#include "render/instance.h"
 #include "render/thin_lens_camera.h"
 
 namespace thicket::hybrid {
@@ -36,6 +39,11 @@ struct AggregatePlan {
   double blur = 0;         // motion and defocus blur over the element's screen size
   double lambda_blur = 1;  // section 3.1, from `blur` (1 without a blurring camera)
   size_t elements = 0, elements_read = 0, elements_rendered = 0;
+  // Objects grown in patches (PreparedObject::patch_offsets) with SimplificationSettings::
+  // patches: each patch's lambda and alpha (empty patches keep {1, 1}); lambda above is then the
+  // element-weighted mean and elements_read the sum over patches.
+  std::vector<stochastic::PatchLevel> patches;
+  double patch_lambda_min = 1, patch_lambda_max = 1;
   bool simplified = false;
   std::string decision;
 };
@@ -69,10 +77,18 @@ struct ShadowQuery {
 // skipped. Without a ShadowQuery, off-screen objects are always kept.
 // With a thin-lens camera (`lens`, whose pinhole is `camera`), its motion blur and circle of
 // confusion at the aggregate's centre give lambda_blur, which multiplies lambda (Eq 1).
+// With an instance's `transform`, the object is planned where the instance places it: its boxes
+// moved by the transform (the box around the moved corners) and its element size scaled by
+// the transform's length scale (the cube root of its determinant).
 ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
                        const ShadowQuery* shadows = nullptr,
-                       const render::ThinLensCamera* lens = nullptr);
+                       const render::ThinLensCamera* lens = nullptr,
+                       const render::Transform3x4* transform = nullptr);
+
+// The box around the eight corners of [lo, hi] moved by `transform`.
+void transform_box(const render::Transform3x4& transform, std::array<float, 3>& lo,
+                   std::array<float, 3>& hi);
 
 nlohmann::json to_json(const ObjectPlan& plan);
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hybrid/classify.h"
+#include "hybrid/curve_generators.h"
 #include "hybrid/generators.h"
 #include "render/camera.h"
 #include "render/lighting.h"
@@ -28,11 +29,18 @@ struct SimplificationSettings {
   bool area = true;          // Eq 3
   bool depth = true;         // Eq 6
   bool contrast = true;      // Eq 23
+  // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
+  // size and blur (section 3.1); false plans the whole object at one lambda.
+  bool patches = true;
   double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
   // Not read from scene files: 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for
   // every aggregate that may be simplified, whatever its size on screen (alpha still follows
   // Eq 23 for it). For experiments such as the paper's Figure 2 (thicket bench).
   double lambda_override = 0;
+  // Instances of one object share a simplified copy per lambda level: lambda rounded up to one
+  // of this many levels per halving (8: at most 9 % more elements than asked). 0 gives every
+  // instance its own copy at its own lambda (no sharing; smoothest animation).
+  int instance_levels = 8;
   ClassificationSettings classification;
 };
 
@@ -43,6 +51,8 @@ struct ObjectDescription {
   std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
   std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
   std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}
+  std::optional<GrassSettings> grass;          // "generator": {"type": "grass", ...}
+  std::optional<FurballSettings> furball;      // "generator": {"type": "furball", ...}
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // used when the mesh has no colours
   std::array<float, 3> position{0, 0, 0};
   float scale = 1.0f;
@@ -50,6 +60,20 @@ struct ObjectDescription {
   uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
   // "simplification" inside an object: the scene's section with these keys replaced.
   std::optional<SimplificationSettings> simplification;
+};
+
+// "instances": [...]: another placement of an object. An object named by any instance is a
+// prototype: it is rendered only through its instances, each the object (with its own position
+// and scale) moved by the instance's transform. Each instance is planned by its own size on
+// screen and blur; instances whose plans agree (the same lambda level, the same mesh level)
+// share one copy of the simplified geometry, so a forest of one plant costs one plant per level.
+struct InstanceDescription {
+  std::string name;     // "instanceK" unless given
+  size_t object = 0;    // index into SceneDescription::objects
+  // Row-major 3x4 affine transform (render/instance.h's layout): world = M * p + t. From the
+  // scene file's "transform" (12 numbers) or from "position", "rotation" (degrees about x, then
+  // y, then z) and "scale" (a number or three), composed as translate * rotate * scale.
+  std::array<float, 12> transform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 };
 
 // A camera key of an animated path: the camera at `frame` (frames between keys interpolate).
@@ -81,7 +105,19 @@ struct SceneDescription {
   render::RenderSettings render;  // samples_per_axis from "spp" (a perfect square)
   SimplificationSettings simplification;
   std::vector<ObjectDescription> objects;
+  std::vector<InstanceDescription> instances;
+  bool is_prototype(size_t object) const {
+    for (const InstanceDescription& i : instances) {
+      if (i.object == object) return true;
+    }
+    return false;
+  }
 };
+
+// translate * Rz * Ry * Rx * scale as a row-major 3x4 matrix (InstanceDescription::transform).
+std::array<float, 12> compose_transform(const std::array<float, 3>& position,
+                                        const std::array<float, 3>& rotation_degrees,
+                                        const std::array<float, 3>& scale);
 
 // The camera at a frame: the still camera without a path; on a path, eye, look_at and fov
 // interpolated linearly between the keys around the frame (held constant beyond the ends).
