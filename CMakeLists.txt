@@ -31,11 +31,8 @@ if(THICKET_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(THICKET_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "THICKET_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
-  endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
+if(THICKET_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "THICKET_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
 endif()
 
 find_package(Threads REQUIRED)
@@ -65,6 +62,15 @@ if(THICKET_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(THICKET_FUZZ)
+  # libFuzzer's coverage instrumentation goes where the fuzzers' inputs go: the scene and mesh
+  # parsers (hybrid) and the element file reader (stochastic). Nothing a fuzzer calls reaches
+  # meshlod or render, and there the instrumentation (a callback on every comparison) would only
+  # slow the sanitized unit tests: measure_error took half as long again with it.
+  foreach(library thicket_hybrid thicket_stochastic)
+    if(TARGET ${library})
+      target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+    endif()
+  endforeach()
   add_subdirectory(tests/fuzz)
 endif()
 

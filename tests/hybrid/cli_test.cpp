@@ -231,8 +231,9 @@ TEST(Cli, CompareReportsErrorsAndRejectsMismatchedImages) {
   EXPECT_GT(nlohmann::json::parse(other.output)["rmse"].get<double>(), 0.0);  // another seed
   EXPECT_TRUE(std::filesystem::exists(temp("heat.png")));
   ASSERT_EQ(run("render " + temp("scene.json") + " -o " + temp("c3.png") + " --spp 1").code, 0);
-  write(temp("small.json"), R"({"render": {"width": 8, "height": 8},
-                               "objects": [{"generator": {"type": "rock"}}]})");
+  // Another size, for the mismatch below; a coarse rock, as its detail plays no part here.
+  write(temp("small.json"), R"({"render": {"width": 8, "height": 8}, "objects":
+                               [{"generator": {"type": "rock", "segments": 16, "rings": 8}}]})");
   ASSERT_EQ(run("render " + temp("small.json") + " -o " + temp("c4.png")).code, 0);
   Outcome mismatch = run("compare " + temp("c3.png") + " " + temp("c4.png"));
   EXPECT_EQ(mismatch.code, 2);
