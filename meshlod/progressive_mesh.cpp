@@ -300,7 +300,7 @@ struct Reader {
     const uint64_t n = value<uint64_t>();
     if (n > size_t(end - p) / sizeof(T)) fail("truncated (array of " + std::to_string(n) + ")");
     std::vector<T> v(n);
-    std::memcpy(v.data(), p, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), p, n * sizeof(T));  // an empty vector's data() may be null
     p += n * sizeof(T);
     return v;
   }
