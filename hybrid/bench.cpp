@@ -1357,7 +1357,7 @@ void hair(Runner& run) {
     double b = 0, distance = 0;
   };
   std::vector<Result> results;
-  const std::vector<double> h_blur_values = {0.5, 0.35, 0.2};
+  const std::vector<double> h_blur_values = {0.5, 0.35, 0.2, 0.1};
   int frame = 0;
   for (double b : b_values) {
     const double d = distance_for_b(objects[0], scene, b);
@@ -1415,7 +1415,7 @@ void hair(Runner& run) {
       << "| camera | b | setting | lambda | hairs rendered | frame (s) | time % | scene (MB) | "
          "memory % | RMSE | SSIM |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  PlotSeries front{"per patch (h_blur 0.5)", kBlue, {}, {}, false, true, {}};
+  PlotSeries front{"per patch (default h_blur)", kBlue, {}, {}, false, true, {}};
   PlotSeries single{"one lambda", kOrange, {}, {}, false, true, {}};
   PlotSeries sweep{"per patch, h_blur swept", kGreen, {}, {}, false, true, {}};
   for (size_t i = 0; i < results.size(); ++i) {

@@ -10,6 +10,9 @@
 #include <stdexcept>
 #include <tuple>
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "hybrid/input_error.h"
 #include "hybrid/simplify_object.h"
 #include "stochastic/contrast.h"
@@ -355,6 +358,21 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
     if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
     if (simplified.plan.aggregate) ++frame.stochastic_objects;
   };
+  // Objects are simplified in parallel (each touches only its own PreparedObject: its element
+  // file, its progressive mesh) and added to the scene in order, so the frame is the same on
+  // any thread count.
+  std::vector<SimplifiedObject> simplified_objects(objects.size());
+  // On the render settings' thread count, as the renderer is (0: all cores).
+  tbb::task_arena arena(scene.render.threads > 0 ? scene.render.threads
+                                                 : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(size_t{0}, objects.size(), [&](size_t i) {
+      if (prototype[i]) return;
+      PreparedObject& o = objects[i];
+      simplified_objects[i] = simplify_object(o, scene.camera, settings_at(o, frame.detail_scale),
+                                              spp, &shadows, blurring);
+    });
+  });
   for (size_t i = 0; i < objects.size(); ++i) {
     PreparedObject& o = objects[i];
     if (prototype[i]) {
@@ -368,13 +386,13 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
       frame.plans.push_back(std::move(plan));
       continue;
     }
-    const SimplificationSettings own = settings_at(o, frame.detail_scale);
-    SimplifiedObject simplified = simplify_object(o, scene.camera, own, spp, &shadows, blurring);
+    SimplifiedObject& simplified = simplified_objects[i];
     count(simplified);
     for (SimplifiedPart& part : simplified.parts) {
       frame.triangles += add_part(render_scene, part, o, simplified.plan, frame.curve_segments);
     }
     frame.plans.push_back(std::move(simplified.plan));
+    simplified = {};  // its geometry now belongs to the render scene
   }
   if (!scene.instances.empty()) {
     InstancePlans instanced = plan_instances(

@@ -23,7 +23,11 @@ struct SimplificationSettings {
   // Not read from scene files: a factor on every lambda and mesh budget, below 1 when a memory
   // budget (thicket render --max-memory) asks for less detail than the screen size does.
   double detail_scale = 1.0;
-  double h_blur = 0.5;  // lambda_blur's h (section 3.1): half the elements at 1/h_blur elements of blur
+  // lambda_blur's h (section 3.1): half the elements kept at 1/h_blur element sizes of blur.
+  // 0.2, not the 1/2 of Eq 2: measured on the hair suite (BENCHMARKS.md), h_blur = 1/2 kept 0.2 %
+  // of a motion-blurred creature's hairs at twice the renderer's noise; 0.2 kept 2.5 % at the
+  // noise, for the same frame time (fixed costs dominate there).
+  double h_blur = 0.2;
   double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
   double transition = 0.1;   // section 3.5: half-width of the fade band
   bool area = true;          // Eq 3
