@@ -32,7 +32,7 @@ void check_ply_header(const std::string& path) {
   }
   const auto file_size = std::filesystem::file_size(path);
   size_t line_number = 1;
-  bool ended = false, any_element = false;
+  bool ended = false, any_element = false, in_vertex = false;
   while (std::getline(in, line)) {
     ++line_number;
     std::istringstream tokens(line);
@@ -55,10 +55,28 @@ void check_ply_header(const std::string& path) {
       throw InputError(path + ":" + std::to_string(line_number) +
                        ": a property before any element");
     }
+    // CGAL 5.5 reads a vertex coordinate through a cast to a float or double property and
+    // dereferences the null result for a coordinate of any other type (found by fuzz_ply).
+    if (keyword == "property" && in_vertex) {
+      std::string type, count_type, item_type;
+      tokens >> type;
+      if (type == "list") {
+        tokens >> count_type >> item_type;
+      }
+      tokens >> name;
+      const bool real =
+          type == "float" || type == "float32" || type == "double" || type == "float64";
+      if ((name == "x" || name == "y" || name == "z") && !real) {
+        throw InputError(path + ":" + std::to_string(line_number) + ": vertex coordinate '" +
+                         name + "' is " + (type == "list" ? "a list" : "'" + type + "'") +
+                         ", not float or double");
+      }
+    }
     if (keyword != "element") continue;
     any_element = true;
     long long count = -1;
     tokens >> name >> count;
+    in_vertex = name == "vertex" || name == "vertices";  // the element read_ply takes points from
     // Every vertex or face takes at least 3 bytes (binary) even in the most compact encoding.
     if (count < 0 || static_cast<unsigned long long>(count) * 3 > file_size) {
       throw InputError(path + ":" + std::to_string(line_number) + ": element '" + name +
