@@ -24,8 +24,8 @@ struct SimplificationSettings {
   // budget (thicket render --max-memory) asks for less detail than the screen size does.
   double detail_scale = 1.0;
   // lambda_blur's h (section 3.1): half the elements kept at 1/h_blur element sizes of blur.
-  // 0.2, not the 1/2 of Eq 2: measured on the hair suite (BENCHMARKS.md), h_blur = 1/2 kept 0.2 %
-  // of a motion-blurred creature's hairs at twice the renderer's noise; 0.2 kept 2.5 % at the
+  // 0.2, not the 1/2 of Eq 2: measured on the hair suite (BENCHMARKS.md), h_blur = 1/2 kept 0.4 %
+  // of a motion-blurred creature's hairs at twice the renderer's noise; 0.2 kept 5 % at the
   // noise, for the same frame time (fixed costs dominate there).
   double h_blur = 0.2;
   double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
