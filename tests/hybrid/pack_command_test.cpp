@@ -42,6 +42,24 @@ TEST(PackCommand, GeneratorToElementFile) {
   }
 }
 
+// Curves from the curve generators: one element per blade or hair, and a prefix for a lambda
+// that maps only its first chunk.
+TEST(PackCommand, CurveGeneratorsToElementFiles) {
+  const std::string grass = temp("grass.thk"), fur = temp("fur.thk");
+  ASSERT_EQ(run_thicket("pack --generator grass --leaves 2000 -o " + grass).code, 0);
+  ASSERT_EQ(run_thicket("pack --generator furball --leaves 1500 -o " + fur).code, 0);
+  thicket::stochastic::ElementFile g(grass), f(fur);
+  EXPECT_EQ(g.element_count(), 2000u);
+  EXPECT_EQ(g.curve_segment_count(), 2000u);  // one Bezier segment per blade
+  EXPECT_EQ(g.triangle_count(), 0u);
+  EXPECT_EQ(f.element_count(), 1500u);
+  EXPECT_EQ(f.curve_segment_count(), 3000u);  // two per hair; the body (a mesh) is not packed
+  EXPECT_EQ(f.group_count(), 2u);
+  const auto view = g.prefix_for(0.25, 0.1);
+  EXPECT_EQ(view.total_elements, 2000u);
+  EXPECT_LT(view.available, 2000u);  // (0.25 + 0.1) N = 700, one chunk of 1,024: not the tail
+}
+
 TEST(PackCommand, SoupFileToElementFile) {
   // 200 separate unit triangles in a row: an OFF element soup.
   std::ofstream off(temp("soup.off"));
