@@ -432,7 +432,8 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
     frame.instance_copies = render_scene.prototypes.size();
     for (ObjectPlan& plan : instanced.plans) frame.plans.push_back(std::move(plan));
   }
-  frame.simplify_seconds = seconds_since(start) - frame.new_level_seconds;
+  // Levels recorded on two threads at once overlap in time: never below zero.
+  frame.simplify_seconds = std::max(0.0, seconds_since(start) - frame.new_level_seconds);
   frame.image = blurring ? render::render(render_scene, lens, scene.lighting, scene.render,
                                           &frame.render_stats)
                          : render::render(render_scene, scene.camera, scene.lighting,
