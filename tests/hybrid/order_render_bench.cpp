@@ -62,6 +62,15 @@ void BM_OrderRenderError(benchmark::State& state) {
   SceneDescription reference_scene = plant_only(files[0]);
   std::vector<PreparedObject> reference_objects = prepare_scene(reference_scene);
   const render::Image reference = render_frame(reference_objects, reference_scene, false).image;
+  // The renderer's own noise: the unsimplified plant with another sampling seed.
+  SceneDescription other = reference_scene;
+  other.render.seed += 98;
+  const render::Image noise_image = render_frame(reference_objects, other, false).image;
+  std::vector<uint8_t> noise_mask(reference.object_id.size());
+  for (size_t p = 0; p < noise_mask.size(); ++p) {
+    noise_mask[p] = reference.object_id[p] == 0 || noise_image.object_id[p] == 0;
+  }
+  const double noise = render::compare(reference, noise_image, &noise_mask).rmse;
   std::vector<double> errors;
   for (auto _ : state) {
     errors.clear();
@@ -83,6 +92,7 @@ void BM_OrderRenderError(benchmark::State& state) {
   state.counters["rmse"] = mean;
   state.counters["rmse_sd"] = std::sqrt(var);
   state.counters["lambda"] = lambda;
+  state.counters["noise_rmse"] = noise;
   for (const std::string& file : files) std::filesystem::remove(file);
 }
 
