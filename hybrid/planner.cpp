@@ -57,6 +57,22 @@ ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
   return f;
 }
 
+namespace {
+
+// Section 3.1's blur amounts at the centre of [lo, hi], relative to one element's screen size.
+stochastic::BlurAmounts blur_at(const render::ThinLensCamera& lens, const std::array<float, 3>& lo,
+                                const std::array<float, 3>& hi, double element_size) {
+  const render::Vec3f centre{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]),
+                             0.5f * (lo[2] + hi[2])};
+  stochastic::BlurAmounts blur;
+  blur.motion = std::min(1e30f, lens.screen_motion(centre));
+  blur.defocus = std::min(1e30f, lens.circle_of_confusion(centre));
+  blur.element = std::max(1e-9, double(lens.screen_size(centre, float(element_size))));
+  return blur;
+}
+
+}  // namespace
+
 void transform_box(const render::Transform3x4& m, std::array<float, 3>& lo,
                    std::array<float, 3>& hi) {
   std::array<float, 3> out_lo{1e30f, 1e30f, 1e30f}, out_hi{-1e30f, -1e30f, -1e30f};
@@ -86,10 +102,7 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
   double element_size = o.statistics.element_size;
   if (transform) {
     const auto& m = *transform;
-    const double det = double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
-                       double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
-                       double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
-    element_size *= std::cbrt(std::abs(det));
+    element_size *= std::cbrt(std::abs(transform_determinant(m)));
     if (o.has_aggregate()) transform_box(m, aggregate_lo, aggregate_hi);
     if (o.has_mesh()) transform_box(m, mesh_lo, mesh_hi);
   }
@@ -141,13 +154,7 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     if (allowed && lens) {
       // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
       // measured at the aggregate's centre, relative to one element's size on screen.
-      const render::Vec3f centre{0.5f * (aggregate_lo[0] + aggregate_hi[0]),
-                                 0.5f * (aggregate_lo[1] + aggregate_hi[1]),
-                                 0.5f * (aggregate_lo[2] + aggregate_hi[2])};
-      stochastic::BlurAmounts blur;
-      blur.motion = std::min(1e30f, lens->screen_motion(centre));
-      blur.defocus = std::min(1e30f, lens->circle_of_confusion(centre));
-      blur.element = std::max(1e-9, double(lens->screen_size(centre, float(element_size))));
+      const stochastic::BlurAmounts blur = blur_at(*lens, aggregate_lo, aggregate_hi, element_size);
       a.blur = stochastic::relative_blur(blur);
       a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
       if (a.lambda_blur < 1.0) {
@@ -179,13 +186,7 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
         double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
         double factor = std::min(1.0, settings.detail_scale);
         if (lens) {
-          const render::Vec3f centre{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]),
-                                     0.5f * (lo[2] + hi[2])};
-          stochastic::BlurAmounts blur;
-          blur.motion = std::min(1e30f, lens->screen_motion(centre));
-          blur.defocus = std::min(1e30f, lens->circle_of_confusion(centre));
-          blur.element = std::max(1e-9, double(lens->screen_size(centre, float(element_size))));
-          factor *= stochastic::lambda_blur(blur, settings.h_blur);
+          factor *= stochastic::lambda_blur(blur_at(*lens, lo, hi, element_size), settings.h_blur);
         }
         lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
         stochastic::PatchLevel& level = a.patches[p];

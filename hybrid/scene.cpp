@@ -266,10 +266,7 @@ InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescriptio
     if (!std::isfinite(x)) in.fail(matrix ? "transform" : "", "must be finite");
   }
   const auto& m = instance.transform;
-  const double det = double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
-                     double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
-                     double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
-  if (!(std::abs(det) > 1e-30)) {
+  if (!(std::abs(transform_determinant(m)) > 1e-30)) {
     in.fail(matrix ? "transform" : "scale", "is singular: it flattens the object");
   }
   in.finish();
@@ -277,6 +274,12 @@ InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescriptio
 }
 
 }  // namespace
+
+double transform_determinant(const std::array<float, 12>& m) {
+  return double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
+         double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
+         double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
+}
 
 std::array<float, 12> compose_transform(const std::array<float, 3>& position,
                                         const std::array<float, 3>& rotation_degrees,

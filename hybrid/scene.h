@@ -123,6 +123,9 @@ std::array<float, 12> compose_transform(const std::array<float, 3>& position,
                                         const std::array<float, 3>& rotation_degrees,
                                         const std::array<float, 3>& scale);
 
+// The determinant of a transform's 3x3 part: its volume scale (0 for a singular transform).
+double transform_determinant(const std::array<float, 12>& transform);
+
 // The camera at a frame: the still camera without a path; on a path, eye, look_at and fov
 // interpolated linearly between the keys around the frame (held constant beyond the ends).
 render::PinholeCamera camera_at(const SceneDescription& scene, double frame);
