@@ -245,18 +245,15 @@ InstancePlans plan_instances(const std::vector<PreparedObject>& objects,
       } else {
         // Each patch rounded up to its level; alpha keeps each patch's own (Eq 23 at its b).
         double kept = 0;
-        a.elements_read = 0;
         for (size_t p = 0; p < a.patches.size(); ++p) {
           const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
           stochastic::PatchLevel& patch = a.patches[p];
           patch.lambda = lambda_level(patch.lambda, own.instance_levels);
           levels.push_back(patch.lambda);
           kept += patch.lambda * static_cast<double>(n);
-          if (n > 0) {
-            a.elements_read +=
-                stochastic::TransitionBand(patch.lambda, own.transition).elements_read(n);
-          }
         }
+        a.elements_read = stochastic::patch_elements_read(
+            o.patch_offsets, a.patches, own.transition, a.patch_blend ? &o.patch_blend : nullptr);
         a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
       }
     }

@@ -199,7 +199,11 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
       }
       a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
       a.alpha = std::sqrt(a.lambda);  // for reports only: each patch uses its own
-      a.elements_read = read;
+      a.patch_blend = settings.patch_blend && o.patch_blend.patch_count() == o.patch_count();
+      a.elements_read = a.patch_blend
+                            ? stochastic::patch_elements_read(o.patch_offsets, a.patches,
+                                                              settings.transition, &o.patch_blend)
+                            : read;
       a.simplified = a.patch_lambda_min < 1.0;
       a.decision = a.simplified ? "stochastic simplification per patch (" +
                                       std::to_string(o.patch_count()) + " patches)"
@@ -313,6 +317,7 @@ nlohmann::json to_json(const ObjectPlan& p) {
       j["aggregate"]["patches"] = a.patches.size();
       j["aggregate"]["patch_lambda_min"] = a.patch_lambda_min;
       j["aggregate"]["patch_lambda_max"] = a.patch_lambda_max;
+      j["aggregate"]["patch_blend"] = a.patch_blend;
     }
   }
   if (p.mesh) {

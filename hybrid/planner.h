@@ -44,6 +44,9 @@ struct AggregatePlan {
   // element-weighted mean and elements_read the sum over patches.
   std::vector<stochastic::PatchLevel> patches;
   double patch_lambda_min = 1, patch_lambda_max = 1;
+  // The patches' lambda is blended across their borders (PreparedObject::patch_blend); each
+  // patch then reads up to its largest neighbour's lambda.
+  bool patch_blend = false;
   bool simplified = false;
   std::string decision;
 };

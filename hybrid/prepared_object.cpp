@@ -99,6 +99,7 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
       }
     }
   }
+  o.patch_blend = stochastic::make_patch_blend(o.patch_min, o.patch_max);
   return o;
 }
 

@@ -15,6 +15,7 @@
 #include "meshlod/progressive_mesh.h"
 #include "stochastic/aggregate.h"
 #include "stochastic/element_file.h"
+#include "stochastic/patches.h"
 #include "stochastic/statistics.h"
 
 namespace thicket::hybrid {
@@ -57,6 +58,9 @@ struct PreparedObject {
   // Empty: one patch, the whole aggregate.
   std::vector<uint32_t> patch_offsets;
   std::vector<std::array<float, 3>> patch_min, patch_max;
+  // The patches' neighbours for lambda blended across their borders (SimplificationSettings::
+  // patch_blend), built once from the boxes above.
+  stochastic::PatchBlend patch_blend;
   size_t patch_count() const { return patch_offsets.empty() ? 0 : patch_offsets.size() - 1; }
 
   bool has_mesh() const { return mesh.face_count() > 0; }

@@ -208,6 +208,7 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("depth", x.depth);
   s.get("contrast", x.contrast);
   s.get("patches", x.patches);
+  s.get("patch_blend", x.patch_blend);
   s.get("faces_per_pixel", x.faces_per_pixel);
   s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
   s.get("h_blur", x.h_blur);
@@ -529,6 +530,7 @@ json to_json(const SceneDescription& s) {
                 {"depth", x.depth},
                 {"contrast", x.contrast},
                 {"patches", x.patches},
+                {"patch_blend", x.patch_blend},
                 {"faces_per_pixel", x.faces_per_pixel},
                 {"h_blur", x.h_blur},
                 {"instance_levels", x.instance_levels},

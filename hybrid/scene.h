@@ -36,6 +36,10 @@ struct SimplificationSettings {
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
   bool patches = true;
+  // With patches: lambda blended between neighbouring patches by where each element is
+  // (stochastic/patches.h), so it changes smoothly across patch borders instead of in steps;
+  // false gives each patch its lambda up to its border.
+  bool patch_blend = true;
   double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
   // Not read from scene files: 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for
   // every aggregate that may be simplified, whatever its size on screen (alpha still follows

@@ -102,7 +102,8 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
     }
     const bool per_patch = !a.patches.empty();
     stochastic::SimplifiedAggregate simplified =
-        per_patch ? stochastic::simplify_patches(view, o.patch_offsets, a.patches, o.statistics, s)
+        per_patch ? stochastic::simplify_patches(view, o.patch_offsets, a.patches, o.statistics, s,
+                                                 a.patch_blend ? &o.patch_blend : nullptr)
                   : stochastic::simplify(view, o.statistics, s);
     if (o.element_file && (o.scale != 1.0f || o.position != std::array<float, 3>{0, 0, 0})) {
       for (size_t i = 0; i < simplified.positions.size(); ++i) {

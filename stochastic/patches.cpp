@@ -1,10 +1,15 @@
 #include "stochastic/patches.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include "stochastic/priority_order.h"
 #include "stochastic/random.h"
+#include "stochastic/transition.h"
 
 namespace thicket::stochastic {
 
@@ -46,11 +51,158 @@ std::vector<uint32_t> patch_priority_order(const Aggregate& a,
   return order;
 }
 
-SimplifiedAggregate simplify_patches(const AggregateView& a,
-                                     const std::vector<uint32_t>& offsets,
+namespace {
+
+bool valid_box(const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
+  return lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2];
+}
+
+// Euclidean distance between two boxes (0 when they touch or overlap).
+double box_distance(const std::array<float, 3>& lo_a, const std::array<float, 3>& hi_a,
+                    const std::array<float, 3>& lo_b, const std::array<float, 3>& hi_b) {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double gap = std::max({double(lo_b[k]) - hi_a[k], double(lo_a[k]) - hi_b[k], 0.0});
+    d2 += gap * gap;
+  }
+  return std::sqrt(d2);
+}
+
+double weight_at(const PatchBlend& blend, size_t q, const float* x) {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double gap =
+        std::max({double(blend.lo[q][k]) - x[k], double(x[k]) - blend.hi[q][k], 0.0});
+    d2 += gap * gap;
+  }
+  if (d2 == 0.0) return 1.0;
+  if (!(blend.reach[q] > 0.f)) return 0.0;  // a patch of one point reaches nothing beyond it
+  return std::max(0.0, 1.0 - std::sqrt(d2) / blend.reach[q]);
+}
+
+// Where an element is, for its blended level: a curve's root (its first control point, where
+// it grows from the surface), a triangle element's vertex centroid.
+void element_anchor(const AggregateView& a, size_t e, float* x) {
+  if (a.has_curves() && a.curve_point_offsets[e + 1] > a.curve_point_offsets[e]) {
+    const float* root = &a.curve_points[4 * size_t{a.curve_point_offsets[e]}];
+    x[0] = root[0], x[1] = root[1], x[2] = root[2];
+    return;
+  }
+  const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+  double sum[3] = {0, 0, 0};
+  for (uint32_t v = v0; v < v1; ++v) {
+    for (int k = 0; k < 3; ++k) sum[k] += a.positions[3 * size_t{v} + k];
+  }
+  const double count = std::max<double>(1.0, v1 - v0);
+  for (int k = 0; k < 3; ++k) x[k] = static_cast<float>(sum[k] / count);
+}
+
+}  // namespace
+
+PatchBlend make_patch_blend(const std::vector<std::array<float, 3>>& lo,
+                            const std::vector<std::array<float, 3>>& hi) {
+  if (lo.size() != hi.size()) {
+    throw std::invalid_argument("make_patch_blend: " + std::to_string(lo.size()) +
+                                " lower corners for " + std::to_string(hi.size()) + " boxes");
+  }
+  PatchBlend blend;
+  blend.lo = lo;
+  blend.hi = hi;
+  const size_t n = lo.size();
+  blend.reach.assign(n, 0.f);
+  // Each patch's nearest other centre, by a sweep over the centres sorted along x: a search
+  // stops in each direction once the x distance alone exceeds the nearest found.
+  std::vector<std::array<double, 3>> centre(n);
+  std::vector<uint32_t> valid;
+  for (size_t p = 0; p < n; ++p) {
+    if (!valid_box(lo[p], hi[p])) continue;  // an empty patch: no elements, no weight
+    for (int k = 0; k < 3; ++k) centre[p][k] = 0.5 * (double(lo[p][k]) + hi[p][k]);
+    valid.push_back(static_cast<uint32_t>(p));
+  }
+  std::sort(valid.begin(), valid.end(),
+            [&](uint32_t a, uint32_t b) { return centre[a][0] < centre[b][0]; });
+  float widest = 0.f;
+  for (size_t i = 0; i < valid.size(); ++i) {
+    const uint32_t p = valid[i];
+    double nearest = std::numeric_limits<double>::infinity();
+    const auto visit = [&](uint32_t q) {
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k)
+        d2 += (centre[q][k] - centre[p][k]) * (centre[q][k] - centre[p][k]);
+      if (d2 > 0.0) nearest = std::min(nearest, std::sqrt(d2));  // coincident centres: no spacing
+    };
+    for (size_t j = i + 1; j < valid.size() && centre[valid[j]][0] - centre[p][0] < nearest; ++j) {
+      visit(valid[j]);
+    }
+    for (size_t j = i; j-- > 0 && centre[p][0] - centre[valid[j]][0] < nearest;) visit(valid[j]);
+    if (std::isfinite(nearest)) blend.reach[p] = static_cast<float>(0.5 * nearest);
+    widest = std::max(widest, blend.reach[p]);
+  }
+  // Neighbours by a sweep along x: patches sorted by their lower x, so only those that start
+  // before box p ends (plus the widest reach) are looked at.
+  std::vector<uint32_t> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0u);
+  std::sort(by_x.begin(), by_x.end(), [&](uint32_t a, uint32_t b) { return lo[a][0] < lo[b][0]; });
+  std::vector<std::vector<uint32_t>> near(n);
+  for (size_t p = 0; p < n; ++p) {
+    if (!valid_box(lo[p], hi[p])) continue;
+    for (uint32_t q : by_x) {
+      if (lo[q][0] > hi[p][0] + widest) break;
+      if (q == p || !valid_box(lo[q], hi[q]) || blend.reach[q] <= 0.f) continue;
+      if (box_distance(lo[p], hi[p], lo[q], hi[q]) < blend.reach[q]) near[p].push_back(q);
+    }
+  }
+  blend.neighbor_offsets.assign(1, 0);
+  for (size_t p = 0; p < n; ++p) {
+    std::sort(near[p].begin(), near[p].end());  // the blend's sums in one order on any machine
+    blend.neighbors.insert(blend.neighbors.end(), near[p].begin(), near[p].end());
+    blend.neighbor_offsets.push_back(static_cast<uint32_t>(blend.neighbors.size()));
+  }
+  return blend;
+}
+
+PatchLevel blended_level(const PatchBlend& blend, const std::vector<PatchLevel>& levels, size_t p,
+                         const float* x) {
+  double w = weight_at(blend, p, x);
+  double sum = w, lambda = w * levels[p].lambda, alpha = w * levels[p].alpha;
+  for (uint32_t k = blend.neighbor_offsets[p]; k < blend.neighbor_offsets[p + 1]; ++k) {
+    const uint32_t q = blend.neighbors[k];
+    w = weight_at(blend, q, x);
+    if (w <= 0.0) continue;
+    sum += w;
+    lambda += w * levels[q].lambda;
+    alpha += w * levels[q].alpha;
+  }
+  if (!(sum > 0.0)) return levels[p];  // an anchor outside every reach: the patch's own
+  // A mean of lambdas in (0, 1] stays in (0, 1]; min() guards the last bit of rounding.
+  return {std::min(1.0, lambda / sum), std::min(1.0, alpha / sum)};
+}
+
+double patch_read_lambda(const PatchBlend* blend, const std::vector<PatchLevel>& levels, size_t p) {
+  double lambda = levels[p].lambda;
+  if (!blend) return lambda;
+  for (uint32_t k = blend->neighbor_offsets[p]; k < blend->neighbor_offsets[p + 1]; ++k) {
+    lambda = std::max(lambda, levels[blend->neighbors[k]].lambda);
+  }
+  return lambda;
+}
+
+size_t patch_elements_read(const std::vector<uint32_t>& offsets,
+                           const std::vector<PatchLevel>& levels, double transition,
+                           const PatchBlend* blend) {
+  size_t read = 0;
+  for (size_t p = 0; p + 1 < offsets.size() && p < levels.size(); ++p) {
+    const size_t n = offsets[p + 1] - offsets[p];
+    if (n == 0) continue;
+    read += TransitionBand(patch_read_lambda(blend, levels, p), transition).elements_read(n);
+  }
+  return read;
+}
+
+SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<uint32_t>& offsets,
                                      const std::vector<PatchLevel>& levels,
                                      const AggregateStatistics& st,
-                                     const SimplifySettings& settings) {
+                                     const SimplifySettings& settings, const PatchBlend* blend) {
   if (offsets.empty() || offsets.front() != 0 || offsets.back() != a.total_elements ||
       a.available != a.total_elements) {
     throw std::invalid_argument("simplify_patches: patch offsets must run from 0 to the "
@@ -60,7 +212,13 @@ SimplifiedAggregate simplify_patches(const AggregateView& a,
     throw std::invalid_argument("simplify_patches: " + std::to_string(levels.size()) +
                                 " levels for " + std::to_string(offsets.size() - 1) + " patches");
   }
+  if (blend && blend->patch_count() != levels.size()) {
+    throw std::invalid_argument("simplify_patches: a blend of " +
+                                std::to_string(blend->patch_count()) + " patches for " +
+                                std::to_string(levels.size()));
+  }
   SimplifiedAggregate out, patch;
+  std::vector<DetailLevel> element_levels;
   out.curve_basis = a.curve_basis;
   for (size_t p = 0; p + 1 < offsets.size(); ++p) {
     if (offsets[p + 1] < offsets[p]) {
@@ -84,7 +242,26 @@ SimplifiedAggregate simplify_patches(const AggregateView& a,
     SimplifySettings s = settings;
     s.lambda = levels[p].lambda;
     s.alpha = levels[p].alpha;
-    simplify_into(v, st, s, patch);
+    bool uniform = true;  // no neighbour at another level: the patch's own level throughout
+    if (blend) {
+      for (uint32_t k = blend->neighbor_offsets[p]; k < blend->neighbor_offsets[p + 1]; ++k) {
+        const PatchLevel& q = levels[blend->neighbors[k]];
+        uniform &= q.lambda == s.lambda && q.alpha == s.alpha;
+      }
+    }
+    if (uniform) {
+      simplify_into(v, st, s, patch);
+    } else {
+      const size_t read = TransitionBand(patch_read_lambda(blend, levels, p), s.transition)
+                              .elements_read(v.total_elements);
+      element_levels.resize(read);
+      float x[3];
+      for (size_t e = 0; e < read; ++e) {
+        element_anchor(v, e, x);
+        element_levels[e] = blended_level(*blend, levels, p, x);
+      }
+      simplify_into(v, st, s, element_levels, patch);
+    }
     const uint32_t base = static_cast<uint32_t>(out.positions.size() / 3);
     out.positions.insert(out.positions.end(), patch.positions.begin(), patch.positions.end());
     for (uint32_t i : patch.indices) out.indices.push_back(i + base);

@@ -3,10 +3,18 @@
 // priority order, and each patch gets its own lambda and contrast from its own screen size and
 // blur, so the near side of a rat keeps its hairs while the far side or the blurred tail
 // loses them. Every patch preserves its own area (the band integrates to 1 per patch), so
-// neighbouring patches at different lambda show the same coverage in expectation and no
-// seam; each patch's lambda changing continuously over frames never pops (section 3.5).
+// neighbouring patches at different lambda show the same coverage in expectation; each
+// patch's lambda changing continuously over frames never pops (section 3.5).
+//
+// Smooth transitions between patches: with a PatchBlend, lambda is not a step at a patch's
+// border but blended between neighbouring patches by where each element is, so the density
+// of kept elements (and their size) changes continuously across the surface. An element's
+// lambda depends only on its position, never on its rank, so its expected area is still
+// preserved exactly.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -25,21 +33,60 @@ std::vector<uint32_t> patch_priority_order(const Aggregate& aggregate,
                                            uint32_t patch_count, uint64_t seed,
                                            std::vector<uint32_t>* patch_offsets);
 
-struct PatchLevel {
-  double lambda = 1.0;  // Eq 1 for this patch: its own lambda_size * lambda_blur
-  double alpha = 1.0;   // Eq 23 for this patch
+// A patch's level: Eq 1 for this patch (its own lambda_size * lambda_blur) and its Eq 23.
+using PatchLevel = DetailLevel;
+
+// Where each patch's lambda reaches. Patch q's weight at a point x is
+//   w_q(x) = max(0, 1 - d(x, box_q) / reach_q),
+// reach_q half the distance from box_q's centre to the nearest other patch's centre (half the
+// patch spacing, whatever the boxes' shapes: hair boxes are as tall as the hair, a slab's as
+// wide as the object): 1 inside its box, 0 half a patch away from it. An element in patch p gets
+//   lambda(x) = sum_q w_q(x) lambda_q / sum_q w_q(x)
+// over p and its neighbours (alpha alike). Every w_q is continuous in x, so lambda(x) is: at
+// a border between two patches it is their mean, and it reaches a patch's own lambda half a
+// patch inside it (at the centre of a grid of patches: lambda interpolated between centres).
+struct PatchBlend {
+  std::vector<std::array<float, 3>> lo, hi;  // each patch's box (elements' anchors inside)
+  std::vector<float> reach;
+  // Patch p's neighbours, neighbors[neighbor_offsets[p] .. neighbor_offsets[p + 1]): every
+  // other patch q whose reach touches box p, d(box_p, box_q) < reach_q.
+  std::vector<uint32_t> neighbor_offsets, neighbors;
+  size_t patch_count() const { return reach.size(); }
 };
+
+// Builds the blend for patches with these boxes (one per patch, lo <= hi; empty patches may
+// have inverted boxes and take no part). Throws std::invalid_argument if the sizes differ.
+PatchBlend make_patch_blend(const std::vector<std::array<float, 3>>& lo,
+                            const std::vector<std::array<float, 3>>& hi);
+
+// The blended level at point x of an element of patch p.
+PatchLevel blended_level(const PatchBlend& blend, const std::vector<PatchLevel>& levels, size_t p,
+                         const float* x);
+
+// The largest lambda an element of patch p can get: its own or a neighbour's. The patch's
+// prefix is read up to this lambda's band.
+double patch_read_lambda(const PatchBlend* blend, const std::vector<PatchLevel>& levels, size_t p);
+
+// Elements simplify_patches reads with these levels: each patch's band prefix at
+// patch_read_lambda (its own lambda without a blend).
+size_t patch_elements_read(const std::vector<uint32_t>& patch_offsets,
+                           const std::vector<PatchLevel>& levels, double transition,
+                           const PatchBlend* blend);
 
 // Simplifies every patch [patch_offsets[p], patch_offsets[p+1]) of `prioritized` at its own
 // level, with settings' transition and corrections (settings.lambda and settings.alpha are
-// ignored). Only each patch's prefix (lambda_p + t_p) N_p is read. The output holds the patches
-// one after another; elements_read and elements_rendered are sums over patches. Throws
-// std::invalid_argument for offsets that do not partition the aggregate or a level per patch
-// missing.
+// ignored). Only each patch's prefix (lambda_p + t_p) N_p is read, lambda_p its
+// patch_read_lambda. With a blend (for these patches), each element near a neighbour of
+// another lambda gets its blended level at its anchor: a curve's first control point, a
+// triangle element's vertex centroid. The output holds the patches one after another;
+// elements_read and elements_rendered are sums over patches. Throws std::invalid_argument for
+// offsets that do not partition the aggregate, a level per patch missing or a blend for
+// another patch count.
 SimplifiedAggregate simplify_patches(const AggregateView& prioritized,
                                      const std::vector<uint32_t>& patch_offsets,
                                      const std::vector<PatchLevel>& levels,
                                      const AggregateStatistics& statistics,
-                                     const SimplifySettings& settings);
+                                     const SimplifySettings& settings,
+                                     const PatchBlend* blend = nullptr);
 
 }  // namespace thicket::stochastic

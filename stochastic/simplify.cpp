@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "stochastic/area.h"
 #include "stochastic/transition.h"
@@ -58,20 +59,34 @@ SimplifiedAggregate simplify(const AggregateView& a, const AggregateStatistics& 
   return out;
 }
 
-void simplify_into(const AggregateView& a, const AggregateStatistics& st,
-                   const SimplifySettings& settings, SimplifiedAggregate& out) {
-  const TransitionBand band(settings.lambda, settings.transition);  // validates lambda
+namespace {
+
+// The area factor that multiplies the band's s(x) (which contains Eq 3's 1/lambda): Eq 6
+// replaces 1/lambda by multiplying with s_hat = lambda * s_Eq6 (Eq 7); without area
+// correction the 1/lambda is divided out again, leaving the band's fade alone.
+double area_factor(const SimplifySettings& settings, double lambda, double r) {
+  if (!settings.area_correction) return lambda;
+  return settings.depth_correction ? depth_correction(lambda, r) : 1.0;
+}
+
+void check_groups(const AggregateView& a, const AggregateStatistics& st) {
   if (st.groups.size() < a.group_count) {
     throw std::invalid_argument("simplify: statistics have " + std::to_string(st.groups.size()) +
                                 " groups, the aggregate " + std::to_string(a.group_count));
   }
-  const size_t n = a.total_elements;
+}
+
+// Writes the kept elements of the prefix [0, read): element e enlarged so its area is
+// multiplied by level.first and recoloured by Eq 13 at alpha level.second, where
+// level = level_of(e). One loop for the object-wide and the per-element levels, so both
+// scale and recolour exactly alike.
+template <class LevelOf>
+void write_prefix(const AggregateView& a, const AggregateStatistics& st, size_t read,
+                  LevelOf level_of, SimplifiedAggregate& out) {
   out.elements_rendered = 0;
-  out.elements_read = band.elements_read(n);
-  const size_t read = out.elements_read;
+  out.elements_read = read;
   if (read > a.available) {
-    throw std::invalid_argument("simplify: lambda " + std::to_string(settings.lambda) +
-                                " needs the first " + std::to_string(read) +
+    throw std::invalid_argument("simplify: the level needs the first " + std::to_string(read) +
                                 " elements, the view holds " + std::to_string(a.available));
   }
   out.curve_basis = a.curve_basis;
@@ -88,9 +103,9 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   const bool curves = a.has_curves();
   const size_t points = curves ? a.curve_point_offsets[read] : 0;
   const size_t segments = curves ? a.curve_segment_offsets[read] : 0;
-  // Every element read has x < lambda + t, where s(x) > 0, so the output has exactly the
-  // prefix's size: sized once, written in place (no per-element reallocation). One spare float:
-  // renderers that load vertices 16 bytes at a time (Embree) can then share the buffer.
+  // At most the prefix is kept, so the output is sized once and written in place (no
+  // per-element reallocation). One spare float: renderers that load vertices 16 bytes at a
+  // time (Embree) can then share the buffer.
   make_room(out.positions, 3 * vertices + 1);
   make_room(out.indices, 3 * triangles);
   make_room(out.face_colors, 3 * triangles);
@@ -104,21 +119,11 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   out.curve_indices.resize(segments);
   out.curve_segment_colors.resize(3 * segments);
 
-  // The band's s(x) contains Eq 3's 1/lambda. Eq 6 replaces it by multiplying with
-  // s_hat = lambda * s_Eq6 (Eq 7); without area correction the 1/lambda is divided out again,
-  // leaving the band's fade alone.
-  double factor = 1.0;
-  if (!settings.area_correction) {
-    factor = settings.lambda;
-  } else if (settings.depth_correction) {
-    factor = depth_correction(settings.lambda, st.r);
-  }
-  const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
-
   size_t vertex_cursor = 0, triangle_cursor = 0, point_cursor = 0, segment_cursor = 0;
   for (size_t e = 0; e < read; ++e) {
-    const double s = factor * band.scale_at(TransitionBand::position(e, n));
-    if (!(s > 0.0)) continue;  // only if factor underflows: the element vanishes
+    const auto [s, alpha] = level_of(e);
+    // Zero past the element's band, or if the factor underflows: the element vanishes.
+    if (!(s > 0.0)) continue;
     ++out.elements_rendered;
     if (curves && a.curve_point_offsets[e + 1] > a.curve_point_offsets[e]) {
       // A curve: one-dimensional, its radii times s (a curve element has no triangles).
@@ -155,6 +160,41 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   out.curve_points.resize(4 * point_cursor);
   out.curve_indices.resize(segment_cursor);
   out.curve_segment_colors.resize(3 * segment_cursor);
+}
+
+}  // namespace
+
+void simplify_into(const AggregateView& a, const AggregateStatistics& st,
+                   const SimplifySettings& settings, SimplifiedAggregate& out) {
+  const TransitionBand band(settings.lambda, settings.transition);  // validates lambda
+  check_groups(a, st);
+  const size_t n = a.total_elements;
+  // Every element read has x < lambda + t, where s(x) > 0.
+  const double factor = area_factor(settings, settings.lambda, st.r);
+  const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
+  write_prefix(
+      a, st, band.elements_read(n),
+      [&](size_t e) {
+        return std::pair{factor * band.scale_at(TransitionBand::position(e, n)), alpha};
+      },
+      out);
+}
+
+void simplify_into(const AggregateView& a, const AggregateStatistics& st,
+                   const SimplifySettings& settings, const std::vector<DetailLevel>& levels,
+                   SimplifiedAggregate& out) {
+  check_groups(a, st);
+  const size_t n = a.total_elements;
+  write_prefix(
+      a, st, levels.size(),
+      [&](size_t e) {
+        const DetailLevel& l = levels[e];
+        const TransitionBand band(l.lambda, settings.transition);  // validates lambda
+        const double s =
+            area_factor(settings, l.lambda, st.r) * band.scale_at(TransitionBand::position(e, n));
+        return std::pair{s, settings.contrast_correction ? l.alpha : 1.0};
+      },
+      out);
 }
 
 }  // namespace thicket::stochastic

@@ -12,6 +12,12 @@
 
 namespace thicket::stochastic {
 
+// One lambda and its contrast alpha: an object's, a patch's (patches.h) or one element's.
+struct DetailLevel {
+  double lambda = 1.0;  // Eq 1, in (0, 1]
+  double alpha = 1.0;   // Eq 23
+};
+
 struct SimplifySettings {
   double lambda = 1.0;             // fraction kept, in (0, 1] (Eq 1)
   double transition = 0.1;         // half-width of the fade band (section 3.5; the paper's 0.1)
@@ -64,5 +70,16 @@ SimplifiedAggregate simplify(const AggregateView& prioritized,
 // grows, which is most of the cost of a fresh output on large prefixes (bench/stochastic.md).
 void simplify_into(const AggregateView& prioritized, const AggregateStatistics& statistics,
                    const SimplifySettings& settings, SimplifiedAggregate& out);
+
+// The same with a level per element, for lambda that varies over an object (patches.h): the
+// first levels.size() elements are read, and element e is scaled, faded and recoloured at its
+// own levels[e] (settings.lambda and settings.alpha are ignored) at its priority position
+// (e + 0.5) / total_elements. An element's level must not depend on its place in the order
+// (a function of where it is, say): each element's expected area is then preserved, as Eq 3
+// preserves the whole's. Elements past their own band (x >= lambda_e + t) are skipped. Throws
+// std::invalid_argument if the view holds fewer elements or a lambda is outside (0, 1].
+void simplify_into(const AggregateView& prioritized, const AggregateStatistics& statistics,
+                   const SimplifySettings& settings, const std::vector<DetailLevel>& levels,
+                   SimplifiedAggregate& out);
 
 }  // namespace thicket::stochastic

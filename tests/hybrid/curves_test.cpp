@@ -2,7 +2,9 @@
 // and curves through the pipeline into Embree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "hybrid/curve_generators.h"
 #include "hybrid/input_error.h"
@@ -127,6 +129,63 @@ TEST(CurvePatches, EachPatchIsPlannedByItsOwnSize) {
     EXPECT_GE(double(per_patch[p]), 0.3 * n - 1) << p;
     EXPECT_LE(double(per_patch[p]), 0.4 * n + 1) << p;
   }
+}
+
+// Kept blades per strip of depth (z) of the grass field, as a fraction of the field's blades in
+// that strip; strips 1/8 of a patch deep.
+std::vector<double> kept_fraction_by_depth(const PreparedObject& o, const SimplifiedPart& kept) {
+  constexpr double kStrip = 0.125;
+  constexpr size_t kStrips = 48;  // the field spans z in [-3, 3]
+  const auto strip = [](const float* root) {
+    return std::min(kStrips - 1, static_cast<size_t>(std::max(0.0, (root[2] + 3.0) / kStrip)));
+  };
+  std::vector<double> all(kStrips, 0.0), fraction(kStrips, 0.0);
+  const stochastic::Aggregate& a = o.aggregate;
+  for (size_t e = 0; e < a.element_count(); ++e) {
+    all[strip(&a.curve_points[4 * size_t{a.curve_point_offsets[e]}])] += 1;
+  }
+  for (uint32_t first : kept.curve_indices)
+    fraction[strip(&kept.curve_points[4 * size_t{first}])] += 1;
+  for (size_t i = 0; i < kStrips; ++i) fraction[i] /= std::max(all[i], 1.0);
+  return fraction;
+}
+
+double largest_step(const std::vector<double>& v) {
+  double step = 0;
+  for (size_t i = 1; i < v.size(); ++i) step = std::max(step, std::abs(v[i] - v[i - 1]));
+  return step;
+}
+
+TEST(CurvePatches, LambdaIsBlendedAcrossPatchBorders) {
+  // Low over the field's near edge: its rows of patches range from large on screen to small.
+  SceneDescription s = grass_field(true);
+  s.camera.eye = {0.f, 0.7f, 3.5f};
+  s.camera.look_at = {0.f, 0.f, -3.f};
+  s.objects[0].grass->blades = 120000;
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  ASSERT_TRUE(s.simplification.patch_blend);  // the default
+  const ObjectPlan plan = plan_object(objects[0], s.camera, s.simplification, 4);
+  const SimplifiedObject blended = simplify_object(objects[0], s.camera, s.simplification, 4);
+  SimplificationSettings steps = s.simplification;
+  steps.patch_blend = false;
+  const SimplifiedObject stepped = simplify_object(objects[0], s.camera, steps, 4);
+  ASSERT_TRUE(blended.plan.aggregate->patch_blend);
+  ASSERT_FALSE(stepped.plan.aggregate->patch_blend);
+  // The planner's count of what is read is what simplification reads.
+  EXPECT_EQ(plan.aggregate->elements_read, blended.plan.aggregate->elements_read);
+  // Each patch reads up to its largest neighbour's lambda.
+  EXPECT_GT(blended.plan.aggregate->elements_read, stepped.plan.aggregate->elements_read);
+
+  // Across the rows of patches (depth), the fraction of blades kept follows lambda + t. Without
+  // the blend it steps at each row border (measured: by 0.10-0.16, rows a patch deep whose
+  // lambdas differ by the change of screen size over a row). Blended, lambda's slope over one
+  // strip is at most the rows' difference times strip / reach = (1/8) / (1/2) = 1/4 of a step,
+  // plus counting noise: ~2,500 blades a strip, so the difference of two strips' fractions has
+  // a standard deviation of at most sqrt(2 * 0.25 / 2500) = 0.014; 0.05 allows 3.5 of it.
+  const std::vector<double> b = kept_fraction_by_depth(objects[0], blended.parts[0]);
+  const std::vector<double> t = kept_fraction_by_depth(objects[0], stepped.parts[0]);
+  EXPECT_GT(largest_step(t), 0.08);  // the field has steps to remove
+  EXPECT_LT(largest_step(b), 0.25 * largest_step(t) + 0.05);
 }
 
 TEST(CurvePatches, RenderedGrassKeepsItsCoverageAndColour) {
