@@ -1387,6 +1387,12 @@ void hair(Runner& run) {
       run.add("hair", "one lambda", frame, d, whole, one, &full.frame, ids, prepared.seconds);
       const Measured per_patch = measure(objects, s, true, nullptr, 2);
       run.add("hair", "per patch", frame, d, s, per_patch, &full.frame, ids, prepared.seconds);
+      // Each patch's lambda up to its border, not blended across it (stochastic/patches.h).
+      SceneDescription steps = s;
+      steps.simplification.patch_blend = false;
+      const Measured stepped = measure(objects, steps, true, nullptr, 1);
+      run.add("hair", "per patch, steps", frame, d, steps, stepped, &full.frame, ids,
+              prepared.seconds);
       if (s.lens.blurs()) {
         for (double h_blur : h_blur_values) {
           SceneDescription swept = s;
@@ -1408,7 +1414,8 @@ void hair(Runner& run) {
       << scene.camera.width << " x " << scene.camera.height << " pixels, "
       << scene.render.samples_per_axis * scene.render.samples_per_axis
       << " samples per pixel. *one lambda* plans the whole creature at one lambda; *per patch* "
-         "gives every patch its own lambda from its own size and blur (section 3.1). Time is "
+         "gives every patch its own lambda from its own size and blur (section 3.1), blended across "
+         "patch borders; *per patch, steps* without the blend. Time is "
          "simplify + build + trace; error over the creature's pixels against the unsimplified "
          "frame with the same camera; *other seed* is the unsimplified creature sampled with "
          "another seed, the renderer's own noise.\n\n"
