@@ -245,6 +245,27 @@ TEST(PatchBlend, KeptAreaIsPreservedAndItsDensityHasNoStep) {
   EXPECT_LT(blended_jump, 0.7 / 15.0 * kWidth + 0.06);
 }
 
+TEST(PatchBlend, ExtremeLevelsAndPointsStayFiniteAndWithinTheirRange) {
+  // Patches a billion elements could have (lambda down to 1/N = 1e-9) beside full detail, tiny
+  // and huge boxes, points far outside or NaN: every blended level is a level between the
+  // patches' own, never NaN.
+  for (const float scale : {1e-20f, 1.f, 1e20f}) {
+    const PatchBlend blend = make_patch_blend({{0, 0, 0}, {scale, 0, 0}, {2 * scale, 0, 0}},
+                                              {{scale, scale, scale}, {2 * scale, scale, scale},
+                                               {3 * scale, scale, scale}});
+    const std::vector<PatchLevel> levels = {{1e-9, 1e-9}, {1.0, 1.0}, {1e-9, 0.5}};
+    for (size_t p = 0; p < 3; ++p) {
+      for (const float x : {0.f, 0.5f * scale, scale, 1.5f * scale, 3 * scale, 1e30f, -1e30f,
+                            std::nanf("")}) {
+        const float point[3] = {x, 0.5f * scale, 0.5f * scale};
+        const PatchLevel l = blended_level(blend, levels, p, point);
+        ASSERT_TRUE(l.lambda >= 1e-9 && l.lambda <= 1.0) << scale << " " << p << " " << x;
+        ASSERT_TRUE(l.alpha >= 1e-9 && l.alpha <= 1.0) << scale << " " << p << " " << x;
+      }
+    }
+  }
+}
+
 TEST(PatchBlend, EqualLevelsChangeNothingAndOnlyThePrefixIsRead) {
   PatchedLeaves p = make_patched();
   const PatchBlend blend = blend_of(p);
