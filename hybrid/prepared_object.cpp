@@ -106,7 +106,8 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
 }  // namespace
 
 PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
-                              const ClassificationSettings& classification) {
+                              const ClassificationSettings& classification,
+                              const PrepareOptions& options) {
   if (d.grass) return prepare_generated_curves(d, generate_grass(*d.grass), id, classification);
   if (d.furball) {
     return prepare_generated_curves(d, generate_furball(*d.furball), id, classification);
@@ -142,8 +143,14 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
     return o;
   }
   TriangleSoup soup;
+  bool untextured = false;  // uvs dropped (PrepareOptions::texcoords)
   if (!d.mesh.empty()) {
     soup = load_mesh(d.mesh);
+    if (!options.texcoords && !soup.texcoord_indices.empty()) {
+      soup.texcoords.clear();
+      soup.texcoord_indices.clear();
+      untextured = true;
+    }
   } else if (d.sagebrush) {
     soup = generate_sagebrush(*d.sagebrush);
   } else if (d.terrain) {
@@ -159,11 +166,15 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
   }
   PreparedObject o = prepare_object(d, std::move(soup), id, classification);
   // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
-  if (!d.mesh.empty()) o.progressive_cache = meshlod::progressive_cache_path(d.mesh);
+  // Without its uvs the mesh is another mesh (seams welded), with its own cache.
+  if (!d.mesh.empty()) {
+    o.progressive_cache = meshlod::progressive_cache_path(untextured ? d.mesh + ".untextured" : d.mesh);
+  }
   return o;
 }
 
-std::vector<PreparedObject> prepare_scene(const SceneDescription& scene) {
+std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
+                                          const PrepareOptions& options) {
   std::vector<PreparedObject> objects;
   objects.reserve(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i) {
@@ -171,7 +182,8 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene) {
       const ObjectDescription& d = scene.objects[i];
       const SimplificationSettings& settings =
           d.simplification ? *d.simplification : scene.simplification;
-      objects.push_back(prepare_object(d, static_cast<uint32_t>(i), settings.classification));
+      objects.push_back(
+          prepare_object(d, static_cast<uint32_t>(i), settings.classification, options));
     } catch (const InputError& e) {
       // Name the scene file and the object as well as the mesh file and its problem.
       throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +

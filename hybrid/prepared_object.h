@@ -70,14 +70,27 @@ struct PreparedObject {
   }
 };
 
+// What prepared geometry keeps from its files.
+struct PrepareOptions {
+  // Texture coordinates, for simplified meshes that are written out (thicket simplify). The
+  // renderer shades with positions, normals and colours only, and in an indexed mesh every UV
+  // seam is two boundaries that decimation must keep (bench/meshlod.md: a seamed sphere stops
+  // at 844 faces, the same sphere without uvs goes down to 4), so rendering prepares without
+  // them: the seams weld shut and meshes decimate to their screen budget. A mesh prepared
+  // without its uvs caches its collapse sequence apart (MESH.untextured.thkpm).
+  bool texcoords = true;
+};
+
 // Loads or generates the object's geometry, applies its position and scale, classifies it and
 // prepares both parts. Throws InputError for unreadable or invalid files.
 PreparedObject prepare_object(const ObjectDescription& description, uint32_t id,
-                              const ClassificationSettings& classification);
+                              const ClassificationSettings& classification,
+                              const PrepareOptions& options = {});
 // The same for geometry already in memory (already placed in world space).
 PreparedObject prepare_object(const ObjectDescription& description, TriangleSoup soup,
                               uint32_t id, const ClassificationSettings& classification);
 
-std::vector<PreparedObject> prepare_scene(const SceneDescription& scene);
+std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
+                                          const PrepareOptions& options = {});
 
 }  // namespace thicket::hybrid

@@ -112,7 +112,11 @@ int run(const RenderOptions& o) {
   if (o.seed >= 0) scene.render.seed = static_cast<uint64_t>(o.seed);
   if (o.threads >= 0) scene.render.threads = o.threads;
   // Import once; every frame reuses the classification, priority orders and mesh levels.
-  std::vector<PreparedObject> objects = prepare_scene(scene);
+  // Without texture coordinates: the renderer does not use them, and their seams would stop
+  // decimation short of the screen budget (PrepareOptions).
+  PrepareOptions prepare;
+  prepare.texcoords = false;
+  std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
   nlohmann::json all_stats = nlohmann::json::array();
   for (long frame = first; frame <= last; ++frame) {
     SceneDescription at = scene;

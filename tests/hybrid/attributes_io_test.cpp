@@ -13,6 +13,8 @@
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_export.h"
 #include "hybrid/mesh_import.h"
+#include "hybrid/prepared_object.h"
+#include "hybrid/simplify_object.h"
 #include "run_thicket.h"
 
 namespace thicket::hybrid {
@@ -258,6 +260,87 @@ TEST(AttributesCli, SimplifyKeepsTexcoordsOnAFunctionOfPosition) {
   const TriangleSoup ply = load_mesh(temp("out.ply"));
   ASSERT_EQ(ply.texcoord_indices.size(), 3 * ply.face_count());
   ASSERT_EQ(ply.normal_indices.size(), 3 * ply.face_count());
+}
+
+// A latitude-longitude sphere of radius 1 as OBJ: `rings` x `segments` quads, one position per
+// point (the poles one each) but uvs on the (rings + 1) x (segments + 1) grid, so the meridian
+// u = 0 / 1 and the pole rows are UV seams.
+void write_seamed_sphere(const std::string& path, int rings, int segments) {
+  std::ofstream obj(path);
+  const double pi = std::acos(-1.0);
+  obj << "v 0 1 0\n";  // 1: north pole
+  for (int j = 1; j < rings; ++j) {
+    for (int i = 0; i < segments; ++i) {
+      const double theta = pi * j / rings, phi = 2 * pi * i / segments;
+      obj << "v " << std::sin(theta) * std::cos(phi) << " " << std::cos(theta) << " "
+          << std::sin(theta) * std::sin(phi) << "\n";
+    }
+  }
+  obj << "v 0 -1 0\n";  // last: south pole
+  const int south = 2 + (rings - 1) * segments;
+  const auto position = [&](int j, int i) {
+    if (j == 0) return 1;
+    if (j == rings) return south;
+    return 2 + (j - 1) * segments + i % segments;
+  };
+  for (int j = 0; j <= rings; ++j) {
+    for (int i = 0; i <= segments; ++i) obj << "vt " << double(i) / segments << " " << 1.0 - double(j) / rings << "\n";
+  }
+  const auto uv = [&](int j, int i) { return 1 + j * (segments + 1) + i; };
+  for (int j = 0; j < rings; ++j) {
+    for (int i = 0; i < segments; ++i) {
+      const int corners[4][2] = {{j, i}, {j + 1, i}, {j + 1, i + 1}, {j, i + 1}};
+      // A pole quad is the triangle without its repeated pole corner.
+      obj << "f";
+      for (int k = 0; k < 4; ++k) {
+        const auto [a, b] = std::pair{corners[k][0], corners[k][1]};
+        if ((a == 0 && k == 3) || (a == rings && k == 2)) continue;
+        obj << " " << position(a, b) << "/" << uv(a, b);
+      }
+      obj << "\n";
+    }
+  }
+}
+
+// Rendering needs no uvs: prepared for it, the sphere's seams weld and it decimates to its
+// screen budget; prepared with them (for export), the locked seams stop it far above.
+TEST(AttributesRender, PreparedWithoutUvsASeamedMeshDecimatesToItsBudget) {
+  const std::string path = temp("sphere.obj");
+  write_seamed_sphere(path, 30, 60);
+  SceneDescription scene;
+  scene.source = "<test>";
+  ObjectDescription d;
+  d.name = "sphere";
+  d.mesh = path;
+  scene.objects = {d};
+  // Far enough that the budget (faces_per_pixel x projected pixels) is about 100 faces, well
+  // under the 844 faces the seams hold at the coarsest level (bench/meshlod.md).
+  scene.camera.width = 200;
+  scene.camera.height = 200;
+  scene.camera.eye = {0.f, 0.f, 50.f};
+  scene.camera.look_at = {0.f, 0.f, 0.f};
+  PrepareOptions render;
+  render.texcoords = false;
+  std::vector<PreparedObject> textured = prepare_scene(scene);
+  std::vector<PreparedObject> untextured = prepare_scene(scene, render);
+  ASSERT_FALSE(textured[0].mesh.texcoords.empty());
+  EXPECT_TRUE(untextured[0].mesh.texcoords.empty());
+  EXPECT_EQ(untextured[0].mesh.vertex_count(), 2u + 29u * 60u);  // one vertex per point
+  EXPECT_GT(textured[0].mesh.vertex_count(), untextured[0].mesh.vertex_count());  // seams split
+  EXPECT_NE(textured[0].progressive_cache, untextured[0].progressive_cache);
+
+  const SimplifiedObject a = simplify_object(untextured[0], scene.camera, scene.simplification, 1);
+  const SimplifiedObject b = simplify_object(textured[0], scene.camera, scene.simplification, 1);
+  ASSERT_TRUE(a.plan.mesh && b.plan.mesh);
+  const size_t budget = a.plan.mesh->face_budget;
+  ASSERT_GT(budget, 20u);
+  ASSERT_LT(budget, 400u);
+  // The level extracted is the progressive mesh's first at or under the budget.
+  EXPECT_LE(a.plan.mesh->faces_rendered, budget);
+  EXPECT_GT(a.plan.mesh->faces_rendered, budget / 2);
+  EXPECT_GT(b.plan.mesh->faces_rendered, 2 * budget);  // what the uvs cost: why render drops them
+  std::filesystem::remove(textured[0].progressive_cache);
+  std::filesystem::remove(untextured[0].progressive_cache);
 }
 
 }  // namespace
