@@ -81,6 +81,8 @@ struct SuiteConfig {
   int figure2_zoom = 4;
   std::vector<double> tradeoff_b;
   std::vector<double> h_values;
+  // lambda_blur's h swept on blurred cameras at the tradeoff's b (empty: no blurred sweep).
+  std::vector<double> h_blur_values;
   int dolly_frames = 60;
   double dolly_b0 = 0.5, dolly_b1 = 0.2;
   int dolly_width = 320, dolly_height = 240;
@@ -92,6 +94,7 @@ SuiteConfig receding_config() {
   c.receding_b = {1.0, 0.7, 0.5, 0.3, 0.2, 0.1, 0.07, 0.05, 0.03, 0.02, 0.01};
   c.tradeoff_b = {0.3, 0.1, 0.03};
   c.h_values = {0.5, 0.35, 0.2, 0.1};
+  c.h_blur_values = {0.5, 0.35, 0.2, 0.1};
   return c;
 }
 
@@ -110,6 +113,7 @@ SuiteConfig quick_config() {
   c.figure2_zoom = 3;
   c.tradeoff_b = {0.3, 0.1};
   c.h_values = {0.5, 0.2};
+  c.h_blur_values = {0.5, 0.2};
   c.dolly_frames = 24;
   c.dolly_b0 = 0.6;
   c.dolly_b1 = 0.3;
@@ -722,7 +726,8 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
                       const std::function<double(const BenchRow&)>& error_of,
                       const std::string& error_name, const std::string& plot_name,
                       const std::function<std::array<float, 3>(const std::string&)>& colour_of,
-                      const std::function<std::string(const std::string&)>& series_of) {
+                      const std::function<std::vector<std::string>(const std::string&)>& series_of,
+                      const std::string& noise_setting = "") {
   const std::vector<TradeoffPoint> points = tradeoff_points(run.rows(), scene, settings, error_of);
   std::vector<double> t, e;
   for (const TradeoffPoint& p : points) t.push_back(p.time_percent), e.push_back(p.error);
@@ -732,6 +737,10 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
   // Memory is deterministic (it follows the triangle count), time is not: settings that render
   // the same triangles differ in time by noise alone, so the memory front is given beside it.
   const std::vector<bool> memory_front = pareto_front(m, e);
+  // The unsimplified frame with another sampling seed: not a setting (it is on no front), the
+  // error a simplified frame, another random subset of the elements, cannot be expected to beat.
+  std::optional<TradeoffPoint> noise;
+  if (!noise_setting.empty()) noise = tradeoff_points(run.rows(), scene, {noise_setting}, error_of)[0];
   std::ostringstream& out = run.summary();
   out << "| setting | frame time % | scene memory % | " << error_name
       << " | on the time front | on the memory front |\n"
@@ -750,6 +759,12 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
       default_on_memory_front = memory_front[i];
     }
   }
+  if (noise) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s (unsimplified; the renderer's noise) | %.1f | %.1f | %.4f | | |\n",
+                  noise->setting.c_str(), noise->time_percent, noise->scene_percent, noise->error);
+    out << line;
+  }
   out << "\nThe default (" << default_setting << ") is " << (default_on_front ? "on" : "NOT on")
       << " the front of (time, error) and " << (default_on_memory_front ? "on" : "NOT on")
       << " the front of (memory, error).\n\n";
@@ -765,21 +780,50 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
     plot.x_label = memory ? "scene memory, % of unsimplified" : "frame time, % of unsimplified";
     plot.y_label = error_name;
     plot.series.push_back(PlotSeries{"unsimplified", kBlack, {100.0}, {0.0}, false, true, {}});
+    plot.width = 960;
+    plot.legend_outside = true;
+    // A point may belong to several lines (the default is on the h and the h_blur sweeps); each
+    // line is drawn through its points from left to right.
     std::map<std::string, size_t> index;
+    std::vector<std::vector<size_t>> members;
+    std::vector<bool> coloured;  // a line takes its colour from a point on it alone
     for (size_t i = 0; i < points.size(); ++i) {
-      const std::string name = series_of(points[i].setting);
-      if (!index.count(name)) {
-        index[name] = plot.series.size();
-        plot.series.push_back(
-            PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+      const std::vector<std::string> names = series_of(points[i].setting);
+      for (const std::string& name : names) {
+        if (!index.count(name)) {
+          index[name] = members.size();
+          members.emplace_back();
+          coloured.push_back(false);
+          plot.series.push_back(
+              PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+        }
+        const size_t k = index[name];
+        members[k].push_back(i);
+        if (names.size() == 1 && !coloured[k]) {
+          plot.series[1 + k].color = colour_of(points[i].setting);
+          coloured[k] = true;
+        }
       }
-      PlotSeries& series = plot.series[index[name]];
-      series.x.push_back(memory ? points[i].scene_percent : points[i].time_percent);
-      series.y.push_back(points[i].error);
-      const std::string& label = points[i].setting;
-      const size_t h = label.find("h=");
-      series.point_labels.push_back((h == std::string::npos ? "" : label.substr(h)) +
-                                    (label == default_setting ? " (default)" : ""));
+    }
+    for (size_t k = 0; k < members.size(); ++k) {
+      PlotSeries& series = plot.series[1 + k];
+      auto x_of = [&](size_t i) { return memory ? points[i].scene_percent : points[i].time_percent; };
+      std::stable_sort(members[k].begin(), members[k].end(),
+                       [&](size_t a, size_t b) { return x_of(a) < x_of(b); });
+      for (const size_t i : members[k]) {
+        series.x.push_back(x_of(i));
+        series.y.push_back(points[i].error);
+        const std::string& label = points[i].setting;
+        size_t h = label.find("h_blur=");
+        if (h == std::string::npos) h = label.find("h=");
+        series.point_labels.push_back((h == std::string::npos ? label : label.substr(h)) +
+                                      (label == default_setting ? " (default)" : ""));
+      }
+    }
+    if (noise) {
+      plot.series.push_back(PlotSeries{"other seed (the renderer's noise)", kGrey,
+                                       {memory ? noise->scene_percent : noise->time_percent},
+                                       {noise->error}, false, true, {}});
     }
     write_plot(path, plot);
   }
@@ -827,7 +871,152 @@ void tradeoff(Runner& run, const SuiteConfig& c) {
       [](const std::string& s) {
         return s.rfind("subset", 0) == 0 ? kRed : s.rfind("area+contrast", 0) == 0 ? kBlue : kGreen;
       },
-      [](const std::string& s) { return s.substr(0, s.find(' ')); });
+      [](const std::string& s) { return std::vector<std::string>{s.substr(0, s.find(' '))}; });
+}
+
+// Time against error with blur: the receding plant seen by a camera moving sideways during the
+// shutter (motion blur) and by a thin lens focused in front of it (defocus), at the tradeoff's b.
+// Each blur is about a tenth of the plant's size on screen at every b (a fixed speed and a fixed
+// lens: both the blur and the plant shrink as 1/distance), so about 0.1 B0 leaf sizes. The
+// planner's lambda_blur (section 3.1) multiplies lambda_size (Eq 1); h is swept at the default
+// h_blur and h_blur at the default h; *size only* plans with lambda_blur ~ 1 (h_blur = 1e-300:
+// lambda_blur > 0.99 at these blurs), what the planner gave before it took the camera's blur.
+// The reference of each frame is the unsimplified frame with the same blurred camera.
+constexpr double kSizeOnlyHBlur = 1e-300;
+
+struct BlurCamera {
+  std::string name;   // "motion blur", "defocus"
+  std::string scene;  // the rows' scene: "tradeoff motion blur", ...
+  std::string plot;   // "tradeoff-motion-blur", ...
+};
+std::vector<BlurCamera> blur_cameras() {
+  return {{"motion blur", "tradeoff motion blur", "tradeoff-motion-blur"},
+          {"defocus", "tradeoff defocus", "tradeoff-defocus"}};
+}
+
+// The lens of one blurred camera for a plant of largest extent `extent` seen from `distance`.
+void blur_lens(SceneDescription& s, const std::string& camera, double extent, double distance) {
+  s.lens = LensDescription{};
+  if (camera == "motion blur") {
+    // A tenth of the plant's extent over the shutter, across the view: place_camera looks along
+    // -(0.3, 0.25, 0.92), and (0.95, 0, -0.31) is horizontal and perpendicular to it.
+    const float v = 0.1f * static_cast<float>(extent);
+    s.lens.shutter_close = 1.f;
+    s.lens.velocity = {0.95f * v, 0.f, -0.31f * v};
+  } else {
+    // Focused at 0.6 of the distance: the circle of confusion at the plant, as a fraction of
+    // its size, is 2 R (1 - 0.6) / (0.6 extent) = 1.33 R / extent; R = 0.075 extent gives 0.1.
+    s.lens.lens_radius = 0.075f * static_cast<float>(extent);
+    s.lens.focus_distance = 0.6f * static_cast<float>(distance);
+  }
+}
+
+std::string h_blur_setting(double h_blur) { return "h_blur=" + format("%g", h_blur); }
+
+void tradeoff_blur(Runner& run, const SuiteConfig& c) {
+  if (c.h_blur_values.empty()) return;
+  SceneDescription scene = plant_scene(c);
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  Packs packs(run.suite() + "-tradeoff-blur");
+  packs.add(objects[0]);
+  const std::set<uint32_t> plant{objects[0].id};
+  double extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
+                                  objects[0].statistics.bounds_min[axis]);
+  }
+  const double default_h = SimplificationSettings{}.h, default_h_blur = SimplificationSettings{}.h_blur;
+  // h swept at the default h_blur (its names as in the sharp sweep), h_blur swept at the
+  // default h (the default itself rendered once, as "area+contrast h=0.5"), and size only.
+  struct Setting {
+    std::string name;
+    double h, h_blur;
+  };
+  std::vector<Setting> settings;
+  for (double h : c.h_values) settings.push_back({h_setting("area+contrast", h), h, default_h_blur});
+  for (double hb : c.h_blur_values) {
+    if (hb != default_h_blur) settings.push_back({h_blur_setting(hb), default_h, hb});
+  }
+  settings.push_back({"size only", default_h, kSizeOnlyHBlur});
+  const std::string default_setting = h_setting("area+contrast", default_h);
+
+  for (const BlurCamera& camera : blur_cameras()) {
+    for (size_t i = 0; i < c.tradeoff_b.size(); ++i) {
+      const int frame = static_cast<int>(i);
+      // The same distances as the sharp sweep: b is the plant's size on screen, blur or not.
+      SceneDescription s = scene;
+      const double d = distance_for_b(objects[0], s, c.tradeoff_b[i]);
+      place_camera(s, d);
+      blur_lens(s, camera.name, extent, d);
+      if (i == 0) measure(objects, s, false, &packs);  // warm-up, not recorded
+      const Measured full = measure(objects, s, false, &packs, c.repeats);
+      run.add(camera.scene, "full", frame, d, s, full, &full.frame, plant, prepared.seconds);
+      SceneDescription other = s;
+      other.render.seed = s.render.seed + 98;
+      const Measured noise = measure(objects, other, false, &packs, 1);
+      run.add(camera.scene, "other seed", frame, d, other, noise, &full.frame, plant,
+              prepared.seconds);
+      for (const Setting& setting : settings) {
+        SceneDescription v = s;
+        v.simplification.h = setting.h;
+        v.simplification.h_blur = setting.h_blur;
+        const Measured m = measure(objects, v, true, &packs, c.repeats);
+        run.add(camera.scene, setting.name, frame, d, v, m, &full.frame, plant, prepared.seconds);
+      }
+    }
+  }
+
+  std::vector<std::string> names;
+  for (const Setting& setting : settings) names.push_back(setting.name);
+  std::ostringstream& out = run.summary();
+  for (const BlurCamera& camera : blur_cameras()) {
+    out << "### Time against error with " << camera.name << ": the receding plant\n\n"
+        << (camera.name == "motion blur"
+                ? "The camera moves sideways by a tenth of the plant's extent over the shutter"
+                : "A thin lens of radius 0.075 x the plant's extent, focused at 0.6 of the "
+                  "distance")
+        << " (blur about 0.1 of the plant's size on screen), at b = ";
+    for (size_t i = 0; i < c.tradeoff_b.size(); ++i) out << (i ? ", " : "") << c.tradeoff_b[i];
+    out << ". Per frame (lambda and leaves rendered; error against the unsimplified frame with "
+           "the same camera):\n\n"
+        << "| b | setting | lambda | leaves | frame (s) | scene (MB) | plant RMSE |\n"
+        << "|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> all{"full", "other seed"};
+    all.insert(all.end(), names.begin(), names.end());
+    for (size_t i = 0; i < c.tradeoff_b.size(); ++i) {
+      for (const std::string& name : all) {
+        const BenchRow* r = find_row(run.rows(), camera.scene, name, int(i));
+        char line[320];
+        std::snprintf(line, sizeof line, "| %.3g | %s%s | %.4g | %zu | %.3f | %.1f | %s |\n",
+                      c.tradeoff_b[i], name.c_str(), name == default_setting ? " (default)" : "",
+                      r->lambda, r->elements_rendered, r->frame_seconds(),
+                      megabytes(r->scene_bytes),
+                      name == "full" ? "-" : format("%.4f", r->rmse).c_str());
+        out << line;
+      }
+    }
+    out << "\nOver those frames (frame time and scene memory summed as % of the unsimplified "
+           "frames, plant RMSE averaged); *area+contrast h=...* at h_blur = "
+        << format("%g", default_h_blur) << ", *h_blur=...* and *size only* at h = "
+        << format("%g", default_h) << "; the default is h = " << format("%g", default_h)
+        << ", h_blur = " << format("%g", default_h_blur) << ":\n\n";
+    tradeoff_summary(
+        run, "Receding plant, " + camera.name + ": time against error", camera.scene, names,
+        default_setting, [](const BenchRow& r) { return r.rmse; }, "plant RMSE", camera.plot,
+        [](const std::string& s) {
+          return s.rfind("h_blur", 0) == 0 ? kGreen : s == "size only" ? kOrange : kBlue;
+        },
+        [&](const std::string& s) {
+          const std::string h_line = "h swept (h_blur " + format("%g", default_h_blur) + ")";
+          const std::string h_blur_line = "h_blur swept (h " + format("%g", default_h) + ")";
+          if (s.rfind("h_blur", 0) == 0) return std::vector<std::string>{h_blur_line};
+          if (s == "size only") return std::vector<std::string>{"size only (lambda_blur ~ 1)"};
+          if (s == default_setting) return std::vector<std::string>{h_line, h_blur_line};
+          return std::vector<std::string>{h_line};
+        },
+        "other seed");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1038,7 +1227,9 @@ void mixed(Runner& run) {
       [](const std::string& s) {
         return s == "mesh only" ? kOrange : s == "stochastic only" ? kGreen : kBlue;
       },
-      [](const std::string& s) { return s.rfind("both", 0) == 0 ? std::string("both") : s; });
+      [](const std::string& s) {
+        return std::vector<std::string>{s.rfind("both", 0) == 0 ? std::string("both") : s};
+      });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1544,7 +1735,9 @@ size_t peak_rss_bytes() {
 
 void write_plot(const std::string& path, const Plot& plot) {
   const int W = plot.width, H = plot.height;
-  const int left = 80, right = 20, top = 52, bottom = 58;
+  // A legend outside the axes takes a column of 240 pixels on the right.
+  const int legend_width = 240;
+  const int left = 80, right = plot.legend_outside ? 20 + legend_width : 20, top = 52, bottom = 58;
   const OIIO::ImageSpec spec(W, H, 3, OIIO::TypeDesc::FLOAT);
   render::Image image;
   image.width = W;
@@ -1615,13 +1808,14 @@ void write_plot(const std::string& path, const Plot& plot) {
   }
   const float white[3] = {1.f, 1.f, 1.f};
   const int legend_height = 17 * int(plot.series.size()) + 6;
-  IBA::render_box(buf, px1 - 208, py1 + 4, px1 - 4, py1 + 4 + legend_height, white, true);
-  IBA::render_box(buf, px1 - 208, py1 + 4, px1 - 4, py1 + 4 + legend_height, grid);
+  const int lx = plot.legend_outside ? px1 + 12 + 208 : px1;  // the legend box's right edge
+  IBA::render_box(buf, lx - 208, py1 + 4, lx - 4, py1 + 4 + legend_height, white, true);
+  IBA::render_box(buf, lx - 208, py1 + 4, lx - 4, py1 + 4 + legend_height, grid);
   int legend_y = py1 + 18;
   for (const PlotSeries& s : plot.series) {
     const float* colour = s.color.data();
-    IBA::render_box(buf, px1 - 200, legend_y - 8, px1 - 188, legend_y + 1, {colour, 3}, true);
-    draw_text_buf(buf, px1 - 182, legend_y + 1, s.label, 12, kBlack);
+    IBA::render_box(buf, lx - 200, legend_y - 8, lx - 188, legend_y + 1, {colour, 3}, true);
+    draw_text_buf(buf, lx - 182, legend_y + 1, s.label, 12, kBlack);
     legend_y += 17;
   }
   if (buf.has_error()) throw std::runtime_error("plot " + path + ": " + buf.geterror());
@@ -1678,6 +1872,7 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
     receding(run, c);
     figure2(run, c);
     tradeoff(run, c);
+    tradeoff_blur(run, c);
     dolly(run, c);
   } else if (suite == "mixed") {
     mixed(run);

@@ -8,8 +8,9 @@
 //              with another sampling seed (the renderer's noise floor) and with the plant removed
 //              (the floor no simplification can beat); plus the paper's Figure 2 (lambda = 0.1:
 //              subset only, area, area and contrast), the time-against-error sweep over h and
-//              the corrections, and a dolly along the receding path with and without the
-//              transition band (popping).
+//              the corrections, the same with a motion-blurred and a defocused camera (h and
+//              h_blur swept, lambda_blur from the camera), and a dolly along the receding path
+//              with and without the transition band (popping).
 //   mixed      the demo scene (plant, rock, terrain) at the demo's distances: unsimplified, mesh
 //              decimation alone, stochastic simplification alone, both (h swept).
 //   landscape  a field of plants, each a random variation (its own generator seed), seen across
@@ -120,6 +121,7 @@ struct Plot {
   bool log_x = false, log_y = false;
   std::vector<PlotSeries> series;
   int width = 720, height = 480;
+  bool legend_outside = false;  // the legend right of the axes (the image is as wide), not over them
 };
 // Throws std::runtime_error naming the path if the image cannot be written.
 void write_plot(const std::string& path, const Plot& plot);

@@ -75,7 +75,9 @@ TEST_F(QuickBench, WritesTheCsvSummaryAndSmallPlots) {
   size_t lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, report_->rows.size() + 1);  // the header, then one line per frame
-  for (const char* plot : {"figure11", "figure2", "tradeoff", "tradeoff-memory", "dolly"}) {
+  for (const char* plot : {"figure11", "figure2", "tradeoff", "tradeoff-memory",
+                           "tradeoff-motion-blur", "tradeoff-motion-blur-memory",
+                           "tradeoff-defocus", "tradeoff-defocus-memory", "dolly"}) {
     const std::string path = *out_ + "/quick-" + plot + ".png";
     ASSERT_TRUE(std::filesystem::exists(path)) << path;
     // Plots are committed to the repository: BENCHMARKS.md asks for under ~300 KB each.
@@ -164,6 +166,38 @@ TEST_F(QuickBench, SubsetOnlyIsFarWorseAndMoreLeavesAreCloser) {
   for (const BenchRow* r : rows("tradeoff", "area+contrast h=0.5")) e5 += r->rmse;
   for (const BenchRow* r : rows("tradeoff", "area+contrast h=0.2")) e2 += r->rmse;
   EXPECT_LT(e2, e5);
+}
+
+TEST_F(QuickBench, BlurredPlantKeepsFewerLeavesWithinTheNoise) {
+  for (const char* scene : {"tradeoff motion blur", "tradeoff defocus"}) {
+    double default_error = 0, strong_error = 0;
+    const auto fulls = rows(scene, "full");
+    ASSERT_FALSE(fulls.empty()) << scene;
+    for (const BenchRow* full : fulls) {
+      const int f = full->frame;
+      const BenchRow& noise = row(scene, "other seed", f);
+      const BenchRow& by_default = row(scene, "area+contrast h=0.5", f);  // h_blur 0.2
+      const BenchRow& strong = row(scene, "h_blur=0.5", f);
+      const BenchRow& size_only = row(scene, "size only", f);
+      std::printf("%s b %.3g: leaves %zu (h_blur 0.5) %zu (0.2) %zu (size only), RMSE %.4f %.4f "
+                  "%.4f, noise %.4f\n",
+                  scene, full->b, strong.elements_rendered, by_default.elements_rendered,
+                  size_only.elements_rendered, strong.rmse, by_default.rmse, size_only.rmse,
+                  noise.rmse);
+      // The camera's blur reaches the planner (Eq 1): fewer leaves than the size alone asks for
+      // (measured 57 % and 43 % of them), and fewer still with a larger h_blur (36 %).
+      EXPECT_LT(by_default.elements_rendered, 0.8 * size_only.elements_rendered) << scene << " " << f;
+      EXPECT_LT(strong.elements_rendered, by_default.elements_rendered) << scene << " " << f;
+      // The default stays within the blurred renderer's own noise: measured 0.78x-0.91x; 1.5x
+      // as for the sharp plant.
+      if (by_default.object_pixels >= 16) {
+        EXPECT_LT(by_default.rmse, 1.5 * noise.rmse) << scene << " " << f;
+      }
+      default_error += by_default.rmse, strong_error += strong.rmse;
+    }
+    // Fewer leaves, larger error: measured 0.047 against 0.068 averaged over b.
+    EXPECT_LT(default_error, strong_error) << scene;
+  }
 }
 
 TEST_F(QuickBench, TheTransitionBandRemovesPopping) {
