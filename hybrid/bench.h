@@ -14,9 +14,11 @@
 //   mixed      the demo scene (plant, rock, terrain) at the demo's distances: unsimplified, mesh
 //              decimation alone, stochastic simplification alone, both (h swept).
 //   landscape  a field of plants, each a random variation (its own generator seed), seen across
-//              the field: unsimplified against simplified. Every plant is packed into its own
-//              element file and streamed from it, so the field can hold 100 million leaves and
-//              more; the unsimplified frame is left out when it would not fit in memory.
+//              the field, and the same plants spread with uniform density over the ground out
+//              to near the horizon (views "field" and "horizon"): unsimplified against
+//              simplified. Every plant is packed into its own element file and streamed from it,
+//              so the field can hold 100 million leaves and more; the unsimplified frame is left
+//              out when it would not fit in memory.
 //   hair       a furball of 200,000 hairs grown in 96 patches, sharp, with motion blur and with
 //              defocus, at two sizes: unsimplified, one lambda for the whole creature, a lambda
 //              per patch (section 3.1), and h_blur swept where the camera blurs.
@@ -92,6 +94,10 @@ struct BenchOptions {
   // its plants are packed into (kept and reused by later runs; empty: a temporary folder).
   size_t landscape_leaves = 4000000;
   std::string cache_dir;
+  // landscape: which view of the plants is rendered: "field" (a square field seen across from
+  // its near edge), "horizon" (the same plants spread evenly over the ground out to near the
+  // horizon) or "both".
+  std::string landscape_view = "both";
 };
 
 // The suites' names, in the order of the header comment.

@@ -13,15 +13,16 @@ Command add_bench_command(CLI::App& parent) {
     std::string out = "thicket-bench";
     double leaves = 4e6;
     std::string cache;
+    std::string view = "both";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "bench", "Run a benchmark suite: render time, memory and image error of simplified frames "
                "against unsimplified ones; writes SUITE.csv, SUITE-summary.md and plots");
   app->add_option("suite", options->suite,
-                  "receding (Figures 2 and 11, time against error, dolly), mixed (the demo "
-                  "scene), landscape (many plants), hair (a furball with motion blur and "
-                  "defocus) or quick (small, for CI)")
+                  "receding (Figures 2 and 11, time against error sharp and blurred, dolly), "
+                  "mixed (the demo scene), landscape (many plants: a field, and to the horizon), "
+                  "hair (a furball with motion blur and defocus) or quick (small, for CI)")
       ->required()
       ->check(CLI::IsMember(bench_suites()));
   app->add_option("--out", options->out, "Output folder");
@@ -31,12 +32,18 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("--cache", options->cache,
                   "landscape: folder the plants are packed into, kept and reused by later runs "
                   "(default: a temporary folder, removed)");
+  app->add_option("--view", options->view,
+                  "landscape: field (a square field of plants seen across from its near edge), "
+                  "horizon (the same plants spread evenly over the ground out to near the "
+                  "horizon) or both (default)")
+      ->check(CLI::IsMember({"field", "horizon", "both"}));
   return {app, [options] {
             BenchOptions bench;
             bench.out_dir = options->out;
             bench.progress = &std::cerr;
             bench.landscape_leaves = static_cast<size_t>(options->leaves);
             bench.cache_dir = options->cache;
+            bench.landscape_view = options->view;
             const BenchReport report = run_bench(options->suite, bench);
             std::cout << report.summary;
             for (const std::string& file : report.files) {
