@@ -783,7 +783,8 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
     plot.width = 960;
     plot.legend_outside = true;
     // A point may belong to several lines (the default is on the h and the h_blur sweeps); each
-    // line is drawn through its points from left to right.
+    // line is drawn through its points in the order of their memory (deterministic: the order
+    // of the sweep's element counts), also on the time plot, where noise may reorder them.
     std::map<std::string, size_t> index;
     std::vector<std::vector<size_t>> members;
     std::vector<bool> coloured;  // a line takes its colour from a point on it alone
@@ -808,8 +809,9 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
     for (size_t k = 0; k < members.size(); ++k) {
       PlotSeries& series = plot.series[1 + k];
       auto x_of = [&](size_t i) { return memory ? points[i].scene_percent : points[i].time_percent; };
-      std::stable_sort(members[k].begin(), members[k].end(),
-                       [&](size_t a, size_t b) { return x_of(a) < x_of(b); });
+      std::stable_sort(members[k].begin(), members[k].end(), [&](size_t a, size_t b) {
+        return points[a].scene_percent < points[b].scene_percent;
+      });
       for (const size_t i : members[k]) {
         series.x.push_back(x_of(i));
         series.y.push_back(points[i].error);
@@ -1230,6 +1232,82 @@ void mixed(Runner& run) {
       [](const std::string& s) {
         return std::vector<std::string>{s.rfind("both", 0) == 0 ? std::string("both") : s};
       });
+
+  // The same frames through the two blurred cameras of the receding sweep (blur_lens: about a
+  // tenth of the plant's size on screen), both paths on: h_blur swept at the default h, and
+  // size only. Error over the plant and the rock (blur changes the plant's plan alone).
+  double extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
+                                  objects[0].statistics.bounds_min[axis]);
+  }
+  const double default_h_blur = SimplificationSettings{}.h_blur;
+  struct Blurred {
+    std::string name;
+    double h_blur;
+  };
+  std::vector<Blurred> blurred{{"both h=0.5", default_h_blur}};  // the default
+  for (double hb : {0.5, 0.35, 0.1}) blurred.push_back({"both " + h_blur_setting(hb), hb});
+  blurred.push_back({"both size only", kSizeOnlyHBlur});
+  std::vector<std::string> names;
+  for (const Blurred& b : blurred) names.push_back(b.name);
+  for (const BlurCamera& camera : blur_cameras()) {
+    const std::string scene_name = "mixed " + camera.name;
+    for (size_t i = 0; i < distances.size(); ++i) {
+      const int frame = static_cast<int>(i);
+      SceneDescription s = demo_scene(distances[i]);
+      s.render.progress = false;
+      blur_lens(s, camera.name, extent, distances[i]);
+      const Measured full = measure(objects, s, false, &packs, 2);
+      run.add(scene_name, "full", frame, distances[i], s, full, &full.frame, simplified_objects,
+              prepared.seconds);
+      SceneDescription other = s;
+      other.render.seed = s.render.seed + 98;
+      const Measured noise = measure(objects, other, false, &packs, 1);
+      run.add(scene_name, "other seed", frame, distances[i], other, noise, &full.frame,
+              simplified_objects, prepared.seconds);
+      for (const Blurred& b : blurred) {
+        SceneDescription v = s;
+        v.simplification.h_blur = b.h_blur;
+        const Measured m = measure(objects, v, true, &packs, 2);
+        run.add(scene_name, b.name, frame, distances[i], v, m, &full.frame, simplified_objects,
+                prepared.seconds);
+      }
+    }
+    out << "### Mixed with " << camera.name << "\n\n"
+        << "The demo scene through the receding sweep's " << camera.name
+        << " camera (blur about a tenth of the plant's size on screen); both paths, h = 0.5; "
+           "*h_blur=...* swept, *size only* with lambda_blur ~ 1. Per frame (the plant's "
+           "lambda; RMSE over the plant and the rock against the unsimplified frame with the "
+           "same camera):\n\n"
+        << "| distance | setting | plant lambda | triangles | frame (s) | scene (MB) | RMSE "
+           "plant+rock | RMSE image |\n|---|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> all{"full", "other seed"};
+    all.insert(all.end(), names.begin(), names.end());
+    for (size_t i = 0; i < distances.size(); ++i) {
+      for (const std::string& name : all) {
+        const BenchRow* r = find_row(run.rows(), scene_name, name, int(i));
+        char line[320];
+        std::snprintf(line, sizeof line, "| %g | %s%s | %.4g | %zu | %.3f | %.1f | %s | %s |\n",
+                      distances[i], name.c_str(), name == "both h=0.5" ? " (default)" : "",
+                      r->lambda, r->faces_rendered, r->frame_seconds(), megabytes(r->scene_bytes),
+                      name == "full" ? "-" : format("%.4f", r->rmse).c_str(),
+                      name == "full" ? "-" : format("%.4f", r->rmse_image).c_str());
+        out << line;
+      }
+    }
+    out << "\nOver all distances (time and memory summed, plant+rock RMSE averaged):\n\n";
+    tradeoff_summary(
+        run, "Demo scene, " + camera.name + ": time against error", scene_name, names,
+        "both h=0.5", [](const BenchRow& r) { return r.rmse; }, "RMSE plant+rock",
+        "mixed-" + camera.plot.substr(camera.plot.find('-') + 1),
+        [](const std::string& s) { return s == "both size only" ? kOrange : kGreen; },
+        [](const std::string& s) {
+          return std::vector<std::string>{s == "both size only" ? std::string("size only (lambda_blur ~ 1)")
+                                                                : std::string("h_blur swept (h 0.5)")};
+        },
+        "other seed");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -12,7 +12,8 @@
 //              h_blur swept, lambda_blur from the camera), and a dolly along the receding path
 //              with and without the transition band (popping).
 //   mixed      the demo scene (plant, rock, terrain) at the demo's distances: unsimplified, mesh
-//              decimation alone, stochastic simplification alone, both (h swept).
+//              decimation alone, stochastic simplification alone, both (h swept); and both
+//              through the receding suite's motion-blurred and defocused cameras (h_blur swept).
 //   landscape  a field of plants, each a random variation (its own generator seed), seen across
 //              the field, and the same plants spread with uniform density over the ground out
 //              to near the horizon (views "field" and "horizon"): unsimplified against
