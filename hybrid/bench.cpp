@@ -81,6 +81,8 @@ struct SuiteConfig {
   int figure2_zoom = 4;
   std::vector<double> tradeoff_b;
   std::vector<double> h_values;
+  // lambda_blur's h swept on blurred cameras at the tradeoff's b (empty: no blurred sweep).
+  std::vector<double> h_blur_values;
   int dolly_frames = 60;
   double dolly_b0 = 0.5, dolly_b1 = 0.2;
   int dolly_width = 320, dolly_height = 240;
@@ -92,6 +94,7 @@ SuiteConfig receding_config() {
   c.receding_b = {1.0, 0.7, 0.5, 0.3, 0.2, 0.1, 0.07, 0.05, 0.03, 0.02, 0.01};
   c.tradeoff_b = {0.3, 0.1, 0.03};
   c.h_values = {0.5, 0.35, 0.2, 0.1};
+  c.h_blur_values = {0.5, 0.35, 0.2, 0.1};
   return c;
 }
 
@@ -110,6 +113,7 @@ SuiteConfig quick_config() {
   c.figure2_zoom = 3;
   c.tradeoff_b = {0.3, 0.1};
   c.h_values = {0.5, 0.2};
+  c.h_blur_values = {0.5, 0.2};
   c.dolly_frames = 24;
   c.dolly_b0 = 0.6;
   c.dolly_b1 = 0.3;
@@ -722,7 +726,8 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
                       const std::function<double(const BenchRow&)>& error_of,
                       const std::string& error_name, const std::string& plot_name,
                       const std::function<std::array<float, 3>(const std::string&)>& colour_of,
-                      const std::function<std::string(const std::string&)>& series_of) {
+                      const std::function<std::vector<std::string>(const std::string&)>& series_of,
+                      const std::string& noise_setting = "") {
   const std::vector<TradeoffPoint> points = tradeoff_points(run.rows(), scene, settings, error_of);
   std::vector<double> t, e;
   for (const TradeoffPoint& p : points) t.push_back(p.time_percent), e.push_back(p.error);
@@ -732,6 +737,10 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
   // Memory is deterministic (it follows the triangle count), time is not: settings that render
   // the same triangles differ in time by noise alone, so the memory front is given beside it.
   const std::vector<bool> memory_front = pareto_front(m, e);
+  // The unsimplified frame with another sampling seed: not a setting (it is on no front), the
+  // error a simplified frame, another random subset of the elements, cannot be expected to beat.
+  std::optional<TradeoffPoint> noise;
+  if (!noise_setting.empty()) noise = tradeoff_points(run.rows(), scene, {noise_setting}, error_of)[0];
   std::ostringstream& out = run.summary();
   out << "| setting | frame time % | scene memory % | " << error_name
       << " | on the time front | on the memory front |\n"
@@ -750,6 +759,12 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
       default_on_memory_front = memory_front[i];
     }
   }
+  if (noise) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s (unsimplified; the renderer's noise) | %.1f | %.1f | %.4f | | |\n",
+                  noise->setting.c_str(), noise->time_percent, noise->scene_percent, noise->error);
+    out << line;
+  }
   out << "\nThe default (" << default_setting << ") is " << (default_on_front ? "on" : "NOT on")
       << " the front of (time, error) and " << (default_on_memory_front ? "on" : "NOT on")
       << " the front of (memory, error).\n\n";
@@ -765,21 +780,52 @@ void tradeoff_summary(Runner& run, const std::string& title, const std::string& 
     plot.x_label = memory ? "scene memory, % of unsimplified" : "frame time, % of unsimplified";
     plot.y_label = error_name;
     plot.series.push_back(PlotSeries{"unsimplified", kBlack, {100.0}, {0.0}, false, true, {}});
+    plot.width = 960;
+    plot.legend_outside = true;
+    // A point may belong to several lines (the default is on the h and the h_blur sweeps); each
+    // line is drawn through its points in the order of their memory (deterministic: the order
+    // of the sweep's element counts), also on the time plot, where noise may reorder them.
     std::map<std::string, size_t> index;
+    std::vector<std::vector<size_t>> members;
+    std::vector<bool> coloured;  // a line takes its colour from a point on it alone
     for (size_t i = 0; i < points.size(); ++i) {
-      const std::string name = series_of(points[i].setting);
-      if (!index.count(name)) {
-        index[name] = plot.series.size();
-        plot.series.push_back(
-            PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+      const std::vector<std::string> names = series_of(points[i].setting);
+      for (const std::string& name : names) {
+        if (!index.count(name)) {
+          index[name] = members.size();
+          members.emplace_back();
+          coloured.push_back(false);
+          plot.series.push_back(
+              PlotSeries{name, colour_of(points[i].setting), {}, {}, true, true, {}});
+        }
+        const size_t k = index[name];
+        members[k].push_back(i);
+        if (names.size() == 1 && !coloured[k]) {
+          plot.series[1 + k].color = colour_of(points[i].setting);
+          coloured[k] = true;
+        }
       }
-      PlotSeries& series = plot.series[index[name]];
-      series.x.push_back(memory ? points[i].scene_percent : points[i].time_percent);
-      series.y.push_back(points[i].error);
-      const std::string& label = points[i].setting;
-      const size_t h = label.find("h=");
-      series.point_labels.push_back((h == std::string::npos ? "" : label.substr(h)) +
-                                    (label == default_setting ? " (default)" : ""));
+    }
+    for (size_t k = 0; k < members.size(); ++k) {
+      PlotSeries& series = plot.series[1 + k];
+      auto x_of = [&](size_t i) { return memory ? points[i].scene_percent : points[i].time_percent; };
+      std::stable_sort(members[k].begin(), members[k].end(), [&](size_t a, size_t b) {
+        return points[a].scene_percent < points[b].scene_percent;
+      });
+      for (const size_t i : members[k]) {
+        series.x.push_back(x_of(i));
+        series.y.push_back(points[i].error);
+        const std::string& label = points[i].setting;
+        size_t h = label.find("h_blur=");
+        if (h == std::string::npos) h = label.find("h=");
+        series.point_labels.push_back((h == std::string::npos ? label : label.substr(h)) +
+                                      (label == default_setting ? " (default)" : ""));
+      }
+    }
+    if (noise) {
+      plot.series.push_back(PlotSeries{"other seed (the renderer's noise)", kGrey,
+                                       {memory ? noise->scene_percent : noise->time_percent},
+                                       {noise->error}, false, true, {}});
     }
     write_plot(path, plot);
   }
@@ -827,7 +873,152 @@ void tradeoff(Runner& run, const SuiteConfig& c) {
       [](const std::string& s) {
         return s.rfind("subset", 0) == 0 ? kRed : s.rfind("area+contrast", 0) == 0 ? kBlue : kGreen;
       },
-      [](const std::string& s) { return s.substr(0, s.find(' ')); });
+      [](const std::string& s) { return std::vector<std::string>{s.substr(0, s.find(' '))}; });
+}
+
+// Time against error with blur: the receding plant seen by a camera moving sideways during the
+// shutter (motion blur) and by a thin lens focused in front of it (defocus), at the tradeoff's b.
+// Each blur is about a tenth of the plant's size on screen at every b (a fixed speed and a fixed
+// lens: both the blur and the plant shrink as 1/distance), so about 0.1 B0 leaf sizes. The
+// planner's lambda_blur (section 3.1) multiplies lambda_size (Eq 1); h is swept at the default
+// h_blur and h_blur at the default h; *size only* plans with lambda_blur ~ 1 (h_blur = 1e-300:
+// lambda_blur > 0.99 at these blurs), what the planner gave before it took the camera's blur.
+// The reference of each frame is the unsimplified frame with the same blurred camera.
+constexpr double kSizeOnlyHBlur = 1e-300;
+
+struct BlurCamera {
+  std::string name;   // "motion blur", "defocus"
+  std::string scene;  // the rows' scene: "tradeoff motion blur", ...
+  std::string plot;   // "tradeoff-motion-blur", ...
+};
+std::vector<BlurCamera> blur_cameras() {
+  return {{"motion blur", "tradeoff motion blur", "tradeoff-motion-blur"},
+          {"defocus", "tradeoff defocus", "tradeoff-defocus"}};
+}
+
+// The lens of one blurred camera for a plant of largest extent `extent` seen from `distance`.
+void blur_lens(SceneDescription& s, const std::string& camera, double extent, double distance) {
+  s.lens = LensDescription{};
+  if (camera == "motion blur") {
+    // A tenth of the plant's extent over the shutter, across the view: place_camera looks along
+    // -(0.3, 0.25, 0.92), and (0.95, 0, -0.31) is horizontal and perpendicular to it.
+    const float v = 0.1f * static_cast<float>(extent);
+    s.lens.shutter_close = 1.f;
+    s.lens.velocity = {0.95f * v, 0.f, -0.31f * v};
+  } else {
+    // Focused at 0.6 of the distance: the circle of confusion at the plant, as a fraction of
+    // its size, is 2 R (1 - 0.6) / (0.6 extent) = 1.33 R / extent; R = 0.075 extent gives 0.1.
+    s.lens.lens_radius = 0.075f * static_cast<float>(extent);
+    s.lens.focus_distance = 0.6f * static_cast<float>(distance);
+  }
+}
+
+std::string h_blur_setting(double h_blur) { return "h_blur=" + format("%g", h_blur); }
+
+void tradeoff_blur(Runner& run, const SuiteConfig& c) {
+  if (c.h_blur_values.empty()) return;
+  SceneDescription scene = plant_scene(c);
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  Packs packs(run.suite() + "-tradeoff-blur");
+  packs.add(objects[0]);
+  const std::set<uint32_t> plant{objects[0].id};
+  double extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
+                                  objects[0].statistics.bounds_min[axis]);
+  }
+  const double default_h = SimplificationSettings{}.h, default_h_blur = SimplificationSettings{}.h_blur;
+  // h swept at the default h_blur (its names as in the sharp sweep), h_blur swept at the
+  // default h (the default itself rendered once, as "area+contrast h=0.5"), and size only.
+  struct Setting {
+    std::string name;
+    double h, h_blur;
+  };
+  std::vector<Setting> settings;
+  for (double h : c.h_values) settings.push_back({h_setting("area+contrast", h), h, default_h_blur});
+  for (double hb : c.h_blur_values) {
+    if (hb != default_h_blur) settings.push_back({h_blur_setting(hb), default_h, hb});
+  }
+  settings.push_back({"size only", default_h, kSizeOnlyHBlur});
+  const std::string default_setting = h_setting("area+contrast", default_h);
+
+  for (const BlurCamera& camera : blur_cameras()) {
+    for (size_t i = 0; i < c.tradeoff_b.size(); ++i) {
+      const int frame = static_cast<int>(i);
+      // The same distances as the sharp sweep: b is the plant's size on screen, blur or not.
+      SceneDescription s = scene;
+      const double d = distance_for_b(objects[0], s, c.tradeoff_b[i]);
+      place_camera(s, d);
+      blur_lens(s, camera.name, extent, d);
+      if (i == 0) measure(objects, s, false, &packs);  // warm-up, not recorded
+      const Measured full = measure(objects, s, false, &packs, c.repeats);
+      run.add(camera.scene, "full", frame, d, s, full, &full.frame, plant, prepared.seconds);
+      SceneDescription other = s;
+      other.render.seed = s.render.seed + 98;
+      const Measured noise = measure(objects, other, false, &packs, 1);
+      run.add(camera.scene, "other seed", frame, d, other, noise, &full.frame, plant,
+              prepared.seconds);
+      for (const Setting& setting : settings) {
+        SceneDescription v = s;
+        v.simplification.h = setting.h;
+        v.simplification.h_blur = setting.h_blur;
+        const Measured m = measure(objects, v, true, &packs, c.repeats);
+        run.add(camera.scene, setting.name, frame, d, v, m, &full.frame, plant, prepared.seconds);
+      }
+    }
+  }
+
+  std::vector<std::string> names;
+  for (const Setting& setting : settings) names.push_back(setting.name);
+  std::ostringstream& out = run.summary();
+  for (const BlurCamera& camera : blur_cameras()) {
+    out << "### Time against error with " << camera.name << ": the receding plant\n\n"
+        << (camera.name == "motion blur"
+                ? "The camera moves sideways by a tenth of the plant's extent over the shutter"
+                : "A thin lens of radius 0.075 x the plant's extent, focused at 0.6 of the "
+                  "distance")
+        << " (blur about 0.1 of the plant's size on screen), at b = ";
+    for (size_t i = 0; i < c.tradeoff_b.size(); ++i) out << (i ? ", " : "") << c.tradeoff_b[i];
+    out << ". Per frame (lambda and leaves rendered; error against the unsimplified frame with "
+           "the same camera):\n\n"
+        << "| b | setting | lambda | leaves | frame (s) | scene (MB) | plant RMSE |\n"
+        << "|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> all{"full", "other seed"};
+    all.insert(all.end(), names.begin(), names.end());
+    for (size_t i = 0; i < c.tradeoff_b.size(); ++i) {
+      for (const std::string& name : all) {
+        const BenchRow* r = find_row(run.rows(), camera.scene, name, int(i));
+        char line[320];
+        std::snprintf(line, sizeof line, "| %.3g | %s%s | %.4g | %zu | %.3f | %.1f | %s |\n",
+                      c.tradeoff_b[i], name.c_str(), name == default_setting ? " (default)" : "",
+                      r->lambda, r->elements_rendered, r->frame_seconds(),
+                      megabytes(r->scene_bytes),
+                      name == "full" ? "-" : format("%.4f", r->rmse).c_str());
+        out << line;
+      }
+    }
+    out << "\nOver those frames (frame time and scene memory summed as % of the unsimplified "
+           "frames, plant RMSE averaged); *area+contrast h=...* at h_blur = "
+        << format("%g", default_h_blur) << ", *h_blur=...* and *size only* at h = "
+        << format("%g", default_h) << "; the default is h = " << format("%g", default_h)
+        << ", h_blur = " << format("%g", default_h_blur) << ":\n\n";
+    tradeoff_summary(
+        run, "Receding plant, " + camera.name + ": time against error", camera.scene, names,
+        default_setting, [](const BenchRow& r) { return r.rmse; }, "plant RMSE", camera.plot,
+        [](const std::string& s) {
+          return s.rfind("h_blur", 0) == 0 ? kGreen : s == "size only" ? kOrange : kBlue;
+        },
+        [&](const std::string& s) {
+          const std::string h_line = "h swept (h_blur " + format("%g", default_h_blur) + ")";
+          const std::string h_blur_line = "h_blur swept (h " + format("%g", default_h) + ")";
+          if (s.rfind("h_blur", 0) == 0) return std::vector<std::string>{h_blur_line};
+          if (s == "size only") return std::vector<std::string>{"size only (lambda_blur ~ 1)"};
+          if (s == default_setting) return std::vector<std::string>{h_line, h_blur_line};
+          return std::vector<std::string>{h_line};
+        },
+        "other seed");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1038,7 +1229,85 @@ void mixed(Runner& run) {
       [](const std::string& s) {
         return s == "mesh only" ? kOrange : s == "stochastic only" ? kGreen : kBlue;
       },
-      [](const std::string& s) { return s.rfind("both", 0) == 0 ? std::string("both") : s; });
+      [](const std::string& s) {
+        return std::vector<std::string>{s.rfind("both", 0) == 0 ? std::string("both") : s};
+      });
+
+  // The same frames through the two blurred cameras of the receding sweep (blur_lens: about a
+  // tenth of the plant's size on screen), both paths on: h_blur swept at the default h, and
+  // size only. Error over the plant and the rock (blur changes the plant's plan alone).
+  double extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
+                                  objects[0].statistics.bounds_min[axis]);
+  }
+  const double default_h_blur = SimplificationSettings{}.h_blur;
+  struct Blurred {
+    std::string name;
+    double h_blur;
+  };
+  std::vector<Blurred> blurred{{"both h=0.5", default_h_blur}};  // the default
+  for (double hb : {0.5, 0.35, 0.1}) blurred.push_back({"both " + h_blur_setting(hb), hb});
+  blurred.push_back({"both size only", kSizeOnlyHBlur});
+  std::vector<std::string> names;
+  for (const Blurred& b : blurred) names.push_back(b.name);
+  for (const BlurCamera& camera : blur_cameras()) {
+    const std::string scene_name = "mixed " + camera.name;
+    for (size_t i = 0; i < distances.size(); ++i) {
+      const int frame = static_cast<int>(i);
+      SceneDescription s = demo_scene(distances[i]);
+      s.render.progress = false;
+      blur_lens(s, camera.name, extent, distances[i]);
+      const Measured full = measure(objects, s, false, &packs, 2);
+      run.add(scene_name, "full", frame, distances[i], s, full, &full.frame, simplified_objects,
+              prepared.seconds);
+      SceneDescription other = s;
+      other.render.seed = s.render.seed + 98;
+      const Measured noise = measure(objects, other, false, &packs, 1);
+      run.add(scene_name, "other seed", frame, distances[i], other, noise, &full.frame,
+              simplified_objects, prepared.seconds);
+      for (const Blurred& b : blurred) {
+        SceneDescription v = s;
+        v.simplification.h_blur = b.h_blur;
+        const Measured m = measure(objects, v, true, &packs, 2);
+        run.add(scene_name, b.name, frame, distances[i], v, m, &full.frame, simplified_objects,
+                prepared.seconds);
+      }
+    }
+    out << "### Mixed with " << camera.name << "\n\n"
+        << "The demo scene through the receding sweep's " << camera.name
+        << " camera (blur about a tenth of the plant's size on screen); both paths, h = 0.5; "
+           "*h_blur=...* swept, *size only* with lambda_blur ~ 1. Per frame (the plant's "
+           "lambda; RMSE over the plant and the rock against the unsimplified frame with the "
+           "same camera):\n\n"
+        << "| distance | setting | plant lambda | triangles | frame (s) | scene (MB) | RMSE "
+           "plant+rock | RMSE image |\n|---|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> all{"full", "other seed"};
+    all.insert(all.end(), names.begin(), names.end());
+    for (size_t i = 0; i < distances.size(); ++i) {
+      for (const std::string& name : all) {
+        const BenchRow* r = find_row(run.rows(), scene_name, name, int(i));
+        char line[320];
+        std::snprintf(line, sizeof line, "| %g | %s%s | %.4g | %zu | %.3f | %.1f | %s | %s |\n",
+                      distances[i], name.c_str(), name == "both h=0.5" ? " (default)" : "",
+                      r->lambda, r->faces_rendered, r->frame_seconds(), megabytes(r->scene_bytes),
+                      name == "full" ? "-" : format("%.4f", r->rmse).c_str(),
+                      name == "full" ? "-" : format("%.4f", r->rmse_image).c_str());
+        out << line;
+      }
+    }
+    out << "\nOver all distances (time and memory summed, plant+rock RMSE averaged):\n\n";
+    tradeoff_summary(
+        run, "Demo scene, " + camera.name + ": time against error", scene_name, names,
+        "both h=0.5", [](const BenchRow& r) { return r.rmse; }, "RMSE plant+rock",
+        "mixed-" + camera.plot.substr(camera.plot.find('-') + 1),
+        [](const std::string& s) { return s == "both size only" ? kOrange : kGreen; },
+        [](const std::string& s) {
+          return std::vector<std::string>{s == "both size only" ? std::string("size only (lambda_blur ~ 1)")
+                                                                : std::string("h_blur swept (h 0.5)")};
+        },
+        "other seed");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1125,6 +1394,166 @@ size_t physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) : 0;
 }
 
+// A 64-bit mix of x (splitmix64's finaliser): the deterministic jitter of the horizon layout.
+uint64_t mix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+double unit_hash(uint64_t x) { return static_cast<double>(mix64(x) >> 11) * 0x1.0p-53; }  // [0, 1)
+
+// The base-2 radical inverse of i (van der Corput): the second coordinate of a Hammersley set.
+double radical_inverse_2(uint64_t i) {
+  double inverse = 0, digit = 0.5;
+  for (; i; i >>= 1, digit *= 0.5) inverse += digit * static_cast<double>(i & 1);
+  return inverse;
+}
+
+// The landscape's two views of the same plants (the same seeds, sizes and element files):
+//   field    the plants on a square grid (2.5 units apart, jittered), seen across the field from
+//            its near edge, from 4 units up: most plants at middle distance.
+//   horizon  the plants spread with uniform area density over the camera's ground wedge (its
+//            horizontal field of view) from 2 units to kHorizonFar, seen from 2 units up
+//            looking 10 degrees down, so the flat ground runs to within a few pixels of the
+//            horizon: few plants near, most far (the paper's Figure 3 stretches "from the near
+//            distance to the far horizon"). Places are a jittered Hammersley set: plant i at
+//            area fraction (i + xi) / n of the wedge and at angle fraction radical_inverse_2(i)
+//            (plus xi' / n), xi and xi' hashes of i; radius sqrt(r0^2 + u (r1^2 - r0^2)).
+constexpr float kHorizonNear = 2.f;
+// Where a plant (about 1 unit tall) is about one pixel tall at 360 pixels and 45 degrees.
+constexpr float kHorizonFar = 400.f;
+
+struct LandscapeView {
+  std::string name;   // "field", "horizon"
+  std::string scene;  // the rows' scene
+  std::string image;  // SUITE-IMAGE.png
+};
+
+void landscape_view(Runner& run, const LandscapeView& view, SceneDescription scene,
+                    const std::vector<LandscapePlant>& plants, size_t leaves_per_plant,
+                    double pack_seconds, size_t reused) {
+  const size_t plant_count = plants.size();
+  for (size_t i = 0; i < plant_count; ++i) {
+    ObjectDescription plant;
+    plant.name = "plant-" + std::to_string(i);
+    plant.elements = plants[i].file;
+    plant.position = plants[i].position;
+    scene.objects.push_back(plant);
+  }
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  std::set<uint32_t> plant_ids;
+  size_t leaves = 0, file_bytes = 0, full_triangles = 0;
+  for (const PreparedObject& o : objects) {
+    if (o.element_file) {
+      plant_ids.insert(o.id);
+      leaves += o.element_file->element_count();
+      file_bytes += o.element_file->counters().file_bytes;
+      full_triangles += o.element_file->triangle_count();
+    }
+    full_triangles += o.mesh.face_count();
+  }
+  // The unsimplified frame is rendered when its geometry, BVH and the whole of every file it
+  // reads fit in 60 % of the machine's memory by the pipeline's own estimate; past that it
+  // would be killed or swap, which is the point of this suite.
+  const double full_estimate = static_cast<double>(full_triangles) * kBytesPerTriangle +
+                               static_cast<double>(file_bytes);
+  const bool render_full =
+      full_estimate < 0.6 * static_cast<double>(physical_memory_bytes());
+
+  std::optional<Measured> full;
+  if (render_full) {
+    reopen_element_files(objects);
+    full = measure(objects, scene, false, nullptr);
+    full->load_bytes = element_bytes_touched(objects);
+    run.add(view.scene, "full", 0, 0, scene, *full, &full->frame, plant_ids, prepared.seconds);
+  } else {
+    run.note(view.name + ": unsimplified frame not rendered: it needs about " +
+             format("%.1f GB", full_estimate / 1e9) + " (geometry, BVH, files), more than 60 % " +
+             "of this machine's memory");
+  }
+  reopen_element_files(objects);
+  Measured simple = measure(objects, scene, true, nullptr);
+  simple.load_bytes = element_bytes_touched(objects);
+  run.add(view.scene, "simplified", 0, 0, scene, simple, full ? &full->frame : nullptr,
+          plant_ids, prepared.seconds);
+
+  // How the plants' detail was spread: those at full detail (b >= 1), and lambda's quartiles.
+  std::vector<double> lambdas;
+  for (const ObjectPlan& plan : simple.frame.plans) {
+    if (!plant_ids.count(plan.id) || !plan.aggregate) continue;
+    lambdas.push_back(plan.skipped ? 0.0 : plan.aggregate->lambda);
+  }
+  std::sort(lambdas.begin(), lambdas.end());
+  const auto quantile = [&](double q) {
+    return lambdas.empty() ? kNaN : lambdas[static_cast<size_t>(q * static_cast<double>(lambdas.size() - 1))];
+  };
+  const size_t whole = static_cast<size_t>(std::count(lambdas.begin(), lambdas.end(), 1.0));
+  const size_t skipped = static_cast<size_t>(std::count(lambdas.begin(), lambdas.end(), 0.0));
+
+  const BenchRow* s = find_row(run.rows(), view.scene, "simplified", 0);
+  std::ostringstream text;
+  text << "### Landscape, " << view.name << " view: " << plant_count << " plants of "
+       << leaves_per_plant << " leaves (" << leaves << "), each plant its own generator seed\n\n";
+  if (view.name == "field") {
+    text << "The plants on a square grid 2.5 units apart (jittered), seen across the field from "
+            "its near edge, 4 units up.";
+  } else {
+    text << "The same plants with uniform area density over the view's ground wedge from "
+         << format("%g", kHorizonNear) << " to " << format("%g", kHorizonFar)
+         << " units (a jittered Hammersley set), seen from 2 units up looking 10 degrees down.";
+  }
+  text << " Each plant packed into its own element file (" << format("%.2f", file_bytes / 1e9)
+       << " GB in all) in " << format("%.0f", pack_seconds) << " s (" << reused
+       << " reused from the cache); import (open and check every file, the terrain) "
+       << format("%.1f", prepared.seconds) << " s. Simplify includes reading each plant's prefix "
+       << "from its file (warm page cache).\n\n"
+       << "| setting | leaves rendered | triangles | read (MB) | simplify (s) | build (s) | "
+          "trace (s) | frame (s) | scene (MB) | peak RSS (MB) | RMSE plants | SSIM image |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto line = [&](const char* name, const BenchRow& r, bool compared) {
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "| %s | %zu | %zu | %.0f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %s | %s |\n",
+                  name, r.elements_rendered, r.faces_rendered, megabytes(r.load_bytes),
+                  r.simplify_seconds, r.build_seconds, r.trace_seconds, r.frame_seconds(),
+                  megabytes(r.scene_bytes), megabytes(r.peak_rss_bytes),
+                  compared && std::isfinite(r.rmse) ? format("%.4f", r.rmse).c_str() : "-",
+                  compared && std::isfinite(r.ssim_image) ? format("%.4f", r.ssim_image).c_str()
+                                                          : "-");
+    text << row;
+  };
+  if (const BenchRow* f = find_row(run.rows(), view.scene, "full", 0)) {
+    line("full", *f, false);
+  } else {
+    text << "| full | " << leaves << " | " << full_triangles
+         << " | not rendered: needs about " << format("%.1f", full_estimate / 1e9)
+         << " GB by the pipeline's estimate | | | | | | | | |\n";
+  }
+  line("simplified", *s, true);
+  text << "\nPlants at full detail (b >= 1): " << whole << "; skipped (off screen, no shadow): "
+       << skipped << "; lambda over the plants: quartiles " << format("%.3g", quantile(0.25))
+       << " / " << format("%.3g", quantile(0.5)) << " / " << format("%.3g", quantile(0.75))
+       << ", max " << format("%.3g", quantile(1.0)) << "; leaves rendered "
+       << format("%.1f", 100.0 * double(s->elements_rendered) / double(std::max<size_t>(leaves, 1)))
+       << " % of " << leaves << ".\n\n";
+  run.summary() << text.str();
+  const std::string path = run.output(run.suite() + "-" + view.image + ".png");
+  if (!path.empty()) {
+    if (full) {
+      render::Image sheet = half(render::side_by_side({&full->frame.image, &simple.frame.image}));
+      draw_text(sheet, 6, 16, "unsimplified", 13, {1.f, 1.f, 1.f});
+      draw_text(sheet, full->frame.image.width / 2 + 8, 16, "simplified", 13, {1.f, 1.f, 1.f});
+      render::write_image(path, sheet);
+    } else {
+      render::Image image = half(simple.frame.image);
+      draw_text(image, 6, 16, "simplified", 13, {1.f, 1.f, 1.f});
+      render::write_image(path, image);
+    }
+  }
+}
+
 void landscape(Runner& run, const BenchOptions& options) {
   // Plants of at most the paper's 320,000 leaves, at least 100 of them; every plant its own
   // generator seed, size and place, so no two share geometry.
@@ -1134,26 +1563,16 @@ void landscape(Runner& run, const BenchOptions& options) {
     throw InputError("bench landscape: --leaves must be at least " +
                      std::to_string(kMinPlants * kMinLeavesPerPlant) + " (100 plants of 1,000)");
   }
+  const std::string& which = options.landscape_view;
+  if (which != "field" && which != "horizon" && which != "both") {
+    throw InputError("bench landscape: --view must be field, horizon or both, not \"" + which + "\"");
+  }
   const size_t plant_count =
       std::max(kMinPlants, (total + kMaxLeavesPerPlant - 1) / kMaxLeavesPerPlant);
   const auto leaves_per_plant = static_cast<uint32_t>((total + plant_count - 1) / plant_count);
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(plant_count))));
   constexpr float kSpacing = 2.5f;
   const float field = kSpacing * static_cast<float>(side);
-
-  SceneDescription scene = demo_scene(10.0);
-  scene.source = "<bench landscape>";
-  scene.render.progress = false;
-  scene.objects.clear();
-  ObjectDescription ground;
-  ground.name = "terrain";
-  TerrainSettings terrain;
-  terrain.size = std::max(120.f, 6.f * field);
-  terrain.resolution = 240;
-  terrain.height = 3.f;
-  terrain.flat_radius = 1.2f * field;  // the field is flat: plants placed at y = 0 stand on it
-  ground.terrain = terrain;
-  scene.objects.push_back(ground);
 
   std::vector<LandscapePlant> plants(plant_count);
   for (size_t i = 0; i < plant_count; ++i) {
@@ -1172,7 +1591,7 @@ void landscape(Runner& run, const BenchOptions& options) {
 
   // Pack every plant into its own priority-ordered element file, two at a time: generate,
   // classify, order, write, free. Only one plant's soup per thread is ever in memory, however
-  // many leaves the landscape has.
+  // many leaves the landscape has. Both views read the same files.
   PlantCache cache(options.cache_dir);
   run.note("packing " + std::to_string(plant_count) + " plants of " +
            std::to_string(leaves_per_plant) + " leaves into " +
@@ -1201,117 +1620,62 @@ void landscape(Runner& run, const BenchOptions& options) {
   });
   const double pack_seconds = seconds_since(pack_start);
 
-  for (size_t i = 0; i < plant_count; ++i) {
-    ObjectDescription plant;
-    plant.name = "plant-" + std::to_string(i);
-    plant.elements = plants[i].file;
-    plant.position = plants[i].position;
-    scene.objects.push_back(plant);
+  SceneDescription base = demo_scene(10.0);
+  base.source = "<bench landscape>";
+  base.render.progress = false;
+  base.objects.clear();
+  base.camera.vertical_fov_degrees = 45.f;
+
+  if (which != "horizon") {
+    SceneDescription scene = base;
+    ObjectDescription ground;
+    ground.name = "terrain";
+    TerrainSettings terrain;
+    terrain.size = std::max(120.f, 6.f * field);
+    terrain.resolution = 240;
+    terrain.height = 3.f;
+    terrain.flat_radius = 1.2f * field;  // the field is flat: plants placed at y = 0 stand on it
+    ground.terrain = terrain;
+    scene.objects.push_back(ground);
+    // Across the field from its near edge: near plants fill the view, far ones are small.
+    scene.camera.eye = {0.f, 4.f, 11.f};
+    scene.camera.look_at = {0.f, 0.f, -1.3f * field};
+    landscape_view(run, {"field", "landscape", "landscape"}, scene, plants, leaves_per_plant,
+                   pack_seconds, reused);
   }
-  // Across the field from its near edge: near plants fill the view, far ones are small.
-  scene.camera.eye = {0.f, 4.f, 11.f};
-  scene.camera.look_at = {0.f, 0.f, -1.3f * field};
-  scene.camera.vertical_fov_degrees = 45.f;
-  Timed prepared = prepare_timed(scene);
-  std::vector<PreparedObject>& objects = prepared.objects;
-  std::set<uint32_t> plant_ids;
-  size_t leaves = 0, file_bytes = 0, full_triangles = 0;
-  for (const PreparedObject& o : objects) {
-    if (o.element_file) {
-      plant_ids.insert(o.id);
-      leaves += o.element_file->element_count();
-      file_bytes += o.element_file->counters().file_bytes;
-      full_triangles += o.element_file->triangle_count();
+  if (which != "field") {
+    SceneDescription scene = base;
+    ObjectDescription ground;
+    ground.name = "terrain";
+    TerrainSettings terrain;
+    // Flat beyond the farthest plant; the terrain's hills past it (up to 500 units ahead) are
+    // the horizon.
+    terrain.size = 2.5f * kHorizonFar;
+    terrain.resolution = 240;
+    terrain.height = 3.f;
+    terrain.flat_radius = 1.1f * kHorizonFar;
+    ground.terrain = terrain;
+    scene.objects.push_back(ground);
+    scene.camera.eye = {0.f, 2.f, 0.f};
+    const float pitch = 10.f * 3.14159265f / 180.f;
+    scene.camera.look_at = {0.f, 2.f - 100.f * std::tan(pitch), -100.f};
+    // The view's ground wedge: the horizontal field of view about -z.
+    const double aspect = double(scene.camera.width) / double(scene.camera.height);
+    const double half_angle =
+        std::atan(std::tan(0.5 * scene.camera.vertical_fov_degrees * 3.14159265358979 / 180.0) * aspect);
+    std::vector<LandscapePlant> placed = plants;
+    const double n = static_cast<double>(plant_count);
+    const double r0 = kHorizonNear, r1 = kHorizonFar;
+    for (size_t i = 0; i < plant_count; ++i) {
+      const double u = (static_cast<double>(i) + unit_hash(2 * i)) / n;
+      const double v = std::fmod(radical_inverse_2(i) + unit_hash(2 * i + 1) / n, 1.0);
+      const double r = std::sqrt(r0 * r0 + u * (r1 * r1 - r0 * r0));  // uniform in area
+      const double angle = (2.0 * v - 1.0) * half_angle;
+      placed[i].position = {static_cast<float>(r * std::sin(angle)), 0.f,
+                            static_cast<float>(-r * std::cos(angle))};
     }
-    full_triangles += o.mesh.face_count();
-  }
-  // The unsimplified frame is rendered when its geometry, BVH and the whole of every file it
-  // reads fit in 60 % of the machine's memory by the pipeline's own estimate; past that it
-  // would be killed or swap, which is the point of this suite.
-  const double full_estimate = static_cast<double>(full_triangles) * kBytesPerTriangle +
-                               static_cast<double>(file_bytes);
-  const bool render_full =
-      full_estimate < 0.6 * static_cast<double>(physical_memory_bytes());
-
-  std::optional<Measured> full;
-  if (render_full) {
-    reopen_element_files(objects);
-    full = measure(objects, scene, false, nullptr);
-    full->load_bytes = element_bytes_touched(objects);
-    run.add("landscape", "full", 0, 0, scene, *full, &full->frame, plant_ids, prepared.seconds);
-  } else {
-    run.note("unsimplified frame not rendered: it needs about " +
-             format("%.1f GB", full_estimate / 1e9) + " (geometry, BVH, files), more than 60 % " +
-             "of this machine's memory");
-  }
-  reopen_element_files(objects);
-  Measured simple = measure(objects, scene, true, nullptr);
-  simple.load_bytes = element_bytes_touched(objects);
-  run.add("landscape", "simplified", 0, 0, scene, simple, full ? &full->frame : nullptr,
-          plant_ids, prepared.seconds);
-
-  // How the plants' detail was spread: those at full detail (b >= 1), and lambda's quartiles.
-  std::vector<double> lambdas;
-  for (const ObjectPlan& plan : simple.frame.plans) {
-    if (!plant_ids.count(plan.id) || !plan.aggregate) continue;
-    lambdas.push_back(plan.skipped ? 0.0 : plan.aggregate->lambda);
-  }
-  std::sort(lambdas.begin(), lambdas.end());
-  const auto quantile = [&](double q) {
-    return lambdas.empty() ? kNaN : lambdas[static_cast<size_t>(q * static_cast<double>(lambdas.size() - 1))];
-  };
-  const size_t whole = static_cast<size_t>(std::count(lambdas.begin(), lambdas.end(), 1.0));
-  const size_t skipped = static_cast<size_t>(std::count(lambdas.begin(), lambdas.end(), 0.0));
-
-  const BenchRow* s = find_row(run.rows(), "landscape", "simplified", 0);
-  std::ostringstream text;
-  text << "### Landscape: " << plant_count << " plants, " << leaves
-       << " leaves, each plant its own generator seed\n\n"
-       << "Each plant packed into its own element file (" << format("%.2f", file_bytes / 1e9)
-       << " GB in all) in " << format("%.0f", pack_seconds) << " s (" << reused
-       << " reused from the cache); import (open and check every file, the terrain) "
-       << format("%.1f", prepared.seconds) << " s. Simplify includes reading each plant's prefix "
-       << "from its file (warm page cache).\n\n"
-       << "| setting | leaves rendered | triangles | read (MB) | simplify (s) | build (s) | "
-          "trace (s) | frame (s) | scene (MB) | peak RSS (MB) | RMSE plants | SSIM image |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  auto line = [&](const char* name, const BenchRow& r, bool compared) {
-    char row[512];
-    std::snprintf(row, sizeof row,
-                  "| %s | %zu | %zu | %.0f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %s | %s |\n",
-                  name, r.elements_rendered, r.faces_rendered, megabytes(r.load_bytes),
-                  r.simplify_seconds, r.build_seconds, r.trace_seconds, r.frame_seconds(),
-                  megabytes(r.scene_bytes), megabytes(r.peak_rss_bytes),
-                  compared && std::isfinite(r.rmse) ? format("%.4f", r.rmse).c_str() : "-",
-                  compared && std::isfinite(r.ssim_image) ? format("%.4f", r.ssim_image).c_str()
-                                                          : "-");
-    text << row;
-  };
-  if (const BenchRow* f = find_row(run.rows(), "landscape", "full", 0)) {
-    line("full", *f, false);
-  } else {
-    text << "| full | " << leaves << " | " << full_triangles
-         << " | not rendered: needs about " << format("%.1f", full_estimate / 1e9)
-         << " GB by the pipeline's estimate | | | | | | | | |\n";
-  }
-  line("simplified", *s, true);
-  text << "\nPlants at full detail (b >= 1): " << whole << "; skipped (off screen, no shadow): "
-       << skipped << "; lambda over the plants: quartiles " << format("%.3g", quantile(0.25))
-       << " / " << format("%.3g", quantile(0.5)) << " / " << format("%.3g", quantile(0.75))
-       << ", max " << format("%.3g", quantile(1.0)) << ".\n\n";
-  run.summary() << text.str();
-  const std::string path = run.output(run.suite() + "-landscape.png");
-  if (!path.empty()) {
-    if (full) {
-      render::Image sheet = half(render::side_by_side({&full->frame.image, &simple.frame.image}));
-      draw_text(sheet, 6, 16, "unsimplified", 13, {1.f, 1.f, 1.f});
-      draw_text(sheet, full->frame.image.width / 2 + 8, 16, "simplified", 13, {1.f, 1.f, 1.f});
-      render::write_image(path, sheet);
-    } else {
-      render::Image image = half(simple.frame.image);
-      draw_text(image, 6, 16, "simplified", 13, {1.f, 1.f, 1.f});
-      render::write_image(path, image);
-    }
+    landscape_view(run, {"horizon", "landscape horizon", "horizon"}, scene, placed,
+                   leaves_per_plant, pack_seconds, reused);
   }
 }
 
@@ -1551,7 +1915,9 @@ size_t peak_rss_bytes() {
 
 void write_plot(const std::string& path, const Plot& plot) {
   const int W = plot.width, H = plot.height;
-  const int left = 80, right = 20, top = 52, bottom = 58;
+  // A legend outside the axes takes a column of 240 pixels on the right.
+  const int legend_width = 240;
+  const int left = 80, right = plot.legend_outside ? 20 + legend_width : 20, top = 52, bottom = 58;
   const OIIO::ImageSpec spec(W, H, 3, OIIO::TypeDesc::FLOAT);
   render::Image image;
   image.width = W;
@@ -1622,13 +1988,14 @@ void write_plot(const std::string& path, const Plot& plot) {
   }
   const float white[3] = {1.f, 1.f, 1.f};
   const int legend_height = 17 * int(plot.series.size()) + 6;
-  IBA::render_box(buf, px1 - 208, py1 + 4, px1 - 4, py1 + 4 + legend_height, white, true);
-  IBA::render_box(buf, px1 - 208, py1 + 4, px1 - 4, py1 + 4 + legend_height, grid);
+  const int lx = plot.legend_outside ? px1 + 12 + 208 : px1;  // the legend box's right edge
+  IBA::render_box(buf, lx - 208, py1 + 4, lx - 4, py1 + 4 + legend_height, white, true);
+  IBA::render_box(buf, lx - 208, py1 + 4, lx - 4, py1 + 4 + legend_height, grid);
   int legend_y = py1 + 18;
   for (const PlotSeries& s : plot.series) {
     const float* colour = s.color.data();
-    IBA::render_box(buf, px1 - 200, legend_y - 8, px1 - 188, legend_y + 1, {colour, 3}, true);
-    draw_text_buf(buf, px1 - 182, legend_y + 1, s.label, 12, kBlack);
+    IBA::render_box(buf, lx - 200, legend_y - 8, lx - 188, legend_y + 1, {colour, 3}, true);
+    draw_text_buf(buf, lx - 182, legend_y + 1, s.label, 12, kBlack);
     legend_y += 17;
   }
   if (buf.has_error()) throw std::runtime_error("plot " + path + ": " + buf.geterror());
@@ -1685,6 +2052,7 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
     receding(run, c);
     figure2(run, c);
     tradeoff(run, c);
+    tradeoff_blur(run, c);
     dolly(run, c);
   } else if (suite == "mixed") {
     mixed(run);
