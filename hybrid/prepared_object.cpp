@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hybrid/grouping.h"
+#include "hybrid/hair_file.h"
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_import.h"
 #include "stochastic/patches.h"
@@ -109,6 +110,9 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
                               const ClassificationSettings& classification,
                               const PrepareOptions& options) {
   if (d.grass) return prepare_generated_curves(d, generate_grass(*d.grass), id, classification);
+  if (!d.curves.empty()) {
+    return prepare_generated_curves(d, load_hair_asset(d.curves), id, classification);
+  }
   if (d.furball) {
     return prepare_generated_curves(d, generate_furball(*d.furball), id, classification);
   }

@@ -404,14 +404,15 @@ SceneDescription parse_scene(const json& j, const std::string& source,
       o.get("name", object.name);
       o.get("mesh", object.mesh);
       o.get("elements", object.elements);
+      o.get("curves", object.curves);
       if (o.has("generator")) read_generator(o, object, source);
-      const int sources = !object.mesh.empty() + !object.elements.empty() +
-                          (object.sagebrush || object.terrain || object.rock || object.grass ||
-                            object.furball);
+      const int sources =
+          !object.mesh.empty() + !object.elements.empty() + !object.curves.empty() +
+          (object.sagebrush || object.terrain || object.rock || object.grass || object.furball);
       if (sources != 1) {
-        o.fail("", "needs exactly one of \"mesh\", \"elements\" or \"generator\"");
+        o.fail("", "needs exactly one of \"mesh\", \"elements\", \"curves\" or \"generator\"");
       }
-      for (std::string* file : {&object.mesh, &object.elements}) {
+      for (std::string* file : {&object.mesh, &object.elements, &object.curves}) {
         if (!file->empty() && std::filesystem::path(*file).is_relative()) {
           *file = (std::filesystem::path(base_folder) / *file).string();
         }
@@ -545,6 +546,7 @@ json to_json(const SceneDescription& s) {
                    {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
     if (!o.mesh.empty()) object["mesh"] = o.mesh;
     if (!o.elements.empty()) object["elements"] = o.elements;
+    if (!o.curves.empty()) object["curves"] = o.curves;
     if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
     if (o.sagebrush) {
       const auto& g = *o.sagebrush;

@@ -56,6 +56,7 @@ struct ObjectDescription {
   std::string name;
   std::string mesh;  // path to a mesh file, resolved against the scene file's folder; or empty
   std::string elements;  // path to an element file (thicket pack): an aggregate read by prefix
+  std::string curves;    // path to a hair model (.hair, hybrid/hair_file.h): curves in patches
   std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
   std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
   std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}

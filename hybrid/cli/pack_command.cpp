@@ -8,6 +8,7 @@
 
 #include "hybrid/curve_generators.h"
 #include "hybrid/generators.h"
+#include "hybrid/hair_file.h"
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_import.h"
 #include "hybrid/pack.h"
@@ -67,6 +68,9 @@ int run(const PackOptions& o) {
       g = generate_furball(s);
     }
     packed = pack_aggregate(std::move(g.curves), o.generator + " generator", o.out, settings);
+  } else if (o.generator.empty() && is_hair_file(o.input)) {
+    // A hair model: its curves, grouped by appearance (an element file keeps no patches).
+    packed = pack_aggregate(load_hair_asset(o.input).curves, o.input, o.out, settings);
   } else {
     TriangleSoup soup;
     std::string source = o.input;
@@ -96,9 +100,10 @@ int run(const PackOptions& o) {
 Command add_pack_command(CLI::App& parent) {
   auto o = std::make_shared<PackOptions>();
   CLI::App* app = parent.add_subcommand(
-      "pack", "Pack an aggregate (OBJ/OFF element soup or a generator) into a priority-ordered "
-              "element file");
-  app->add_option("input", o->input, "Element soup (.obj or .off)");
+      "pack",
+      "Pack an aggregate (OBJ/OFF element soup, HAIR model or a generator) into a "
+      "priority-ordered element file");
+  app->add_option("input", o->input, "Element soup (.obj or .off) or hair model (.hair)");
   app->add_option("-o,--output", o->out, "Element file to write")->required();
   app->add_option("--order", o->order, "Priority order: random or stratified (default random)");
   app->add_option("--seed", o->seed, "Seed of the priority order (default 1)");

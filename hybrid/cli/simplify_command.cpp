@@ -1,11 +1,13 @@
 #include "hybrid/cli/simplify_command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "hybrid/hair_file.h"
 #include "hybrid/input_error.h"
 #include "hybrid/mesh_export.h"
 #include "hybrid/prepared_object.h"
@@ -13,12 +15,54 @@
 #include "hybrid/simplify_object.h"
 #include "meshlod/simplify.h"
 #include "stochastic/contrast.h"
+#include "stochastic/patches.h"
 #include "stochastic/simplify.h"
-
-#include <algorithm>
 
 namespace thicket::hybrid::cli {
 namespace {
+
+bool is_hair_path(const std::string& path) {
+  return std::filesystem::path(path).extension() == ".hair";
+}
+
+// Writes the parts to `path`: as a HAIR file (their kept curves) when `hair` is set, otherwise
+// as a mesh (their triangles). Says what the chosen format cannot hold.
+void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
+                      const std::array<float, 3>& color, bool hair) {
+  size_t triangles = 0, segments = 0;
+  for (const SimplifiedPart& p : parts) {
+    triangles += p.indices.size() / 3;
+    segments += p.curve_indices.size();
+  }
+  if (hair) {
+    SimplifiedPart curves;  // every part's curves in one (one basis: one asset's)
+    for (const SimplifiedPart& p : parts) {
+      if (p.curve_indices.empty()) continue;
+      curves.curve_basis = p.curve_basis;
+      const auto base = static_cast<uint32_t>(curves.curve_points.size() / 4);
+      curves.curve_points.insert(curves.curve_points.end(), p.curve_points.begin(),
+                                 p.curve_points.end());
+      for (uint32_t i : p.curve_indices) curves.curve_indices.push_back(base + i);
+      curves.curve_colors.insert(curves.curve_colors.end(), p.curve_colors.begin(),
+                                 p.curve_colors.end());
+    }
+    if (segments == 0) throw InputError(path + ": nothing to write: no curve was kept");
+    if (triangles > 0) {
+      std::cerr << "note: " << triangles << " triangles are not written (" << path
+                << " holds curves only)\n";
+    }
+    write_hair(path, curves);
+    return;
+  }
+  if (segments > 0) {
+    // PLY, OBJ and OFF have no curve primitive; the kept curves are left out, and said so.
+    std::cerr << "note: " << segments << " curve segments of the kept elements are not written ("
+              << path << " holds triangles only; write a .hair file for curves)\n";
+  }
+  std::vector<const SimplifiedPart*> pointers;
+  for (const auto& p : parts) pointers.push_back(&p);
+  write_parts(path, pointers, color);
+}
 
 struct Options {
   std::string input, out;
@@ -33,11 +77,18 @@ struct Options {
 int simplify_mesh(const Options& o) {
   ObjectDescription description;
   description.name = std::filesystem::path(o.input).stem().string();
-  // An element file (thicket pack) is recognised by its magic; anything else is a mesh.
+  // An element file (thicket pack) and a hair model are recognised by their magic; anything
+  // else is a mesh.
   char magic[8] = {};
   std::ifstream(o.input, std::ios::binary).read(magic, sizeof magic);
-  (std::string(magic, sizeof magic) == "THKTELEM" ? description.elements : description.mesh) =
-      o.input;
+  if (std::string(magic, sizeof magic) == "THKTELEM") {
+    description.elements = o.input;
+  } else if (is_hair_file(o.input)) {
+    description.curves = o.input;
+  } else {
+    description.mesh = o.input;
+  }
+  const bool hair_out = is_hair_path(o.out);
   PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
   std::vector<SimplifiedPart> parts;
   if (object.has_mesh()) {
@@ -90,20 +141,21 @@ int simplify_mesh(const Options& o) {
     } catch (const stochastic::ElementFileError& e) {
       throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
     }
-    stochastic::SimplifiedAggregate s = stochastic::simplify(view, object.statistics, settings);
+    // An asset stored patch by patch (a hair model) keeps the same fraction of every patch; a
+    // plain prefix would be its first patches whole and nothing of the rest.
+    const bool patched = object.patch_count() > 1;
+    stochastic::SimplifiedAggregate s =
+        patched ? stochastic::simplify_patches(
+                      view, object.patch_offsets,
+                      std::vector<stochastic::PatchLevel>(object.patch_count(),
+                                                          {settings.lambda, settings.alpha}),
+                      object.statistics, settings)
+                : stochastic::simplify(view, object.statistics, settings);
     std::cerr << "aggregate: " << object.element_count() << " -> " << s.elements_rendered
               << " elements (lambda " << settings.lambda << ")\n";
-    SimplifiedPart part = aggregate_part(std::move(s), view);
-    if (!part.curve_indices.empty()) {
-      // PLY, OBJ and OFF have no curve primitive; the kept curves are left out, and said so.
-      std::cerr << "note: " << part.curve_indices.size() << " curve segments of the kept "
-                << "elements are not written (" << o.out << " holds triangles only)\n";
-    }
-    parts.push_back(std::move(part));
+    parts.push_back(aggregate_part(std::move(s), view, !patched));
   }
-  std::vector<const SimplifiedPart*> pointers;
-  for (const auto& p : parts) pointers.push_back(&p);
-  write_parts(o.out, pointers, object.color);
+  write_simplified(o.out, parts, object.color, hair_out);
   return 0;
 }
 
@@ -137,11 +189,29 @@ int simplify_scene(const Options& o) {
             p.positions[v + r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
           }
         }
+        // Curves too, their radii by the transform's mean scale (as the planner sizes them).
+        const auto radius_scale = static_cast<float>(std::cbrt(std::abs(transform_determinant(m))));
+        for (size_t k = 0; k + 3 < p.curve_points.size(); k += 4) {
+          const float x = p.curve_points[k], y = p.curve_points[k + 1], z = p.curve_points[k + 2];
+          for (int r = 0; r < 3; ++r) {
+            p.curve_points[k + r] =
+                m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
+          }
+          p.curve_points[k + 3] *= radius_scale;
+        }
       }
       pointers.push_back(&p);
     }
     const std::string path = o.out + "/" + name + ".ply";
     write_parts(path, pointers, object.color);
+    size_t segments = 0;
+    for (const SimplifiedPart* p : pointers) segments += p->curve_indices.size();
+    if (segments > 0) {
+      // The kept curves beside the triangles: a PLY has no curves.
+      const std::string hair = o.out + "/" + name + ".hair";
+      write_simplified(hair, s.parts, object.color, true);
+      std::cerr << hair << ": " << segments << " curve segments\n";
+    }
     std::cerr << path << ":";
     if (s.plan.mesh) std::cerr << " mesh " << s.plan.mesh->decision;
     if (s.plan.aggregate) {
@@ -183,9 +253,12 @@ Command add_simplify_command(CLI::App& parent) {
       "part simplified its own way into one file; a scene is simplified for its camera into one "
       "PLY per object");
   app->add_option("input", o->input,
-                  "Mesh (.obj .ply .off .stl), element file (thicket pack) or scene (.json)")
+                  "Mesh (.obj .ply .off .stl), element file (thicket pack), hair model (.hair) "
+                  "or scene (.json)")
       ->required();
-  app->add_option("-o,--output", o->out, "Output mesh (.ply .obj .off), or folder for a scene")
+  app->add_option("-o,--output", o->out,
+                  "Output mesh (.ply .obj .off) or hair model (.hair, the kept curves), or folder "
+                  "for a scene (a PLY per object, and a .hair beside it for kept curves)")
       ->required();
   app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces");
   app->add_option("--error", o->error,
