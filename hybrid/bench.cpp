@@ -1699,18 +1699,25 @@ void hair(Runner& run) {
   std::vector<PreparedObject>& objects = prepared.objects;
   const std::set<uint32_t> ids{objects[0].id};
 
-  // Each camera: sharp, moving sideways during the shutter (motion blur), and focused in front
-  // of the creature (defocus); at two distances.
+  // Each camera: sharp, moving sideways during the shutter (motion blur), focused in front of
+  // the creature (defocus), and still while the creature spins (object motion); at two
+  // distances.
   struct Camera {
     std::string name;
     LensDescription lens;
   };
-  std::vector<Camera> cameras(3);
+  std::vector<Camera> cameras(4);
   cameras[0].name = "sharp";
   cameras[1].name = "motion blur";
   cameras[1].lens.shutter_close = 1.f;
   cameras[2].name = "defocus";
   cameras[2].lens.lens_radius = 0.04f;
+  // The creature itself turning about the vertical axis during the shutter (object motion):
+  // its head and tail move fastest and its middle least, so lambda must vary within it (the
+  // paper's rats, section 3.1).
+  cameras[3].name = "spinning";
+  cameras[3].lens.shutter_close = 1.f;
+  constexpr float kSpinDegrees = 8.f;  // per frame: the head moves ~15 element sizes
   const std::vector<double> b_values = {0.4, 0.15};
   // A warm-up frame, not recorded (start-up costs).
   place_camera(scene, distance_for_b(objects[0], scene, b_values.front()));
@@ -1735,6 +1742,11 @@ void hair(Runner& run) {
         s.lens.velocity = {0.03f * static_cast<float>(d), 0.f, -0.01f * static_cast<float>(d)};
       }
       if (camera.name == "defocus") s.lens.focus_distance = 0.6f * static_cast<float>(d);
+      if (camera.name == "spinning") {
+        s.objects[0].motion.spin = {0.f, kSpinDegrees, 0.f};
+        objects[0].motion =
+            s.objects[0].motion.end_transform(render::kIdentityTransform, s.objects[0].position);
+      }
       Result r;
       r.camera = camera.name;
       r.b = b, r.distance = d;
@@ -1757,7 +1769,7 @@ void hair(Runner& run) {
       const Measured stepped = measure(objects, steps, true, nullptr, 1);
       run.add("hair", "per patch, steps", frame, d, steps, stepped, &full.frame, ids,
               prepared.seconds);
-      if (s.lens.blurs()) {
+      if (s.lens.blurs() || s.motion_blurs()) {
         for (double h_blur : h_blur_values) {
           SceneDescription swept = s;
           swept.simplification.h_blur = h_blur;
@@ -1766,6 +1778,7 @@ void hair(Runner& run) {
                   prepared.seconds);
         }
       }
+      objects[0].motion.reset();  // the next camera sees it still
       results.push_back(r);
       ++frame;
     }

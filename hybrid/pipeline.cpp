@@ -225,7 +225,9 @@ InstancePlans plan_instances(const std::vector<PreparedObject>& objects,
     const InstanceDescription& instance = scene.instances[k];
     const PreparedObject& o = objects.at(instance.object);
     const SimplificationSettings own = settings_of(o);
-    ObjectPlan plan = plan_object(o, scene.camera, own, spp, &shadows, lens, &instance.transform);
+    const std::optional<render::Transform3x4> end = instance.transform_end();
+    ObjectPlan plan = plan_object(o, scene.camera, own, spp, &shadows, lens, &instance.transform,
+                                  end ? &*end : nullptr);
     plan.id = static_cast<uint32_t>(objects.size() + k);
     plan.name = instance.name.empty() ? "instance" + std::to_string(k) : instance.name;
     std::vector<double> levels;  // the shared levels: the object's lambda, or each patch's
@@ -299,7 +301,9 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   lens.shutter_open = scene.lens.shutter_open;
   lens.shutter_close = scene.lens.shutter_close;
   lens.velocity = {scene.lens.velocity[0], scene.lens.velocity[1], scene.lens.velocity[2]};
-  const render::ThinLensCamera* blurring = scene.lens.blurs() ? &lens : nullptr;
+  // Blur to plan for and to render: a lens, or an open shutter over a moving camera or object.
+  const render::ThinLensCamera* blurring =
+      scene.lens.blurs() || scene.motion_blurs() ? &lens : nullptr;
   auto settings_at = [&](const PreparedObject& o, double detail_scale) {
     SimplificationSettings own = o.simplification ? *o.simplification : settings;
     own.enabled = own.enabled && simplify;
@@ -385,8 +389,23 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
     }
     SimplifiedObject& simplified = simplified_objects[i];
     count(simplified);
-    for (SimplifiedPart& part : simplified.parts) {
-      frame.triangles += add_part(render_scene, part, o, simplified.plan, frame.curve_segments);
+    if (o.motion && blurring && !simplified.parts.empty()) {
+      // A moving object: its geometry as the prototype of one instance that moves from where
+      // the geometry is to where the motion takes it over the frame.
+      render::Prototype moving;
+      for (SimplifiedPart& part : simplified.parts) {
+        frame.triangles += add_part(moving, part, o, simplified.plan, frame.curve_segments);
+      }
+      render::Instance instance;
+      instance.prototype = static_cast<uint32_t>(render_scene.prototypes.size());
+      instance.transform_end = *o.motion;
+      instance.object_id = o.id;
+      render_scene.prototypes.push_back(std::move(moving));
+      render_scene.instances.push_back(instance);
+    } else {
+      for (SimplifiedPart& part : simplified.parts) {
+        frame.triangles += add_part(render_scene, part, o, simplified.plan, frame.curve_segments);
+      }
     }
     frame.plans.push_back(std::move(simplified.plan));
     simplified = {};  // its geometry now belongs to the render scene
@@ -421,6 +440,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
         render::Instance instance;
         instance.prototype = prototype_index;
         instance.transform = scene.instances[k].transform;
+        instance.transform_end = scene.instances[k].transform_end();
         instance.object_id = plan.id;
         render_scene.instances.push_back(instance);
       }

@@ -59,13 +59,15 @@ ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
 
 namespace {
 
-// Section 3.1's blur amounts at the centre of [lo, hi], relative to one element's screen size.
+// Section 3.1's blur amounts at the centre of [lo, hi] (moving at `velocity`, world units per
+// frame), relative to one element's screen size.
 stochastic::BlurAmounts blur_at(const render::ThinLensCamera& lens, const std::array<float, 3>& lo,
-                                const std::array<float, 3>& hi, double element_size) {
+                                const std::array<float, 3>& hi, double element_size,
+                                const render::Vec3f& velocity) {
   const render::Vec3f centre{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]),
                              0.5f * (lo[2] + hi[2])};
   stochastic::BlurAmounts blur;
-  blur.motion = std::min(1e30f, lens.screen_motion(centre));
+  blur.motion = std::min(1e30f, lens.screen_motion(centre, velocity));
   blur.defocus = std::min(1e30f, lens.circle_of_confusion(centre));
   blur.element = std::max(1e-9, double(lens.screen_size(centre, float(element_size))));
   return blur;
@@ -90,8 +92,25 @@ void transform_box(const render::Transform3x4& m, std::array<float, 3>& lo,
 ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
                        const ShadowQuery* shadows, const render::ThinLensCamera* lens,
-                       const render::Transform3x4* transform) {
+                       const render::Transform3x4* transform,
+                       const render::Transform3x4* transform_end) {
   ObjectPlan plan;
+  // Where a point of the object (as prepared) is at frame times 0 and 1, and so its velocity.
+  const render::Transform3x4* end =
+      transform ? (transform_end ? transform_end : transform) : (o.motion ? &*o.motion : nullptr);
+  const auto place = [](const render::Transform3x4* m, const render::Vec3f& p) {
+    if (!m) return p;
+    const auto& t = *m;
+    return render::Vec3f{t[0] * p[0] + t[1] * p[1] + t[2] * p[2] + t[3],
+                         t[4] * p[0] + t[5] * p[1] + t[6] * p[2] + t[7],
+                         t[8] * p[0] + t[9] * p[1] + t[10] * p[2] + t[11]};
+  };
+  // Of the centre of an object-space box.
+  const auto velocity_of = [&](const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
+    const render::Vec3f c{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]), 0.5f * (lo[2] + hi[2])};
+    const render::Vec3f a = place(transform, c), b = place(end, c);
+    return render::Vec3f{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  };
   plan.id = o.id;
   plan.name = o.name;
   const bool allowed = settings.enabled && o.simplify;
@@ -154,7 +173,9 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     if (allowed && lens) {
       // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
       // measured at the aggregate's centre, relative to one element's size on screen.
-      const stochastic::BlurAmounts blur = blur_at(*lens, aggregate_lo, aggregate_hi, element_size);
+      const stochastic::BlurAmounts blur =
+          blur_at(*lens, aggregate_lo, aggregate_hi, element_size,
+                  velocity_of(o.statistics.bounds_min, o.statistics.bounds_max));
       a.blur = stochastic::relative_blur(blur);
       a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
       if (a.lambda_blur < 1.0) {
@@ -178,6 +199,7 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
         const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
         if (n == 0) continue;
         std::array<float, 3> lo = o.patch_min[p], hi = o.patch_max[p];
+        const render::Vec3f velocity = velocity_of(lo, hi);
         if (transform) transform_box(*transform, lo, hi);
         double extent = 0;
         for (int axis = 0; axis < 3; ++axis) extent = std::max(extent, double(hi[axis]) - lo[axis]);
@@ -186,7 +208,8 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
         double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
         double factor = std::min(1.0, settings.detail_scale);
         if (lens) {
-          factor *= stochastic::lambda_blur(blur_at(*lens, lo, hi, element_size), settings.h_blur);
+          factor *= stochastic::lambda_blur(blur_at(*lens, lo, hi, element_size, velocity),
+                                            settings.h_blur);
         }
         lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
         stochastic::PatchLevel& level = a.patches[p];

@@ -83,11 +83,16 @@ struct ShadowQuery {
 // With an instance's `transform`, the object is planned where the instance places it: its boxes
 // moved by the transform (the box around the moved corners) and its element size scaled by
 // the transform's length scale (the cube root of its determinant).
+// Object motion enters the motion blur: each box centre moves from where it is at frame time 0
+// to where `transform_end` (an instance's placement at frame time 1) or, for an object planned
+// in place, PreparedObject::motion puts it, so a spinning object's patches far from the axis
+// blur more (and keep fewer elements) than those near it.
 ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
                        const ShadowQuery* shadows = nullptr,
                        const render::ThinLensCamera* lens = nullptr,
-                       const render::Transform3x4* transform = nullptr);
+                       const render::Transform3x4* transform = nullptr,
+                       const render::Transform3x4* transform_end = nullptr);
 
 // The box around the eight corners of [lo, hi] moved by `transform`.
 void transform_box(const render::Transform3x4& transform, std::array<float, 3>& lo,

@@ -106,9 +106,11 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
 
 }  // namespace
 
-PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
-                              const ClassificationSettings& classification,
-                              const PrepareOptions& options) {
+namespace {
+
+PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
+                                     const ClassificationSettings& classification,
+                                     const PrepareOptions& options) {
   if (d.grass) return prepare_generated_curves(d, generate_grass(*d.grass), id, classification);
   if (!d.curves.empty()) {
     return prepare_generated_curves(d, load_hair_asset(d.curves), id, classification);
@@ -174,6 +176,17 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
   if (!d.mesh.empty()) {
     o.progressive_cache = meshlod::progressive_cache_path(untextured ? d.mesh + ".untextured" : d.mesh);
   }
+  return o;
+}
+
+}  // namespace
+
+PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
+                              const ClassificationSettings& classification,
+                              const PrepareOptions& options) {
+  PreparedObject o = prepare_placed_object(d, id, classification, options);
+  // Its geometry is placed in world space; it turns about its position.
+  if (d.motion.moves()) o.motion = d.motion.end_transform(render::kIdentityTransform, d.position);
   return o;
 }
 

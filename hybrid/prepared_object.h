@@ -12,6 +12,7 @@
 
 #include "hybrid/scene.h"
 #include "meshlod/mesh.h"
+#include "render/instance.h"
 #include "meshlod/progressive_mesh.h"
 #include "stochastic/aggregate.h"
 #include "stochastic/element_file.h"
@@ -61,6 +62,9 @@ struct PreparedObject {
   // The patches' neighbours for lambda blended across their borders (SimplificationSettings::
   // patch_blend), built once from the boxes above.
   stochastic::PatchBlend patch_blend;
+  // Where the object's geometry is at frame time 1 (ObjectDescription::motion), when it moves:
+  // rendered through an instance moving from the identity to this transform over the frame.
+  std::optional<render::Transform3x4> motion;
   size_t patch_count() const { return patch_offsets.empty() ? 0 : patch_offsets.size() - 1; }
 
   bool has_mesh() const { return mesh.face_count() > 0; }

@@ -43,6 +43,7 @@ class Reader {
     throw InputError(source_ + ": " + (where.empty() ? "the top level" : where) + " " + what);
   }
   std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& source() const { return source_; }
   bool has(const std::string& key) {
     known_.insert(key);
     return j_.contains(key);
@@ -221,6 +222,19 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.finish();
 }
 
+// "motion": {"velocity", "spin"} of an object or instance.
+void read_motion(Reader& parent, MotionDescription& motion) {
+  if (!parent.has("motion")) return;
+  Reader m(parent.raw("motion"), parent.source(), parent.at("motion"));
+  m.get("velocity", motion.velocity);
+  m.get("spin", motion.spin);
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(motion.velocity[a])) m.fail("velocity", "must be finite");
+    if (!std::isfinite(motion.spin[a])) m.fail("spin", "must be finite");
+  }
+  m.finish();
+}
+
 // One entry of "instances": the object it places and its transform.
 InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescription>& objects,
                                   size_t index) {
@@ -270,11 +284,53 @@ InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescriptio
   if (!(std::abs(transform_determinant(m)) > 1e-30)) {
     in.fail(matrix ? "transform" : "scale", "is singular: it flattens the object");
   }
+  read_motion(in, instance.motion);
   in.finish();
   return instance;
 }
 
 }  // namespace
+
+bool MotionDescription::moves() const {
+  for (int a = 0; a < 3; ++a) {
+    if (velocity[a] != 0.f || spin[a] != 0.f) return true;
+  }
+  return false;
+}
+
+std::array<float, 12> MotionDescription::end_transform(const std::array<float, 12>& start,
+                                                       const std::array<float, 3>& pivot) const {
+  // x1 = R (x0 - pivot) + pivot + velocity, x0 = start x.
+  const std::array<float, 12> r = compose_transform({0, 0, 0}, spin, {1, 1, 1});
+  std::array<float, 12> out{};
+  for (int row = 0; row < 3; ++row) {
+    double shift = double(pivot[row]) + velocity[row];
+    for (int k = 0; k < 3; ++k) shift -= double(r[4 * row + k]) * pivot[k];
+    for (int col = 0; col < 4; ++col) {
+      double v = col == 3 ? shift : 0.0;
+      for (int k = 0; k < 3; ++k) v += double(r[4 * row + k]) * start[4 * k + col];
+      out[4 * row + col] = static_cast<float>(v);
+    }
+  }
+  return out;
+}
+
+std::optional<std::array<float, 12>> InstanceDescription::transform_end() const {
+  if (!motion.moves()) return std::nullopt;
+  return motion.end_transform(transform, {transform[3], transform[7], transform[11]});
+}
+
+bool SceneDescription::motion_blurs() const {
+  if (!(lens.shutter_close > lens.shutter_open)) return false;
+  if (lens.velocity[0] != 0 || lens.velocity[1] != 0 || lens.velocity[2] != 0) return true;
+  for (const ObjectDescription& o : objects) {
+    if (o.motion.moves()) return true;
+  }
+  for (const InstanceDescription& i : instances) {
+    if (i.motion.moves()) return true;
+  }
+  return false;
+}
 
 double transform_determinant(const std::array<float, 12>& m) {
   return double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
@@ -423,6 +479,7 @@ SceneDescription parse_scene(const json& j, const std::string& source,
       o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
       o.get("simplify", object.simplify);
       o.get("order_seed", object.order_seed);
+      read_motion(o, object.motion);
       if (o.has("simplification")) {
         // Per-object override: the scene's settings with this object's keys on top.
         Reader section(o.raw("simplification"), source, path + ".simplification");
@@ -547,6 +604,9 @@ json to_json(const SceneDescription& s) {
     if (!o.mesh.empty()) object["mesh"] = o.mesh;
     if (!o.elements.empty()) object["elements"] = o.elements;
     if (!o.curves.empty()) object["curves"] = o.curves;
+    if (o.motion.moves()) {
+      object["motion"] = {{"velocity", tidy(o.motion.velocity)}, {"spin", tidy(o.motion.spin)}};
+    }
     if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
     if (o.sagebrush) {
       const auto& g = *o.sagebrush;
@@ -592,8 +652,11 @@ json to_json(const SceneDescription& s) {
     for (const InstanceDescription& i : s.instances) {
       json transform = json::array();
       for (float x : i.transform) transform.push_back(tidy(x));
-      j["instances"].push_back(
-          {{"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}});
+      json instance = {{"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}};
+      if (i.motion.moves()) {
+        instance["motion"] = {{"velocity", tidy(i.motion.velocity)}, {"spin", tidy(i.motion.spin)}};
+      }
+      j["instances"].push_back(instance);
     }
   }
   return j;

@@ -52,6 +52,21 @@ struct SimplificationSettings {
   ClassificationSettings classification;
 };
 
+// How an object or instance moves over one frame (motion blur, and section 3.1's lambda_blur
+// for the object and each of its patches): "motion": {"velocity": [x, y, z] (world units per
+// frame), "spin": [x, y, z] (degrees per frame about x, then y, then z, through the object's or
+// instance's position)}. Rendered as Embree's linear motion of the placement (render/instance.h):
+// exact for velocity, approximate for spins of more than some degrees per shutter.
+struct MotionDescription {
+  std::array<float, 3> velocity{0, 0, 0};
+  std::array<float, 3> spin{0, 0, 0};
+  bool moves() const;
+  // The placement at frame time 1 of geometry placed by `start` at frame time 0, turning about
+  // `pivot` (world space): T(velocity) * T(pivot) * R(spin) * T(-pivot) * start.
+  std::array<float, 12> end_transform(const std::array<float, 12>& start,
+                                      const std::array<float, 3>& pivot) const;
+};
+
 struct ObjectDescription {
   std::string name;
   std::string mesh;  // path to a mesh file, resolved against the scene file's folder; or empty
@@ -67,6 +82,7 @@ struct ObjectDescription {
   float scale = 1.0f;
   bool simplify = true;     // per-object override of simplification.enabled
   uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
+  MotionDescription motion;  // turning about `position`
   // "simplification" inside an object: the scene's section with these keys replaced.
   std::optional<SimplificationSettings> simplification;
 };
@@ -83,6 +99,9 @@ struct InstanceDescription {
   // scene file's "transform" (12 numbers) or from "position", "rotation" (degrees about x, then
   // y, then z) and "scale" (a number or three), composed as translate * rotate * scale.
   std::array<float, 12> transform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  MotionDescription motion;  // turning about the transform's translation
+  // The transform at frame time 1 (motion.end_transform), when the instance moves.
+  std::optional<std::array<float, 12>> transform_end() const;
 };
 
 // A camera key of an animated path: the camera at `frame` (frames between keys interpolate).
@@ -115,6 +134,8 @@ struct SceneDescription {
   SimplificationSettings simplification;
   std::vector<ObjectDescription> objects;
   std::vector<InstanceDescription> instances;
+  // An open shutter and something that moves: the camera or an object (or instance).
+  bool motion_blurs() const;
   bool is_prototype(size_t object) const {
     for (const InstanceDescription& i : instances) {
       if (i.object == object) return true;

@@ -41,7 +41,7 @@ TEST(Scene, WrongTypesAndRangesNameTheKey) {
   EXPECT_EQ(error_of(json::parse(R"({"render": {"width": "wide"}})")),
             "scene.json: render.width must be an integer");
   EXPECT_EQ(error_of(json::parse(R"({"objects": [{"name": "x"}]})")),
-            "scene.json: objects[0] needs exactly one of \"mesh\", \"elements\" or \"generator\"");
+            "scene.json: objects[0] needs exactly one of \"mesh\", \"elements\", \"curves\" or \"generator\"");
   EXPECT_EQ(error_of(json::parse(R"({"objects": [{"generator": {"type": "tree"}}]})")),
             "scene.json: objects[0].generator.type must be \"sagebrush\", \"terrain\", \"rock\", "
             "\"grass\" or \"furball\" (got \"tree\")");
