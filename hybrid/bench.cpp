@@ -388,7 +388,9 @@ struct Timed {
 Timed prepare_timed(const SceneDescription& scene) {
   const auto start = Clock::now();
   Timed t;
-  t.objects = prepare_scene(scene);
+  PrepareOptions render;  // as thicket render prepares: no texture coordinates
+  render.texcoords = false;
+  t.objects = prepare_scene(scene, render);
   t.seconds = seconds_since(start);
   return t;
 }

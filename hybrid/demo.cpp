@@ -76,7 +76,9 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
   SceneDescription scene = demo_scene(demo_distances().front());
   log << "preparing the demo scene: " << scene.objects[0].sagebrush->leaves
       << "-leaf plant and a terrain...\n";
-  std::vector<PreparedObject> objects = prepare_scene(scene);
+  PrepareOptions render;  // as thicket render prepares: no texture coordinates
+  render.texcoords = false;
+  std::vector<PreparedObject> objects = prepare_scene(scene, render);
   const double prepare_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log << "  " << objects[0].element_count() << " leaves in "

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ struct Header {
   char info[kInfoBytes];
 };
 static_assert(sizeof(Header) == kHeaderBytes, "the HAIR header is 128 bytes");
+// The format is little-endian and is read and written here as the machine's own bytes.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "HAIR files are little-endian");
+// Coordinates and thicknesses beyond this are refused: their sums (a root grid's extent, a
+// point widened by its radius) must stay finite in float.
+constexpr float kLargestCoordinate = 1e30f;
 
 template <class T>
 void read_array(std::ifstream& in, std::vector<T>& v, size_t count, const std::string& path,
@@ -88,10 +94,10 @@ stochastic::Aggregate load_hair(const std::string& path) {
     throw InputError(path + ": header field 'default_segments' is " +
                      std::to_string(h.default_segments) + ", more than 65,535");
   }
-  uint64_t total = 0;
-  for (uint64_t k = 0; k < hairs; ++k) {
-    total += 1 + uint64_t{segments.empty() ? h.default_segments : segments[k]};
-  }
+  // Without a segments array the count is one product (hair_count is then not bounded by the
+  // file's length, so it is not looped over).
+  uint64_t total = segments.empty() ? hairs * (1 + uint64_t{h.default_segments}) : 0;
+  for (uint16_t s : segments) total += 1 + uint64_t{s};
   if (total != points) {
     throw InputError(path + ": the hairs' segments need " + std::to_string(total) +
                      " points; the header's point_count is " + std::to_string(points));
@@ -106,14 +112,17 @@ stochastic::Aggregate load_hair(const std::string& path) {
       if (!std::isfinite(positions[3 * p + a])) {
         throw InputError(path + ": point " + std::to_string(p) + " has a non-finite coordinate");
       }
+      if (std::abs(positions[3 * p + a]) > kLargestCoordinate) {
+        throw InputError(path + ": point " + std::to_string(p) + " has a coordinate beyond 1e30");
+      }
       if (!colors.empty() && !std::isfinite(colors[3 * p + a])) {
         throw InputError(path + ": point " + std::to_string(p) + " has a non-finite colour");
       }
     }
     const float t = thickness.empty() ? h.default_thickness : thickness[p];
-    if (!(t >= 0.f) || !std::isfinite(t)) {
+    if (!(t >= 0.f) || !(t <= kLargestCoordinate)) {
       throw InputError(path + ": point " + std::to_string(p) + " has thickness " +
-                       std::to_string(t) + "; it must be finite and not negative");
+                       std::to_string(t) + "; it must be in [0, 1e30]");
     }
   }
   for (float c : h.default_color) {
@@ -173,19 +182,20 @@ RootPatches hair_root_patches(const stochastic::Aggregate& curves, uint32_t max_
       hi[a] = e == 0 ? p[a] : std::max(hi[a], p[a]);
     }
   }
-  const float extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  if (!(extent > 0.f)) return out;
+  // In double: float extents of large coordinates can overflow.
+  const double extent =
+      std::max({double(hi[0]) - lo[0], double(hi[1]) - lo[1], double(hi[2]) - lo[2]});
+  if (!(extent > 0.0) || !std::isfinite(extent)) return out;
   // The cells of a grid `cells` to the longest side, keyed in the grid's order.
   const auto occupied = [&](int cells, std::vector<uint64_t>* keys) {
-    const double size = double(extent) / cells;
+    const double size = extent / cells;
     std::map<uint64_t, uint32_t> seen;
     if (keys) keys->resize(n);
     for (size_t e = 0; e < n; ++e) {
       uint64_t key = 0;
       for (int a = 0; a < 3; ++a) {
-        const auto i =
-            std::min<int64_t>(cells - 1, static_cast<int64_t>((roots[e][a] - lo[a]) / size));
-        key = key * static_cast<uint64_t>(cells) + static_cast<uint64_t>(std::max<int64_t>(0, i));
+        const double cell = std::clamp((double(roots[e][a]) - lo[a]) / size, 0.0, cells - 1.0);
+        key = key * static_cast<uint64_t>(cells) + static_cast<uint64_t>(cell);
       }
       seen.emplace(key, 0);
       if (keys) (*keys)[e] = key;
@@ -239,8 +249,14 @@ void write_hair(const std::string& path, const SimplifiedPart& part) {
     colors.insert(colors.end(), color, color + 3);
   };
   const size_t count = part.curve_indices.size();
+  if (part.curve_colors.size() != 3 * count) {
+    throw std::invalid_argument("write_hair: " + std::to_string(part.curve_colors.size()) +
+                                " colour floats for " + std::to_string(count) + " segments");
+  }
   for (size_t s = 0; s < count;) {
-    // A chain: segments whose starts follow one another by the basis's step.
+    // A chain: segments whose starts follow one another by the basis's step. Every element's
+    // control points are its own and consecutive (stochastic/curves.h), so two elements'
+    // chains never run on into each other.
     size_t end = s + 1;
     while (end < count && part.curve_indices[end] == part.curve_indices[end - 1] + step) ++end;
     const size_t chords = (end - s) * (cubic ? kChords : 1);
@@ -259,6 +275,10 @@ void write_hair(const std::string& path, const SimplifiedPart& part) {
       }
     }
     s = end;
+  }
+  if (segments.size() > UINT32_MAX || thickness.size() > UINT32_MAX) {
+    throw InputError(path + ": " + std::to_string(thickness.size()) +
+                     " points, more than a HAIR file's 32-bit counts hold");
   }
   Header h{};
   std::memcpy(h.signature, "HAIR", 4);

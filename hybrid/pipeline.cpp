@@ -54,6 +54,8 @@ size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
     if (p.aggregate) {
       // Not read for an estimate: the mean primitives (triangles and curve segments, each
       // about a triangle's memory in Embree) per element stand in for the elements planned.
+      // elements_read bounds what is kept (blended patches read a few % past it): the
+      // estimate errs high.
       const PreparedObject& o = objects[i];
       const double elements = double(std::max<size_t>(o.element_count(), 1));
       const double primitives =

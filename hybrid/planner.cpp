@@ -193,7 +193,6 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
       // blur and the memory budget's factor, exactly as the whole object would be planned.
       a.patches.assign(o.patch_count(), stochastic::PatchLevel{});
       double kept = 0;
-      size_t read = 0;
       a.patch_lambda_min = 1, a.patch_lambda_max = 0;
       for (size_t p = 0; p < o.patch_count(); ++p) {
         const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
@@ -216,17 +215,14 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
         level.lambda = lambda;
         level.alpha = stochastic::contrast_alpha(lambda, a.k1, std::max(b, 1e-300), a.k_max);
         kept += lambda * static_cast<double>(n);
-        read += stochastic::TransitionBand(lambda, settings.transition).elements_read(n);
         a.patch_lambda_min = std::min(a.patch_lambda_min, lambda);
         a.patch_lambda_max = std::max(a.patch_lambda_max, lambda);
       }
       a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
       a.alpha = std::sqrt(a.lambda);  // for reports only: each patch uses its own
       a.patch_blend = settings.patch_blend && o.patch_blend.patch_count() == o.patch_count();
-      a.elements_read = a.patch_blend
-                            ? stochastic::patch_elements_read(o.patch_offsets, a.patches,
-                                                              settings.transition, &o.patch_blend)
-                            : read;
+      a.elements_read = stochastic::patch_elements_read(
+          o.patch_offsets, a.patches, settings.transition, a.patch_blend ? &o.patch_blend : nullptr);
       a.simplified = a.patch_lambda_min < 1.0;
       a.decision = a.simplified ? "stochastic simplification per patch (" +
                                       std::to_string(o.patch_count()) + " patches)"

@@ -100,7 +100,7 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
       }
     }
   }
-  o.patch_blend = stochastic::make_patch_blend(o.patch_min, o.patch_max);
+  o.patch_blend = stochastic::patch_blend_of(o.aggregate, o.patch_offsets);
   return o;
 }
 

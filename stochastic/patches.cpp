@@ -161,6 +161,21 @@ PatchBlend make_patch_blend(const std::vector<std::array<float, 3>>& lo,
   return blend;
 }
 
+PatchBlend patch_blend_of(const Aggregate& a, const std::vector<uint32_t>& offsets) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const size_t patches = offsets.empty() ? 0 : offsets.size() - 1;
+  std::vector<std::array<float, 3>> lo(patches, {kInf, kInf, kInf}), hi(patches, {-kInf, -kInf, -kInf});
+  const AggregateView v = view_of(a);
+  float x[3];
+  for (size_t p = 0; p < patches; ++p) {
+    for (uint32_t e = offsets[p]; e < offsets[p + 1]; ++e) {
+      element_anchor(v, e, x);
+      for (int k = 0; k < 3; ++k) lo[p][k] = std::min(lo[p][k], x[k]), hi[p][k] = std::max(hi[p][k], x[k]);
+    }
+  }
+  return make_patch_blend(lo, hi);
+}
+
 PatchLevel blended_level(const PatchBlend& blend, const std::vector<PatchLevel>& levels, size_t p,
                          const float* x) {
   double w = weight_at(blend, p, x);
@@ -217,14 +232,37 @@ SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<u
                                 std::to_string(blend->patch_count()) + " patches for " +
                                 std::to_string(levels.size()));
   }
-  SimplifiedAggregate out, patch;
-  std::vector<DetailLevel> element_levels;
-  out.curve_basis = a.curve_basis;
+  // Each patch's prefix, and the output's size from them: reserved once, so appending the
+  // patches one after another never reallocates.
+  std::vector<size_t> reads(levels.size(), 0);
+  size_t vertices = 0, triangles = 0, points = 0, segments = 0;
   for (size_t p = 0; p + 1 < offsets.size(); ++p) {
     if (offsets[p + 1] < offsets[p]) {
       throw std::invalid_argument("simplify_patches: patch offsets decrease at patch " +
                                   std::to_string(p));
     }
+    const size_t n = offsets[p + 1] - offsets[p];
+    if (n == 0) continue;
+    reads[p] = TransitionBand(patch_read_lambda(blend, levels, p), settings.transition)
+                   .elements_read(n);
+    const size_t first = offsets[p], end = first + reads[p];
+    vertices += a.vertex_offsets[end] - a.vertex_offsets[first];
+    triangles += a.triangle_offsets[end] - a.triangle_offsets[first];
+    if (a.has_curves()) {
+      points += a.curve_point_offsets[end] - a.curve_point_offsets[first];
+      segments += a.curve_segment_offsets[end] - a.curve_segment_offsets[first];
+    }
+  }
+  SimplifiedAggregate out, patch;
+  out.positions.reserve(3 * vertices);
+  out.indices.reserve(3 * triangles);
+  out.face_colors.reserve(3 * triangles);
+  out.curve_points.reserve(4 * points);
+  out.curve_indices.reserve(segments);
+  out.curve_segment_colors.reserve(3 * segments);
+  std::vector<DetailLevel> element_levels;
+  out.curve_basis = a.curve_basis;
+  for (size_t p = 0; p + 1 < offsets.size(); ++p) {
     // A patch is a view of its own elements; offsets stay global, so positions and indices
     // are shared with the whole aggregate.
     AggregateView v = a;
@@ -252,8 +290,7 @@ SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<u
     if (uniform) {
       simplify_into(v, st, s, patch);
     } else {
-      const size_t read = TransitionBand(patch_read_lambda(blend, levels, p), s.transition)
-                              .elements_read(v.total_elements);
+      const size_t read = reads[p];
       element_levels.resize(read);
       float x[3];
       for (size_t e = 0; e < read; ++e) {

@@ -39,14 +39,15 @@ using PatchLevel = DetailLevel;
 // Where each patch's lambda reaches. Patch q's weight at a point x is
 //   w_q(x) = max(0, 1 - d(x, box_q) / reach_q),
 // reach_q half the distance from box_q's centre to the nearest other patch's centre (half the
-// patch spacing, whatever the boxes' shapes: hair boxes are as tall as the hair, a slab's as
-// wide as the object): 1 inside its box, 0 half a patch away from it. An element in patch p gets
+// patch spacing, whatever the boxes' shapes: a slab's box is as wide as the object): 1 inside
+// its box, 0 half a patch away from it. The boxes are around the elements' anchors (roots), so
+// patches tile the surface without overlapping. An element in patch p gets
 //   lambda(x) = sum_q w_q(x) lambda_q / sum_q w_q(x)
 // over p and its neighbours (alpha alike). Every w_q is continuous in x, so lambda(x) is: at
 // a border between two patches it is their mean, and it reaches a patch's own lambda half a
 // patch inside it (at the centre of a grid of patches: lambda interpolated between centres).
 struct PatchBlend {
-  std::vector<std::array<float, 3>> lo, hi;  // each patch's box (elements' anchors inside)
+  std::vector<std::array<float, 3>> lo, hi;  // each patch's box around its elements' anchors
   std::vector<float> reach;
   // Patch p's neighbours, neighbors[neighbor_offsets[p] .. neighbor_offsets[p + 1]): every
   // other patch q whose reach touches box p, d(box_p, box_q) < reach_q.
@@ -55,9 +56,16 @@ struct PatchBlend {
 };
 
 // Builds the blend for patches with these boxes (one per patch, lo <= hi; empty patches may
-// have inverted boxes and take no part). Throws std::invalid_argument if the sizes differ.
+// have inverted boxes and take no part). Every element's anchor must lie in its own patch's
+// box. Throws std::invalid_argument if the sizes differ.
 PatchBlend make_patch_blend(const std::vector<std::array<float, 3>>& lo,
                             const std::vector<std::array<float, 3>>& hi);
+
+// The blend of a patched aggregate (stored patch by patch, [patch_offsets[p], patch_offsets[p +
+// 1])), from boxes around each patch's anchors, the points simplify_patches blends at (a
+// curve's root, a triangle element's vertex centroid): not around whole elements, whose boxes
+// overlap their neighbours' (hair leans over the next patch) and would blend far inside them.
+PatchBlend patch_blend_of(const Aggregate& prioritized, const std::vector<uint32_t>& patch_offsets);
 
 // The blended level at point x of an element of patch p.
 PatchLevel blended_level(const PatchBlend& blend, const std::vector<PatchLevel>& levels, size_t p,

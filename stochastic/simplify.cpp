@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -99,10 +100,13 @@ void write_prefix(const AggregateView& a, const AggregateStatistics& st, size_t 
     out.curve_segment_colors.clear();
     return;
   }
-  const size_t vertices = a.vertex_offsets[read], triangles = a.triangle_offsets[read];
+  // The prefix's own sizes: a view of one patch (patches.h) has offsets into the whole
+  // aggregate's arrays, which need not start at 0.
+  const size_t vertices = a.vertex_offsets[read] - a.vertex_offsets[0];
+  const size_t triangles = a.triangle_offsets[read] - a.triangle_offsets[0];
   const bool curves = a.has_curves();
-  const size_t points = curves ? a.curve_point_offsets[read] : 0;
-  const size_t segments = curves ? a.curve_segment_offsets[read] : 0;
+  const size_t points = curves ? a.curve_point_offsets[read] - a.curve_point_offsets[0] : 0;
+  const size_t segments = curves ? a.curve_segment_offsets[read] - a.curve_segment_offsets[0] : 0;
   // At most the prefix is kept, so the output is sized once and written in place (no
   // per-element reallocation). One spare float: renderers that load vertices 16 bytes at a
   // time (Embree) can then share the buffer.
@@ -185,13 +189,19 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
                    SimplifiedAggregate& out) {
   check_groups(a, st);
   const size_t n = a.total_elements;
+  // Most elements of a patch share its own level (the blend reaches only its border zone): the
+  // band and Eq 6's factor are rebuilt only when lambda changes.
+  std::optional<TransitionBand> band;
+  double factor = 0;
   write_prefix(
       a, st, levels.size(),
       [&](size_t e) {
         const DetailLevel& l = levels[e];
-        const TransitionBand band(l.lambda, settings.transition);  // validates lambda
-        const double s =
-            area_factor(settings, l.lambda, st.r) * band.scale_at(TransitionBand::position(e, n));
+        if (!band || band->lambda() != l.lambda) {
+          band.emplace(l.lambda, settings.transition);  // validates lambda
+          factor = area_factor(settings, l.lambda, st.r);
+        }
+        const double s = factor * band->scale_at(TransitionBand::position(e, n));
         return std::pair{s, settings.contrast_correction ? l.alpha : 1.0};
       },
       out);

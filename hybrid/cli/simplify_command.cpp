@@ -28,7 +28,7 @@ bool is_hair_path(const std::string& path) {
 // Writes the parts to `path`: as a HAIR file (their kept curves) when `hair` is set, otherwise
 // as a mesh (their triangles). Says what the chosen format cannot hold.
 void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
-                      const std::array<float, 3>& color, bool hair) {
+                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere = false) {
   size_t triangles = 0, segments = 0;
   for (const SimplifiedPart& p : parts) {
     triangles += p.indices.size() / 3;
@@ -47,7 +47,7 @@ void write_simplified(const std::string& path, const std::vector<SimplifiedPart>
                                  p.curve_colors.end());
     }
     if (segments == 0) throw InputError(path + ": nothing to write: no curve was kept");
-    if (triangles > 0) {
+    if (triangles > 0 && !triangles_elsewhere) {
       std::cerr << "note: " << triangles << " triangles are not written (" << path
                 << " holds curves only)\n";
     }
@@ -209,7 +209,7 @@ int simplify_scene(const Options& o) {
     if (segments > 0) {
       // The kept curves beside the triangles: a PLY has no curves.
       const std::string hair = o.out + "/" + name + ".hair";
-      write_simplified(hair, s.parts, object.color, true);
+      write_simplified(hair, s.parts, object.color, true, true);  // the triangles: in the PLY
       std::cerr << hair << ": " << segments << " curve segments\n";
     }
     std::cerr << path << ":";

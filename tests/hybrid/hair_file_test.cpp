@@ -306,10 +306,10 @@ TEST(HairFile, PackAndSimplifyFromTheCommandLine) {
     const test::Outcome r = test::run_thicket("simplify " + input + " --lambda 0.25 -o " + out);
     ASSERT_EQ(r.code, 0) << r.output;
     const stochastic::Aggregate kept = load_hair(out);
-    // The band keeps between lambda N and (lambda + t) N, each patch's share (the hair file
-    // itself is read patch by patch: a patch's rounding at most one hair).
-    EXPECT_GE(double(kept.element_count()), 0.25 * 20000 - 64) << input;
-    EXPECT_LE(double(kept.element_count()), 0.35 * 20000 + 64) << input;
+    // Every element of the band's prefix, x < lambda + t, is kept (at a scale that fades to 0
+    // at its end): (lambda + t) N = 0.35 N, each patch's rounding at most one hair (the hair
+    // file is read patch by patch; the element file, one prefix).
+    EXPECT_NEAR(double(kept.element_count()), 0.35 * 20000, 16) << input;
     // Spread over the whole field, not its first patches: roots in every quarter.
     int quarters[4] = {0, 0, 0, 0};
     for (size_t e = 0; e < kept.element_count(); ++e) {

@@ -223,14 +223,26 @@ TEST(PatchBlend, KeptAreaIsPreservedAndItsDensityHasNoStep) {
   }
   const Strips b = strips_of(blended, kWidth, kStrips), s = strips_of(stepped, kWidth, kStrips);
   double blended_jump = 0, stepped_jump = 0;
+  double blended_area = 0, stepped_area = 0;
   for (size_t i = 0; i < kStrips; ++i) {
     // Unit leaves: a strip's area is its leaf count. Each kept leaf has area 1/lambda_e in
     // expectation over the order; with k of the strip's n leaves kept, the relative spread is
-    // about sqrt((1 - lambda) / (lambda n)) <= sqrt(9 / n) at lambda >= 0.1: allow 4 of it
-    // (stratification makes it smaller still), with or without the blend.
-    const double tolerance = 4.0 * std::sqrt(9.0 / leaves[i]);
-    EXPECT_NEAR(b.area[i] / leaves[i], 1.0, tolerance) << "blended strip " << i;
-    EXPECT_NEAR(s.area[i] / leaves[i], 1.0, tolerance) << "stepped strip " << i;
+    // about sqrt((1 - lambda) / (lambda n)) for the strip's lowest lambda (blended: at either
+    // edge of the strip, in the strip's slab): allow 4 of it (stratification makes it smaller
+    // still).
+    const size_t slab = std::min<size_t>(2, static_cast<size_t>((i + 0.5) * kWidth / 30.0));
+    double lowest_blended = 1.0;
+    for (const double x : {i * kWidth, (i + 1) * kWidth}) {
+      const float point[3] = {static_cast<float>(x), 45.f, 45.f};
+      lowest_blended = std::min(lowest_blended, blended_level(blend, levels, slab, point).lambda);
+    }
+    const auto tolerance = [&](double lambda) {
+      return 4.0 * std::sqrt((1.0 - lambda) / (lambda * leaves[i]));
+    };
+    EXPECT_NEAR(b.area[i] / leaves[i], 1.0, tolerance(lowest_blended)) << "blended strip " << i;
+    EXPECT_NEAR(s.area[i] / leaves[i], 1.0, tolerance(levels[slab].lambda)) << "stepped strip " << i;
+    blended_area += b.area[i];
+    stepped_area += s.area[i];
     if (i > 0) {
       blended_jump =
           std::max(blended_jump, std::abs(b.count[i] / leaves[i] - b.count[i - 1] / leaves[i - 1]));
@@ -238,6 +250,9 @@ TEST(PatchBlend, KeptAreaIsPreservedAndItsDensityHasNoStep) {
           std::max(stepped_jump, std::abs(s.count[i] / leaves[i] - s.count[i - 1] / leaves[i - 1]));
     }
   }
+  // The whole: 300,000 leaves, at least 10 % of them kept, so well within 1 %.
+  EXPECT_NEAR(blended_area / 300000.0, 1.0, 0.01);
+  EXPECT_NEAR(stepped_area / 300000.0, 1.0, 0.01);
   // The fraction kept follows lambda + t: without the blend it steps by 0.7 between the strips
   // either side of x = 30; blended, lambda's slope (at most 0.7 / 15 per unit) over one strip
   // moves it by at most 0.14, plus the strips' counting noise (sd ~0.02).
@@ -278,6 +293,24 @@ TEST(PatchBlend, EqualLevelsChangeNothingAndOnlyThePrefixIsRead) {
   EXPECT_EQ(a.positions, b.positions);
   EXPECT_EQ(a.face_colors, b.face_colors);
   EXPECT_EQ(a.elements_read, b.elements_read);
+  // The per-element path with every element at one level is the object-wide path, bit for bit.
+  {
+    SimplifySettings one;
+    one.lambda = 0.3;
+    one.alpha = 0.5;
+    const AggregateView view = view_of(p.prioritized);
+    SimplifiedAggregate whole, per_element;
+    simplify_into(view, st, one, whole);
+    simplify_into(view, st, one,
+                  std::vector<DetailLevel>(TransitionBand(0.3, one.transition).elements_read(
+                                               view.total_elements),
+                                           {0.3, 0.5}),
+                  per_element);
+    EXPECT_EQ(whole.positions, per_element.positions);
+    EXPECT_EQ(whole.indices, per_element.indices);
+    EXPECT_EQ(whole.face_colors, per_element.face_colors);
+    EXPECT_EQ(whole.elements_rendered, per_element.elements_rendered);
+  }
 
   // Different levels: nothing past each slab's patch_read_lambda prefix may be touched.
   const std::vector<PatchLevel> levels = {{0.05, 1}, {0.5, 1}, {0.01, 1}};

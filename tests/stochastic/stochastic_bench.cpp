@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "stochastic/element_file.h"
+#include "stochastic/patches.h"
 #include "stochastic/simplify.h"
 #include "stochastic/statistics.h"
 #include "test_aggregates.h"
@@ -331,6 +332,62 @@ void curve_sizes(benchmark::internal::Benchmark* b) {
   }
   b->ArgNames({"N", "inv_lambda"})->Unit(benchmark::kMicrosecond);
 }
+// Lambda per patch (patches.h): a million hairs in P slabs of their roots' x, each slab in its
+// own stratified order, lambdas alternating 0.05 and 0.15 (mean 0.1), without and with the
+// blend across borders. Beside BM_SimplifyCurves at N = 1e6, lambda = 0.1: patches must not cost
+// more than a constant per element. args: patches, blend (0 or 1)
+struct PatchedHairs {
+  Aggregate aggregate;
+  AggregateStatistics statistics;
+  std::vector<uint32_t> offsets;
+  PatchBlend blend;
+};
+PatchedHairs& patched_hairs(uint32_t patches) {
+  static std::map<uint32_t, std::unique_ptr<PatchedHairs>> assets;
+  auto& slot = assets[patches];
+  if (!slot) {
+    slot = std::make_unique<PatchedHairs>();
+    const Aggregate hairs = testing::make_hairs(1000000, 1, CurveBasis::bezier);
+    std::vector<uint32_t> patch(hairs.element_count());
+    for (size_t e = 0; e < patch.size(); ++e) {
+      const float x = hairs.curve_points[4 * size_t{hairs.curve_point_offsets[e]}];
+      patch[e] = std::min(patches - 1, static_cast<uint32_t>(x / 100.f * float(patches)));
+    }
+    slot->aggregate =
+        reorder(hairs, patch_priority_order(hairs, patch, patches, 7, &slot->offsets));
+    slot->statistics = compute_statistics(slot->aggregate);
+    slot->blend = patch_blend_of(slot->aggregate, slot->offsets);
+  }
+  return *slot;
+}
+
+void BM_SimplifyPatches(benchmark::State& state) {
+  const auto patches = static_cast<uint32_t>(state.range(0));
+  const PatchedHairs& a = patched_hairs(patches);
+  std::vector<PatchLevel> levels(patches);
+  for (uint32_t p = 0; p < patches; ++p) levels[p] = {p % 2 ? 0.15 : 0.05, 0.5};
+  SimplifySettings settings;
+  const PatchBlend* blend = state.range(1) ? &a.blend : nullptr;
+  size_t read = 0;
+  for (auto _ : state) {
+    const SimplifiedAggregate out =
+        simplify_patches(view_of(a.aggregate), a.offsets, levels, a.statistics, settings, blend);
+    read = out.elements_read;
+    benchmark::DoNotOptimize(out.curve_points.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * read));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * read * kBytesPerHair));
+  state.counters["read"] = static_cast<double>(read);
+}
+BENCHMARK(BM_SimplifyPatches)
+    ->ArgNames({"patches", "blend"})
+    ->Args({1, 0})
+    ->Args({16, 0})
+    ->Args({256, 0})
+    ->Args({16, 1})
+    ->Args({256, 1})
+    ->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_SimplifyCurves)->Apply(curve_sizes);
 BENCHMARK(BM_SimplifyIntoCurves)->Apply(curve_sizes);
 BENCHMARK(BM_FileSimplifyCurves)->Apply(curve_sizes);
