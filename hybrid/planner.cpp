@@ -282,6 +282,26 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
     if (!f.on_screen) m.decision = "off screen, kept for shadows; " + m.decision;
     plan.mesh = m;
   }
+  if (!any_on_screen && end && end != transform) {
+    // A moving object is in view if it is there at any time of the frame: its box over the
+    // frame, the union of its boxes at frame times 0 and 1 (which holds a translation's path).
+    std::array<float, 3> lo{o.has_mesh() ? o.mesh_min : o.statistics.bounds_min};
+    std::array<float, 3> hi{o.has_mesh() ? o.mesh_max : o.statistics.bounds_max};
+    if (o.has_mesh() && o.has_aggregate()) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
+        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
+      }
+    }
+    transform_box(*end, lo, hi);
+    for (int a = 0; a < 3; ++a) {
+      if (o.has_mesh()) lo[a] = std::min(lo[a], mesh_lo[a]), hi[a] = std::max(hi[a], mesh_hi[a]);
+      if (o.has_aggregate()) {
+        lo[a] = std::min(lo[a], aggregate_lo[a]), hi[a] = std::max(hi[a], aggregate_hi[a]);
+      }
+    }
+    any_on_screen = screen_footprint(camera, lo, hi).on_screen;
+  }
   plan.on_screen = any_on_screen;
   if (!any_on_screen && shadows) {
     // The swept box: the union of the object's box and the same box moved by -reach along the

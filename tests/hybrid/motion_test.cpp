@@ -134,6 +134,40 @@ TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
   EXPECT_LT(spinning.aggregate->elements_read, still.aggregate->elements_read);
 }
 
+// An object beside the view that moves into it during the frame is rendered; still, it is
+// skipped (it casts no shadow into the view either: the sun is straight overhead).
+TEST(Motion, AnObjectMovingIntoViewIsNotSkipped) {
+  SceneDescription s;
+  s.source = "<test>";
+  s.camera.width = 64;
+  s.camera.height = 64;
+  s.camera.eye = {0.f, 0.f, 6.f};
+  s.camera.look_at = {0.f, 0.f, 0.f};
+  s.lens.shutter_close = 1.f;
+  ObjectDescription rock;
+  rock.name = "rock";
+  RockSettings r;
+  r.segments = 32;
+  r.rings = 16;
+  rock.rock = r;
+  rock.position = {-6.f, 0.f, 0.f};  // the view's half-width at the rock is 6 tan 20deg = 2.2
+  s.objects = {rock};
+  ShadowQuery overhead;
+  overhead.sun_direction = {0.f, 1.f, 0.f};
+  overhead.reach = 1.f;
+  std::vector<PreparedObject> still = prepare_scene(s);
+  EXPECT_TRUE(plan_object(still[0], s.camera, s.simplification, 1, &overhead).skipped);
+  s.objects[0].motion.velocity = {6.f, 0.f, 0.f};  // to the middle of the view by frame time 1
+  std::vector<PreparedObject> moving = prepare_scene(s);
+  const ObjectPlan plan = plan_object(moving[0], s.camera, s.simplification, 1, &overhead);
+  EXPECT_FALSE(plan.skipped);
+  EXPECT_TRUE(plan.on_screen);
+  const FrameResult frame = render_frame(moving, s, true);
+  double covered = 0;
+  for (float a : frame.image.alpha) covered += a;
+  EXPECT_GT(covered, 10.0);  // the rock's smear is in the image
+}
+
 // A rock sliding sideways by its own width over the shutter: the same coverage, smeared.
 TEST(Motion, AMovingObjectRendersSmearedWithItsCoverage) {
   SceneDescription s;
