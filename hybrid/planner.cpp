@@ -81,10 +81,8 @@ void transform_box(const render::Transform3x4& m, std::array<float, 3>& lo,
   for (int corner = 0; corner < 8; ++corner) {
     const float p[3] = {corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
                         corner & 4 ? hi[2] : lo[2]};
-    for (int r = 0; r < 3; ++r) {
-      const float x = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
-      out_lo[r] = std::min(out_lo[r], x), out_hi[r] = std::max(out_hi[r], x);
-    }
+    const std::array<float, 3> x = render::transform_point(m, p);
+    for (int r = 0; r < 3; ++r) out_lo[r] = std::min(out_lo[r], x[r]), out_hi[r] = std::max(out_hi[r], x[r]);
   }
   lo = out_lo, hi = out_hi;
 }
@@ -99,12 +97,9 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
   const render::Transform3x4* end =
       transform ? (transform_end ? transform_end : transform) : (o.motion ? &*o.motion : nullptr);
   const auto place = [](const render::Transform3x4* m, const render::Vec3f& p) {
-    if (!m) return p;
-    const auto& t = *m;
-    return render::Vec3f{t[0] * p[0] + t[1] * p[1] + t[2] * p[2] + t[3],
-                         t[4] * p[0] + t[5] * p[1] + t[6] * p[2] + t[7],
-                         t[8] * p[0] + t[9] * p[1] + t[10] * p[2] + t[11]};
+    return m ? render::transform_point(*m, p.data()) : p;
   };
+
   // Of the centre of an object-space box.
   const auto velocity_of = [&](const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
     const render::Vec3f c{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]), 0.5f * (lo[2] + hi[2])};

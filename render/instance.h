@@ -32,6 +32,15 @@ using Transform3x4 = std::array<float, 12>;
 
 inline constexpr Transform3x4 kIdentityTransform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
+// M * p + t: where the transform puts the point p (x, y, z; 3 floats from `p`).
+inline std::array<float, 3> transform_point(const Transform3x4& m, const float* p) {
+  std::array<float, 3> out;
+  for (int r = 0; r < 3; ++r) {
+    out[r] = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
+  }
+  return out;
+}
+
 struct Instance {
   uint32_t prototype = 0;                       // index into Scene::prototypes
   Transform3x4 transform = kIdentityTransform;  // at frame time 0

@@ -14,6 +14,7 @@
 #include "hybrid/scene.h"
 #include "hybrid/simplify_object.h"
 #include "meshlod/simplify.h"
+#include "render/instance.h"
 #include "stochastic/contrast.h"
 #include "stochastic/patches.h"
 #include "stochastic/simplify.h"
@@ -184,19 +185,14 @@ int simplify_scene(const Options& o) {
         // Written in world space: another renderer gets each instance where it stands.
         const auto& m = *transform;
         for (size_t v = 0; v + 2 < p.positions.size(); v += 3) {
-          const float x = p.positions[v], y = p.positions[v + 1], z = p.positions[v + 2];
-          for (int r = 0; r < 3; ++r) {
-            p.positions[v + r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
-          }
+          const std::array<float, 3> x = render::transform_point(m, &p.positions[v]);
+          std::copy(x.begin(), x.end(), &p.positions[v]);
         }
         // Curves too, their radii by the transform's mean scale (as the planner sizes them).
         const auto radius_scale = static_cast<float>(std::cbrt(std::abs(transform_determinant(m))));
         for (size_t k = 0; k + 3 < p.curve_points.size(); k += 4) {
-          const float x = p.curve_points[k], y = p.curve_points[k + 1], z = p.curve_points[k + 2];
-          for (int r = 0; r < 3; ++r) {
-            p.curve_points[k + r] =
-                m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
-          }
+          const std::array<float, 3> x = render::transform_point(m, &p.curve_points[k]);
+          std::copy(x.begin(), x.end(), &p.curve_points[k]);
           p.curve_points[k + 3] *= radius_scale;
         }
       }

@@ -10,16 +10,13 @@
 #include "hybrid/pipeline.h"
 #include "hybrid/planner.h"
 #include "hybrid/scene.h"
+#include "render/instance.h"
 
 namespace thicket::hybrid {
 namespace {
 
 std::array<float, 3> apply(const std::array<float, 12>& m, const std::array<float, 3>& p) {
-  std::array<float, 3> out{};
-  for (int r = 0; r < 3; ++r) {
-    out[r] = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
-  }
-  return out;
+  return render::transform_point(m, p.data());
 }
 
 TEST(Motion, EndTransformTurnsAboutThePivotThenMoves) {
