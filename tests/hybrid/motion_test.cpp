@@ -131,24 +131,32 @@ TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
   EXPECT_LT(spinning.aggregate->elements_read, still.aggregate->elements_read);
 }
 
-// An object beside the view that moves into it during the frame is rendered; still, it is
-// skipped (it casts no shadow into the view either: the sun is straight overhead).
-TEST(Motion, AnObjectMovingIntoViewIsNotSkipped) {
+// A coarse rock (radius 0.5) at `position`, seen from 6 units along z with the default 40 degree
+// field of view and an open shutter.
+SceneDescription rock_scene(int width, int height, const std::array<float, 3>& position) {
   SceneDescription s;
   s.source = "<test>";
-  s.camera.width = 64;
-  s.camera.height = 64;
+  s.camera.width = width;
+  s.camera.height = height;
   s.camera.eye = {0.f, 0.f, 6.f};
   s.camera.look_at = {0.f, 0.f, 0.f};
   s.lens.shutter_close = 1.f;
   ObjectDescription rock;
   rock.name = "rock";
   RockSettings r;
-  r.segments = 32;
-  r.rings = 16;
+  r.segments = 64;
+  r.rings = 32;
   rock.rock = r;
-  rock.position = {-6.f, 0.f, 0.f};  // the view's half-width at the rock is 6 tan 20deg = 2.2
+  rock.position = position;
   s.objects = {rock};
+  return s;
+}
+
+// An object beside the view that moves into it during the frame is rendered; still, it is
+// skipped (it casts no shadow into the view either: the sun is straight overhead).
+TEST(Motion, AnObjectMovingIntoViewIsNotSkipped) {
+  // The view's half-width at the rock is 6 tan 20deg = 2.2: at x = -6 it is out of view.
+  SceneDescription s = rock_scene(64, 64, {-6.f, 0.f, 0.f});
   ShadowQuery overhead;
   overhead.sun_direction = {0.f, 1.f, 0.f};
   overhead.reach = 1.f;
@@ -167,22 +175,8 @@ TEST(Motion, AnObjectMovingIntoViewIsNotSkipped) {
 
 // A rock sliding sideways by its own width over the shutter: the same coverage, smeared.
 TEST(Motion, AMovingObjectRendersSmearedWithItsCoverage) {
-  SceneDescription s;
-  s.source = "<test>";
-  s.camera.width = 96;
-  s.camera.height = 64;
-  s.camera.eye = {0.f, 0.f, 6.f};
-  s.camera.look_at = {0.f, 0.f, 0.f};
+  SceneDescription s = rock_scene(96, 64, {-0.5f, 0.f, 0.f});
   s.render.samples_per_axis = 4;
-  s.lens.shutter_close = 1.f;
-  ObjectDescription rock;
-  rock.name = "rock";
-  RockSettings r;
-  r.segments = 64;
-  r.rings = 32;
-  rock.rock = r;
-  rock.position = {-0.5f, 0.f, 0.f};
-  s.objects = {rock};
   std::vector<PreparedObject> still_objects = prepare_scene(s);
   const FrameResult still = render_frame(still_objects, s, false);
   s.objects[0].motion.velocity = {1.f, 0.f, 0.f};  // one rock width (radius 0.5) per frame
