@@ -14,4 +14,8 @@ namespace thicket::hybrid {
 nlohmann::json classification_report(const TriangleSoup& soup,
                                      const ClassificationSettings& settings);
 
+// The same report for a hair model (hair_file.h): every hair is one aggregate element (a curve
+// is never element detail), with its appearance groups and the number of root patches.
+nlohmann::json hair_classification_report(const std::string& hair_path);
+
 }  // namespace thicket::hybrid

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "hybrid/classification_report.h"
+#include "hybrid/hair_file.h"
 #include "hybrid/mesh_import.h"
 
 namespace thicket::hybrid::cli {
@@ -16,11 +17,14 @@ Command add_classify_command(CLI::App& parent) {
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "classify", "Classify a mesh's geometry into element and aggregate detail");
-  app->add_option("mesh", o->mesh, "Mesh file (.obj or .off)")->required();
+  app->add_option("mesh", o->mesh, "Mesh file (.obj .ply .off .stl) or hair model (.hair)")
+      ->required();
   app->add_flag("--json", o->json, "Print one JSON object");
   return {app, [o] {
-            const TriangleSoup soup = load_mesh(o->mesh);
-            const nlohmann::json report = classification_report(soup, ClassificationSettings{});
+            const nlohmann::json report =
+                is_hair_file(o->mesh)
+                    ? hair_classification_report(o->mesh)
+                    : classification_report(load_mesh(o->mesh), ClassificationSettings{});
             if (o->json) {
               std::cout << report.dump() << "\n";
               return 0;

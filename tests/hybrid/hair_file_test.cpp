@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "hybrid/input_error.h"
 #include "hybrid/pipeline.h"
 #include "hybrid/prepared_object.h"
@@ -299,6 +301,13 @@ TEST(HairFile, SceneObjectRendersItsCoverageSimplified) {
 TEST(HairFile, PackAndSimplifyFromTheCommandLine) {
   const std::string hair = temp("field.hair"), packed = temp("field.thke");
   write_hair_field(hair, 20000);
+  const test::Outcome c = test::run_thicket("classify --json " + hair);
+  ASSERT_EQ(c.code, 0) << c.output;
+  const nlohmann::json report = nlohmann::json::parse(c.output);
+  EXPECT_EQ(report["aggregate"]["elements"], 20000);
+  EXPECT_TRUE(report["element_detail"].empty());
+  EXPECT_GT(report["aggregate"]["patches"].get<int>(), 1);  // about 2,000 hairs each: 10 or fewer
+  EXPECT_LE(report["aggregate"]["patches"].get<int>(), 10);
   const test::Outcome p = test::run_thicket("pack " + hair + " -o " + packed);
   ASSERT_EQ(p.code, 0) << p.output;
   for (const std::string& input : {hair, packed}) {
