@@ -447,8 +447,11 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
         render_scene.instances.push_back(instance);
       }
     }
-    frame.instances = render_scene.instances.size();
-    frame.instance_copies = render_scene.prototypes.size();
+    // The scene's instances and their shared copies (moving objects are traced as instances
+    // too, but are objects of the scene).
+    frame.instances = 0;
+    for (const InstanceGroup& group : instanced.groups) frame.instances += group.members.size();
+    frame.instance_copies = instanced.groups.size();
     for (ObjectPlan& plan : instanced.plans) frame.plans.push_back(std::move(plan));
   }
   // Levels recorded on two threads at once overlap in time: never below zero.
