@@ -131,6 +131,34 @@ TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
   EXPECT_LT(spinning.aggregate->elements_read, still.aggregate->elements_read);
 }
 
+// A spinning, blended, per-patch creature gives the same image on one thread as on two.
+TEST(Motion, ASpinningCreatureRendersTheSameOnAnyThreadCount) {
+  SceneDescription s;
+  s.source = "<test>";
+  s.camera.width = 48;
+  s.camera.height = 36;
+  s.camera.eye = {0.f, 0.4f, 3.f};
+  s.camera.look_at = {0.f, 0.25f, 0.f};
+  s.render.samples_per_axis = 2;
+  s.lens.shutter_close = 1.f;
+  ObjectDescription fur;
+  fur.name = "fur";
+  FurballSettings f;
+  f.hairs = 5000;
+  fur.furball = f;
+  fur.motion.spin = {0.f, 8.f, 0.f};
+  s.objects = {fur};
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  s.render.threads = 1;
+  const FrameResult one = render_frame(objects, s, true);
+  s.render.threads = 2;
+  const FrameResult two = render_frame(objects, s, true);
+  EXPECT_LT(one.curve_segments, 2u * 5000u);  // simplified
+  EXPECT_EQ(one.curve_segments, two.curve_segments);
+  EXPECT_EQ(one.image.rgb, two.image.rgb);
+  EXPECT_EQ(one.image.alpha, two.image.alpha);
+}
+
 // A coarse rock (radius 0.5) at `position`, seen from 6 units along z with the default 40 degree
 // field of view and an open shutter.
 SceneDescription rock_scene(int width, int height, const std::array<float, 3>& position) {
