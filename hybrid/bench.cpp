@@ -898,24 +898,106 @@ std::vector<BlurCamera> blur_cameras() {
           {"defocus", "tradeoff defocus", "tradeoff-defocus"}};
 }
 
-// The lens of one blurred camera for a plant of largest extent `extent` seen from `distance`.
-void blur_lens(SceneDescription& s, const std::string& camera, double extent, double distance) {
+// The lens of one blurred camera for a plant of largest extent `extent` seen from `distance`,
+// blurring by `amount` of the plant's size on screen (0.1 in the tradeoff).
+void blur_lens(SceneDescription& s, const std::string& camera, double extent, double distance,
+               double amount = 0.1) {
   s.lens = LensDescription{};
   if (camera == "motion blur") {
-    // A tenth of the plant's extent over the shutter, across the view: place_camera looks along
-    // -(0.3, 0.25, 0.92), and (0.95, 0, -0.31) is horizontal and perpendicular to it.
-    const float v = 0.1f * static_cast<float>(extent);
+    // `amount` of the plant's extent over the shutter, across the view: place_camera looks
+    // along -(0.3, 0.25, 0.92), and (0.95, 0, -0.31) is horizontal and perpendicular to it.
+    const float v = static_cast<float>(amount * extent);
     s.lens.shutter_close = 1.f;
     s.lens.velocity = {0.95f * v, 0.f, -0.31f * v};
   } else {
     // Focused at 0.6 of the distance: the circle of confusion at the plant, as a fraction of
-    // its size, is 2 R (1 - 0.6) / (0.6 extent) = 1.33 R / extent; R = 0.075 extent gives 0.1.
-    s.lens.lens_radius = 0.075f * static_cast<float>(extent);
+    // its size, is 2 R (1 - 0.6) / (0.6 extent) = 1.33 R / extent; R = 0.75 amount extent.
+    s.lens.lens_radius = static_cast<float>(0.75 * amount * extent);
     s.lens.focus_distance = 0.6f * static_cast<float>(distance);
   }
 }
 
 std::string h_blur_setting(double h_blur) { return "h_blur=" + format("%g", h_blur); }
+
+// How the best h_blur moves with the amount of blur (`thicket bench blur`): the receding plant at
+// b = 0.1 through both blurred cameras at 3 %, 10 % and 30 % of its size on screen (about 4, 15
+// and 44 leaf sizes), h_blur swept and size only, each against the unsimplified frame with the
+// same camera and beside that frame with another seed (the noise). For each amount the table
+// names the largest h_blur (the fewest leaves) whose plant RMSE is within 1.1x the noise: if
+// lambda_blur's form were right for every amount, that h_blur would not move.
+void blur_amounts(Runner& run) {
+  const SuiteConfig c = receding_config();
+  SceneDescription scene = plant_scene(c);
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+  const std::set<uint32_t> plant{objects[0].id};
+  double extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
+                                  objects[0].statistics.bounds_min[axis]);
+  }
+  const double leaves_across = extent / objects[0].statistics.element_size;  // B0
+  constexpr double kB = 0.1;
+  const std::vector<double> amounts = {0.03, 0.1, 0.3};
+  const std::vector<double> h_blurs = {0.5, 0.35, 0.2, 0.1};
+  std::ostringstream& out = run.summary();
+  for (const BlurCamera& camera : blur_cameras()) {
+    const std::string scene_name = "blur amount " + camera.name;
+    for (size_t i = 0; i < amounts.size(); ++i) {
+      const int frame = static_cast<int>(i);
+      SceneDescription s = scene;
+      const double d = distance_for_b(objects[0], s, kB);
+      place_camera(s, d);
+      blur_lens(s, camera.name, extent, d, amounts[i]);
+      if (i == 0) measure(objects, s, false, nullptr);  // warm-up, not recorded
+      const Measured full = measure(objects, s, false, nullptr, 1);
+      run.add(scene_name, "full", frame, d, s, full, &full.frame, plant, prepared.seconds);
+      SceneDescription other = s;
+      other.render.seed = s.render.seed + 98;
+      const Measured noise = measure(objects, other, false, nullptr, 1);
+      run.add(scene_name, "other seed", frame, d, other, noise, &full.frame, plant,
+              prepared.seconds);
+      for (double hb : h_blurs) {
+        SceneDescription v = s;
+        v.simplification.h_blur = hb;
+        const Measured m = measure(objects, v, true, nullptr, 1);
+        run.add(scene_name, h_blur_setting(hb), frame, d, v, m, &full.frame, plant,
+                prepared.seconds);
+      }
+      SceneDescription v = s;
+      v.simplification.h_blur = kSizeOnlyHBlur;
+      const Measured m = measure(objects, v, true, nullptr, 1);
+      run.add(scene_name, "size only", frame, d, v, m, &full.frame, plant, prepared.seconds);
+    }
+    out << "### The best h_blur against the amount of blur: " << camera.name << "\n\n"
+        << "The receding plant (" << c.plant.leaves << " leaves) at b = " << kB
+        << ", blurred by a fraction of its size on screen (in leaf sizes: that fraction of B0 = "
+        << format("%.0f", leaves_across)
+        << "). Each cell: leaves rendered / plant RMSE against the unsimplified frame with the "
+           "same camera. *best*: the largest h_blur within 1.1x the noise.\n\n"
+        << "| blur (of the plant) | leaf sizes | noise RMSE |";
+    for (double hb : h_blurs) out << " " << h_blur_setting(hb) << " |";
+    out << " size only | best |\n|---|---|---|";
+    for (size_t k = 0; k <= h_blurs.size(); ++k) out << "---|";
+    out << "---|\n";
+    for (size_t i = 0; i < amounts.size(); ++i) {
+      const int frame = static_cast<int>(i);
+      const BenchRow* noise = find_row(run.rows(), scene_name, "other seed", frame);
+      out << "| " << format("%g", amounts[i]) << " | " << format("%.0f", amounts[i] * leaves_across)
+          << " | " << format("%.4f", noise->rmse) << " |";
+      std::string best = "none";
+      for (double hb : h_blurs) {
+        const BenchRow* r = find_row(run.rows(), scene_name, h_blur_setting(hb), frame);
+        out << " " << r->elements_rendered << " / " << format("%.4f", r->rmse) << " |";
+        if (best == "none" && r->rmse <= 1.1 * noise->rmse) best = format("%g", hb);
+      }
+      const BenchRow* size = find_row(run.rows(), scene_name, "size only", frame);
+      out << " " << size->elements_rendered << " / " << format("%.4f", size->rmse) << " | " << best
+          << " |\n";
+    }
+    out << "\n";
+  }
+}
 
 void tradeoff_blur(Runner& run, const SuiteConfig& c) {
   if (c.h_blur_values.empty()) return;
@@ -2018,7 +2100,7 @@ void write_plot(const std::string& path, const Plot& plot) {
 }
 
 std::vector<std::string> bench_suites() {
-  return {"receding", "mixed", "landscape", "hair", "quick"};
+  return {"receding", "mixed", "landscape", "hair", "quick", "blur"};
 }
 
 std::string bench_csv(const std::vector<BenchRow>& rows) {
@@ -2057,7 +2139,7 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   const std::vector<std::string> suites = bench_suites();
   if (std::find(suites.begin(), suites.end(), suite) == suites.end()) {
     throw InputError("bench: unknown suite \"" + suite +
-                     "\" (receding, mixed, landscape, hair or quick)");
+                     "\" (receding, mixed, landscape, hair, quick or blur)");
   }
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
   Runner run(suite, options);
@@ -2073,6 +2155,8 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
     mixed(run);
   } else if (suite == "hair") {
     hair(run);
+  } else if (suite == "blur") {
+    blur_amounts(run);
   } else {
     landscape(run, options);
   }

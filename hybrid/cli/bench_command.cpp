@@ -22,7 +22,8 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("suite", options->suite,
                   "receding (Figures 2 and 11, time against error sharp and blurred, dolly), "
                   "mixed (the demo scene), landscape (many plants: a field, and to the horizon), "
-                  "hair (a furball with motion blur and defocus) or quick (small, for CI)")
+                  "hair (a furball with motion blur, defocus and its own spin), blur (the best "
+                  "h_blur against the amount of blur) or quick (small, for CI)")
       ->required()
       ->check(CLI::IsMember(bench_suites()));
   app->add_option("--out", options->out, "Output folder");
