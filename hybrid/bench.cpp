@@ -898,6 +898,15 @@ std::vector<BlurCamera> blur_cameras() {
           {"defocus", "tradeoff defocus", "tradeoff-defocus"}};
 }
 
+// The aggregate's largest side (the plant's size in scene units).
+double largest_extent(const PreparedObject& o) {
+  double extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    extent = std::max(extent, double(o.statistics.bounds_max[axis]) - o.statistics.bounds_min[axis]);
+  }
+  return extent;
+}
+
 // The lens of one blurred camera for a plant of largest extent `extent` seen from `distance`,
 // blurring by `amount` of the plant's size on screen (0.1 in the tradeoff).
 void blur_lens(SceneDescription& s, const std::string& camera, double extent, double distance,
@@ -931,11 +940,7 @@ void blur_amounts(Runner& run) {
   Timed prepared = prepare_timed(scene);
   std::vector<PreparedObject>& objects = prepared.objects;
   const std::set<uint32_t> plant{objects[0].id};
-  double extent = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
-                                  objects[0].statistics.bounds_min[axis]);
-  }
+  const double extent = largest_extent(objects[0]);
   const double leaves_across = extent / objects[0].statistics.element_size;  // B0
   constexpr double kB = 0.1;
   const std::vector<double> amounts = {0.03, 0.1, 0.3};
@@ -1007,11 +1012,7 @@ void tradeoff_blur(Runner& run, const SuiteConfig& c) {
   Packs packs(run.suite() + "-tradeoff-blur");
   packs.add(objects[0]);
   const std::set<uint32_t> plant{objects[0].id};
-  double extent = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
-                                  objects[0].statistics.bounds_min[axis]);
-  }
+  const double extent = largest_extent(objects[0]);
   const double default_h = SimplificationSettings{}.h, default_h_blur = SimplificationSettings{}.h_blur;
   // h swept at the default h_blur (its names as in the sharp sweep), h_blur swept at the
   // default h (the default itself rendered once, as "area+contrast h=0.5"), and size only.
@@ -1320,11 +1321,7 @@ void mixed(Runner& run) {
   // The same frames through the two blurred cameras of the receding sweep (blur_lens: about a
   // tenth of the plant's size on screen), both paths on: h_blur swept at the default h, and
   // size only. Error over the plant and the rock (blur changes the plant's plan alone).
-  double extent = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    extent = std::max(extent, double(objects[0].statistics.bounds_max[axis]) -
-                                  objects[0].statistics.bounds_min[axis]);
-  }
+  const double extent = largest_extent(objects[0]);
   const double default_h_blur = SimplificationSettings{}.h_blur;
   struct Blurred {
     std::string name;

@@ -86,23 +86,30 @@ TEST(Motion, SceneKeysAreCheckedAndWrittenBack) {
       << error({{"spinn", {1, 0, 0}}});
 }
 
-// The furball (hairs in rings of patches from head to tail along z) spinning about the vertical
-// axis through its centre: its head and tail move fastest, its middle slowest.
-TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
+// The furball (hairs in rings of patches from head to tail along z) spinning by 8 degrees per
+// frame about the vertical axis through its centre, the shutter open over the frame.
+SceneDescription spinning_furball(int width, int height, uint32_t hairs) {
   SceneDescription s;
   s.source = "<test>";
-  s.camera.width = 160;
-  s.camera.height = 120;
+  s.camera.width = width;
+  s.camera.height = height;
   s.camera.eye = {0.f, 0.4f, 3.f};
   s.camera.look_at = {0.f, 0.25f, 0.f};
   s.lens.shutter_close = 1.f;
   ObjectDescription fur;
   fur.name = "fur";
   FurballSettings f;
-  f.hairs = 20000;
+  f.hairs = hairs;
   fur.furball = f;
   fur.motion.spin = {0.f, 8.f, 0.f};
   s.objects = {fur};
+  return s;
+}
+
+// The spinning furball's head and tail move fastest, its middle slowest.
+TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
+  SceneDescription s = spinning_furball(160, 120, 20000);
+  const FurballSettings f = *s.objects[0].furball;
   ASSERT_TRUE(s.motion_blurs());
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_TRUE(objects[0].motion);
@@ -133,21 +140,8 @@ TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
 
 // A spinning, blended, per-patch creature gives the same image on one thread as on two.
 TEST(Motion, ASpinningCreatureRendersTheSameOnAnyThreadCount) {
-  SceneDescription s;
-  s.source = "<test>";
-  s.camera.width = 48;
-  s.camera.height = 36;
-  s.camera.eye = {0.f, 0.4f, 3.f};
-  s.camera.look_at = {0.f, 0.25f, 0.f};
+  SceneDescription s = spinning_furball(48, 36, 5000);
   s.render.samples_per_axis = 2;
-  s.lens.shutter_close = 1.f;
-  ObjectDescription fur;
-  fur.name = "fur";
-  FurballSettings f;
-  f.hairs = 5000;
-  fur.furball = f;
-  fur.motion.spin = {0.f, 8.f, 0.f};
-  s.objects = {fur};
   std::vector<PreparedObject> objects = prepare_scene(s);
   s.render.threads = 1;
   const FrameResult one = render_frame(objects, s, true);
