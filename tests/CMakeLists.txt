@@ -2,10 +2,11 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# One GoogleTest binary per module: every tests/<module>/*_test.cpp goes into
-# thicket_<module>_tests, linked against that module only (hybrid sees all).
+# One GoogleTest binary per module: every tests/<module>/**/*_test.cpp (the folders mirror the
+# module's) goes into thicket_<module>_tests, linked against that module only (hybrid sees all,
+# and the benchmark suites, whose demo scene its tests share).
 foreach(module IN LISTS THICKET_MODULES)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(sources)
     add_executable(thicket_${module}_tests ${sources})
     target_link_libraries(thicket_${module}_tests PRIVATE thicket::${module} GTest::gtest_main
@@ -17,11 +18,21 @@ foreach(module IN LISTS THICKET_MODULES)
       target_compile_definitions(thicket_hybrid_tests PRIVATE
                                  THICKET_EXECUTABLE="$<TARGET_FILE:thicket>")
       add_dependencies(thicket_hybrid_tests thicket)
+      target_link_libraries(thicket_hybrid_tests PRIVATE thicket_bench)
     endif()
     gtest_discover_tests(thicket_${module}_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS ${module})
   endif()
 endforeach()
+
+# The benchmark suites' own tests (tests/bench/, mirroring bench/).
+if(TARGET thicket_bench)
+  file(GLOB_RECURSE bench_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_test.cpp)
+  add_executable(thicket_bench_tests ${bench_test_sources})
+  target_link_libraries(thicket_bench_tests PRIVATE thicket_bench GTest::gtest_main thicket_warnings)
+  target_compile_definitions(thicket_bench_tests PRIVATE THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(thicket_bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
+endif()
 
 # Benchmarks (Google Benchmark), not tests: every tests/<module>/*_bench.cpp goes into
 # thicket_<module>_bench. They are built with the tests but never run by CTest; results and the
@@ -30,7 +41,7 @@ foreach(module IN LISTS THICKET_MODULES)
   if(NOT THICKET_BUILD_BENCHMARKS)
     break()
   endif()
-  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_bench.cpp)
+  file(GLOB_RECURSE bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_bench.cpp)
   if(bench_sources)
     add_executable(thicket_${module}_bench ${bench_sources})
     target_link_libraries(thicket_${module}_bench PRIVATE thicket::${module} benchmark::benchmark
@@ -39,6 +50,10 @@ foreach(module IN LISTS THICKET_MODULES)
                                THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+if(TARGET thicket_hybrid_bench)
+  target_link_libraries(thicket_hybrid_bench PRIVATE thicket_bench)
+endif()
 
 # meshlod's benchmarks compare against CGAL, meshoptimizer and OpenMesh's stock decimater
 # (tests/meshlod/anchors_bench.cpp); OpenMesh's VectorT trips GCC 12's -Wmaybe-uninitialized once

@@ -6,8 +6,8 @@
 #include <exception>
 
 #include "hybrid/input_error.h"
-#include "hybrid/prepared_object.h"
-#include "hybrid/simplify_object.h"
+#include "hybrid/frame/prepared_object.h"
+#include "hybrid/frame/simplify_object.h"
 
 int main(int argc, char** argv) {
   using namespace thicket;

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "hybrid/bench.h"
+#include "bench/bench.h"
 
 namespace thicket::hybrid::cli {
 

@@ -3,9 +3,9 @@
 #include <iostream>
 #include <memory>
 
-#include "hybrid/classification_report.h"
-#include "hybrid/hair_file.h"
-#include "hybrid/mesh_import.h"
+#include "hybrid/cli/classification_report.h"
+#include "hybrid/io/hair_file.h"
+#include "hybrid/io/mesh_import.h"
 
 namespace thicket::hybrid::cli {
 

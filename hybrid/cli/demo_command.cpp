@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "hybrid/demo.h"
+#include "bench/demo.h"
 
 namespace thicket::hybrid::cli {
 

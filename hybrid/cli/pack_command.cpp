@@ -6,12 +6,13 @@
 #include <memory>
 #include <string>
 
-#include "hybrid/curve_generators.h"
-#include "hybrid/generators.h"
-#include "hybrid/hair_file.h"
+#include "hybrid/assets/curve_generators.h"
+#include "hybrid/assets/generators.h"
+#include "hybrid/assets/hair_asset.h"
+#include "hybrid/io/hair_file.h"
 #include "hybrid/input_error.h"
-#include "hybrid/mesh_import.h"
-#include "hybrid/pack.h"
+#include "hybrid/io/mesh_import.h"
+#include "hybrid/assets/pack.h"
 #include "stochastic/element_file.h"
 
 namespace thicket::hybrid::cli {

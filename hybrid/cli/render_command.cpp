@@ -1,3 +1,4 @@
+#include "hybrid/frame/stats_json.h"
 #include "hybrid/cli/render_command.h"
 
 #include <unistd.h>
@@ -9,11 +10,11 @@
 #include <iostream>
 #include <memory>
 
-#include "hybrid/atomic_file.h"
+#include "hybrid/io/atomic_file.h"
 #include "hybrid/input_error.h"
-#include "hybrid/pipeline.h"
-#include "hybrid/prepared_object.h"
-#include "hybrid/scene.h"
+#include "hybrid/frame/pipeline.h"
+#include "hybrid/frame/prepared_object.h"
+#include "hybrid/frame/scene.h"
 #include "render/image_io.h"
 
 namespace thicket::hybrid::cli {

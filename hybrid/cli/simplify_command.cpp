@@ -7,12 +7,13 @@
 #include <iostream>
 #include <memory>
 
-#include "hybrid/hair_file.h"
+#include "hybrid/io/hair_file.h"
 #include "hybrid/input_error.h"
-#include "hybrid/mesh_export.h"
-#include "hybrid/prepared_object.h"
-#include "hybrid/scene.h"
-#include "hybrid/simplify_object.h"
+#include "hybrid/io/mesh_export.h"
+#include "hybrid/frame/frame_plan.h"
+#include "hybrid/frame/prepared_object.h"
+#include "hybrid/frame/scene.h"
+#include "hybrid/frame/simplify_object.h"
 #include "meshlod/simplify.h"
 #include "render/instance.h"
 #include "stochastic/contrast.h"
@@ -63,6 +64,22 @@ void write_simplified(const std::string& path, const std::vector<SimplifiedPart>
   std::vector<const SimplifiedPart*> pointers;
   for (const auto& p : parts) pointers.push_back(&p);
   write_parts(path, pointers, color);
+}
+
+// Moves a part of an instance's copy to where the instance stands: another renderer gets each
+// instance in world space, its curves' radii scaled by the transform's mean scale (as the
+// planner sizes them).
+void place_in_world(const render::Transform3x4& m, SimplifiedPart& p) {
+  for (size_t v = 0; v + 2 < p.positions.size(); v += 3) {
+    const std::array<float, 3> x = render::transform_point(m, &p.positions[v]);
+    std::copy(x.begin(), x.end(), &p.positions[v]);
+  }
+  const auto radius_scale = static_cast<float>(std::cbrt(std::abs(transform_determinant(m))));
+  for (size_t k = 0; k + 3 < p.curve_points.size(); k += 4) {
+    const std::array<float, 3> x = render::transform_point(m, &p.curve_points[k]);
+    std::copy(x.begin(), x.end(), &p.curve_points[k]);
+    p.curve_points[k + 3] *= radius_scale;
+  }
 }
 
 struct Options {
@@ -166,36 +183,23 @@ int simplify_scene(const Options& o) {
     throw InputError(o.input +
                      ": --faces, --error and --lambda apply to a mesh; a scene's camera decides");
   }
-  const SceneDescription scene = load_scene(o.input);
+  SceneDescription scene = load_scene(o.input);
+  scene.camera = camera_at(scene, o.frame);
   std::filesystem::create_directories(o.out);
   std::vector<PreparedObject> objects = prepare_scene(scene);
-  SimplificationSettings settings = scene.simplification;
-  settings.enabled = settings.enabled && !o.no_simplify;
-  const int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
-  const render::PinholeCamera camera = camera_at(scene, o.frame);
+  // The frame's own plan, as `thicket render` makes it (render_frame): every object with its
+  // own settings, the thin lens, shadows, and instances sharing copies by level.
+  const FramePlan plan = plan_frame(objects, scene, !o.no_simplify);
   auto write = [&](const std::string& name, const PreparedObject& object, SimplifiedObject& s,
                    const render::Transform3x4* transform) {
     if (s.parts.empty()) {
-      std::cerr << name << ": " << s.plan.decision << "\n";
+      std::cerr << name << ": " << (s.plan.decision.empty() ? "nothing to write" : s.plan.decision)
+                << "\n";
       return;
     }
     std::vector<const SimplifiedPart*> pointers;
     for (SimplifiedPart& p : s.parts) {
-      if (transform) {
-        // Written in world space: another renderer gets each instance where it stands.
-        const auto& m = *transform;
-        for (size_t v = 0; v + 2 < p.positions.size(); v += 3) {
-          const std::array<float, 3> x = render::transform_point(m, &p.positions[v]);
-          std::copy(x.begin(), x.end(), &p.positions[v]);
-        }
-        // Curves too, their radii by the transform's mean scale (as the planner sizes them).
-        const auto radius_scale = static_cast<float>(std::cbrt(std::abs(transform_determinant(m))));
-        for (size_t k = 0; k + 3 < p.curve_points.size(); k += 4) {
-          const std::array<float, 3> x = render::transform_point(m, &p.curve_points[k]);
-          std::copy(x.begin(), x.end(), &p.curve_points[k]);
-          p.curve_points[k + 3] *= radius_scale;
-        }
-      }
+      if (transform) place_in_world(*transform, p);
       pointers.push_back(&p);
     }
     const std::string path = o.out + "/" + name + ".ply";
@@ -218,23 +222,29 @@ int simplify_scene(const Options& o) {
   };
   for (size_t i = 0; i < objects.size(); ++i) {
     PreparedObject& object = objects[i];
-    if (scene.is_prototype(i)) {
+    if (plan.prototype[i]) {
       std::cerr << object.name << ": prototype, written through its instances\n";
       continue;
     }
-    SimplifiedObject s = simplify_object(object, camera, settings, spp);
+    SimplifiedObject s = simplify_as_planned(object, plan.objects[i], plan.settings[i]);
     write(object.name, object, s, nullptr);
   }
-  // Each instance planned by its own size and written whole (no shared copies in a PLY folder).
-  for (size_t k = 0; k < scene.instances.size(); ++k) {
-    const InstanceDescription& instance = scene.instances[k];
-    PreparedObject& object = objects[instance.object];
-    SimplificationSettings own = object.simplification ? *object.simplification : settings;
-    own.enabled = own.enabled && !o.no_simplify;
-    SimplifiedObject s = simplify_as_planned(
-        object, plan_object(object, camera, own, spp, nullptr, nullptr, &instance.transform), own);
-    write(instance.name.empty() ? "instance" + std::to_string(k) : instance.name, object, s,
-          &instance.transform);
+  // Each instance written whole in world space, from the copy render traces it with (one per
+  // group of instances that share a level).
+  for (const InstanceGroup& group : plan.groups) {
+    PreparedObject& object = objects[group.object];
+    const SimplifiedObject copy =
+        simplify_as_planned(object, group.plan, plan.settings[group.object]);
+    for (size_t k : group.members) {
+      SimplifiedObject s = copy;
+      s.plan.decision = plan.instances[k].decision;
+      write(plan.instances[k].name, object, s, &scene.instances[k].transform);
+    }
+  }
+  for (size_t k = 0; k < plan.instances.size(); ++k) {
+    if (plan.instances[k].skipped) {
+      std::cerr << plan.instances[k].name << ": " << plan.instances[k].decision << "\n";
+    }
   }
   return 0;
 }

@@ -9,7 +9,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "hybrid/hair_file.h"
+#include "hybrid/assets/hair_asset.h"
+#include "hybrid/io/hair_file.h"
 #include "hybrid/input_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

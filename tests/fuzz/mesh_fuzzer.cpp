@@ -8,7 +8,7 @@
 #include <string>
 
 #include "hybrid/input_error.h"
-#include "hybrid/mesh_import.h"
+#include "hybrid/io/mesh_import.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The readers take paths (they pick the format by extension and read .mtl files beside it).

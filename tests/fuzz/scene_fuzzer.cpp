@@ -6,8 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hybrid/frame/scene_json.h"
 #include "hybrid/input_error.h"
-#include "hybrid/scene.h"
+#include "hybrid/frame/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto json = nlohmann::json::parse(data, data + size, nullptr, /*allow_exceptions=*/false);

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "hybrid/demo.h"
-#include "hybrid/generators.h"
-#include "hybrid/pack.h"
-#include "hybrid/pipeline.h"
+#include "bench/demo.h"
+#include "hybrid/assets/generators.h"
+#include "hybrid/assets/pack.h"
+#include "hybrid/frame/pipeline.h"
 #include "render/compare.h"
 
 namespace thicket::hybrid {

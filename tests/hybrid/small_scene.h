@@ -2,7 +2,7 @@
 // terrain, a 48 x 36 image.
 #pragma once
 
-#include "hybrid/demo.h"
+#include "bench/demo.h"
 
 namespace thicket::test {
 

@@ -13,8 +13,8 @@
 #include <memory>
 #include <vector>
 
-#include "hybrid/classify.h"
-#include "hybrid/generators.h"
+#include "hybrid/assets/classify.h"
+#include "hybrid/assets/generators.h"
 #include "stochastic/priority_order.h"
 #include "stochastic/simplify.h"
 #include "stochastic/statistics.h"

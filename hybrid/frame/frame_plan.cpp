@@ -1,0 +1,222 @@
+#include "hybrid/frame/frame_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "hybrid/input_error.h"
+#include "stochastic/contrast.h"
+#include "stochastic/patches.h"
+#include "stochastic/transition.h"
+
+namespace thicket::hybrid {
+namespace {
+
+// The diagonal of the box around every object: no shadow reaches farther than that.
+float scene_extent(const std::vector<PreparedObject>& objects) {
+  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  for (const PreparedObject& o : objects) {
+    for (int a = 0; a < 3; ++a) {
+      if (o.has_mesh()) lo[a] = std::min(lo[a], o.mesh_min[a]), hi[a] = std::max(hi[a], o.mesh_max[a]);
+      if (o.has_aggregate()) {
+        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
+        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
+      }
+    }
+  }
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) d2 += hi[a] > lo[a] ? double(hi[a] - lo[a]) * (hi[a] - lo[a]) : 0.0;
+  return static_cast<float>(std::sqrt(d2));
+}
+
+// Lambda rounded up to the next of `levels` steps per halving, so an instance never gets fewer
+// elements than its own plan asks for (at most 2^(1/levels) times more).
+double lambda_level(double lambda, int levels) {
+  if (lambda >= 1.0 || levels <= 0) return lambda;
+  const double steps = std::floor(-std::log2(lambda) * levels);
+  return std::min(1.0, std::exp2(-steps / levels));  // >= lambda: steps <= -log2(lambda) levels
+}
+
+// Rounds an instance's aggregate plan up to the level instances share (the object's lambda, or
+// each patch's), and returns the levels that identify its copy.
+std::vector<double> round_to_shared_level(AggregatePlan& a, const PreparedObject& o,
+                                          const SimplificationSettings& own) {
+  std::vector<double> levels;
+  if (a.patches.empty()) {
+    const double level = lambda_level(a.lambda, own.instance_levels);
+    if (level != a.lambda) {
+      a.lambda = level;
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.elements_read = stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
+      a.simplified = a.lambda < 1.0;
+      a.decision += "; lambda rounded up to the level instances share";
+    }
+    levels.push_back(a.lambda);
+    return levels;
+  }
+  // Each patch rounded up to its level; alpha keeps each patch's own (Eq 23 at its b).
+  double kept = 0;
+  for (size_t p = 0; p < a.patches.size(); ++p) {
+    const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
+    stochastic::PatchLevel& patch = a.patches[p];
+    patch.lambda = lambda_level(patch.lambda, own.instance_levels);
+    levels.push_back(patch.lambda);
+    kept += patch.lambda * static_cast<double>(n);
+  }
+  a.elements_read = stochastic::patch_elements_read(o.patch_offsets, a.patches, own.transition,
+                                                    a.patch_blend ? &o.patch_blend : nullptr);
+  a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
+  return levels;
+}
+
+// Every instance planned by its own placement, size on screen and blur, and grouped with the
+// instances whose plans agree (the same mesh level and lambda levels) into shared copies.
+void plan_instances(FramePlan& frame, const std::vector<PreparedObject>& objects,
+                    const SceneDescription& scene) {
+  frame.instances.clear();
+  frame.groups.clear();
+  std::map<std::tuple<size_t, std::vector<double>, size_t, size_t>, size_t> group_of;
+  for (size_t k = 0; k < scene.instances.size(); ++k) {
+    const InstanceDescription& instance = scene.instances[k];
+    const PreparedObject& o = objects.at(instance.object);
+    const SimplificationSettings& own = frame.settings.at(instance.object);
+    const std::optional<render::Transform3x4> end = instance.transform_end();
+    ObjectPlan plan = plan_object(o, scene.camera, own, frame.samples_per_pixel, &frame.shadows,
+                                  frame.blurring(), &instance.transform, end ? &*end : nullptr);
+    plan.id = static_cast<uint32_t>(objects.size() + k);
+    plan.name = instance.name.empty() ? "instance" + std::to_string(k) : instance.name;
+    std::vector<double> levels;
+    if (plan.aggregate && !plan.skipped) levels = round_to_shared_level(*plan.aggregate, o, own);
+    frame.instances.push_back(plan);
+    if (plan.skipped) continue;
+    const size_t faces = plan.mesh ? plan.mesh->face_budget : 0;
+    const size_t unique = own.instance_levels > 0 ? 0 : k + 1;  // no sharing: a group each
+    const auto key = std::make_tuple(instance.object, levels, faces, unique);
+    auto [it, inserted] = group_of.emplace(key, frame.groups.size());
+    if (inserted) frame.groups.push_back({instance.object, plan, {}});
+    InstanceGroup& group = frame.groups[it->second];
+    group.members.push_back(k);
+    // The representative is the member largest on screen: alpha (Eq 23) follows its b.
+    if (plan.aggregate && group.plan.aggregate && plan.aggregate->b > group.plan.aggregate->b) {
+      group.plan = plan;
+    }
+  }
+}
+
+// Plans every object and instance at the frame's current detail_scale.
+void plan_at_detail_scale(FramePlan& frame, const std::vector<PreparedObject>& objects,
+                          const SceneDescription& scene, bool simplify) {
+  frame.settings.clear();
+  frame.objects.clear();
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const PreparedObject& o = objects[i];
+    SimplificationSettings own = o.simplification ? *o.simplification : scene.simplification;
+    own.enabled = own.enabled && simplify;
+    own.detail_scale = frame.detail_scale;
+    frame.settings.push_back(own);
+    if (frame.prototype[i]) {
+      // Nothing of a prototype is simplified or traced at its own place.
+      ObjectPlan plan;
+      plan.id = o.id;
+      plan.name = o.name;
+      plan.on_screen = false;
+      plan.skipped = true;
+      plan.decision = "prototype: rendered only through its instances";
+      frame.objects.push_back(std::move(plan));
+      continue;
+    }
+    frame.objects.push_back(plan_object(o, scene.camera, own, frame.samples_per_pixel,
+                                        &frame.shadows, frame.blurring()));
+  }
+  if (!scene.instances.empty()) plan_instances(frame, objects, scene);
+}
+
+// What the frame as planned takes: each object's plan, and each shared copy once.
+size_t planned_bytes(const FramePlan& frame, const std::vector<PreparedObject>& objects) {
+  size_t bytes = estimate_frame_bytes(objects, frame.objects);
+  std::vector<ObjectPlan> copies(objects.size());
+  for (ObjectPlan& p : copies) p.skipped = true;
+  for (const InstanceGroup& g : frame.groups) {
+    copies[g.object] = g.plan;
+    bytes += estimate_frame_bytes(objects, copies);
+    copies[g.object].skipped = true;
+  }
+  return bytes;
+}
+
+std::string format_size(size_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, bytes < (1u << 20) ? "%.1f KB" : "%.1f MB",
+                double(bytes) / (bytes < (1u << 20) ? 1024.0 : 1024.0 * 1024.0));
+  return text;
+}
+
+}  // namespace
+
+size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
+                            const std::vector<ObjectPlan>& plans) {
+  double triangles = 0;
+  for (size_t i = 0; i < plans.size(); ++i) {
+    const ObjectPlan& p = plans[i];
+    if (p.skipped) continue;
+    if (p.mesh) triangles += static_cast<double>(p.mesh->decimated ? p.mesh->face_budget : p.mesh->faces);
+    if (p.aggregate) {
+      // Not read for an estimate: the mean primitives (triangles and curve segments, each
+      // about a triangle's memory in Embree) per element stand in for the elements planned.
+      // elements_read bounds what is kept (blended patches read a few % past it): the
+      // estimate errs high.
+      const PreparedObject& o = objects[i];
+      const double elements = double(std::max<size_t>(o.element_count(), 1));
+      const double primitives =
+          o.element_file ? double(o.element_file->triangle_count() +
+                                  o.element_file->curve_segment_count())
+                         : double(o.aggregate.triangle_count() + o.aggregate.curve_segment_count());
+      triangles += double(p.aggregate->elements_read) * primitives / elements;
+    }
+  }
+  return static_cast<size_t>(triangles * kBytesPerTriangle);
+}
+
+FramePlan plan_frame(const std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                     bool simplify, size_t max_bytes) {
+  if (!scene.instances.empty() && objects.size() != scene.objects.size()) {
+    throw std::invalid_argument("plan_frame: a scene with instances needs one prepared object "
+                                "per scene object, in order");
+  }
+  FramePlan frame;
+  frame.samples_per_pixel = scene.render.samples_per_axis * scene.render.samples_per_axis;
+  frame.shadows.sun_direction = scene.lighting.sun_direction;
+  frame.shadows.reach = scene_extent(objects);
+  frame.lens.pinhole = scene.camera;
+  frame.lens.lens_radius = scene.lens.lens_radius;
+  frame.lens.focus_distance = scene.lens.focus_distance;
+  frame.lens.shutter_open = scene.lens.shutter_open;
+  frame.lens.shutter_close = scene.lens.shutter_close;
+  frame.lens.velocity = {scene.lens.velocity[0], scene.lens.velocity[1], scene.lens.velocity[2]};
+  // Blur to plan for and to render: a lens, or an open shutter over a moving camera or object.
+  frame.blurs = scene.lens.blurs() || scene.motion_blurs();
+  frame.prototype.assign(objects.size(), false);
+  for (const InstanceDescription& i : scene.instances) frame.prototype.at(i.object) = true;
+  plan_at_detail_scale(frame, objects, scene, simplify);
+  if (max_bytes == 0) return frame;
+  // Plans are cheap (no geometry work): shrink the detail until the estimate fits.
+  size_t needed = planned_bytes(frame, objects);
+  while (needed > max_bytes && frame.detail_scale > 1e-12) {
+    // Detail and memory are about proportional: aim a little under the budget.
+    frame.detail_scale *= std::clamp(0.9 * double(max_bytes) / double(needed), 1e-3, 0.9);
+    plan_at_detail_scale(frame, objects, scene, simplify);
+    needed = planned_bytes(frame, objects);
+  }
+  if (needed > max_bytes) {
+    throw InputError(scene.source + ": the frame needs at least " + format_size(needed) +
+                     " at its coarsest, more than the memory budget of " + format_size(max_bytes));
+  }
+  return frame;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,135 @@
+#include "hybrid/frame/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "hybrid/frame/render_scene.h"
+#include "hybrid/frame/simplify_object.h"
+
+namespace thicket::hybrid {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void count(FrameResult& frame, const SimplifiedObject& simplified) {
+  frame.new_level_seconds += simplified.new_level_seconds;
+  if (simplified.plan.mesh && simplified.plan.mesh->decimated) ++frame.decimated_objects;
+  if (simplified.plan.aggregate) ++frame.stochastic_objects;
+}
+
+// The scene objects as planned: simplified in parallel (each touches only its own
+// PreparedObject: its element file, its progressive mesh) and added to the scene in order, so
+// the frame is the same on any thread count.
+void add_objects(FrameResult& frame, render::Scene& render_scene,
+                 std::vector<PreparedObject>& objects, const FramePlan& plan, int threads) {
+  std::vector<SimplifiedObject> simplified_objects(objects.size());
+  // On the render settings' thread count, as the renderer is (0: all cores).
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(size_t{0}, objects.size(), [&](size_t i) {
+      if (plan.prototype[i]) return;
+      simplified_objects[i] = simplify_as_planned(objects[i], plan.objects[i], plan.settings[i]);
+    });
+  });
+  for (size_t i = 0; i < objects.size(); ++i) {
+    PreparedObject& o = objects[i];
+    if (plan.prototype[i]) {
+      frame.plans.push_back(plan.objects[i]);
+      continue;
+    }
+    SimplifiedObject& simplified = simplified_objects[i];
+    count(frame, simplified);
+    if (o.motion && plan.blurs && !simplified.parts.empty()) {
+      // A moving object: its geometry as the prototype of one instance that moves from where
+      // the geometry is to where the motion takes it over the frame.
+      render::Prototype moving;
+      for (SimplifiedPart& part : simplified.parts) {
+        frame.triangles += add_part(moving, part, o, simplified.plan, frame.curve_segments);
+      }
+      render::Instance instance;
+      instance.prototype = static_cast<uint32_t>(render_scene.prototypes.size());
+      instance.transform_end = *o.motion;
+      instance.object_id = o.id;
+      render_scene.prototypes.push_back(std::move(moving));
+      render_scene.instances.push_back(instance);
+    } else {
+      for (SimplifiedPart& part : simplified.parts) {
+        frame.triangles += add_part(render_scene, part, o, simplified.plan, frame.curve_segments);
+      }
+    }
+    frame.plans.push_back(std::move(simplified.plan));
+    simplified = {};  // its geometry now belongs to the render scene
+  }
+}
+
+// The scene's instances: one simplified copy per group, traced through each member.
+void add_instances(FrameResult& frame, render::Scene& render_scene,
+                   std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                   const FramePlan& plan) {
+  std::vector<ObjectPlan> plans = plan.instances;
+  for (const InstanceGroup& group : plan.groups) {
+    PreparedObject& o = objects[group.object];
+    SimplifiedObject simplified = simplify_as_planned(o, group.plan, plan.settings[group.object]);
+    count(frame, simplified);
+    render::Prototype copy;
+    for (SimplifiedPart& part : simplified.parts) {
+      frame.triangles += add_part(copy, part, o, simplified.plan, frame.curve_segments);
+    }
+    const auto prototype_index = static_cast<uint32_t>(render_scene.prototypes.size());
+    render_scene.prototypes.push_back(std::move(copy));
+    for (size_t k : group.members) {
+      ObjectPlan& member = plans[k];
+      if (member.aggregate && simplified.plan.aggregate) {
+        // What the shared copy holds (the representative's lambda, alpha and counts).
+        const AggregatePlan& shared = *simplified.plan.aggregate;
+        member.aggregate->alpha = shared.alpha;
+        member.aggregate->elements_read = shared.elements_read;
+        member.aggregate->elements_rendered = shared.elements_rendered;
+      }
+      if (member.mesh && simplified.plan.mesh) {
+        member.mesh->faces_rendered = simplified.plan.mesh->faces_rendered;
+      }
+      render::Instance instance;
+      instance.prototype = prototype_index;
+      instance.transform = scene.instances[k].transform;
+      instance.transform_end = scene.instances[k].transform_end();
+      instance.object_id = member.id;
+      render_scene.instances.push_back(instance);
+    }
+  }
+  // The scene's instances and their shared copies (moving objects are traced as instances
+  // too, but are objects of the scene).
+  frame.instances = 0;
+  for (const InstanceGroup& group : plan.groups) frame.instances += group.members.size();
+  frame.instance_copies = plan.groups.size();
+  for (ObjectPlan& p : plans) frame.plans.push_back(std::move(p));
+}
+
+}  // namespace
+
+FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                         bool simplify, size_t max_bytes) {
+  FrameResult frame;
+  const auto start = std::chrono::steady_clock::now();
+  const FramePlan plan = plan_frame(objects, scene, simplify, max_bytes);
+  frame.detail_scale = plan.detail_scale;
+  render::Scene render_scene;
+  add_objects(frame, render_scene, objects, plan, scene.render.threads);
+  if (!scene.instances.empty()) add_instances(frame, render_scene, objects, scene, plan);
+  // Levels recorded on two threads at once overlap in time: never below zero.
+  frame.simplify_seconds = std::max(0.0, seconds_since(start) - frame.new_level_seconds);
+  frame.image = plan.blurs ? render::render(render_scene, plan.lens, scene.lighting, scene.render,
+                                            &frame.render_stats)
+                           : render::render(render_scene, scene.camera, scene.lighting,
+                                            scene.render, &frame.render_stats);
+  frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
+  return frame;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,99 @@
+// The per-frame planner: for each object, what this frame needs of it, and why.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybrid/frame/prepared_object.h"
+#include "stochastic/patches.h"
+#include "render/camera.h"
+#include "render/instance.h"
+#include "render/thin_lens_camera.h"
+
+namespace thicket::hybrid {
+
+// Where an axis-aligned box lands on screen.
+struct ScreenFootprint {
+  bool in_front = true;   // all corners in front of the camera
+  bool on_screen = true;  // the projected rectangle overlaps the image
+  // The projected rectangle in pixels; 1e30 when the box straddles the eye plane; for a box
+  // wholly behind the camera, the size it would have at the same distance in front.
+  double width = 0, height = 0;
+  double size() const { return width > height ? width : height; }  // B, in pixels
+  double area() const { return width * height; }
+};
+ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
+                                 const std::array<float, 3>& lo, const std::array<float, 3>& hi);
+
+struct AggregatePlan {
+  double B = 0;       // bounding-box size on screen, pixels
+  double B0 = 0;      // size where an element is about a pixel: max extent / element size
+  double b = 0;       // B / B0
+  double lambda = 1;  // Eq 1-2
+  double alpha = 1;   // Eq 23
+  double k1 = 1, k_max = 1;
+  double blur = 0;         // motion and defocus blur over the element's screen size
+  double lambda_blur = 1;  // section 3.1, from `blur` (1 without a blurring camera)
+  size_t elements = 0, elements_read = 0, elements_rendered = 0;
+  // Objects grown in patches (PreparedObject::patch_offsets) with SimplificationSettings::
+  // patches: each patch's lambda and alpha (empty patches keep {1, 1}); lambda above is then the
+  // element-weighted mean and elements_read the sum over patches.
+  std::vector<stochastic::PatchLevel> patches;
+  double patch_lambda_min = 1, patch_lambda_max = 1;
+  // The patches' lambda is blended across their borders (PreparedObject::patch_blend); each
+  // patch then reads up to its largest neighbour's lambda.
+  bool patch_blend = false;
+  bool simplified = false;
+  std::string decision;
+};
+
+struct MeshPlan {
+  double screen_area = 0;  // pixels
+  size_t faces = 0, face_budget = 0, faces_rendered = 0;
+  bool decimated = false;
+  std::string decision;
+};
+
+struct ObjectPlan {
+  uint32_t id = 0;
+  std::string name;
+  bool on_screen = true;
+  bool skipped = false;  // off screen and casting no shadow into the view: nothing is rendered
+  std::string decision;  // for the object as a whole, when it is not rendered
+  std::optional<AggregatePlan> aggregate;
+  std::optional<MeshPlan> mesh;
+};
+
+// Where shadows fall: toward -sun_direction, at most `reach` scene units (the scene's extent).
+struct ShadowQuery {
+  render::Vec3f sun_direction{0, 1, 0};
+  float reach = 0;
+};
+
+// Decides lambda, alpha and the mesh budget; does no geometry work. An object off screen is
+// kept, planned by its own size, when its shadow can fall into the view (its bounding box swept
+// toward the ground along the sun's direction, over `reach`, overlaps the view); otherwise it is
+// skipped. Without a ShadowQuery, off-screen objects are always kept.
+// With a thin-lens camera (`lens`, whose pinhole is `camera`), its motion blur and circle of
+// confusion at the aggregate's centre give lambda_blur, which multiplies lambda (Eq 1).
+// With an instance's `transform`, the object is planned where the instance places it: its boxes
+// moved by the transform (the box around the moved corners) and its element size scaled by
+// the transform's length scale (the cube root of its determinant).
+// Object motion enters the motion blur: each box centre moves from where it is at frame time 0
+// to where `transform_end` (an instance's placement at frame time 1) or, for an object planned
+// in place, PreparedObject::motion puts it, so a spinning object's patches far from the axis
+// blur more (and keep fewer elements) than those near it.
+ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera& camera,
+                       const SimplificationSettings& settings, int samples_per_pixel,
+                       const ShadowQuery* shadows = nullptr,
+                       const render::ThinLensCamera* lens = nullptr,
+                       const render::Transform3x4* transform = nullptr,
+                       const render::Transform3x4* transform_end = nullptr);
+
+// The box around the eight corners of [lo, hi] moved by `transform`.
+void transform_box(const render::Transform3x4& transform, std::array<float, 3>& lo,
+                   std::array<float, 3>& hi);
+
+}  // namespace thicket::hybrid

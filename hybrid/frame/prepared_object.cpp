@@ -1,0 +1,217 @@
+#include "hybrid/frame/prepared_object.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "hybrid/assets/grouping.h"
+#include "hybrid/assets/hair_asset.h"
+#include "hybrid/io/hair_file.h"
+#include "hybrid/input_error.h"
+#include "hybrid/io/mesh_import.h"
+#include "stochastic/patches.h"
+#include "stochastic/priority_order.h"
+
+namespace thicket::hybrid {
+
+PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uint32_t id,
+                              const ClassificationSettings& classification) {
+  PreparedObject o;
+  o.id = id;
+  o.name = d.name;
+  o.simplify = d.simplify;
+  o.simplification = d.simplification;
+  o.color = d.color;
+  const Classification c = classify(soup, classification);
+  o.component_count = c.components.size();
+  o.reasons = c.reasons;
+  o.mesh = extract_element_detail(soup, c, &o.import_notes);
+  if (o.has_mesh()) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    o.mesh_min = {kInf, kInf, kInf};
+    o.mesh_max = {-kInf, -kInf, -kInf};
+    for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
+      for (int a = 0; a < 3; ++a) {
+        o.mesh_min[a] = std::min(o.mesh_min[a], o.mesh.positions[3 * v + a]);
+        o.mesh_max[a] = std::max(o.mesh_max[a], o.mesh.positions[3 * v + a]);
+      }
+    }
+  }
+  stochastic::Aggregate imported = extract_aggregate(soup, c, d.color, &o.group_names);
+  if (imported.element_count() > 0) {
+    group_by_appearance(imported, GroupingSettings{}, &o.group_names);
+    // The priority order is fixed per asset (its own seed, not the render seed), so the same
+    // elements are excluded in every frame and animation stays coherent (section 3.2).
+    o.aggregate = stochastic::reorder(
+        imported, stochastic::random_priority_order(imported.element_count(), d.order_seed));
+    o.statistics = stochastic::compute_statistics(o.aggregate);
+  }
+  return o;
+}
+
+namespace {
+
+// A curve generator's asset: the surface (if any) through classification like any soup, the
+// curves as the aggregate, patch by patch, each patch in its own stratified priority order.
+PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCurves g,
+                                        uint32_t id,
+                                        const ClassificationSettings& classification) {
+  // Placement: positions move and scale, radii scale.
+  for (size_t v = 0; v < g.surface.vertex_count(); ++v) {
+    for (int a = 0; a < 3; ++a) {
+      float& p = g.surface.positions[3 * v + a];
+      p = d.position[a] + d.scale * p;
+    }
+  }
+  std::vector<float>& points = g.curves.curve_points;
+  for (size_t k = 0; k < points.size(); k += 4) {
+    for (int a = 0; a < 3; ++a) points[k + a] = d.position[a] + d.scale * points[k + a];
+    points[k + 3] *= d.scale;
+  }
+  PreparedObject o;
+  if (g.surface.face_count() > 0) {
+    o = prepare_object(d, std::move(g.surface), id, classification);
+  } else {
+    o.id = id;
+    o.name = d.name;
+    o.simplify = d.simplify;
+    o.simplification = d.simplification;
+    o.color = d.color;
+  }
+  o.group_names = g.group_names;
+  o.aggregate = stochastic::reorder(
+      g.curves, stochastic::patch_priority_order(g.curves, g.patch_of_element, g.patch_count,
+                                                 d.order_seed, &o.patch_offsets));
+  o.statistics = stochastic::compute_statistics(o.aggregate);
+  o.reasons.push_back(std::to_string(o.aggregate.element_count()) + " generated curves in " +
+                      std::to_string(g.patch_count) + " patches: aggregate detail");
+  // Each patch's box, around its control points widened by their radii.
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const size_t patches = o.patch_count();
+  o.patch_min.assign(patches, {kInf, kInf, kInf});
+  o.patch_max.assign(patches, {-kInf, -kInf, -kInf});
+  const stochastic::Aggregate& a = o.aggregate;
+  for (size_t p = 0; p < patches; ++p) {
+    for (uint32_t e = o.patch_offsets[p]; e < o.patch_offsets[p + 1]; ++e) {
+      for (uint32_t k = a.curve_point_offsets[e]; k < a.curve_point_offsets[e + 1]; ++k) {
+        const float* q = &a.curve_points[4 * size_t{k}];
+        for (int axis = 0; axis < 3; ++axis) {
+          o.patch_min[p][axis] = std::min(o.patch_min[p][axis], q[axis] - q[3]);
+          o.patch_max[p][axis] = std::max(o.patch_max[p][axis], q[axis] + q[3]);
+        }
+      }
+    }
+  }
+  o.patch_blend = stochastic::patch_blend_of(o.aggregate, o.patch_offsets);
+  return o;
+}
+
+}  // namespace
+
+namespace {
+
+PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
+                                     const ClassificationSettings& classification,
+                                     const PrepareOptions& options) {
+  if (d.grass) return prepare_generated_curves(d, generate_grass(*d.grass), id, classification);
+  if (!d.curves.empty()) {
+    return prepare_generated_curves(d, load_hair_asset(d.curves), id, classification);
+  }
+  if (d.furball) {
+    return prepare_generated_curves(d, generate_furball(*d.furball), id, classification);
+  }
+  if (!d.elements.empty()) {
+    // An element file: only its header and statistics are read now; frames read prefixes.
+    PreparedObject o;
+    o.id = id;
+    o.name = d.name;
+    o.simplify = d.simplify;
+    o.simplification = d.simplification;
+    o.color = d.color;
+    o.position = d.position;
+    o.scale = d.scale;
+    try {
+      o.element_file = std::make_shared<stochastic::ElementFile>(d.elements);
+    } catch (const stochastic::ElementFileError& e) {
+      throw InputError(e.what());
+    }
+    o.statistics = o.element_file->statistics();
+    // Place the statistics like the geometry: bounds move and scale; sizes scale; r and k1
+    // are ratios and do not change.
+    for (int a = 0; a < 3; ++a) {
+      o.statistics.bounds_min[a] = d.position[a] + d.scale * o.statistics.bounds_min[a];
+      o.statistics.bounds_max[a] = d.position[a] + d.scale * o.statistics.bounds_max[a];
+    }
+    o.statistics.element_size *= d.scale;
+    o.statistics.mean_element_area *= double(d.scale) * d.scale;
+    o.group_names.resize(o.statistics.groups.size());
+    for (size_t g = 0; g < o.group_names.size(); ++g) o.group_names[g] = "group " + std::to_string(g);
+    o.reasons.push_back(std::to_string(o.element_count()) + " elements from element file " +
+                        d.elements + ": aggregate detail");
+    return o;
+  }
+  TriangleSoup soup;
+  bool untextured = false;  // uvs dropped (PrepareOptions::texcoords)
+  if (!d.mesh.empty()) {
+    soup = load_mesh(d.mesh);
+    if (!options.texcoords && !soup.texcoord_indices.empty()) {
+      soup.texcoords.clear();
+      soup.texcoord_indices.clear();
+      untextured = true;
+    }
+  } else if (d.sagebrush) {
+    soup = generate_sagebrush(*d.sagebrush);
+  } else if (d.terrain) {
+    soup = generate_terrain(*d.terrain);
+  } else if (d.rock) {
+    soup = generate_rock(*d.rock);
+  }
+  for (size_t v = 0; v < soup.vertex_count(); ++v) {
+    for (int a = 0; a < 3; ++a) {
+      float& p = soup.positions[3 * v + a];
+      p = d.position[a] + d.scale * p;
+    }
+  }
+  PreparedObject o = prepare_object(d, std::move(soup), id, classification);
+  // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
+  // Without its uvs the mesh is another mesh (seams welded), with its own cache.
+  if (!d.mesh.empty()) {
+    o.progressive_cache = meshlod::progressive_cache_path(untextured ? d.mesh + ".untextured" : d.mesh);
+  }
+  return o;
+}
+
+}  // namespace
+
+PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
+                              const ClassificationSettings& classification,
+                              const PrepareOptions& options) {
+  PreparedObject o = prepare_placed_object(d, id, classification, options);
+  // Its geometry is placed in world space; it turns about its position.
+  if (d.motion.moves()) o.motion = d.motion.end_transform(render::kIdentityTransform, d.position);
+  return o;
+}
+
+std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
+                                          const PrepareOptions& options) {
+  std::vector<PreparedObject> objects;
+  objects.reserve(scene.objects.size());
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    try {
+      const ObjectDescription& d = scene.objects[i];
+      const SimplificationSettings& settings =
+          d.simplification ? *d.simplification : scene.simplification;
+      objects.push_back(
+          prepare_object(d, static_cast<uint32_t>(i), settings.classification, options));
+    } catch (const InputError& e) {
+      // Name the scene file and the object as well as the mesh file and its problem.
+      throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +
+                       scene.objects[i].name + "'): " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +
+                       scene.objects[i].name + "'): " + e.what());
+    }
+  }
+  return objects;
+}
+
+}  // namespace thicket::hybrid

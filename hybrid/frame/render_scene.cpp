@@ -1,0 +1,147 @@
+#include "hybrid/frame/render_scene.h"
+
+#include <algorithm>
+#include <optional>
+#include <utility>
+
+namespace thicket::hybrid {
+namespace {
+
+render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& o,
+                                    const ObjectPlan& plan) {
+  render::TriangleMesh mesh;
+  mesh.positions = std::move(part.positions);
+  mesh.indices = std::move(part.indices);
+  mesh.face_colors = std::move(part.face_colors);
+  mesh.vertex_colors = std::move(part.vertex_colors);
+  mesh.color = o.color;
+  mesh.object_id = o.id;
+  // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
+  if (part.kind == SimplifiedPart::Kind::kAggregate && plan.aggregate) {
+    mesh.lambda = static_cast<float>(plan.aggregate->lambda);
+  }
+  return mesh;
+}
+
+// Leaves are quads split in two (hybrid/assets/classify.h keeps each element's triangles together):
+// when every consecutive pair of an aggregate part's triangles is (a b c)(a c d) of one colour,
+// the part goes to Embree as the quads (b c d a), whose split (v0 v1 v3)(v2 v3 v1) is the same
+// two triangles: the same image with half the primitives, about half the BVH memory and build
+// time. Anything else stays triangles.
+std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
+  const std::vector<uint32_t>& t = mesh.indices;
+  const size_t triangles = t.size() / 3;
+  if (triangles == 0 || triangles % 2 != 0 || !mesh.vertex_colors.empty() ||
+      !mesh.positions_end.empty()) {
+    return std::nullopt;
+  }
+  const std::vector<float>& colors = mesh.face_colors;
+  for (size_t q = 0; q < triangles / 2; ++q) {
+    const uint32_t* a = &t[6 * q];
+    if (a[3] != a[0] || a[4] != a[2]) return std::nullopt;
+    if (!colors.empty() && !std::equal(&colors[6 * q], &colors[6 * q + 3], &colors[6 * q + 3])) {
+      return std::nullopt;
+    }
+  }
+  render::QuadMesh quads;
+  quads.indices.resize(4 * (triangles / 2));
+  if (!colors.empty()) quads.face_colors.resize(3 * (triangles / 2));
+  for (size_t q = 0; q < triangles / 2; ++q) {
+    const uint32_t* a = &t[6 * q];
+    uint32_t* out = &quads.indices[4 * q];
+    out[0] = a[1], out[1] = a[2], out[2] = a[5], out[3] = a[0];
+    if (!colors.empty()) std::copy_n(&colors[6 * q], 3, &quads.face_colors[3 * q]);
+  }
+  quads.color = mesh.color;
+  quads.object_id = mesh.object_id;
+  quads.lambda = mesh.lambda;
+  return quads;
+}
+
+// Curve elements as Embree flat curves (ribbons facing the ray: the curves' area statistic,
+// 2 r ds, is what a ribbon shows). Embree draws linear and Bezier curves as they are; a uniform
+// cubic B-spline segment is the Bezier segment with control points (P0 + 4 P1 + P2) / 6,
+// (2 P1 + P2) / 3, (P1 + 2 P2) / 3, (P1 + 4 P2 + P3) / 6 (radius included), so it is converted
+// exactly, segment by segment.
+render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
+                              const ObjectPlan& plan) {
+  render::CurveSet curves;
+  curves.shape = render::CurveShape::kFlat;
+  curves.color = o.color;
+  curves.object_id = o.id;
+  if (plan.aggregate) curves.lambda = static_cast<float>(plan.aggregate->lambda);
+  curves.segment_colors = std::move(part.curve_colors);
+  const std::vector<float>& points = part.curve_points;
+  auto emit = [&](const double p[4]) {
+    curves.positions.insert(curves.positions.end(),
+                            {float(p[0]), float(p[1]), float(p[2])});
+    curves.widths.push_back(float(2 * p[3]));
+  };
+  if (part.curve_basis == stochastic::CurveBasis::bspline) {
+    curves.basis = render::CurveBasis::kBezier;
+    for (uint32_t first : part.curve_indices) {
+      const float* P = &points[4 * size_t{first}];
+      curves.indices.push_back(static_cast<uint32_t>(curves.widths.size()));
+      for (int k = 0; k < 4; ++k) {
+        static constexpr double kWeights[4][4] = {
+            {1 / 6., 4 / 6., 1 / 6., 0}, {0, 2 / 3., 1 / 3., 0}, {0, 1 / 3., 2 / 3., 0},
+            {0, 1 / 6., 4 / 6., 1 / 6.}};
+        double q[4] = {0, 0, 0, 0};
+        for (int j = 0; j < 4; ++j) {
+          for (int c = 0; c < 4; ++c) q[c] += kWeights[k][j] * P[4 * j + c];
+        }
+        emit(q);
+      }
+    }
+    return curves;
+  }
+  curves.basis = part.curve_basis == stochastic::CurveBasis::linear ? render::CurveBasis::kLinear
+                                                                    : render::CurveBasis::kBezier;
+  curves.positions.resize(points.size() / 4 * 3);
+  curves.widths.resize(points.size() / 4);
+  for (size_t k = 0; k < points.size() / 4; ++k) {
+    std::copy_n(&points[4 * k], 3, &curves.positions[3 * k]);
+    curves.widths[k] = 2 * points[4 * k + 3];
+  }
+  curves.indices = std::move(part.curve_indices);
+  return curves;
+}
+
+// Adds the part to `scene` (the frame's top level, or an instance's prototype): an aggregate
+// part as quads where it can be (as_quads), anything else as triangles, and its curves as a
+// curve set. Returns the triangles it stands for.
+template <typename Target>
+size_t add_part_to(Target& scene, SimplifiedPart& part, const PreparedObject& o,
+                   const ObjectPlan& plan, size_t& curve_segments) {
+  if (!part.curve_indices.empty()) {
+    scene.curves.push_back(to_curve_set(part, o, plan));
+    curve_segments += scene.curves.back().segment_count();
+  }
+  if (part.indices.empty()) return 0;
+  const bool aggregate = part.kind == SimplifiedPart::Kind::kAggregate;
+  render::TriangleMesh mesh = to_render_mesh(part, o, plan);
+  const size_t triangles = mesh.triangle_count();
+  std::optional<render::QuadMesh> quads;
+  if (aggregate) quads = as_quads(mesh);
+  if (quads) {
+    quads->positions = std::move(mesh.positions);
+    scene.quads.push_back(std::move(*quads));
+  } else {
+    scene.meshes.push_back(std::move(mesh));
+  }
+  return triangles;
+}
+
+}  // namespace
+
+size_t add_part(render::Scene& scene, SimplifiedPart& part, const PreparedObject& o,
+                const ObjectPlan& plan, size_t& curve_segments) {
+  return add_part_to(scene, part, o, plan, curve_segments);
+}
+
+size_t add_part(render::Prototype& prototype, SimplifiedPart& part, const PreparedObject& o,
+                const ObjectPlan& plan, size_t& curve_segments) {
+  return add_part_to(prototype, part, o, plan, curve_segments);
+}
+
+}  // namespace thicket::hybrid

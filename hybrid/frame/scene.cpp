@@ -1,0 +1,666 @@
+#include "hybrid/frame/scene.h"
+#include "hybrid/frame/scene_json.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "hybrid/input_error.h"
+
+namespace thicket::hybrid {
+namespace {
+
+using nlohmann::json;
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Reads one JSON object, checking that every key it has is one it knows.
+class Reader {
+ public:
+  Reader(const json& j, std::string source, std::string path)
+      : j_(j), source_(std::move(source)), path_(std::move(path)) {
+    if (!j_.is_object()) fail("", "must be an object");
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    const std::string where = key.empty() ? path_ : at(key);
+    throw InputError(source_ + ": " + (where.empty() ? "the top level" : where) + " " + what);
+  }
+  std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& source() const { return source_; }
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return j_.contains(key);
+  }
+  const json& raw(const std::string& key) {
+    known_.insert(key);
+    return j_.at(key);
+  }
+
+  template <typename T>
+  void get(const std::string& key, T& value) {
+    if (!has(key)) return;
+    const json& v = j_.at(key);
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v.is_boolean()) fail(key, "must be true or false");
+      value = v.get<bool>();
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      if (!v.is_string()) fail(key, "must be a string");
+      value = v.get<std::string>();
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!v.is_number_integer() || (std::is_unsigned_v<T> && v.get<long long>() < 0)) {
+        fail(key, std::is_unsigned_v<T> ? "must be a non-negative integer" : "must be an integer");
+      }
+      value = v.get<T>();
+    } else {
+      if (!v.is_number()) fail(key, "must be a number");
+      value = v.get<T>();
+      if (!std::isfinite(static_cast<double>(value))) fail(key, "must be finite");
+    }
+  }
+  void get(const std::string& key, std::array<float, 3>& value) {
+    if (!has(key)) return;
+    const json& v = j_.at(key);
+    if (!v.is_array() || v.size() != 3 || !std::all_of(v.begin(), v.end(), [](const json& x) {
+          return x.is_number();
+        })) {
+      fail(key, "must be an array of three numbers");
+    }
+    for (int i = 0; i < 3; ++i) {
+      value[i] = v[i].get<float>();
+      if (!std::isfinite(value[i])) fail(key, "must hold finite numbers");
+    }
+  }
+  template <typename T>
+  void require_range(const std::string& key, T value, T lo, T hi, const std::string& what) {
+    if (!(value >= lo && value <= hi)) fail(key, what);
+  }
+
+  // Reports the first key that nothing asked for, with the nearest known key as a suggestion.
+  void finish() const {
+    for (const auto& item : j_.items()) {
+      if (known_.count(item.key())) continue;
+      std::string best;
+      size_t best_distance = 3;  // suggest only near misses
+      for (const auto& k : known_) {
+        const size_t d = edit_distance(item.key(), k);
+        if (d < best_distance) best_distance = d, best = k;
+      }
+      throw InputError(source_ + ": unknown key '" + at(item.key()) + "'" +
+                       (best.empty() ? "" : " (did you mean '" + best + "'?)"));
+    }
+  }
+
+ private:
+  const json& j_;
+  std::string source_, path_;
+  std::set<std::string> known_;
+};
+
+void read_generator(Reader& parent, ObjectDescription& object, const std::string& source) {
+  Reader g(parent.raw("generator"), source, parent.at("generator"));
+  std::string type;
+  g.get("type", type);
+  if (type == "sagebrush") {
+    SagebrushSettings s;
+    g.get("seed", s.seed);
+    g.get("leaves", s.leaves);
+    g.get("height", s.height);
+    g.get("width", s.width);
+    g.get("leaf_length", s.leaf_length);
+    g.get("leaf_width", s.leaf_width);
+    g.get("flower_fraction", s.flower_fraction);
+    g.get("leaves_per_twig", s.leaves_per_twig);
+    g.require_range("leaves", s.leaves, 1u, 400000000u, "must be in [1, 4e8]");
+    g.require_range("leaves_per_twig", s.leaves_per_twig, 1u, 1000000u, "must be positive");
+    for (auto [key, v] : {std::pair{"height", s.height}, {"width", s.width},
+                          {"leaf_length", s.leaf_length}, {"leaf_width", s.leaf_width}}) {
+      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
+    }
+    g.require_range("flower_fraction", s.flower_fraction, 0.f, 1.f, "must be in [0, 1]");
+    object.sagebrush = s;
+  } else if (type == "terrain") {
+    TerrainSettings t;
+    g.get("seed", t.seed);
+    g.get("size", t.size);
+    g.get("resolution", t.resolution);
+    g.get("height", t.height);
+    g.get("flat_radius", t.flat_radius);
+    g.require_range("resolution", t.resolution, 2u, 20000u, "must be in [2, 20000]");
+    g.require_range("size", t.size, 1e-30f, 1e30f, "must be positive");
+    object.terrain = t;
+  } else if (type == "rock") {
+    RockSettings r;
+    g.get("seed", r.seed);
+    g.get("radius", r.radius);
+    g.get("segments", r.segments);
+    g.get("rings", r.rings);
+    g.get("roughness", r.roughness);
+    g.get("color", r.color);
+    g.require_range("segments", r.segments, 3u, 20000u, "must be in [3, 20000]");
+    g.require_range("rings", r.rings, 2u, 20000u, "must be in [2, 20000]");
+    g.require_range("radius", r.radius, 1e-30f, 1e30f, "must be positive");
+    g.require_range("roughness", r.roughness, 0.f, 1.f, "must be in [0, 1]");
+    object.rock = r;
+  } else if (type == "grass") {
+    GrassSettings x;
+    g.get("seed", x.seed);
+    g.get("blades", x.blades);
+    g.get("size", x.size);
+    g.get("height", x.height);
+    g.get("width", x.width);
+    g.get("seed_head_fraction", x.seed_head_fraction);
+    g.get("patches", x.patches);
+    g.require_range("blades", x.blades, 1u, 400000000u, "must be in [1, 4e8]");
+    g.require_range("patches", x.patches, 1u, 1024u, "must be in [1, 1024]");
+    for (auto [key, v] : {std::pair{"size", x.size}, {"height", x.height}, {"width", x.width}}) {
+      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
+    }
+    g.require_range("seed_head_fraction", x.seed_head_fraction, 0.f, 1.f, "must be in [0, 1]");
+    object.grass = x;
+  } else if (type == "furball") {
+    FurballSettings x;
+    g.get("seed", x.seed);
+    g.get("hairs", x.hairs);
+    g.get("radius", x.radius);
+    g.get("hair_length", x.hair_length);
+    g.get("hair_width", x.hair_width);
+    g.get("rings", x.rings);
+    g.get("segments", x.segments);
+    g.require_range("hairs", x.hairs, 1u, 400000000u, "must be in [1, 4e8]");
+    g.require_range("rings", x.rings, 1u, 1024u, "must be in [1, 1024]");
+    g.require_range("segments", x.segments, 1u, 1024u, "must be in [1, 1024]");
+    for (auto [key, v] : {std::pair{"radius", x.radius}, {"hair_length", x.hair_length},
+                          {"hair_width", x.hair_width}}) {
+      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
+    }
+    object.furball = x;
+  } else {
+    g.fail("type", "must be \"sagebrush\", \"terrain\", \"rock\", \"grass\" or \"furball\" (got \"" +
+                       type + "\")");
+  }
+  g.finish();
+}
+
+// The keys of a "simplification" section, the scene's or an object's override of it.
+void read_simplification(Reader& s, SimplificationSettings& x) {
+  s.get("enabled", x.enabled);
+  s.get("h", x.h);
+  s.require_range("h", x.h, 1e-12, 0.5, "must be in (0, 1/2] (the paper: h > 1/2 never)");
+  s.get("transition", x.transition);
+  s.require_range("transition", x.transition, 0.0, 0.5, "must be in [0, 0.5]");
+  s.get("area", x.area);
+  s.get("depth", x.depth);
+  s.get("contrast", x.contrast);
+  s.get("patches", x.patches);
+  s.get("patch_blend", x.patch_blend);
+  s.get("faces_per_pixel", x.faces_per_pixel);
+  s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
+  s.get("h_blur", x.h_blur);
+  s.require_range("h_blur", x.h_blur, 1e-12, 0.5, "must be in (0, 1/2]");
+  s.get("instance_levels", x.instance_levels);
+  s.require_range("instance_levels", x.instance_levels, 0, 64, "must be in [0, 64]");
+  s.get("max_element_faces", x.classification.max_element_faces);
+  s.get("max_element_relative_size", x.classification.max_element_relative_size);
+  s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
+  s.finish();
+}
+
+// "motion": {"velocity", "spin"} of an object or instance.
+void read_motion(Reader& parent, MotionDescription& motion) {
+  if (!parent.has("motion")) return;
+  Reader m(parent.raw("motion"), parent.source(), parent.at("motion"));
+  m.get("velocity", motion.velocity);
+  m.get("spin", motion.spin);
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(motion.velocity[a])) m.fail("velocity", "must be finite");
+    if (!std::isfinite(motion.spin[a])) m.fail("spin", "must be finite");
+  }
+  m.finish();
+}
+
+// One entry of "instances": the object it places and its transform.
+InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescription>& objects,
+                                  size_t index) {
+  InstanceDescription instance;
+  instance.name = "instance" + std::to_string(index);
+  in.get("name", instance.name);
+  std::string object;
+  in.get("object", object);
+  if (object.empty()) in.fail("object", "must name one of the scene's objects");
+  const auto found = std::find_if(objects.begin(), objects.end(),
+                                  [&](const ObjectDescription& o) { return o.name == object; });
+  if (found == objects.end()) in.fail("object", "names no object of the scene (\"" + object + "\")");
+  instance.object = static_cast<size_t>(found - objects.begin());
+  if (std::count_if(objects.begin(), objects.end(),
+                    [&](const ObjectDescription& o) { return o.name == object; }) > 1) {
+    in.fail("object", "is ambiguous: two objects are named \"" + object + "\"");
+  }
+  const bool matrix = in.has("transform");
+  if (matrix) {
+    const json& v = in.raw("transform");
+    if (!v.is_array() || v.size() != 12 ||
+        !std::all_of(v.begin(), v.end(), [](const json& x) { return x.is_number(); })) {
+      in.fail("transform", "must be 12 numbers: a row-major 3x4 matrix [m00 m01 m02 t0 m10 ...]");
+    }
+    for (int k = 0; k < 12; ++k) instance.transform[k] = v[k].get<float>();
+  } else {
+    std::array<float, 3> position{0, 0, 0}, rotation{0, 0, 0}, scale{1, 1, 1};
+    in.get("position", position);
+    in.get("rotation", rotation);
+    if (in.has("scale")) {
+      const json& v = in.raw("scale");
+      if (v.is_number()) {
+        scale.fill(v.get<float>());
+      } else {
+        in.get("scale", scale);
+      }
+    }
+    instance.transform = compose_transform(position, rotation, scale);
+  }
+  if (matrix && (in.has("position") || in.has("rotation") || in.has("scale"))) {
+    in.fail("transform", "cannot be combined with position, rotation or scale");
+  }
+  for (float x : instance.transform) {
+    if (!std::isfinite(x)) in.fail(matrix ? "transform" : "", "must be finite");
+  }
+  const auto& m = instance.transform;
+  if (!(std::abs(transform_determinant(m)) > 1e-30)) {
+    in.fail(matrix ? "transform" : "scale", "is singular: it flattens the object");
+  }
+  read_motion(in, instance.motion);
+  in.finish();
+  return instance;
+}
+
+}  // namespace
+
+bool MotionDescription::moves() const {
+  for (int a = 0; a < 3; ++a) {
+    if (velocity[a] != 0.f || spin[a] != 0.f) return true;
+  }
+  return false;
+}
+
+std::array<float, 12> MotionDescription::end_transform(const std::array<float, 12>& start,
+                                                       const std::array<float, 3>& pivot) const {
+  // x1 = R (x0 - pivot) + pivot + velocity, x0 = start x.
+  const std::array<float, 12> r = compose_transform({0, 0, 0}, spin, {1, 1, 1});
+  std::array<float, 12> out{};
+  for (int row = 0; row < 3; ++row) {
+    double shift = double(pivot[row]) + velocity[row];
+    for (int k = 0; k < 3; ++k) shift -= double(r[4 * row + k]) * pivot[k];
+    for (int col = 0; col < 4; ++col) {
+      double v = col == 3 ? shift : 0.0;
+      for (int k = 0; k < 3; ++k) v += double(r[4 * row + k]) * start[4 * k + col];
+      out[4 * row + col] = static_cast<float>(v);
+    }
+  }
+  return out;
+}
+
+std::optional<std::array<float, 12>> InstanceDescription::transform_end() const {
+  if (!motion.moves()) return std::nullopt;
+  return motion.end_transform(transform, {transform[3], transform[7], transform[11]});
+}
+
+bool SceneDescription::motion_blurs() const {
+  if (!(lens.shutter_close > lens.shutter_open)) return false;
+  if (lens.velocity[0] != 0 || lens.velocity[1] != 0 || lens.velocity[2] != 0) return true;
+  for (const ObjectDescription& o : objects) {
+    if (o.motion.moves()) return true;
+  }
+  for (const InstanceDescription& i : instances) {
+    if (i.motion.moves()) return true;
+  }
+  return false;
+}
+
+double transform_determinant(const std::array<float, 12>& m) {
+  return double(m[0]) * (double(m[5]) * m[10] - double(m[6]) * m[9]) -
+         double(m[1]) * (double(m[4]) * m[10] - double(m[6]) * m[8]) +
+         double(m[2]) * (double(m[4]) * m[9] - double(m[5]) * m[8]);
+}
+
+std::array<float, 12> compose_transform(const std::array<float, 3>& position,
+                                        const std::array<float, 3>& rotation_degrees,
+                                        const std::array<float, 3>& scale) {
+  // R = Rz * Ry * Rx: a point is turned about x first, then y, then z.
+  double c[3], s[3];
+  for (int a = 0; a < 3; ++a) {
+    const double r = double(rotation_degrees[a]) * M_PI / 180.0;
+    c[a] = std::cos(r), s[a] = std::sin(r);
+  }
+  const double R[3][3] = {
+      {c[1] * c[2], s[0] * s[1] * c[2] - c[0] * s[2], c[0] * s[1] * c[2] + s[0] * s[2]},
+      {c[1] * s[2], s[0] * s[1] * s[2] + c[0] * c[2], c[0] * s[1] * s[2] - s[0] * c[2]},
+      {-s[1], s[0] * c[1], c[0] * c[1]}};
+  std::array<float, 12> m{};
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) m[4 * row + col] = static_cast<float>(R[row][col] * scale[col]);
+    m[4 * row + 3] = position[row];
+  }
+  return m;
+}
+
+SceneDescription parse_scene(const json& j, const std::string& source,
+                             const std::string& base_folder) {
+  SceneDescription scene;
+  scene.source = source;
+  Reader root(j, source, "");
+  if (root.has("camera")) {
+    Reader c(root.raw("camera"), source, "camera");
+    c.get("eye", scene.camera.eye);
+    c.get("look_at", scene.camera.look_at);
+    c.get("up", scene.camera.up);
+    c.get("fov", scene.camera.vertical_fov_degrees);
+    c.get("lens_radius", scene.lens.lens_radius);
+    c.require_range("lens_radius", scene.lens.lens_radius, 0.f, 1e30f, "must be >= 0");
+    c.get("focus_distance", scene.lens.focus_distance);
+    c.require_range("focus_distance", scene.lens.focus_distance, 0.f, 1e30f, "must be >= 0");
+    if (c.has("shutter")) {
+      std::array<float, 3> shutter{0, 0, 0};
+      const json& v = c.raw("shutter");
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+        c.fail("shutter", "must be [open, close] in frame time");
+      }
+      shutter[0] = v[0].get<float>(), shutter[1] = v[1].get<float>();
+      if (!(0 <= shutter[0] && shutter[0] <= shutter[1] && shutter[1] <= 1)) {
+        c.fail("shutter", "must satisfy 0 <= open <= close <= 1");
+      }
+      scene.lens.shutter_open = shutter[0], scene.lens.shutter_close = shutter[1];
+    }
+    c.get("velocity", scene.lens.velocity);
+    if (c.has("path")) {
+      const json& keys = c.raw("path");
+      if (!keys.is_array() || keys.empty()) c.fail("path", "must be a non-empty array of keys");
+      for (size_t k = 0; k < keys.size(); ++k) {
+        Reader key(keys[k], source, "camera.path[" + std::to_string(k) + "]");
+        CameraKey ck;
+        ck.eye = scene.camera.eye;
+        ck.look_at = scene.camera.look_at;
+        ck.fov = scene.camera.vertical_fov_degrees;
+        key.get("frame", ck.frame);
+        key.get("eye", ck.eye);
+        key.get("look_at", ck.look_at);
+        key.get("fov", ck.fov);
+        key.require_range("fov", ck.fov, 0.01f, 179.f, "must be in (0, 180) degrees");
+        if (!scene.camera_path.empty() && !(ck.frame > scene.camera_path.back().frame)) {
+          key.fail("frame", "must be greater than the previous key's frame");
+        }
+        key.finish();
+        scene.camera_path.push_back(ck);
+      }
+    }
+    c.require_range("fov", scene.camera.vertical_fov_degrees, 0.01f, 179.f,
+                    "must be in (0, 180) degrees");
+    c.finish();
+  }
+  if (root.has("render")) {
+    Reader r(root.raw("render"), source, "render");
+    r.get("width", scene.camera.width);
+    r.get("height", scene.camera.height);
+    r.require_range("width", scene.camera.width, 1, 65536, "must be in [1, 65536]");
+    r.require_range("height", scene.camera.height, 1, 65536, "must be in [1, 65536]");
+    int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+    r.get("spp", spp);
+    const int n = static_cast<int>(std::lround(std::sqrt(std::max(spp, 0))));
+    if (spp < 1 || n * n != spp) r.fail("spp", "must be a perfect square (1, 4, 9, 16, ...)");
+    scene.render.samples_per_axis = n;
+    r.get("seed", scene.render.seed);
+    r.get("threads", scene.render.threads);
+    r.get("shadows", scene.render.shadows);
+    r.get("sky_samples", scene.render.sky_samples);
+    r.require_range("sky_samples", scene.render.sky_samples, 0, 1024, "must be in [0, 1024]");
+    r.finish();
+  }
+  if (root.has("lights")) {
+    Reader l(root.raw("lights"), source, "lights");
+    if (l.has("sun")) {
+      Reader s(l.raw("sun"), source, "lights.sun");
+      s.get("direction", scene.lighting.sun_direction);
+      s.get("irradiance", scene.lighting.sun_irradiance);
+      s.finish();
+    }
+    if (l.has("sky")) {
+      Reader s(l.raw("sky"), source, "lights.sky");
+      s.get("radiance", scene.lighting.sky_radiance);
+      s.finish();
+    }
+    l.finish();
+  }
+  if (root.has("simplification")) {
+    Reader section(root.raw("simplification"), source, "simplification");
+    read_simplification(section, scene.simplification);
+  }
+  if (root.has("objects")) {
+    const json& list = root.raw("objects");
+    if (!list.is_array()) root.fail("objects", "must be an array");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "objects[" + std::to_string(i) + "]";
+      Reader o(list[i], source, path);
+      ObjectDescription object;
+      object.name = "object" + std::to_string(i);
+      o.get("name", object.name);
+      o.get("mesh", object.mesh);
+      o.get("elements", object.elements);
+      o.get("curves", object.curves);
+      if (o.has("generator")) read_generator(o, object, source);
+      const int sources =
+          !object.mesh.empty() + !object.elements.empty() + !object.curves.empty() +
+          (object.sagebrush || object.terrain || object.rock || object.grass || object.furball);
+      if (sources != 1) {
+        o.fail("", "needs exactly one of \"mesh\", \"elements\", \"curves\" or \"generator\"");
+      }
+      for (std::string* file : {&object.mesh, &object.elements, &object.curves}) {
+        if (!file->empty() && std::filesystem::path(*file).is_relative()) {
+          *file = (std::filesystem::path(base_folder) / *file).string();
+        }
+      }
+      o.get("color", object.color);
+      o.get("position", object.position);
+      o.get("scale", object.scale);
+      o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
+      o.get("simplify", object.simplify);
+      o.get("order_seed", object.order_seed);
+      read_motion(o, object.motion);
+      if (o.has("simplification")) {
+        // Per-object override: the scene's settings with this object's keys on top.
+        Reader section(o.raw("simplification"), source, path + ".simplification");
+        SimplificationSettings own = scene.simplification;
+        read_simplification(section, own);
+        object.simplification = own;
+      }
+      o.finish();
+      scene.objects.push_back(std::move(object));
+    }
+  }
+  if (root.has("instances")) {
+    const json& list = root.raw("instances");
+    if (!list.is_array()) root.fail("instances", "must be an array");
+    for (size_t i = 0; i < list.size(); ++i) {
+      Reader in(list[i], source, "instances[" + std::to_string(i) + "]");
+      scene.instances.push_back(read_instance(in, scene.objects, i));
+    }
+  }
+  root.finish();
+  if (scene.objects.empty()) {
+    throw InputError(source + ": the scene has no objects (\"objects\" is missing or empty)");
+  }
+  return scene;
+}
+
+render::PinholeCamera camera_at(const SceneDescription& scene, double frame) {
+  render::PinholeCamera camera = scene.camera;
+  const auto& path = scene.camera_path;
+  if (path.empty()) return camera;
+  size_t k = 0;
+  while (k + 1 < path.size() && path[k + 1].frame <= frame) ++k;
+  const CameraKey& a = path[k];
+  const CameraKey& b = path[std::min(k + 1, path.size() - 1)];
+  const double t = b.frame > a.frame ? std::clamp((frame - a.frame) / (b.frame - a.frame), 0.0, 1.0)
+                                     : 0.0;
+  const float w = static_cast<float>(t);
+  for (int i = 0; i < 3; ++i) {
+    camera.eye[i] = a.eye[i] + w * (b.eye[i] - a.eye[i]);
+    camera.look_at[i] = a.look_at[i] + w * (b.look_at[i] - a.look_at[i]);
+  }
+  camera.vertical_fov_degrees = a.fov + w * (b.fov - a.fov);
+  return camera;
+}
+
+SceneDescription load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message carries the line and column ("at line 3, column 5").
+    throw InputError(path + ": " + e.what());
+  }
+  const auto folder = std::filesystem::path(path).parent_path().string();
+  return parse_scene(j, path, folder.empty() ? "." : folder);
+}
+
+namespace {
+// Floats as the shortest decimal that reads back as the same float, so written scene files say
+// 0.35 rather than 0.3499999940395355.
+double tidy(float f) {
+  char text[32];
+  for (int digits = 6; digits < 10; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(f));
+    if (std::strtof(text, nullptr) == f) break;
+  }
+  return std::strtod(text, nullptr);
+}
+json tidy(const std::array<float, 3>& v) { return json::array({tidy(v[0]), tidy(v[1]), tidy(v[2])}); }
+}  // namespace
+
+json to_json(const SceneDescription& s) {
+  json j;
+  j["camera"] = {{"eye", tidy(s.camera.eye)}, {"look_at", tidy(s.camera.look_at)}, {"up", tidy(s.camera.up)},
+                 {"fov", tidy(s.camera.vertical_fov_degrees)}};
+  if (s.lens.blurs() || s.lens.focus_distance > 0) {
+    j["camera"]["lens_radius"] = tidy(s.lens.lens_radius);
+    j["camera"]["focus_distance"] = tidy(s.lens.focus_distance);
+    j["camera"]["shutter"] = json::array({tidy(s.lens.shutter_open), tidy(s.lens.shutter_close)});
+    j["camera"]["velocity"] = tidy(s.lens.velocity);
+  }
+  if (!s.camera_path.empty()) {
+    json path = json::array();
+    for (const CameraKey& k : s.camera_path) {
+      path.push_back({{"frame", k.frame}, {"eye", tidy(k.eye)}, {"look_at", tidy(k.look_at)},
+                      {"fov", tidy(k.fov)}});
+    }
+    j["camera"]["path"] = path;
+  }
+  j["render"] = {{"width", s.camera.width},
+                 {"height", s.camera.height},
+                 {"spp", s.render.samples_per_axis * s.render.samples_per_axis},
+                 {"seed", s.render.seed},
+                 {"shadows", s.render.shadows},
+                 {"sky_samples", s.render.sky_samples}};
+  j["lights"] = {{"sun", {{"direction", tidy(s.lighting.sun_direction)},
+                          {"irradiance", tidy(s.lighting.sun_irradiance)}}},
+                 {"sky", {{"radiance", tidy(s.lighting.sky_radiance)}}}};
+  auto simplification_json = [](const SimplificationSettings& x) {
+    return json{{"enabled", x.enabled},
+                {"h", x.h},
+                {"transition", x.transition},
+                {"area", x.area},
+                {"depth", x.depth},
+                {"contrast", x.contrast},
+                {"patches", x.patches},
+                {"patch_blend", x.patch_blend},
+                {"faces_per_pixel", x.faces_per_pixel},
+                {"h_blur", x.h_blur},
+                {"instance_levels", x.instance_levels},
+                {"max_element_faces", x.classification.max_element_faces},
+                {"max_element_relative_size", x.classification.max_element_relative_size},
+                {"min_aggregate_elements", x.classification.min_aggregate_elements}};
+  };
+  j["simplification"] = simplification_json(s.simplification);
+  j["objects"] = json::array();
+  for (const auto& o : s.objects) {
+    json object = {{"name", o.name}, {"color", tidy(o.color)}, {"position", tidy(o.position)},
+                   {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
+    if (!o.mesh.empty()) object["mesh"] = o.mesh;
+    if (!o.elements.empty()) object["elements"] = o.elements;
+    if (!o.curves.empty()) object["curves"] = o.curves;
+    if (o.motion.moves()) {
+      object["motion"] = {{"velocity", tidy(o.motion.velocity)}, {"spin", tidy(o.motion.spin)}};
+    }
+    if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
+    if (o.sagebrush) {
+      const auto& g = *o.sagebrush;
+      object["generator"] = {{"type", "sagebrush"},        {"seed", g.seed},
+                             {"leaves", g.leaves},         {"height", tidy(g.height)},
+                             {"width", tidy(g.width)},           {"leaf_length", tidy(g.leaf_length)},
+                             {"leaf_width", tidy(g.leaf_width)}, {"flower_fraction", tidy(g.flower_fraction)},
+                             {"leaves_per_twig", g.leaves_per_twig}};
+    }
+    if (o.terrain) {
+      const auto& g = *o.terrain;
+      object["generator"] = {{"type", "terrain"},     {"seed", g.seed},
+                             {"size", tidy(g.size)},        {"resolution", g.resolution},
+                             {"height", tidy(g.height)},    {"flat_radius", tidy(g.flat_radius)}};
+    }
+    if (o.grass) {
+      const auto& g = *o.grass;
+      object["generator"] = {{"type", "grass"},          {"seed", g.seed},
+                             {"blades", g.blades},       {"size", tidy(g.size)},
+                             {"height", tidy(g.height)}, {"width", tidy(g.width)},
+                             {"seed_head_fraction", tidy(g.seed_head_fraction)},
+                             {"patches", g.patches}};
+    }
+    if (o.furball) {
+      const auto& g = *o.furball;
+      object["generator"] = {{"type", "furball"},  {"seed", g.seed},
+                             {"hairs", g.hairs},   {"radius", tidy(g.radius)},
+                             {"hair_length", tidy(g.hair_length)},
+                             {"hair_width", tidy(g.hair_width)},
+                             {"rings", g.rings},   {"segments", g.segments}};
+    }
+    if (o.rock) {
+      const auto& g = *o.rock;
+      object["generator"] = {{"type", "rock"},         {"seed", g.seed},
+                             {"radius", tidy(g.radius)},     {"segments", g.segments},
+                             {"rings", g.rings},       {"roughness", tidy(g.roughness)},
+                             {"color", tidy(g.color)}};
+    }
+    j["objects"].push_back(object);
+  }
+  if (!s.instances.empty()) {
+    j["instances"] = json::array();
+    for (const InstanceDescription& i : s.instances) {
+      json transform = json::array();
+      for (float x : i.transform) transform.push_back(tidy(x));
+      json instance = {{"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}};
+      if (i.motion.moves()) {
+        instance["motion"] = {{"velocity", tidy(i.motion.velocity)}, {"spin", tidy(i.motion.spin)}};
+      }
+      j["instances"].push_back(instance);
+    }
+  }
+  return j;
+}
+
+}  // namespace thicket::hybrid

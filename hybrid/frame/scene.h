@@ -1,0 +1,161 @@
+// The scene description: what a scene file says, parsed and checked, before anything is loaded.
+// The JSON format is documented in README.md ("Scene files").
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybrid/assets/classify.h"
+#include "hybrid/assets/curve_generators.h"
+#include "hybrid/assets/generators.h"
+#include "render/camera.h"
+#include "render/lighting.h"
+#include "render/renderer.h"
+
+namespace thicket::hybrid {
+
+struct SimplificationSettings {
+  bool enabled = true;
+  // Not read from scene files: a factor on every lambda and mesh budget, below 1 when a memory
+  // budget (thicket render --max-memory) asks for less detail than the screen size does.
+  double detail_scale = 1.0;
+  // lambda_blur's h (section 3.1): half the elements kept at 1/h_blur element sizes of blur.
+  // 0.2, not the 1/2 of Eq 2: measured on the hair suite (BENCHMARKS.md), h_blur = 1/2 kept 0.4 %
+  // of a motion-blurred creature's hairs at twice the renderer's noise; 0.2 kept 5 % at the
+  // noise, for the same frame time (fixed costs dominate there).
+  double h_blur = 0.2;
+  double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
+  double transition = 0.1;   // section 3.5: half-width of the fade band
+  bool area = true;          // Eq 3
+  bool depth = true;         // Eq 6
+  bool contrast = true;      // Eq 23
+  // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
+  // size and blur (section 3.1); false plans the whole object at one lambda.
+  bool patches = true;
+  // With patches: lambda blended between neighbouring patches by where each element is
+  // (stochastic/patches.h), so it changes smoothly across patch borders instead of in steps;
+  // false gives each patch its lambda up to its border.
+  bool patch_blend = true;
+  double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
+  // Not read from scene files: 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for
+  // every aggregate that may be simplified, whatever its size on screen (alpha still follows
+  // Eq 23 for it). For experiments such as the paper's Figure 2 (thicket bench).
+  double lambda_override = 0;
+  // Instances of one object share a simplified copy per lambda level: lambda rounded up to one
+  // of this many levels per halving (8: at most 9 % more elements than asked). 0 gives every
+  // instance its own copy at its own lambda (no sharing; smoothest animation).
+  int instance_levels = 8;
+  ClassificationSettings classification;
+};
+
+// How an object or instance moves over one frame (motion blur, and section 3.1's lambda_blur
+// for the object and each of its patches): "motion": {"velocity": [x, y, z] (world units per
+// frame), "spin": [x, y, z] (degrees per frame about x, then y, then z, through the object's or
+// instance's position)}. Rendered as Embree's linear motion of the placement (render/instance.h):
+// exact for velocity, approximate for spins of more than some degrees per shutter.
+struct MotionDescription {
+  std::array<float, 3> velocity{0, 0, 0};
+  std::array<float, 3> spin{0, 0, 0};
+  bool moves() const;
+  // The placement at frame time 1 of geometry placed by `start` at frame time 0, turning about
+  // `pivot` (world space): T(velocity) * T(pivot) * R(spin) * T(-pivot) * start.
+  std::array<float, 12> end_transform(const std::array<float, 12>& start,
+                                      const std::array<float, 3>& pivot) const;
+};
+
+struct ObjectDescription {
+  std::string name;
+  std::string mesh;  // path to a mesh file, resolved against the scene file's folder; or empty
+  std::string elements;  // path to an element file (thicket pack): an aggregate read by prefix
+  std::string curves;    // path to a hair model (.hair, hybrid/io/hair_file.h): curves in patches
+  std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
+  std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
+  std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}
+  std::optional<GrassSettings> grass;          // "generator": {"type": "grass", ...}
+  std::optional<FurballSettings> furball;      // "generator": {"type": "furball", ...}
+  std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // used when the mesh has no colours
+  std::array<float, 3> position{0, 0, 0};
+  float scale = 1.0f;
+  bool simplify = true;     // per-object override of simplification.enabled
+  uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
+  MotionDescription motion;  // turning about `position`
+  // "simplification" inside an object: the scene's section with these keys replaced.
+  std::optional<SimplificationSettings> simplification;
+};
+
+// "instances": [...]: another placement of an object. An object named by any instance is a
+// prototype: it is rendered only through its instances, each the object (with its own position
+// and scale) moved by the instance's transform. Each instance is planned by its own size on
+// screen and blur; instances whose plans agree (the same lambda level, the same mesh level)
+// share one copy of the simplified geometry, so a forest of one plant costs one plant per level.
+struct InstanceDescription {
+  std::string name;     // "instanceK" unless given
+  size_t object = 0;    // index into SceneDescription::objects
+  // Row-major 3x4 affine transform (render/instance.h's layout): world = M * p + t. From the
+  // scene file's "transform" (12 numbers) or from "position", "rotation" (degrees about x, then
+  // y, then z) and "scale" (a number or three), composed as translate * rotate * scale.
+  std::array<float, 12> transform{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  MotionDescription motion;  // turning about the transform's translation
+  // The transform at frame time 1 (motion.end_transform), when the instance moves.
+  std::optional<std::array<float, 12>> transform_end() const;
+};
+
+// A camera key of an animated path: the camera at `frame` (frames between keys interpolate).
+struct CameraKey {
+  double frame = 0;
+  std::array<float, 3> eye{0, 0, 5}, look_at{0, 0, 0};
+  float fov = 40.f;
+};
+
+// Depth of field and motion blur (render/thin_lens_camera.h): "camera": {"lens_radius",
+// "focus_distance", "shutter": [open, close], "velocity"}. All zero: a pinhole, no blur.
+struct LensDescription {
+  float lens_radius = 0.f;
+  float focus_distance = 0.f;  // 0: the distance to look_at
+  float shutter_open = 0.f, shutter_close = 0.f;
+  std::array<float, 3> velocity{0, 0, 0};  // camera motion per frame
+  bool blurs() const {
+    return lens_radius > 0.f ||
+           (shutter_close > shutter_open && (velocity[0] != 0 || velocity[1] != 0 || velocity[2] != 0));
+  }
+};
+
+struct SceneDescription {
+  std::string source;  // the file it came from (for messages); may be "<demo>"
+  render::PinholeCamera camera;  // the still camera, and frame 0's when there is no path
+  std::vector<CameraKey> camera_path;  // "camera": {"path": [...]}: keys in increasing frame
+  LensDescription lens;
+  render::Lighting lighting;
+  render::RenderSettings render;  // samples_per_axis from "spp" (a perfect square)
+  SimplificationSettings simplification;
+  std::vector<ObjectDescription> objects;
+  std::vector<InstanceDescription> instances;
+  // An open shutter and something that moves: the camera or an object (or instance).
+  bool motion_blurs() const;
+  bool is_prototype(size_t object) const {
+    for (const InstanceDescription& i : instances) {
+      if (i.object == object) return true;
+    }
+    return false;
+  }
+};
+
+// translate * Rz * Ry * Rx * scale as a row-major 3x4 matrix (InstanceDescription::transform).
+std::array<float, 12> compose_transform(const std::array<float, 3>& position,
+                                        const std::array<float, 3>& rotation_degrees,
+                                        const std::array<float, 3>& scale);
+
+// The determinant of a transform's 3x3 part: its volume scale (0 for a singular transform).
+double transform_determinant(const std::array<float, 12>& transform);
+
+// The camera at a frame: the still camera without a path; on a path, eye, look_at and fov
+// interpolated linearly between the keys around the frame (held constant beyond the ends).
+render::PinholeCamera camera_at(const SceneDescription& scene, double frame);
+
+// Throws InputError naming the file and the JSON path of the offending key: syntax errors with
+// their line, unknown or misspelled keys (with a suggestion), wrong types, out-of-range values.
+SceneDescription load_scene(const std::string& path);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,19 @@
+// The scene file's JSON, both ways (hybrid/frame/scene.h's load_scene reads files with it).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "hybrid/frame/scene.h"
+
+namespace thicket::hybrid {
+
+// Parses a scene file's JSON (load_scene's errors: InputError naming `source` and the key's
+// path); mesh paths are resolved against base_folder.
+SceneDescription parse_scene(const nlohmann::json& json, const std::string& source,
+                             const std::string& base_folder);
+// The inverse of parse_scene (mesh paths as given): for writing the demo's scene file.
+nlohmann::json to_json(const SceneDescription& scene);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,42 @@
+// The library's main entry point: one imported object, simplified for one camera. The pipeline
+// calls it per object and frame; `thicket simplify` and library users call it directly.
+#pragma once
+
+#include <vector>
+
+#include "hybrid/frame/planner.h"
+#include "hybrid/frame/prepared_object.h"
+#include "hybrid/io/simplified_part.h"
+#include "render/camera.h"
+#include "stochastic/aggregate.h"
+#include "stochastic/simplify.h"
+
+namespace thicket::hybrid {
+
+// An aggregate part from simplify()'s output: its triangles, colours, and each triangle's group,
+// taken from the elements of `view` that were read.
+// `prefix`: simplified read one prefix of `view` (not patch by patch).
+SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
+                              const stochastic::AggregateView& view, bool prefix = true);
+
+struct SimplifiedObject {
+  ObjectPlan plan;                   // what was decided, and why
+  std::vector<SimplifiedPart> parts; // empty when the plan skipped the object
+  double new_level_seconds = 0;      // time spent recording the progressive mesh (once per object)
+};
+
+// Plans the object for the camera (plan_object) and produces what the plan says: the mesh part
+// at its level (extracted from the object's progressive mesh, which the first decimated frame
+// records and, for mesh files, caches on disk), the aggregate's first (lambda + t) N elements
+// scaled and recoloured.
+SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCamera& camera,
+                                 const SimplificationSettings& settings, int samples_per_pixel,
+                                 const ShadowQuery* shadows = nullptr,
+                                 const render::ThinLensCamera* lens = nullptr);
+
+// What simplify_object does after planning: the geometry `plan` (from plan_object for this
+// object, possibly adjusted, e.g. a lambda rounded up to a level instances share) asks for.
+SimplifiedObject simplify_as_planned(PreparedObject& object, ObjectPlan plan,
+                                     const SimplificationSettings& settings);
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,282 @@
+#include "hybrid/io/mesh_import.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hybrid/input_error.h"
+#include "hybrid/io/mesh_import_formats.h"
+#include "hybrid/io/weld.h"
+
+namespace thicket::hybrid {
+namespace {
+
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+void check_soup(const std::string& path, const TriangleSoup& soup) {
+  for (size_t i = 0; i < soup.positions.size(); ++i) {
+    if (!std::isfinite(soup.positions[i])) {
+      throw InputError(path + ": vertex " + std::to_string(i / 3 + 1) +
+                       " has a non-finite coordinate");
+    }
+  }
+  auto check = [&](const std::vector<float>& values, size_t width,
+                   const std::vector<uint32_t>& indices, const char* what) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i])) {
+        throw InputError(path + ": " + what + " " + std::to_string(i / width + 1) +
+                         " has a non-finite value");
+      }
+    }
+    for (uint32_t i : indices) {
+      if (size_t{i} >= values.size() / width) {
+        throw InputError(path + ": a face uses " + what + " " + std::to_string(i + 1) + " of " +
+                         std::to_string(values.size() / width));
+      }
+    }
+  };
+  check(soup.normals, 3, soup.normal_indices, "normal");
+  check(soup.texcoords, 2, soup.texcoord_indices, "texture coordinate");
+  if (soup.face_count() == 0) throw InputError(path + ": the mesh has no faces");
+}
+
+TriangleSoup load_obj(const std::string& path) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) {
+    std::string message = reader.Error();
+    while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) {
+      message.pop_back();
+    }
+    throw InputError(path + ": " + (message.empty() ? "cannot read the OBJ file" : message));
+  }
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  const auto& materials = reader.GetMaterials();
+  TriangleSoup soup;
+  soup.positions = attrib.vertices;
+  const size_t vertex_count = soup.vertex_count();
+  // Normals and texture coordinates are kept only if every corner has one (a file that gives
+  // them to some faces only has no usable per-vertex attribute).
+  bool normals = !attrib.normals.empty(), texcoords = !attrib.texcoords.empty();
+  const bool has_materials = !materials.empty();
+  if (has_materials) {
+    for (const auto& m : materials) soup.group_names.push_back(m.name);
+    soup.group_names.push_back("(no material)");
+  }
+  for (const auto& shape : reader.GetShapes()) {
+    const auto& mesh = shape.mesh;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+      if (mesh.num_face_vertices[f] != 3) {
+        throw InputError(path + ": face " + std::to_string(f + 1) +
+                         (shape.name.empty() ? "" : " of '" + shape.name + "'") +
+                         " could not be triangulated");
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.indices[3 * f + k].vertex_index;
+        if (v < 0 || static_cast<size_t>(v) >= vertex_count) {
+          throw InputError(path + ": face " + std::to_string(f + 1) +
+                           (shape.name.empty() ? "" : " of '" + shape.name + "'") +
+                           " uses vertex " + std::to_string(v + 1) + " of " +
+                           std::to_string(vertex_count));
+        }
+        soup.indices.push_back(static_cast<uint32_t>(v));
+        const int n = mesh.indices[3 * f + k].normal_index;
+        const int t = mesh.indices[3 * f + k].texcoord_index;
+        normals = normals && n >= 0;
+        texcoords = texcoords && t >= 0;
+        if (normals) soup.normal_indices.push_back(static_cast<uint32_t>(n));
+        if (texcoords) soup.texcoord_indices.push_back(static_cast<uint32_t>(t));
+      }
+      if (has_materials) {
+        const int m = mesh.material_ids[f];
+        const bool valid = m >= 0 && static_cast<size_t>(m) < materials.size();
+        const uint32_t group = valid ? static_cast<uint32_t>(m)
+                                     : static_cast<uint32_t>(materials.size());
+        soup.face_groups.push_back(group);
+        // MTL diffuse colours are taken as linear albedo.
+        const float* kd = valid ? materials[m].diffuse : nullptr;
+        soup.face_colors.insert(soup.face_colors.end(),
+                                {kd ? kd[0] : 0.5f, kd ? kd[1] : 0.5f, kd ? kd[2] : 0.5f});
+      }
+    }
+  }
+  if (normals) {
+    soup.normals = attrib.normals;
+  } else {
+    soup.normal_indices.clear();
+  }
+  if (texcoords) {
+    soup.texcoords = attrib.texcoords;
+  } else {
+    soup.texcoord_indices.clear();
+  }
+  return soup;
+}
+
+// OFF and COFF (Princeton's Object File Format, as used by CGAL's data set). Lines may carry
+// '#' comments; a face line may end with an RGB colour in 0..1 or 0..255.
+TriangleSoup load_off(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the file");
+  const auto file_size = std::filesystem::file_size(path);
+  size_t line_number = 0;
+  std::string line;
+  // Reads the next line that is not empty or a comment into `tokens`.
+  auto next_line = [&](std::istringstream& tokens) {
+    while (std::getline(in, line)) {
+      ++line_number;
+      const size_t hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      tokens.clear();
+      tokens.str(line);
+      return true;
+    }
+    return false;
+  };
+  auto fail = [&](const std::string& what) -> InputError {
+    return InputError(path + ":" + std::to_string(line_number) + ": " + what);
+  };
+  std::istringstream tokens;
+  if (!next_line(tokens)) throw InputError(path + ": empty file");
+  std::string header;
+  tokens >> header;
+  if (header.size() < 3 || header.compare(header.size() - 3, 3, "OFF") != 0) {
+    throw fail("expected an OFF header, found '" + header + "'");
+  }
+  long long nv = -1, nf = -1, ne = 0;
+  if (!(tokens >> nv)) {  // counts may follow the header on the same line
+    if (!next_line(tokens)) throw fail("missing vertex and face counts");
+    tokens >> nv;
+  }
+  if (!(tokens >> nf)) throw fail("missing the face count");
+  tokens >> ne;
+  // Each vertex needs at least 6 bytes ("0 0 0\n") and each face 8: counts beyond what the file
+  // can hold are rejected before anything is allocated from them.
+  if (nv < 0 || nf < 0 || static_cast<unsigned long long>(nv) * 6 > file_size ||
+      static_cast<unsigned long long>(nf) * 8 > file_size) {
+    throw fail("counts " + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+               " faces do not fit in a file of " + std::to_string(file_size) + " bytes");
+  }
+  TriangleSoup soup;
+  soup.positions.reserve(3 * static_cast<size_t>(nv));
+  for (long long v = 0; v < nv; ++v) {
+    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(v) + " of " +
+                                       std::to_string(nv) + " vertices");
+    double x, y, z;
+    if (!(tokens >> x >> y >> z)) throw fail("expected three vertex coordinates");
+    soup.positions.insert(soup.positions.end(), {static_cast<float>(x), static_cast<float>(y),
+                                                 static_cast<float>(z)});
+  }
+  bool any_color = false;
+  std::vector<float> colors;
+  for (long long f = 0; f < nf; ++f) {
+    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(f) + " of " +
+                                       std::to_string(nf) + " faces");
+    long long count;
+    if (!(tokens >> count) || count < 3 || count > 1000000) {
+      throw fail("expected a face with at least 3 vertices");
+    }
+    std::vector<uint32_t> polygon(static_cast<size_t>(count));
+    for (auto& index : polygon) {
+      long long i;
+      if (!(tokens >> i)) throw fail("face has fewer indices than its count");
+      if (i < 0 || i >= nv) throw fail("vertex index " + std::to_string(i) + " out of range");
+      index = static_cast<uint32_t>(i);
+    }
+    float rgb[3] = {0.5f, 0.5f, 0.5f};
+    double c[3];
+    if (tokens >> c[0] >> c[1] >> c[2]) {
+      const bool bytes = c[0] > 1 || c[1] > 1 || c[2] > 1;
+      for (int k = 0; k < 3; ++k) rgb[k] = static_cast<float>(bytes ? c[k] / 255.0 : c[k]);
+      any_color = true;
+    }
+    for (size_t k = 1; k + 1 < polygon.size(); ++k) {  // fan triangulation
+      soup.indices.insert(soup.indices.end(), {polygon[0], polygon[k], polygon[k + 1]});
+      colors.insert(colors.end(), rgb, rgb + 3);
+    }
+  }
+  if (any_color) soup.face_colors = std::move(colors);
+  return soup;
+}
+
+// Faces with a repeated corner (after welding) or zero area draw nothing and break the
+// decimator's and the classifier's assumptions: they are dropped. A mesh with nothing else is
+// an error.
+void drop_degenerate_faces(const std::string& path, TriangleSoup& soup) {
+  size_t kept = 0;
+  const size_t n = soup.face_count();
+  const bool colors = !soup.face_colors.empty(), groups = !soup.face_groups.empty();
+  const bool normals = !soup.normal_indices.empty(), texcoords = !soup.texcoord_indices.empty();
+  for (size_t f = 0; f < n; ++f) {
+    const uint32_t* t = &soup.indices[3 * f];
+    const float* p0 = &soup.positions[3 * size_t{t[0]}];
+    const float* p1 = &soup.positions[3 * size_t{t[1]}];
+    const float* p2 = &soup.positions[3 * size_t{t[2]}];
+    const double u[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+    const double v[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+    const double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2],
+                 cz = u[0] * v[1] - u[1] * v[0];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || cx * cx + cy * cy + cz * cz == 0.0) continue;
+    for (int k = 0; k < 3; ++k) soup.indices[3 * kept + k] = t[k];
+    if (colors) {
+      for (int k = 0; k < 3; ++k) soup.face_colors[3 * kept + k] = soup.face_colors[3 * f + k];
+    }
+    if (groups) soup.face_groups[kept] = soup.face_groups[f];
+    for (int k = 0; k < 3; ++k) {
+      if (normals) soup.normal_indices[3 * kept + k] = soup.normal_indices[3 * f + k];
+      if (texcoords) soup.texcoord_indices[3 * kept + k] = soup.texcoord_indices[3 * f + k];
+    }
+    ++kept;
+  }
+  if (kept == 0) {
+    throw InputError(path + ": all " + std::to_string(n) + " faces are degenerate (zero area)");
+  }
+  soup.indices.resize(3 * kept);
+  if (colors) soup.face_colors.resize(3 * kept);
+  if (groups) soup.face_groups.resize(kept);
+  if (normals) soup.normal_indices.resize(3 * kept);
+  if (texcoords) soup.texcoord_indices.resize(3 * kept);
+}
+
+}  // namespace
+
+TriangleSoup load_mesh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path + ": no such file");
+  }
+  const std::string ext = lowercase_extension(path);
+  TriangleSoup soup;
+  if (ext == ".obj") {
+    soup = load_obj(path);
+  } else if (ext == ".off") {
+    soup = load_off(path);
+  } else if (ext == ".ply") {
+    soup = load_ply(path);
+  } else if (ext == ".stl") {
+    soup = load_stl(path);
+  } else {
+    throw InputError(path + ": unsupported mesh format '" + ext +
+                     "' (expected .obj, .ply, .off or .stl)");
+  }
+  check_soup(path, soup);
+  weld_vertices(soup);
+  drop_degenerate_faces(path, soup);
+  return soup;
+}
+
+}  // namespace thicket::hybrid
