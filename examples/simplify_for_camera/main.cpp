@@ -5,9 +5,7 @@
 #include <cstdlib>
 #include <exception>
 
-#include "hybrid/input_error.h"
-#include "hybrid/frame/prepared_object.h"
-#include "hybrid/frame/simplify_object.h"
+#include "hybrid/thicket.h"
 
 int main(int argc, char** argv) {
   using namespace thicket;

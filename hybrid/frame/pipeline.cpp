@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <unordered_map>
 #include <utility>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "hybrid/frame/render_scene.h"
+#include "hybrid/frame/detail/render_scene.h"
 #include "hybrid/frame/simplify_object.h"
 
 namespace thicket::hybrid {
@@ -111,6 +112,22 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
   for (ObjectPlan& p : plans) frame.plans.push_back(std::move(p));
 }
 
+// Each aggregate's covered pixels and kept elements per pixel, from the image's object ids.
+void measure_elements_per_pixel(FrameResult& frame) {
+  std::unordered_map<uint32_t, size_t> pixels;
+  for (uint32_t id : frame.image.object_id) {
+    if (id != render::kNoObject) ++pixels[id];
+  }
+  for (ObjectPlan& plan : frame.plans) {
+    if (!plan.aggregate || plan.skipped) continue;
+    const auto it = pixels.find(plan.id);
+    AggregatePlan& a = *plan.aggregate;
+    a.covered_pixels = it == pixels.end() ? 0 : it->second;
+    a.elements_per_pixel =
+        a.covered_pixels > 0 ? double(a.elements_rendered) / double(a.covered_pixels) : 0.0;
+  }
+}
+
 }  // namespace
 
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
@@ -129,6 +146,7 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
                            : render::render(render_scene, scene.camera, scene.lighting,
                                             scene.render, &frame.render_stats);
   frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
+  measure_elements_per_pixel(frame);
   return frame;
 }
 

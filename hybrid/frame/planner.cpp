@@ -82,10 +82,281 @@ void transform_box(const render::Transform3x4& m, std::array<float, 3>& lo,
     const float p[3] = {corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
                         corner & 4 ? hi[2] : lo[2]};
     const std::array<float, 3> x = render::transform_point(m, p);
-    for (int r = 0; r < 3; ++r) out_lo[r] = std::min(out_lo[r], x[r]), out_hi[r] = std::max(out_hi[r], x[r]);
+    for (int r = 0; r < 3; ++r)
+      out_lo[r] = std::min(out_lo[r], x[r]), out_hi[r] = std::max(out_hi[r], x[r]);
   }
   lo = out_lo, hi = out_hi;
 }
+
+namespace {
+
+// Where an object (or an instance of it) is in the frame: its boxes and element size as the
+// instance's transform places them, and where its points are at frame times 0 and 1.
+struct Placement {
+  const render::Transform3x4* transform = nullptr;  // null: as prepared
+  const render::Transform3x4* end = nullptr;        // at frame time 1; null: it does not move
+  std::array<float, 3> aggregate_lo{}, aggregate_hi{}, mesh_lo{}, mesh_hi{};
+  double element_size = 0;
+
+  Placement(const PreparedObject& o, const render::Transform3x4* transform_start,
+            const render::Transform3x4* transform_end)
+      : transform(transform_start),
+        end(transform_start ? (transform_end ? transform_end : transform_start)
+                            : (o.motion ? &*o.motion : nullptr)),
+        aggregate_lo(o.statistics.bounds_min),
+        aggregate_hi(o.statistics.bounds_max),
+        mesh_lo(o.mesh_min),
+        mesh_hi(o.mesh_max),
+        element_size(o.statistics.element_size) {
+    if (transform) {
+      const auto& m = *transform;
+      element_size *= std::cbrt(std::abs(transform_determinant(m)));
+      if (o.has_aggregate()) transform_box(m, aggregate_lo, aggregate_hi);
+      if (o.has_mesh()) transform_box(m, mesh_lo, mesh_hi);
+    }
+  }
+  // The velocity over the frame of the centre of an object-space box.
+  render::Vec3f velocity_of(const std::array<float, 3>& lo, const std::array<float, 3>& hi) const {
+    const auto place = [](const render::Transform3x4* m, const render::Vec3f& p) {
+      return m ? render::transform_point(*m, p.data()) : p;
+    };
+    const render::Vec3f c{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]), 0.5f * (lo[2] + hi[2])};
+    const render::Vec3f a = place(transform, c), b = place(end, c);
+    return render::Vec3f{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  }
+};
+
+// Lambda within the object (section 3.1): each patch by its own size on screen, its own blur and
+// the memory budget's factor, exactly as the whole object would be planned.
+void plan_patches(AggregatePlan& a, const PreparedObject& o, const Placement& at,
+                  const render::PinholeCamera& camera, const SimplificationSettings& settings,
+                  const render::ThinLensCamera* lens) {
+  a.patches.assign(o.patch_count(), stochastic::PatchLevel{});
+  double kept = 0;
+  a.patch_lambda_min = 1, a.patch_lambda_max = 0;
+  for (size_t p = 0; p < o.patch_count(); ++p) {
+    const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
+    if (n == 0) continue;
+    std::array<float, 3> lo = o.patch_min[p], hi = o.patch_max[p];
+    const render::Vec3f velocity = at.velocity_of(lo, hi);
+    if (at.transform) transform_box(*at.transform, lo, hi);
+    double extent = 0;
+    for (int axis = 0; axis < 3; ++axis) extent = std::max(extent, double(hi[axis]) - lo[axis]);
+    const double b =
+        screen_footprint(camera, lo, hi).size() * at.element_size / std::max(extent, 1e-30);
+    double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
+    double factor = std::min(1.0, settings.detail_scale);
+    if (lens) {
+      factor *= stochastic::lambda_blur(blur_at(*lens, lo, hi, at.element_size, velocity),
+                                        settings.h_blur);
+    }
+    lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
+    stochastic::PatchLevel& level = a.patches[p];
+    level.lambda = lambda;
+    level.alpha = stochastic::contrast_alpha(lambda, a.k1, std::max(b, 1e-300), a.k_max);
+    kept += lambda * static_cast<double>(n);
+    a.patch_lambda_min = std::min(a.patch_lambda_min, lambda);
+    a.patch_lambda_max = std::max(a.patch_lambda_max, lambda);
+  }
+  a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
+  a.alpha = std::sqrt(a.lambda);  // for reports only: each patch uses its own
+  a.patch_blend = settings.patch_blend && o.patch_blend.patch_count() == o.patch_count();
+  a.elements_read = stochastic::patch_elements_read(o.patch_offsets, a.patches, settings.transition,
+                                                    a.patch_blend ? &o.patch_blend : nullptr);
+  a.simplified = a.patch_lambda_min < 1.0;
+  a.decision = a.simplified ? "stochastic simplification per patch (" +
+                                  std::to_string(o.patch_count()) + " patches)"
+                            : "no simplification: every patch at b >= 1";
+}
+
+// One lambda for a patched object: the aggregate is stored patch by patch, so its prefix would
+// be the first patches whole and nothing of the rest; every patch keeps the same fraction of
+// its own elements instead.
+void same_fraction_of_every_patch(AggregatePlan& a, const PreparedObject& o,
+                                  const SimplificationSettings& settings) {
+  // One lambda for a patched object: the aggregate is stored patch by patch, so its prefix
+  // would be the first patches whole and nothing of the rest; every patch keeps the same
+  // fraction of its own elements instead.
+  a.patches.assign(o.patch_count(), stochastic::PatchLevel{a.lambda, a.alpha});
+  a.elements_read = 0;
+  for (size_t p = 0; p < o.patch_count(); ++p) {
+    const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
+    if (n == 0) continue;
+    a.patches[p].lambda = stochastic::combined_lambda(a.lambda, 1.0, static_cast<double>(n));
+    a.elements_read +=
+        stochastic::TransitionBand(a.patches[p].lambda, settings.transition).elements_read(n);
+  }
+  a.patch_lambda_min = a.patch_lambda_max = a.lambda;
+}
+
+// The aggregate's lambda (Eq 1-2, the memory budget's factor, lambda_blur) and alpha (Eq 23).
+AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
+                             const render::PinholeCamera& camera,
+                             const SimplificationSettings& settings, int samples_per_pixel,
+                             const render::ThinLensCamera* lens, bool& on_screen) {
+  const bool allowed = settings.enabled && o.simplify;
+  const stochastic::AggregateStatistics& st = o.statistics;
+  const ScreenFootprint f = screen_footprint(camera, at.aggregate_lo, at.aggregate_hi);
+  AggregatePlan a;
+  a.elements = st.element_count;
+  a.B = f.size();
+  double max_extent = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    max_extent = std::max(max_extent, double(at.aggregate_hi[axis]) - at.aggregate_lo[axis]);
+  }
+  a.B0 = at.element_size > 0 ? max_extent / at.element_size : 1.0;
+  a.b = a.B / std::max(a.B0, 1e-30);
+  a.k1 = st.k1;
+  a.k_max = samples_per_pixel;
+  if (!allowed) {
+    a.decision = "no simplification: disabled";
+  } else if (settings.lambda_override != 0.0) {
+    // A fixed lambda (experiments), clamped as Eq 1 clamps; combined_lambda rejects values
+    // outside [0, 1].
+    a.lambda =
+        stochastic::combined_lambda(settings.lambda_override, 1.0, static_cast<double>(a.elements));
+    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+    a.simplified = a.lambda < 1.0;
+    a.decision = "stochastic simplification: lambda fixed by the settings";
+  } else if (a.b >= 1.0) {
+    a.decision = "no simplification: b >= 1";
+  } else {
+    // Eq 2 (lambda_blur = 1 until the camera reports blur), clamped so one element remains.
+    a.lambda =
+        stochastic::combined_lambda(stochastic::lambda_size(std::max(a.b, 1e-300), settings.h), 1.0,
+                                    static_cast<double>(a.elements));
+    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+    a.simplified = a.lambda < 1.0;
+    a.decision = a.simplified ? "stochastic simplification" : "no simplification: lambda = 1";
+  }
+  if (allowed && settings.detail_scale < 1.0) {
+    // A memory budget asks for less than the screen size does (Eq 1 gains a factor).
+    a.lambda = stochastic::combined_lambda(a.lambda, settings.detail_scale,
+                                           static_cast<double>(a.elements));
+    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+    a.simplified = a.lambda < 1.0;
+    a.decision += "; lambda scaled to fit the memory budget";
+  }
+  if (allowed && lens) {
+    // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
+    // measured at the aggregate's centre, relative to one element's size on screen.
+    const stochastic::BlurAmounts blur =
+        blur_at(*lens, at.aggregate_lo, at.aggregate_hi, at.element_size,
+                at.velocity_of(o.statistics.bounds_min, o.statistics.bounds_max));
+    a.blur = stochastic::relative_blur(blur);
+    a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
+    if (a.lambda_blur < 1.0) {
+      a.lambda = stochastic::combined_lambda(a.lambda, a.lambda_blur,
+                                             static_cast<double>(a.elements));  // Eq 1
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.simplified = a.lambda < 1.0;
+      a.decision += "; blurred (lambda_blur " + std::to_string(a.lambda_blur) + ")";
+    }
+  }
+  a.elements_read =
+      stochastic::TransitionBand(a.lambda, settings.transition).elements_read(a.elements);
+  on_screen = f.on_screen;
+  if (allowed && settings.patches && settings.lambda_override == 0.0 && o.patch_count() > 1) {
+    plan_patches(a, o, at, camera, settings, lens);
+  }
+  if (a.patches.empty() && o.patch_count() > 1 && a.lambda < 1.0) {
+    same_fraction_of_every_patch(a, o, settings);
+  }
+  if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
+  return a;
+}
+
+// The mesh's face budget from its projected area, in power-of-two levels.
+MeshPlan plan_mesh(const PreparedObject& o, const Placement& at,
+                   const render::PinholeCamera& camera, const SimplificationSettings& settings,
+                   bool& on_screen) {
+  const bool allowed = settings.enabled && o.simplify;
+  const ScreenFootprint f = screen_footprint(camera, at.mesh_lo, at.mesh_hi);
+  MeshPlan m;
+  m.faces = o.mesh.face_count();
+  m.screen_area = f.in_front || !f.on_screen ? f.area() : std::numeric_limits<double>::infinity();
+  meshlod::ScreenBudgetSettings budget;
+  budget.faces_per_pixel = settings.faces_per_pixel;
+  m.face_budget =
+      allowed ? meshlod::face_budget_for_screen(m.faces, m.screen_area, budget) : m.faces;
+  if (!allowed) {
+    m.decision = "no decimation: disabled";
+  } else if (m.face_budget >= m.faces) {
+    m.decision = "no decimation: large on screen";
+  } else {
+    // Budgets are rounded up to a power of two so that nearby frames share one level.
+    size_t level = 64;
+    while (level < m.face_budget) level *= 2;
+    m.face_budget = std::min(level, m.faces);
+    m.decimated = m.face_budget < m.faces;
+    m.decision =
+        m.decimated ? "decimated to the screen-size budget" : "no decimation: large on screen";
+  }
+  if (allowed && settings.detail_scale < 1.0) {
+    size_t level = 64;  // the same power-of-two levels as above, so frames share them
+    while (level < settings.detail_scale * static_cast<double>(m.face_budget)) level *= 2;
+    if (level < m.face_budget) {
+      m.face_budget = level;
+      m.decimated = true;
+      m.decision = "decimated to fit the memory budget";
+    }
+  }
+  if (!f.on_screen) m.decision = "off screen, kept for shadows; " + m.decision;
+  on_screen = f.on_screen;
+  return m;
+}
+
+// A moving object is in view if it is there at any time of the frame: its box over the frame,
+// the union of its boxes at frame times 0 and 1 (which holds a translation's path).
+bool in_view_while_moving(const PreparedObject& o, const Placement& at,
+                          const render::PinholeCamera& camera) {
+  std::array<float, 3> lo{o.has_mesh() ? o.mesh_min : o.statistics.bounds_min};
+  std::array<float, 3> hi{o.has_mesh() ? o.mesh_max : o.statistics.bounds_max};
+  if (o.has_mesh() && o.has_aggregate()) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
+      hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
+    }
+  }
+  transform_box(*at.end, lo, hi);
+  for (int a = 0; a < 3; ++a) {
+    if (o.has_mesh())
+      lo[a] = std::min(lo[a], at.mesh_lo[a]), hi[a] = std::max(hi[a], at.mesh_hi[a]);
+    if (o.has_aggregate()) {
+      lo[a] = std::min(lo[a], at.aggregate_lo[a]), hi[a] = std::max(hi[a], at.aggregate_hi[a]);
+    }
+  }
+  return screen_footprint(camera, lo, hi).on_screen;
+}
+
+// Whether the shadow of an object off screen can fall into the view: the swept box, the union
+// of the object's box and the same box moved by -reach along the sun's direction, contains every
+// point its shadow can darken within the scene.
+bool shadow_in_view(const PreparedObject& o, const Placement& at,
+                    const render::PinholeCamera& camera, const ShadowQuery& shadows) {
+  // The swept box: the union of the object's box and the same box moved by -reach along the
+  // sun's direction contains every point its shadow can darken within the scene.
+  std::array<float, 3> lo{o.has_mesh() ? at.mesh_lo : at.aggregate_lo};
+  std::array<float, 3> hi{o.has_mesh() ? at.mesh_hi : at.aggregate_hi};
+  if (o.has_mesh() && o.has_aggregate()) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], at.aggregate_lo[a]);
+      hi[a] = std::max(hi[a], at.aggregate_hi[a]);
+    }
+  }
+  const double length = std::sqrt(double(shadows.sun_direction[0]) * shadows.sun_direction[0] +
+                                  double(shadows.sun_direction[1]) * shadows.sun_direction[1] +
+                                  double(shadows.sun_direction[2]) * shadows.sun_direction[2]);
+  for (int a = 0; a < 3; ++a) {
+    const float shift =
+        length > 0 ? static_cast<float>(-shadows.sun_direction[a] / length * shadows.reach) : 0.f;
+    lo[a] = std::min(lo[a], lo[a] + shift);
+    hi[a] = std::max(hi[a], hi[a] + shift);
+  }
+  return screen_footprint(camera, lo, hi).on_screen;
+}
+
+}  // namespace
 
 ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& camera,
                        const SimplificationSettings& settings, int samples_per_pixel,
@@ -93,232 +364,24 @@ ObjectPlan plan_object(const PreparedObject& o, const render::PinholeCamera& cam
                        const render::Transform3x4* transform,
                        const render::Transform3x4* transform_end) {
   ObjectPlan plan;
-  // Where a point of the object (as prepared) is at frame times 0 and 1, and so its velocity.
-  const render::Transform3x4* end =
-      transform ? (transform_end ? transform_end : transform) : (o.motion ? &*o.motion : nullptr);
-  const auto place = [](const render::Transform3x4* m, const render::Vec3f& p) {
-    return m ? render::transform_point(*m, p.data()) : p;
-  };
-
-  // Of the centre of an object-space box.
-  const auto velocity_of = [&](const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
-    const render::Vec3f c{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]), 0.5f * (lo[2] + hi[2])};
-    const render::Vec3f a = place(transform, c), b = place(end, c);
-    return render::Vec3f{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  };
   plan.id = o.id;
   plan.name = o.name;
-  const bool allowed = settings.enabled && o.simplify;
-  bool any_on_screen = false;
-  // Where the object is: as prepared, or where the instance's transform puts it.
-  std::array<float, 3> aggregate_lo = o.statistics.bounds_min, aggregate_hi = o.statistics.bounds_max;
-  std::array<float, 3> mesh_lo = o.mesh_min, mesh_hi = o.mesh_max;
-  double element_size = o.statistics.element_size;
-  if (transform) {
-    const auto& m = *transform;
-    element_size *= std::cbrt(std::abs(transform_determinant(m)));
-    if (o.has_aggregate()) transform_box(m, aggregate_lo, aggregate_hi);
-    if (o.has_mesh()) transform_box(m, mesh_lo, mesh_hi);
-  }
-
+  const Placement at(o, transform, transform_end);
+  bool any_on_screen = false, on_screen = false;
   if (o.has_aggregate()) {
-    const stochastic::AggregateStatistics& st = o.statistics;
-    const ScreenFootprint f = screen_footprint(camera, aggregate_lo, aggregate_hi);
-    any_on_screen |= f.on_screen;
-    AggregatePlan a;
-    a.elements = st.element_count;
-    a.B = f.size();
-    double max_extent = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      max_extent = std::max(max_extent, double(aggregate_hi[axis]) - aggregate_lo[axis]);
-    }
-    a.B0 = element_size > 0 ? max_extent / element_size : 1.0;
-    a.b = a.B / std::max(a.B0, 1e-30);
-    a.k1 = st.k1;
-    a.k_max = samples_per_pixel;
-    if (!allowed) {
-      a.decision = "no simplification: disabled";
-    } else if (settings.lambda_override != 0.0) {
-      // A fixed lambda (experiments), clamped as Eq 1 clamps; combined_lambda rejects values
-      // outside [0, 1].
-      a.lambda = stochastic::combined_lambda(settings.lambda_override, 1.0,
-                                             static_cast<double>(a.elements));
-      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
-      a.simplified = a.lambda < 1.0;
-      a.decision = "stochastic simplification: lambda fixed by the settings";
-    } else if (a.b >= 1.0) {
-      a.decision = "no simplification: b >= 1";
-    } else {
-      // Eq 2 (lambda_blur = 1 until the camera reports blur), clamped so one element remains.
-      a.lambda = stochastic::combined_lambda(
-          stochastic::lambda_size(std::max(a.b, 1e-300), settings.h), 1.0,
-          static_cast<double>(a.elements));
-      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
-      a.simplified = a.lambda < 1.0;
-      a.decision = a.simplified ? "stochastic simplification" : "no simplification: lambda = 1";
-    }
-    if (allowed && settings.detail_scale < 1.0) {
-      // A memory budget asks for less than the screen size does (Eq 1 gains a factor).
-      a.lambda = stochastic::combined_lambda(a.lambda, settings.detail_scale,
-                                             static_cast<double>(a.elements));
-      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
-      a.simplified = a.lambda < 1.0;
-      a.decision += "; lambda scaled to fit the memory budget";
-    }
-    if (allowed && lens) {
-      // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
-      // measured at the aggregate's centre, relative to one element's size on screen.
-      const stochastic::BlurAmounts blur =
-          blur_at(*lens, aggregate_lo, aggregate_hi, element_size,
-                  velocity_of(o.statistics.bounds_min, o.statistics.bounds_max));
-      a.blur = stochastic::relative_blur(blur);
-      a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
-      if (a.lambda_blur < 1.0) {
-        a.lambda = stochastic::combined_lambda(a.lambda, a.lambda_blur,
-                                               static_cast<double>(a.elements));  // Eq 1
-        a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
-        a.simplified = a.lambda < 1.0;
-        a.decision += "; blurred (lambda_blur " + std::to_string(a.lambda_blur) + ")";
-      }
-    }
-    a.elements_read = stochastic::TransitionBand(a.lambda, settings.transition)
-                          .elements_read(a.elements);
-    if (allowed && settings.patches && settings.lambda_override == 0.0 && o.patch_count() > 1) {
-      // Lambda within the object (section 3.1): each patch by its own size on screen, its own
-      // blur and the memory budget's factor, exactly as the whole object would be planned.
-      a.patches.assign(o.patch_count(), stochastic::PatchLevel{});
-      double kept = 0;
-      a.patch_lambda_min = 1, a.patch_lambda_max = 0;
-      for (size_t p = 0; p < o.patch_count(); ++p) {
-        const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
-        if (n == 0) continue;
-        std::array<float, 3> lo = o.patch_min[p], hi = o.patch_max[p];
-        const render::Vec3f velocity = velocity_of(lo, hi);
-        if (transform) transform_box(*transform, lo, hi);
-        double extent = 0;
-        for (int axis = 0; axis < 3; ++axis) extent = std::max(extent, double(hi[axis]) - lo[axis]);
-        const double b = screen_footprint(camera, lo, hi).size() * element_size /
-                         std::max(extent, 1e-30);
-        double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
-        double factor = std::min(1.0, settings.detail_scale);
-        if (lens) {
-          factor *= stochastic::lambda_blur(blur_at(*lens, lo, hi, element_size, velocity),
-                                            settings.h_blur);
-        }
-        lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
-        stochastic::PatchLevel& level = a.patches[p];
-        level.lambda = lambda;
-        level.alpha = stochastic::contrast_alpha(lambda, a.k1, std::max(b, 1e-300), a.k_max);
-        kept += lambda * static_cast<double>(n);
-        a.patch_lambda_min = std::min(a.patch_lambda_min, lambda);
-        a.patch_lambda_max = std::max(a.patch_lambda_max, lambda);
-      }
-      a.lambda = kept / static_cast<double>(std::max<size_t>(a.elements, 1));
-      a.alpha = std::sqrt(a.lambda);  // for reports only: each patch uses its own
-      a.patch_blend = settings.patch_blend && o.patch_blend.patch_count() == o.patch_count();
-      a.elements_read = stochastic::patch_elements_read(
-          o.patch_offsets, a.patches, settings.transition, a.patch_blend ? &o.patch_blend : nullptr);
-      a.simplified = a.patch_lambda_min < 1.0;
-      a.decision = a.simplified ? "stochastic simplification per patch (" +
-                                      std::to_string(o.patch_count()) + " patches)"
-                                : "no simplification: every patch at b >= 1";
-    }
-    if (a.patches.empty() && o.patch_count() > 1 && a.lambda < 1.0) {
-      // One lambda for a patched object: the aggregate is stored patch by patch, so its prefix
-      // would be the first patches whole and nothing of the rest; every patch keeps the same
-      // fraction of its own elements instead.
-      a.patches.assign(o.patch_count(), stochastic::PatchLevel{a.lambda, a.alpha});
-      a.elements_read = 0;
-      for (size_t p = 0; p < o.patch_count(); ++p) {
-        const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
-        if (n == 0) continue;
-        a.patches[p].lambda = stochastic::combined_lambda(a.lambda, 1.0, static_cast<double>(n));
-        a.elements_read +=
-            stochastic::TransitionBand(a.patches[p].lambda, settings.transition).elements_read(n);
-      }
-      a.patch_lambda_min = a.patch_lambda_max = a.lambda;
-    }
-    if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
-    plan.aggregate = a;
+    plan.aggregate = plan_aggregate(o, at, camera, settings, samples_per_pixel, lens, on_screen);
+    any_on_screen |= on_screen;
   }
-
   if (o.has_mesh()) {
-    const ScreenFootprint f = screen_footprint(camera, mesh_lo, mesh_hi);
-    any_on_screen |= f.on_screen;
-    MeshPlan m;
-    m.faces = o.mesh.face_count();
-    m.screen_area = f.in_front || !f.on_screen ? f.area() : std::numeric_limits<double>::infinity();
-    meshlod::ScreenBudgetSettings budget;
-    budget.faces_per_pixel = settings.faces_per_pixel;
-    m.face_budget = allowed ? meshlod::face_budget_for_screen(m.faces, m.screen_area, budget)
-                            : m.faces;
-    if (!allowed) {
-      m.decision = "no decimation: disabled";
-    } else if (m.face_budget >= m.faces) {
-      m.decision = "no decimation: large on screen";
-    } else {
-      // Budgets are rounded up to a power of two so that nearby frames share one level.
-      size_t level = 64;
-      while (level < m.face_budget) level *= 2;
-      m.face_budget = std::min(level, m.faces);
-      m.decimated = m.face_budget < m.faces;
-      m.decision = m.decimated ? "decimated to the screen-size budget"
-                               : "no decimation: large on screen";
-    }
-    if (allowed && settings.detail_scale < 1.0) {
-      size_t level = 64;  // the same power-of-two levels as above, so frames share them
-      while (level < settings.detail_scale * static_cast<double>(m.face_budget)) level *= 2;
-      if (level < m.face_budget) {
-        m.face_budget = level;
-        m.decimated = true;
-        m.decision = "decimated to fit the memory budget";
-      }
-    }
-    if (!f.on_screen) m.decision = "off screen, kept for shadows; " + m.decision;
-    plan.mesh = m;
+    plan.mesh = plan_mesh(o, at, camera, settings, on_screen);
+    any_on_screen |= on_screen;
   }
-  if (!any_on_screen && end && end != transform) {
-    // A moving object is in view if it is there at any time of the frame: its box over the
-    // frame, the union of its boxes at frame times 0 and 1 (which holds a translation's path).
-    std::array<float, 3> lo{o.has_mesh() ? o.mesh_min : o.statistics.bounds_min};
-    std::array<float, 3> hi{o.has_mesh() ? o.mesh_max : o.statistics.bounds_max};
-    if (o.has_mesh() && o.has_aggregate()) {
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
-        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
-      }
-    }
-    transform_box(*end, lo, hi);
-    for (int a = 0; a < 3; ++a) {
-      if (o.has_mesh()) lo[a] = std::min(lo[a], mesh_lo[a]), hi[a] = std::max(hi[a], mesh_hi[a]);
-      if (o.has_aggregate()) {
-        lo[a] = std::min(lo[a], aggregate_lo[a]), hi[a] = std::max(hi[a], aggregate_hi[a]);
-      }
-    }
-    any_on_screen = screen_footprint(camera, lo, hi).on_screen;
+  if (!any_on_screen && at.end && at.end != transform) {
+    any_on_screen = in_view_while_moving(o, at, camera);
   }
   plan.on_screen = any_on_screen;
   if (!any_on_screen && shadows) {
-    // The swept box: the union of the object's box and the same box moved by -reach along the
-    // sun's direction contains every point its shadow can darken within the scene.
-    std::array<float, 3> lo{o.has_mesh() ? mesh_lo : aggregate_lo};
-    std::array<float, 3> hi{o.has_mesh() ? mesh_hi : aggregate_hi};
-    if (o.has_mesh() && o.has_aggregate()) {
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], aggregate_lo[a]);
-        hi[a] = std::max(hi[a], aggregate_hi[a]);
-      }
-    }
-    const double length = std::sqrt(double(shadows->sun_direction[0]) * shadows->sun_direction[0] +
-                                    double(shadows->sun_direction[1]) * shadows->sun_direction[1] +
-                                    double(shadows->sun_direction[2]) * shadows->sun_direction[2]);
-    for (int a = 0; a < 3; ++a) {
-      const float shift =
-          length > 0 ? static_cast<float>(-shadows->sun_direction[a] / length * shadows->reach) : 0.f;
-      lo[a] = std::min(lo[a], lo[a] + shift);
-      hi[a] = std::max(hi[a], hi[a] + shift);
-    }
-    if (screen_footprint(camera, lo, hi).on_screen) {
+    if (shadow_in_view(o, at, camera, *shadows)) {
       plan.decision = "off screen, casts shadows into the view: kept";
     } else {
       plan.skipped = true;

@@ -37,6 +37,11 @@ struct AggregatePlan {
   double blur = 0;         // motion and defocus blur over the element's screen size
   double lambda_blur = 1;  // section 3.1, from `blur` (1 without a blurring camera)
   size_t elements = 0, elements_read = 0, elements_rendered = 0;
+  // Measured on the rendered frame (render_frame; 0 until then): the pixels that show the
+  // aggregate (render::Image::object_id is its plan's id), and the kept elements per such pixel,
+  // elements_rendered / covered_pixels (0 when no pixel shows it).
+  size_t covered_pixels = 0;
+  double elements_per_pixel = 0;
   // Objects grown in patches (PreparedObject::patch_offsets) with SimplificationSettings::
   // patches: each patch's lambda and alpha (empty patches keep {1, 1}); lambda above is then the
   // element-weighted mean and elements_read the sum over patches.

@@ -1,4 +1,4 @@
-#include "hybrid/frame/render_scene.h"
+#include "hybrid/frame/detail/render_scene.h"
 
 #include <algorithm>
 #include <optional>

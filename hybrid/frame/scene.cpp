@@ -1,14 +1,14 @@
 #include "hybrid/frame/scene.h"
-#include "hybrid/frame/scene_json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
+#include "hybrid/frame/scene_json.h"
 #include "hybrid/input_error.h"
 
 namespace thicket::hybrid {
@@ -78,9 +78,8 @@ class Reader {
   void get(const std::string& key, std::array<float, 3>& value) {
     if (!has(key)) return;
     const json& v = j_.at(key);
-    if (!v.is_array() || v.size() != 3 || !std::all_of(v.begin(), v.end(), [](const json& x) {
-          return x.is_number();
-        })) {
+    if (!v.is_array() || v.size() != 3 ||
+        !std::all_of(v.begin(), v.end(), [](const json& x) { return x.is_number(); })) {
       fail(key, "must be an array of three numbers");
     }
     for (int i = 0; i < 3; ++i) {
@@ -130,8 +129,10 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
     g.get("leaves_per_twig", s.leaves_per_twig);
     g.require_range("leaves", s.leaves, 1u, 400000000u, "must be in [1, 4e8]");
     g.require_range("leaves_per_twig", s.leaves_per_twig, 1u, 1000000u, "must be positive");
-    for (auto [key, v] : {std::pair{"height", s.height}, {"width", s.width},
-                          {"leaf_length", s.leaf_length}, {"leaf_width", s.leaf_width}}) {
+    for (auto [key, v] : {std::pair{"height", s.height},
+                          {"width", s.width},
+                          {"leaf_length", s.leaf_length},
+                          {"leaf_width", s.leaf_width}}) {
       g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
     }
     g.require_range("flower_fraction", s.flower_fraction, 0.f, 1.f, "must be in [0, 1]");
@@ -187,14 +188,16 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
     g.require_range("hairs", x.hairs, 1u, 400000000u, "must be in [1, 4e8]");
     g.require_range("rings", x.rings, 1u, 1024u, "must be in [1, 1024]");
     g.require_range("segments", x.segments, 1u, 1024u, "must be in [1, 1024]");
-    for (auto [key, v] : {std::pair{"radius", x.radius}, {"hair_length", x.hair_length},
+    for (auto [key, v] : {std::pair{"radius", x.radius},
+                          {"hair_length", x.hair_length},
                           {"hair_width", x.hair_width}}) {
       g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
     }
     object.furball = x;
   } else {
-    g.fail("type", "must be \"sagebrush\", \"terrain\", \"rock\", \"grass\" or \"furball\" (got \"" +
-                       type + "\")");
+    g.fail("type",
+           "must be \"sagebrush\", \"terrain\", \"rock\", \"grass\" or \"furball\" (got \"" + type +
+               "\")");
   }
   g.finish();
 }
@@ -247,7 +250,8 @@ InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescriptio
   if (object.empty()) in.fail("object", "must name one of the scene's objects");
   const auto found = std::find_if(objects.begin(), objects.end(),
                                   [&](const ObjectDescription& o) { return o.name == object; });
-  if (found == objects.end()) in.fail("object", "names no object of the scene (\"" + object + "\")");
+  if (found == objects.end())
+    in.fail("object", "names no object of the scene (\"" + object + "\")");
   instance.object = static_cast<size_t>(found - objects.begin());
   if (std::count_if(objects.begin(), objects.end(),
                     [&](const ObjectDescription& o) { return o.name == object; }) > 1) {
@@ -288,6 +292,130 @@ InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescriptio
   read_motion(in, instance.motion);
   in.finish();
   return instance;
+}
+
+// "camera": the still camera, its lens and shutter, and an animated path.
+void read_camera(Reader& c, const std::string& source, SceneDescription& scene) {
+  c.get("eye", scene.camera.eye);
+  c.get("look_at", scene.camera.look_at);
+  c.get("up", scene.camera.up);
+  c.get("fov", scene.camera.vertical_fov_degrees);
+  c.get("lens_radius", scene.lens.lens_radius);
+  c.require_range("lens_radius", scene.lens.lens_radius, 0.f, 1e30f, "must be >= 0");
+  c.get("focus_distance", scene.lens.focus_distance);
+  c.require_range("focus_distance", scene.lens.focus_distance, 0.f, 1e30f, "must be >= 0");
+  if (c.has("shutter")) {
+    std::array<float, 3> shutter{0, 0, 0};
+    const json& v = c.raw("shutter");
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+      c.fail("shutter", "must be [open, close] in frame time");
+    }
+    shutter[0] = v[0].get<float>(), shutter[1] = v[1].get<float>();
+    if (!(0 <= shutter[0] && shutter[0] <= shutter[1] && shutter[1] <= 1)) {
+      c.fail("shutter", "must satisfy 0 <= open <= close <= 1");
+    }
+    scene.lens.shutter_open = shutter[0], scene.lens.shutter_close = shutter[1];
+  }
+  c.get("velocity", scene.lens.velocity);
+  if (c.has("path")) {
+    const json& keys = c.raw("path");
+    if (!keys.is_array() || keys.empty()) c.fail("path", "must be a non-empty array of keys");
+    for (size_t k = 0; k < keys.size(); ++k) {
+      Reader key(keys[k], source, "camera.path[" + std::to_string(k) + "]");
+      CameraKey ck;
+      ck.eye = scene.camera.eye;
+      ck.look_at = scene.camera.look_at;
+      ck.fov = scene.camera.vertical_fov_degrees;
+      key.get("frame", ck.frame);
+      key.get("eye", ck.eye);
+      key.get("look_at", ck.look_at);
+      key.get("fov", ck.fov);
+      key.require_range("fov", ck.fov, 0.01f, 179.f, "must be in (0, 180) degrees");
+      if (!scene.camera_path.empty() && !(ck.frame > scene.camera_path.back().frame)) {
+        key.fail("frame", "must be greater than the previous key's frame");
+      }
+      key.finish();
+      scene.camera_path.push_back(ck);
+    }
+  }
+  c.require_range("fov", scene.camera.vertical_fov_degrees, 0.01f, 179.f,
+                  "must be in (0, 180) degrees");
+  c.finish();
+}
+
+// "render": image size, samples, seed, threads, shadows and sky rays.
+void read_render(Reader& r, SceneDescription& scene) {
+  r.get("width", scene.camera.width);
+  r.get("height", scene.camera.height);
+  r.require_range("width", scene.camera.width, 1, 65536, "must be in [1, 65536]");
+  r.require_range("height", scene.camera.height, 1, 65536, "must be in [1, 65536]");
+  int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
+  r.get("spp", spp);
+  const int n = static_cast<int>(std::lround(std::sqrt(std::max(spp, 0))));
+  if (spp < 1 || n * n != spp) r.fail("spp", "must be a perfect square (1, 4, 9, 16, ...)");
+  scene.render.samples_per_axis = n;
+  r.get("seed", scene.render.seed);
+  r.get("threads", scene.render.threads);
+  r.get("shadows", scene.render.shadows);
+  r.get("sky_samples", scene.render.sky_samples);
+  r.require_range("sky_samples", scene.render.sky_samples, 0, 1024, "must be in [0, 1024]");
+  r.finish();
+}
+
+// "lights": the sun and the sky.
+void read_lights(Reader& l, const std::string& source, SceneDescription& scene) {
+  if (l.has("sun")) {
+    Reader s(l.raw("sun"), source, "lights.sun");
+    s.get("direction", scene.lighting.sun_direction);
+    s.get("irradiance", scene.lighting.sun_irradiance);
+    s.finish();
+  }
+  if (l.has("sky")) {
+    Reader s(l.raw("sky"), source, "lights.sky");
+    s.get("radiance", scene.lighting.sky_radiance);
+    s.finish();
+  }
+  l.finish();
+}
+
+// One of "objects": exactly one source of geometry, its placement, motion and own settings.
+ObjectDescription read_object(Reader& o, const std::string& path, size_t i,
+                              const std::string& source, const std::string& base_folder,
+                              const SimplificationSettings& scene_settings) {
+  ObjectDescription object;
+  object.name = "object" + std::to_string(i);
+  o.get("name", object.name);
+  o.get("mesh", object.mesh);
+  o.get("elements", object.elements);
+  o.get("curves", object.curves);
+  if (o.has("generator")) read_generator(o, object, source);
+  const int sources =
+      !object.mesh.empty() + !object.elements.empty() + !object.curves.empty() +
+      (object.sagebrush || object.terrain || object.rock || object.grass || object.furball);
+  if (sources != 1) {
+    o.fail("", "needs exactly one of \"mesh\", \"elements\", \"curves\" or \"generator\"");
+  }
+  for (std::string* file : {&object.mesh, &object.elements, &object.curves}) {
+    if (!file->empty() && std::filesystem::path(*file).is_relative()) {
+      *file = (std::filesystem::path(base_folder) / *file).string();
+    }
+  }
+  o.get("color", object.color);
+  o.get("position", object.position);
+  o.get("scale", object.scale);
+  o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
+  o.get("simplify", object.simplify);
+  o.get("order_seed", object.order_seed);
+  read_motion(o, object.motion);
+  if (o.has("simplification")) {
+    // Per-object override: the scene's settings with this object's keys on top.
+    Reader section(o.raw("simplification"), source, path + ".simplification");
+    SimplificationSettings own = scene_settings;
+    read_simplification(section, own);
+    object.simplification = own;
+  }
+  o.finish();
+  return object;
 }
 
 }  // namespace
@@ -354,7 +482,8 @@ std::array<float, 12> compose_transform(const std::array<float, 3>& position,
       {-s[1], s[0] * c[1], c[0] * c[1]}};
   std::array<float, 12> m{};
   for (int row = 0; row < 3; ++row) {
-    for (int col = 0; col < 3; ++col) m[4 * row + col] = static_cast<float>(R[row][col] * scale[col]);
+    for (int col = 0; col < 3; ++col)
+      m[4 * row + col] = static_cast<float>(R[row][col] * scale[col]);
     m[4 * row + 3] = position[row];
   }
   return m;
@@ -367,84 +496,15 @@ SceneDescription parse_scene(const json& j, const std::string& source,
   Reader root(j, source, "");
   if (root.has("camera")) {
     Reader c(root.raw("camera"), source, "camera");
-    c.get("eye", scene.camera.eye);
-    c.get("look_at", scene.camera.look_at);
-    c.get("up", scene.camera.up);
-    c.get("fov", scene.camera.vertical_fov_degrees);
-    c.get("lens_radius", scene.lens.lens_radius);
-    c.require_range("lens_radius", scene.lens.lens_radius, 0.f, 1e30f, "must be >= 0");
-    c.get("focus_distance", scene.lens.focus_distance);
-    c.require_range("focus_distance", scene.lens.focus_distance, 0.f, 1e30f, "must be >= 0");
-    if (c.has("shutter")) {
-      std::array<float, 3> shutter{0, 0, 0};
-      const json& v = c.raw("shutter");
-      if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-        c.fail("shutter", "must be [open, close] in frame time");
-      }
-      shutter[0] = v[0].get<float>(), shutter[1] = v[1].get<float>();
-      if (!(0 <= shutter[0] && shutter[0] <= shutter[1] && shutter[1] <= 1)) {
-        c.fail("shutter", "must satisfy 0 <= open <= close <= 1");
-      }
-      scene.lens.shutter_open = shutter[0], scene.lens.shutter_close = shutter[1];
-    }
-    c.get("velocity", scene.lens.velocity);
-    if (c.has("path")) {
-      const json& keys = c.raw("path");
-      if (!keys.is_array() || keys.empty()) c.fail("path", "must be a non-empty array of keys");
-      for (size_t k = 0; k < keys.size(); ++k) {
-        Reader key(keys[k], source, "camera.path[" + std::to_string(k) + "]");
-        CameraKey ck;
-        ck.eye = scene.camera.eye;
-        ck.look_at = scene.camera.look_at;
-        ck.fov = scene.camera.vertical_fov_degrees;
-        key.get("frame", ck.frame);
-        key.get("eye", ck.eye);
-        key.get("look_at", ck.look_at);
-        key.get("fov", ck.fov);
-        key.require_range("fov", ck.fov, 0.01f, 179.f, "must be in (0, 180) degrees");
-        if (!scene.camera_path.empty() && !(ck.frame > scene.camera_path.back().frame)) {
-          key.fail("frame", "must be greater than the previous key's frame");
-        }
-        key.finish();
-        scene.camera_path.push_back(ck);
-      }
-    }
-    c.require_range("fov", scene.camera.vertical_fov_degrees, 0.01f, 179.f,
-                    "must be in (0, 180) degrees");
-    c.finish();
+    read_camera(c, source, scene);
   }
   if (root.has("render")) {
     Reader r(root.raw("render"), source, "render");
-    r.get("width", scene.camera.width);
-    r.get("height", scene.camera.height);
-    r.require_range("width", scene.camera.width, 1, 65536, "must be in [1, 65536]");
-    r.require_range("height", scene.camera.height, 1, 65536, "must be in [1, 65536]");
-    int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
-    r.get("spp", spp);
-    const int n = static_cast<int>(std::lround(std::sqrt(std::max(spp, 0))));
-    if (spp < 1 || n * n != spp) r.fail("spp", "must be a perfect square (1, 4, 9, 16, ...)");
-    scene.render.samples_per_axis = n;
-    r.get("seed", scene.render.seed);
-    r.get("threads", scene.render.threads);
-    r.get("shadows", scene.render.shadows);
-    r.get("sky_samples", scene.render.sky_samples);
-    r.require_range("sky_samples", scene.render.sky_samples, 0, 1024, "must be in [0, 1024]");
-    r.finish();
+    read_render(r, scene);
   }
   if (root.has("lights")) {
     Reader l(root.raw("lights"), source, "lights");
-    if (l.has("sun")) {
-      Reader s(l.raw("sun"), source, "lights.sun");
-      s.get("direction", scene.lighting.sun_direction);
-      s.get("irradiance", scene.lighting.sun_irradiance);
-      s.finish();
-    }
-    if (l.has("sky")) {
-      Reader s(l.raw("sky"), source, "lights.sky");
-      s.get("radiance", scene.lighting.sky_radiance);
-      s.finish();
-    }
-    l.finish();
+    read_lights(l, source, scene);
   }
   if (root.has("simplification")) {
     Reader section(root.raw("simplification"), source, "simplification");
@@ -456,39 +516,7 @@ SceneDescription parse_scene(const json& j, const std::string& source,
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string path = "objects[" + std::to_string(i) + "]";
       Reader o(list[i], source, path);
-      ObjectDescription object;
-      object.name = "object" + std::to_string(i);
-      o.get("name", object.name);
-      o.get("mesh", object.mesh);
-      o.get("elements", object.elements);
-      o.get("curves", object.curves);
-      if (o.has("generator")) read_generator(o, object, source);
-      const int sources =
-          !object.mesh.empty() + !object.elements.empty() + !object.curves.empty() +
-          (object.sagebrush || object.terrain || object.rock || object.grass || object.furball);
-      if (sources != 1) {
-        o.fail("", "needs exactly one of \"mesh\", \"elements\", \"curves\" or \"generator\"");
-      }
-      for (std::string* file : {&object.mesh, &object.elements, &object.curves}) {
-        if (!file->empty() && std::filesystem::path(*file).is_relative()) {
-          *file = (std::filesystem::path(base_folder) / *file).string();
-        }
-      }
-      o.get("color", object.color);
-      o.get("position", object.position);
-      o.get("scale", object.scale);
-      o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
-      o.get("simplify", object.simplify);
-      o.get("order_seed", object.order_seed);
-      read_motion(o, object.motion);
-      if (o.has("simplification")) {
-        // Per-object override: the scene's settings with this object's keys on top.
-        Reader section(o.raw("simplification"), source, path + ".simplification");
-        SimplificationSettings own = scene.simplification;
-        read_simplification(section, own);
-        object.simplification = own;
-      }
-      o.finish();
+      ObjectDescription object = read_object(o, path, i, source, base_folder, scene.simplification);
       scene.objects.push_back(std::move(object));
     }
   }
@@ -515,8 +543,8 @@ render::PinholeCamera camera_at(const SceneDescription& scene, double frame) {
   while (k + 1 < path.size() && path[k + 1].frame <= frame) ++k;
   const CameraKey& a = path[k];
   const CameraKey& b = path[std::min(k + 1, path.size() - 1)];
-  const double t = b.frame > a.frame ? std::clamp((frame - a.frame) / (b.frame - a.frame), 0.0, 1.0)
-                                     : 0.0;
+  const double t =
+      b.frame > a.frame ? std::clamp((frame - a.frame) / (b.frame - a.frame), 0.0, 1.0) : 0.0;
   const float w = static_cast<float>(t);
   for (int i = 0; i < 3; ++i) {
     camera.eye[i] = a.eye[i] + w * (b.eye[i] - a.eye[i]);
@@ -551,12 +579,16 @@ double tidy(float f) {
   }
   return std::strtod(text, nullptr);
 }
-json tidy(const std::array<float, 3>& v) { return json::array({tidy(v[0]), tidy(v[1]), tidy(v[2])}); }
+json tidy(const std::array<float, 3>& v) {
+  return json::array({tidy(v[0]), tidy(v[1]), tidy(v[2])});
+}
 }  // namespace
 
 json to_json(const SceneDescription& s) {
   json j;
-  j["camera"] = {{"eye", tidy(s.camera.eye)}, {"look_at", tidy(s.camera.look_at)}, {"up", tidy(s.camera.up)},
+  j["camera"] = {{"eye", tidy(s.camera.eye)},
+                 {"look_at", tidy(s.camera.look_at)},
+                 {"up", tidy(s.camera.up)},
                  {"fov", tidy(s.camera.vertical_fov_degrees)}};
   if (s.lens.blurs() || s.lens.focus_distance > 0) {
     j["camera"]["lens_radius"] = tidy(s.lens.lens_radius);
@@ -567,7 +599,9 @@ json to_json(const SceneDescription& s) {
   if (!s.camera_path.empty()) {
     json path = json::array();
     for (const CameraKey& k : s.camera_path) {
-      path.push_back({{"frame", k.frame}, {"eye", tidy(k.eye)}, {"look_at", tidy(k.look_at)},
+      path.push_back({{"frame", k.frame},
+                      {"eye", tidy(k.eye)},
+                      {"look_at", tidy(k.look_at)},
                       {"fov", tidy(k.fov)}});
     }
     j["camera"]["path"] = path;
@@ -578,8 +612,9 @@ json to_json(const SceneDescription& s) {
                  {"seed", s.render.seed},
                  {"shadows", s.render.shadows},
                  {"sky_samples", s.render.sky_samples}};
-  j["lights"] = {{"sun", {{"direction", tidy(s.lighting.sun_direction)},
-                          {"irradiance", tidy(s.lighting.sun_irradiance)}}},
+  j["lights"] = {{"sun",
+                  {{"direction", tidy(s.lighting.sun_direction)},
+                   {"irradiance", tidy(s.lighting.sun_irradiance)}}},
                  {"sky", {{"radiance", tidy(s.lighting.sky_radiance)}}}};
   auto simplification_json = [](const SimplificationSettings& x) {
     return json{{"enabled", x.enabled},
@@ -600,8 +635,9 @@ json to_json(const SceneDescription& s) {
   j["simplification"] = simplification_json(s.simplification);
   j["objects"] = json::array();
   for (const auto& o : s.objects) {
-    json object = {{"name", o.name}, {"color", tidy(o.color)}, {"position", tidy(o.position)},
-                   {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
+    json object = {
+        {"name", o.name},         {"color", tidy(o.color)}, {"position", tidy(o.position)},
+        {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
     if (!o.mesh.empty()) object["mesh"] = o.mesh;
     if (!o.elements.empty()) object["elements"] = o.elements;
     if (!o.curves.empty()) object["curves"] = o.curves;
@@ -611,39 +647,49 @@ json to_json(const SceneDescription& s) {
     if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
     if (o.sagebrush) {
       const auto& g = *o.sagebrush;
-      object["generator"] = {{"type", "sagebrush"},        {"seed", g.seed},
-                             {"leaves", g.leaves},         {"height", tidy(g.height)},
-                             {"width", tidy(g.width)},           {"leaf_length", tidy(g.leaf_length)},
-                             {"leaf_width", tidy(g.leaf_width)}, {"flower_fraction", tidy(g.flower_fraction)},
+      object["generator"] = {{"type", "sagebrush"},
+                             {"seed", g.seed},
+                             {"leaves", g.leaves},
+                             {"height", tidy(g.height)},
+                             {"width", tidy(g.width)},
+                             {"leaf_length", tidy(g.leaf_length)},
+                             {"leaf_width", tidy(g.leaf_width)},
+                             {"flower_fraction", tidy(g.flower_fraction)},
                              {"leaves_per_twig", g.leaves_per_twig}};
     }
     if (o.terrain) {
       const auto& g = *o.terrain;
-      object["generator"] = {{"type", "terrain"},     {"seed", g.seed},
-                             {"size", tidy(g.size)},        {"resolution", g.resolution},
-                             {"height", tidy(g.height)},    {"flat_radius", tidy(g.flat_radius)}};
+      object["generator"] = {{"type", "terrain"},        {"seed", g.seed},
+                             {"size", tidy(g.size)},     {"resolution", g.resolution},
+                             {"height", tidy(g.height)}, {"flat_radius", tidy(g.flat_radius)}};
     }
     if (o.grass) {
       const auto& g = *o.grass;
-      object["generator"] = {{"type", "grass"},          {"seed", g.seed},
-                             {"blades", g.blades},       {"size", tidy(g.size)},
-                             {"height", tidy(g.height)}, {"width", tidy(g.width)},
+      object["generator"] = {{"type", "grass"},
+                             {"seed", g.seed},
+                             {"blades", g.blades},
+                             {"size", tidy(g.size)},
+                             {"height", tidy(g.height)},
+                             {"width", tidy(g.width)},
                              {"seed_head_fraction", tidy(g.seed_head_fraction)},
                              {"patches", g.patches}};
     }
     if (o.furball) {
       const auto& g = *o.furball;
-      object["generator"] = {{"type", "furball"},  {"seed", g.seed},
-                             {"hairs", g.hairs},   {"radius", tidy(g.radius)},
+      object["generator"] = {{"type", "furball"},
+                             {"seed", g.seed},
+                             {"hairs", g.hairs},
+                             {"radius", tidy(g.radius)},
                              {"hair_length", tidy(g.hair_length)},
                              {"hair_width", tidy(g.hair_width)},
-                             {"rings", g.rings},   {"segments", g.segments}};
+                             {"rings", g.rings},
+                             {"segments", g.segments}};
     }
     if (o.rock) {
       const auto& g = *o.rock;
-      object["generator"] = {{"type", "rock"},         {"seed", g.seed},
-                             {"radius", tidy(g.radius)},     {"segments", g.segments},
-                             {"rings", g.rings},       {"roughness", tidy(g.roughness)},
+      object["generator"] = {{"type", "rock"},           {"seed", g.seed},
+                             {"radius", tidy(g.radius)}, {"segments", g.segments},
+                             {"rings", g.rings},         {"roughness", tidy(g.roughness)},
                              {"color", tidy(g.color)}};
     }
     j["objects"].push_back(object);
@@ -653,7 +699,8 @@ json to_json(const SceneDescription& s) {
     for (const InstanceDescription& i : s.instances) {
       json transform = json::array();
       for (float x : i.transform) transform.push_back(tidy(x));
-      json instance = {{"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}};
+      json instance = {
+          {"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}};
       if (i.motion.moves()) {
         instance["motion"] = {{"velocity", tidy(i.motion.velocity)}, {"spin", tidy(i.motion.spin)}};
       }

@@ -29,6 +29,14 @@ struct SimplifiedObject {
 // at its level (extracted from the object's progressive mesh, which the first decimated frame
 // records and, for mesh files, caches on disk), the aggregate's first (lambda + t) N elements
 // scaled and recoloured.
+//
+// Throws InputError when the object's element file turns out corrupted in the chunks this plan
+// reads (each chunk is verified the first time it is read), std::invalid_argument for settings
+// out of their stated ranges (scene.h), std::bad_alloc when memory runs out. Not thread-safe for
+// one `object`: the first decimated plan records object.progressive (and may write its cache
+// file, object.progressive_cache, atomically), and the element file's verification state
+// changes as chunks are read. Different objects may be simplified on different threads at once;
+// the result depends only on the object, the plan and the settings, never on the thread.
 SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
                                  const ShadowQuery* shadows = nullptr,

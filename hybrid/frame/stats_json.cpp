@@ -22,7 +22,9 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"k_max", a.k_max},
                       {"elements", a.elements},
                       {"elements_read", a.elements_read},
-                      {"elements_rendered", a.elements_rendered}};
+                      {"elements_rendered", a.elements_rendered},
+                      {"covered_pixels", a.covered_pixels},
+                      {"elements_per_pixel", a.elements_per_pixel}};
     if (!a.patches.empty()) {
       j["aggregate"]["patches"] = a.patches.size();
       j["aggregate"]["patch_lambda_min"] = a.patch_lambda_min;

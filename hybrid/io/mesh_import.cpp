@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "hybrid/input_error.h"
-#include "hybrid/io/mesh_import_formats.h"
+#include "hybrid/io/detail/mesh_import_formats.h"
 #include "hybrid/io/weld.h"
 
 namespace thicket::hybrid {

@@ -157,5 +157,28 @@ TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
   EXPECT_EQ(render_frame(memory_objects, in_memory, true).image.rgb, far.image.rgb);
 }
 
+// elements_per_pixel is measured on the frame: the kept elements over the pixels whose object id
+// is the aggregate's. Unsimplified, elements times pixels gives back N; and the pixels are the
+// image's, so they shrink as the plant recedes (about as 1/distance^2).
+TEST(Pipeline, ElementsPerPixelIsMeasuredFromTheRenderedObjectIds) {
+  size_t pixels_near = 0, pixels_far = 0;
+  for (double distance : {6.0, 12.0}) {
+    SceneDescription s = small_scene(distance);
+    s.camera.width = 160, s.camera.height = 120;
+    std::vector<PreparedObject> objects = prepare_scene(s);
+    const FrameResult f = render_frame(objects, s, /*simplify=*/false);
+    const AggregatePlan& a = *f.plans.at(0).aggregate;
+    size_t showing = 0;
+    for (uint32_t id : f.image.object_id) showing += id == f.plans[0].id;
+    ASSERT_GT(showing, 20u);
+    EXPECT_EQ(a.covered_pixels, showing);
+    EXPECT_EQ(a.elements_rendered, a.elements);
+    EXPECT_NEAR(a.elements_per_pixel * double(showing), double(a.elements), 1e-6 * a.elements);
+    (distance < 10 ? pixels_near : pixels_far) = showing;
+  }
+  // Twice as far: a quarter of the pixels, within the jaggedness of a small silhouette.
+  EXPECT_NEAR(double(pixels_far) / double(pixels_near), 0.25, 0.08);
+}
+
 }  // namespace
 }  // namespace thicket::hybrid

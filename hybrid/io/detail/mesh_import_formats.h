@@ -1,4 +1,4 @@
-// Format readers behind load_mesh() (internal to hybrid).
+// internal: the format readers behind load_mesh(); not installed.
 #pragma once
 
 #include <string>

@@ -1,5 +1,6 @@
-// The conversion of simplified geometry to the renderer's scene: where data crosses from
-// hybrid's SimplifiedPart (plain arrays) into render's meshes, quads and curve sets, once.
+// internal (not installed): the conversion of simplified geometry to the renderer's scene,
+// where data crosses from hybrid's SimplifiedPart (plain arrays) into render's meshes, quads
+// and curve sets, once.
 #pragma once
 
 #include <cstddef>
