@@ -1,4 +1,4 @@
-// thicket::meshlod internal: the optimal-placement collapse loop (collapse.cpp), in plain data.
+// internal: the optimal-placement collapse loop (collapse_engine.cpp), in plain data.
 // Not part of the public API; used by decimate.cpp and progressive_mesh.cpp.
 #pragma once
 
@@ -6,29 +6,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "meshlod/attribute_transfer.h"
 #include "meshlod/decimate.h"
 #include "meshlod/mesh.h"
 
 namespace thicket::meshlod::detail {
 
 constexpr uint32_t kNone = 0xffffffffu;
-
-// The per-vertex attributes of a Mesh, interleaved: [colour (3)] [normal (3)] [texcoord (2)],
-// each present iff the mesh has it.
-struct AttributeLayout {
-  int color = -1, normal = -1, texcoord = -1;  // offsets into one vertex's attributes, -1 = absent
-  int stride = 0;
-  explicit AttributeLayout(const Mesh& m) {
-    if (!m.vertex_colors.empty()) color = stride, stride += 3;
-    if (!m.vertex_normals.empty()) normal = stride, stride += 3;
-    if (!m.texcoords.empty()) texcoord = stride, stride += 2;
-  }
-  AttributeLayout() = default;
-  // The mesh's attributes interleaved, stride per vertex.
-  std::vector<float> interleave(const Mesh& m) const;
-  // Appends one vertex's interleaved attributes `a` to the mesh's attribute arrays.
-  void append_to(Mesh& m, const float* a) const;
-};
 
 // One edge collapse, in the order it happened. Ids are vertex and face indices of the mesh given
 // to run_collapses.
@@ -70,11 +54,11 @@ CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, 
 void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
                       DecimationResult& result);
 
-// The separating-axis overlap test behind DecimationSettings::prevent_local_intersections:
+// The separating-axis overlap test (triangle_geometry.cpp) behind DecimationSettings::prevent_local_intersections:
 // true if triangles a and b (9 coordinates each) share any point, touching included.
 bool triangles_overlap(const double* a, const double* b);
 
-// For each vertex of `mesh`: 1 if another vertex has the same position (equal coordinates), the
+// For each vertex of `mesh` (repair.cpp): 1 if another vertex has the same position (equal coordinates), the
 // copies an attribute seam makes (see Mesh). Seam vertices are those of them on the boundary.
 std::vector<uint8_t> coincident_vertices(const Mesh& mesh);
 

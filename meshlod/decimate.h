@@ -6,7 +6,7 @@
 // edges). Two placements of the vertex a collapse keeps:
 // - Placement::optimal (default): the point minimising the summed quadric (the paper's 3x3 solve),
 //   or the best point on the edge when that system is ill-conditioned. Own collapse loop on
-//   OpenMesh's TriMesh (collapse.cpp), using OpenMesh's halfedge collapse and its legality test.
+//   OpenMesh's TriMesh (collapse_engine.cpp), using OpenMesh's halfedge collapse and its legality test.
 // - Placement::input_vertex: OpenMesh's DecimaterT (decimate.cpp) with area-weighted quadrics; a
 //   collapse moves a vertex onto a neighbour, so every output vertex is an input vertex (see
 //   DecimationResult::source_vertex).
@@ -39,12 +39,12 @@ struct DecimationSettings {
   size_t target_faces = 0;
   // Normal-flip protection: a collapse is refused if it turns a remaining face's normal by more
   // than this many degrees from its current normal (OpenMesh ModNormalFlippingT; the same test in
-  // collapse.cpp for Placement::optimal, which also refuses any collapse creating a zero-area
+  // collapse_engine.cpp for Placement::optimal, which also refuses any collapse creating a zero-area
   // face) or from the normal that face had in the input (cumulative, so faces cannot drift over in steps). On a
   // heightfield whose input normals tilt at most T from up, T + this < 90 guarantees no face of
   // the output points down. In (0, 180]; 180 disables both checks.
   double max_normal_deviation_degrees = 45.0;
-  // Triangle-quality limit (OpenMesh ModAspectRatioT, or its rule in collapse.cpp for
+  // Triangle-quality limit (OpenMesh ModAspectRatioT, or its rule in collapse_engine.cpp for
   // Placement::optimal; aspect = longest edge / its height, 1.15 for
   // an equilateral triangle, 2 for a grid's right triangle): a collapse is refused if it makes the
   // worst triangle around it worse than this and worse than before, so an input without worse

@@ -1,5 +1,5 @@
 // Progressive mesh (H. Hoppe, "Progressive Meshes", SIGGRAPH 1996) from the recorded collapse
-// sequence of collapse.cpp, its level errors (measure_error, CGAL, in error.cpp) and its cache
+// sequence of collapse_engine.cpp, its level errors (measure_error, CGAL, in error.cpp) and its cache
 // file. No OpenMesh or CGAL here: this file only reorders plain arrays.
 #include "meshlod/progressive_mesh.h"
 

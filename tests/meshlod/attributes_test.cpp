@@ -199,7 +199,7 @@ void print(const char* what, size_t faces, const SphereCheck& c) {
 }
 
 // What every decimated level of the seamed sphere must satisfy. A kept vertex gets the input's
-// attributes at the nearest point of the input surface (collapse.cpp), so:
+// attributes at the nearest point of the input surface (input_surface.cpp), so:
 // - against the input's own uv at that point only rounding remains (measured ~2e-7 absolute);
 //   1 % of the Hausdorff error is 40x above that at 50 % of the faces, and far below what
 //   interpolating from the already decimated surface gave (0.7-1.9x the Hausdorff error);

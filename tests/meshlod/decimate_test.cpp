@@ -197,7 +197,7 @@ TEST(Decimate, NoNormalFlipsOnTerrain) {
 // (With the default optimal placement this terrain does not fold even unprotected: the optimal
 // point stays near the surface, and a collapse creating a zero-area face is always refused. So
 // this shows the setting on the DecimaterT path; the optimal path's checks are the same test in
-// collapse.cpp, and NoNormalFlipsOnTerrain holds them to the bound.)
+// collapse_engine.cpp, and NoNormalFlipsOnTerrain holds them to the bound.)
 TEST(Decimate, FlipProtectionIsWhatPreventsFlips) {
   DecimationSettings unprotected;
   unprotected.max_normal_deviation_degrees = 180.0;

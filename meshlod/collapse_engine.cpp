@@ -1,0 +1,548 @@
+// The collapse engine: edge collapses with quadric-optimal placement on OpenMesh's TriMesh:
+//   M. Garland, P. Heckbert, "Surface Simplification Using Quadric Error Metrics", SIGGRAPH 1997:
+//   face-plane quadrics (unweighted as in the paper, or area-weighted), boundary constraint
+//   planes (section 6.1), and the optimal
+//   position of section 4 (solve A v = -b; when A is ill-conditioned, the best point on the edge).
+//   H. Hoppe, "Progressive Meshes", SIGGRAPH 1996: the collapse sequence is recorded so that
+//   progressive_mesh.cpp can turn it into vertex splits.
+// Vertex attributes (colours, normals, texture coordinates) do not enter the cost: the kept
+// vertex gets them by barycentric interpolation at the closest point to its new position on the
+// input surface (input_surface.h), and a collapse that would fold a face over in texture space
+// is refused like one that flips its normal.
+// OpenMesh provides the halfedge structure, the collapse and its topological legality test
+// (is_collapse_ok, plus the extra tests of its DecimaterT); the loop, the priority queue and the
+// geometric vetoes (normal flips, input normals, aspect ratio) are here because OpenMesh's
+// DecimaterT evaluates a collapse at one of the edge's endpoints only.
+#include "meshlod/collapse_engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "meshlod/input_surface.h"
+#include "meshlod/om_mesh.h"
+#include "meshlod/quadric.h"
+#include "meshlod/repair.h"
+#include "meshlod/triangle_geometry.h"
+
+namespace thicket::meshlod {
+namespace {
+
+using detail::aspect;
+using detail::EH;
+using detail::FH;
+using detail::HH;
+using detail::kMaxStride;
+using detail::OmMesh;
+using detail::Quadric;
+using detail::triangles_overlap;
+using detail::uv_area;
+using detail::Vec3;
+using detail::VH;
+
+constexpr double kPi = 3.14159265358979323846;
+
+class Engine {
+ public:
+  Engine(const Mesh& mesh, const DecimationSettings& s, bool record) : s_(s), record_(record) {
+    import_mesh(mesh);
+    layout_ = detail::AttributeLayout(mesh);
+    attributes_ = layout_.interleave(mesh);
+    if (layout_.stride > 0) surface_.capture(layout_);
+    cos_max_ = s.max_normal_deviation_degrees < 180.0
+                   ? std::cos(s.max_normal_deviation_degrees * kPi / 180.0)
+                   : -2.0;  // below any cosine: no check
+    add_quadrics();
+    lock_vertices(mesh);
+    queue_every_edge();
+  }
+  Engine(const Engine&) = delete;  // surface_ refers to om_, corners_ and attributes_
+  Engine& operator=(const Engine&) = delete;
+
+  void run(size_t target_faces) {
+    while (faces_alive_ > target_faces && !heap_.empty()) {
+      const Candidate c = heap_.top();
+      heap_.pop();
+      if (c.stamp != stamp_[c.edge]) continue;  // superseded by a later evaluation
+      const EH eh(int(c.edge));
+      if (om_.status(eh).deleted()) continue;
+      HH hh = om_.halfedge_handle(eh, remove_from_[c.edge]);
+      const Vec3& x = target_[c.edge];
+      bool ok = legal(hh, x);
+      if (!ok && free_direction(eh)) {
+        hh = om_.opposite_halfedge_handle(hh);
+        ok = legal(hh, x);
+      }
+      if (!ok) {
+        blocked_[c.edge] = 1;  // looked at again when its neighbourhood changes
+        continue;
+      }
+      collapse(hh, x, c.cost);
+    }
+  }
+
+  detail::CollapseRun finish() {
+    detail::CollapseRun r = std::move(run_);
+    const size_t nv = om_.n_vertices(), nf = om_.n_faces();
+    r.vertex_alive.resize(nv);
+    for (size_t v = 0; v < nv; ++v) r.vertex_alive[v] = !om_.status(VH(int(v))).deleted();
+    r.positions = std::move(positions_);
+    r.layout = layout_;
+    r.attributes = std::move(attributes_);
+    r.seam_vertices = seam_vertices_;
+    r.corners = std::move(corners_);
+    r.face_alive.resize(nf);
+    for (size_t f = 0; f < nf; ++f) r.face_alive[f] = !om_.status(FH(int(f))).deleted();
+    r.faces_alive = faces_alive_;
+    return r;
+  }
+
+ private:
+  struct Candidate {
+    double cost;
+    uint32_t edge, stamp;
+    // Ties broken by edge index: the order, hence the output, is deterministic.
+    bool operator>(const Candidate& o) const {
+      return cost > o.cost || (cost == o.cost && edge > o.edge);
+    }
+  };
+  using Heap = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>;
+
+  Vec3 point(uint32_t v) const { return om_.point(VH(int(v))); }
+  bool locked(VH v) const { return om_.status(v).locked(); }
+
+  // om_ holds the mesh centred on its bounding box; positions_ and corners_ its floats and
+  // indices. Throws if OpenMesh refuses a face (the mesh did not come from repair_mesh).
+  void import_mesh(const Mesh& mesh) {
+    om_.request_vertex_status();
+    om_.request_edge_status();
+    om_.request_halfedge_status();
+    om_.request_face_status();
+    const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
+    // Quadrics are evaluated around the bounding-box centre: far from the origin (terrain tiles)
+    // the constant terms would otherwise cancel catastrophically.
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (size_t v = 0; v < nv; ++v)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], double(mesh.positions[3 * v + c]));
+        hi[c] = std::max(hi[c], double(mesh.positions[3 * v + c]));
+      }
+    centre_ = nv ? 0.5 * (lo + hi) : Vec3(0.0);
+    om_.reserve(nv, 3 * nf, nf);
+    for (size_t v = 0; v < nv; ++v)
+      om_.add_vertex(
+          Vec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]) -
+          centre_);
+    // Output positions in float: a vertex no collapse moved keeps its input bits exactly (the
+    // round trip through the centred doubles does not preserve tiny coordinates).
+    positions_ = mesh.positions;
+    corners_ = mesh.indices;
+    for (size_t f = 0; f < nf; ++f) {
+      const uint32_t* t = &mesh.indices[3 * f];
+      const FH fh = om_.add_face(VH(int(t[0])), VH(int(t[1])), VH(int(t[2])));
+      if (!fh.is_valid() || size_t(fh.idx()) != f)
+        throw std::logic_error(
+            "thicket::meshlod: collapse engine given a mesh repair_mesh would change (face " +
+            std::to_string(f) + ")");
+    }
+    faces_alive_ = nf;
+    face_visit_.assign(nf, 0);
+  }
+
+  // Each vertex's quadric: the planes of its faces, and of the boundary edges it ends
+  // (section 6.1).
+  void add_quadrics() {
+    const size_t nv = om_.n_vertices(), nf = om_.n_faces();
+    quadric_.assign(nv, Quadric());
+    input_normal_.assign(nf, Vec3(0.0));
+    for (const FH fh : om_.faces()) {
+      const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+      const Vec3 p0 = point(t[0]), p1 = point(t[1]), p2 = point(t[2]);
+      Vec3 n = (p1 - p0) % (p2 - p0);
+      const double twice_area = n.norm();
+      if (!(twice_area > 0)) continue;  // zero area: no plane, no normal to keep
+      n /= twice_area;
+      input_normal_[size_t(fh.idx())] = n;
+      const Quadric q =
+          Quadric::plane(n, -(p0 | n), s_.area_weighted_quadrics ? 0.5 * twice_area : 1.0);
+      for (int k = 0; k < 3; ++k) quadric_[t[k]] += q;
+    }
+    // Boundary planes: through the edge, perpendicular to its face; weighted like a face plane (1,
+    // or the squared edge length, which scales like an area).
+    for (const HH hh : om_.halfedges()) {
+      if (!om_.is_boundary(hh)) continue;
+      const FH face = om_.face_handle(om_.opposite_halfedge_handle(hh));
+      const VH a = om_.from_vertex_handle(hh), b = om_.to_vertex_handle(hh);
+      const Vec3 pa = om_.point(a), edge = om_.point(b) - pa;
+      Vec3 n = edge % input_normal_[size_t(face.idx())];
+      const double length = n.norm();
+      if (!(length > 0)) continue;
+      n /= length;
+      const Quadric q =
+          Quadric::plane(n, -(pa | n), s_.area_weighted_quadrics ? edge.sqrnorm() : 1.0);
+      quadric_[size_t(a.idx())] += q;
+      quadric_[size_t(b.idx())] += q;
+    }
+  }
+
+  // DecimationSettings::lock_boundary and lock_seams: locked vertices never move.
+  void lock_vertices(const Mesh& mesh) {
+    if (s_.lock_boundary)
+      for (const VH vh : om_.vertices())
+        if (om_.is_boundary(vh)) om_.status(vh).set_locked(true);
+    if (s_.lock_seams) {
+      const std::vector<uint8_t> coincident = detail::coincident_vertices(mesh);
+      for (const VH vh : om_.vertices())
+        if (coincident[size_t(vh.idx())] && om_.is_boundary(vh)) {
+          om_.status(vh).set_locked(true);
+          ++seam_vertices_;
+        }
+    }
+  }
+
+  // The heap starts with every edge that can ever collapse.
+  void queue_every_edge() {
+    const size_t ne = om_.n_edges();
+    stamp_.assign(ne, 0);
+    blocked_.assign(ne, 0);
+    target_.assign(ne, Vec3(0.0));
+    remove_from_.assign(ne, 0);
+    std::vector<Candidate> initial;
+    initial.reserve(ne);
+    for (const EH eh : om_.edges()) {
+      Candidate c;
+      if (evaluate(eh, c)) initial.push_back(c);
+    }
+    heap_ = Heap(std::greater<Candidate>(), std::move(initial));
+  }
+
+  // Either endpoint may be removed unless a lock or the boundary decides it.
+  bool free_direction(EH eh) const {
+    const VH a = om_.to_vertex_handle(om_.halfedge_handle(eh, 0));
+    const VH b = om_.from_vertex_handle(om_.halfedge_handle(eh, 0));
+    return !locked(a) && !locked(b) && om_.is_boundary(a) == om_.is_boundary(b);
+  }
+
+  // Cost and position of collapsing `eh`; false if it can never be collapsed (both ends locked).
+  bool evaluate(EH eh, Candidate& out) {
+    const uint32_t e = uint32_t(eh.idx());
+    const HH h0 = om_.halfedge_handle(eh, 0);
+    const VH a = om_.from_vertex_handle(h0), b = om_.to_vertex_handle(h0);
+    ++stamp_[e];
+    blocked_[e] = 0;
+    const bool la = locked(a), lb = locked(b);
+    if (la && lb) return false;
+    Quadric q = quadric_[size_t(a.idx())];
+    q += quadric_[size_t(b.idx())];
+    const Vec3 pa = om_.point(a), pb = om_.point(b);
+    Vec3 x;
+    // Halfedge 0 runs a -> b and removes a; halfedge 1 removes b.
+    int remove = 0;
+    if (la || lb) {
+      x = la ? pa : pb;
+      remove = la ? 1 : 0;
+    } else {
+      const bool ba = om_.is_boundary(a), bb = om_.is_boundary(b);
+      if (ba != bb) remove = ba ? 1 : 0;  // keep the boundary vertex (OpenMesh's rule)
+      const Vec3 edge = pb - pa, mid = 0.5 * (pa + pb);
+      // The solve's point is trusted within one edge length of the edge's midpoint; farther, a
+      // nearly singular A is pulling it along a nearly flat direction, where it gains little.
+      if (!q.minimiser(x) || (x - mid).sqrnorm() > edge.sqrnorm()) {
+        // Best point on the edge: Q(pa + t e) is quadratic in t.
+        const double eae = edge | q.a_times(edge);
+        const double slope = (q.a_times(pa) + Vec3(q.b0, q.b1, q.b2)) | edge;
+        const double t = eae > 0 ? std::clamp(-slope / eae, 0.0, 1.0) : 0.5;
+        x = pa + t * edge;
+      }
+    }
+    target_[e] = x;
+    remove_from_[e] = uint8_t(remove);
+    out.cost = std::max(0.0, q(x));
+    out.edge = e;
+    out.stamp = stamp_[e];
+    return true;
+  }
+
+  void reevaluate(EH eh) {
+    Candidate c;
+    if (evaluate(eh, c)) heap_.push(c);
+  }
+
+  // OpenMesh's topological tests (those of BaseDecimaterT::is_collapse_legal) and the geometric
+  // vetoes of DecimationSettings, for removing from_vertex(hh) into a vertex at x.
+  bool legal(HH hh, const Vec3& x) {
+    const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
+    if (locked(v0)) return false;
+    if (locked(v1) && !(x == om_.point(v1))) return false;  // a locked vertex does not move
+    if (!om_.is_collapse_ok(hh)) return false;
+    const HH oh = om_.opposite_halfedge_handle(hh);
+    const FH fl = om_.face_handle(hh), fr = om_.face_handle(oh);
+    const VH vl = fl.is_valid() ? om_.to_vertex_handle(om_.next_halfedge_handle(hh)) : VH();
+    const VH vr = fr.is_valid() ? om_.to_vertex_handle(om_.next_halfedge_handle(oh)) : VH();
+    if (vl.is_valid() && vr.is_valid() && om_.find_halfedge(vl, vr).is_valid() &&
+        om_.valence(vl) == 3 && om_.valence(vr) == 3)
+      return false;  // would leave a doubled triangle
+    if (om_.is_boundary(v0)) {
+      if (!om_.is_boundary(v1)) return false;
+      if (vl.is_valid() && vr.is_valid()) return false;
+    }
+    if (om_.cw_rotated_halfedge_handle(om_.cw_rotated_halfedge_handle(hh)) == hh)
+      return false;  // v0 has a single face
+
+    // Texture coordinates the kept vertex would get, for the texture-space fold test below.
+    float attributes_x[kMaxStride];
+    const int uv = layout_.texcoord;
+    if (uv >= 0) surface_.attributes_at(v0, v1, x, attributes_x);
+
+    double worst_before = 0, worst_after = 0;
+    for (const VH v : {v0, v1})
+      for (const FH fh : om_.vf_range(v)) {
+        const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+        const Vec3 p0 = point(t[0]), p1 = point(t[1]), p2 = point(t[2]);
+        const Vec3 n = (p1 - p0) % (p2 - p0);
+        const double before = n.norm();
+        worst_before = std::max(worst_before, aspect(p0, p1, p2, before));
+        if (fh == fl || fh == fr) continue;  // deleted by the collapse
+        Vec3 q[3] = {p0, p1, p2};
+        for (int k = 0; k < 3; ++k)
+          if (t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx())) q[k] = x;
+        const Vec3 m = (q[1] - q[0]) % (q[2] - q[0]);
+        const double after = m.norm();
+        if (!(after > 0)) return false;  // a collapse must not create a zero-area face
+        if (before > 0 && (m | n) < cos_max_ * after * before) return false;  // flips
+        const Vec3& n_in = input_normal_[size_t(fh.idx())];
+        if ((m | n_in) < cos_max_ * after && n_in.sqrnorm() > 0) return false;  // drifts
+        worst_after = std::max(worst_after, aspect(q[0], q[1], q[2], after));
+        if (uv >= 0) {
+          // Folds over in texture space (or collapses to zero area there): the texture would be
+          // mirrored or smeared on this face. A face already without texture area is left alone.
+          const float* c[3];
+          for (int k = 0; k < 3; ++k) c[k] = &attributes_[stride() * t[k] + uv];
+          const double uv_before = uv_area(c[0], c[1], c[2]);
+          for (int k = 0; k < 3; ++k)
+            if (t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx())) c[k] = attributes_x + uv;
+          if (uv_before != 0 && !(uv_area(c[0], c[1], c[2]) * uv_before > 0)) return false;
+        }
+      }
+    if (s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio && worst_after > worst_before)
+      return false;
+    return !(s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x));
+  }
+
+  // Would a face around the merged vertex at x cut through a face of the surrounding 2-ring that
+  // shares no vertex with it? The flip tests above catch folds between neighbours; this catches a
+  // moved fan passing through the faces one ring further out (measured on CGAL's joint.off,
+  // rotor.off and femur.off, whose 10 % outputs self-intersected without it).
+  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
+    const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
+    fan_.clear();
+    for (const VH v : {v0, v1})
+      for (const FH fh : om_.vf_range(v)) {
+        if (fh == fl || fh == fr) continue;
+        FanFace f;
+        const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+        for (int k = 0; k < 3; ++k) {
+          f.v[k] = t[k] == i0 ? i1 : t[k];
+          f.p[k] = f.v[k] == i1 ? x : point(t[k]);
+        }
+        f.lo = f.hi = f.p[0];
+        for (int k = 1; k < 3; ++k) f.lo.minimize(f.p[k]), f.hi.maximize(f.p[k]);
+        f.face = uint32_t(fh.idx());
+        fan_.push_back(f);
+      }
+    ++visit_stamp_;
+    for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
+    for (const VH v : {v0, v1})
+      for (const VH w : om_.vv_range(v))
+        for (const FH fh : om_.vf_range(w)) {
+          const uint32_t g = uint32_t(fh.idx());
+          if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
+          face_visit_[g] = visit_stamp_;
+          const uint32_t* t = &corners_[3 * size_t(g)];
+          Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
+          Vec3 lo = q[0], hi = q[0];
+          for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
+          for (const FanFace& f : fan_) {
+            if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
+                f.hi[2] < lo[2] || hi[2] < f.lo[2])
+              continue;
+            bool shares = false;
+            for (int k = 0; k < 3 && !shares; ++k)
+              shares = t[k] == f.v[0] || t[k] == f.v[1] || t[k] == f.v[2];
+            if (!shares) {
+              if (triangles_overlap(f.p, q)) return true;
+              continue;
+            }
+            // Neighbours touch at their shared corners: shrink both a little towards their
+            // centroids, so that only a real crossing (a fold through the other face) overlaps.
+            Vec3 a[3], b[3];
+            const Vec3 ca = (f.p[0] + f.p[1] + f.p[2]) / 3.0, cb = (q[0] + q[1] + q[2]) / 3.0;
+            for (int k = 0; k < 3; ++k) {
+              a[k] = f.p[k] + kShrink * (ca - f.p[k]);
+              b[k] = q[k] + kShrink * (cb - q[k]);
+            }
+            if (triangles_overlap(a, b)) return true;
+          }
+        }
+    return false;
+  }
+
+  size_t stride() const { return size_t(layout_.stride); }
+
+  void collapse(HH hh, const Vec3& x, double cost) {
+    const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
+    const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
+    const FH fl = om_.face_handle(hh), fr = om_.face_handle(om_.opposite_halfedge_handle(hh));
+    const Vec3 p0 = om_.point(v0), p1 = om_.point(v1);
+    if (record_) {
+      detail::Collapse c;
+      c.removed = i0;
+      c.kept = i1;
+      for (int k = 0; k < 3; ++k) {
+        c.removed_position[k] = positions_[3 * i0 + k];
+        c.kept_position[k] = positions_[3 * i1 + k];
+      }
+      const float* a0 = attributes_.data() + stride() * i0;
+      const float* a1 = attributes_.data() + stride() * i1;
+      run_.removed_attributes.insert(run_.removed_attributes.end(), a0, a0 + stride());
+      run_.kept_attributes.insert(run_.kept_attributes.end(), a1, a1 + stride());
+      int n = 0;
+      for (const FH f : {fl, fr})
+        if (f.is_valid()) c.faces[n++] = uint32_t(f.idx());
+      c.cost = cost;
+      run_.collapses.push_back(c);
+    }
+    for (const FH fh : om_.vf_range(v0)) {
+      if (fh == fl || fh == fr) continue;
+      for (int k = 0; k < 3; ++k) {
+        uint32_t& corner = corners_[3 * size_t(fh.idx()) + k];
+        if (corner != i0) continue;
+        corner = i1;
+        if (record_) run_.changed_corners.push_back(uint32_t(3 * fh.idx() + k));
+      }
+    }
+    if (record_) run_.change_begin.push_back(uint32_t(run_.changed_corners.size()));
+    faces_alive_ -= size_t(fl.is_valid()) + size_t(fr.is_valid());
+
+    // The kept vertex's attributes at x, and the input faces under the fan that is changing.
+    float attributes_x[kMaxStride];
+    if (stride() > 0) {
+      surface_.attributes_at(v0, v1, x, attributes_x);
+      surface_.release_fan(v0, v1, fl, fr);
+    }
+    // corners_ of the fan now name v1 instead of v0; v1 moves to x below.
+    om_.collapse(hh);
+    om_.set_point(v1, x);
+    surface_.invalidate();  // the mesh changed
+    if (stride() > 0) {
+      std::copy(attributes_x, attributes_x + stride(), &attributes_[stride() * i1]);
+      surface_.reassign(v1);
+    }
+    // x is often one of the ends (locks, the edge fallback): then copy that end's float exactly.
+    if (x == p0)
+      std::copy(&positions_[3 * i0], &positions_[3 * i0] + 3, &positions_[3 * i1]);
+    else if (!(x == p1))
+      for (int k = 0; k < 3; ++k) positions_[3 * i1 + k] = static_cast<float>(x[k] + centre_[k]);
+    quadric_[i1] += quadric_[i0];
+    // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
+    // changed shape, so collapses vetoed there may have become legal.
+    for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
+    for (const VH w : om_.vv_range(v1))
+      for (const EH eh : om_.ve_range(w))
+        if (blocked_[size_t(eh.idx())]) reevaluate(eh);
+  }
+
+  // 1e-4 of the way to the centroid: far above rounding, far below a visible fold.
+  static constexpr double kShrink = 1e-4;
+  struct FanFace {
+    uint32_t v[3];
+    Vec3 p[3];
+    Vec3 lo, hi;
+    uint32_t face;
+  };
+  std::vector<FanFace> fan_;
+  std::vector<uint32_t> face_visit_;
+  uint32_t visit_stamp_ = 0;
+  DecimationSettings s_;
+  bool record_;
+  OmMesh om_;
+  Vec3 centre_;
+  std::vector<uint32_t> corners_;
+  std::vector<float> positions_;
+  detail::AttributeLayout layout_;
+  std::vector<float> attributes_;                             // layout_.stride per vertex
+  detail::InputSurface surface_{om_, corners_, attributes_};  // only with attributes
+  size_t seam_vertices_ = 0;
+  double cos_max_ = -2.0;
+  size_t faces_alive_ = 0;
+  std::vector<Quadric> quadric_;
+  std::vector<Vec3> input_normal_;
+  std::vector<uint32_t> stamp_;
+  std::vector<uint8_t> blocked_, remove_from_;
+  std::vector<Vec3> target_;
+  Heap heap_;
+  detail::CollapseRun run_;
+};
+
+}  // namespace
+
+namespace detail {
+
+CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, size_t target_faces,
+                          bool record) {
+  Engine engine(mesh, settings, record);
+  engine.run(target_faces);
+  return engine.finish();
+}
+
+void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
+                      DecimationResult& result) {
+  result.faces_before = mesh.face_count();
+  result.source_vertex.clear();
+  result.mesh = Mesh();
+  // decimate() has always dropped what OpenMesh cannot hold and reported the count, rather than
+  // rejecting the mesh: no non-manifold limit here (simplify and build_progressive_mesh have one).
+  // A mesh of degenerate triangles only decimates to nothing.
+  bool any_face = false;
+  for (size_t f = 0; f < mesh.face_count() && !any_face; ++f) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    any_face = t[0] != t[1] && t[1] != t[2] && t[2] != t[0];
+  }
+  if (!any_face) {
+    result.faces_rejected_on_import = mesh.face_count();
+    return;
+  }
+  RepairSettings lenient;
+  lenient.max_nonmanifold_fraction = 1.0;
+  RepairedMesh repaired = repair_mesh(mesh, lenient);
+  result.faces_rejected_on_import = repaired.report.faces_removed();
+  const CollapseRun run = run_collapses(repaired.mesh, settings, settings.target_faces, false);
+  const size_t nv = repaired.mesh.vertex_count();
+  std::vector<uint32_t> remap(nv, kNone);
+  Mesh& out = result.mesh;
+  out.indices.reserve(3 * run.faces_alive);
+  for (size_t f = 0; f < run.face_alive.size(); ++f) {
+    if (!run.face_alive[f]) continue;
+    for (int k = 0; k < 3; ++k) out.indices.push_back(run.corners[3 * f + k]);
+  }
+  for (const uint32_t v : out.indices) remap[v] = 0;
+  uint32_t next = 0;
+  const size_t stride = size_t(run.layout.stride);
+  for (size_t v = 0; v < nv; ++v) {
+    if (remap[v] == kNone) continue;
+    remap[v] = next++;
+    for (int c = 0; c < 3; ++c) out.positions.push_back(run.positions[3 * v + c]);
+    run.layout.append_to(out, run.attributes.data() + stride * v);
+  }
+  for (uint32_t& v : out.indices) v = remap[v];
+  result.faces_after = out.face_count();
+  result.seam_vertices = run.seam_vertices;
+}
+
+}  // namespace detail
+}  // namespace thicket::meshlod
