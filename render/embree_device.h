@@ -1,0 +1,69 @@
+// internal: the Embree device of one render() call, with its error and memory callbacks, and the
+// floating-point mode Embree wants in every thread that builds or traces. Not part of the public
+// API.
+#pragma once
+
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace thicket::render::detail {
+
+// State shared with Embree's callbacks. The error callback may run on any build thread.
+struct DeviceMonitor {
+  std::mutex mutex;
+  std::string first_error;
+  std::atomic<int64_t> current_bytes{0};
+  std::atomic<int64_t> peak_bytes{0};
+};
+
+// Owns the device and scenes; releases them in the right order on every exit path.
+class EmbreeContext {
+ public:
+  EmbreeContext();
+  ~EmbreeContext();
+  EmbreeContext(const EmbreeContext&) = delete;
+  EmbreeContext& operator=(const EmbreeContext&) = delete;
+
+  // Throws if any Embree call since the last check reported an error.
+  void check(const std::string& what);
+
+  RTCDevice device() const { return device_; }
+  RTCScene& scene() { return scene_; }
+  std::vector<RTCScene>& prototypes() { return prototypes_; }  // null = unused prototype
+  size_t peak_bytes() const {
+    return static_cast<size_t>(std::max<int64_t>(0, monitor_.peak_bytes));
+  }
+
+ private:
+  DeviceMonitor monitor_;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::vector<RTCScene> prototypes_;
+};
+
+// Embree wants flush-to-zero and denormals-are-zero in every thread that traces or builds. The
+// previous MXCSR is restored so TBB worker threads go back to other work unchanged.
+class FlushDenormalsScope {
+ public:
+  FlushDenormalsScope() : saved_(_mm_getcsr()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~FlushDenormalsScope() { _mm_setcsr(saved_); }
+  FlushDenormalsScope(const FlushDenormalsScope&) = delete;
+  FlushDenormalsScope& operator=(const FlushDenormalsScope&) = delete;
+
+ private:
+  unsigned int saved_;
+};
+
+}  // namespace thicket::render::detail

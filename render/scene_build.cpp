@@ -1,0 +1,203 @@
+// Building render()'s Embree scenes (see scene_build.h).
+#include "render/scene_build.h"
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+namespace thicket::render::detail {
+namespace {
+
+// Shares a float3 vertex array with Embree, or copies it when it has no spare capacity for
+// Embree's 16-byte read of the last vertex (see triangle_mesh.h).
+void set_vertices(RTCGeometry geometry, unsigned slot, const std::vector<float>& positions,
+                  BuildResult& result) {
+  const size_t vertices = positions.size() / 3;
+  const size_t bytes = positions.size() * sizeof(float);
+  if (positions.capacity() > positions.size()) {
+    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, slot, RTC_FORMAT_FLOAT3,
+                               positions.data(), 0, 3 * sizeof(float), vertices);
+  } else {
+    void* copy = rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, slot, RTC_FORMAT_FLOAT3,
+                                         3 * sizeof(float), vertices);
+    if (copy) std::memcpy(copy, positions.data(), bytes);
+    result.copied_bytes += bytes;
+  }
+  result.geometry_bytes += bytes;
+}
+
+void set_motion_vertices(RTCGeometry geometry, const std::vector<float>& positions,
+                         const std::vector<float>& positions_end, BuildResult& result) {
+  if (!positions_end.empty()) rtcSetGeometryTimeStepCount(geometry, 2);
+  set_vertices(geometry, 0, positions, result);
+  if (!positions_end.empty()) set_vertices(geometry, 1, positions_end, result);
+}
+
+void attach(EmbreeContext& embree, RTCScene scene, RTCGeometry geometry, unsigned id,
+            const std::string& name) {
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_MEDIUM);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometryByID(scene, geometry, id);
+  rtcReleaseGeometry(geometry);  // the scene holds the reference now
+  embree.check("creating the geometry of " + name);
+}
+
+RTCGeometry new_geometry(EmbreeContext& embree, RTCGeometryType type) {
+  RTCGeometry geometry = rtcNewGeometry(embree.device(), type);
+  embree.check("rtcNewGeometry");
+  return geometry;
+}
+
+void add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& mesh, unsigned id,
+                   BuildResult& result) {
+  RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_TRIANGLE);
+  set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                             mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
+  attach(embree, scene, geometry, id, "mesh " + std::to_string(id));
+  result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
+  result.triangles += mesh.triangle_count();
+}
+
+void add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh, unsigned id,
+               BuildResult& result) {
+  RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_QUAD);
+  set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
+                             mesh.indices.data(), 0, 4 * sizeof(uint32_t), mesh.quad_count());
+  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id));
+  result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
+  result.quads += mesh.quad_count();
+}
+
+RTCGeometryType curve_type(const CurveSet& c) {
+  const bool flat = c.shape == CurveShape::kFlat;
+  if (c.basis == CurveBasis::kLinear) {
+    // Round linear curves are cones joined by spheres, so a polyline has no gaps at its joints.
+    return flat ? RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE : RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE;
+  }
+  return flat ? RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE : RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE;
+}
+
+void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, unsigned id,
+                BuildResult& result) {
+  RTCGeometry geometry = new_geometry(embree, curve_type(curves));
+  const size_t points = curves.positions.size() / 3;
+  const int steps = curves.positions_end.empty() ? 1 : 2;
+  if (steps == 2) rtcSetGeometryTimeStepCount(geometry, 2);
+  for (int step = 0; step < steps; ++step) {
+    const std::vector<float>& p = step == 0 ? curves.positions : curves.positions_end;
+    // Embree wants (x, y, z, radius) interleaved: always a copy.
+    auto* out = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(step),
+                                RTC_FORMAT_FLOAT4, 4 * sizeof(float), points));
+    if (out) {
+      for (size_t i = 0; i < points; ++i) {
+        out[4 * i + 0] = p[3 * i + 0];
+        out[4 * i + 1] = p[3 * i + 1];
+        out[4 * i + 2] = p[3 * i + 2];
+        out[4 * i + 3] = 0.5f * curves.widths[i];
+      }
+    }
+    result.copied_bytes += 4 * sizeof(float) * points;
+    result.geometry_bytes += 4 * sizeof(float) * points;
+  }
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
+                             curves.indices.data(), 0, sizeof(uint32_t), curves.segment_count());
+  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id));
+  result.geometry_bytes += curves.indices.size() * sizeof(uint32_t);
+  result.curve_segments += curves.segment_count();
+}
+
+RTCScene new_scene(EmbreeContext& embree) {
+  RTCScene scene = rtcNewScene(embree.device());
+  embree.check("rtcNewScene");
+  // Robust: watertight traversal, so meshes that tile the view leave no cracks on shared edges.
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  return scene;
+}
+
+// Adds meshes, quads and curves with consecutive geometry ids from 0; returns the next free id.
+template <class Source>
+unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& source,
+                      GeometryTable& table, BuildResult& result) {
+  unsigned id = 0;
+  for (const TriangleMesh& m : source.meshes) {
+    GeometryRef ref;
+    if (m.triangle_count() > 0) {
+      add_triangles(embree, scene, m, id, result);
+      ref.kind = GeometryRef::Kind::kTriangles;
+      ref.triangles = &m;
+    }
+    table.push_back(ref);
+    ++id;
+  }
+  for (const QuadMesh& q : source.quads) {
+    GeometryRef ref;
+    if (q.quad_count() > 0) {
+      add_quads(embree, scene, q, id, result);
+      ref.kind = GeometryRef::Kind::kQuads;
+      ref.quads = &q;
+    }
+    table.push_back(ref);
+    ++id;
+  }
+  for (const CurveSet& c : source.curves) {
+    GeometryRef ref;
+    if (c.segment_count() > 0) {
+      add_curves(embree, scene, c, id, result);
+      ref.kind = GeometryRef::Kind::kCurves;
+      ref.curves = &c;
+    }
+    table.push_back(ref);
+    ++id;
+  }
+  return id;
+}
+
+}  // namespace
+
+BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
+  BuiltScene built;
+  BuildResult& result = built.result;
+  // Prototypes first, and only those an instance uses: a scene never pays for an unused asset.
+  std::vector<bool> used(scene.prototypes.size(), false);
+  for (const Instance& inst : scene.instances) used[inst.prototype] = true;
+  embree.prototypes().assign(scene.prototypes.size(), nullptr);
+  built.prototypes.resize(scene.prototypes.size());
+  for (size_t p = 0; p < scene.prototypes.size(); ++p) {
+    if (!used[p]) continue;
+    RTCScene proto = new_scene(embree);
+    embree.prototypes()[p] = proto;
+    add_geometry(embree, proto, scene.prototypes[p], built.prototypes[p], result);
+    rtcCommitScene(proto);
+    embree.check("building prototype " + std::to_string(p));
+  }
+
+  embree.scene() = new_scene(embree);
+  RTCScene top = embree.scene();
+  unsigned id = add_geometry(embree, top, scene, built.top, result);
+  for (const Instance& inst : scene.instances) {
+    RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(geometry, embree.prototypes()[inst.prototype]);
+    if (inst.transform_end) {
+      rtcSetGeometryTimeStepCount(geometry, 2);
+      rtcSetGeometryTransform(geometry, 1, RTC_FORMAT_FLOAT3X4_ROW_MAJOR,
+                              inst.transform_end->data());
+    }
+    rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, inst.transform.data());
+    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id));
+    GeometryRef ref;
+    ref.kind = GeometryRef::Kind::kInstance;
+    ref.instance = &inst;
+    built.top.push_back(ref);
+    ++id;
+    ++result.instances;
+  }
+  rtcCommitScene(top);
+  embree.check("rtcCommitScene");
+  return built;
+}
+
+}  // namespace thicket::render::detail

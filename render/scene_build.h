@@ -1,0 +1,42 @@
+// internal: render()'s Embree scenes: one for the top level and one per prototype an instance uses
+// (two-level instancing), with the table from Embree's geometry ids back to thicket's geometry.
+// Not part of the public API.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "render/embree_device.h"
+#include "render/mesh.h"
+
+namespace thicket::render::detail {
+
+// What a hit needs to know about the geometry it hit.
+struct GeometryRef {
+  enum class Kind { kNone, kTriangles, kQuads, kCurves, kInstance } kind = Kind::kNone;
+  const TriangleMesh* triangles = nullptr;
+  const QuadMesh* quads = nullptr;
+  const CurveSet* curves = nullptr;
+  const Instance* instance = nullptr;
+};
+
+// Geometry of one Embree scene, indexed by geometry id.
+using GeometryTable = std::vector<GeometryRef>;
+
+struct BuildResult {
+  size_t geometry_bytes = 0, copied_bytes = 0, triangles = 0, quads = 0, curve_segments = 0,
+         instances = 0;
+};
+
+struct BuiltScene {
+  GeometryTable top;
+  std::vector<GeometryTable> prototypes;  // empty table = prototype not used
+  BuildResult result;
+};
+
+// Builds the scene's Embree scenes in `embree` (its scene() and prototypes()). The tables point
+// into `scene`, which must outlive the result; vertex buffers are shared with Embree when they
+// have spare capacity (see triangle_mesh.h).
+BuiltScene build_scene(EmbreeContext& embree, const Scene& scene);
+
+}  // namespace thicket::render::detail
