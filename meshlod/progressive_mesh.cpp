@@ -1,6 +1,6 @@
 // Progressive mesh (H. Hoppe, "Progressive Meshes", SIGGRAPH 1996) from the recorded collapse
-// sequence of collapse_engine.cpp, its level errors (measure_error, CGAL, in error.cpp) and its cache
-// file. No OpenMesh or CGAL here: this file only reorders plain arrays.
+// sequence of collapse_engine.cpp, its level errors (measure_error, CGAL, in error.cpp) and its
+// cache file. No OpenMesh or CGAL here: this file only reorders plain arrays.
 #include "meshlod/progressive_mesh.h"
 
 #include <algorithm>
@@ -63,6 +63,83 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   f.value(uint8_t(settings.measure_errors));
   return f.h;
 }
+
+namespace {
+
+// The quadric estimate of each checkpoint's error: sqrt of the largest collapse cost so far over
+// the area per vertex (the cost is an area-weighted sum of squared distances).
+void quadric_error_estimate(const Mesh& in, const detail::CollapseRun& run,
+                            const std::vector<size_t>& checkpoints, std::vector<double>& error) {
+  const size_t nv = in.vertex_count(), nf = in.face_count(), n = run.collapses.size();
+  double max_cost = 0;
+  std::vector<double> cost_at_level(n + 1, 0.0);
+  for (size_t ci = 0; ci < n; ++ci) {
+    max_cost = std::max(max_cost, run.collapses[ci].cost);
+    cost_at_level[n - 1 - ci] = max_cost;
+  }
+  double area = 0;
+  for (size_t f = 0; f < nf; ++f) {
+    const float* a = &in.positions[3 * size_t(in.indices[3 * f])];
+    const float* b = &in.positions[3 * size_t(in.indices[3 * f + 1])];
+    const float* c = &in.positions[3 * size_t(in.indices[3 * f + 2])];
+    const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    const double w[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+    const double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
+                 z = u[0] * w[1] - u[1] * w[0];
+    area += 0.5 * std::sqrt(x * x + y * y + z * z);
+  }
+  const double area_per_vertex = area / double(std::max<size_t>(nv, 1));
+  for (size_t i = 0; i < checkpoints.size(); ++i)
+    error[i] =
+        area_per_vertex > 0 ? std::sqrt(cost_at_level[checkpoints[i]] / area_per_vertex) : 0.0;
+}
+
+// The diagonal of the mesh's bounding box, when measure_error did not give it.
+double bounding_box_diagonal(const Mesh& in) {
+  const size_t nv = in.vertex_count();
+  float lo[3] = {in.positions[0], in.positions[1], in.positions[2]}, hi[3] = {lo[0], lo[1], lo[2]};
+  for (size_t v = 0; v < nv; ++v)
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], in.positions[3 * v + c]);
+      hi[c] = std::max(hi[c], in.positions[3 * v + c]);
+    }
+  return std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                   double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                   double(hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+// pm.level_error and pm.diagonal: errors measured at checkpoints (base, then ~F/2, F/4, ...) with
+// measure_error, or estimated from the quadrics, made non-increasing from fine to coarse, and
+// each level given the error of the nearest checkpoint at or below it.
+void assign_level_errors(const Mesh& in, const detail::CollapseRun& run, bool measure_errors,
+                         ProgressiveMesh& pm) {
+  const size_t nf = in.face_count(), n = run.collapses.size();
+  std::vector<size_t> checkpoints = {0};
+  for (size_t faces = nf / 2; faces > pm.base_face_count; faces /= 2)
+    checkpoints.push_back(level_for_faces(pm, faces));
+  std::sort(checkpoints.begin(), checkpoints.end());
+  checkpoints.erase(std::unique(checkpoints.begin(), checkpoints.end()), checkpoints.end());
+  std::vector<double> error(checkpoints.size(), 0.0);
+  pm.level_error.assign(n + 1, 0.0);
+  if (measure_errors) {
+    for (size_t i = 0; i < checkpoints.size(); ++i) {
+      if (checkpoints[i] == n) continue;  // the input itself
+      const MeshError e = measure_error(in, extract_level(pm, checkpoints[i]));
+      pm.diagonal = e.diagonal;
+      error[i] = e.hausdorff * e.diagonal;
+    }
+  } else {
+    quadric_error_estimate(in, run, checkpoints, error);
+  }
+  if (pm.diagonal == 0) pm.diagonal = bounding_box_diagonal(in);
+  for (size_t i = checkpoints.size() - 1; i-- > 0;) error[i] = std::max(error[i], error[i + 1]);
+  for (size_t level = 0, i = 0; level < n; ++level) {
+    while (i + 1 < checkpoints.size() && checkpoints[i + 1] <= level) ++i;
+    pm.level_error[level] = error[i];
+  }
+}
+
+}  // namespace
 
 ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettings& settings) {
   if (settings.decimation.placement != Placement::optimal)
@@ -145,63 +222,7 @@ ProgressiveMesh build_progressive_mesh(const Mesh& mesh, const ProgressiveSettin
     pm.split_texcoord = std::move(splits.texcoords);
   }
 
-  // Errors measured at checkpoints (base, then ~F/2, F/4, ...), made non-increasing from fine to
-  // coarse, and each level given the error of the nearest checkpoint at or below it.
-  std::vector<size_t> checkpoints = {0};
-  for (size_t faces = nf / 2; faces > pm.base_face_count; faces /= 2)
-    checkpoints.push_back(level_for_faces(pm, faces));
-  std::sort(checkpoints.begin(), checkpoints.end());
-  checkpoints.erase(std::unique(checkpoints.begin(), checkpoints.end()), checkpoints.end());
-  std::vector<double> error(checkpoints.size(), 0.0);
-  pm.level_error.assign(n + 1, 0.0);
-  if (settings.measure_errors) {
-    for (size_t i = 0; i < checkpoints.size(); ++i) {
-      if (checkpoints[i] == n) continue;  // the input itself
-      const MeshError e = measure_error(in, extract_level(pm, checkpoints[i]));
-      pm.diagonal = e.diagonal;
-      error[i] = e.hausdorff * e.diagonal;
-    }
-  } else {
-    // The quadric estimate: sqrt of the largest collapse cost so far over the area per vertex
-    // (the cost is an area-weighted sum of squared distances).
-    double max_cost = 0;
-    std::vector<double> cost_at_level(n + 1, 0.0);
-    for (size_t ci = 0; ci < n; ++ci) {
-      max_cost = std::max(max_cost, run.collapses[ci].cost);
-      cost_at_level[n - 1 - ci] = max_cost;
-    }
-    double area = 0;
-    for (size_t f = 0; f < nf; ++f) {
-      const float* a = &in.positions[3 * size_t(in.indices[3 * f])];
-      const float* b = &in.positions[3 * size_t(in.indices[3 * f + 1])];
-      const float* c = &in.positions[3 * size_t(in.indices[3 * f + 2])];
-      const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-      const double w[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-      const double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
-                   z = u[0] * w[1] - u[1] * w[0];
-      area += 0.5 * std::sqrt(x * x + y * y + z * z);
-    }
-    const double area_per_vertex = area / double(std::max<size_t>(nv, 1));
-    for (size_t i = 0; i < checkpoints.size(); ++i)
-      error[i] = area_per_vertex > 0 ? std::sqrt(cost_at_level[checkpoints[i]] / area_per_vertex)
-                                     : 0.0;
-  }
-  if (pm.diagonal == 0) {
-    float lo[3] = {in.positions[0], in.positions[1], in.positions[2]}, hi[3] = {lo[0], lo[1], lo[2]};
-    for (size_t v = 0; v < nv; ++v)
-      for (int c = 0; c < 3; ++c) {
-        lo[c] = std::min(lo[c], in.positions[3 * v + c]);
-        hi[c] = std::max(hi[c], in.positions[3 * v + c]);
-      }
-    pm.diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) +
-                            double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                            double(hi[2] - lo[2]) * (hi[2] - lo[2]));
-  }
-  for (size_t i = checkpoints.size() - 1; i-- > 0;) error[i] = std::max(error[i], error[i + 1]);
-  for (size_t level = 0, i = 0; level < n; ++level) {
-    while (i + 1 < checkpoints.size() && checkpoints[i + 1] <= level) ++i;
-    pm.level_error[level] = error[i];
-  }
+  assign_level_errors(in, run, settings.measure_errors, pm);
   return pm;
 }
 
@@ -353,9 +374,9 @@ void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path) {
   w.value(pm.diagonal);
   w.value(pm.source_fingerprint);
   const RepairReport& r = pm.repair;
-  for (const size_t v : {r.degenerate_faces, r.duplicate_faces, r.reoriented_faces,
-                         r.nonmanifold_faces, r.isolated_vertices, r.zero_area_faces,
-                         r.boundary_edges})
+  for (const size_t v :
+       {r.degenerate_faces, r.duplicate_faces, r.reoriented_faces, r.nonmanifold_faces,
+        r.isolated_vertices, r.zero_area_faces, r.boundary_edges})
     w.value(uint64_t(v));
   w.array(pm.positions);
   w.array(pm.colors);
@@ -377,7 +398,8 @@ void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("thicket::meshlod::save_progressive_mesh: cannot write " + tmp);
+    if (!f)
+      throw std::runtime_error("thicket::meshlod::save_progressive_mesh: cannot write " + tmp);
     f.write(kMagic, sizeof kMagic);
     const uint32_t version = kFormatVersion, order = kByteOrderMark;
     const uint64_t size = w.out.size(), sum = checksum.h;
@@ -402,8 +424,7 @@ void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path) {
 ProgressiveMesh load_progressive_mesh(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f)
-    throw std::runtime_error("thicket::meshlod::load_progressive_mesh: " + path +
-                             ": cannot open");
+    throw std::runtime_error("thicket::meshlod::load_progressive_mesh: " + path + ": cannot open");
   const std::vector<char> bytes((std::istreambuf_iterator<char>(f)),
                                 std::istreambuf_iterator<char>());
   Reader header{bytes.data(), bytes.data() + bytes.size(), path};
@@ -433,9 +454,9 @@ ProgressiveMesh load_progressive_mesh(const std::string& path) {
   pm.diagonal = r.value<double>();
   pm.source_fingerprint = r.value<uint64_t>();
   RepairReport& rep = pm.repair;
-  for (size_t* v : {&rep.degenerate_faces, &rep.duplicate_faces, &rep.reoriented_faces,
-                    &rep.nonmanifold_faces, &rep.isolated_vertices, &rep.zero_area_faces,
-                    &rep.boundary_edges})
+  for (size_t* v :
+       {&rep.degenerate_faces, &rep.duplicate_faces, &rep.reoriented_faces, &rep.nonmanifold_faces,
+        &rep.isolated_vertices, &rep.zero_area_faces, &rep.boundary_edges})
     *v = r.value<uint64_t>();
   pm.positions = r.array<float>();
   pm.colors = r.array<float>();
