@@ -158,45 +158,10 @@ void validate_settings(const DecimationSettings& s) {
                                 std::to_string(a) + " must be 0 (no limit) or in [1.2, inf)");
 }
 
-}  // namespace
-
-namespace detail {
-void validate_decimation_settings(const DecimationSettings& settings) {
-  validate_settings(settings);
-}
-}  // namespace detail
-
-DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) {
-  const auto start = std::chrono::steady_clock::now();
-  validate_mesh(mesh, "decimate: input mesh");
-  validate_settings(settings);
-
-  DecimationResult result;
-  result.faces_before = mesh.face_count();
-
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-
-  // Nothing to do: pass the mesh through untouched (including any non-manifold faces OpenMesh
-  // would have dropped on import).
-  if (settings.target_faces >= mesh.face_count()) {
-    result.mesh = mesh;
-    result.faces_after = mesh.face_count();
-    result.source_vertex.resize(mesh.vertex_count());
-    for (size_t i = 0; i < result.source_vertex.size(); ++i)
-      result.source_vertex[i] = static_cast<uint32_t>(i);
-    result.seconds = elapsed();
-    return result;
-  }
-
-  if (settings.placement == Placement::optimal) {
-    detail::decimate_optimal(mesh, settings, result);
-    result.seconds = elapsed();
-    return result;
-  }
-
-  OmMesh om;
+// Placement::input_vertex: the mesh in `om` (faces OpenMesh refuses counted in result as
+// rejected), with DecimationSettings' locks.
+void import_and_lock(const Mesh& mesh, const DecimationSettings& settings, OmMesh& om,
+                     DecimationResult& result) {
   // Status flags requested here, not by the decimater: DecimaterT releases the ones it requested
   // when destroyed, and the deleted flags are read after it is gone.
   om.request_vertex_status();
@@ -238,32 +203,38 @@ DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) 
         ++result.seam_vertices;
       }
   }
+}
 
-  {
-    OpenMesh::Decimater::DecimaterT<OmMesh> decimater(om);
-    ModBoundaryQuadricT<OmMesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<OmMesh>::Handle normal_flipping;
-    OpenMesh::Decimater::ModAspectRatioT<OmMesh>::Handle aspect_ratio;
-    ModInputNormalT<OmMesh>::Handle input_normal;
-    decimater.add(quadric);
-    if (settings.max_normal_deviation_degrees < 180.0) {
-      decimater.add(normal_flipping);
-      decimater.module(normal_flipping)
-          .set_max_normal_deviation(settings.max_normal_deviation_degrees);
-      decimater.add(input_normal);
-      decimater.module(input_normal)
-          .set_max_deviation_degrees(settings.max_normal_deviation_degrees);
-    }
-    if (settings.max_aspect_ratio > 0.0) {
-      decimater.add(aspect_ratio);
-      decimater.module(aspect_ratio)
-          .set_aspect_ratio(static_cast<float>(settings.max_aspect_ratio));
-    }
-    if (!decimater.initialize())
-      throw std::logic_error("thicket::meshlod::decimate: OpenMesh decimater failed to initialize");
-    decimater.decimate_to_faces(0, settings.target_faces);
+// DecimaterT with the quadric priority and the vetoes the settings enable, down to
+// settings.target_faces.
+void run_decimater(const DecimationSettings& settings, OmMesh& om) {
+  OpenMesh::Decimater::DecimaterT<OmMesh> decimater(om);
+  ModBoundaryQuadricT<OmMesh>::Handle quadric;
+  OpenMesh::Decimater::ModNormalFlippingT<OmMesh>::Handle normal_flipping;
+  OpenMesh::Decimater::ModAspectRatioT<OmMesh>::Handle aspect_ratio;
+  ModInputNormalT<OmMesh>::Handle input_normal;
+  decimater.add(quadric);
+  if (settings.max_normal_deviation_degrees < 180.0) {
+    decimater.add(normal_flipping);
+    decimater.module(normal_flipping)
+        .set_max_normal_deviation(settings.max_normal_deviation_degrees);
+    decimater.add(input_normal);
+    decimater.module(input_normal)
+        .set_max_deviation_degrees(settings.max_normal_deviation_degrees);
   }
+  if (settings.max_aspect_ratio > 0.0) {
+    decimater.add(aspect_ratio);
+    decimater.module(aspect_ratio)
+        .set_aspect_ratio(static_cast<float>(settings.max_aspect_ratio));
+  }
+  if (!decimater.initialize())
+    throw std::logic_error("thicket::meshlod::decimate: OpenMesh decimater failed to initialize");
+  decimater.decimate_to_faces(0, settings.target_faces);
+}
 
+// result.mesh and result.source_vertex from the decimated `om`.
+void export_decimated(const Mesh& mesh, const OmMesh& om, DecimationResult& result) {
+  const size_t nv = mesh.vertex_count();
   // Export without garbage_collection(): handles still equal input indices, which gives
   // source_vertex directly. Vertices no surviving face references are dropped.
   constexpr uint32_t unused = std::numeric_limits<uint32_t>::max();
@@ -293,7 +264,51 @@ DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) 
     for (int c = 0; c < 3; ++c) out.positions[3 * i + c] = static_cast<float>(p[c]);
     layout.append_to(out, attributes.data() + size_t(layout.stride) * s);
   }
-  result.faces_after = out.face_count();
+}
+
+}  // namespace
+
+namespace detail {
+void validate_decimation_settings(const DecimationSettings& settings) {
+  validate_settings(settings);
+}
+}  // namespace detail
+
+DecimationResult decimate(const Mesh& mesh, const DecimationSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_mesh(mesh, "decimate: input mesh");
+  validate_settings(settings);
+
+  DecimationResult result;
+  result.faces_before = mesh.face_count();
+
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+
+  // Nothing to do: pass the mesh through untouched (including any non-manifold faces OpenMesh
+  // would have dropped on import).
+  if (settings.target_faces >= mesh.face_count()) {
+    result.mesh = mesh;
+    result.faces_after = mesh.face_count();
+    result.source_vertex.resize(mesh.vertex_count());
+    for (size_t i = 0; i < result.source_vertex.size(); ++i)
+      result.source_vertex[i] = static_cast<uint32_t>(i);
+    result.seconds = elapsed();
+    return result;
+  }
+
+  if (settings.placement == Placement::optimal) {
+    detail::decimate_optimal(mesh, settings, result);
+    result.seconds = elapsed();
+    return result;
+  }
+
+  OmMesh om;
+  import_and_lock(mesh, settings, om, result);
+  run_decimater(settings, om);
+  export_decimated(mesh, om, result);
+  result.faces_after = result.mesh.face_count();
   result.seconds = elapsed();
   return result;
 }
