@@ -212,6 +212,40 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   }
 }
 
+// The statistics block at s, of n elements in g groups. Throws ElementFileError naming `path` for
+// values out of range or group counts that do not add up to n.
+void read_statistics(const std::string& path, const unsigned char* s, uint64_t n, uint32_t g,
+                     AggregateStatistics& st) {
+  auto fail = [&](const std::string& what) { throw ElementFileError(path + ": " + what); };
+  st.element_count = n;
+  st.mean_element_area = get<double>(s);
+  st.element_size = get<double>(s + 8);
+  st.r = get<double>(s + 16);
+  st.k1 = get<double>(s + 24);
+  for (int k = 0; k < 3; ++k) {
+    st.bounds_min[k] = get<float>(s + 32 + 4 * k);
+    st.bounds_max[k] = get<float>(s + 44 + 4 * k);
+  }
+  if (!(st.mean_element_area >= 0 && std::isfinite(st.mean_element_area)) ||
+      !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1))) {
+    fail("invalid statistics (a, r or k1 out of range)");
+  }
+  st.groups.resize(g);  // g * 32 bytes are inside the file: ElementFile checked the layout
+  uint64_t counted = 0;
+  for (size_t k = 0; k < g; ++k) {
+    const unsigned char* p = s + kStatisticsFixed + kGroupBytes * k;
+    st.groups[k].count = get<uint64_t>(p);
+    counted += st.groups[k].count;
+    for (int ch = 0; ch < 3; ++ch) {
+      st.groups[k].mean[ch] = get<float>(p + 8 + 4 * ch);
+      st.groups[k].variance[ch] = get<float>(p + 20 + 4 * ch);
+    }
+  }
+  if (counted != n) {
+    fail("group counts add up to " + std::to_string(counted) + ", not " + std::to_string(n));
+  }
+}
+
 }  // namespace
 
 uint64_t element_file_checksum(const void* data, size_t bytes, uint64_t h) {
@@ -434,35 +468,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     curves_ = l.curves;
     std::copy(std::begin(l.section), std::end(l.section), section_);
 
-    const unsigned char* s = data_ + l.statistics;
-    AggregateStatistics& st = statistics_;
-    st.element_count = n;
-    st.mean_element_area = get<double>(s);
-    st.element_size = get<double>(s + 8);
-    st.r = get<double>(s + 16);
-    st.k1 = get<double>(s + 24);
-    for (int k = 0; k < 3; ++k) {
-      st.bounds_min[k] = get<float>(s + 32 + 4 * k);
-      st.bounds_max[k] = get<float>(s + 44 + 4 * k);
-    }
-    if (!(st.mean_element_area >= 0 && std::isfinite(st.mean_element_area)) ||
-        !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1))) {
-      fail("invalid statistics (a, r or k1 out of range)");
-    }
-    st.groups.resize(g);  // g * 32 bytes are inside the file: checked by the layout above
-    uint64_t counted = 0;
-    for (size_t k = 0; k < g; ++k) {
-      const unsigned char* p = s + kStatisticsFixed + kGroupBytes * k;
-      st.groups[k].count = get<uint64_t>(p);
-      counted += st.groups[k].count;
-      for (int ch = 0; ch < 3; ++ch) {
-        st.groups[k].mean[ch] = get<float>(p + 8 + 4 * ch);
-        st.groups[k].variance[ch] = get<float>(p + 20 + 4 * ch);
-      }
-    }
-    if (counted != n) {
-      fail("group counts add up to " + std::to_string(counted) + ", not " + std::to_string(n));
-    }
+    read_statistics(path_, data_ + l.statistics, n, g, statistics_);
     bytes_touched_ = kHeaderBytes + l.statistics_bytes;
   } catch (...) {
     release();
