@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hybrid/assets/grouping.h"
+#include "hybrid/frame/placement.h"
 #include "hybrid/assets/hair_asset.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/input_error.h"
@@ -12,15 +13,24 @@
 #include "stochastic/priority_order.h"
 
 namespace thicket::hybrid {
+namespace {
 
-PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uint32_t id,
-                              const ClassificationSettings& classification) {
+// What an object keeps of its description whatever its geometry: id, name, settings, colour.
+PreparedObject described_by(const ObjectDescription& d, uint32_t id) {
   PreparedObject o;
   o.id = id;
   o.name = d.name;
   o.simplify = d.simplify;
   o.simplification = d.simplification;
   o.color = d.color;
+  return o;
+}
+
+}  // namespace
+
+PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uint32_t id,
+                              const ClassificationSettings& classification) {
+  PreparedObject o = described_by(d, id);
   const Classification c = classify(soup, classification);
   o.component_count = c.components.size();
   o.reasons = c.reasons;
@@ -55,27 +65,14 @@ namespace {
 PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCurves g,
                                         uint32_t id,
                                         const ClassificationSettings& classification) {
-  // Placement: positions move and scale, radii scale.
-  for (size_t v = 0; v < g.surface.vertex_count(); ++v) {
-    for (int a = 0; a < 3; ++a) {
-      float& p = g.surface.positions[3 * v + a];
-      p = d.position[a] + d.scale * p;
-    }
-  }
-  std::vector<float>& points = g.curves.curve_points;
-  for (size_t k = 0; k < points.size(); k += 4) {
-    for (int a = 0; a < 3; ++a) points[k + a] = d.position[a] + d.scale * points[k + a];
-    points[k + 3] *= d.scale;
-  }
+  const ObjectPlacement placement{d.position, d.scale};
+  placement.place_points(g.surface.positions);
+  placement.place_curve_points(g.curves.curve_points);
   PreparedObject o;
   if (g.surface.face_count() > 0) {
     o = prepare_object(d, std::move(g.surface), id, classification);
   } else {
-    o.id = id;
-    o.name = d.name;
-    o.simplify = d.simplify;
-    o.simplification = d.simplification;
-    o.color = d.color;
+    o = described_by(d, id);
   }
   o.group_names = g.group_names;
   o.aggregate = stochastic::reorder(
@@ -121,12 +118,7 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
   }
   if (!d.elements.empty()) {
     // An element file: only its header and statistics are read now; frames read prefixes.
-    PreparedObject o;
-    o.id = id;
-    o.name = d.name;
-    o.simplify = d.simplify;
-    o.simplification = d.simplification;
-    o.color = d.color;
+    PreparedObject o = described_by(d, id);
     o.position = d.position;
     o.scale = d.scale;
     try {
@@ -135,14 +127,7 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
       throw InputError(e.what());
     }
     o.statistics = o.element_file->statistics();
-    // Place the statistics like the geometry: bounds move and scale; sizes scale; r and k1
-    // are ratios and do not change.
-    for (int a = 0; a < 3; ++a) {
-      o.statistics.bounds_min[a] = d.position[a] + d.scale * o.statistics.bounds_min[a];
-      o.statistics.bounds_max[a] = d.position[a] + d.scale * o.statistics.bounds_max[a];
-    }
-    o.statistics.element_size *= d.scale;
-    o.statistics.mean_element_area *= double(d.scale) * d.scale;
+    ObjectPlacement{d.position, d.scale}.place_statistics(o.statistics);  // like its geometry
     o.group_names.resize(o.statistics.groups.size());
     for (size_t g = 0; g < o.group_names.size(); ++g) o.group_names[g] = "group " + std::to_string(g);
     o.reasons.push_back(std::to_string(o.element_count()) + " elements from element file " +
@@ -165,12 +150,7 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
   } else if (d.rock) {
     soup = generate_rock(*d.rock);
   }
-  for (size_t v = 0; v < soup.vertex_count(); ++v) {
-    for (int a = 0; a < 3; ++a) {
-      float& p = soup.positions[3 * v + a];
-      p = d.position[a] + d.scale * p;
-    }
-  }
+  ObjectPlacement{d.position, d.scale}.place_points(soup.positions);
   PreparedObject o = prepare_object(d, std::move(soup), id, classification);
   // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
   // Without its uvs the mesh is another mesh (seams welded), with its own cache.

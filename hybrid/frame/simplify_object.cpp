@@ -3,6 +3,7 @@
 #include <chrono>
 #include <memory>
 
+#include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
 #include "meshlod/progressive_mesh.h"
 #include "stochastic/patches.h"
@@ -105,17 +106,11 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
         per_patch ? stochastic::simplify_patches(view, o.patch_offsets, a.patches, o.statistics, s,
                                                  a.patch_blend ? &o.patch_blend : nullptr)
                   : stochastic::simplify(view, o.statistics, s);
-    if (o.element_file && (o.scale != 1.0f || o.position != std::array<float, 3>{0, 0, 0})) {
-      for (size_t i = 0; i < simplified.positions.size(); ++i) {
-        simplified.positions[i] = o.position[i % 3] + o.scale * simplified.positions[i];
-      }
-      std::vector<float>& points = simplified.curve_points;  // x, y, z, radius
-      for (size_t k = 0; k + 3 < points.size(); k += 4) {
-        for (int axis = 0; axis < 3; ++axis) {
-          points[k + axis] = o.position[axis] + o.scale * points[k + axis];
-        }
-        points[k + 3] *= o.scale;
-      }
+    const ObjectPlacement placement{o.position, o.scale};
+    if (o.element_file && !placement.is_identity()) {
+      // An element file is stored in its own space: what the frame read is placed now.
+      placement.place_points(simplified.positions);
+      placement.place_curve_points(simplified.curve_points);
     }
     a.elements_read = simplified.elements_read;
     a.elements_rendered = simplified.elements_rendered;
