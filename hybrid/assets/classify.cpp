@@ -124,6 +124,29 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
   return c;
 }
 
+namespace {
+
+// What import did to the mesh's vertices, in words: how many vertices were copied so that each
+// copy carries one normal and one texture coordinate (soup_vertex: each mesh vertex's soup vertex).
+void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& soup_vertex,
+                        bool normals, bool textured, std::vector<std::string>* notes) {
+  std::vector<bool> seen(soup.vertex_count(), false);
+  size_t distinct = 0;
+  for (uint32_t v : soup_vertex) {
+    if (!seen[v]) ++distinct;
+    seen[v] = true;
+  }
+  if (soup_vertex.size() > distinct) {
+    notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +
+                     (textured && normals ? "UV seams and hard edges"
+                      : textured          ? "UV seams"
+                                          : "hard edges") +
+                     " (kept in place when decimating)");
+  }
+}
+
+}  // namespace
+
 meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c,
                                      std::vector<std::string>* notes) {
   meshlod::Mesh mesh;
@@ -235,21 +258,8 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
       }
     }
   }
-  if (notes && (normals || textured)) {
-    std::vector<bool> seen(soup.vertex_count(), false);
-    size_t distinct = 0;
-    for (uint32_t v : soup_vertex) {
-      if (!seen[v]) ++distinct;
-      seen[v] = true;
-    }
-    if (soup_vertex.size() > distinct) {
-      notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +
-                       (textured && normals ? "UV seams and hard edges"
-                        : textured          ? "UV seams"
-                                            : "hard edges") +
-                       " (kept in place when decimating)");
-    }
-  }
+  if (notes && (normals || textured))
+    note_vertex_copies(soup, soup_vertex, normals, textured, notes);
   return mesh;
 }
 
@@ -313,9 +323,9 @@ stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classifi
     }
     a.colors.push_back(color);
     const uint32_t group =
-        std::max_element(group_area.begin(), group_area.end(),
-                         [](const auto& x, const auto& y) { return x.second < y.second; })
-            ->first;
+        std::max_element(group_area.begin(), group_area.end(), [](const auto& x, const auto& y) {
+          return x.second < y.second;
+        })->first;
     auto [it, inserted] = dense_group.emplace(group, static_cast<uint32_t>(dense_group.size()));
     a.groups.push_back(it->second);
     (void)inserted;

@@ -584,6 +584,28 @@ json tidy(const std::array<float, 3>& v) {
 }
 }  // namespace
 
+namespace {
+
+// A simplification section with every key (the inverse of read_simplification).
+json simplification_json(const SimplificationSettings& x) {
+  return json{{"enabled", x.enabled},
+              {"h", x.h},
+              {"transition", x.transition},
+              {"area", x.area},
+              {"depth", x.depth},
+              {"contrast", x.contrast},
+              {"patches", x.patches},
+              {"patch_blend", x.patch_blend},
+              {"faces_per_pixel", x.faces_per_pixel},
+              {"h_blur", x.h_blur},
+              {"instance_levels", x.instance_levels},
+              {"max_element_faces", x.classification.max_element_faces},
+              {"max_element_relative_size", x.classification.max_element_relative_size},
+              {"min_aggregate_elements", x.classification.min_aggregate_elements}};
+}
+
+}  // namespace
+
 json to_json(const SceneDescription& s) {
   json j;
   j["camera"] = {{"eye", tidy(s.camera.eye)},
@@ -616,22 +638,6 @@ json to_json(const SceneDescription& s) {
                   {{"direction", tidy(s.lighting.sun_direction)},
                    {"irradiance", tidy(s.lighting.sun_irradiance)}}},
                  {"sky", {{"radiance", tidy(s.lighting.sky_radiance)}}}};
-  auto simplification_json = [](const SimplificationSettings& x) {
-    return json{{"enabled", x.enabled},
-                {"h", x.h},
-                {"transition", x.transition},
-                {"area", x.area},
-                {"depth", x.depth},
-                {"contrast", x.contrast},
-                {"patches", x.patches},
-                {"patch_blend", x.patch_blend},
-                {"faces_per_pixel", x.faces_per_pixel},
-                {"h_blur", x.h_blur},
-                {"instance_levels", x.instance_levels},
-                {"max_element_faces", x.classification.max_element_faces},
-                {"max_element_relative_size", x.classification.max_element_relative_size},
-                {"min_aggregate_elements", x.classification.min_aggregate_elements}};
-  };
   j["simplification"] = simplification_json(s.simplification);
   j["objects"] = json::array();
   for (const auto& o : s.objects) {
