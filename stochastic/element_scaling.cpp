@@ -79,19 +79,34 @@ void scale_element(const float* in, size_t vertex_count, double s, ElementScalin
   const double count = static_cast<double>(std::max<size_t>(vertex_count, 1));
   for (double& c : centroid) c /= count;
   double axis[3] = {0, 0, 0};
-  if (kind == ElementScaling::width) element_length_axis(in, vertex_count, axis);
+  const bool width = kind == ElementScaling::width;
+  const double length = width ? element_length_axis(in, vertex_count, axis) : 0.0;
   // Width: the component along the axis is kept, the rest (across, in the element's plane)
   // is multiplied by s, an affine map of in-plane determinant s. Area: sqrt(s) both ways.
   // A degenerate axis (all vertices equal) leaves nothing to scale either way.
-  const bool width = kind == ElementScaling::width;
-  const double across = width ? s : std::sqrt(s);
+  double along_scale = 1.0, across = width ? s : std::sqrt(s);
+  if (width && length > 0.0) {
+    // Never wider than long: past the factor s_w that makes the element's widest extent
+    // across its axis equal its length, the rest of s goes both ways, sqrt(s / s_w) each
+    // (the area is still multiplied by s: sqrt(s / s_w) * s_w * sqrt(s / s_w) = s).
+    double half_width = 0;
+    for (size_t v = 0; v < vertex_count; ++v) {
+      double d[3], along = 0;
+      for (int c = 0; c < 3; ++c) d[c] = in[3 * v + c] - centroid[c], along += d[c] * axis[c];
+      double across2 = 0;
+      for (int c = 0; c < 3; ++c) across2 += (d[c] - along * axis[c]) * (d[c] - along * axis[c]);
+      half_width = std::max(half_width, std::sqrt(across2));
+    }
+    const double s_w = half_width > 0 ? length / (2 * half_width) : s;
+    if (s > s_w) along_scale = std::sqrt(s / s_w), across = s_w * along_scale;
+  }
   for (size_t v = 0; v < vertex_count; ++v) {
     double d[3];
     for (int c = 0; c < 3; ++c) d[c] = in[3 * v + c] - centroid[c];
     const double along = width ? d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2] : 0.0;
     for (int c = 0; c < 3; ++c) {
       const double kept = along * axis[c];
-      out[3 * v + c] = static_cast<float>(centroid[c] + kept + across * (d[c] - kept));
+      out[3 * v + c] = static_cast<float>(centroid[c] + along_scale * kept + across * (d[c] - kept));
     }
   }
 }

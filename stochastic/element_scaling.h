@@ -37,7 +37,10 @@ std::vector<ElementScaling> choose_scaling(const Aggregate& aggregate,
 
 // Writes the element's vertex_count vertices (3 floats each) into out, scaled about their
 // centroid so that a planar element's area is multiplied by s exactly: by sqrt(s) in every
-// direction (area), or by s across the length axis only (width). out may not alias in.
+// direction (area), or by s across the length axis only (width) until the element is as wide
+// as it is long (its widest extent across the axis equals its length), and past that by the
+// remaining factor sqrt both ways, so no element ever becomes wider than it is long. out may
+// not alias in.
 void scale_element(const float* in, size_t vertex_count, double s, ElementScaling kind,
                    float* out);
 

@@ -339,6 +339,9 @@ stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classifi
                                   : "group " + std::to_string(dense);
     }
   }
+  // One scaling rule for an element whatever its source (scene, mesh, element file, generator):
+  // width only for elements long enough for it (stochastic/element_scaling.h).
+  a.scaling = stochastic::choose_scaling(a);
   return a;
 }
 

@@ -60,7 +60,8 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
 
 // The aggregate components as elements, in import order: colour = area-weighted mean face
 // colour (default_color when the soup has none), group = the most common face group, with
-// group ids renumbered densely from 0. group_names receives each dense group's name.
+// group ids renumbered densely from 0, scaling kind by stochastic::choose_scaling (width only
+// for elements at least 4 times longer than wide). group_names receives each dense group's name.
 stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classification& c,
                                         const stochastic::Color& default_color,
                                         std::vector<std::string>* group_names = nullptr);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -47,7 +48,8 @@ std::vector<float> blade() {
 
 TEST(ElementScaling, WidthScalingMultipliesAreaAndKeepsLength) {
   const std::vector<float> in = blade();
-  for (double s : {0.25, 2.0, 37.0, 1000.0}) {
+  // Up to s = 5 the blade is no wider than long (WidthScalingStopsWhereTheElementIsSquare).
+  for (double s : {0.25, 2.0, 4.9}) {
     std::vector<float> out(in.size());
     scale_element(in.data(), 4, s, ElementScaling::width, out.data());
     // The vertex-pair diameter of a 10 x 1 rectangle is its diagonal, 5.7 degrees off the
@@ -58,6 +60,52 @@ TEST(ElementScaling, WidthScalingMultipliesAreaAndKeepsLength) {
     // The diagonal itself, the length axis, is unchanged.
     EXPECT_NEAR(distance(out, 0, 2), distance(in, 0, 2), 1e-4) << s;
   }
+}
+
+// Widest extent across the length axis, measured as scale_element defines it: twice the largest
+// distance of a vertex from the axis through the centroid.
+double width_across(const std::vector<float>& p, int a, int b) {
+  double axis[3], centroid[3] = {0, 0, 0}, length = distance(p, a, b), widest = 0;
+  for (int c = 0; c < 3; ++c) axis[c] = (p[3 * b + c] - p[3 * a + c]) / length;
+  const size_t n = p.size() / 3;
+  for (size_t v = 0; v < n; ++v) {
+    for (int c = 0; c < 3; ++c) centroid[c] += p[3 * v + c] / double(n);
+  }
+  for (size_t v = 0; v < n; ++v) {
+    double d[3], along = 0, across2 = 0;
+    for (int c = 0; c < 3; ++c) d[c] = p[3 * v + c] - centroid[c], along += d[c] * axis[c];
+    for (int c = 0; c < 3; ++c) across2 += std::pow(d[c] - along * axis[c], 2);
+    widest = std::max(widest, 2 * std::sqrt(across2));
+  }
+  return widest;
+}
+
+// Width scaling never makes an element wider than it is long: the sagebrush leaf, a 20 x 8
+// diamond (widest 8 across its 20 length), takes s = 20 / 8 = 2.5 in width alone; past that the
+// rest of s goes both ways, so at s = 100 it is a square-proportioned diamond of sqrt(40) times
+// its length, whose area is still 100 times the leaf's.
+TEST(ElementScaling, WidthScalingStopsWhereTheElementIsSquare) {
+  const std::vector<float> diamond = {0, 0, 0, 10, 4, 0, 20, 0, 0, 10, -4, 0};
+  for (double s : {2.0, 2.5, 3.0, 100.0, 1e4}) {
+    std::vector<float> out(diamond.size());
+    scale_element(diamond.data(), 4, s, ElementScaling::width, out.data());
+    const double length = distance(out, 0, 2), across = width_across(out, 0, 2);
+    EXPECT_NEAR(fan_area(out), s * 80.0, 1e-5 * s * 80.0) << s;  // Eq 3's area, always
+    if (s <= 2.5) {
+      EXPECT_NEAR(length, 20.0, 1e-5) << s;  // the length is kept
+      EXPECT_NEAR(across, 8.0 * s, 1e-5 * s) << s;
+    } else {
+      const double both = std::sqrt(s / 2.5);
+      EXPECT_NEAR(length, 20.0 * both, 1e-5 * both * 20) << s;
+      EXPECT_NEAR(across, length, 1e-5 * length) << s;  // as wide as long, never wider
+    }
+  }
+  // The 10 x 1 blade at s = 1000 (it would be 1000 wide and 10 long): no wider than long.
+  const std::vector<float> in = blade();
+  std::vector<float> out(in.size());
+  scale_element(in.data(), 4, 1000.0, ElementScaling::width, out.data());
+  EXPECT_NEAR(fan_area(out), 1000.0 * fan_area(in), 1e-4 * 1000.0 * fan_area(in));
+  EXPECT_LE(width_across(out, 0, 2), distance(out, 0, 2) * (1 + 1e-5));
 }
 
 TEST(ElementScaling, AreaScalingIsUniform) {
