@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "render/device.h"
+
 namespace thicket::render::detail {
 namespace {
 
@@ -26,14 +28,27 @@ bool on_embree_memory(void* user, ssize_t bytes, bool /*post*/) {
 
 }  // namespace
 
-EmbreeContext::EmbreeContext() {
-  device_ = rtcNewDevice("verbose=0");
-  if (!device_) {
+DeviceState::DeviceState() {
+  device = rtcNewDevice("verbose=0");
+  if (!device) {
     throw std::runtime_error("render: rtcNewDevice failed (Embree error " +
                              std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
   }
-  rtcSetDeviceErrorFunction(device_, on_embree_error, &monitor_);
-  rtcSetDeviceMemoryMonitorFunction(device_, on_embree_memory, &monitor_);
+  rtcSetDeviceErrorFunction(device, on_embree_error, &monitor);
+  rtcSetDeviceMemoryMonitorFunction(device, on_embree_memory, &monitor);
+}
+
+DeviceState::~DeviceState() { rtcReleaseDevice(device); }
+
+EmbreeContext::EmbreeContext(DeviceState* shared) {
+  if (!shared) own_ = std::make_unique<DeviceState>();
+  state_ = shared ? shared : own_.get();
+  // A shared device: an error of an earlier frame was reported by that frame, and this frame's
+  // peak starts from what the device holds now.
+  std::lock_guard<std::mutex> lock(state_->monitor.mutex);
+  state_->monitor.first_error.clear();
+  start_bytes_ = state_->monitor.current_bytes.load();
+  state_->monitor.peak_bytes = start_bytes_;
 }
 
 EmbreeContext::~EmbreeContext() {
@@ -41,14 +56,20 @@ EmbreeContext::~EmbreeContext() {
   for (RTCScene s : prototypes_) {
     if (s) rtcReleaseScene(s);
   }
-  rtcReleaseDevice(device_);
 }
 
 void EmbreeContext::check(const std::string& what) {
-  std::lock_guard<std::mutex> lock(monitor_.mutex);
-  if (!monitor_.first_error.empty()) {
-    throw std::runtime_error("render: " + what + ": " + monitor_.first_error);
+  std::lock_guard<std::mutex> lock(state_->monitor.mutex);
+  if (!state_->monitor.first_error.empty()) {
+    throw std::runtime_error("render: " + what + ": " + state_->monitor.first_error);
   }
 }
 
 }  // namespace thicket::render::detail
+
+namespace thicket::render {
+
+Device::Device() : state_(std::make_unique<detail::DeviceState>()) {}
+Device::~Device() = default;
+
+}  // namespace thicket::render

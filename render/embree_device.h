@@ -1,4 +1,4 @@
-// internal: the Embree device of one render() call, with its error and memory callbacks, and the
+// internal: the Embree device of one render() call (or kept across frames by render::Device), with its error and memory callbacks, and the
 // floating-point mode Embree wants in every thread that builds or traces. Not part of the public
 // API.
 #pragma once
@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -25,10 +26,23 @@ struct DeviceMonitor {
   std::atomic<int64_t> peak_bytes{0};
 };
 
-// Owns the device and scenes; releases them in the right order on every exit path.
+// A device with its callbacks' state (render::Device holds one across frames).
+struct DeviceState {
+  DeviceMonitor monitor;
+  RTCDevice device = nullptr;
+  DeviceState();
+  ~DeviceState();
+  DeviceState(const DeviceState&) = delete;
+  DeviceState& operator=(const DeviceState&) = delete;
+};
+
+// One frame's Embree state: the device (its own, or a render::Device's kept across frames) and
+// the frame's scenes, released in the right order on every exit path.
 class EmbreeContext {
  public:
-  EmbreeContext();
+  // shared: a device kept across frames (its peak is restarted at the frame's start), or null
+  // for a device of this frame's own.
+  explicit EmbreeContext(DeviceState* shared = nullptr);
   ~EmbreeContext();
   EmbreeContext(const EmbreeContext&) = delete;
   EmbreeContext& operator=(const EmbreeContext&) = delete;
@@ -36,16 +50,18 @@ class EmbreeContext {
   // Throws if any Embree call since the last check reported an error.
   void check(const std::string& what);
 
-  RTCDevice device() const { return device_; }
+  RTCDevice device() const { return state_->device; }
   RTCScene& scene() { return scene_; }
   std::vector<RTCScene>& prototypes() { return prototypes_; }  // null = unused prototype
+  // The frame's peak: what the device held at the start (a shared device's leftovers) excluded.
   size_t peak_bytes() const {
-    return static_cast<size_t>(std::max<int64_t>(0, monitor_.peak_bytes));
+    return static_cast<size_t>(std::max<int64_t>(0, state_->monitor.peak_bytes - start_bytes_));
   }
 
  private:
-  DeviceMonitor monitor_;
-  RTCDevice device_ = nullptr;
+  std::unique_ptr<DeviceState> own_;
+  DeviceState* state_ = nullptr;
+  int64_t start_bytes_ = 0;
   RTCScene scene_ = nullptr;
   std::vector<RTCScene> prototypes_;
 };

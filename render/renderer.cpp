@@ -247,14 +247,14 @@ double process_cpu_seconds() {
 }  // namespace
 
 Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& lighting,
-             const RenderSettings& settings, RenderStats* stats) {
+             const RenderSettings& settings, RenderStats* stats, Device* device) {
   ThinLensCamera lens;
   lens.pinhole = camera;
-  return render(scene, lens, lighting, settings, stats);
+  return render(scene, lens, lighting, settings, stats, device);
 }
 
 Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& lighting,
-             const RenderSettings& settings, RenderStats* stats) {
+             const RenderSettings& settings, RenderStats* stats, Device* device) {
   detail::validate(scene, camera, lighting, settings);
   const int width = camera.pinhole.width, height = camera.pinhole.height;
 
@@ -273,7 +273,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
   arena.execute([&] {
     FlushDenormalsScope denormals;  // this thread builds the BVH and also runs tiles
     const auto build_start = std::chrono::steady_clock::now();
-    EmbreeContext embree;
+    EmbreeContext embree(device ? &device->state() : nullptr);
     const BuiltScene built = detail::build_scene(embree, scene);
     local.build_seconds = seconds_since(build_start);
     local.geometry_bytes = built.result.geometry_bytes;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "render/camera.h"
+#include "render/device.h"
 #include "render/image.h"
 #include "render/lighting.h"
 #include "render/mesh.h"
@@ -56,13 +57,16 @@ struct RenderStats {
 //
 // Throws std::invalid_argument for invalid settings, camera or meshes (sizes, out-of-range
 // indices; the message names the mesh) and std::runtime_error with Embree's message if Embree
-// fails. `stats` may be null.
+// fails. `stats` may be null. `device`: an Embree device kept across the frames of an
+// animation (device.h), or null for one of this call's own; the image is the same either way.
 Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& lighting,
-             const RenderSettings& settings, RenderStats* stats = nullptr);
+             const RenderSettings& settings, RenderStats* stats = nullptr,
+             Device* device = nullptr);
 
 // The same with depth of field and motion blur (thin_lens_camera.h). The pinhole overload is this
 // one with lens_radius 0 and a closed shutter at frame time 0, and gives the same image.
 Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& lighting,
-             const RenderSettings& settings, RenderStats* stats = nullptr);
+             const RenderSettings& settings, RenderStats* stats = nullptr,
+             Device* device = nullptr);
 
 }  // namespace thicket::render

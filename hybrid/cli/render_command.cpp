@@ -1,4 +1,3 @@
-#include "hybrid/frame/stats_json.h"
 #include "hybrid/cli/render_command.h"
 
 #include <unistd.h>
@@ -10,11 +9,13 @@
 #include <iostream>
 #include <memory>
 
-#include "hybrid/io/atomic_file.h"
-#include "hybrid/input_error.h"
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/prepared_object.h"
 #include "hybrid/frame/scene.h"
+#include "hybrid/frame/stats_json.h"
+#include "hybrid/input_error.h"
+#include "hybrid/io/atomic_file.h"
+#include "render/device.h"
 #include "render/image_io.h"
 
 namespace thicket::hybrid::cli {
@@ -119,11 +120,12 @@ int run(const RenderOptions& o) {
   prepare.texcoords = false;
   std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
   nlohmann::json all_stats = nlohmann::json::array();
+  render::Device device;  // one Embree device for every frame of the run
   for (long frame = first; frame <= last; ++frame) {
     SceneDescription at = scene;
     at.camera = camera_at(scene, static_cast<double>(frame));
     const std::string out = animation ? frame_path(o.out, frame) : o.out;
-    const FrameResult result = render_frame(objects, at, !o.no_simplify, max_bytes);
+    const FrameResult result = render_frame(objects, at, !o.no_simplify, max_bytes, &device);
     nlohmann::json stats = to_json(result);
     stats["frame"] = frame;
     stats["image"] = out;

@@ -131,7 +131,7 @@ void measure_elements_per_pixel(FrameResult& frame) {
 }  // namespace
 
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                         bool simplify, size_t max_bytes) {
+                         bool simplify, size_t max_bytes, render::Device* device) {
   FrameResult frame;
   const auto start = std::chrono::steady_clock::now();
   const FramePlan plan = plan_frame(objects, scene, simplify, max_bytes);
@@ -142,9 +142,9 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
   // Levels recorded on two threads at once overlap in time: never below zero.
   frame.simplify_seconds = std::max(0.0, seconds_since(start) - frame.new_level_seconds);
   frame.image = plan.blurs ? render::render(render_scene, plan.lens, scene.lighting, scene.render,
-                                            &frame.render_stats)
+                                            &frame.render_stats, device)
                            : render::render(render_scene, scene.camera, scene.lighting,
-                                            scene.render, &frame.render_stats);
+                                            scene.render, &frame.render_stats, device);
   frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
   measure_elements_per_pixel(frame);
   return frame;

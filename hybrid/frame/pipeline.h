@@ -34,7 +34,8 @@ struct FrameResult {
 // objects' order in FrameResult::plans, then the instances' (ids from objects.size() on);
 // `objects` must then be prepare_scene(scene)'s, one per scene object. Progressive meshes are
 // recorded into `objects` when first needed: one frame at a time per `objects`.
+// `device`: an Embree device kept across the frames of an animation (render/device.h), or null.
 FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                         bool simplify, size_t max_bytes = 0);
+                         bool simplify, size_t max_bytes = 0, render::Device* device = nullptr);
 
 }  // namespace thicket::hybrid

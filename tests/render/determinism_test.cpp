@@ -84,6 +84,28 @@ TEST(Determinism, BitIdenticalForAnyThreadCountAndTileSize) {
   EXPECT_GT(objects_seen[3], 0);
 }
 
+// A device kept across frames (render/device.h, thicket render --frames) gives each frame the
+// image a device of its own gives, and each frame its own Embree peak (not the run's).
+TEST(Determinism, DeviceKeptAcrossFramesGivesTheSameImages) {
+  const Scene scene = cluttered_scene();
+  RenderSettings settings;
+  settings.samples_per_axis = 2;
+  settings.sky_samples = 1;
+  Device device;
+  for (int frame = 0; frame < 3; ++frame) {
+    settings.seed = 7 + frame;
+    RenderStats own_stats, kept_stats;
+    const Image own = render(scene, test_camera(), Lighting{}, settings, &own_stats);
+    const Image kept = render(scene, test_camera(), Lighting{}, settings, &kept_stats, &device);
+    EXPECT_TRUE(identical(own, kept)) << frame;
+    EXPECT_EQ(own_stats.rays, kept_stats.rays);
+    EXPECT_GT(kept_stats.embree_peak_bytes, 0u) << frame;
+    // The frame's own BVH: no more than twice a fresh device's peak (Embree may keep blocks
+    // between scenes, which only lowers it).
+    EXPECT_LE(kept_stats.embree_peak_bytes, 2 * own_stats.embree_peak_bytes) << frame;
+  }
+}
+
 TEST(Determinism, SeedChangesTheImage) {
   const Scene scene = cluttered_scene();
   RenderSettings settings;
