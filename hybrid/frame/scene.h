@@ -1,5 +1,5 @@
 // The scene description: what a scene file says, parsed and checked, before anything is loaded.
-// The JSON format is documented in README.md ("Scene files").
+// The JSON format is documented in hybrid/frame/scene_file.md.
 #pragma once
 
 #include <array>
