@@ -24,6 +24,7 @@
 //              defocus, at two sizes: unsimplified, one lambda for the whole creature, a lambda
 //              per patch (section 3.1), and h_blur swept where the camera blurs.
 //   quick      the receding suite shrunk for CI: a few thousand larger leaves, tiny images.
+//   blur       the best h_blur against the amount of blur (motion blur and defocus).
 #pragma once
 
 #include <array>
@@ -33,7 +34,7 @@
 #include <string>
 #include <vector>
 
-namespace thicket::hybrid {
+namespace thicket::bench {
 
 // One rendered frame of a suite. Times are seconds, memory bytes. Error fields compare this
 // frame with the unsimplified render of the same frame (same camera and sampling seed) over the
@@ -133,4 +134,4 @@ struct Plot {
 // Throws std::runtime_error naming the path if the image cannot be written.
 void write_plot(const std::string& path, const Plot& plot);
 
-}  // namespace thicket::hybrid
+}  // namespace thicket::bench

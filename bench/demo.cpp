@@ -15,7 +15,8 @@
 #include "render/heat_map.h"
 #include "render/image_io.h"
 
-namespace thicket::hybrid {
+namespace thicket::bench {
+using namespace hybrid;
 
 std::vector<double> demo_distances() { return {3.0, 12.0, 40.0, 120.0}; }
 
@@ -150,4 +151,4 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
   return 0;
 }
 
-}  // namespace thicket::hybrid
+}  // namespace thicket::bench

@@ -8,10 +8,10 @@
 
 #include "hybrid/frame/scene.h"
 
-namespace thicket::hybrid {
+namespace thicket::bench {
 
 // The demo scene with the camera at `distance` from the plant (scene units; the plant is 1 tall).
-SceneDescription demo_scene(double distance);
+hybrid::SceneDescription demo_scene(double distance);
 
 // Distances the demo visits, near (no simplification) to far.
 std::vector<double> demo_distances();
@@ -21,4 +21,4 @@ std::vector<double> demo_distances();
 // Returns 0 on success.
 int run_demo(const std::string& out_dir, std::ostream& log);
 
-}  // namespace thicket::hybrid
+}  // namespace thicket::bench

@@ -25,7 +25,7 @@ Command add_bench_command(CLI::App& parent) {
                   "hair (a furball with motion blur, defocus and its own spin), blur (the best "
                   "h_blur against the amount of blur) or quick (small, for CI)")
       ->required()
-      ->check(CLI::IsMember(bench_suites()));
+      ->check(CLI::IsMember(bench::bench_suites()));
   app->add_option("--out", options->out, "Output folder");
   app->add_option("--leaves", options->leaves,
                   "landscape: leaves in all, e.g. 1e8 (default 4e6; plants of at most 320,000)")
@@ -39,13 +39,13 @@ Command add_bench_command(CLI::App& parent) {
                   "horizon) or both (default)")
       ->check(CLI::IsMember({"field", "horizon", "both"}));
   return {app, [options] {
-            BenchOptions bench;
-            bench.out_dir = options->out;
-            bench.progress = &std::cerr;
-            bench.landscape_leaves = static_cast<size_t>(options->leaves);
-            bench.cache_dir = options->cache;
-            bench.landscape_view = options->view;
-            const BenchReport report = run_bench(options->suite, bench);
+            bench::BenchOptions settings;
+            settings.out_dir = options->out;
+            settings.progress = &std::cerr;
+            settings.landscape_leaves = static_cast<size_t>(options->leaves);
+            settings.cache_dir = options->cache;
+            settings.landscape_view = options->view;
+            const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;
             for (const std::string& file : report.files) {
               std::cout << options->out << "/" << file << "\n";

@@ -13,7 +13,7 @@ Command add_demo_command(CLI::App& parent) {
       "demo", "Render the built-in demo scene near to far, simplified and unsimplified, and "
               "print a table of time, memory and error");
   app->add_option("--out", *out, "Output folder");
-  return {app, [out] { return run_demo(*out, std::cout); }};
+  return {app, [out] { return bench::run_demo(*out, std::cout); }};
 }
 
 }  // namespace thicket::hybrid::cli

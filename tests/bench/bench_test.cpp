@@ -23,7 +23,8 @@
 #include "hybrid/frame/prepared_object.h"
 #include "stochastic/contrast.h"
 
-namespace thicket::hybrid {
+namespace thicket::bench {
+using namespace hybrid;
 namespace {
 
 class QuickBench : public ::testing::Test {
@@ -259,4 +260,4 @@ TEST(LambdaOverride, FixesLambdaWhereverTheObjectMayBeSimplified) {
 }
 
 }  // namespace
-}  // namespace thicket::hybrid
+}  // namespace thicket::bench

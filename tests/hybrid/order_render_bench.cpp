@@ -26,7 +26,7 @@ constexpr int kRenderSeeds = 8;
 
 // The demo's far camera on the plant alone: b about 0.1 (a 15-pixel-leaf plant would be b = 1).
 SceneDescription plant_only(const std::string& elements) {
-  SceneDescription s = demo_scene(30.0);
+  SceneDescription s = bench::demo_scene(30.0);
   s.objects.resize(1);
   s.objects[0] = ObjectDescription{};
   s.objects[0].name = "plant";

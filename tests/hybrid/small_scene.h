@@ -7,7 +7,7 @@
 namespace thicket::test {
 
 inline hybrid::SceneDescription small_demo_scene(double distance) {
-  hybrid::SceneDescription s = hybrid::demo_scene(distance);
+  hybrid::SceneDescription s = bench::demo_scene(distance);
   s.camera.width = 48;
   s.camera.height = 36;
   s.render.samples_per_axis = 2;

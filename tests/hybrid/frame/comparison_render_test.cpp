@@ -17,7 +17,7 @@ namespace {
 class FarPlant : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new SceneDescription(demo_scene(10.0));
+    scene_ = new SceneDescription(bench::demo_scene(10.0));
     scene_->objects.resize(1);  // the plant alone against the sky
     scene_->camera.width = 160;
     scene_->camera.height = 120;

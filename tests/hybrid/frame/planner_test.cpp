@@ -12,7 +12,7 @@ namespace {
 class Planner : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    SceneDescription s = demo_scene(3.0);
+    SceneDescription s = bench::demo_scene(3.0);
     s.objects[0].sagebrush->leaves = 20000;
     s.objects[1].rock->segments = 64;
     s.objects[1].rock->rings = 32;
@@ -21,7 +21,7 @@ class Planner : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete objects_; }
   static ObjectPlan plan(size_t object, double distance, bool enabled = true) {
-    SceneDescription s = demo_scene(distance);
+    SceneDescription s = bench::demo_scene(distance);
     s.simplification.enabled = enabled;
     return plan_object((*objects_)[object], s.camera, s.simplification, 16);
   }
@@ -70,7 +70,7 @@ TEST_F(Planner, MeshLargeOnScreenIsNotDecimated) {
 TEST_F(Planner, ObjectBehindTheCameraIsSimplifiedByItsOwnSize) {
   // Turned around: the plant is behind the camera, off screen, but may still cast shadows into
   // the view. It is kept, with the detail it would have at the same distance in front.
-  SceneDescription s = demo_scene(40.0);
+  SceneDescription s = bench::demo_scene(40.0);
   const ObjectPlan ahead = plan_object((*objects_)[0], s.camera, s.simplification, 16);
   s.camera.look_at = {s.camera.eye[0] * 2, s.camera.eye[1] * 2 - 0.5f, s.camera.eye[2] * 2};
   const ObjectPlan behind = plan_object((*objects_)[0], s.camera, s.simplification, 16);
@@ -81,7 +81,7 @@ TEST_F(Planner, ObjectBehindTheCameraIsSimplifiedByItsOwnSize) {
 }
 
 TEST_F(Planner, CameraInsideTheObjectMeansFullDetail) {
-  SceneDescription s = demo_scene(1.0);
+  SceneDescription s = bench::demo_scene(1.0);
   s.camera.eye = {0.f, 0.5f, 0.f};  // inside the plant's bounding box
   s.camera.look_at = {1.f, 0.5f, 0.f};
   const ObjectPlan p = plan_object((*objects_)[0], s.camera, s.simplification, 16);
@@ -96,7 +96,7 @@ namespace thicket::hybrid {
 namespace {
 
 TEST(PlannerShadows, OffScreenObjectIsKeptOnlyIfItsShadowCanFallIntoView) {
-  SceneDescription s = demo_scene(3.0);
+  SceneDescription s = bench::demo_scene(3.0);
   s.objects.resize(1);
   s.objects[0].sagebrush->leaves = 2000;
   const std::vector<PreparedObject> objects = prepare_scene(s);
@@ -122,7 +122,7 @@ namespace thicket::hybrid {
 namespace {
 
 TEST(PlannerBlur, DefocusAndMotionLowerLambdaThroughEq1) {
-  SceneDescription s = demo_scene(12.0);
+  SceneDescription s = bench::demo_scene(12.0);
   s.objects.resize(1);
   s.objects[0].sagebrush->leaves = 5000;
   const std::vector<PreparedObject> objects = prepare_scene(s);

@@ -66,7 +66,7 @@ TEST(Scene, CommittedDemoSceneMatchesTheBuiltInOne) {
   // data/demo.json is what `thicket demo` writes for its far view; it must stay loadable and say
   // the same as the code.
   const SceneDescription loaded = load_scene(THICKET_SOURCE_DIR "/data/demo.json");
-  EXPECT_EQ(to_json(loaded), to_json(demo_scene(demo_distances()[2])));
+  EXPECT_EQ(to_json(loaded), to_json(bench::demo_scene(bench::demo_distances()[2])));
 }
 
 TEST(MeshImport, ErrorsNameTheFileAndLine) {
