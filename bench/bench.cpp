@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "bench/runner.h"
+#include "bench/suites/fidelity.h"
 #include "bench/suites/suite.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/atomic_file.h"
@@ -17,14 +18,14 @@ namespace thicket::bench {
 using namespace hybrid;
 
 std::vector<std::string> bench_suites() {
-  return {"receding", "mixed", "landscape", "hair", "quick", "blur"};
+  return {"receding", "mixed", "landscape", "hair", "quick", "blur", "fidelity"};
 }
 
 BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   const std::vector<std::string> suites = bench_suites();
   if (std::find(suites.begin(), suites.end(), suite) == suites.end()) {
     throw InputError("bench: unknown suite \"" + suite +
-                     "\" (receding, mixed, landscape, hair, quick or blur)");
+                     "\" (receding, mixed, landscape, hair, quick, blur or fidelity)");
   }
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
   Runner run(suite, options);
@@ -42,6 +43,8 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
     hair(run);
   } else if (suite == "blur") {
     blur_amounts(run);
+  } else if (suite == "fidelity") {
+    fidelity(run, options);
   } else {
     landscape(run, options);
   }
@@ -50,7 +53,8 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   report.rows = run.rows();
   report.summary = run.summary().str();
   if (!options.out_dir.empty()) {
-    const std::string csv = run.output(suite + ".csv");
+    // fidelity writes its own fidelity.csv (one line per cell); its frames go beside it.
+    const std::string csv = run.output(suite == "fidelity" ? "fidelity-frames.csv" : suite + ".csv");
     write_file_atomically(csv, bench_csv(report.rows));
     const std::string md = run.output(suite + "-summary.md");
     write_file_atomically(md, report.summary);

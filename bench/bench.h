@@ -25,6 +25,13 @@
 //              per patch (section 3.1), and h_blur swept where the camera blurs.
 //   quick      the receding suite shrunk for CI: a few thousand larger leaves, tiny images.
 //   blur       the best h_blur against the amount of blur (motion blur and defocus).
+//   fidelity   the sagebrush, a grass field and the furball on a flat ground, under a high sun,
+//              a low sun from the side and a back light, with sky light and shadows, at b from
+//              0.5 to 0.01: mean luminance, RGB, coverage, contrast and RMSE of the simplified
+//              object (over several priority-order seeds) against the unsimplified one and the
+//              renderer's noise; its ground shadow; and the same without shadows and with an
+//              unoccluded sky (the causes of a bias). Writes fidelity.csv (one line per cell),
+//              fidelity-frames.csv (every frame, the other suites' columns), the summary.
 #pragma once
 
 #include <array>
@@ -100,6 +107,9 @@ struct BenchOptions {
   // its near edge), "horizon" (the same plants spread evenly over the ground out to near the
   // horizon) or "both".
   std::string landscape_view = "both";
+  // fidelity: leaves of the sagebrush (the grass field and the furball get 5/8 as many blades
+  // and hairs); the default is the demo plant's 320,000.
+  size_t fidelity_leaves = 320000;
 };
 
 // The suites' names, in the order of the header comment.

@@ -23,13 +23,19 @@ Command add_bench_command(CLI::App& parent) {
                   "receding (Figures 2 and 11, time against error sharp and blurred, dolly), "
                   "mixed (the demo scene), landscape (many plants: a field, and to the horizon), "
                   "hair (a furball with motion blur, defocus and its own spin), blur (the best "
-                  "h_blur against the amount of blur) or quick (small, for CI)")
+                  "h_blur against the amount of blur), fidelity (the sagebrush, grass and furball "
+                  "against their unsimplified selves with shadows and sky light, over order seeds "
+                  "and three suns) or quick (small, for CI)")
       ->required()
       ->check(CLI::IsMember(bench::bench_suites()));
   app->add_option("--out", options->out, "Output folder");
-  app->add_option("--leaves", options->leaves,
-                  "landscape: leaves in all, e.g. 1e8 (default 4e6; plants of at most 320,000)")
-      ->check(CLI::Range(1e5, 1e11));
+  // Each suite checks its own lower bound (landscape: 100,000).
+  CLI::Option* leaves =
+      app->add_option("--leaves", options->leaves,
+                      "landscape: leaves in all, e.g. 1e8 (default 4e6; plants of at most "
+                      "320,000); fidelity: leaves of the sagebrush, the grass and the furball "
+                      "get 5/8 as many blades and hairs (default 320,000)")
+          ->check(CLI::Range(1e3, 1e11));
   app->add_option("--cache", options->cache,
                   "landscape: folder the plants are packed into, kept and reused by later runs "
                   "(default: a temporary folder, removed)");
@@ -38,11 +44,12 @@ Command add_bench_command(CLI::App& parent) {
                   "horizon (the same plants spread evenly over the ground out to near the "
                   "horizon) or both (default)")
       ->check(CLI::IsMember({"field", "horizon", "both"}));
-  return {app, [options] {
+  return {app, [options, leaves] {
             bench::BenchOptions settings;
             settings.out_dir = options->out;
             settings.progress = &std::cerr;
             settings.landscape_leaves = static_cast<size_t>(options->leaves);
+            if (leaves->count() > 0) settings.fidelity_leaves = static_cast<size_t>(options->leaves);
             settings.cache_dir = options->cache;
             settings.landscape_view = options->view;
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
