@@ -24,6 +24,14 @@
 //              defocus, at two sizes: unsimplified, one lambda for the whole creature, a lambda
 //              per patch (section 3.1), and h_blur swept where the camera blurs.
 //   quick      the receding suite shrunk for CI: a few thousand larger leaves, tiny images.
+//   blur       the best h_blur against the amount of blur (motion blur and defocus).
+//   fidelity   the sagebrush, a grass field and the furball on a flat ground, under a high sun,
+//              a low sun from the side and a back light, with sky light and shadows, at b from
+//              0.5 to 0.01: mean luminance, RGB, coverage, contrast and RMSE of the simplified
+//              object (over several priority-order seeds) against the unsimplified one and the
+//              renderer's noise; its ground shadow; and the same without shadows and with an
+//              unoccluded sky (the causes of a bias). Writes fidelity.csv (one line per cell),
+//              fidelity-frames.csv (every frame, the other suites' columns), the summary.
 #pragma once
 
 #include <array>
@@ -33,7 +41,7 @@
 #include <string>
 #include <vector>
 
-namespace thicket::hybrid {
+namespace thicket::bench {
 
 // One rendered frame of a suite. Times are seconds, memory bytes. Error fields compare this
 // frame with the unsimplified render of the same frame (same camera and sampling seed) over the
@@ -99,6 +107,9 @@ struct BenchOptions {
   // its near edge), "horizon" (the same plants spread evenly over the ground out to near the
   // horizon) or "both".
   std::string landscape_view = "both";
+  // fidelity: leaves of the sagebrush (the grass field and the furball get 5/8 as many blades
+  // and hairs); the default is the demo plant's 320,000.
+  size_t fidelity_leaves = 320000;
 };
 
 // The suites' names, in the order of the header comment.
@@ -133,4 +144,4 @@ struct Plot {
 // Throws std::runtime_error naming the path if the image cannot be written.
 void write_plot(const std::string& path, const Plot& plot);
 
-}  // namespace thicket::hybrid
+}  // namespace thicket::bench
