@@ -37,17 +37,17 @@ SceneDescription demo_scene(double distance) {
   s.lighting.sky_radiance = {0.35f, 0.42f, 0.55f};
   ObjectDescription plant;
   plant.name = "sagebrush";
-  plant.sagebrush = SagebrushSettings{};
+  plant.source = SagebrushSettings{};
   ObjectDescription ground;
   ground.name = "terrain";
   TerrainSettings terrain;
   terrain.size = 120.f;      // fills the far views to the horizon: never decimated
   terrain.resolution = 240;  // 114,242 triangles
   terrain.height = 3.f;
-  ground.terrain = terrain;
+  ground.source = terrain;
   ObjectDescription rock;  // element detail small on screen when far: decimated
   rock.name = "rock";
-  rock.rock = RockSettings{};
+  rock.source = RockSettings{};
   rock.position = {-1.2f, 0.f, -0.3f};
   s.objects = {plant, rock, ground};
   return s;
@@ -77,7 +77,7 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
   fs::create_directories(out_dir);
   const auto t0 = std::chrono::steady_clock::now();
   SceneDescription scene = demo_scene(demo_distances().front());
-  log << "preparing the demo scene: " << scene.objects[0].sagebrush->leaves
+  log << "preparing the demo scene: " << scene.objects[0].get<SagebrushSettings>()->leaves
       << "-leaf plant and a terrain...\n";
   PrepareOptions render;  // as thicket render prepares: no texture coordinates
   render.texcoords = false;

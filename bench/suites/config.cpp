@@ -62,7 +62,7 @@ SceneDescription plant_scene(const SuiteConfig& c) {
   SceneDescription s = demo_scene(10.0);
   s.source = "<bench>";
   s.objects.resize(1);  // the plant alone against the sky, as in the paper's Figure 11
-  s.objects[0].sagebrush = c.plant;
+  s.objects[0].source = c.plant;
   s.camera.width = c.width;
   s.camera.height = c.height;
   s.render.samples_per_axis = c.samples_per_axis;

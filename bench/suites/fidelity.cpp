@@ -54,16 +54,16 @@ FidelityConfig fidelity_config(size_t leaves) {
   const auto scaled = [&](double n) { return static_cast<uint32_t>(std::max(1.0, std::round(n))); };
   FidelityAsset plant{"sagebrush", {}};
   plant.object.name = "sagebrush";
-  plant.object.sagebrush = SagebrushSettings{};
-  plant.object.sagebrush->leaves = scaled(double(leaves));
+  plant.object.source = SagebrushSettings{};
+  plant.object.get<SagebrushSettings>()->leaves = scaled(double(leaves));
   FidelityAsset grass{"grass", {}};
   grass.object.name = "grass";
-  grass.object.grass = GrassSettings{};
-  grass.object.grass->blades = scaled(double(leaves) * 0.625);
+  grass.object.source = GrassSettings{};
+  grass.object.get<GrassSettings>()->blades = scaled(double(leaves) * 0.625);
   FidelityAsset fur{"furball", {}};
   fur.object.name = "furball";
-  fur.object.furball = FurballSettings{};
-  fur.object.furball->hairs = scaled(double(leaves) * 0.625);
+  fur.object.source = FurballSettings{};
+  fur.object.get<FurballSettings>()->hairs = scaled(double(leaves) * 0.625);
   c.assets = {plant, grass, fur};
   // The camera looks along -(0.3, 0.25, 0.92) (place_camera). High: 70 degrees up; low side:
   // 15 degrees up, across the view from the right; back: 30 degrees up, behind the object.
@@ -78,14 +78,14 @@ FidelityConfig fidelity_config(size_t leaves) {
 FidelityConfig fidelity_tiny_config() {
   FidelityConfig c = fidelity_config(1500);
   // Larger leaves, blades and hairs so that 1,500 still make a closed crown, field and coat.
-  c.assets[0].object.sagebrush->leaf_length = 0.08f;
-  c.assets[0].object.sagebrush->leaf_width = 0.032f;
-  c.assets[0].object.sagebrush->leaves_per_twig = 16;
-  c.assets[1].object.grass->width = 0.03f;
-  c.assets[1].object.grass->patches = 2;
-  c.assets[2].object.furball->hair_width = 0.012f;
-  c.assets[2].object.furball->rings = 2;
-  c.assets[2].object.furball->segments = 3;
+  c.assets[0].object.get<SagebrushSettings>()->leaf_length = 0.08f;
+  c.assets[0].object.get<SagebrushSettings>()->leaf_width = 0.032f;
+  c.assets[0].object.get<SagebrushSettings>()->leaves_per_twig = 16;
+  c.assets[1].object.get<GrassSettings>()->width = 0.03f;
+  c.assets[1].object.get<GrassSettings>()->patches = 2;
+  c.assets[2].object.get<FurballSettings>()->hair_width = 0.012f;
+  c.assets[2].object.get<FurballSettings>()->rings = 2;
+  c.assets[2].object.get<FurballSettings>()->segments = 3;
   c.lights.resize(2);
   c.b_values = {0.5, 0.1};
   c.cause_b = {0.1};
@@ -158,7 +158,7 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   flat.resolution = 4;
   flat.height = 0.f;
   flat.flat_radius = 40.f;
-  ground.terrain = flat;
+  ground.source = flat;
   ground.simplify = false;
   s.objects = {object, ground};
   return s;

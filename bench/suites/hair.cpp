@@ -94,7 +94,7 @@ void hair(Runner& run) {
   ObjectDescription furball;
   furball.name = "furball";
   FurballSettings fur;  // 200,000 hairs of two Bezier segments, 96 patches
-  furball.furball = fur;
+  furball.source = fur;
   scene.objects = {furball};
   run.note("preparing a furball of " + std::to_string(fur.hairs) + " hairs");
   Timed prepared = prepare_timed(scene);

@@ -158,7 +158,7 @@ void landscape_view(Runner& run, const LandscapeView& view, SceneDescription sce
   for (size_t i = 0; i < plant_count; ++i) {
     ObjectDescription plant;
     plant.name = "plant-" + std::to_string(i);
-    plant.elements = plants[i].file;
+    plant.source = ElementsSource{plants[i].file};
     plant.position = plants[i].position;
     scene.objects.push_back(plant);
   }
@@ -368,7 +368,7 @@ void landscape(Runner& run, const BenchOptions& options) {
     terrain.resolution = 240;
     terrain.height = 3.f;
     terrain.flat_radius = 1.2f * field;  // the field is flat: plants placed at y = 0 stand on it
-    ground.terrain = terrain;
+    ground.source = terrain;
     scene.objects.push_back(ground);
     // Across the field from its near edge: near plants fill the view, far ones are small.
     scene.camera.eye = {0.f, 4.f, 11.f};
@@ -387,7 +387,7 @@ void landscape(Runner& run, const BenchOptions& options) {
     terrain.resolution = 240;
     terrain.height = 3.f;
     terrain.flat_radius = 1.1f * kHorizonFar;
-    ground.terrain = terrain;
+    ground.source = terrain;
     scene.objects.push_back(ground);
     scene.camera.eye = {0.f, 2.f, 0.f};
     const float pitch = 10.f * 3.14159265f / 180.f;

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     // Import: load, weld, classify into element and aggregate detail, order the elements.
     hybrid::ObjectDescription description;
     description.name = "asset";
-    description.mesh = argv[1];
+    description.source = hybrid::MeshSource{argv[1]};
     hybrid::PreparedObject object =
         hybrid::prepare_object(description, 0, hybrid::ClassificationSettings{});
     std::printf("element detail: %zu faces\naggregate: %zu elements in %zu groups\n",

@@ -100,11 +100,11 @@ int simplify_mesh(const Options& o) {
   char magic[8] = {};
   std::ifstream(o.input, std::ios::binary).read(magic, sizeof magic);
   if (std::string(magic, sizeof magic) == "THKTELEM") {
-    description.elements = o.input;
+    description.source = ElementsSource{o.input};
   } else if (is_hair_file(o.input)) {
-    description.curves = o.input;
+    description.source = CurvesSource{o.input};
   } else {
-    description.mesh = o.input;
+    description.source = MeshSource{o.input};
   }
   const bool hair_out = is_hair_path(o.out);
   PreparedObject object = prepare_object(description, 0, ClassificationSettings{});

@@ -4,10 +4,10 @@
 #include <limits>
 
 #include "hybrid/assets/grouping.h"
-#include "hybrid/frame/placement.h"
 #include "hybrid/assets/hair_asset.h"
-#include "hybrid/io/hair_file.h"
+#include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
+#include "hybrid/io/hair_file.h"
 #include "hybrid/io/mesh_import.h"
 #include "stochastic/patches.h"
 #include "stochastic/priority_order.h"
@@ -62,8 +62,7 @@ namespace {
 
 // A curve generator's asset: the surface (if any) through classification like any soup, the
 // curves as the aggregate, patch by patch, each patch in its own stratified priority order.
-PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCurves g,
-                                        uint32_t id,
+PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCurves g, uint32_t id,
                                         const ClassificationSettings& classification) {
   const ObjectPlacement placement{d.position, d.scale};
   placement.place_points(g.surface.positions);
@@ -109,53 +108,60 @@ namespace {
 PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
                                      const ClassificationSettings& classification,
                                      const PrepareOptions& options) {
-  if (d.grass) return prepare_generated_curves(d, generate_grass(*d.grass), id, classification);
-  if (!d.curves.empty()) {
-    return prepare_generated_curves(d, load_hair_asset(d.curves), id, classification);
+  if (std::holds_alternative<std::monostate>(d.source)) {
+    throw InputError(d.name + ": no geometry: needs a mesh, elements, curves or a generator");
   }
-  if (d.furball) {
-    return prepare_generated_curves(d, generate_furball(*d.furball), id, classification);
+  if (const GrassSettings* grass = d.get<GrassSettings>()) {
+    return prepare_generated_curves(d, generate_grass(*grass), id, classification);
   }
-  if (!d.elements.empty()) {
+  if (const CurvesSource* hair = d.get<CurvesSource>()) {
+    return prepare_generated_curves(d, load_hair_asset(hair->path), id, classification);
+  }
+  if (const FurballSettings* furball = d.get<FurballSettings>()) {
+    return prepare_generated_curves(d, generate_furball(*furball), id, classification);
+  }
+  if (const ElementsSource* elements = d.get<ElementsSource>()) {
     // An element file: only its header and statistics are read now; frames read prefixes.
     PreparedObject o = described_by(d, id);
     o.position = d.position;
     o.scale = d.scale;
     try {
-      o.element_file = std::make_shared<stochastic::ElementFile>(d.elements);
+      o.element_file = std::make_shared<stochastic::ElementFile>(elements->path);
     } catch (const stochastic::ElementFileError& e) {
       throw InputError(e.what());
     }
     o.statistics = o.element_file->statistics();
     ObjectPlacement{d.position, d.scale}.place_statistics(o.statistics);  // like its geometry
     o.group_names.resize(o.statistics.groups.size());
-    for (size_t g = 0; g < o.group_names.size(); ++g) o.group_names[g] = "group " + std::to_string(g);
+    for (size_t g = 0; g < o.group_names.size(); ++g)
+      o.group_names[g] = "group " + std::to_string(g);
     o.reasons.push_back(std::to_string(o.element_count()) + " elements from element file " +
-                        d.elements + ": aggregate detail");
+                        elements->path + ": aggregate detail");
     return o;
   }
   TriangleSoup soup;
   bool untextured = false;  // uvs dropped (PrepareOptions::texcoords)
-  if (!d.mesh.empty()) {
-    soup = load_mesh(d.mesh);
+  if (const MeshSource* file = d.get<MeshSource>()) {
+    soup = load_mesh(file->path);
     if (!options.texcoords && !soup.texcoord_indices.empty()) {
       soup.texcoords.clear();
       soup.texcoord_indices.clear();
       untextured = true;
     }
-  } else if (d.sagebrush) {
-    soup = generate_sagebrush(*d.sagebrush);
-  } else if (d.terrain) {
-    soup = generate_terrain(*d.terrain);
-  } else if (d.rock) {
-    soup = generate_rock(*d.rock);
+  } else if (const SagebrushSettings* sagebrush = d.get<SagebrushSettings>()) {
+    soup = generate_sagebrush(*sagebrush);
+  } else if (const TerrainSettings* terrain = d.get<TerrainSettings>()) {
+    soup = generate_terrain(*terrain);
+  } else if (const RockSettings* rock = d.get<RockSettings>()) {
+    soup = generate_rock(*rock);
   }
   ObjectPlacement{d.position, d.scale}.place_points(soup.positions);
   PreparedObject o = prepare_object(d, std::move(soup), id, classification);
   // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
   // Without its uvs the mesh is another mesh (seams welded), with its own cache.
-  if (!d.mesh.empty()) {
-    o.progressive_cache = meshlod::progressive_cache_path(untextured ? d.mesh + ".untextured" : d.mesh);
+  if (const MeshSource* file = d.get<MeshSource>()) {
+    o.progressive_cache =
+        meshlod::progressive_cache_path(untextured ? file->path + ".untextured" : file->path);
   }
   return o;
 }

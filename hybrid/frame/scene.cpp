@@ -136,7 +136,7 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
       g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
     }
     g.require_range("flower_fraction", s.flower_fraction, 0.f, 1.f, "must be in [0, 1]");
-    object.sagebrush = s;
+    object.source = s;
   } else if (type == "terrain") {
     TerrainSettings t;
     g.get("seed", t.seed);
@@ -146,7 +146,7 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
     g.get("flat_radius", t.flat_radius);
     g.require_range("resolution", t.resolution, 2u, 20000u, "must be in [2, 20000]");
     g.require_range("size", t.size, 1e-30f, 1e30f, "must be positive");
-    object.terrain = t;
+    object.source = t;
   } else if (type == "rock") {
     RockSettings r;
     g.get("seed", r.seed);
@@ -159,7 +159,7 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
     g.require_range("rings", r.rings, 2u, 20000u, "must be in [2, 20000]");
     g.require_range("radius", r.radius, 1e-30f, 1e30f, "must be positive");
     g.require_range("roughness", r.roughness, 0.f, 1.f, "must be in [0, 1]");
-    object.rock = r;
+    object.source = r;
   } else if (type == "grass") {
     GrassSettings x;
     g.get("seed", x.seed);
@@ -175,7 +175,7 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
       g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
     }
     g.require_range("seed_head_fraction", x.seed_head_fraction, 0.f, 1.f, "must be in [0, 1]");
-    object.grass = x;
+    object.source = x;
   } else if (type == "furball") {
     FurballSettings x;
     g.get("seed", x.seed);
@@ -193,7 +193,7 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
                           {"hair_width", x.hair_width}}) {
       g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
     }
-    object.furball = x;
+    object.source = x;
   } else {
     g.fail("type",
            "must be \"sagebrush\", \"terrain\", \"rock\", \"grass\" or \"furball\" (got \"" + type +
@@ -385,21 +385,23 @@ ObjectDescription read_object(Reader& o, const std::string& path, size_t i,
   ObjectDescription object;
   object.name = "object" + std::to_string(i);
   o.get("name", object.name);
-  o.get("mesh", object.mesh);
-  o.get("elements", object.elements);
-  o.get("curves", object.curves);
+  std::string mesh, elements, curves;
+  o.get("mesh", mesh);
+  o.get("elements", elements);
+  o.get("curves", curves);
   if (o.has("generator")) read_generator(o, object, source);
-  const int sources =
-      !object.mesh.empty() + !object.elements.empty() + !object.curves.empty() +
-      (object.sagebrush || object.terrain || object.rock || object.grass || object.furball);
-  if (sources != 1) {
+  const bool generated = !std::holds_alternative<std::monostate>(object.source);
+  if (!mesh.empty() + !elements.empty() + !curves.empty() + generated != 1) {
     o.fail("", "needs exactly one of \"mesh\", \"elements\", \"curves\" or \"generator\"");
   }
-  for (std::string* file : {&object.mesh, &object.elements, &object.curves}) {
-    if (!file->empty() && std::filesystem::path(*file).is_relative()) {
-      *file = (std::filesystem::path(base_folder) / *file).string();
-    }
-  }
+  const auto resolved = [&](const std::string& file) {
+    return std::filesystem::path(file).is_relative()
+               ? (std::filesystem::path(base_folder) / file).string()
+               : file;
+  };
+  if (!mesh.empty()) object.source = MeshSource{resolved(mesh)};
+  if (!elements.empty()) object.source = ElementsSource{resolved(elements)};
+  if (!curves.empty()) object.source = CurvesSource{resolved(curves)};
   o.get("color", object.color);
   o.get("position", object.position);
   o.get("scale", object.scale);
@@ -644,15 +646,15 @@ json to_json(const SceneDescription& s) {
     json object = {
         {"name", o.name},         {"color", tidy(o.color)}, {"position", tidy(o.position)},
         {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
-    if (!o.mesh.empty()) object["mesh"] = o.mesh;
-    if (!o.elements.empty()) object["elements"] = o.elements;
-    if (!o.curves.empty()) object["curves"] = o.curves;
+    if (const MeshSource* m = o.get<MeshSource>()) object["mesh"] = m->path;
+    if (const ElementsSource* e = o.get<ElementsSource>()) object["elements"] = e->path;
+    if (const CurvesSource* c = o.get<CurvesSource>()) object["curves"] = c->path;
     if (o.motion.moves()) {
       object["motion"] = {{"velocity", tidy(o.motion.velocity)}, {"spin", tidy(o.motion.spin)}};
     }
     if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
-    if (o.sagebrush) {
-      const auto& g = *o.sagebrush;
+    if (const SagebrushSettings* sagebrush = o.get<SagebrushSettings>()) {
+      const auto& g = *sagebrush;
       object["generator"] = {{"type", "sagebrush"},
                              {"seed", g.seed},
                              {"leaves", g.leaves},
@@ -663,14 +665,14 @@ json to_json(const SceneDescription& s) {
                              {"flower_fraction", tidy(g.flower_fraction)},
                              {"leaves_per_twig", g.leaves_per_twig}};
     }
-    if (o.terrain) {
-      const auto& g = *o.terrain;
+    if (const TerrainSettings* terrain = o.get<TerrainSettings>()) {
+      const auto& g = *terrain;
       object["generator"] = {{"type", "terrain"},        {"seed", g.seed},
                              {"size", tidy(g.size)},     {"resolution", g.resolution},
                              {"height", tidy(g.height)}, {"flat_radius", tidy(g.flat_radius)}};
     }
-    if (o.grass) {
-      const auto& g = *o.grass;
+    if (const GrassSettings* grass = o.get<GrassSettings>()) {
+      const auto& g = *grass;
       object["generator"] = {{"type", "grass"},
                              {"seed", g.seed},
                              {"blades", g.blades},
@@ -680,8 +682,8 @@ json to_json(const SceneDescription& s) {
                              {"seed_head_fraction", tidy(g.seed_head_fraction)},
                              {"patches", g.patches}};
     }
-    if (o.furball) {
-      const auto& g = *o.furball;
+    if (const FurballSettings* furball = o.get<FurballSettings>()) {
+      const auto& g = *furball;
       object["generator"] = {{"type", "furball"},
                              {"seed", g.seed},
                              {"hairs", g.hairs},
@@ -691,8 +693,8 @@ json to_json(const SceneDescription& s) {
                              {"rings", g.rings},
                              {"segments", g.segments}};
     }
-    if (o.rock) {
-      const auto& g = *o.rock;
+    if (const RockSettings* rock = o.get<RockSettings>()) {
+      const auto& g = *rock;
       object["generator"] = {{"type", "rock"},           {"seed", g.seed},
                              {"radius", tidy(g.radius)}, {"segments", g.segments},
                              {"rings", g.rings},         {"roughness", tidy(g.roughness)},

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "hybrid/assets/classify.h"
@@ -26,11 +27,11 @@ struct SimplificationSettings {
   // of a motion-blurred creature's hairs at twice the renderer's noise; 0.2 kept 5 % at the
   // noise, for the same frame time (fixed costs dominate there).
   double h_blur = 0.2;
-  double h = 0.5;            // Eq 2: b at which half of the elements are kept, in (0, 1/2]
-  double transition = 0.1;   // section 3.5: half-width of the fade band
-  bool area = true;          // Eq 3
-  bool depth = true;         // Eq 6
-  bool contrast = true;      // Eq 23
+  double h = 0.5;           // Eq 2: b at which half of the elements are kept, in (0, 1/2]
+  double transition = 0.1;  // section 3.5: half-width of the fade band
+  bool area = true;         // Eq 3
+  bool depth = true;        // Eq 6
+  bool contrast = true;     // Eq 23
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
   bool patches = true;
@@ -65,21 +66,38 @@ struct MotionDescription {
                                       const std::array<float, 3>& pivot) const;
 };
 
+// Where an object's geometry comes from: a file (resolved against the scene file's folder) or a
+// generator; exactly one (std::monostate: none, which preparation refuses).
+struct MeshSource {  // "mesh": a mesh file (.obj, .ply, .off, .stl)
+  std::string path;
+};
+struct ElementsSource {  // "elements": an element file (thicket pack), an aggregate read by prefix
+  std::string path;
+};
+struct CurvesSource {  // "curves": a hair model (.hair, hybrid/io/hair_file.h), curves in patches
+  std::string path;
+};
+using ObjectSource =
+    std::variant<std::monostate, MeshSource, ElementsSource, CurvesSource, SagebrushSettings,
+                 TerrainSettings, RockSettings, GrassSettings, FurballSettings>;
+
 struct ObjectDescription {
   std::string name;
-  std::string mesh;  // path to a mesh file, resolved against the scene file's folder; or empty
-  std::string elements;  // path to an element file (thicket pack): an aggregate read by prefix
-  std::string curves;    // path to a hair model (.hair, hybrid/io/hair_file.h): curves in patches
-  std::optional<SagebrushSettings> sagebrush;  // "generator": {"type": "sagebrush", ...}
-  std::optional<TerrainSettings> terrain;      // "generator": {"type": "terrain", ...}
-  std::optional<RockSettings> rock;            // "generator": {"type": "rock", ...}
-  std::optional<GrassSettings> grass;          // "generator": {"type": "grass", ...}
-  std::optional<FurballSettings> furball;      // "generator": {"type": "furball", ...}
+  ObjectSource source;  // "mesh", "elements", "curves" or "generator": {"type": ...}
+  // The source if it is a T (MeshSource, SagebrushSettings, ...), else null.
+  template <typename T>
+  T* get() {
+    return std::get_if<T>(&source);
+  }
+  template <typename T>
+  const T* get() const {
+    return std::get_if<T>(&source);
+  }
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // used when the mesh has no colours
   std::array<float, 3> position{0, 0, 0};
   float scale = 1.0f;
-  bool simplify = true;     // per-object override of simplification.enabled
-  uint64_t order_seed = 1;  // seed of the aggregate's fixed priority order
+  bool simplify = true;      // per-object override of simplification.enabled
+  uint64_t order_seed = 1;   // seed of the aggregate's fixed priority order
   MotionDescription motion;  // turning about `position`
   // "simplification" inside an object: the scene's section with these keys replaced.
   std::optional<SimplificationSettings> simplification;
@@ -91,8 +109,8 @@ struct ObjectDescription {
 // screen and blur; instances whose plans agree (the same lambda level, the same mesh level)
 // share one copy of the simplified geometry, so a forest of one plant costs one plant per level.
 struct InstanceDescription {
-  std::string name;     // "instanceK" unless given
-  size_t object = 0;    // index into SceneDescription::objects
+  std::string name;   // "instanceK" unless given
+  size_t object = 0;  // index into SceneDescription::objects
   // Row-major 3x4 affine transform (render/instance.h's layout): world = M * p + t. From the
   // scene file's "transform" (12 numbers) or from "position", "rotation" (degrees about x, then
   // y, then z) and "scale" (a number or three), composed as translate * rotate * scale.
@@ -117,14 +135,14 @@ struct LensDescription {
   float shutter_open = 0.f, shutter_close = 0.f;
   std::array<float, 3> velocity{0, 0, 0};  // camera motion per frame
   bool blurs() const {
-    return lens_radius > 0.f ||
-           (shutter_close > shutter_open && (velocity[0] != 0 || velocity[1] != 0 || velocity[2] != 0));
+    return lens_radius > 0.f || (shutter_close > shutter_open &&
+                                 (velocity[0] != 0 || velocity[1] != 0 || velocity[2] != 0));
   }
 };
 
 struct SceneDescription {
-  std::string source;  // the file it came from (for messages); may be "<demo>"
-  render::PinholeCamera camera;  // the still camera, and frame 0's when there is no path
+  std::string source;                  // the file it came from (for messages); may be "<demo>"
+  render::PinholeCamera camera;        // the still camera, and frame 0's when there is no path
   std::vector<CameraKey> camera_path;  // "camera": {"path": [...]}: keys in increasing frame
   LensDescription lens;
   render::Lighting lighting;

@@ -243,7 +243,7 @@ TEST(Bench, UnknownSuiteIsAnInputError) {
 TEST(LambdaOverride, FixesLambdaWhereverTheObjectMayBeSimplified) {
   SceneDescription s = demo_scene(3.0);  // near: b > 1, Eq 2 would keep every leaf
   s.objects.resize(1);
-  s.objects[0].sagebrush->leaves = 2000;
+  s.objects[0].get<SagebrushSettings>()->leaves = 2000;
   std::vector<PreparedObject> objects = prepare_scene(s);
   SimplificationSettings settings = s.simplification;
   EXPECT_EQ(plan_object(objects[0], s.camera, settings, 16).aggregate->lambda, 1.0);

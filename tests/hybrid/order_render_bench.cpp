@@ -30,7 +30,7 @@ SceneDescription plant_only(const std::string& elements) {
   s.objects.resize(1);
   s.objects[0] = ObjectDescription{};
   s.objects[0].name = "plant";
-  s.objects[0].elements = elements;
+  s.objects[0].source = ElementsSource{elements};
   s.camera.width = 160;
   s.camera.height = 120;
   s.render.progress = false;

@@ -11,10 +11,10 @@ inline hybrid::SceneDescription small_demo_scene(double distance) {
   s.camera.width = 48;
   s.camera.height = 36;
   s.render.samples_per_axis = 2;
-  s.objects[0].sagebrush->leaves = 4000;
-  s.objects[1].rock->segments = 64;
-  s.objects[1].rock->rings = 32;
-  s.objects[2].terrain->resolution = 48;
+  s.objects[0].get<hybrid::SagebrushSettings>()->leaves = 4000;
+  s.objects[1].get<hybrid::RockSettings>()->segments = 64;
+  s.objects[1].get<hybrid::RockSettings>()->rings = 32;
+  s.objects[2].get<hybrid::TerrainSettings>()->resolution = 48;
   return s;
 }
 

@@ -86,7 +86,7 @@ SceneDescription grass_field(bool patches) {
   g.blades = 60000;
   g.size = 6.f;
   g.patches = 6;
-  grass.grass = g;
+  grass.source = g;
   s.objects = {grass};
   return s;
 }
@@ -162,7 +162,7 @@ TEST(CurvePatches, LambdaIsBlendedAcrossPatchBorders) {
   SceneDescription s = grass_field(true);
   s.camera.eye = {0.f, 0.7f, 3.5f};
   s.camera.look_at = {0.f, 0.f, -3.f};
-  s.objects[0].grass->blades = 120000;
+  s.objects[0].get<GrassSettings>()->blades = 120000;
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_TRUE(s.simplification.patch_blend);  // the default
   const ObjectPlan plan = plan_object(objects[0], s.camera, s.simplification, 4);
@@ -228,11 +228,11 @@ TEST(CurveScenes, GeneratorKeysAreCheckedAndWrittenBack) {
        {{{"name", "lawn"}, {"generator", {{"type", "grass"}, {"blades", 100}, {"patches", 2}}}},
         {{"name", "rat"}, {"generator", {{"type", "furball"}, {"hairs", 100}, {"rings", 3}}}}}}};
   const SceneDescription s = parse_scene(j, "s.json", ".");
-  ASSERT_TRUE(s.objects[0].grass && s.objects[1].furball);
-  EXPECT_EQ(s.objects[0].grass->patches, 2u);
-  EXPECT_EQ(s.objects[1].furball->rings, 3u);
+  ASSERT_TRUE(s.objects[0].get<GrassSettings>() && s.objects[1].get<FurballSettings>());
+  EXPECT_EQ(s.objects[0].get<GrassSettings>()->patches, 2u);
+  EXPECT_EQ(s.objects[1].get<FurballSettings>()->rings, 3u);
   const SceneDescription again = parse_scene(to_json(s), "again.json", ".");
-  EXPECT_EQ(again.objects[1].furball->hairs, 100u);
+  EXPECT_EQ(again.objects[1].get<FurballSettings>()->hairs, 100u);
   nlohmann::json bad = j;
   bad["objects"][0]["generator"]["blade"] = 3;
   try {

@@ -101,7 +101,7 @@ SceneDescription spinning_furball(int width, int height, uint32_t hairs) {
   fur.name = "fur";
   FurballSettings f;
   f.hairs = hairs;
-  fur.furball = f;
+  fur.source = f;
   fur.motion.spin = {0.f, 8.f, 0.f};
   s.objects = {fur};
   return s;
@@ -110,7 +110,7 @@ SceneDescription spinning_furball(int width, int height, uint32_t hairs) {
 // The spinning furball's head and tail move fastest, its middle slowest.
 TEST(Motion, ASpinningCreaturesFastPatchesKeepFewerHairs) {
   SceneDescription s = spinning_furball(160, 120, 20000);
-  const FurballSettings f = *s.objects[0].furball;
+  const FurballSettings f = *s.objects[0].get<FurballSettings>();
   ASSERT_TRUE(s.motion_blurs());
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_TRUE(objects[0].motion);
@@ -169,7 +169,7 @@ SceneDescription rock_scene(int width, int height, const std::array<float, 3>& p
   RockSettings r;
   r.segments = 64;
   r.rings = 32;
-  rock.rock = r;
+  rock.source = r;
   rock.position = position;
   s.objects = {rock};
   return s;

@@ -15,10 +15,10 @@ namespace {
 
 SceneDescription small_scene(double distance) {
   SceneDescription s = thicket::test::small_demo_scene(distance);
-  s.objects[0].sagebrush->leaves = 3000;
-  s.objects[1].rock->segments = 96;
-  s.objects[1].rock->rings = 64;
-  s.objects[2].terrain->resolution = 64;
+  s.objects[0].get<SagebrushSettings>()->leaves = 3000;
+  s.objects[1].get<RockSettings>()->segments = 96;
+  s.objects[1].get<RockSettings>()->rings = 64;
+  s.objects[2].get<TerrainSettings>()->resolution = 64;
   s.camera.width = 64;
   s.camera.height = 48;
   s.render.samples_per_axis = 1;
@@ -75,7 +75,7 @@ namespace {
 
 TEST(Pipeline, MemoryBudgetIsRespectedBySimplifyingHarderOrRefused) {
   SceneDescription s = small_scene(3.0);  // near: nothing needs simplifying for its size
-  s.objects[0].sagebrush->leaves = 40000;
+  s.objects[0].get<SagebrushSettings>()->leaves = 40000;
   std::vector<PreparedObject> objects = prepare_scene(s);
   const FrameResult unlimited = render_frame(objects, s, true);
   EXPECT_EQ(unlimited.detail_scale, 1.0);
@@ -131,14 +131,13 @@ namespace {
 TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
   // Pack the plant (elements in priority order, with its statistics) and use it from a scene.
   SceneDescription s = small_scene(60.0);
-  s.objects[0].sagebrush->leaves = 20000;
+  s.objects[0].get<SagebrushSettings>()->leaves = 20000;
   const PreparedObject packed = prepare_object(s.objects[0], 0, {});
   const std::string path = testing::TempDir() + "/pipeline_plant.elements";
   stochastic::ElementFileSettings chunks;
   chunks.chunk_elements = 256;
   stochastic::write_element_file(path, packed.aggregate, packed.statistics, chunks);
-  s.objects[0].sagebrush.reset();
-  s.objects[0].elements = path;
+  s.objects[0].source = ElementsSource{path};
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_TRUE(objects[0].element_file);
   EXPECT_EQ(objects[0].element_file->counters().elements_verified, 0u);  // nothing read at import
@@ -152,7 +151,7 @@ TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
   EXPECT_LT(verified, 20000u);
   // And the frame is the same as from the in-memory aggregate.
   SceneDescription in_memory = small_scene(60.0);
-  in_memory.objects[0].sagebrush->leaves = 20000;
+  in_memory.objects[0].get<SagebrushSettings>()->leaves = 20000;
   std::vector<PreparedObject> memory_objects = prepare_scene(in_memory);
   EXPECT_EQ(render_frame(memory_objects, in_memory, true).image.rgb, far.image.rgb);
 }

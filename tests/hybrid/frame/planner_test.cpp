@@ -13,10 +13,10 @@ class Planner : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     SceneDescription s = bench::demo_scene(3.0);
-    s.objects[0].sagebrush->leaves = 20000;
-    s.objects[1].rock->segments = 64;
-    s.objects[1].rock->rings = 32;
-    s.objects[2].terrain->resolution = 128;
+    s.objects[0].get<SagebrushSettings>()->leaves = 20000;
+    s.objects[1].get<RockSettings>()->segments = 64;
+    s.objects[1].get<RockSettings>()->rings = 32;
+    s.objects[2].get<TerrainSettings>()->resolution = 128;
     objects_ = new std::vector<PreparedObject>(prepare_scene(s));
   }
   static void TearDownTestSuite() { delete objects_; }
@@ -98,7 +98,7 @@ namespace {
 TEST(PlannerShadows, OffScreenObjectIsKeptOnlyIfItsShadowCanFallIntoView) {
   SceneDescription s = bench::demo_scene(3.0);
   s.objects.resize(1);
-  s.objects[0].sagebrush->leaves = 2000;
+  s.objects[0].get<SagebrushSettings>()->leaves = 2000;
   const std::vector<PreparedObject> objects = prepare_scene(s);
   // Look at the ground 3 units to the +x side of the plant, with the plant just out of view.
   s.camera.eye = {3.f, 3.f, 0.f};
@@ -124,7 +124,7 @@ namespace {
 TEST(PlannerBlur, DefocusAndMotionLowerLambdaThroughEq1) {
   SceneDescription s = bench::demo_scene(12.0);
   s.objects.resize(1);
-  s.objects[0].sagebrush->leaves = 5000;
+  s.objects[0].get<SagebrushSettings>()->leaves = 5000;
   const std::vector<PreparedObject> objects = prepare_scene(s);
   const ObjectPlan sharp = plan_object(objects[0], s.camera, s.simplification, 16);
   render::ThinLensCamera lens;

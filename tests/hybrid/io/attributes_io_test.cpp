@@ -311,7 +311,7 @@ TEST(AttributesRender, PreparedWithoutUvsASeamedMeshDecimatesToItsBudget) {
   scene.source = "<test>";
   ObjectDescription d;
   d.name = "sphere";
-  d.mesh = path;
+  d.source = MeshSource{path};
   scene.objects = {d};
   // Far enough that the budget (faces_per_pixel x projected pixels) is about 100 faces, well
   // under the 844 faces the seams hold at the coarsest level (bench/meshlod.md).

@@ -281,7 +281,7 @@ TEST(HairFile, SceneObjectRendersItsCoverageSimplified) {
   s.render.samples_per_axis = 2;
   ObjectDescription hair;
   hair.name = "hair";
-  hair.curves = path;
+  hair.source = CurvesSource{path};
   s.objects = {hair};
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_EQ(objects.size(), 1u);
