@@ -21,20 +21,21 @@ enum class CurveShape {
   kRound,  // a tube: right when the curve is wide enough on screen for its shading to show
 };
 
-// The renderer copies positions and widths into one interleaved Embree buffer (x, y, z, radius),
-// reported in RenderStats::copied_geometry_bytes; `indices` is shared with Embree until render()
-// returns.
+// `points` (and `points_end`) are in Embree's curve vertex layout, RTC_FORMAT_FLOAT4, which is
+// also stochastic's (x, y, z, radius per control point): they and `indices` are shared with
+// Embree until render() returns, never copied.
 struct CurveSet {
   CurveBasis basis = CurveBasis::kLinear;
   CurveShape shape = CurveShape::kFlat;
-  std::vector<float> positions;       // 3 floats per control point (world space), frame time 0
-  std::vector<float> widths;          // full width (2 x radius, world units) per control point
+  // 4 floats per control point: x, y, z (world space, frame time 0) and the radius (world units).
+  std::vector<float> points;
   std::vector<uint32_t> indices;      // first control point of each segment (see CurveBasis)
   std::vector<float> segment_colors;  // linear RGB albedo, 3 per segment; or empty
   Vec3f color{0.5f, 0.5f, 0.5f};      // used when segment_colors is empty
   uint32_t object_id = 0;             // written to the object-id channel
   float lambda = 1.f;                 // detail level, for the lambda channel only
-  std::vector<float> positions_end;   // 3 floats per control point at frame time 1; or empty
+  std::vector<float> points_end;      // 4 floats per control point at frame time 1; or empty
+  size_t point_count() const { return points.size() / 4; }
   size_t segment_count() const { return indices.size(); }
 };
 

@@ -36,8 +36,8 @@ struct RenderStats {
   double rays_per_second = 0;    // rays / trace_seconds
   size_t triangles = 0;
   size_t copied_geometry_bytes = 0;  // vertex bytes copied because positions had no spare capacity
-                                     // for Embree's 16-byte reads (see triangle_mesh.h), plus
-                                     // curve control points (always interleaved); 0 = all shared
+                                     // for Embree's 16-byte reads (see triangle_mesh.h); curve
+                                     // control points are always shared; 0 = all shared
   size_t quads = 0, curve_segments = 0;  // top level plus each used prototype once
   size_t instances = 0;                  // instances traced (a BVH leaf each, no geometry copy)
   uint64_t primary_rays = 0;             // camera rays alone (rays - primary_rays = shadow + sky)

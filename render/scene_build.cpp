@@ -82,24 +82,14 @@ RTCGeometryType curve_type(const CurveSet& c) {
 void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, unsigned id,
                 BuildResult& result) {
   RTCGeometry geometry = new_geometry(embree, curve_type(curves));
-  const size_t points = curves.positions.size() / 3;
-  const int steps = curves.positions_end.empty() ? 1 : 2;
+  const size_t points = curves.point_count();
+  const int steps = curves.points_end.empty() ? 1 : 2;
   if (steps == 2) rtcSetGeometryTimeStepCount(geometry, 2);
   for (int step = 0; step < steps; ++step) {
-    const std::vector<float>& p = step == 0 ? curves.positions : curves.positions_end;
-    // Embree wants (x, y, z, radius) interleaved: always a copy.
-    auto* out = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(step),
-                                RTC_FORMAT_FLOAT4, 4 * sizeof(float), points));
-    if (out) {
-      for (size_t i = 0; i < points; ++i) {
-        out[4 * i + 0] = p[3 * i + 0];
-        out[4 * i + 1] = p[3 * i + 1];
-        out[4 * i + 2] = p[3 * i + 2];
-        out[4 * i + 3] = 0.5f * curves.widths[i];
-      }
-    }
-    result.copied_bytes += 4 * sizeof(float) * points;
+    // Already (x, y, z, radius) per control point, 16 bytes each: shared, not copied.
+    const std::vector<float>& p = step == 0 ? curves.points : curves.points_end;
+    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(step),
+                               RTC_FORMAT_FLOAT4, p.data(), 0, 4 * sizeof(float), points);
     result.geometry_bytes += 4 * sizeof(float) * points;
   }
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,

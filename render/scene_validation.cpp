@@ -72,16 +72,24 @@ void validate(const QuadMesh& m, const std::string& name) {
 }
 
 void validate(const CurveSet& c, const std::string& name) {
-  const size_t vertices = check_vertices(name, c.positions, c.positions_end, c.lambda);
-  if (c.widths.size() != vertices) fail(name + "widths must hold one value per control point");
-  for (float w : c.widths) {
-    if (!(w >= 0.f) || !std::isfinite(w)) fail(name + "widths must be finite and >= 0");
+  if (c.points.size() % 4 != 0) fail(name + "points.size() is not a multiple of 4");
+  const size_t vertices = c.point_count();
+  if (vertices > std::numeric_limits<uint32_t>::max()) fail(name + "too many control points");
+  if (!c.points_end.empty() && c.points_end.size() != c.points.size()) {
+    fail(name + "points_end must be empty or hold as many floats as points");
+  }
+  if (!std::isfinite(c.lambda)) fail(name + "lambda must be finite");
+  for (const std::vector<float>* points : {&c.points, &c.points_end}) {
+    for (size_t k = 3; k < points->size(); k += 4) {
+      const float r = (*points)[k];
+      if (!(r >= 0.f) || !std::isfinite(r)) fail(name + "radii must be finite and >= 0");
+    }
   }
   if (!c.segment_colors.empty() && c.segment_colors.size() != 3 * c.segment_count()) {
     fail(name + "segment_colors must hold 3 floats per segment");
   }
-  if (!all_finite(c.positions) || !all_finite(c.positions_end)) {
-    fail(name + "positions must be finite");  // Embree's curve bounds turn NaN into a bad BVH
+  if (!all_finite(c.points) || !all_finite(c.points_end)) {
+    fail(name + "points must be finite");  // Embree's curve bounds turn NaN into a bad BVH
   }
   check_indices(name, c.indices, vertices, c.basis == CurveBasis::kBezier ? 3u : 1u);
 }

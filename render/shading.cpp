@@ -127,7 +127,7 @@ Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f& direct
       s.lambda = c.lambda;
       const uint32_t first = c.indices[prim_id];
       const uint32_t count = c.basis == CurveBasis::kBezier ? 4u : 2u;
-      for (uint32_t k = 0; k < count; ++k) radius = std::max(radius, 0.5f * c.widths[first + k]);
+      for (uint32_t k = 0; k < count; ++k) radius = std::max(radius, c.points[4 * size_t{first + k} + 3]);
       break;
     }
     case GeometryRef::Kind::kInstance:

@@ -59,8 +59,9 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
 }
 
 // Curve elements as Embree flat curves (ribbons facing the ray: the curves' area statistic,
-// 2 r ds, is what a ribbon shows). Embree draws linear and Bezier curves as they are; a uniform
-// cubic B-spline segment is the Bezier segment with control points (P0 + 4 P1 + P2) / 6,
+// 2 r ds, is what a ribbon shows). Linear and Bezier control points go to the renderer as
+// stochastic holds them, (x, y, z, radius) floats, moved and never converted; a uniform cubic
+// B-spline segment is the Bezier segment with control points (P0 + 4 P1 + P2) / 6,
 // (2 P1 + P2) / 3, (P1 + 2 P2) / 3, (P1 + 4 P2 + P3) / 6 (radius included), so it is converted
 // exactly, segment by segment.
 render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
@@ -73,19 +74,18 @@ render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
   curves.segment_colors = std::move(part.curve_colors);
   const std::vector<float>& points = part.curve_points;
   auto emit = [&](const double p[4]) {
-    curves.positions.insert(curves.positions.end(),
-                            {float(p[0]), float(p[1]), float(p[2])});
-    curves.widths.push_back(float(2 * p[3]));
+    curves.points.insert(curves.points.end(), {float(p[0]), float(p[1]), float(p[2]), float(p[3])});
   };
   if (part.curve_basis == stochastic::CurveBasis::bspline) {
     curves.basis = render::CurveBasis::kBezier;
     for (uint32_t first : part.curve_indices) {
       const float* P = &points[4 * size_t{first}];
-      curves.indices.push_back(static_cast<uint32_t>(curves.widths.size()));
+      curves.indices.push_back(static_cast<uint32_t>(curves.point_count()));
       for (int k = 0; k < 4; ++k) {
-        static constexpr double kWeights[4][4] = {
-            {1 / 6., 4 / 6., 1 / 6., 0}, {0, 2 / 3., 1 / 3., 0}, {0, 1 / 3., 2 / 3., 0},
-            {0, 1 / 6., 4 / 6., 1 / 6.}};
+        static constexpr double kWeights[4][4] = {{1 / 6., 4 / 6., 1 / 6., 0},
+                                                  {0, 2 / 3., 1 / 3., 0},
+                                                  {0, 1 / 3., 2 / 3., 0},
+                                                  {0, 1 / 6., 4 / 6., 1 / 6.}};
         double q[4] = {0, 0, 0, 0};
         for (int j = 0; j < 4; ++j) {
           for (int c = 0; c < 4; ++c) q[c] += kWeights[k][j] * P[4 * j + c];
@@ -97,12 +97,7 @@ render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
   }
   curves.basis = part.curve_basis == stochastic::CurveBasis::linear ? render::CurveBasis::kLinear
                                                                     : render::CurveBasis::kBezier;
-  curves.positions.resize(points.size() / 4 * 3);
-  curves.widths.resize(points.size() / 4);
-  for (size_t k = 0; k < points.size() / 4; ++k) {
-    std::copy_n(&points[4 * k], 3, &curves.positions[3 * k]);
-    curves.widths[k] = 2 * points[4 * k + 3];
-  }
+  curves.points = std::move(part.curve_points);
   curves.indices = std::move(part.curve_indices);
   return curves;
 }

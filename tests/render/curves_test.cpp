@@ -35,8 +35,7 @@ CurveSet horizontal_curve(CurveBasis basis, CurveShape shape, float w0, float w1
   const int points = basis == CurveBasis::kBezier ? 4 : 2;
   for (int i = 0; i < points; ++i) {
     const float t = static_cast<float>(i) / static_cast<float>(points - 1);
-    c.positions.insert(c.positions.end(), {-10.f + 20.f * t, 0.f, 0.f});
-    c.widths.push_back(w0 + (w1 - w0) * t);
+    c.points.insert(c.points.end(), {-10.f + 20.f * t, 0.f, 0.f, 0.5f * (w0 + (w1 - w0) * t)});
   }
   c.indices = {0};
   c.color = {0.2f, 0.7f, 0.1f};
@@ -155,9 +154,9 @@ TEST(Curves, InvalidCurvesAreRejected) {
   scene.curves.push_back(bezier);
   EXPECT_THROW(render_coverage(scene), std::invalid_argument);
   scene.curves[0].indices = {0};
-  scene.curves[0].widths.pop_back();
+  scene.curves[0].points.pop_back();  // a control point without its radius
   EXPECT_THROW(render_coverage(scene), std::invalid_argument);
-  scene.curves[0].widths.push_back(-1.f);
+  scene.curves[0].points.push_back(-1.f);  // a negative radius
   EXPECT_THROW(render_coverage(scene), std::invalid_argument);
 }
 

@@ -144,8 +144,8 @@ TEST(Determinism, AllPrimitivesAndBlursBitIdentical) {
     curves.basis = CurveBasis::kBezier;
     curves.shape = shape;
     const float x = shape == CurveShape::kFlat ? 1.f : 1.5f;
-    curves.positions = {x, -1.f, 0.f, x + 0.2f, -0.3f, 0.f, x - 0.2f, 0.3f, 0.2f, x, 1.f, 0.f};
-    curves.widths = {0.1f, 0.08f, 0.05f, 0.02f};
+    curves.points = {x,        -1.f, 0.f,  0.05f,  x + 0.2f, -0.3f, 0.f, 0.04f,
+                     x - 0.2f, 0.3f, 0.2f, 0.025f, x,        1.f,   0.f, 0.01f};
     curves.indices = {0};
     curves.object_id = 8;
     scene.curves.push_back(curves);

@@ -80,8 +80,8 @@ Scene make_curves() {
     const float x = pos(rng), y = pos(rng) - 0.15f, z = depth(rng), dx = bend(rng), dz = bend(rng);
     for (int k = 0; k < 4; ++k) {
       const float t = k / 3.f;
-      c.positions.insert(c.positions.end(), {x + dx * t * t, y + 0.3f * t, z + dz * t * t});
-      c.widths.push_back(0.01f * (1.f - 0.8f * t));
+      c.points.insert(c.points.end(),
+                      {x + dx * t * t, y + 0.3f * t, z + dz * t * t, 0.005f * (1.f - 0.8f * t)});
     }
     c.indices.push_back(static_cast<uint32_t>(4 * b));
   }
@@ -151,13 +151,8 @@ class BareScene {
     }
     for (const CurveSet& c : s.curves) {
       RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE);
-      const size_t n = c.positions.size() / 3;
-      auto* v = static_cast<float*>(
-          rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, n));
-      for (size_t i = 0; i < n; ++i) {
-        for (int k = 0; k < 3; ++k) v[4 * i + k] = c.positions[3 * i + k];
-        v[4 * i + 3] = 0.5f * c.widths[i];
-      }
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, c.points.data(),
+                                 0, 16, c.point_count());
       rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, c.indices.data(), 0,
                                  4, c.indices.size());
       commit(g);
