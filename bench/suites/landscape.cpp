@@ -26,6 +26,7 @@
 #include "hybrid/input_error.h"
 #include "render/compare.h"
 #include "render/image_io.h"
+#include "render/sampling.h"
 #include "stochastic/element_file.h"
 
 namespace thicket::bench {
@@ -115,14 +116,8 @@ size_t physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) : 0;
 }
 
-// A 64-bit mix of x (splitmix64's finaliser): the deterministic jitter of the horizon layout.
-uint64_t mix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-double unit_hash(uint64_t x) { return static_cast<double>(mix64(x) >> 11) * 0x1.0p-53; }  // [0, 1)
+// [0, 1) from x, for the deterministic jitter of the horizon layout (render's mixer).
+double unit_hash(uint64_t x) { return static_cast<double>(render::mix64(x) >> 11) * 0x1.0p-53; }
 
 // The base-2 radical inverse of i (van der Corput): the second coordinate of a Hammersley set.
 double radical_inverse_2(uint64_t i) {

@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
     // A 640 x 480 camera with 16 samples per pixel, looking at the asset from DISTANCE.
     render::PinholeCamera camera;
     const double distance = std::atof(argv[2]);
-    const auto& lo = object.has_aggregate() ? object.statistics.bounds_min : object.mesh_min;
-    const auto& hi = object.has_aggregate() ? object.statistics.bounds_max : object.mesh_max;
+    const auto& lo = object.has_aggregate() ? object.statistics.bounds_min : object.mesh_bounds.lo;
+    const auto& hi = object.has_aggregate() ? object.statistics.bounds_max : object.mesh_bounds.hi;
     for (int a = 0; a < 3; ++a) camera.look_at[a] = 0.5f * (lo[a] + hi[a]);
     camera.eye = camera.look_at;
     camera.eye[2] += static_cast<float>(distance);

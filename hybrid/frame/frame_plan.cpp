@@ -19,18 +19,15 @@ namespace {
 
 // The diagonal of the box around every object: no shadow reaches farther than that.
 float scene_extent(const std::vector<PreparedObject>& objects) {
-  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  Box all = Box::empty();
   for (const PreparedObject& o : objects) {
-    for (int a = 0; a < 3; ++a) {
-      if (o.has_mesh()) lo[a] = std::min(lo[a], o.mesh_min[a]), hi[a] = std::max(hi[a], o.mesh_max[a]);
-      if (o.has_aggregate()) {
-        lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
-        hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
-      }
-    }
+    if (o.has_mesh()) all.extend(o.mesh_bounds);
+    if (o.has_aggregate()) all.extend(Box::of(o.statistics.bounds_min, o.statistics.bounds_max));
   }
   double d2 = 0;
-  for (int a = 0; a < 3; ++a) d2 += hi[a] > lo[a] ? double(hi[a] - lo[a]) * (hi[a] - lo[a]) : 0.0;
+  for (int a = 0; a < 3; ++a) {
+    d2 += all.hi[a] > all.lo[a] ? double(all.hi[a] - all.lo[a]) * (all.hi[a] - all.lo[a]) : 0.0;
+  }
   return static_cast<float>(std::sqrt(d2));
 }
 

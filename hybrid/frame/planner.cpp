@@ -12,8 +12,8 @@
 
 namespace thicket::hybrid {
 
-ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
-                                 const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
+ScreenFootprint screen_footprint(const render::PinholeCamera& camera, const Box& box) {
+  const std::array<float, 3>&lo = box.lo, &hi = box.hi;
   ScreenFootprint f;
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   int behind = 0;
@@ -59,13 +59,11 @@ ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
 
 namespace {
 
-// Section 3.1's blur amounts at the centre of [lo, hi] (moving at `velocity`, world units per
+// Section 3.1's blur amounts at the box's centre (moving at `velocity`, world units per
 // frame), relative to one element's screen size.
-stochastic::BlurAmounts blur_at(const render::ThinLensCamera& lens, const std::array<float, 3>& lo,
-                                const std::array<float, 3>& hi, double element_size,
-                                const render::Vec3f& velocity) {
-  const render::Vec3f centre{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]),
-                             0.5f * (lo[2] + hi[2])};
+stochastic::BlurAmounts blur_at(const render::ThinLensCamera& lens, const Box& box,
+                                double element_size, const render::Vec3f& velocity) {
+  const render::Vec3f centre = box.centre();
   stochastic::BlurAmounts blur;
   blur.motion = std::min(1e30f, lens.screen_motion(centre, velocity));
   blur.defocus = std::min(1e30f, lens.circle_of_confusion(centre));
@@ -75,18 +73,6 @@ stochastic::BlurAmounts blur_at(const render::ThinLensCamera& lens, const std::a
 
 }  // namespace
 
-void transform_box(const render::Transform3x4& m, std::array<float, 3>& lo,
-                   std::array<float, 3>& hi) {
-  std::array<float, 3> out_lo{1e30f, 1e30f, 1e30f}, out_hi{-1e30f, -1e30f, -1e30f};
-  for (int corner = 0; corner < 8; ++corner) {
-    const float p[3] = {corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
-                        corner & 4 ? hi[2] : lo[2]};
-    const std::array<float, 3> x = render::transform_point(m, p);
-    for (int r = 0; r < 3; ++r)
-      out_lo[r] = std::min(out_lo[r], x[r]), out_hi[r] = std::max(out_hi[r], x[r]);
-  }
-  lo = out_lo, hi = out_hi;
-}
 
 namespace {
 
@@ -95,7 +81,7 @@ namespace {
 struct Placement {
   const render::Transform3x4* transform = nullptr;  // null: as prepared
   const render::Transform3x4* end = nullptr;        // at frame time 1; null: it does not move
-  std::array<float, 3> aggregate_lo{}, aggregate_hi{}, mesh_lo{}, mesh_hi{};
+  Box aggregate, mesh;
   double element_size = 0;
 
   Placement(const PreparedObject& o, const render::Transform3x4* transform_start,
@@ -103,24 +89,22 @@ struct Placement {
       : transform(transform_start),
         end(transform_start ? (transform_end ? transform_end : transform_start)
                             : (o.motion ? &*o.motion : nullptr)),
-        aggregate_lo(o.statistics.bounds_min),
-        aggregate_hi(o.statistics.bounds_max),
-        mesh_lo(o.mesh_min),
-        mesh_hi(o.mesh_max),
+        aggregate(Box::of(o.statistics.bounds_min, o.statistics.bounds_max)),
+        mesh(o.mesh_bounds),
         element_size(o.statistics.element_size) {
     if (transform) {
       const auto& m = *transform;
       element_size *= std::cbrt(std::abs(transform_determinant(m)));
-      if (o.has_aggregate()) transform_box(m, aggregate_lo, aggregate_hi);
-      if (o.has_mesh()) transform_box(m, mesh_lo, mesh_hi);
+      if (o.has_aggregate()) aggregate = aggregate.transformed(m);
+      if (o.has_mesh()) mesh = mesh.transformed(m);
     }
   }
   // The velocity over the frame of the centre of an object-space box.
-  render::Vec3f velocity_of(const std::array<float, 3>& lo, const std::array<float, 3>& hi) const {
+  render::Vec3f velocity_of(const Box& box) const {
     const auto place = [](const render::Transform3x4* m, const render::Vec3f& p) {
       return m ? render::transform_point(*m, p.data()) : p;
     };
-    const render::Vec3f c{0.5f * (lo[0] + hi[0]), 0.5f * (lo[1] + hi[1]), 0.5f * (lo[2] + hi[2])};
+    const render::Vec3f c = box.centre();
     const render::Vec3f a = place(transform, c), b = place(end, c);
     return render::Vec3f{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   }
@@ -137,17 +121,16 @@ void plan_patches(AggregatePlan& a, const PreparedObject& o, const Placement& at
   for (size_t p = 0; p < o.patch_count(); ++p) {
     const size_t n = o.patch_offsets[p + 1] - o.patch_offsets[p];
     if (n == 0) continue;
-    std::array<float, 3> lo = o.patch_min[p], hi = o.patch_max[p];
-    const render::Vec3f velocity = at.velocity_of(lo, hi);
-    if (at.transform) transform_box(*at.transform, lo, hi);
-    double extent = 0;
-    for (int axis = 0; axis < 3; ++axis) extent = std::max(extent, double(hi[axis]) - lo[axis]);
+    Box box = o.patch_bounds[p];
+    const render::Vec3f velocity = at.velocity_of(box);
+    if (at.transform) box = box.transformed(*at.transform);
+    const double extent = std::max(0.0, box.largest_side());
     const double b =
-        screen_footprint(camera, lo, hi).size() * at.element_size / std::max(extent, 1e-30);
+        screen_footprint(camera, box).size() * at.element_size / std::max(extent, 1e-30);
     double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
     double factor = std::min(1.0, settings.detail_scale);
     if (lens) {
-      factor *= stochastic::lambda_blur(blur_at(*lens, lo, hi, at.element_size, velocity),
+      factor *= stochastic::lambda_blur(blur_at(*lens, box, at.element_size, velocity),
                                         settings.h_blur);
     }
     lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
@@ -196,14 +179,11 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
                              const render::ThinLensCamera* lens, bool& on_screen) {
   const bool allowed = settings.enabled && o.simplify;
   const stochastic::AggregateStatistics& st = o.statistics;
-  const ScreenFootprint f = screen_footprint(camera, at.aggregate_lo, at.aggregate_hi);
+  const ScreenFootprint f = screen_footprint(camera, at.aggregate);
   AggregatePlan a;
   a.elements = st.element_count;
   a.B = f.size();
-  double max_extent = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    max_extent = std::max(max_extent, double(at.aggregate_hi[axis]) - at.aggregate_lo[axis]);
-  }
+  const double max_extent = std::max(0.0, at.aggregate.largest_side());
   a.B0 = at.element_size > 0 ? max_extent / at.element_size : 1.0;
   a.b = a.B / std::max(a.B0, 1e-30);
   a.k1 = st.k1;
@@ -241,8 +221,8 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
     // measured at the aggregate's centre, relative to one element's size on screen.
     const stochastic::BlurAmounts blur =
-        blur_at(*lens, at.aggregate_lo, at.aggregate_hi, at.element_size,
-                at.velocity_of(o.statistics.bounds_min, o.statistics.bounds_max));
+        blur_at(*lens, at.aggregate, at.element_size,
+                at.velocity_of(Box::of(o.statistics.bounds_min, o.statistics.bounds_max)));
     a.blur = stochastic::relative_blur(blur);
     a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
     if (a.lambda_blur < 1.0) {
@@ -271,7 +251,7 @@ MeshPlan plan_mesh(const PreparedObject& o, const Placement& at,
                    const render::PinholeCamera& camera, const SimplificationSettings& settings,
                    bool& on_screen) {
   const bool allowed = settings.enabled && o.simplify;
-  const ScreenFootprint f = screen_footprint(camera, at.mesh_lo, at.mesh_hi);
+  const ScreenFootprint f = screen_footprint(camera, at.mesh);
   MeshPlan m;
   m.faces = o.mesh.face_count();
   m.screen_area = f.in_front || !f.on_screen ? f.area() : std::numeric_limits<double>::infinity();
@@ -310,23 +290,13 @@ MeshPlan plan_mesh(const PreparedObject& o, const Placement& at,
 // the union of its boxes at frame times 0 and 1 (which holds a translation's path).
 bool in_view_while_moving(const PreparedObject& o, const Placement& at,
                           const render::PinholeCamera& camera) {
-  std::array<float, 3> lo{o.has_mesh() ? o.mesh_min : o.statistics.bounds_min};
-  std::array<float, 3> hi{o.has_mesh() ? o.mesh_max : o.statistics.bounds_max};
-  if (o.has_mesh() && o.has_aggregate()) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], o.statistics.bounds_min[a]);
-      hi[a] = std::max(hi[a], o.statistics.bounds_max[a]);
-    }
-  }
-  transform_box(*at.end, lo, hi);
-  for (int a = 0; a < 3; ++a) {
-    if (o.has_mesh())
-      lo[a] = std::min(lo[a], at.mesh_lo[a]), hi[a] = std::max(hi[a], at.mesh_hi[a]);
-    if (o.has_aggregate()) {
-      lo[a] = std::min(lo[a], at.aggregate_lo[a]), hi[a] = std::max(hi[a], at.aggregate_hi[a]);
-    }
-  }
-  return screen_footprint(camera, lo, hi).on_screen;
+  const Box aggregate = Box::of(o.statistics.bounds_min, o.statistics.bounds_max);
+  Box prepared = o.has_mesh() ? o.mesh_bounds : aggregate;
+  if (o.has_mesh() && o.has_aggregate()) prepared.extend(aggregate);
+  Box over_the_frame = prepared.transformed(*at.end);
+  if (o.has_mesh()) over_the_frame.extend(at.mesh);
+  if (o.has_aggregate()) over_the_frame.extend(at.aggregate);
+  return screen_footprint(camera, over_the_frame).on_screen;
 }
 
 // Whether the shadow of an object off screen can fall into the view: the swept box, the union
@@ -336,14 +306,9 @@ bool shadow_in_view(const PreparedObject& o, const Placement& at,
                     const render::PinholeCamera& camera, const ShadowQuery& shadows) {
   // The swept box: the union of the object's box and the same box moved by -reach along the
   // sun's direction contains every point its shadow can darken within the scene.
-  std::array<float, 3> lo{o.has_mesh() ? at.mesh_lo : at.aggregate_lo};
-  std::array<float, 3> hi{o.has_mesh() ? at.mesh_hi : at.aggregate_hi};
-  if (o.has_mesh() && o.has_aggregate()) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], at.aggregate_lo[a]);
-      hi[a] = std::max(hi[a], at.aggregate_hi[a]);
-    }
-  }
+  Box swept = o.has_mesh() ? at.mesh : at.aggregate;
+  if (o.has_mesh() && o.has_aggregate()) swept.extend(at.aggregate);
+  std::array<float, 3>&lo = swept.lo, &hi = swept.hi;
   const double length = std::sqrt(double(shadows.sun_direction[0]) * shadows.sun_direction[0] +
                                   double(shadows.sun_direction[1]) * shadows.sun_direction[1] +
                                   double(shadows.sun_direction[2]) * shadows.sun_direction[2]);
@@ -353,7 +318,7 @@ bool shadow_in_view(const PreparedObject& o, const Placement& at,
     lo[a] = std::min(lo[a], lo[a] + shift);
     hi[a] = std::max(hi[a], hi[a] + shift);
   }
-  return screen_footprint(camera, lo, hi).on_screen;
+  return screen_footprint(camera, swept).on_screen;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hybrid/frame/box.h"
 #include "hybrid/frame/prepared_object.h"
 #include "stochastic/patches.h"
 #include "render/camera.h"
@@ -24,8 +25,7 @@ struct ScreenFootprint {
   double size() const { return width > height ? width : height; }  // B, in pixels
   double area() const { return width * height; }
 };
-ScreenFootprint screen_footprint(const render::PinholeCamera& camera,
-                                 const std::array<float, 3>& lo, const std::array<float, 3>& hi);
+ScreenFootprint screen_footprint(const render::PinholeCamera& camera, const Box& box);
 
 struct AggregatePlan {
   double B = 0;       // bounding-box size on screen, pixels
@@ -96,9 +96,5 @@ ObjectPlan plan_object(const PreparedObject& object, const render::PinholeCamera
                        const render::ThinLensCamera* lens = nullptr,
                        const render::Transform3x4* transform = nullptr,
                        const render::Transform3x4* transform_end = nullptr);
-
-// The box around the eight corners of [lo, hi] moved by `transform`.
-void transform_box(const render::Transform3x4& transform, std::array<float, 3>& lo,
-                   std::array<float, 3>& hi);
 
 }  // namespace thicket::hybrid

@@ -36,14 +36,10 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
   o.reasons = c.reasons;
   o.mesh = extract_element_detail(soup, c, &o.import_notes);
   if (o.has_mesh()) {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
-    o.mesh_min = {kInf, kInf, kInf};
-    o.mesh_max = {-kInf, -kInf, -kInf};
+    o.mesh_bounds = Box::empty();
     for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
-      for (int a = 0; a < 3; ++a) {
-        o.mesh_min[a] = std::min(o.mesh_min[a], o.mesh.positions[3 * v + a]);
-        o.mesh_max[a] = std::max(o.mesh_max[a], o.mesh.positions[3 * v + a]);
-      }
+      const float* p = &o.mesh.positions[3 * v];
+      o.mesh_bounds.extend(std::array<float, 3>{p[0], p[1], p[2]});
     }
   }
   stochastic::Aggregate imported = extract_aggregate(soup, c, d.color, &o.group_names);
@@ -81,19 +77,16 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
   o.reasons.push_back(std::to_string(o.aggregate.element_count()) + " generated curves in " +
                       std::to_string(g.patch_count) + " patches: aggregate detail");
   // Each patch's box, around its control points widened by their radii.
-  constexpr float kInf = std::numeric_limits<float>::infinity();
   const size_t patches = o.patch_count();
-  o.patch_min.assign(patches, {kInf, kInf, kInf});
-  o.patch_max.assign(patches, {-kInf, -kInf, -kInf});
+  o.patch_bounds.assign(patches, Box::empty());
   const stochastic::Aggregate& a = o.aggregate;
   for (size_t p = 0; p < patches; ++p) {
     for (uint32_t e = o.patch_offsets[p]; e < o.patch_offsets[p + 1]; ++e) {
       for (uint32_t k = a.curve_point_offsets[e]; k < a.curve_point_offsets[e + 1]; ++k) {
         const float* q = &a.curve_points[4 * size_t{k}];
-        for (int axis = 0; axis < 3; ++axis) {
-          o.patch_min[p][axis] = std::min(o.patch_min[p][axis], q[axis] - q[3]);
-          o.patch_max[p][axis] = std::max(o.patch_max[p][axis], q[axis] + q[3]);
-        }
+        // The control point widened by its radius.
+        o.patch_bounds[p].extend(std::array<float, 3>{q[0] - q[3], q[1] - q[3], q[2] - q[3]});
+        o.patch_bounds[p].extend(std::array<float, 3>{q[0] + q[3], q[1] + q[3], q[2] + q[3]});
       }
     }
   }

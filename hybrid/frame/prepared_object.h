@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hybrid/frame/box.h"
 #include "hybrid/frame/scene.h"
 #include "meshlod/mesh.h"
 #include "render/instance.h"
@@ -35,7 +36,7 @@ struct PreparedObject {
   // Element detail: one mesh of every connected component classified as element detail, with
   // the file's normals and texture coordinates when it has them.
   meshlod::Mesh mesh;
-  std::array<float, 3> mesh_min{}, mesh_max{};
+  Box mesh_bounds;
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // when the mesh has no vertex colours
   // The collapse sequence, recorded once on the first frame that needs a decimated level (null
   // until then: a mesh large on screen in every frame is never decimated); every level after
@@ -55,10 +56,10 @@ struct PreparedObject {
   std::vector<std::string> group_names;
   // Aggregates grown in patches (hybrid/assets/curve_generators.h): the aggregate holds the patches one
   // after another, each in its own priority order (stochastic/patches.h); patch p is elements
-  // [patch_offsets[p], patch_offsets[p + 1]) within the box [patch_min[p], patch_max[p]].
+  // [patch_offsets[p], patch_offsets[p + 1]) within the box patch_bounds[p].
   // Empty: one patch, the whole aggregate.
   std::vector<uint32_t> patch_offsets;
-  std::vector<std::array<float, 3>> patch_min, patch_max;
+  std::vector<Box> patch_bounds;
   // The patches' neighbours for lambda blended across their borders (SimplificationSettings::
   // patch_blend), built once from the boxes above.
   stochastic::PatchBlend patch_blend;
