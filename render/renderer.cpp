@@ -68,6 +68,40 @@ void set_ray(RTCRay16& r, int k, const Vec3f& origin, const Vec3f& direction, fl
   r.flags[k] = 0;
 }
 
+// A secondary-ray packet's context: for each ray whose origin is on a curve, that curve, which the
+// filter below ignores over its skip distance (Shading::OwnCurve).
+struct SecondaryContext {
+  RTCIntersectContext context;  // first: Embree passes &context to the filter
+  Shading::OwnCurve own[kPacket];
+};
+
+void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
+  const auto* secondary = reinterpret_cast<const SecondaryContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const Shading::OwnCurve& own = secondary->own[RTCRayN_id(args->ray, args->N, i)];
+    if (own.geom == RTC_INVALID_GEOMETRY_ID) continue;
+    if (RTCHitN_geomID(args->hit, args->N, i) != own.geom ||
+        RTCHitN_instID(args->hit, args->N, i, 0) != own.inst) {
+      continue;
+    }
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const bool same_curve = prim + 1 >= own.prim && prim <= own.prim + 1;  // itself or a neighbour
+    if (same_curve && RTCRayN_tfar(args->ray, args->N, i) < own.distance) args->valid[i] = 0;
+  }
+}
+
+// A context for a secondary packet from these hits: the filter only when one starts on a curve.
+void init_secondary(SecondaryContext& c, const Shading* hits, const int* valid) {
+  rtcInitIntersectContext(&c.context);
+  bool any_curve = false;
+  for (int k = 0; k < kPacket; ++k) {
+    c.own[k] = valid[k] ? hits[k].own_curve : Shading::OwnCurve{};
+    any_curve |= c.own[k].geom != RTC_INVALID_GEOMETRY_ID;
+  }
+  c.context.filter = any_curve ? ignore_own_curve : nullptr;
+}
+
 // One pixel's running sums, in sample order.
 struct PixelSums {
   double rgb[3] = {0, 0, 0};
@@ -126,15 +160,15 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     if (!(cos_sun > 0.f)) continue;
     sun_weight[k] = cos_sun / kPi;
     if (tracer.settings.shadows) {
-      set_ray(shadow, k, hits[k].origin, tracer.sun_l, hits[k].tnear, times[k]);
+      set_ray(shadow, k, hits[k].origin, tracer.sun_l, 0.f, times[k]);
       shadow_valid[k] = -1;
       any_shadow = true;
     }
   }
   if (any_shadow) {
-    RTCIntersectContext shadow_context;
-    rtcInitIntersectContext(&shadow_context);
-    rtcOccluded16(shadow_valid, tracer.scene, &shadow_context, &shadow);
+    SecondaryContext shadow_context;
+    init_secondary(shadow_context, hits, shadow_valid);
+    rtcOccluded16(shadow_valid, tracer.scene, &shadow_context.context, &shadow);
     for (int k = 0; k < count; ++k) {
       if (!shadow_valid[k]) continue;
       ++rays;
@@ -157,14 +191,14 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       const uint32_t sample = static_cast<uint32_t>(first + k);
       const Vec3f d =
           cosine_direction(hits[k].n, random.uniform(sample, dim), random.uniform(sample, dim + 1));
-      set_ray(sky, k, hits[k].origin, d, hits[k].tnear, times[k]);
+      set_ray(sky, k, hits[k].origin, d, 0.f, times[k]);
       sky_valid[k] = -1;
       any = true;
     }
     if (!any) break;
-    RTCIntersectContext sky_context;
-    rtcInitIntersectContext(&sky_context);
-    rtcOccluded16(sky_valid, tracer.scene, &sky_context, &sky);
+    SecondaryContext sky_context;
+    init_secondary(sky_context, hits, sky_valid);
+    rtcOccluded16(sky_valid, tracer.scene, &sky_context.context, &sky);
     for (int k = 0; k < count; ++k) {
       if (!sky_valid[k]) continue;
       ++rays;

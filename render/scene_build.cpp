@@ -103,7 +103,8 @@ RTCScene new_scene(EmbreeContext& embree) {
   RTCScene scene = rtcNewScene(embree.device());
   embree.check("rtcNewScene");
   // Robust: watertight traversal, so meshes that tile the view leave no cracks on shared edges.
-  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  // The context filter: secondary rays from a curve ignore that curve (renderer.cpp).
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
   return scene;
 }

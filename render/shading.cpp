@@ -18,7 +18,10 @@ constexpr float kRayOffset = 1e-4f;
 
 // A curve is thick: a secondary ray leaving its surface can cross the same ribbon or tube again
 // within its width (a flat ribbon turns to face every ray, so the new ray meets it at once).
-// Secondary rays from a curve hit skip this many radii of the curve before they count hits.
+// Secondary rays from a curve hit ignore that curve (its segment and the neighbouring ones) for
+// this many radii; other curves occlude from the start. (Skipping a distance instead skipped
+// the neighbours too, and a simplified hair, 1/lambda times wider, skipped 1/lambda times more
+// of them: simplified fur came out brighter, bench/fidelity-causes.md.)
 constexpr float kCurveSkipRadii = 4.f;
 
 // An orthonormal basis around unit n (Duff et al. 2017, "Building an Orthonormal Basis,
@@ -151,7 +154,9 @@ Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f& direct
     const Vec3f p = origin + tfar * direction;
     const float scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])}) + tfar;
     s.origin = p + (kRayOffset * scale) * n;
-    s.tnear = kCurveSkipRadii * radius;
+    if (ref->kind == GeometryRef::Kind::kCurves) {
+      s.own_curve = {geom_id, prim_id, inst_id, kCurveSkipRadii * radius};
+    }
   }
   return s;
 }

@@ -34,7 +34,13 @@ struct Tracer {
 struct Shading {
   bool hit = false;
   Vec3f n, rho, origin;  // unit normal facing the camera ray; albedo; secondary-ray origin
-  float tnear = 0.f;     // secondary rays skip this much (curves), see kCurveSkipRadii
+  // A curve hit: secondary rays ignore hits on this segment and its neighbours in the same
+  // geometry and instance nearer than `distance` (see kCurveSkipRadii); geom is
+  // RTC_INVALID_GEOMETRY_ID for any other hit, whose secondary rays count every hit.
+  struct OwnCurve {
+    unsigned geom = RTC_INVALID_GEOMETRY_ID, prim = 0, inst = RTC_INVALID_GEOMETRY_ID;
+    float distance = 0.f;
+  } own_curve;
   float distance = std::numeric_limits<float>::infinity();
   uint32_t object_id = kNoObject;
   float lambda = 0.f;

@@ -35,7 +35,9 @@ CurveSet horizontal_curve(CurveBasis basis, CurveShape shape, float w0, float w1
   const int points = basis == CurveBasis::kBezier ? 4 : 2;
   for (int i = 0; i < points; ++i) {
     const float t = static_cast<float>(i) / static_cast<float>(points - 1);
-    c.points.insert(c.points.end(), {-10.f + 20.f * t, 0.f, 0.f, 0.5f * (w0 + (w1 - w0) * t)});
+    for (float value : {-10.f + 20.f * t, 0.f, 0.f, 0.5f * (w0 + (w1 - w0) * t)}) {
+      c.points.push_back(value);  // x, y, z, radius
+    }
   }
   c.indices = {0};
   c.color = {0.2f, 0.7f, 0.1f};
@@ -128,8 +130,9 @@ TEST(Curves, SegmentColoursAndShading) {
 }
 
 // A ribbon turns to face every ray, so a shadow ray leaving its surface would meet it again at
-// once; the renderer skips a few radii (kCurveSkipRadii). Lit from the camera's side, nothing can
-// shadow the curve's front: with shadow rays on, every pixel must equal the unshadowed render.
+// once; the renderer ignores the curve itself for a few radii (kCurveSkipRadii). Lit from the
+// camera's side, nothing can shadow the curve's front: with shadow rays on, every pixel must equal
+// the unshadowed render.
 TEST(Curves, CurvesDoNotShadowThemselves) {
   for (CurveShape shape : {CurveShape::kFlat, CurveShape::kRound}) {
     Scene scene;
@@ -145,6 +148,40 @@ TEST(Curves, CurvesDoNotShadowThemselves) {
     const Image shadowed = render(scene, curve_camera(), light, s);
     EXPECT_EQ(shadowed.rgb, unshadowed.rgb) << "shape " << static_cast<int>(shape);
   }
+}
+
+// ... but only the curve itself: another curve within those radii still shadows it. A wide tube
+// (radius 0.5, as a simplified hair is widened) with a thinner one (radius 0.3) 1 unit above its
+// front (y = 1, z = 0.5), and a sun almost straight above (0, 1, 0.1): the shadow ray from the
+// wide tube's front at the image centre, (0, 0, 0.5), passes 0.1 from the thin tube's axis about
+// 1 unit away, inside 4 radii (2 units), so it is in shadow. Skipping a distance (the previous
+// rule) left it lit, which made simplified fur brighter than the fur it stands for.
+TEST(Curves, OtherCurvesShadowWithinTheSkipDistance) {
+  Scene scene;
+  scene.curves.push_back(horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f));
+  CurveSet above = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 0.6f, 0.6f);
+  for (size_t k = 0; k < above.points.size(); k += 4)
+    above.points[k + 1] = 1.f, above.points[k + 2] = 0.5f;
+  above.object_id = 10;
+  scene.curves.push_back(above);
+  RenderSettings s;
+  s.samples_per_axis = 2;
+  s.sky_samples = 0;
+  Lighting light;
+  light.sun_direction = {0.f, 1.f, 0.1f};  // n.l = 0.1 on the tube's front, normal +z
+  light.sun_irradiance = {kPi, kPi, kPi};
+  light.sky_radiance = {0.f, 0.f, 0.f};
+  const PinholeCamera camera = curve_camera();
+  s.shadows = false;
+  const Image unshadowed = render(scene, camera, light, s);
+  s.shadows = true;
+  const Image shadowed = render(scene, camera, light, s);
+  const size_t pixel = static_cast<size_t>(camera.height / 2) * camera.width + camera.width / 2;
+  ASSERT_EQ(shadowed.object_id[pixel], 9u);  // the wide tube (horizontal_curve's id)
+  // Lit without shadow rays: rho/pi * E * n.l with rho = 0.7 in green and n.l about 0.04 on
+  // the tube's front just below its axis (the pixel's row); nothing reaches it with them.
+  EXPECT_GT(unshadowed.rgb[3 * pixel + 1], 0.01f);
+  EXPECT_EQ(shadowed.rgb[3 * pixel + 1], 0.f);
 }
 
 TEST(Curves, InvalidCurvesAreRejected) {
