@@ -68,18 +68,22 @@ void set_ray(RTCRay16& r, int k, const Vec3f& origin, const Vec3f& direction, fl
   r.flags[k] = 0;
 }
 
-// A secondary-ray packet's context: for each ray whose origin is on a curve, that curve, which the
-// filter below ignores over its skip distance (Shading::OwnCurve).
+// A secondary-ray packet's context: for each ray whose origin is on a curve, that curve (its
+// geometry, primitive and instance) and the distance over which the filter below ignores it
+// (Shading::curve_skip).
 struct SecondaryContext {
   RTCIntersectContext context;  // first: Embree passes &context to the filter
-  Shading::OwnCurve own[kPacket];
+  struct OwnCurve {
+    unsigned geom = RTC_INVALID_GEOMETRY_ID, prim = 0, inst = RTC_INVALID_GEOMETRY_ID;
+    float distance = 0.f;
+  } own[kPacket];
 };
 
 void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
   const auto* secondary = reinterpret_cast<const SecondaryContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    const Shading::OwnCurve& own = secondary->own[RTCRayN_id(args->ray, args->N, i)];
+    const SecondaryContext::OwnCurve& own = secondary->own[RTCRayN_id(args->ray, args->N, i)];
     if (own.geom == RTC_INVALID_GEOMETRY_ID) continue;
     if (RTCHitN_geomID(args->hit, args->N, i) != own.geom ||
         RTCHitN_instID(args->hit, args->N, i, 0) != own.inst) {
@@ -91,13 +95,18 @@ void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-// A context for a secondary packet from these hits: the filter only when one starts on a curve.
-void init_secondary(SecondaryContext& c, const Shading* hits, const int* valid) {
+// A context for a secondary packet from the camera rays' hits: the filter only when one of its
+// rays starts on a curve.
+void init_secondary(SecondaryContext& c, const Shading* hits, const RTCHit16& camera_hits,
+                    const int* valid) {
   rtcInitIntersectContext(&c.context);
   bool any_curve = false;
   for (int k = 0; k < kPacket; ++k) {
-    c.own[k] = valid[k] ? hits[k].own_curve : Shading::OwnCurve{};
-    any_curve |= c.own[k].geom != RTC_INVALID_GEOMETRY_ID;
+    c.own[k] = {};
+    if (!valid[k] || !(hits[k].curve_skip > 0.f)) continue;
+    c.own[k] = {camera_hits.geomID[k], camera_hits.primID[k], camera_hits.instID[0][k],
+                hits[k].curve_skip};
+    any_curve = true;
   }
   c.context.filter = any_curve ? ignore_own_curve : nullptr;
 }
@@ -167,7 +176,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
   }
   if (any_shadow) {
     SecondaryContext shadow_context;
-    init_secondary(shadow_context, hits, shadow_valid);
+    init_secondary(shadow_context, hits, rh.hit, shadow_valid);
     rtcOccluded16(shadow_valid, tracer.scene, &shadow_context.context, &shadow);
     for (int k = 0; k < count; ++k) {
       if (!shadow_valid[k]) continue;
@@ -197,7 +206,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     }
     if (!any) break;
     SecondaryContext sky_context;
-    init_secondary(sky_context, hits, sky_valid);
+    init_secondary(sky_context, hits, rh.hit, sky_valid);
     rtcOccluded16(sky_valid, tracer.scene, &sky_context.context, &sky);
     for (int k = 0; k < count; ++k) {
       if (!sky_valid[k]) continue;

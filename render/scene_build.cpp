@@ -99,12 +99,17 @@ void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, u
   result.curve_segments += curves.segment_count();
 }
 
-RTCScene new_scene(EmbreeContext& embree) {
+// with_curves: the frame holds curves anywhere (top level or a prototype), whose secondary rays
+// ignore their own curve through the context filter (renderer.cpp). Embree wants the flag on
+// every scene a filtered ray traverses, so it is all of the frame's scenes or none: frames
+// without curves do not pay for the filter's check.
+RTCScene new_scene(EmbreeContext& embree, bool with_curves) {
   RTCScene scene = rtcNewScene(embree.device());
   embree.check("rtcNewScene");
   // Robust: watertight traversal, so meshes that tile the view leave no cracks on shared edges.
-  // The context filter: secondary rays from a curve ignore that curve (renderer.cpp).
-  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  rtcSetSceneFlags(scene, with_curves
+                              ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
+                              : RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
   return scene;
 }
@@ -155,18 +160,22 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
   // Prototypes first, and only those an instance uses: a scene never pays for an unused asset.
   std::vector<bool> used(scene.prototypes.size(), false);
   for (const Instance& inst : scene.instances) used[inst.prototype] = true;
+  bool with_curves = !scene.curves.empty();
+  for (size_t p = 0; p < scene.prototypes.size(); ++p) {
+    with_curves |= used[p] && !scene.prototypes[p].curves.empty();
+  }
   embree.prototypes().assign(scene.prototypes.size(), nullptr);
   built.prototypes.resize(scene.prototypes.size());
   for (size_t p = 0; p < scene.prototypes.size(); ++p) {
     if (!used[p]) continue;
-    RTCScene proto = new_scene(embree);
+    RTCScene proto = new_scene(embree, with_curves);
     embree.prototypes()[p] = proto;
     add_geometry(embree, proto, scene.prototypes[p], built.prototypes[p], result);
     rtcCommitScene(proto);
     embree.check("building prototype " + std::to_string(p));
   }
 
-  embree.scene() = new_scene(embree);
+  embree.scene() = new_scene(embree, with_curves);
   RTCScene top = embree.scene();
   unsigned id = add_geometry(embree, top, scene, built.top, result);
   for (const Instance& inst : scene.instances) {

@@ -3,6 +3,8 @@
 // directions of the sky rays. Not part of the public API.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -12,6 +14,7 @@
 #include "render/scene_build.h"
 #include "render/thin_lens_camera.h"
 #include "render/vec3.h"
+#include "render/vec_math.h"
 
 namespace thicket::render::detail {
 
@@ -34,13 +37,10 @@ struct Tracer {
 struct Shading {
   bool hit = false;
   Vec3f n, rho, origin;  // unit normal facing the camera ray; albedo; secondary-ray origin
-  // A curve hit: secondary rays ignore hits on this segment and its neighbours in the same
-  // geometry and instance nearer than `distance` (see kCurveSkipRadii); geom is
-  // RTC_INVALID_GEOMETRY_ID for any other hit, whose secondary rays count every hit.
-  struct OwnCurve {
-    unsigned geom = RTC_INVALID_GEOMETRY_ID, prim = 0, inst = RTC_INVALID_GEOMETRY_ID;
-    float distance = 0.f;
-  } own_curve;
+  // A curve hit: secondary rays ignore hits on this segment and its neighbours (in the same
+  // geometry and instance) nearer than this (see kCurveSkipRadii); 0 for any other hit, whose
+  // secondary rays count every hit. (A float, so Shading stays as small as the tile loop needs.)
+  float curve_skip = 0.f;
   float distance = std::numeric_limits<float>::infinity();
   uint32_t object_id = kNoObject;
   float lambda = 0.f;
@@ -52,5 +52,160 @@ struct Shading {
 Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f& direction, float tfar,
                   float time, const Vec3f& ng, unsigned geom_id, unsigned prim_id, unsigned inst_id,
                   float u, float v);
+
+// Definitions, inline: render()'s tile loop calls them for every sample, and in a translation
+// unit of their own (not inlined) they cost 7 % of the primary-ray throughput
+// (BM_PrimaryRatio/mesh_1M, 0.81 -> 0.75 of a bare Embree loop).
+
+inline constexpr float kPi = 3.14159265358979323846f;
+
+// Secondary rays start this far (relative to the magnitude of the hit point plus the hit
+// distance, which bounds the float error of the hit point) along the normal facing the ray, so a
+// surface never shadows itself. 1e-4 is ~1000x the single-precision error of the hit point.
+inline constexpr float kRayOffset = 1e-4f;
+
+// A curve is thick: a secondary ray leaving its surface can cross the same ribbon or tube again
+// within its width (a flat ribbon turns to face every ray, so the new ray meets it at once).
+// Secondary rays from a curve hit ignore that curve (its segment and the neighbouring ones) for
+// this many radii; other curves occlude from the start. (Skipping a distance instead skipped
+// the neighbours too, and a simplified hair, 1/lambda times wider, skipped 1/lambda times more
+// of them: simplified fur came out brighter, bench/fidelity-causes.md.)
+inline constexpr float kCurveSkipRadii = 4.f;
+
+// An orthonormal basis around unit n (Duff et al. 2017, "Building an Orthonormal Basis,
+// Revisited"): branch-free and continuous except at n.z = 0 sign flips.
+inline void orthonormal_basis(const Vec3f& n, Vec3f& t, Vec3f& b) {
+  const float sign = std::copysign(1.f, n[2]);
+  const float a = -1.f / (sign + n[2]);
+  const float c = n[0] * n[1] * a;
+  t = {1.f + sign * n[0] * n[0] * a, sign * c, -sign * n[0]};
+  b = {c, sign + n[1] * n[1] * a, -n[1]};
+}
+
+inline Vec3f triangle_albedo(const TriangleMesh& mesh, unsigned prim, float u, float v) {
+  if (!mesh.face_colors.empty()) {
+    const float* c = &mesh.face_colors[3 * size_t{prim}];
+    return {c[0], c[1], c[2]};
+  }
+  if (!mesh.vertex_colors.empty()) {
+    const uint32_t* tri = &mesh.indices[3 * size_t{prim}];
+    const float w0 = 1.f - u - v;
+    Vec3f c;
+    for (int k = 0; k < 3; ++k) {
+      c[k] = w0 * mesh.vertex_colors[3 * size_t{tri[0]} + k] +
+             u * mesh.vertex_colors[3 * size_t{tri[1]} + k] +
+             v * mesh.vertex_colors[3 * size_t{tri[2]} + k];
+    }
+    return c;
+  }
+  return mesh.color;
+}
+
+inline Vec3f face_albedo(const std::vector<float>& colors, const Vec3f& fallback, unsigned prim) {
+  if (colors.empty()) return fallback;
+  const float* c = &colors[3 * size_t{prim}];
+  return {c[0], c[1], c[2]};
+}
+
+// The instance transform at frame time t, as Embree interpolates it (linearly, entry by entry).
+inline Transform3x4 transform_at(const Instance& inst, float t) {
+  if (!inst.transform_end || t == 0.f) return inst.transform;
+  Transform3x4 m;
+  for (int i = 0; i < 12; ++i) m[i] = (1.f - t) * inst.transform[i] + t * (*inst.transform_end)[i];
+  return m;
+}
+
+// An object-space normal (Embree reports instance hits' Ng in the prototype's space) to world
+// space: the cofactor matrix of the linear part, det(M) M^-T, which needs no division and keeps
+// the direction (up to sign, which two-sided shading ignores). With rows r0, r1, r2 of M, the
+// rows of det(M) M^-T are r1 x r2, r2 x r0 and r0 x r1.
+inline Vec3f transform_normal(const Transform3x4& m, const Vec3f& n) {
+  const Vec3f r0{m[0], m[1], m[2]}, r1{m[4], m[5], m[6]}, r2{m[8], m[9], m[10]};
+  return {dot(cross(r1, r2), n), dot(cross(r2, r0), n), dot(cross(r0, r1), n)};
+}
+
+// How much the transform scales a curve's radius: the largest stretch of a unit axis (the largest
+// column norm of M), exact for rotations with uniform scale, an estimate for shears.
+inline float max_scale(const Transform3x4& m) {
+  float s = 0.f;
+  for (int c = 0; c < 3; ++c) {
+    s = std::max(s, std::sqrt(m[c] * m[c] + m[4 + c] * m[4 + c] + m[8 + c] * m[8 + c]));
+  }
+  return s;
+}
+
+inline Vec3f cosine_direction(const Vec3f& n, float u1, float u2) {
+  const float r = std::sqrt(u1);
+  const float phi = 2.f * kPi * u2;
+  const float z = std::sqrt(std::max(0.f, 1.f - u1));
+  Vec3f t, b;
+  orthonormal_basis(n, t, b);
+  return r * std::cos(phi) * t + r * std::sin(phi) * b + z * n;
+}
+
+inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f& direction,
+                         float tfar, float time, const Vec3f& ng, unsigned geom_id,
+                         unsigned prim_id, unsigned inst_id, float u, float v) {
+  Shading s;
+  const Instance* inst = nullptr;
+  const GeometryRef* ref;
+  if (inst_id != RTC_INVALID_GEOMETRY_ID) {
+    inst = tracer.built->top[inst_id].instance;
+    ref = &tracer.built->prototypes[inst->prototype][geom_id];
+  } else {
+    ref = &tracer.built->top[geom_id];
+  }
+  Vec3f n = ng;
+  float radius = 0.f;
+  uint32_t object_id = 0;
+  switch (ref->kind) {
+    case GeometryRef::Kind::kTriangles:
+      s.rho = triangle_albedo(*ref->triangles, prim_id, u, v);
+      object_id = ref->triangles->object_id;
+      s.lambda = ref->triangles->lambda;
+      break;
+    case GeometryRef::Kind::kQuads:
+      s.rho = face_albedo(ref->quads->face_colors, ref->quads->color, prim_id);
+      object_id = ref->quads->object_id;
+      s.lambda = ref->quads->lambda;
+      break;
+    case GeometryRef::Kind::kCurves: {
+      const CurveSet& c = *ref->curves;
+      s.rho = face_albedo(c.segment_colors, c.color, prim_id);
+      object_id = c.object_id;
+      s.lambda = c.lambda;
+      const uint32_t first = c.indices[prim_id];
+      const uint32_t count = c.basis == CurveBasis::kBezier ? 4u : 2u;
+      for (uint32_t k = 0; k < count; ++k)
+        radius = std::max(radius, c.points[4 * size_t{first + k} + 3]);
+      break;
+    }
+    case GeometryRef::Kind::kInstance:
+    case GeometryRef::Kind::kNone:
+      break;  // Embree never reports these as the hit geometry
+  }
+  if (inst) {
+    const Transform3x4 m = transform_at(*inst, time);
+    n = transform_normal(m, n);
+    radius *= max_scale(m);
+    if (inst->object_id != kNoObject) object_id = inst->object_id;
+  }
+  s.hit = true;
+  s.distance = tfar;
+  s.object_id = object_id;
+  // Two-sided: the normal faces the incoming ray.
+  n = normalize(n);
+  if (dot(n, direction) > 0.f) n = -1.f * n;
+  s.n = n;
+  if (tracer.secondary_rays) {  // primary-only renders skip this
+    const Vec3f p = origin + tfar * direction;
+    const float scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])}) + tfar;
+    s.origin = p + (kRayOffset * scale) * n;
+    if (ref->kind == GeometryRef::Kind::kCurves) {
+      s.curve_skip = kCurveSkipRadii * radius;
+    }
+  }
+  return s;
+}
 
 }  // namespace thicket::render::detail
