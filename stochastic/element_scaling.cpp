@@ -89,15 +89,15 @@ void scale_element(const float* in, size_t vertex_count, double s, ElementScalin
     // Never wider than long: past the factor s_w that makes the element's widest extent
     // across its axis equal its length, the rest of s goes both ways, sqrt(s / s_w) each
     // (the area is still multiplied by s: sqrt(s / s_w) * s_w * sqrt(s / s_w) = s).
-    double half_width = 0;
+    double half_width2 = 0;  // squared: one square root per element, not per vertex
     for (size_t v = 0; v < vertex_count; ++v) {
       double d[3], along = 0;
       for (int c = 0; c < 3; ++c) d[c] = in[3 * v + c] - centroid[c], along += d[c] * axis[c];
       double across2 = 0;
       for (int c = 0; c < 3; ++c) across2 += (d[c] - along * axis[c]) * (d[c] - along * axis[c]);
-      half_width = std::max(half_width, std::sqrt(across2));
+      half_width2 = std::max(half_width2, across2);
     }
-    const double s_w = half_width > 0 ? length / (2 * half_width) : s;
+    const double s_w = half_width2 > 0 ? length / (2 * std::sqrt(half_width2)) : s;
     if (s > s_w) along_scale = std::sqrt(s / s_w), across = s_w * along_scale;
   }
   for (size_t v = 0; v < vertex_count; ++v) {

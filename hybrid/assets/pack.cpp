@@ -41,7 +41,9 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
     throw InputError(source + ": the priority order must be random or stratified");
   }
   stochastic::validate(imported);
-  imported.scaling = stochastic::choose_scaling(imported);
+  // Soups come through extract_aggregate, which chose each element's scaling already; other
+  // aggregates (hair models, generated curves) get the same rule here.
+  if (imported.scaling.empty()) imported.scaling = stochastic::choose_scaling(imported);
   const std::vector<uint32_t> order =
       settings.order == PriorityOrderKind::stratified
           ? stochastic::stratified_priority_order(imported, settings.seed)

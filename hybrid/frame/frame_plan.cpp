@@ -22,7 +22,7 @@ float scene_extent(const std::vector<PreparedObject>& objects) {
   Box all = Box::empty();
   for (const PreparedObject& o : objects) {
     if (o.has_mesh()) all.extend(o.mesh_bounds);
-    if (o.has_aggregate()) all.extend(Box::of(o.statistics.bounds_min, o.statistics.bounds_max));
+    if (o.has_aggregate()) all.extend(o.aggregate_bounds());
   }
   double d2 = 0;
   for (int a = 0; a < 3; ++a) {

@@ -73,7 +73,6 @@ stochastic::BlurAmounts blur_at(const render::ThinLensCamera& lens, const Box& b
 
 }  // namespace
 
-
 namespace {
 
 // Where an object (or an instance of it) is in the frame: its boxes and element size as the
@@ -89,7 +88,7 @@ struct Placement {
       : transform(transform_start),
         end(transform_start ? (transform_end ? transform_end : transform_start)
                             : (o.motion ? &*o.motion : nullptr)),
-        aggregate(Box::of(o.statistics.bounds_min, o.statistics.bounds_max)),
+        aggregate(o.aggregate_bounds()),
         mesh(o.mesh_bounds),
         element_size(o.statistics.element_size) {
     if (transform) {
@@ -130,8 +129,8 @@ void plan_patches(AggregatePlan& a, const PreparedObject& o, const Placement& at
     double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
     double factor = std::min(1.0, settings.detail_scale);
     if (lens) {
-      factor *= stochastic::lambda_blur(blur_at(*lens, box, at.element_size, velocity),
-                                        settings.h_blur);
+      factor *=
+          stochastic::lambda_blur(blur_at(*lens, box, at.element_size, velocity), settings.h_blur);
     }
     lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
     stochastic::PatchLevel& level = a.patches[p];
@@ -221,8 +220,7 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     // Section 3.1: blurred elements blur into one another, so fewer are needed. The blur is
     // measured at the aggregate's centre, relative to one element's size on screen.
     const stochastic::BlurAmounts blur =
-        blur_at(*lens, at.aggregate, at.element_size,
-                at.velocity_of(Box::of(o.statistics.bounds_min, o.statistics.bounds_max)));
+        blur_at(*lens, at.aggregate, at.element_size, at.velocity_of(o.aggregate_bounds()));
     a.blur = stochastic::relative_blur(blur);
     a.lambda_blur = stochastic::lambda_blur(blur, settings.h_blur);
     if (a.lambda_blur < 1.0) {
@@ -290,7 +288,7 @@ MeshPlan plan_mesh(const PreparedObject& o, const Placement& at,
 // the union of its boxes at frame times 0 and 1 (which holds a translation's path).
 bool in_view_while_moving(const PreparedObject& o, const Placement& at,
                           const render::PinholeCamera& camera) {
-  const Box aggregate = Box::of(o.statistics.bounds_min, o.statistics.bounds_max);
+  const Box aggregate = o.aggregate_bounds();
   Box prepared = o.has_mesh() ? o.mesh_bounds : aggregate;
   if (o.has_mesh() && o.has_aggregate()) prepared.extend(aggregate);
   Box over_the_frame = prepared.transformed(*at.end);

@@ -69,6 +69,7 @@ struct PreparedObject {
   size_t patch_count() const { return patch_offsets.empty() ? 0 : patch_offsets.size() - 1; }
 
   bool has_mesh() const { return mesh.face_count() > 0; }
+  Box aggregate_bounds() const { return Box::of(statistics.bounds_min, statistics.bounds_max); }
   bool has_aggregate() const { return aggregate.element_count() > 0 || element_file != nullptr; }
   size_t element_count() const {
     return element_file ? element_file->element_count() : aggregate.element_count();
