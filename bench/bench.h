@@ -110,6 +110,10 @@ struct BenchOptions {
   // fidelity: leaves of the sagebrush (the grass field and the furball get 5/8 as many blades
   // and hairs); the default is the demo plant's 320,000.
   size_t fidelity_leaves = 320000;
+  // fidelity: samples per pixel along each axis (4: 16 spp) and whether simplified aggregates
+  // have their occluder set (SimplificationSettings::occluders; off: the kept elements occlude).
+  int fidelity_samples_per_axis = 4;
+  bool fidelity_occluders = true;
 };
 
 // The suites' names, in the order of the header comment.

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/ray_visibility.h"
 #include "render/vec3.h"
 
 namespace thicket::render {
@@ -35,6 +36,7 @@ struct CurveSet {
   uint32_t object_id = 0;             // written to the object-id channel
   float lambda = 1.f;                 // detail level, for the lambda channel only
   std::vector<float> points_end;      // 4 floats per control point at frame time 1; or empty
+  RayVisibility visibility;           // which rays see it (ray_visibility.h); default: all
   size_t point_count() const { return points.size() / 4; }
   size_t segment_count() const { return indices.size(); }
 };

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/ray_visibility.h"
 #include "render/vec3.h"
 
 namespace thicket::render {
@@ -22,6 +23,7 @@ struct QuadMesh {
   uint32_t object_id = 0;            // written to the object-id channel
   float lambda = 1.f;                // detail level, for the lambda channel only
   std::vector<float> positions_end;  // 3 floats per vertex at frame time 1; or empty (static)
+  RayVisibility visibility;          // which rays see it (ray_visibility.h); default: all
   size_t quad_count() const { return indices.size() / 4; }
 };
 

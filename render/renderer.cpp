@@ -52,8 +52,10 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kPacket = 16;  // rays per Embree packet (RTCRayHit16)
 
+// mask: kCameraRayMask for camera rays, a secondary slot's bit (or all of them) for shadow and
+// sky rays (ray_visibility.h).
 void set_ray(RTCRay16& r, int k, const Vec3f& origin, const Vec3f& direction, float tnear,
-             float time) {
+             float time, uint32_t mask) {
   r.org_x[k] = origin[0];
   r.org_y[k] = origin[1];
   r.org_z[k] = origin[2];
@@ -63,9 +65,17 @@ void set_ray(RTCRay16& r, int k, const Vec3f& origin, const Vec3f& direction, fl
   r.dir_z[k] = direction[2];
   r.time[k] = time;
   r.tfar[k] = kInf;
-  r.mask[k] = 0xFFFFFFFFu;
+  r.mask[k] = mask;
   r.id[k] = static_cast<unsigned>(k);
   r.flags[k] = 0;
+}
+
+// A secondary ray's mask: its slot, drawn from its own random dimension, when some geometry is
+// seen by a share of the secondary rays only; otherwise every secondary bit (the same hits).
+uint32_t secondary_mask(const Tracer& tracer, const PixelRandom& random, uint32_t sample,
+                        uint32_t dim) {
+  if (!tracer.secondary_masks) return ~kCameraRayMask;
+  return secondary_ray_mask(random.uniform(sample, dim));
 }
 
 // A secondary-ray packet's context: for each ray whose origin is on a curve, that curve (its
@@ -139,7 +149,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     const CameraSample cs = camera_sample(random, x, y, first + k, n);
     tracer.camera.generate(cs.px, cs.py, cs.lens_u, cs.lens_v, cs.time_u, origins[k], directions[k],
                            times[k]);
-    set_ray(rh.ray, k, origins[k], directions[k], 0.f, times[k]);
+    set_ray(rh.ray, k, origins[k], directions[k], 0.f, times[k], kCameraRayMask);
     rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -169,7 +179,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     if (!(cos_sun > 0.f)) continue;
     sun_weight[k] = cos_sun / kPi;
     if (tracer.settings.shadows) {
-      set_ray(shadow, k, hits[k].origin, tracer.sun_l, 0.f, times[k]);
+      set_ray(shadow, k, hits[k].origin, tracer.sun_l, 0.f, times[k],
+              secondary_mask(tracer, random, static_cast<uint32_t>(first + k), kDimSunSlot));
       shadow_valid[k] = -1;
       any_shadow = true;
     }
@@ -200,7 +211,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       const uint32_t sample = static_cast<uint32_t>(first + k);
       const Vec3f d =
           cosine_direction(hits[k].n, random.uniform(sample, dim), random.uniform(sample, dim + 1));
-      set_ray(sky, k, hits[k].origin, d, 0.f, times[k]);
+      set_ray(sky, k, hits[k].origin, d, 0.f, times[k],
+              secondary_mask(tracer, random, sample, kDimSkySlotFirst + static_cast<uint32_t>(round)));
       sky_valid[k] = -1;
       any = true;
     }
@@ -329,7 +341,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     const bool secondary = settings.shadows || settings.sky_samples > 0;
     const Tracer tracer{
         embree.scene(), &built,   CameraRays(camera), normalize(lighting.sun_direction),
-        lighting,       settings, secondary};
+        lighting,       settings, secondary, built.result.partial_visibility};
     const int ts = settings.tile_size;
     const int tiles_x = (width + ts - 1) / ts;
     const int tiles_y = (height + ts - 1) / ts;

@@ -53,7 +53,9 @@ struct RenderStats {
 // vertex) colours, curves with their segment colours and Embree's normal (a flat ribbon's normal
 // faces the ray), instances with their prototype's colours and normals transformed to world space.
 // Secondary rays from a curve skip a few of its radii, so a ribbon never shadows itself.
-// Shadow and sky rays of a sample see the scene at the sample's time.
+// Shadow and sky rays of a sample see the scene at the sample's time. Geometry may be seen by the
+// camera only, by secondary rays only, or by a share of the secondary rays (RayVisibility,
+// ray_visibility.h): a simplified aggregate's occluder set (stochastic/occluders.h).
 //
 // Throws std::invalid_argument for invalid settings, camera or meshes (sizes, out-of-range
 // indices; the message names the mesh) and std::runtime_error with Embree's message if Embree

@@ -34,7 +34,8 @@ void set_motion_vertices(RTCGeometry geometry, const std::vector<float>& positio
 }
 
 void attach(EmbreeContext& embree, RTCScene scene, RTCGeometry geometry, unsigned id,
-            const std::string& name) {
+            const std::string& name, const RayVisibility& visibility = {}) {
+  rtcSetGeometryMask(geometry, embree_geometry_mask(visibility));
   rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_MEDIUM);
   rtcCommitGeometry(geometry);
   rtcAttachGeometryByID(scene, geometry, id);
@@ -54,7 +55,7 @@ void add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& me
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                              mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
-  attach(embree, scene, geometry, id, "mesh " + std::to_string(id));
+  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), mesh.visibility);
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.triangles += mesh.triangle_count();
 }
@@ -65,7 +66,8 @@ void add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh, unsi
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
                              mesh.indices.data(), 0, 4 * sizeof(uint32_t), mesh.quad_count());
-  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id));
+  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id),
+         mesh.visibility);
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.quads += mesh.quad_count();
 }
@@ -94,7 +96,8 @@ void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, u
   }
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
                              curves.indices.data(), 0, sizeof(uint32_t), curves.segment_count());
-  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id));
+  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id),
+         curves.visibility);
   result.geometry_bytes += curves.indices.size() * sizeof(uint32_t);
   result.curve_segments += curves.segment_count();
 }
@@ -122,6 +125,7 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const TriangleMesh& m : source.meshes) {
     GeometryRef ref;
     if (m.triangle_count() > 0) {
+      result.partial_visibility |= !m.visibility.everything();
       add_triangles(embree, scene, m, id, result);
       ref.kind = GeometryRef::Kind::kTriangles;
       ref.triangles = &m;
@@ -132,6 +136,7 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const QuadMesh& q : source.quads) {
     GeometryRef ref;
     if (q.quad_count() > 0) {
+      result.partial_visibility |= !q.visibility.everything();
       add_quads(embree, scene, q, id, result);
       ref.kind = GeometryRef::Kind::kQuads;
       ref.quads = &q;
@@ -142,6 +147,7 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const CurveSet& c : source.curves) {
     GeometryRef ref;
     if (c.segment_count() > 0) {
+      result.partial_visibility |= !c.visibility.everything();
       add_curves(embree, scene, c, id, result);
       ref.kind = GeometryRef::Kind::kCurves;
       ref.curves = &c;

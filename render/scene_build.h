@@ -26,6 +26,9 @@ using GeometryTable = std::vector<GeometryRef>;
 struct BuildResult {
   size_t geometry_bytes = 0, copied_bytes = 0, triangles = 0, quads = 0, curve_segments = 0,
          instances = 0;
+  // Some geometry is seen by only some rays (ray_visibility.h): secondary rays then carry
+  // their slot in the ray mask. Without it every ray's mask is all ones, as it always was.
+  bool partial_visibility = false;
 };
 
 struct BuiltScene {

@@ -39,6 +39,12 @@ size_t check_vertices(const std::string& name, const std::vector<float>& positio
   return vertices;
 }
 
+void check_visibility(const std::string& name, const RayVisibility& v) {
+  if (!(v.secondary_begin >= 0.f && v.secondary_begin <= v.secondary_end && v.secondary_end <= 1.f)) {
+    fail(name + "visibility needs 0 <= secondary_begin <= secondary_end <= 1");
+  }
+}
+
 void check_indices(const std::string& name, const std::vector<uint32_t>& indices, size_t vertices,
                    uint32_t reach) {
   for (size_t k = 0; k < indices.size(); ++k) {
@@ -60,6 +66,7 @@ void validate(const TriangleMesh& m, const std::string& name) {
     fail(name + "vertex_colors must hold 3 floats per vertex");
   }
   check_indices(name, m.indices, vertices, 0);
+  check_visibility(name, m.visibility);
 }
 
 void validate(const QuadMesh& m, const std::string& name) {
@@ -69,6 +76,7 @@ void validate(const QuadMesh& m, const std::string& name) {
     fail(name + "face_colors must hold 3 floats per quad");
   }
   check_indices(name, m.indices, vertices, 0);
+  check_visibility(name, m.visibility);
 }
 
 void validate(const CurveSet& c, const std::string& name) {
@@ -79,6 +87,7 @@ void validate(const CurveSet& c, const std::string& name) {
     fail(name + "points_end must be empty or hold as many floats as points");
   }
   if (!std::isfinite(c.lambda)) fail(name + "lambda must be finite");
+  check_visibility(name, c.visibility);
   for (const std::vector<float>* points : {&c.points, &c.points_end}) {
     for (size_t k = 3; k < points->size(); k += 4) {
       const float r = (*points)[k];

@@ -31,6 +31,8 @@ struct Tracer {
   Lighting lighting;
   RenderSettings settings;
   bool secondary_rays;  // shadows or sky rays: hits need a secondary-ray origin
+  bool secondary_masks;  // some geometry is seen by a share of the secondary rays only
+                         // (ray_visibility.h): each secondary ray draws its slot
 };
 
 // What a camera sample's hit needs for shading and the extra channels.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/ray_visibility.h"
 #include "render/vec3.h"
 
 namespace thicket::render {
@@ -32,6 +33,7 @@ struct TriangleMesh {
   float lambda = 1.f;  // the stochastic detail level this mesh was rendered at (1 = everything);
                        // only read for the lambda channel (Image::lambda), never for shading
   std::vector<float> positions_end;  // 3 floats per vertex at frame time 1; or empty (static)
+  RayVisibility visibility;          // which rays see it (ray_visibility.h); default: all
   size_t triangle_count() const { return indices.size() / 3; }
 };
 

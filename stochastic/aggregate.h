@@ -87,14 +87,16 @@ void validate(const Aggregate& aggregate);
 // result: the result is stored in priority order. order must be a permutation.
 Aggregate reorder(const Aggregate& in, const std::vector<uint32_t>& order);
 
-// A read-only view of the first `available` elements of an aggregate of `total_elements`
+// A read-only view of elements [first, available) of an aggregate of `total_elements`
 // elements stored in priority order, in the same layout as Aggregate (offsets are global into
 // positions, indices, curve_points and curve_indices). It is what simplify() reads, so the
 // elements can live in an Aggregate or in a memory-mapped element file (element_file.h)
-// without a copy. Only elements [0, available) may be accessed; every offset array holds
-// available + 1 entries.
+// without a copy. Only elements [first, available) may be accessed, and offset entries
+// [first, available]. A prefix (first = 0) is what the kept elements need; the far end of the
+// order (available = total_elements) is what an occluder set needs (occluders.h).
 struct AggregateView {
   size_t total_elements = 0;  // N: element i sits at x = (i + 0.5) / N in the priority order
+  size_t first = 0;
   size_t available = 0;
   size_t group_count = 0;
   const float* positions = nullptr;

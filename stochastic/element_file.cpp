@@ -17,6 +17,7 @@
 #include <system_error>
 #include <utility>
 
+#include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the element file is little-endian");
@@ -501,6 +502,7 @@ ElementFile::ElementFile(ElementFile&& o) noexcept
       order_seed_(o.order_seed_),
       statistics_(std::move(o.statistics_)),
       table_offset_(o.table_offset_),
+      chunk_verified_(std::move(o.chunk_verified_)),
       chunks_verified_(o.chunks_verified_),
       bytes_touched_(o.bytes_touched_) {
   std::copy(std::begin(o.section_), std::end(o.section_), section_);
@@ -521,6 +523,7 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
     statistics_ = std::move(o.statistics_);
     std::copy(std::begin(o.section_), std::end(o.section_), section_);
     table_offset_ = o.table_offset_;
+    chunk_verified_ = std::move(o.chunk_verified_);
     chunks_verified_ = o.chunks_verified_;
     bytes_touched_ = o.bytes_touched_;
   }
@@ -609,7 +612,64 @@ void ElementFile::verify_chunk(size_t chunk) {
     }
   }
   bytes_touched_ += bytes + 8;  // the chunk's slices and its table entry
-  chunks_verified_ = chunk + 1;
+  chunk_verified_[chunk] = true;
+  ++chunks_verified_;
+}
+
+void ElementFile::verify_chunks(size_t first, size_t end) {
+  const size_t chunk_count = (n_ + c_ - 1) / c_;
+  chunk_verified_.resize(chunk_count, false);
+  while (first < end && chunk_verified_[first]) ++first;
+  while (end > first && chunk_verified_[end - 1]) --end;
+  if (first >= end) return;
+  // Ask for the new ranges at once (the mapping is MADV_RANDOM): one sequential read each.
+  // Offsets are clamped to the counts: they are not verified yet.
+  const uint32_t* vo = u32_section(kVertexOffsets);
+  const uint32_t* to = u32_section(kTriangleOffsets);
+  const size_t e0 = first * c_, e1 = std::min(n_, end * c_);
+  auto range = [](const uint32_t* offsets, size_t a, size_t b, size_t limit) {
+    const size_t lo = std::min<size_t>(offsets[a], limit),
+                 hi = std::min<size_t>(offsets[b], limit);
+    return std::pair<size_t, size_t>{lo, hi >= lo ? hi - lo : 0};
+  };
+  const auto [v0, vn] = range(vo, e0, e1, v_);
+  const auto [t0, tn] = range(to, e0, e1, t_);
+  std::pair<size_t, size_t> ranges[kSectionCount] = {
+      {section_[kVertexOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
+      {section_[kTriangleOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
+      {0, 0},
+      {0, 0},
+      {section_[kColors] + 12 * e0, 12 * (e1 - e0)},
+      {section_[kGroups] + 4 * e0, 4 * (e1 - e0)},
+      {section_[kScaling] + e0, e1 - e0},
+      {section_[kPositions] + 12 * v0, 12 * vn},
+      {section_[kIndices] + 12 * t0, 12 * tn},
+      {0, 0},
+      {0, 0}};
+  if (curves_) {
+    const auto [p0, pn] = range(u32_section(kCurvePointOffsets), e0, e1, p_);
+    const auto [s0, sn] = range(u32_section(kCurveSegmentOffsets), e0, e1, s_);
+    ranges[kCurvePointOffsets] = {section_[kCurvePointOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
+    ranges[kCurveSegmentOffsets] = {section_[kCurveSegmentOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
+    ranges[kCurvePoints] = {section_[kCurvePoints] + 16 * p0, 16 * pn};
+    ranges[kCurveIndices] = {section_[kCurveIndices] + 4 * s0, 4 * sn};
+  }
+  const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
+  for (const auto& [offset, bytes] : ranges) {
+    if (bytes == 0) continue;
+    const size_t start = offset / page * page;
+    void* at = const_cast<unsigned char*>(data_) + start;
+    const size_t length = offset + bytes - start;
+#ifdef MADV_POPULATE_READ
+    // Map the whole range in one call instead of one page fault per 4 KB (Linux 5.14+);
+    // older kernels refuse it, and read-ahead is the fallback.
+    if (::madvise(at, length, MADV_POPULATE_READ) == 0) continue;
+#endif
+    ::madvise(at, length, MADV_WILLNEED);
+  }
+  for (size_t k = first; k < end; ++k) {
+    if (!chunk_verified_[k]) verify_chunk(k);
+  }
 }
 
 AggregateView ElementFile::prefix(size_t count) {
@@ -617,58 +677,20 @@ AggregateView ElementFile::prefix(size_t count) {
     throw std::invalid_argument(path_ + ": prefix of " + std::to_string(count) +
                                 " elements, the file has " + std::to_string(n_));
   }
-  const size_t chunks = (count + c_ - 1) / c_;
-  if (chunks > chunks_verified_) {
-    // Ask for the new ranges at once (the mapping is MADV_RANDOM): one sequential read each.
-    // Offsets are clamped to the counts: they are not verified yet.
-    const uint32_t* vo = u32_section(kVertexOffsets);
-    const uint32_t* to = u32_section(kTriangleOffsets);
-    const size_t e0 = chunks_verified_ * c_, e1 = std::min(n_, chunks * c_);
-    auto range = [](const uint32_t* offsets, size_t a, size_t b, size_t limit) {
-      const size_t lo = std::min<size_t>(offsets[a], limit),
-                   hi = std::min<size_t>(offsets[b], limit);
-      return std::pair<size_t, size_t>{lo, hi >= lo ? hi - lo : 0};
-    };
-    const auto [v0, vn] = range(vo, e0, e1, v_);
-    const auto [t0, tn] = range(to, e0, e1, t_);
-    std::pair<size_t, size_t> ranges[kSectionCount] = {
-        {section_[kVertexOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
-        {section_[kTriangleOffsets] + 4 * e0, 4 * (e1 - e0 + 1)},
-        {0, 0},
-        {0, 0},
-        {section_[kColors] + 12 * e0, 12 * (e1 - e0)},
-        {section_[kGroups] + 4 * e0, 4 * (e1 - e0)},
-        {section_[kScaling] + e0, e1 - e0},
-        {section_[kPositions] + 12 * v0, 12 * vn},
-        {section_[kIndices] + 12 * t0, 12 * tn},
-        {0, 0},
-        {0, 0}};
-    if (curves_) {
-      const auto [p0, pn] = range(u32_section(kCurvePointOffsets), e0, e1, p_);
-      const auto [s0, sn] = range(u32_section(kCurveSegmentOffsets), e0, e1, s_);
-      ranges[kCurvePointOffsets] = {section_[kCurvePointOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
-      ranges[kCurveSegmentOffsets] = {section_[kCurveSegmentOffsets] + 4 * e0, 4 * (e1 - e0 + 1)};
-      ranges[kCurvePoints] = {section_[kCurvePoints] + 16 * p0, 16 * pn};
-      ranges[kCurveIndices] = {section_[kCurveIndices] + 4 * s0, 4 * sn};
-    }
-    const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
-    for (const auto& [offset, bytes] : ranges) {
-      if (bytes == 0) continue;
-      const size_t start = offset / page * page;
-      void* at = const_cast<unsigned char*>(data_) + start;
-      const size_t length = offset + bytes - start;
-#ifdef MADV_POPULATE_READ
-      // Map the whole range in one call instead of one page fault per 4 KB (Linux 5.14+);
-      // older kernels refuse it, and read-ahead is the fallback.
-      if (::madvise(at, length, MADV_POPULATE_READ) == 0) continue;
-#endif
-      ::madvise(at, length, MADV_WILLNEED);
-    }
-    for (size_t k = chunks_verified_; k < chunks; ++k) verify_chunk(k);
+  return range(0, count);
+}
+
+AggregateView ElementFile::range(size_t first, size_t count) {
+  if (first > n_ || count > n_ - first) {
+    throw std::invalid_argument(path_ + ": elements " + std::to_string(first) + " to " +
+                                std::to_string(first + count) + ", the file has " +
+                                std::to_string(n_));
   }
+  verify_chunks(first / c_, (first + count + c_ - 1) / c_);
   AggregateView view;
   view.total_elements = n_;
-  view.available = count;
+  view.first = first;
+  view.available = first + count;
   view.group_count = g_;
   view.vertex_offsets = u32_section(kVertexOffsets);
   view.triangle_offsets = u32_section(kTriangleOffsets);
@@ -691,9 +713,16 @@ AggregateView ElementFile::prefix_for(double lambda, double transition) {
   return prefix(TransitionBand(lambda, transition).elements_read(n_));
 }
 
+AggregateView ElementFile::occluders_for(double lambda, double transition) {
+  const size_t count = occluder_elements_read(n_, lambda, transition);
+  return range(n_ - count, count);
+}
+
 ElementFileCounters ElementFile::counters() const {
   ElementFileCounters c;
-  c.elements_verified = std::min(n_, chunks_verified_ * size_t{c_});
+  // Every verified chunk holds c_ elements but the last, which holds what is left.
+  const bool last = !chunk_verified_.empty() && chunk_verified_.back();
+  c.elements_verified = chunks_verified_ * size_t{c_} - (last ? chunk_verified_.size() * c_ - n_ : 0);
   c.bytes_touched = bytes_touched_;
   c.file_bytes = size_;
   return c;

@@ -92,7 +92,8 @@ void write_element_file(const std::string& path, const Aggregate& prioritized,
 
 // What a reader has touched so far, to prove that excluded elements are never read.
 struct ElementFileCounters {
-  size_t elements_verified = 0;  // elements of the chunks read (a multiple of C, or N)
+  size_t elements_verified = 0;  // elements of the chunks read (whole chunks of C; the last
+                                 // chunk holds what is left of N)
   size_t bytes_touched = 0;      // header, statistics, and the verified chunks with their
                                  // chunk table entries
   size_t file_bytes = 0;
@@ -135,11 +136,18 @@ class ElementFile {
   // The prefix simplify() needs for this lambda and band: TransitionBand(lambda, transition)
   // .elements_read(N) elements, i.e. (lambda + t) N.
   AggregateView prefix_for(double lambda, double transition);
+  // A view of elements [first, first + count) (view.first = first), verified like a prefix:
+  // only the chunks holding them are read.
+  AggregateView range(size_t first, size_t count);
+  // The elements an occluder set needs for this lambda and band (occluders.h): the last
+  // occluder_elements_read(N, lambda, transition) elements, none of the middle.
+  AggregateView occluders_for(double lambda, double transition);
 
   ElementFileCounters counters() const;
 
  private:
   void verify_chunk(size_t chunk);
+  void verify_chunks(size_t first, size_t end);  // chunks [first, end) not verified yet
   const uint32_t* u32_section(int section) const;  // null for an absent curve section
   [[noreturn]] void fail(const std::string& what) const;
   void release() noexcept;
@@ -157,7 +165,8 @@ class ElementFile {
   AggregateStatistics statistics_;
   size_t section_[11] = {};     // byte offsets of the eleven sections (0: absent)
   size_t table_offset_ = 0;     // chunk table
-  size_t chunks_verified_ = 0;  // chunks [0, chunks_verified_) are checked
+  std::vector<bool> chunk_verified_;  // one per chunk, sized on the first read
+  size_t chunks_verified_ = 0;        // how many are true
   size_t bytes_touched_ = 0;
 };
 

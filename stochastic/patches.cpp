@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "stochastic/occluders.h"
 #include "stochastic/priority_order.h"
 #include "stochastic/random.h"
 #include "stochastic/transition.h"
@@ -214,12 +215,26 @@ size_t patch_elements_read(const std::vector<uint32_t>& offsets,
   return read;
 }
 
-SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<uint32_t>& offsets,
-                                     const std::vector<PatchLevel>& levels,
-                                     const AggregateStatistics& st,
-                                     const SimplifySettings& settings, const PatchBlend* blend) {
+namespace {
+
+// Elements [first, end) of patch p's slice: its kept prefix or its occluders' far end.
+struct PatchRange {
+  size_t first = 0, end = 0;
+};
+
+PatchRange patch_range(const std::vector<uint32_t>& offsets, const std::vector<PatchLevel>& levels,
+                       const PatchBlend* blend, double transition, size_t p, bool occluders) {
+  const size_t n = offsets[p + 1] - offsets[p];
+  if (n == 0) return {};
+  const double read_lambda = patch_read_lambda(blend, levels, p);
+  if (!occluders) return {0, TransitionBand(read_lambda, transition).elements_read(n)};
+  return {n - occluder_elements_read_up_to(n, read_lambda, transition), n};
+}
+
+void check_patches(const AggregateView& a, const std::vector<uint32_t>& offsets,
+                   const std::vector<PatchLevel>& levels, const PatchBlend* blend) {
   if (offsets.empty() || offsets.front() != 0 || offsets.back() != a.total_elements ||
-      a.available != a.total_elements) {
+      a.first != 0 || a.available != a.total_elements) {
     throw std::invalid_argument("simplify_patches: patch offsets must run from 0 to the "
                                 "element count, over a view of every element");
   }
@@ -232,20 +247,66 @@ SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<u
                                 std::to_string(blend->patch_count()) + " patches for " +
                                 std::to_string(levels.size()));
   }
-  // Each patch's prefix, and the output's size from them: reserved once, so appending the
-  // patches one after another never reallocates.
-  std::vector<size_t> reads(levels.size(), 0);
-  size_t vertices = 0, triangles = 0, points = 0, segments = 0;
   for (size_t p = 0; p + 1 < offsets.size(); ++p) {
     if (offsets[p + 1] < offsets[p]) {
       throw std::invalid_argument("simplify_patches: patch offsets decrease at patch " +
                                   std::to_string(p));
     }
-    const size_t n = offsets[p + 1] - offsets[p];
-    if (n == 0) continue;
-    reads[p] = TransitionBand(patch_read_lambda(blend, levels, p), settings.transition)
-                   .elements_read(n);
-    const size_t first = offsets[p], end = first + reads[p];
+  }
+}
+
+// A patch as a view of its own elements; offsets stay global, so positions and indices are
+// shared with the whole aggregate.
+AggregateView patch_view(const AggregateView& a, const std::vector<uint32_t>& offsets, size_t p) {
+  AggregateView v = a;
+  v.total_elements = v.available = offsets[p + 1] - offsets[p];
+  v.vertex_offsets = a.vertex_offsets + offsets[p];
+  v.triangle_offsets = a.triangle_offsets + offsets[p];
+  v.colors = a.colors + offsets[p];
+  v.groups = a.groups + offsets[p];
+  if (a.scaling) v.scaling = a.scaling + offsets[p];
+  if (a.has_curves()) {
+    v.curve_point_offsets = a.curve_point_offsets + offsets[p];
+    v.curve_segment_offsets = a.curve_segment_offsets + offsets[p];
+  }
+  return v;
+}
+
+void append(SimplifiedAggregate& out, const SimplifiedAggregate& patch) {
+  const uint32_t base = static_cast<uint32_t>(out.positions.size() / 3);
+  out.positions.insert(out.positions.end(), patch.positions.begin(), patch.positions.end());
+  for (uint32_t i : patch.indices) out.indices.push_back(i + base);
+  out.face_colors.insert(out.face_colors.end(), patch.face_colors.begin(), patch.face_colors.end());
+  const uint32_t curve_base = static_cast<uint32_t>(out.curve_points.size() / 4);
+  out.curve_points.insert(out.curve_points.end(), patch.curve_points.begin(),
+                          patch.curve_points.end());
+  for (uint32_t i : patch.curve_indices) out.curve_indices.push_back(i + curve_base);
+  out.curve_segment_colors.insert(out.curve_segment_colors.end(),
+                                  patch.curve_segment_colors.begin(),
+                                  patch.curve_segment_colors.end());
+  out.elements_read += patch.elements_read;
+  out.elements_rendered += patch.elements_rendered;
+}
+
+// The kept elements (occluders false) or the occluder set (true) of the selected patches.
+SimplifiedAggregate simplify_patch_pass(const AggregateView& a, const std::vector<uint32_t>& offsets,
+                                        const std::vector<PatchLevel>& levels,
+                                        const AggregateStatistics& st,
+                                        const SimplifySettings& settings, const PatchBlend* blend,
+                                        const std::vector<uint32_t>* selected, bool occluders) {
+  check_patches(a, offsets, levels, blend);
+  std::vector<uint32_t> all;
+  if (!selected) {
+    all.resize(levels.size());
+    std::iota(all.begin(), all.end(), 0u);
+    selected = &all;
+  }
+  // Each patch's range, and the output's size from them: reserved once, so appending the
+  // patches one after another never reallocates.
+  size_t vertices = 0, triangles = 0, points = 0, segments = 0;
+  for (uint32_t p : *selected) {
+    const PatchRange r = patch_range(offsets, levels, blend, settings.transition, p, occluders);
+    const size_t first = offsets[p] + r.first, end = offsets[p] + r.end;
     vertices += a.vertex_offsets[end] - a.vertex_offsets[first];
     triangles += a.triangle_offsets[end] - a.triangle_offsets[first];
     if (a.has_curves()) {
@@ -262,20 +323,8 @@ SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<u
   out.curve_segment_colors.reserve(3 * segments);
   std::vector<DetailLevel> element_levels;
   out.curve_basis = a.curve_basis;
-  for (size_t p = 0; p + 1 < offsets.size(); ++p) {
-    // A patch is a view of its own elements; offsets stay global, so positions and indices
-    // are shared with the whole aggregate.
-    AggregateView v = a;
-    v.total_elements = v.available = offsets[p + 1] - offsets[p];
-    v.vertex_offsets = a.vertex_offsets + offsets[p];
-    v.triangle_offsets = a.triangle_offsets + offsets[p];
-    v.colors = a.colors + offsets[p];
-    v.groups = a.groups + offsets[p];
-    if (a.scaling) v.scaling = a.scaling + offsets[p];
-    if (a.has_curves()) {
-      v.curve_point_offsets = a.curve_point_offsets + offsets[p];
-      v.curve_segment_offsets = a.curve_segment_offsets + offsets[p];
-    }
+  for (uint32_t p : *selected) {
+    const AggregateView v = patch_view(a, offsets, p);
     if (v.total_elements == 0) continue;
     SimplifySettings s = settings;
     s.lambda = levels[p].lambda;
@@ -288,33 +337,46 @@ SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<u
       }
     }
     if (uniform) {
-      simplify_into(v, st, s, patch);
+      occluders ? simplify_occluders_into(v, st, s, patch) : simplify_into(v, st, s, patch);
     } else {
-      const size_t read = reads[p];
-      element_levels.resize(read);
+      const PatchRange r = patch_range(offsets, levels, blend, settings.transition, p, occluders);
+      element_levels.resize(r.end - r.first);
       float x[3];
-      for (size_t e = 0; e < read; ++e) {
+      for (size_t e = r.first; e < r.end; ++e) {
         element_anchor(v, e, x);
-        element_levels[e] = blended_level(*blend, levels, p, x);
+        element_levels[e - r.first] = blended_level(*blend, levels, p, x);
       }
-      simplify_into(v, st, s, element_levels, patch);
+      occluders ? simplify_occluders_into(v, st, s, element_levels, patch)
+                : simplify_into(v, st, s, element_levels, patch);
     }
-    const uint32_t base = static_cast<uint32_t>(out.positions.size() / 3);
-    out.positions.insert(out.positions.end(), patch.positions.begin(), patch.positions.end());
-    for (uint32_t i : patch.indices) out.indices.push_back(i + base);
-    out.face_colors.insert(out.face_colors.end(), patch.face_colors.begin(),
-                           patch.face_colors.end());
-    const uint32_t curve_base = static_cast<uint32_t>(out.curve_points.size() / 4);
-    out.curve_points.insert(out.curve_points.end(), patch.curve_points.begin(),
-                            patch.curve_points.end());
-    for (uint32_t i : patch.curve_indices) out.curve_indices.push_back(i + curve_base);
-    out.curve_segment_colors.insert(out.curve_segment_colors.end(),
-                                    patch.curve_segment_colors.begin(),
-                                    patch.curve_segment_colors.end());
-    out.elements_read += patch.elements_read;
-    out.elements_rendered += patch.elements_rendered;
+    append(out, patch);
   }
   return out;
+}
+
+}  // namespace
+
+SimplifiedAggregate simplify_patches(const AggregateView& a, const std::vector<uint32_t>& offsets,
+                                     const std::vector<PatchLevel>& levels,
+                                     const AggregateStatistics& st,
+                                     const SimplifySettings& settings, const PatchBlend* blend,
+                                     const std::vector<uint32_t>* selected) {
+  return simplify_patch_pass(a, offsets, levels, st, settings, blend, selected, false);
+}
+
+SimplifiedAggregate simplify_patch_occluders(const AggregateView& a,
+                                             const std::vector<uint32_t>& offsets,
+                                             const std::vector<PatchLevel>& levels,
+                                             const AggregateStatistics& st,
+                                             const SimplifySettings& settings,
+                                             const PatchBlend* blend,
+                                             const std::vector<uint32_t>* selected) {
+  return simplify_patch_pass(a, offsets, levels, st, settings, blend, selected, true);
+}
+
+double patch_occluder_weight(const PatchBlend* blend, const std::vector<PatchLevel>& levels,
+                             size_t p, double transition) {
+  return occluder_level(patch_read_lambda(blend, levels, p), transition).weight;
 }
 
 }  // namespace thicket::stochastic

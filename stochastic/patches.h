@@ -89,12 +89,31 @@ size_t patch_elements_read(const std::vector<uint32_t>& patch_offsets,
 // triangle element's vertex centroid. The output holds the patches one after another;
 // elements_read and elements_rendered are sums over patches. Throws std::invalid_argument for
 // offsets that do not partition the aggregate, a level per patch missing or a blend for
-// another patch count.
+// another patch count. `selected`: only these patches (in this order), or all.
 SimplifiedAggregate simplify_patches(const AggregateView& prioritized,
                                      const std::vector<uint32_t>& patch_offsets,
                                      const std::vector<PatchLevel>& levels,
                                      const AggregateStatistics& statistics,
                                      const SimplifySettings& settings,
-                                     const PatchBlend* blend = nullptr);
+                                     const PatchBlend* blend = nullptr,
+                                     const std::vector<uint32_t>* selected = nullptr);
+
+// The occluder set of the same patches (occluders.h), patch by patch: each patch's far end,
+// read up to occluder_elements_read_up_to its patch_read_lambda, each element at the occluder
+// level of its own (blended) level, so it stays disjoint from the kept prefix. Same arguments
+// and errors as simplify_patches.
+SimplifiedAggregate simplify_patch_occluders(const AggregateView& prioritized,
+                                             const std::vector<uint32_t>& patch_offsets,
+                                             const std::vector<PatchLevel>& levels,
+                                             const AggregateStatistics& statistics,
+                                             const SimplifySettings& settings,
+                                             const PatchBlend* blend = nullptr,
+                                             const std::vector<uint32_t>* selected = nullptr);
+
+// The share of secondary rays that sees patch p's occluders: occluder_level's weight at its
+// patch_read_lambda (the most any of its elements is kept at, so every element has room for
+// its occluders in the far end).
+double patch_occluder_weight(const PatchBlend* blend, const std::vector<PatchLevel>& levels,
+                             size_t p, double transition);
 
 }  // namespace thicket::stochastic

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "stochastic/area.h"
+#include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
 namespace thicket::stochastic {
@@ -77,21 +78,22 @@ void check_groups(const AggregateView& a, const AggregateStatistics& st) {
   }
 }
 
-// Writes the kept elements of the prefix [0, read): element e enlarged so its area is
-// multiplied by level.first and recoloured by Eq 13 at alpha level.second, where
-// level = level_of(e). One loop for the object-wide and the per-element levels, so both
-// scale and recolour exactly alike.
+// Writes the kept elements of [begin, end): element e enlarged so its area is multiplied by
+// level.first and recoloured by Eq 13 at alpha level.second, where level = level_of(e). One loop
+// for the object-wide and the per-element levels and the occluders, so all scale and recolour
+// exactly alike. elements_read is end - begin.
 template <class LevelOf>
-void write_prefix(const AggregateView& a, const AggregateStatistics& st, size_t read,
-                  LevelOf level_of, SimplifiedAggregate& out) {
+void write_range(const AggregateView& a, const AggregateStatistics& st, size_t begin, size_t end,
+                 LevelOf level_of, SimplifiedAggregate& out) {
   out.elements_rendered = 0;
-  out.elements_read = read;
-  if (read > a.available) {
-    throw std::invalid_argument("simplify: the level needs the first " + std::to_string(read) +
-                                " elements, the view holds " + std::to_string(a.available));
+  out.elements_read = end - begin;
+  if (end > a.available || begin < a.first) {
+    throw std::invalid_argument("simplify: the level needs elements " + std::to_string(begin) +
+                                "-" + std::to_string(end) + ", the view holds " +
+                                std::to_string(a.first) + "-" + std::to_string(a.available));
   }
   out.curve_basis = a.curve_basis;
-  if (read == 0) {
+  if (end == begin) {
     out.positions.clear();
     out.indices.clear();
     out.face_colors.clear();
@@ -100,14 +102,15 @@ void write_prefix(const AggregateView& a, const AggregateStatistics& st, size_t 
     out.curve_segment_colors.clear();
     return;
   }
-  // The prefix's own sizes: a view of one patch (patches.h) has offsets into the whole
+  // The range's own sizes: a view of one patch (patches.h) has offsets into the whole
   // aggregate's arrays, which need not start at 0.
-  const size_t vertices = a.vertex_offsets[read] - a.vertex_offsets[0];
-  const size_t triangles = a.triangle_offsets[read] - a.triangle_offsets[0];
+  const size_t vertices = a.vertex_offsets[end] - a.vertex_offsets[begin];
+  const size_t triangles = a.triangle_offsets[end] - a.triangle_offsets[begin];
   const bool curves = a.has_curves();
-  const size_t points = curves ? a.curve_point_offsets[read] - a.curve_point_offsets[0] : 0;
-  const size_t segments = curves ? a.curve_segment_offsets[read] - a.curve_segment_offsets[0] : 0;
-  // At most the prefix is kept, so the output is sized once and written in place (no
+  const size_t points = curves ? a.curve_point_offsets[end] - a.curve_point_offsets[begin] : 0;
+  const size_t segments =
+      curves ? a.curve_segment_offsets[end] - a.curve_segment_offsets[begin] : 0;
+  // At most the range is kept, so the output is sized once and written in place (no
   // per-element reallocation). One spare float: renderers that load vertices 16 bytes at a
   // time (Embree) can then share the buffer.
   make_room(out.positions, 3 * vertices + 1);
@@ -124,7 +127,7 @@ void write_prefix(const AggregateView& a, const AggregateStatistics& st, size_t 
   out.curve_segment_colors.resize(3 * segments);
 
   size_t vertex_cursor = 0, triangle_cursor = 0, point_cursor = 0, segment_cursor = 0;
-  for (size_t e = 0; e < read; ++e) {
+  for (size_t e = begin; e < end; ++e) {
     const auto [s, alpha] = level_of(e);
     // Zero past the element's band, or if the factor underflows: the element vanishes.
     if (!(s > 0.0)) continue;
@@ -176,8 +179,8 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   // Every element read has x < lambda + t, where s(x) > 0.
   const double factor = area_factor(settings, settings.lambda, st.r);
   const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
-  write_prefix(
-      a, st, band.elements_read(n),
+  write_range(
+      a, st, 0, band.elements_read(n),
       [&](size_t e) {
         return std::pair{factor * band.scale_at(TransitionBand::position(e, n)), alpha};
       },
@@ -193,8 +196,8 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   // band and Eq 6's factor are rebuilt only when lambda changes.
   std::optional<TransitionBand> band;
   double factor = 0;
-  write_prefix(
-      a, st, levels.size(),
+  write_range(
+      a, st, 0, levels.size(),
       [&](size_t e) {
         const DetailLevel& l = levels[e];
         if (!band || band->lambda() != l.lambda) {
@@ -203,6 +206,68 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
         }
         const double s = factor * band->scale_at(TransitionBand::position(e, n));
         return std::pair{s, settings.contrast_correction ? l.alpha : 1.0};
+      },
+      out);
+}
+
+void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& st,
+                             const SimplifySettings& settings,
+                             const std::vector<DetailLevel>& far_levels,
+                             SimplifiedAggregate& out) {
+  check_groups(a, st);
+  const size_t n = a.total_elements;
+  if (far_levels.size() > n) {
+    throw std::invalid_argument("simplify_occluders_into: more levels than elements");
+  }
+  const size_t first = n - far_levels.size();
+  // Most elements share their patch's level: the occluder level, its band and Eq 6's factor
+  // are rebuilt only when lambda changes.
+  double lambda = -1, factor = 0;
+  std::optional<TransitionBand> band;
+  write_range(
+      a, st, first, n,
+      [&](size_t e) {
+        const DetailLevel& l = far_levels[e - first];
+        if (l.lambda != lambda) {
+          lambda = l.lambda;
+          const OccluderLevel level = occluder_level(l.lambda, settings.transition);  // validates
+          band.reset();
+          if (level.weight > 0.0) {
+            band.emplace(level.lambda, settings.transition);
+            factor = area_factor(settings, level.lambda, st.r);
+          }
+        }
+        const double alpha = settings.contrast_correction ? l.alpha : 1.0;
+        if (!band) return std::pair{0.0, alpha};
+        return std::pair{factor * band->scale_at(TransitionBand::position(n - 1 - e, n)), alpha};
+      },
+      out);
+}
+
+}  // namespace thicket::stochastic
+
+namespace thicket::stochastic {
+
+void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& st,
+                             const SimplifySettings& settings, SimplifiedAggregate& out) {
+  check_groups(a, st);
+  const size_t n = a.total_elements;
+  const OccluderLevel level = occluder_level(settings.lambda, settings.transition);  // validates
+  const size_t read = occluder_elements_read(n, settings.lambda, settings.transition);
+  if (read == 0) {
+    write_range(a, st, a.first, a.first, [](size_t) { return std::pair{0.0, 1.0}; }, out);
+    return;
+  }
+  const TransitionBand band(level.lambda, settings.transition);
+  const double factor = area_factor(settings, level.lambda, st.r);
+  // Element e sits at x = position(e) in the kept order and at 1 - x in the occluders' order
+  // (the order read from its far end). Colours as the kept set's, though no ray shades an
+  // occluder.
+  const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
+  write_range(
+      a, st, n - read, n,
+      [&](size_t e) {
+        return std::pair{factor * band.scale_at(TransitionBand::position(n - 1 - e, n)), alpha};
       },
       out);
 }

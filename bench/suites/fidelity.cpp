@@ -148,6 +148,7 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   s.render.progress = false;
   s.render.samples_per_axis = c.samples_per_axis;
   s.render.sky_samples = c.sky_samples;
+  s.simplification.occluders = c.occluders;
   s.render.shadows = true;
   ObjectDescription object = asset.object;
   object.order_seed = order_seed;
@@ -240,7 +241,12 @@ void fidelity_b(Runner& run, const FidelityConfig& c, const FidelityAsset& asset
     for (const char* variant : variants) {
       const SceneDescription s = lit(framing.scene, light, variant);
       const std::string name = "fidelity " + asset.name + " / " + light.name + " / " + variant;
-      const Measured full = measure(prepared.seeds[0], s, false, nullptr);
+      // The reference at reference_factor^2 times the samples: its own noise in the object's
+      // mean is several % at 16 spp (a plant's sun-lit samples are few and bright), which would
+      // otherwise be every cell's bias.
+      SceneDescription reference = s;
+      reference.render.samples_per_axis = c.samples_per_axis * c.reference_factor;
+      const Measured full = measure(prepared.seeds[0], reference, false, nullptr);
       run.add(name, "full", frame, framing.distance, s, full, &full.frame, ids, prepared.seconds);
       SceneDescription other = s;
       other.render.seed = s.render.seed + 1;
@@ -421,13 +427,16 @@ std::string fidelity_summary(const std::vector<FidelityCell>& cells, const Fidel
          "sky light\n\n"
       << "Command: `" << command << "`\n\n"
       << "Each asset on a flat ground, " << config.samples_per_axis * config.samples_per_axis
-      << " samples per pixel, " << config.sky_samples
+      << " samples per pixel (the unsimplified reference "
+      << config.samples_per_axis * config.samples_per_axis * config.reference_factor *
+             config.reference_factor
+      << "), " << config.sky_samples
       << " sky ray(s) per sample, the image sized to the object (" << format("%g", config.margin)
       << " x its size B on screen, " << config.min_height << " to " << config.max_height
       << " rows). Every cell is the mean over " << config.order_seeds
       << " priority-order seeds of the simplified object, [min, max] over the seeds, against one "
-         "unsimplified render (sampling seed S); *noise* is the unsimplified object with seed "
-         "S + 1, compared the same way. Differences are relative, in %, over the object's "
+         "unsimplified render (sampling seed S); *noise* is the unsimplified object at the "
+         "simplified frames' samples with seed S + 1, compared the same way. Differences are relative, in %, over the object's "
          "pixels (object id in either image); *coverage* is the sum of alpha over the object's "
          "pixels with the object alone; *el/px* is kept elements over that coverage; *shadow* is "
          "the mean luminance over the ground pixels darker than the unshadowed ground by more "
@@ -579,13 +588,18 @@ void fidelity_plots(Runner& run, const std::vector<FidelityCell>& cells,
 }  // namespace
 
 void fidelity(Runner& run, const BenchOptions& options) {
-  const FidelityConfig config = fidelity_config(options.fidelity_leaves);
+  FidelityConfig config = fidelity_config(options.fidelity_leaves);
+  config.samples_per_axis = options.fidelity_samples_per_axis;
+  config.occluders = options.fidelity_occluders;
   const auto start = Clock::now();
   const std::vector<FidelityCell> cells = run_fidelity(run, config);
   std::string command = "thicket bench fidelity --out " +
                         (options.out_dir.empty() ? std::string("DIR") : options.out_dir);
   if (options.fidelity_leaves != 320000)
     command += " --leaves " + std::to_string(options.fidelity_leaves);
+  if (config.samples_per_axis != 4)
+    command += " --spp " + std::to_string(config.samples_per_axis * config.samples_per_axis);
+  if (!config.occluders) command += " --occluders off";
   std::string summary = fidelity_summary(cells, config, command);
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";
   run.summary() << summary;

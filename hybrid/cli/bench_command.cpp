@@ -1,5 +1,6 @@
 #include "hybrid/cli/bench_command.h"
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +15,8 @@ Command add_bench_command(CLI::App& parent) {
     double leaves = 4e6;
     std::string cache;
     std::string view = "both";
+    int spp = 16;
+    std::string occluders = "on";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -44,6 +47,14 @@ Command add_bench_command(CLI::App& parent) {
                   "horizon (the same plants spread evenly over the ground out to near the "
                   "horizon) or both (default)")
       ->check(CLI::IsMember({"field", "horizon", "both"}));
+  app->add_option("--spp", options->spp,
+                  "fidelity: samples per pixel, a square (default 16; 64 or more to measure "
+                  "biases of 1 %: the renderer's own noise in a plant's mean is several % at 16)")
+      ->check(CLI::IsMember({1, 4, 9, 16, 25, 36, 49, 64, 81, 100, 121, 144, 169, 196, 225, 256}));
+  app->add_option("--occluders", options->occluders,
+                  "fidelity: on (default) or off: whether simplified aggregates hand shadow and "
+                  "sky rays their occluder set (the scene key simplification.occluders)")
+      ->check(CLI::IsMember({"on", "off"}));
   return {app, [options, leaves] {
             bench::BenchOptions settings;
             settings.out_dir = options->out;
@@ -52,6 +63,9 @@ Command add_bench_command(CLI::App& parent) {
             if (leaves->count() > 0) settings.fidelity_leaves = static_cast<size_t>(options->leaves);
             settings.cache_dir = options->cache;
             settings.landscape_view = options->view;
+            settings.fidelity_samples_per_axis =
+                static_cast<int>(std::lround(std::sqrt(double(options->spp))));
+            settings.fidelity_occluders = options->occluders == "on";
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;
             for (const std::string& file : report.files) {

@@ -23,6 +23,13 @@
 namespace thicket::hybrid::cli {
 namespace {
 
+// An export holds the objects' geometry; the occluder set is for a renderer's shadow and sky
+// rays (stochastic/occluders.h) and is not written, so it is not made either.
+SimplificationSettings without_occluders(SimplificationSettings settings) {
+  settings.occluders = false;
+  return settings;
+}
+
 bool is_hair_path(const std::string& path) {
   return std::filesystem::path(path).extension() == ".hair";
 }
@@ -226,7 +233,7 @@ int simplify_scene(const Options& o) {
       std::cerr << object.name << ": prototype, written through its instances\n";
       continue;
     }
-    SimplifiedObject s = simplify_as_planned(object, plan.objects[i], plan.settings[i]);
+    SimplifiedObject s = simplify_as_planned(object, plan.objects[i], without_occluders(plan.settings[i]));
     write(object.name, object, s, nullptr);
   }
   // Each instance written whole in world space, from the copy render traces it with (one per
@@ -234,7 +241,7 @@ int simplify_scene(const Options& o) {
   for (const InstanceGroup& group : plan.groups) {
     PreparedObject& object = objects[group.object];
     const SimplifiedObject copy =
-        simplify_as_planned(object, group.plan, plan.settings[group.object]);
+        simplify_as_planned(object, group.plan, without_occluders(plan.settings[group.object]));
     for (size_t k : group.members) {
       SimplifiedObject s = copy;
       s.plan.decision = plan.instances[k].decision;

@@ -173,7 +173,9 @@ size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
           o.element_file ? double(o.element_file->triangle_count() +
                                   o.element_file->curve_segment_count())
                          : double(o.aggregate.triangle_count() + o.aggregate.curve_segment_count());
-      triangles += double(p.aggregate->elements_read) * primitives / elements;
+      // The occluder set for shadow and sky rays (planned: an upper bound) costs alike.
+      triangles += double(p.aggregate->elements_read + p.aggregate->occluder_elements) *
+                   primitives / elements;
     }
   }
   return static_cast<size_t>(triangles * kBytesPerTriangle);

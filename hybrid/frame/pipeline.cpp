@@ -24,6 +24,14 @@ void count(FrameResult& frame, const SimplifiedObject& simplified) {
   if (simplified.plan.aggregate) ++frame.stochastic_objects;
 }
 
+// The object's occluder set beside its parts (SimplifiedObject::occluders): geometry for
+// shadow and sky rays only, not counted among the frame's triangles and curve segments.
+template <class Target>
+void add_occluders(Target& target, SimplifiedObject& simplified, const PreparedObject& o) {
+  size_t segments = 0;
+  for (SimplifiedPart& part : simplified.occluders) add_part(target, part, o, simplified.plan, segments);
+}
+
 // The scene objects as planned: simplified in parallel (each touches only its own
 // PreparedObject: its element file, its progressive mesh) and added to the scene in order, so
 // the frame is the same on any thread count.
@@ -53,6 +61,7 @@ void add_objects(FrameResult& frame, render::Scene& render_scene,
       for (SimplifiedPart& part : simplified.parts) {
         frame.triangles += add_part(moving, part, o, simplified.plan, frame.curve_segments);
       }
+      add_occluders(moving, simplified, o);
       render::Instance instance;
       instance.prototype = static_cast<uint32_t>(render_scene.prototypes.size());
       instance.transform_end = *o.motion;
@@ -63,6 +72,7 @@ void add_objects(FrameResult& frame, render::Scene& render_scene,
       for (SimplifiedPart& part : simplified.parts) {
         frame.triangles += add_part(render_scene, part, o, simplified.plan, frame.curve_segments);
       }
+      add_occluders(render_scene, simplified, o);
     }
     frame.plans.push_back(std::move(simplified.plan));
     simplified = {};  // its geometry now belongs to the render scene
@@ -82,6 +92,7 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
     for (SimplifiedPart& part : simplified.parts) {
       frame.triangles += add_part(copy, part, o, simplified.plan, frame.curve_segments);
     }
+    add_occluders(copy, simplified, o);
     const auto prototype_index = static_cast<uint32_t>(render_scene.prototypes.size());
     render_scene.prototypes.push_back(std::move(copy));
     for (size_t k : group.members) {
@@ -92,6 +103,8 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
         member.aggregate->alpha = shared.alpha;
         member.aggregate->elements_read = shared.elements_read;
         member.aggregate->elements_rendered = shared.elements_rendered;
+        member.aggregate->occluder_elements = shared.occluder_elements;
+        member.aggregate->occluder_weight = shared.occluder_weight;
       }
       if (member.mesh && simplified.plan.mesh) {
         member.mesh->faces_rendered = simplified.plan.mesh->faces_rendered;

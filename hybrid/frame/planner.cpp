@@ -8,6 +8,7 @@
 #include "stochastic/blur.h"
 #include "stochastic/contrast.h"
 #include "stochastic/detail_level.h"
+#include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
 namespace thicket::hybrid {
@@ -171,6 +172,23 @@ void same_fraction_of_every_patch(AggregatePlan& a, const PreparedObject& o,
   a.patch_lambda_min = a.patch_lambda_max = a.lambda;
 }
 
+// The elements the occluder set will read (stochastic/occluders.h), for the memory estimate:
+// patch by patch up to each patch's read lambda (a bound), or for the object's one lambda.
+size_t planned_occluders(const AggregatePlan& a, const PreparedObject& o,
+                         const SimplificationSettings& settings) {
+  if (a.patches.empty()) {
+    return stochastic::occluder_elements_read(a.elements, a.lambda, settings.transition);
+  }
+  const stochastic::PatchBlend* blend = a.patch_blend ? &o.patch_blend : nullptr;
+  size_t read = 0;
+  for (size_t p = 0; p < a.patches.size(); ++p) {
+    read += stochastic::occluder_elements_read_up_to(
+        o.patch_offsets[p + 1] - o.patch_offsets[p],
+        stochastic::patch_read_lambda(blend, a.patches, p), settings.transition);
+  }
+  return read;
+}
+
 // The aggregate's lambda (Eq 1-2, the memory budget's factor, lambda_blur) and alpha (Eq 23).
 AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
                              const render::PinholeCamera& camera,
@@ -241,6 +259,7 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     same_fraction_of_every_patch(a, o, settings);
   }
   if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
+  if (settings.occluders && a.simplified) a.occluder_elements = planned_occluders(a, o, settings);
   return a;
 }
 

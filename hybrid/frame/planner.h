@@ -37,6 +37,13 @@ struct AggregatePlan {
   double blur = 0;         // motion and defocus blur over the element's screen size
   double lambda_blur = 1;  // section 3.1, from `blur` (1 without a blurring camera)
   size_t elements = 0, elements_read = 0, elements_rendered = 0;
+  // The occluder set shadow and sky rays see (SimplificationSettings::occluders): its elements
+  // (read from the far end of the priority order; planned: those it will read, a bound for the
+  // memory estimate; simplified: those rendered) and the share of secondary rays that see it
+  // instead of the kept elements (stochastic::occluder_level, in whole render::kSecondarySlots;
+  // element-weighted over patches).
+  size_t occluder_elements = 0;
+  double occluder_weight = 0;
   // Measured on the rendered frame (render_frame; 0 until then): the pixels that show the
   // aggregate (render::Image::object_id is its plan's id), and the kept elements per such pixel,
   // elements_rendered / covered_pixels (0 when no pixel shows it).

@@ -7,6 +7,21 @@
 namespace thicket::hybrid {
 namespace {
 
+// Who sees a part: an object with an occluder set shows its kept elements to the camera and to
+// the secondary rays of the slots past the occluders' share; the occluders only to those below.
+render::RayVisibility visibility_of(const SimplifiedPart& part) {
+  render::RayVisibility v;
+  if (part.occluder_slots == 0) return v;
+  const float share = static_cast<float>(part.occluder_slots) / render::kSecondarySlots;
+  if (part.kind == SimplifiedPart::Kind::kOccluders) {
+    v.camera = false;
+    v.secondary_end = share;
+  } else {
+    v.secondary_begin = share;
+  }
+  return v;
+}
+
 render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& o,
                                     const ObjectPlan& plan) {
   render::TriangleMesh mesh;
@@ -17,7 +32,7 @@ render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& 
   mesh.color = o.color;
   mesh.object_id = o.id;
   // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
-  if (part.kind == SimplifiedPart::Kind::kAggregate && plan.aggregate) {
+  if (part.kind != SimplifiedPart::Kind::kElementDetail && plan.aggregate) {
     mesh.lambda = static_cast<float>(plan.aggregate->lambda);
   }
   return mesh;
@@ -55,6 +70,7 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
   quads.color = mesh.color;
   quads.object_id = mesh.object_id;
   quads.lambda = mesh.lambda;
+  quads.visibility = mesh.visibility;
   return quads;
 }
 
@@ -110,11 +126,13 @@ size_t add_part_to(Target& scene, SimplifiedPart& part, const PreparedObject& o,
                    const ObjectPlan& plan, size_t& curve_segments) {
   if (!part.curve_indices.empty()) {
     scene.curves.push_back(to_curve_set(part, o, plan));
+    scene.curves.back().visibility = visibility_of(part);
     curve_segments += scene.curves.back().segment_count();
   }
   if (part.indices.empty()) return 0;
-  const bool aggregate = part.kind == SimplifiedPart::Kind::kAggregate;
+  const bool aggregate = part.kind != SimplifiedPart::Kind::kElementDetail;
   render::TriangleMesh mesh = to_render_mesh(part, o, plan);
+  mesh.visibility = visibility_of(part);
   const size_t triangles = mesh.triangle_count();
   std::optional<render::QuadMesh> quads;
   if (aggregate) quads = as_quads(mesh);

@@ -212,6 +212,10 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("area", x.area);
   s.get("depth", x.depth);
   s.get("contrast", x.contrast);
+  s.get("occluders", x.occluders);
+  s.get("lambda", x.lambda_override);
+  s.require_range("lambda", x.lambda_override, 0.0, 1.0,
+                  "must be in [0, 1] (0: from the screen size, Eq 1-2)");
   s.get("patches", x.patches);
   s.get("patch_blend", x.patch_blend);
   s.get("faces_per_pixel", x.faces_per_pixel);
@@ -596,6 +600,8 @@ json simplification_json(const SimplificationSettings& x) {
               {"area", x.area},
               {"depth", x.depth},
               {"contrast", x.contrast},
+              {"occluders", x.occluders},
+              {"lambda", x.lambda_override},
               {"patches", x.patches},
               {"patch_blend", x.patch_blend},
               {"faces_per_pixel", x.faces_per_pixel},

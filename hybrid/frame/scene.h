@@ -32,6 +32,11 @@ struct SimplificationSettings {
   bool area = true;         // Eq 3
   bool depth = true;        // Eq 6
   bool contrast = true;     // Eq 23
+  // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
+  // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the
+  // camera sees is not lit too often through the kept elements' larger gaps. Costs a second set
+  // of up to the kept set's size.
+  bool occluders = true;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
   bool patches = true;
@@ -40,9 +45,10 @@ struct SimplificationSettings {
   // false gives each patch its lambda up to its border.
   bool patch_blend = true;
   double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
-  // Not read from scene files: 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for
-  // every aggregate that may be simplified, whatever its size on screen (alpha still follows
-  // Eq 23 for it). For experiments such as the paper's Figure 2 (thicket bench).
+  // 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for every aggregate that may be
+  // simplified, whatever its size on screen (alpha still follows Eq 23 for it). For experiments
+  // such as the paper's Figure 2 (thicket bench) and scripts/fidelity-causes; the scene file's
+  // key is `lambda`.
   double lambda_override = 0;
   // Instances of one object share a simplified copy per lambda level: lambda rounded up to one
   // of this many levels per halving (8: at most 9 % more elements than asked). 0 gives every

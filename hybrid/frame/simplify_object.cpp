@@ -1,11 +1,15 @@
 #include "hybrid/frame/simplify_object.h"
 
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <memory>
 
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
 #include "meshlod/progressive_mesh.h"
+#include "render/ray_visibility.h"
+#include "stochastic/occluders.h"
 #include "stochastic/patches.h"
 #include "stochastic/simplify.h"
 
@@ -36,6 +40,128 @@ SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
   }
   return part;
 }
+
+namespace {
+
+int slots_of(double weight) {
+  return static_cast<int>(std::lround(weight * render::kSecondarySlots));
+}
+
+// An element file's part as read (in its own space): placed where the object stands.
+void place(const PreparedObject& o, stochastic::SimplifiedAggregate& simplified) {
+  const ObjectPlacement placement{o.position, o.scale};
+  if (!o.element_file || placement.is_identity()) return;
+  placement.place_points(simplified.positions);
+  placement.place_curve_points(simplified.curve_points);
+}
+
+SimplifiedPart occluder_part(stochastic::SimplifiedAggregate occluding,
+                             const stochastic::AggregateView& view, int slots, AggregatePlan& a) {
+  a.occluder_elements += occluding.elements_rendered;
+  SimplifiedPart part = aggregate_part(std::move(occluding), view, false);
+  part.kind = SimplifiedPart::Kind::kOccluders;
+  part.occluder_slots = slots;
+  return part;
+}
+
+// One lambda for the whole object: its kept prefix and, with settings.occluders, the occluder
+// set shadow and sky rays see instead (stochastic/occluders.h), from the far end of the order,
+// with the share of secondary rays that see it in whole render::kSecondarySlots.
+void simplify_whole(PreparedObject& o, const stochastic::SimplifySettings& s,
+                    const stochastic::AggregateView& view, bool occluders, AggregatePlan& a,
+                    SimplifiedObject& out) {
+  stochastic::SimplifiedAggregate simplified = stochastic::simplify(view, o.statistics, s);
+  place(o, simplified);
+  a.elements_read = simplified.elements_read;
+  a.elements_rendered = simplified.elements_rendered;
+  SimplifiedPart kept = aggregate_part(std::move(simplified), view);
+  const int slots =
+      occluders ? slots_of(stochastic::occluder_level(s.lambda, s.transition).weight) : 0;
+  if (slots > 0) {
+    stochastic::AggregateView far_end;
+    try {
+      far_end = o.element_file ? o.element_file->occluders_for(s.lambda, s.transition)
+                               : stochastic::view_of(o.aggregate);
+    } catch (const stochastic::ElementFileError& e) {
+      throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
+    }
+    stochastic::SimplifiedAggregate occluding;
+    stochastic::simplify_occluders_into(far_end, o.statistics, s, occluding);
+    place(o, occluding);
+    out.occluders.push_back(occluder_part(std::move(occluding), far_end, slots, a));
+    a.occluder_weight = double(slots) / render::kSecondarySlots;
+    kept.occluder_slots = slots;
+  }
+  out.parts.push_back(std::move(kept));
+}
+
+// Patch by patch (section 3.1): each patch's share of occluder rays follows its own lambda,
+// so patches are simplified in groups of equal share, a kept part and an occluder part each.
+void simplify_by_patch(PreparedObject& o, const stochastic::SimplifySettings& s,
+                       const stochastic::AggregateView& view, bool occluders, AggregatePlan& a,
+                       SimplifiedObject& out) {
+  const stochastic::PatchBlend* blend = a.patch_blend ? &o.patch_blend : nullptr;
+  std::map<int, std::vector<uint32_t>> by_slots;  // ordered: the same parts on any machine
+  for (uint32_t p = 0; p < a.patches.size(); ++p) {
+    const double w = occluders ? stochastic::patch_occluder_weight(blend, a.patches, p, s.transition)
+                               : 0.0;
+    by_slots[slots_of(w)].push_back(p);
+  }
+  double weighted = 0;
+  for (const auto& [slots, patches] : by_slots) {
+    // One group is every patch: simplified in patch order, as without occluders.
+    const std::vector<uint32_t>* selected = by_slots.size() == 1 ? nullptr : &patches;
+    stochastic::SimplifiedAggregate simplified = stochastic::simplify_patches(
+        view, o.patch_offsets, a.patches, o.statistics, s, blend, selected);
+    place(o, simplified);
+    a.elements_read += simplified.elements_read;
+    a.elements_rendered += simplified.elements_rendered;
+    const size_t kept_elements = simplified.elements_rendered;
+    SimplifiedPart kept = aggregate_part(std::move(simplified), view, false);
+    if (slots > 0) {
+      stochastic::SimplifiedAggregate occluding = stochastic::simplify_patch_occluders(
+          view, o.patch_offsets, a.patches, o.statistics, s, blend, selected);
+      place(o, occluding);
+      out.occluders.push_back(occluder_part(std::move(occluding), view, slots, a));
+      kept.occluder_slots = slots;
+      weighted += double(slots) * double(kept_elements);
+    }
+    out.parts.push_back(std::move(kept));
+  }
+  // The element-weighted mean share, for the stats.
+  if (a.elements_rendered > 0) {
+    a.occluder_weight = weighted / double(a.elements_rendered) / render::kSecondarySlots;
+  }
+}
+
+// The aggregate's kept elements (and occluders) as `a` plans them.
+void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const SimplificationSettings& settings,
+                        SimplifiedObject& out) {
+  stochastic::SimplifySettings s;
+  s.lambda = a.lambda;
+  s.transition = settings.transition;
+  s.area_correction = settings.area;
+  s.depth_correction = settings.depth;
+  s.contrast_correction = settings.contrast;
+  s.alpha = a.alpha;
+  // From an element file only the prefix this lambda needs is mapped in and read.
+  stochastic::AggregateView view;
+  try {
+    view = o.element_file ? o.element_file->prefix_for(s.lambda, s.transition)
+                          : stochastic::view_of(o.aggregate);
+  } catch (const stochastic::ElementFileError& e) {
+    throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
+  }
+  a.elements_read = a.elements_rendered = a.occluder_elements = 0;
+  a.occluder_weight = 0;
+  if (a.patches.empty()) {
+    simplify_whole(o, s, view, settings.occluders, a, out);
+  } else {
+    simplify_by_patch(o, s, view, settings.occluders, a, out);
+  }
+}
+
+}  // namespace
 
 SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
@@ -84,39 +210,7 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
     out.parts.push_back(std::move(part));
   }
 
-  if (out.plan.aggregate) {
-    AggregatePlan& a = *out.plan.aggregate;
-    stochastic::SimplifySettings s;
-    s.lambda = a.lambda;
-    s.transition = settings.transition;
-    s.area_correction = settings.area;
-    s.depth_correction = settings.depth;
-    s.contrast_correction = settings.contrast;
-    s.alpha = a.alpha;
-    // From an element file only the prefix this lambda needs is mapped in and read.
-    stochastic::AggregateView view;
-    try {
-      view = o.element_file ? o.element_file->prefix_for(s.lambda, s.transition)
-                            : stochastic::view_of(o.aggregate);
-    } catch (const stochastic::ElementFileError& e) {
-      throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
-    }
-    const bool per_patch = !a.patches.empty();
-    stochastic::SimplifiedAggregate simplified =
-        per_patch ? stochastic::simplify_patches(view, o.patch_offsets, a.patches, o.statistics, s,
-                                                 a.patch_blend ? &o.patch_blend : nullptr)
-                  : stochastic::simplify(view, o.statistics, s);
-    const ObjectPlacement placement{o.position, o.scale};
-    if (o.element_file && !placement.is_identity()) {
-      // An element file is stored in its own space: what the frame read is placed now.
-      placement.place_points(simplified.positions);
-      placement.place_curve_points(simplified.curve_points);
-    }
-    a.elements_read = simplified.elements_read;
-    a.elements_rendered = simplified.elements_rendered;
-    SimplifiedPart part = aggregate_part(std::move(simplified), view, !per_patch);
-    out.parts.push_back(std::move(part));
-  }
+  if (out.plan.aggregate) simplify_aggregate(o, *out.plan.aggregate, settings, out);
   return out;
 }
 

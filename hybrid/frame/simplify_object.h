@@ -22,13 +22,18 @@ SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
 struct SimplifiedObject {
   ObjectPlan plan;                   // what was decided, and why
   std::vector<SimplifiedPart> parts; // empty when the plan skipped the object
+  // The aggregate's occluder set (SimplificationSettings::occluders, stochastic/occluders.h):
+  // geometry only shadow and sky rays see, in place of the kept elements for a share of them
+  // (SimplifiedPart::occluder_slots). Not the object's geometry: exports leave it out. Empty
+  // without an aggregate, with the setting off, or where the kept set leaves no room for it.
+  std::vector<SimplifiedPart> occluders;
   double new_level_seconds = 0;      // time spent recording the progressive mesh (once per object)
 };
 
 // Plans the object for the camera (plan_object) and produces what the plan says: the mesh part
 // at its level (extracted from the object's progressive mesh, which the first decimated frame
 // records and, for mesh files, caches on disk), the aggregate's first (lambda + t) N elements
-// scaled and recoloured.
+// scaled and recoloured, and its occluder set from the far end of the order.
 //
 // Throws InputError when the object's element file turns out corrupted in the chunks this plan
 // reads (each chunk is verified the first time it is read), std::invalid_argument for settings

@@ -23,6 +23,8 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"elements", a.elements},
                       {"elements_read", a.elements_read},
                       {"elements_rendered", a.elements_rendered},
+                      {"occluder_elements", a.occluder_elements},
+                      {"occluder_weight", a.occluder_weight},
                       {"covered_pixels", a.covered_pixels},
                       {"elements_per_pixel", a.elements_per_pixel}};
     if (!a.patches.empty()) {

@@ -11,7 +11,13 @@ namespace thicket::hybrid {
 
 // Plain triangles, ready for any renderer (thicket's own, or written out as PLY).
 struct SimplifiedPart {
-  enum class Kind { kElementDetail, kAggregate } kind = Kind::kElementDetail;
+  // kOccluders: an aggregate's occluder set (stochastic/occluders.h), which only shadow and sky
+  // rays see; never exported as geometry of the object.
+  enum class Kind { kElementDetail, kAggregate, kOccluders } kind = Kind::kElementDetail;
+  // Aggregate and occluder parts of an object with occluders: how many of the renderer's
+  // secondary-ray slots (render::kSecondarySlots) see the occluders, the rest seeing the kept
+  // elements; 0 for every other part, which all rays see.
+  int occluder_slots = 0;
   std::vector<float> positions;      // 3 per vertex
   std::vector<uint32_t> indices;     // 3 per triangle
   std::vector<float> face_colors;    // 3 per triangle, or empty (then vertex_colors or color)

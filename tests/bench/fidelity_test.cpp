@@ -224,3 +224,62 @@ TEST(Bench, FidelityIsASuite) {
 
 }  // namespace
 }  // namespace thicket::bench
+
+namespace thicket::bench {
+namespace {
+
+// Mean luminance over the pixels whose object id is `id`.
+double object_luminance(const render::Image& image, uint32_t id) {
+  double sum = 0;
+  size_t pixels = 0;
+  for (size_t p = 0; p < image.object_id.size(); ++p) {
+    if (image.object_id[p] != id) continue;
+    sum += 0.2126 * image.rgb[3 * p] + 0.7152 * image.rgb[3 * p + 1] + 0.0722 * image.rgb[3 * p + 2];
+    ++pixels;
+  }
+  return pixels > 0 ? sum / double(pixels) : 0.0;
+}
+
+// The brightening the occluder set removes (stochastic/occluders.h, bench/fidelity-causes.md):
+// the suite's 320,000-leaf sagebrush (leaves in twigs of 64) at b = 0.2, lambda from the planner
+// (0.2), under the high sun with sky light, against the unsimplified plant; 3 priority orders.
+// The suite at 64 spp (BENCHMARKS.md) measured +9.1 % with the kept leaves as their own
+// occluders and +3.4 % with the occluder set; here at 36 spp (the reference at 144) the
+// renderer's own noise in the plant's mean is about 1 %. The old way must come out more than
+// 5 % bright (the effect is there), the occluders must remove at least half of it and stay
+// within 5 %.
+TEST(FidelityOccluders, ClumpedLeavesKeepTheirMeanLuminanceUnderShadowsAndSky) {
+  FidelityConfig config = fidelity_config(320000);
+  config.assets.resize(1);  // the sagebrush
+  config.samples_per_axis = 6;
+  const FidelityAsset& asset = config.assets[0];
+  double bias[2] = {0, 0};  // occluders off, on
+  const int orders = 3;
+  for (int order = 1; order <= orders; ++order) {
+    hybrid::SceneDescription scene = fidelity_scene(asset, config, uint64_t(order));
+    std::vector<hybrid::PreparedObject> objects = hybrid::prepare_scene(scene);
+    hybrid::SceneDescription framed = fidelity_frame(objects, scene, 0.2, config).scene;
+    framed.lighting.sun_direction = config.lights[0].sun_direction;
+    const uint32_t id = objects[0].id;
+    hybrid::SceneDescription reference = framed;
+    reference.render.samples_per_axis = 12;
+    const double full = object_luminance(hybrid::render_frame(objects, reference, false).image, id);
+    ASSERT_GT(full, 0.0);
+    for (int on = 0; on < 2; ++on) {
+      hybrid::SceneDescription s = framed;
+      s.simplification.occluders = on == 1;
+      const hybrid::FrameResult f = hybrid::render_frame(objects, s, true);
+      ASSERT_NEAR(f.plans.at(0).aggregate->lambda, 0.2, 0.01);
+      EXPECT_EQ(f.plans.at(0).aggregate->occluder_elements > 0, on == 1);
+      bias[on] += (object_luminance(f.image, id) / full - 1.0) / orders;
+    }
+  }
+  RecordProperty("bias_without_occluders_pct", std::to_string(100 * bias[0]));
+  RecordProperty("bias_with_occluders_pct", std::to_string(100 * bias[1]));
+  EXPECT_GT(bias[0], 0.05) << "kept leaves as occluders: " << 100 * bias[0] << " %";
+  EXPECT_LT(std::abs(bias[1]), std::min(0.05, 0.5 * bias[0]))
+      << "with the occluder set: " << 100 * bias[1] << " % (without: " << 100 * bias[0] << " %)";
+}
+
+}  // namespace
+}  // namespace thicket::bench

@@ -1,0 +1,91 @@
+// Occluders: a second subset of an aggregate's elements, disjoint from the kept ones, that a
+// share of the shadow and sky rays sees in their place (the renderer's RayVisibility,
+// render/ray_visibility.h).
+//
+// Why (bench/fidelity-causes.md). Eq 3-6 keep an aggregate's area, so rays that cross it
+// independently of the camera (a ground point's shadow ray) see the same mean occlusion. A
+// secondary ray that leaves a point the camera sees is not independent of the camera's ray: the
+// camera found free space towards itself, and the same gaps let light in from nearby directions
+// (the hot spot of foliage). How far that correlation reaches scales with the size of the
+// elements and the gaps between them, and the kept elements are 1/sqrt(lambda) larger: a point
+// seen by the camera is too often lit as well. Measured on the sagebrush (leaves in twigs of 64):
+// +4 to +13 % mean luminance at lambda 0.3 to 0.03 with the kept leaves as their own occluders.
+// An independent set (the same lambda, other elements) has no correlation with the camera at
+// all, and is as much too dark (-3 % at lambda 0.3).
+//
+// The model: the camera-light covariance is proportional to the correlation length of the
+// occluding structure, which is the elements' size. The kept set's is 1/sqrt(lambda) times the
+// original's, the independent set's is zero, so a share sqrt(lambda) of the secondary rays that
+// sees the kept set and 1 - sqrt(lambda) that sees an independent set has, in expectation, the
+// original covariance; both sets keep the area, so rays independent of the camera see the
+// original mean occlusion either way. Measured: +0.6 / +1.2 / +4.1 % at lambda 0.3 / 0.1 / 0.03
+// (the last with the coverage +8 % of Eq 6 at small lambda), and within 1.3 % for the same leaves
+// unclumped, which had no bias to remove. It over-corrects where lambda is far below what the
+// element's size on screen asks for (lambda 0.1 at b = 0.5: -4 to -6 %; the kept set alone is
+// unbiased there); a model of the correlation against the pixel footprint is not built.
+//
+// The independent set is the last (lambda + t) N elements of the priority order, read from its
+// far end with the transition band mirrored (element i at x = (i + 0.5) / N sits at 1 - x in the
+// occluders' order), enlarged by Eq 3 or Eq 6 like the kept ones: a uniformly random subset of
+// the same size, disjoint from the kept prefix. Only the prefix and the far end of an element
+// file are read, never its middle. The price is a second set of up to the kept set's size
+// (memory and BVH build).
+//
+// The two sets fit disjointly only while the kept band ends by the middle of the order
+// (lambda + t <= 1/2). Past that, occluder_level() shrinks the occluder set to what the kept band
+// leaves and blends its share linearly to 0 over kOccluderBlendWidth of lambda; near lambda = 1
+// the kept elements are barely enlarged and are their own occluders. The share is continuous
+// in lambda, so a dolly never pops in its shadows.
+#pragma once
+
+#include "stochastic/aggregate.h"
+#include "stochastic/simplify.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::stochastic {
+
+struct OccluderLevel {
+  // Share of secondary rays that see the occluders instead of the kept elements: 1 - sqrt(lambda)
+  // while the sets fit, blended to 0 past that (0: none are built).
+  double weight = 0.0;
+  double lambda = 0.0;  // the occluder set's own Eq 1 fraction (for its band and Eq 6)
+};
+
+// The lambda over which the weight falls linearly to 0, past the largest lambda whose band still
+// leaves room for an occluder set of its own size.
+inline constexpr double kOccluderBlendWidth = 0.2;
+
+// The occluders for an aggregate kept at `lambda` with band half-width `transition`
+// (TransitionBand's arguments; lambda in (0, 1], transition >= 0). weight is 1 - sqrt(lambda)
+// while lambda + t <= 1/2 (and then the occluders' lambda is the kept lambda), 0 for lambda at or
+// past that point plus kOccluderBlendWidth. Throws std::invalid_argument for arguments
+// TransitionBand refuses.
+OccluderLevel occluder_level(double lambda, double transition);
+
+// The occluder set for `settings` (the kept set's: lambda, transition, Eq 3/6 and Eq 13 as for
+// simplify()): elements [N - m, N) with m = TransitionBand(level.lambda, t).elements_read(N),
+// never more than the kept band leaves, element e enlarged by the band at 1 - x_e. The view
+// must hold those elements (view.first <= N - m, view.available = N); throws
+// std::invalid_argument otherwise. With weight 0 the output is empty.
+void simplify_occluders_into(const AggregateView& prioritized,
+                             const AggregateStatistics& statistics,
+                             const SimplifySettings& settings, SimplifiedAggregate& out);
+
+// The same with a level per element of the far end, for lambda that varies over an object
+// (patches.h): element e of [N - m, N), m = far_levels.size(), is enlarged at the occluder level
+// of its own kept level far_levels[e - (N - m)] (occluder_level of its lambda; alpha as for the
+// kept set), and left out where that level has no weight. The caller keeps the range disjoint
+// from the kept prefix (occluder_elements_read_up_to).
+void simplify_occluders_into(const AggregateView& prioritized,
+                             const AggregateStatistics& statistics,
+                             const SimplifySettings& settings,
+                             const std::vector<DetailLevel>& far_levels, SimplifiedAggregate& out);
+
+// The elements simplify_occluders_into reads from the end of an aggregate of n elements.
+size_t occluder_elements_read(size_t n, double lambda, double transition);
+
+// The elements from the end that hold the occluders of every element whose kept lambda is at
+// most max_lambda, disjoint from the kept band of max_lambda: a bound for per-element levels.
+size_t occluder_elements_read_up_to(size_t n, double max_lambda, double transition);
+
+}  // namespace thicket::stochastic

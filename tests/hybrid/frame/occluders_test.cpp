@@ -1,0 +1,157 @@
+// The occluder set through the frame pipeline (SimplificationSettings::occluders,
+// stochastic/occluders.h): built when the kept set leaves room, seen by shadow and sky rays only
+// (a camera-only frame is the same with and without it), disjoint from the kept elements, read
+// from the far end of an element file, and planned into the memory estimate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "../small_scene.h"
+#include "hybrid/frame/frame_plan.h"
+#include "hybrid/frame/pipeline.h"
+#include "hybrid/frame/simplify_object.h"
+#include "render/ray_visibility.h"
+#include "stochastic/element_file.h"
+#include "stochastic/occluders.h"
+
+namespace thicket::hybrid {
+namespace {
+
+// The small demo plant alone on its terrain, far enough for lambda well below 0.4.
+SceneDescription plant_scene(double distance, bool occluders) {
+  SceneDescription s = thicket::test::small_demo_scene(distance);
+  s.objects = {s.objects[0], s.objects[2]};
+  s.camera.width = 128;
+  s.camera.height = 96;
+  s.simplification.occluders = occluders;
+  return s;
+}
+
+const AggregatePlan& plant(const FrameResult& f) { return *f.plans.at(0).aggregate; }
+
+TEST(Occluders, BuiltForAFarAggregateWithTheShareOfItsLambda) {
+  SceneDescription s = plant_scene(25.0, true);
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FrameResult f = render_frame(objects, s, true);
+  const AggregatePlan& a = plant(f);
+  ASSERT_LT(a.lambda, 0.3);
+  EXPECT_EQ(a.occluder_elements,
+            stochastic::occluder_elements_read(a.elements, a.lambda, s.simplification.transition));
+  const int slots = static_cast<int>(
+      std::lround(stochastic::occluder_level(a.lambda, s.simplification.transition).weight *
+                  render::kSecondarySlots));
+  EXPECT_DOUBLE_EQ(a.occluder_weight, double(slots) / render::kSecondarySlots);
+  // The kept set and the occluders together never hold more elements than the aggregate.
+  EXPECT_LE(a.elements_read + a.occluder_elements, a.elements);
+
+  // Off: none, and the same kept elements.
+  SceneDescription off = plant_scene(25.0, false);
+  const FrameResult g = render_frame(objects, off, true);
+  EXPECT_EQ(plant(g).occluder_elements, 0u);
+  EXPECT_EQ(plant(g).occluder_weight, 0.0);
+  EXPECT_EQ(plant(g).elements_rendered, a.elements_rendered);
+  // Unsimplified: nothing to stand in for.
+  const FrameResult full = render_frame(objects, s, false);
+  EXPECT_EQ(plant(full).occluder_elements, 0u);
+}
+
+TEST(Occluders, CameraRaysNeverSeeThem) {
+  // Without shadow and sky rays the frame is exactly the frame without occluders: the camera's
+  // rays see the kept elements only.
+  SceneDescription on = plant_scene(25.0, true), off = plant_scene(25.0, false);
+  for (SceneDescription* s : {&on, &off}) {
+    s->render.shadows = false;
+    s->render.sky_samples = 0;
+  }
+  std::vector<PreparedObject> objects = prepare_scene(on);
+  const FrameResult a = render_frame(objects, on, true), b = render_frame(objects, off, true);
+  ASSERT_GT(plant(a).occluder_elements, 0u);
+  EXPECT_EQ(a.image.rgb, b.image.rgb);
+  EXPECT_EQ(a.image.object_id, b.image.object_id);
+  EXPECT_EQ(a.image.alpha, b.image.alpha);
+  // With shadows the occluders, not the kept leaves, shadow the ground for their share of rays:
+  // the image differs, the coverage does not.
+  on.render.shadows = off.render.shadows = true;
+  const FrameResult c = render_frame(objects, on, true), d = render_frame(objects, off, true);
+  EXPECT_NE(c.image.rgb, d.image.rgb);
+  EXPECT_EQ(c.image.object_id, d.image.object_id);
+}
+
+TEST(Occluders, ExportsHoldTheObjectsGeometryOnly) {
+  SceneDescription s = plant_scene(25.0, true);
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FramePlan plan = plan_frame(objects, s, true);
+  const SimplifiedObject with = simplify_as_planned(objects[0], plan.objects[0], plan.settings[0]);
+  ASSERT_EQ(with.occluders.size(), 1u);
+  EXPECT_EQ(with.occluders[0].kind, SimplifiedPart::Kind::kOccluders);
+  EXPECT_GT(with.occluders[0].occluder_slots, 0);
+  ASSERT_EQ(with.parts.size(), 1u);
+  EXPECT_EQ(with.parts[0].occluder_slots, with.occluders[0].occluder_slots);
+  SimplificationSettings off = plan.settings[0];
+  off.occluders = false;
+  const SimplifiedObject without = simplify_as_planned(objects[0], plan.objects[0], off);
+  EXPECT_TRUE(without.occluders.empty());
+  EXPECT_EQ(without.parts[0].positions, with.parts[0].positions);
+  EXPECT_EQ(without.parts[0].indices, with.parts[0].indices);
+}
+
+TEST(Occluders, AnElementFileReadsItsPrefixAndItsFarEndOnly) {
+  // The plant packed into an element file: a far frame verifies the chunks of the kept prefix
+  // and of the occluders' far end, never the middle.
+  SceneDescription s = plant_scene(25.0, true);
+  s.objects[0].get<SagebrushSettings>()->leaves = 60000;
+  std::vector<PreparedObject> generated = prepare_scene(s);
+  const std::string path = ::testing::TempDir() + "/occluders_plant.thkel";
+  stochastic::write_element_file(path, generated[0].aggregate, generated[0].statistics);
+  SceneDescription from_file = s;
+  from_file.objects[0].source = ElementsSource{path};
+  std::vector<PreparedObject> objects = prepare_scene(from_file);
+  const FrameResult f = render_frame(objects, from_file, true);
+  const AggregatePlan& a = plant(f);
+  ASSERT_GT(a.occluder_elements, 0u);
+  const size_t chunk = objects[0].element_file->chunk_elements();
+  const size_t verified = objects[0].element_file->counters().elements_verified;
+  EXPECT_LE(verified, a.elements_read + a.occluder_elements + 3 * chunk);
+  EXPECT_LT(verified, a.elements / 2);
+}
+
+TEST(Occluders, PlannedIntoTheMemoryEstimate) {
+  SceneDescription on = plant_scene(25.0, true), off = plant_scene(25.0, false);
+  std::vector<PreparedObject> objects = prepare_scene(on);
+  const FramePlan with = plan_frame(objects, on, true), without = plan_frame(objects, off, true);
+  ASSERT_GT(with.objects[0].aggregate->occluder_elements, 0u);
+  EXPECT_GT(estimate_frame_bytes(objects, with.objects),
+            estimate_frame_bytes(objects, without.objects));
+}
+
+TEST(Occluders, PatchedAggregatesGetTheirsPatchByPatch) {
+  // The grass field grows in patches, each at its own lambda: every patch with room gets
+  // occluders, grouped by their share of secondary rays.
+  SceneDescription s = thicket::test::small_demo_scene(40.0);
+  ObjectDescription grass;
+  grass.name = "grass";
+  GrassSettings g;
+  g.blades = 20000;
+  g.patches = 3;
+  grass.source = g;
+  s.objects = {grass, s.objects[2]};
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FramePlan plan = plan_frame(objects, s, true);
+  ASSERT_FALSE(plan.objects[0].aggregate->patches.empty());
+  const SimplifiedObject simplified =
+      simplify_as_planned(objects[0], plan.objects[0], plan.settings[0]);
+  ASSERT_FALSE(simplified.occluders.empty());
+  EXPECT_EQ(simplified.occluders.size(), simplified.parts.size());
+  size_t occluder_segments = 0;
+  for (size_t k = 0; k < simplified.occluders.size(); ++k) {
+    EXPECT_EQ(simplified.occluders[k].occluder_slots, simplified.parts[k].occluder_slots);
+    EXPECT_GT(simplified.occluders[k].occluder_slots, 0);
+    occluder_segments += simplified.occluders[k].curve_indices.size();
+  }
+  EXPECT_GT(occluder_segments, 0u);
+  EXPECT_GT(simplified.plan.aggregate->occluder_weight, 0.0);
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
