@@ -18,24 +18,27 @@
 // original's, the independent set's is zero, so a share sqrt(lambda) of the secondary rays that
 // sees the kept set and 1 - sqrt(lambda) that sees an independent set has, in expectation, the
 // original covariance; both sets keep the area, so rays independent of the camera see the
-// original mean occlusion either way. Measured: +0.6 / +1.2 / +4.1 % at lambda 0.3 / 0.1 / 0.03
+// original mean occlusion either way. Measured (occluders as many as the kept elements): +0.6 /
+// +1.2 / +4.1 % at lambda 0.3 / 0.1 / 0.03
 // (the last with the coverage +8 % of Eq 6 at small lambda), and within 1.3 % for the same leaves
 // unclumped, which had no bias to remove. It over-corrects where lambda is far below what the
 // element's size on screen asks for (lambda 0.1 at b = 0.5: -4 to -6 %; the kept set alone is
 // unbiased there); a model of the correlation against the pixel footprint is not built.
 //
-// The independent set is the last (lambda + t) N elements of the priority order, read from its
-// far end with the transition band mirrored (element i at x = (i + 0.5) / N sits at 1 - x in the
-// occluders' order), enlarged by Eq 3 or Eq 6 like the kept ones: a uniformly random subset of
-// the same size, disjoint from the kept prefix. Only the prefix and the far end of an element
-// file are read, never its middle. The price is a second set of up to the kept set's size
-// (memory and BVH build).
+// The independent set is a uniformly random subset, disjoint from the kept prefix: the far end
+// of the priority order, read backwards with the transition band mirrored (element i at
+// x = (i + 0.5) / N sits at 1 - x in the occluders' order), enlarged by Eq 3 or Eq 6 like the
+// kept ones. Its lambda is the kept lambda times the share of rays that see it: the occluders
+// are sampled in proportion to their use (measured: the same bias as a set of the kept set's
+// size within the spread over orders, +0.3 / +1.0 / +4.1 % at lambda 0.3 / 0.1 / 0.03, at 45 /
+// 68 / 83 % of its memory; a quarter of the kept lambda is too coarse at 0.03, +7.4 %). Only the
+// prefix and the far end of an element file are read, never its middle.
 //
-// The two sets fit disjointly only while the kept band ends by the middle of the order
-// (lambda + t <= 1/2). Past that, occluder_level() shrinks the occluder set to what the kept band
-// leaves and blends its share linearly to 0 over kOccluderBlendWidth of lambda; near lambda = 1
-// the kept elements are barely enlarged and are their own occluders. The share is continuous
-// in lambda, so a dolly never pops in its shadows.
+// Where the far end has no room for that many (the kept band reaches past what the occluders'
+// band needs, towards lambda = 1), the set shrinks to the room and its share with it, so the
+// share is continuous in lambda (a dolly never pops in its shadows) and reaches 0 where the kept
+// band covers the whole order: near lambda = 1 the kept elements are barely enlarged and are
+// their own occluders.
 #pragma once
 
 #include "stochastic/aggregate.h"
@@ -45,22 +48,19 @@
 namespace thicket::stochastic {
 
 struct OccluderLevel {
-  // Share of secondary rays that see the occluders instead of the kept elements: 1 - sqrt(lambda)
-  // while the sets fit, blended to 0 past that (0: none are built).
+  // Share of secondary rays that see the occluders instead of the kept elements:
+  // min(1 - sqrt(lambda), room / lambda), room the largest occluder lambda that fits beside the
+  // kept band (0: none are built).
   double weight = 0.0;
-  double lambda = 0.0;  // the occluder set's own Eq 1 fraction (for its band and Eq 6)
+  double lambda = 0.0;  // the occluder set's own Eq 1 fraction: lambda * weight
 };
 
-// The lambda over which the weight falls linearly to 0, past the largest lambda whose band still
-// leaves room for an occluder set of its own size.
-inline constexpr double kOccluderBlendWidth = 0.2;
-
 // The occluders for an aggregate kept at `lambda` with band half-width `transition`
-// (TransitionBand's arguments; lambda in (0, 1], transition >= 0). weight is 1 - sqrt(lambda)
-// while lambda + t <= 1/2 (and then the occluders' lambda is the kept lambda), 0 for lambda at or
-// past that point plus kOccluderBlendWidth. Throws std::invalid_argument for arguments
+// (TransitionBand's arguments; lambda in (0, 1], transition >= 0). `room_lambda` (at least
+// lambda): the room is what the kept band of this larger lambda leaves (patches.h: a patch reads
+// up to its largest neighbour's lambda). Throws std::invalid_argument for arguments
 // TransitionBand refuses.
-OccluderLevel occluder_level(double lambda, double transition);
+OccluderLevel occluder_level(double lambda, double transition, double room_lambda = 0.0);
 
 // The occluder set for `settings` (the kept set's: lambda, transition, Eq 3/6 and Eq 13 as for
 // simplify()): elements [N - m, N) with m = TransitionBand(level.lambda, t).elements_read(N),
@@ -73,13 +73,15 @@ void simplify_occluders_into(const AggregateView& prioritized,
 
 // The same with a level per element of the far end, for lambda that varies over an object
 // (patches.h): element e of [N - m, N), m = far_levels.size(), is enlarged at the occluder level
-// of its own kept level far_levels[e - (N - m)] (occluder_level of its lambda; alpha as for the
-// kept set), and left out where that level has no weight. The caller keeps the range disjoint
-// from the kept prefix (occluder_elements_read_up_to).
+// of its own kept level far_levels[e - (N - m)] (occluder_level of its lambda, with the room
+// that room_lambda's kept band leaves; alpha as for the kept set), and left out where that level
+// has no weight. The caller keeps the range disjoint from the kept prefix of room_lambda
+// (occluder_elements_read_up_to).
 void simplify_occluders_into(const AggregateView& prioritized,
                              const AggregateStatistics& statistics,
                              const SimplifySettings& settings,
-                             const std::vector<DetailLevel>& far_levels, SimplifiedAggregate& out);
+                             const std::vector<DetailLevel>& far_levels, double room_lambda,
+                             SimplifiedAggregate& out);
 
 // The elements simplify_occluders_into reads from the end of an aggregate of n elements.
 size_t occluder_elements_read(size_t n, double lambda, double transition);

@@ -346,7 +346,8 @@ SimplifiedAggregate simplify_patch_pass(const AggregateView& a, const std::vecto
         element_anchor(v, e, x);
         element_levels[e - r.first] = blended_level(*blend, levels, p, x);
       }
-      occluders ? simplify_occluders_into(v, st, s, element_levels, patch)
+      occluders ? simplify_occluders_into(v, st, s, element_levels,
+                                          patch_read_lambda(blend, levels, p), patch)
                 : simplify_into(v, st, s, element_levels, patch);
     }
     append(out, patch);

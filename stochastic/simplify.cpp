@@ -212,7 +212,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
 
 void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& st,
                              const SimplifySettings& settings,
-                             const std::vector<DetailLevel>& far_levels,
+                             const std::vector<DetailLevel>& far_levels, double room_lambda,
                              SimplifiedAggregate& out) {
   check_groups(a, st);
   const size_t n = a.total_elements;
@@ -230,7 +230,8 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
         const DetailLevel& l = far_levels[e - first];
         if (l.lambda != lambda) {
           lambda = l.lambda;
-          const OccluderLevel level = occluder_level(l.lambda, settings.transition);  // validates
+          const OccluderLevel level =
+              occluder_level(l.lambda, settings.transition, room_lambda);  // validates
           band.reset();
           if (level.weight > 0.0) {
             band.emplace(level.lambda, settings.transition);

@@ -259,7 +259,9 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     same_fraction_of_every_patch(a, o, settings);
   }
   if (!f.on_screen) a.decision = "off screen, kept for shadows; " + a.decision;
-  if (settings.occluders && a.simplified) a.occluder_elements = planned_occluders(a, o, settings);
+  if (settings.occluders && a.simplified && o.has_triangle_elements()) {
+    a.occluder_elements = planned_occluders(a, o, settings);
+  }
   return a;
 }
 

@@ -74,6 +74,11 @@ struct PreparedObject {
   size_t element_count() const {
     return element_file ? element_file->element_count() : aggregate.element_count();
   }
+  // Triangle elements (leaves, blades as quads), not curves only: the occluder set is built for
+  // these (SimplificationSettings::occluders).
+  bool has_triangle_elements() const {
+    return (element_file ? element_file->triangle_count() : aggregate.triangle_count()) > 0;
+  }
 };
 
 // What prepared geometry keeps from its files.

@@ -34,8 +34,10 @@ struct SimplificationSettings {
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
   // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the
-  // camera sees is not lit too often through the kept elements' larger gaps. Costs a second set
-  // of up to the kept set's size.
+  // camera sees is not lit too often through the kept elements' larger gaps. Built for
+  // aggregates with triangle elements (leaves; with their curves, if any): aggregates of curves
+  // alone (hair, grass blades) measured no better with it (bench/fidelity-causes.md). Costs up
+  // to 83 % more of the aggregate's memory.
   bool occluders = true;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.

@@ -154,10 +154,11 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
   }
   a.elements_read = a.elements_rendered = a.occluder_elements = 0;
   a.occluder_weight = 0;
+  const bool occluders = settings.occluders && o.has_triangle_elements();
   if (a.patches.empty()) {
-    simplify_whole(o, s, view, settings.occluders, a, out);
+    simplify_whole(o, s, view, occluders, a, out);
   } else {
-    simplify_by_patch(o, s, view, settings.occluders, a, out);
+    simplify_by_patch(o, s, view, occluders, a, out);
   }
 }
 

@@ -31,18 +31,23 @@ double total_area(const SimplifiedAggregate& s) {
   return area;
 }
 
-TEST(OccluderLevel, FullShareOfIndependentRaysWhileTheBandsFit) {
-  // lambda + t <= 1/2 (t = 0.1: lambda <= 0.4): the occluders are kept at the kept lambda and
-  // seen by 1 - sqrt(lambda) of the secondary rays.
-  for (double lambda : {1e-6, 0.01, 0.05, 0.1, 0.25, 0.4}) {
+TEST(OccluderLevel, IndependentShareAndOccludersInProportionWhileTheyFit) {
+  // While the far end has room (t = 0.1: lambda (1 - sqrt(lambda)) + t' beside lambda + t), a
+  // share 1 - sqrt(lambda) of the secondary rays sees occluders kept at lambda times that share.
+  for (double lambda : {1e-6, 0.01, 0.05, 0.1, 0.25, 0.4, 0.5}) {
     const OccluderLevel level = occluder_level(lambda, 0.1);
-    EXPECT_DOUBLE_EQ(level.lambda, lambda);
-    EXPECT_NEAR(level.weight, 1.0 - std::sqrt(lambda), 1e-15);
+    EXPECT_NEAR(level.weight, 1.0 - std::sqrt(lambda), 1e-15) << lambda;
+    EXPECT_NEAR(level.lambda, lambda * level.weight, 1e-15) << lambda;
   }
-  // Past the blend: none. At lambda = 1 nothing is simplified, so nothing is wanted.
-  for (double lambda : {0.6, 0.8, 1.0}) EXPECT_EQ(occluder_level(lambda, 0.1).weight, 0.0);
-  // Without a band the sets fit up to lambda = 1/2.
-  EXPECT_DOUBLE_EQ(occluder_level(0.5, 0.0).lambda, 0.5);
+  // Lambda 0.8: the kept band ends at 0.9, leaving room for an occluder band to 0.1, lambda
+  // 0.05: the share shrinks to 0.05 / 0.8 (from 1 - sqrt(0.8) = 0.106).
+  EXPECT_NEAR(occluder_level(0.8, 0.1).weight, 0.05 / 0.8, 1e-12);
+  EXPECT_NEAR(occluder_level(0.8, 0.1).lambda, 0.05, 1e-12);
+  // Where the kept band reaches the end of the order there is no room, and at lambda = 1
+  // nothing is simplified: no occluders.
+  for (double lambda : {0.9, 0.95, 1.0}) EXPECT_EQ(occluder_level(lambda, 0.1).weight, 0.0);
+  // A larger room lambda (a patch's neighbour) leaves less room.
+  EXPECT_LT(occluder_level(0.3, 0.1, 0.85).lambda, occluder_level(0.3, 0.1).lambda);
 }
 
 TEST(OccluderLevel, ContinuousInLambdaSoADollyNeverPops) {
@@ -52,8 +57,9 @@ TEST(OccluderLevel, ContinuousInLambdaSoADollyNeverPops) {
     OccluderLevel previous = occluder_level(1e-4, transition);
     for (double lambda = 2e-4; lambda <= 1.0; lambda += 1e-4) {
       const OccluderLevel level = occluder_level(lambda, transition);
-      // 1 - sqrt(lambda) is steep near 0 but continuous; the blend's ramp has slope <= 5.
-      const double step = std::sqrt(lambda) - std::sqrt(lambda - 1e-4) + 5.0 * 1e-4 + 1e-12;
+      // 1 - sqrt(lambda) is steep near 0 but continuous; room / lambda has slope below 20
+      // where it is the smaller (room falls at slope 1 or 2, lambda >= 0.1 there).
+      const double step = std::sqrt(lambda) - std::sqrt(lambda - 1e-4) + 20.0 * 1e-4 + 1e-12;
       EXPECT_LE(std::abs(level.weight - previous.weight), step) << lambda << " t " << transition;
       if (level.weight > 0 && previous.weight > 0) {
         EXPECT_NEAR(level.lambda, previous.lambda, 1e-3) << lambda << " t " << transition;
@@ -93,7 +99,7 @@ TEST(Occluders, DisjointFromTheKeptSetAndAreaPreserved) {
   const AggregateStatistics st = compute_statistics(leaves);
   SimplifySettings settings;
   settings.depth_correction = false;  // Eq 3: area exactly preserved by the band
-  for (double lambda : {0.01, 0.1, 0.3, 0.4}) {
+  for (double lambda : {0.01, 0.1, 0.3, 0.4, 0.7}) {
     settings.lambda = lambda;
     SimplifiedAggregate occluders;
     simplify_occluders_into(view_of(leaves), st, settings, occluders);
@@ -103,7 +109,9 @@ TEST(Occluders, DisjointFromTheKeptSetAndAreaPreserved) {
     EXPECT_LE(kept + read, n);
     // Midpoint sums of the mirrored band: the same area as the kept set's (Eq 3), to the same
     // 1/(lambda N) discretisation and float rounding as Simplify.TotalAreaPreservedForEveryLambda.
-    EXPECT_NEAR(total_area(occluders) / double(n), 1.0, 2.0 / (lambda * n) + 1e-3) << lambda;
+    const double occluder_lambda = occluder_level(lambda, 0.1).lambda;
+    EXPECT_NEAR(total_area(occluders) / double(n), 1.0, 2.0 / (occluder_lambda * n) + 1e-3)
+        << lambda;
     // Every leaf of the output comes from the far end [n - read, n), none from the kept prefix:
     // its centre (the scaling's fixed point, up to float rounding) is a far-end leaf's.
     std::multimap<float, std::pair<float, size_t>> by_x;  // centre x -> (centre y, element)
@@ -136,11 +144,12 @@ TEST(Occluders, TheLastElementIsTheOccludersFirst) {
   settings.lambda = 0.25;
   SimplifiedAggregate occluders;
   simplify_occluders_into(view_of(leaves), st, settings, occluders);
-  // The last element's leaf is written last; its area is sMax = 1/lambda times its unit area.
+  // The last element's leaf is written last; its area is sMax = 1/lambda_o times its unit area,
+  // lambda_o = 0.25 (1 - sqrt(0.25)) = 0.125.
   SimplifiedAggregate last;
   last.positions.assign(occluders.positions.end() - 12, occluders.positions.end());
   last.indices = {0, 1, 2, 0, 2, 3};
-  EXPECT_NEAR(total_area(last), 1.0 / 0.25, 1e-3);
+  EXPECT_NEAR(total_area(last), 1.0 / 0.125, 1e-3);
 }
 
 TEST(Occluders, PerElementLevelsMatchTheUniformOnes) {
@@ -153,13 +162,13 @@ TEST(Occluders, PerElementLevelsMatchTheUniformOnes) {
   simplify_occluders_into(view_of(leaves), st, settings, uniform);
   const size_t read = occluder_elements_read(n, 0.2, settings.transition);
   std::vector<DetailLevel> levels(read, DetailLevel{0.2, settings.alpha});
-  simplify_occluders_into(view_of(leaves), st, settings, levels, per_element);
+  simplify_occluders_into(view_of(leaves), st, settings, levels, 0.2, per_element);
   EXPECT_EQ(per_element.positions, uniform.positions);
   EXPECT_EQ(per_element.indices, uniform.indices);
   EXPECT_EQ(per_element.elements_rendered, uniform.elements_rendered);
   // An element whose own lambda leaves no room for occluders is left out.
   levels.assign(read, DetailLevel{0.9, 1.0});
-  simplify_occluders_into(view_of(leaves), st, settings, levels, per_element);
+  simplify_occluders_into(view_of(leaves), st, settings, levels, 0.2, per_element);
   EXPECT_EQ(per_element.elements_rendered, 0u);
 }
 

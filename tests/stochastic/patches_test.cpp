@@ -7,6 +7,7 @@
 #include <limits>
 #include <set>
 
+#include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 #include "test_aggregates.h"
 
@@ -258,6 +259,49 @@ TEST(PatchBlend, KeptAreaIsPreservedAndItsDensityHasNoStep) {
   // moves it by at most 0.14, plus the strips' counting noise (sd ~0.02).
   EXPECT_GT(stepped_jump, 0.6);
   EXPECT_LT(blended_jump, 0.7 / 15.0 * kWidth + 0.06);
+}
+
+// The occluder set of blended patches (occluders.h): each patch's far end, every element at the
+// occluder level of its own blended lambda, keeps each strip's area like the kept set does, and
+// never holds an element the kept set holds.
+TEST(PatchBlend, OccludersKeepTheAreaAndStayOutOfTheKeptPrefixes) {
+  const PatchedLeaves p = make_patched(300000);
+  const PatchBlend blend = blend_of(p);
+  const AggregateStatistics st = compute_statistics(p.prioritized);
+  SimplifySettings settings;
+  settings.depth_correction = false;
+  const std::vector<PatchLevel> levels = {{0.5, 1.0}, {0.1, 1.0}, {0.3, 1.0}};
+  const SimplifiedAggregate occluders =
+      simplify_patch_occluders(view_of(p.prioritized), p.offsets, levels, st, settings, &blend);
+  constexpr double kWidth = 3.0;
+  constexpr size_t kStrips = 30;
+  std::vector<double> leaves(kStrips, 0.0);
+  for (size_t e = 0; e < p.prioritized.element_count(); ++e) {
+    leaves[std::min(kStrips - 1, static_cast<size_t>(leaf_centre_x(p.prioritized, e) / kWidth))] +=
+        1;
+  }
+  const Strips o = strips_of(occluders, kWidth, kStrips);
+  double area = 0;
+  for (size_t i = 0; i < kStrips; ++i) {
+    // As for the kept set, with the occluders' own lambda, lambda (1 - sqrt(lambda)) >= 0.068
+    // here (0.1 x 0.68): 4 of the relative spread sqrt((1 - l) / (l n)).
+    const double l = 0.1 * (1.0 - std::sqrt(0.1));
+    EXPECT_NEAR(o.area[i] / leaves[i], 1.0, 4.0 * std::sqrt((1.0 - l) / (l * leaves[i])))
+        << "strip " << i;
+    area += o.area[i];
+  }
+  EXPECT_NEAR(area / 300000.0, 1.0, 0.01);
+  // Each patch's occluders come from its far end, past its kept prefix (read to its largest
+  // neighbour's lambda).
+  size_t far_ends = 0;
+  for (size_t q = 0; q < levels.size(); ++q) {
+    const size_t n = p.offsets[q + 1] - p.offsets[q];
+    const size_t far_end = occluder_elements_read_up_to(n, patch_read_lambda(&blend, levels, q), 0.1);
+    EXPECT_LE(far_end + TransitionBand(patch_read_lambda(&blend, levels, q), 0.1).elements_read(n), n);
+    far_ends += far_end;
+  }
+  EXPECT_EQ(occluders.elements_read, far_ends);
+  EXPECT_GT(occluders.elements_rendered, 0u);
 }
 
 TEST(PatchBlend, ExtremeLevelsAndPointsStayFiniteAndWithinTheirRange) {

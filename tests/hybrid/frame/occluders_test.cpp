@@ -125,9 +125,9 @@ TEST(Occluders, PlannedIntoTheMemoryEstimate) {
             estimate_frame_bytes(objects, without.objects));
 }
 
-TEST(Occluders, PatchedAggregatesGetTheirsPatchByPatch) {
-  // The grass field grows in patches, each at its own lambda: every patch with room gets
-  // occluders, grouped by their share of secondary rays.
+TEST(Occluders, CurvesAloneGetNone) {
+  // Hair and grass blades measured no better with occluders (bench/fidelity-causes.md): an
+  // aggregate of curves alone keeps its kept curves as its own occluders.
   SceneDescription s = thicket::test::small_demo_scene(40.0);
   ObjectDescription grass;
   grass.name = "grass";
@@ -137,20 +137,55 @@ TEST(Occluders, PatchedAggregatesGetTheirsPatchByPatch) {
   grass.source = g;
   s.objects = {grass, s.objects[2]};
   std::vector<PreparedObject> objects = prepare_scene(s);
+  ASSERT_FALSE(objects[0].has_triangle_elements());
   const FramePlan plan = plan_frame(objects, s, true);
-  ASSERT_FALSE(plan.objects[0].aggregate->patches.empty());
+  ASSERT_TRUE(plan.objects[0].aggregate->simplified);
+  EXPECT_EQ(plan.objects[0].aggregate->occluder_elements, 0u);
   const SimplifiedObject simplified =
       simplify_as_planned(objects[0], plan.objects[0], plan.settings[0]);
+  EXPECT_TRUE(simplified.occluders.empty());
+  for (const SimplifiedPart& part : simplified.parts) EXPECT_EQ(part.occluder_slots, 0);
+}
+
+TEST(Occluders, PatchedLeavesGetTheirsPatchByPatch) {
+  // The plant's leaves split into 4 patches (each a random subset in random order, as a patch
+  // must be): every patch plans its own lambda, and its occluders come in groups of equal share
+  // of the secondary rays, one kept part and one occluder part per group.
+  SceneDescription s = plant_scene(8.0, true);
+  s.objects[0].get<SagebrushSettings>()->leaves = 20000;
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  PreparedObject& o = objects[0];
+  const size_t n = o.aggregate.element_count();
+  o.patch_offsets = {0, uint32_t(n / 4), uint32_t(n / 2), uint32_t(3 * n / 4), uint32_t(n)};
+  o.patch_bounds.assign(4, Box::empty());
+  for (size_t p = 0; p < 4; ++p) {
+    for (uint32_t e = o.patch_offsets[p]; e < o.patch_offsets[p + 1]; ++e) {
+      for (uint32_t v = o.aggregate.vertex_offsets[e]; v < o.aggregate.vertex_offsets[e + 1]; ++v) {
+        const float* q = &o.aggregate.positions[3 * size_t{v}];
+        o.patch_bounds[p].extend(std::array<float, 3>{q[0], q[1], q[2]});
+      }
+    }
+  }
+  o.patch_blend = stochastic::patch_blend_of(o.aggregate, o.patch_offsets);
+  const FramePlan plan = plan_frame(objects, s, true);
+  const AggregatePlan& planned = *plan.objects[0].aggregate;
+  ASSERT_EQ(planned.patches.size(), 4u);
+  ASSERT_LT(planned.patch_lambda_max, 0.5);
+  const SimplifiedObject simplified =
+      simplify_as_planned(o, plan.objects[0], plan.settings[0]);
   ASSERT_FALSE(simplified.occluders.empty());
   EXPECT_EQ(simplified.occluders.size(), simplified.parts.size());
-  size_t occluder_segments = 0;
+  size_t occluder_triangles = 0;
   for (size_t k = 0; k < simplified.occluders.size(); ++k) {
     EXPECT_EQ(simplified.occluders[k].occluder_slots, simplified.parts[k].occluder_slots);
     EXPECT_GT(simplified.occluders[k].occluder_slots, 0);
-    occluder_segments += simplified.occluders[k].curve_indices.size();
+    occluder_triangles += simplified.occluders[k].indices.size() / 3;
   }
-  EXPECT_GT(occluder_segments, 0u);
-  EXPECT_GT(simplified.plan.aggregate->occluder_weight, 0.0);
+  EXPECT_GT(occluder_triangles, 0u);
+  const AggregatePlan& a = *simplified.plan.aggregate;
+  EXPECT_GT(a.occluder_weight, 0.0);
+  EXPECT_LE(a.occluder_elements, planned.occluder_elements);  // the plan's bound holds
+  EXPECT_LE(a.elements_read + a.occluder_elements, n);
 }
 
 }  // namespace
