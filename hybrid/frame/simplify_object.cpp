@@ -43,6 +43,19 @@ SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
 
 namespace {
 
+// The aggregate's elements for these settings: from an element file only the prefix the kept
+// set needs (far_end false) or the far end its occluders need (true) is mapped in and read.
+stochastic::AggregateView elements_for(PreparedObject& o, const stochastic::SimplifySettings& s,
+                                       bool far_end) {
+  if (!o.element_file) return stochastic::view_of(o.aggregate);
+  try {
+    return far_end ? o.element_file->occluders_for(s.lambda, s.transition)
+                   : o.element_file->prefix_for(s.lambda, s.transition);
+  } catch (const stochastic::ElementFileError& e) {
+    throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
+  }
+}
+
 int slots_of(double weight) {
   return static_cast<int>(std::lround(weight * render::kSecondarySlots));
 }
@@ -78,13 +91,7 @@ void simplify_whole(PreparedObject& o, const stochastic::SimplifySettings& s,
   const int slots =
       occluders ? slots_of(stochastic::occluder_level(s.lambda, s.transition).weight) : 0;
   if (slots > 0) {
-    stochastic::AggregateView far_end;
-    try {
-      far_end = o.element_file ? o.element_file->occluders_for(s.lambda, s.transition)
-                               : stochastic::view_of(o.aggregate);
-    } catch (const stochastic::ElementFileError& e) {
-      throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
-    }
+    const stochastic::AggregateView far_end = elements_for(o, s, true);
     stochastic::SimplifiedAggregate occluding;
     stochastic::simplify_occluders_into(far_end, o.statistics, s, occluding);
     place(o, occluding);
@@ -144,14 +151,7 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
   s.depth_correction = settings.depth;
   s.contrast_correction = settings.contrast;
   s.alpha = a.alpha;
-  // From an element file only the prefix this lambda needs is mapped in and read.
-  stochastic::AggregateView view;
-  try {
-    view = o.element_file ? o.element_file->prefix_for(s.lambda, s.transition)
-                          : stochastic::view_of(o.aggregate);
-  } catch (const stochastic::ElementFileError& e) {
-    throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
-  }
+  const stochastic::AggregateView view = elements_for(o, s, false);
   a.elements_read = a.elements_rendered = a.occluder_elements = 0;
   a.occluder_weight = 0;
   const bool occluders = settings.occluders && o.has_triangle_elements();

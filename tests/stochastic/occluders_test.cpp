@@ -20,15 +20,7 @@ using testing::make_square_leaves;
 
 // Area of z = const triangles (the square leaves).
 double total_area(const SimplifiedAggregate& s) {
-  double area = 0;
-  for (size_t t = 0; t < s.indices.size(); t += 3) {
-    const float* p0 = &s.positions[3 * s.indices[t]];
-    const float* p1 = &s.positions[3 * s.indices[t + 1]];
-    const float* p2 = &s.positions[3 * s.indices[t + 2]];
-    const double ux = p1[0] - p0[0], uy = p1[1] - p0[1], vx = p2[0] - p0[0], vy = p2[1] - p0[1];
-    area += 0.5 * std::abs(ux * vy - uy * vx);
-  }
-  return area;
+  return testing::total_area_in_z_planes(s.positions, s.indices);
 }
 
 TEST(OccluderLevel, IndependentShareAndOccludersInProportionWhileTheyFit) {

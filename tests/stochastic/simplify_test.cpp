@@ -9,6 +9,7 @@
 #include "stochastic/random.h"
 #include "stochastic/statistics.h"
 #include "stochastic/transition.h"
+#include "test_aggregates.h"
 
 namespace thicket::stochastic {
 namespace {
@@ -38,15 +39,7 @@ Aggregate make_leaves(size_t n, uint64_t seed) {
 }
 
 double total_area(const SimplifiedAggregate& s) {
-  double area = 0;
-  for (size_t t = 0; t < s.indices.size(); t += 3) {
-    const float* p0 = &s.positions[3 * s.indices[t]];
-    const float* p1 = &s.positions[3 * s.indices[t + 1]];
-    const float* p2 = &s.positions[3 * s.indices[t + 2]];
-    const double ux = p1[0] - p0[0], uy = p1[1] - p0[1], vx = p2[0] - p0[0], vy = p2[1] - p0[1];
-    area += 0.5 * std::abs(ux * vy - uy * vx);  // the leaves lie in z = const planes
-  }
-  return area;
+  return testing::total_area_in_z_planes(s.positions, s.indices);
 }
 
 TEST(PriorityOrder, IsASeededPermutation) {

@@ -12,6 +12,21 @@
 
 namespace thicket::stochastic::testing {
 
+// The area of a simplified output's triangles when they lie in z = const planes (the square
+// leaves below).
+inline double total_area_in_z_planes(const std::vector<float>& positions,
+                                     const std::vector<uint32_t>& indices) {
+  double area = 0;
+  for (size_t t = 0; t < indices.size(); t += 3) {
+    const float* p0 = &positions[3 * size_t{indices[t]}];
+    const float* p1 = &positions[3 * size_t{indices[t + 1]}];
+    const float* p2 = &positions[3 * size_t{indices[t + 2]}];
+    const double ux = p1[0] - p0[0], uy = p1[1] - p0[1], vx = p2[0] - p0[0], vy = p2[1] - p0[1];
+    area += 0.5 * std::abs(ux * vy - uy * vx);
+  }
+  return area;
+}
+
 // n square leaves of side `side` (two triangles each, in z = const planes) with centres
 // uniform in [0, extent]^3, alternating two groups (yellow-ish 0, green-ish 1), each leaf with
 // its own shade in [0.8, 1.2] of its group's colour.
