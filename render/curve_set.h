@@ -39,6 +39,14 @@ struct CurveSet {
   RayVisibility visibility;           // which rays see it (ray_visibility.h); default: all
   size_t point_count() const { return points.size() / 4; }
   size_t segment_count() const { return indices.size(); }
+  // Segments a and a + 1 are consecutive pieces of one curve (a chain) when they share their
+  // joint control point: the next segment starts where this one ends. A curve set of many
+  // curves stores each curve's segments so (every chain's points once), and separate curves
+  // apart, so that the renderer can tell a curve's own segments from its neighbours'.
+  bool continues(size_t a) const {
+    return a + 1 < indices.size() &&
+           indices[a + 1] == indices[a] + (basis == CurveBasis::kLinear ? 1u : 3u);
+  }
 };
 
 }  // namespace thicket::render

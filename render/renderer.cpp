@@ -86,8 +86,18 @@ struct SecondaryContext {
   struct OwnCurve {
     unsigned geom = RTC_INVALID_GEOMETRY_ID, prim = 0, inst = RTC_INVALID_GEOMETRY_ID;
     float distance = 0.f;
+    const CurveSet* curves = nullptr;  // the hit curve's set, to tell its chain's segments
   } own[kPacket];
 };
+
+// Segment prim is the own segment or the next or previous piece of its chain (CurveSet::
+// continues): the array's neighbouring segment may belong to another curve.
+bool own_chain(const SecondaryContext::OwnCurve& own, unsigned prim) {
+  if (prim == own.prim) return true;
+  if (prim == own.prim + 1) return own.curves->continues(own.prim);
+  if (prim + 1 == own.prim) return own.curves->continues(prim);
+  return false;
+}
 
 void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
   const auto* secondary = reinterpret_cast<const SecondaryContext*>(args->context);
@@ -99,23 +109,31 @@ void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
         RTCHitN_instID(args->hit, args->N, i, 0) != own.inst) {
       continue;
     }
-    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    const bool same_curve = prim + 1 >= own.prim && prim <= own.prim + 1;  // itself or a neighbour
-    if (same_curve && RTCRayN_tfar(args->ray, args->N, i) < own.distance) args->valid[i] = 0;
+    if (own_chain(own, RTCHitN_primID(args->hit, args->N, i)) &&
+        RTCRayN_tfar(args->ray, args->N, i) < own.distance) {
+      args->valid[i] = 0;
+    }
   }
+}
+
+// The curve set a camera ray hit: top-level geometry, or a prototype's through its instance.
+const CurveSet* hit_curves(const BuiltScene& built, unsigned geom, unsigned inst) {
+  if (inst == RTC_INVALID_GEOMETRY_ID) return built.top[geom].curves;
+  return built.prototypes[built.top[inst].instance->prototype][geom].curves;
 }
 
 // A context for a secondary packet from the camera rays' hits: the filter only when one of its
 // rays starts on a curve.
-void init_secondary(SecondaryContext& c, const Shading* hits, const RTCHit16& camera_hits,
-                    const int* valid) {
+void init_secondary(SecondaryContext& c, const BuiltScene& built, const Shading* hits,
+                    const RTCHit16& camera_hits, const int* valid) {
   rtcInitIntersectContext(&c.context);
   bool any_curve = false;
   for (int k = 0; k < kPacket; ++k) {
     c.own[k] = {};
     if (!valid[k] || !(hits[k].curve_skip > 0.f)) continue;
-    c.own[k] = {camera_hits.geomID[k], camera_hits.primID[k], camera_hits.instID[0][k],
-                hits[k].curve_skip};
+    const unsigned geom = camera_hits.geomID[k], inst = camera_hits.instID[0][k];
+    c.own[k] = {geom, camera_hits.primID[k], inst, hits[k].curve_skip,
+                hit_curves(built, geom, inst)};
     any_curve = true;
   }
   c.context.filter = any_curve ? ignore_own_curve : nullptr;
@@ -187,7 +205,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
   }
   if (any_shadow) {
     SecondaryContext shadow_context;
-    init_secondary(shadow_context, hits, rh.hit, shadow_valid);
+    init_secondary(shadow_context, *tracer.built, hits, rh.hit, shadow_valid);
     rtcOccluded16(shadow_valid, tracer.scene, &shadow_context.context, &shadow);
     for (int k = 0; k < count; ++k) {
       if (!shadow_valid[k]) continue;
@@ -218,7 +236,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     }
     if (!any) break;
     SecondaryContext sky_context;
-    init_secondary(sky_context, hits, rh.hit, sky_valid);
+    init_secondary(sky_context, *tracer.built, hits, rh.hit, sky_valid);
     rtcOccluded16(sky_valid, tracer.scene, &sky_context.context, &sky);
     for (int k = 0; k < count; ++k) {
       if (!sky_valid[k]) continue;

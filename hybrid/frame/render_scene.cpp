@@ -80,7 +80,7 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
 // stochastic holds them, (x, y, z, radius) floats, moved and never converted; a uniform cubic
 // B-spline segment is the Bezier segment with control points (P0 + 4 P1 + P2) / 6,
 // (2 P1 + P2) / 3, (P1 + 2 P2) / 3, (P1 + 4 P2 + P3) / 6 (radius included), so it is converted
-// exactly, segment by segment.
+// exactly, segment by segment, consecutive segments of a curve sharing their joint.
 render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
                               const ObjectPlan& plan) {
   render::CurveSet curves;
@@ -95,10 +95,15 @@ render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
   };
   if (part.curve_basis == stochastic::CurveBasis::bspline) {
     curves.basis = render::CurveBasis::kBezier;
-    for (uint32_t first : part.curve_indices) {
+    for (size_t g = 0; g < part.curve_indices.size(); ++g) {
+      const uint32_t first = part.curve_indices[g];
       const float* P = &points[4 * size_t{first}];
-      curves.indices.push_back(static_cast<uint32_t>(curves.point_count()));
-      for (int k = 0; k < 4; ++k) {
+      // The next B-spline segment of a chain starts one control point later, and its Bezier
+      // start is the previous segment's end (the same weights on the same points): shared, so
+      // the chain stays one (render::CurveSet::continues) and its joints are stored once.
+      const bool continues = g > 0 && first == part.curve_indices[g - 1] + 1;
+      curves.indices.push_back(static_cast<uint32_t>(curves.point_count() - (continues ? 1 : 0)));
+      for (int k = continues ? 1 : 0; k < 4; ++k) {
         static constexpr double kWeights[4][4] = {{1 / 6., 4 / 6., 1 / 6., 0},
                                                   {0, 2 / 3., 1 / 3., 0},
                                                   {0, 1 / 3., 2 / 3., 0},

@@ -184,6 +184,43 @@ TEST(Curves, OtherCurvesShadowWithinTheSkipDistance) {
   EXPECT_EQ(shadowed.rgb[3 * pixel + 1], 0.f);
 }
 
+// The same with both curves in one curve set, the shadowing one stored right after the wide
+// one: segment ids 0 and 1, adjacent in the array but not one chain (the second does not start
+// where the first ends, CurveSet::continues). The filter that lets a curve's secondary rays
+// leave its own chain must not let them through its array neighbour.
+TEST(Curves, ANeighbourInTheArrayIsNotTheOwnCurve) {
+  CurveSet both = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f);
+  CurveSet above = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 0.6f, 0.6f);
+  for (size_t k = 0; k < above.points.size(); k += 4)
+    above.points[k + 1] = 1.f, above.points[k + 2] = 0.5f;
+  both.points.insert(both.points.end(), above.points.begin(), above.points.end());
+  both.indices = {0, 2};  // curve 0: points 0-1; curve 1: points 2-3
+  ASSERT_FALSE(both.continues(0));
+  Scene scene;
+  scene.curves.push_back(both);
+  RenderSettings s;
+  s.samples_per_axis = 2;
+  s.sky_samples = 0;
+  Lighting light;
+  light.sun_direction = {0.f, 1.f, 0.1f};
+  light.sun_irradiance = {kPi, kPi, kPi};
+  light.sky_radiance = {0.f, 0.f, 0.f};
+  const PinholeCamera camera = curve_camera();
+  s.shadows = false;
+  const Image unshadowed = render(scene, camera, light, s);
+  s.shadows = true;
+  const Image shadowed = render(scene, camera, light, s);
+  const size_t pixel = static_cast<size_t>(camera.height / 2) * camera.width + camera.width / 2;
+  EXPECT_GT(unshadowed.rgb[3 * pixel + 1], 0.01f);
+  EXPECT_EQ(shadowed.rgb[3 * pixel + 1], 0.f);
+  // One chain of two segments (points 0-1-2) is one curve: continues(0).
+  CurveSet chain = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f);
+  chain.indices = {0, 1};
+  chain.points.insert(chain.points.end(), {10.f, 0.f, 1.f, 0.5f});
+  EXPECT_TRUE(chain.continues(0));
+  EXPECT_FALSE(chain.continues(1));
+}
+
 TEST(Curves, InvalidCurvesAreRejected) {
   Scene scene;
   CurveSet bezier = horizontal_curve(CurveBasis::kBezier, CurveShape::kFlat, 0.1f, 0.1f);
