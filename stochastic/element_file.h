@@ -1,9 +1,9 @@
 // The priority-ordered element file (section 3.2: "the elements are stored in the file in
 // priority order ... so that only the first lambda*N elements need to be read"): an aggregate
 // asset packed once, then memory-mapped for every frame, with only the prefix that frame needs
-// ever touched. The per-asset statistics the method needs (section 3.3's r, section 3.4's k1 and
-// group means) are computed at pack time and stored in the header, so a frame needs nothing
-// from the tail of the file.
+// ever touched, and the far end its occluder set reads (occluders.h). The per-asset statistics
+// the method needs (section 3.3's r, section 3.4's k1 and group means) are computed at pack time
+// and stored in the header, so a frame needs nothing else from the file: never its middle.
 //
 // Format, version 2 (version 1 files, which have no curves, are still read). Little-endian;
 // every section starts at a multiple of 64 bytes (zero padding), and its offset follows from
