@@ -48,6 +48,26 @@ TEST(Scene, WrongTypesAndRangesNameTheKey) {
             "\"grass\" or \"furball\" (got \"tree\")");
 }
 
+TEST(Scene, OccludersAndAFixedLambdaAreReadCheckedAndWrittenBack) {
+  EXPECT_EQ(error_of(json::parse(R"({"simplification": {"lambda": 1.5}})")),
+            "scene.json: simplification.lambda must be in [0, 1] (0: from the screen size, Eq 1-2)");
+  EXPECT_EQ(error_of(json::parse(R"({"simplification": {"occluders": 1}})")),
+            "scene.json: simplification.occluders must be true or false");
+  const SceneDescription s = parse_scene(
+      json::parse(R"({"simplification": {"occluders": false, "lambda": 0.25},
+                      "objects": [{"generator": {"type": "sagebrush", "leaves": 100},
+                                   "simplification": {"occluders": true}}]})"),
+      "scene.json", ".");
+  EXPECT_FALSE(s.simplification.occluders);
+  EXPECT_EQ(s.simplification.lambda_override, 0.25);
+  EXPECT_TRUE(SimplificationSettings{}.occluders);  // on unless a scene says otherwise
+  const SceneDescription again = parse_scene(to_json(s), "again.json", ".");
+  EXPECT_FALSE(again.simplification.occluders);
+  EXPECT_EQ(again.simplification.lambda_override, 0.25);
+  ASSERT_TRUE(again.objects.at(0).simplification);
+  EXPECT_TRUE(again.objects[0].simplification->occluders);
+}
+
 TEST(Scene, SyntaxErrorsNameTheFileAndLine) {
   const std::string path = testing::TempDir() + "/broken_scene.json";
   std::ofstream(path) << "{\n  \"camera\": {\n    \"fov\": 30,\n  }\n}\n";
