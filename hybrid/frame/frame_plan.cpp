@@ -115,6 +115,8 @@ void plan_at_detail_scale(FramePlan& frame, const std::vector<PreparedObject>& o
     SimplificationSettings own = o.simplification ? *o.simplification : scene.simplification;
     own.enabled = own.enabled && simplify;
     own.detail_scale = frame.detail_scale;
+    // Occluders are for shadow and sky rays: a frame that traces neither makes none.
+    own.occluders = own.occluders && (scene.render.shadows || scene.render.sky_samples > 0);
     frame.settings.push_back(own);
     if (frame.prototype[i]) {
       // Nothing of a prototype is simplified or traced at its own place.

@@ -57,8 +57,10 @@ TEST(Occluders, BuiltForAFarAggregateWithTheShareOfItsLambda) {
 }
 
 TEST(Occluders, CameraRaysNeverSeeThem) {
-  // Without shadow and sky rays the frame is exactly the frame without occluders: the camera's
-  // rays see the kept elements only.
+  // Without shadow and sky rays there are none to make, and the frame is exactly the frame
+  // without occluders. With shadows the images differ (the occluders shadow for their share of
+  // the rays) but every camera ray hits what it hit without them: the same object ids and
+  // coverage.
   SceneDescription on = plant_scene(25.0, true), off = plant_scene(25.0, false);
   for (SceneDescription* s : {&on, &off}) {
     s->render.shadows = false;
@@ -66,16 +68,19 @@ TEST(Occluders, CameraRaysNeverSeeThem) {
   }
   std::vector<PreparedObject> objects = prepare_scene(on);
   const FrameResult a = render_frame(objects, on, true), b = render_frame(objects, off, true);
-  ASSERT_GT(plant(a).occluder_elements, 0u);
+  // A frame without secondary rays makes no occluders at all.
+  EXPECT_EQ(plant(a).occluder_elements, 0u);
+  EXPECT_EQ(a.render_stats.geometry_bytes, b.render_stats.geometry_bytes);
   EXPECT_EQ(a.image.rgb, b.image.rgb);
   EXPECT_EQ(a.image.object_id, b.image.object_id);
   EXPECT_EQ(a.image.alpha, b.image.alpha);
-  // With shadows the occluders, not the kept leaves, shadow the ground for their share of rays:
-  // the image differs, the coverage does not.
   on.render.shadows = off.render.shadows = true;
   const FrameResult c = render_frame(objects, on, true), d = render_frame(objects, off, true);
+  ASSERT_GT(plant(c).occluder_elements, 0u);
   EXPECT_NE(c.image.rgb, d.image.rgb);
   EXPECT_EQ(c.image.object_id, d.image.object_id);
+  EXPECT_EQ(c.image.alpha, d.image.alpha);
+  EXPECT_EQ(c.image.depth, d.image.depth);
 }
 
 TEST(Occluders, ExportsHoldTheObjectsGeometryOnly) {
