@@ -36,8 +36,8 @@ struct SimplificationSettings {
   // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the
   // camera sees is not lit too often through the kept elements' larger gaps. Built for
   // aggregates with triangle elements (leaves; with their curves, if any): aggregates of curves
-  // alone (hair, grass blades) measured no better with it (bench/fidelity-causes.md). Costs up
-  // to 83 % more of the aggregate's memory.
+  // alone (hair, grass blades) measured no better with it (bench/fidelity-causes.md). Makes the
+  // simplified aggregate's scene 1.4-1.9x larger.
   bool occluders = true;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
