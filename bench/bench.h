@@ -113,7 +113,7 @@ struct BenchOptions {
   // fidelity: samples per pixel along each axis (4: 16 spp) and whether simplified aggregates
   // have their occluder set (SimplificationSettings::occluders; off: the kept elements occlude).
   int fidelity_samples_per_axis = 4;
-  bool fidelity_occluders = true;
+  bool fidelity_occluders = false;
 };
 
 // The suites' names, in the order of the header comment.

@@ -21,9 +21,11 @@
 // original mean occlusion either way. Measured (occluders as many as the kept elements): +0.6 /
 // +1.2 / +4.1 % at lambda 0.3 / 0.1 / 0.03
 // (the last with the coverage +8 % of Eq 6 at small lambda), and within 1.3 % for the same leaves
-// unclumped, which had no bias to remove. It over-corrects where lambda is far below what the
-// element's size on screen asks for (lambda 0.1 at b = 0.5: -4 to -6 %; the kept set alone is
-// unbiased there); a model of the correlation against the pixel footprint is not built.
+// unclumped, which had no bias to remove. It is not general: leaves in dense clumps (256 a twig)
+// come out far too dark with it (-0.6 -> -12.3 % at lambda 0.1), twigs of 16 gain only a third,
+// and it over-corrects where lambda is far below what the element's size on screen asks for
+// (lambda 0.1 at b = 0.5: -4 to -6 %; the kept set alone is unbiased there). So scenes have it
+// off unless they ask (hybrid's SimplificationSettings::occluders).
 //
 // The independent set is a uniformly random subset, disjoint from the kept prefix: the far end
 // of the priority order, read backwards with the transition band mirrored (element i at

@@ -599,7 +599,7 @@ void fidelity(Runner& run, const BenchOptions& options) {
     command += " --leaves " + std::to_string(options.fidelity_leaves);
   if (config.samples_per_axis != 4)
     command += " --spp " + std::to_string(config.samples_per_axis * config.samples_per_axis);
-  if (!config.occluders) command += " --occluders off";
+  if (config.occluders) command += " --occluders on";
   std::string summary = fidelity_summary(cells, config, command);
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";
   run.summary() << summary;

@@ -16,7 +16,7 @@ Command add_bench_command(CLI::App& parent) {
     std::string cache;
     std::string view = "both";
     int spp = 16;
-    std::string occluders = "on";
+    std::string occluders = "off";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -52,8 +52,8 @@ Command add_bench_command(CLI::App& parent) {
                   "biases of 1 %: the renderer's own noise in a plant's mean is several % at 16)")
       ->check(CLI::IsMember({1, 4, 9, 16, 25, 36, 49, 64, 81, 100, 121, 144, 169, 196, 225, 256}));
   app->add_option("--occluders", options->occluders,
-                  "fidelity: on (default) or off: whether simplified aggregates hand shadow and "
-                  "sky rays their occluder set (the scene key simplification.occluders)")
+                  "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
+                  "shadow and sky rays their occluder set (the scene key simplification.occluders)")
       ->check(CLI::IsMember({"on", "off"}));
   return {app, [options, leaves] {
             bench::BenchOptions settings;

@@ -36,9 +36,13 @@ struct SimplificationSettings {
   // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the
   // camera sees is not lit too often through the kept elements' larger gaps. Built for
   // aggregates with triangle elements (leaves; with their curves, if any): aggregates of curves
-  // alone (hair, grass blades) measured no better with it (bench/fidelity-causes.md). Makes the
-  // simplified aggregate's scene 1.4-1.9x larger.
-  bool occluders = true;
+  // alone (hair, grass blades) measured no better with it. Off by default: it removes most of
+  // the brightening of leaves clumped in twigs of 64 (the demo plant: +9.7 -> +0.4 % at b = 0.1)
+  // and some for twigs of 16, but darkens leaves in dense clumps of 256 (-0.6 -> -12.3 %) and
+  // over-corrects where lambda is far below the screen size's (bench/fidelity-causes.md); and it
+  // makes the simplified aggregate's scene 1.4-1.9x larger. Turn it on for assets measured to
+  // gain (scripts/fidelity-causes, thicket bench fidelity --occluders on).
+  bool occluders = false;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
   bool patches = true;

@@ -141,6 +141,7 @@ TEST(Occluders, CurvesAloneGetNone) {
   g.patches = 3;
   grass.source = g;
   s.objects = {grass, s.objects[2]};
+  s.simplification.occluders = true;
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_FALSE(objects[0].has_triangle_elements());
   const FramePlan plan = plan_frame(objects, s, true);

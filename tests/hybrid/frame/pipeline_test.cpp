@@ -3,14 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include <set>
-
 #include "../small_scene.h"
 
 #include "bench/demo.h"
 #include "hybrid/input_error.h"
 #include "stochastic/element_file.h"
-#include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
 namespace thicket::hybrid {
@@ -148,19 +145,11 @@ TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
   const FrameResult far = render_frame(objects, s, true);
   const AggregatePlan& a = *far.plans[0].aggregate;
   ASSERT_LT(a.lambda, 0.5);
-  // What was read is the (lambda + t) N prefix and the occluders' far end (the last
-  // occluder_elements_read, stochastic/occluders.h), each rounded out to whole 256-element
-  // chunks (the last chunk holds 20000 - 78 x 256 = 32).
-  ASSERT_GT(a.occluder_elements, 0u);
-  const size_t far_end =
-      stochastic::occluder_elements_read(20000, a.lambda, s.simplification.transition);
-  std::set<size_t> read_chunks;
-  for (size_t c = 0; c < (a.elements_read + 255) / 256; ++c) read_chunks.insert(c);
-  for (size_t c = (20000 - far_end) / 256; c < (20000 + 255) / 256; ++c) read_chunks.insert(c);
-  size_t expected = 0;
-  for (size_t c : read_chunks) expected += std::min<size_t>(256, 20000 - 256 * c);
+  // What was read is the (lambda + t) N prefix rounded up to whole 256-element chunks (with
+  // occluders, off by default, their far end too: tests/hybrid/frame/occluders_test.cpp).
+  ASSERT_EQ(a.occluder_elements, 0u);
   const size_t verified = objects[0].element_file->counters().elements_verified;
-  EXPECT_EQ(verified, expected);
+  EXPECT_EQ(verified, std::min<size_t>(20000, (a.elements_read + 255) / 256 * 256));
   EXPECT_LT(verified, 20000u);
   // And the frame is the same as from the in-memory aggregate.
   SceneDescription in_memory = small_scene(60.0);

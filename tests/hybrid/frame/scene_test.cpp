@@ -60,7 +60,7 @@ TEST(Scene, OccludersAndAFixedLambdaAreReadCheckedAndWrittenBack) {
       "scene.json", ".");
   EXPECT_FALSE(s.simplification.occluders);
   EXPECT_EQ(s.simplification.lambda_override, 0.25);
-  EXPECT_TRUE(SimplificationSettings{}.occluders);  // on unless a scene says otherwise
+  EXPECT_FALSE(SimplificationSettings{}.occluders);  // off unless a scene asks for them
   const SceneDescription again = parse_scene(to_json(s), "again.json", ".");
   EXPECT_FALSE(again.simplification.occluders);
   EXPECT_EQ(again.simplification.lambda_override, 0.25);
