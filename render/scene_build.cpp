@@ -34,8 +34,9 @@ void set_motion_vertices(RTCGeometry geometry, const std::vector<float>& positio
 }
 
 void attach(EmbreeContext& embree, RTCScene scene, RTCGeometry geometry, unsigned id,
-            const std::string& name, const RayVisibility& visibility = {}) {
+            const std::string& name, BuildResult& result, const RayVisibility& visibility = {}) {
   rtcSetGeometryMask(geometry, embree_geometry_mask(visibility));
+  result.partial_visibility |= !visibility.everything();
   rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_MEDIUM);
   rtcCommitGeometry(geometry);
   rtcAttachGeometryByID(scene, geometry, id);
@@ -55,7 +56,7 @@ void add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& me
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                              mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
-  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), mesh.visibility);
+  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), result, mesh.visibility);
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.triangles += mesh.triangle_count();
 }
@@ -66,7 +67,7 @@ void add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh, unsi
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
                              mesh.indices.data(), 0, 4 * sizeof(uint32_t), mesh.quad_count());
-  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id),
+  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id), result,
          mesh.visibility);
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.quads += mesh.quad_count();
@@ -96,7 +97,7 @@ void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, u
   }
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
                              curves.indices.data(), 0, sizeof(uint32_t), curves.segment_count());
-  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id),
+  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id), result,
          curves.visibility);
   result.geometry_bytes += curves.indices.size() * sizeof(uint32_t);
   result.curve_segments += curves.segment_count();
@@ -125,7 +126,6 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const TriangleMesh& m : source.meshes) {
     GeometryRef ref;
     if (m.triangle_count() > 0) {
-      result.partial_visibility |= !m.visibility.everything();
       add_triangles(embree, scene, m, id, result);
       ref.kind = GeometryRef::Kind::kTriangles;
       ref.triangles = &m;
@@ -136,7 +136,6 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const QuadMesh& q : source.quads) {
     GeometryRef ref;
     if (q.quad_count() > 0) {
-      result.partial_visibility |= !q.visibility.everything();
       add_quads(embree, scene, q, id, result);
       ref.kind = GeometryRef::Kind::kQuads;
       ref.quads = &q;
@@ -147,7 +146,6 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const CurveSet& c : source.curves) {
     GeometryRef ref;
     if (c.segment_count() > 0) {
-      result.partial_visibility |= !c.visibility.everything();
       add_curves(embree, scene, c, id, result);
       ref.kind = GeometryRef::Kind::kCurves;
       ref.curves = &c;
@@ -193,7 +191,7 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
                               inst.transform_end->data());
     }
     rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, inst.transform.data());
-    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id));
+    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id), result);
     GeometryRef ref;
     ref.kind = GeometryRef::Kind::kInstance;
     ref.instance = &inst;

@@ -64,9 +64,10 @@ struct OccluderLevel {
 // TransitionBand refuses.
 OccluderLevel occluder_level(double lambda, double transition, double room_lambda = 0.0);
 
-// The occluder set for `settings` (the kept set's: lambda, transition, Eq 3/6 and Eq 13 as for
-// simplify()): elements [N - m, N) with m = TransitionBand(level.lambda, t).elements_read(N),
-// never more than the kept band leaves, element e enlarged by the band at 1 - x_e. The view
+// The occluder set for `settings` (the kept set's: lambda, transition, Eq 3/6 as for simplify();
+// no colours, which no ray shades: face_colors and curve_segment_colors are left empty):
+// elements [N - m, N) with m = TransitionBand(level.lambda, t).elements_read(N), never more
+// than the kept band leaves, element e enlarged by the band at 1 - x_e. The view
 // must hold those elements (view.first <= N - m, view.available = N); throws
 // std::invalid_argument otherwise. With weight 0 the output is empty.
 void simplify_occluders_into(const AggregateView& prioritized,
@@ -76,7 +77,7 @@ void simplify_occluders_into(const AggregateView& prioritized,
 // The same with a level per element of the far end, for lambda that varies over an object
 // (patches.h): element e of [N - m, N), m = far_levels.size(), is enlarged at the occluder level
 // of its own kept level far_levels[e - (N - m)] (occluder_level of its lambda, with the room
-// that room_lambda's kept band leaves; alpha as for the kept set), and left out where that level
+// that room_lambda's kept band leaves; its alpha is unused), and left out where that level
 // has no weight. The caller keeps the range disjoint from the kept prefix of room_lambda
 // (occluder_elements_read_up_to).
 void simplify_occluders_into(const AggregateView& prioritized,

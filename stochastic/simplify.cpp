@@ -81,10 +81,11 @@ void check_groups(const AggregateView& a, const AggregateStatistics& st) {
 // Writes the kept elements of [begin, end): element e enlarged so its area is multiplied by
 // level.first and recoloured by Eq 13 at alpha level.second, where level = level_of(e). One loop
 // for the object-wide and the per-element levels and the occluders, so all scale and recolour
-// exactly alike. elements_read is end - begin.
+// exactly alike. elements_read is end - begin. Without `colors` (occluders, which no ray
+// shades) Eq 13 is skipped and the colour arrays are left empty.
 template <class LevelOf>
 void write_range(const AggregateView& a, const AggregateStatistics& st, size_t begin, size_t end,
-                 LevelOf level_of, SimplifiedAggregate& out) {
+                 LevelOf level_of, SimplifiedAggregate& out, bool colors = true) {
   out.elements_rendered = 0;
   out.elements_read = end - begin;
   if (end > a.available || begin < a.first) {
@@ -115,16 +116,17 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
   // time (Embree) can then share the buffer.
   make_room(out.positions, 3 * vertices + 1);
   make_room(out.indices, 3 * triangles);
-  make_room(out.face_colors, 3 * triangles);
+  const size_t colored_triangles = colors ? triangles : 0, colored_segments = colors ? segments : 0;
+  make_room(out.face_colors, 3 * colored_triangles);
   make_room(out.curve_points, 4 * points);
   make_room(out.curve_indices, segments);
-  make_room(out.curve_segment_colors, 3 * segments);
+  make_room(out.curve_segment_colors, 3 * colored_segments);
   out.positions.resize(3 * vertices);
   out.indices.resize(3 * triangles);
-  out.face_colors.resize(3 * triangles);
+  out.face_colors.resize(3 * colored_triangles);
   out.curve_points.resize(4 * points);
   out.curve_indices.resize(segments);
-  out.curve_segment_colors.resize(3 * segments);
+  out.curve_segment_colors.resize(3 * colored_segments);
 
   size_t vertex_cursor = 0, triangle_cursor = 0, point_cursor = 0, segment_cursor = 0;
   for (size_t e = begin; e < end; ++e) {
@@ -136,11 +138,14 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
       // A curve: one-dimensional, its radii times s (a curve element has no triangles).
       const uint32_t p0 = a.curve_point_offsets[e], p1 = a.curve_point_offsets[e + 1];
       scale_curve(&a.curve_points[4 * size_t{p0}], p1 - p0, s, &out.curve_points[4 * point_cursor]);
-      const Color color = correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha);
+      const Color color =
+          colors ? correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha) : Color{};
       const uint32_t shift = static_cast<uint32_t>(point_cursor) - p0;
       for (size_t g = a.curve_segment_offsets[e]; g < a.curve_segment_offsets[e + 1]; ++g) {
         out.curve_indices[segment_cursor] = a.curve_indices[g] + shift;
-        for (int k = 0; k < 3; ++k) out.curve_segment_colors[3 * segment_cursor + k] = color[k];
+        if (colors) {
+          for (int k = 0; k < 3; ++k) out.curve_segment_colors[3 * segment_cursor + k] = color[k];
+        }
         ++segment_cursor;
       }
       point_cursor += p1 - p0;
@@ -150,12 +155,13 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
     const ElementScaling kind = a.scaling ? a.scaling[e] : ElementScaling::area;
     scale_element(&a.positions[3 * size_t{v0}], v1 - v0, s, kind,
                   &out.positions[3 * vertex_cursor]);
-    const Color color = correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha);
+    const Color color =
+        colors ? correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha) : Color{};
     const uint32_t shift = static_cast<uint32_t>(vertex_cursor) - v0;
     for (size_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
       for (int k = 0; k < 3; ++k) {
         out.indices[3 * triangle_cursor + k] = a.indices[3 * t + k] + shift;
-        out.face_colors[3 * triangle_cursor + k] = color[k];
+        if (colors) out.face_colors[3 * triangle_cursor + k] = color[k];
       }
       ++triangle_cursor;
     }
@@ -163,10 +169,10 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
   }
   out.positions.resize(3 * vertex_cursor);
   out.indices.resize(3 * triangle_cursor);
-  out.face_colors.resize(3 * triangle_cursor);
+  out.face_colors.resize(colors ? 3 * triangle_cursor : 0);
   out.curve_points.resize(4 * point_cursor);
   out.curve_indices.resize(segment_cursor);
-  out.curve_segment_colors.resize(3 * segment_cursor);
+  out.curve_segment_colors.resize(colors ? 3 * segment_cursor : 0);
 }
 
 }  // namespace
@@ -211,6 +217,28 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
 }
 
 void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& st,
+                             const SimplifySettings& settings, SimplifiedAggregate& out) {
+  check_groups(a, st);
+  const size_t n = a.total_elements;
+  const OccluderLevel level = occluder_level(settings.lambda, settings.transition);  // validates
+  const size_t read = occluder_elements_read(n, settings.lambda, settings.transition);
+  if (read == 0) {
+    write_range(a, st, a.first, a.first, [](size_t) { return std::pair{0.0, 1.0}; }, out, false);
+    return;
+  }
+  const TransitionBand band(level.lambda, settings.transition);
+  const double factor = area_factor(settings, level.lambda, st.r);
+  // Element e sits at x = position(e) in the kept order and at 1 - x in the occluders' order
+  // (the order read from its far end). No colours: no ray shades an occluder.
+  write_range(
+      a, st, n - read, n,
+      [&](size_t e) {
+        return std::pair{factor * band.scale_at(TransitionBand::position(n - 1 - e, n)), 1.0};
+      },
+      out, false);
+}
+
+void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& st,
                              const SimplifySettings& settings,
                              const std::vector<DetailLevel>& far_levels, double room_lambda,
                              SimplifiedAggregate& out) {
@@ -238,39 +266,11 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
             factor = area_factor(settings, level.lambda, st.r);
           }
         }
-        const double alpha = settings.contrast_correction ? l.alpha : 1.0;
-        if (!band) return std::pair{0.0, alpha};
-        return std::pair{factor * band->scale_at(TransitionBand::position(n - 1 - e, n)), alpha};
+        if (!band) return std::pair{0.0, 1.0};
+        return std::pair{factor * band->scale_at(TransitionBand::position(n - 1 - e, n)), 1.0};
       },
-      out);
+      out, false);
 }
 
 }  // namespace thicket::stochastic
 
-namespace thicket::stochastic {
-
-void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& st,
-                             const SimplifySettings& settings, SimplifiedAggregate& out) {
-  check_groups(a, st);
-  const size_t n = a.total_elements;
-  const OccluderLevel level = occluder_level(settings.lambda, settings.transition);  // validates
-  const size_t read = occluder_elements_read(n, settings.lambda, settings.transition);
-  if (read == 0) {
-    write_range(a, st, a.first, a.first, [](size_t) { return std::pair{0.0, 1.0}; }, out);
-    return;
-  }
-  const TransitionBand band(level.lambda, settings.transition);
-  const double factor = area_factor(settings, level.lambda, st.r);
-  // Element e sits at x = position(e) in the kept order and at 1 - x in the occluders' order
-  // (the order read from its far end). Colours as the kept set's, though no ray shades an
-  // occluder.
-  const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
-  write_range(
-      a, st, n - read, n,
-      [&](size_t e) {
-        return std::pair{factor * band.scale_at(TransitionBand::position(n - 1 - e, n)), alpha};
-      },
-      out);
-}
-
-}  // namespace thicket::stochastic

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <optional>
 #include <utility>
-#include <vector>
 
 namespace thicket::hybrid {
 namespace {
@@ -130,11 +129,6 @@ render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
 template <typename Target>
 size_t add_part_to(Target& scene, SimplifiedPart& part, const PreparedObject& o,
                    const ObjectPlan& plan, size_t& curve_segments) {
-  if (part.kind == SimplifiedPart::Kind::kOccluders) {
-    // No ray ever shades an occluder: its colours are freed before the frame is traced.
-    std::vector<float>().swap(part.face_colors);
-    std::vector<float>().swap(part.curve_colors);
-  }
   if (!part.curve_indices.empty()) {
     scene.curves.push_back(to_curve_set(part, o, plan));
     scene.curves.back().visibility = visibility_of(part);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "render/renderer.h"
 
@@ -156,14 +157,9 @@ TEST(Curves, CurvesDoNotShadowThemselves) {
 // wide tube's front at the image centre, (0, 0, 0.5), passes 0.1 from the thin tube's axis about
 // 1 unit away, inside 4 radii (2 units), so it is in shadow. Skipping a distance (the previous
 // rule) left it lit, which made simplified fur brighter than the fur it stands for.
-TEST(Curves, OtherCurvesShadowWithinTheSkipDistance) {
-  Scene scene;
-  scene.curves.push_back(horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f));
-  CurveSet above = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 0.6f, 0.6f);
-  for (size_t k = 0; k < above.points.size(); k += 4)
-    above.points[k + 1] = 1.f, above.points[k + 2] = 0.5f;
-  above.object_id = 10;
-  scene.curves.push_back(above);
+// The wide tube's green at the image centre lit by a sun almost overhead (n.l = 0.1 on its
+// front), without and with shadow rays; no sky.
+std::pair<float, float> unshadowed_and_shadowed_centre(const Scene& scene) {
   RenderSettings s;
   s.samples_per_axis = 2;
   s.sky_samples = 0;
@@ -172,16 +168,34 @@ TEST(Curves, OtherCurvesShadowWithinTheSkipDistance) {
   light.sun_irradiance = {kPi, kPi, kPi};
   light.sky_radiance = {0.f, 0.f, 0.f};
   const PinholeCamera camera = curve_camera();
+  const size_t pixel = static_cast<size_t>(camera.height / 2) * camera.width + camera.width / 2;
   s.shadows = false;
   const Image unshadowed = render(scene, camera, light, s);
   s.shadows = true;
   const Image shadowed = render(scene, camera, light, s);
-  const size_t pixel = static_cast<size_t>(camera.height / 2) * camera.width + camera.width / 2;
-  ASSERT_EQ(shadowed.object_id[pixel], 9u);  // the wide tube (horizontal_curve's id)
+  EXPECT_EQ(shadowed.object_id[pixel], 9u);  // the wide tube (horizontal_curve's id)
+  return {unshadowed.rgb[3 * pixel + 1], shadowed.rgb[3 * pixel + 1]};
+}
+
+// A narrower tube above the wide one, within its skip distance (4 radii).
+CurveSet tube_above() {
+  CurveSet above = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 0.6f, 0.6f);
+  for (size_t k = 0; k < above.points.size(); k += 4)
+    above.points[k + 1] = 1.f, above.points[k + 2] = 0.5f;
+  return above;
+}
+
+TEST(Curves, OtherCurvesShadowWithinTheSkipDistance) {
+  Scene scene;
+  scene.curves.push_back(horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f));
+  CurveSet above = tube_above();
+  above.object_id = 10;
+  scene.curves.push_back(above);
   // Lit without shadow rays: rho/pi * E * n.l with rho = 0.7 in green and n.l about 0.04 on
   // the tube's front just below its axis (the pixel's row); nothing reaches it with them.
-  EXPECT_GT(unshadowed.rgb[3 * pixel + 1], 0.01f);
-  EXPECT_EQ(shadowed.rgb[3 * pixel + 1], 0.f);
+  const auto [unshadowed, shadowed] = unshadowed_and_shadowed_centre(scene);
+  EXPECT_GT(unshadowed, 0.01f);
+  EXPECT_EQ(shadowed, 0.f);
 }
 
 // The same with both curves in one curve set, the shadowing one stored right after the wide
@@ -190,29 +204,15 @@ TEST(Curves, OtherCurvesShadowWithinTheSkipDistance) {
 // leave its own chain must not let them through its array neighbour.
 TEST(Curves, ANeighbourInTheArrayIsNotTheOwnCurve) {
   CurveSet both = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f);
-  CurveSet above = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 0.6f, 0.6f);
-  for (size_t k = 0; k < above.points.size(); k += 4)
-    above.points[k + 1] = 1.f, above.points[k + 2] = 0.5f;
+  const CurveSet above = tube_above();
   both.points.insert(both.points.end(), above.points.begin(), above.points.end());
   both.indices = {0, 2};  // curve 0: points 0-1; curve 1: points 2-3
   ASSERT_FALSE(both.continues(0));
   Scene scene;
   scene.curves.push_back(both);
-  RenderSettings s;
-  s.samples_per_axis = 2;
-  s.sky_samples = 0;
-  Lighting light;
-  light.sun_direction = {0.f, 1.f, 0.1f};
-  light.sun_irradiance = {kPi, kPi, kPi};
-  light.sky_radiance = {0.f, 0.f, 0.f};
-  const PinholeCamera camera = curve_camera();
-  s.shadows = false;
-  const Image unshadowed = render(scene, camera, light, s);
-  s.shadows = true;
-  const Image shadowed = render(scene, camera, light, s);
-  const size_t pixel = static_cast<size_t>(camera.height / 2) * camera.width + camera.width / 2;
-  EXPECT_GT(unshadowed.rgb[3 * pixel + 1], 0.01f);
-  EXPECT_EQ(shadowed.rgb[3 * pixel + 1], 0.f);
+  const auto [unshadowed, shadowed] = unshadowed_and_shadowed_centre(scene);
+  EXPECT_GT(unshadowed, 0.01f);
+  EXPECT_EQ(shadowed, 0.f);
   // One chain of two segments (points 0-1-2) is one curve: continues(0).
   CurveSet chain = horizontal_curve(CurveBasis::kLinear, CurveShape::kRound, 1.0f, 1.0f);
   chain.indices = {0, 1};

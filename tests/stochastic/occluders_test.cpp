@@ -123,6 +123,9 @@ TEST(Occluders, DisjointFromTheKeptSetAndAreaPreserved) {
       ASSERT_GE(found, kept) << lambda;
     }
     EXPECT_EQ(occluders.positions.size() / 12, occluders.elements_rendered);
+    // No ray shades an occluder: no Eq 13, no colours.
+    EXPECT_TRUE(occluders.face_colors.empty());
+    EXPECT_EQ(occluders.indices.size(), 6 * occluders.elements_rendered);
   }
 }
 
