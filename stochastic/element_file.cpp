@@ -28,7 +28,10 @@ namespace thicket::stochastic {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'K', 'T', 'E', 'L', 'E', 'M'};
-constexpr uint32_t kVersion = 2;  // written; versions 1 and 2 are read
+// Written; versions 1 to 3 are read. Version 3 has version 2's layout; its statistics add the
+// element length (bytes 56-63, zero before) and hold the measured r and k1 (statistics.h), where
+// version 2 held the bounding-box estimates.
+constexpr uint32_t kVersion = 3;
 constexpr size_t kHeaderBytes = 128;
 // The header checksum covers bytes [0, 120) and sits at 120; version 1's covered [0, 80) and
 // sat at 80.
@@ -100,7 +103,7 @@ constexpr bool is_curve_section(int s) {
          s == kCurveIndices;
 }
 
-// Sections in file order. The four curve sections are present only in a version 2 file with
+// Sections in file order. The four curve sections are present only in a version 2 or 3 file with
 // curves (P > 0); an absent section takes no space and no alignment, so a file without curves
 // lays out its sections exactly as version 1 did.
 struct Layout {
@@ -203,6 +206,7 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
     put(out + 32 + 4 * c, st.bounds_min[c]);
     put(out + 44 + 4 * c, st.bounds_max[c]);
   }
+  put(out + 56, st.element_length);
   for (size_t g = 0; g < st.groups.size(); ++g) {
     unsigned char* p = out + kStatisticsFixed + kGroupBytes * g;
     put(p, static_cast<uint64_t>(st.groups[g].count));
@@ -216,7 +220,7 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
 // The statistics block at s, of n elements in g groups. Throws ElementFileError naming `path` for
 // values out of range or group counts that do not add up to n.
 void read_statistics(const std::string& path, const unsigned char* s, uint64_t n, uint32_t g,
-                     AggregateStatistics& st) {
+                     uint32_t version, AggregateStatistics& st) {
   auto fail = [&](const std::string& what) { throw ElementFileError(path + ": " + what); };
   st.element_count = n;
   st.mean_element_area = get<double>(s);
@@ -227,9 +231,12 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
     st.bounds_min[k] = get<float>(s + 32 + 4 * k);
     st.bounds_max[k] = get<float>(s + 44 + 4 * k);
   }
+  // Before version 3 the length was not recorded (the bytes are zero): 0 reads as unknown.
+  st.element_length = version >= 3 ? get<double>(s + 56) : 0.0;
   if (!(st.mean_element_area >= 0 && std::isfinite(st.mean_element_area)) ||
-      !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1))) {
-    fail("invalid statistics (a, r or k1 out of range)");
+      !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1)) ||
+      !(st.element_length >= 0 && std::isfinite(st.element_length))) {
+    fail("invalid statistics (a, r, k1 or the element length out of range)");
   }
   st.groups.resize(g);  // g * 32 bytes are inside the file: ElementFile checked the layout
   uint64_t counted = 0;
@@ -401,8 +408,8 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     const unsigned char* h = data_;
     if (std::memcmp(h, kMagic, 8) != 0) fail("not a thicket element file (bad magic)");
     const uint32_t version = get<uint32_t>(h + 8);
-    if (version != 1 && version != kVersion) {
-      fail("format version " + std::to_string(version) + ", this reader reads versions 1 and " +
+    if (version < 1 || version > kVersion) {
+      fail("format version " + std::to_string(version) + ", this reader reads versions 1 to " +
            std::to_string(kVersion));
     }
     const size_t checksummed = version == 1 ? kHeaderChecksummedV1 : kHeaderChecksummed;
@@ -469,7 +476,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     curves_ = l.curves;
     std::copy(std::begin(l.section), std::end(l.section), section_);
 
-    read_statistics(path_, data_ + l.statistics, n, g, statistics_);
+    read_statistics(path_, data_ + l.statistics, n, g, version, statistics_);
     bytes_touched_ = kHeaderBytes + l.statistics_bytes;
   } catch (...) {
     release();

@@ -17,16 +17,26 @@ struct AggregateStatistics {
   // side-on, a tube's silhouette or a ray-facing ribbon.
   double mean_element_area = 0;
   double element_size = 0;       // sqrt(a): the element's linear size
+  // The mean over elements of each element's length: a triangle element's diameter (its two
+  // farthest vertices), a curve's arc length. length / element_size sets how an element's
+  // footprint on screen shrinks with b (footprint.h). 0: not known (element files of format
+  // version 2 and older), which the planner reads as the paper's linear model.
+  double element_length = 0;
   // Over the triangle vertices and the curve control points widened by their radii.
   std::array<float, 3> bounds_min{0, 0, 0}, bounds_max{0, 0, 0};
-  // r = a/V = D/N (section 3.3), estimated geometrically for a view from a random direction: a
-  // flat element's mean projected area is a/2 (a curve's pi/4 a: it shows |sin| of its
-  // side-on area where a flat element shows |cos|), and by Cauchy's formula a convex body's
-  // mean projected area is its surface area / 4, here that of the bounding box. Clamped to
-  // [0, 1].
+  // r = a/V = D/N (section 3.3, Eq 4-6), measured by rasterising the aggregate along the three
+  // axes (coverage_r, averaged), which sees the aggregate's own silhouette, its clumping and
+  // holes. r_estimate is the geometric estimate it replaces, kept for reports: a flat element's
+  // mean projected area is a/2 (a curve's pi/4 a: it shows |sin| of its side-on area where a
+  // flat element shows |cos|), and by Cauchy's formula a convex body's mean projected area is
+  // its surface area / 4, here that of the bounding box; it takes the whole box as covered, so
+  // it underestimates r (2.3x on the sagebrush). Both clamped to [0, 1]. Where nothing covers
+  // a sample (every element edge-on along every axis) r is the estimate.
   double r = 0;
-  // k1 (section 3.4): elements per pixel at b = 1, where an element is one pixel (element_size)
-  // across: N / (pixels covered) = N a / V_bbox. An estimate; a coverage render refines it.
+  double r_estimate = 0;
+  // k1 (section 3.4): elements touching a covered pixel at b = 1, where an element's area is one
+  // pixel: N mean(max(1, length / sqrt(a))) / (V / a), V the covered area measured with r, so
+  // that k = k1 / footprint_size(b) (footprint.h) at any b. At least 1.
   double k1 = 1;
   double max_extent() const;  // the bounding box's largest side
 };
@@ -44,5 +54,8 @@ AggregateStatistics compute_statistics(const Aggregate& aggregate);
 // covered (every element edge-on). Throws std::invalid_argument for axis > 2, resolution < 1
 // or an inconsistent aggregate.
 double coverage_r(const Aggregate& aggregate, int axis, int resolution = 512);
+
+// The resolution compute_statistics rasterises at (per axis).
+constexpr int kCoverageResolution = 512;
 
 }  // namespace thicket::stochastic

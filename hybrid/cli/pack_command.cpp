@@ -1,5 +1,6 @@
 #include "hybrid/cli/pack_command.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
@@ -92,7 +93,11 @@ int run(const PackOptions& o) {
   std::cerr << "packed " << o.out << ": " << packed.elements << " elements ("
             << packed.width_scaled << " width-scaled), " << packed.triangles << " triangles, "
             << packed.groups << " groups, " << o.order << " order (seed " << settings.seed
-            << "), r = " << packed.statistics.r << ", k1 = " << packed.statistics.k1 << "\n";
+            << "), r = " << packed.statistics.r << " (bounding-box estimate "
+            << packed.statistics.r_estimate << "), k1 = " << packed.statistics.k1
+            << ", element length / size = "
+            << packed.statistics.element_length / std::max(packed.statistics.element_size, 1e-300)
+            << "\n";
   return 0;
 }
 

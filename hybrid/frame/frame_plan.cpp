@@ -48,7 +48,7 @@ std::vector<double> round_to_shared_level(AggregatePlan& a, const PreparedObject
     const double level = lambda_level(a.lambda, own.instance_levels);
     if (level != a.lambda) {
       a.lambda = level;
-      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
       a.elements_read = stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
       a.simplified = a.lambda < 1.0;
       a.decision += "; lambda rounded up to the level instances share";

@@ -21,6 +21,7 @@ void ObjectPlacement::place_statistics(stochastic::AggregateStatistics& statisti
     statistics.bounds_max[a] = position[a] + scale * statistics.bounds_max[a];
   }
   statistics.element_size *= scale;
+  statistics.element_length *= scale;
   statistics.mean_element_area *= double(scale) * scale;
 }
 

@@ -19,7 +19,8 @@ struct ObjectPlacement {
   void place_points(std::vector<float>& xyz) const;
   // 4 floats per curve control point (x, y, z, radius): the point moves, the radius scales.
   void place_curve_points(std::vector<float>& xyzr) const;
-  // Bounds move and scale, element sizes and areas scale; r and k1 are ratios and do not change.
+  // Bounds move and scale, element sizes, lengths and areas scale; r and k1 are ratios and do not
+  // change.
   void place_statistics(stochastic::AggregateStatistics& statistics) const;
 };
 

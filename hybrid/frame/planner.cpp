@@ -8,6 +8,7 @@
 #include "stochastic/blur.h"
 #include "stochastic/contrast.h"
 #include "stochastic/detail_level.h"
+#include "stochastic/footprint.h"
 #include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
@@ -83,6 +84,9 @@ struct Placement {
   const render::Transform3x4* end = nullptr;        // at frame time 1; null: it does not move
   Box aggregate, mesh;
   double element_size = 0;
+  // The elements' length over their size (footprint.h), a ratio no placement changes; infinite
+  // (the paper's linear model) where the length is not known (an element file before version 3).
+  double length_ratio = std::numeric_limits<double>::infinity();
 
   Placement(const PreparedObject& o, const render::Transform3x4* transform_start,
             const render::Transform3x4* transform_end)
@@ -92,6 +96,9 @@ struct Placement {
         aggregate(o.aggregate_bounds()),
         mesh(o.mesh_bounds),
         element_size(o.statistics.element_size) {
+    if (o.statistics.element_length > 0 && o.statistics.element_size > 0) {
+      length_ratio = o.statistics.element_length / o.statistics.element_size;
+    }
     if (transform) {
       const auto& m = *transform;
       element_size *= std::cbrt(std::abs(transform_determinant(m)));
@@ -127,7 +134,9 @@ void plan_patches(AggregatePlan& a, const PreparedObject& o, const Placement& at
     const double extent = std::max(0.0, box.largest_side());
     const double b =
         screen_footprint(camera, box).size() * at.element_size / std::max(extent, 1e-30);
-    double lambda = b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(b, 1e-300), settings.h);
+    const double footprint = stochastic::footprint_size(b, at.length_ratio);
+    double lambda =
+        b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(footprint, 1e-300), settings.h);
     double factor = std::min(1.0, settings.detail_scale);
     if (lens) {
       factor *=
@@ -136,7 +145,7 @@ void plan_patches(AggregatePlan& a, const PreparedObject& o, const Placement& at
     lambda = stochastic::combined_lambda(lambda, factor, static_cast<double>(n));  // Eq 1
     stochastic::PatchLevel& level = a.patches[p];
     level.lambda = lambda;
-    level.alpha = stochastic::contrast_alpha(lambda, a.k1, std::max(b, 1e-300), a.k_max);
+    level.alpha = stochastic::contrast_alpha(lambda, a.k1, std::max(footprint, 1e-300), a.k_max);
     kept += lambda * static_cast<double>(n);
     a.patch_lambda_min = std::min(a.patch_lambda_min, lambda);
     a.patch_lambda_max = std::max(a.patch_lambda_max, lambda);
@@ -203,6 +212,8 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
   const double max_extent = std::max(0.0, at.aggregate.largest_side());
   a.B0 = at.element_size > 0 ? max_extent / at.element_size : 1.0;
   a.b = a.B / std::max(a.B0, 1e-30);
+  a.length_ratio = at.length_ratio;
+  a.footprint = stochastic::footprint_size(a.b, at.length_ratio);
   a.k1 = st.k1;
   a.k_max = samples_per_pixel;
   if (!allowed) {
@@ -212,17 +223,19 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     // outside [0, 1].
     a.lambda =
         stochastic::combined_lambda(settings.lambda_override, 1.0, static_cast<double>(a.elements));
-    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
     a.simplified = a.lambda < 1.0;
     a.decision = "stochastic simplification: lambda fixed by the settings";
   } else if (a.b >= 1.0) {
     a.decision = "no simplification: b >= 1";
   } else {
-    // Eq 2 (lambda_blur = 1 until the camera reports blur), clamped so one element remains.
-    a.lambda =
-        stochastic::combined_lambda(stochastic::lambda_size(std::max(a.b, 1e-300), settings.h), 1.0,
-                                    static_cast<double>(a.elements));
-    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+    // Eq 2 with the elements' footprint in place of b (footprint.h: the kept elements per
+    // covered pixel stay constant at h = 1/2; lambda_blur = 1 until the camera reports blur),
+    // clamped so one element remains.
+    a.lambda = stochastic::combined_lambda(
+        stochastic::lambda_size(std::max(a.footprint, 1e-300), settings.h), 1.0,
+        static_cast<double>(a.elements));
+    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
     a.simplified = a.lambda < 1.0;
     a.decision = a.simplified ? "stochastic simplification" : "no simplification: lambda = 1";
   }
@@ -230,7 +243,7 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     // A memory budget asks for less than the screen size does (Eq 1 gains a factor).
     a.lambda = stochastic::combined_lambda(a.lambda, settings.detail_scale,
                                            static_cast<double>(a.elements));
-    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+    a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
     a.simplified = a.lambda < 1.0;
     a.decision += "; lambda scaled to fit the memory budget";
   }
@@ -244,7 +257,7 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
     if (a.lambda_blur < 1.0) {
       a.lambda = stochastic::combined_lambda(a.lambda, a.lambda_blur,
                                              static_cast<double>(a.elements));  // Eq 1
-      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.b, 1e-300), a.k_max);
+      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
       a.simplified = a.lambda < 1.0;
       a.decision += "; blurred (lambda_blur " + std::to_string(a.lambda_blur) + ")";
     }

@@ -31,6 +31,10 @@ struct AggregatePlan {
   double B = 0;       // bounding-box size on screen, pixels
   double B0 = 0;      // size where an element is about a pixel: max extent / element size
   double b = 0;       // B / B0
+  // The elements' pixels relative to b = 1 (stochastic::footprint_size of b and length_ratio,
+  // the elements' length over their size): Eq 2 and Eq 23 take it in place of b.
+  double footprint = 0;
+  double length_ratio = 0;
   double lambda = 1;  // Eq 1-2
   double alpha = 1;   // Eq 23
   double k1 = 1, k_max = 1;

@@ -14,6 +14,7 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"B", a.B},
                       {"B0", a.B0},
                       {"b", a.b},
+                      {"footprint", a.footprint},
                       {"lambda", a.lambda},
                       {"alpha", a.alpha},
                       {"blur", a.blur},
@@ -27,6 +28,8 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"occluder_weight", a.occluder_weight},
                       {"covered_pixels", a.covered_pixels},
                       {"elements_per_pixel", a.elements_per_pixel}};
+    // Infinite for an element file without the elements' length (the paper's linear model).
+    if (std::isfinite(a.length_ratio)) j["aggregate"]["length_ratio"] = a.length_ratio;
     if (!a.patches.empty()) {
       j["aggregate"]["patches"] = a.patches.size();
       j["aggregate"]["patch_lambda_min"] = a.patch_lambda_min;

@@ -388,12 +388,22 @@ TEST(CurveStatistics, AreaBoundsAndR) {
   // r: a curve's mean projection is pi/4 of its side-on area; the box is 11 x 10 x sqrt(10)
   // (a side thinner than the element size, here 1, counts as the element size), which
   // projects 2 (11 x 10 + (10 + 11) sqrt(10)) / 4 on average.
-  EXPECT_NEAR(st.r, (kPi / 4 * 10.0) / ((110 + 21 * std::sqrt(10.0)) / 2), 1e-9);
+  EXPECT_NEAR(st.r_estimate, (kPi / 4 * 10.0) / ((110 + 21 * std::sqrt(10.0)) / 2), 1e-9);
   // Rendered along z: the hairs' quads tile the plane, D = 1, r = 1/N = 0.1. The sample grid
   // (11 x 10 units over 440 samples) puts 400 of 440 columns under the hairs exactly.
   EXPECT_NEAR(coverage_r(a, 2, 440), 0.1, 1e-9);
   // Along y every hair is a 10 x 1 rectangle, all on top of each other: D = 10, r = 1.
   EXPECT_NEAR(coverage_r(a, 1, 440), 1.0, 1e-9);
+  // The r Eq 6 uses is that measurement, averaged over the axes that see any coverage: along x
+  // every chord is end-on and covers nothing, so r = (0.1 + 1) / 2 (the 512-sample grid puts
+  // the hairs' edges within a sample of their place: 1 %).
+  EXPECT_NEAR(st.r, 0.55, 0.01 * 0.55);
+  EXPECT_DOUBLE_EQ(st.r, (coverage_r(a, 2, kCoverageResolution) +
+                          coverage_r(a, 1, kCoverageResolution)) / 2);
+  // Each hair is 10 long, sqrt(10) times its size; k1 = N max(1, length / sqrt(a)) / (V / a),
+  // V the covered area averaged over the same two axes: 100 along z, 10 x 1 along y.
+  EXPECT_NEAR(st.element_length, 10.0, 1e-9);
+  EXPECT_NEAR(st.k1, 10 * std::sqrt(10.0) / (55.0 / 10.0), 0.01 * st.k1);
 }
 
 TEST(CurveOrder, StratifiedOrderUsesTheControlPointMean) {

@@ -251,7 +251,7 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
     return error_of(path("bad.thk"));
   };
   EXPECT_NE(corrupt_at(0).find("not a thicket element file"), std::string::npos);
-  EXPECT_NE(corrupt_at(8).find("format version 18, this reader reads versions 1 and 2"),
+  EXPECT_NE(corrupt_at(8).find("format version 19, this reader reads versions 1 to 3"),
             std::string::npos)
       << corrupt_at(8);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
@@ -310,7 +310,7 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     settings.chunk_elements = 64;
     write_element_file(path("mixed.thk"), a, st, settings);
     ElementFile file(path("mixed.thk"));
-    EXPECT_EQ(file.version(), 2u);
+    EXPECT_EQ(file.version(), 3u);
     EXPECT_EQ(file.curve_basis(), basis);
     EXPECT_EQ(file.element_count(), 1000u);
     EXPECT_EQ(file.vertex_count(), a.positions.size() / 3);
@@ -318,6 +318,10 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     EXPECT_EQ(file.curve_point_count(), a.curve_point_count());
     EXPECT_EQ(file.curve_segment_count(), a.curve_segment_count());
     EXPECT_EQ(file.statistics().mean_element_area, st.mean_element_area);
+    EXPECT_GT(st.element_length, 0.0);  // version 3 records it (statistics.h)
+    EXPECT_EQ(file.statistics().element_length, st.element_length);
+    EXPECT_EQ(file.statistics().r, st.r);
+    EXPECT_EQ(file.statistics().k1, st.k1);
     EXPECT_EQ(file.statistics().r, st.r);
     const AggregateView v = file.prefix(1000);
     ASSERT_TRUE(v.has_curves());
@@ -359,11 +363,11 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
 }
 
 TEST_F(ElementFileTest, TriangleOnlyFilesHaveNoCurveSections) {
-  // A version 2 file without curves lays out like version 1: the same 97 bytes per leaf, and
+  // A version 3 file without curves lays out like version 1: the same 97 bytes per leaf, and
   // a view without curve arrays.
   const std::string p = pack("leaves.thk");
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 2u);
+  EXPECT_EQ(file.version(), 3u);
   EXPECT_EQ(file.curve_point_count(), 0u);
   EXPECT_FALSE(file.prefix(10).has_curves());
   file.prefix(1000);
@@ -531,7 +535,9 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
   EXPECT_EQ(file.order(), PriorityOrderKind::random);
   EXPECT_EQ(file.order_seed(), 3u);
   EXPECT_EQ(file.curve_point_count(), 0u);
-  EXPECT_EQ(file.statistics().r, st.r);
+  // Before version 3, r was the bounding-box estimate and the element length not recorded.
+  EXPECT_EQ(file.statistics().r, st.r_estimate);
+  EXPECT_EQ(file.statistics().element_length, 0.0);
   EXPECT_EQ(file.statistics().mean_element_area, st.mean_element_area);
   EXPECT_EQ(file.statistics().groups[1].mean, st.groups[1].mean);
   const AggregateView v = file.prefix(100);
@@ -544,9 +550,13 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
   SimplifySettings s;
   s.lambda = 0.3;
   const SimplifiedAggregate from_file = simplify(file.prefix_for(0.3, 0.1), file.statistics(), s);
-  EXPECT_EQ(from_file.positions, simplify(a, st, s).positions);
-  // Rewriting it gives a version 2 file with the same body.
-  write_element_file(path("v2.thk"), a, st, [] {
+  AggregateStatistics as_recorded = st;  // the statistics version 1 recorded
+  as_recorded.r = file.statistics().r;
+  as_recorded.k1 = file.statistics().k1;
+  as_recorded.element_length = 0;
+  EXPECT_EQ(from_file.positions, simplify(a, as_recorded, s).positions);
+  // Rewriting it with those statistics gives a version 3 file with the same body.
+  write_element_file(path("v2.thk"), a, as_recorded, [] {
     ElementFileSettings settings;
     settings.chunk_elements = 16;
     settings.order = PriorityOrderKind::random;

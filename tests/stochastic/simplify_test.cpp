@@ -107,8 +107,14 @@ TEST(Simplify, StatisticsOfAKnownAsset) {
   const AggregateStatistics st = compute_statistics(leaves);
   EXPECT_NEAR(st.mean_element_area, 1.0, 1e-5);  // unit squares
   EXPECT_EQ(st.groups[0].count, 500u);
-  // r = (a/2) / (S_box/4) for a ~100^3 box: 0.5 / (6e4/4) = 3.3e-5, within the box's spread.
-  EXPECT_NEAR(st.r, 0.5 / (6.0 * 100 * 100 / 4), 0.1 * st.r);
+  // The estimate: r = (a/2) / (S_box/4) for a ~100^3 box: 0.5 / (6e4/4) = 3.3e-5, within the
+  // box's spread.
+  EXPECT_NEAR(st.r_estimate, 0.5 / (6.0 * 100 * 100 / 4), 0.1 * st.r_estimate);
+  // Measured: 1000 unit squares scattered in the box barely overlap along any axis, so the
+  // covered area is about their summed projection and r about 1/N (at least 1/N: overlaps only
+  // shrink the covered area).
+  EXPECT_GE(st.r, 1.0 / 1000 * 0.99);
+  EXPECT_NEAR(st.r, 1.0 / 1000, 0.1 / 1000);
   EXPECT_THROW(simplify(leaves, st, SimplifySettings{0.0}), std::invalid_argument);
 }
 

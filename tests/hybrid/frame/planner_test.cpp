@@ -4,7 +4,9 @@
 
 #include "bench/demo.h"
 #include "hybrid/frame/prepared_object.h"
+#include "stochastic/contrast.h"
 #include "stochastic/detail_level.h"
+#include "stochastic/footprint.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -43,13 +45,22 @@ TEST_F(Planner, FarPlantFollowsEq2AndEq23) {
   const AggregatePlan& a = *p.aggregate;
   ASSERT_LT(a.b, 1.0);
   EXPECT_TRUE(a.simplified);
-  EXPECT_DOUBLE_EQ(a.lambda, stochastic::lambda_size(a.b, 0.5));  // h = 1/2: lambda = b
-  EXPECT_NEAR(a.lambda, a.b, 1e-12);
+  // Eq 2 with the leaves' footprint in place of b (footprint.h): the plant's leaves are about
+  // twice as long as their size and under a pixel long here, so lambda = c b^2, and h = 1/2
+  // gives lambda = footprint.
+  ASSERT_GT(a.length_ratio, 1.0);
+  ASSERT_LT(a.b * a.length_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(a.footprint, stochastic::footprint_size(a.b, a.length_ratio));
+  EXPECT_DOUBLE_EQ(a.lambda, stochastic::lambda_size(a.footprint, 0.5));
+  EXPECT_NEAR(a.lambda, a.length_ratio * a.b * a.b, 1e-12);
+  // Eq 23 with k = k1 / footprint.
+  EXPECT_DOUBLE_EQ(a.alpha, stochastic::contrast_alpha(a.lambda, a.k1, a.footprint, 16));
   EXPECT_LT(a.alpha, 1.0);
   EXPECT_EQ(a.decision, "stochastic simplification");
-  // Twice as far: B halves, and so does b (perspective).
+  // Twice as far: B halves, and so does b (perspective); lambda falls to a quarter.
   const ObjectPlan q = plan(0, 120.0);
   EXPECT_NEAR(q.aggregate->b / a.b, 0.5, 0.02);
+  EXPECT_NEAR(q.aggregate->lambda / a.lambda, 0.25, 0.02);
 }
 
 TEST_F(Planner, MeshLargeOnScreenIsNotDecimated) {
