@@ -17,6 +17,7 @@
 #include <system_error>
 #include <utility>
 
+#include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
@@ -37,7 +38,13 @@ constexpr size_t kHeaderBytes = 128;
 // sat at 80.
 constexpr size_t kHeaderChecksummed = 120;
 constexpr size_t kHeaderChecksummedV1 = 80;
-constexpr size_t kStatisticsFixed = 64;
+// The statistics block's fixed part: 64 bytes before version 3; version 3 adds the coverage
+// table (coverage_table.h): u32 levels (0 or kCoverageLevels), u32 zero, f32 [kCoverageLevels].
+constexpr size_t kStatisticsFixedV2 = 64;
+constexpr size_t kCoverageTableBytes = 8 + 4 * kCoverageLevels;
+constexpr size_t statistics_fixed(uint32_t version) {
+  return version >= 3 ? kStatisticsFixedV2 + kCoverageTableBytes : kStatisticsFixedV2;
+}
 constexpr size_t kGroupBytes = 32;
 constexpr size_t kAlign = 64;
 constexpr uint64_t kMaxCount = UINT32_MAX;  // offsets and indices are u32
@@ -116,10 +123,10 @@ struct Layout {
 
 // Only called with N < 2^32, V, T, P, S <= 2^32 - 1, G < 2^32, C >= 1: every size below is
 // < 2^40, so no sum overflows 64 bits.
-Layout layout_of(uint64_t n, uint64_t v, uint64_t t, uint64_t g, uint64_t c, uint64_t p,
-                 uint64_t s) {
+Layout layout_of(uint32_t version, uint64_t n, uint64_t v, uint64_t t, uint64_t g, uint64_t c,
+                 uint64_t p, uint64_t s) {
   Layout l;
-  l.statistics_bytes = kStatisticsFixed + kGroupBytes * g;
+  l.statistics_bytes = statistics_fixed(version) + kGroupBytes * g;
   l.table = align_up(l.statistics + l.statistics_bytes);
   l.chunks = (n + c - 1) / c;
   l.curves = p > 0;
@@ -197,7 +204,8 @@ T get(const unsigned char* at) {
 }
 
 void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
-  std::memset(out, 0, kStatisticsFixed + kGroupBytes * st.groups.size());
+  constexpr size_t fixed = statistics_fixed(kVersion);
+  std::memset(out, 0, fixed + kGroupBytes * st.groups.size());
   put(out + 0, st.mean_element_area);
   put(out + 8, st.element_size);
   put(out + 16, st.r);
@@ -207,8 +215,12 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
     put(out + 44 + 4 * c, st.bounds_max[c]);
   }
   put(out + 56, st.element_length);
+  put(out + 64, static_cast<uint32_t>(st.coverage_factors.size()));
+  for (size_t k = 0; k < st.coverage_factors.size(); ++k) {
+    put(out + 72 + 4 * k, st.coverage_factors[k]);
+  }
   for (size_t g = 0; g < st.groups.size(); ++g) {
-    unsigned char* p = out + kStatisticsFixed + kGroupBytes * g;
+    unsigned char* p = out + fixed + kGroupBytes * g;
     put(p, static_cast<uint64_t>(st.groups[g].count));
     for (int c = 0; c < 3; ++c) {
       put(p + 8 + 4 * c, st.groups[g].mean[c]);
@@ -231,8 +243,21 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
     st.bounds_min[k] = get<float>(s + 32 + 4 * k);
     st.bounds_max[k] = get<float>(s + 44 + 4 * k);
   }
-  // Before version 3 the length was not recorded (the bytes are zero): 0 reads as unknown.
+  // Before version 3 the length and the coverage table were not recorded (the length's bytes are
+  // zero): 0 reads as unknown, and no table as none.
   st.element_length = version >= 3 ? get<double>(s + 56) : 0.0;
+  st.coverage_factors.clear();
+  if (version >= 3) {
+    const uint32_t levels = get<uint32_t>(s + 64);
+    if ((levels != 0 && levels != kCoverageLevels) || get<uint32_t>(s + 68) != 0) {
+      fail("invalid coverage table (" + std::to_string(levels) + " levels)");
+    }
+    for (uint32_t k = 0; k < levels; ++k) {
+      const float f = get<float>(s + 72 + 4 * k);
+      if (!(f > 0 && f <= 16)) fail("invalid coverage table (factor " + std::to_string(f) + ")");
+      st.coverage_factors.push_back(f);
+    }
+  }
   if (!(st.mean_element_area >= 0 && std::isfinite(st.mean_element_area)) ||
       !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1)) ||
       !(st.element_length >= 0 && std::isfinite(st.element_length))) {
@@ -241,7 +266,7 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   st.groups.resize(g);  // g * 32 bytes are inside the file: ElementFile checked the layout
   uint64_t counted = 0;
   for (size_t k = 0; k < g; ++k) {
-    const unsigned char* p = s + kStatisticsFixed + kGroupBytes * k;
+    const unsigned char* p = s + statistics_fixed(version) + kGroupBytes * k;
     st.groups[k].count = get<uint64_t>(p);
     counted += st.groups[k].count;
     for (int ch = 0; ch < 3; ++ch) {
@@ -282,7 +307,12 @@ void write_element_file(const std::string& path, const Aggregate& a,
     throw std::invalid_argument("write_element_file: chunk_elements must be >= 1");
   }
   const size_t c = settings.chunk_elements;
-  const Layout l = layout_of(n, v, t, a.group_count, c, p, segments);
+  if (!st.coverage_factors.empty() && st.coverage_factors.size() != size_t(kCoverageLevels)) {
+    throw std::invalid_argument("write_element_file: a coverage table of " +
+                                std::to_string(st.coverage_factors.size()) + " levels, not " +
+                                std::to_string(kCoverageLevels));
+  }
+  const Layout l = layout_of(kVersion, n, v, t, a.group_count, c, p, segments);
 
   // Without stored kinds: triangles scale in two dimensions, curves in width (validate() has
   // checked that stored kinds say width for every curve).
@@ -449,7 +479,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     }
     // The layout follows from the counts alone: check it against the real size before any
     // count is used to allocate or index.
-    const Layout l = layout_of(n, v, t, g, c, points, segments);
+    const Layout l = layout_of(version, n, v, t, g, c, points, segments);
     const uint64_t recorded = get<uint64_t>(h + 64);
     if (recorded != l.total) {
       fail("header records " + std::to_string(recorded) + " bytes, its counts need " +
@@ -720,8 +750,8 @@ AggregateView ElementFile::prefix_for(double lambda, double transition) {
   return prefix(TransitionBand(lambda, transition).elements_read(n_));
 }
 
-AggregateView ElementFile::occluders_for(double lambda, double transition) {
-  const size_t count = occluder_elements_read(n_, lambda, transition);
+AggregateView ElementFile::occluders_for(double lambda, double transition, double kept_share) {
+  const size_t count = occluder_elements_read(n_, lambda, transition, kept_share);
   return range(n_ - count, count);
 }
 

@@ -141,7 +141,7 @@ class ElementFile {
   AggregateView range(size_t first, size_t count);
   // The elements an occluder set needs for this lambda and band (occluders.h): the last
   // occluder_elements_read(N, lambda, transition) elements, none of the middle.
-  AggregateView occluders_for(double lambda, double transition);
+  AggregateView occluders_for(double lambda, double transition, double kept_share = -1.0);
 
   ElementFileCounters counters() const;
 

@@ -9,9 +9,9 @@ namespace thicket::stochastic {
 
 double footprint_size(double b, double length_ratio) {
   if (!(b >= 0.0) || !(length_ratio >= 0.0)) {
-    throw std::invalid_argument("footprint_size: need b >= 0 and length_ratio >= 0 (got b=" +
-                                std::to_string(b) + ", length_ratio=" +
-                                std::to_string(length_ratio) + ")");
+    throw std::invalid_argument(
+        "footprint_size: need b >= 0 and length_ratio >= 0 (got b=" + std::to_string(b) +
+        ", length_ratio=" + std::to_string(length_ratio) + ")");
   }
   if (b >= 1.0) return 1.0;
   const double c = std::max(1.0, length_ratio);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stochastic/coverage_table.h"
 #include "stochastic/transition.h"
 
 namespace thicket::stochastic {
@@ -32,7 +33,8 @@ double largest_wanted(double max_lambda) {
 
 }  // namespace
 
-OccluderLevel occluder_level(double lambda, double transition, double room_lambda) {
+OccluderLevel occluder_level(double lambda, double transition, double room_lambda,
+                             double kept_share) {
   const TransitionBand kept(lambda, transition);  // validates both
   if (room_lambda < lambda) room_lambda = lambda;
   const double T = std::min(transition, 0.5);
@@ -40,7 +42,8 @@ OccluderLevel occluder_level(double lambda, double transition, double room_lambd
   // the header); the rest see occluders, as many in proportion as the rays that use them, and
   // fewer (with a smaller share) where the far end has no room for them.
   OccluderLevel level;
-  level.weight = std::min(1.0 - std::sqrt(lambda), room(room_lambda, T) / lambda);
+  const double share = kept_share < 0 ? std::sqrt(lambda) : std::min(kept_share, 1.0);
+  level.weight = std::min(1.0 - share, room(room_lambda, T) / lambda);
   level.lambda = lambda * level.weight;
   if (!(level.weight > 0.0) || !(level.lambda > 0.0)) return {};
   return level;
@@ -57,11 +60,17 @@ size_t occluder_elements_read_up_to(size_t n, double max_lambda, double transiti
   return std::min(TransitionBand(bound, transition).elements_read(n), n - kept);
 }
 
-size_t occluder_elements_read(size_t n, double lambda, double transition) {
-  const OccluderLevel level = occluder_level(lambda, transition);
+size_t occluder_elements_read(size_t n, double lambda, double transition, double kept_share) {
+  const OccluderLevel level = occluder_level(lambda, transition, 0.0, kept_share);
   if (!(level.weight > 0.0)) return 0;
   const size_t kept = TransitionBand(lambda, transition).elements_read(n);
   return std::min(TransitionBand(level.lambda, transition).elements_read(n), n - kept);
+}
+
+double calibrated_share(const std::vector<float>& kept_shares, double lambda) {
+  if (kept_shares.empty()) return std::sqrt(std::min(std::max(lambda, 0.0), 1.0));
+  // The same levels and interpolation as the coverage table's factors, which are 1 at lambda 1.
+  return coverage_factor(kept_shares, lambda);
 }
 
 }  // namespace thicket::stochastic

@@ -43,6 +43,8 @@
 // their own occluders.
 #pragma once
 
+#include <vector>
+
 #include "stochastic/aggregate.h"
 #include "stochastic/simplify.h"
 #include "stochastic/statistics.h"
@@ -51,7 +53,8 @@ namespace thicket::stochastic {
 
 struct OccluderLevel {
   // Share of secondary rays that see the occluders instead of the kept elements:
-  // min(1 - sqrt(lambda), room / lambda), room the largest occluder lambda that fits beside the
+  // min(1 - kept_share, room / lambda), kept_share sqrt(lambda) by the model above or measured
+  // for the asset (calibrated_share), room the largest occluder lambda that fits beside the
   // kept band (0: none are built).
   double weight = 0.0;
   double lambda = 0.0;  // the occluder set's own Eq 1 fraction: lambda * weight
@@ -62,7 +65,15 @@ struct OccluderLevel {
 // lambda): the room is what the kept band of this larger lambda leaves (patches.h: a patch reads
 // up to its largest neighbour's lambda). Throws std::invalid_argument for arguments
 // TransitionBand refuses.
-OccluderLevel occluder_level(double lambda, double transition, double room_lambda = 0.0);
+// `kept_share` in [0, 1], or negative for the model's sqrt(lambda).
+OccluderLevel occluder_level(double lambda, double transition, double room_lambda = 0.0,
+                             double kept_share = -1.0);
+
+// The share of secondary rays that should see the kept elements at `lambda`, from an asset's
+// measured table (AggregateStatistics::kept_shares, one per coverage level of coverage_table.h;
+// interpolated linearly in log lambda, 1 at lambda = 1, the last level's below it), or the
+// model's sqrt(lambda) for an empty table.
+double calibrated_share(const std::vector<float>& kept_shares, double lambda);
 
 // The occluder set for `settings` (the kept set's: lambda, transition, Eq 3/6 as for simplify();
 // no colours, which no ray shades: face_colors and curve_segment_colors are left empty):
@@ -86,8 +97,10 @@ void simplify_occluders_into(const AggregateView& prioritized,
                              const std::vector<DetailLevel>& far_levels, double room_lambda,
                              SimplifiedAggregate& out);
 
-// The elements simplify_occluders_into reads from the end of an aggregate of n elements.
-size_t occluder_elements_read(size_t n, double lambda, double transition);
+// The elements simplify_occluders_into reads from the end of an aggregate of n elements
+// (kept_share as for occluder_level).
+size_t occluder_elements_read(size_t n, double lambda, double transition,
+                              double kept_share = -1.0);
 
 // The elements from the end that hold the occluders of every element whose kept lambda is at
 // most max_lambda, disjoint from the kept band of max_lambda: a bound for per-element levels.

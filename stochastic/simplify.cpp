@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "stochastic/area.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
 #include "stochastic/transition.h"
 
@@ -64,11 +65,14 @@ SimplifiedAggregate simplify(const AggregateView& a, const AggregateStatistics& 
 namespace {
 
 // The area factor that multiplies the band's s(x) (which contains Eq 3's 1/lambda): Eq 6
-// replaces 1/lambda by multiplying with s_hat = lambda * s_Eq6 (Eq 7); without area
-// correction the 1/lambda is divided out again, leaving the band's fade alone.
-double area_factor(const SimplifySettings& settings, double lambda, double r) {
+// replaces 1/lambda by multiplying with s_hat = lambda * s_Eq6 (Eq 7), and the asset's measured
+// silhouette factor (coverage_table.h) multiplies that; without area correction the 1/lambda is
+// divided out again, leaving the band's fade alone.
+double area_factor(const SimplifySettings& settings, double lambda,
+                   const AggregateStatistics& st) {
   if (!settings.area_correction) return lambda;
-  return settings.depth_correction ? depth_correction(lambda, r) : 1.0;
+  const double eq6 = settings.depth_correction ? depth_correction(lambda, st.r) : 1.0;
+  return settings.coverage_correction ? eq6 * coverage_factor(st.coverage_factors, lambda) : eq6;
 }
 
 void check_groups(const AggregateView& a, const AggregateStatistics& st) {
@@ -183,7 +187,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   check_groups(a, st);
   const size_t n = a.total_elements;
   // Every element read has x < lambda + t, where s(x) > 0.
-  const double factor = area_factor(settings, settings.lambda, st.r);
+  const double factor = area_factor(settings, settings.lambda, st);
   const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
   write_range(
       a, st, 0, band.elements_read(n),
@@ -208,7 +212,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
         const DetailLevel& l = levels[e];
         if (!band || band->lambda() != l.lambda) {
           band.emplace(l.lambda, settings.transition);  // validates lambda
-          factor = area_factor(settings, l.lambda, st.r);
+          factor = area_factor(settings, l.lambda, st);
         }
         const double s = factor * band->scale_at(TransitionBand::position(e, n));
         return std::pair{s, settings.contrast_correction ? l.alpha : 1.0};
@@ -220,14 +224,16 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
                              const SimplifySettings& settings, SimplifiedAggregate& out) {
   check_groups(a, st);
   const size_t n = a.total_elements;
-  const OccluderLevel level = occluder_level(settings.lambda, settings.transition);  // validates
-  const size_t read = occluder_elements_read(n, settings.lambda, settings.transition);
+  const OccluderLevel level =
+      occluder_level(settings.lambda, settings.transition, 0.0, settings.occluder_share);
+  const size_t read =
+      occluder_elements_read(n, settings.lambda, settings.transition, settings.occluder_share);
   if (read == 0) {
     write_range(a, st, a.first, a.first, [](size_t) { return std::pair{0.0, 1.0}; }, out, false);
     return;
   }
   const TransitionBand band(level.lambda, settings.transition);
-  const double factor = area_factor(settings, level.lambda, st.r);
+  const double factor = area_factor(settings, level.lambda, st);
   // Element e sits at x = position(e) in the kept order and at 1 - x in the occluders' order
   // (the order read from its far end). No colours: no ray shades an occluder.
   write_range(
@@ -263,7 +269,7 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
           band.reset();
           if (level.weight > 0.0) {
             band.emplace(level.lambda, settings.transition);
-            factor = area_factor(settings, level.lambda, st.r);
+            factor = area_factor(settings, level.lambda, st);
           }
         }
         if (!band) return std::pair{0.0, 1.0};

@@ -23,6 +23,11 @@ struct SimplifySettings {
   double transition = 0.1;         // half-width of the fade band (section 3.5; the paper's 0.1)
   bool area_correction = true;     // Eq 3: enlarge kept elements by 1/lambda
   bool depth_correction = true;    // Eq 6 in place of Eq 3, with the asset's r
+  // The asset's measured silhouette factor on top (statistics coverage_factors, coverage_table.h)
+  bool coverage_correction = true;
+  // The share of secondary rays that sees the kept elements, for the occluder set
+  // (occluders.h, occluder_level's kept_share): negative for the model's sqrt(lambda).
+  double occluder_share = -1.0;
   bool contrast_correction = true; // Eq 13 with alpha below
   double alpha = 1.0;              // Eq 23 (contrast_alpha), from the renderer's k_max and b
 };

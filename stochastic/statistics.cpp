@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "stochastic/silhouette.h"
+
 namespace thicket::stochastic {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -65,94 +67,11 @@ double element_length(const Aggregate& a, size_t e) {
   }
   for (int c = 0; c < 3; ++c) {
     float lo = p[3 * v0 + c], hi = lo;
-    for (size_t i = v0; i < v1; ++i) lo = std::min(lo, p[3 * i + c]), hi = std::max(hi, p[3 * i + c]);
+    for (size_t i = v0; i < v1; ++i)
+      lo = std::min(lo, p[3 * i + c]), hi = std::max(hi, p[3 * i + c]);
     d2 += std::pow(double{hi} - lo, 2);
   }
   return std::sqrt(d2);
-}
-
-// The aggregate rasterised orthographically along `axis` (coverage_r): the area its silhouette
-// covers and the sum of its elements' projected areas, in scene units.
-struct AxisCoverage {
-  double covered = 0, projected = 0;
-};
-AxisCoverage rasterise_along(const Aggregate& a, const std::array<float, 3>& lo,
-                             const std::array<float, 3>& hi, int axis, int resolution) {
-  const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // the image plane's two axes
-  const double u0 = lo[u], v0 = lo[v];
-  const double du = std::max<double>(hi[u] - u0, 1e-30) / resolution;
-  const double dv = std::max<double>(hi[v] - v0, 1e-30) / resolution;
-  std::vector<unsigned char> covered(size_t(resolution) * resolution, 0);
-  double projected = 0;
-  // Marks the samples inside the triangle q (image-plane coordinates, scene units) and adds its
-  // area to `projected`.
-  auto rasterise = [&](const double(&q)[3][2]) {
-    double p[3][2];
-    for (int k = 0; k < 3; ++k) {
-      p[k][0] = (q[k][0] - u0) / du;  // in sample units: sample (i, j) sits at (i + 0.5, j + 0.5)
-      p[k][1] = (q[k][1] - v0) / dv;
-    }
-    const double area2 = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
-                         (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
-    projected += 0.5 * std::abs(area2) * du * dv;
-    if (area2 == 0.0) return;  // edge-on: covers no sample
-    const double sign = area2 > 0 ? 1.0 : -1.0;
-    const int i0 = std::max(0, static_cast<int>(std::floor(std::min({p[0][0], p[1][0], p[2][0]}))));
-    const int i1 = std::min(resolution - 1,
-                            static_cast<int>(std::floor(std::max({p[0][0], p[1][0], p[2][0]}))));
-    const int j0 = std::max(0, static_cast<int>(std::floor(std::min({p[0][1], p[1][1], p[2][1]}))));
-    const int j1 = std::min(resolution - 1,
-                            static_cast<int>(std::floor(std::max({p[0][1], p[1][1], p[2][1]}))));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const double x = i + 0.5, y = j + 0.5;
-        bool inside = true;
-        for (int e = 0; e < 3 && inside; ++e) {
-          const double* s0 = p[e];
-          const double* s1 = p[(e + 1) % 3];
-          // Half-open edges (>= on one side) so that shared edges cover a sample once.
-          const double w = sign * ((s1[0] - s0[0]) * (y - s0[1]) - (s1[1] - s0[1]) * (x - s0[0]));
-          inside = w > 0 || (w == 0 && (s1[1] > s0[1] || (s1[1] == s0[1] && s1[0] < s0[0])));
-        }
-        if (inside) covered[size_t(j) * resolution + i] = 1;
-      }
-    }
-  };
-  for (size_t t = 0; t < a.triangle_count(); ++t) {
-    double q[3][2];
-    for (int k = 0; k < 3; ++k) {
-      const float* p = &a.positions[3 * size_t{a.indices[3 * t + k]}];
-      q[k][0] = p[u];
-      q[k][1] = p[v];
-    }
-    rasterise(q);
-  }
-  // A curve's silhouette along the axis, chord by chord (the chords of measure_curve): each
-  // chord a quad as wide as twice the radius at its ends, across its projected direction. A
-  // chord seen end-on has no direction and is left out (a tube's end cap, pi r^2, is ignored).
-  const int chords = a.curve_basis == CurveBasis::linear ? 1 : kChordsPerCubicSegment;
-  for (size_t s = 0; s < a.curve_segment_count(); ++s) {
-    const float* c = &a.curve_points[4 * size_t{a.curve_indices[s]}];
-    std::array<double, 4> from = evaluate_segment(a.curve_basis, c, 0.0);
-    for (int j = 1; j <= chords; ++j) {
-      const std::array<double, 4> to = evaluate_segment(a.curve_basis, c, double(j) / chords);
-      const double dx = to[u] - from[u], dy = to[v] - from[v];
-      const double length = std::sqrt(dx * dx + dy * dy);
-      if (length > 0) {
-        const double nx = -dy / length, ny = dx / length;
-        const double a0[2] = {from[u] + from[3] * nx, from[v] + from[3] * ny};
-        const double a1[2] = {from[u] - from[3] * nx, from[v] - from[3] * ny};
-        const double b0[2] = {to[u] + to[3] * nx, to[v] + to[3] * ny};
-        const double b1[2] = {to[u] - to[3] * nx, to[v] - to[3] * ny};
-        rasterise({{a0[0], a0[1]}, {a1[0], a1[1]}, {b1[0], b1[1]}});
-        rasterise({{a0[0], a0[1]}, {b1[0], b1[1]}, {b0[0], b0[1]}});
-      }
-      from = to;
-    }
-  }
-  size_t hits = 0;
-  for (unsigned char c : covered) hits += c;
-  return AxisCoverage{static_cast<double>(hits) * du * dv, projected};
 }
 
 // r by rasterising along the three axes, the elements' length, and k1 from both (statistics.h).
@@ -170,8 +89,8 @@ void measure_footprint(const Aggregate& a, AggregateStatistics& st) {
   double r = 0, covered_over_area = 0;
   int axes = 0;
   for (int axis = 0; axis < 3; ++axis) {
-    const AxisCoverage c = rasterise_along(a, st.bounds_min, st.bounds_max, axis,
-                                           kCoverageResolution);
+    const AxisCoverage c = rasterise_silhouette(SilhouetteGeometry::of(a), st.bounds_min,
+                                                st.bounds_max, axis, kCoverageResolution);
     if (c.covered == 0.0) continue;
     r += std::min(1.0, c.projected / static_cast<double>(n) / c.covered);
     covered_over_area += c.covered / std::max(st.mean_element_area, 1e-300);
@@ -246,7 +165,7 @@ double coverage_r(const Aggregate& a, int axis, int resolution) {
   if (n == 0) return 0.0;
   std::array<float, 3> lo, hi;
   aggregate_bounds(a, lo, hi);
-  const AxisCoverage c = rasterise_along(a, lo, hi, axis, resolution);
+  const AxisCoverage c = rasterise_silhouette(SilhouetteGeometry::of(a), lo, hi, axis, resolution);
   if (c.covered == 0.0) return 0.0;
   return std::min(1.0, c.projected / static_cast<double>(n) / c.covered);  // a/V = D/N
 }

@@ -38,6 +38,14 @@ struct AggregateStatistics {
   // pixel: N mean(max(1, length / sqrt(a))) / (V / a), V the covered area measured with r, so
   // that k = k1 / footprint_size(b) (footprint.h) at any b. At least 1.
   double k1 = 1;
+  // One factor on Eq 6's area per level of lambda, measured so that the kept elements' silhouette
+  // is the whole's (coverage_table.h); empty: not measured (compute_statistics does not; the
+  // importers and thicket pack do), which applies no factor.
+  std::vector<float> coverage_factors;
+  // The share of secondary rays that should see the kept elements rather than the occluder set,
+  // per coverage level (occluders.h calibrated_share), measured with the renderer (hybrid's
+  // occluder calibration); empty: not measured, the model's sqrt(lambda).
+  std::vector<float> kept_shares;
   double max_extent() const;  // the bounding box's largest side
 };
 

@@ -5,6 +5,7 @@
 #include "hybrid/assets/classify.h"
 #include "hybrid/input_error.h"
 #include "stochastic/aggregate.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/element_scaling.h"
 #include "stochastic/priority_order.h"
 
@@ -53,6 +54,8 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
 
   PackResult result;
   result.statistics = stochastic::compute_statistics(prioritized);
+  result.statistics.coverage_factors =
+      stochastic::measure_coverage_factors(prioritized, result.statistics);
   stochastic::ElementFileSettings file;
   file.order = settings.order;
   file.order_seed = settings.seed;

@@ -17,6 +17,7 @@ Command add_bench_command(CLI::App& parent) {
     std::string view = "both";
     int spp = 16;
     std::string occluders = "off";
+    std::string lambda_model = "footprint";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -55,6 +56,10 @@ Command add_bench_command(CLI::App& parent) {
                   "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
                   "shadow and sky rays their occluder set (the scene key simplification.occluders)")
       ->check(CLI::IsMember({"on", "off"}));
+  app->add_option("--lambda-model", options->lambda_model,
+                  "fidelity: footprint (default, as in scenes) or linear, what Eq 2 takes in place "
+                  "of b (the scene key simplification.lambda_model)")
+      ->check(CLI::IsMember({"footprint", "linear"}));
   return {app, [options, leaves] {
             bench::BenchOptions settings;
             settings.out_dir = options->out;
@@ -66,6 +71,7 @@ Command add_bench_command(CLI::App& parent) {
             settings.fidelity_samples_per_axis =
                 static_cast<int>(std::lround(std::sqrt(double(options->spp))));
             settings.fidelity_occluders = options->occluders == "on";
+            settings.fidelity_linear_lambda = options->lambda_model == "linear";
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;
             for (const std::string& file : report.files) {

@@ -134,7 +134,7 @@ void plan_patches(AggregatePlan& a, const PreparedObject& o, const Placement& at
     const double extent = std::max(0.0, box.largest_side());
     const double b =
         screen_footprint(camera, box).size() * at.element_size / std::max(extent, 1e-30);
-    const double footprint = stochastic::footprint_size(b, at.length_ratio);
+    const double footprint = stochastic::footprint_size(b, a.length_ratio);
     double lambda =
         b >= 1.0 ? 1.0 : stochastic::lambda_size(std::max(footprint, 1e-300), settings.h);
     double factor = std::min(1.0, settings.detail_scale);
@@ -186,7 +186,9 @@ void same_fraction_of_every_patch(AggregatePlan& a, const PreparedObject& o,
 size_t planned_occluders(const AggregatePlan& a, const PreparedObject& o,
                          const SimplificationSettings& settings) {
   if (a.patches.empty()) {
-    return stochastic::occluder_elements_read(a.elements, a.lambda, settings.transition);
+    return stochastic::occluder_elements_read(
+        a.elements, a.lambda, settings.transition,
+        stochastic::calibrated_share(o.statistics.kept_shares, a.lambda));
   }
   const stochastic::PatchBlend* blend = a.patch_blend ? &o.patch_blend : nullptr;
   size_t read = 0;
@@ -212,7 +214,10 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
   const double max_extent = std::max(0.0, at.aggregate.largest_side());
   a.B0 = at.element_size > 0 ? max_extent / at.element_size : 1.0;
   a.b = a.B / std::max(a.B0, 1e-30);
-  a.length_ratio = at.length_ratio;
+  // The linear model is the footprint of infinitely long elements (footprint.h).
+  a.length_ratio = settings.lambda_model == SimplificationSettings::LambdaModel::linear
+                       ? std::numeric_limits<double>::infinity()
+                       : at.length_ratio;
   a.footprint = stochastic::footprint_size(a.b, at.length_ratio);
   a.k1 = st.k1;
   a.k_max = samples_per_pixel;

@@ -5,10 +5,12 @@
 
 #include "hybrid/assets/grouping.h"
 #include "hybrid/assets/hair_asset.h"
+#include "hybrid/frame/occluder_calibration.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/io/mesh_import.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/patches.h"
 #include "stochastic/priority_order.h"
 
@@ -50,6 +52,8 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
     o.aggregate = stochastic::reorder(
         imported, stochastic::random_priority_order(imported.element_count(), d.order_seed));
     o.statistics = stochastic::compute_statistics(o.aggregate);
+    o.statistics.coverage_factors =
+        stochastic::measure_coverage_factors(o.aggregate, o.statistics);
   }
   return o;
 }
@@ -181,6 +185,13 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
           d.simplification ? *d.simplification : scene.simplification;
       objects.push_back(
           prepare_object(d, static_cast<uint32_t>(i), settings.classification, options));
+      PreparedObject& o = objects.back();
+      // The occluder set's share, measured for an aggregate held in memory in one prefix (an
+      // element file carries what thicket pack measured; patched aggregates keep the model).
+      if (settings.occluders && !o.element_file && o.patch_count() <= 1 &&
+          o.has_triangle_elements() && o.statistics.kept_shares.empty()) {
+        o.statistics.kept_shares = measure_kept_shares(o.aggregate, o.statistics);
+      }
     } catch (const InputError& e) {
       // Name the scene file and the object as well as the mesh file and its problem.
       throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +

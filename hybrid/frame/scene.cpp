@@ -207,10 +207,20 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("enabled", x.enabled);
   s.get("h", x.h);
   s.require_range("h", x.h, 1e-12, 0.5, "must be in (0, 1/2] (the paper: h > 1/2 never)");
+  if (s.has("lambda_model")) {
+    std::string model;
+    s.get("lambda_model", model);
+    if (model != "footprint" && model != "linear") {
+      s.fail("lambda_model", "must be \"footprint\" or \"linear\" (got \"" + model + "\")");
+    }
+    x.lambda_model = model == "linear" ? SimplificationSettings::LambdaModel::linear
+                                       : SimplificationSettings::LambdaModel::footprint;
+  }
   s.get("transition", x.transition);
   s.require_range("transition", x.transition, 0.0, 0.5, "must be in [0, 0.5]");
   s.get("area", x.area);
   s.get("depth", x.depth);
+  s.get("coverage", x.coverage);
   s.get("contrast", x.contrast);
   s.get("occluders", x.occluders);
   s.get("lambda", x.lambda_override);
@@ -596,9 +606,12 @@ namespace {
 json simplification_json(const SimplificationSettings& x) {
   return json{{"enabled", x.enabled},
               {"h", x.h},
+              {"lambda_model",
+               x.lambda_model == SimplificationSettings::LambdaModel::linear ? "linear" : "footprint"},
               {"transition", x.transition},
               {"area", x.area},
               {"depth", x.depth},
+              {"coverage", x.coverage},
               {"contrast", x.contrast},
               {"occluders", x.occluders},
               {"lambda", x.lambda_override},

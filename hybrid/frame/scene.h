@@ -28,9 +28,15 @@ struct SimplificationSettings {
   // noise, for the same frame time (fixed costs dominate there).
   double h_blur = 0.2;
   double h = 0.5;           // Eq 2: b at which half of the elements are kept, in (0, 1/2]
+  // What Eq 2 and Eq 23 take in place of b (stochastic/footprint.h): the elements' footprint on
+  // screen ("footprint": the kept elements per covered pixel constant at h = 1/2) or b itself
+  // ("linear": the paper's model, which keeps more elements as the object recedes).
+  enum class LambdaModel { footprint, linear };
+  LambdaModel lambda_model = LambdaModel::footprint;
   double transition = 0.1;  // section 3.5: half-width of the fade band
   bool area = true;         // Eq 3
   bool depth = true;        // Eq 6
+  bool coverage = true;     // the asset's measured silhouette factor (stochastic/coverage_table.h)
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
   // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the

@@ -49,7 +49,7 @@ stochastic::AggregateView elements_for(PreparedObject& o, const stochastic::Simp
                                        bool far_end) {
   if (!o.element_file) return stochastic::view_of(o.aggregate);
   try {
-    return far_end ? o.element_file->occluders_for(s.lambda, s.transition)
+    return far_end ? o.element_file->occluders_for(s.lambda, s.transition, s.occluder_share)
                    : o.element_file->prefix_for(s.lambda, s.transition);
   } catch (const stochastic::ElementFileError& e) {
     throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
@@ -89,7 +89,9 @@ void simplify_whole(PreparedObject& o, const stochastic::SimplifySettings& s,
   a.elements_rendered = simplified.elements_rendered;
   SimplifiedPart kept = aggregate_part(std::move(simplified), view);
   const int slots =
-      occluders ? slots_of(stochastic::occluder_level(s.lambda, s.transition).weight) : 0;
+      occluders
+          ? slots_of(stochastic::occluder_level(s.lambda, s.transition, 0.0, s.occluder_share).weight)
+          : 0;
   if (slots > 0) {
     const stochastic::AggregateView far_end = elements_for(o, s, true);
     stochastic::SimplifiedAggregate occluding;
@@ -149,8 +151,12 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
   s.transition = settings.transition;
   s.area_correction = settings.area;
   s.depth_correction = settings.depth;
+  s.coverage_correction = settings.coverage;
   s.contrast_correction = settings.contrast;
   s.alpha = a.alpha;
+  // The asset's measured share of secondary rays for its kept elements (occluder calibration),
+  // or the model's sqrt(lambda) when it has none.
+  s.occluder_share = stochastic::calibrated_share(o.statistics.kept_shares, a.lambda);
   const stochastic::AggregateView view = elements_for(o, s, false);
   a.elements_read = a.elements_rendered = a.occluder_elements = 0;
   a.occluder_weight = 0;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "stochastic/coverage_table.h"
 #include "stochastic/priority_order.h"
 #include "stochastic/simplify.h"
 #include "stochastic/transition.h"
@@ -18,6 +19,13 @@
 
 namespace thicket::stochastic {
 namespace {
+
+// The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 3:
+// 64 bytes and the coverage table's 168; 64 before), each group's statistics; sections start on
+// 64-byte boundaries, so a file of 2 groups has its chunk table at kTable2.
+constexpr size_t kHeader = 128, kStatistics = 64 + 168, kStatisticsV2 = 64, kGroup = 32;
+constexpr size_t kTable2 = (kHeader + kStatistics + 2 * kGroup + 63) / 64 * 64;
+constexpr size_t kTable2V2 = (kHeader + kStatisticsV2 + 2 * kGroup + 63) / 64 * 64;
 
 namespace fs = std::filesystem;
 
@@ -132,7 +140,7 @@ TEST_F(ElementFileTest, TouchesOnlyTheChunksOfThePrefix) {
   const std::string p = pack("leaves.thk");
   ElementFile file(p);
   const size_t at_open = file.counters().bytes_touched;
-  EXPECT_EQ(at_open, 128u + 64 + 2 * 32);  // header and statistics of 2 groups, nothing more
+  EXPECT_EQ(at_open, kHeader + kStatistics + 2 * kGroup);  // header and statistics of 2 groups, nothing more
   EXPECT_EQ(file.counters().elements_verified, 0u);
   // lambda = 0.02: (0.02 + 0.02) * 1000 = 40 elements, inside the first chunk of 50.
   file.prefix_for(0.02, 0.1);
@@ -256,9 +264,9 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
       << corrupt_at(8);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
   EXPECT_NE(corrupt_at(130).find("statistics checksum mismatch"), std::string::npos);
-  // The chunk table starts at 256 (128 + 64 + 2 groups x 32, aligned to 64): entry 3 belongs
+  // The chunk table starts at kTable2 (header, statistics, 2 groups, aligned to 64): entry 3 belongs
   // to chunk 3, and corrupting it fails that chunk only.
-  EXPECT_NE(corrupt_at(256 + 8 * 3 + 2).find("chunk 3 (elements 150-199): checksum mismatch"),
+  EXPECT_NE(corrupt_at(kTable2 + 8 * 3 + 2).find("chunk 3 (elements 150-199): checksum mismatch"),
             std::string::npos);
   // The last byte is in the last triangle's indices: the last chunk.
   EXPECT_NE(corrupt_at(bytes.size() - 1).find("chunk 19 (elements 950-999): checksum mismatch"),
@@ -305,7 +313,8 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
   for (CurveBasis basis : {CurveBasis::bezier, CurveBasis::bspline, CurveBasis::linear}) {
     Aggregate a = reorder(testing::make_mixed(1000, 21, basis), random_priority_order(1000, 8));
     a.scaling = choose_scaling(a);
-    const AggregateStatistics st = compute_statistics(a);
+    AggregateStatistics st = compute_statistics(a);
+    st.coverage_factors = measure_coverage_factors(a, st);
     ElementFileSettings settings;
     settings.chunk_elements = 64;
     write_element_file(path("mixed.thk"), a, st, settings);
@@ -322,7 +331,8 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     EXPECT_EQ(file.statistics().element_length, st.element_length);
     EXPECT_EQ(file.statistics().r, st.r);
     EXPECT_EQ(file.statistics().k1, st.k1);
-    EXPECT_EQ(file.statistics().r, st.r);
+    ASSERT_EQ(st.coverage_factors.size(), size_t(kCoverageLevels));
+    EXPECT_EQ(file.statistics().coverage_factors, st.coverage_factors);
     const AggregateView v = file.prefix(1000);
     ASSERT_TRUE(v.has_curves());
     EXPECT_EQ(v.curve_basis, basis);
@@ -372,7 +382,7 @@ TEST_F(ElementFileTest, TriangleOnlyFilesHaveNoCurveSections) {
   EXPECT_FALSE(file.prefix(10).has_curves());
   file.prefix(1000);
   // 20 chunks of 50 leaves: 97 bytes each, two offset entries and a table entry per chunk.
-  EXPECT_EQ(file.counters().bytes_touched, 128u + 64 + 2 * 32 + 1000 * 97 + 20 * (8 + 8));
+  EXPECT_EQ(file.counters().bytes_touched, kHeader + kStatistics + 2 * kGroup + 1000 * 97 + 20 * (8 + 8));
 }
 
 TEST_F(ElementFileTest, PrefixOfACurveFileTouchesOnlyItsChunks) {
@@ -382,7 +392,7 @@ TEST_F(ElementFileTest, PrefixOfACurveFileTouchesOnlyItsChunks) {
   write_element_file(path("hairs.thk"), hairs, compute_statistics(hairs), settings);
   ElementFile file(path("hairs.thk"));
   const size_t at_open = file.counters().bytes_touched;
-  EXPECT_EQ(at_open, 128u + 64 + 2 * 32);
+  EXPECT_EQ(at_open, kHeader + kStatistics + 2 * kGroup);
   // lambda = 0.02: 40 hairs, inside the first chunk of 50.
   const AggregateView v = file.prefix_for(0.02, 0.1);
   EXPECT_EQ(file.counters().elements_verified, 50u);
@@ -457,7 +467,7 @@ TEST_F(ElementFileTest, CraftedCurveSegmentsAreRejectedDespiteAValidChecksum) {
   for (const auto& [address, size] : slices) {
     h = element_file_checksum(&bytes[offset_in_file(bytes, end, address)], size, h);
   }
-  std::memcpy(&bytes[256], &h, 8);  // the chunk table: 128 + 64 + 2 x 32, aligned
+  std::memcpy(&bytes[kTable2], &h, 8);  // the chunk table
   write_bytes(path("crafted.thk"), bytes);
   EXPECT_NE(error_of(path("crafted.thk"))
                 .find("chunk 0 (elements 0-39): element 0 has a curve segment reading control "
@@ -470,7 +480,7 @@ TEST_F(ElementFileTest, CraftedCurveSegmentsAreRejectedDespiteAValidChecksum) {
   for (const auto& [address, size] : slices) {
     h = element_file_checksum(&bytes[offset_in_file(bytes, end, address)], size, h);
   }
-  std::memcpy(&bytes[256], &h, 8);
+  std::memcpy(&bytes[kTable2], &h, 8);
   write_bytes(path("crafted.thk"), bytes);
   EXPECT_EQ(error_of(path("crafted.thk")), "");
 }
@@ -564,8 +574,9 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
     return settings;
   }());
   const std::vector<char> v1 = read_bytes(kLeavesV1), v2 = read_bytes(path("v2.thk"));
-  ASSERT_EQ(v1.size(), v2.size());
-  EXPECT_TRUE(std::equal(v1.begin() + 128, v1.end(), v2.begin() + 128));
+  // From the chunk table on (version 3's statistics block is longer by the coverage table).
+  ASSERT_EQ(v1.size() - kTable2V2, v2.size() - kTable2);
+  EXPECT_TRUE(std::equal(v1.begin() + kTable2V2, v1.end(), v2.begin() + kTable2));
   // Version 1's checks still apply: its header checksum (at 80) and its chunks.
   std::vector<char> b = v1;
   b[20] ^= 0x01;

@@ -42,8 +42,8 @@ TEST(Footprint, ContinuousMonotoneAndOneFromBEqualsOne) {
     double previous = 0;
     for (double b = 1e-6; b < 1.2; b *= 1.01) {
       const double g = footprint_size(b, c);
-      EXPECT_GT(g, previous) << c << " " << b;  // strictly increasing below 1
-      EXPECT_LE(g, std::min(b, 1.0)) << c << " " << b;  // never above the linear model
+      EXPECT_GT(g, previous) << c << " " << b;              // strictly increasing below 1
+      EXPECT_LE(g, std::min(b, 1.0)) << c << " " << b;      // never above the linear model
       EXPECT_GE(g, std::min(b * b, 1.0)) << c << " " << b;  // never below the compact one
       if (b >= 1) {
         EXPECT_EQ(g, 1.0);

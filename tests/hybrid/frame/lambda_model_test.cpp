@@ -8,6 +8,7 @@
 
 #include "../../stochastic/test_aggregates.h"
 #include "hybrid/frame/pipeline.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/element_file.h"
 #include "stochastic/element_scaling.h"
 #include "stochastic/priority_order.h"
@@ -118,19 +119,27 @@ double coverage_ratio(std::vector<PreparedObject>& objects, const SceneDescripti
          coverage(render_frame(objects, s, false).image);
 }
 
-TEST(LambdaModel, MeasuredRKeepsTheCoverageOfAClumpedAggregate) {
+TEST(LambdaModel, TheSilhouetteOfAClumpedAggregateDoesNotGrow) {
   // The sagebrush's leaves overlap in their twigs, so its silhouette covers less than
-  // independent leaves of the same area would: r measured by rasterising (statistics.h) is
-  // about 2x the bounding-box estimate, and Eq 6 with it enlarges the kept leaves less. At
-  // lambda 0.01 (400 of 40,000 leaves) the estimate's coverage grows measurably more.
-  SceneDescription s = plant_at(40000, 0.01);
-  std::vector<PreparedObject> objects = prepare_scene(s);
-  stochastic::AggregateStatistics& st = objects[0].statistics;
-  ASSERT_GT(st.r, 1.5 * st.r_estimate);
-  const double measured = coverage_ratio(objects, s);
-  st.r = st.r_estimate;
-  const double estimated = coverage_ratio(objects, s);
-  EXPECT_LT(std::abs(measured - 1), std::abs(estimated - 1));
+  // independent leaves of the same area would, and a random subset enlarged by Eq 6 sticks out
+  // (coverage_table.h). The measured factor keeps it: it is fitted on three axis-aligned
+  // orthographic views to 0.2 %; this camera looks from the side in perspective, 3 % (measured:
+  // within 1.5 %). Eq 6 alone must be off by more than 10 % at lambda 0.01, with r measured by
+  // rasterising or estimated from the box alike.
+  for (double lambda : {0.1, 0.03, 0.01}) {
+    SceneDescription s = plant_at(40000, lambda);
+    std::vector<PreparedObject> objects = prepare_scene(s);
+    stochastic::AggregateStatistics& st = objects[0].statistics;
+    ASSERT_EQ(st.coverage_factors.size(), size_t(stochastic::kCoverageLevels));
+    EXPECT_NEAR(coverage_ratio(objects, s), 1.0, 0.03) << lambda;
+    if (lambda == 0.01) {
+      st.coverage_factors.clear();
+      EXPECT_GT(coverage_ratio(objects, s), 1.10);
+      ASSERT_GT(st.r, 1.5 * st.r_estimate);  // measured r is 2x the estimate on this plant
+      st.r = st.r_estimate;
+      EXPECT_GT(coverage_ratio(objects, s), 1.10);
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,116 @@
+#include "render/visibility_probe.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "render/embree_device.h"
+#include "render/sampling.h"
+#include "render/shading.h"
+#include "render/vec_math.h"
+
+namespace thicket::render {
+namespace {
+
+using detail::EmbreeContext;
+using detail::FlushDenormalsScope;
+using detail::cosine_direction;
+using detail::dot;
+using detail::normalize;
+using detail::orthonormal_basis;
+
+// One Embree scene of the mesh's triangles, in buffers of Embree's own (padded as it needs).
+RTCScene build(EmbreeContext& embree, const TriangleMesh& mesh) {
+  RTCScene scene = rtcNewScene(embree.device());
+  const size_t vertices = mesh.positions.size() / 3, triangles = mesh.triangle_count();
+  if (triangles > 0) {
+    RTCGeometry g = rtcNewGeometry(embree.device(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* p = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices));
+    std::copy(mesh.positions.begin(), mesh.positions.end(), p);
+    auto* i = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangles));
+    std::copy(mesh.indices.begin(), mesh.indices.end(), i);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+  }
+  rtcCommitScene(scene);
+  embree.check("building the probe's scene");
+  return scene;
+}
+
+struct RayOutcome {
+  bool hit = false, visible = false;
+};
+
+// Probe ray k: its direction and aim from four hashed numbers, then the cosine ray from two more.
+RayOutcome trace(RTCScene seen, RTCScene occluding, const VisibilityProbe& probe, size_t k) {
+  const PixelRandom random(probe.seed, static_cast<uint32_t>(k >> 32), static_cast<uint32_t>(k));
+  auto u = [&](uint32_t d) { return random.uniform(0, d); };
+  const float z = 1.f - 2.f * u(0), phi = 6.2831853f * u(1);
+  const float s = std::sqrt(std::max(0.f, 1.f - z * z));
+  const Vec3f d{s * std::cos(phi), s * std::sin(phi), z};
+  Vec3f a, b;
+  orthonormal_basis(d, a, b);
+  const float r = probe.radius * std::sqrt(u(2)), t = 6.2831853f * u(3);
+  const float x = r * std::cos(t), y = r * std::sin(t);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit h{};
+  for (int c = 0; c < 3; ++c) {
+    (&h.ray.org_x)[c] = probe.centre[c] + x * a[c] + y * b[c] - 2.f * probe.radius * d[c];
+  }
+  h.ray.dir_x = d[0], h.ray.dir_y = d[1], h.ray.dir_z = d[2];
+  h.ray.tnear = 0.f, h.ray.tfar = 1e30f, h.ray.mask = ~0u;
+  h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(seen, &context, &h);
+  if (h.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
+  Vec3f n = normalize(Vec3f{h.hit.Ng_x, h.hit.Ng_y, h.hit.Ng_z});
+  if (dot(n, d) > 0) n = Vec3f{-n[0], -n[1], -n[2]};  // two-sided: facing the probe ray
+  const Vec3f w = cosine_direction(n, u(4), u(5));
+  // Off the surface by a millionth of the sphere, so a flat element never meets itself.
+  const float offset = 1e-6f * probe.radius;
+  RTCRay shadow{};
+  for (int c = 0; c < 3; ++c) {
+    (&shadow.org_x)[c] = (&h.ray.org_x)[c] + h.ray.tfar * d[c] + offset * n[c];
+  }
+  shadow.dir_x = w[0], shadow.dir_y = w[1], shadow.dir_z = w[2];
+  shadow.tnear = 0.f, shadow.tfar = 1e30f, shadow.mask = ~0u;
+  rtcOccluded1(occluding, &context, &shadow);
+  return {true, shadow.tfar >= 0.f};  // Embree sets tfar to -inf when occluded
+}
+
+}  // namespace
+
+ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occluding,
+                             const VisibilityProbe& probe) {
+  FlushDenormalsScope denormals;
+  EmbreeContext embree;
+  RTCScene a = build(embree, seen), b = build(embree, occluding);
+  std::vector<RayOutcome> outcomes(probe.rays);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, probe.rays, 4096),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      FlushDenormalsScope thread_denormals;
+                      for (size_t k = range.begin(); k < range.end(); ++k) {
+                        outcomes[k] = trace(a, b, probe, k);
+                      }
+                    });
+  rtcReleaseScene(a);
+  rtcReleaseScene(b);
+  embree.check("probing visibility");
+  ProbeResult result;
+  size_t lit = 0;
+  for (const RayOutcome& o : outcomes) result.hits += o.hit, lit += o.visible;
+  if (result.hits > 0) {
+    const double p = double(lit) / double(result.hits);
+    result.visibility = p;
+    result.standard_error = std::sqrt(p * (1 - p) / double(result.hits));
+  }
+  return result;
+}
+
+}  // namespace thicket::render

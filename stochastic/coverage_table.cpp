@@ -1,0 +1,128 @@
+#include "stochastic/coverage_table.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "stochastic/silhouette.h"
+#include "stochastic/transition.h"
+
+namespace thicket::stochastic {
+
+double coverage_level_lambda(int k) { return std::exp2(-0.5 * (k + 1)); }
+
+double coverage_factor(const std::vector<float>& factors, double lambda) {
+  if (factors.empty() || !(lambda < 1.0)) return 1.0;
+  // Position in the table: lambda_k = 2^(-(k + 1) / 2), so k = -2 log2(lambda) - 1, and
+  // k = -1 stands for lambda = 1 (factor 1).
+  const double k = -2.0 * std::log2(std::max(lambda, 1e-300)) - 1.0;
+  const int last = static_cast<int>(factors.size()) - 1;
+  if (k >= last) return factors.back();
+  const int k0 = static_cast<int>(std::floor(k));
+  const double w = k - k0;
+  const double f0 = k0 < 0 ? 1.0 : factors[size_t(k0)];
+  return f0 + w * (double(factors[size_t(k0 + 1)]) - f0);
+}
+
+namespace {
+
+// The box the views rasterise over: the aggregate's, widened by a quarter on every side so
+// that enlarged elements near its faces still count.
+struct ViewBox {
+  std::array<float, 3> lo, hi;
+  explicit ViewBox(const AggregateStatistics& st) {
+    for (int c = 0; c < 3; ++c) {
+      const float margin = 0.25f * (st.bounds_max[c] - st.bounds_min[c]);
+      lo[c] = st.bounds_min[c] - margin;
+      hi[c] = st.bounds_max[c] + margin;
+    }
+  }
+};
+
+double covered_area(const SilhouetteGeometry& g, const ViewBox& box) {
+  double covered = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    covered += rasterise_silhouette(g, box.lo, box.hi, axis, kCoverageResolution).covered;
+  }
+  return covered;
+}
+
+// The covered area of the prefix simplified at `lambda` with its area times f (a one-entry
+// table that applies f at every lambda).
+struct PrefixCoverage {
+  const Aggregate& prioritized;
+  AggregateStatistics statistics;
+  SimplifySettings settings;
+  const ViewBox& box;
+  SimplifiedAggregate out;
+  double operator()(double lambda, double f) {
+    statistics.coverage_factors.assign(1, static_cast<float>(f));
+    settings.lambda = lambda;
+    settings.coverage_correction = true;
+    simplify_into(view_of(prioritized), statistics, settings, out);
+    return covered_area(SilhouetteGeometry::of(out), box);
+  }
+};
+
+// The factor in [1/8, 2] at which coverage(f) = target (coverage grows with f), to 0.2 % of the
+// target: from `start` (the previous level's factor, usually within a few per cent), steps of
+// 10 % that double until the root is bracketed, then regula falsi on log f with the Illinois
+// step. Three or four evaluations a level.
+template <class Coverage>
+double solve_factor(Coverage& coverage, double lambda, double target, double start) {
+  const double lo = std::log(0.125), hi = std::log(2.0), tolerance = 0.002 * target;
+  double a = std::clamp(std::log(start), lo, hi);
+  double fa = coverage(lambda, std::exp(a)) - target;
+  if (std::abs(fa) <= tolerance) return std::exp(a);
+  const double direction = fa < 0 ? 1.0 : -1.0;  // below the target: grow
+  double b = a, fb = fa;
+  for (double step = std::log(1.1); fa * fb > 0; step *= 2) {
+    a = b, fa = fb;
+    if (a == (direction > 0 ? hi : lo)) return std::exp(a);  // the limit does not reach it
+    b = std::clamp(a + direction * step, lo, hi);
+    fb = coverage(lambda, std::exp(b)) - target;
+    if (std::abs(fb) <= tolerance) return std::exp(b);
+  }
+  int side = 0;
+  double x = b;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    x = (a * fb - b * fa) / (fb - fa);
+    const double fx = coverage(lambda, std::exp(x)) - target;
+    if (std::abs(fx) <= tolerance) break;
+    if ((fx < 0) == (fa < 0)) {
+      a = x, fa = fx;
+      if (side == -1) fb *= 0.5;  // Illinois: the same end twice, halve the other's weight
+      side = -1;
+    } else {
+      b = x, fb = fx;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return std::exp(x);
+}
+
+}  // namespace
+
+std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
+                                            const AggregateStatistics& statistics,
+                                            const SimplifySettings& settings) {
+  const size_t n = prioritized.element_count();
+  if (n == 0) return {};
+  const ViewBox box(statistics);
+  const double target = covered_area(SilhouetteGeometry::of(prioritized), box);
+  if (target <= 0) return {};  // every element edge-on along every axis: nothing to keep
+  PrefixCoverage coverage{prioritized, statistics, settings, box, {}};
+  std::vector<float> factors;
+  double f = 1.0;
+  for (int k = 0; k < kCoverageLevels; ++k) {
+    const double lambda = coverage_level_lambda(k);
+    if (lambda * double(n) >= double(kMinimumCalibrated)) {
+      f = solve_factor(coverage, lambda, target, f);  // the previous level's is a good start
+    }
+    factors.push_back(static_cast<float>(f));
+  }
+  return factors;
+}
+
+}  // namespace thicket::stochastic

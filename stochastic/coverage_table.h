@@ -1,0 +1,45 @@
+// The silhouette kept at every lambda: a factor on Eq 6's area, measured once per asset.
+//
+// Eq 4-6 take the elements as independent: the silhouette of lambda N elements enlarged by Eq 6
+// matches that of all N on average only if elements overlap at random. Real aggregates are
+// clumped (leaves in twigs overlap each other far more than at random), so the whole covers
+// less than Eq 4 says, while a random subset, spread over the same volume, overlaps at random:
+// enlarged by Eq 6 it sticks out (+19 % coverage at lambda 0.01 on the sagebrush, with Eq 6's r
+// measured or estimated alike). The factor that removes this is measured, per asset, by
+// rasterising the kept prefix as simplify() builds it against the whole aggregate, along the
+// three axes, at levels of lambda in steps of sqrt(2), and kept in its statistics (and its
+// element file) like the rest.
+#pragma once
+
+#include <vector>
+
+#include "stochastic/aggregate.h"
+#include "stochastic/simplify.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::stochastic {
+
+// The levels: lambda_k = 2^(-(k + 1) / 2), k = 0 .. kCoverageLevels - 1 (0.71 down to 1e-6).
+constexpr int kCoverageLevels = 40;
+double coverage_level_lambda(int k);
+
+// The factor at lambda from a table of one factor per level (AggregateStatistics::
+// coverage_factors): 1 for an empty table and at lambda = 1, interpolated linearly in log
+// lambda between levels (and between lambda = 1 and the first level), the last level's below it.
+double coverage_factor(const std::vector<float>& factors, double lambda);
+
+// Measures the table: at each level, the factor f on simplify()'s area (Eq 3 or 6 with
+// `settings`' band and corrections, the elements' own scaling) for which the kept prefix covers
+// as much as the whole aggregate, the covered area summed over the three axis-aligned views
+// (rasterise_silhouette at kCoverageResolution over the aggregate's box, widened so that
+// enlarged elements stay inside), solved to 0.2 % of the covered area. Levels
+// that keep fewer than kMinimumCalibrated elements take the last measured factor; f stays in
+// [1/8, 2]. `prioritized` must be in its final priority order with one prefix for the whole
+// aggregate (not patch by patch, patches.h); `statistics` its own (r, groups), whose
+// coverage_factors are ignored. Returns an empty table for an aggregate without elements.
+constexpr size_t kMinimumCalibrated = 16;
+std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
+                                            const AggregateStatistics& statistics,
+                                            const SimplifySettings& settings = {});
+
+}  // namespace thicket::stochastic

@@ -1,0 +1,102 @@
+// The measured silhouette factor (coverage_table.h): 1 where Eq 6's model holds (elements placed
+// independently), below 1 where elements clump, and exact for the views it is fitted on.
+#include "stochastic/coverage_table.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stochastic/priority_order.h"
+#include "stochastic/random.h"
+#include "stochastic/silhouette.h"
+#include "test_aggregates.h"
+
+namespace thicket::stochastic {
+namespace {
+
+TEST(CoverageTable, InterpolatesInLogLambdaFromOneAtLambdaOne) {
+  std::vector<float> t(kCoverageLevels);
+  for (int k = 0; k < kCoverageLevels; ++k) t[size_t(k)] = 1.0f - 0.01f * float(k + 1);
+  EXPECT_EQ(coverage_factor({}, 0.01), 1.0);  // no table: no factor
+  EXPECT_EQ(coverage_factor(t, 1.0), 1.0);
+  EXPECT_NEAR(coverage_factor(t, coverage_level_lambda(0)), 0.99, 1e-7);
+  EXPECT_NEAR(coverage_factor(t, coverage_level_lambda(9)), 0.90, 1e-7);
+  // Halfway between levels 9 and 10 in log lambda.
+  EXPECT_NEAR(coverage_factor(t, std::sqrt(coverage_level_lambda(9) * coverage_level_lambda(10))),
+              0.895, 1e-6);
+  // Between lambda = 1 and the first level, and below the last.
+  EXPECT_NEAR(coverage_factor(t, std::pow(2.0, -0.25)), 0.995, 1e-6);
+  EXPECT_NEAR(coverage_factor(t, 1e-12), 0.60, 1e-7);
+  EXPECT_DOUBLE_EQ(coverage_level_lambda(1), 0.5);
+}
+
+// Unit squares facing z, `n` of them: at random in a 100-unit cube, or in clumps of 64 around
+// random centres, each clump 3 units across (leaves in a twig).
+Aggregate squares(size_t n, bool clumped, uint64_t seed) {
+  Aggregate a = testing::make_square_leaves(n, seed);
+  if (clumped) {
+    Random random(seed + 1);
+    for (size_t e = 0; e < n; e += 64) {
+      const float centre[3] = {float(random.uniform(0, 100)), float(random.uniform(0, 100)),
+                               float(random.uniform(0, 100))};
+      for (size_t m = e; m < std::min(n, e + 64); ++m) {
+        float mean[3] = {0, 0, 0};
+        for (uint32_t v = a.vertex_offsets[m]; v < a.vertex_offsets[m + 1]; ++v) {
+          for (int c = 0; c < 3; ++c) mean[c] += 0.25f * a.positions[3 * v + c];
+        }
+        const float to[3] = {centre[0] + float(random.uniform(-1.5, 1.5)),
+                             centre[1] + float(random.uniform(-1.5, 1.5)),
+                             centre[2] + float(random.uniform(-1.5, 1.5))};
+        for (uint32_t v = a.vertex_offsets[m]; v < a.vertex_offsets[m + 1]; ++v) {
+          for (int c = 0; c < 3; ++c) a.positions[3 * v + c] += to[c] - mean[c];
+        }
+      }
+    }
+  }
+  return reorder(a, random_priority_order(n, seed + 2));
+}
+
+TEST(CoverageTable, NearOneForIndependentElementsFarBelowForClumps) {
+  // 20,000 squares: depth complexity 2 along z at random. Eq 6 is exact in expectation for
+  // independent elements, so their factor stays near 1: within 3 % (the rasterising and
+  // sampling noise) at lambda >= 0.1; below that, the enlarged squares near the box's sides
+  // (10 units across at 0.01, in a 100-unit box) stick out of the silhouette, which the factor
+  // takes back too (measured: 0.94 at 0.03, 0.89 at 0.01). Clumped in 64s, the whole covers far
+  // less than at random, and the factor must come out at least 0.15 below the independent one
+  // at every lambda <= 0.1 (the sagebrush, in twigs of 64: 0.68 at 0.01).
+  const Aggregate independent = squares(20000, false, 3), clumped = squares(20000, true, 3);
+  const std::vector<float> i =
+      measure_coverage_factors(independent, compute_statistics(independent));
+  const std::vector<float> c = measure_coverage_factors(clumped, compute_statistics(clumped));
+  ASSERT_EQ(i.size(), size_t(kCoverageLevels));
+  ASSERT_EQ(c.size(), size_t(kCoverageLevels));
+  for (double lambda : {0.5, 0.3, 0.1})
+    EXPECT_NEAR(coverage_factor(i, lambda), 1.0, 0.03) << lambda;
+  for (double lambda : {0.1, 0.03, 0.01}) {
+    EXPECT_LT(coverage_factor(c, lambda), coverage_factor(i, lambda) - 0.15) << lambda;
+  }
+}
+
+TEST(CoverageTable, TheFittedFactorKeepsTheSilhouette) {
+  // Along z (one of the fitted views), the clumped squares simplified with the table cover what
+  // the whole covers, to the solver's 0.2 % plus what the other two views trade against it.
+  const Aggregate a = squares(20000, true, 4);
+  AggregateStatistics st = compute_statistics(a);
+  std::array<float, 3> lo = st.bounds_min, hi = st.bounds_max;
+  const double whole =
+      rasterise_silhouette(SilhouetteGeometry::of(a), lo, hi, 2, kCoverageResolution).covered;
+  SimplifySettings s;
+  s.lambda = 0.02;
+  const double eq6 = rasterise_silhouette(SilhouetteGeometry::of(simplify(a, st, s)), lo, hi, 2,
+                                          kCoverageResolution)
+                         .covered;
+  st.coverage_factors = measure_coverage_factors(a, st);
+  const double fitted = rasterise_silhouette(SilhouetteGeometry::of(simplify(a, st, s)), lo, hi, 2,
+                                             kCoverageResolution)
+                            .covered;
+  EXPECT_GT(eq6 / whole, 1.1);
+  EXPECT_NEAR(fitted / whole, 1.0, 0.03);
+}
+
+}  // namespace
+}  // namespace thicket::stochastic
