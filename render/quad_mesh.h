@@ -24,6 +24,10 @@ struct QuadMesh {
   float lambda = 1.f;                // detail level, for the lambda channel only
   std::vector<float> positions_end;  // 3 floats per vertex at frame time 1; or empty (static)
   RayVisibility visibility;          // which rays see it (ray_visibility.h); default: all
+  // Smooth shading, as for TriangleMesh: 3 floats per vertex, or empty (flat); interpolated over
+  // each of the quad's two triangles.
+  std::vector<float> vertex_normals;
+  std::vector<float> vertex_normals_end;  // at frame time 1, with positions_end; or empty
   size_t quad_count() const { return indices.size() / 4; }
 };
 

@@ -49,7 +49,14 @@ struct RenderStats {
 //   L = rho/pi * E_sun * max(0, n.l) * V_sun + rho * L_sky * V_sky,
 // V_sun = sun visibility (1 if !shadows), V_sky = fraction of cosine-weighted sky rays unoccluded
 // (1 if sky_samples == 0). Camera rays that miss return sky_radiance. Pixels average their
-// samples (box filter). Every primitive is shaded alike: triangles and quads with their face (or
+// samples (box filter). n is the shading normal: on a triangle or quad mesh with vertex_normals
+// the normals interpolated with Embree's hit coordinates (smooth shading, through instances and
+// motion alike), otherwise the face's geometric normal (flat, as a mesh without normals always
+// renders). The geometric normal still decides the side (two-sided: the vertex normals are turned
+// to the side of the geometric normal facing the ray) and offsets the secondary rays' origin; on a
+// smooth mesh that origin is also moved out to the smooth surface through the face's corners
+// (Hanika 2021, render/shading_normal.h), so a coarse mesh's shadow terminator follows the smooth
+// shading instead of stepping from face to face. Every primitive is shaded alike: triangles and quads with their face (or
 // vertex) colours, curves with their segment colours and Embree's normal (a flat ribbon's normal
 // faces the ray), instances with their prototype's colours and normals transformed to world space.
 // Secondary rays from a curve skip a few of its radii, so a ribbon never shadows itself.

@@ -39,6 +39,22 @@ size_t check_vertices(const std::string& name, const std::vector<float>& positio
   return vertices;
 }
 
+// Vertex normals (smooth shading): empty, or 3 finite floats per vertex; their time-1 copy only
+// beside them and beside positions_end.
+void check_normals(const std::string& name, const std::vector<float>& positions,
+                   const std::vector<float>& positions_end, const std::vector<float>& normals,
+                   const std::vector<float>& normals_end) {
+  if (!normals.empty() && normals.size() != positions.size()) {
+    fail(name + "vertex_normals must be empty or hold 3 floats per vertex");
+  }
+  if (!normals_end.empty() && (normals_end.size() != normals.size() || positions_end.empty())) {
+    fail(name + "vertex_normals_end needs vertex_normals and positions_end, 3 floats per vertex");
+  }
+  if (!all_finite(normals) || !all_finite(normals_end)) {
+    fail(name + "vertex_normals must be finite");
+  }
+}
+
 void check_visibility(const std::string& name, const RayVisibility& v) {
   if (!(v.secondary_begin >= 0.f && v.secondary_begin <= v.secondary_end && v.secondary_end <= 1.f)) {
     fail(name + "visibility needs 0 <= secondary_begin <= secondary_end <= 1");
@@ -65,6 +81,7 @@ void validate(const TriangleMesh& m, const std::string& name) {
   if (!m.vertex_colors.empty() && m.vertex_colors.size() != m.positions.size()) {
     fail(name + "vertex_colors must hold 3 floats per vertex");
   }
+  check_normals(name, m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end);
   check_indices(name, m.indices, vertices, 0);
   check_visibility(name, m.visibility);
 }
@@ -75,6 +92,7 @@ void validate(const QuadMesh& m, const std::string& name) {
   if (!m.face_colors.empty() && m.face_colors.size() != 3 * m.quad_count()) {
     fail(name + "face_colors must hold 3 floats per quad");
   }
+  check_normals(name, m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end);
   check_indices(name, m.indices, vertices, 0);
   check_visibility(name, m.visibility);
 }

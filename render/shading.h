@@ -12,6 +12,7 @@
 #include "render/lighting.h"
 #include "render/renderer.h"
 #include "render/scene_build.h"
+#include "render/shading_normal.h"
 #include "render/thin_lens_camera.h"
 #include "render/vec3.h"
 #include "render/vec_math.h"
@@ -126,6 +127,34 @@ inline Vec3f transform_normal(const Transform3x4& m, const Vec3f& n) {
   return {dot(cross(r1, r2), n), dot(cross(r2, r0), n), dot(cross(r0, r1), n)};
 }
 
+// A prototype hit's corners to world space: positions by the transform, normals like ng above.
+inline void transform_corners(const Transform3x4& m, Corners& c) {
+  for (int i = 0; i < 3; ++i) {
+    const auto a = transform_point(m, c.a[i].data());
+    c.a[i] = {a[0], a[1], a[2]};
+    c.n[i] = transform_normal(m, c.n[i]);
+  }
+}
+
+// The corners of a hit on a mesh with vertex normals (smooth shading); false for flat meshes
+// (no vertex normals) and for curves.
+inline bool smooth_corners(const GeometryRef& ref, unsigned prim, float u, float v, float time,
+                           Corners& c) {
+  if (ref.kind == GeometryRef::Kind::kTriangles && !ref.triangles->vertex_normals.empty()) {
+    const TriangleMesh& m = *ref.triangles;
+    c = corners_at(m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end,
+                   triangle_corners(m.indices, prim, u, v), time);
+    return true;
+  }
+  if (ref.kind == GeometryRef::Kind::kQuads && !ref.quads->vertex_normals.empty()) {
+    const QuadMesh& m = *ref.quads;
+    c = corners_at(m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end,
+                   quad_corners(m.indices, prim, u, v), time);
+    return true;
+  }
+  return false;
+}
+
 // How much the transform scales a curve's radius: the largest stretch of a unit axis (the largest
 // column norm of M), exact for rotations with uniform scale, an estimate for shears.
 inline float max_scale(const Transform3x4& m) {
@@ -186,9 +215,12 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
     case GeometryRef::Kind::kNone:
       break;  // Embree never reports these as the hit geometry
   }
+  Corners corners;
+  const bool smooth = smooth_corners(*ref, prim_id, u, v, time, corners);
   if (inst) {
     const Transform3x4 m = transform_at(*inst, time);
     n = transform_normal(m, n);
+    if (smooth) transform_corners(m, corners);
     radius *= max_scale(m);
     if (inst->object_id != kNoObject) object_id = inst->object_id;
   }
@@ -199,10 +231,18 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
   n = normalize(n);
   if (dot(n, direction) > 0.f) n = -1.f * n;
   s.n = n;
+  SmoothShading shading{n, {0.f, 0.f, 0.f}};
+  if (smooth) {
+    shading = smooth_shading(corners, n);
+    if (dot(shading.normal, shading.normal) > 0.f) s.n = shading.normal;
+  }
   if (tracer.secondary_rays) {  // primary-only renders skip this
     const Vec3f p = origin + tfar * direction;
     const float scale = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])}) + tfar;
+    // The offset along the geometric normal (not the shading normal) keeps the ray off the face
+    // it starts on; a smooth mesh's secondary rays start at Hanika's P' (shading_normal.h).
     s.origin = p + (kRayOffset * scale) * n;
+    if (smooth) s.origin = s.origin + shading.offset;
     if (ref->kind == GeometryRef::Kind::kCurves) {
       s.curve_skip = kCurveSkipRadii * radius;
     }

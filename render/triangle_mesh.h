@@ -34,6 +34,12 @@ struct TriangleMesh {
                        // only read for the lambda channel (Image::lambda), never for shading
   std::vector<float> positions_end;  // 3 floats per vertex at frame time 1; or empty (static)
   RayVisibility visibility;          // which rays see it (ray_visibility.h); default: all
+  // Smooth shading (see renderer.h): 3 floats per vertex, need not be unit, pointing to the front
+  // side; interpolated over each triangle for shading. Empty: flat, every hit shaded with its
+  // face's geometric normal. Read in place, never copied, under the lifetime rule above.
+  std::vector<float> vertex_normals;
+  // The normals at frame time 1, with positions_end; or empty (vertex_normals at every time).
+  std::vector<float> vertex_normals_end;
   size_t triangle_count() const { return indices.size() / 3; }
 };
 

@@ -114,6 +114,9 @@ int simplify_mesh(const Options& o) {
     description.source = MeshSource{o.input};
   }
   const bool hair_out = is_hair_path(o.out);
+  // A mesh is written with its own normals only: computed normals are a choice of the renderer
+  // (the scene's "smooth"), not of a file written for another one.
+  description.smooth = false;
   PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
   std::vector<SimplifiedPart> parts;
   if (object.has_mesh()) {

@@ -1,10 +1,12 @@
 #include "hybrid/frame/prepared_object.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "hybrid/assets/grouping.h"
 #include "hybrid/assets/hair_asset.h"
+#include "hybrid/assets/vertex_normals.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/hair_file.h"
@@ -21,6 +23,7 @@ PreparedObject described_by(const ObjectDescription& d, uint32_t id) {
   o.id = id;
   o.name = d.name;
   o.simplify = d.simplify;
+  o.smooth = d.smooth;
   o.simplification = d.simplification;
   o.color = d.color;
   return o;
@@ -34,6 +37,13 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
   const Classification c = classify(soup, classification);
   o.component_count = c.components.size();
   o.reasons = c.reasons;
+  if (d.smooth && soup.normal_indices.empty() && !c.element_detail.empty()) {
+    compute_vertex_normals(soup, d.crease_angle);
+    o.normals_computed = true;
+    o.import_notes.push_back("vertex normals computed (crease angle " +
+                             std::to_string(static_cast<int>(std::lround(d.crease_angle))) +
+                             " degrees)");
+  }
   o.mesh = extract_element_detail(soup, c, &o.import_notes);
   if (o.has_mesh()) {
     o.mesh_bounds = Box::empty();
@@ -151,10 +161,12 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
   ObjectPlacement{d.position, d.scale}.place_points(soup.positions);
   PreparedObject o = prepare_object(d, std::move(soup), id, classification);
   // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
-  // Without its uvs the mesh is another mesh (seams welded), with its own cache.
+  // Without its uvs the mesh is another mesh (seams welded), with its own cache; so it is with
+  // computed normals (split at creases).
   if (const MeshSource* file = d.get<MeshSource>()) {
-    o.progressive_cache =
-        meshlod::progressive_cache_path(untextured ? file->path + ".untextured" : file->path);
+    const std::string name = file->path + (untextured ? ".untextured" : "") +
+                             (o.normals_computed ? ".normals" : "");
+    o.progressive_cache = meshlod::progressive_cache_path(name);
   }
   return o;
 }

@@ -26,6 +26,10 @@ struct PreparedObject {
   uint32_t id = 0;  // the renderer's object id
   std::string name;
   bool simplify = true;
+  bool smooth = true;  // ObjectDescription::smooth: the renderer gets the mesh's vertex normals
+  // The mesh's normals were computed at import (the file had none); its collapse sequence is
+  // then cached apart from the file's (MESH.normals.thkpm).
+  bool normals_computed = false;
   std::optional<SimplificationSettings> simplification;  // the object's own override, if any
   size_t component_count = 0;
   std::vector<std::string> reasons;  // the classification's reasons

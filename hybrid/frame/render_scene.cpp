@@ -29,6 +29,10 @@ render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& 
   mesh.indices = std::move(part.indices);
   mesh.face_colors = std::move(part.face_colors);
   mesh.vertex_colors = std::move(part.vertex_colors);
+  // Smooth shading (ObjectDescription::smooth); without normals the mesh renders flat.
+  if (o.smooth && part.kind == SimplifiedPart::Kind::kElementDetail) {
+    mesh.vertex_normals = std::move(part.vertex_normals);
+  }
   mesh.color = o.color;
   mesh.object_id = o.id;
   // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
@@ -47,7 +51,7 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
   const std::vector<uint32_t>& t = mesh.indices;
   const size_t triangles = t.size() / 3;
   if (triangles == 0 || triangles % 2 != 0 || !mesh.vertex_colors.empty() ||
-      !mesh.positions_end.empty()) {
+      !mesh.positions_end.empty() || !mesh.vertex_normals.empty()) {
     return std::nullopt;
   }
   const std::vector<float>& colors = mesh.face_colors;

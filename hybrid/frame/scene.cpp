@@ -411,6 +411,9 @@ ObjectDescription read_object(Reader& o, const std::string& path, size_t i,
   o.get("scale", object.scale);
   o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
   o.get("simplify", object.simplify);
+  o.get("smooth", object.smooth);
+  o.get("crease_angle", object.crease_angle);
+  o.require_range("crease_angle", object.crease_angle, 0.0, 180.0, "must be in [0, 180] degrees");
   o.get("order_seed", object.order_seed);
   read_motion(o, object.motion);
   if (o.has("simplification")) {
@@ -651,7 +654,8 @@ json to_json(const SceneDescription& s) {
   for (const auto& o : s.objects) {
     json object = {
         {"name", o.name},         {"color", tidy(o.color)}, {"position", tidy(o.position)},
-        {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed}};
+        {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed},
+        {"smooth", o.smooth},     {"crease_angle", tidy(static_cast<float>(o.crease_angle))}};
     if (const MeshSource* m = o.get<MeshSource>()) object["mesh"] = m->path;
     if (const ElementsSource* e = o.get<ElementsSource>()) object["elements"] = e->path;
     if (const CurvesSource* c = o.get<CurvesSource>()) object["curves"] = c->path;

@@ -109,6 +109,11 @@ struct ObjectDescription {
   std::array<float, 3> position{0, 0, 0};
   float scale = 1.0f;
   bool simplify = true;      // per-object override of simplification.enabled
+  // Smooth shading: the mesh's own vertex normals, or normals computed at import (split at
+  // crease_angle, hybrid/assets/vertex_normals.h) when it has none, are interpolated by the
+  // renderer. false: flat, every face shaded with its own normal, as in a render without normals.
+  bool smooth = true;
+  double crease_angle = 60.0;  // degrees in [0, 180]: edges sharper than this stay hard
   uint64_t order_seed = 1;   // seed of the aggregate's fixed priority order
   MotionDescription motion;  // turning about `position`
   // "simplification" inside an object: the scene's section with these keys replaced.

@@ -1,0 +1,168 @@
+// Smooth shading end to end: a coarse sphere from an OBJ file (with its exact normals, or with
+// normals computed at import) against a fine one, a cube's hard edges, flat on request, and the
+// scene keys.
+//
+// The spheres: latitude-longitude spheres of radius 1 with `stacks` bands and 2 * stacks
+// sectors, 2 * sectors * (stacks - 1) triangles: 12 stacks give 528 triangles, 200 give 159,200.
+#include <gtest/gtest.h>
+
+#include <stdlib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "hybrid/frame/pipeline.h"
+#include "hybrid/frame/prepared_object.h"
+#include "hybrid/frame/scene_json.h"
+#include "hybrid/input_error.h"
+
+namespace thicket::hybrid {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct TempFolder {
+  std::filesystem::path path;
+  TempFolder() {
+    std::string pattern = testing::TempDir() + "/smooth_shading_XXXXXX";
+    path = mkdtemp(pattern.data());
+  }
+  ~TempFolder() { std::filesystem::remove_all(path); }
+};
+
+// The sphere as OBJ: poles, then rings from the north; `vn` (the exact normal, the position
+// itself) on every corner when `normals`.
+void write_sphere(const std::filesystem::path& path, int stacks, bool normals) {
+  std::ofstream out(path);
+  const int sectors = 2 * stacks;
+  out.precision(9);
+  auto vertex = [&](double x, double y, double z) {
+    out << "v " << x << " " << y << " " << z << "\n";
+    if (normals) out << "vn " << x << " " << y << " " << z << "\n";
+  };
+  vertex(0, 1, 0);
+  vertex(0, -1, 0);
+  for (int i = 1; i < stacks; ++i) {
+    const double theta = kPi * i / stacks;
+    for (int j = 0; j < sectors; ++j) {
+      const double phi = 2 * kPi * j / sectors;
+      vertex(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+    }
+  }
+  // OBJ indices from 1; vertex k's normal is normal k.
+  auto ring = [&](int i, int j) { return 3 + (i - 1) * sectors + (j % sectors); };
+  auto face = [&](int a, int b, int c) {
+    if (normals) {
+      out << "f " << a << "//" << a << " " << b << "//" << b << " " << c << "//" << c << "\n";
+    } else {
+      out << "f " << a << " " << b << " " << c << "\n";
+    }
+  };
+  for (int j = 0; j < sectors; ++j) {
+    face(1, ring(1, j), ring(1, j + 1));
+    face(2, ring(stacks - 1, j + 1), ring(stacks - 1, j));
+    for (int i = 1; i + 1 < stacks; ++i) {
+      face(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+      face(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+    }
+  }
+}
+
+// One object, the mesh at `path`, seen from 3.2 units with a sun from the side so that the
+// terminator crosses the view; shadows and one sky ray per sample, as scenes have by default.
+SceneDescription sphere_scene(const std::filesystem::path& path, const std::string& extra = "") {
+  const std::string text = R"({"camera": {"eye": [0, 0, 3.2], "look_at": [0, 0, 0], "fov": 45},
+    "render": {"width": 96, "height": 96, "spp": 16},
+    "lights": {"sun": {"direction": [1, 0.4, 0.35], "irradiance": [3, 3, 3]},
+               "sky": {"radiance": [0.25, 0.25, 0.25]}},
+    "objects": [{"mesh": ")" + path.string() + R"(", "color": [0.7, 0.7, 0.7])" + extra + "}]}";
+  return parse_scene(nlohmann::json::parse(text), "sphere.json", ".");
+}
+
+render::Image render_scene(const SceneDescription& scene, uint64_t seed = 0, int threads = 0) {
+  SceneDescription s = scene;
+  s.render.seed = seed;
+  s.render.threads = threads;
+  s.render.progress = false;
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  return render_frame(objects, s, false).image;
+}
+
+double luminance(const render::Image& im, size_t p) {
+  return 0.2126 * im.rgb[3 * p] + 0.7152 * im.rgb[3 * p + 1] + 0.0722 * im.rgb[3 * p + 2];
+}
+
+// RMSE of luminance over the interior: pixels fully covered in both images, with every pixel
+// within 2 of them covered too (the coarse sphere's polygonal outline lies up to half a pixel
+// inside the fine one's; the comparison is of shading, not of silhouettes).
+double interior_rmse(const render::Image& a, const render::Image& b) {
+  const int w = a.width, h = a.height, margin = 2;
+  double sum = 0;
+  size_t n = 0;
+  for (int y = margin; y < h - margin; ++y) {
+    for (int x = margin; x < w - margin; ++x) {
+      bool inside = true;
+      for (int dy = -margin; dy <= margin && inside; ++dy) {
+        for (int dx = -margin; dx <= margin && inside; ++dx) {
+          const size_t q = static_cast<size_t>(y + dy) * w + (x + dx);
+          inside = a.alpha[q] == 1.f && b.alpha[q] == 1.f;
+        }
+      }
+      if (!inside) continue;
+      const size_t p = static_cast<size_t>(y) * w + x;
+      const double d = luminance(a, p) - luminance(b, p);
+      sum += d * d;
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 2000u) << "the sphere covers ~4,500 pixels";
+  return n ? std::sqrt(sum / n) : 0.0;
+}
+
+class SmoothSphere : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new TempFolder;
+    write_sphere(folder_->path / "fine.obj", 200, true);
+    write_sphere(folder_->path / "coarse.obj", 12, true);
+    write_sphere(folder_->path / "coarse-no-normals.obj", 12, false);
+    reference_ = new render::Image(render_scene(sphere_scene(folder_->path / "fine.obj")));
+  }
+  static void TearDownTestSuite() {
+    delete reference_;
+    delete folder_;
+  }
+  static std::filesystem::path file(const char* name) { return folder_->path / name; }
+  static TempFolder* folder_;
+  static render::Image* reference_;
+};
+TempFolder* SmoothSphere::folder_ = nullptr;
+render::Image* SmoothSphere::reference_ = nullptr;
+
+// The renderer's own noise (another sampling seed of the fine sphere) is what any comparison
+// includes; the coarse sphere's error is measured against the same reference.
+TEST_F(SmoothSphere, CoarseSphereWithItsNormalsLooksLikeTheFineOne) {
+  const double noise = interior_rmse(*reference_, render_scene(sphere_scene(file("fine.obj")), 1));
+  const double smooth = interior_rmse(*reference_, render_scene(sphere_scene(file("coarse.obj"))));
+  const double flat = interior_rmse(
+      *reference_, render_scene(sphere_scene(file("coarse.obj"), R"(, "smooth": false)")));
+  std::printf("interior luminance RMSE vs the 159,200-triangle sphere: noise %.4f, 528 smooth "
+              "(OBJ normals) %.4f, 528 flat %.4f\n", noise, smooth, flat);
+  // The acceptance bound: a third of the flat render's error in the first measurement (0.034).
+  EXPECT_LT(smooth, 0.012);
+  // Flat shading shows every face: were the normals not interpolated, this fails.
+  EXPECT_GT(flat, 2 * smooth);
+}
+
+TEST_F(SmoothSphere, ComputedNormalsLookLikeTheFileOnes) {
+  const double computed =
+      interior_rmse(*reference_, render_scene(sphere_scene(file("coarse-no-normals.obj"))));
+  std::printf("interior luminance RMSE, 528 triangles with computed normals: %.4f\n", computed);
+  EXPECT_LT(computed, 0.015);  // the acceptance bound for normals computed at import
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
