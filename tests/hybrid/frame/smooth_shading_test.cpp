@@ -164,5 +164,117 @@ TEST_F(SmoothSphere, ComputedNormalsLookLikeTheFileOnes) {
   EXPECT_LT(computed, 0.015);  // the acceptance bound for normals computed at import
 }
 
+// The cube [-1, 1]^3, each face cut into n x n squares (two triangles each), no normals.
+void write_grid_cube(const std::filesystem::path& path, int n) {
+  std::ofstream out(path);
+  int count = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n; ++j) {
+          double p[3];
+          p[axis] = side ? 1 : -1;
+          p[u] = 2.0 * i / n - 1;
+          p[v] = 2.0 * j / n - 1;
+          out << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+        }
+      }
+      auto at = [&](int i, int j) { return count + i * (n + 1) + j + 1; };
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const int a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+          if (side) {
+            out << "f " << a << " " << b << " " << c << "\nf " << a << " " << c << " " << d << "\n";
+          } else {
+            out << "f " << a << " " << c << " " << b << "\nf " << a << " " << d << " " << c << "\n";
+          }
+        }
+      }
+      count += (n + 1) * (n + 1);
+    }
+  }
+}
+
+SceneDescription cube_scene(const std::filesystem::path& path, const std::string& extra) {
+  SceneDescription s = sphere_scene(path, extra);
+  s.camera.eye = {2.6f, 2.1f, 3.2f};
+  s.render.sky_samples = 0;  // no noise: every pixel is the shading formula of its samples
+  return s;
+}
+
+float max_difference(const render::Image& a, const render::Image& b) {
+  float d = 0.f;
+  for (size_t i = 0; i < a.rgb.size(); ++i) d = std::max(d, std::fabs(a.rgb[i] - b.rgb[i]));
+  return d;
+}
+
+// The cube's edges are 90 degrees, past the default crease angle: its computed normals are its
+// faces' (welded grid vertices on an edge get one per face), so it renders as the flat cube. With
+// a crease angle past 90 its edges are smoothed over, which the same comparison sees.
+TEST_F(SmoothSphere, ACubeKeepsItsHardEdges) {
+  write_grid_cube(file("cube.obj"), 32);
+  const SceneDescription computed = cube_scene(file("cube.obj"), "");
+  ASSERT_FALSE(prepare_scene(computed)[0].mesh.vertex_normals.empty())
+      << "the crease seams are few enough (< 10 % of the vertices) to keep the normals";
+  const render::Image flat = render_scene(cube_scene(file("cube.obj"), R"(, "smooth": false)"));
+  // Each corner's normal is its face's up to float rounding (~1e-7): the same shading.
+  EXPECT_LT(max_difference(render_scene(computed), flat), 1e-4f);
+  const render::Image rounded =
+      render_scene(cube_scene(file("cube.obj"), R"(, "crease_angle": 120)"));
+  EXPECT_GT(max_difference(rounded, flat), 0.05f);
+}
+
+// "smooth": false renders what the renderer was given before smooth shading: the mesh without
+// its normals (the file's normals still shape the import and decimation, as they always did).
+TEST_F(SmoothSphere, FlatOnRequestIsTheRenderWithoutNormals) {
+  const SceneDescription scene = sphere_scene(file("coarse.obj"), R"(, "smooth": false)");
+  std::vector<PreparedObject> objects = prepare_scene(scene);
+  ASSERT_FALSE(objects[0].mesh.vertex_normals.empty());
+  render::Scene plain;
+  render::TriangleMesh mesh;
+  mesh.positions.reserve(objects[0].mesh.positions.size() + 1);
+  mesh.positions = objects[0].mesh.positions;
+  mesh.indices = objects[0].mesh.indices;
+  mesh.color = objects[0].color;
+  plain.meshes.push_back(mesh);
+  render::RenderSettings settings = scene.render;
+  settings.progress = false;
+  const render::Image expected = render::render(plain, scene.camera, scene.lighting, settings);
+  const render::Image flat = render_frame(objects, scene, false).image;
+  EXPECT_EQ(flat.rgb, expected.rgb);
+  EXPECT_EQ(flat.alpha, expected.alpha);
+}
+
+TEST_F(SmoothSphere, BitIdenticalAcrossThreadCounts) {
+  const SceneDescription scene = sphere_scene(file("coarse-no-normals.obj"));
+  EXPECT_EQ(render_scene(scene, 3, 1).rgb, render_scene(scene, 3, 2).rgb);
+}
+
+std::string scene_error(const std::string& object_keys) {
+  try {
+    parse_scene(nlohmann::json::parse(R"({"objects": [{"mesh": "a.obj")" + object_keys + "}]}"),
+                "scene.json", ".");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SmoothShadingKeys, BadValuesNameTheFileAndTheKey) {
+  EXPECT_EQ(scene_error(R"(, "crease_angle": 200)"),
+            "scene.json: objects[0].crease_angle must be in [0, 180] degrees");
+  EXPECT_EQ(scene_error(R"(, "smooth": 1)"), "scene.json: objects[0].smooth must be true or false");
+  EXPECT_EQ(scene_error(R"(, "crease_angel": 30)"),
+            "scene.json: unknown key 'objects[0].crease_angel' (did you mean 'crease_angle'?)");
+  // And the keys read back from a written scene.
+  const SceneDescription s = parse_scene(
+      nlohmann::json::parse(R"({"objects": [{"mesh": "a.obj", "smooth": false, "crease_angle": 30}]})"),
+      "scene.json", ".");
+  const SceneDescription again = parse_scene(to_json(s), "again.json", ".");
+  EXPECT_FALSE(again.objects[0].smooth);
+  EXPECT_EQ(again.objects[0].crease_angle, 30.0);
+}
+
 }  // namespace
 }  // namespace thicket::hybrid
