@@ -14,6 +14,7 @@
 #include "render/compare.h"
 #include "render/heat_map.h"
 #include "render/image_io.h"
+#include "render/labels.h"
 
 namespace thicket::bench {
 using namespace hybrid;
@@ -70,6 +71,18 @@ std::string megabytes(size_t bytes) {
   return text;
 }
 
+// The captions of a distance's comparison: what each image is and its numbers.
+std::vector<std::string> compare_labels(const FrameResult& full, const FrameResult& simple,
+                                        const render::Comparison& plant) {
+  const AggregatePlan& a = *simple.plans[0].aggregate;
+  char left[128], right[160];
+  std::snprintf(left, sizeof left, "full: %zu leaves, %zu triangles",
+                full.plans[0].aggregate->elements_rendered, full.triangles);
+  std::snprintf(right, sizeof right, "simplified: lambda %.3g, %zu leaves, %zu triangles, plant RMSE %.4f",
+                a.lambda, a.elements_rendered, simple.triangles, plant.rmse);
+  return {left, right};
+}
+
 }  // namespace
 
 int run_demo(const std::string& out_dir, std::ostream& log) {
@@ -106,7 +119,8 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
     render::write_image(stem + "-full.png", full.image);
     render::write_image(stem + "-simplified.png", simple.image);
     render::write_image(stem + "-compare.png",
-                        render::side_by_side({&full.image, &simple.image}));
+                        render::labelled_side_by_side({&full.image, &simple.image},
+                                                      compare_labels(full, simple, plant)));
     // Lambda per pixel, like the paper's Figure 14 (right).
     render::write_image(stem + "-lambda.png", render::lambda_heat_map(simple.image));
     auto mean_luma = [](const render::Comparison& c, bool second) {
