@@ -32,6 +32,9 @@
 //              renderer's noise; its ground shadow; and the same without shadows and with an
 //              unoccluded sky (the causes of a bias). Writes fidelity.csv (one line per cell),
 //              fidelity-frames.csv (every frame, the other suites' columns), the summary.
+//   meshes     the demo's rock alone, at four sizes on screen, decimated across faces_per_pixel,
+//              smooth and flat: RMSE over the rock against the full mesh and the renderer's noise
+//              (the measurement behind the default faces_per_pixel, bench/meshlod.md).
 #pragma once
 
 #include <array>

@@ -21,8 +21,7 @@ constexpr float kBackground = 0.02f;  // linear; about 40/255 once written as sR
 // The band with each label drawn at its image's left edge, cut at that image's right edge (each
 // label is drawn into a buffer of its image's width, then pasted).
 OIIO::ImageBuf caption_band(const std::vector<const Image*>& images,
-                            const std::vector<std::string>& labels, int width, int gap,
-                            int band) {
+                            const std::vector<std::string>& labels, int width, int gap, int band) {
   OIIO::ImageBuf buf(OIIO::ImageSpec(width, band, 3, OIIO::TypeDesc::FLOAT));
   const float background[3] = {kBackground, kBackground, kBackground};
   OIIO::ImageBufAlgo::fill(buf, background);
@@ -33,9 +32,8 @@ OIIO::ImageBuf caption_band(const std::vector<const Image*>& images,
     OIIO::ImageBuf label(OIIO::ImageSpec(images[i]->width, band, 3, OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::fill(label, background);
     // The baseline a quarter of the band above its bottom leaves room for descenders.
-    if (!labels[i].empty() &&
-        !OIIO::ImageBufAlgo::render_text(label, 3, band - band / 4, labels[i], size, kFont,
-                                         white)) {
+    if (!labels[i].empty() && !OIIO::ImageBufAlgo::render_text(label, 3, band - band / 4, labels[i],
+                                                               size, kFont, white)) {
       throw std::runtime_error("labelled_side_by_side: cannot draw text with font " +
                                std::string(kFont) + ": " + label.geterror());
     }

@@ -90,6 +90,7 @@ void tradeoff_blur(Runner& run, const SuiteConfig& c);
 void dolly(Runner& run, const SuiteConfig& c);
 void blur_amounts(Runner& run);
 void mixed(Runner& run);
+void meshes(Runner& run);
 void landscape(Runner& run, const BenchOptions& options);
 void hair(Runner& run);
 

@@ -21,7 +21,9 @@ namespace {
 
 using D3 = std::array<double, 3>;
 
-D3 sub(const float* a, const float* b) { return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]}; }
+D3 sub(const float* a, const float* b) {
+  return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]};
+}
 D3 cross(const D3& a, const D3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -137,6 +139,31 @@ void compute_vertex_normals(TriangleSoup& soup, double crease_angle_degrees) {
       const double len = std::sqrt(dot(s, s));
       for (int a = 0; a < 3; ++a) soup.normals.push_back(len > 0 ? float(s[a] / len) : 0.f);
     }
+  }
+}
+
+void recompute_vertex_normals(meshlod::Mesh& mesh) {
+  if (mesh.vertex_normals.size() != mesh.positions.size()) {
+    throw std::invalid_argument("recompute_vertex_normals: the mesh needs 3 normals per vertex");
+  }
+  std::vector<D3> sums(mesh.vertex_count(), D3{0, 0, 0});
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    const float* p[3] = {&mesh.positions[3 * size_t{t[0]}], &mesh.positions[3 * size_t{t[1]}],
+                         &mesh.positions[3 * size_t{t[2]}]};
+    const D3 c = cross(sub(p[1], p[0]), sub(p[2], p[0]));  // |c| = 2 * area
+    for (int k = 0; k < 3; ++k) {
+      const D3 u = sub(p[(k + 1) % 3], p[k]), v = sub(p[(k + 2) % 3], p[k]);
+      const D3 uv = cross(u, v);
+      const double angle = std::atan2(std::sqrt(dot(uv, uv)), dot(u, v));
+      // c * angle / 2: the unit normal times area times angle, as compute_vertex_normals.
+      for (int a = 0; a < 3; ++a) sums[t[k]][a] += 0.5 * angle * c[a];
+    }
+  }
+  for (size_t v = 0; v < sums.size(); ++v) {
+    const double len = std::sqrt(dot(sums[v], sums[v]));
+    if (!(len > 0)) continue;
+    for (int a = 0; a < 3; ++a) mesh.vertex_normals[3 * v + a] = static_cast<float>(sums[v][a] / len);
   }
 }
 

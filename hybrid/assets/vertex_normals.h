@@ -2,6 +2,7 @@
 #pragma once
 
 #include "hybrid/io/triangle_soup.h"
+#include "meshlod/mesh.h"
 
 namespace thicket::hybrid {
 
@@ -17,5 +18,15 @@ namespace thicket::hybrid {
 // (flat), 180 splits none. Deterministic; O(corners log(valence)).
 // Throws std::invalid_argument for a crease angle outside [0, 180].
 void compute_vertex_normals(TriangleSoup& soup, double crease_angle_degrees);
+
+// The same weights on an indexed mesh's own topology: every vertex's normal becomes the area-
+// and angle-weighted mean of its faces' normals (a vertex none of whose faces has an area keeps
+// the one it had). No crease test: the mesh's seams (vertex copies, see meshlod::Mesh) are its
+// creases. For decimated levels of meshes whose normals were computed at import: carried normals
+// are the input's at single points, which on a surface rough at the scale of the removed detail
+// (the demo's rock) differ from the level's own surface more than its faces do
+// (bench/meshlod.md); the level's own normals follow what is left. Throws std::invalid_argument
+// if the mesh's normals are not 3 per vertex.
+void recompute_vertex_normals(meshlod::Mesh& mesh);
 
 }  // namespace thicket::hybrid

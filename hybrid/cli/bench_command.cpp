@@ -28,7 +28,8 @@ Command add_bench_command(CLI::App& parent) {
                   "hair (a furball with motion blur, defocus and its own spin), blur (the best "
                   "h_blur against the amount of blur), fidelity (the sagebrush, grass and furball "
                   "against their unsimplified selves with shadows and sky light, over order seeds "
-                  "and three suns) or quick (small, for CI)")
+                  "and three suns), meshes (the image error of decimated meshes across "
+                  "faces_per_pixel, smooth and flat) or quick (small, for CI)")
       ->required()
       ->check(CLI::IsMember(bench::bench_suites()));
   app->add_option("--out", options->out, "Output folder");

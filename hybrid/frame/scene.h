@@ -50,7 +50,10 @@ struct SimplificationSettings {
   // (stochastic/patches.h), so it changes smoothly across patch borders instead of in steps;
   // false gives each patch its lambda up to its border.
   bool patch_blend = true;
-  double faces_per_pixel = 0.5;  // mesh budget: faces per pixel of projected area
+  // Mesh budget: faces per pixel of projected area. 0.5: the smallest budget at which a smooth
+  // surface, smooth-shaded, renders within the renderer's noise at 200 to 25 pixels wide (rough
+  // meshes need 2 or more; bench/meshlod.md, `thicket bench meshes`).
+  double faces_per_pixel = 0.5;
   // 0 = lambda from Eq 1-2; otherwise this lambda, in (0, 1], for every aggregate that may be
   // simplified, whatever its size on screen (alpha still follows Eq 23 for it). For experiments
   // such as the paper's Figure 2 (thicket bench) and scripts/fidelity-causes; the scene file's

@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 
+#include "hybrid/assets/vertex_normals.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
 #include "meshlod/progressive_mesh.h"
@@ -196,6 +197,8 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       }
       level = meshlod::extract_for_faces(*o.progressive, m.face_budget);
+      // Normals computed at import are computed again on the level (vertex_normals.h).
+      if (o.normals_computed && !level.vertex_normals.empty()) recompute_vertex_normals(level);
       mesh = &level;
     }
     SimplifiedPart part;  // element detail

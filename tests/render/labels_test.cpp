@@ -24,7 +24,8 @@ Image flat_image(int w, int h, float value) {
 int text_pixels(const Image& sheet, int band, int x0, int x1) {
   int n = 0;
   for (int y = 0; y < band; ++y) {
-    for (int x = x0; x < x1; ++x) n += sheet.rgb[3 * (static_cast<size_t>(y) * sheet.width + x)] > 0.5f;
+    for (int x = x0; x < x1; ++x)
+      n += sheet.rgb[3 * (static_cast<size_t>(y) * sheet.width + x)] > 0.5f;
   }
   return n;
 }

@@ -32,7 +32,9 @@ TriangleMesh uv_sphere(int stacks, bool normals) {
       add(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
     }
   }
-  auto ring = [&](int i, int j) { return static_cast<uint32_t>(2 + (i - 1) * sectors + j % sectors); };
+  auto ring = [&](int i, int j) {
+    return static_cast<uint32_t>(2 + (i - 1) * sectors + j % sectors);
+  };
   for (int j = 0; j < sectors; ++j) {
     m.indices.insert(m.indices.end(), {0u, ring(1, j), ring(1, j + 1)});
     m.indices.insert(m.indices.end(), {1u, ring(stacks - 1, j + 1), ring(stacks - 1, j)});
@@ -197,8 +199,10 @@ TEST(SmoothShading, ACoarseSphereHasNoSteppedTerminator) {
     darkened += d < -0.01;
   }
   const double rmse = std::sqrt(sum / static_cast<double>(n));
-  std::printf("528-triangle sphere, shadowed vs unshadowed: RMSE %.5f, %zu of %zu pixels darker "
-              "by more than 0.01\n", rmse, darkened, n);
+  std::printf(
+      "528-triangle sphere, shadowed vs unshadowed: RMSE %.5f, %zu of %zu pixels darker "
+      "by more than 0.01\n",
+      rmse, darkened, n);
   // Measured: shadow rays leaving the flat faces give RMSE 0.0036 (a band of stepped pixels
   // along the terminator); from the offset origin, 0 to the printed precision.
   EXPECT_LT(rmse, 0.001);
@@ -210,7 +214,8 @@ TEST(SmoothShading, BitIdenticalAcrossThreadCounts) {
   scene.meshes.push_back(uv_sphere(12, true));
   scene.prototypes.push_back({});
   scene.prototypes[0].meshes.push_back(uv_sphere(6, true));
-  scene.instances.push_back({0, {0.4f, 0, 0, 1.2f, 0, 0.4f, 0, 0.8f, 0, 0, 0.4f, 1.f}, std::nullopt, 1});
+  scene.instances.push_back(
+      {0, {0.4f, 0, 0, 1.2f, 0, 0.4f, 0, 0.8f, 0, 0, 0.4f, 1.f}, std::nullopt, 1});
   RenderSettings settings;
   settings.threads = 1;
   const Image a = render(scene, front_camera(40), side_sun(), settings);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -62,7 +63,8 @@ std::array<float, 3> face_axis(const TriangleSoup& s, size_t f) {
   for (int a = 0; a < 3; ++a) {
     const float c0 = s.positions[3 * size_t{s.indices[3 * f]} + a];
     bool shared = std::fabs(c0) == 1.f;
-    for (int k = 1; k < 3; ++k) shared = shared && s.positions[3 * size_t{s.indices[3 * f + k]} + a] == c0;
+    for (int k = 1; k < 3; ++k)
+      shared = shared && s.positions[3 * size_t{s.indices[3 * f + k]} + a] == c0;
     if (shared) n[a] = c0;
   }
   return n;
@@ -159,6 +161,34 @@ TEST(VertexNormals, CreasesBecomeSeams) {
   TriangleSoup coarse = grid_cube(1);
   compute_vertex_normals(coarse, 60.0);
   EXPECT_TRUE(extract_element_detail(coarse, classify(coarse)).vertex_normals.empty());
+}
+
+// On an indexed mesh the seams are the creases: a finely cut cube's vertices, their normals
+// scrambled, get their own face's normal back (a seam copy belongs to one face of the cube).
+TEST(VertexNormals, RecomputedOnAMeshTheSeamsStayHard) {
+  TriangleSoup soup = grid_cube(32);
+  compute_vertex_normals(soup, 60.0);
+  meshlod::Mesh mesh = extract_element_detail(soup, classify(soup));
+  ASSERT_FALSE(mesh.vertex_normals.empty());
+  std::fill(mesh.vertex_normals.begin(), mesh.vertex_normals.end(), 0.3f);
+  recompute_vertex_normals(mesh);
+  for (size_t c = 0; c < mesh.indices.size(); ++c) {
+    const size_t f = c / 3;
+    // The face's axis: the coordinate its corners share at +-1.
+    std::array<float, 3> axis{0, 0, 0};
+    for (int a = 0; a < 3; ++a) {
+      const float c0 = mesh.positions[3 * size_t{mesh.indices[3 * f]} + a];
+      bool shared = std::fabs(c0) == 1.f;
+      for (int k = 1; k < 3; ++k)
+        shared = shared && mesh.positions[3 * size_t{mesh.indices[3 * f + k]} + a] == c0;
+      if (shared) axis[a] = c0;
+    }
+    const float* n = &mesh.vertex_normals[3 * size_t{mesh.indices[c]}];
+    for (int a = 0; a < 3; ++a) ASSERT_NEAR(n[a], axis[a], 1e-6f) << "corner " << c;
+  }
+  meshlod::Mesh bare = mesh;
+  bare.vertex_normals.clear();
+  EXPECT_THROW(recompute_vertex_normals(bare), std::invalid_argument);
 }
 
 }  // namespace

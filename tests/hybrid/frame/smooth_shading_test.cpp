@@ -5,7 +5,6 @@
 // The spheres: latitude-longitude spheres of radius 1 with `stacks` bands and 2 * stacks
 // sectors, 2 * sectors * (stacks - 1) triangles: 12 stacks give 528 triangles, 200 give 159,200.
 #include <gtest/gtest.h>
-
 #include <stdlib.h>
 
 #include <cmath>
@@ -78,7 +77,8 @@ SceneDescription sphere_scene(const std::filesystem::path& path, const std::stri
     "render": {"width": 96, "height": 96, "spp": 16},
     "lights": {"sun": {"direction": [1, 0.4, 0.35], "irradiance": [3, 3, 3]},
                "sky": {"radiance": [0.25, 0.25, 0.25]}},
-    "objects": [{"mesh": ")" + path.string() + R"(", "color": [0.7, 0.7, 0.7])" + extra + "}]}";
+    "objects": [{"mesh": ")" +
+                           path.string() + R"(", "color": [0.7, 0.7, 0.7])" + extra + "}]}";
   return parse_scene(nlohmann::json::parse(text), "sphere.json", ".");
 }
 
@@ -149,8 +149,10 @@ TEST_F(SmoothSphere, CoarseSphereWithItsNormalsLooksLikeTheFineOne) {
   const double smooth = interior_rmse(*reference_, render_scene(sphere_scene(file("coarse.obj"))));
   const double flat = interior_rmse(
       *reference_, render_scene(sphere_scene(file("coarse.obj"), R"(, "smooth": false)")));
-  std::printf("interior luminance RMSE vs the 159,200-triangle sphere: noise %.4f, 528 smooth "
-              "(OBJ normals) %.4f, 528 flat %.4f\n", noise, smooth, flat);
+  std::printf(
+      "interior luminance RMSE vs the 159,200-triangle sphere: noise %.4f, 528 smooth "
+      "(OBJ normals) %.4f, 528 flat %.4f\n",
+      noise, smooth, flat);
   // The acceptance bound: a third of the flat render's error in the first measurement (0.034).
   EXPECT_LT(smooth, 0.012);
   // Flat shading shows every face: were the normals not interpolated, this fails.
@@ -268,9 +270,10 @@ TEST(SmoothShadingKeys, BadValuesNameTheFileAndTheKey) {
   EXPECT_EQ(scene_error(R"(, "crease_angel": 30)"),
             "scene.json: unknown key 'objects[0].crease_angel' (did you mean 'crease_angle'?)");
   // And the keys read back from a written scene.
-  const SceneDescription s = parse_scene(
-      nlohmann::json::parse(R"({"objects": [{"mesh": "a.obj", "smooth": false, "crease_angle": 30}]})"),
-      "scene.json", ".");
+  const SceneDescription s =
+      parse_scene(nlohmann::json::parse(
+                      R"({"objects": [{"mesh": "a.obj", "smooth": false, "crease_angle": 30}]})"),
+                  "scene.json", ".");
   const SceneDescription again = parse_scene(to_json(s), "again.json", ".");
   EXPECT_FALSE(again.objects[0].smooth);
   EXPECT_EQ(again.objects[0].crease_angle, 30.0);
