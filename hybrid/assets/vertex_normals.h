@@ -13,7 +13,9 @@ namespace thicket::hybrid {
 // area and its angle at the vertex (G. Thürmer, C. Wüthrich, "Computing Vertex Normals from
 // Polygonal Facets", 1998, for the angle; the area so that slivers count little). A smooth
 // surface gets one normal per vertex; a hard edge gets one per side, which
-// extract_element_detail turns into a seam so that the edge stays hard.
+// extract_element_detail turns into a seam so that the edge stays hard (or, when creases split
+// more than kMaxNormalSplitFraction of the vertices, as on an 8-vertex cube, drops: the mesh then
+// renders flat, which is as hard).
 // crease_angle_degrees in [0, 180]: 0 splits every edge between faces that are not coplanar
 // (flat), 180 splits none. Deterministic; O(corners log(valence)).
 // Throws std::invalid_argument for a crease angle outside [0, 180].
