@@ -75,11 +75,12 @@ std::string megabytes(size_t bytes) {
 std::vector<std::string> compare_labels(const FrameResult& full, const FrameResult& simple,
                                         const render::Comparison& plant) {
   const AggregatePlan& a = *simple.plans[0].aggregate;
+  // Short enough for the demo's 480-pixel images at the band's 13-pixel font.
   char left[128], right[160];
   std::snprintf(left, sizeof left, "full: %zu leaves, %zu triangles",
                 full.plans[0].aggregate->elements_rendered, full.triangles);
-  std::snprintf(right, sizeof right, "simplified: lambda %.3g, %zu leaves, %zu triangles, plant RMSE %.4f",
-                a.lambda, a.elements_rendered, simple.triangles, plant.rmse);
+  std::snprintf(right, sizeof right, "simplified: lambda %.3g, %zu leaves, plant RMSE %.4f",
+                a.lambda, a.elements_rendered, plant.rmse);
   return {left, right};
 }
 
