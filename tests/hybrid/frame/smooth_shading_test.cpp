@@ -16,6 +16,7 @@
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/prepared_object.h"
 #include "hybrid/frame/scene_json.h"
+#include "hybrid/frame/simplify_object.h"
 #include "hybrid/input_error.h"
 
 namespace thicket::hybrid {
@@ -246,6 +247,36 @@ TEST_F(SmoothSphere, FlatOnRequestIsTheRenderWithoutNormals) {
   const render::Image flat = render_frame(objects, scene, false).image;
   EXPECT_EQ(flat.rgb, expected.rgb);
   EXPECT_EQ(flat.alpha, expected.alpha);
+}
+
+// A decimated level of a mesh whose normals were computed at import gets normals from its own
+// surface (hybrid/assets/vertex_normals.h), not the input's carried along: with the input's
+// normals replaced by garbage before decimation, the level's still point out of the sphere.
+TEST_F(SmoothSphere, DecimatedLevelsOfComputedNormalsFollowTheirSurface) {
+  write_sphere(file("medium.obj"), 40, false);  // 3,120 triangles
+  SceneDescription scene = sphere_scene(file("medium.obj"));
+  scene.camera.eye = {0.f, 0.f, 30.f};  // about 10 pixels wide: decimated to 64 faces
+  std::vector<PreparedObject> objects = prepare_scene(scene);
+  PreparedObject& o = objects[0];
+  ASSERT_TRUE(o.normals_computed);
+  o.progressive_cache.clear();  // no cache file beside the test's mesh
+  for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
+    o.mesh.vertex_normals[3 * v] = 1.f;  // all along +x
+    o.mesh.vertex_normals[3 * v + 1] = o.mesh.vertex_normals[3 * v + 2] = 0.f;
+  }
+  const SimplifiedObject out = simplify_object(o, scene.camera, scene.simplification, 16);
+  ASSERT_TRUE(out.plan.mesh && out.plan.mesh->decimated);
+  const SimplifiedPart& part = out.parts.at(0);
+  ASSERT_EQ(part.vertex_normals.size(), part.positions.size());
+  for (size_t v = 0; v < part.positions.size() / 3; ++v) {
+    const float* p = &part.positions[3 * v];
+    const float* n = &part.vertex_normals[3 * v];
+    const float r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    // 64 faces of a unit sphere: neighbouring vertices ~35 degrees apart, so a normal from the
+    // faces around a vertex is within ~20 degrees of the radial direction (cos > 0.9); garbage
+    // along +x fails at every vertex off the x axis.
+    EXPECT_GT((n[0] * p[0] + n[1] * p[1] + n[2] * p[2]) / r, 0.9f) << "vertex " << v;
+  }
 }
 
 TEST_F(SmoothSphere, BitIdenticalAcrossThreadCounts) {
