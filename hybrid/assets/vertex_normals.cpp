@@ -163,7 +163,8 @@ void recompute_vertex_normals(meshlod::Mesh& mesh) {
   for (size_t v = 0; v < sums.size(); ++v) {
     const double len = std::sqrt(dot(sums[v], sums[v]));
     if (!(len > 0)) continue;
-    for (int a = 0; a < 3; ++a) mesh.vertex_normals[3 * v + a] = static_cast<float>(sums[v][a] / len);
+    for (int a = 0; a < 3; ++a)
+      mesh.vertex_normals[3 * v + a] = static_cast<float>(sums[v][a] / len);
   }
 }
 
