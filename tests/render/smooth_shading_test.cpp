@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "render/renderer.h"
 #include "test_scenes.h"
@@ -223,6 +226,29 @@ TEST(SmoothShading, BitIdenticalAcrossThreadCounts) {
   settings.tile_size = 7;
   const Image b = render(scene, front_camera(40), side_sun(), settings);
   EXPECT_EQ(a.rgb, b.rgb);
+}
+
+TEST(SmoothShading, MalformedNormalsAreRejected) {
+  const PinholeCamera camera = front_camera(8);
+  auto fails = [&](const TriangleMesh& m) {
+    Scene scene;
+    scene.meshes.push_back(m);
+    try {
+      render(scene, camera, side_sun(), RenderSettings{});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what()).find("vertex_normals") != std::string::npos;
+    }
+    return false;
+  };
+  TriangleMesh short_normals = uv_sphere(4, true);
+  short_normals.vertex_normals.pop_back();
+  EXPECT_TRUE(fails(short_normals));
+  TriangleMesh infinite = uv_sphere(4, true);
+  infinite.vertex_normals[4] = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(fails(infinite));
+  TriangleMesh end_without_motion = uv_sphere(4, true);
+  end_without_motion.vertex_normals_end = end_without_motion.vertex_normals;
+  EXPECT_TRUE(fails(end_without_motion));
 }
 
 }  // namespace
