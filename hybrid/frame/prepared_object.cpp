@@ -6,11 +6,8 @@
 
 #include "hybrid/assets/grouping.h"
 #include "hybrid/assets/hair_asset.h"
-<<<<<<< HEAD
-#include "hybrid/frame/occluder_calibration.h"
-=======
 #include "hybrid/assets/vertex_normals.h"
->>>>>>> shading
+#include "hybrid/frame/occluder_calibration.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/hair_file.h"
