@@ -117,8 +117,9 @@ struct BenchOptions {
   // have their occluder set (SimplificationSettings::occluders; off: the kept elements occlude).
   int fidelity_samples_per_axis = 4;
   bool fidelity_occluders = false;
-  // fidelity: the paper's linear lambda model instead of the footprint (simplification.lambda_model).
-  bool fidelity_linear_lambda = false;
+  // fidelity: the footprint lambda model instead of the paper's linear one
+  // (simplification.lambda_model).
+  bool fidelity_footprint_lambda = false;
 };
 
 // The suites' names, in the order of the header comment.

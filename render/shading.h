@@ -242,7 +242,8 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
     // The offset along the geometric normal (not the shading normal) keeps the ray off the face
     // it starts on; a smooth mesh's secondary rays start at Hanika's P' (shading_normal.h).
     s.origin = p + (kRayOffset * scale) * n;
-    if (smooth) s.origin = s.origin + shading.offset;
+    const bool offset = ref->kind != GeometryRef::Kind::kTriangles || ref->triangles->terminator_offset;
+    if (smooth && offset) s.origin = s.origin + shading.offset;
     if (ref->kind == GeometryRef::Kind::kCurves) {
       s.curve_skip = kCurveSkipRadii * radius;
     }

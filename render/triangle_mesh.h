@@ -40,6 +40,12 @@ struct TriangleMesh {
   std::vector<float> vertex_normals;
   // The normals at frame time 1, with positions_end; or empty (vertex_normals at every time).
   std::vector<float> vertex_normals_end;
+  // Whether secondary rays from a smooth hit start at Hanika's P' (shading_normal.h) rather than
+  // on the face. Off for a surface that other geometry grows from (a furball's skin under its
+  // hair roots): P' lies up to the facets' deviation from the smooth surface above the face, so
+  // on a coarse level it starts shadow rays past the roots and the skin shows through its own
+  // coat's shadow (measured: the furball 4 % brighter decimated, smooth against flat).
+  bool terminator_offset = true;
   size_t triangle_count() const { return indices.size() / 3; }
 };
 

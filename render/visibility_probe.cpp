@@ -15,10 +15,10 @@
 namespace thicket::render {
 namespace {
 
-using detail::EmbreeContext;
-using detail::FlushDenormalsScope;
 using detail::cosine_direction;
 using detail::dot;
+using detail::EmbreeContext;
+using detail::FlushDenormalsScope;
 using detail::normalize;
 using detail::orthonormal_basis;
 

@@ -24,8 +24,8 @@ struct VisibilityProbe {
 };
 
 struct ProbeResult {
-  size_t hits = 0;           // probe rays that hit `seen`
-  double visibility = 0;     // the mean over those of the cosine ray's visibility (0 or 1)
+  size_t hits = 0;            // probe rays that hit `seen`
+  double visibility = 0;      // the mean over those of the cosine ray's visibility (0 or 1)
   double standard_error = 0;  // of that mean
 };
 

@@ -38,13 +38,15 @@ constexpr size_t kHeaderBytes = 128;
 // sat at 80.
 constexpr size_t kHeaderChecksummed = 120;
 constexpr size_t kHeaderChecksummedV1 = 80;
-// The statistics block's fixed part: 64 bytes before version 3; version 3 adds the coverage
-// table (coverage_table.h): u32 levels (0 or kCoverageLevels), u32 zero, f32 [kCoverageLevels].
+// The statistics block's fixed part: 64 bytes before version 3; version 3 adds two tables of
+// one f32 per coverage level (coverage_table.h), each u32 levels (0 or kCoverageLevels), u32
+// zero, f32 [kCoverageLevels]: the coverage factors, then the occluders' kept shares.
 constexpr size_t kStatisticsFixedV2 = 64;
-constexpr size_t kCoverageTableBytes = 8 + 4 * kCoverageLevels;
+constexpr size_t kLevelTableBytes = 8 + 4 * kCoverageLevels;
 constexpr size_t statistics_fixed(uint32_t version) {
-  return version >= 3 ? kStatisticsFixedV2 + kCoverageTableBytes : kStatisticsFixedV2;
+  return version >= 3 ? kStatisticsFixedV2 + 2 * kLevelTableBytes : kStatisticsFixedV2;
 }
+
 constexpr size_t kGroupBytes = 32;
 constexpr size_t kAlign = 64;
 constexpr uint64_t kMaxCount = UINT32_MAX;  // offsets and indices are u32
@@ -203,6 +205,32 @@ T get(const unsigned char* at) {
   return value;
 }
 
+void put_level_table(unsigned char* out, const std::vector<float>& table) {
+  put(out, static_cast<uint32_t>(table.size()));
+  for (size_t k = 0; k < table.size(); ++k) put(out + 8 + 4 * k, table[k]);
+}
+
+// A level table, or `fail` (which throws) for one of another size or with values out of range:
+// positive and at most `max`, or at most 1 and possibly 0 for max = 1 (the kept shares).
+template <class Fail>
+std::vector<float> read_level_table(const unsigned char* s, float max, const std::string& name,
+                                    Fail fail) {
+  const uint32_t levels = get<uint32_t>(s);
+  if ((levels != 0 && levels != kCoverageLevels) || get<uint32_t>(s + 4) != 0) {
+    fail("invalid " + name + " (" + std::to_string(levels) + " levels)");
+  }
+  std::vector<float> table;
+  for (uint32_t k = 0; k < levels; ++k) {
+    const float f = get<float>(s + 8 + 4 * k);
+    const bool positive_only = max > 1.f;  // factors must be positive, shares may be 0
+    if (!(positive_only ? f > 0 : f >= 0) || !(f <= max)) {
+      fail("invalid " + name + " (value " + std::to_string(f) + ")");
+    }
+    table.push_back(f);
+  }
+  return table;
+}
+
 void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   constexpr size_t fixed = statistics_fixed(kVersion);
   std::memset(out, 0, fixed + kGroupBytes * st.groups.size());
@@ -215,10 +243,8 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
     put(out + 44 + 4 * c, st.bounds_max[c]);
   }
   put(out + 56, st.element_length);
-  put(out + 64, static_cast<uint32_t>(st.coverage_factors.size()));
-  for (size_t k = 0; k < st.coverage_factors.size(); ++k) {
-    put(out + 72 + 4 * k, st.coverage_factors[k]);
-  }
+  put_level_table(out + 64, st.coverage_factors);
+  put_level_table(out + 64 + kLevelTableBytes, st.kept_shares);
   for (size_t g = 0; g < st.groups.size(); ++g) {
     unsigned char* p = out + fixed + kGroupBytes * g;
     put(p, static_cast<uint64_t>(st.groups[g].count));
@@ -247,16 +273,11 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   // zero): 0 reads as unknown, and no table as none.
   st.element_length = version >= 3 ? get<double>(s + 56) : 0.0;
   st.coverage_factors.clear();
+  st.kept_shares.clear();
   if (version >= 3) {
-    const uint32_t levels = get<uint32_t>(s + 64);
-    if ((levels != 0 && levels != kCoverageLevels) || get<uint32_t>(s + 68) != 0) {
-      fail("invalid coverage table (" + std::to_string(levels) + " levels)");
-    }
-    for (uint32_t k = 0; k < levels; ++k) {
-      const float f = get<float>(s + 72 + 4 * k);
-      if (!(f > 0 && f <= 16)) fail("invalid coverage table (factor " + std::to_string(f) + ")");
-      st.coverage_factors.push_back(f);
-    }
+    st.coverage_factors = read_level_table(s + 64, 16.f, "coverage table", fail);
+    // A share of 0 is allowed: every secondary ray on the occluder set.
+    st.kept_shares = read_level_table(s + 64 + kLevelTableBytes, 1.f, "occluder shares", fail);
   }
   if (!(st.mean_element_area >= 0 && std::isfinite(st.mean_element_area)) ||
       !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1)) ||
@@ -279,14 +300,9 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   }
 }
 
-}  // namespace
-
-uint64_t element_file_checksum(const void* data, size_t bytes, uint64_t h) {
-  return checksum(data, bytes, h);
-}
-
-void write_element_file(const std::string& path, const Aggregate& a,
-                        const AggregateStatistics& st, const ElementFileSettings& settings) {
+// write_element_file's arguments, checked before anything is written: std::invalid_argument.
+void check_writable(const Aggregate& a, const AggregateStatistics& st,
+                    const ElementFileSettings& settings) {
   validate(a);
   const size_t n = a.element_count(), v = a.positions.size() / 3, t = a.triangle_count();
   const size_t p = a.has_curves() ? a.curve_point_count() : 0;
@@ -306,11 +322,27 @@ void write_element_file(const std::string& path, const Aggregate& a,
   if (settings.chunk_elements < 1) {
     throw std::invalid_argument("write_element_file: chunk_elements must be >= 1");
   }
+}
+
+}  // namespace
+
+uint64_t element_file_checksum(const void* data, size_t bytes, uint64_t h) {
+  return checksum(data, bytes, h);
+}
+
+void write_element_file(const std::string& path, const Aggregate& a,
+                        const AggregateStatistics& st, const ElementFileSettings& settings) {
+  check_writable(a, st, settings);
+  const size_t n = a.element_count(), v = a.positions.size() / 3, t = a.triangle_count();
+  const size_t p = a.has_curves() ? a.curve_point_count() : 0;
+  const size_t segments = p > 0 ? a.curve_segment_count() : 0;
   const size_t c = settings.chunk_elements;
-  if (!st.coverage_factors.empty() && st.coverage_factors.size() != size_t(kCoverageLevels)) {
-    throw std::invalid_argument("write_element_file: a coverage table of " +
-                                std::to_string(st.coverage_factors.size()) + " levels, not " +
-                                std::to_string(kCoverageLevels));
+  for (const std::vector<float>* table : {&st.coverage_factors, &st.kept_shares}) {
+    if (!table->empty() && table->size() != size_t(kCoverageLevels)) {
+      throw std::invalid_argument("write_element_file: a table of " +
+                                  std::to_string(table->size()) + " levels, not " +
+                                  std::to_string(kCoverageLevels));
+    }
   }
   const Layout l = layout_of(kVersion, n, v, t, a.group_count, c, p, segments);
 

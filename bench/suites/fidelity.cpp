@@ -149,7 +149,9 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   s.render.samples_per_axis = c.samples_per_axis;
   s.render.sky_samples = c.sky_samples;
   s.simplification.occluders = c.occluders;
-  if (c.linear_lambda) s.simplification.lambda_model = SimplificationSettings::LambdaModel::linear;
+  if (c.footprint_lambda) {
+    s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
+  }
   s.render.shadows = true;
   ObjectDescription object = asset.object;
   object.order_seed = order_seed;
@@ -592,7 +594,7 @@ void fidelity(Runner& run, const BenchOptions& options) {
   FidelityConfig config = fidelity_config(options.fidelity_leaves);
   config.samples_per_axis = options.fidelity_samples_per_axis;
   config.occluders = options.fidelity_occluders;
-  config.linear_lambda = options.fidelity_linear_lambda;
+  config.footprint_lambda = options.fidelity_footprint_lambda;
   const auto start = Clock::now();
   const std::vector<FidelityCell> cells = run_fidelity(run, config);
   std::string command = "thicket bench fidelity --out " +
@@ -602,7 +604,7 @@ void fidelity(Runner& run, const BenchOptions& options) {
   if (config.samples_per_axis != 4)
     command += " --spp " + std::to_string(config.samples_per_axis * config.samples_per_axis);
   if (config.occluders) command += " --occluders on";
-  if (config.linear_lambda) command += " --lambda-model linear";
+  if (config.footprint_lambda) command += " --lambda-model footprint";
   std::string summary = fidelity_summary(cells, config, command);
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";
   run.summary() << summary;

@@ -37,7 +37,7 @@ struct FidelityConfig {
   int order_seeds = 4;           // priority orders 1..order_seeds of the simplified object
   int samples_per_axis = 4;      // 16 samples per pixel
   bool occluders = false;        // SimplificationSettings::occluders of the scene
-  bool linear_lambda = false;    // SimplificationSettings::lambda_model linear, not footprint
+  bool footprint_lambda = false;  // SimplificationSettings::lambda_model footprint, not linear
   int reference_factor = 2;      // the unsimplified reference: this times the samples per axis
   int sky_samples = 1;           // sky-visibility rays per camera sample
   // The image is sized to the object: margin x its size on screen B = b B0 (4:3), plus 8

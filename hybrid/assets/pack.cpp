@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "hybrid/assets/classify.h"
+#include "hybrid/frame/occluder_calibration.h"
 #include "hybrid/input_error.h"
 #include "stochastic/aggregate.h"
 #include "stochastic/coverage_table.h"
@@ -56,6 +57,9 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
   result.statistics = stochastic::compute_statistics(prioritized);
   result.statistics.coverage_factors =
       stochastic::measure_coverage_factors(prioritized, result.statistics);
+  // The occluder set's share for scenes that ask for it (simplification.occluders), measured
+  // once here so that a frame never reads the whole file for it.
+  result.statistics.kept_shares = measure_kept_shares(prioritized, result.statistics);
   stochastic::ElementFileSettings file;
   file.order = settings.order;
   file.order_seed = settings.seed;

@@ -17,7 +17,7 @@ Command add_bench_command(CLI::App& parent) {
     std::string view = "both";
     int spp = 16;
     std::string occluders = "off";
-    std::string lambda_model = "footprint";
+    std::string lambda_model = "linear";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -58,7 +58,7 @@ Command add_bench_command(CLI::App& parent) {
                   "shadow and sky rays their occluder set (the scene key simplification.occluders)")
       ->check(CLI::IsMember({"on", "off"}));
   app->add_option("--lambda-model", options->lambda_model,
-                  "fidelity: footprint (default, as in scenes) or linear, what Eq 2 takes in place "
+                  "fidelity: linear (default, as in scenes) or footprint, what Eq 2 takes in place "
                   "of b (the scene key simplification.lambda_model)")
       ->check(CLI::IsMember({"footprint", "linear"}));
   return {app, [options, leaves] {
@@ -72,7 +72,7 @@ Command add_bench_command(CLI::App& parent) {
             settings.fidelity_samples_per_axis =
                 static_cast<int>(std::lround(std::sqrt(double(options->spp))));
             settings.fidelity_occluders = options->occluders == "on";
-            settings.fidelity_linear_lambda = options->lambda_model == "linear";
+            settings.fidelity_footprint_lambda = options->lambda_model == "footprint";
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;
             for (const std::string& file : report.files) {

@@ -21,9 +21,10 @@ render::TriangleMesh mesh_of(const std::vector<float>& positions,
 
 // The share at one level: the kept set and an independent set at the occluders' full weight.
 double share_at(const stochastic::Aggregate& a, const stochastic::AggregateStatistics& st,
-                double lambda, double v_full, const render::VisibilityProbe& probe) {
+                double lambda, bool coverage, double v_full, const render::VisibilityProbe& probe) {
   stochastic::SimplifySettings s;
   s.lambda = lambda;
+  s.coverage_correction = coverage;
   s.occluder_share = 0.0;  // every secondary ray on the independent set: as many as the kept
   const stochastic::SimplifiedAggregate kept = stochastic::simplify(a, st, s);
   stochastic::SimplifiedAggregate independent;
@@ -43,7 +44,7 @@ double share_at(const stochastic::Aggregate& a, const stochastic::AggregateStati
 }  // namespace
 
 std::vector<float> measure_kept_shares(const stochastic::Aggregate& a,
-                                       const stochastic::AggregateStatistics& st) {
+                                       const stochastic::AggregateStatistics& st, bool coverage) {
   if (a.triangle_count() == 0) return {};
   const render::TriangleMesh full = mesh_of(a.positions, a.indices);
   render::VisibilityProbe probe;
@@ -59,7 +60,7 @@ std::vector<float> measure_kept_shares(const stochastic::Aggregate& a,
   for (int k = 1; k < stochastic::kCoverageLevels; k += 2) {
     const double lambda = stochastic::coverage_level_lambda(k);
     if (lambda * n < double(kCalibratedElements)) break;
-    shares[size_t(k)] = static_cast<float>(share_at(a, st, lambda, v_full, probe));
+    shares[size_t(k)] = static_cast<float>(share_at(a, st, lambda, coverage, v_full, probe));
     last = k;
   }
   if (last < 0) return {};

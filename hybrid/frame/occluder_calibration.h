@@ -23,11 +23,13 @@ namespace thicket::hybrid {
 // One share per coverage level (stochastic::kCoverageLevels: lambda = 2^(-(k + 1) / 2)),
 // measured at every other level while the kept set has at least kCalibratedElements elements
 // and interpolated in between; levels below take the last measured share. `prioritized` in its
-// final order, one prefix for the whole aggregate; `statistics` its own (with its coverage
-// table, which the kept and occluder sets are built with). Only its triangle elements count.
+// final order, one prefix for the whole aggregate; `statistics` its own. The kept and occluder
+// sets are built as frames build them: with the coverage table when `coverage_correction`
+// (SimplificationSettings::coverage), else Eq 6 alone. Only its triangle elements count.
 // Returns an empty table (the model) for an aggregate without triangles.
 constexpr size_t kCalibratedElements = 64;
 std::vector<float> measure_kept_shares(const stochastic::Aggregate& prioritized,
-                                       const stochastic::AggregateStatistics& statistics);
+                                       const stochastic::AggregateStatistics& statistics,
+                                       bool coverage_correction = false);
 
 }  // namespace thicket::hybrid

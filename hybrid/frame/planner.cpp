@@ -218,7 +218,7 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
   a.length_ratio = settings.lambda_model == SimplificationSettings::LambdaModel::linear
                        ? std::numeric_limits<double>::infinity()
                        : at.length_ratio;
-  a.footprint = stochastic::footprint_size(a.b, at.length_ratio);
+  a.footprint = stochastic::footprint_size(a.b, a.length_ratio);
   a.k1 = st.k1;
   a.k_max = samples_per_pixel;
   if (!allowed) {

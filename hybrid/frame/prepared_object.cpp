@@ -199,10 +199,12 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
           prepare_object(d, static_cast<uint32_t>(i), settings.classification, options));
       PreparedObject& o = objects.back();
       // The occluder set's share, measured for an aggregate held in memory in one prefix (an
-      // element file carries what thicket pack measured; patched aggregates keep the model).
+      // element file carries what thicket pack measured, for the default coverage setting;
+      // patched aggregates keep the model).
       if (settings.occluders && !o.element_file && o.patch_count() <= 1 &&
           o.has_triangle_elements() && o.statistics.kept_shares.empty()) {
-        o.statistics.kept_shares = measure_kept_shares(o.aggregate, o.statistics);
+        o.statistics.kept_shares =
+            measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
       }
     } catch (const InputError& e) {
       // Name the scene file and the object as well as the mesh file and its problem.

@@ -32,6 +32,9 @@ render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& 
   // Smooth shading (ObjectDescription::smooth); without normals the mesh renders flat.
   if (o.smooth && part.kind == SimplifiedPart::Kind::kElementDetail) {
     mesh.vertex_normals = std::move(part.vertex_normals);
+    // A surface the object's aggregate grows from (a skin under hair) keeps its shadow rays at
+    // the face, below the roots (render::TriangleMesh::terminator_offset).
+    mesh.terminator_offset = !o.has_aggregate();
   }
   mesh.color = o.color;
   mesh.object_id = o.id;

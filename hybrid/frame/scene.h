@@ -28,15 +28,23 @@ struct SimplificationSettings {
   // noise, for the same frame time (fixed costs dominate there).
   double h_blur = 0.2;
   double h = 0.5;           // Eq 2: b at which half of the elements are kept, in (0, 1/2]
-  // What Eq 2 and Eq 23 take in place of b (stochastic/footprint.h): the elements' footprint on
-  // screen ("footprint": the kept elements per covered pixel constant at h = 1/2) or b itself
-  // ("linear": the paper's model, which keeps more elements as the object recedes).
+  // What Eq 2 and Eq 23 take in place of b (stochastic/footprint.h): b itself ("linear", the
+  // paper's model, which keeps more elements per covered pixel as the object recedes) or the
+  // elements' footprint on screen ("footprint": the kept elements per covered pixel constant at
+  // h = 1/2). Linear by default: measured through the renderer (bench/fidelity-causes.md), the
+  // footprint's fewer, larger leaves double the brightening that shadow and sky rays give a
+  // simplified plant (+12.6 -> +26.9 % at b = 0.1) for a quarter of the memory.
   enum class LambdaModel { footprint, linear };
-  LambdaModel lambda_model = LambdaModel::footprint;
+  LambdaModel lambda_model = LambdaModel::linear;
   double transition = 0.1;  // section 3.5: half-width of the fade band
   bool area = true;         // Eq 3
   bool depth = true;        // Eq 6
-  bool coverage = true;     // the asset's measured silhouette factor (stochastic/coverage_table.h)
+  // The asset's measured silhouette factor on Eq 6 (stochastic/coverage_table.h). Off by
+  // default: it makes the silhouette and the shadows cast through the aggregate exact (coverage
+  // +0.7 -> -0.1 %, ground shadow -0.4 -> +0.2 % at b = 0.1 on the sagebrush), but the smaller
+  // kept area also lets more light into the crown, which shadow and sky rays already see too
+  // bright (+12.6 -> +15.8 %; bench/fidelity-causes.md).
+  bool coverage = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
   // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the

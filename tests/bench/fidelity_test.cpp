@@ -241,8 +241,8 @@ double object_luminance(const render::Image& image, uint32_t id) {
 }
 
 // The brightening the occluder set removes (stochastic/occluders.h, bench/fidelity-causes.md):
-// the suite's 320,000-leaf sagebrush (leaves in twigs of 64) at b = 0.2, lambda fixed at 0.2 (the
-// paper's linear model's lambda there; the footprint model asks for less), under the high sun with sky light, against the unsimplified plant; 3 priority orders.
+// the suite's 320,000-leaf sagebrush (leaves in twigs of 64) at b = 0.2, lambda from the planner
+// (0.2), under the high sun with sky light, against the unsimplified plant; 3 priority orders.
 // The suite at 64 spp (BENCHMARKS.md) measured +9.1 % with the kept leaves as their own
 // occluders and +3.4 % with the occluder set; here at 36 spp (the reference at 144) the
 // renderer's own noise in the plant's mean is about 1 %. The old way must come out more than
@@ -260,7 +260,6 @@ TEST(FidelityOccluders, ClumpedLeavesKeepTheirMeanLuminanceUnderShadowsAndSky) {
     std::vector<hybrid::PreparedObject> objects = hybrid::prepare_scene(scene);
     hybrid::SceneDescription framed = fidelity_frame(objects, scene, 0.2, config).scene;
     framed.lighting.sun_direction = config.lights[0].sun_direction;
-    framed.simplification.lambda_override = 0.2;
     const uint32_t id = objects[0].id;
     hybrid::SceneDescription reference = framed;
     reference.render.samples_per_axis = 12;

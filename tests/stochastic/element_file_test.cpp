@@ -21,9 +21,9 @@ namespace thicket::stochastic {
 namespace {
 
 // The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 3:
-// 64 bytes and the coverage table's 168; 64 before), each group's statistics; sections start on
+// 64 bytes and two level tables of 168; 64 before), each group's statistics; sections start on
 // 64-byte boundaries, so a file of 2 groups has its chunk table at kTable2.
-constexpr size_t kHeader = 128, kStatistics = 64 + 168, kStatisticsV2 = 64, kGroup = 32;
+constexpr size_t kHeader = 128, kStatistics = 64 + 2 * 168, kStatisticsV2 = 64, kGroup = 32;
 constexpr size_t kTable2 = (kHeader + kStatistics + 2 * kGroup + 63) / 64 * 64;
 constexpr size_t kTable2V2 = (kHeader + kStatisticsV2 + 2 * kGroup + 63) / 64 * 64;
 
@@ -315,6 +315,8 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     a.scaling = choose_scaling(a);
     AggregateStatistics st = compute_statistics(a);
     st.coverage_factors = measure_coverage_factors(a, st);
+    st.kept_shares.assign(kCoverageLevels, 0.25f);
+    st.kept_shares[3] = 0.f;
     ElementFileSettings settings;
     settings.chunk_elements = 64;
     write_element_file(path("mixed.thk"), a, st, settings);
@@ -333,6 +335,7 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     EXPECT_EQ(file.statistics().k1, st.k1);
     ASSERT_EQ(st.coverage_factors.size(), size_t(kCoverageLevels));
     EXPECT_EQ(file.statistics().coverage_factors, st.coverage_factors);
+    EXPECT_EQ(file.statistics().kept_shares, st.kept_shares);
     const AggregateView v = file.prefix(1000);
     ASSERT_TRUE(v.has_curves());
     EXPECT_EQ(v.curve_basis, basis);

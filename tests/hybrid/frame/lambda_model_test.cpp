@@ -54,6 +54,7 @@ SceneDescription scene_at(const std::string& path, double b) {
   s.render.samples_per_axis = 2;
   s.render.shadows = false;  // object ids are all this counts
   s.render.sky_samples = 0;
+  s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
   return s;
 }
 
@@ -104,6 +105,7 @@ SceneDescription plant_at(uint32_t leaves, double lambda) {
   s.render.shadows = false;
   s.render.sky_samples = 0;
   s.simplification.lambda_override = lambda;
+  s.simplification.coverage = true;
   return s;
 }
 

@@ -12,6 +12,7 @@
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/simplify_object.h"
 #include "render/ray_visibility.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/element_file.h"
 #include "stochastic/occluders.h"
 
@@ -36,11 +37,15 @@ TEST(Occluders, BuiltForAFarAggregateWithTheShareOfItsLambda) {
   const FrameResult f = render_frame(objects, s, true);
   const AggregatePlan& a = plant(f);
   ASSERT_LT(a.lambda, 0.3);
+  // The share is the plant's own, measured when it was prepared (occluder_calibration.h).
+  ASSERT_EQ(objects[0].statistics.kept_shares.size(), size_t(stochastic::kCoverageLevels));
+  const double share = stochastic::calibrated_share(objects[0].statistics.kept_shares, a.lambda);
   EXPECT_EQ(a.occluder_elements,
-            stochastic::occluder_elements_read(a.elements, a.lambda, s.simplification.transition));
-  const int slots = static_cast<int>(
-      std::lround(stochastic::occluder_level(a.lambda, s.simplification.transition).weight *
-                  render::kSecondarySlots));
+            stochastic::occluder_elements_read(a.elements, a.lambda, s.simplification.transition,
+                                               share));
+  const int slots = static_cast<int>(std::lround(
+      stochastic::occluder_level(a.lambda, s.simplification.transition, 0.0, share).weight *
+      render::kSecondarySlots));
   EXPECT_DOUBLE_EQ(a.occluder_weight, double(slots) / render::kSecondarySlots);
   // The kept set and the occluders together never hold more elements than the aggregate.
   EXPECT_LE(a.elements_read + a.occluder_elements, a.elements);

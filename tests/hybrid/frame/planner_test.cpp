@@ -41,26 +41,39 @@ TEST_F(Planner, NearPlantIsNotSimplified) {
 }
 
 TEST_F(Planner, FarPlantFollowsEq2AndEq23) {
+  // The default, the paper's linear model: h = 1/2 gives lambda = b.
   const ObjectPlan p = plan(0, 60.0);
   const AggregatePlan& a = *p.aggregate;
   ASSERT_LT(a.b, 1.0);
   EXPECT_TRUE(a.simplified);
+  EXPECT_DOUBLE_EQ(a.lambda, stochastic::lambda_size(a.b, 0.5));
+  EXPECT_NEAR(a.lambda, a.b, 1e-12);
+  EXPECT_DOUBLE_EQ(a.alpha, stochastic::contrast_alpha(a.lambda, a.k1, a.b, 16));
+  EXPECT_LT(a.alpha, 1.0);
+  EXPECT_EQ(a.decision, "stochastic simplification");
+  // Twice as far: B halves, and so does b (perspective).
+  const ObjectPlan q = plan(0, 120.0);
+  EXPECT_NEAR(q.aggregate->b / a.b, 0.5, 0.02);
+}
+
+TEST_F(Planner, TheFootprintModelTakesTheLeavesPixelsInPlaceOfB) {
   // Eq 2 with the leaves' footprint in place of b (footprint.h): the plant's leaves are about
   // twice as long as their size and under a pixel long here, so lambda = c b^2, and h = 1/2
-  // gives lambda = footprint.
+  // gives lambda = footprint; Eq 23 takes k = k1 / footprint.
+  SceneDescription s = bench::demo_scene(60.0);
+  s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
+  const AggregatePlan a = *plan_object((*objects_)[0], s.camera, s.simplification, 16).aggregate;
   ASSERT_GT(a.length_ratio, 1.0);
   ASSERT_LT(a.b * a.length_ratio, 1.0);
   EXPECT_DOUBLE_EQ(a.footprint, stochastic::footprint_size(a.b, a.length_ratio));
   EXPECT_DOUBLE_EQ(a.lambda, stochastic::lambda_size(a.footprint, 0.5));
   EXPECT_NEAR(a.lambda, a.length_ratio * a.b * a.b, 1e-12);
-  // Eq 23 with k = k1 / footprint.
   EXPECT_DOUBLE_EQ(a.alpha, stochastic::contrast_alpha(a.lambda, a.k1, a.footprint, 16));
-  EXPECT_LT(a.alpha, 1.0);
-  EXPECT_EQ(a.decision, "stochastic simplification");
-  // Twice as far: B halves, and so does b (perspective); lambda falls to a quarter.
-  const ObjectPlan q = plan(0, 120.0);
-  EXPECT_NEAR(q.aggregate->b / a.b, 0.5, 0.02);
-  EXPECT_NEAR(q.aggregate->lambda / a.lambda, 0.25, 0.02);
+  // Twice as far: lambda falls to a quarter.
+  s = bench::demo_scene(120.0);
+  s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
+  const AggregatePlan q = *plan_object((*objects_)[0], s.camera, s.simplification, 16).aggregate;
+  EXPECT_NEAR(q.lambda / a.lambda, 0.25, 0.02);
 }
 
 TEST_F(Planner, MeshLargeOnScreenIsNotDecimated) {

@@ -1,0 +1,39 @@
+// render::probe_visibility against geometry whose answer is known.
+#include "render/visibility_probe.h"
+
+#include <gtest/gtest.h>
+
+namespace thicket::render {
+namespace {
+
+// A square in the plane z = h, half-width w, as two triangles appended to m.
+void add_square(TriangleMesh& m, float h, float w) {
+  const uint32_t b = static_cast<uint32_t>(m.positions.size() / 3);
+  m.positions.insert(m.positions.end(), {-w, -w, h, w, -w, h, w, w, h, -w, w, h});
+  m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+}
+
+TEST(VisibilityProbe, NothingAboveMeansLitAndARoofShadesTheUpperSide) {
+  TriangleMesh leaf, roof;
+  add_square(leaf, 0.f, 0.5f);
+  roof = leaf;
+  add_square(roof, 0.05f, 1000.f);  // a roof just above the leaf, wide enough to catch every ray
+  VisibilityProbe probe;
+  probe.radius = 1.f;
+  probe.rays = 100000;
+  // Alone, every point the probe sees is lit.
+  const ProbeResult open = probe_visibility(leaf, leaf, probe);
+  ASSERT_GT(open.hits, 10000u);
+  EXPECT_EQ(open.visibility, 1.0);
+  // Under the roof: the probe rays that came from above see the leaf's upper side, whose every
+  // cosine ray meets the roof; those from below see its lower side, open to below. By symmetry
+  // half came from each side: 0.5 within 4 standard errors of the sampling.
+  const ProbeResult roofed = probe_visibility(leaf, roof, probe);
+  EXPECT_EQ(roofed.hits, open.hits);  // the same probe rays see the same leaf
+  EXPECT_NEAR(roofed.visibility, 0.5, 4 * roofed.standard_error + 1e-3);
+  // The rays are a hash of their index: the same numbers every time and on any thread count.
+  EXPECT_EQ(probe_visibility(leaf, roof, probe).visibility, roofed.visibility);
+}
+
+}  // namespace
+}  // namespace thicket::render
