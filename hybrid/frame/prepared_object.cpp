@@ -62,8 +62,7 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
     o.aggregate = stochastic::reorder(
         imported, stochastic::random_priority_order(imported.element_count(), d.order_seed));
     o.statistics = stochastic::compute_statistics(o.aggregate);
-    o.statistics.coverage_factors =
-        stochastic::measure_coverage_factors(o.aggregate, o.statistics);
+    o.statistics.coverage_factors = stochastic::measure_coverage_factors(o.aggregate, o.statistics);
   }
   return o;
 }
@@ -79,7 +78,15 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
   placement.place_curve_points(g.curves.curve_points);
   PreparedObject o;
   if (g.surface.face_count() > 0) {
-    o = prepare_object(d, std::move(g.surface), id, classification);
+    // The skin the curves grow from stays flat, without computed normals: decimated with them
+    // (vertex normals are attributes the decimator keeps), the furball's skin came out a
+    // different, coarser level that let its coat come out far brighter than the full one (the
+    // fidelity suite's furball at b = 0.1, high sun: +23 % against +9 % without normals, for a
+    // reason not found yet).
+    ObjectDescription skin = d;
+    skin.smooth = false;
+    o = prepare_object(skin, std::move(g.surface), id, classification);
+    o.smooth = d.smooth;
   } else {
     o = described_by(d, id);
   }
@@ -168,8 +175,8 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
   // Without its uvs the mesh is another mesh (seams welded), with its own cache; so it is with
   // computed normals (split at creases).
   if (const MeshSource* file = d.get<MeshSource>()) {
-    const std::string name = file->path + (untextured ? ".untextured" : "") +
-                             (o.normals_computed ? ".normals" : "");
+    const std::string name =
+        file->path + (untextured ? ".untextured" : "") + (o.normals_computed ? ".normals" : "");
     o.progressive_cache = meshlod::progressive_cache_path(name);
   }
   return o;

@@ -234,7 +234,8 @@ double object_luminance(const render::Image& image, uint32_t id) {
   size_t pixels = 0;
   for (size_t p = 0; p < image.object_id.size(); ++p) {
     if (image.object_id[p] != id) continue;
-    sum += 0.2126 * image.rgb[3 * p] + 0.7152 * image.rgb[3 * p + 1] + 0.0722 * image.rgb[3 * p + 2];
+    sum +=
+        0.2126 * image.rgb[3 * p] + 0.7152 * image.rgb[3 * p + 1] + 0.0722 * image.rgb[3 * p + 2];
     ++pixels;
   }
   return pixels > 0 ? sum / double(pixels) : 0.0;
@@ -279,6 +280,36 @@ TEST(FidelityOccluders, ClumpedLeavesKeepTheirMeanLuminanceUnderShadowsAndSky) {
   EXPECT_GT(bias[0], 0.05) << "kept leaves as occluders: " << 100 * bias[0] << " %";
   EXPECT_LT(std::abs(bias[1]), std::min(0.05, 0.5 * bias[0]))
       << "with the occluder set: " << 100 * bias[1] << " % (without: " << 100 * bias[0] << " %)";
+}
+
+}  // namespace
+}  // namespace thicket::bench
+
+namespace thicket::bench {
+namespace {
+
+// A furball's skin decimated with computed vertex normals came out a coarser level under which
+// the simplified coat was far brighter (+23 % at b = 0.1 under the high sun, against +9 % with
+// the skin decimated without normals and +10 % with it undecimated), so a skin that curves grow
+// from is prepared flat (prepared_object.cpp). The simplified furball must be as bright with
+// `smooth` on as off, to the renderer's noise in its mean at 16 spp (about 1 %).
+TEST(FidelitySkin, ASmoothFurballIsSimplifiedLikeAFlatOne) {
+  FidelityConfig config = fidelity_config(320000);
+  double bias[2] = {0, 0};
+  for (int smooth = 0; smooth < 2; ++smooth) {
+    FidelityAsset asset = config.assets[2];
+    asset.object.smooth = smooth == 1;
+    hybrid::SceneDescription scene = fidelity_scene(asset, config, 1);
+    std::vector<hybrid::PreparedObject> objects = hybrid::prepare_scene(scene);
+    hybrid::SceneDescription framed = fidelity_frame(objects, scene, 0.1, config).scene;
+    framed.lighting.sun_direction = config.lights[0].sun_direction;
+    const uint32_t id = objects[0].id;
+    const double full = object_luminance(hybrid::render_frame(objects, framed, false).image, id);
+    const hybrid::FrameResult f = hybrid::render_frame(objects, framed, true);
+    ASSERT_TRUE(f.plans[0].mesh && f.plans[0].mesh->decimated);
+    bias[smooth] = object_luminance(f.image, id) / full - 1;
+  }
+  EXPECT_NEAR(bias[1], bias[0], 0.01) << "flat " << bias[0] << ", smooth " << bias[1];
 }
 
 }  // namespace
