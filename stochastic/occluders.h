@@ -27,6 +27,11 @@
 // (lambda 0.1 at b = 0.5: -4 to -6 %; the kept set alone is unbiased there). So scenes have it
 // off unless they ask (hybrid's SimplificationSettings::occluders).
 //
+// The share can instead be measured for each asset (calibrated_share, from a table that hybrid's
+// occluder calibration fills with the renderer's ray caster): on the plant the model was fitted
+// on it finds the model again, and it gives dense clumps more of the kept set (256 a twig, lambda
+// 0.1: -12.3 -> -9.1 %), which is better but not enough to turn the occluders on by default.
+//
 // The independent set is a uniformly random subset, disjoint from the kept prefix: the far end
 // of the priority order, read backwards with the transition band mirrored (element i at
 // x = (i + 0.5) / N sits at 1 - x in the occluders' order), enlarged by Eq 3 or Eq 6 like the

@@ -62,7 +62,6 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
     o.aggregate = stochastic::reorder(
         imported, stochastic::random_priority_order(imported.element_count(), d.order_seed));
     o.statistics = stochastic::compute_statistics(o.aggregate);
-    o.statistics.coverage_factors = stochastic::measure_coverage_factors(o.aggregate, o.statistics);
   }
   return o;
 }
@@ -205,11 +204,18 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       objects.push_back(
           prepare_object(d, static_cast<uint32_t>(i), settings.classification, options));
       PreparedObject& o = objects.back();
+      // The silhouette factor, measured only for a scene that uses it (an element file carries
+      // what thicket pack measured; patched aggregates have one prefix per patch, not one).
+      const bool one_prefix = !o.element_file && o.patch_count() <= 1 && o.has_aggregate();
+      if (settings.coverage && one_prefix && o.statistics.coverage_factors.empty()) {
+        o.statistics.coverage_factors =
+            stochastic::measure_coverage_factors(o.aggregate, o.statistics);
+      }
       // The occluder set's share, measured for an aggregate held in memory in one prefix (an
       // element file carries what thicket pack measured, for the default coverage setting;
       // patched aggregates keep the model).
-      if (settings.occluders && !o.element_file && o.patch_count() <= 1 &&
-          o.has_triangle_elements() && o.statistics.kept_shares.empty()) {
+      if (settings.occluders && one_prefix && o.has_triangle_elements() &&
+          o.statistics.kept_shares.empty()) {
         o.statistics.kept_shares =
             measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
       }
