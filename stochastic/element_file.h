@@ -5,13 +5,13 @@
 // the method needs (section 3.3's r, section 3.4's k1 and group means) are computed at pack time
 // and stored in the header, so a frame needs nothing else from the file: never its middle.
 //
-// Format, version 2 (version 1 files, which have no curves, are still read). Little-endian;
+// Format, version 3 (versions 2 and 1 are still read; see the end). Little-endian;
 // every section starts at a multiple of 64 bytes (zero padding), and its offset follows from
 // the counts alone, so a reader checks the layout against the file size before it trusts any
 // count.
 //
 //   header (128 bytes)
-//     0  char[8] magic "THKTELEM"        8  u32 version = 2        12 u32 header bytes = 128
+//     0  char[8] magic "THKTELEM"        8  u32 version = 3        12 u32 header bytes = 128
 //    16  u64 N elements                 24  u64 V vertices        32  u64 T triangles
 //    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
 //    48  u32 order (0 random, 1 stratified, 2 other)
@@ -20,9 +20,11 @@
 //    72  u64 checksum of the statistics block (a chunk's table entry is checked by the chunk)
 //    80  u64 P curve control points     88  u64 S curve segments (P and S both 0, or both > 0)
 //    96  zero to 120                   120  u64 checksum of header bytes [0, 120)
-//   statistics block (64 + 32 G bytes)
-//     f64 a (mean element area), f64 element size sqrt(a), f64 r, f64 k1,
-//     f32[3] bounds min, f32[3] bounds max, zero to 64;
+//   statistics block (400 + 32 G bytes)
+//     f64 a (mean element area), f64 element size sqrt(a), f64 r (measured), f64 k1,
+//     f32[3] bounds min, f32[3] bounds max, f64 mean element length (statistics.h);
+//     two level tables (coverage_table.h), each u32 levels (0 or 40), u32 zero, f32[40]: the
+//     coverage factors, then the occluders' kept shares;
 //     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population)
 //   chunk table: u64 checksum per chunk of C elements, ceil(N / C) entries
 //   sections, in priority order; the four marked * only when P > 0 (a file without curves has
@@ -44,7 +46,9 @@
 // reader verifies exactly the chunks it reads. The checksum is a 64-bit multiply-rotate hash
 // over 8-byte words (detects corruption, not tampering).
 //
-// Version 1 differs only in the header: bytes 52-55 are reserved (0), the header checksum
+// Version 2 differs only in the statistics block: 64 + 32 G bytes, r and k1 the bounding-box
+// estimates, zero where the element length is, no level tables (read as none). Version 1
+// differs from version 2 only in the header: bytes 52-55 are reserved (0), the header checksum
 // covers bytes [0, 80) and sits at 80, and there are no curve counts (P = S = 0): a version 1
 // file lays out exactly like a version 2 file without curves.
 #pragma once
@@ -123,7 +127,7 @@ class ElementFile {
   size_t curve_point_count() const { return p_; }    // P
   size_t curve_segment_count() const { return s_; }  // S
   CurveBasis curve_basis() const { return basis_; }
-  uint32_t version() const { return version_; }  // of the file read: 1 or 2
+  uint32_t version() const { return version_; }  // of the file read: 1, 2 or 3
   PriorityOrderKind order() const { return order_; }
   uint64_t order_seed() const { return order_seed_; }
   uint32_t chunk_elements() const { return c_; }
