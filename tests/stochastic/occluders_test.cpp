@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "stochastic/coverage_table.h"
 #include "stochastic/element_file.h"
 #include "stochastic/priority_order.h"
 #include "stochastic/statistics.h"
@@ -40,6 +41,28 @@ TEST(OccluderLevel, IndependentShareAndOccludersInProportionWhileTheyFit) {
   for (double lambda : {0.9, 0.95, 1.0}) EXPECT_EQ(occluder_level(lambda, 0.1).weight, 0.0);
   // A larger room lambda (a patch's neighbour) leaves less room.
   EXPECT_LT(occluder_level(0.3, 0.1, 0.85).lambda, occluder_level(0.3, 0.1).lambda);
+}
+
+TEST(OccluderLevel, AMeasuredShareReplacesTheModels) {
+  // Without a table the share is the model's sqrt(lambda); with one it is the table's, and the
+  // occluders take the rest of the rays (and as many elements, in proportion) where they fit.
+  EXPECT_DOUBLE_EQ(calibrated_share({}, 0.09), 0.3);
+  std::vector<float> table(kCoverageLevels, 0.5f);
+  table[5] = 0.0f;  // lambda 2^-3 = 0.125: every secondary ray on the occluders
+  EXPECT_FLOAT_EQ(float(calibrated_share(table, 0.125)), 0.0f);
+  EXPECT_FLOAT_EQ(float(calibrated_share(table, coverage_level_lambda(9))), 0.5f);
+  EXPECT_DOUBLE_EQ(calibrated_share(table, 1.0), 1.0);
+  const OccluderLevel all = occluder_level(0.1, 0.1, 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(all.weight, 1.0);
+  EXPECT_DOUBLE_EQ(all.lambda, 0.1);
+  const OccluderLevel half = occluder_level(0.1, 0.1, 0.0, 0.5);
+  EXPECT_DOUBLE_EQ(half.weight, 0.5);
+  EXPECT_DOUBLE_EQ(half.lambda, 0.05);
+  EXPECT_EQ(occluder_level(0.1, 0.1, 0.0, 1.0).weight, 0.0);  // the kept set for every ray
+  EXPECT_DOUBLE_EQ(occluder_level(0.1, 0.1).weight, 1.0 - std::sqrt(0.1));  // the model
+  // The elements read follow the share.
+  EXPECT_GT(occluder_elements_read(10000, 0.1, 0.1, 0.0),
+            occluder_elements_read(10000, 0.1, 0.1, 0.5));
 }
 
 TEST(OccluderLevel, ContinuousInLambdaSoADollyNeverPops) {
