@@ -85,7 +85,6 @@ PreparedObject prepare_generated_curves(const ObjectDescription& d, GeneratedCur
     ObjectDescription skin = d;
     skin.smooth = false;
     o = prepare_object(skin, std::move(g.surface), id, classification);
-    o.smooth = d.smooth;
   } else {
     o = described_by(d, id);
   }
