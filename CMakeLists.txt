@@ -53,6 +53,7 @@ find_package(meshoptimizer CONFIG REQUIRED)
 
 # THICKET_MODULES lets one module be built and tested alone (hybrid needs all).
 set(THICKET_MODULES "stochastic;meshlod;render;hybrid" CACHE STRING "Modules to build")
+add_subdirectory(files)  # what every module writes files with
 foreach(module IN LISTS THICKET_MODULES)
   add_subdirectory(${module})
 endforeach()
@@ -78,7 +79,7 @@ endif()
 # and a CMake package so that find_package(thicket) works (see examples/simplify_for_camera).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(THICKET_LIBRARIES thicket_stochastic thicket_meshlod thicket_render thicket_hybrid)
+set(THICKET_LIBRARIES thicket_files thicket_stochastic thicket_meshlod thicket_render thicket_hybrid)
 foreach(library IN LISTS THICKET_LIBRARIES)
   if(TARGET ${library})
     string(REPLACE "thicket_" "" name ${library})
@@ -94,6 +95,7 @@ if(TARGET thicket_hybrid)
   install(TARGETS ${THICKET_LIBRARIES} thicket_warnings EXPORT thicketTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(TARGETS thicket RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS thicket-engine RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/thicket)
   install(EXPORT thicketTargets NAMESPACE thicket::
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/thicket)
   configure_package_config_file(cmake/thicketConfig.cmake.in

@@ -12,7 +12,7 @@
 #include "bench/suites/fidelity.h"
 #include "bench/suites/suite.h"
 #include "hybrid/input_error.h"
-#include "hybrid/io/atomic_file.h"
+#include "files/atomic_file.h"
 
 namespace thicket::bench {
 using namespace hybrid;
@@ -57,9 +57,9 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   if (!options.out_dir.empty()) {
     // fidelity writes its own fidelity.csv (one line per cell); its frames go beside it.
     const std::string csv = run.output(suite == "fidelity" ? "fidelity-frames.csv" : suite + ".csv");
-    write_file_atomically(csv, bench_csv(report.rows));
+    files::write_file_atomically(csv, bench_csv(report.rows));
     const std::string md = run.output(suite + "-summary.md");
-    write_file_atomically(md, report.summary);
+    files::write_file_atomically(md, report.summary);
   }
   report.files = run.files();
   return report;

@@ -8,7 +8,7 @@
 
 #include "hybrid/frame/stats_json.h"
 #include "hybrid/frame/scene_json.h"
-#include "hybrid/io/atomic_file.h"
+#include "files/atomic_file.h"
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/prepared_object.h"
 #include "render/compare.h"
@@ -159,9 +159,9 @@ int run_demo(const std::string& out_dir, std::ostream& log) {
     log << "  distance " << distance << ": lambda " << simple.plans[0].aggregate->lambda
         << ", plant RMSE " << plant.rmse << "\n";
   }
-  write_file_atomically(out_dir + "/demo.json", to_json(demo_scene(demo_distances()[2])).dump(2));
-  write_file_atomically(out_dir + "/demo-stats.json", all_stats.dump(2));
-  write_file_atomically(out_dir + "/demo-table.md", table.str());
+  files::write_file_atomically(out_dir + "/demo.json", to_json(demo_scene(demo_distances()[2])).dump(2));
+  files::write_file_atomically(out_dir + "/demo-stats.json", all_stats.dump(2));
+  files::write_file_atomically(out_dir + "/demo-table.md", table.str());
   log << "\n" << table.str() << "\nimages, demo.json and demo-stats.json in " << out_dir << "\n";
   return 0;
 }

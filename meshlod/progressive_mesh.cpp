@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "files/atomic_file.h"
 #include "meshlod/collapse_engine.h"
 #include "meshlod/error.h"
 
@@ -395,29 +396,21 @@ void save_progressive_mesh(const ProgressiveMesh& pm, const std::string& path) {
   Fnv checksum;
   checksum.bytes(w.out.data(), w.out.size());
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f)
-      throw std::runtime_error("thicket::meshlod::save_progressive_mesh: cannot write " + tmp);
+  // files::AtomicFile: a unique temporary (two processes caching one mesh never share one),
+  // every write checked, fsynced and renamed into place.
+  try {
+    files::AtomicFile f(path);
     f.write(kMagic, sizeof kMagic);
     const uint32_t version = kFormatVersion, order = kByteOrderMark;
     const uint64_t size = w.out.size(), sum = checksum.h;
-    f.write(reinterpret_cast<const char*>(&version), sizeof version);
-    f.write(reinterpret_cast<const char*>(&order), sizeof order);
-    f.write(reinterpret_cast<const char*>(&size), sizeof size);
-    f.write(reinterpret_cast<const char*>(&sum), sizeof sum);
-    f.write(w.out.data(), std::streamsize(w.out.size()));
-    f.close();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("thicket::meshlod::save_progressive_mesh: failed writing " + tmp);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("thicket::meshlod::save_progressive_mesh: cannot rename " + tmp +
-                             " to " + path);
+    f.write(&version, sizeof version);
+    f.write(&order, sizeof order);
+    f.write(&size, sizeof size);
+    f.write(&sum, sizeof sum);
+    f.write(w.out.data(), w.out.size());
+    f.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("thicket::meshlod::save_progressive_mesh: ") + e.what());
   }
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace thicket::render {
 namespace {
@@ -54,14 +55,16 @@ Image lambda_heat_map(const Image& image) {
   return out;
 }
 
-Image error_heat_map(const Image& a, const Image& b, float max_error) {
+namespace {
+
+// Per-pixel RMS difference over R, G, B.
+std::vector<float> pixel_errors(const Image& a, const Image& b) {
   const size_t pixels = static_cast<size_t>(a.width) * static_cast<size_t>(a.height);
   if (a.width != b.width || a.height != b.height || a.rgb.size() != 3 * pixels ||
       b.rgb.size() != 3 * pixels) {
     throw std::invalid_argument("error_heat_map: image sizes differ");
   }
   std::vector<float> error(pixels);
-  float largest = 0.f;
   for (size_t p = 0; p < pixels; ++p) {
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
@@ -69,11 +72,29 @@ Image error_heat_map(const Image& a, const Image& b, float max_error) {
       d2 += d * d;
     }
     error[p] = static_cast<float>(std::sqrt(d2 / 3));
-    if (std::isfinite(error[p])) largest = std::max(largest, error[p]);
   }
-  const float scale = max_error > 0.f ? max_error : largest;
+  return error;
+}
+
+float largest_finite(const std::vector<float>& values) {
+  float largest = 0.f;
+  for (float v : values) {
+    if (std::isfinite(v)) largest = std::max(largest, v);
+  }
+  return largest;
+}
+
+}  // namespace
+
+float largest_pixel_error(const Image& a, const Image& b) {
+  return largest_finite(pixel_errors(a, b));
+}
+
+Image error_heat_map(const Image& a, const Image& b, float max_error) {
+  const std::vector<float> error = pixel_errors(a, b);
+  const float scale = max_error > 0.f ? max_error : largest_finite(error);
   Image out = blank(a.width, a.height);
-  for (size_t p = 0; p < pixels; ++p) {
+  for (size_t p = 0; p < error.size(); ++p) {
     const Vec3f c = heat_color(scale > 0.f ? error[p] / scale : 0.f);
     for (int k = 0; k < 3; ++k) out.rgb[3 * p + k] = c[k];
   }

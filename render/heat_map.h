@@ -21,5 +21,8 @@ Image lambda_heat_map(const Image& image);
 // max_error <= 0 means the largest per-pixel error of the two images (an all-equal pair is black).
 // Throws std::invalid_argument if the sizes differ.
 Image error_heat_map(const Image& a, const Image& b, float max_error = 0.f);
+// The largest finite per-pixel RMS difference: error_heat_map's brightest value by default.
+// Throws std::invalid_argument if the sizes differ.
+float largest_pixel_error(const Image& a, const Image& b);
 
 }  // namespace thicket::render

@@ -3,20 +3,24 @@
 #include "render/image_io.h"
 
 #include <OpenImageIO/color.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include "files/atomic_file.h"
 
 namespace thicket::render {
 namespace {
@@ -119,53 +123,65 @@ PixelData display_pixels(const Image& image, bool srgb) {
   return data;
 }
 
-// A unique name beside the target, keeping its extension so OIIO picks the same format.
-fs::path temporary_path(const fs::path& target) {
-  static std::atomic<unsigned> counter{0};
-  fs::path dir = target.parent_path();
-  const std::string name = "." + target.filename().string() + ".tmp-" +
-                           std::to_string(static_cast<long>(::getpid())) + "-" +
-                           std::to_string(counter++) + target.extension().string();
-  return dir.empty() ? fs::path(name) : dir / name;
+// Formats that hold scene-referred floats (linear light, above 1); every other format is for
+// display and gets 8-bit sRGB, as PNG does (a JPEG of linear values looks dark).
+bool holds_floats(const std::string& ext) {
+  return ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".pfm" || ext == ".fits";
+}
+
+// OpenImageIO's writer encodes the image into memory (an IOProxy), so the bytes reach the disk
+// through files::write_file_atomically, which checks every write: OpenImageIO's PNG writer does
+// not report a full disk. Writers without proxy support encode into a temporary file first.
+std::string encoded_bytes(const std::string& path, const PixelData& data) {
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
+  if (!out) fail(path, "no writer for this file type: " + OIIO::geterror());
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  const bool in_memory = out->supports("ioproxy") && out->set_ioproxy(&proxy);
+  const std::string scratch =
+      in_memory ? path
+                : (fs::path(path).parent_path() /
+                   (".thk-encode-" + std::to_string(static_cast<long>(::getpid())) +
+                    fs::path(path).extension().string()))
+                      .string();
+  auto remove_scratch = [&] {
+    std::error_code ignored;
+    if (!in_memory) fs::remove(scratch, ignored);
+  };
+  bool ok = out->open(scratch, data.spec) && out->write_image(data.format, data.words.data());
+  ok = out->close() && ok;
+  const std::string error = ok ? "" : out->geterror();
+  out.reset();
+  if (!ok) {
+    remove_scratch();
+    fail(path, "cannot encode: " + error);
+  }
+  if (in_memory) return std::string(bytes.begin(), bytes.end());
+  std::ifstream in(scratch, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  remove_scratch();
+  return text;
 }
 
 }  // namespace
 
+bool image_format_writable(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext.size() < 2) return false;
+  return OIIO::ImageOutput::create(ext.substr(1)) != nullptr;
+}
+
 void write_image(const std::string& path, const Image& image) {
   validate(image);
   const std::string ext = lower_extension(path);
-  const PixelData data = ext == ".exr" ? exr_pixels(image) : display_pixels(image, ext == ".png");
+  const PixelData data =
+      ext == ".exr" ? exr_pixels(image) : display_pixels(image, !holds_floats(ext));
+  files::write_file_atomically(path, encoded_bytes(path, data));  // its errors name the path
+}
 
-  const fs::path tmp = temporary_path(fs::path(path));
-  auto remove_tmp = [&] {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-  };
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) fail(path, "no writer for this file type: " + OIIO::geterror());
-  if (!out->open(tmp.string(), data.spec)) {
-    const std::string error = out->geterror();
-    out.reset();
-    remove_tmp();
-    fail(path, "cannot open '" + tmp.string() + "' for writing: " + error);
-  }
-  bool ok = out->write_image(data.format, data.words.data());
-  std::string error = ok ? "" : out->geterror();
-  if (!out->close() && ok) {
-    ok = false;
-    error = out->geterror();
-  }
-  out.reset();
-  if (!ok) {
-    remove_tmp();
-    fail(path, "write failed: " + error);
-  }
-  std::error_code rename_error;
-  fs::rename(tmp, fs::path(path), rename_error);
-  if (rename_error) {
-    remove_tmp();
-    fail(path, "cannot rename the temporary file into place: " + rename_error.message());
-  }
+Image display_encoded(Image image) {
+  for (float& v : image.rgb) v = OIIO::linear_to_sRGB(std::isnan(v) ? 0.f : std::clamp(v, 0.f, 1.f));
+  return image;
 }
 
 Image read_image(const std::string& path) {

@@ -17,6 +17,7 @@
 #include <system_error>
 #include <utility>
 
+#include "files/atomic_file.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
 #include "stochastic/transition.h"
@@ -298,6 +299,25 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   if (counted != n) {
     fail("group counts add up to " + std::to_string(counted) + ", not " + std::to_string(n));
   }
+  // A checksum matches a crafted file too: values the contrast correction (Eq 13) and the
+  // planner divide by or mix into colours must be what the writer could have produced.
+  for (size_t k = 0; k < g; ++k) {
+    for (int ch = 0; ch < 3; ++ch) {
+      const float mean = st.groups[k].mean[ch], variance = st.groups[k].variance[ch];
+      if (!(mean >= 0.f && mean <= 1.f) || !(variance >= 0.f && variance <= 1.f)) {
+        fail("group " + std::to_string(k) + " has a mean colour or variance outside [0, 1]");
+      }
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(st.bounds_min[k]) || !std::isfinite(st.bounds_max[k]) ||
+        !(st.bounds_min[k] <= st.bounds_max[k])) {
+      fail("invalid statistics (the bounds are not finite or not ordered)");
+    }
+  }
+  if (!(st.element_size >= 0 && std::isfinite(st.element_size))) {
+    fail("invalid statistics (the element size is negative or not finite)");
+  }
 }
 
 // write_element_file's arguments, checked before anything is written: std::invalid_argument.
@@ -395,13 +415,12 @@ void write_element_file(const std::string& path, const Aggregate& a,
   put(header + 88, static_cast<uint64_t>(segments));
   put(header + kHeaderChecksummed, checksum(header, kHeaderChecksummed, 0));
 
-  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw ElementFileError(path + ": cannot write (cannot create " + temporary + ")");
-    out.write(reinterpret_cast<const char*>(header), kHeaderBytes);
-    out.write(reinterpret_cast<const char*>(metadata.data()),
-              static_cast<std::streamsize>(metadata.size()));
+  // files::AtomicFile: every write checked, fsynced, renamed into place; a failure (or an
+  // exception on the way) leaves the earlier file as it was.
+  try {
+    files::AtomicFile out(path);
+    out.write(header, kHeaderBytes);
+    out.write(metadata.data(), metadata.size());
     const std::pair<const void*, size_t> sections[kSectionCount] = {
         {arrays.vo, 4 * (n + 1)},
         {arrays.to, 4 * (n + 1)},
@@ -418,24 +437,13 @@ void write_element_file(const std::string& path, const Aggregate& a,
     const char zeros[kAlign] = {};
     for (int k = 0; k < kSectionCount; ++k) {
       if (is_curve_section(k) && !l.curves) continue;
-      out.write(zeros, static_cast<std::streamsize>(l.section[k] - at));  // alignment padding
-      out.write(static_cast<const char*>(sections[k].first),
-                static_cast<std::streamsize>(sections[k].second));
+      out.write(zeros, l.section[k] - at);  // alignment padding
+      out.write(sections[k].first, sections[k].second);
       at = l.section[k] + sections[k].second;
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(temporary);
-      throw ElementFileError(path + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary);
-    throw ElementFileError(path + ": cannot rename the finished file into place: " +
-                           ec.message());
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    throw ElementFileError(e.what());  // names the path and the problem
   }
 }
 
@@ -663,6 +671,13 @@ void ElementFile::verify_chunk(size_t chunk) {
     if (arrays.scaling[e] > static_cast<uint8_t>(ElementScaling::width)) {
       fail(element + " has an unknown scaling kind");
     }
+    for (int ch = 0; ch < 3; ++ch) {
+      const float c = arrays.colors[3 * e + ch];
+      if (!(c >= 0.f && c <= 1.f)) fail(element + " has a colour outside [0, 1]");
+    }
+    for (size_t i = 3 * size_t{vo[e]}; i < 3 * size_t{vo[e + 1]}; ++i) {
+      if (!std::isfinite(arrays.positions[i])) fail(element + " has a non-finite position");
+    }
     for (size_t i = 3 * size_t{to[e]}; i < 3 * size_t{to[e + 1]}; ++i) {
       if (arrays.indices[i] < vo[e] || arrays.indices[i] >= vo[e + 1]) {
         fail(element + " uses a vertex outside itself");
@@ -678,6 +693,13 @@ void ElementFile::verify_chunk(size_t chunk) {
     }
     if (arrays.scaling[e] != static_cast<uint8_t>(ElementScaling::width)) {
       fail(element + " is a curve whose scaling kind is not width");
+    }
+    for (size_t i = cpo[e]; i < cpo[e + 1]; ++i) {
+      const float* q = arrays.curve_points + 4 * i;
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]) ||
+          !(q[3] >= 0.f && std::isfinite(q[3]))) {
+        fail(element + " has a control point that is not finite or a negative radius");
+      }
     }
   }
   bytes_touched_ += bytes + 8;  // the chunk's slices and its table entry

@@ -20,8 +20,10 @@ foreach(module IN LISTS THICKET_MODULES)
       add_dependencies(thicket_hybrid_tests thicket)
       target_link_libraries(thicket_hybrid_tests PRIVATE thicket_bench)
     endif()
+    # Tests keep their progressive-mesh caches in the build tree, not in the user's cache.
     gtest_discover_tests(thicket_${module}_tests DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS ${module})
+                         PROPERTIES LABELS ${module}
+                         ENVIRONMENT THICKET_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
   endif()
 endforeach()
 
@@ -31,7 +33,8 @@ if(TARGET thicket_bench)
   add_executable(thicket_bench_tests ${bench_test_sources})
   target_link_libraries(thicket_bench_tests PRIVATE thicket_bench GTest::gtest_main thicket_warnings)
   target_compile_definitions(thicket_bench_tests PRIVATE THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(thicket_bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
+  gtest_discover_tests(thicket_bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench
+                       ENVIRONMENT THICKET_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
 endif()
 
 # Benchmarks (Google Benchmark), not tests: every tests/<module>/*_bench.cpp goes into

@@ -17,7 +17,7 @@
 #include "bench/plot.h"
 #include "bench/suites/suite.h"
 #include "hybrid/frame/frame_plan.h"
-#include "hybrid/io/atomic_file.h"
+#include "files/atomic_file.h"
 #include "render/compare.h"
 
 namespace thicket::bench {
@@ -609,7 +609,7 @@ void fidelity(Runner& run, const BenchOptions& options) {
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";
   run.summary() << summary;
   const std::string csv = run.output("fidelity.csv");
-  if (!csv.empty()) write_file_atomically(csv, fidelity_csv(cells));
+  if (!csv.empty()) files::write_file_atomically(csv, fidelity_csv(cells));
   fidelity_plots(run, cells, config);
 }
 

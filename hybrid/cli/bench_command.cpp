@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "bench/bench.h"
+#include "hybrid/cli/cli_conventions.h"
 
 namespace thicket::hybrid::cli {
 
@@ -33,7 +34,10 @@ Command add_bench_command(CLI::App& parent) {
                   "faces_per_pixel, smooth and flat) or quick (small, for CI)")
       ->required()
       ->check(CLI::IsMember(bench::bench_suites()));
-  app->add_option("--out", options->out, "Output folder");
+  app->add_option("-o,--output,--out", options->out,
+                  "Output folder (created in an existing folder)");
+  auto common = std::make_shared<CommonFlags>();
+  common->add_to(app, false);
   // Each suite checks its own lower bound (landscape: 100,000).
   CLI::Option* leaves =
       app->add_option("--leaves", options->leaves,
@@ -52,7 +56,7 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("--spp", options->spp,
                   "fidelity: samples per pixel, a square (default 16; 64 or more to measure "
                   "biases of 1 %: the renderer's own noise in a plant's mean is several % at 16)")
-      ->check(CLI::IsMember({1, 4, 9, 16, 25, 36, 49, 64, 81, 100, 121, 144, 169, 196, 225, 256}));
+      ->check(perfect_square());
   app->add_option("--occluders", options->occluders,
                   "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
                   "shadow and sky rays their occluder set (the scene key simplification.occluders)")
@@ -61,7 +65,9 @@ Command add_bench_command(CLI::App& parent) {
                   "fidelity: linear (default, as in scenes) or footprint, what Eq 2 takes in place "
                   "of b (the scene key simplification.lambda_model)")
       ->check(CLI::IsMember({"footprint", "linear"}));
-  return {app, [options, leaves] {
+  return {app, [options, leaves, common] {
+            common->apply();
+            make_output_folder(options->out, "-o");
             bench::BenchOptions settings;
             settings.out_dir = options->out;
             settings.progress = &std::cerr;

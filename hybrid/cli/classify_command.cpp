@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "hybrid/cli/classification_report.h"
+#include "hybrid/cli/cli_conventions.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/io/mesh_import.h"
 
@@ -20,7 +21,10 @@ Command add_classify_command(CLI::App& parent) {
   app->add_option("mesh", o->mesh, "Mesh file (.obj .ply .off .stl) or hair model (.hair)")
       ->required();
   app->add_flag("--json", o->json, "Print one JSON object");
-  return {app, [o] {
+  auto common = std::make_shared<CommonFlags>();
+  common->add_to(app, false);
+  return {app, [o, common] {
+            common->apply();
             const nlohmann::json report =
                 is_hair_file(o->mesh)
                     ? hair_classification_report(o->mesh)

@@ -1,12 +1,8 @@
-// The thicket command line. Exit codes: 0 success, 2 bad usage or bad input (the message names
-// the file and what is wrong), 1 any other failure. Each subcommand lives in hybrid/cli/.
+// thicket-engine: every `thicket` subcommand (the `thicket` launcher, hybrid/launcher/, executes
+// it). Exit codes: 0 success, 2 bad usage or bad input (the message names the file and what is
+// wrong), 1 any other failure. Each subcommand lives in hybrid/cli/.
 #include <CLI/CLI.hpp>
 
-#include <unistd.h>
-
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,40 +14,73 @@
 #include "hybrid/cli/pack_command.h"
 #include "hybrid/cli/render_command.h"
 #include "hybrid/cli/simplify_command.h"
+#include "hybrid/cli/version.h"
 #include "hybrid/input_error.h"
+#include "hybrid/nearest_name.h"
 
 namespace {
 
-// A large frame allocates gigabytes of fresh geometry (simplified elements, Embree's buffers);
-// in 4 KiB pages the kernel's page faults cost more than the work itself: measured on the
-// 100-million-leaf landscape (BENCHMARKS.md), the simplify step took 181 s in 4 KiB pages and
-// 21 s with transparent huge pages. glibc (2.35 and later) backs its large allocations with
-// transparent huge pages when the tunable glibc.malloc.hugetlb=1 is set, and reads tunables
-// only at start-up; so, where the kernel offers huge pages on request and the user has not
-// chosen tunables, thicket sets it and executes itself again, once. THICKET_HUGE_PAGES=0 (or
-// any GLIBC_TUNABLES of the user's) leaves the process as it is.
-void use_huge_pages(char** argv) {
-  if (std::getenv("GLIBC_TUNABLES") != nullptr) return;
-  const char* choice = std::getenv("THICKET_HUGE_PAGES");
-  if (choice != nullptr && std::strcmp(choice, "0") == 0) return;
-  std::string mode;
-  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
-  if (mode.find("[madvise]") == std::string::npos && mode.find("[always]") == std::string::npos) {
-    return;
+using thicket::hybrid::nearest_name;
+
+std::string did_you_mean(const std::string& suggestion) {
+  return suggestion.empty() ? "" : " (did you mean '" + suggestion + "'?)";
+}
+
+// `thicket rendr`: CLI11 would answer "A subcommand is required"; name the word and the nearest
+// subcommand instead. Returns the message, or "" when argv[1] is a subcommand or a flag.
+std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  for (const std::string& name : names) {
+    if (name == argv[1]) return "";
   }
-  if (::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1) != 0) return;
-  ::execv("/proc/self/exe", argv);
-  ::unsetenv("GLIBC_TUNABLES");  // exec failed: carry on as we are
+  return std::string("unknown subcommand '") + argv[1] + "'" +
+         did_you_mean(nearest_name(argv[1], names)) + "; run thicket --help for the list";
+}
+
+// The subcommand that was being parsed (or the top level).
+const CLI::App* parsed_subcommand(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->parsed()) return sub;
+  }
+  return &app;
+}
+
+// Arguments CLI11 did not expect, each flag with the nearest flag the subcommand has.
+std::string unexpected_arguments(const CLI::App& app, const std::vector<std::string>& extras) {
+  const CLI::App* sub = parsed_subcommand(app);
+  std::vector<std::string> flags;
+  for (const CLI::Option* option : sub->get_options()) {
+    for (const std::string& l : option->get_lnames()) flags.push_back("--" + l);
+    for (const std::string& s : option->get_snames()) flags.push_back("-" + s);
+  }
+  std::string message;
+  for (const std::string& extra : extras) {
+    if (extra.empty() || extra[0] != '-') continue;
+    const std::string flag = extra.substr(0, extra.find('='));
+    message += (message.empty() ? "" : "; ") + std::string("unknown flag '") + flag + "'" +
+               did_you_mean(nearest_name(flag, flags));
+  }
+  if (message.empty()) {
+    for (const std::string& extra : extras) message += (message.empty() ? "" : " ") + extra;
+    message = "unexpected argument(s): " + message;
+  }
+  const std::string name = sub == &app ? "thicket" : "thicket " + sub->get_name();
+  return name + ": " + message + "; run " + name + " --help";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  use_huge_pages(argv);
   using namespace thicket::hybrid;
   CLI::App app{"thicket: renders scenes with enormous geometric detail, simplifying connected "
-               "meshes by decimation and aggregates (leaves, grass, hair) stochastically"};
+               "meshes by decimation and aggregates (leaves, grass, hair) stochastically",
+               "thicket"};
+  app.set_version_flag("-V,--version", cli::version_text());
   app.require_subcommand(1);
+  // Every --help shows each option's default (inherited by the subcommands added below).
+  app.option_defaults()->always_capture_default();
   std::vector<cli::Command> commands;
   commands.push_back(cli::add_render_command(app));
   commands.push_back(cli::add_classify_command(app));
@@ -61,8 +90,15 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_pack_command(app));
   commands.push_back(cli::add_bench_command(app));
 
+  if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
+    std::cerr << "thicket: " << unknown << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError&) {
+    std::cerr << unexpected_arguments(app, parsed_subcommand(app)->remaining()) << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

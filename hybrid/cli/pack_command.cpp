@@ -11,6 +11,7 @@
 #include "hybrid/assets/generators.h"
 #include "hybrid/assets/hair_asset.h"
 #include "hybrid/io/hair_file.h"
+#include "hybrid/cli/cli_conventions.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/mesh_import.h"
 #include "hybrid/assets/pack.h"
@@ -24,9 +25,11 @@ struct PackOptions {
   long long seed = 1;
   long long leaves = -1;
   long long chunk = 1024;
+  CommonFlags common;
 };
 
 int run(const PackOptions& o) {
+  o.common.apply();
   if (o.input.empty() == o.generator.empty()) {
     throw InputError("pack: give either an input file or --generator (not both, not neither)");
   }
@@ -41,10 +44,7 @@ int run(const PackOptions& o) {
   if (o.leaves >= 0 && o.generator.empty()) {
     throw InputError("pack: --leaves is a setting of --generator; it was given without one");
   }
-  const auto parent = std::filesystem::path(o.out).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-    throw InputError(o.out + ": the output folder " + parent.string() + " does not exist");
-  }
+  check_output_file(o.out, "-o", {}, {o.input});
 
   PackSettings settings;
   settings.order = o.order == "stratified" ? stochastic::PriorityOrderKind::stratified
@@ -111,13 +111,17 @@ Command add_pack_command(CLI::App& parent) {
       "priority-ordered element file");
   app->add_option("input", o->input, "Element soup (.obj or .off) or hair model (.hair)");
   app->add_option("-o,--output", o->out, "Element file to write")->required();
-  app->add_option("--order", o->order, "Priority order: random or stratified (default random)");
-  app->add_option("--seed", o->seed, "Seed of the priority order (default 1)");
-  app->add_option("--chunk", o->chunk, "Elements per checksummed chunk (default 1024)");
+  app->add_option("--order", o->order, "Priority order: random or stratified");
+  app->add_option("--seed", o->seed, "Seed of the priority order")->check(integer_at_least(0));
+  app->add_option("--chunk", o->chunk, "Elements per checksummed chunk")
+      ->check(integer_at_least(1));
   app->add_option("--generator", o->generator,
                   "Generate the asset instead: sagebrush (leaves), grass or furball (curves)");
   app->add_option("--leaves", o->leaves,
-                  "Elements of the generator: leaves (default 320000), blades or hairs (200000)");
+                  "Elements of the generator: leaves (default 320000), blades or hairs (200000)")
+      ->check(integer_at_least(1))
+      ->default_str("the generator's");
+  o->common.add_to(app, false);
   return {app, [o] { return run(*o); }};
 }
 

@@ -7,9 +7,12 @@
 #include <iostream>
 #include <memory>
 
+#include "hybrid/cli/cli_conventions.h"
+#include "hybrid/diagnostics.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/mesh_export.h"
+#include "hybrid/io/output_names.h"
 #include "hybrid/frame/frame_plan.h"
 #include "hybrid/frame/prepared_object.h"
 #include "hybrid/frame/scene.h"
@@ -30,9 +33,7 @@ SimplificationSettings without_occluders(SimplificationSettings settings) {
   return settings;
 }
 
-bool is_hair_path(const std::string& path) {
-  return std::filesystem::path(path).extension() == ".hair";
-}
+bool is_hair_path(const std::string& path) { return lower_extension(path) == ".hair"; }
 
 // Writes the parts to `path`: as a HAIR file (their kept curves) when `hair` is set, otherwise
 // as a mesh (their triangles). Says what the chosen format cannot hold.
@@ -96,10 +97,25 @@ struct Options {
   double lambda = -1;
   double frame = 0;
   bool no_simplify = false;
+  CommonFlags common;
 };
 
+// Flags that the input's kind of geometry gives nothing to do, said rather than ignored.
+void note_ineffective_flags(const Options& o, const PreparedObject& object) {
+  if (!object.has_mesh() && (o.faces >= 0 || o.error > 0)) {
+    note(std::string(o.faces >= 0 ? "--faces" : "--error") + " has no effect: " + o.input +
+         " has no element detail (no connected mesh to decimate)");
+  }
+  if (!object.has_aggregate() && o.lambda > 0) {
+    note("--lambda has no effect: " + o.input + " has no aggregate detail (no elements to keep "
+         "a fraction of)");
+  }
+}
+
 // A mesh or element soup: classified, then each part simplified its own way.
-int simplify_mesh(const Options& o) {
+int simplify_mesh(const Options& o, const std::string& cache) {
+  if (o.faces >= 0 && o.error > 0) throw InputError("--faces and --error exclude each other");
+  check_output_file(o.out, "-o", {".ply", ".obj", ".off", ".hair"}, {o.input});
   ObjectDescription description;
   description.name = std::filesystem::path(o.input).stem().string();
   // An element file (thicket pack) and a hair model are recognised by their magic; anything
@@ -117,12 +133,17 @@ int simplify_mesh(const Options& o) {
   // A mesh is written with its own normals only: computed normals are a choice of the renderer
   // (the scene's "smooth"), not of a file written for another one.
   description.smooth = false;
-  PreparedObject object = prepare_object(description, 0, ClassificationSettings{});
+  PrepareOptions prepare;
+  prepare.cache_folder = cache;
+  PreparedObject object = [&] {
+    const ProgressStep step("importing " + o.input);
+    return prepare_object(description, 0, ClassificationSettings{}, prepare);
+  }();
+  note_ineffective_flags(o, object);
   std::vector<SimplifiedPart> parts;
   if (object.has_mesh()) {
     SimplifiedPart part;  // element detail
     const meshlod::Mesh* mesh = &object.mesh;
-    if (o.faces >= 0 && o.error > 0) throw InputError("--faces and --error exclude each other");
     meshlod::SimplifyResult decimated;
     if ((o.faces >= 0 && static_cast<size_t>(o.faces) < object.mesh.face_count()) || o.error > 0) {
       meshlod::SimplifyRequest request;
@@ -132,6 +153,8 @@ int simplify_mesh(const Options& o) {
         request.target_faces = static_cast<size_t>(std::max<long long>(o.faces, 1));
       }
       try {
+        const ProgressStep step(o.error > 0 ? "searching the coarsest level within --error"
+                                            : "decimating to --faces");
         decimated = meshlod::simplify(object.mesh, request);
       } catch (const std::invalid_argument& e) {
         throw InputError(o.input + ": " + e.what());
@@ -188,18 +211,21 @@ int simplify_mesh(const Options& o) {
 }
 
 // A scene: every object simplified for the scene's camera, one PLY per object in a folder.
-int simplify_scene(const Options& o) {
+int simplify_scene(const Options& o, const std::string& cache) {
   if (o.faces >= 0 || o.lambda > 0 || o.error > 0) {
     throw InputError(o.input +
                      ": --faces, --error and --lambda apply to a mesh; a scene's camera decides");
   }
+  make_output_folder(o.out, "-o");
   SceneDescription scene = load_scene(o.input);
   scene.camera = camera_at(scene, o.frame);
-  std::filesystem::create_directories(o.out);
-  std::vector<PreparedObject> objects = prepare_scene(scene);
+  PrepareOptions prepare;
+  prepare.cache_folder = cache;
+  std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
   // The frame's own plan, as `thicket render` makes it (render_frame): every object with its
   // own settings, the thin lens, shadows, and instances sharing copies by level.
   const FramePlan plan = plan_frame(objects, scene, !o.no_simplify);
+  OutputNames names;  // object and instance names, made safe file names
   auto write = [&](const std::string& name, const PreparedObject& object, SimplifiedObject& s,
                    const render::Transform3x4* transform) {
     if (s.parts.empty()) {
@@ -212,13 +238,15 @@ int simplify_scene(const Options& o) {
       if (transform) place_in_world(*transform, p);
       pointers.push_back(&p);
     }
-    const std::string path = o.out + "/" + name + ".ply";
+    const std::string stem = names.stem_for(name);
+    if (stem != name) std::cerr << name << ": written as " << stem << ".ply\n";
+    const std::string path = o.out + "/" + stem + ".ply";
     write_parts(path, pointers, object.color);
     size_t segments = 0;
     for (const SimplifiedPart* p : pointers) segments += p->curve_indices.size();
     if (segments > 0) {
       // The kept curves beside the triangles: a PLY has no curves.
-      const std::string hair = o.out + "/" + name + ".hair";
+      const std::string hair = o.out + "/" + stem + ".hair";
       write_simplified(hair, s.parts, object.color, true, true);  // the triangles: in the PLY
       std::cerr << hair << ": " << segments << " curve segments\n";
     }
@@ -276,18 +304,24 @@ Command add_simplify_command(CLI::App& parent) {
                   "Output mesh (.ply .obj .off) or hair model (.hair, the kept curves), or folder "
                   "for a scene (a PLY per object, and a .hair beside it for kept curves)")
       ->required();
-  app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces");
+  app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces")
+      ->check(integer_at_least(1))
+      ->default_str("all");
   app->add_option("--error", o->error,
                   "Element detail: the coarsest level whose Hausdorff error is at most E times "
                   "the bounding-box diagonal (0.01 = 1 %)")
-      ->check(CLI::Range(1e-12, 1.0));
+      ->check(CLI::Range(1e-12, 1.0))
+      ->default_str("none");
   app->add_option("--lambda", o->lambda, "Aggregates: keep this fraction (alpha = sqrt(lambda))")
-      ->check(CLI::Range(1e-12, 1.0));
+      ->check(CLI::Range(1e-12, 1.0))
+      ->default_str("1: all");
   app->add_flag("--no-simplify", o->no_simplify, "Scene: write every object whole");
   app->add_option("--frame", o->frame, "Scene: the frame of the camera path to simplify for");
+  o->common.add_to(app, true);
   return {app, [o] {
-            const bool scene = std::filesystem::path(o->input).extension() == ".json";
-            return scene ? simplify_scene(*o) : simplify_mesh(*o);
+            const std::string cache = o->common.apply();
+            const bool scene = lower_extension(o->input) == ".json";
+            return scene ? simplify_scene(*o, cache) : simplify_mesh(*o, cache);
           }};
 }
 

@@ -7,6 +7,7 @@
 #include "hybrid/assets/grouping.h"
 #include "hybrid/assets/hair_asset.h"
 #include "hybrid/assets/vertex_normals.h"
+#include "hybrid/diagnostics.h"
 #include "hybrid/frame/occluder_calibration.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
@@ -152,13 +153,11 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
     return o;
   }
   TriangleSoup soup;
-  bool untextured = false;  // uvs dropped (PrepareOptions::texcoords)
   if (const MeshSource* file = d.get<MeshSource>()) {
     soup = load_mesh(file->path);
     if (!options.texcoords && !soup.texcoord_indices.empty()) {
       soup.texcoords.clear();
       soup.texcoord_indices.clear();
-      untextured = true;
     }
   } else if (const SagebrushSettings* sagebrush = d.get<SagebrushSettings>()) {
     soup = generate_sagebrush(*sagebrush);
@@ -169,14 +168,9 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
   }
   ObjectPlacement{d.position, d.scale}.place_points(soup.positions);
   PreparedObject o = prepare_object(d, std::move(soup), id, classification);
-  // A mesh file's collapse sequence is cached beside it (meshlod checks it matches the mesh).
-  // Without its uvs the mesh is another mesh (seams welded), with its own cache; so it is with
-  // computed normals (split at creases).
-  if (const MeshSource* file = d.get<MeshSource>()) {
-    const std::string name =
-        file->path + (untextured ? ".untextured" : "") + (o.normals_computed ? ".normals" : "");
-    o.progressive_cache = meshlod::progressive_cache_path(name);
-  }
+  // Any mesh's collapse sequence, a file's or a generator's, is cached in the cache folder under
+  // the fingerprint of the mesh it was recorded from.
+  if (o.has_mesh()) o.progressive_cache_folder = usable_cache_folder(options.cache_folder);
   return o;
 }
 
@@ -198,6 +192,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     try {
       const ObjectDescription& d = scene.objects[i];
+      const ProgressStep step("importing " + d.name);
       const SimplificationSettings& settings =
           d.simplification ? *d.simplification : scene.simplification;
       objects.push_back(

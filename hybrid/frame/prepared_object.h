@@ -12,6 +12,7 @@
 
 #include "hybrid/frame/box.h"
 #include "hybrid/frame/scene.h"
+#include "hybrid/io/cache_folder.h"
 #include "meshlod/mesh.h"
 #include "render/instance.h"
 #include "meshlod/progressive_mesh.h"
@@ -27,8 +28,8 @@ struct PreparedObject {
   std::string name;
   bool simplify = true;
   bool smooth = true;  // ObjectDescription::smooth: the renderer gets the mesh's vertex normals
-  // The mesh's normals were computed at import (the file had none); its collapse sequence is
-  // then cached apart from the file's (MESH.normals.thkpm).
+  // The mesh's normals were computed at import (the file had none): they are computed again on
+  // each decimated level.
   bool normals_computed = false;
   std::optional<SimplificationSettings> simplification;  // the object's own override, if any
   size_t component_count = 0;
@@ -46,7 +47,8 @@ struct PreparedObject {
   // until then: a mesh large on screen in every frame is never decimated); every level after
   // that is a prefix extracted in time proportional to its size.
   std::shared_ptr<const meshlod::ProgressiveMesh> progressive;
-  std::string progressive_cache;  // where it is cached on disk ("" for generated meshes)
+  // The cache folder it is kept in across runs (hybrid/io/cache_folder.h; "" for none).
+  std::string progressive_cache_folder;
 
   // Aggregate detail: elements stored in their fixed priority order, with whole-asset statistics;
   // in memory, or in a memory-mapped element file of which each frame reads only its prefix.
@@ -91,9 +93,12 @@ struct PrepareOptions {
   // renderer shades with positions, normals and colours only, and in an indexed mesh every UV
   // seam is two boundaries that decimation must keep (bench/meshlod.md: a seamed sphere stops
   // at 844 faces, the same sphere without uvs goes down to 4), so rendering prepares without
-  // them: the seams weld shut and meshes decimate to their screen budget. A mesh prepared
-  // without its uvs caches its collapse sequence apart (MESH.untextured.thkpm).
+  // them: the seams weld shut and meshes decimate to their screen budget.
   bool texcoords = true;
+  // Where progressive meshes are cached across runs, named by what they were recorded from (so
+  // a mesh without its uvs, or with computed normals, is another entry): "" for no cache. The
+  // default is default_cache_folder() (hybrid/io/cache_folder.h).
+  std::string cache_folder = default_cache_folder();
 };
 
 // Loads or generates the object's geometry, applies its position and scale, classifies it and

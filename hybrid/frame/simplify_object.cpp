@@ -1,13 +1,18 @@
 #include "hybrid/frame/simplify_object.h"
 
+#include "hybrid/diagnostics.h"
+#include "hybrid/io/cache_folder.h"
+
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
 
 #include "hybrid/assets/vertex_normals.h"
+#include "hybrid/diagnostics.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/input_error.h"
+#include "hybrid/io/cache_folder.h"
 #include "meshlod/progressive_mesh.h"
 #include "render/ray_visibility.h"
 #include "stochastic/occluders.h"
@@ -195,10 +200,14 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
         const auto start = std::chrono::steady_clock::now();
         meshlod::ProgressiveSettings recording;
         recording.measure_errors = false;
+        const ProgressStep step("recording the progressive mesh of " + o.name + " (" +
+                                std::to_string(o.mesh.face_count()) + " faces)");
         o.progressive = std::make_shared<const meshlod::ProgressiveMesh>(
-            o.progressive_cache.empty()
+            o.progressive_cache_folder.empty()
                 ? meshlod::build_progressive_mesh(o.mesh, recording)
-                : meshlod::load_or_build_progressive_mesh(o.mesh, recording, o.progressive_cache));
+                : meshlod::load_or_build_progressive_mesh(
+                      o.mesh, recording,
+                      progressive_cache_file(o.progressive_cache_folder, o.mesh, recording)));
         out.new_level_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       }

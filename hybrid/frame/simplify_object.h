@@ -32,14 +32,14 @@ struct SimplifiedObject {
 
 // Plans the object for the camera (plan_object) and produces what the plan says: the mesh part
 // at its level (extracted from the object's progressive mesh, which the first decimated frame
-// records and, for mesh files, caches on disk), the aggregate's first (lambda + t) N elements
+// records and caches in its cache folder), the aggregate's first (lambda + t) N elements
 // scaled and recoloured, and its occluder set from the far end of the order.
 //
 // Throws InputError when the object's element file turns out corrupted in the chunks this plan
 // reads (each chunk is verified the first time it is read), std::invalid_argument for settings
 // out of their stated ranges (scene.h), std::bad_alloc when memory runs out. Not thread-safe for
 // one `object`: the first decimated plan records object.progressive (and may write its cache
-// file, object.progressive_cache, atomically), and the element file's verification state
+// file in object.progressive_cache_folder, atomically), and the element file's verification state
 // changes as chunks are read. Different objects may be simplified on different threads at once;
 // the result depends only on the object, the plan and the settings, never on the thread.
 SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCamera& camera,

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "hybrid/io/atomic_file.h"
+#include "files/atomic_file.h"
 #include "hybrid/input_error.h"
 #include "stochastic/curves.h"
 
@@ -228,7 +228,7 @@ void write_hair(const std::string& path, const SimplifiedPart& part) {
   append(points);
   append(thickness);
   append(colors);
-  write_file_atomically(path, bytes);
+  files::write_file_atomically(path, bytes);
 }
 
 }  // namespace thicket::hybrid

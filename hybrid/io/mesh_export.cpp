@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "hybrid/input_error.h"
-#include "hybrid/io/atomic_file.h"
+#include "files/atomic_file.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -184,7 +184,7 @@ void write_parts(const std::string& path, const std::vector<const SimplifiedPart
   } else {
     throw InputError(path + ": output must be .ply, .obj or .off (got '" + ext + "')");
   }
-  write_file_atomically(path, out);
+  files::write_file_atomically(path, out);
 }
 
 }  // namespace thicket::hybrid

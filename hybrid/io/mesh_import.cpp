@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "hybrid/input_error.h"
+#include "hybrid/io/obj_numbers.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
 #include "hybrid/io/weld.h"
 
@@ -45,12 +46,22 @@ void check_soup(const std::string& path, const TriangleSoup& soup) {
       }
     }
   };
+  // Colours are albedos: finite and in [0, 1] (an OFF face colour or an .mtl Kd of 1e300 would
+  // otherwise reach the image as NaN).
+  for (size_t i = 0; i < soup.face_colors.size(); ++i) {
+    const float c = soup.face_colors[i];
+    if (!(c >= 0.f && c <= 1.f)) {
+      throw InputError(path + ": face " + std::to_string(i / 3 + 1) + " has colour component " +
+                       std::to_string(c) + ", outside [0, 1]");
+    }
+  }
   check(soup.normals, 3, soup.normal_indices, "normal");
   check(soup.texcoords, 2, soup.texcoord_indices, "texture coordinate");
   if (soup.face_count() == 0) throw InputError(path + ": the mesh has no faces");
 }
 
 TriangleSoup load_obj(const std::string& path) {
+  check_obj_numbers(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;

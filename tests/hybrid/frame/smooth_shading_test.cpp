@@ -259,7 +259,7 @@ TEST_F(SmoothSphere, DecimatedLevelsOfComputedNormalsFollowTheirSurface) {
   std::vector<PreparedObject> objects = prepare_scene(scene);
   PreparedObject& o = objects[0];
   ASSERT_TRUE(o.normals_computed);
-  o.progressive_cache.clear();  // no cache file beside the test's mesh
+  o.progressive_cache_folder.clear();  // recorded from the mesh changed below, not cached
   for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
     o.mesh.vertex_normals[3 * v] = 1.f;  // all along +x
     o.mesh.vertex_normals[3 * v + 1] = o.mesh.vertex_normals[3 * v + 2] = 0.f;

@@ -321,13 +321,15 @@ TEST(AttributesRender, PreparedWithoutUvsASeamedMeshDecimatesToItsBudget) {
   scene.camera.look_at = {0.f, 0.f, 0.f};
   PrepareOptions render;
   render.texcoords = false;
-  std::vector<PreparedObject> textured = prepare_scene(scene);
+  render.cache_folder.clear();  // the test's levels are recorded, not read from a cache
+  PrepareOptions keep_uvs;
+  keep_uvs.cache_folder.clear();
+  std::vector<PreparedObject> textured = prepare_scene(scene, keep_uvs);
   std::vector<PreparedObject> untextured = prepare_scene(scene, render);
   ASSERT_FALSE(textured[0].mesh.texcoords.empty());
   EXPECT_TRUE(untextured[0].mesh.texcoords.empty());
   EXPECT_EQ(untextured[0].mesh.vertex_count(), 2u + 29u * 60u);  // one vertex per point
   EXPECT_GT(textured[0].mesh.vertex_count(), untextured[0].mesh.vertex_count());  // seams split
-  EXPECT_NE(textured[0].progressive_cache, untextured[0].progressive_cache);
 
   const SimplifiedObject a = simplify_object(untextured[0], scene.camera, scene.simplification, 1);
   const SimplifiedObject b = simplify_object(textured[0], scene.camera, scene.simplification, 1);
@@ -339,8 +341,6 @@ TEST(AttributesRender, PreparedWithoutUvsASeamedMeshDecimatesToItsBudget) {
   EXPECT_LE(a.plan.mesh->faces_rendered, budget);
   EXPECT_GT(a.plan.mesh->faces_rendered, budget / 2);
   EXPECT_GT(b.plan.mesh->faces_rendered, 2 * budget);  // what the uvs cost: why render drops them
-  std::filesystem::remove(textured[0].progressive_cache);
-  std::filesystem::remove(untextured[0].progressive_cache);
 }
 
 }  // namespace
