@@ -191,6 +191,17 @@ Image read_image(const std::string& path) {
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.depth != 1) {
     fail(path, "not a 2D image with at least one channel");
   }
+  // A header is a few bytes that can claim any size: what reading it would allocate (colour,
+  // one channel at a time, and the optional channels: 8 floats a pixel) is checked against the
+  // machine's memory before anything is allocated.
+  const double needed = 32.0 * double(spec.width) * double(spec.height);
+  const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && needed > 0.5 * memory) {
+    fail(path, "claims " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                   " pixels, which needs " + std::to_string(needed / (1u << 30)) +
+                   " GiB to read; this machine has " + std::to_string(memory / (1u << 30)) +
+                   " GiB");
+  }
   Image image;
   image.width = spec.width;
   image.height = spec.height;

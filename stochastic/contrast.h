@@ -11,6 +11,13 @@ namespace thicket::stochastic {
 
 using Color = std::array<float, 3>;
 
+// The range of a colour read from any input (a mesh's, a material's, an element file's): linear
+// RGB albedo, finite and in [0, kMaxColor]. Above 1 is not physical but renders as given; the
+// bound keeps Eq 13's sums and the renderer's products far from float overflow (a colour of
+// 1e300 in a file would otherwise reach the image as infinity or NaN).
+constexpr float kMaxColor = 1e6f;
+inline bool valid_color_component(float c) { return c >= 0.f && c <= kMaxColor; }
+
 // Eq 23: alpha = sqrt( min(lambda*k1/b, k_max) / min(k1/b, k_max) ).
 //   k1: elements per pixel at b = 1 (unsimplified); b = B/B0; k_max: the most visible elements a
 //   pixel can average (the renderer's samples per pixel). With k_max = +inf this is Eq 22,

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "files/atomic_file.h"
+#include "stochastic/contrast.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
 #include "stochastic/transition.h"
@@ -304,8 +305,10 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   for (size_t k = 0; k < g; ++k) {
     for (int ch = 0; ch < 3; ++ch) {
       const float mean = st.groups[k].mean[ch], variance = st.groups[k].variance[ch];
-      if (!(mean >= 0.f && mean <= 1.f) || !(variance >= 0.f && variance <= 1.f)) {
-        fail("group " + std::to_string(k) + " has a mean colour or variance outside [0, 1]");
+      if (!valid_color_component(mean) ||
+          !(variance >= 0.f && variance <= kMaxColor * kMaxColor)) {
+        fail("group " + std::to_string(k) + " has a mean colour or variance that is negative, "
+                                            "not finite or beyond " + std::to_string(kMaxColor));
       }
     }
   }
@@ -452,13 +455,19 @@ void ElementFile::fail(const std::string& what) const {
 }
 
 ElementFile::ElementFile(const std::string& path) : path_(path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO (or a device) named as an element file must not block the open; it is
+  // refused below, as anything but a regular file is.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) fail(std::string("cannot open: ") + std::strerror(errno));
   struct stat info;
   if (::fstat(fd, &info) != 0) {
     const int error = errno;
     ::close(fd);
     fail(std::string("cannot stat: ") + std::strerror(error));
+  }
+  if (!S_ISREG(info.st_mode)) {
+    ::close(fd);
+    fail("not a regular file");
   }
   size_ = static_cast<size_t>(info.st_size);
   if (size_ < kHeaderBytes) {
@@ -673,7 +682,9 @@ void ElementFile::verify_chunk(size_t chunk) {
     }
     for (int ch = 0; ch < 3; ++ch) {
       const float c = arrays.colors[3 * e + ch];
-      if (!(c >= 0.f && c <= 1.f)) fail(element + " has a colour outside [0, 1]");
+      if (!valid_color_component(c)) {
+        fail(element + " has a colour that is negative, not finite or beyond 1e6");
+      }
     }
     for (size_t i = 3 * size_t{vo[e]}; i < 3 * size_t{vo[e + 1]}; ++i) {
       if (!std::isfinite(arrays.positions[i])) fail(element + " has a non-finite position");

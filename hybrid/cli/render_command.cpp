@@ -1,5 +1,7 @@
 #include "hybrid/cli/render_command.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -142,6 +144,20 @@ void check_outputs_against(const RenderOptions& o, const SceneDescription& scene
   if (!o.stats.empty()) check_output_file(o.stats, "--stats", {".json"}, inputs);
 }
 
+// A 65536 x 65536 frame is a legal size and 120 GiB of pixels: refused before the import, with
+// what it needs (the image's channels: colour, alpha, depth, id, lambda and the sample sums).
+void check_image_fits(const SceneDescription& scene) {
+  const double needed = 32.0 * double(scene.camera.width) * double(scene.camera.height);
+  const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && needed > 0.5 * memory) {
+    throw InputError(scene.source + ": a " + std::to_string(scene.camera.width) + " x " +
+                     std::to_string(scene.camera.height) + " image needs " +
+                     std::to_string(needed / (1u << 30)) + " GiB for its pixels; this machine has " +
+                     std::to_string(memory / (1u << 30)) + " GiB (render it in parts with --size "
+                     "and --set camera.*, or at a smaller size)");
+  }
+}
+
 void apply_flags(const RenderOptions& o, SceneDescription& scene) {
   if (o.spp > 0) scene.render.samples_per_axis = static_cast<int>(std::lround(std::sqrt(o.spp)));
   if (o.seed >= 0) scene.render.seed = static_cast<uint64_t>(o.seed);
@@ -171,6 +187,7 @@ int run(const RenderOptions& o) {
   SceneDescription scene = load_scene(o.scene, scene_assignments(o), &camera_given);
   check_outputs_against(o, scene, first, animation);
   apply_flags(o, scene);
+  check_image_fits(scene);
   if (animation && last > first && scene.camera_path.empty()) {
     note("--frames " + o.frames + ": the scene has no camera.path, so every frame is the same");
   }

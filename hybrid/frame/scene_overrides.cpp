@@ -3,6 +3,8 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <vector>
 
 #include "hybrid/diagnostics.h"
 #include "hybrid/frame/scene_json.h"
@@ -80,13 +82,34 @@ void apply_override(json& scene, const std::string& assignment) {
 }
 
 json read_scene_json(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
+    throw InputError(path + ": not a regular file (a FIFO or device would block the read)");
+  }
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
+  // Duplicate keys are refused (nlohmann keeps the last silently): each object's keys so far,
+  // innermost last.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.empty() &&
+        !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty()) {
+      duplicate = parsed.get<std::string>();
+    }
+    return true;
+  };
+  json j;
   try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": " + e.what());  // nlohmann's message has the line and column
+    j = json::parse(in, check);
+  } catch (const json::exception& e) {
+    // nlohmann's message has the line and column; numbers beyond a double (1e400) come here too.
+    throw InputError(path + ": " + e.what());
   }
+  if (!duplicate.empty()) throw InputError(path + ": the key '" + duplicate + "' is given twice");
+  return j;
 }
 
 SceneDescription load_scene(const std::string& path, const std::vector<std::string>& assignments,

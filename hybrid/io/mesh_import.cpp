@@ -13,6 +13,7 @@
 #include "hybrid/io/obj_numbers.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
 #include "hybrid/io/weld.h"
+#include "stochastic/contrast.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -46,13 +47,13 @@ void check_soup(const std::string& path, const TriangleSoup& soup) {
       }
     }
   };
-  // Colours are albedos: finite and in [0, 1] (an OFF face colour or an .mtl Kd of 1e300 would
-  // otherwise reach the image as NaN).
+  // Colours are albedos in stochastic::kMaxColor's range (an OFF face colour or an .mtl Kd of
+  // 1e300 would otherwise reach the image as NaN).
   for (size_t i = 0; i < soup.face_colors.size(); ++i) {
     const float c = soup.face_colors[i];
-    if (!(c >= 0.f && c <= 1.f)) {
+    if (!stochastic::valid_color_component(c)) {
       throw InputError(path + ": face " + std::to_string(i / 3 + 1) + " has colour component " +
-                       std::to_string(c) + ", outside [0, 1]");
+                       std::to_string(c) + ", outside [0, 1e6]");
     }
   }
   check(soup.normals, 3, soup.normal_indices, "normal");

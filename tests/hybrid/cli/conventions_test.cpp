@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include "render/image_io.h"
@@ -408,6 +409,56 @@ TEST(CliReliability, ObjectNamesNeverBecomePaths) {
   EXPECT_TRUE(fs::exists(dir + "/x/y/out/dup-2.ply"));
   EXPECT_FALSE(fs::exists(dir + "/x/escaped.ply"));
   EXPECT_FALSE(fs::exists(dir + "/x/y/escaped.ply"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliReliability, InputsThatAskForHugeMemoryOrBlockAreRefused) {
+  const std::string dir = folder();
+  write(dir + "/s.json", kScene);
+  // A legal size whose pixels alone need 120 GiB: refused before any import.
+  Outcome r = run("render " + dir + "/s.json -o " + dir + "/a.png --size 65536x65536");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "a 65536 x 65536 image needs")) << r.output;
+  // A FIFO as a scene would block a plain read for ever.
+  ASSERT_EQ(::mkfifo((dir + "/fifo.json").c_str(), 0600), 0);
+  r = run("render " + dir + "/fifo.json -o " + dir + "/a.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "not a regular file")) << r.output;
+  ASSERT_EQ(::mkfifo((dir + "/fifo.thkel").c_str(), 0600), 0);
+  write(dir + "/e.json", R"({"objects": [{"elements": "fifo.thkel"}]})");
+  r = run("render " + dir + "/e.json -o " + dir + "/a.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "not a regular file")) << r.output;
+  // Duplicate keys (the JSON library keeps the last silently) and numbers beyond a double.
+  write(dir + "/dup.json", R"({"render": {"spp": 4, "spp": 16}, "objects": []})");
+  r = run("render " + dir + "/dup.json -o " + dir + "/a.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "dup.json: the key 'spp' is given twice")) << r.output;
+  write(dir + "/big.json", R"({"camera": {"fov": 1e400}, "objects": []})");
+  r = run("render " + dir + "/big.json -o " + dir + "/a.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "big.json: ")) << r.output;
+}
+
+TEST(CliReliability, AHugeImageHeaderIsRefusedBeforeAllocating) {
+  const std::string dir = folder();
+  // A PNG (signature, IHDR claiming 60000 x 60000 RGB, an empty IDAT, IEND; each chunk with its
+  // CRC-32): 57 bytes that ask for 10 GB of pixels.
+  const unsigned char png[] = {
+      0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44,
+      0x52, 0x00, 0x00, 0xea, 0x60, 0x00, 0x00, 0xea, 0x60, 0x08, 0x02, 0x00, 0x00, 0x00, 0x0f,
+      0xb0, 0xe2, 0x15, 0x00, 0x00, 0x00, 0x00, 0x49, 0x44, 0x41, 0x54, 0x35, 0xaf, 0x06, 0x1e,
+      0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+  std::ofstream(dir + "/huge.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png), sizeof png);
+  write_uniform(dir + "/small.png", 10);
+  const Outcome r = run("compare " + dir + "/huge.png " + dir + "/small.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "huge.png")) << r.output;
+  EXPECT_TRUE(contains(r.output, "60000 x 60000")) << r.output;
 }
 
 }  // namespace
