@@ -17,6 +17,7 @@
 #include "hybrid/cli/demo_command.h"
 #include "hybrid/cli/pack_command.h"
 #include "hybrid/cli/render_command.h"
+#include "hybrid/cli/scene_command.h"
 #include "hybrid/cli/simplify_command.h"
 #include "hybrid/input_error.h"
 
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_simplify_command(app));
   commands.push_back(cli::add_pack_command(app));
   commands.push_back(cli::add_bench_command(app));
+  commands.push_back(cli::add_scene_command(app));
 
   try {
     app.parse(argc, argv);

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <stdexcept>
 
 #include "hybrid/frame/scene_json.h"
+#include "hybrid/frame/scene_keys.h"
 #include "hybrid/input_error.h"
 
 namespace thicket::hybrid {
@@ -31,13 +33,37 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// Reads one JSON object, checking that every key it has is one it knows.
+// "objects[3].generator" -> "objects[].generator": a JSON path as the key table names it.
+std::string pattern_of(const std::string& path) {
+  std::string pattern;
+  for (size_t i = 0; i < path.size(); ++i) {
+    pattern += path[i];
+    if (path[i] == '[') i = path.find(']', i) - 1;
+  }
+  return pattern;
+}
+
+// The key type (scene_keys.h) that a value of type T is read as.
+template <typename T>
+constexpr KeyType key_type_of() {
+  if constexpr (std::is_same_v<T, bool>) return KeyType::boolean;
+  if constexpr (std::is_same_v<T, std::string>) return KeyType::string;
+  if constexpr (std::is_integral_v<T>) return KeyType::integer;
+  return KeyType::number;
+}
+
+// Reads one JSON object, checking that every key it has is one it knows. Every key it is asked
+// about is looked up in the key table (scene_keys.h), whose range it applies: asking about a key
+// the table does not have throws std::logic_error, a programming error.
 class Reader {
  public:
-  Reader(const json& j, std::string source, std::string path)
-      : j_(j), source_(std::move(source)), path_(std::move(path)) {
+  // pattern: the object's path as the key table names it (pattern_of(path) unless given).
+  Reader(const json& j, std::string source, std::string path, std::string pattern)
+      : j_(j), source_(std::move(source)), path_(std::move(path)), pattern_(std::move(pattern)) {
     if (!j_.is_object()) fail("", "must be an object");
   }
+  Reader(const json& j, const std::string& source, const std::string& path)
+      : Reader(j, source, path, pattern_of(path)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     const std::string where = key.empty() ? path_ : at(key);
@@ -45,17 +71,27 @@ class Reader {
   }
   std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   const std::string& source() const { return source_; }
+  // The keys of a section whose keys depend on its type: "generator" -> "generator(rock)".
+  void narrow(const std::string& variant) { pattern_ += "(" + variant + ")"; }
+  const SceneKey& key_of(const std::string& key) const {
+    return scene_key(pattern_.empty() ? key : pattern_ + "." + key);
+  }
   bool has(const std::string& key) {
+    key_of(key);
     known_.insert(key);
     return j_.contains(key);
   }
   const json& raw(const std::string& key) {
-    known_.insert(key);
+    has(key);
     return j_.at(key);
   }
 
   template <typename T>
   void get(const std::string& key, T& value) {
+    const SceneKey& k = key_of(key);
+    if (k.type != key_type_of<T>()) {
+      throw std::logic_error("scene key '" + std::string(k.path) + "' is read as another type");
+    }
     if (!has(key)) return;
     const json& v = j_.at(key);
     if constexpr (std::is_same_v<T, bool>) {
@@ -64,18 +100,28 @@ class Reader {
     } else if constexpr (std::is_same_v<T, std::string>) {
       if (!v.is_string()) fail(key, "must be a string");
       value = v.get<std::string>();
+      const std::vector<std::string> choices = k.choice_list();
+      if (!choices.empty() && std::find(choices.begin(), choices.end(), value) == choices.end()) {
+        fail(key, choice_error(k, value));
+      }
     } else if constexpr (std::is_integral_v<T>) {
       if (!v.is_number_integer() || (std::is_unsigned_v<T> && v.get<long long>() < 0)) {
         fail(key, std::is_unsigned_v<T> ? "must be a non-negative integer" : "must be an integer");
       }
       value = v.get<T>();
+      check_range(k, key, v.get<double>());
     } else {
       if (!v.is_number()) fail(key, "must be a number");
       value = v.get<T>();
       if (!std::isfinite(static_cast<double>(value))) fail(key, "must be finite");
+      check_range(k, key, v.get<double>());
     }
   }
   void get(const std::string& key, std::array<float, 3>& value) {
+    const SceneKey& k = key_of(key);
+    if (k.type != KeyType::vec3 && k.type != KeyType::scale) {
+      throw std::logic_error("scene key '" + std::string(k.path) + "' is not [x, y, z]");
+    }
     if (!has(key)) return;
     const json& v = j_.at(key);
     if (!v.is_array() || v.size() != 3 ||
@@ -85,11 +131,8 @@ class Reader {
     for (int i = 0; i < 3; ++i) {
       value[i] = v[i].get<float>();
       if (!std::isfinite(value[i])) fail(key, "must hold finite numbers");
+      check_range(k, key, v[i].get<double>());
     }
-  }
-  template <typename T>
-  void require_range(const std::string& key, T value, T lo, T hi, const std::string& what) {
-    if (!(value >= lo && value <= hi)) fail(key, what);
   }
 
   // Reports the first key that nothing asked for, with the nearest known key as a suggestion.
@@ -108,96 +151,88 @@ class Reader {
   }
 
  private:
+  // The JSON value is checked, not the converted one, so that 5e9 leaves fail rather than wrap.
+  void check_range(const SceneKey& k, const std::string& key, double value) const {
+    if (!(value >= k.min && value <= k.max)) fail(key, k.range_error);
+  }
+
   const json& j_;
-  std::string source_, path_;
+  std::string source_, path_, pattern_;
   std::set<std::string> known_;
 };
 
+SagebrushSettings read_sagebrush(Reader& g) {
+  SagebrushSettings s;
+  g.get("seed", s.seed);
+  g.get("leaves", s.leaves);
+  g.get("height", s.height);
+  g.get("width", s.width);
+  g.get("leaf_length", s.leaf_length);
+  g.get("leaf_width", s.leaf_width);
+  g.get("flower_fraction", s.flower_fraction);
+  g.get("leaves_per_twig", s.leaves_per_twig);
+  return s;
+}
+
+TerrainSettings read_terrain(Reader& g) {
+  TerrainSettings t;
+  g.get("seed", t.seed);
+  g.get("size", t.size);
+  g.get("resolution", t.resolution);
+  g.get("height", t.height);
+  g.get("flat_radius", t.flat_radius);
+  return t;
+}
+
+RockSettings read_rock(Reader& g) {
+  RockSettings r;
+  g.get("seed", r.seed);
+  g.get("radius", r.radius);
+  g.get("segments", r.segments);
+  g.get("rings", r.rings);
+  g.get("roughness", r.roughness);
+  g.get("color", r.color);
+  return r;
+}
+
+GrassSettings read_grass(Reader& g) {
+  GrassSettings x;
+  g.get("seed", x.seed);
+  g.get("blades", x.blades);
+  g.get("size", x.size);
+  g.get("height", x.height);
+  g.get("width", x.width);
+  g.get("seed_head_fraction", x.seed_head_fraction);
+  g.get("patches", x.patches);
+  return x;
+}
+
+FurballSettings read_furball(Reader& g) {
+  FurballSettings x;
+  g.get("seed", x.seed);
+  g.get("hairs", x.hairs);
+  g.get("radius", x.radius);
+  g.get("hair_length", x.hair_length);
+  g.get("hair_width", x.hair_width);
+  g.get("rings", x.rings);
+  g.get("segments", x.segments);
+  return x;
+}
+
+// "generator": {"type", ...}: the type's keys, each range checked by the key table.
 void read_generator(Reader& parent, ObjectDescription& object, const std::string& source) {
   Reader g(parent.raw("generator"), source, parent.at("generator"));
   std::string type;
-  g.get("type", type);
-  if (type == "sagebrush") {
-    SagebrushSettings s;
-    g.get("seed", s.seed);
-    g.get("leaves", s.leaves);
-    g.get("height", s.height);
-    g.get("width", s.width);
-    g.get("leaf_length", s.leaf_length);
-    g.get("leaf_width", s.leaf_width);
-    g.get("flower_fraction", s.flower_fraction);
-    g.get("leaves_per_twig", s.leaves_per_twig);
-    g.require_range("leaves", s.leaves, 1u, 400000000u, "must be in [1, 4e8]");
-    g.require_range("leaves_per_twig", s.leaves_per_twig, 1u, 1000000u, "must be positive");
-    for (auto [key, v] : {std::pair{"height", s.height},
-                          {"width", s.width},
-                          {"leaf_length", s.leaf_length},
-                          {"leaf_width", s.leaf_width}}) {
-      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
-    }
-    g.require_range("flower_fraction", s.flower_fraction, 0.f, 1.f, "must be in [0, 1]");
-    object.source = s;
-  } else if (type == "terrain") {
-    TerrainSettings t;
-    g.get("seed", t.seed);
-    g.get("size", t.size);
-    g.get("resolution", t.resolution);
-    g.get("height", t.height);
-    g.get("flat_radius", t.flat_radius);
-    g.require_range("resolution", t.resolution, 2u, 20000u, "must be in [2, 20000]");
-    g.require_range("size", t.size, 1e-30f, 1e30f, "must be positive");
-    object.source = t;
-  } else if (type == "rock") {
-    RockSettings r;
-    g.get("seed", r.seed);
-    g.get("radius", r.radius);
-    g.get("segments", r.segments);
-    g.get("rings", r.rings);
-    g.get("roughness", r.roughness);
-    g.get("color", r.color);
-    g.require_range("segments", r.segments, 3u, 20000u, "must be in [3, 20000]");
-    g.require_range("rings", r.rings, 2u, 20000u, "must be in [2, 20000]");
-    g.require_range("radius", r.radius, 1e-30f, 1e30f, "must be positive");
-    g.require_range("roughness", r.roughness, 0.f, 1.f, "must be in [0, 1]");
-    object.source = r;
-  } else if (type == "grass") {
-    GrassSettings x;
-    g.get("seed", x.seed);
-    g.get("blades", x.blades);
-    g.get("size", x.size);
-    g.get("height", x.height);
-    g.get("width", x.width);
-    g.get("seed_head_fraction", x.seed_head_fraction);
-    g.get("patches", x.patches);
-    g.require_range("blades", x.blades, 1u, 400000000u, "must be in [1, 4e8]");
-    g.require_range("patches", x.patches, 1u, 1024u, "must be in [1, 1024]");
-    for (auto [key, v] : {std::pair{"size", x.size}, {"height", x.height}, {"width", x.width}}) {
-      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
-    }
-    g.require_range("seed_head_fraction", x.seed_head_fraction, 0.f, 1.f, "must be in [0, 1]");
-    object.source = x;
-  } else if (type == "furball") {
-    FurballSettings x;
-    g.get("seed", x.seed);
-    g.get("hairs", x.hairs);
-    g.get("radius", x.radius);
-    g.get("hair_length", x.hair_length);
-    g.get("hair_width", x.hair_width);
-    g.get("rings", x.rings);
-    g.get("segments", x.segments);
-    g.require_range("hairs", x.hairs, 1u, 400000000u, "must be in [1, 4e8]");
-    g.require_range("rings", x.rings, 1u, 1024u, "must be in [1, 1024]");
-    g.require_range("segments", x.segments, 1u, 1024u, "must be in [1, 1024]");
-    for (auto [key, v] : {std::pair{"radius", x.radius},
-                          {"hair_length", x.hair_length},
-                          {"hair_width", x.hair_width}}) {
-      g.require_range(key, v, 1e-30f, 1e30f, "must be positive");
-    }
-    object.source = x;
-  } else {
-    g.fail("type",
-           "must be \"sagebrush\", \"terrain\", \"rock\", \"grass\" or \"furball\" (got \"" + type +
-               "\")");
+  g.get("type", type);  // one of the table's choices, or absent
+  if (type.empty()) g.fail("type", choice_error(g.key_of("type"), type));
+  g.narrow(type);
+  if (type == "sagebrush") object.source = read_sagebrush(g);
+  if (type == "terrain") object.source = read_terrain(g);
+  if (type == "rock") object.source = read_rock(g);
+  if (type == "grass") object.source = read_grass(g);
+  if (type == "furball") object.source = read_furball(g);
+  if (std::holds_alternative<std::monostate>(object.source)) {
+    throw std::logic_error("generator type '" + type + "' has no reader");
   }
   g.finish();
 }
@@ -206,34 +241,24 @@ void read_generator(Reader& parent, ObjectDescription& object, const std::string
 void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("enabled", x.enabled);
   s.get("h", x.h);
-  s.require_range("h", x.h, 1e-12, 0.5, "must be in (0, 1/2] (the paper: h > 1/2 never)");
-  if (s.has("lambda_model")) {
-    std::string model;
-    s.get("lambda_model", model);
-    if (model != "footprint" && model != "linear") {
-      s.fail("lambda_model", "must be \"footprint\" or \"linear\" (got \"" + model + "\")");
-    }
+  std::string model;
+  s.get("lambda_model", model);  // one of the key table's choices, or absent
+  if (!model.empty()) {
     x.lambda_model = model == "linear" ? SimplificationSettings::LambdaModel::linear
                                        : SimplificationSettings::LambdaModel::footprint;
   }
   s.get("transition", x.transition);
-  s.require_range("transition", x.transition, 0.0, 0.5, "must be in [0, 0.5]");
   s.get("area", x.area);
   s.get("depth", x.depth);
   s.get("coverage", x.coverage);
   s.get("contrast", x.contrast);
   s.get("occluders", x.occluders);
   s.get("lambda", x.lambda_override);
-  s.require_range("lambda", x.lambda_override, 0.0, 1.0,
-                  "must be in [0, 1] (0: from the screen size, Eq 1-2)");
   s.get("patches", x.patches);
   s.get("patch_blend", x.patch_blend);
   s.get("faces_per_pixel", x.faces_per_pixel);
-  s.require_range("faces_per_pixel", x.faces_per_pixel, 1e-9, 1e9, "must be positive");
   s.get("h_blur", x.h_blur);
-  s.require_range("h_blur", x.h_blur, 1e-12, 0.5, "must be in (0, 1/2]");
   s.get("instance_levels", x.instance_levels);
-  s.require_range("instance_levels", x.instance_levels, 0, 64, "must be in [0, 64]");
   s.get("max_element_faces", x.classification.max_element_faces);
   s.get("max_element_relative_size", x.classification.max_element_relative_size);
   s.get("min_aggregate_elements", x.classification.min_aggregate_elements);
@@ -280,18 +305,18 @@ InstanceDescription read_instance(Reader& in, const std::vector<ObjectDescriptio
     }
     for (int k = 0; k < 12; ++k) instance.transform[k] = v[k].get<float>();
   } else {
-    std::array<float, 3> position{0, 0, 0}, rotation{0, 0, 0}, scale{1, 1, 1};
-    in.get("position", position);
-    in.get("rotation", rotation);
+    InstancePlacement p;
+    in.get("position", p.position);
+    in.get("rotation", p.rotation);
     if (in.has("scale")) {
       const json& v = in.raw("scale");
       if (v.is_number()) {
-        scale.fill(v.get<float>());
+        p.scale.fill(v.get<float>());
       } else {
-        in.get("scale", scale);
+        in.get("scale", p.scale);
       }
     }
-    instance.transform = compose_transform(position, rotation, scale);
+    instance.transform = compose_transform(p.position, p.rotation, p.scale);
   }
   if (matrix && (in.has("position") || in.has("rotation") || in.has("scale"))) {
     in.fail("transform", "cannot be combined with position, rotation or scale");
@@ -315,9 +340,7 @@ void read_camera(Reader& c, const std::string& source, SceneDescription& scene) 
   c.get("up", scene.camera.up);
   c.get("fov", scene.camera.vertical_fov_degrees);
   c.get("lens_radius", scene.lens.lens_radius);
-  c.require_range("lens_radius", scene.lens.lens_radius, 0.f, 1e30f, "must be >= 0");
   c.get("focus_distance", scene.lens.focus_distance);
-  c.require_range("focus_distance", scene.lens.focus_distance, 0.f, 1e30f, "must be >= 0");
   if (c.has("shutter")) {
     std::array<float, 3> shutter{0, 0, 0};
     const json& v = c.raw("shutter");
@@ -325,15 +348,19 @@ void read_camera(Reader& c, const std::string& source, SceneDescription& scene) 
       c.fail("shutter", "must be [open, close] in frame time");
     }
     shutter[0] = v[0].get<float>(), shutter[1] = v[1].get<float>();
-    if (!(0 <= shutter[0] && shutter[0] <= shutter[1] && shutter[1] <= 1)) {
-      c.fail("shutter", "must satisfy 0 <= open <= close <= 1");
+    const SceneKey& k = c.key_of("shutter");
+    if (!(k.min <= shutter[0] && shutter[0] <= shutter[1] && shutter[1] <= k.max)) {
+      c.fail("shutter", k.range_error);
     }
     scene.lens.shutter_open = shutter[0], scene.lens.shutter_close = shutter[1];
   }
   c.get("velocity", scene.lens.velocity);
   if (c.has("path")) {
     const json& keys = c.raw("path");
-    if (!keys.is_array() || keys.empty()) c.fail("path", "must be a non-empty array of keys");
+    const SceneKey& path_key = c.key_of("path");
+    if (!keys.is_array() || double(keys.size()) < path_key.min) {
+      c.fail("path", path_key.range_error);
+    }
     for (size_t k = 0; k < keys.size(); ++k) {
       Reader key(keys[k], source, "camera.path[" + std::to_string(k) + "]");
       CameraKey ck;
@@ -344,7 +371,6 @@ void read_camera(Reader& c, const std::string& source, SceneDescription& scene) 
       key.get("eye", ck.eye);
       key.get("look_at", ck.look_at);
       key.get("fov", ck.fov);
-      key.require_range("fov", ck.fov, 0.01f, 179.f, "must be in (0, 180) degrees");
       if (!scene.camera_path.empty() && !(ck.frame > scene.camera_path.back().frame)) {
         key.fail("frame", "must be greater than the previous key's frame");
       }
@@ -352,8 +378,6 @@ void read_camera(Reader& c, const std::string& source, SceneDescription& scene) 
       scene.camera_path.push_back(ck);
     }
   }
-  c.require_range("fov", scene.camera.vertical_fov_degrees, 0.01f, 179.f,
-                  "must be in (0, 180) degrees");
   c.finish();
 }
 
@@ -361,8 +385,6 @@ void read_camera(Reader& c, const std::string& source, SceneDescription& scene) 
 void read_render(Reader& r, SceneDescription& scene) {
   r.get("width", scene.camera.width);
   r.get("height", scene.camera.height);
-  r.require_range("width", scene.camera.width, 1, 65536, "must be in [1, 65536]");
-  r.require_range("height", scene.camera.height, 1, 65536, "must be in [1, 65536]");
   int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
   r.get("spp", spp);
   const int n = static_cast<int>(std::lround(std::sqrt(std::max(spp, 0))));
@@ -372,7 +394,6 @@ void read_render(Reader& r, SceneDescription& scene) {
   r.get("threads", scene.render.threads);
   r.get("shadows", scene.render.shadows);
   r.get("sky_samples", scene.render.sky_samples);
-  r.require_range("sky_samples", scene.render.sky_samples, 0, 1024, "must be in [0, 1024]");
   r.finish();
 }
 
@@ -419,16 +440,15 @@ ObjectDescription read_object(Reader& o, const std::string& path, size_t i,
   o.get("color", object.color);
   o.get("position", object.position);
   o.get("scale", object.scale);
-  o.require_range("scale", object.scale, 1e-30f, 1e30f, "must be positive");
   o.get("simplify", object.simplify);
   o.get("smooth", object.smooth);
   o.get("crease_angle", object.crease_angle);
-  o.require_range("crease_angle", object.crease_angle, 0.0, 180.0, "must be in [0, 180] degrees");
   o.get("order_seed", object.order_seed);
   read_motion(o, object.motion);
   if (o.has("simplification")) {
     // Per-object override: the scene's settings with this object's keys on top.
-    Reader section(o.raw("simplification"), source, path + ".simplification");
+    Reader section(o.raw("simplification"), source, path + ".simplification",
+                   o.key_of("simplification").same_as);
     SimplificationSettings own = scene_settings;
     read_simplification(section, own);
     object.simplification = own;
@@ -513,6 +533,8 @@ SceneDescription parse_scene(const json& j, const std::string& source,
   SceneDescription scene;
   scene.source = source;
   Reader root(j, source, "");
+  std::string schema;  // for editors (data/scene.schema.json); the reader has its own checks
+  root.get("$schema", schema);
   if (root.has("camera")) {
     Reader c(root.raw("camera"), source, "camera");
     read_camera(c, source, scene);
@@ -628,19 +650,68 @@ json simplification_json(const SimplificationSettings& x) {
               {"min_aggregate_elements", x.classification.min_aggregate_elements}};
 }
 
-}  // namespace
+// Every generator's keys (the inverse of read_sagebrush and the others); null for a file.
+json generator_json(const ObjectDescription& o) {
+  if (const SagebrushSettings* g = o.get<SagebrushSettings>()) {
+    return {{"type", "sagebrush"},
+            {"seed", g->seed},
+            {"leaves", g->leaves},
+            {"height", tidy(g->height)},
+            {"width", tidy(g->width)},
+            {"leaf_length", tidy(g->leaf_length)},
+            {"leaf_width", tidy(g->leaf_width)},
+            {"flower_fraction", tidy(g->flower_fraction)},
+            {"leaves_per_twig", g->leaves_per_twig}};
+  }
+  if (const TerrainSettings* g = o.get<TerrainSettings>()) {
+    return {{"type", "terrain"},         {"seed", g->seed},
+            {"size", tidy(g->size)},     {"resolution", g->resolution},
+            {"height", tidy(g->height)}, {"flat_radius", tidy(g->flat_radius)}};
+  }
+  if (const GrassSettings* g = o.get<GrassSettings>()) {
+    return {{"type", "grass"},
+            {"seed", g->seed},
+            {"blades", g->blades},
+            {"size", tidy(g->size)},
+            {"height", tidy(g->height)},
+            {"width", tidy(g->width)},
+            {"seed_head_fraction", tidy(g->seed_head_fraction)},
+            {"patches", g->patches}};
+  }
+  if (const FurballSettings* g = o.get<FurballSettings>()) {
+    return {{"type", "furball"},
+            {"seed", g->seed},
+            {"hairs", g->hairs},
+            {"radius", tidy(g->radius)},
+            {"hair_length", tidy(g->hair_length)},
+            {"hair_width", tidy(g->hair_width)},
+            {"rings", g->rings},
+            {"segments", g->segments}};
+  }
+  if (const RockSettings* g = o.get<RockSettings>()) {
+    return {{"type", "rock"},          {"seed", g->seed},   {"radius", tidy(g->radius)},
+            {"segments", g->segments}, {"rings", g->rings}, {"roughness", tidy(g->roughness)},
+            {"color", tidy(g->color)}};
+  }
+  return nullptr;
+}
 
-json to_json(const SceneDescription& s) {
-  json j;
-  j["camera"] = {{"eye", tidy(s.camera.eye)},
+json motion_json(const MotionDescription& m) {
+  return {{"velocity", tidy(m.velocity)}, {"spin", tidy(m.spin)}};
+}
+
+// The keys written are those to_json writes (the lens and motion only when they do something)
+// or, with `complete`, every key the reader reads, defaults included.
+json camera_json(const SceneDescription& s, bool complete) {
+  json camera = {{"eye", tidy(s.camera.eye)},
                  {"look_at", tidy(s.camera.look_at)},
                  {"up", tidy(s.camera.up)},
                  {"fov", tidy(s.camera.vertical_fov_degrees)}};
-  if (s.lens.blurs() || s.lens.focus_distance > 0) {
-    j["camera"]["lens_radius"] = tidy(s.lens.lens_radius);
-    j["camera"]["focus_distance"] = tidy(s.lens.focus_distance);
-    j["camera"]["shutter"] = json::array({tidy(s.lens.shutter_open), tidy(s.lens.shutter_close)});
-    j["camera"]["velocity"] = tidy(s.lens.velocity);
+  if (complete || s.lens.blurs() || s.lens.focus_distance > 0) {
+    camera["lens_radius"] = tidy(s.lens.lens_radius);
+    camera["focus_distance"] = tidy(s.lens.focus_distance);
+    camera["shutter"] = json::array({tidy(s.lens.shutter_open), tidy(s.lens.shutter_close)});
+    camera["velocity"] = tidy(s.lens.velocity);
   }
   if (!s.camera_path.empty()) {
     json path = json::array();
@@ -650,81 +721,58 @@ json to_json(const SceneDescription& s) {
                       {"look_at", tidy(k.look_at)},
                       {"fov", tidy(k.fov)}});
     }
-    j["camera"]["path"] = path;
+    camera["path"] = path;
   }
-  j["render"] = {{"width", s.camera.width},
+  return camera;
+}
+
+json render_json(const SceneDescription& s, bool complete) {
+  json render = {{"width", s.camera.width},
                  {"height", s.camera.height},
                  {"spp", s.render.samples_per_axis * s.render.samples_per_axis},
                  {"seed", s.render.seed},
                  {"shadows", s.render.shadows},
                  {"sky_samples", s.render.sky_samples}};
+  if (complete) render["threads"] = s.render.threads;
+  return render;
+}
+
+// A file path made absolute, so that a scene written elsewhere still names the same file.
+std::string absolute(const std::string& path) {
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+json object_json(const ObjectDescription& o, bool complete) {
+  json object = {{"name", o.name},
+                 {"color", tidy(o.color)},
+                 {"position", tidy(o.position)},
+                 {"scale", tidy(o.scale)},
+                 {"simplify", o.simplify},
+                 {"order_seed", o.order_seed},
+                 {"smooth", o.smooth},
+                 {"crease_angle", tidy(static_cast<float>(o.crease_angle))}};
+  const auto path = [&](const std::string& p) { return complete ? absolute(p) : p; };
+  if (const MeshSource* m = o.get<MeshSource>()) object["mesh"] = path(m->path);
+  if (const ElementsSource* e = o.get<ElementsSource>()) object["elements"] = path(e->path);
+  if (const CurvesSource* c = o.get<CurvesSource>()) object["curves"] = path(c->path);
+  if (complete || o.motion.moves()) object["motion"] = motion_json(o.motion);
+  if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
+  const json generator = generator_json(o);
+  if (!generator.is_null()) object["generator"] = generator;
+  return object;
+}
+
+json scene_json(const SceneDescription& s, bool complete) {
+  json j;
+  j["camera"] = camera_json(s, complete);
+  j["render"] = render_json(s, complete);
   j["lights"] = {{"sun",
                   {{"direction", tidy(s.lighting.sun_direction)},
                    {"irradiance", tidy(s.lighting.sun_irradiance)}}},
                  {"sky", {{"radiance", tidy(s.lighting.sky_radiance)}}}};
   j["simplification"] = simplification_json(s.simplification);
   j["objects"] = json::array();
-  for (const auto& o : s.objects) {
-    json object = {
-        {"name", o.name},         {"color", tidy(o.color)}, {"position", tidy(o.position)},
-        {"scale", tidy(o.scale)}, {"simplify", o.simplify}, {"order_seed", o.order_seed},
-        {"smooth", o.smooth},     {"crease_angle", tidy(static_cast<float>(o.crease_angle))}};
-    if (const MeshSource* m = o.get<MeshSource>()) object["mesh"] = m->path;
-    if (const ElementsSource* e = o.get<ElementsSource>()) object["elements"] = e->path;
-    if (const CurvesSource* c = o.get<CurvesSource>()) object["curves"] = c->path;
-    if (o.motion.moves()) {
-      object["motion"] = {{"velocity", tidy(o.motion.velocity)}, {"spin", tidy(o.motion.spin)}};
-    }
-    if (o.simplification) object["simplification"] = simplification_json(*o.simplification);
-    if (const SagebrushSettings* sagebrush = o.get<SagebrushSettings>()) {
-      const auto& g = *sagebrush;
-      object["generator"] = {{"type", "sagebrush"},
-                             {"seed", g.seed},
-                             {"leaves", g.leaves},
-                             {"height", tidy(g.height)},
-                             {"width", tidy(g.width)},
-                             {"leaf_length", tidy(g.leaf_length)},
-                             {"leaf_width", tidy(g.leaf_width)},
-                             {"flower_fraction", tidy(g.flower_fraction)},
-                             {"leaves_per_twig", g.leaves_per_twig}};
-    }
-    if (const TerrainSettings* terrain = o.get<TerrainSettings>()) {
-      const auto& g = *terrain;
-      object["generator"] = {{"type", "terrain"},        {"seed", g.seed},
-                             {"size", tidy(g.size)},     {"resolution", g.resolution},
-                             {"height", tidy(g.height)}, {"flat_radius", tidy(g.flat_radius)}};
-    }
-    if (const GrassSettings* grass = o.get<GrassSettings>()) {
-      const auto& g = *grass;
-      object["generator"] = {{"type", "grass"},
-                             {"seed", g.seed},
-                             {"blades", g.blades},
-                             {"size", tidy(g.size)},
-                             {"height", tidy(g.height)},
-                             {"width", tidy(g.width)},
-                             {"seed_head_fraction", tidy(g.seed_head_fraction)},
-                             {"patches", g.patches}};
-    }
-    if (const FurballSettings* furball = o.get<FurballSettings>()) {
-      const auto& g = *furball;
-      object["generator"] = {{"type", "furball"},
-                             {"seed", g.seed},
-                             {"hairs", g.hairs},
-                             {"radius", tidy(g.radius)},
-                             {"hair_length", tidy(g.hair_length)},
-                             {"hair_width", tidy(g.hair_width)},
-                             {"rings", g.rings},
-                             {"segments", g.segments}};
-    }
-    if (const RockSettings* rock = o.get<RockSettings>()) {
-      const auto& g = *rock;
-      object["generator"] = {{"type", "rock"},           {"seed", g.seed},
-                             {"radius", tidy(g.radius)}, {"segments", g.segments},
-                             {"rings", g.rings},         {"roughness", tidy(g.roughness)},
-                             {"color", tidy(g.color)}};
-    }
-    j["objects"].push_back(object);
-  }
+  for (const auto& o : s.objects) j["objects"].push_back(object_json(o, complete));
   if (!s.instances.empty()) {
     j["instances"] = json::array();
     for (const InstanceDescription& i : s.instances) {
@@ -732,13 +780,17 @@ json to_json(const SceneDescription& s) {
       for (float x : i.transform) transform.push_back(tidy(x));
       json instance = {
           {"name", i.name}, {"object", s.objects.at(i.object).name}, {"transform", transform}};
-      if (i.motion.moves()) {
-        instance["motion"] = {{"velocity", tidy(i.motion.velocity)}, {"spin", tidy(i.motion.spin)}};
-      }
+      if (complete || i.motion.moves()) instance["motion"] = motion_json(i.motion);
       j["instances"].push_back(instance);
     }
   }
   return j;
 }
+
+}  // namespace
+
+json to_json(const SceneDescription& s) { return scene_json(s, false); }
+
+json resolved_json(const SceneDescription& s) { return scene_json(s, true); }
 
 }  // namespace thicket::hybrid

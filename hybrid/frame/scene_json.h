@@ -15,5 +15,9 @@ SceneDescription parse_scene(const nlohmann::json& json, const std::string& sour
                              const std::string& base_folder);
 // The inverse of parse_scene (mesh paths as given): for writing the demo's scene file.
 nlohmann::json to_json(const SceneDescription& scene);
+// to_json with every key the reader reads written out, defaults included (the lens, every
+// motion, render.threads), and file paths made absolute: `thicket scene SCENE --resolved`.
+// parse_scene of it gives the same scene wherever the result is saved.
+nlohmann::json resolved_json(const SceneDescription& scene);
 
 }  // namespace thicket::hybrid
