@@ -100,7 +100,8 @@ const SceneKey& scene_key(const std::string& pattern);
 std::string choice_error(const SceneKey& key, const std::string& got);
 
 // A key's default: its value in a default-constructed scene (one object of each kind, serialised
-// by the code that writes scene files), or null when the table states it in words instead.
+// by the code that writes scene files); null for sections, lists, keys that must be given and
+// keys whose default the table states in words (default_note).
 nlohmann::json key_default(const SceneKey& key);
 
 // An instance's placement keys before they are composed into its transform.

@@ -208,7 +208,7 @@ json section_schema(const std::string& prefix) {
     then["properties"]["type"] = {{"const", variant}};
     cases.push_back({{"if", {{"properties", {{"type", {{"const", variant}}}}}}}, {"then", then}});
   }
-  s["allOf"] = cases;
+  for (json& c : cases) s["allOf"].push_back(std::move(c));
   return s;
 }
 
@@ -282,6 +282,7 @@ std::string notes_text(const SceneKey& k) {
 
 std::string default_text(const SceneKey& k) {
   if (*k.default_note) return k.default_note;
+  if (k.required) return "none: required";
   const json value = key_default(k);
   return value.is_null() ? "" : "`" + value_text(value) + "`";
 }
@@ -289,7 +290,10 @@ std::string default_text(const SceneKey& k) {
 }  // namespace
 
 json key_default(const SceneKey& key) {
-  if (*key.default_note || key.type == KeyType::section || key.type == KeyType::list) return {};
+  if (*key.default_note || key.required || key.type == KeyType::section ||
+      key.type == KeyType::list) {
+    return {};
+  }
   static const json document = defaults_document();
   const json* value = find_value(document, key.path);
   return value == nullptr ? json() : *value;

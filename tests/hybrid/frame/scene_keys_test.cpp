@@ -195,7 +195,7 @@ TEST(SceneKeys, TheReaderAndTheSchemaApplyEveryRangeOfTheTable) {
     EXPECT_NE(test::schema_problem(schema, scene), "") << k.path << " = " << outside;
     ++checked;
   }
-  EXPECT_GT(checked, 40);  // the table has 46 ranged keys; fewer means the loop skipped some
+  EXPECT_GT(checked, 40);  // 52 when written: far fewer would mean the loop skips keys
 }
 
 TEST(SceneKeys, TheReaderAndTheSchemaCheckEveryChoice) {
@@ -224,7 +224,9 @@ TEST(SceneKeys, DefaultsAreTheSettingsStructsOwn) {
   EXPECT_EQ(key_default(scene_key("instances[].scale")), json::array({1.0, 1.0, 1.0}));
   // Every key says its default, as a value or in words (sections and lists have none).
   for (const SceneKey& k : scene_keys()) {
-    if (k.type == KeyType::section || k.type == KeyType::list || *k.default_note) continue;
+    if (k.type == KeyType::section || k.type == KeyType::list || *k.default_note || k.required) {
+      continue;
+    }
     EXPECT_FALSE(key_default(k).is_null()) << k.path << " has no default";
   }
 }
