@@ -41,6 +41,9 @@ struct SceneKey {
   const char* range_error = "";
   const char* choices = "";       // a string's allowed values, "|"-separated ("" for any)
   const char* default_note = "";  // the default in words when no value of the default scene is it
+  // The rules between keys below are the reader's own code (its messages say more than a
+  // table could); the schema and the reference state them from here, and a test checks that
+  // the reader and the schema reject the same scenes.
   bool required = false;
   const char* one_of = "";    // the siblings of which exactly one is given ("mesh|elements|...")
   const char* excludes = "";  // siblings that cannot be given with it ("position|rotation|scale")

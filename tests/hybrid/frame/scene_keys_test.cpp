@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -267,36 +268,49 @@ TEST(SceneKeys, TheRepositorysScenesValidateAgainstTheSchema) {
   EXPECT_EQ(test::schema_problem(schema, full_scene()), "");
   EXPECT_EQ(test::schema_problem(schema, resolved_json(parse_scene(full_scene(), "f.json", "."))),
             "");
-  // Bad inputs whose fault is in a file they name, not in the scene's keys.
-  for (const char* name : {"scene-missing-mesh.json", "scene-truncated-elements.json"}) {
-    const json scene =
-        json::parse(read_text(THICKET_SOURCE_DIR "/tests/corpus/" + std::string(name)));
-    EXPECT_EQ(test::schema_problem(schema, scene), "") << name;
-  }
 }
 
-TEST(SceneKeys, TheSchemaRejectsTheCorpusScenesWithBadKeys) {
+TEST(SceneKeys, TheSchemaAcceptsEverySceneFileInTheRepositoryThatTheReaderAccepts) {
+  // And rejects those the reader rejects, but for a rule JSON Schema cannot state.
+  const std::set<std::string> beyond_the_schema = {"scene-spp-not-square.json"};
   const json schema = scene_schema();
-  // Not scene-empty's "no objects" alone: also an object with two sources, a transform with a
-  // position, a generator of no type, a generator key of another type.
-  for (const char* name :
-       {"scene-unknown-key.json", "scene-wrong-type.json", "scene-h-out-of-range.json",
-        "scene-negative-scale.json", "scene-not-an-object.json", "scene-huge-number.json",
-        "scene-empty.json"}) {
-    const json scene =
-        json::parse(read_text(THICKET_SOURCE_DIR "/tests/corpus/" + std::string(name)));
-    EXPECT_NE(test::schema_problem(schema, scene), "") << name;
+  int files = 0;
+  for (const char* folder : {"data", "examples", "tests", "bench"}) {
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(THICKET_SOURCE_DIR "/" +
+                                                                           std::string(folder))) {
+      const std::string name = entry.path().filename().string();
+      if (entry.path().extension() != ".json" || name == "expected.json" ||
+          name == "scene.schema.json") {
+        continue;
+      }
+      const json scene = json::parse(read_text(entry.path().string()), nullptr, false);
+      if (scene.is_discarded()) continue;  // scene-syntax-error.json
+      const std::string reader = error_of(scene), problem = test::schema_problem(schema, scene);
+      const bool expected = reader.empty() || beyond_the_schema.count(name);
+      EXPECT_EQ(problem.empty(), expected) << entry.path() << ": " << reader << " / " << problem;
+      ++files;
+    }
   }
-  for (const char* text :
-       {R"({"objects": [{"mesh": "a.obj", "generator": {"type": "rock"}}]})",
-        R"({"objects": [{"name": "a"}]})",
-        R"({"objects": [{"mesh": "a.obj"}], "instances": [{"object": "a", "position": [0, 0, 0],
-                                             "transform": [1,0,0,0, 0,1,0,0, 0,0,1,0]}]})",
-        R"({"objects": [{"generator": {"seed": 1}}]})",
-        R"({"objects": [{"generator": {"type": "rock", "leaves": 10}}]})",
-        R"({"objects": [{"mesh": "a.obj"}], "instances": [{"name": "x"}]})"}) {
+  EXPECT_GE(files, 20);  // data/demo.json, tests/corpus and tests/fuzz/corpus/scene
+}
+
+TEST(SceneKeys, TheSchemaStatesTheRulesBetweenKeys) {
+  // Two sources, none, a transform with a position, a generator of no type, a key of another
+  // generator's type, an instance of no object: each rejected by the reader and the schema.
+  const json schema = scene_schema();
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"objects": [{"mesh": "a.obj", "generator": {"type": "rock"}}]})", "needs exactly one"},
+      {R"({"objects": [{"name": "a"}]})", "needs exactly one"},
+      {R"({"objects": [{"name": "a", "mesh": "a.obj"}],
+           "instances": [{"object": "a", "position": [0, 0, 0],
+                          "transform": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]}]})",
+       "cannot be combined with position"},
+      {R"({"objects": [{"generator": {"seed": 1}}]})", "type must be"},
+      {R"({"objects": [{"generator": {"type": "rock", "leaves": 10}}]})", "unknown key"},
+      {R"({"objects": [{"mesh": "a.obj"}], "instances": [{"name": "x"}]})", "must name one"}};
+  for (const auto& [text, message] : cases) {
     const json scene = json::parse(text);
-    EXPECT_NE(error_of(scene), "") << text;
+    EXPECT_NE(error_of(scene).find(message), std::string::npos) << text << ": " << error_of(scene);
     EXPECT_NE(test::schema_problem(schema, scene), "") << text;
   }
 }
