@@ -17,7 +17,8 @@ SceneDescription parse_scene(const nlohmann::json& json, const std::string& sour
 nlohmann::json to_json(const SceneDescription& scene);
 // to_json with every key the reader reads written out, defaults included (the lens, every
 // motion, render.threads), and file paths made absolute: `thicket scene SCENE --resolved`.
-// parse_scene of it gives the same scene wherever the result is saved.
+// Like to_json, it writes an instance's position, rotation and scale as the transform they
+// compose. parse_scene of it gives the same scene wherever the result is saved.
 nlohmann::json resolved_json(const SceneDescription& scene);
 
 }  // namespace thicket::hybrid

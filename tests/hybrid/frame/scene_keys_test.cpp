@@ -199,6 +199,20 @@ TEST(SceneKeys, TheReaderAndTheSchemaApplyEveryRangeOfTheTable) {
   EXPECT_GT(checked, 40);  // 52 when written: far fewer would mean the loop skips keys
 }
 
+TEST(SceneKeys, TheReaderAndTheSchemaCheckEveryKeysType) {
+  // A value of another type for every key: the reader names the key, the schema rejects it.
+  const json schema = scene_schema();
+  for (const SceneKey& k : scene_keys()) {
+    if (k.type == KeyType::section || k.type == KeyType::list) continue;
+    const json wrong =
+        k.type == KeyType::boolean || k.type == KeyType::string ? json(1) : json("x");
+    const json scene = scene_with(k, wrong);
+    EXPECT_EQ(error_of(scene).rfind("scene.json: " + concrete(k.path) + " must be", 0), 0u)
+        << k.path << ": " << error_of(scene);
+    EXPECT_NE(test::schema_problem(schema, scene), "") << k.path;
+  }
+}
+
 TEST(SceneKeys, TheReaderAndTheSchemaCheckEveryChoice) {
   const json schema = scene_schema();
   for (const SceneKey& k : scene_keys()) {
