@@ -10,28 +10,15 @@
 #include <stdexcept>
 
 #include "hybrid/frame/scene_json.h"
+#include "hybrid/frame/scene_overrides.h"
 #include "hybrid/frame/scene_keys.h"
 #include "hybrid/input_error.h"
+#include "hybrid/nearest_name.h"
 
 namespace thicket::hybrid {
 namespace {
 
 using nlohmann::json;
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
 
 // "objects[3].generator" -> "objects[].generator": a JSON path as the key table names it.
 std::string pattern_of(const std::string& path) {
@@ -139,12 +126,8 @@ class Reader {
   void finish() const {
     for (const auto& item : j_.items()) {
       if (known_.count(item.key())) continue;
-      std::string best;
-      size_t best_distance = 3;  // suggest only near misses
-      for (const auto& k : known_) {
-        const size_t d = edit_distance(item.key(), k);
-        if (d < best_distance) best_distance = d, best = k;
-      }
+      const std::string best =
+          nearest_name(item.key(), std::vector<std::string>(known_.begin(), known_.end()));
       throw InputError(source_ + ": unknown key '" + at(item.key()) + "'" +
                        (best.empty() ? "" : " (did you mean '" + best + "'?)"));
     }
@@ -374,9 +357,21 @@ void read_camera(Reader& c, const std::string& source, SceneDescription& scene) 
       if (!scene.camera_path.empty() && !(ck.frame > scene.camera_path.back().frame)) {
         key.fail("frame", "must be greater than the previous key's frame");
       }
+      if (ck.eye == ck.look_at) key.fail("look_at", "must differ from eye (no view direction)");
       key.finish();
       scene.camera_path.push_back(ck);
     }
+  }
+  // A camera that cannot look anywhere: the renderer's basis would be NaN.
+  const auto& cam = scene.camera;
+  if (cam.eye == cam.look_at) c.fail("look_at", "must differ from camera.eye (no view direction)");
+  const double view[3] = {double(cam.look_at[0]) - cam.eye[0], double(cam.look_at[1]) - cam.eye[1],
+                          double(cam.look_at[2]) - cam.eye[2]};
+  const double cross[3] = {view[1] * cam.up[2] - view[2] * cam.up[1],
+                           view[2] * cam.up[0] - view[0] * cam.up[2],
+                           view[0] * cam.up[1] - view[1] * cam.up[0]};
+  if (cross[0] == 0 && cross[1] == 0 && cross[2] == 0) {
+    c.fail("up", "must be a non-zero vector not along the view direction");
   }
   c.finish();
 }
@@ -402,6 +397,8 @@ void read_lights(Reader& l, const std::string& source, SceneDescription& scene) 
   if (l.has("sun")) {
     Reader s(l.raw("sun"), source, "lights.sun");
     s.get("direction", scene.lighting.sun_direction);
+    const auto& d = scene.lighting.sun_direction;
+    if (d[0] == 0 && d[1] == 0 && d[2] == 0) s.fail("direction", "must be a non-zero vector");
     s.get("irradiance", scene.lighting.sun_irradiance);
     s.finish();
   }
@@ -596,17 +593,7 @@ render::PinholeCamera camera_at(const SceneDescription& scene, double frame) {
 }
 
 SceneDescription load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the scene file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message carries the line and column ("at line 3, column 5").
-    throw InputError(path + ": " + e.what());
-  }
-  const auto folder = std::filesystem::path(path).parent_path().string();
-  return parse_scene(j, path, folder.empty() ? "." : folder);
+  return load_scene(path, std::vector<std::string>{});  // scene_overrides.h: no overrides
 }
 
 namespace {

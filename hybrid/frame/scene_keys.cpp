@@ -27,6 +27,11 @@ constexpr const char* kNonNegative = "must be a non-negative integer";
 constexpr double kHuge = 1e30;   // "positive" and ">= 0" stop here, far beyond any scene's scale
 constexpr double kTiny = 1e-30;  // the smallest "positive" float accepted
 constexpr double kCount = 4e8;   // elements a generator grows at most (4e8 fits in 32 bits)
+// Coordinates, apertures and motions stop at a billion world units: far beyond any scene, and
+// far enough inside float range that the renderer's products (a lens sample times 1e19 reached
+// Embree as infinity and aborted it) stay finite.
+constexpr double kWorld = 1e9;
+constexpr const char* kWorldRange = "must be in [-1e9, 1e9] (world units)";
 
 constexpr SceneKey seed(const char* path, const char* meaning) {
   return key(path, T::integer, "", meaning).in(0, kInfinity, kNonNegative);
@@ -41,21 +46,24 @@ const SceneKey kTable[] = {
         "the JSON Schema an editor checks the file with (data/scene.schema.json); ignored")
         .by_default("none"),
     key("camera", T::section, "", "the still camera, its lens and shutter, and an animated path"),
-    key("camera.eye", T::vec3, "world units", "where the camera is"),
-    key("camera.look_at", T::vec3, "world units", "the point at the image centre"),
+    key("camera.eye", T::vec3, "world units", "where the camera is")
+        .in(-kWorld, kWorld, kWorldRange),
+    key("camera.look_at", T::vec3, "world units", "the point at the image centre")
+        .in(-kWorld, kWorld, kWorldRange),
     key("camera.up", T::vec3, "direction", "the direction that is up in the image"),
     key("camera.fov", T::number, "degrees", "vertical field of view")
         .in(0.01, 179, "must be in (0, 180) degrees"),
     key("camera.lens_radius", T::number, "world units",
         "thin-lens aperture radius, for depth of field; 0: a pinhole")
-        .in(0, kHuge, "must be >= 0"),
+        .in(0, kWorld, "must be in [0, 1e9]"),
     key("camera.focus_distance", T::number, "world units",
         "distance to the plane in focus; 0: the distance to look_at")
-        .in(0, kHuge, "must be >= 0"),
+        .in(0, kWorld, "must be in [0, 1e9]"),
     key("camera.shutter", T::shutter, "frame time",
         "[open, close], 0 <= open <= close <= 1: when the shutter is open (motion blur)")
         .in(0, 1, "must satisfy 0 <= open <= close <= 1"),
-    key("camera.velocity", T::vec3, "world units per frame", "the camera's motion over a frame"),
+    key("camera.velocity", T::vec3, "world units per frame", "the camera's motion over a frame")
+        .in(-kWorld, kWorld, kWorldRange),
     key("camera.path", T::list, "",
         "an animated camera: keys in increasing frame, interpolated linearly (thicket render "
         "--frames A:B)")
@@ -64,9 +72,11 @@ const SceneKey kTable[] = {
     key("camera.path[].frame", T::number, "frames",
         "the key's frame, greater than the previous key's"),
     key("camera.path[].eye", T::vec3, "world units", "where the camera is at this key")
-        .by_default("`camera.eye`"),
+        .by_default("`camera.eye`")
+        .in(-kWorld, kWorld, kWorldRange),
     key("camera.path[].look_at", T::vec3, "world units", "the image centre at this key")
-        .by_default("`camera.look_at`"),
+        .by_default("`camera.look_at`")
+        .in(-kWorld, kWorld, kWorldRange),
     key("camera.path[].fov", T::number, "degrees", "vertical field of view at this key")
         .in(0.01, 179, "must be in (0, 180) degrees")
         .by_default("`camera.fov`"),
@@ -217,7 +227,8 @@ const SceneKey kTable[] = {
         "patch columns around the body")
         .in(1, 1024, "must be in [1, 1024]"),
     key("objects[].color", T::vec3, "linear RGB reflectance", "used when the mesh has no colours"),
-    key("objects[].position", T::vec3, "world units", "where the object's origin is placed"),
+    key("objects[].position", T::vec3, "world units", "where the object's origin is placed")
+        .in(-kWorld, kWorld, kWorldRange),
     key("objects[].scale", T::number, "factor", "uniform scale").in(kTiny, kHuge, kPositive),
     key("objects[].simplify", T::boolean, "", "false: this object at full detail"),
     key("objects[].smooth", T::boolean, "",
@@ -228,7 +239,8 @@ const SceneKey kTable[] = {
     seed("objects[].order_seed", "the seed of the aggregate's fixed priority order"),
     key("objects[].motion", T::section, "",
         "how the object moves over a frame, turning about its position (motion blur)"),
-    key("objects[].motion.velocity", T::vec3, "world units per frame", "straight-line motion"),
+    key("objects[].motion.velocity", T::vec3, "world units per frame", "straight-line motion")
+        .in(-kWorld, kWorld, kWorldRange),
     key("objects[].motion.spin", T::vec3, "degrees per frame", "turning about x, then y, then z"),
     key("objects[].simplification", T::section, "",
         "the simplification section's keys for this object alone; each absent key is the "
@@ -242,7 +254,8 @@ const SceneKey kTable[] = {
     key("instances[].name", T::string, "", "the instance's name in stats")
         .by_default("\"instanceK\", K its index"),
     key("instances[].object", T::string, "", "the name of the object it places").must_be_given(),
-    key("instances[].position", T::vec3, "world units", "translation"),
+    key("instances[].position", T::vec3, "world units", "translation")
+        .in(-kWorld, kWorld, kWorldRange),
     key("instances[].rotation", T::vec3, "degrees", "about x, then y, then z"),
     key("instances[].scale", T::scale, "factor", "a number, or one per axis"),
     key("instances[].transform", T::transform, "",
@@ -251,7 +264,8 @@ const SceneKey kTable[] = {
         .not_with("position|rotation|scale"),
     key("instances[].motion", T::section, "",
         "how the instance moves over a frame, turning about its translation (motion blur)"),
-    key("instances[].motion.velocity", T::vec3, "world units per frame", "straight-line motion"),
+    key("instances[].motion.velocity", T::vec3, "world units per frame", "straight-line motion")
+        .in(-kWorld, kWorld, kWorldRange),
     key("instances[].motion.spin", T::vec3, "degrees per frame", "turning about x, then y, then z"),
 };
 

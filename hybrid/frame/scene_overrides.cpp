@@ -1,6 +1,8 @@
 #include "hybrid/frame/scene_overrides.h"
 
+#include <algorithm>
 #include <cctype>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -86,8 +88,9 @@ json read_scene_json(const std::string& path) {
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
     throw InputError(path + ": not a regular file (a FIFO or device would block the read)");
   }
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::ifstream file(path);
+  if (!file) throw InputError(path + ": cannot open the scene file");
+  const std::string in((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   // Duplicate keys are refused (nlohmann keeps the last silently): each object's keys so far,
   // innermost last.
   std::vector<std::set<std::string>> keys;
@@ -104,9 +107,18 @@ json read_scene_json(const std::string& path) {
   json j;
   try {
     j = json::parse(in, check);
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": " + e.what());  // nlohmann's message has the line and column
   } catch (const json::exception& e) {
-    // nlohmann's message has the line and column; numbers beyond a double (1e400) come here too.
-    throw InputError(path + ": " + e.what());
+    // A number beyond a double (1e400): nlohmann names the text, not where it is.
+    const std::string what = e.what();
+    const size_t open = what.find('\''), close = what.rfind('\'');
+    const std::string token = open < close ? what.substr(open + 1, close - open - 1) : "";
+    const size_t at = token.empty() ? std::string::npos : in.find(token);
+    const std::string line =
+        at == std::string::npos ? "" : ":" + std::to_string(1 + std::count(in.begin(), in.begin() + at, '\n'));
+    throw InputError(path + line + ": " + (token.empty() ? what : "the number " + token +
+                                                              " is beyond a double's range"));
   }
   if (!duplicate.empty()) throw InputError(path + ": the key '" + duplicate + "' is given twice");
   return j;

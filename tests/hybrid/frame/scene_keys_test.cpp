@@ -286,7 +286,10 @@ TEST(SceneKeys, TheRepositorysScenesValidateAgainstTheSchema) {
 
 TEST(SceneKeys, TheSchemaAcceptsEverySceneFileInTheRepositoryThatTheReaderAccepts) {
   // And rejects those the reader rejects, but for a rule JSON Schema cannot state.
-  const std::set<std::string> beyond_the_schema = {"scene-spp-not-square.json"};
+  // (A perfect square; a camera whose eye, look_at and up leave no view; a zero sun direction.)
+  const std::set<std::string> beyond_the_schema = {"scene-spp-not-square.json",
+                                                   "scene-eye-is-look-at.json",
+                                                   "scene-zero-up.json", "scene-zero-sun.json"};
   const json schema = scene_schema();
   int files = 0;
   for (const char* folder : {"data", "examples", "tests", "bench"}) {
