@@ -14,15 +14,21 @@ struct Outcome {
   std::string output;  // stdout and stderr together
 };
 
-inline Outcome run_thicket(const std::string& arguments) {
-  const std::string command = std::string(THICKET_EXECUTABLE) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
+// Runs a shell command line, its stderr joined to its stdout.
+inline Outcome run_command(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;
   size_t n;
   while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// The executable with `arguments`, and `environment` ("NAME=value ...") set for it.
+inline Outcome run_thicket(const std::string& arguments, const std::string& environment = "") {
+  return run_command((environment.empty() ? "" : "env " + environment + " ") +
+                     std::string(THICKET_EXECUTABLE) + " " + arguments);
 }
 
 }  // namespace thicket::test

@@ -14,28 +14,18 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "../run_thicket.h"
 #include "render/image_io.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
+using thicket::test::Outcome;
+using thicket::test::run_command;
 
-// The executable with `environment` ("NAME=value ...") in front of it.
 Outcome run(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = "env " + environment + " " + THICKET_EXECUTABLE + " " + arguments +
-                              " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return thicket::test::run_thicket(arguments, environment);
 }
 
 // A folder of the test's own, emptied first (tests run in parallel).
@@ -113,12 +103,7 @@ TEST(CliConventions, HelpShowsDefaultsAndTheLauncherHelpIsTheEngines) {
   // the engine's own.
   const std::string engine = fs::path(THICKET_EXECUTABLE).parent_path().string() + "/thicket-engine";
   const Outcome top = run("--help");
-  FILE* pipe = popen((engine + " --help").c_str(), "r");
-  std::string engine_help;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) engine_help.append(buffer.data(), n);
-  pclose(pipe);
+  const std::string engine_help = run_command(engine + " --help").output;
   EXPECT_EQ(top.code, 0);
   EXPECT_EQ(top.output, engine_help);
 }
@@ -370,16 +355,12 @@ TEST(CliReliability, AFullDiskNeverReplacesAGoodImage) {
   ASSERT_EQ(run("render " + dir + "/s.json -o " + dir + "/a.png --no-cache -q").code, 0);
   const auto before = fs::file_size(dir + "/a.png");
   // A file-size limit below the image's size stands for a full disk (write() fails with EFBIG).
-  const std::string command = "sh -c \"trap '' XFSZ; ulimit -f 1; " +
-                              std::string(THICKET_EXECUTABLE) + " render " + dir + "/s.json -o " +
-                              dir + "/a.png --no-cache --size 300x200 2>&1\"";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  EXPECT_NE(WEXITSTATUS(status), 0) << output;
+  const Outcome full = run_command("sh -c \"trap '' XFSZ; ulimit -f 1; " +
+                                   std::string(THICKET_EXECUTABLE) + " render " + dir +
+                                   "/s.json -o " + dir + "/a.png --no-cache --size 300x200\"");
+  const int status = full.code;
+  const std::string& output = full.output;
+  EXPECT_NE(status, 0) << output;
   EXPECT_TRUE(contains(output, "a.png")) << output;
   EXPECT_EQ(fs::file_size(dir + "/a.png"), before);  // the earlier image, whole
   for (const auto& e : fs::directory_iterator(dir)) {
