@@ -477,8 +477,11 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
   }
   void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
   const int map_error = errno;
-  ::close(fd);  // the mapping keeps the file open
-  if (map == MAP_FAILED) fail(std::string("cannot map: ") + std::strerror(map_error));
+  if (map == MAP_FAILED) {
+    ::close(fd);
+    fail(std::string("cannot map: ") + std::strerror(map_error));
+  }
+  fd_ = fd;
   data_ = static_cast<const unsigned char*>(map);
   // No read-ahead: pages are brought in only when a prefix asks for them (prefix() advises
   // the ranges it will read), so the excluded tail is not read from disk either.
@@ -568,10 +571,22 @@ ElementFile::~ElementFile() { release(); }
 void ElementFile::release() noexcept {
   if (data_) ::munmap(const_cast<unsigned char*>(data_), size_);
   data_ = nullptr;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+void ElementFile::check_not_truncated() const {
+  struct stat info;
+  if (fd_ >= 0 && ::fstat(fd_, &info) == 0 && static_cast<size_t>(info.st_size) < size_) {
+    fail("truncated while in use (" + std::to_string(info.st_size) + " of " +
+         std::to_string(size_) + " bytes): write a new file and rename it over the old one "
+         "instead");
+  }
 }
 
 ElementFile::ElementFile(ElementFile&& o) noexcept
     : path_(std::move(o.path_)),
+      fd_(std::exchange(o.fd_, -1)),
       data_(std::exchange(o.data_, nullptr)),
       size_(o.size_),
       version_(o.version_),
@@ -598,6 +613,7 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
   if (this != &o) {
     release();
     path_ = std::move(o.path_);
+    fd_ = std::exchange(o.fd_, -1);
     data_ = std::exchange(o.data_, nullptr);
     size_ = o.size_;
     version_ = o.version_;
@@ -783,6 +799,7 @@ AggregateView ElementFile::prefix(size_t count) {
 }
 
 AggregateView ElementFile::range(size_t first, size_t count) {
+  check_not_truncated();
   if (first > n_ || count > n_ - first) {
     throw std::invalid_argument(path_ + ": elements " + std::to_string(first) + " to " +
                                 std::to_string(first + count) + ", the file has " +

@@ -155,8 +155,14 @@ class ElementFile {
   const uint32_t* u32_section(int section) const;  // null for an absent curve section
   [[noreturn]] void fail(const std::string& what) const;
   void release() noexcept;
+  // Throws ElementFileError when the file shrank since it was opened: the mapping's pages past
+  // the new end would raise SIGBUS when read. Checked before each read, so a file truncated
+  // between the frames of a render is an error naming it; one truncated during a read still
+  // kills the process (memory mapping has no other answer).
+  void check_not_truncated() const;
 
   std::string path_;
+  int fd_ = -1;  // kept open to see whether the file shrinks under the mapping
   const unsigned char* data_ = nullptr;
   size_t size_ = 0;
   uint32_t version_ = 0;

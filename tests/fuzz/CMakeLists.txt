@@ -1,4 +1,4 @@
-# libFuzzer targets, one per input parser. scripts/test-sanitizers builds and runs each for a
+# libFuzzer targets: one per input parser, the scene-to-render path and decimation. scripts/test-sanitizers builds and runs each for a
 # bounded time on its seed corpus (tests/fuzz/corpus/<name>/); README.md documents longer runs.
 function(thicket_fuzzer name source)
   add_executable(fuzz_${name} ${source})
@@ -13,3 +13,5 @@ thicket_fuzzer(ply mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".ply")
 thicket_fuzzer(stl mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".stl")
 thicket_fuzzer(elements element_fuzzer.cpp)
 thicket_fuzzer(hair hair_fuzzer.cpp)
+thicket_fuzzer(render render_fuzzer.cpp)      # scene -> prepare -> plan -> simplify -> render
+thicket_fuzzer(decimate decimate_fuzzer.cpp)  # arbitrary polygons through meshlod::simplify

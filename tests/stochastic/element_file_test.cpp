@@ -606,3 +606,51 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
 
 }  // namespace
 }  // namespace thicket::stochastic
+
+namespace thicket::stochastic {
+namespace {
+
+TEST_F(ElementFileTest, ATruncationWhileInUseIsAnErrorNotSigbus) {
+  ElementFile file(pack("leaves.thk"));
+  file.prefix_for(0.5, 0.1);  // read once, as a first frame does
+  fs::resize_file(path("leaves.thk"), fs::file_size(path("leaves.thk")) / 2);
+  // The next frame's read would touch pages past the new end (SIGBUS): refused instead.
+  try {
+    file.prefix_for(0.9, 0.1);
+    FAIL() << "a truncated file was read";
+  } catch (const ElementFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated while in use"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ElementFileTest, ColoursAndStatisticsThatAreNotFiniteAreRefusedDespiteTheirChecksums) {
+  // A file whose checksums are right but whose content a writer could not have produced.
+  aggregate_ = reorder(testing::make_square_leaves(100, 11), random_priority_order(100, 5));
+  aggregate_.scaling = choose_scaling(aggregate_);
+  statistics_ = compute_statistics(aggregate_);
+  aggregate_.colors[7][1] = std::numeric_limits<float>::quiet_NaN();
+  ElementFileSettings settings;
+  settings.chunk_elements = 50;
+  write_element_file(path("nan.thk"), aggregate_, statistics_, settings);
+  ElementFile file(path("nan.thk"));
+  try {
+    file.prefix_for(1.0, 0.0);
+    FAIL() << "a NaN colour was read";
+  } catch (const ElementFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("element 7 has a colour"), std::string::npos) << e.what();
+  }
+  statistics_.groups[0].mean[2] = std::numeric_limits<float>::infinity();
+  aggregate_ = reorder(testing::make_square_leaves(100, 11), random_priority_order(100, 5));
+  aggregate_.scaling = choose_scaling(aggregate_);
+  write_element_file(path("inf.thk"), aggregate_, statistics_, settings);
+  try {
+    ElementFile opened(path("inf.thk"));
+    FAIL() << "an infinite group mean was read";
+  } catch (const ElementFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("group 0 has a mean colour"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace thicket::stochastic

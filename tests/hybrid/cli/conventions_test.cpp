@@ -314,6 +314,30 @@ TEST(CliConventions, FlagsAndKeysWithoutEffectAreSaid) {
   r = run("simplify " + dir + "/tri.obj -o " + dir + "/out.obj --lambda 0.5 --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "--lambda has no effect")) << r.output;
+  ASSERT_EQ(run("pack --generator grass --leaves 200 -o " + dir + "/g.thkel -q").code, 0);
+  r = run("simplify " + dir + "/g.thkel -o " + dir + "/g.hair --faces 10 --no-cache");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "--faces has no effect")) << r.output;
+}
+
+TEST(CliConventions, VerboseSaysEveryStepWithItsTime) {
+  const std::string dir = folder();
+  write(dir + "/s.json", kScene);
+  const Outcome r = run("render " + dir + "/s.json -o " + dir + "/a.png --no-cache --verbose");
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Each step's start and its time (normal verbosity prints them only for steps still running
+  // after a second, and only on a terminal).
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("importing rock \\.\\.\\.")))
+      << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("importing rock: [0-9.]+ s"))) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output,
+                                std::regex("recording the progressive mesh of rock .*: [0-9.]+ s")))
+      << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("rendering .*a.png .*: [0-9.]+ s")))
+      << r.output;
+  // Not on a terminal and not verbose: no progress lines at all.
+  const Outcome quiet = run("render " + dir + "/s.json -o " + dir + "/b.png --no-cache");
+  EXPECT_FALSE(contains(quiet.output, "importing")) << quiet.output;
 }
 
 TEST(CliConventions, TheCacheFolderIsOneFolderAndItsProblemsAreSaid) {
@@ -421,7 +445,7 @@ TEST(CliReliability, InputsThatAskForHugeMemoryOrBlockAreRefused) {
   write(dir + "/big.json", R"({"camera": {"fov": 1e400}, "objects": []})");
   r = run("render " + dir + "/big.json -o " + dir + "/a.png");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "big.json: ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "big.json:1: the number 1e400 is beyond")) << r.output;
 }
 
 TEST(CliReliability, AHugeImageHeaderIsRefusedBeforeAllocating) {

@@ -106,7 +106,7 @@ TEST(MeshImport, ErrorsNameTheFileAndLine) {
   std::ofstream(dir + "/index.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
   EXPECT_EQ(message(dir + "/index.off"), dir + "/index.off:6: vertex index 7 out of range");
   std::ofstream(dir + "/nan.obj") << "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n";
-  EXPECT_EQ(message(dir + "/nan.obj"), dir + "/nan.obj: vertex 2 has a non-finite coordinate");
+  EXPECT_EQ(message(dir + "/nan.obj"), dir + "/nan.obj:2: '1e999' is not a finite number");
   std::ofstream(dir + "/empty.obj") << "# nothing\n";
   EXPECT_EQ(message(dir + "/empty.obj"), dir + "/empty.obj: the mesh has no faces");
   EXPECT_EQ(message(dir + "/missing.obj"), dir + "/missing.obj: no such file");
