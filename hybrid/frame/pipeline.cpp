@@ -10,6 +10,7 @@
 
 #include "hybrid/frame/detail/render_scene.h"
 #include "hybrid/frame/simplify_object.h"
+#include "hybrid/input_error.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -143,11 +144,14 @@ void measure_elements_per_pixel(FrameResult& frame) {
 
 }  // namespace
 
-FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                         bool simplify, size_t max_bytes, render::Device* device) {
+namespace {
+
+// One plan at the budget `target` (0: none), simplified and rendered.
+FrameResult render_planned(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                           bool simplify, size_t target, render::Device* device) {
   FrameResult frame;
   const auto start = std::chrono::steady_clock::now();
-  const FramePlan plan = plan_frame(objects, scene, simplify, max_bytes);
+  const FramePlan plan = plan_frame(objects, scene, simplify, target);
   frame.detail_scale = plan.detail_scale;
   render::Scene render_scene;
   add_objects(frame, render_scene, objects, plan, scene.render.threads);
@@ -160,6 +164,33 @@ FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescri
                                             scene.render, &frame.render_stats, device);
   frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
   measure_elements_per_pixel(frame);
+  return frame;
+}
+
+}  // namespace
+
+FrameResult render_frame(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+                         bool simplify, size_t max_bytes, render::Device* device) {
+  // The plan's estimate of a frame's memory (frame_plan.h) is per primitive; what it leaves out
+  // (Embree's fixed and per-geometry allocations, which weigh most in small frames) made frames
+  // come out 17 % over a 2 MB budget and 74 % over 64 KB. A frame measured over the budget is
+  // planned again for the budget scaled by what the measurement says, at most twice more.
+  size_t target = max_bytes;
+  FrameResult frame = render_planned(objects, scene, simplify, target, device);
+  for (int retry = 0; retry < 2 && max_bytes > 0 && frame.scene_bytes > max_bytes; ++retry) {
+    target = static_cast<size_t>(0.95 * double(target) * double(max_bytes) /
+                                 double(frame.scene_bytes));
+    try {
+      frame = render_planned(objects, scene, simplify, target, device);
+    } catch (const InputError&) {
+      break;  // no plan fits the lowered target: the frame measured last is the coarsest
+    }
+  }
+  if (max_bytes > 0 && frame.scene_bytes > max_bytes) {
+    throw InputError(scene.source + ": the frame takes " + std::to_string(frame.scene_bytes) +
+                     " bytes at the coarsest detail planned, more than the memory budget of " +
+                     std::to_string(max_bytes));
+  }
   return frame;
 }
 

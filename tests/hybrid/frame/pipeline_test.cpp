@@ -181,5 +181,22 @@ TEST(Pipeline, ElementsPerPixelIsMeasuredFromTheRenderedObjectIds) {
   EXPECT_NEAR(double(pixels_far) / double(pixels_near), 0.25, 0.08);
 }
 
+TEST(Pipeline, SmallMemoryBudgetsAreMetAsMeasuredNotOnlyAsEstimated) {
+  // Small frames are where the per-primitive estimate missed most (Embree's fixed costs):
+  // 17 % over 2 MB and 74 % over 64 KB before frames were measured and planned again.
+  SceneDescription s = small_scene(3.0);
+  s.objects[0].get<SagebrushSettings>()->leaves = 40000;
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  for (const size_t budget : {size_t{2} << 20, size_t{64} << 10}) {
+    try {
+      const FrameResult limited = render_frame(objects, s, true, budget);
+      EXPECT_LE(limited.scene_bytes, budget) << budget;
+    } catch (const InputError& e) {
+      // Refused is allowed, saying why.
+      EXPECT_NE(std::string(e.what()).find("memory budget"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace thicket::hybrid
