@@ -9,8 +9,11 @@
 // Needs THICKET_MESH_DIR = the CGAL data set's data/meshes folder (see bench/meshlod.md).
 // This is the benchmark's only CGAL translation unit.
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_probabilistic_plane_policies.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -18,6 +21,7 @@
 #include <benchmark/benchmark.h>
 #include <meshoptimizer.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -47,16 +51,17 @@ struct StopAtFaces {
   }
 };
 
-Mesh cgal_garland_heckbert(const Mesh& in, size_t target) {
+SurfaceMesh to_surface_mesh(const Mesh& in) {
   SurfaceMesh sm;
   using VI = SurfaceMesh::Vertex_index;
   for (size_t v = 0; v < in.vertex_count(); ++v)
     sm.add_vertex(K::Point_3(in.positions[3 * v], in.positions[3 * v + 1], in.positions[3 * v + 2]));
   for (size_t f = 0; f < in.face_count(); ++f)
     sm.add_face(VI(in.indices[3 * f]), VI(in.indices[3 * f + 1]), VI(in.indices[3 * f + 2]));
-  SMS::GarlandHeckbert_plane_policies<SurfaceMesh, K> gh(sm);
-  SMS::edge_collapse(sm, StopAtFaces{&sm, target},
-                     CGAL::parameters::get_cost(gh.get_cost()).get_placement(gh.get_placement()));
+  return sm;
+}
+
+Mesh from_surface_mesh(SurfaceMesh& sm) {
   sm.collect_garbage();
   Mesh out;
   for (const auto v : sm.vertices())
@@ -65,6 +70,26 @@ Mesh cgal_garland_heckbert(const Mesh& in, size_t target) {
     for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
       out.indices.push_back(static_cast<uint32_t>(v.idx()));
   return out;
+}
+
+// CGAL's edge collapse with one of its Garland-Heckbert policy classes (default arguments: the
+// discontinuity multiplier 100 on boundary planes, CGAL's default variances).
+template <class Policies>
+Mesh cgal_policies(const Mesh& in, size_t target) {
+  SurfaceMesh sm = to_surface_mesh(in);
+  Policies gh(sm);
+  SMS::edge_collapse(sm, StopAtFaces{&sm, target},
+                     CGAL::parameters::get_cost(gh.get_cost()).get_placement(gh.get_placement()));
+  return from_surface_mesh(sm);
+}
+
+Mesh cgal_garland_heckbert(const Mesh& in, size_t target) {
+  return cgal_policies<SMS::GarlandHeckbert_plane_policies<SurfaceMesh, K>>(in, target);
+}
+
+Mesh cgal_probabilistic(const Mesh& in, size_t target) {
+  return cgal_policies<SMS::GarlandHeckbert_probabilistic_plane_policies<SurfaceMesh, K>>(in,
+                                                                                          target);
 }
 
 Mesh meshopt(const Mesh& in, size_t target) {
@@ -163,13 +188,150 @@ void run(benchmark::State& state, const std::string& name, const Mesh& in, int p
   rows().push_back(row);
 }
 
+
+// What kind of input a mesh is: open (boundary edges), several components, self-intersecting.
+struct InputShape {
+  size_t boundary_edges = 0, components = 0;
+  bool self_intersects = false;
+};
+
+InputShape input_shape(const Mesh& in) {
+  InputShape s;
+  SurfaceMesh sm = to_surface_mesh(in);
+  for (const auto e : sm.edges()) s.boundary_edges += sm.is_border(e);
+  auto component = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:c").first;
+  s.components = CGAL::Polygon_mesh_processing::connected_components(sm, component);
+  s.self_intersects = CGAL::Polygon_mesh_processing::does_self_intersect(sm);
+  return s;
+}
+
+std::map<std::string, bool>& input_self_intersections() {
+  static std::map<std::string, bool> m;
+  return m;
+}
+bool input_self_intersects(const std::string& mesh) { return input_self_intersections()[mesh]; }
+
+// --breadth: every method once on many meshes of the data set, none of them used by the tests
+// (so the goals of issue 21 are measured on meshes the code was not tuned against).
+const char* const kBreadthMeshes[] = {
+    // open: holes, rims, many boundary loops
+    "mask_cone.off", "head.off", "horizons.off", "three_peaks.off", "elephant-with-holes.off",
+    "mushroom.off", "holes.off", "mech-holes-shark.off", "lion.off", "blade.off",
+    "lion-head.off", "mannequin-devil.off", "polygon_mesh.off",
+    // several components (open)
+    "b9_mesh.off", "blobby_3cc.off",
+    // closed (bones.off: 26 components, knot2.off: 2)
+    "hand.off", "elk.off", "bones.off", "knot1.off", "cow.off", "homer.off", "bull.off",
+    "camel.off", "turbine.off", "bear.off", "man.off", "diplodocus.off", "bunny00.off",
+    "knot2.off"};
+// Levels in thousandths of the input's faces: 10 %, 2 %, 0.5 %.
+const int kBreadthPermille[] = {100, 20, 5};
+
+struct BreadthRow {
+  std::string mesh, method;
+  int permille;
+  size_t faces_in, target, faces_out;
+  double ms, hausdorff, rms;
+  MeshCheck check;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+BreadthRow breadth_row(const std::string& file, const Mesh& in, int permille,
+                       const std::string& method_name, const Method& method) {
+  const size_t target = std::max<size_t>(1, in.face_count() * size_t(permille) / 1000);
+  const auto start = std::chrono::steady_clock::now();
+  const Mesh out = method(in, target);
+  const double ms =
+      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  BreadthRow r{file, method_name, permille, in.face_count(), target, out.face_count(), ms, 0, 0, {}};
+  if (out.face_count() > 0) {
+    const MeshError e = measure_error(in, out);
+    r.hausdorff = e.hausdorff;
+    r.rms = e.rms;
+    r.check = check_mesh(out);
+  }
+  return r;
+}
+
+// Per level and method: median and worst of Hausdorff (and RMS) over CGAL GH plane's.
+void print_breadth_summary(const std::vector<BreadthRow>& rows,
+                           const std::vector<std::string>& methods) {
+  const std::string reference = "CGAL GH plane";
+  std::printf("\n| level | method | median Hausdorff ratio | worst (mesh) | within 1.2x | "
+              "median RMS ratio | target missed | new self-intersections |\n"
+              "|---|---|---|---|---|---|---|---|\n");
+  for (const int permille : kBreadthPermille)
+    for (const std::string& method : methods) {
+      std::vector<double> h, rms;
+      double worst = 0;
+      std::string worst_mesh;
+      int within = 0, missed = 0, intersections = 0;
+      for (const BreadthRow& r : rows) {
+        if (r.permille != permille || r.method != method) continue;
+        const BreadthRow* ref = nullptr;
+        for (const BreadthRow& q : rows)
+          if (q.permille == permille && q.mesh == r.mesh && q.method == reference) ref = &q;
+        if (ref == nullptr || !(ref->hausdorff > 0)) continue;
+        const double ratio = r.faces_out ? r.hausdorff / ref->hausdorff : 1e9;
+        h.push_back(ratio);
+        rms.push_back(r.faces_out ? r.rms / ref->rms : 1e9);
+        within += ratio <= 1.2;
+        missed += r.faces_out > r.target;
+        intersections += r.check.self_intersects && !input_self_intersects(r.mesh);
+        if (ratio > worst) worst = ratio, worst_mesh = r.mesh;
+      }
+      std::printf("| %.1f %% | %s | %.3f | %.3f (%s) | %d of %zu | %.3f | %d | %d |\n",
+                  permille / 10.0, method.c_str(), median(h), worst, worst_mesh.c_str(), within,
+                  h.size(), median(rms), missed, intersections);
+    }
+}
+
+int run_breadth(const std::string& dir, const std::vector<std::pair<std::string, Method>>& methods) {
+  std::vector<BreadthRow> rows;
+  std::vector<std::string> names;
+  for (const auto& m : methods) names.push_back(m.first);
+  std::printf("| mesh | faces in | boundary edges | components | input self-intersects | level | "
+              "method | target | faces out | ms | Hausdorff | RMS | manifold | self-intersects |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const char* file : kBreadthMeshes) {
+    Mesh in;
+    try {
+      in = test_meshes::read_off(dir + "/" + file);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "skipping %s: %s\n", file, e.what());
+      continue;
+    }
+    const InputShape shape = input_shape(in);
+    input_self_intersections()[file] = shape.self_intersects;
+    for (const int permille : kBreadthPermille)
+      for (const auto& [method_name, method] : methods) {
+        rows.push_back(breadth_row(file, in, permille, method_name, method));
+        const BreadthRow& r = rows.back();
+        std::printf("| %s | %zu | %zu | %zu | %s | %.1f %% | %s | %zu | %zu | %.1f | %.3e | %.3e "
+                    "| %s | %s |\n",
+                    file, r.faces_in, shape.boundary_edges, shape.components,
+                    shape.self_intersects ? "yes" : "no", permille / 10.0, method_name.c_str(),
+                    r.target, r.faces_out, r.ms, r.hausdorff, r.rms,
+                    r.check.manifold ? "yes" : "no", r.check.self_intersects ? "yes" : "no");
+        std::fflush(stdout);
+      }
+  }
+  print_breadth_summary(rows, names);
+  return 0;
+}
 }  // namespace
 }  // namespace thicket::meshlod
 
 int main(int argc, char** argv) {
   using namespace thicket::meshlod;
-  benchmark::Initialize(&argc, argv);
   const std::string dir = test_meshes::mesh_dir();
+  const bool breadth = argc > 1 && std::string(argv[1]) == "--breadth";
   if (dir.empty())
     std::fprintf(stderr,
                  "THICKET_MESH_DIR is not set: no anchor comparison (point it at the CGAL data "
@@ -183,6 +345,15 @@ int main(int argc, char** argv) {
       {"CGAL GH plane", cgal_garland_heckbert},
       {"meshopt_simplify", meshopt},
   };
+  if (breadth) {
+    if (dir.empty()) {
+      std::fprintf(stderr, "--breadth needs THICKET_MESH_DIR (see bench/meshlod.md)\n");
+      return 1;
+    }
+    return run_breadth(dir, {methods[0], methods[3], {"CGAL GH probabilistic", cgal_probabilistic},
+                             methods[2], methods[4]});
+  }
+  benchmark::Initialize(&argc, argv);
   for (const char* file : {"armadillo.off", "fandisk.off", "refined_elephant.off"}) {
     if (dir.empty()) break;
     try {
