@@ -71,19 +71,36 @@ class Engine {
       if (c.stamp != stamp_[c.edge]) continue;  // superseded by a later evaluation
       const EH eh(int(c.edge));
       if (om_.status(eh).deleted()) continue;
-      HH hh = om_.halfedge_handle(eh, remove_from_[c.edge]);
-      const Vec3& x = target_[c.edge];
-      bool ok = legal(hh, x);
-      if (!ok && free_direction(eh)) {
-        hh = om_.opposite_halfedge_handle(hh);
-        ok = legal(hh, x);
+      HH hh;
+      const Veto veto = try_edge(eh, target_[c.edge], hh);
+      if (veto == Veto::none) {
+        fallback_collapses_ += fallback_[c.edge] > 0;
+        inherited_overlaps_ += inherited_;
+        collapse(hh, target_[c.edge], c.cost);
+      } else if (veto == Veto::aspect || !queue_fallback(eh, c.cost)) {
+        // (An aspect-ratio veto is not retried at other positions: on meshes with slivers, such
+        // as CGAL's blade.off, it is most of the vetoes, and retrying tripled the time for no
+        // measured gain in error.)
+        blocked_[c.edge] = uint8_t(veto);  // looked at again when its neighbourhood changes
       }
-      if (!ok) {
-        blocked_[c.edge] = 1;  // looked at again when its neighbourhood changes
-        continue;
-      }
-      collapse(hh, x, c.cost);
     }
+  }
+
+  // Why the collapses ran out above the target, in words (DecimationResult::stopped_because).
+  std::string stopped_because(size_t target_faces) const {
+    if (faces_alive_ <= target_faces) return {};
+    size_t count[kVetoKinds] = {};
+    for (const EH eh : om_.edges())
+      if (!om_.status(eh).deleted()) ++count[blocked_[size_t(eh.idx())]];
+    std::string why = "no legal collapse left at " + std::to_string(faces_alive_) +
+                      " faces; edges refused by: ";
+    bool first = true;
+    for (int k = 1; k < kVetoKinds; ++k) {
+      if (count[k] == 0) continue;
+      why += (first ? "" : ", ") + std::string(kVetoNames[k]) + " " + std::to_string(count[k]);
+      first = false;
+    }
+    return why;
   }
 
   detail::CollapseRun finish() {
@@ -99,10 +116,22 @@ class Engine {
     r.face_alive.resize(nf);
     for (size_t f = 0; f < nf; ++f) r.face_alive[f] = !om_.status(FH(int(f))).deleted();
     r.faces_alive = faces_alive_;
+    r.fallback_collapses = fallback_collapses_;
+    r.inherited_overlaps = inherited_overlaps_;
     return r;
   }
 
  private:
+  // What refused a collapse; blocked_[edge] holds the last one (0: not blocked). Both ends locked
+  // counts as `locked` from the start.
+  enum class Veto : uint8_t { none, locked, topology, zero_area, normal, aspect, texture,
+                              intersection };
+  static constexpr int kVetoKinds = 8;
+  static constexpr const char* kVetoNames[kVetoKinds] = {
+      "", "locked vertices", "topology (OpenMesh's link condition, boundary rules)",
+      "zero-area faces", "the normal limit", "the aspect-ratio limit", "texture folds",
+      "the local intersection test"};
+
   struct Candidate {
     double cost;
     uint32_t edge, stamp;
@@ -172,8 +201,8 @@ class Engine {
           Quadric::plane(n, -(p0 | n), s_.area_weighted_quadrics ? 0.5 * twice_area : 1.0);
       for (int k = 0; k < 3; ++k) quadric_[t[k]] += q;
     }
-    // Boundary planes: through the edge, perpendicular to its face; weighted like a face plane (1,
-    // or the squared edge length, which scales like an area).
+    // Boundary planes: through the edge, perpendicular to its face; boundary_weight times a face
+    // plane's weight (1, or the squared edge length, which scales like an area).
     for (const HH hh : om_.halfedges()) {
       if (!om_.is_boundary(hh)) continue;
       const FH face = om_.face_handle(om_.opposite_halfedge_handle(hh));
@@ -183,8 +212,8 @@ class Engine {
       const double length = n.norm();
       if (!(length > 0)) continue;
       n /= length;
-      const Quadric q =
-          Quadric::plane(n, -(pa | n), s_.area_weighted_quadrics ? edge.sqrnorm() : 1.0);
+      const Quadric q = Quadric::plane(
+          n, -(pa | n), s_.boundary_weight * (s_.area_weighted_quadrics ? edge.sqrnorm() : 1.0));
       quadric_[size_t(a.idx())] += q;
       quadric_[size_t(b.idx())] += q;
     }
@@ -210,6 +239,7 @@ class Engine {
     const size_t ne = om_.n_edges();
     stamp_.assign(ne, 0);
     blocked_.assign(ne, 0);
+    fallback_.assign(ne, 0);
     target_.assign(ne, Vec3(0.0));
     remove_from_.assign(ne, 0);
     std::vector<Candidate> initial;
@@ -235,8 +265,12 @@ class Engine {
     const VH a = om_.from_vertex_handle(h0), b = om_.to_vertex_handle(h0);
     ++stamp_[e];
     blocked_[e] = 0;
+    fallback_[e] = 0;
     const bool la = locked(a), lb = locked(b);
-    if (la && lb) return false;
+    if (la && lb) {
+      blocked_[e] = uint8_t(Veto::locked);
+      return false;
+    }
     Quadric q = quadric_[size_t(a.idx())];
     q += quadric_[size_t(b.idx())];
     const Vec3 pa = om_.point(a), pb = om_.point(b);
@@ -273,26 +307,72 @@ class Engine {
     if (evaluate(eh, c)) heap_.push(c);
   }
 
+  // The legality of collapsing `eh` into x in the recorded direction, or the other one when
+  // either end may go; `hh` is the halfedge to collapse when the result is Veto::none.
+  Veto try_edge(EH eh, const Vec3& x, HH& hh) {
+    hh = om_.halfedge_handle(eh, remove_from_[size_t(eh.idx())]);
+    Veto veto = legal(hh, x);
+    if (veto != Veto::none && free_direction(eh)) {
+      const HH other = om_.opposite_halfedge_handle(hh);
+      if (legal(other, x) == Veto::none) {
+        hh = other;
+        veto = Veto::none;
+      }
+    }
+    return veto;
+  }
+
+  // The quadric-optimal position of `eh` was vetoed: requeue the edge at the next cheapest of its
+  // ends and midpoint (Garland & Heckbert's candidate positions), at that position's cost, which
+  // is >= the vetoed one, so the order by cost stands. Each candidate is tested when it comes off
+  // the heap (most are superseded by a neighbour's collapse before then); when all three have
+  // been refused the edge is blocked until its neighbourhood changes. Without this a veto dropped
+  // the edge, and at coarse levels collapses went to worse edges or ran out above the target.
+  bool queue_fallback(EH eh, double vetoed_cost) {
+    const size_t e = size_t(eh.idx());
+    if (fallback_[e] >= 3) return false;
+    const HH h0 = om_.halfedge_handle(eh, 0);
+    const VH a = om_.from_vertex_handle(h0), b = om_.to_vertex_handle(h0);
+    if (locked(a) || locked(b)) return false;  // a locked end admits one position only
+    Quadric q = quadric_[size_t(a.idx())];
+    q += quadric_[size_t(b.idx())];
+    const Vec3 pa = om_.point(a), pb = om_.point(b);
+    const Vec3 options[3] = {pb, pa, 0.5 * (pa + pb)};
+    std::pair<double, int> order[3];
+    for (int k = 0; k < 3; ++k) order[k] = {std::max(0.0, q(options[k])), k};
+    std::sort(order, order + 3);
+    const auto [cost, k] = order[fallback_[e]++];
+    target_[e] = options[k];
+    // Halfedge 0 (a -> b) removes a: keeping b's position removes a, keeping a's removes b. An
+    // interior end next to a boundary one is the one removed (evaluate()'s rule), whatever the
+    // position.
+    const bool ba = om_.is_boundary(a), bb = om_.is_boundary(b);
+    remove_from_[e] = uint8_t(ba != bb ? (ba ? 1 : 0) : (k == 1 ? 1 : 0));
+    heap_.push(Candidate{std::max(cost, vetoed_cost), uint32_t(e), ++stamp_[e]});
+    return true;
+  }
+
   // OpenMesh's topological tests (those of BaseDecimaterT::is_collapse_legal) and the geometric
   // vetoes of DecimationSettings, for removing from_vertex(hh) into a vertex at x.
-  bool legal(HH hh, const Vec3& x) {
+  Veto legal(HH hh, const Vec3& x) {
+    inherited_ = false;
     const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
-    if (locked(v0)) return false;
-    if (locked(v1) && !(x == om_.point(v1))) return false;  // a locked vertex does not move
-    if (!om_.is_collapse_ok(hh)) return false;
+    if (locked(v0)) return Veto::locked;
+    if (locked(v1) && !(x == om_.point(v1))) return Veto::locked;  // a locked vertex does not move
+    if (!om_.is_collapse_ok(hh)) return Veto::topology;
     const HH oh = om_.opposite_halfedge_handle(hh);
     const FH fl = om_.face_handle(hh), fr = om_.face_handle(oh);
     const VH vl = fl.is_valid() ? om_.to_vertex_handle(om_.next_halfedge_handle(hh)) : VH();
     const VH vr = fr.is_valid() ? om_.to_vertex_handle(om_.next_halfedge_handle(oh)) : VH();
     if (vl.is_valid() && vr.is_valid() && om_.find_halfedge(vl, vr).is_valid() &&
         om_.valence(vl) == 3 && om_.valence(vr) == 3)
-      return false;  // would leave a doubled triangle
+      return Veto::topology;  // would leave a doubled triangle
     if (om_.is_boundary(v0)) {
-      if (!om_.is_boundary(v1)) return false;
-      if (vl.is_valid() && vr.is_valid()) return false;
+      if (!om_.is_boundary(v1)) return Veto::topology;
+      if (vl.is_valid() && vr.is_valid()) return Veto::topology;
     }
     if (om_.cw_rotated_halfedge_handle(om_.cw_rotated_halfedge_handle(hh)) == hh)
-      return false;  // v0 has a single face
+      return Veto::topology;  // v0 has a single face
 
     // Texture coordinates the kept vertex would get, for the texture-space fold test below.
     float attributes_x[kMaxStride];
@@ -313,10 +393,10 @@ class Engine {
           if (t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx())) q[k] = x;
         const Vec3 m = (q[1] - q[0]) % (q[2] - q[0]);
         const double after = m.norm();
-        if (!(after > 0)) return false;  // a collapse must not create a zero-area face
-        if (before > 0 && (m | n) < cos_max_ * after * before) return false;  // flips
+        if (!(after > 0)) return Veto::zero_area;  // a collapse must not create one
+        if (before > 0 && (m | n) < cos_max_ * after * before) return Veto::normal;  // flips
         const Vec3& n_in = input_normal_[size_t(fh.idx())];
-        if ((m | n_in) < cos_max_ * after && n_in.sqrnorm() > 0) return false;  // drifts
+        if ((m | n_in) < cos_max_ * after && n_in.sqrnorm() > 0) return Veto::normal;  // drifts
         worst_after = std::max(worst_after, aspect(q[0], q[1], q[2], after));
         if (uv >= 0) {
           // Folds over in texture space (or collapses to zero area there): the texture would be
@@ -326,19 +406,54 @@ class Engine {
           const double uv_before = uv_area(c[0], c[1], c[2]);
           for (int k = 0; k < 3; ++k)
             if (t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx())) c[k] = attributes_x + uv;
-          if (uv_before != 0 && !(uv_area(c[0], c[1], c[2]) * uv_before > 0)) return false;
+          if (uv_before != 0 && !(uv_area(c[0], c[1], c[2]) * uv_before > 0))
+            return Veto::texture;
         }
       }
     if (s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio && worst_after > worst_before)
-      return false;
-    return !(s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x));
+      return Veto::aspect;
+    if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x))
+      return Veto::intersection;
+    return Veto::none;
   }
 
   // Would a face around the merged vertex at x cut through a face of the surrounding 2-ring that
   // shares no vertex with it? The flip tests above catch folds between neighbours; this catches a
   // moved fan passing through the faces one ring further out (measured on CGAL's joint.off,
-  // rotor.off and femur.off, whose 10 % outputs self-intersected without it).
+  // rotor.off and femur.off, whose 10 % outputs self-intersected without it). A crossing counts
+  // only if the same two faces did not already cross before the collapse: next to an
+  // intersection the input had, every collapse would be refused otherwise (CGAL's mask_cone.off
+  // stopped at 77 faces for 46 asked), and letting it pass creates no intersection the input did
+  // not have.
   bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
+    collect_fan(v0, v1, fl, fr, x);
+    ++visit_stamp_;
+    for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
+    inherited_ = false;
+    for (const VH v : {v0, v1})
+      for (const VH w : om_.vv_range(v))
+        for (const FH fh : om_.vf_range(w)) {
+          const uint32_t g = uint32_t(fh.idx());
+          if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
+          face_visit_[g] = visit_stamp_;
+          const uint32_t* t = &corners_[3 * size_t(g)];
+          const Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
+          Vec3 lo = q[0], hi = q[0];
+          for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
+          for (const FanFace& f : fan_) {
+            if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
+                f.hi[2] < lo[2] || hi[2] < f.lo[2])
+              continue;
+            if (!faces_cross(f.p, f.v, q, t)) continue;
+            if (!faces_cross(f.before, &corners_[3 * size_t(f.face)], q, t)) return true;
+            inherited_ = true;
+          }
+        }
+    return false;
+  }
+
+  // fan_: the faces around v0 and v1 that survive the collapse, before and after it.
+  void collect_fan(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
     const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
     fan_.clear();
     for (const VH v : {v0, v1})
@@ -348,48 +463,30 @@ class Engine {
         const uint32_t* t = &corners_[3 * size_t(fh.idx())];
         for (int k = 0; k < 3; ++k) {
           f.v[k] = t[k] == i0 ? i1 : t[k];
-          f.p[k] = f.v[k] == i1 ? x : point(t[k]);
+          f.before[k] = point(t[k]);
+          f.p[k] = f.v[k] == i1 ? x : f.before[k];
         }
         f.lo = f.hi = f.p[0];
         for (int k = 1; k < 3; ++k) f.lo.minimize(f.p[k]), f.hi.maximize(f.p[k]);
         f.face = uint32_t(fh.idx());
         fan_.push_back(f);
       }
-    ++visit_stamp_;
-    for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
-    for (const VH v : {v0, v1})
-      for (const VH w : om_.vv_range(v))
-        for (const FH fh : om_.vf_range(w)) {
-          const uint32_t g = uint32_t(fh.idx());
-          if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
-          face_visit_[g] = visit_stamp_;
-          const uint32_t* t = &corners_[3 * size_t(g)];
-          Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
-          Vec3 lo = q[0], hi = q[0];
-          for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
-          for (const FanFace& f : fan_) {
-            if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
-                f.hi[2] < lo[2] || hi[2] < f.lo[2])
-              continue;
-            bool shares = false;
-            for (int k = 0; k < 3 && !shares; ++k)
-              shares = t[k] == f.v[0] || t[k] == f.v[1] || t[k] == f.v[2];
-            if (!shares) {
-              if (triangles_overlap(f.p, q)) return true;
-              continue;
-            }
-            // Neighbours touch at their shared corners: shrink both a little towards their
-            // centroids, so that only a real crossing (a fold through the other face) overlaps.
-            Vec3 a[3], b[3];
-            const Vec3 ca = (f.p[0] + f.p[1] + f.p[2]) / 3.0, cb = (q[0] + q[1] + q[2]) / 3.0;
-            for (int k = 0; k < 3; ++k) {
-              a[k] = f.p[k] + kShrink * (ca - f.p[k]);
-              b[k] = q[k] + kShrink * (cb - q[k]);
-            }
-            if (triangles_overlap(a, b)) return true;
-          }
-        }
-    return false;
+  }
+
+  // Do triangles a and b (corner ids ia, ib) cross? Neighbours touch at their shared corners:
+  // they are shrunk a little towards their centroids first, so that only a real crossing (a fold
+  // through the other face) overlaps.
+  static bool faces_cross(const Vec3* a, const uint32_t* ia, const Vec3* b, const uint32_t* ib) {
+    bool shares = false;
+    for (int k = 0; k < 3 && !shares; ++k) shares = ib[k] == ia[0] || ib[k] == ia[1] || ib[k] == ia[2];
+    if (!shares) return triangles_overlap(a, b);
+    Vec3 sa[3], sb[3];
+    const Vec3 ca = (a[0] + a[1] + a[2]) / 3.0, cb = (b[0] + b[1] + b[2]) / 3.0;
+    for (int k = 0; k < 3; ++k) {
+      sa[k] = a[k] + kShrink * (ca - a[k]);
+      sb[k] = b[k] + kShrink * (cb - b[k]);
+    }
+    return triangles_overlap(sa, sb);
   }
 
   size_t stride() const { return size_t(layout_.stride); }
@@ -461,7 +558,7 @@ class Engine {
   static constexpr double kShrink = 1e-4;
   struct FanFace {
     uint32_t v[3];
-    Vec3 p[3];
+    Vec3 p[3], before[3];  // after and before the collapse
     Vec3 lo, hi;
     uint32_t face;
   };
@@ -483,7 +580,9 @@ class Engine {
   std::vector<Quadric> quadric_;
   std::vector<Vec3> input_normal_;
   std::vector<uint32_t> stamp_;
-  std::vector<uint8_t> blocked_, remove_from_;
+  std::vector<uint8_t> blocked_, remove_from_, fallback_;
+  bool inherited_ = false;  // the last legal() let an overlap pass that was there before
+  size_t fallback_collapses_ = 0, inherited_overlaps_ = 0;
   std::vector<Vec3> target_;
   Heap heap_;
   detail::CollapseRun run_;
@@ -497,7 +596,10 @@ CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, 
                           bool record) {
   Engine engine(mesh, settings, record);
   engine.run(target_faces);
-  return engine.finish();
+  std::string why = engine.stopped_because(target_faces);
+  CollapseRun run = engine.finish();
+  run.stopped_because = std::move(why);
+  return run;
 }
 
 void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
@@ -542,6 +644,9 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
   for (uint32_t& v : out.indices) v = remap[v];
   result.faces_after = out.face_count();
   result.seam_vertices = run.seam_vertices;
+  result.stopped_because = run.stopped_because;
+  result.fallback_collapses = run.fallback_collapses;
+  result.inherited_overlaps = run.inherited_overlaps;
 }
 
 }  // namespace detail

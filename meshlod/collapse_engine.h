@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "meshlod/attribute_transfer.h"
@@ -41,6 +42,9 @@ struct CollapseRun {
   std::vector<uint8_t> face_alive, vertex_alive;
   size_t faces_alive = 0;
   size_t seam_vertices = 0;  // vertices locked by DecimationSettings::lock_seams
+  // As in DecimationResult (for the target given to run_collapses).
+  std::string stopped_because;
+  size_t fallback_collapses = 0, inherited_overlaps = 0;
 };
 
 // Runs quadric collapses with optimal placement on `mesh`, which must be a repair_mesh output
@@ -58,8 +62,10 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
 // true if triangles a and b (9 coordinates each) share any point, touching included.
 bool triangles_overlap(const double* a, const double* b);
 
-// For each vertex of `mesh` (repair.cpp): 1 if another vertex has the same position (equal coordinates), the
-// copies an attribute seam makes (see Mesh). Seam vertices are those of them on the boundary.
+// For each vertex of `mesh` (repair.cpp): 1 if the mesh has vertex attributes and another vertex
+// has the same position (equal coordinates), the copies an attribute seam makes (see Mesh); all 0
+// for a mesh of positions only (coincident vertices there are an unwelded crack, decimated like
+// any boundary). Seam vertices are those of them on the boundary.
 std::vector<uint8_t> coincident_vertices(const Mesh& mesh);
 
 // Throws std::invalid_argument naming the setting if `settings` is invalid (decimate.cpp).

@@ -22,6 +22,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "meshlod/mesh.h"
@@ -56,14 +57,23 @@ struct DecimationSettings {
   // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
   // boundary is decimated too, held near its place by the boundary planes but not exactly.
   bool lock_boundary = false;
-  // Keep attribute seams closed (see Mesh): a boundary vertex whose position equals another
-  // vertex's (equal coordinates) is locked, so both sides of a UV seam or a split hard edge keep
+  // Keep attribute seams closed (see Mesh): in a mesh with vertex attributes, a boundary vertex
+  // whose position equals another vertex's (equal coordinates) is locked, so both sides of a UV seam or a split hard edge keep
   // their input vertices and stay watertight. The seam's edges then stay as fine as in the input,
   // which can stop decimation above target_faces when seams are a large part of the mesh. false:
   // each side is decimated on its own like any open boundary, held near its place by the boundary
   // planes only, so the sides drift apart and the seam opens into a crack of up to about the
   // decimation error. Either way no attribute is interpolated across a seam.
+  // (A mesh of positions only has no seams: its coincident vertices are an unwelded crack and are
+  // decimated like any boundary.)
   bool lock_seams = true;
+  // Placement::optimal only: the weight of a boundary edge's constraint plane (through the edge,
+  // perpendicular to its face; Garland & Heckbert section 6.1) against a face plane's 1 (or, with
+  // area_weighted_quadrics, against the face's area: the plane then weighs this times the edge's
+  // squared length). Large enough that an open boundary moves along itself and holes keep their
+  // outline; CGAL's Garland-Heckbert policies use the same 100 (their discontinuity multiplier).
+  // With 1 the boundary of an open mesh erodes inward (tests/meshlod/boundary_test.cpp). > 0.
+  double boundary_weight = 100.0;
   Placement placement = Placement::optimal;
   // Placement::optimal only. false: every face plane (and boundary plane) counts once, as in
   // Garland & Heckbert's paper and CGAL's GarlandHeckbert_plane_policies. true: planes weighted by
@@ -96,6 +106,15 @@ struct DecimationResult {
   // Input vertices locked as seam vertices (DecimationSettings::lock_seams); 0 for a
   // pass-through.
   size_t seam_vertices = 0;
+  // Placement::optimal, faces_after > target_faces: why the collapses ran out, in words (which
+  // constraint or the topology: boundary loops of three edges, locked vertices); empty when the
+  // target was reached.
+  std::string stopped_because;
+  // Placement::optimal: collapses taken at a fallback position (an end or the midpoint of the
+  // edge) because the quadric-optimal one was vetoed, and overlaps between faces the local
+  // intersection test let pass because the same two faces already overlapped before the collapse
+  // (an intersection the input had).
+  size_t fallback_collapses = 0, inherited_overlaps = 0;
 };
 
 // Decimates `mesh` to at most settings.target_faces faces, unless the constraints (normal flips,

@@ -21,6 +21,10 @@ namespace {
 // 2: RepairReport::reoriented_faces; 3: normals and texture coordinates (and lock_seams in the
 // fingerprint). Older files are refused as stale and rebuilt (load_or_build_progressive_mesh).
 constexpr uint32_t kFormatVersion = 3;
+// The collapse engine's rules, hashed into the fingerprint: bumped whenever the same mesh and
+// settings would record another collapse sequence. 2: boundary_weight, fallback placements,
+// inherited overlaps, no seams without attributes (issue 21).
+constexpr uint32_t kEngineRevision = 2;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 
@@ -60,7 +64,11 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   f.value(uint8_t(d.area_weighted_quadrics));
   f.value(uint8_t(d.prevent_local_intersections));
   f.value(uint8_t(d.lock_seams));
+  f.value(d.boundary_weight);
   f.value(uint8_t(settings.measure_errors));
+  // The collapse rules themselves: a cache recorded by an engine with other rules (before
+  // fallback placements, inherited overlaps and attribute-free seams) is stale.
+  f.value(kEngineRevision);
   return f.h;
 }
 

@@ -235,9 +235,14 @@ std::vector<uint8_t> coincident_vertices(const Mesh& mesh) {
     }
   };
   const size_t n = mesh.vertex_count();
+  std::vector<uint8_t> out(n, 0);
+  // Without attributes two vertices at one place differ in nothing but their index: an unwelded
+  // crack (CGAL's elephant-with-holes.off, mask_cone.off), not a seam. Locking them froze those
+  // boundaries and stopped decimation far above the target (758 faces for 89 asked).
+  if (mesh.vertex_colors.empty() && mesh.vertex_normals.empty() && mesh.texcoords.empty())
+    return out;
   std::unordered_map<std::array<float, 3>, uint32_t, Hash> first;  // position -> first vertex
   first.reserve(n);
-  std::vector<uint8_t> out(n, 0);
   for (size_t v = 0; v < n; ++v) {
     // + 0.0f turns -0 into +0, so that the two zeros (equal as numbers) hash alike.
     const std::array<float, 3> p = {mesh.positions[3 * v] + 0.0f, mesh.positions[3 * v + 1] + 0.0f,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "meshlod/mesh.h"
@@ -58,6 +59,97 @@ inline double terrain_height(double x, double y) {
   return 0.02 * std::sin(6 * kPi * x) * std::cos(4 * kPi * y) +
          0.008 * std::sin(17 * kPi * (x + 0.3 * y)) +
          0.012 * std::exp(-60 * ((x - 0.3) * (x - 0.3) + (y - 0.6) * (y - 0.6)));
+}
+
+// A sheet that passes through itself: the prolate cycloid x = t - 2 sin t, z = 2 cos t for t in
+// [-pi, pi] (a loop around t = 0 whose ends cross at t = +-1.895, where x = 0 and z = -0.64),
+// `along` segments in t, extruded over y in [0, 2] with `across` segments. Open, one component;
+// the faces at t = +-1.895 cross along the line x = 0, z = -0.64: a self-intersection of the
+// input, close in connectivity once the loop is decimated. Faces: 2 * along * across.
+inline Mesh looped_sheet(int along, int across) {
+  Mesh m;
+  for (int j = 0; j <= across; ++j)
+    for (int i = 0; i <= along; ++i) {
+      const double t = -kPi + 2 * kPi * i / along, y = 2.0 * j / across;
+      m.positions.insert(m.positions.end(), {static_cast<float>(t - 2 * std::sin(t)),
+                                             static_cast<float>(y),
+                                             static_cast<float>(2 * std::cos(t))});
+    }
+  auto v = [&](int i, int j) { return static_cast<uint32_t>(j * (along + 1) + i); };
+  for (int j = 0; j < across; ++j)
+    for (int i = 0; i < along; ++i) {
+      m.indices.insert(m.indices.end(), {v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      m.indices.insert(m.indices.end(), {v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  return m;
+}
+
+// A closed surface of revolution about z that passes through itself in one place: the profile
+// (r, z) runs from the north pole (0, 1.3) down a half-circle of radius ~1 sampled in `rings`
+// steps, except that around the equator four consecutive profile points A = (1, 0.3),
+// B = (1, 0.1), C = (1.1, 0.2), D = (0.9, 0.2) make the band A-B (a cylinder) and the band C-D
+// (a flat annulus) cross along the circle r = 1, z = 0.2. The crossing faces are two rings
+// apart, as in a scanned mesh's small folds. `segments` steps around z. Faces:
+// 2 * segments * (profile points - 1), profile points = rings + 4.
+inline Mesh knotted_spindle(int rings, int segments) {
+  std::vector<std::pair<double, double>> profile;  // (r, z), north to south, poles excluded
+  for (int i = 1; i <= rings / 2; ++i) {
+    const double a = 0.5 * kPi * i / (rings / 2 + 1);  // from the pole towards A
+    profile.push_back({std::sin(a), 0.3 + std::cos(a)});
+  }
+  for (const auto& p : {std::pair{1.0, 0.3}, std::pair{1.0, 0.1}, std::pair{1.1, 0.2},
+                        std::pair{0.9, 0.2}, std::pair{1.0, 0.0}})
+    profile.push_back(p);
+  for (int i = 1; i <= rings / 2; ++i) {
+    const double a = 0.5 * kPi * i / (rings / 2 + 1);
+    profile.push_back({std::cos(a), -std::sin(a)});
+  }
+  Mesh m;
+  m.positions.reserve(3 * (profile.size() * size_t(segments) + 2));
+  for (const float c : {0.f, 0.f, 1.3f}) m.positions.push_back(c);
+  for (const auto& [r, z] : profile)
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * kPi * j / segments;
+      m.positions.insert(m.positions.end(), {static_cast<float>(r * std::cos(phi)),
+                                             static_cast<float>(r * std::sin(phi)),
+                                             static_cast<float>(z)});
+    }
+  for (const float c : {0.f, 0.f, -1.f}) m.positions.push_back(c);
+  const uint32_t south = static_cast<uint32_t>(m.vertex_count() - 1);
+  const int n = static_cast<int>(profile.size());
+  auto ring = [&](int i, int j) { return static_cast<uint32_t>(1 + i * segments + j % segments); };
+  for (int j = 0; j < segments; ++j) {
+    m.indices.insert(m.indices.end(), {0, ring(0, j), ring(0, j + 1)});
+    for (int i = 0; i + 1 < n; ++i) {
+      m.indices.insert(m.indices.end(), {ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
+      m.indices.insert(m.indices.end(), {ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    }
+    m.indices.insert(m.indices.end(), {south, ring(n - 1, j + 1), ring(n - 1, j)});
+  }
+  return m;
+}
+
+// uv_sphere with its northern and southern halves unwelded: the equator's vertices are two
+// copies at the same positions, one per half, so the mesh is two open hemispheres meeting in a
+// crack (as exported by tools that split a model into parts). Positions only. `rings` must be
+// even.
+inline Mesh unwelded_sphere(double radius, int rings, int segments) {
+  Mesh m = uv_sphere(radius, rings, segments);
+  const uint32_t equator = static_cast<uint32_t>(1 + (rings / 2 - 1) * segments);  // its ring
+  const uint32_t copy = static_cast<uint32_t>(m.vertex_count());
+  for (int j = 0; j < segments; ++j)
+    for (int c = 0; c < 3; ++c) m.positions.push_back(m.positions[3 * (equator + j) + c]);
+  // A face with a corner south of the equator belongs to the southern half: its equator corners
+  // become the copies.
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    uint32_t* t = &m.indices[3 * f];
+    const bool south = t[0] > equator + segments - 1 || t[1] > equator + segments - 1 ||
+                       t[2] > equator + segments - 1;
+    if (!south) continue;
+    for (int k = 0; k < 3; ++k)
+      if (t[k] >= equator && t[k] < equator + uint32_t(segments)) t[k] = copy + (t[k] - equator);
+  }
+  return m;
 }
 
 // n x n grid heightfield over [0, 1]^2, z = terrain_height: open mesh with a square boundary.
