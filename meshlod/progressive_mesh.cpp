@@ -116,17 +116,24 @@ double bounding_box_diagonal(const Mesh& in) {
                    double(hi[2] - lo[2]) * (hi[2] - lo[2]));
 }
 
+// The levels whose errors are measured: the base, then those with ~F/2, F/4, ... faces
+// (F = input_faces), in increasing order.
+std::vector<size_t> checkpoint_levels(const ProgressiveMesh& pm, size_t input_faces) {
+  std::vector<size_t> checkpoints = {0};
+  for (size_t faces = input_faces / 2; faces > pm.base_face_count; faces /= 2)
+    checkpoints.push_back(level_for_faces(pm, faces));
+  std::sort(checkpoints.begin(), checkpoints.end());
+  checkpoints.erase(std::unique(checkpoints.begin(), checkpoints.end()), checkpoints.end());
+  return checkpoints;
+}
+
 // pm.level_error and pm.diagonal: errors measured at checkpoints (base, then ~F/2, F/4, ...) with
 // measure_error, or estimated from the quadrics, made non-increasing from fine to coarse, and
 // each level given the error of the nearest checkpoint at or below it.
 void assign_level_errors(const Mesh& in, const detail::CollapseRun& run, bool measure_errors,
                          ProgressiveMesh& pm) {
-  const size_t nf = in.face_count(), n = run.collapses.size();
-  std::vector<size_t> checkpoints = {0};
-  for (size_t faces = nf / 2; faces > pm.base_face_count; faces /= 2)
-    checkpoints.push_back(level_for_faces(pm, faces));
-  std::sort(checkpoints.begin(), checkpoints.end());
-  checkpoints.erase(std::unique(checkpoints.begin(), checkpoints.end()), checkpoints.end());
+  const size_t n = run.collapses.size();
+  const std::vector<size_t> checkpoints = checkpoint_levels(pm, in.face_count());
   std::vector<double> error(checkpoints.size(), 0.0);
   pm.level_error.assign(n + 1, 0.0);
   if (measure_errors) {
@@ -249,6 +256,31 @@ size_t level_for_error(const ProgressiveMesh& pm, double max_error) {
   return size_t(std::partition_point(pm.level_error.begin(), pm.level_error.end(),
                                      [&](double e) { return e > max_error; }) -
                 pm.level_error.begin());
+}
+
+LevelForError level_for_error_measured(const ProgressiveMesh& pm, double max_error) {
+  if (!(max_error >= 0))
+    throw std::invalid_argument("thicket::meshlod::level_for_error_measured: max_error = " +
+                                std::to_string(max_error) + " must be >= 0");
+  const size_t n = pm.split_count();
+  LevelForError r{n, 0.0};
+  // The last level is the repaired input build_progressive_mesh measured against (the same
+  // triangles with the same corners, so the same samples and distances).
+  const Mesh input = extract_level(pm, n);
+  const std::vector<size_t> checkpoints = checkpoint_levels(pm, input.face_count());
+  // From fine to coarse, the running maximum is the error build_progressive_mesh gives each
+  // checkpoint (it makes the errors non-increasing with the level the same way); the first
+  // checkpoint above max_error ends the search, and all coarser ones would be above it too.
+  double running = 0;
+  for (size_t i = checkpoints.size(); i-- > 0;) {
+    if (checkpoints[i] == n) continue;  // the input itself
+    const MeshError e = measure_error(input, extract_level(pm, checkpoints[i]));
+    running = std::max(running, e.hausdorff * e.diagonal);
+    if (running > max_error) break;
+    r.level = checkpoints[i];
+    r.error = running;
+  }
+  return r;
 }
 
 Mesh extract_level(const ProgressiveMesh& pm, size_t level) {

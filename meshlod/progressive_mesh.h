@@ -87,6 +87,19 @@ size_t level_for_faces(const ProgressiveMesh& pm, size_t target_faces);
 // or NaN.
 size_t level_for_error(const ProgressiveMesh& pm, double max_error);
 
+// level_for_error of the same mesh built with measure_errors = true, without measuring every
+// checkpoint: `pm` may be built with measure_errors = false (its level_error is not read), and
+// the checkpoints are measured from fine to coarse until the first whose error exceeds
+// max_error. For a one-off request (thicket simplify --error) that measures the checkpoints finer
+// than the answer plus one, instead of all of them (each ~0.1-0.5 s on a 50k-face mesh).
+// `error` is the chosen level's error as build_progressive_mesh would record it (input units; 0
+// for the input itself). Throws std::invalid_argument if max_error < 0 or NaN.
+struct LevelForError {
+  size_t level = 0;
+  double error = 0;
+};
+LevelForError level_for_error_measured(const ProgressiveMesh& pm, double max_error);
+
 // Level `level` (<= split_count()) as a plain mesh: vertex_count(level) vertices and
 // face_count(level) faces, each attribute (colours, normals, texcoords) iff the input had it. At
 // level_for_faces(pm, n) it equals decimate(mesh, {target_faces = n}) with the same settings, up to

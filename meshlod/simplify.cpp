@@ -32,13 +32,17 @@ SimplifyResult simplify(const Mesh& mesh, const SimplifyRequest& request) {
     DecimationResult dr = decimate(repaired.mesh, d);
     r.mesh = std::move(dr.mesh);
   } else {
+    // The level build_progressive_mesh's measured errors would choose, measuring only the
+    // checkpoints down to it (level_for_error_measured), not every one: a one-off request does
+    // not keep the sequence, so its other levels' errors would be measured for nothing.
     ProgressiveSettings ps;
     ps.decimation = d;
+    ps.measure_errors = false;
     const ProgressiveMesh pm = build_progressive_mesh(mesh, ps);
     r.repair = pm.repair;
-    const size_t level = level_for_error(pm, request.target_error * pm.diagonal);
-    r.mesh = extract_level(pm, level);
-    r.error_bound = pm.diagonal > 0 ? pm.level_error[level] / pm.diagonal : 0.0;
+    const LevelForError level = level_for_error_measured(pm, request.target_error * pm.diagonal);
+    r.mesh = extract_level(pm, level.level);
+    r.error_bound = pm.diagonal > 0 ? level.error / pm.diagonal : 0.0;
   }
   r.faces_after = r.mesh.face_count();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

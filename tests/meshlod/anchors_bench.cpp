@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <cstdio>
 #include <functional>
@@ -30,8 +31,11 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "meshlod/decimate.h"
 #include "meshlod/error.h"
+#include "meshlod/simplify.h"
 #include "off_reader.h"
 
 namespace thicket::meshlod {
@@ -292,6 +296,56 @@ void print_breadth_summary(const std::vector<BreadthRow>& rows,
     }
 }
 
+// --one-off THICKET: the total time of `THICKET simplify MESH -o OUT --faces N` (10 % of the
+// faces; a process, start-up and file I/O included) against CGAL GH's decimation of the same
+// mesh (arrays to arrays, in this process) and against reading the OFF file here, on the data
+// set's meshes over 40,000 faces. Each time is the best of 3 runs (the machine is shared).
+template <class F>
+double best_of_3_ms(F&& f) {
+  double best = 1e300;
+  for (int k = 0; k < 3; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best, 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                              start).count());
+  }
+  return best;
+}
+
+int run_one_off(const std::string& dir, const std::string& thicket) {
+  char folder[] = "/tmp/thicket-one-off-XXXXXX";
+  if (!mkdtemp(folder)) return 1;
+  const std::string out = std::string(folder) + "/out.ply";
+  const double startup = best_of_3_ms([&] {
+    if (std::system((thicket + " --help > /dev/null").c_str()) != 0) std::abort();
+  });
+  std::printf("| mesh | faces in | target | `thicket simplify --faces` ms | of which start-up "
+              "(`thicket --help`) ms | meshlod::simplify in-process ms | CGAL GH ms | reading the "
+              "OFF ms | thicket / CGAL GH |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const char* file : {"diplodocus.off", "armadillo.off", "bunny00.off",
+                           "refined_elephant.off"}) {
+    const std::string path = dir + "/" + file;
+    Mesh in;
+    const double read_ms = best_of_3_ms([&] { in = test_meshes::read_off(path); });
+    const size_t target = in.face_count() / 10;
+    const std::string command = thicket + " simplify " + path + " -o " + out + " --faces " +
+                                std::to_string(target) + " 2> /dev/null";
+    const double total = best_of_3_ms([&] {
+      if (std::system(command.c_str()) != 0) std::abort();
+    });
+    SimplifyRequest request;
+    request.target_faces = target;
+    const double in_process = best_of_3_ms([&] { simplify(in, request); });
+    const double cgal = best_of_3_ms([&] { cgal_garland_heckbert(in, target); });
+    std::printf("| %s | %zu | %zu | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f |\n", file,
+                in.face_count(), target, total, startup, in_process, cgal, read_ms, total / cgal);
+    std::fflush(stdout);
+  }
+  std::remove(out.c_str());
+  rmdir(folder);
+  return 0;
+}
+
 int run_breadth(const std::string& dir, const std::vector<std::pair<std::string, Method>>& methods) {
   std::vector<BreadthRow> rows;
   std::vector<std::string> names;
@@ -345,6 +399,13 @@ int main(int argc, char** argv) {
       {"CGAL GH plane", cgal_garland_heckbert},
       {"meshopt_simplify", meshopt},
   };
+  if (argc > 2 && std::string(argv[1]) == "--one-off") {
+    if (dir.empty()) {
+      std::fprintf(stderr, "--one-off needs THICKET_MESH_DIR (see bench/meshlod.md)\n");
+      return 1;
+    }
+    return run_one_off(dir, argv[2]);
+  }
   if (breadth) {
     if (dir.empty()) {
       std::fprintf(stderr, "--breadth needs THICKET_MESH_DIR (see bench/meshlod.md)\n");

@@ -164,6 +164,25 @@ TEST(ProgressiveMesh, MeasuredLevelErrorsBoundTheChosenLevel) {
   EXPECT_EQ(level_for_error(pm, 0.0), pm.split_count());
 }
 
+TEST(ProgressiveMesh, MeasuringCheckpointsUpToTheAnswerChoosesTheSameLevel) {
+  // thicket simplify --error measures checkpoints from fine to coarse and stops at the first
+  // above the bound; it must pick the level (and report the error) that measuring every
+  // checkpoint gives, on a mesh of unmeasured errors.
+  const Mesh in = uv_sphere(1.0, 20, 40);
+  ProgressiveSettings measured, unmeasured;
+  unmeasured.measure_errors = false;
+  const ProgressiveMesh all = build_progressive_mesh(in, measured);
+  const ProgressiveMesh lazy = build_progressive_mesh(in, unmeasured);
+  // No error (the input), a middle level, anything (the base).
+  for (const double relative : {0.0, 1e-2, 1e9}) {
+    const double bound = relative * all.diagonal;
+    const LevelForError r = level_for_error_measured(lazy, bound);
+    EXPECT_EQ(r.level, level_for_error(all, bound)) << relative;
+    EXPECT_EQ(r.error, all.level_error[r.level]) << relative;
+  }
+  EXPECT_THROW(level_for_error_measured(lazy, -1.0), std::invalid_argument);
+}
+
 // A pixel tolerance becomes an object-space bound from the distance; farther means coarser, and
 // the chosen level stays within the bound.
 TEST(ProgressiveMesh, ScreenSpaceToleranceChoosesCoarserLevelsFartherAway) {
