@@ -31,6 +31,13 @@ SimplifyResult simplify(const Mesh& mesh, const SimplifyRequest& request) {
     r.repair = repaired.report;
     DecimationResult dr = decimate(repaired.mesh, d);
     r.mesh = std::move(dr.mesh);
+    if (!dr.stopped_because.empty())
+      r.notes.push_back("stopped above the " + std::to_string(request.target_faces) +
+                        " faces asked: " + dr.stopped_because);
+    if (dr.inherited_overlaps > 0)
+      r.notes.push_back("the input intersects itself: " + std::to_string(dr.inherited_overlaps) +
+                        " collapses were taken next to faces that already crossed (left as they "
+                        "were, no new crossing made)");
   } else {
     // The level build_progressive_mesh's measured errors would choose, measuring only the
     // checkpoints down to it (level_for_error_measured), not every one: a one-off request does

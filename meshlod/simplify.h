@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "meshlod/decimate.h"
 #include "meshlod/mesh.h"
@@ -30,6 +32,11 @@ struct SimplifyResult {
   // request); 0 for --faces (measure it with measure_error).
   double error_bound = 0;
   double seconds = 0;  // wall-clock time of the call
+  // What the caller should tell the user, one sentence each: why --faces stopped above the count
+  // asked (DecimationResult::stopped_because), and that the input intersected itself where
+  // collapses were taken (DecimationResult::inherited_overlaps). Empty when there is nothing to
+  // say.
+  std::vector<std::string> notes;
 };
 
 // Throws std::invalid_argument for malformed or unrepairable input (repair_mesh), invalid settings,

@@ -147,6 +147,9 @@ int simplify_mesh(const Options& o) {
     for (const std::string& note : object.import_notes) {
       std::cerr << "element detail: " << note << "\n";
     }
+    for (const std::string& note : decimated.notes) {
+      std::cerr << "element detail: " << note << "\n";
+    }
     part.positions = mesh->positions;
     part.indices = mesh->indices;
     part.vertex_colors = mesh->vertex_colors;

@@ -116,6 +116,21 @@ TEST(Simplify, ToAFaceCount) {
   EXPECT_GE(r.faces_after, 998u);  // closed mesh: 2 faces per collapse, none blocked on a sphere
   EXPECT_EQ(r.faces_after, r.mesh.face_count());
   EXPECT_EQ(r.error_bound, 0.0);
+  EXPECT_TRUE(r.notes.empty());  // a clean sphere reaches its target: nothing to say
+}
+
+TEST(Simplify, SaysWhyItStoppedAboveTheFaceCountAndWhatTheInputHad) {
+  // The knotted spindle crosses itself (test_meshes.h); a single face is more than any closed
+  // mesh can reach (a tetrahedron's 4 is the least).
+  SimplifyRequest q;
+  q.target_faces = 1;
+  const SimplifyResult r = simplify(test_meshes::knotted_spindle(40, 48), q);
+  ASSERT_EQ(r.notes.size(), 2u);
+  EXPECT_EQ(r.notes[0].find("stopped above the 1 faces asked: no legal collapse left at " +
+                            std::to_string(r.faces_after) + " faces"),
+            0u)
+      << r.notes[0];
+  EXPECT_EQ(r.notes[1].find("the input intersects itself"), 0u) << r.notes[1];
 }
 
 TEST(Simplify, ToAnErrorBound) {
