@@ -87,7 +87,9 @@ struct DecimationSettings {
   // farther apart are not tested) but, with the normal tests, it kept every output in
   // bench/meshlod.md, and 92 clean meshes of CGAL's data set at 50 / 10 / 1 %, free of
   // self-intersections (without it: joint.off, rotor.off, femur.off at 10 %). Costs ~1.5-2x the
-  // decimation time.
+  // decimation time. A crossing between two faces that already crossed before the collapse
+  // does not count (DecimationResult::inherited_overlaps): it creates no intersection the input
+  // did not have, and counting it froze the neighbourhood of every intersection in the input.
   bool prevent_local_intersections = true;
 };
 
@@ -119,7 +121,10 @@ struct DecimationResult {
 
 // Decimates `mesh` to at most settings.target_faces faces, unless the constraints (normal flips,
 // aspect ratio, locked boundary) or the topology run out of legal collapses first: then
-// faces_after > target_faces, and that is the best this mesh allows under these settings. On a
+// faces_after > target_faces, that is the best this mesh allows under these settings, and
+// (optimal placement) stopped_because says which. With optimal placement a collapse whose
+// quadric-optimal position is vetoed is retried at the edge's ends and midpoint, in order of
+// their cost, before the edge is given up (until its neighbourhood changes). On a
 // closed manifold every collapse removes 2 faces, so faces_after is target_faces or one less.
 // Placement::input_vertex: output vertices are the input vertices still referenced by a face, in
 // input order. Placement::optimal: the input is first cleaned by repair_mesh (without its

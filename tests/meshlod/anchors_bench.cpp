@@ -353,7 +353,18 @@ int run_breadth(const std::string& dir, const std::vector<std::pair<std::string,
   std::printf("| mesh | faces in | boundary edges | components | input self-intersects | level | "
               "method | target | faces out | ms | Hausdorff | RMS | manifold | self-intersects |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const char* file : kBreadthMeshes) {
+  // THICKET_BREADTH_MESHES=a.off,b.off runs those instead (to split a run across processes).
+  std::vector<std::string> files(std::begin(kBreadthMeshes), std::end(kBreadthMeshes));
+  if (const char* list = std::getenv("THICKET_BREADTH_MESHES")) {
+    files.clear();
+    for (std::string rest = list; !rest.empty();) {
+      const size_t comma = rest.find(',');
+      files.push_back(rest.substr(0, comma));
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    }
+  }
+  for (const std::string& name : files) {
+    const char* file = name.c_str();
     Mesh in;
     try {
       in = test_meshes::read_off(dir + "/" + file);
