@@ -263,19 +263,21 @@ BreadthRow breadth_row(const std::string& file, const Mesh& in, int permille,
   return r;
 }
 
-// Per level and method: median and worst of Hausdorff (and RMS) over CGAL GH plane's.
+// Per level and method: median and worst of Hausdorff (and RMS, and time) over CGAL GH plane's,
+// over the meshes that have both rows.
 void print_breadth_summary(const std::vector<BreadthRow>& rows,
                            const std::vector<std::string>& methods) {
   const std::string reference = "CGAL GH plane";
   std::printf("\n| level | method | median Hausdorff ratio | worst (mesh) | within 1.2x | "
-              "median RMS ratio | target missed | new self-intersections |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+              "median RMS ratio | target missed (CGAL GH missed) | self-intersections the input "
+              "did not have | median ms ratio |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const int permille : kBreadthPermille)
     for (const std::string& method : methods) {
-      std::vector<double> h, rms;
+      if (method == reference) continue;
+      std::vector<double> h, rms, ms;
       double worst = 0;
       std::string worst_mesh;
-      int within = 0, missed = 0, intersections = 0;
+      int within = 0, missed = 0, reference_missed = 0, intersections = 0;
       for (const BreadthRow& r : rows) {
         if (r.permille != permille || r.method != method) continue;
         const BreadthRow* ref = nullptr;
@@ -285,14 +287,16 @@ void print_breadth_summary(const std::vector<BreadthRow>& rows,
         const double ratio = r.faces_out ? r.hausdorff / ref->hausdorff : 1e9;
         h.push_back(ratio);
         rms.push_back(r.faces_out ? r.rms / ref->rms : 1e9);
+        ms.push_back(r.ms / ref->ms);
         within += ratio <= 1.2;
         missed += r.faces_out > r.target;
+        reference_missed += ref->faces_out > ref->target;
         intersections += r.check.self_intersects && !input_self_intersects(r.mesh);
         if (ratio > worst) worst = ratio, worst_mesh = r.mesh;
       }
-      std::printf("| %.1f %% | %s | %.3f | %.3f (%s) | %d of %zu | %.3f | %d | %d |\n",
+      std::printf("| %.1f %% | %s | %.3f | %.3f (%s) | %d of %zu | %.3f | %d (%d) | %d | %.2f |\n",
                   permille / 10.0, method.c_str(), median(h), worst, worst_mesh.c_str(), within,
-                  h.size(), median(rms), missed, intersections);
+                  h.size(), median(rms), missed, reference_missed, intersections, median(ms));
     }
 }
 
