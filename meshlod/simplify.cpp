@@ -36,8 +36,8 @@ SimplifyResult simplify(const Mesh& mesh, const SimplifyRequest& request) {
                         " faces asked: " + dr.stopped_because);
     if (dr.inherited_overlaps > 0)
       r.notes.push_back("the input intersects itself: " + std::to_string(dr.inherited_overlaps) +
-                        " collapses were taken next to faces that already crossed (left as they "
-                        "were, no new crossing made)");
+                        " collapses were taken next to faces that already crossed (those "
+                        "crossings may remain; the local test made no new one)");
   } else {
     // The level build_progressive_mesh's measured errors would choose, measuring only the
     // checkpoints down to it (level_for_error_measured), not every one: a one-off request does
