@@ -31,14 +31,25 @@ SimplifyResult simplify(const Mesh& mesh, const SimplifyRequest& request) {
     r.repair = repaired.report;
     DecimationResult dr = decimate(repaired.mesh, d);
     r.mesh = std::move(dr.mesh);
+    if (!dr.stopped_because.empty())
+      r.notes.push_back("stopped above the " + std::to_string(request.target_faces) +
+                        " faces asked: " + dr.stopped_because);
+    if (dr.inherited_overlaps > 0)
+      r.notes.push_back("the input intersects itself: " + std::to_string(dr.inherited_overlaps) +
+                        " collapses were taken next to faces that already crossed (those "
+                        "crossings may remain; the local test made no new one)");
   } else {
+    // The level build_progressive_mesh's measured errors would choose, measuring only the
+    // checkpoints down to it (level_for_error_measured), not every one: a one-off request does
+    // not keep the sequence, so its other levels' errors would be measured for nothing.
     ProgressiveSettings ps;
     ps.decimation = d;
+    ps.measure_errors = false;
     const ProgressiveMesh pm = build_progressive_mesh(mesh, ps);
     r.repair = pm.repair;
-    const size_t level = level_for_error(pm, request.target_error * pm.diagonal);
-    r.mesh = extract_level(pm, level);
-    r.error_bound = pm.diagonal > 0 ? pm.level_error[level] / pm.diagonal : 0.0;
+    const LevelForError level = level_for_error_measured(pm, request.target_error * pm.diagonal);
+    r.mesh = extract_level(pm, level.level);
+    r.error_bound = pm.diagonal > 0 ? level.error / pm.diagonal : 0.0;
   }
   r.faces_after = r.mesh.face_count();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
