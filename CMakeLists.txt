@@ -64,10 +64,11 @@ if(THICKET_BUILD_TESTS)
 endif()
 if(THICKET_FUZZ)
   # libFuzzer's coverage instrumentation goes where the fuzzers' inputs go: the scene and mesh
-  # parsers (hybrid) and the element file reader (stochastic). Nothing a fuzzer calls reaches
-  # meshlod or render, and there the instrumentation (a callback on every comparison) would only
-  # slow the sanitized unit tests: measure_error took half as long again with it.
-  foreach(library thicket_hybrid thicket_stochastic)
+  # parsers and the frame (hybrid), the element file reader (stochastic) and decimation
+  # (meshlod, for fuzz_decimate). render is left out: no fuzzer's input decides its control
+  # flow beyond what the scene already does, and there the instrumentation (a callback on every
+  # comparison) would only slow the sanitized unit tests.
+  foreach(library thicket_hybrid thicket_stochastic thicket_meshlod)
     if(TARGET ${library})
       target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
     endif()
