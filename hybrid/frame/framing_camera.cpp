@@ -34,20 +34,35 @@ Box rendered_bounds(const std::vector<PreparedObject>& objects, const SceneDescr
 render::PinholeCamera framing_camera(const Box& bounds, render::PinholeCamera camera) {
   if (!(bounds.lo[0] <= bounds.hi[0])) return camera;  // nothing to frame
   const std::array<float, 3> centre = bounds.centre();
-  double radius = 0;
-  for (int a = 0; a < 3; ++a) radius += std::pow(0.5 * (double(bounds.hi[a]) - bounds.lo[a]), 2);
-  radius = std::max(std::sqrt(radius), 1e-6);
-  // The narrower of the two fields of view decides; 5 % margin.
-  const double half_vertical = 0.5 * double(camera.vertical_fov_degrees) * M_PI / 180.0;
-  const double aspect = double(camera.width) / std::max(camera.height, 1);
-  const double half_horizontal = std::atan(std::tan(half_vertical) * aspect);
-  const double distance =
-      1.05 * radius / std::sin(std::min(half_vertical, half_horizontal));
-  const double direction[3] = {0.35, 0.3, 1.0};
-  const double length = std::sqrt(0.35 * 0.35 + 0.3 * 0.3 + 1.0);
+  // A three-quarter view from the front, a little above and to the right.
+  double w[3] = {0.35, 0.3, 1.0};  // from the centre towards the eye
+  const double length = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  for (double& x : w) x /= length;
+  // The camera's right and up axes (up: world y, made orthogonal to w).
+  double right[3] = {w[2], 0.0, -w[0]};  // (0, 1, 0) x w
+  const double rl = std::sqrt(right[0] * right[0] + right[2] * right[2]);
+  for (double& x : right) x /= rl;
+  const double up[3] = {w[1] * right[2] - w[2] * right[1], w[2] * right[0] - w[0] * right[2],
+                        w[0] * right[1] - w[1] * right[0]};
+  // The nearest distance at which every corner of the box projects inside the image, with 5 %
+  // to spare: a corner at lateral offset x (y) and at `along` towards the eye needs the eye at
+  // along + |x| / tan(horizontal half-angle) (and the same vertically).
+  const double tan_v = 0.95 * std::tan(0.5 * double(camera.vertical_fov_degrees) * M_PI / 180.0);
+  const double tan_h = tan_v * double(camera.width) / std::max(camera.height, 1);
+  double distance = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double c[3] = {double(corner & 1 ? bounds.hi[0] : bounds.lo[0]) - centre[0],
+                         double(corner & 2 ? bounds.hi[1] : bounds.lo[1]) - centre[1],
+                         double(corner & 4 ? bounds.hi[2] : bounds.lo[2]) - centre[2]};
+    const double x = c[0] * right[0] + c[1] * right[1] + c[2] * right[2];
+    const double y = c[0] * up[0] + c[1] * up[1] + c[2] * up[2];
+    const double along = c[0] * w[0] + c[1] * w[1] + c[2] * w[2];
+    distance = std::max(distance, along + std::max(std::abs(x) / tan_h, std::abs(y) / tan_v));
+  }
+  distance = std::max(distance, 1e-6);
   for (int a = 0; a < 3; ++a) {
     camera.look_at[a] = centre[a];
-    camera.eye[a] = static_cast<float>(centre[a] + distance * direction[a] / length);
+    camera.eye[a] = static_cast<float>(centre[a] + distance * w[a]);
   }
   camera.up = {0.f, 1.f, 0.f};
   return camera;

@@ -15,8 +15,9 @@ namespace thicket::hybrid {
 Box rendered_bounds(const std::vector<PreparedObject>& objects, const SceneDescription& scene);
 
 // A camera looking at the centre of `bounds` from the front, a little above and to the right (a
-// three-quarter view, so boxes show three faces), far enough that the bounding sphere fits the
-// vertical and horizontal fields of view; keeps `camera`'s size and field of view.
+// three-quarter view, so boxes show three faces), at the nearest distance where all eight
+// corners of the box project inside the image with 5 % to spare; keeps `camera`'s size and field
+// of view.
 render::PinholeCamera framing_camera(const Box& bounds, render::PinholeCamera camera);
 
 }  // namespace thicket::hybrid

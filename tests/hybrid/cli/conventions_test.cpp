@@ -213,12 +213,25 @@ TEST(CliConventions, AnOutputNeverReplacesAnInput) {
   EXPECT_EQ(fs::file_size(dir + "/tri.obj"), 32u);
 }
 
-// The framing camera shows the object: some pixels hit it, some see the sky around it.
+// The fraction of the image the object covers.
 double coverage(const std::string& exr) {
   const thicket::render::Image image = thicket::render::read_image(exr);
   double hit = 0;
   for (float a : image.alpha) hit += a;
   return hit / image.alpha.size();
+}
+
+// How much of the object touches the image's border (0: all of it is inside the frame).
+double border_coverage(const std::string& exr) {
+  const thicket::render::Image image = thicket::render::read_image(exr);
+  double hit = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const bool border = x == 0 || y == 0 || x == image.width - 1 || y == image.height - 1;
+      if (border) hit += image.alpha[size_t(y) * image.width + x];
+    }
+  }
+  return hit;
 }
 
 TEST(CliConventions, OverridesAndAFramingCameraForSceneWithoutOne) {
@@ -229,9 +242,10 @@ TEST(CliConventions, OverridesAndAFramingCameraForSceneWithoutOne) {
   Outcome r = run("render " + dir + "/nocam.json -o " + dir + "/a.exr --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "the scene has no camera")) << r.output;
-  const double framed = coverage(dir + "/a.exr");
-  EXPECT_GT(framed, 0.15);
-  EXPECT_LT(framed, 0.9);
+  // Framed: the whole rock is inside the image (nothing on its border) and fills a good part
+  // of it (its bounding box fits the view with 5 % to spare; a round rock covers less).
+  EXPECT_EQ(border_coverage(dir + "/a.exr"), 0.0);
+  EXPECT_GT(coverage(dir + "/a.exr"), 0.15);
   // --eye inside the rock is the user's choice: every pixel sees rock.
   r = run("render " + dir + "/nocam.json -o " + dir + "/b.exr --eye 0,0,5 --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
