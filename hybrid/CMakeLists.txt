@@ -26,7 +26,7 @@ add_executable(thicket-engine ${cli_sources})
 add_dependencies(thicket-engine thicket_version)
 target_include_directories(thicket-engine PRIVATE ${generated})
 target_link_libraries(thicket-engine PRIVATE thicket::hybrid thicket_bench CLI11::CLI11
-                      thicket_warnings)
+                      PkgConfig::OIIO thicket_warnings)
 
 # thicket is what users run: a launcher that links none of the engine's libraries, answers
 # --help and --version at once and executes the engine for everything else (launcher/). Its

@@ -84,6 +84,11 @@ PixelData exr_pixels(const Image& image) {
   data.spec = OIIO::ImageSpec(image.width, image.height, channels, OIIO::TypeDesc::FLOAT);
   data.spec.channelnames = names;
   data.spec.channelformats = formats;
+  // A tile keeps its place in the frame as OpenEXR's data window inside the display window.
+  data.spec.x = image.x;
+  data.spec.y = image.y;
+  data.spec.full_width = image.full_width > 0 ? image.full_width : image.width;
+  data.spec.full_height = image.full_height > 0 ? image.full_height : image.height;
   data.spec.alpha_channel = has_alpha ? 3 : -1;
   data.spec.z_channel = has_depth ? (has_alpha ? 4 : 3) : -1;
   data.spec.attribute("compression", "zip");  // lossless: floats round-trip bit for bit
@@ -174,6 +179,11 @@ bool image_format_writable(const std::string& path) {
 void write_image(const std::string& path, const Image& image) {
   validate(image);
   const std::string ext = lower_extension(path);
+  if (is_part_of_frame(image) && ext != ".exr") {
+    throw std::invalid_argument("write_image: '" + path +
+                                "': a part of a frame (a tile) is written only as EXR, whose "
+                                "data window records where it goes");
+  }
   const PixelData data =
       ext == ".exr" ? exr_pixels(image) : display_pixels(image, !holds_floats(ext));
   files::write_file_atomically(path, encoded_bytes(path, data));  // its errors name the path
@@ -205,6 +215,10 @@ Image read_image(const std::string& path) {
   Image image;
   image.width = spec.width;
   image.height = spec.height;
+  image.x = spec.x - spec.full_x;  // the data window within the display window (EXR tiles)
+  image.y = spec.y - spec.full_y;
+  image.full_width = spec.full_width;
+  image.full_height = spec.full_height;
   const size_t pixels = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height);
 
   auto read_channel = [&](int channel, OIIO::TypeDesc format, void* out) {

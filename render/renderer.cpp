@@ -286,7 +286,8 @@ uint64_t render_tile(const Tracer& tracer, int x0, int y0, int x1, int y1, Image
       for (int first = 0; first < samples; first += kPacket) {
         rays += trace_packet(tracer, random, x, y, first, std::min(kPacket, samples - first), sums);
       }
-      const size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(image.width) + x;
+      const size_t pixel =
+          static_cast<size_t>(y - image.y) * static_cast<size_t>(image.width) + (x - image.x);
       const double inv_samples = 1.0 / samples;
       for (int c = 0; c < 3; ++c)
         image.rgb[3 * pixel + c] = static_cast<float>(sums.rgb[c] * inv_samples);
@@ -317,6 +318,24 @@ double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// The region's pixels before any sample: no hit anywhere.
+Image blank_image(const PixelRegion& region, int frame_width, int frame_height) {
+  Image image;
+  image.width = region.x1 - region.x0;
+  image.height = region.y1 - region.y0;
+  image.x = region.x0;
+  image.y = region.y0;
+  image.full_width = frame_width;
+  image.full_height = frame_height;
+  const size_t pixels = static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
+  image.rgb.assign(3 * pixels, 0.f);
+  image.alpha.assign(pixels, 0.f);
+  image.depth.assign(pixels, kInf);
+  image.object_id.assign(pixels, kNoObject);
+  image.lambda.assign(pixels, 0.f);
+  return image;
+}
+
 }  // namespace
 
 Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& lighting,
@@ -329,17 +348,12 @@ Image render(const Scene& scene, const PinholeCamera& camera, const Lighting& li
 Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& lighting,
              const RenderSettings& settings, RenderStats* stats, Device* device) {
   detail::validate(scene, camera, lighting, settings);
-  const int width = camera.pinhole.width, height = camera.pinhole.height;
-
-  Image image;
-  image.width = width;
-  image.height = height;
+  const int frame_width = camera.pinhole.width, frame_height = camera.pinhole.height;
+  const PixelRegion region =
+      settings.region.empty() ? PixelRegion{0, 0, frame_width, frame_height} : settings.region;
+  Image image = blank_image(region, frame_width, frame_height);
+  const int width = image.width, height = image.height;
   const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
-  image.rgb.assign(3 * pixels, 0.f);
-  image.alpha.assign(pixels, 0.f);
-  image.depth.assign(pixels, kInf);
-  image.object_id.assign(pixels, kNoObject);
-  image.lambda.assign(pixels, 0.f);
 
   tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
   RenderStats local;
@@ -370,9 +384,9 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const auto& range) {
       FlushDenormalsScope tile_denormals;
       for (int t = range.begin(); t != range.end(); ++t) {
-        const int x0 = (t % tiles_x) * ts, y0 = (t / tiles_x) * ts;
-        rays +=
-            render_tile(tracer, x0, y0, std::min(x0 + ts, width), std::min(y0 + ts, height), image);
+        const int x0 = region.x0 + (t % tiles_x) * ts, y0 = region.y0 + (t / tiles_x) * ts;
+        rays += render_tile(tracer, x0, y0, std::min(x0 + ts, region.x1),
+                            std::min(y0 + ts, region.y1), image);
         progress.advance();
       }
     });

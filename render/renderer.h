@@ -15,6 +15,12 @@
 
 namespace thicket::render {
 
+// Pixels [x0, x1) x [y0, y1) of the frame, in pixels from its top-left corner.
+struct PixelRegion {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
 struct RenderSettings {
   int samples_per_axis = 4;  // N: N x N stratified jittered samples per pixel (k_max = N*N for the
                              // paper's Eq 23); >= 1
@@ -26,6 +32,11 @@ struct RenderSettings {
   int threads = 0;       // 0 = all cores (tbb::task_arena); affects speed only
   bool progress = true;  // a progress bar on stderr, drawn only when stderr is a terminal and the
                          // render has run for a second; never changes the image
+  PixelRegion region;    // empty = the whole frame; otherwise only these pixels are traced and the
+                         // image is the region alone (Image::x, y, full_width, full_height say
+                         // where). Every pixel's samples are seeded by the pixel, so the region's
+                         // pixels are bit-identical to the same pixels of a whole-frame render.
+                         // Must lie inside the camera's frame.
 };
 
 struct RenderStats {

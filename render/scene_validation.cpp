@@ -138,6 +138,10 @@ void validate(const Scene& scene, const ThinLensCamera& lens, const Lighting& li
   if (settings.sky_samples < 0) fail("sky_samples must be >= 0");
   if (settings.threads < 0) fail("threads must be >= 0 (0 = all cores)");
   if (camera.width < 1 || camera.height < 1) fail("camera width and height must be >= 1");
+  const PixelRegion& r = settings.region;
+  if (!r.empty() && (r.x0 < 0 || r.y0 < 0 || r.x1 > camera.width || r.y1 > camera.height)) {
+    fail("region must lie inside the camera's frame");
+  }
   if (!(camera.vertical_fov_degrees > 0.f && camera.vertical_fov_degrees < 180.f)) {
     fail("camera vertical_fov_degrees must be in (0, 180)");
   }

@@ -7,11 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "hybrid/cli/assemble_command.h"
 #include "hybrid/cli/bench_command.h"
 #include "hybrid/cli/classify_command.h"
 #include "hybrid/cli/compare_command.h"
 #include "hybrid/cli/demo_command.h"
 #include "hybrid/cli/pack_command.h"
+#include "hybrid/cli/prepare_command.h"
 #include "hybrid/cli/render_command.h"
 #include "hybrid/cli/scene_command.h"
 #include "hybrid/cli/simplify_command.h"
@@ -91,6 +93,8 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_pack_command(app));
   commands.push_back(cli::add_bench_command(app));
   commands.push_back(cli::add_scene_command(app));
+  commands.push_back(cli::add_assemble_command(app));
+  commands.push_back(cli::add_prepare_command(app));
 
   if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
     std::cerr << "thicket: " << unknown << "\n";

@@ -10,6 +10,8 @@
 #include <memory>
 
 #include "hybrid/cli/cli_conventions.h"
+#include "hybrid/cli/frame_tiles.h"
+#include "hybrid/cli/prepare_command.h"
 #include "hybrid/cli/version.h"
 #include "hybrid/diagnostics.h"
 #include "hybrid/frame/framing_camera.h"
@@ -28,6 +30,7 @@ namespace {
 
 struct RenderOptions {
   std::string scene, out, stats, frames, max_memory, size, eye, look_at;
+  std::string tile, region;              // a part of the frame (frame_tiles.h)
   std::vector<std::string> assignments;  // --set
   double fov = 0;
   bool no_simplify = false;
@@ -129,6 +132,24 @@ void check_outputs(const RenderOptions& o, long first, long last, bool animation
   check_image_output(animation ? frame_path(o.out, first) : o.out, "-o", inputs);
   if (animation) check_image_output(frame_path(o.out, last), "-o", inputs);
   if (!o.stats.empty()) check_output_file(o.stats, "--stats", {".json"}, inputs);
+  if (o.tile.empty() && o.region.empty()) return;
+  if (!o.tile.empty() && !o.region.empty()) throw InputError("give --tile or --region, not both");
+  if (!o.tile.empty()) parse_tile(o.tile);
+  // Only EXR records where a part goes in its frame (its data window), which assemble needs.
+  if (lower_extension(o.out) != ".exr") {
+    throw InputError("-o " + o.out +
+                     ": a tile (--tile, --region) is written as .exr, whose data window records "
+                     "its place in the frame");
+  }
+}
+
+// The part of the frame to render; empty for the whole frame. Planning still sees the whole
+// frame's camera, so every object gets the detail it has in a whole-frame render.
+render::PixelRegion frame_region(const RenderOptions& o, const SceneDescription& scene) {
+  const int w = scene.camera.width, h = scene.camera.height;
+  if (!o.tile.empty()) return tile_region(parse_tile(o.tile), w, h);
+  if (!o.region.empty()) return parse_region(o.region, w, h);
+  return {};
 }
 
 // Objects' own files are inputs too: an output must not replace a mesh the scene reads.
@@ -188,16 +209,12 @@ int run(const RenderOptions& o) {
   check_outputs_against(o, scene, first, animation);
   apply_flags(o, scene);
   check_image_fits(scene);
+  scene.render.region = frame_region(o, scene);
   if (animation && last > first && scene.camera_path.empty()) {
     note("--frames " + o.frames + ": the scene has no camera.path, so every frame is the same");
   }
   // Import once; every frame reuses the classification, priority orders and mesh levels.
-  // Without texture coordinates: the renderer does not use them, and their seams would stop
-  // decimation short of the screen budget (PrepareOptions).
-  PrepareOptions prepare;
-  prepare.texcoords = false;
-  prepare.cache_folder = cache;
-  std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
+  std::vector<PreparedObject> objects = prepare_scene(scene, rendering_prepare_options(cache));
   const double import_seconds = seconds_since(start);
   if (!camera_given) {
     scene.camera = framing_camera(rendered_bounds(objects, scene), scene.camera);
@@ -301,6 +318,12 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--frames", o->frames,
                   "Render frames A:B along the camera path; '#'s in the output name become the "
                   "frame number (f####.png)");
+  app->add_option("--tile", o->tile,
+                  "Render only tile I/N of the frame (0 <= I < N): band I of N bands of whole "
+                  "16-pixel rows, with the samples it has in the whole frame; output .exr, for "
+                  "thicket assemble");
+  app->add_option("--region", o->region,
+                  "Render only pixels x0,y0,x1,y1 ([x0, x1) x [y0, y1)) of the frame; output .exr");
   o->common.add_to(app, true);
   return {app, [o] { return run(*o); }};
 }

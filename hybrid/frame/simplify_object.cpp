@@ -176,6 +176,24 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
 
 }  // namespace
 
+double record_progressive_mesh(PreparedObject& o) {
+  if (o.progressive || !o.has_mesh()) return 0;
+  // Once per object: record the collapse sequence (quadric errors only: the per-level CGAL
+  // measurement is for tools that choose levels by error, not by face budget).
+  const auto start = std::chrono::steady_clock::now();
+  meshlod::ProgressiveSettings recording;
+  recording.measure_errors = false;
+  const ProgressStep step("recording the progressive mesh of " + o.name + " (" +
+                          std::to_string(o.mesh.face_count()) + " faces)");
+  o.progressive = std::make_shared<const meshlod::ProgressiveMesh>(
+      o.progressive_cache_folder.empty()
+          ? meshlod::build_progressive_mesh(o.mesh, recording)
+          : meshlod::load_or_build_progressive_mesh(
+                o.mesh, recording,
+                progressive_cache_file(o.progressive_cache_folder, o.mesh, recording)));
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 SimplifiedObject simplify_object(PreparedObject& o, const render::PinholeCamera& camera,
                                  const SimplificationSettings& settings, int samples_per_pixel,
                                  const ShadowQuery* shadows, const render::ThinLensCamera* lens) {
@@ -194,23 +212,7 @@ SimplifiedObject simplify_as_planned(PreparedObject& o, ObjectPlan plan,
     const meshlod::Mesh* mesh = &o.mesh;
     meshlod::Mesh level;
     if (m.decimated) {
-      if (!o.progressive) {
-        // Once per object: record the collapse sequence (quadric errors only: the per-level
-        // CGAL measurement is for tools that choose levels by error, not by face budget).
-        const auto start = std::chrono::steady_clock::now();
-        meshlod::ProgressiveSettings recording;
-        recording.measure_errors = false;
-        const ProgressStep step("recording the progressive mesh of " + o.name + " (" +
-                                std::to_string(o.mesh.face_count()) + " faces)");
-        o.progressive = std::make_shared<const meshlod::ProgressiveMesh>(
-            o.progressive_cache_folder.empty()
-                ? meshlod::build_progressive_mesh(o.mesh, recording)
-                : meshlod::load_or_build_progressive_mesh(
-                      o.mesh, recording,
-                      progressive_cache_file(o.progressive_cache_folder, o.mesh, recording)));
-        out.new_level_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      }
+      out.new_level_seconds = record_progressive_mesh(o);
       level = meshlod::extract_for_faces(*o.progressive, m.face_budget);
       // Normals computed at import are computed again on the level (vertex_normals.h).
       if (o.normals_computed && !level.vertex_normals.empty()) recompute_vertex_normals(level);

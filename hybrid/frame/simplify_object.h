@@ -47,6 +47,12 @@ SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCa
                                  const ShadowQuery* shadows = nullptr,
                                  const render::ThinLensCamera* lens = nullptr);
 
+// Records the object's progressive mesh, or loads it from its cache file, unless it has one or
+// no mesh; returns the seconds it took (0 when there was nothing to do). simplify_object calls it
+// on the first decimated plan; thicket prepare calls it for every mesh, so that renders sharing
+// its cache folder only read. Not thread-safe for one object.
+double record_progressive_mesh(PreparedObject& object);
+
 // What simplify_object does after planning: the geometry `plan` (from plan_object for this
 // object, possibly adjusted, e.g. a lambda rounded up to a level instances share) asks for.
 SimplifiedObject simplify_as_planned(PreparedObject& object, ObjectPlan plan,

@@ -190,3 +190,50 @@ TEST(Determinism, AllPrimitivesAndBlursBitIdentical) {
 
 }  // namespace
 }  // namespace thicket::render
+
+namespace thicket::render {
+namespace {
+
+// A region (thicket render --tile) is the whole frame's pixels there, bit for bit, for any
+// thread count and region, including regions that start inside a 16-pixel tile; the image says
+// where it goes.
+TEST(Determinism, RegionIsTheWholeFramesPixels) {
+  const Scene scene = cluttered_scene();
+  RenderSettings settings;
+  settings.samples_per_axis = 3;
+  settings.sky_samples = 1;
+  settings.threads = 2;
+  const Image whole = render(scene, test_camera(), Lighting{}, settings);
+  settings.threads = 1;
+  for (const PixelRegion& r :
+       {PixelRegion{0, 0, 45, 16}, PixelRegion{3, 17, 40, 37}, PixelRegion{44, 36, 45, 37}}) {
+    settings.region = r;
+    RenderStats stats;
+    const Image part = render(scene, test_camera(), Lighting{}, settings, &stats);
+    ASSERT_EQ(part.width, r.x1 - r.x0);
+    ASSERT_EQ(part.height, r.y1 - r.y0);
+    EXPECT_EQ(part.x, r.x0);
+    EXPECT_EQ(part.y, r.y0);
+    EXPECT_EQ(part.full_width, 45);
+    EXPECT_EQ(part.full_height, 37);
+    EXPECT_EQ(stats.primary_rays, uint64_t(part.width) * part.height * 9);
+    size_t differing = 0;
+    for (int y = 0; y < part.height; ++y) {
+      for (int x = 0; x < part.width; ++x) {
+        const size_t p = size_t(y) * part.width + x;
+        const size_t q = size_t(y + r.y0) * whole.width + (x + r.x0);
+        differing += std::memcmp(&part.rgb[3 * p], &whole.rgb[3 * q], 3 * sizeof(float)) != 0 ||
+                     std::memcmp(&part.alpha[p], &whole.alpha[q], sizeof(float)) != 0 ||
+                     std::memcmp(&part.depth[p], &whole.depth[q], sizeof(float)) != 0 ||
+                     std::memcmp(&part.lambda[p], &whole.lambda[q], sizeof(float)) != 0 ||
+                     part.object_id[p] != whole.object_id[q];
+      }
+    }
+    EXPECT_EQ(differing, 0u) << r.x0 << "," << r.y0 << "," << r.x1 << "," << r.y1;
+  }
+  settings.region = PixelRegion{0, 0, 46, 37};  // one column past the frame
+  EXPECT_THROW(render(scene, test_camera(), Lighting{}, settings), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace thicket::render

@@ -98,6 +98,35 @@ TEST_F(ImageIo, ExrRoundTripIsExact) {
   EXPECT_TRUE(back_rgb.object_id.empty());
 }
 
+// A tile of a frame keeps its place (OpenEXR's data window in the display window) and its pixels;
+// only EXR records the place, so another format refuses a tile instead of dropping the offset.
+TEST_F(ImageIo, TileKeepsItsPlaceInTheFrame) {
+  Image tile = random_image(13, 7, -2.f, 2.f, 3);
+  tile.x = 5;
+  tile.y = 16;
+  tile.full_width = 20;
+  tile.full_height = 30;
+  ASSERT_TRUE(is_part_of_frame(tile));
+  write_image(path("t.exr"), tile);
+  const Image back = read_image(path("t.exr"));
+  EXPECT_EQ(back.width, 13);
+  EXPECT_EQ(back.height, 7);
+  EXPECT_EQ(back.x, 5);
+  EXPECT_EQ(back.y, 16);
+  EXPECT_EQ(back.full_width, 20);
+  EXPECT_EQ(back.full_height, 30);
+  EXPECT_TRUE(same_bits(back.rgb, tile.rgb));
+  EXPECT_TRUE(same_bits(back.object_id, tile.object_id));
+  EXPECT_THROW(write_image(path("t.png"), tile), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(path("t.png")));
+  // A whole frame reads back as one: at (0, 0), its own size.
+  write_image(path("w.exr"), random_image(4, 3, 0.f, 1.f, 4));
+  const Image whole = read_image(path("w.exr"));
+  EXPECT_FALSE(is_part_of_frame(whole));
+  EXPECT_EQ(whole.full_width, 4);
+  EXPECT_EQ(whole.full_height, 3);
+}
+
 // 8-bit sRGB quantises to within half a code value in the encoded space; decoded back to linear
 // the error depends on the curve's slope, so compare in the encoded space.
 // The same image gives the same EXR file, byte for byte, whenever it is written: no time stamp

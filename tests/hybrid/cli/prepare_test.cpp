@@ -1,0 +1,117 @@
+// thicket prepare: the per-asset work done once into the cache folder, which renders sharing it
+// then only read; two prepares of one scene at once leave a cache that renders can use.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "../run_thicket.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using thicket::test::Outcome;
+
+// Every file in the folder with its size and modification time, to see that nothing was added,
+// rewritten or replaced (a rename of a fresh file changes the time even with the same bytes).
+using Snapshot = std::map<std::string, std::pair<uintmax_t, fs::file_time_type>>;
+
+Snapshot snapshot(const std::string& folder) {
+  Snapshot files;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    files[e.path().filename().string()] = {fs::file_size(e.path()), fs::last_write_time(e.path())};
+  }
+  return files;
+}
+
+std::string contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Prepare : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("thicket_prepare_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A mesh a 64 x 48 frame decimates (a generated terrain: generated meshes are cached as
+    // mesh files are) and an aggregate, whose priority order needs no cache file.
+    std::ofstream(path("scene.json")) << R"({
+      "camera": {"eye": [3, 2, 8], "look_at": [0, 0.5, 0], "fov": 30},
+      "render": {"width": 64, "height": 48, "spp": 1, "seed": 3},
+      "objects": [
+        {"name": "plant", "generator": {"type": "sagebrush", "leaves": 3000, "seed": 2}},
+        {"name": "ground", "generator": {"type": "terrain", "resolution": 40, "size": 10}}
+      ]})";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string engine() const { return THICKET_EXECUTABLE; }
+  fs::path dir_;
+};
+
+TEST_F(Prepare, RenderAfterPrepareOnlyReadsTheCache) {
+  // Without a prepare, the render records the terrain's progressive mesh into its cache: what
+  // the prepare below must have done already.
+  Outcome r = thicket::test::run_thicket("render " + path("scene.json") + " -o " +
+                                         path("cold.exr") + " --cache-dir " + path("cold"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Snapshot cold = snapshot(path("cold"));
+  ASSERT_FALSE(cold.empty());
+
+  r = thicket::test::run_thicket("prepare " + path("scene.json") + " --cache-dir " + path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Snapshot prepared = snapshot(path("cache"));
+  // The same content-addressed names as the render recorded.
+  ASSERT_EQ(prepared.size(), cold.size());
+  for (const auto& [name, file] : cold) EXPECT_EQ(prepared.count(name), 1u) << name;
+
+  r = thicket::test::run_thicket("render " + path("scene.json") + " -o " + path("warm.exr") +
+                                 " --cache-dir " + path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(snapshot(path("cache")), prepared);  // nothing added, rewritten or replaced
+  EXPECT_EQ(contents(path("warm.exr")), contents(path("cold.exr")));
+}
+
+TEST_F(Prepare, TwoPreparesAtOnceLeaveACacheRendersUse) {
+  const std::string prepare =
+      engine() + " prepare " + path("scene.json") + " --quiet --cache-dir " + path("cache");
+  // Both at once in the background; the exit code is 0 only if both succeeded.
+  const Outcome both = thicket::test::run_command("(" + prepare + ") & a=$!; (" + prepare +
+                                                  ") & b=$!; wait $a; ra=$?; wait $b; rb=$?; "
+                                                  "exit $((ra | rb))");
+  ASSERT_EQ(both.code, 0) << both.output;
+  const Snapshot cache = snapshot(path("cache"));
+  ASSERT_FALSE(cache.empty());
+  for (const auto& [name, file] : cache) {
+    EXPECT_EQ(fs::path(name).extension(), ".thkpm") << name;  // no temporary left behind
+  }
+  Outcome r = thicket::test::run_thicket("render " + path("scene.json") + " -o " +
+                                         path("cached.exr") + " --cache-dir " + path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(snapshot(path("cache")), cache);
+  // The cached meshes are the ones a render records itself: the same image as without a cache.
+  r = thicket::test::run_thicket("render " + path("scene.json") + " -o " + path("fresh.exr") +
+                                 " --no-cache");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(contents(path("cached.exr")), contents(path("fresh.exr")));
+}
+
+TEST_F(Prepare, NeedsACacheFolder) {
+  const Outcome r = thicket::test::run_thicket("prepare " + path("scene.json") + " --no-cache");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("give --cache-dir DIR"), std::string::npos) << r.output;
+  const Outcome missing =
+      thicket::test::run_thicket("prepare " + path("none.json") + " --cache-dir " + path("cache"));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("none.json"), std::string::npos) << missing.output;
+}
+
+}  // namespace
