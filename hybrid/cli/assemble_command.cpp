@@ -102,14 +102,12 @@ void check_coverage(const std::vector<Tile>& tiles, int width, int height) {
 }
 
 // One channel of `image` (`count` values a pixel of `type`) as an OpenImageIO buffer over the
-// image's own memory: paste then writes straight into the frame's channels.
+// image's own memory, its pixel (0, 0) at (0, 0): paste then writes straight into the frame's
+// channels, at the offset it is given.
 template <typename T>
 OIIO::ImageBuf channel_buffer(const render::Image& image, std::vector<T>& values, int count,
                               OIIO::TypeDesc type) {
-  OIIO::ImageSpec spec(image.width, image.height, count, type);
-  spec.x = image.x;
-  spec.y = image.y;
-  return OIIO::ImageBuf(spec, values.data());
+  return OIIO::ImageBuf(OIIO::ImageSpec(image.width, image.height, count, type), values.data());
 }
 
 template <typename T>

@@ -41,13 +41,16 @@ class Prepare : public ::testing::Test {
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    // A mesh a 64 x 48 frame decimates (a generated terrain: generated meshes are cached as
-    // mesh files are) and an aggregate, whose priority order needs no cache file.
+    // A mesh this frame decimates (a generated rock: generated meshes are cached as mesh files
+    // are), one it does not (the terrain, large on screen, which another camera could decimate)
+    // and an aggregate, whose priority order needs no cache file.
     std::ofstream(path("scene.json")) << R"({
       "camera": {"eye": [3, 2, 8], "look_at": [0, 0.5, 0], "fov": 30},
       "render": {"width": 64, "height": 48, "spp": 1, "seed": 3},
       "objects": [
         {"name": "plant", "generator": {"type": "sagebrush", "leaves": 3000, "seed": 2}},
+        {"name": "rock", "position": [-1.2, 0, -0.3],
+         "generator": {"type": "rock", "radius": 0.4, "segments": 100, "rings": 60, "seed": 1}},
         {"name": "ground", "generator": {"type": "terrain", "resolution": 40, "size": 10}}
       ]})";
   }
@@ -69,8 +72,9 @@ TEST_F(Prepare, RenderAfterPrepareOnlyReadsTheCache) {
   r = thicket::test::run_thicket("prepare " + path("scene.json") + " --cache-dir " + path("cache"));
   ASSERT_EQ(r.code, 0) << r.output;
   const Snapshot prepared = snapshot(path("cache"));
-  // The same content-addressed names as the render recorded.
-  ASSERT_EQ(prepared.size(), cold.size());
+  // What the render recorded, under the same content-addressed name, and the terrain's too.
+  EXPECT_EQ(cold.size(), 1u);
+  EXPECT_EQ(prepared.size(), 2u);
   for (const auto& [name, file] : cold) EXPECT_EQ(prepared.count(name), 1u) << name;
 
   r = thicket::test::run_thicket("render " + path("scene.json") + " -o " + path("warm.exr") +

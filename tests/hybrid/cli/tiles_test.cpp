@@ -26,25 +26,29 @@ class Tiles : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // 50 rows: 4 rows of 16-pixel tiles, the last one 2 pixels high; 3 tiles divide neither.
-    // Both kinds of simplification (a stochastic aggregate, a decimated terrain) so that a tile
+    // Both kinds of simplification (a stochastic aggregate, a decimated rock) so that a tile
     // that planned its own detail from its own part of the frame would differ.
     std::ofstream(path("scene.json")) << R"({
       "camera": {"eye": [3, 2, 8], "look_at": [0, 0.5, 0], "fov": 30},
       "render": {"width": 64, "height": 50, "spp": 4, "seed": 3},
       "objects": [
         {"name": "plant", "generator": {"type": "sagebrush", "leaves": 3000, "seed": 2}},
+        {"name": "rock", "position": [-1.2, 0, -0.3],
+         "generator": {"type": "rock", "radius": 0.4, "segments": 100, "rings": 60, "seed": 1}},
         {"name": "ground", "generator": {"type": "terrain", "resolution": 40, "size": 10}}
       ]})";
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  // Every run shares the test's own cache folder: the scene is imported once.
-  Outcome run(const std::string& arguments) const {
-    return thicket::test::run_thicket(arguments + " --cache-dir " + path("cache"));
+  // Every render shares the test's own cache folder: the scene is imported once.
+  Outcome render_with(const std::string& flags) const {
+    return thicket::test::run_thicket("render " + path("scene.json") + " " + flags +
+                                      " --cache-dir " + path("cache"));
   }
   Outcome render(const std::string& out, const std::string& flags) const {
-    return run("render " + path("scene.json") + " -o " + path(out) + " " + flags);
+    return render_with("-o " + path(out) + " " + flags);
   }
+  Outcome run(const std::string& arguments) const { return thicket::test::run_thicket(arguments); }
   fs::path dir_;
 };
 
