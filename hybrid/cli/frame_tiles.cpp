@@ -1,10 +1,39 @@
 #include "hybrid/cli/frame_tiles.h"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "hybrid/input_error.h"
 
 namespace thicket::hybrid::cli {
+
+std::string frame_path(const std::string& pattern, long frame) {
+  const size_t first = pattern.find('#');
+  char number[32];
+  if (first == std::string::npos) {
+    std::snprintf(number, sizeof number, ".%04ld", frame);
+    const std::filesystem::path p(pattern);
+    return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
+  }
+  size_t last = first;
+  while (last + 1 < pattern.size() && pattern[last + 1] == '#') ++last;
+  std::snprintf(number, sizeof number, "%0*ld", static_cast<int>(last - first + 1), frame);
+  return pattern.substr(0, first) + number + pattern.substr(last + 1);
+}
+
+std::pair<long, long> parse_frames(const std::string& text) {
+  const size_t colon = text.find(':');
+  try {
+    size_t used = 0;
+    const long a = std::stol(text.substr(0, colon), &used);
+    if (colon == std::string::npos) return {a, a};
+    const long b = std::stol(text.substr(colon + 1));
+    if (b < a) throw std::invalid_argument("empty range");
+    return {a, b};
+  } catch (const std::exception&) {
+    throw InputError("--frames " + text + ": expected A:B with integers A <= B");
+  }
+}
 
 TileIndex parse_tile(const std::string& text) {
   TileIndex tile;

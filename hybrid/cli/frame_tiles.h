@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 #include "render/renderer.h"
 
@@ -21,6 +22,14 @@ inline constexpr int kTileRow = 16;
 struct TileIndex {
   int index = 0, count = 1;  // tile I of N, 0 <= I < N
 };
+
+// The output path of one frame of an animation (render --frames): a run of '#' in the name
+// becomes the frame number, zero-padded to its length ("f####.png" -> "f0012.png"); without one,
+// ".NNNN" goes before the extension.
+std::string frame_path(const std::string& pattern, long frame);
+
+// "A:B" (or "A") with integers A <= B: the first and last frame; throws InputError naming --frames.
+std::pair<long, long> parse_frames(const std::string& text);
 
 // "I/N" with 0 <= I < N; throws InputError naming --tile.
 TileIndex parse_tile(const std::string& text);

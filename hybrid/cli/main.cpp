@@ -17,6 +17,7 @@
 #include "hybrid/cli/render_command.h"
 #include "hybrid/cli/scene_command.h"
 #include "hybrid/cli/simplify_command.h"
+#include "hybrid/cli/slurm_command.h"
 #include "hybrid/cli/version.h"
 #include "hybrid/input_error.h"
 #include "hybrid/nearest_name.h"
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_scene_command(app));
   commands.push_back(cli::add_assemble_command(app));
   commands.push_back(cli::add_prepare_command(app));
+  commands.push_back(cli::add_slurm_command(app));
 
   if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
     std::cerr << "thicket: " << unknown << "\n";

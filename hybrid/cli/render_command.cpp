@@ -39,23 +39,6 @@ struct RenderOptions {
   CommonFlags common;
 };
 
-// The output path of one frame of an animation: a run of '#' in the name becomes the frame
-// number, zero-padded to its length ("f####.png" -> "f0012.png"); without one, ".NNNN" goes
-// before the extension.
-std::string frame_path(const std::string& pattern, long frame) {
-  const size_t first = pattern.find('#');
-  char number[32];
-  if (first == std::string::npos) {
-    std::snprintf(number, sizeof number, ".%04ld", frame);
-    const std::filesystem::path p(pattern);
-    return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
-  }
-  size_t last = first;
-  while (last + 1 < pattern.size() && pattern[last + 1] == '#') ++last;
-  std::snprintf(number, sizeof number, "%0*ld", static_cast<int>(last - first + 1), frame);
-  return pattern.substr(0, first) + number + pattern.substr(last + 1);
-}
-
 // "512M", "2G", "1.5G", "300000000": bytes, with an optional K, M or G (powers of 1024).
 size_t parse_size(const std::string& text) {
   try {
@@ -74,20 +57,6 @@ size_t parse_size(const std::string& text) {
     return static_cast<size_t>(value * factor);
   } catch (const std::exception&) {
     throw InputError("--max-memory " + text + ": expected a size of at least 1K, such as 512M or 2G");
-  }
-}
-
-std::pair<long, long> parse_frames(const std::string& text) {
-  const size_t colon = text.find(':');
-  try {
-    size_t used = 0;
-    const long a = std::stol(text.substr(0, colon), &used);
-    if (colon == std::string::npos) return {a, a};
-    const long b = std::stol(text.substr(colon + 1));
-    if (b < a) throw std::invalid_argument("empty range");
-    return {a, b};
-  } catch (const std::exception&) {
-    throw InputError("--frames " + text + ": expected A:B with integers A <= B");
   }
 }
 
