@@ -1,6 +1,8 @@
 // Runs every file of tests/corpus through the CLI: each must give exit code 2, a message that
 // names the file and says what is wrong (tests/corpus/expected.json), and write no output.
 #include <gtest/gtest.h>
+
+#include "../run_thicket.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -9,9 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../run_thicket.h"
-
 namespace {
+
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {

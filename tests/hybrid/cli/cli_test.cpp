@@ -1,14 +1,15 @@
 // The thicket executable, run as a user would: exit codes, messages, outputs.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "../run_thicket.h"
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
-#include "../run_thicket.h"
 #include "hybrid/io/mesh_import.h"
 #include "render/image_io.h"
 
@@ -38,7 +39,7 @@ const char* kSmallScene = R"({
 TEST(Cli, RenderWritesTheImageAndStats) {
   write(temp("scene.json"), kSmallScene);
   const Outcome r = run("render " + temp("scene.json") + " -o " + temp("out.png") + " --stats " +
-                        temp("stats.json"));
+                    temp("stats.json"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_GT(std::filesystem::file_size(temp("out.png")), 100u);
   const auto stats = nlohmann::json::parse(std::ifstream(temp("stats.json")));
@@ -54,9 +55,7 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
   Outcome r = run("render " + temp("typo.json") + " -o " + temp("typo.png"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(temp("typo.json") + ": unknown key 'render.widht' (did you mean "
-                                              "'width'?)"),
-            std::string::npos)
-      << r.output;
+                          "'width'?)"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(temp("typo.png")));
 
   r = run("render " + temp("missing.json") + " -o " + temp("x.png"));
@@ -72,7 +71,7 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheProblem) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("perfect square"), std::string::npos) << r.output;
 
-  EXPECT_EQ(run("render").code, 2);  // missing arguments
+  EXPECT_EQ(run("render").code, 2);         // missing arguments
   EXPECT_EQ(run("no-such-command").code, 2);
   EXPECT_EQ(run("--help").code, 0);
 }
@@ -103,8 +102,8 @@ TEST(Cli, ClassifyJsonHasTheDocumentedShape) {
           << (j + 1) * 11 + i + 1 << "\n";
   for (int e = 0; e < 150; ++e) {
     const double x = e % 10, z = e / 10.0;
-    obj << "v " << x << " 2 " << z << "\nv " << x + 0.1 << " 2 " << z << "\nv " << x << " 2.1 " << z
-        << "\n";
+    obj << "v " << x << " 2 " << z << "\nv " << x + 0.1 << " 2 " << z << "\nv " << x << " 2.1 "
+        << z << "\n";
   }
   for (int e = 0; e < 150; ++e) {
     obj << (e % 3 == 0 ? "usemtl flower\n" : "usemtl leaf\n");
@@ -136,13 +135,13 @@ TEST(Cli, SimplifyMeshAndAggregateEachTheirOwnWay) {
     for (int i = 0; i <= 20; ++i) obj << "v " << i << " 0 " << j << "\n";
   for (int e = 0; e < 400; ++e) {
     const double x = e % 20, z = e / 20;
-    obj << "v " << x << " 3 " << z << "\nv " << x + 0.1 << " 3 " << z << "\nv " << x << " 3.1 " << z
-        << "\n";
+    obj << "v " << x << " 3 " << z << "\nv " << x + 0.1 << " 3 " << z << "\nv " << x << " 3.1 "
+        << z << "\n";
   }
   for (int j = 0; j < 20; ++j)
     for (int i = 0; i < 20; ++i)
-      obj << "f " << j * 21 + i + 1 << " " << j * 21 + i + 2 << " " << (j + 1) * 21 + i + 2 << " "
-          << (j + 1) * 21 + i + 1 << "\n";
+      obj << "f " << j * 21 + i + 1 << " " << j * 21 + i + 2 << " " << (j + 1) * 21 + i + 2
+          << " " << (j + 1) * 21 + i + 1 << "\n";
   for (int e = 0; e < 400; ++e) {
     obj << "f " << 442 + 3 * e << " " << 443 + 3 * e << " " << 444 + 3 * e << "\n";
   }
@@ -274,8 +273,7 @@ TEST(Cli, InstancesRenderAndSimplifyOneByOne) {
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_FALSE(std::filesystem::exists(temp("forest") + "/shrub.ply"));
   const thicket::hybrid::TriangleSoup far = thicket::hybrid::load_mesh(temp("forest") + "/far.ply");
-  const thicket::hybrid::TriangleSoup near =
-      thicket::hybrid::load_mesh(temp("forest") + "/near.ply");
+  const thicket::hybrid::TriangleSoup near = thicket::hybrid::load_mesh(temp("forest") + "/near.ply");
   EXPECT_LT(far.face_count(), near.face_count());
   // World space: the far shrub's leaves all lie around z = -60, the near one's around z = 2.
   for (size_t v = 0; v < far.vertex_count(); ++v) EXPECT_NEAR(far.positions[3 * v + 2], -60.f, 1.f);

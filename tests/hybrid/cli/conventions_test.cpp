@@ -2,8 +2,6 @@
 // suggestions, checks before work, one rule for outputs, overrides, compare as a gate, notes and
 // the cache folder. Each test asserts the exit code and the message.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -13,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include "../run_thicket.h"
 #include "render/image_io.h"
@@ -82,8 +82,7 @@ TEST(CliConventions, VersionEverywhere) {
 TEST(CliConventions, MistypedSubcommandsAndFlagsGetSuggestions) {
   Outcome r = run("rendr x.json -o x.png");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "unknown subcommand 'rendr' (did you mean 'render'?)"))
-      << r.output;
+  EXPECT_TRUE(contains(r.output, "unknown subcommand 'rendr' (did you mean 'render'?)")) << r.output;
   r = run("render x.json -o x.png --sp 4");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "unknown flag '--sp' (did you mean '--spp'?)")) << r.output;
@@ -102,8 +101,7 @@ TEST(CliConventions, HelpShowsDefaultsAndTheLauncherHelpIsTheEngines) {
   EXPECT_TRUE(contains(render.output, "--size"));
   // `thicket --help` is answered by the launcher without starting the engine: its text must be
   // the engine's own.
-  const std::string engine =
-      fs::path(THICKET_EXECUTABLE).parent_path().string() + "/thicket-engine";
+  const std::string engine = fs::path(THICKET_EXECUTABLE).parent_path().string() + "/thicket-engine";
   const Outcome top = run("--help");
   const std::string engine_help = run_command(engine + " --help").output;
   EXPECT_EQ(top.code, 0);
@@ -240,10 +238,8 @@ TEST(CliConventions, OverridesAndAFramingCameraForSceneWithoutOne) {
   EXPECT_FALSE(contains(r.output, "the scene has no camera"));
   EXPECT_GT(coverage(dir + "/b.exr"), 0.99);
   // --size and --set go through the scene reader, with its checks.
-  r = run("render " + dir + "/nocam.json -o " + dir +
-          "/c.exr --size 20x10 --set render.spp=4 "
-          "--stats " +
-          dir + "/c.json --no-cache");
+  r = run("render " + dir + "/nocam.json -o " + dir + "/c.exr --size 20x10 --set render.spp=4 "
+          "--stats " + dir + "/c.json --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto stats = nlohmann::json::parse(std::ifstream(dir + "/c.json"));
   EXPECT_EQ(stats["settings"]["width"], 20);
@@ -359,9 +355,9 @@ TEST(CliReliability, AFullDiskNeverReplacesAGoodImage) {
   ASSERT_EQ(run("render " + dir + "/s.json -o " + dir + "/a.png --no-cache -q").code, 0);
   const auto before = fs::file_size(dir + "/a.png");
   // A file-size limit below the image's size stands for a full disk (write() fails with EFBIG).
-  const Outcome full =
-      run_command("sh -c \"trap '' XFSZ; ulimit -f 1; " + std::string(THICKET_EXECUTABLE) +
-                  " render " + dir + "/s.json -o " + dir + "/a.png --no-cache --size 300x200\"");
+  const Outcome full = run_command("sh -c \"trap '' XFSZ; ulimit -f 1; " +
+                                   std::string(THICKET_EXECUTABLE) + " render " + dir +
+                                   "/s.json -o " + dir + "/a.png --no-cache --size 300x200\"");
   const int status = full.code;
   const std::string& output = full.output;
   EXPECT_NE(status, 0) << output;

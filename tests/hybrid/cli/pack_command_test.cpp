@@ -1,6 +1,8 @@
 // thicket pack, run as a user would: the element file it writes opens and holds the asset in
 // the requested order; bad input exits with 2 and names the problem.
 #include <gtest/gtest.h>
+
+#include "../run_thicket.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -9,7 +11,6 @@
 #include <fstream>
 #include <string>
 
-#include "../run_thicket.h"
 #include "stochastic/element_file.h"
 
 namespace {
@@ -63,10 +64,8 @@ TEST(PackCommand, SoupFileToElementFile) {
   // 200 separate unit triangles in a row: an OFF element soup.
   std::ofstream off(temp("soup.off"));
   off << "OFF\n600 200 0\n";
-  for (int i = 0; i < 200; ++i)
-    off << i * 2 << " 0 0\n" << i * 2 + 1 << " 0 0\n" << i * 2 << " 1 0\n";
-  for (int i = 0; i < 200; ++i)
-    off << "3 " << 3 * i << " " << 3 * i + 1 << " " << 3 * i + 2 << "\n";
+  for (int i = 0; i < 200; ++i) off << i * 2 << " 0 0\n" << i * 2 + 1 << " 0 0\n" << i * 2 << " 1 0\n";
+  for (int i = 0; i < 200; ++i) off << "3 " << 3 * i << " " << 3 * i + 1 << " " << 3 * i + 2 << "\n";
   off.close();
   const Outcome r = run_thicket("pack " + temp("soup.off") + " -o " + temp("soup.thk"));
   ASSERT_EQ(r.code, 0) << r.output;

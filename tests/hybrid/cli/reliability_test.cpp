@@ -1,16 +1,19 @@
 // Determinism and numerical stability of the whole pipeline.
 #include <gtest/gtest.h>
 
+#include "../small_scene.h"
+
 #include <cmath>
 
-#include "../small_scene.h"
 #include "bench/demo.h"
 #include "hybrid/frame/pipeline.h"
 
 namespace thicket::hybrid {
 namespace {
 
-SceneDescription small_scene(double distance) { return thicket::test::small_demo_scene(distance); }
+SceneDescription small_scene(double distance) {
+  return thicket::test::small_demo_scene(distance);
+}
 
 // No NaN, no infinity, no negative radiance anywhere in the image.
 void expect_finite(const render::Image& image, const std::string& what) {
