@@ -238,7 +238,7 @@ TEST(CliConventions, OverridesAndAFramingCameraForSceneWithoutOne) {
   const std::string dir = folder();
   // A rock of radius 20 at the origin: the old default eye (0, 0, 5) sat inside it.
   write(dir + "/nocam.json", R"({"render": {"width": 40, "height": 30, "spp": 1},
-    "objects": [{"generator": {"type": "rock", "radius": 20}}]})");
+    "objects": [{"generator": {"type": "rock", "radius": 20, "segments": 48, "rings": 24}}]})");
   Outcome r = run("render " + dir + "/nocam.json -o " + dir + "/a.exr --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "the scene has no camera")) << r.output;
@@ -310,7 +310,7 @@ TEST(CliConventions, FlagsAndKeysWithoutEffectAreSaid) {
   const std::string dir = folder();
   write(dir + "/s.json", R"({"camera": {"eye": [0, 1, 9], "look_at": [0, 0, 0]},
     "render": {"width": 24, "height": 16, "spp": 1},
-    "objects": [{"generator": {"type": "rock", "radius": 0.6}, "color": [1, 0, 0]}]})");
+    "objects": [{"generator": {"type": "rock", "radius": 0.6, "segments": 24, "rings": 12}, "color": [1, 0, 0]}]})");
   Outcome r = run("render " + dir + "/s.json -o " + dir + "/f#.png --frames 0:1 --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "objects[0].color has no effect")) << r.output;
@@ -406,15 +406,17 @@ TEST(CliReliability, AFullDiskNeverReplacesAGoodImage) {
   }
 }
 
+// Rocks in these tests are small (the default one has 204,000 triangles, minutes of decimation
+// under the sanitizers): they are about names, notes and framing.
 TEST(CliReliability, ObjectNamesNeverBecomePaths) {
   const std::string dir = folder();
   write(dir + "/s.json", R"({"camera": {"eye": [0, 1, 9], "look_at": [0, 0, 0]},
     "render": {"width": 24, "height": 16, "spp": 1},
     "objects": [
-      {"name": "../../escaped", "generator": {"type": "rock", "radius": 0.5}},
-      {"name": "a/b", "generator": {"type": "rock", "radius": 0.5, "seed": 2}},
-      {"name": "dup", "generator": {"type": "rock", "radius": 0.5, "seed": 3}},
-      {"name": "dup", "generator": {"type": "rock", "radius": 0.5, "seed": 4}}]})");
+      {"name": "../../escaped", "generator": {"type": "rock", "radius": 0.5, "segments": 24, "rings": 12}},
+      {"name": "a/b", "generator": {"type": "rock", "radius": 0.5, "seed": 2, "segments": 24, "rings": 12}},
+      {"name": "dup", "generator": {"type": "rock", "radius": 0.5, "seed": 3, "segments": 24, "rings": 12}},
+      {"name": "dup", "generator": {"type": "rock", "radius": 0.5, "seed": 4, "segments": 24, "rings": 12}}]})");
   fs::create_directories(dir + "/x/y");
   const Outcome r = run("simplify " + dir + "/s.json -o " + dir + "/x/y/out --no-cache");
   ASSERT_EQ(r.code, 0) << r.output;
