@@ -14,6 +14,7 @@
 
 #include "render/curve_set.h"
 #include "render/quad_mesh.h"
+#include "render/ray_visibility.h"
 #include "render/triangle_mesh.h"
 
 namespace thicket::render {
@@ -51,6 +52,9 @@ struct Instance {
   // Written to the object-id channel for hits on this instance (each plant is an object);
   // 0xFFFFFFFF (kNoObject) = use the prototype geometry's own object_id.
   uint32_t object_id = 0xFFFFFFFFu;
+  // The share of camera paths that see this placement (ray_visibility.h): an instance between two
+  // shared detail levels is placed once per level, the two shares complementary.
+  PathShare paths;
 };
 
 }  // namespace thicket::render

@@ -70,12 +70,19 @@ void set_ray(RTCRay16& r, int k, const Vec3f& origin, const Vec3f& direction, fl
   r.flags[k] = 0;
 }
 
+// A sample's path bit (ray_visibility.h), carried by all of its rays, when some instance is seen
+// by a share of the paths only; otherwise none (every instance's mask is all ones).
+uint32_t path_mask(const Tracer& tracer, const PixelRandom& random, uint32_t sample) {
+  return tracer.path_masks ? path_ray_mask(random.uniform(sample, kDimPathSlot)) : 0u;
+}
+
 // A secondary ray's mask: its slot, drawn from its own random dimension, when some geometry is
 // seen by a share of the secondary rays only; otherwise every secondary bit (the same hits).
+// Plus its sample's path bit.
 uint32_t secondary_mask(const Tracer& tracer, const PixelRandom& random, uint32_t sample,
-                        uint32_t dim) {
-  if (!tracer.secondary_masks) return ~kCameraRayMask;
-  return secondary_ray_mask(random.uniform(sample, dim));
+                        uint32_t dim, uint32_t path) {
+  if (!tracer.secondary_masks) return tracer.path_masks ? kSecondaryRayMask | path : ~kCameraRayMask;
+  return secondary_ray_mask(random.uniform(sample, dim)) | path;
 }
 
 // A secondary-ray packet's context: for each ray whose origin is on a curve, that curve (its
@@ -161,13 +168,15 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
   alignas(64) RTCRayHit16 rh;
   Vec3f origins[kPacket], directions[kPacket];
   float times[kPacket];
+  uint32_t paths[kPacket] = {};  // each sample's path bit, or 0
   for (int k = 0; k < kPacket; ++k) {
     valid[k] = k < count ? -1 : 0;
     if (k >= count) continue;
     const CameraSample cs = camera_sample(random, x, y, first + k, n);
     tracer.camera.generate(cs.px, cs.py, cs.lens_u, cs.lens_v, cs.time_u, origins[k], directions[k],
                            times[k]);
-    set_ray(rh.ray, k, origins[k], directions[k], 0.f, times[k], kCameraRayMask);
+    paths[k] = path_mask(tracer, random, static_cast<uint32_t>(first + k));
+    set_ray(rh.ray, k, origins[k], directions[k], 0.f, times[k], kCameraRayMask | paths[k]);
     rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -198,7 +207,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     sun_weight[k] = cos_sun / kPi;
     if (tracer.settings.shadows) {
       set_ray(shadow, k, hits[k].origin, tracer.sun_l, 0.f, times[k],
-              secondary_mask(tracer, random, static_cast<uint32_t>(first + k), kDimSunSlot));
+              secondary_mask(tracer, random, static_cast<uint32_t>(first + k), kDimSunSlot,
+                             paths[k]));
       shadow_valid[k] = -1;
       any_shadow = true;
     }
@@ -230,7 +240,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       const Vec3f d =
           cosine_direction(hits[k].n, random.uniform(sample, dim), random.uniform(sample, dim + 1));
       set_ray(sky, k, hits[k].origin, d, 0.f, times[k],
-              secondary_mask(tracer, random, sample, kDimSkySlotFirst + static_cast<uint32_t>(round)));
+              secondary_mask(tracer, random, sample,
+                             kDimSkySlotFirst + static_cast<uint32_t>(round), paths[k]));
       sky_valid[k] = -1;
       any = true;
     }
@@ -373,7 +384,8 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     const bool secondary = settings.shadows || settings.sky_samples > 0;
     const Tracer tracer{
         embree.scene(), &built,   CameraRays(camera), normalize(lighting.sun_direction),
-        lighting,       settings, secondary, built.result.partial_visibility};
+        lighting,       settings, secondary, built.result.partial_visibility,
+        built.result.path_shares};
     const int ts = settings.tile_size;
     const int tiles_x = (width + ts - 1) / ts;
     const int tiles_y = (height + ts - 1) / ts;

@@ -37,6 +37,8 @@ inline constexpr uint32_t kDimJitterX = 0, kDimJitterY = 1, kDimSkyFirst = 2;
 inline constexpr uint32_t kDimLensU = 0x40000000u, kDimLensV = 0x40000001u, kDimTime = 0x40000002u;
 // The secondary rays' slots (ray_visibility.h): the sun's, then sky ray k's at kDimSkySlotFirst + k.
 inline constexpr uint32_t kDimSunSlot = 0x50000000u, kDimSkySlotFirst = 0x50000001u;
+// The sample's path slot (ray_visibility.h), one for the camera ray and all its secondary rays.
+inline constexpr uint32_t kDimPathSlot = 0x60000000u;
 
 // One camera sample: an image position (pixels, continuous), a lens position in [0, 1)^2 and a
 // shutter position in [0, 1).

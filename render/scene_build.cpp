@@ -33,10 +33,16 @@ void set_motion_vertices(RTCGeometry geometry, const std::vector<float>& positio
   if (!positions_end.empty()) set_vertices(geometry, 1, positions_end, result);
 }
 
-void attach(EmbreeContext& embree, RTCScene scene, RTCGeometry geometry, unsigned id,
-            const std::string& name, BuildResult& result, const RayVisibility& visibility = {}) {
-  rtcSetGeometryMask(geometry, embree_geometry_mask(visibility));
+// A piece of geometry's Embree mask, noting in `result` when only some rays see it.
+uint32_t seen_by(const RayVisibility& visibility, BuildResult& result) {
   result.partial_visibility |= !visibility.everything();
+  return embree_geometry_mask(visibility);
+}
+
+// Attaches the geometry with Embree mask `mask` (every ray by default; ray_visibility.h).
+void attach(EmbreeContext& embree, RTCScene scene, RTCGeometry geometry, unsigned id,
+            const std::string& name, uint32_t mask = 0xFFFFFFFFu) {
+  rtcSetGeometryMask(geometry, mask);
   rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_MEDIUM);
   rtcCommitGeometry(geometry);
   rtcAttachGeometryByID(scene, geometry, id);
@@ -56,7 +62,7 @@ void add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& me
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                              mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
-  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), result, mesh.visibility);
+  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), seen_by(mesh.visibility, result));
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.triangles += mesh.triangle_count();
 }
@@ -67,8 +73,8 @@ void add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh, unsi
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
                              mesh.indices.data(), 0, 4 * sizeof(uint32_t), mesh.quad_count());
-  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id), result,
-         mesh.visibility);
+  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id),
+         seen_by(mesh.visibility, result));
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.quads += mesh.quad_count();
 }
@@ -97,8 +103,8 @@ void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, u
   }
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
                              curves.indices.data(), 0, sizeof(uint32_t), curves.segment_count());
-  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id), result,
-         curves.visibility);
+  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id),
+         seen_by(curves.visibility, result));
   result.geometry_bytes += curves.indices.size() * sizeof(uint32_t);
   result.curve_segments += curves.segment_count();
 }
@@ -191,7 +197,11 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
                               inst.transform_end->data());
     }
     rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, inst.transform.data());
-    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id), result);
+    // An instance's mask holds path bits only, so the test Embree makes before entering it sees
+    // only which paths it belongs to.
+    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id),
+           embree_instance_mask(inst.paths));
+    result.path_shares |= !inst.paths.everything();
     GeometryRef ref;
     ref.kind = GeometryRef::Kind::kInstance;
     ref.instance = &inst;

@@ -29,6 +29,9 @@ struct BuildResult {
   // Some geometry is seen by only some rays (ray_visibility.h): secondary rays then carry
   // their slot in the ray mask. Without it every ray's mask is all ones, as it always was.
   bool partial_visibility = false;
+  // Some instance is seen by a share of the camera paths only: every ray then carries its
+  // sample's path slot too.
+  bool path_shares = false;
 };
 
 struct BuiltScene {

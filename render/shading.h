@@ -34,6 +34,8 @@ struct Tracer {
   bool secondary_rays;  // shadows or sky rays: hits need a secondary-ray origin
   bool secondary_masks;  // some geometry is seen by a share of the secondary rays only
                          // (ray_visibility.h): each secondary ray draws its slot
+  bool path_masks;       // some instance is seen by a share of the camera paths only: each
+                         // sample draws its path slot, carried by all of its rays
 };
 
 // What a camera sample's hit needs for shading and the extra channels.

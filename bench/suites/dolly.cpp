@@ -1,5 +1,6 @@
-// Smooth animation: a dolly along the receding path, with and without the transition band, and
-// the camera held while lambda replays the dolly's (popping).
+// Smooth animation: a dolly along the receding path, with and without the transition band, the
+// plant placed as an instance (its copies shared by level and blended between levels), and the
+// camera held while lambda replays the dolly's (popping).
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,7 @@ struct Sequence {
   const char* scene;
   const char* setting;
   bool simplify, held;
+  bool instanced = false;  // the plant placed as an instance of itself
   double transition;
   std::vector<double> difference;
   std::vector<size_t> popping;
@@ -122,11 +124,14 @@ void dolly(Runner& run, const SuiteConfig& c) {
   // luminance in one frame: a change of that size in one place is what the eye catches as a
   // flicker in a still region (for a plant of mean luminance 0.06, about 8/255 in sRGB).
   double pop_jump = 0;
-  std::vector<Sequence> sequences = {{"dolly", "full", false, false, 0.1, {}, {}, {}},
-                                     {"dolly", "band 0.1", true, false, 0.1, {}, {}, {}},
-                                     {"dolly", "band 0", true, false, 0.0, {}, {}, {}},
-                                     {"dolly held", "band 0.1", true, true, 0.1, {}, {}, {}},
-                                     {"dolly held", "band 0", true, true, 0.0, {}, {}, {}}};
+  std::vector<Sequence> sequences = {{"dolly", "full", false, false, false, 0.1, {}, {}, {}},
+                                     {"dolly", "band 0.1", true, false, false, 0.1, {}, {}, {}},
+                                     {"dolly", "band 0", true, false, false, 0.0, {}, {}, {}},
+                                     {"dolly held", "band 0.1", true, true, false, 0.1, {}, {}, {}},
+                                     {"dolly held", "band 0", true, true, false, 0.0, {}, {}, {}},
+                                     {"dolly instanced", "band 0.1", true, false, true, 0.1, {}, {}, {}}};
+  // The instance's own object id (instances are numbered after the scene's objects).
+  const std::set<uint32_t> instance_plant{static_cast<uint32_t>(objects.size())};
   SceneDescription held = scene;
   place_camera(held, d_held);
   const Measured held_full = measure(objects, held, false, nullptr);
@@ -145,16 +150,18 @@ void dolly(Runner& run, const SuiteConfig& c) {
     double lambda = 1;  // the dolly's lambda at this frame, which the held camera replays
     for (Sequence& q : sequences) {
       SceneDescription s = q.held ? held : scene;
+      if (q.instanced) s.instances = {InstanceDescription{}};  // object 0, the plant, in place
       s.simplification.transition = q.transition;
       if (q.held) s.simplification.lambda_override = lambda;
       Measured m = measure(objects, s, q.simplify, nullptr);
       if (!q.simplify) full = m;
       const FrameResult& reference = q.held ? held_full.frame : full.frame;
-      BenchRow& row = run.add(q.scene, q.setting, f, q.held ? d_held : d, s, m, &reference, plant,
+      const std::set<uint32_t>& ids = q.instanced ? instance_plant : plant;
+      BenchRow& row = run.add(q.scene, q.setting, f, q.held ? d_held : d, s, m, &reference, ids,
                               prepared.seconds);
-      if (!q.held && q.simplify) lambda = row.lambda;
+      if (!q.held && !q.instanced && q.simplify) lambda = row.lambda;
       if (f > 0) {
-        auto mask = object_mask(q.previous, m.frame.image, plant);
+        auto mask = object_mask(q.previous, m.frame.image, ids);
         row.frame_difference = render::compare(q.previous, m.frame.image, &mask).rmse;
         row.popping_pixels = popping_pixels(q.previous, m.frame.image, mask, pop_jump);
         q.difference.push_back(row.frame_difference);

@@ -227,7 +227,8 @@ int simplify_scene(const Options& o, const std::string& cache) {
   std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
   // The frame's own plan, as `thicket render` makes it (render_frame): every object with its
   // own settings, the thin lens, shadows, and instances sharing copies by level.
-  const FramePlan plan = plan_frame(objects, scene, !o.no_simplify);
+  // A static export has one copy per instance: the level above its lambda, never a blend.
+  const FramePlan plan = plan_frame(objects, scene, !o.no_simplify, 0, LevelChange::kRoundedUp);
   OutputNames names;  // object and instance names, made safe file names
   auto write = [&](const std::string& name, const PreparedObject& object, SimplifiedObject& s,
                    const render::Transform3x4* transform) {

@@ -31,12 +31,26 @@ float scene_extent(const std::vector<PreparedObject>& objects) {
   return static_cast<float>(std::sqrt(d2));
 }
 
+// The shared levels are 2^(-j / levels), j = 0, 1, ...: level_index is the j of the level at or
+// above lambda, level_value the level itself (the same double for every instance, so that
+// instances on one level share its copy).
+double level_index(double lambda, int levels) { return std::floor(-std::log2(lambda) * levels); }
+double level_value(double j, int levels) { return std::min(1.0, std::exp2(-j / levels)); }
+
 // Lambda rounded up to the next of `levels` steps per halving, so an instance never gets fewer
 // elements than its own plan asks for (at most 2^(1/levels) times more).
 double lambda_level(double lambda, int levels) {
   if (lambda >= 1.0 || levels <= 0) return lambda;
-  const double steps = std::floor(-std::log2(lambda) * levels);
-  return std::min(1.0, std::exp2(-steps / levels));  // >= lambda: steps <= -log2(lambda) levels
+  // >= lambda: the index <= -log2(lambda) levels
+  return level_value(level_index(lambda, levels), levels);
+}
+
+// An aggregate plan moved to the shared level `level` (lambda, and what follows from it).
+void move_to_level(AggregatePlan& a, double level, const SimplificationSettings& own) {
+  a.lambda = level;
+  a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
+  a.elements_read = stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
+  a.simplified = a.lambda < 1.0;
 }
 
 // Rounds an instance's aggregate plan up to the level instances share (the object's lambda, or
@@ -47,10 +61,7 @@ std::vector<double> round_to_shared_level(AggregatePlan& a, const PreparedObject
   if (a.patches.empty()) {
     const double level = lambda_level(a.lambda, own.instance_levels);
     if (level != a.lambda) {
-      a.lambda = level;
-      a.alpha = stochastic::contrast_alpha(a.lambda, a.k1, std::max(a.footprint, 1e-300), a.k_max);
-      a.elements_read = stochastic::TransitionBand(a.lambda, own.transition).elements_read(a.elements);
-      a.simplified = a.lambda < 1.0;
+      move_to_level(a, level, own);
       a.decision += "; lambda rounded up to the level instances share";
     }
     levels.push_back(a.lambda);
@@ -71,13 +82,60 @@ std::vector<double> round_to_shared_level(AggregatePlan& a, const PreparedObject
   return levels;
 }
 
+// The share of an instance's camera paths that see the shared level above its lambda, in whole
+// path slots, when the instance is drawn as a blend of the levels around it (LevelChange::
+// kBlended): w = (lambda - lo) / (hi - lo), linear so that the kept elements are lambda N on
+// average; 0 when it is not blended (the level above alone).
+struct LevelBlend {
+  double lo = 0;  // the shared level below lambda (hi = the plan's lambda once rounded up)
+  int slots_hi = render::kPathSlots;  // of render::kPathSlots
+};
+
+LevelBlend level_blend(const AggregatePlan& a, const SimplificationSettings& own,
+                       LevelChange change) {
+  LevelBlend blend;
+  if (!a.patches.empty() || own.instance_levels <= 0 || !(a.lambda < 1.0)) return blend;
+  const double j = level_index(a.lambda, own.instance_levels);
+  const double hi = level_value(j, own.instance_levels);
+  const double lo = level_value(j + 1, own.instance_levels);
+  // Below one element there is no level to blend with.
+  if (lo * static_cast<double>(a.elements) < 1.0 || !(hi > a.lambda)) return blend;
+  const double w = (a.lambda - lo) / (hi - lo);
+  blend.lo = lo;
+  blend.slots_hi = static_cast<int>(std::lround(w * render::kPathSlots));
+  // A static export has one copy an instance: the one the blend draws first (the level above),
+  // or the level below where every path sees that.
+  if (change == LevelChange::kRoundedUp && blend.slots_hi > 0) blend.slots_hi = render::kPathSlots;
+  return blend;
+}
+
 // Every instance planned by its own placement, size on screen and blur, and grouped with the
-// instances whose plans agree (the same mesh level and lambda levels) into shared copies.
+// instances whose plans agree (the same mesh level and lambda levels) into shared copies; an
+// instance between two levels joins both copies' groups, each for its share of the paths.
 void plan_instances(FramePlan& frame, const std::vector<PreparedObject>& objects,
                     const SceneDescription& scene) {
   frame.instances.clear();
   frame.groups.clear();
   std::map<std::tuple<size_t, std::vector<double>, size_t, size_t>, size_t> group_of;
+  // Adds instance k to the group of copies planned as `plan` (identified by `levels`), seen by
+  // the share `paths` of its camera paths.
+  auto join = [&](size_t k, const ObjectPlan& plan, const std::vector<double>& levels,
+                  render::PathShare paths) {
+    const InstanceDescription& instance = scene.instances[k];
+    const SimplificationSettings& own = frame.settings.at(instance.object);
+    const size_t faces = plan.mesh ? plan.mesh->face_budget : 0;
+    const size_t unique = own.instance_levels > 0 ? 0 : k + 1;  // no sharing: a group each
+    const auto key = std::make_tuple(instance.object, levels, faces, unique);
+    auto [it, inserted] = group_of.emplace(key, frame.groups.size());
+    if (inserted) frame.groups.push_back({instance.object, plan, {}, {}});
+    InstanceGroup& group = frame.groups[it->second];
+    group.members.push_back(k);
+    group.member_paths.push_back(paths);
+    // The representative is the member largest on screen: alpha (Eq 23) follows its b.
+    if (plan.aggregate && group.plan.aggregate && plan.aggregate->b > group.plan.aggregate->b) {
+      group.plan = plan;
+    }
+  };
   for (size_t k = 0; k < scene.instances.size(); ++k) {
     const InstanceDescription& instance = scene.instances[k];
     const PreparedObject& o = objects.at(instance.object);
@@ -87,21 +145,42 @@ void plan_instances(FramePlan& frame, const std::vector<PreparedObject>& objects
                                   frame.blurring(), &instance.transform, end ? &*end : nullptr);
     plan.id = static_cast<uint32_t>(objects.size() + k);
     plan.name = instance.name.empty() ? "instance" + std::to_string(k) : instance.name;
-    std::vector<double> levels;
-    if (plan.aggregate && !plan.skipped) levels = round_to_shared_level(*plan.aggregate, o, own);
-    frame.instances.push_back(plan);
-    if (plan.skipped) continue;
-    const size_t faces = plan.mesh ? plan.mesh->face_budget : 0;
-    const size_t unique = own.instance_levels > 0 ? 0 : k + 1;  // no sharing: a group each
-    const auto key = std::make_tuple(instance.object, levels, faces, unique);
-    auto [it, inserted] = group_of.emplace(key, frame.groups.size());
-    if (inserted) frame.groups.push_back({instance.object, plan, {}});
-    InstanceGroup& group = frame.groups[it->second];
-    group.members.push_back(k);
-    // The representative is the member largest on screen: alpha (Eq 23) follows its b.
-    if (plan.aggregate && group.plan.aggregate && plan.aggregate->b > group.plan.aggregate->b) {
-      group.plan = plan;
+    if (plan.skipped) {
+      frame.instances.push_back(plan);
+      continue;
     }
+    const LevelBlend blend = plan.aggregate ? level_blend(*plan.aggregate, own, frame.level_change)
+                                            : LevelBlend{};
+    std::vector<double> levels;
+    if (blend.slots_hi == 0) {
+      // Close enough to the level below that every path sees it.
+      move_to_level(*plan.aggregate, blend.lo, own);
+      plan.aggregate->decision += "; lambda rounded down to the level instances share";
+      levels.push_back(blend.lo);
+    } else if (plan.aggregate) {
+      levels = round_to_shared_level(*plan.aggregate, o, own);
+    }
+    if (blend.slots_hi == 0 || blend.slots_hi == render::kPathSlots) {
+      frame.instances.push_back(plan);
+      join(k, plan, levels, {});
+      continue;
+    }
+    // Between two levels: the copy above for a share w of the paths, the copy below for the rest.
+    const float w = static_cast<float>(blend.slots_hi) / render::kPathSlots;
+    ObjectPlan below = plan;
+    move_to_level(*below.aggregate, blend.lo, own);
+    join(k, plan, levels, {0.f, w});
+    join(k, below, {blend.lo}, {w, 1.f});
+    // The instance's own record: what it shows on average.
+    AggregatePlan& a = *plan.aggregate;
+    const double hi = a.lambda;
+    a.lambda = w * hi + (1.0 - w) * blend.lo;
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "; blended between the shared levels %.4g (%.3g of the paths) and %.4g", hi,
+                  double(w), blend.lo);
+    a.decision += text;
+    frame.instances.push_back(plan);
   }
 }
 
@@ -184,12 +263,13 @@ size_t estimate_frame_bytes(const std::vector<PreparedObject>& objects,
 }
 
 FramePlan plan_frame(const std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                     bool simplify, size_t max_bytes) {
+                     bool simplify, size_t max_bytes, LevelChange level_change) {
   if (!scene.instances.empty() && objects.size() != scene.objects.size()) {
     throw std::invalid_argument("plan_frame: a scene with instances needs one prepared object "
                                 "per scene object, in order");
   }
   FramePlan frame;
+  frame.level_change = level_change;
   frame.samples_per_pixel = scene.render.samples_per_axis * scene.render.samples_per_axis;
   frame.shadows.sun_direction = scene.lighting.sun_direction;
   frame.shadows.reach = scene_extent(objects);

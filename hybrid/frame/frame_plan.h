@@ -9,6 +9,7 @@
 #include "hybrid/frame/planner.h"
 #include "hybrid/frame/prepared_object.h"
 #include "hybrid/frame/scene.h"
+#include "render/ray_visibility.h"
 #include "render/thin_lens_camera.h"
 
 namespace thicket::hybrid {
@@ -19,9 +20,25 @@ struct InstanceGroup {
   size_t object = 0;            // the scene object the copy is made of
   ObjectPlan plan;              // the copy's plan: the member largest on screen, at the shared level
   std::vector<size_t> members;  // indices into FramePlan::instances and scene.instances
+  // Parallel to members: the share of camera paths that see this copy at that member's place
+  // (everything, or one side of a LevelChange::kBlended pair).
+  std::vector<render::PathShare> member_paths;
 };
 
+// How an instance whose lambda lies between two shared levels is drawn.
+//  kBlended:   placed with both copies, the one above seen by a share w of the camera paths and
+//              the one below by 1 - w (render::PathShare), w linear in lambda between the levels,
+//              so the kept elements are lambda N on average and a change of level moves a share
+//              of the paths (1 / render::kPathSlots at a time), never every element at once.
+//              What the renderer draws (no popping in animation).
+//  kRoundedUp: one copy per instance, for a static export: the copy the blend draws first (the
+//              level above; the level below where the blend gives that every path).
+// Instances of aggregates grown in patches (one lambda per patch) are always rounded up: their
+// patches change levels one by one, each its own share of the elements.
+enum class LevelChange { kBlended, kRoundedUp };
+
 struct FramePlan {
+  LevelChange level_change = LevelChange::kBlended;
   int samples_per_pixel = 1;  // k_max of Eq 23
   // The lens and shutter the frame is planned and rendered with; blurring() is null for a
   // still pinhole camera (no lens radius, no open shutter over anything that moves).
@@ -50,7 +67,8 @@ struct FramePlan {
 // does not fit max_bytes, std::invalid_argument when a scene with instances does not come with
 // one prepared object per scene object.
 FramePlan plan_frame(const std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                     bool simplify, size_t max_bytes = 0);
+                     bool simplify, size_t max_bytes = 0,
+                     LevelChange level_change = LevelChange::kBlended);
 
 // The memory a frame planned this way will take: geometry buffers and Embree's BVH, from the
 // triangles each plan keeps (kBytesPerTriangle, measured on the demo scene with margin).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <unordered_map>
 #include <utility>
 
@@ -85,6 +86,14 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
                    std::vector<PreparedObject>& objects, const SceneDescription& scene,
                    const FramePlan& plan) {
   std::vector<ObjectPlan> plans = plan.instances;
+  // What each member shows: the shared copies' counts, weighted by the share of the paths that
+  // see each (one copy, or the two a blended member is placed with).
+  struct Shown {
+    double alpha = 0, elements_read = 0, elements_rendered = 0, occluder_elements = 0,
+           occluder_weight = 0, faces_rendered = 0;
+    std::vector<AggregatePlan::SharedLevel> levels;
+  };
+  std::vector<Shown> shown(plans.size());
   for (const InstanceGroup& group : plan.groups) {
     PreparedObject& o = objects[group.object];
     SimplifiedObject simplified = simplify_as_planned(o, group.plan, plan.settings[group.object]);
@@ -96,32 +105,55 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
     add_occluders(copy, simplified, o);
     const auto prototype_index = static_cast<uint32_t>(render_scene.prototypes.size());
     render_scene.prototypes.push_back(std::move(copy));
-    for (size_t k : group.members) {
-      ObjectPlan& member = plans[k];
-      if (member.aggregate && simplified.plan.aggregate) {
+    for (size_t m = 0; m < group.members.size(); ++m) {
+      const size_t k = group.members[m];
+      const render::PathShare paths = group.member_paths.at(m);
+      const double w = double(paths.end) - double(paths.begin);
+      Shown& s = shown[k];
+      if (simplified.plan.aggregate) {
         // What the shared copy holds (the representative's lambda, alpha and counts).
         const AggregatePlan& shared = *simplified.plan.aggregate;
-        member.aggregate->alpha = shared.alpha;
-        member.aggregate->elements_read = shared.elements_read;
-        member.aggregate->elements_rendered = shared.elements_rendered;
-        member.aggregate->occluder_elements = shared.occluder_elements;
-        member.aggregate->occluder_weight = shared.occluder_weight;
+        s.alpha += w * shared.alpha;
+        s.elements_read += w * double(shared.elements_read);
+        s.elements_rendered += w * double(shared.elements_rendered);
+        s.occluder_elements += w * double(shared.occluder_elements);
+        s.occluder_weight += w * shared.occluder_weight;
+        // In plan order: a blended member joins the copy above first (frame_plan.cpp).
+        s.levels.push_back({shared.lambda, w, shared.elements_rendered});
       }
-      if (member.mesh && simplified.plan.mesh) {
-        member.mesh->faces_rendered = simplified.plan.mesh->faces_rendered;
-      }
+      if (simplified.plan.mesh) s.faces_rendered += w * double(simplified.plan.mesh->faces_rendered);
       render::Instance instance;
       instance.prototype = prototype_index;
       instance.transform = scene.instances[k].transform;
       instance.transform_end = scene.instances[k].transform_end();
-      instance.object_id = member.id;
+      instance.object_id = plans[k].id;
+      instance.paths = paths;
       render_scene.instances.push_back(instance);
     }
+  }
+  for (size_t k = 0; k < plans.size(); ++k) {
+    ObjectPlan& member = plans[k];
+    if (member.skipped) continue;
+    const Shown& s = shown[k];
+    const auto count_of = [](double x) { return static_cast<size_t>(std::llround(x)); };
+    if (member.aggregate) {
+      member.aggregate->alpha = s.alpha;
+      member.aggregate->elements_read = count_of(s.elements_read);
+      member.aggregate->elements_rendered = count_of(s.elements_rendered);
+      member.aggregate->occluder_elements = count_of(s.occluder_elements);
+      member.aggregate->occluder_weight = s.occluder_weight;
+      member.aggregate->shared_levels = s.levels;
+      std::stable_sort(member.aggregate->shared_levels.begin(),
+                       member.aggregate->shared_levels.end(),
+                       [](const auto& a, const auto& b) { return a.lambda > b.lambda; });
+    }
+    if (member.mesh) member.mesh->faces_rendered = count_of(s.faces_rendered);
   }
   // The scene's instances and their shared copies (moving objects are traced as instances
   // too, but are objects of the scene).
   frame.instances = 0;
-  for (const InstanceGroup& group : plan.groups) frame.instances += group.members.size();
+  frame.instances = plan.instances.size();
+  for (const ObjectPlan& p : plan.instances) frame.instances -= p.skipped ? 1 : 0;
   frame.instance_copies = plan.groups.size();
   for (ObjectPlan& p : plans) frame.plans.push_back(std::move(p));
 }

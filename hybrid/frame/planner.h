@@ -53,6 +53,16 @@ struct AggregatePlan {
   // elements_rendered / covered_pixels (0 when no pixel shows it).
   size_t covered_pixels = 0;
   double elements_per_pixel = 0;
+  // Instances (render_frame): the shared copies the instance is drawn with, the level at or
+  // above its lambda first, each with the share of the camera paths that see it (one copy seen
+  // by every path, or two, hybrid/frame/frame_plan.h LevelChange). A static export writes the
+  // first.
+  struct SharedLevel {
+    double lambda = 1;
+    double paths = 1;
+    size_t elements_rendered = 0;
+  };
+  std::vector<SharedLevel> shared_levels;
   // Objects grown in patches (PreparedObject::patch_offsets) with SimplificationSettings::
   // patches: each patch's lambda and alpha (empty patches keep {1, 1}); lambda above is then the
   // element-weighted mean and elements_read the sum over patches.

@@ -141,8 +141,9 @@ const SceneKey kTable[] = {
         "blur")
         .in(1e-12, 0.5, "must be in (0, 1/2]"),
     key("simplification.instance_levels", T::integer, "levels per halving",
-        "instances round lambda up to one of these levels to share simplified copies; 0: each "
-        "instance its own copy")
+        "instances share simplified copies at these levels of lambda; an instance between two is "
+        "drawn with both, each seen by a share of its camera paths, so that a change of level "
+        "never pops (a static export takes the level above); 0: each instance its own copy")
         .in(0, 64, "must be in [0, 64]"),
     key("simplification.max_element_faces", T::integer, "faces",
         "classification: a component with at most this many faces may be an element")

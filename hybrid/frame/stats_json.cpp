@@ -30,6 +30,14 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"elements_per_pixel", a.elements_per_pixel}};
     // Infinite for an element file without the elements' length (the paper's linear model).
     if (std::isfinite(a.length_ratio)) j["aggregate"]["length_ratio"] = a.length_ratio;
+    if (!a.shared_levels.empty()) {
+      nlohmann::json levels = nlohmann::json::array();
+      for (const AggregatePlan::SharedLevel& l : a.shared_levels) {
+        levels.push_back(
+            {{"lambda", l.lambda}, {"paths", l.paths}, {"elements_rendered", l.elements_rendered}});
+      }
+      j["aggregate"]["shared_levels"] = levels;
+    }
     if (!a.patches.empty()) {
       j["aggregate"]["patches"] = a.patches.size();
       j["aggregate"]["patch_lambda_min"] = a.patch_lambda_min;

@@ -79,9 +79,9 @@ TEST(RayVisibility, SecondaryOnlyGeometryIsInvisibleButShadows) {
 // A share [0, w) of the secondary slots sees the occluder: the floor's sun visibility is the
 // fraction of slots past w, in expectation over the slots' uniform draws. 32 x 32 pixels x 64
 // samples = 65,536 shadow rays: the binomial standard deviation of the lit fraction is at most
-// 0.002, so 0.01 is 5 sigma; a slot rounding off by one would move the fraction by 1/31 = 0.032.
+// 0.002, so 0.01 is 5 sigma; a slot rounding off by one would move the fraction by 1/23 = 0.043.
 TEST(RayVisibility, AShareOfTheSecondaryRaysSeesTheOccluder) {
-  for (int slots : {0, 7, 16, 31}) {
+  for (int slots : {0, 7, kSecondarySlots / 2, kSecondarySlots}) {
     RayVisibility share;
     share.camera = false;
     share.secondary_end = static_cast<float>(slots) / kSecondarySlots;

@@ -135,7 +135,7 @@ TEST(SmoothShading, AnInstanceShadesLikeItsFlattenedMesh) {
   flattened.meshes.push_back(world);
   instanced.prototypes.push_back({});
   instanced.prototypes[0].meshes.push_back(sphere);
-  instanced.instances.push_back({0, m, std::nullopt, 0});
+  instanced.instances.push_back({0, m, std::nullopt, 0, {}});
   RenderSettings settings;
   settings.sky_samples = 0;
   const Image a = render(flattened, front_camera(48), side_sun(), settings);
@@ -218,7 +218,7 @@ TEST(SmoothShading, BitIdenticalAcrossThreadCounts) {
   scene.prototypes.push_back({});
   scene.prototypes[0].meshes.push_back(uv_sphere(6, true));
   scene.instances.push_back(
-      {0, {0.4f, 0, 0, 1.2f, 0, 0.4f, 0, 0.8f, 0, 0, 0.4f, 1.f}, std::nullopt, 1});
+      {0, {0.4f, 0, 0, 1.2f, 0, 0.4f, 0, 0.8f, 0, 0, 0.4f, 1.f}, std::nullopt, 1, {}});
   RenderSettings settings;
   settings.threads = 1;
   const Image a = render(scene, front_camera(40), side_sun(), settings);

@@ -94,7 +94,11 @@ TEST(FramePlan, SimplifySceneWritesWhatRenderDrawsObjectByObject) {
     if (plan.contains("mesh")) expected += plan["mesh"]["faces_rendered"].get<long>();
     if (plan.contains("aggregate")) {
       const nlohmann::json& a = plan["aggregate"];
-      expected += 2 * a["elements_rendered"].get<long>();
+      // An instance is drawn with one or two shared copies (blended between two levels so that
+      // a change of level never pops); a static export writes the first, the level above.
+      expected += 2 * (a.contains("shared_levels") ? a["shared_levels"][0]["elements_rendered"]
+                                                   : a["elements_rendered"])
+                          .get<long>();
       simplified_aggregates += a["lambda"].get<double>() < 1.0;
       blurred += a["lambda_blur"].get<double>() < 1.0;
     }

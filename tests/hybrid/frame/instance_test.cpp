@@ -2,12 +2,15 @@
 // object placed directly, per-instance planning, and sharing simplified copies by level.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "../small_scene.h"
 
 #include "hybrid/frame/scene_json.h"
 #include "hybrid/input_error.h"
+#include "hybrid/frame/frame_plan.h"
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/scene.h"
 #include "render/compare.h"
@@ -145,9 +148,9 @@ TEST(Instances, EachInstanceIsPlannedByItsOwnSizeAndSharesCopiesByLevel) {
   ASSERT_EQ(f.plans.size(), 9u);
   EXPECT_EQ(f.instances, 8u);
   EXPECT_EQ(f.plans[1].name, "instance0");
-  // Pairs mirror each other about the view axis: the same size on screen, the same copy; rows
-  // differ. So at most one copy per row.
-  EXPECT_LE(f.instance_copies, 4u);
+  // Pairs mirror each other about the view axis: the same size on screen, the same copies; rows
+  // differ. So at most two copies per row (the levels on either side of its lambda).
+  EXPECT_LE(f.instance_copies, 8u);
   EXPECT_GE(f.instance_copies, 2u);
   double previous = 2.0;
   for (int row = 0; row < 4; ++row) {
@@ -157,11 +160,22 @@ TEST(Instances, EachInstanceIsPlannedByItsOwnSizeAndSharesCopiesByLevel) {
     EXPECT_EQ(left.aggregate->lambda, right.aggregate->lambda);
     EXPECT_LE(left.aggregate->lambda, previous);  // farther rows keep fewer leaves
     previous = left.aggregate->lambda;
-    // The shared level is at or above the instance's own lambda, by at most one level.
+    // The instance is drawn with the shared levels around its own lambda: the one above (at or
+    // above lambda, by at most one level) first, and shows lambda on average, to within half a
+    // path slot of the levels' difference.
     const ObjectPlan own = plan_object(objects[0], s.camera, s.simplification, 4, nullptr,
                                        nullptr, &s.instances[2 * row].transform);
-    EXPECT_GE(left.aggregate->lambda, own.aggregate->lambda);
-    EXPECT_LE(left.aggregate->lambda, own.aggregate->lambda * std::exp2(1.0 / 8) * (1 + 1e-12));
+    const double lambda = own.aggregate->lambda, level = std::exp2(1.0 / 8);
+    const auto& levels = left.aggregate->shared_levels;
+    ASSERT_FALSE(levels.empty());
+    if (lambda < 1.0) {
+      EXPECT_LE(levels.front().lambda, lambda * level * (1 + 1e-12));
+      EXPECT_GE(levels.back().lambda, lambda / level * (1 - 1e-12));
+    }
+    double paths = 0;
+    for (const auto& l : levels) paths += l.paths;
+    EXPECT_NEAR(paths, 1.0, 1e-6);
+    EXPECT_NEAR(left.aggregate->lambda, lambda, lambda * (level - 1) / (2 * render::kPathSlots) + 1e-9);
   }
   EXPECT_LT(f.plans.back().aggregate->lambda, 0.5);  // the far row is simplified
 
@@ -172,6 +186,65 @@ TEST(Instances, EachInstanceIsPlannedByItsOwnSizeAndSharesCopiesByLevel) {
   const ObjectPlan own = plan_object(objects[0], s.camera, s.simplification, 4, nullptr, nullptr,
                                      &s.instances.back().transform);
   EXPECT_DOUBLE_EQ(exact.plans.back().aggregate->lambda, own.aggregate->lambda);
+}
+
+// The elements an instance shows, in expectation over its camera paths: each copy it is placed
+// with, weighted by the share of the paths that see it.
+double shown_elements(const FramePlan& plan, size_t instance) {
+  double shown = 0, share = 0;
+  for (const InstanceGroup& g : plan.groups) {
+    for (size_t m = 0; m < g.members.size(); ++m) {
+      if (g.members[m] != instance) continue;
+      const double w = double(g.member_paths[m].end) - double(g.member_paths[m].begin);
+      shown += w * double(g.plan.aggregate->elements_read);
+      share += w;
+    }
+  }
+  EXPECT_NEAR(share, 1.0, 1e-6);  // the shares of one instance's copies make up every path
+  return shown;
+}
+
+// An instance receding in 400 small steps (b falls by 0.58 % a step, 0.08 of a level's 9 %):
+// blended between the shared levels, what it shows changes by at most a path slot's share of a
+// level (9 % / 8 = 1.1 %) plus the step's own 0.6 %, never a whole level at once; rounded up to
+// one level (a static export's plan) it jumps by a level's 9 % wherever it crosses one.
+TEST(Instances, AChangeOfSharedLevelChangesAShareOfThePathsNotEveryElement) {
+  SceneDescription s = thicket::test::small_demo_scene(6.0);
+  s.objects.resize(1);
+  s.simplification.transition = 0;  // the kept count is then lambda N exactly (no band)
+  s.objects[0].get<SagebrushSettings>()->leaves = 40000;  // lambda N > 1,000 down to b = 0.025
+  InstanceDescription i;
+  i.object = 0;
+  s.instances = {i};
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const double n = double(objects[0].element_count());
+  double largest_blended = 0, largest_rounded = 0, worst_mean = 0;
+  double previous_blended = -1, previous_rounded = -1;
+  for (int step = 0; step < 400; ++step) {
+    const float z = -8.f * std::pow(1.0058f, float(step));  // b falls about as 1/distance
+    s.instances[0].transform = compose_transform({0.f, 0.f, z}, {0, 0, 0}, {1, 1, 1});
+    const FramePlan blended = plan_frame(objects, s, true);
+    const FramePlan rounded = plan_frame(objects, s, true, 0, LevelChange::kRoundedUp);
+    const double b = shown_elements(blended, 0), r = shown_elements(rounded, 0);
+    const ObjectPlan own = plan_object(objects[0], s.camera, blended.settings[0], 4, nullptr,
+                                       nullptr, &s.instances[0].transform);
+    if (own.aggregate->lambda < 1.0 && own.aggregate->lambda * n > 1000) {
+      // On average the blend shows the instance's own lambda N, to within half a path slot of
+      // a level (9 % / 16) and one element's rounding.
+      worst_mean = std::max(worst_mean, std::abs(b / (own.aggregate->lambda * n) - 1.0));
+      if (previous_blended > 0) {
+        largest_blended = std::max(largest_blended, std::abs(b / previous_blended - 1.0));
+        largest_rounded = std::max(largest_rounded, std::abs(r / previous_rounded - 1.0));
+      }
+    }
+    previous_blended = b, previous_rounded = r;
+  }
+  std::printf("largest step: %.4f blended, %.4f rounded up; mean off by %.4f\n", largest_blended,
+              largest_rounded, worst_mean);
+  const double level = std::exp2(1.0 / s.simplification.instance_levels) - 1.0;  // 0.09
+  EXPECT_LT(largest_blended, level / render::kPathSlots + 0.006 + 0.002);
+  EXPECT_GT(largest_rounded, 0.8 * level);
+  EXPECT_LT(worst_mean, level / (2 * render::kPathSlots) + 0.002);
 }
 
 TEST(Instances, InstancesOutOfViewWithoutShadowAreSkipped) {
