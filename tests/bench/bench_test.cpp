@@ -234,6 +234,20 @@ TEST_F(QuickBench, TheTransitionBandRemovesPopping) {
     full_sum += full[i]->frame_difference, moving_sum += moving[i]->frame_difference;
   }
   EXPECT_LT(moving_sum, 1.1 * full_sum);
+  // The plant as an instance, its copies shared by level and blended between levels: no frame
+  // changes by more than 1.5x the unsimplified sequence's step (the dolly's spike rule), and the
+  // sequence as a whole no more than the plain plant's (1.1x, as above).
+  const auto instanced = rows("dolly instanced", "band 0.1");
+  ASSERT_EQ(instanced.size(), full.size());
+  double instanced_sum = 0, worst = 0;
+  for (size_t i = 1; i < full.size(); ++i) {
+    instanced_sum += instanced[i]->frame_difference;
+    worst = std::max(worst, instanced[i]->frame_difference / full[i]->frame_difference);
+  }
+  std::printf("instanced dolly: difference %.5f (plant %.5f, full %.5f), worst frame %.2fx\n",
+              instanced_sum, moving_sum, full_sum, worst);
+  EXPECT_LT(instanced_sum, 1.1 * full_sum);
+  EXPECT_LT(worst, 1.5);
 }
 
 TEST(Bench, UnknownSuiteIsAnInputError) {
