@@ -48,6 +48,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# glTF: Debian ships tinygltf as a shared library (its implementation compiled there, with
+# Debian's stb_image and nlohmann-json), so no thicket file defines TINYGLTF_IMPLEMENTATION.
+find_package(TinyGLTF CONFIG REQUIRED)
 # meshoptimizer: a comparison anchor in the meshlod benchmarks only.
 find_package(meshoptimizer CONFIG REQUIRED)
 

@@ -15,8 +15,10 @@ foreach(module IN LISTS THICKET_MODULES)
                                THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     if(module STREQUAL "hybrid")
       # The CLI tests run the real executable.
+      # glTF-Validator goes into the build tree (scripts/gltf-validate installs it there).
       target_compile_definitions(thicket_hybrid_tests PRIVATE
-                                 THICKET_EXECUTABLE="$<TARGET_FILE:thicket>")
+                                 THICKET_EXECUTABLE="$<TARGET_FILE:thicket>"
+                                 THICKET_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
       add_dependencies(thicket_hybrid_tests thicket)
       target_link_libraries(thicket_hybrid_tests PRIVATE thicket_bench)
     endif()

@@ -18,7 +18,7 @@ Command add_classify_command(CLI::App& parent) {
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "classify", "Classify a mesh's geometry into element and aggregate detail");
-  app->add_option("mesh", o->mesh, "Mesh file (.obj .ply .off .stl) or hair model (.hair)")
+  app->add_option("mesh", o->mesh, "Mesh file (.obj .ply .off .stl .gltf .glb) or hair model (.hair)")
       ->required();
   app->add_flag("--json", o->json, "Print one JSON object");
   auto common = std::make_shared<CommonFlags>();

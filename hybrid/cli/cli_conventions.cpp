@@ -96,7 +96,7 @@ void check_image_output(const std::string& path, const std::string& flag,
 
 void make_output_folder(const std::string& path, const std::string& flag) {
   static const std::vector<std::string> kFileTypes = {
-      ".ply", ".obj", ".off", ".stl", ".hair", ".png", ".exr", ".jpg", ".json", ".thkel"};
+      ".ply", ".obj", ".off", ".stl", ".gltf", ".glb", ".hair", ".png", ".exr", ".jpg", ".json", ".thkel"};
   if (std::find(kFileTypes.begin(), kFileTypes.end(), lower_extension(path)) !=
       kFileTypes.end()) {
     throw InputError(flag + " " + path + ": names a file, but this output is a folder (a file "

@@ -9,12 +9,14 @@
 
 #include "hybrid/cli/cli_conventions.h"
 #include "hybrid/diagnostics.h"
+#include "hybrid/io/gltf_export.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/mesh_export.h"
 #include "hybrid/io/output_names.h"
 #include "hybrid/frame/frame_plan.h"
 #include "hybrid/frame/prepared_object.h"
+#include "hybrid/frame/scene_manifest.h"
 #include "hybrid/frame/scene.h"
 #include "hybrid/frame/simplify_object.h"
 #include "meshlod/simplify.h"
@@ -35,10 +37,33 @@ SimplificationSettings without_occluders(SimplificationSettings settings) {
 
 bool is_hair_path(const std::string& path) { return lower_extension(path) == ".hair"; }
 
+void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
+                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere = false);
+
+// A glTF file of the parts (gltf_export.h), and the kept curves, which glTF cannot hold, in a
+// .hair file beside it.
+void write_gltf_beside_hair(const std::string& path, const std::vector<SimplifiedPart>& parts,
+                            const std::array<float, 3>& color) {
+  std::vector<const SimplifiedPart*> pointers;
+  size_t segments = 0, triangles = 0;
+  for (const auto& p : parts) {
+    pointers.push_back(&p);
+    segments += p.curve_indices.size();
+    triangles += p.indices.size() / 3;
+  }
+  if (triangles > 0) write_gltf(path, pointers, color);
+  if (segments > 0) {
+    const std::string hair = std::filesystem::path(path).replace_extension(".hair").string();
+    std::cerr << "note: " << segments << " curve segments are not in " << path
+              << " (glTF has no curves): written to " << hair << "\n";
+    write_simplified(hair, parts, color, true, true);
+  }
+}
+
 // Writes the parts to `path`: as a HAIR file (their kept curves) when `hair` is set, otherwise
 // as a mesh (their triangles). Says what the chosen format cannot hold.
 void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
-                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere = false) {
+                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere) {
   size_t triangles = 0, segments = 0;
   for (const SimplifiedPart& p : parts) {
     triangles += p.indices.size() / 3;
@@ -62,6 +87,10 @@ void write_simplified(const std::string& path, const std::vector<SimplifiedPart>
                 << " holds curves only)\n";
     }
     write_hair(path, curves);
+    return;
+  }
+  if (is_gltf_path(path)) {
+    write_gltf_beside_hair(path, parts, color);
     return;
   }
   if (segments > 0) {
@@ -90,6 +119,8 @@ void place_in_world(const render::Transform3x4& m, SimplifiedPart& p) {
   }
 }
 
+constexpr std::array<float, 12> kIdentity3x4{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+
 struct Options {
   std::string input, out;
   long long faces = -1;
@@ -115,7 +146,7 @@ void note_ineffective_flags(const Options& o, const PreparedObject& object) {
 // A mesh or element soup: classified, then each part simplified its own way.
 int simplify_mesh(const Options& o, const std::string& cache) {
   if (o.faces >= 0 && o.error > 0) throw InputError("--faces and --error exclude each other");
-  check_output_file(o.out, "-o", {".ply", ".obj", ".off", ".hair"}, {o.input});
+  check_output_file(o.out, "-o", {".ply", ".obj", ".off", ".gltf", ".glb", ".hair"}, {o.input});
   ObjectDescription description;
   description.name = std::filesystem::path(o.input).stem().string();
   // An element file (thicket pack) and a hair model are recognised by their magic; anything
@@ -229,6 +260,7 @@ int simplify_scene(const Options& o, const std::string& cache) {
   // own settings, the thin lens, shadows, and instances sharing copies by level.
   const FramePlan plan = plan_frame(objects, scene, !o.no_simplify);
   OutputNames names;  // object and instance names, made safe file names
+  SceneManifest manifest(scene.camera);  // DIR/scene.gltf: each copy once, instances as nodes
   auto write = [&](const std::string& name, const PreparedObject& object, SimplifiedObject& s,
                    const render::Transform3x4* transform) {
     if (s.parts.empty()) {
@@ -268,6 +300,7 @@ int simplify_scene(const Options& o, const std::string& cache) {
       continue;
     }
     SimplifiedObject s = simplify_as_planned(object, plan.objects[i], without_occluders(plan.settings[i]));
+    manifest.add_node(object.name, manifest.add_copy(object.name, s, object.color), kIdentity3x4);
     write(object.name, object, s, nullptr);
   }
   // Each instance written whole in world space, from the copy render traces it with (one per
@@ -276,7 +309,9 @@ int simplify_scene(const Options& o, const std::string& cache) {
     PreparedObject& object = objects[group.object];
     const SimplifiedObject copy =
         simplify_as_planned(object, group.plan, without_occluders(plan.settings[group.object]));
+    const size_t mesh = manifest.add_copy(object.name, copy, object.color);
     for (size_t k : group.members) {
+      manifest.add_node(plan.instances[k].name, mesh, scene.instances[k].transform);
       SimplifiedObject s = copy;
       s.plan.decision = plan.instances[k].decision;
       write(plan.instances[k].name, object, s, &scene.instances[k].transform);
@@ -287,6 +322,12 @@ int simplify_scene(const Options& o, const std::string& cache) {
       std::cerr << plan.instances[k].name << ": " << plan.instances[k].decision << "\n";
     }
   }
+  const std::string gltf = o.out + "/scene.gltf";
+  if (const size_t segments = manifest.write(gltf)) {
+    std::cerr << "note: " << segments << " curve segments are not in " << gltf
+              << " (glTF has no curves): they are in the .hair files beside it\n";
+  }
+  std::cerr << gltf << ": every object once, every instance a node, the camera\n";
   return 0;
 }
 
@@ -298,14 +339,17 @@ Command add_simplify_command(CLI::App& parent) {
       "simplify",
       "Simplify geometry for another renderer: a mesh or element soup is classified and each "
       "part simplified its own way into one file; a scene is simplified for its camera into one "
-      "PLY per object");
+      "PLY per object and one glTF scene (scene.gltf: every simplified copy once, every instance "
+      "a node, the camera)");
   app->add_option("input", o->input,
-                  "Mesh (.obj .ply .off .stl), element file (thicket pack), hair model (.hair) "
+                  "Mesh (.obj .ply .off .stl .gltf .glb), element file (thicket pack), hair model (.hair) "
                   "or scene (.json)")
       ->required();
   app->add_option("-o,--output", o->out,
-                  "Output mesh (.ply .obj .off) or hair model (.hair, the kept curves), or folder "
-                  "for a scene (a PLY per object, and a .hair beside it for kept curves)")
+                  "Output mesh (.ply .obj .off, or .gltf .glb: glTF 2.0 with COLOR_0 and the plan "
+                  "in extras, kept curves in a .hair beside it) or hair model (.hair, the kept "
+                  "curves), or folder for a scene (a PLY per object, a .hair beside it for kept "
+                  "curves, and scene.gltf)")
       ->required();
   app->add_option("--faces", o->faces, "Element detail: decimate to at most N faces")
       ->check(integer_at_least(1))

@@ -97,7 +97,7 @@ struct MotionDescription {
 
 // Where an object's geometry comes from: a file (resolved against the scene file's folder) or a
 // generator; exactly one (std::monostate: none, which preparation refuses).
-struct MeshSource {  // "mesh": a mesh file (.obj, .ply, .off, .stl)
+struct MeshSource {  // "mesh": a mesh file (.obj, .ply, .off, .stl, .gltf, .glb)
   std::string path;
 };
 struct ElementsSource {  // "elements": an element file (thicket pack), an aggregate read by prefix

@@ -156,7 +156,8 @@ const SceneKey kTable[] = {
     key("objects[].name", T::string, "", "the object's name in stats and for instances")
         .by_default("\"objectK\", K its index"),
     key("objects[].mesh", T::string, "file path",
-        "a mesh file (.obj with .mtl materials, .ply, .off, .stl), relative to the scene file")
+        "a mesh file (.obj with .mtl materials, .ply, .off, .stl, or .gltf / .glb: every instance of its "
+        "default scene), relative to the scene file")
         .exactly_one_of("mesh|elements|curves|generator")
         .by_default("none"),
     key("objects[].elements", T::string, "file path",

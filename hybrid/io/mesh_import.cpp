@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "hybrid/input_error.h"
+#include "hybrid/io/gltf_import.h"
 #include "hybrid/io/obj_numbers.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
 #include "hybrid/io/weld.h"
@@ -281,9 +282,11 @@ TriangleSoup load_mesh(const std::string& path) {
     soup = load_ply(path);
   } else if (ext == ".stl") {
     soup = load_stl(path);
+  } else if (ext == ".gltf" || ext == ".glb") {
+    soup = load_gltf(path);
   } else {
     throw InputError(path + ": unsupported mesh format '" + ext +
-                     "' (expected .obj, .ply, .off or .stl)");
+                     "' (expected .obj, .ply, .off, .stl, .gltf or .glb)");
   }
   check_soup(path, soup);
   weld_vertices(soup);

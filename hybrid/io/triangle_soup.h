@@ -12,6 +12,7 @@ struct TriangleSoup {
   std::vector<float> positions;     // 3 per vertex
   std::vector<uint32_t> indices;    // 3 per triangle
   std::vector<float> face_colors;   // 3 per triangle (linear RGB albedo), or empty
+  std::vector<float> vertex_colors;  // 3 per vertex (linear RGB albedo), or empty
   std::vector<uint32_t> face_groups;  // material / group id per triangle, or empty
   std::vector<std::string> group_names;
   // Optional per-corner attributes, indexed as OBJ stores them: corner k of triangle t has the

@@ -11,6 +11,8 @@ thicket_fuzzer(obj mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".obj")
 thicket_fuzzer(off mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".off")
 thicket_fuzzer(ply mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".ply")
 thicket_fuzzer(stl mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".stl")
+thicket_fuzzer(gltf mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".gltf")  # JSON, buffers as data URIs
+thicket_fuzzer(glb mesh_fuzzer.cpp THICKET_FUZZ_EXTENSION=".glb")
 thicket_fuzzer(elements element_fuzzer.cpp)
 thicket_fuzzer(hair hair_fuzzer.cpp)
 thicket_fuzzer(render render_fuzzer.cpp)      # scene -> prepare -> plan -> simplify -> render

@@ -137,7 +137,7 @@ TEST(CliConventions, OutputsAreCheckedBeforeTheInputIsRead) {
   // The input does not exist: an error about the output proves the output was checked first.
   Outcome r = run("simplify " + dir + "/missing.obj -o -");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "-o -: must end in one of .ply .obj .off .hair")) << r.output;
+  EXPECT_TRUE(contains(r.output, "-o -: must end in one of .ply .obj .off .gltf .glb .hair")) << r.output;
   r = run("render " + dir + "/missing.json -o " + dir + "/no/such/a.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "the output folder " + dir + "/no/such does not exist"))
