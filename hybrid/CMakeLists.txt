@@ -8,7 +8,7 @@ add_library(thicket::hybrid ALIAS thicket_hybrid)
 target_include_directories(thicket_hybrid PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(thicket_hybrid
   PUBLIC thicket::files thicket::stochastic thicket::meshlod thicket::render nlohmann_json::nlohmann_json
-  PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF CGAL::CGAL PkgConfig::OIIO TBB::tbb thicket_warnings)
+  PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF Eigen3::Eigen CGAL::CGAL PkgConfig::OIIO TBB::tbb thicket_warnings)
 
 # The benchmark suites and the demo: their own target, not part of the installed library.
 add_subdirectory(${PROJECT_SOURCE_DIR}/bench ${PROJECT_BINARY_DIR}/bench)

@@ -38,12 +38,13 @@ SimplificationSettings without_occluders(SimplificationSettings settings) {
 bool is_hair_path(const std::string& path) { return lower_extension(path) == ".hair"; }
 
 void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
-                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere = false);
+                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere = false,
+                      const nlohmann::json& plan = {});
 
 // A glTF file of the parts (gltf_export.h), and the kept curves, which glTF cannot hold, in a
 // .hair file beside it.
 void write_gltf_beside_hair(const std::string& path, const std::vector<SimplifiedPart>& parts,
-                            const std::array<float, 3>& color) {
+                            const std::array<float, 3>& color, const nlohmann::json& plan) {
   std::vector<const SimplifiedPart*> pointers;
   size_t segments = 0, triangles = 0;
   for (const auto& p : parts) {
@@ -51,7 +52,7 @@ void write_gltf_beside_hair(const std::string& path, const std::vector<Simplifie
     segments += p.curve_indices.size();
     triangles += p.indices.size() / 3;
   }
-  if (triangles > 0) write_gltf(path, pointers, color);
+  if (triangles > 0) write_gltf(path, pointers, color, plan);
   if (segments > 0) {
     const std::string hair = std::filesystem::path(path).replace_extension(".hair").string();
     std::cerr << "note: " << segments << " curve segments are not in " << path
@@ -63,7 +64,8 @@ void write_gltf_beside_hair(const std::string& path, const std::vector<Simplifie
 // Writes the parts to `path`: as a HAIR file (their kept curves) when `hair` is set, otherwise
 // as a mesh (their triangles). Says what the chosen format cannot hold.
 void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
-                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere) {
+                      const std::array<float, 3>& color, bool hair, bool triangles_elsewhere,
+                      const nlohmann::json& plan) {
   size_t triangles = 0, segments = 0;
   for (const SimplifiedPart& p : parts) {
     triangles += p.indices.size() / 3;
@@ -90,7 +92,7 @@ void write_simplified(const std::string& path, const std::vector<SimplifiedPart>
     return;
   }
   if (is_gltf_path(path)) {
-    write_gltf_beside_hair(path, parts, color);
+    write_gltf_beside_hair(path, parts, color, plan);
     return;
   }
   if (segments > 0) {
@@ -172,6 +174,7 @@ int simplify_mesh(const Options& o, const std::string& cache) {
   }();
   note_ineffective_flags(o, object);
   std::vector<SimplifiedPart> parts;
+  nlohmann::json plan;  // in a glTF's extras (lambda, alpha, faces, kept elements)
   if (object.has_mesh()) {
     SimplifiedPart part;  // element detail
     const meshlod::Mesh* mesh = &object.mesh;
@@ -204,6 +207,7 @@ int simplify_mesh(const Options& o, const std::string& cache) {
     for (const std::string& note : decimated.notes) {
       std::cerr << "element detail: " << note << "\n";
     }
+    plan["thicket"]["mesh"] = {{"faces", mesh->face_count()}, {"of", object.mesh.face_count()}};
     part.positions = mesh->positions;
     part.indices = mesh->indices;
     part.vertex_colors = mesh->vertex_colors;
@@ -236,11 +240,13 @@ int simplify_mesh(const Options& o, const std::string& cache) {
                                                           {settings.lambda, settings.alpha}),
                       object.statistics, settings)
                 : stochastic::simplify(view, object.statistics, settings);
+    plan["thicket"]["aggregate"] = {{"lambda", settings.lambda}, {"alpha", settings.alpha},
+                                    {"elements", s.elements_rendered}, {"of", object.element_count()}};
     std::cerr << "aggregate: " << object.element_count() << " -> " << s.elements_rendered
               << " elements (lambda " << settings.lambda << ")\n";
     parts.push_back(aggregate_part(std::move(s), view, !patched));
   }
-  write_simplified(o.out, parts, object.color, hair_out);
+  write_simplified(o.out, parts, object.color, hair_out, false, plan);
   return 0;
 }
 

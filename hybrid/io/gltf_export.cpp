@@ -2,6 +2,13 @@
 
 #include <tiny_gltf.h>
 
+// GCC 12 sees Eigen's fixed-size SVD copies as maybe uninitialized once inlined (a false
+// positive, as in meshlod/CMakeLists.txt's OpenMesh note).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <Eigen/LU>  // determinant()
+#include <Eigen/SVD>
+#pragma GCC diagnostic pop
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -9,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -294,6 +302,36 @@ size_t GltfWriter::add_mesh(const std::string& name,
   return w.model.meshes.size() - 1;
 }
 
+namespace {
+
+// A column-major glTF matrix of a linear part (row-major 3x3 in l) and a translation.
+std::vector<double> gltf_matrix(const float* l, const float* t) {
+  return {tidy(l[0]), tidy(l[3]), tidy(l[6]), 0, tidy(l[1]), tidy(l[4]), tidy(l[7]), 0,
+          tidy(l[2]), tidy(l[5]), tidy(l[8]), 0, tidy(t[0]), tidy(t[1]), tidy(t[2]), 1};
+}
+
+// glTF node matrices must be decomposable into translation, rotation and scale: orthogonal
+// columns. A sheared linear part L is split by its singular value decomposition L = U S V^T
+// (U and V rotations, S a diagonal scale, its signs taking any reflection) into a parent node
+// T U S and a child node V^T, whose product is the transform.
+bool has_orthogonal_columns(const std::array<float, 12>& m) {
+  for (int a = 0; a < 3; ++a) {
+    for (int b = a + 1; b < 3; ++b) {
+      double dot = 0, na = 0, nb = 0;
+      for (int r = 0; r < 3; ++r) {
+        dot += double(m[4 * r + a]) * m[4 * r + b];
+        na += double(m[4 * r + a]) * m[4 * r + a];
+        nb += double(m[4 * r + b]) * m[4 * r + b];
+      }
+      // 1e-6: a rotation composed in floats (compose_transform) is orthogonal to about 1e-7.
+      if (std::abs(dot) > 1e-6 * std::sqrt(na * nb)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void GltfWriter::add_node(const std::string& name, size_t mesh, const std::array<float, 12>& m,
                           const nlohmann::json& extras) {
   Impl& w = *impl_;
@@ -302,14 +340,42 @@ void GltfWriter::add_node(const std::string& name, size_t mesh, const std::array
   const std::array<float, 12> identity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   const bool turned = m[0] != 1 || m[1] != 0 || m[2] != 0 || m[4] != 0 || m[5] != 1 || m[6] != 0 ||
                       m[8] != 0 || m[9] != 0 || m[10] != 1;
+  const float translation[3] = {m[3], m[7], m[11]};
+  std::optional<tinygltf::Node> sheared;  // the child carrying V^T and the mesh
   if (!turned && m != identity) {
     node.translation = {tidy(m[3]), tidy(m[7]), tidy(m[11])};  // shorter than a matrix
+  } else if (m != identity && has_orthogonal_columns(m)) {
+    const float l[9] = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]};
+    node.matrix = gltf_matrix(l, translation);
   } else if (m != identity) {
-    node.matrix = {tidy(m[0]), tidy(m[4]), tidy(m[8]),  0, tidy(m[1]), tidy(m[5]), tidy(m[9]),  0,
-                   tidy(m[2]), tidy(m[6]), tidy(m[10]), 0, tidy(m[3]), tidy(m[7]), tidy(m[11]), 1};
+    Eigen::Matrix3d l;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) l(r, c) = m[4 * r + c];
+    }
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(l, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d u = svd.matrixU(), v = svd.matrixV();
+    Eigen::Vector3d s = svd.singularValues();
+#pragma GCC diagnostic pop
+    if (u.determinant() < 0) u.col(2) *= -1, s(2) *= -1;
+    if (v.determinant() < 0) v.col(2) *= -1, s(2) *= -1;
+    float parent[9], child[9];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        parent[3 * r + c] = static_cast<float>(u(r, c) * s(c));
+        child[3 * r + c] = static_cast<float>(v(c, r));
+      }
+    }
+    node.matrix = gltf_matrix(parent, translation);
+    sheared.emplace();
+    sheared->name = name + " (shear)";
+    const float none[3] = {0, 0, 0};
+    sheared->matrix = gltf_matrix(child, none);
   }
+  tinygltf::Node& shows = sheared ? *sheared : node;
   if (mesh != SIZE_MAX) {
-    node.mesh = static_cast<int>(mesh);
+    shows.mesh = static_cast<int>(mesh);
     const std::array<double, 6>& b = w.mesh_bounds.at(mesh);
     for (int corner = 0; corner < 8; ++corner) {
       const double p[3] = {b[(corner & 1) ? 3 : 0], b[(corner & 2) ? 4 : 1],
@@ -322,8 +388,10 @@ void GltfWriter::add_node(const std::string& name, size_t mesh, const std::array
     }
   }
   if (!extras.is_null()) node.extras = to_value(extras);
+  if (sheared) node.children.push_back(static_cast<int>(w.model.nodes.size() + 1));
   w.model.nodes.push_back(std::move(node));
   w.model.scenes[0].nodes.push_back(static_cast<int>(w.model.nodes.size() - 1));
+  if (sheared) w.model.nodes.push_back(std::move(*sheared));
 }
 
 void GltfWriter::set_camera(const render::PinholeCamera& camera) {

@@ -114,6 +114,7 @@ TEST_F(GltfIo, InstancesAreNodesAndTransformsRoundTrip) {
       compose_transform({1, 2, 3}, {0, 0, 0}, {1, 1, 1}),
       compose_transform({-4, 0.5f, 7}, {10, 75, -30}, {2, 0.5f, 1.5f}),
       compose_transform({0, 0, -2}, {0, 180, 0}, {-1, 1, 1}),  // mirrored
+      {1, 0.5f, 0, 1, 0, 1, 0.2f, 2, 0, 0, 1, 3},  // sheared: two nodes (T U S, then V^T)
   };
   GltfWriter writer;
   const size_t mesh = writer.add_mesh("square", {&square}, {0.5f, 0.5f, 0.5f}, {{"k", 1}});
@@ -158,7 +159,7 @@ TEST_F(GltfIo, InstancesAreNodesAndTransformsRoundTrip) {
   // Flattened for load_mesh: each instance in world space; the mirrored one's winding reversed,
   // so its faces' normals still agree with its (mirrored) vertex normals.
   const TriangleSoup flat = load_gltf(first);
-  ASSERT_EQ(flat.face_count(), 3 * asset.meshes[0].face_count());
+  ASSERT_EQ(flat.face_count(), placements.size() * asset.meshes[0].face_count());
   const size_t per = asset.meshes[0].vertex_count();
   for (size_t i = 0; i < placements.size(); ++i) {
     const float* p = &asset.meshes[0].positions[0];
