@@ -186,7 +186,9 @@ class AccessorReader {
     type_ = a.componentType;
     normalized_ = a.normalized;
     count_ = a.count;
-    if (a.bufferView < 0) return;  // all zeros, as glTF defines an accessor without a view
+    // Without a view, glTF's accessor is all zeros (a base for sparse values, which thicket does
+    // not read); its count would then size arrays that no byte of the file bounds.
+    if (a.bufferView < 0) fail(name + " has no buffer view");
     if (static_cast<size_t>(a.bufferView) >= model.bufferViews.size()) {
       fail(name + ": buffer view " + std::to_string(a.bufferView) + " out of range");
     }

@@ -147,5 +147,20 @@ TEST_F(GltfCli, SceneManifestHasEveryInstanceAndTheCamera) {
   }
 }
 
+// Curves, which glTF has no primitive for, are said on stderr and written as .hair beside it.
+TEST_F(GltfCli, CurvesAreSaidAndWrittenBeside) {
+  save(path("fur.json"), R"({
+    "camera": {"eye": [0, 0, 6], "look_at": [0, 0, 0], "fov": 30},
+    "render": {"width": 64, "height": 48, "spp": 4},
+    "objects": [{"name": "ball", "generator": {"type": "furball", "hairs": 2000}}]
+  })");
+  const test::Outcome r = test::run_thicket("simplify " + path("fur.json") + " -o " + path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  test::expect_valid_gltf(path("out/scene.gltf"));
+  EXPECT_NE(r.output.find("curve segments are not in " + path("out/scene.gltf")), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(std::filesystem::exists(path("out/ball.hair")));
+}
+
 }  // namespace
 }  // namespace thicket::hybrid
