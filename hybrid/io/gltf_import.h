@@ -36,8 +36,9 @@ struct GltfAsset {
 // Reads the default scene (else the first; a file without scenes: every root node). Throws
 // InputError naming the file and what is wrong: bad JSON or GLB container, a missing or short
 // buffer, an index (accessor, buffer view, buffer, mesh, node, material) out of range, an
-// accessor reaching past its buffer view, sparse accessors, primitives that are not triangles,
-// a node hierarchy with a cycle, non-finite values, no triangles at all.
+// accessor reaching past its buffer view, sparse accessors or ones without a buffer view,
+// primitives that are not triangles, a node hierarchy with a cycle, non-finite values, no
+// triangles at all.
 GltfAsset read_gltf(const std::string& path);
 
 // The asset flattened for load_mesh (mesh_import.h): every instance's triangles in world space,

@@ -422,10 +422,12 @@ TEST(CliReliability, ObjectNamesNeverBecomePaths) {
   ASSERT_EQ(r.code, 0) << r.output;
   size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir + "/x/y/out")) {
+    if (e.path().filename() == "scene.gltf") continue;  // the manifest of every object
     EXPECT_EQ(e.path().extension(), ".ply");
     ++files;
   }
   EXPECT_EQ(files, 4u);  // one per object: nothing overwritten, nothing in a subfolder
+  EXPECT_TRUE(fs::exists(dir + "/x/y/out/scene.gltf"));
   EXPECT_TRUE(fs::exists(dir + "/x/y/out/dup.ply"));
   EXPECT_TRUE(fs::exists(dir + "/x/y/out/dup-2.ply"));
   EXPECT_FALSE(fs::exists(dir + "/x/escaped.ply"));
