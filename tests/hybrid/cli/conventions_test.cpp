@@ -137,7 +137,7 @@ TEST(CliConventions, OutputsAreCheckedBeforeTheInputIsRead) {
   // The input does not exist: an error about the output proves the output was checked first.
   Outcome r = run("simplify " + dir + "/missing.obj -o -");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "-o -: must end in one of .ply .obj .off .hair")) << r.output;
+  EXPECT_TRUE(contains(r.output, "-o -: must end in one of .ply .obj .off .gltf .glb .hair")) << r.output;
   r = run("render " + dir + "/missing.json -o " + dir + "/no/such/a.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "the output folder " + dir + "/no/such does not exist"))
@@ -422,10 +422,12 @@ TEST(CliReliability, ObjectNamesNeverBecomePaths) {
   ASSERT_EQ(r.code, 0) << r.output;
   size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir + "/x/y/out")) {
+    if (e.path().filename() == "scene.gltf") continue;  // the manifest of every object
     EXPECT_EQ(e.path().extension(), ".ply");
     ++files;
   }
   EXPECT_EQ(files, 4u);  // one per object: nothing overwritten, nothing in a subfolder
+  EXPECT_TRUE(fs::exists(dir + "/x/y/out/scene.gltf"));
   EXPECT_TRUE(fs::exists(dir + "/x/y/out/dup.ply"));
   EXPECT_TRUE(fs::exists(dir + "/x/y/out/dup-2.ply"));
   EXPECT_FALSE(fs::exists(dir + "/x/escaped.ply"));
