@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/ray_visibility.h"
+#include "render/texture.h"
 #include "render/vec3.h"
 
 namespace thicket::render {
@@ -28,6 +29,9 @@ struct QuadMesh {
   // each of the quad's two triangles.
   std::vector<float> vertex_normals;
   std::vector<float> vertex_normals_end;  // at frame time 1, with positions_end; or empty
+  // Textures, as for TriangleMesh: 2 floats (u, v) per vertex when `texture` is not empty.
+  std::vector<float> texcoords;
+  SurfaceTexture texture;
   size_t quad_count() const { return indices.size() / 4; }
 };
 

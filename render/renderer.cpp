@@ -371,9 +371,11 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     local.instances = built.result.instances;
 
     const bool secondary = settings.shadows || settings.sky_samples > 0;
-    const Tracer tracer{
-        embree.scene(), &built,   CameraRays(camera), normalize(lighting.sun_direction),
-        lighting,       settings, secondary, built.result.partial_visibility};
+    const float spread = 1.f / (camera_frame(camera.pinhole).focal_pixels *
+                                static_cast<float>(settings.samples_per_axis));
+    const Tracer tracer{embree.scene(), &built,    CameraRays(camera),
+                        normalize(lighting.sun_direction), lighting, settings,
+                        secondary,      built.result.partial_visibility, spread};
     const int ts = settings.tile_size;
     const int tiles_x = (width + ts - 1) / ts;
     const int tiles_y = (height + ts - 1) / ts;

@@ -50,20 +50,49 @@ RTCGeometry new_geometry(EmbreeContext& embree, RTCGeometryType type) {
   return geometry;
 }
 
-void add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& mesh, unsigned id,
-                   BuildResult& result) {
+// Binds a mesh's textures (a sampler for the frame on the first one) and, for an alpha mask only,
+// installs the filter that makes its masked texels holes: geometry without a mask has no filter
+// and traces exactly as before.
+const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<TextureSampler>& textures,
+                                   const SurfaceTexture& texture,
+                                   const std::vector<float>& positions,
+                                   const std::vector<float>& texcoords,
+                                   const std::vector<uint32_t>& indices, bool quads,
+                                   const std::string& name) {
+  if (texture.empty()) return nullptr;
+  if (!textures) textures = std::make_unique<TextureSampler>();
+  const TextureBinding* binding = textures->bind(texture, positions, texcoords, indices, quads, name);
+  if (binding->alpha) {
+    rtcSetGeometryUserData(geometry, const_cast<TextureBinding*>(binding));
+    rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter);
+    rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter);
+  }
+  return binding;
+}
+
+const TextureBinding* add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& mesh,
+                                    unsigned id, BuildResult& result,
+                                    std::unique_ptr<TextureSampler>& textures) {
   RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_TRIANGLE);
+  const TextureBinding* binding =
+      bind_texture(geometry, textures, mesh.texture, mesh.positions, mesh.texcoords, mesh.indices,
+                   false, "mesh at geometry id " + std::to_string(id));
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                              mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
   attach(embree, scene, geometry, id, "mesh " + std::to_string(id), result, mesh.visibility);
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.triangles += mesh.triangle_count();
+  return binding;
 }
 
-void add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh, unsigned id,
-               BuildResult& result) {
+const TextureBinding* add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh,
+                                unsigned id, BuildResult& result,
+                                std::unique_ptr<TextureSampler>& textures) {
   RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_QUAD);
+  const TextureBinding* binding =
+      bind_texture(geometry, textures, mesh.texture, mesh.positions, mesh.texcoords, mesh.indices,
+                   true, "quad mesh at geometry id " + std::to_string(id));
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
                              mesh.indices.data(), 0, 4 * sizeof(uint32_t), mesh.quad_count());
@@ -71,6 +100,7 @@ void add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh, unsi
          mesh.visibility);
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.quads += mesh.quad_count();
+  return binding;
 }
 
 RTCGeometryType curve_type(const CurveSet& c) {
@@ -121,12 +151,13 @@ RTCScene new_scene(EmbreeContext& embree, bool with_curves) {
 // Adds meshes, quads and curves with consecutive geometry ids from 0; returns the next free id.
 template <class Source>
 unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& source,
-                      GeometryTable& table, BuildResult& result) {
+                      GeometryTable& table, BuildResult& result,
+                      std::unique_ptr<TextureSampler>& textures) {
   unsigned id = 0;
   for (const TriangleMesh& m : source.meshes) {
     GeometryRef ref;
     if (m.triangle_count() > 0) {
-      add_triangles(embree, scene, m, id, result);
+      ref.texture = add_triangles(embree, scene, m, id, result, textures);
       ref.kind = GeometryRef::Kind::kTriangles;
       ref.triangles = &m;
     }
@@ -136,7 +167,7 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const QuadMesh& q : source.quads) {
     GeometryRef ref;
     if (q.quad_count() > 0) {
-      add_quads(embree, scene, q, id, result);
+      ref.texture = add_quads(embree, scene, q, id, result, textures);
       ref.kind = GeometryRef::Kind::kQuads;
       ref.quads = &q;
     }
@@ -174,14 +205,14 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
     if (!used[p]) continue;
     RTCScene proto = new_scene(embree, with_curves);
     embree.prototypes()[p] = proto;
-    add_geometry(embree, proto, scene.prototypes[p], built.prototypes[p], result);
+    add_geometry(embree, proto, scene.prototypes[p], built.prototypes[p], result, built.textures);
     rtcCommitScene(proto);
     embree.check("building prototype " + std::to_string(p));
   }
 
   embree.scene() = new_scene(embree, with_curves);
   RTCScene top = embree.scene();
-  unsigned id = add_geometry(embree, top, scene, built.top, result);
+  unsigned id = add_geometry(embree, top, scene, built.top, result, built.textures);
   for (const Instance& inst : scene.instances) {
     RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(geometry, embree.prototypes()[inst.prototype]);

@@ -4,10 +4,12 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "render/embree_device.h"
 #include "render/mesh.h"
+#include "render/texture_sampler.h"
 
 namespace thicket::render::detail {
 
@@ -18,6 +20,7 @@ struct GeometryRef {
   const QuadMesh* quads = nullptr;
   const CurveSet* curves = nullptr;
   const Instance* instance = nullptr;
+  const TextureBinding* texture = nullptr;  // a textured triangle or quad mesh; else null
 };
 
 // Geometry of one Embree scene, indexed by geometry id.
@@ -32,6 +35,9 @@ struct BuildResult {
 };
 
 struct BuiltScene {
+  // Created only when some geometry is textured; the bindings and Embree's filter user data
+  // point into it. Declared first so that it outlives the tables.
+  std::unique_ptr<TextureSampler> textures;
   GeometryTable top;
   std::vector<GeometryTable> prototypes;  // empty table = prototype not used
   BuildResult result;

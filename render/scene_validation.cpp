@@ -61,6 +61,19 @@ void check_visibility(const std::string& name, const RayVisibility& v) {
   }
 }
 
+// A textured mesh needs its texture coordinates, 2 finite floats per vertex.
+void check_texture(const std::string& name, const SurfaceTexture& texture,
+                   const std::vector<float>& texcoords, size_t vertices) {
+  if (texture.empty()) return;
+  if (texcoords.size() != 2 * vertices) {
+    fail(name + "a textured mesh needs texcoords, 2 floats per vertex");
+  }
+  if (!all_finite(texcoords)) fail(name + "texcoords must be finite");
+  if (!texture.alpha.empty() && !(texture.alpha_cutoff > 0.f && texture.alpha_cutoff <= 1.f)) {
+    fail(name + "texture alpha_cutoff must be in (0, 1]");
+  }
+}
+
 void check_indices(const std::string& name, const std::vector<uint32_t>& indices, size_t vertices,
                    uint32_t reach) {
   for (size_t k = 0; k < indices.size(); ++k) {
@@ -84,6 +97,7 @@ void validate(const TriangleMesh& m, const std::string& name) {
   check_normals(name, m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end);
   check_indices(name, m.indices, vertices, 0);
   check_visibility(name, m.visibility);
+  check_texture(name, m.texture, m.texcoords, vertices);
 }
 
 void validate(const QuadMesh& m, const std::string& name) {
@@ -95,6 +109,7 @@ void validate(const QuadMesh& m, const std::string& name) {
   check_normals(name, m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end);
   check_indices(name, m.indices, vertices, 0);
   check_visibility(name, m.visibility);
+  check_texture(name, m.texture, m.texcoords, vertices);
 }
 
 void validate(const CurveSet& c, const std::string& name) {

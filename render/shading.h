@@ -34,6 +34,9 @@ struct Tracer {
   bool secondary_rays;  // shadows or sky rays: hits need a secondary-ray origin
   bool secondary_masks;  // some geometry is seen by a share of the secondary rays only
                          // (ray_visibility.h): each secondary ray draws its slot
+  // A camera sample's width at distance 1 (one pixel over the samples per axis, in radians for
+  // small angles): the footprint over which a texture is filtered is this times the hit distance.
+  float sample_spread = 0.f;
 };
 
 // What a camera sample's hit needs for shading and the extra channels.
@@ -217,12 +220,20 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
   }
   Corners corners;
   const bool smooth = smooth_corners(*ref, prim_id, u, v, time, corners);
+  float footprint_scale = 1.f;  // world to the geometry's own space, for the texture footprint
   if (inst) {
     const Transform3x4 m = transform_at(*inst, time);
+    const float scale = max_scale(m);
+    footprint_scale = scale > 0.f ? 1.f / scale : 1.f;
     n = transform_normal(m, n);
     if (smooth) transform_corners(m, corners);
-    radius *= max_scale(m);
+    radius *= scale;
     if (inst->object_id != kNoObject) object_id = inst->object_id;
+  }
+  if (ref->texture) {  // textured (masked-out texels never get here: the filter skipped them)
+    const Vec3f t = texture_albedo(*ref->texture, prim_id, u, v,
+                                   tfar * tracer.sample_spread * footprint_scale);
+    s.rho = {s.rho[0] * t[0], s.rho[1] * t[1], s.rho[2] * t[2]};
   }
   s.hit = true;
   s.distance = tfar;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/ray_visibility.h"
+#include "render/texture.h"
 #include "render/vec3.h"
 
 namespace thicket::render {
@@ -46,6 +47,10 @@ struct TriangleMesh {
   // on a coarse level it starts shadow rays past the roots and the skin shows through its own
   // coat's shadow (measured: the furball 4 % brighter decimated, smooth against flat).
   bool terminator_offset = true;
+  // Textures (texture.h): 2 floats (u, v) per vertex, required when `texture` is not empty;
+  // otherwise ignored. Read in place under the lifetime rule above.
+  std::vector<float> texcoords;
+  SurfaceTexture texture;
   size_t triangle_count() const { return indices.size() / 3; }
 };
 

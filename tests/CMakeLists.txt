@@ -27,6 +27,13 @@ foreach(module IN LISTS THICKET_MODULES)
   endif()
 endforeach()
 
+# The texture tests write their images with OpenImageIO (the libraries link it privately).
+foreach(module render hybrid)
+  if(TARGET thicket_${module}_tests)
+    target_link_libraries(thicket_${module}_tests PRIVATE PkgConfig::OIIO)
+  endif()
+endforeach()
+
 # The benchmark suites' own tests (tests/bench/, mirroring bench/).
 if(TARGET thicket_bench)
   file(GLOB_RECURSE bench_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_test.cpp)

@@ -1,0 +1,27 @@
+// A surface's textures: an albedo image and an alpha mask, looked up through OpenImageIO's
+// TextureSystem (mipmapped and filtered) with the mesh's per-vertex texture coordinates.
+#pragma once
+
+#include <string>
+
+namespace thicket::render {
+
+// Texture coordinates (TriangleMesh::texcoords, QuadMesh::texcoords) are (u, v) per vertex with
+// OBJ's convention: (0, 0) is the image's bottom-left corner, v up; both wrap periodically.
+// Image files are any format OpenImageIO reads; untiled or unmipped files are mipmapped on the
+// fly (the TextureSystem's automip). 8-bit and 16-bit images tagged sRGB (or untagged) are
+// decoded to linear after filtering; float images are taken as linear.
+struct SurfaceTexture {
+  // The albedo image: its RGB (a one-channel image's grey) multiplies the mesh's colours (face,
+  // vertex or mesh colour, as OBJ's map_Kd multiplies Kd). Empty: untextured.
+  std::string albedo;
+  // The alpha mask: its alpha channel (the one ImageSpec::alpha_channel names, else the last of
+  // two or four channels, else the first). Where the bilinear alpha of the finest level is below
+  // alpha_cutoff the surface is a hole for every ray (camera, shadow and sky alike). Empty: opaque,
+  // and no Embree filter function is installed, so opaque geometry costs nothing extra.
+  std::string alpha;
+  float alpha_cutoff = 0.5f;  // in (0, 1]; glTF's alphaCutoff default
+  bool empty() const { return albedo.empty() && alpha.empty(); }
+};
+
+}  // namespace thicket::render
