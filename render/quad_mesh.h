@@ -32,6 +32,10 @@ struct QuadMesh {
   // Textures, as for TriangleMesh: 2 floats (u, v) per vertex when `texture` is not empty.
   std::vector<float> texcoords;
   SurfaceTexture texture;
+  // Textured only, optional: 3 floats per quad added to the albedo, which is then
+  // face_offsets + colour * texel per channel (a simplified card's texels pulled toward its
+  // group's mean, stochastic/simplify.h); empty: colour * texel.
+  std::vector<float> face_offsets;
   size_t quad_count() const { return indices.size() / 4; }
 };
 

@@ -63,7 +63,11 @@ void check_visibility(const std::string& name, const RayVisibility& v) {
 
 // A textured mesh needs its texture coordinates, 2 finite floats per vertex.
 void check_texture(const std::string& name, const SurfaceTexture& texture,
-                   const std::vector<float>& texcoords, size_t vertices) {
+                   const std::vector<float>& texcoords, size_t vertices,
+                   const std::vector<float>& face_offsets, size_t faces) {
+  if (!face_offsets.empty() && (face_offsets.size() != 3 * faces || !all_finite(face_offsets))) {
+    fail(name + "face_offsets must be empty or hold 3 finite floats per face");
+  }
   if (texture.empty()) return;
   if (texcoords.size() != 2 * vertices) {
     fail(name + "a textured mesh needs texcoords, 2 floats per vertex");
@@ -97,7 +101,7 @@ void validate(const TriangleMesh& m, const std::string& name) {
   check_normals(name, m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end);
   check_indices(name, m.indices, vertices, 0);
   check_visibility(name, m.visibility);
-  check_texture(name, m.texture, m.texcoords, vertices);
+  check_texture(name, m.texture, m.texcoords, vertices, m.face_offsets, m.triangle_count());
 }
 
 void validate(const QuadMesh& m, const std::string& name) {
@@ -109,7 +113,7 @@ void validate(const QuadMesh& m, const std::string& name) {
   check_normals(name, m.positions, m.positions_end, m.vertex_normals, m.vertex_normals_end);
   check_indices(name, m.indices, vertices, 0);
   check_visibility(name, m.visibility);
-  check_texture(name, m.texture, m.texcoords, vertices);
+  check_texture(name, m.texture, m.texcoords, vertices, m.face_offsets, m.quad_count());
 }
 
 void validate(const CurveSet& c, const std::string& name) {

@@ -234,6 +234,13 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
     const Vec3f t = texture_albedo(*ref->texture, prim_id, u, v,
                                    tfar * tracer.sample_spread * footprint_scale);
     s.rho = {s.rho[0] * t[0], s.rho[1] * t[1], s.rho[2] * t[2]};
+    const std::vector<float>& offsets = ref->kind == GeometryRef::Kind::kTriangles
+                                            ? ref->triangles->face_offsets
+                                            : ref->quads->face_offsets;
+    if (!offsets.empty()) {
+      const float* o = &offsets[3 * size_t{prim_id}];
+      s.rho = {s.rho[0] + o[0], s.rho[1] + o[1], s.rho[2] + o[2]};
+    }
   }
   s.hit = true;
   s.distance = tfar;

@@ -13,7 +13,10 @@ namespace thicket::render {
 // decoded to linear after filtering; float images are taken as linear.
 struct SurfaceTexture {
   // The albedo image: its RGB (a one-channel image's grey) multiplies the mesh's colours (face,
-  // vertex or mesh colour, as OBJ's map_Kd multiplies Kd). Empty: untextured.
+  // vertex or mesh colour, as OBJ's map_Kd multiplies Kd). An RGBA image is filtered with its
+  // colour premultiplied by its alpha (as OpenImageIO reads PNG and EXR stores it) and divided
+  // by the filtered alpha: the alpha-weighted mean colour of the footprint, so that far cards
+  // never take the colour of their transparent texels. Empty: untextured.
   std::string albedo;
   // The alpha mask: its alpha channel (the one ImageSpec::alpha_channel names, else the last of
   // two or four channels, else the first). Where the bilinear alpha of the finest level is below

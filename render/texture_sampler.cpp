@@ -112,6 +112,13 @@ const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
     const bool integer = spec->format.basetype == OIIO::TypeDesc::UINT8 ||
                          spec->format.basetype == OIIO::TypeDesc::UINT16;
     b.albedo_srgb = OIIO::Strutil::iequals(space, "sRGB") || (space.empty() && integer);
+    // An albedo with its own alpha is filtered premultiplied (OpenImageIO associates the alpha
+    // of PNG and TGA files on reading; EXR and TIFF store it so): the colour is the filtered
+    // colour over the filtered alpha, the alpha-weighted mean of the texels in the footprint,
+    // never the colour of transparent texels that coarser levels would otherwise mix in.
+    if (spec->nchannels == 4 && (spec->alpha_channel == 3 || spec->alpha_channel < 0)) {
+      b.albedo_channels = 4;
+    }
   }
   if (!texture.alpha.empty()) {
     const auto [handle, spec] = open(texture.alpha, "alpha");
@@ -146,10 +153,14 @@ Vec3f texture_albedo(const TextureBinding& b, unsigned prim, float u, float v, f
   const float scale = world_area > 0.f ? std::sqrt(st_area / world_area) : 0.f;
   const float d = std::isfinite(footprint * scale) ? footprint * scale : 0.f;
   TextureOpt opt = options(0);
-  float rgb[3] = {0.f, 0.f, 0.f};
+  float rgb[4] = {0.f, 0.f, 0.f, 1.f};
   ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.albedo), perthread(b), opt, h.st_s,
                  h.st_t, d, 0.f, 0.f, d, b.albedo_channels, rgb);
   if (b.albedo_channels == 1) rgb[1] = rgb[2] = rgb[0];
+  if (b.albedo_channels == 4) {  // premultiplied: the alpha-weighted mean colour
+    const float inv = rgb[3] > 0.f ? 1.f / rgb[3] : 0.f;
+    for (int c = 0; c < 3; ++c) rgb[c] *= inv;
+  }
   if (b.albedo_srgb) {
     for (float& c : rgb) c = srgb_to_linear(c);
   }

@@ -30,7 +30,7 @@ struct TextureBinding {
   const TextureSampler* sampler = nullptr;
   void* albedo = nullptr;   // null: no albedo texture
   void* alpha = nullptr;    // null: opaque (no filter function installed)
-  int albedo_channels = 3;  // 1 (grey) or 3
+  int albedo_channels = 3;  // 1 (grey), 3, or 4 (RGBA: filtered premultiplied)
   int alpha_channel = 0;
   bool albedo_srgb = false;
   float alpha_cutoff = 0.5f;

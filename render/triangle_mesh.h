@@ -51,6 +51,10 @@ struct TriangleMesh {
   // otherwise ignored. Read in place under the lifetime rule above.
   std::vector<float> texcoords;
   SurfaceTexture texture;
+  // Textured only, optional: 3 floats per triangle added to the albedo, which is then
+  // face_offsets + colour * texel per channel (a simplified card's texels pulled toward its
+  // group's mean, stochastic/simplify.h); empty: colour * texel.
+  std::vector<float> face_offsets;
   size_t triangle_count() const { return indices.size() / 3; }
 };
 

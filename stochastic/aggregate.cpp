@@ -34,6 +34,21 @@ void validate(const Aggregate& a) {
   for (float p : a.positions) {
     if (!std::isfinite(p)) fail("non-finite vertex coordinate");
   }
+  if (!a.texcoords.empty() && a.texcoords.size() != 2 * (a.positions.size() / 3)) {
+    fail("texcoords must be empty or 2 per vertex");
+  }
+  for (float t : a.texcoords) {
+    if (!std::isfinite(t)) fail("non-finite texture coordinate");
+  }
+  if (!a.coverage.empty() && a.coverage.size() != n) {
+    fail("coverage must be empty or 1 per element");
+  }
+  for (float c : a.coverage) {
+    if (!(c > 0.f && c <= 1.f)) fail("element coverage " + std::to_string(c) + " outside (0, 1]");
+  }
+  if (!a.texture_means.empty() && a.texture_means.size() != n) {
+    fail("texture_means must be empty or 1 per element");
+  }
   // Curves: both offset arrays, or neither (and then no curve data at all).
   const bool curves = a.has_curves() || !a.curve_segment_offsets.empty();
   if (curves) {
@@ -193,6 +208,12 @@ Aggregate reorder(const Aggregate& in, const std::vector<uint32_t>& order) {
     out.colors.push_back(in.colors[e]);
     out.groups.push_back(in.groups[e]);
     if (!in.scaling.empty()) out.scaling.push_back(in.scaling[e]);
+    if (!in.texcoords.empty()) {
+      out.texcoords.insert(out.texcoords.end(), in.texcoords.begin() + 2 * size_t{v0},
+                           in.texcoords.begin() + 2 * size_t{v1});
+    }
+    if (!in.coverage.empty()) out.coverage.push_back(in.coverage[e]);
+    if (!in.texture_means.empty()) out.texture_means.push_back(in.texture_means[e]);
   }
   return out;
 }
@@ -209,6 +230,9 @@ AggregateView view_of(const Aggregate& a) {
   v.colors = a.colors.data();
   v.groups = a.groups.data();
   v.scaling = a.scaling.empty() ? nullptr : a.scaling.data();
+  v.texcoords = a.texcoords.empty() ? nullptr : a.texcoords.data();
+  v.coverage = a.coverage.empty() ? nullptr : a.coverage.data();
+  v.texture_means = a.texture_means.empty() ? nullptr : a.texture_means.data();
   v.curve_basis = a.curve_basis;
   if (a.has_curves()) {
     v.curve_points = a.curve_points.data();

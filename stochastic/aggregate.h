@@ -43,6 +43,15 @@ struct Aggregate {
   // Curves are always scaled in width (their radius); a curve's entry, if present, must say
   // ElementScaling::width (choose_scaling does).
   std::vector<ElementScaling> scaling;
+  // Textured elements (cards: a quad whose alpha mask shows only a leaf), all optional:
+  // texcoords, 2 per vertex, carried to the renderer with the positions; coverage, one per
+  // element in (0, 1], the fraction of its area the mask keeps (Eq 3 and 6's area is the
+  // covered area, statistics.h); texture_means, one per element, the mean texel colour under
+  // the mask, so that colors[e] (Eq 13's element colour) is the element's multiplier of its
+  // texture times this mean. Each is empty or has one entry per vertex / element.
+  std::vector<float> texcoords;
+  std::vector<float> coverage;
+  std::vector<Color> texture_means;
 
   CurveBasis curve_basis = CurveBasis::bezier;
   std::vector<float> curve_points;              // 4 per control point: x, y, z, radius
@@ -106,6 +115,10 @@ struct AggregateView {
   const Color* colors = nullptr;
   const uint32_t* groups = nullptr;
   const ElementScaling* scaling = nullptr;  // null: every triangle element two-dimensional
+  // Textured elements (Aggregate::texcoords, coverage, texture_means): null when absent.
+  const float* texcoords = nullptr;
+  const float* coverage = nullptr;
+  const Color* texture_means = nullptr;
   // Curves: all four null when no element is a curve.
   CurveBasis curve_basis = CurveBasis::bezier;
   const float* curve_points = nullptr;      // 4 per control point: x, y, z, radius

@@ -102,6 +102,8 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
     out.positions.clear();
     out.indices.clear();
     out.face_colors.clear();
+    out.texcoords.clear();
+    out.face_offsets.clear();
     out.curve_points.clear();
     out.curve_indices.clear();
     out.curve_segment_colors.clear();
@@ -125,9 +127,15 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
   make_room(out.curve_points, 4 * points);
   make_room(out.curve_indices, segments);
   make_room(out.curve_segment_colors, 3 * colored_segments);
+  const bool textured = a.texcoords != nullptr;
+  const bool pulled = colors && a.texture_means != nullptr;
+  make_room(out.texcoords, textured ? 2 * vertices : 0);
+  make_room(out.face_offsets, pulled ? 3 * triangles : 0);
   out.positions.resize(3 * vertices);
   out.indices.resize(3 * triangles);
   out.face_colors.resize(3 * colored_triangles);
+  out.texcoords.resize(textured ? 2 * vertices : 0);
+  out.face_offsets.resize(pulled ? 3 * triangles : 0);
   out.curve_points.resize(4 * points);
   out.curve_indices.resize(segments);
   out.curve_segment_colors.resize(3 * colored_segments);
@@ -159,13 +167,28 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
     const ElementScaling kind = a.scaling ? a.scaling[e] : ElementScaling::area;
     scale_element(&a.positions[3 * size_t{v0}], v1 - v0, s, kind,
                   &out.positions[3 * vertex_cursor]);
-    const Color color =
+    if (textured) {
+      std::copy(&a.texcoords[2 * size_t{v0}], &a.texcoords[2 * size_t{v1}],
+                &out.texcoords[2 * vertex_cursor]);
+    }
+    Color color =
         colors ? correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha) : Color{};
+    Color offset{0, 0, 0};
+    if (pulled) {  // albedo = offset + color * texel (SimplifiedAggregate::face_offsets)
+      const Color& mean = st.groups[a.groups[e]].mean;
+      const Color& t = a.texture_means[e];
+      const float al = static_cast<float>(alpha);
+      for (int k = 0; k < 3; ++k) {
+        offset[k] = (1.f - al) * mean[k];
+        color[k] = t[k] > 0.f ? al * a.colors[e][k] / t[k] : 0.f;
+      }
+    }
     const uint32_t shift = static_cast<uint32_t>(vertex_cursor) - v0;
     for (size_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
       for (int k = 0; k < 3; ++k) {
         out.indices[3 * triangle_cursor + k] = a.indices[3 * t + k] + shift;
         if (colors) out.face_colors[3 * triangle_cursor + k] = color[k];
+        if (pulled) out.face_offsets[3 * triangle_cursor + k] = offset[k];
       }
       ++triangle_cursor;
     }
@@ -174,6 +197,8 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
   out.positions.resize(3 * vertex_cursor);
   out.indices.resize(3 * triangle_cursor);
   out.face_colors.resize(colors ? 3 * triangle_cursor : 0);
+  out.texcoords.resize(textured ? 2 * vertex_cursor : 0);
+  out.face_offsets.resize(pulled ? 3 * triangle_cursor : 0);
   out.curve_points.resize(4 * point_cursor);
   out.curve_indices.resize(segment_cursor);
   out.curve_segment_colors.resize(colors ? 3 * segment_cursor : 0);

@@ -39,6 +39,15 @@ struct SimplifiedAggregate {
   std::vector<float> positions;     // 3 per vertex
   std::vector<uint32_t> indices;    // 3 per triangle
   std::vector<float> face_colors;   // 3 per triangle
+  // Textured elements (Aggregate::texcoords): 2 per vertex, or empty.
+  std::vector<float> texcoords;
+  // Elements with texture_means: Eq 13 pulls every texel, not only the element's mean, toward
+  // the group's mean. The renderer's albedo is then face_offsets + face_colors * texel
+  // (per channel), with face_colors = alpha c / t (c the element's colour, t its texture_mean)
+  // and face_offsets = (1 - alpha) c_mean: the element's mean albedo is Eq 13's c' and each
+  // texel's deviation from c_mean shrinks by alpha, as an element's colour does. 3 per
+  // triangle, or empty (then face_colors is c' itself).
+  std::vector<float> face_offsets;
   size_t elements_read = 0;         // the prefix that was touched: (lambda + t) N
   size_t elements_rendered = 0;     // those with a non-zero scale (triangles and curves)
   // Curves, in the layout of curves.h, ready to hand to Embree as they are: curve_points is

@@ -88,8 +88,32 @@ void measure_footprint(const Aggregate& a, AggregateStatistics& st) {
   st.element_length = length / static_cast<double>(n);
   double r = 0, covered_over_area = 0;
   int axes = 0;
+  // Cards (Aggregate::coverage) are rasterised as what their masks keep, approximately: each
+  // shrunk about its vertex centroid to its covered area (by sqrt(coverage) in both directions),
+  // so that r and k1 see leaves, not the rectangles that carry them.
+  Aggregate shrunk;
+  if (!a.coverage.empty()) {
+    shrunk = a;
+    for (size_t e = 0; e < n; ++e) {
+      const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+      if (v1 == v0) continue;
+      double centre[3] = {0, 0, 0};
+      for (uint32_t v = v0; v < v1; ++v) {
+        for (int c = 0; c < 3; ++c) centre[c] += a.positions[3 * size_t{v} + c];
+      }
+      const double k = std::sqrt(double{a.coverage[e]});
+      for (uint32_t v = v0; v < v1; ++v) {
+        for (int c = 0; c < 3; ++c) {
+          const double m = centre[c] / (v1 - v0);
+          shrunk.positions[3 * size_t{v} + c] =
+              static_cast<float>(m + k * (a.positions[3 * size_t{v} + c] - m));
+        }
+      }
+    }
+  }
+  const Aggregate& shape = a.coverage.empty() ? a : shrunk;
   for (int axis = 0; axis < 3; ++axis) {
-    const AxisCoverage c = rasterise_silhouette(SilhouetteGeometry::of(a), st.bounds_min,
+    const AxisCoverage c = rasterise_silhouette(SilhouetteGeometry::of(shape), st.bounds_min,
                                                 st.bounds_max, axis, kCoverageResolution);
     if (c.covered == 0.0) continue;
     r += std::min(1.0, c.projected / static_cast<double>(n) / c.covered);
@@ -118,6 +142,16 @@ AggregateStatistics compute_statistics(const Aggregate& a) {
 
   aggregate_bounds(a, st.bounds_min, st.bounds_max);
   double total_area = 0;
+  // A card's area is the part its alpha mask keeps (Aggregate::coverage).
+  std::vector<float> triangle_coverage;
+  if (!a.coverage.empty()) {
+    triangle_coverage.resize(a.triangle_count());
+    for (size_t e = 0; e < n; ++e) {
+      for (uint32_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
+        triangle_coverage[t] = a.coverage[e];
+      }
+    }
+  }
   for (size_t t = 0; t < a.triangle_count(); ++t) {
     const float* p0 = &a.positions[3 * size_t{a.indices[3 * t]}];
     const float* p1 = &a.positions[3 * size_t{a.indices[3 * t + 1]}];
@@ -127,7 +161,8 @@ AggregateStatistics compute_statistics(const Aggregate& a) {
     const double cx = e1[1] * e2[2] - e1[2] * e2[1];
     const double cy = e1[2] * e2[0] - e1[0] * e2[2];
     const double cz = e1[0] * e2[1] - e1[1] * e2[0];
-    total_area += 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    total_area += 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz) *
+                  (triangle_coverage.empty() ? 1.0 : double{triangle_coverage[t]});
   }
   // A flat element of area a shows a |cos| of it from a random direction, a/2 on average; a
   // curve of side-on area a = 2 r L (curves.h) shows a |sin| of it, pi/4 a on average.

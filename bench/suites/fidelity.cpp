@@ -64,7 +64,12 @@ FidelityConfig fidelity_config(size_t leaves) {
   fur.object.name = "furball";
   fur.object.source = FurballSettings{};
   fur.object.get<FurballSettings>()->hairs = scaled(double(leaves) * 0.625);
-  c.assets = {plant, grass, fur};
+  // The same shrub with each leaf a textured, alpha-masked card (issue 16).
+  FidelityAsset cards = plant;
+  cards.name = "sagebrush-cards";
+  cards.object.name = "sagebrush-cards";
+  cards.object.get<SagebrushSettings>()->cards = true;
+  c.assets = {plant, grass, fur, cards};
   // The camera looks along -(0.3, 0.25, 0.92) (place_camera). High: 70 degrees up; low side:
   // 15 degrees up, across the view from the right; back: 30 degrees up, behind the object.
   c.lights = {{"high sun", {0.25f, 0.94f, 0.22f}},
@@ -78,9 +83,10 @@ FidelityConfig fidelity_config(size_t leaves) {
 FidelityConfig fidelity_tiny_config() {
   FidelityConfig c = fidelity_config(1500);
   // Larger leaves, blades and hairs so that 1,500 still make a closed crown, field and coat.
-  c.assets[0].object.get<SagebrushSettings>()->leaf_length = 0.08f;
-  c.assets[0].object.get<SagebrushSettings>()->leaf_width = 0.032f;
-  c.assets[0].object.get<SagebrushSettings>()->leaves_per_twig = 16;
+  for (FidelityAsset* shrub : {&c.assets[0], &c.assets[3]}) {
+    SagebrushSettings& g = *shrub->object.get<SagebrushSettings>();
+    g.leaf_length = 0.08f, g.leaf_width = 0.032f, g.leaves_per_twig = 16;
+  }
   c.assets[1].object.get<GrassSettings>()->width = 0.03f;
   c.assets[1].object.get<GrassSettings>()->patches = 2;
   c.assets[2].object.get<FurballSettings>()->hair_width = 0.012f;

@@ -290,15 +290,34 @@ stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classifi
   }
   std::map<uint32_t, uint32_t> dense_group;  // soup group id -> dense id, in first-seen order
   std::vector<uint32_t> remap(soup.vertex_count(), UINT32_MAX);
+  // Textured elements (cards: the soup has textures) keep their texture coordinates: an
+  // element's vertex per distinct
+  // (soup vertex, texture coordinate) pair, so a seam inside a card stays one.
+  const bool textured = !soup.texcoord_indices.empty() && !soup.group_textures.empty();
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> textured_remap;  // per element
   std::map<uint32_t, double> group_area;
   for (uint32_t e = 0; e < c.aggregate.size(); ++e) {
     const uint32_t vertex_base = static_cast<uint32_t>(a.positions.size() / 3);
     double area_sum = 0, rgb[3] = {0, 0, 0};
     group_area.clear();
+    textured_remap.clear();
     for (uint32_t i = face_start[e]; i < face_start[e + 1]; ++i) {
       const uint32_t f = faces[i];
       for (int k = 0; k < 3; ++k) {
         const uint32_t v = soup.indices[3 * size_t{f} + k];
+        if (textured) {
+          const uint32_t t = soup.texcoord_indices[3 * size_t{f} + k];
+          const uint32_t next = static_cast<uint32_t>(a.positions.size() / 3);
+          const auto [it, inserted] = textured_remap.emplace(std::pair{v, t}, next);
+          if (inserted) {
+            a.positions.insert(a.positions.end(), &soup.positions[3 * size_t{v}],
+                               &soup.positions[3 * size_t{v}] + 3);
+            a.texcoords.insert(a.texcoords.end(), &soup.texcoords[2 * size_t{t}],
+                               &soup.texcoords[2 * size_t{t}] + 2);
+          }
+          a.indices.push_back(it->second);
+          continue;
+        }
         if (remap[v] == UINT32_MAX || remap[v] < vertex_base) {
           remap[v] = static_cast<uint32_t>(a.positions.size() / 3);
           a.positions.insert(a.positions.end(), &soup.positions[3 * size_t{v}],

@@ -74,10 +74,23 @@ TriangleSoup generate_sagebrush(const SagebrushSettings& s) {
       const float length = s.leaf_length * static_cast<float>(random.uniform(0.7, 1.3));
       const float half_width = 0.5f * s.leaf_width * (flower ? 1.5f : 1.0f);
       const uint32_t v = static_cast<uint32_t>(soup.vertex_count());
-      push_vertex(soup, at);
-      push_vertex(soup, at + (0.5f * length) * leaf_axis + half_width * side);
-      push_vertex(soup, at + length * leaf_axis);
-      push_vertex(soup, at + (0.5f * length) * leaf_axis - half_width * side);
+      if (s.cards) {
+        // The diamond's bounding rectangle; uv (u across, v along) puts the mask's diamond on
+        // the modelled leaf's four corners.
+        push_vertex(soup, at + half_width * side);
+        push_vertex(soup, at + length * leaf_axis + half_width * side);
+        push_vertex(soup, at + length * leaf_axis - half_width * side);
+        push_vertex(soup, at - half_width * side);
+        const uint32_t tc = static_cast<uint32_t>(soup.texcoords.size() / 2);
+        soup.texcoords.insert(soup.texcoords.end(), {1, 0, 1, 1, 0, 1, 0, 0});
+        soup.texcoord_indices.insert(soup.texcoord_indices.end(),
+                                     {tc, tc + 1, tc + 2, tc, tc + 2, tc + 3});
+      } else {
+        push_vertex(soup, at);
+        push_vertex(soup, at + (0.5f * length) * leaf_axis + half_width * side);
+        push_vertex(soup, at + length * leaf_axis);
+        push_vertex(soup, at + (0.5f * length) * leaf_axis - half_width * side);
+      }
       soup.indices.insert(soup.indices.end(), {v, v + 1, v + 2, v, v + 2, v + 3});
       const float shade = twig_shade * static_cast<float>(random.uniform(0.6, 1.4));
       float rgb[3];

@@ -21,6 +21,11 @@ struct SagebrushSettings {
   float leaf_width = 0.008f;
   float flower_fraction = 0.2f;  // fraction of the upper crown's twigs that end in flowers
   uint32_t leaves_per_twig = 64;
+  // Cards: each leaf is its bounding rectangle, with texture coordinates (0, 0) at its base's
+  // right corner to (1, 1) at its tip's left, for a leaf-shaped mask (card_texture.h's diamond
+  // is exactly the modelled leaf); the same shrub, leaf for leaf, as without. The soup then has
+  // texcoords but no textures: whoever has a folder to write the texture into sets them.
+  bool cards = false;
 };
 TriangleSoup generate_sagebrush(const SagebrushSettings& settings);
 

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <filesystem>
+#include <map>
+#include <utility>
 
+#include "hybrid/assets/card_texture.h"
 #include "hybrid/assets/grouping.h"
 #include "hybrid/assets/hair_asset.h"
 #include "hybrid/assets/vertex_normals.h"
@@ -34,6 +38,43 @@ PreparedObject described_by(const ObjectDescription& d, uint32_t id) {
 
 }  // namespace
 
+// The texture of the faces of some components (the element detail's, or the aggregate's): their
+// groups' (the one on most faces, when they differ; the other faces then render with it too,
+// which a note says).
+static render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classification& c,
+                                           const std::vector<uint32_t>& components,
+                                           const char* what, std::vector<std::string>& notes) {
+  if (soup.group_textures.empty() || soup.face_groups.empty()) return {};
+  std::vector<bool> wanted(c.components.size(), false);
+  for (uint32_t id : components) wanted[id] = true;
+  std::map<std::pair<std::string, std::string>, size_t> faces;  // (albedo, alpha) -> faces
+  size_t untextured = 0;
+  for (size_t f = 0; f < soup.face_count(); ++f) {
+    if (!wanted[c.face_component[f]]) continue;
+    const uint32_t g = soup.face_groups[f];
+    if (g >= soup.group_textures.size() || soup.group_textures[g].empty()) {
+      ++untextured;
+      continue;
+    }
+    ++faces[{soup.group_textures[g].albedo, soup.group_textures[g].alpha}];
+  }
+  if (faces.empty()) return {};
+  auto best = faces.begin();
+  for (auto it = faces.begin(); it != faces.end(); ++it) {
+    if (it->second > best->second) best = it;
+  }
+  if (faces.size() > 1 || untextured > 0) {
+    notes.push_back(std::string(what) + " rendered with one texture ('" +
+                    (best->first.first.empty() ? best->first.second : best->first.first) +
+                    "', on " + std::to_string(best->second) + " faces) of its " +
+                    std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
+  }
+  render::SurfaceTexture t;
+  t.albedo = best->first.first;
+  t.alpha = best->first.second;
+  return t;
+}
+
 PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uint32_t id,
                               const ClassificationSettings& classification) {
   PreparedObject o = described_by(d, id);
@@ -48,6 +89,9 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
                              " degrees)");
   }
   o.mesh = extract_element_detail(soup, c, &o.import_notes);
+  if (!o.mesh.texcoords.empty()) {
+    o.texture = part_texture(soup, c, c.element_detail, "element detail", o.import_notes);
+  }
   if (o.has_mesh()) {
     o.mesh_bounds = Box::empty();
     for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
@@ -56,6 +100,16 @@ PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uin
     }
   }
   stochastic::Aggregate imported = extract_aggregate(soup, c, d.color, &o.group_names);
+  if (!imported.texcoords.empty()) {
+    // Cards: their covered area and mean texture colour, measured once, before grouping (which
+    // groups by the colours the cards show) and the statistics (Eq 3 and 6's area).
+    o.aggregate_texture = part_texture(soup, c, c.aggregate, "aggregate", o.import_notes);
+    if (o.aggregate_texture.empty()) {
+      imported.texcoords.clear();
+    } else {
+      measure_cards(imported, o.aggregate_texture);
+    }
+  }
   if (imported.element_count() > 0) {
     group_by_appearance(imported, GroupingSettings{}, &o.group_names);
     // The priority order is fixed per asset (its own seed, not the render seed), so the same
@@ -155,12 +209,21 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
   TriangleSoup soup;
   if (const MeshSource* file = d.get<MeshSource>()) {
     soup = load_mesh(file->path);
-    if (!options.texcoords && !soup.texcoord_indices.empty()) {
+    // Textured meshes keep their texture coordinates: the renderer reads them.
+    if (!options.texcoords && !soup.texcoord_indices.empty() && soup.group_textures.empty()) {
       soup.texcoords.clear();
       soup.texcoord_indices.clear();
     }
   } else if (const SagebrushSettings* sagebrush = d.get<SagebrushSettings>()) {
     soup = generate_sagebrush(*sagebrush);
+    if (sagebrush->cards) {
+      // The card's leaf texture, generated into the cache folder (or the system's temporary
+      // folder without one): both groups, leaf and flower, show it, tinted by their colours.
+      std::string folder = usable_cache_folder(options.cache_folder);
+      if (folder.empty()) folder = std::filesystem::temp_directory_path().string();
+      const std::string texture = write_leaf_card_texture(folder);
+      soup.group_textures.assign(soup.group_names.size(), GroupTexture{texture, texture});
+    }
   } else if (const TerrainSettings* terrain = d.get<TerrainSettings>()) {
     soup = generate_terrain(*terrain);
   } else if (const RockSettings* rock = d.get<RockSettings>()) {

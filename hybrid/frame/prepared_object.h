@@ -15,6 +15,7 @@
 #include "hybrid/io/cache_folder.h"
 #include "meshlod/mesh.h"
 #include "render/instance.h"
+#include "render/texture.h"
 #include "meshlod/progressive_mesh.h"
 #include "stochastic/aggregate.h"
 #include "stochastic/element_file.h"
@@ -43,6 +44,15 @@ struct PreparedObject {
   meshlod::Mesh mesh;
   Box mesh_bounds;
   std::array<float, 3> color{0.5f, 0.5f, 0.5f};  // when the mesh has no vertex colours
+  // The element detail's textures (its material's .mtl map_Kd and map_d), rendered with the
+  // mesh's texture coordinates through every decimated level; empty when untextured. One per
+  // object: when its faces use several textured materials, the one on most faces (a note says
+  // so).
+  render::SurfaceTexture texture;
+  // The aggregate's textures (cards: an albedo and alpha mask on each element, with the
+  // elements' texture coordinates, stochastic::Aggregate::texcoords); empty when untextured.
+  // Each element's covered area and mean texel colour are measured at import (card_texture.h).
+  render::SurfaceTexture aggregate_texture;
   // The collapse sequence, recorded once on the first frame that needs a decimated level (null
   // until then: a mesh large on screen in every frame is never decimated); every level after
   // that is a prefix extracted in time proportional to its size.

@@ -36,6 +36,17 @@ render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& 
     // the face, below the roots (render::TriangleMesh::terminator_offset).
     mesh.terminator_offset = !o.has_aggregate();
   }
+  // Textures (PreparedObject::texture, aggregate_texture) with the part's texture coordinates:
+  // the element detail's (decimated) ones, or a textured aggregate's cards'. The occluder set
+  // keeps the cards' masks: its holes are the cards' holes.
+  const render::SurfaceTexture& texture =
+      part.kind == SimplifiedPart::Kind::kElementDetail ? o.texture : o.aggregate_texture;
+  if (!texture.empty() && !part.texcoords.empty() &&
+      part.texcoords.size() / 2 == mesh.positions.size() / 3) {
+    mesh.texcoords = std::move(part.texcoords);
+    mesh.texture = texture;
+    mesh.face_offsets = std::move(part.face_offsets);
+  }
   mesh.color = o.color;
   mesh.object_id = o.id;
   // The EXR lambda channel (a heat map like the paper's Figure 14): the fraction kept.
@@ -58,26 +69,36 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
     return std::nullopt;
   }
   const std::vector<float>& colors = mesh.face_colors;
+  const std::vector<float>& offsets = mesh.face_offsets;
   for (size_t q = 0; q < triangles / 2; ++q) {
     const uint32_t* a = &t[6 * q];
     if (a[3] != a[0] || a[4] != a[2]) return std::nullopt;
     if (!colors.empty() && !std::equal(&colors[6 * q], &colors[6 * q + 3], &colors[6 * q + 3])) {
       return std::nullopt;
     }
+    if (!offsets.empty() &&
+        !std::equal(&offsets[6 * q], &offsets[6 * q + 3], &offsets[6 * q + 3])) {
+      return std::nullopt;
+    }
   }
   render::QuadMesh quads;
   quads.indices.resize(4 * (triangles / 2));
   if (!colors.empty()) quads.face_colors.resize(3 * (triangles / 2));
+  if (!offsets.empty()) quads.face_offsets.resize(3 * (triangles / 2));
   for (size_t q = 0; q < triangles / 2; ++q) {
     const uint32_t* a = &t[6 * q];
     uint32_t* out = &quads.indices[4 * q];
     out[0] = a[1], out[1] = a[2], out[2] = a[5], out[3] = a[0];
     if (!colors.empty()) std::copy_n(&colors[6 * q], 3, &quads.face_colors[3 * q]);
+    if (!offsets.empty()) std::copy_n(&offsets[6 * q], 3, &quads.face_offsets[3 * q]);
   }
   quads.color = mesh.color;
   quads.object_id = mesh.object_id;
   quads.lambda = mesh.lambda;
   quads.visibility = mesh.visibility;
+  // Textures: the quad's vertices are the triangles' (same positions, same texture coordinates).
+  quads.texture = mesh.texture;
+  quads.texcoords = mesh.texcoords;
   return quads;
 }
 

@@ -154,6 +154,7 @@ SagebrushSettings read_sagebrush(Reader& g) {
   g.get("leaf_width", s.leaf_width);
   g.get("flower_fraction", s.flower_fraction);
   g.get("leaves_per_twig", s.leaves_per_twig);
+  g.get("cards", s.cards);
   return s;
 }
 
@@ -648,7 +649,8 @@ json generator_json(const ObjectDescription& o) {
             {"leaf_length", tidy(g->leaf_length)},
             {"leaf_width", tidy(g->leaf_width)},
             {"flower_fraction", tidy(g->flower_fraction)},
-            {"leaves_per_twig", g->leaves_per_twig}};
+            {"leaves_per_twig", g->leaves_per_twig},
+            {"cards", g->cards}};
   }
   if (const TerrainSettings* g = o.get<TerrainSettings>()) {
     return {{"type", "terrain"},         {"seed", g->seed},

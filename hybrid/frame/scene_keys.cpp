@@ -182,6 +182,9 @@ const SceneKey kTable[] = {
     key("objects[].generator(sagebrush).leaves_per_twig", T::integer, "leaves",
         "leaves clumped on one twig")
         .in(1, 1e6, kPositive),
+    key("objects[].generator(sagebrush).cards", T::boolean, "",
+        "true: each leaf a textured card (its bounding rectangle, a leaf-shaped alpha mask "
+        "written into the cache folder), the same shrub as the modelled leaves"),
     seed("objects[].generator(terrain).seed", "the terrain's random seed"),
     length("objects[].generator(terrain).size", "the side of the square terrain"),
     key("objects[].generator(terrain).resolution", T::integer, "vertices per side",

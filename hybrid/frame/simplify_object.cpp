@@ -28,6 +28,8 @@ SimplifiedPart aggregate_part(stochastic::SimplifiedAggregate simplified,
   part.positions = std::move(simplified.positions);
   part.indices = std::move(simplified.indices);
   part.face_colors = std::move(simplified.face_colors);
+  part.texcoords = std::move(simplified.texcoords);
+  part.face_offsets = std::move(simplified.face_offsets);
   part.curve_basis = simplified.curve_basis;
   part.curve_points = std::move(simplified.curve_points);
   part.curve_indices = std::move(simplified.curve_indices);

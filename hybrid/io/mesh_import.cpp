@@ -61,6 +61,32 @@ void check_soup(const std::string& path, const TriangleSoup& soup) {
   if (soup.face_count() == 0) throw InputError(path + ": the mesh has no faces");
 }
 
+// The .mtl textures: map_Kd (albedo) and map_d (alpha) of each material, plus none for "(no
+// material)"; empty when no material has either. Paths are relative to the folder tinyobjloader
+// reads the .mtl from (the OBJ's); a texture that does not exist is bad input.
+std::vector<GroupTexture> obj_material_textures(const std::string& path,
+                                                const std::vector<tinyobj::material_t>& materials) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::vector<GroupTexture> textures(materials.size() + 1);
+  bool any = false;
+  auto resolve = [&](const std::string& name, const std::string& material, const char* key) {
+    if (name.empty()) return std::string();
+    const std::filesystem::path file = folder / name;
+    if (!std::filesystem::is_regular_file(file)) {
+      throw InputError(path + ": material '" + material + "': " + key + " texture '" +
+                       file.string() + "' does not exist");
+    }
+    any = true;
+    return file.string();
+  };
+  for (size_t m = 0; m < materials.size(); ++m) {
+    textures[m].albedo = resolve(materials[m].diffuse_texname, materials[m].name, "map_Kd");
+    textures[m].alpha = resolve(materials[m].alpha_texname, materials[m].name, "map_d");
+  }
+  if (!any) textures.clear();
+  return textures;
+}
+
 TriangleSoup load_obj(const std::string& path) {
   check_obj_numbers(path);
   tinyobj::ObjReaderConfig config;
@@ -87,6 +113,7 @@ TriangleSoup load_obj(const std::string& path) {
   if (has_materials) {
     for (const auto& m : materials) soup.group_names.push_back(m.name);
     soup.group_names.push_back("(no material)");
+    soup.group_textures = obj_material_textures(path, materials);
   }
   for (const auto& shape : reader.GetShapes()) {
     const auto& mesh = shape.mesh;

@@ -24,7 +24,10 @@ struct SimplifiedPart {
   std::vector<float> vertex_colors;  // 3 per vertex, or empty
   std::vector<uint32_t> face_groups; // aggregate parts: the group of each triangle's element
   std::vector<float> vertex_normals; // element detail: 3 per vertex, or empty
-  std::vector<float> texcoords;      // element detail: 2 per vertex, or empty
+  std::vector<float> texcoords;      // 2 per vertex (element detail, textured aggregates), or empty
+  // Textured aggregate parts: 3 per triangle added to face_colors * texel
+  // (stochastic::SimplifiedAggregate::face_offsets), or empty.
+  std::vector<float> face_offsets;
   // Aggregate parts with curve elements, as stochastic::SimplifiedAggregate holds them
   // (stochastic/curves.h): 4 floats per control point (x, y, z, radius), each segment's first
   // control point, 3 colour floats per segment. Empty when no curve was kept.

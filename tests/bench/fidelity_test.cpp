@@ -99,8 +99,9 @@ FidelityConfig* TinyFidelity::config_ = nullptr;
 std::vector<FidelityCell>* TinyFidelity::cells_ = nullptr;
 
 TEST_F(TinyFidelity, EveryCellOfEveryAssetLightAndVariant) {
-  // 3 assets x 2 lights x (2 b values + 3 cause variants at one b).
-  EXPECT_EQ(cells_->size(), 3u * 2u * (2u + 3u));
+  // 4 assets (the sagebrush, grass, furball, the sagebrush of cards) x 2 lights x (2 b values
+  // + 3 cause variants at one b).
+  EXPECT_EQ(cells_->size(), 4u * 2u * (2u + 3u));
   for (const FidelityCell& c : *cells_) {
     EXPECT_EQ(c.seeds.size(), size_t(config_->order_seeds));
     EXPECT_EQ(c.kept.size(), c.seeds.size());
@@ -212,7 +213,8 @@ TEST_F(TinyFidelity, TheCsvHasTheNamedColumnsAndOneLinePerCell) {
     EXPECT_EQ(size_t(std::count(line.begin(), line.end(), ',')) + 1, frame_columns) << line;
   }
   const std::string md = fidelity_summary(*cells_, *config_, "thicket bench fidelity --out DIR");
-  for (const char* asset : {"#### sagebrush", "#### grass", "#### furball", "Causes"}) {
+  for (const char* asset :
+       {"#### sagebrush", "#### grass", "#### furball", "#### sagebrush-cards", "Causes"}) {
     EXPECT_NE(md.find(asset), std::string::npos) << asset;
   }
 }

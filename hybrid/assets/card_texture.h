@@ -1,0 +1,34 @@
+// Cards: aggregate elements that carry an albedo texture and an alpha mask (a quad showing a
+// leaf or a twig). What import measures of each card, and the leaf texture the card generator
+// writes for itself.
+#pragma once
+
+#include <string>
+
+#include "render/texture.h"
+#include "stochastic/aggregate.h"
+
+namespace thicket::hybrid {
+
+// Measures every element of `a` (which must have texcoords) under `texture`, once, at import:
+// coverage[e], the fraction of its area where the mask's bilinear alpha is at least the cutoff
+// (the renderer's test, render/texture.h), and texture_means[e], the mean albedo texel over
+// that covered area (sRGB images decoded as the renderer decodes them); colors[e], its
+// multiplier of the texture (the face colour, as OBJ's Kd multiplies map_Kd), becomes the
+// multiplier times that mean: the colour the element shows on average, which grouping and Eq 13
+// use. Each triangle is sampled at the centroids of a 16 x 16 subdivision (256 points); elements
+// with the same texture coordinates are measured once. An element fully masked out keeps a
+// coverage of 1e-6 (stochastic::Aggregate requires > 0). Throws InputError naming a texture
+// that cannot be read.
+void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& texture);
+
+// The card generator's leaf texture: 256 x 256 RGBA, linear half floats (EXR, colour
+// premultiplied by alpha as EXR stores it), alpha a diamond
+// with corners at the middles of the image's sides (the modelled leaf's shape when the card is
+// the leaf's bounding rectangle: half the card's area), its edge a one-texel ramp, and an albedo
+// around 1 with a darker midrib and veins whose mean over the diamond is 1 to within 1e-3 (so a
+// card's colour is its face colour, as a modelled leaf's is). Written once into `folder` under
+// a name that says its version, through a temporary file renamed into place; returns its path.
+std::string write_leaf_card_texture(const std::string& folder);
+
+}  // namespace thicket::hybrid
