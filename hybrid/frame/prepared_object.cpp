@@ -5,6 +5,7 @@
 #include <limits>
 #include <filesystem>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include "hybrid/assets/card_texture.h"
@@ -47,7 +48,8 @@ static render::SurfaceTexture part_texture(const TriangleSoup& soup, const Class
   if (soup.group_textures.empty() || soup.face_groups.empty()) return {};
   std::vector<bool> wanted(c.components.size(), false);
   for (uint32_t id : components) wanted[id] = true;
-  std::map<std::pair<std::string, std::string>, size_t> faces;  // (albedo, alpha) -> faces
+  // (albedo, alpha, cutoff) -> faces
+  std::map<std::tuple<std::string, std::string, float>, size_t> faces;
   size_t untextured = 0;
   for (size_t f = 0; f < soup.face_count(); ++f) {
     if (!wanted[c.face_component[f]]) continue;
@@ -56,7 +58,8 @@ static render::SurfaceTexture part_texture(const TriangleSoup& soup, const Class
       ++untextured;
       continue;
     }
-    ++faces[{soup.group_textures[g].albedo, soup.group_textures[g].alpha}];
+    const GroupTexture& t = soup.group_textures[g];
+    ++faces[{t.albedo, t.alpha, t.alpha_cutoff}];
   }
   if (faces.empty()) return {};
   auto best = faces.begin();
@@ -65,13 +68,15 @@ static render::SurfaceTexture part_texture(const TriangleSoup& soup, const Class
   }
   if (faces.size() > 1 || untextured > 0) {
     notes.push_back(std::string(what) + " rendered with one texture ('" +
-                    (best->first.first.empty() ? best->first.second : best->first.first) +
+                    (std::get<0>(best->first).empty() ? std::get<1>(best->first)
+                                                      : std::get<0>(best->first)) +
                     "', on " + std::to_string(best->second) + " faces) of its " +
                     std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
   }
   render::SurfaceTexture t;
-  t.albedo = best->first.first;
-  t.alpha = best->first.second;
+  t.albedo = std::get<0>(best->first);
+  t.alpha = std::get<1>(best->first);
+  t.alpha_cutoff = std::get<2>(best->first);
   return t;
 }
 
