@@ -7,6 +7,8 @@ include(GoogleTest)
 # and the benchmark suites, whose demo scene its tests share).
 foreach(module IN LISTS THICKET_MODULES)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  # Tests against a real cluster (*_cluster_test.cpp) are their own binary and label, below.
+  list(FILTER sources EXCLUDE REGEX "_cluster_test\\.cpp$")
   if(sources)
     add_executable(thicket_${module}_tests ${sources})
     target_link_libraries(thicket_${module}_tests PRIVATE thicket::${module} GTest::gtest_main
@@ -26,6 +28,19 @@ foreach(module IN LISTS THICKET_MODULES)
                          ENVIRONMENT THICKET_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
   endif()
 endforeach()
+
+# thicket slurm --submit against a real one-node Slurm cluster (scripts/slurm-cluster installs
+# and starts it): label slurm, so `ctest -L slurm` runs it alone and `ctest -LE slurm` skips it.
+add_executable(thicket_slurm_cluster_tests
+               ${CMAKE_CURRENT_SOURCE_DIR}/hybrid/cli/slurm_cluster_test.cpp)
+target_link_libraries(thicket_slurm_cluster_tests PRIVATE GTest::gtest_main thicket_warnings)
+target_compile_definitions(thicket_slurm_cluster_tests PRIVATE
+                           THICKET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           THICKET_EXECUTABLE="$<TARGET_FILE:thicket>")
+add_dependencies(thicket_slurm_cluster_tests thicket)
+gtest_discover_tests(thicket_slurm_cluster_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS slurm TIMEOUT 300
+                     ENVIRONMENT THICKET_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
 
 # The benchmark suites' own tests (tests/bench/, mirroring bench/).
 if(TARGET thicket_bench)

@@ -1,8 +1,10 @@
-// thicket prepare: imports the scene as thicket render does and records the progressive mesh of
-// every object a render could decimate into the cache folder (content-addressed files written
-// through files::AtomicFile, so two prepares of one asset at once write the same bytes under the
-// same name and never a partial file). Element files need nothing more: thicket pack wrote them
-// in their priority order with their statistics.
+// thicket prepare: imports the scene as thicket render does, stores every object's import (the
+// classified mesh, the aggregate in its priority order with its measured statistics and patches:
+// hybrid/frame/prepared_cache.h) and records the progressive mesh of every object a render
+// could decimate, into the cache folder (content-addressed files written through
+// files::AtomicFile, so two prepares of one asset at once write the same bytes under the same
+// name and never a partial file). Element files need nothing more: thicket pack wrote them in
+// their priority order with their statistics.
 #include "hybrid/cli/prepare_command.h"
 
 #include <iostream>
@@ -33,7 +35,9 @@ int run(const PrepareCommandOptions& o) {
         "THICKET_CACHE_DIR set empty): give --cache-dir DIR");
   }
   const SceneDescription scene = load_scene(o.scene, o.assignments);
-  std::vector<PreparedObject> objects = prepare_scene(scene, rendering_prepare_options(cache));
+  PrepareOptions prepare = rendering_prepare_options(cache);
+  prepare.write_prepared = true;  // the renders sharing the cache then read every object
+  std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
   size_t meshes = 0;
   for (PreparedObject& object : objects) {
     // A render decimates only objects it may simplify; each may need a level in some frame.
@@ -59,6 +63,8 @@ PrepareOptions rendering_prepare_options(const std::string& cache_folder) {
   PrepareOptions prepare;
   prepare.texcoords = false;
   prepare.cache_folder = cache_folder;
+  // What thicket prepare imported is read, never imported again (hybrid/frame/prepared_cache.h).
+  prepare.read_prepared = true;
   return prepare;
 }
 

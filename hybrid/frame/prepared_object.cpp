@@ -10,6 +10,7 @@
 #include "hybrid/diagnostics.h"
 #include "hybrid/frame/occluder_calibration.h"
 #include "hybrid/frame/placement.h"
+#include "hybrid/frame/prepared_cache.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/io/mesh_import.h"
@@ -185,16 +186,45 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
   return o;
 }
 
+namespace {
+
+// An object read from the cache, with what its description sets outside import.
+PreparedObject described_from_cache(PreparedObject o, const ObjectDescription& d, uint32_t id,
+                                    const std::string& cache_folder) {
+  o.id = id;
+  o.name = d.name;
+  o.simplify = d.simplify;
+  o.simplification = d.simplification;
+  if (o.has_mesh()) o.progressive_cache_folder = cache_folder;
+  if (d.motion.moves()) o.motion = d.motion.end_transform(render::kIdentityTransform, d.position);
+  return o;
+}
+
+}  // namespace
+
 std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
                                           const PrepareOptions& options) {
   std::vector<PreparedObject> objects;
   objects.reserve(scene.objects.size());
+  const std::string cache = options.read_prepared || options.write_prepared
+                                ? usable_cache_folder(options.cache_folder)
+                                : "";
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     try {
       const ObjectDescription& d = scene.objects[i];
-      const ProgressStep step("importing " + d.name);
       const SimplificationSettings& settings =
           d.simplification ? *d.simplification : scene.simplification;
+      const std::string key = cache.empty() ? "" : prepared_cache_key(d, settings, options);
+      const std::string file = key.empty() ? "" : prepared_cache_file(cache, key);
+      if (!file.empty() && options.read_prepared) {
+        if (std::optional<PreparedObject> cached = load_prepared_object(file, key)) {
+          detail(d.name + ": its import read from " + file);
+          objects.push_back(
+              described_from_cache(std::move(*cached), d, static_cast<uint32_t>(i), cache));
+          continue;
+        }
+      }
+      const ProgressStep step("importing " + d.name);
       objects.push_back(
           prepare_object(d, static_cast<uint32_t>(i), settings.classification, options));
       PreparedObject& o = objects.back();
@@ -213,6 +243,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
         o.statistics.kept_shares =
             measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
       }
+      if (!file.empty() && options.write_prepared) save_prepared_object(file, key, o);
     } catch (const InputError& e) {
       // Name the scene file and the object as well as the mesh file and its problem.
       throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +

@@ -99,6 +99,11 @@ struct PrepareOptions {
   // a mesh without its uvs, or with computed normals, is another entry): "" for no cache. The
   // default is default_cache_folder() (hybrid/io/cache_folder.h).
   std::string cache_folder = default_cache_folder();
+  // Whole imports kept in the cache folder too (hybrid/frame/prepared_cache.h): an object found
+  // there is read, never imported again; with write_prepared one imported is stored (thicket
+  // prepare stores, thicket render only reads).
+  bool read_prepared = false;
+  bool write_prepared = false;
 };
 
 // Loads or generates the object's geometry, applies its position and scale, classifies it and

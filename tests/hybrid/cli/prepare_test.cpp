@@ -26,6 +26,12 @@ Snapshot snapshot(const std::string& folder) {
   return files;
 }
 
+size_t with_extension(const Snapshot& files, const std::string& extension) {
+  size_t n = 0;
+  for (const auto& [name, file] : files) n += fs::path(name).extension() == extension;
+  return n;
+}
+
 std::string contents(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
@@ -72,16 +78,34 @@ TEST_F(Prepare, RenderAfterPrepareOnlyReadsTheCache) {
   r = thicket::test::run_thicket("prepare " + path("scene.json") + " --cache-dir " + path("cache"));
   ASSERT_EQ(r.code, 0) << r.output;
   const Snapshot prepared = snapshot(path("cache"));
-  // What the render recorded, under the same content-addressed name, and the terrain's too.
+  // What the render recorded, under the same content-addressed name, and the terrain's too;
+  // and every object's import (a render only reads those: the cold one left none).
   EXPECT_EQ(cold.size(), 1u);
-  EXPECT_EQ(prepared.size(), 2u);
+  EXPECT_EQ(with_extension(prepared, ".thkpm"), 2u);
+  EXPECT_EQ(with_extension(prepared, ".thkobj"), 3u);
+  EXPECT_EQ(prepared.size(), 5u);
   for (const auto& [name, file] : cold) EXPECT_EQ(prepared.count(name), 1u) << name;
 
+  // The render imports nothing: every object is read from the cache.
   r = thicket::test::run_thicket("render " + path("scene.json") + " -o " + path("warm.exr") +
-                                 " --cache-dir " + path("cache"));
+                                 " --verbose --cache-dir " + path("cache"));
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("importing "), std::string::npos) << r.output;
+  for (const char* object : {"plant", "rock", "ground"}) {
+    EXPECT_NE(r.output.find(std::string(object) + ": its import read from "), std::string::npos)
+        << object << "\n"
+        << r.output;
+  }
   EXPECT_EQ(snapshot(path("cache")), prepared);  // nothing added, rewritten or replaced
   EXPECT_EQ(contents(path("warm.exr")), contents(path("cold.exr")));
+
+  // An object changed is another asset: imported again, the others still read.
+  r = thicket::test::run_thicket("render " + path("scene.json") + " -o " + path("changed.exr") +
+                                 " --verbose --set objects[0].order_seed=5 --cache-dir " +
+                                 path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("importing plant"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rock: its import read from "), std::string::npos) << r.output;
 }
 
 TEST_F(Prepare, TwoPreparesAtOnceLeaveACacheRendersUse) {
@@ -95,7 +119,9 @@ TEST_F(Prepare, TwoPreparesAtOnceLeaveACacheRendersUse) {
   const Snapshot cache = snapshot(path("cache"));
   ASSERT_FALSE(cache.empty());
   for (const auto& [name, file] : cache) {
-    EXPECT_EQ(fs::path(name).extension(), ".thkpm") << name;  // no temporary left behind
+    // No temporary left behind: progressive meshes and imports only.
+    const std::string extension = fs::path(name).extension().string();
+    EXPECT_TRUE(extension == ".thkpm" || extension == ".thkobj") << name;
   }
   Outcome r = thicket::test::run_thicket("render " + path("scene.json") + " -o " +
                                          path("cached.exr") + " --cache-dir " + path("cache"));

@@ -1,0 +1,261 @@
+// The prepared-object file (.thkobj), little-endian as the machine is (a cache is read by the
+// machines of one cluster; another byte order would be another build, hence another key):
+//   char[8] "THKPOBJ1", u64 key bytes, key, u64 header bytes, header (JSON: names, reasons,
+//   counts and scalars), then each array as u64 bytes and its bytes, in the order of put_arrays,
+//   then u64 checksum (stochastic::element_file_checksum) of everything before it.
+#include "hybrid/frame/prepared_cache.h"
+
+#include <sys/stat.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <type_traits>
+
+#include "files/atomic_file.h"
+#include "hybrid/frame/scene_json.h"
+#include "stochastic/element_file.h"
+
+namespace thicket::hybrid {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'O', 'B', 'J', '1'};
+// A mesh's folder is stamped file by file (a .mtl, textures); one larger than this is not
+// worth stamping on every render and the object is imported as before.
+constexpr size_t kMaxStampedFiles = 256;
+
+// Size and modification time (ns) of a file: what changes when it is rewritten.
+json stamp_of(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return nullptr;
+  return json::array({static_cast<uint64_t>(st.st_size),
+                      static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec});
+}
+
+// Every regular file beside `path`, stamped; null when there are too many to stamp.
+json folder_stamps(const std::string& path) {
+  json stamps = json::object();
+  std::error_code error;
+  const fs::path folder = fs::absolute(path).parent_path();
+  for (const auto& entry : fs::directory_iterator(folder, error)) {
+    if (!entry.is_regular_file(error)) continue;
+    if (stamps.size() >= kMaxStampedFiles) return nullptr;
+    stamps[entry.path().filename().string()] = stamp_of(entry.path().string());
+  }
+  return error ? json(nullptr) : stamps;
+}
+
+template <typename T>
+void put(std::string& out, const T& value) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  out.append(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
+template <typename T>
+void put_array(std::string& out, const std::vector<T>& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  put(out, static_cast<uint64_t>(v.size() * sizeof(T)));
+  if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+// Reads what put() and put_array() wrote; false at the first thing that does not fit.
+class Reader {
+ public:
+  Reader(const std::string& bytes, size_t begin, size_t end) : b_(bytes), at_(begin), end_(end) {}
+  template <typename T>
+  bool get(T& value) {
+    if (end_ - at_ < sizeof value) return false;
+    std::memcpy(&value, b_.data() + at_, sizeof value);
+    at_ += sizeof value;
+    return true;
+  }
+  bool get_bytes(std::string& s) {
+    uint64_t n = 0;
+    if (!get(n) || end_ - at_ < n) return false;
+    s.assign(b_.data() + at_, n);
+    at_ += n;
+    return true;
+  }
+  template <typename T>
+  bool get_array(std::vector<T>& v) {
+    uint64_t n = 0;
+    if (!get(n) || end_ - at_ < n || n % sizeof(T) != 0) return false;
+    v.resize(n / sizeof(T));
+    if (n > 0) std::memcpy(v.data(), b_.data() + at_, n);
+    at_ += n;
+    return true;
+  }
+  bool done() const { return at_ == end_; }
+
+ private:
+  const std::string& b_;
+  size_t at_, end_;
+};
+
+// The arrays of an object, in the file's order; one function for both ways, so they agree.
+template <typename Visit>
+bool arrays(Visit&& visit, PreparedObject& o) {
+  meshlod::Mesh& m = o.mesh;
+  stochastic::Aggregate& a = o.aggregate;
+  stochastic::PatchBlend& p = o.patch_blend;
+  return visit(m.positions) && visit(m.indices) && visit(m.vertex_colors) &&
+         visit(m.vertex_normals) && visit(m.texcoords) && visit(a.positions) && visit(a.indices) &&
+         visit(a.vertex_offsets) && visit(a.triangle_offsets) && visit(a.colors) &&
+         visit(a.groups) && visit(a.scaling) && visit(a.curve_points) && visit(a.curve_indices) &&
+         visit(a.curve_point_offsets) && visit(a.curve_segment_offsets) && visit(o.patch_offsets) &&
+         visit(o.patch_bounds) && visit(p.lo) && visit(p.hi) && visit(p.reach) &&
+         visit(p.neighbor_offsets) && visit(p.neighbors) && visit(o.statistics.coverage_factors) &&
+         visit(o.statistics.kept_shares);
+}
+
+json header_of(const PreparedObject& o) {
+  const stochastic::AggregateStatistics& s = o.statistics;
+  json groups = json::array();
+  for (const stochastic::GroupColorStatistics& g : s.groups) {
+    groups.push_back({{"count", g.count}, {"mean", g.mean}, {"variance", g.variance}});
+  }
+  return {{"smooth", o.smooth},
+          {"normals_computed", o.normals_computed},
+          {"component_count", o.component_count},
+          {"reasons", o.reasons},
+          {"import_notes", o.import_notes},
+          {"mesh_bounds", {o.mesh_bounds.lo, o.mesh_bounds.hi}},
+          {"color", o.color},
+          {"position", o.position},
+          {"scale", o.scale},
+          {"group_names", o.group_names},
+          {"group_count", o.aggregate.group_count},
+          {"curve_basis", static_cast<int>(o.aggregate.curve_basis)},
+          {"statistics",
+           {{"element_count", s.element_count},
+            {"groups", groups},
+            {"mean_element_area", s.mean_element_area},
+            {"element_size", s.element_size},
+            {"element_length", s.element_length},
+            {"bounds", {s.bounds_min, s.bounds_max}},
+            {"r", s.r},
+            {"r_estimate", s.r_estimate},
+            {"k1", s.k1}}}};
+}
+
+void read_header(const json& h, PreparedObject& o) {
+  stochastic::AggregateStatistics& s = o.statistics;
+  h.at("smooth").get_to(o.smooth);
+  h.at("normals_computed").get_to(o.normals_computed);
+  h.at("component_count").get_to(o.component_count);
+  h.at("reasons").get_to(o.reasons);
+  h.at("import_notes").get_to(o.import_notes);
+  h.at("mesh_bounds").at(0).get_to(o.mesh_bounds.lo);
+  h.at("mesh_bounds").at(1).get_to(o.mesh_bounds.hi);
+  h.at("color").get_to(o.color);
+  h.at("position").get_to(o.position);
+  h.at("scale").get_to(o.scale);
+  h.at("group_names").get_to(o.group_names);
+  h.at("group_count").get_to(o.aggregate.group_count);
+  o.aggregate.curve_basis = static_cast<stochastic::CurveBasis>(h.at("curve_basis").get<int>());
+  const json& j = h.at("statistics");
+  j.at("element_count").get_to(s.element_count);
+  for (const json& g : j.at("groups")) {
+    stochastic::GroupColorStatistics group;
+    g.at("count").get_to(group.count);
+    g.at("mean").get_to(group.mean);
+    g.at("variance").get_to(group.variance);
+    s.groups.push_back(group);
+  }
+  j.at("mean_element_area").get_to(s.mean_element_area);
+  j.at("element_size").get_to(s.element_size);
+  j.at("element_length").get_to(s.element_length);
+  j.at("bounds").at(0).get_to(s.bounds_min);
+  j.at("bounds").at(1).get_to(s.bounds_max);
+  j.at("r").get_to(s.r);
+  j.at("r_estimate").get_to(s.r_estimate);
+  j.at("k1").get_to(s.k1);
+}
+
+}  // namespace
+
+std::string prepared_cache_key(const ObjectDescription& d, const SimplificationSettings& settings,
+                               const PrepareOptions& options) {
+  if (d.get<ElementsSource>() != nullptr) return "";
+  // The object as the scene reader resolves it (defaults written out, paths absolute), without
+  // what import does not read: its name, whether it is simplified and its motion.
+  SceneDescription alone;
+  alone.objects.push_back(d);
+  alone.simplification = settings;
+  json resolved = resolved_json(alone);
+  json object = resolved.at("objects").at(0);
+  for (const char* outside : {"name", "simplify", "motion"}) object.erase(outside);
+  json key = {{"format", 1},
+              {"build", stamp_of("/proc/self/exe")},
+              {"object", object},
+              {"simplification", resolved.at("simplification")},
+              {"texcoords", options.texcoords}};
+  std::string file;
+  if (const MeshSource* mesh = d.get<MeshSource>()) file = mesh->path;
+  if (const CurvesSource* curves = d.get<CurvesSource>()) file = curves->path;
+  if (!file.empty()) {
+    key["files"] = folder_stamps(file);
+    if (key["files"].is_null()) return "";
+  }
+  return key.dump();
+}
+
+std::string prepared_cache_file(const std::string& folder, const std::string& key) {
+  char name[40];
+  std::snprintf(name, sizeof name, "%016" PRIx64 ".thkobj",
+                stochastic::element_file_checksum(key.data(), key.size(), 0));
+  return (fs::path(folder) / name).string();
+}
+
+std::optional<PreparedObject> load_prepared_object(const std::string& file,
+                                                   const std::string& key) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof kMagic + sizeof(uint64_t) ||
+      std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+    return std::nullopt;
+  }
+  const size_t body = bytes.size() - sizeof(uint64_t);
+  uint64_t checksum = 0;
+  std::memcpy(&checksum, bytes.data() + body, sizeof checksum);
+  if (checksum != stochastic::element_file_checksum(bytes.data(), body, 0)) return std::nullopt;
+  Reader r(bytes, sizeof kMagic, body);
+  std::string stored_key, header;
+  if (!r.get_bytes(stored_key) || stored_key != key || !r.get_bytes(header)) return std::nullopt;
+  PreparedObject o;
+  try {
+    read_header(json::parse(header), o);
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+  auto visit = [&r](auto& v) { return r.get_array(v); };
+  if (!arrays(visit, o) || !r.done()) return std::nullopt;
+  return o;
+}
+
+void save_prepared_object(const std::string& file, const std::string& key,
+                          const PreparedObject& o) {
+  std::string bytes(kMagic, sizeof kMagic);
+  put(bytes, static_cast<uint64_t>(key.size()));
+  bytes += key;
+  const std::string header = header_of(o).dump();
+  put(bytes, static_cast<uint64_t>(header.size()));
+  bytes += header;
+  auto visit = [&bytes](const auto& v) {
+    put_array(bytes, v);
+    return true;
+  };
+  arrays(visit, const_cast<PreparedObject&>(o));  // visit only reads
+  put(bytes, stochastic::element_file_checksum(bytes.data(), bytes.size(), 0));
+  files::write_file_atomically(file, bytes);
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,183 @@
+// The prepared-object cache: what is read back is exactly what import made (every array bit for
+// bit, every statistic), a file that is not whole or holds another key is a miss, and the key
+// changes with anything import reads.
+#include "hybrid/frame/prepared_cache.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace thicket::hybrid;
+
+template <typename T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expect_same(const PreparedObject& a, const PreparedObject& b) {
+  EXPECT_EQ(a.smooth, b.smooth);
+  EXPECT_EQ(a.normals_computed, b.normals_computed);
+  EXPECT_EQ(a.component_count, b.component_count);
+  EXPECT_EQ(a.reasons, b.reasons);
+  EXPECT_EQ(a.import_notes, b.import_notes);
+  EXPECT_TRUE(same_bytes(a.mesh.positions, b.mesh.positions));
+  EXPECT_TRUE(same_bytes(a.mesh.indices, b.mesh.indices));
+  EXPECT_TRUE(same_bytes(a.mesh.vertex_normals, b.mesh.vertex_normals));
+  EXPECT_TRUE(same_bytes(a.mesh.vertex_colors, b.mesh.vertex_colors));
+  EXPECT_EQ(a.mesh_bounds.lo, b.mesh_bounds.lo);
+  EXPECT_EQ(a.mesh_bounds.hi, b.mesh_bounds.hi);
+  EXPECT_EQ(a.color, b.color);
+  const thicket::stochastic::Aggregate &x = a.aggregate, &y = b.aggregate;
+  EXPECT_TRUE(same_bytes(x.positions, y.positions));
+  EXPECT_TRUE(same_bytes(x.indices, y.indices));
+  EXPECT_TRUE(same_bytes(x.vertex_offsets, y.vertex_offsets));
+  EXPECT_TRUE(same_bytes(x.triangle_offsets, y.triangle_offsets));
+  EXPECT_TRUE(same_bytes(x.colors, y.colors));
+  EXPECT_TRUE(same_bytes(x.groups, y.groups));
+  EXPECT_TRUE(same_bytes(x.scaling, y.scaling));
+  EXPECT_TRUE(same_bytes(x.curve_points, y.curve_points));
+  EXPECT_TRUE(same_bytes(x.curve_indices, y.curve_indices));
+  EXPECT_TRUE(same_bytes(x.curve_point_offsets, y.curve_point_offsets));
+  EXPECT_TRUE(same_bytes(x.curve_segment_offsets, y.curve_segment_offsets));
+  EXPECT_EQ(x.group_count, y.group_count);
+  EXPECT_EQ(x.curve_basis, y.curve_basis);
+  EXPECT_TRUE(same_bytes(a.patch_offsets, b.patch_offsets));
+  EXPECT_TRUE(same_bytes(a.patch_bounds, b.patch_bounds));
+  EXPECT_TRUE(same_bytes(a.patch_blend.lo, b.patch_blend.lo));
+  EXPECT_TRUE(same_bytes(a.patch_blend.reach, b.patch_blend.reach));
+  EXPECT_TRUE(same_bytes(a.patch_blend.neighbors, b.patch_blend.neighbors));
+  EXPECT_EQ(a.group_names, b.group_names);
+  const thicket::stochastic::AggregateStatistics &s = a.statistics, &t = b.statistics;
+  EXPECT_EQ(s.element_count, t.element_count);
+  // Doubles through the header's JSON: written shortest-round-trip, so read back exactly.
+  EXPECT_EQ(s.mean_element_area, t.mean_element_area);
+  EXPECT_EQ(s.element_size, t.element_size);
+  EXPECT_EQ(s.element_length, t.element_length);
+  EXPECT_EQ(s.r, t.r);
+  EXPECT_EQ(s.r_estimate, t.r_estimate);
+  EXPECT_EQ(s.k1, t.k1);
+  EXPECT_EQ(s.bounds_min, t.bounds_min);
+  EXPECT_EQ(s.bounds_max, t.bounds_max);
+  EXPECT_EQ(s.coverage_factors, t.coverage_factors);
+  EXPECT_EQ(s.kept_shares, t.kept_shares);
+  ASSERT_EQ(s.groups.size(), t.groups.size());
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    EXPECT_EQ(s.groups[g].count, t.groups[g].count);
+    EXPECT_EQ(s.groups[g].mean, t.groups[g].mean);
+    EXPECT_EQ(s.groups[g].variance, t.groups[g].variance);
+  }
+}
+
+class PreparedCache : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("thicket_prepared_cache_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+ObjectDescription generated(const std::string& name, ObjectSource source) {
+  ObjectDescription d;
+  d.name = name;
+  d.source = std::move(source);
+  d.position = {0.5f, 0, -0.25f};
+  return d;
+}
+
+TEST_F(PreparedCache, ReadsBackExactlyWhatImportMade) {
+  SagebrushSettings plant;
+  plant.leaves = 2000;
+  GrassSettings grass;
+  grass.blades = 3000;
+  grass.patches = 3;  // patches, their boxes and their blend go through the file too
+  RockSettings rock;
+  rock.segments = 40;
+  rock.rings = 20;
+  SimplificationSettings settings;
+  PrepareOptions options;
+  options.texcoords = false;
+  for (const ObjectDescription& d :
+       {generated("plant", plant), generated("grass", grass), generated("rock", rock)}) {
+    const PreparedObject imported = prepare_object(d, 0, settings.classification, options);
+    const std::string key = prepared_cache_key(d, settings, options);
+    ASSERT_FALSE(key.empty());
+    const std::string file = prepared_cache_file(dir_.string(), key);
+    save_prepared_object(file, key, imported);
+    const std::optional<PreparedObject> read = load_prepared_object(file, key);
+    ASSERT_TRUE(read.has_value()) << d.name;
+    SCOPED_TRACE(d.name);
+    expect_same(imported, *read);
+    // Another key under the same name (a fingerprint collision) is a miss.
+    EXPECT_FALSE(load_prepared_object(file, key + " ").has_value());
+  }
+}
+
+TEST_F(PreparedCache, AFileNotWholeIsAMiss) {
+  SagebrushSettings plant;
+  plant.leaves = 500;
+  const ObjectDescription d = generated("plant", plant);
+  const SimplificationSettings settings;
+  const PreparedObject o = prepare_object(d, 0, settings.classification);
+  const std::string key = prepared_cache_key(d, settings, {});
+  const std::string file = prepared_cache_file(dir_.string(), key);
+  save_prepared_object(file, key, o);
+  ASSERT_TRUE(load_prepared_object(file, key).has_value());
+  // One byte flipped in the middle: the checksum says so.
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << flipped;
+  EXPECT_FALSE(load_prepared_object(file, key).has_value());
+  // Cut short.
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 9);
+  EXPECT_FALSE(load_prepared_object(file, key).has_value());
+  EXPECT_FALSE(load_prepared_object((dir_ / "none.thkobj").string(), key).has_value());
+}
+
+TEST_F(PreparedCache, KeyChangesWithWhatImportReads) {
+  SagebrushSettings plant;
+  plant.leaves = 500;
+  ObjectDescription d = generated("plant", plant);
+  const SimplificationSettings settings;
+  const std::string key = prepared_cache_key(d, settings, {});
+  // Not read by import: the name and the motion.
+  ObjectDescription renamed = d;
+  renamed.name = "other";
+  EXPECT_EQ(prepared_cache_key(renamed, settings, {}), key);
+  // Read by import: generator parameters, placement, the priority order's seed, classification.
+  ObjectDescription more = d;
+  more.get<SagebrushSettings>()->leaves = 501;
+  ObjectDescription moved = d;
+  moved.position[1] = 1;
+  ObjectDescription reordered = d;
+  reordered.order_seed = 9;
+  SimplificationSettings occluding = settings;
+  occluding.occluders = !settings.occluders;
+  for (const std::string& other :
+       {prepared_cache_key(more, settings, {}), prepared_cache_key(moved, settings, {}),
+        prepared_cache_key(reordered, settings, {}), prepared_cache_key(d, occluding, {})}) {
+    EXPECT_NE(other, key);
+    EXPECT_NE(prepared_cache_file("c", other), prepared_cache_file("c", key));
+  }
+  // An element file is prepared by thicket pack already: not cached again.
+  ObjectDescription elements = d;
+  elements.source = ElementsSource{"plant.thkel"};
+  EXPECT_EQ(prepared_cache_key(elements, settings, {}), "");
+}
+
+}  // namespace
