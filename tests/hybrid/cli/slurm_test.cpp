@@ -112,7 +112,7 @@ TEST_F(Slurm, PrintedScriptsRenderTheFramesRenderDoes) {
       << r.output;
 }
 
-TEST_F(Slurm, NeedsPrintAndACacheFolder) {
+TEST_F(Slurm, NeedsPrintOrSubmitAndACacheFolder) {
   const std::string base =
       "slurm " + path("scene.json") + " -o " + path("f##.exr") + " --frames 1:2 ";
   Outcome r = run_thicket(base + "--cache-dir " + path("cache"));
@@ -123,6 +123,29 @@ TEST_F(Slurm, NeedsPrintAndACacheFolder) {
   EXPECT_NE(r.output.find("--cache-dir"), std::string::npos) << r.output;
   r = run_thicket("slurm " + path("scene.json") + " -o " + path("no/f##.exr") +
                   " --frames 1:2 --print --cache-dir " + path("cache"));
+  EXPECT_EQ(r.code, 2) << r.output;
+}
+
+TEST_F(Slurm, SubmitSaysWhenSbatchIsMissingOrRefuses) {
+  const std::string base = "slurm " + path("scene.json") + " -o " + path("f##.exr") +
+                           " --frames 1:2 --tiles 2 --cache-dir " + path("cache") + " --submit";
+  // A PATH without sbatch.
+  fs::create_directories(path("bin"));
+  Outcome r = run_thicket(base, "PATH=" + path("bin"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sbatch is not on PATH"), std::string::npos) << r.output;
+  // An sbatch that refuses every job, as a cluster does with an unknown partition.
+  std::ofstream(path("bin/sbatch"))
+      << "#!/bin/sh\necho 'sbatch: error: invalid partition specified: nowhere' >&2\nexit 1\n";
+  fs::permissions(path("bin/sbatch"), fs::perms::owner_all);
+  r = run_thicket(base + " --partition nowhere", "PATH=" + path("bin") + ":/usr/bin:/bin");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sbatch refused " + path("f##.prepare.sbatch")), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("invalid partition specified: nowhere"), std::string::npos) << r.output;
+  // --wait only follows what --submit submits.
+  r = run_thicket("slurm " + path("scene.json") + " -o " + path("f##.exr") +
+                  " --frames 1:2 --cache-dir " + path("cache") + " --print --wait");
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
