@@ -10,10 +10,13 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hybrid/cli/cli_conventions.h"
+#include "hybrid/cli/frame_tiles.h"
 #include "hybrid/diagnostics.h"
+#include "hybrid/frame/frame_plan.h"
 #include "hybrid/frame/scene_overrides.h"
 #include "hybrid/frame/simplify_object.h"
 #include "hybrid/input_error.h"
@@ -22,10 +25,29 @@ namespace thicket::hybrid::cli {
 namespace {
 
 struct PrepareCommandOptions {
-  std::string scene;
+  std::string scene, frames;
   std::vector<std::string> assignments;  // --set, as render takes them
   CommonFlags common;
 };
+
+// Which objects some frame of first..last decimates, planned as thicket render plans them for
+// each frame's camera (planning does no geometry work); instance copies count for their object.
+std::vector<bool> decimated_in(const std::vector<PreparedObject>& objects,
+                               const SceneDescription& scene, long first, long last) {
+  std::vector<bool> decimated(objects.size(), false);
+  for (long frame = first; frame <= last; ++frame) {
+    SceneDescription at = scene;
+    at.camera = camera_at(scene, static_cast<double>(frame));
+    const FramePlan plan = plan_frame(objects, at, true);
+    for (size_t i = 0; i < plan.objects.size() && i < objects.size(); ++i) {
+      if (plan.objects[i].mesh && plan.objects[i].mesh->decimated) decimated[i] = true;
+    }
+    for (const InstanceGroup& group : plan.groups) {
+      if (group.plan.mesh && group.plan.mesh->decimated) decimated[group.object] = true;
+    }
+  }
+  return decimated;
+}
 
 int run(const PrepareCommandOptions& o) {
   const std::string cache = o.common.apply();
@@ -34,14 +56,25 @@ int run(const PrepareCommandOptions& o) {
         "thicket prepare fills the cache folder, and there is none (--no-cache, or "
         "THICKET_CACHE_DIR set empty): give --cache-dir DIR");
   }
-  const SceneDescription scene = load_scene(o.scene, o.assignments);
+  // Checked before any work.
+  const std::pair<long, long> frames =
+      o.frames.empty() ? std::pair<long, long>{0, 0} : parse_frames(o.frames);
+  bool camera_given = true;
+  const SceneDescription scene = load_scene(o.scene, o.assignments, &camera_given);
   PrepareOptions prepare = rendering_prepare_options(cache);
   prepare.write_prepared = true;  // the renders sharing the cache then read every object
   std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
+  // With --frames, only the meshes those frames decimate (a scene without a camera is framed
+  // from what it renders, which planning here does not follow: every mesh then).
+  std::vector<bool> needed(objects.size(), true);
+  if (!o.frames.empty() && camera_given) {
+    needed = decimated_in(objects, scene, frames.first, frames.second);
+  }
   size_t meshes = 0;
-  for (PreparedObject& object : objects) {
+  for (size_t i = 0; i < objects.size(); ++i) {
+    PreparedObject& object = objects[i];
     // A render decimates only objects it may simplify; each may need a level in some frame.
-    if (!object.simplify || !object.has_mesh()) continue;
+    if (!object.simplify || !object.has_mesh() || !needed[i]) continue;
     if (object.progressive_cache_folder.empty()) {
       throw InputError("--cache-dir " + cache + ": cannot write progressive meshes there");
     }
@@ -73,6 +106,10 @@ Command add_prepare_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "prepare", "Do a scene's per-asset work once, into the cache folder that renders then read");
   app->add_option("scene", o->scene, "Scene file (JSON)")->required();
+  app->add_option("--frames", o->frames,
+                  "Frames A:B of the shot: only the meshes they decimate get their progressive "
+                  "mesh recorded (a render needing another records it itself)")
+      ->default_str("every mesh any frame may decimate");
   app->add_option("--set", o->assignments,
                   "Set any scene key, KEY.PATH=VALUE, as thicket render --set does (objects "
                   "changed there are other assets); repeatable");

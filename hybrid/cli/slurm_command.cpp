@@ -126,7 +126,8 @@ std::string header(const Shot& s, const std::string& job, const std::string& arr
 
 std::string prepare_script(const Shot& s) {
   return header(s, "prepare", "") + "exec " + quoted(s.engine) + " prepare " + quoted(s.scene) +
-         " --cache-dir " + quoted(s.cache) + "\n";
+         " --frames " + std::to_string(s.first) + ":" + std::to_string(s.last) + " --cache-dir " +
+         quoted(s.cache) + "\n";
 }
 
 // Task k renders tile k % tiles of frame first + k / tiles. It is done when its tile or its

@@ -7,12 +7,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
@@ -216,9 +216,12 @@ std::string prepared_cache_file(const std::string& folder, const std::string& ke
 
 std::optional<PreparedObject> load_prepared_object(const std::string& file,
                                                    const std::string& key) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return std::nullopt;
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One read of the whole file (a render task's fixed cost: tens of megabytes for a plant).
+  std::string bytes(static_cast<size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return std::nullopt;
   if (bytes.size() < sizeof kMagic + sizeof(uint64_t) ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     return std::nullopt;

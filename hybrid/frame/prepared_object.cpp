@@ -168,11 +168,7 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
     soup = generate_rock(*rock);
   }
   ObjectPlacement{d.position, d.scale}.place_points(soup.positions);
-  PreparedObject o = prepare_object(d, std::move(soup), id, classification);
-  // Any mesh's collapse sequence, a file's or a generator's, is cached in the cache folder under
-  // the fingerprint of the mesh it was recorded from.
-  if (o.has_mesh()) o.progressive_cache_folder = usable_cache_folder(options.cache_folder);
-  return o;
+  return prepare_object(d, std::move(soup), id, classification);
 }
 
 }  // namespace
@@ -181,6 +177,9 @@ PreparedObject prepare_object(const ObjectDescription& d, uint32_t id,
                               const ClassificationSettings& classification,
                               const PrepareOptions& options) {
   PreparedObject o = prepare_placed_object(d, id, classification, options);
+  // Any mesh's collapse sequence, a file's or a generator's (a furball's skin too), is cached in
+  // the cache folder under the fingerprint of the mesh it was recorded from.
+  if (o.has_mesh()) o.progressive_cache_folder = usable_cache_folder(options.cache_folder);
   // Its geometry is placed in world space; it turns about its position.
   if (d.motion.moves()) o.motion = d.motion.end_transform(render::kIdentityTransform, d.position);
   return o;

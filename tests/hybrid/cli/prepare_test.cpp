@@ -108,6 +108,25 @@ TEST_F(Prepare, RenderAfterPrepareOnlyReadsTheCache) {
   EXPECT_NE(r.output.find("rock: its import read from "), std::string::npos) << r.output;
 }
 
+TEST_F(Prepare, ForItsFramesRecordsOnlyWhatTheyDecimate) {
+  // The frames of a shot decimate the rock, not the ground large on screen: one progressive
+  // mesh, and the render of that frame finds everything it needs (the cache is left as it was).
+  Outcome r = thicket::test::run_thicket("prepare " + path("scene.json") + " --frames 0:0 " +
+                                         "--cache-dir " + path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Snapshot prepared = snapshot(path("cache"));
+  EXPECT_EQ(with_extension(prepared, ".thkpm"), 1u);
+  EXPECT_EQ(with_extension(prepared, ".thkobj"), 3u);
+  r = thicket::test::run_thicket("render " + path("scene.json") + " -o " + path("f##.exr") +
+                                 " --frames 0:0 --cache-dir " + path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(snapshot(path("cache")), prepared);
+  r = thicket::test::run_thicket("prepare " + path("scene.json") + " --frames 2:1 " +
+                                 "--cache-dir " + path("cache"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
+}
+
 TEST_F(Prepare, TwoPreparesAtOnceLeaveACacheRendersUse) {
   const std::string prepare =
       engine() + " prepare " + path("scene.json") + " --quiet --cache-dir " + path("cache");
