@@ -126,6 +126,32 @@ TEST_F(Slurm, NeedsPrintOrSubmitAndACacheFolder) {
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
+TEST_F(Slurm, AKilledTaskLeavesAReportWithItsFrameAndTile) {
+  const Outcome printed =
+      run_thicket("slurm " + path("scene.json") + " -o " + path("f##.exr") +
+                  " --frames 1:2 --tiles 3 --cache-dir " + path("cache") + " --print");
+  ASSERT_EQ(printed.code, 0) << printed.output;
+  for (const auto& [name, text] : scripts_of(printed.output)) std::ofstream(path(name)) << text;
+  // Task 4 (frame 2, tile 1) killed with its process group as soon as its render has started,
+  // as Slurm kills a task past its time limit or cancelled: no chance to say anything itself.
+  const std::string report = path("f02.tile1.failed");
+  const Outcome killed = run_command(
+      "SLURM_ARRAY_TASK_ID=4 setsid bash " + path("render.sbatch") + " & pid=$!; " +
+      "for i in $(seq 400); do [ -e " + report + " ] && break; sleep 0.05; done; " +
+      "kill -9 -$pid; wait $pid; exit 0");
+  ASSERT_EQ(killed.code, 0) << killed.output;
+  EXPECT_FALSE(fs::exists(path("f02.tile1.exr")));
+  EXPECT_NE(contents(report).find("frame 2 tile 1/3 did not finish (killed?); re-run it alone: "
+                                  "sbatch --array=4 render.sbatch"),
+            std::string::npos)
+      << contents(report);
+  // Its re-run alone succeeds and takes the report away.
+  const Outcome again = task("render.sbatch", 4);
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(fs::exists(path("f02.tile1.exr")));
+  EXPECT_FALSE(fs::exists(report));
+}
+
 TEST_F(Slurm, SubmitSaysWhenSbatchIsMissingOrRefuses) {
   const std::string base = "slurm " + path("scene.json") + " -o " + path("f##.exr") +
                            " --frames 1:2 --tiles 2 --cache-dir " + path("cache") + " --submit";
