@@ -135,10 +135,10 @@ TEST_F(Slurm, AKilledTaskLeavesAReportWithItsFrameAndTile) {
   // Task 4 (frame 2, tile 1) killed with its process group as soon as its render has started,
   // as Slurm kills a task past its time limit or cancelled: no chance to say anything itself.
   const std::string report = path("f02.tile1.failed");
-  const Outcome killed = run_command(
-      "SLURM_ARRAY_TASK_ID=4 setsid bash " + path("render.sbatch") + " & pid=$!; " +
-      "for i in $(seq 400); do [ -e " + report + " ] && break; sleep 0.05; done; " +
-      "kill -9 -$pid; wait $pid; exit 0");
+  const Outcome killed =
+      run_command("SLURM_ARRAY_TASK_ID=4 setsid bash " + path("render.sbatch") + " & pid=$!; " +
+                  "for i in $(seq 400); do [ -e " + report + " ] && break; sleep 0.05; done; " +
+                  "kill -9 -$pid; wait $pid; exit 0");
   ASSERT_EQ(killed.code, 0) << killed.output;
   EXPECT_FALSE(fs::exists(path("f02.tile1.exr")));
   EXPECT_NE(contents(report).find("frame 2 tile 1/3 did not finish (killed?); re-run it alone: "
