@@ -180,8 +180,8 @@ void CommonFlags::add_to(CLI::App* app, bool caches) {
   if (!caches) return;
   CLI::Option* dir = app->add_option(
       "--cache-dir", cache_dir,
-      "Folder of the progressive-mesh cache, shared by every asset (default $THICKET_CACHE_DIR, "
-      "else $XDG_CACHE_HOME/thicket or ~/.cache/thicket)");
+      "Folder of the cache (progressive meshes, imports thicket prepare stored), shared by every "
+      "asset (default $THICKET_CACHE_DIR, else $XDG_CACHE_HOME/thicket or ~/.cache/thicket)");
   app->add_flag("--no-cache", no_cache, "Neither read nor write the cache")->excludes(dir);
 }
 
