@@ -112,7 +112,7 @@ TEST_F(Slurm, PrintedScriptsRenderTheFramesRenderDoes) {
       << r.output;
 }
 
-TEST_F(Slurm, NeedsPrintAndACacheFolder) {
+TEST_F(Slurm, NeedsPrintOrSubmitAndACacheFolder) {
   const std::string base =
       "slurm " + path("scene.json") + " -o " + path("f##.exr") + " --frames 1:2 ";
   Outcome r = run_thicket(base + "--cache-dir " + path("cache"));
@@ -123,6 +123,55 @@ TEST_F(Slurm, NeedsPrintAndACacheFolder) {
   EXPECT_NE(r.output.find("--cache-dir"), std::string::npos) << r.output;
   r = run_thicket("slurm " + path("scene.json") + " -o " + path("no/f##.exr") +
                   " --frames 1:2 --print --cache-dir " + path("cache"));
+  EXPECT_EQ(r.code, 2) << r.output;
+}
+
+TEST_F(Slurm, AKilledTaskLeavesAReportWithItsFrameAndTile) {
+  const Outcome printed =
+      run_thicket("slurm " + path("scene.json") + " -o " + path("f##.exr") +
+                  " --frames 1:2 --tiles 3 --cache-dir " + path("cache") + " --print");
+  ASSERT_EQ(printed.code, 0) << printed.output;
+  for (const auto& [name, text] : scripts_of(printed.output)) std::ofstream(path(name)) << text;
+  // Task 4 (frame 2, tile 1) killed with its process group as soon as its render has started,
+  // as Slurm kills a task past its time limit or cancelled: no chance to say anything itself.
+  const std::string report = path("f02.tile1.failed");
+  const Outcome killed =
+      run_command("SLURM_ARRAY_TASK_ID=4 setsid bash " + path("render.sbatch") + " & pid=$!; " +
+                  "for i in $(seq 400); do [ -e " + report + " ] && break; sleep 0.05; done; " +
+                  "kill -9 -$pid; wait $pid; exit 0");
+  ASSERT_EQ(killed.code, 0) << killed.output;
+  EXPECT_FALSE(fs::exists(path("f02.tile1.exr")));
+  EXPECT_NE(contents(report).find("frame 2 tile 1/3 did not finish (killed?); re-run it alone: "
+                                  "sbatch --array=4 render.sbatch"),
+            std::string::npos)
+      << contents(report);
+  // Its re-run alone succeeds and takes the report away.
+  const Outcome again = task("render.sbatch", 4);
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(fs::exists(path("f02.tile1.exr")));
+  EXPECT_FALSE(fs::exists(report));
+}
+
+TEST_F(Slurm, SubmitSaysWhenSbatchIsMissingOrRefuses) {
+  const std::string base = "slurm " + path("scene.json") + " -o " + path("f##.exr") +
+                           " --frames 1:2 --tiles 2 --cache-dir " + path("cache") + " --submit";
+  // A PATH without sbatch.
+  fs::create_directories(path("bin"));
+  Outcome r = run_thicket(base, "PATH=" + path("bin"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sbatch is not on PATH"), std::string::npos) << r.output;
+  // An sbatch that refuses every job, as a cluster does with an unknown partition.
+  std::ofstream(path("bin/sbatch"))
+      << "#!/bin/sh\necho 'sbatch: error: invalid partition specified: nowhere' >&2\nexit 1\n";
+  fs::permissions(path("bin/sbatch"), fs::perms::owner_all);
+  r = run_thicket(base + " --partition nowhere", "PATH=" + path("bin") + ":/usr/bin:/bin");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sbatch refused " + path("f##.prepare.sbatch")), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("invalid partition specified: nowhere"), std::string::npos) << r.output;
+  // --wait only follows what --submit submits.
+  r = run_thicket("slurm " + path("scene.json") + " -o " + path("f##.exr") +
+                  " --frames 1:2 --cache-dir " + path("cache") + " --print --wait");
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
