@@ -33,6 +33,14 @@ class DisjointSets {
   std::vector<uint32_t> parent_, size_;
 };
 
+struct PositionHash {
+  size_t operator()(const std::array<uint32_t, 3>& p) const {
+    uint64_t h = 1469598103934665603ull;
+    for (uint32_t b : p) h = (h ^ b) * 1099511628211ull;
+    return static_cast<size_t>(h);
+  }
+};
+
 double diagonal(const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
   double d2 = 0;
   for (int c = 0; c < 3; ++c) d2 += double(hi[c] - lo[c]) * double(hi[c] - lo[c]);
@@ -55,6 +63,21 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
   for (size_t f = 0; f < nf; ++f) {
     sets.unite(soup.indices[3 * f], soup.indices[3 * f + 1]);
     sets.unite(soup.indices[3 * f], soup.indices[3 * f + 2]);
+  }
+  if (!soup.vertex_colors.empty()) {
+    // Per-vertex colours keep a colour seam's two copies of a vertex apart (weld.h), at one
+    // position: they are connected all the same.
+    std::unordered_map<std::array<uint32_t, 3>, uint32_t, PositionHash> first_at;
+    first_at.reserve(nv);
+    for (uint32_t v = 0; v < nv; ++v) {
+      std::array<uint32_t, 3> bits;
+      for (int a = 0; a < 3; ++a) {
+        const float x = soup.positions[3 * size_t{v} + a] + 0.0f;  // -0 and +0 are one place
+        std::memcpy(&bits[a], &x, sizeof x);
+      }
+      const auto [it, inserted] = first_at.emplace(bits, v);
+      if (!inserted) sets.unite(it->second, v);
+    }
   }
   Classification c;
   c.face_component.resize(nf);
@@ -127,9 +150,10 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
 namespace {
 
 // What import did to the mesh's vertices, in words: how many vertices were copied so that each
-// copy carries one normal and one texture coordinate (soup_vertex: each mesh vertex's soup vertex).
+// copy carries one normal, one texture coordinate and one colour (soup_vertex: each mesh vertex's soup vertex).
 void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& soup_vertex,
-                        bool normals, bool textured, std::vector<std::string>* notes) {
+                        bool normals, bool textured, bool colored,
+                        std::vector<std::string>* notes) {
   std::vector<bool> seen(soup.vertex_count(), false);
   size_t distinct = 0;
   for (uint32_t v : soup_vertex) {
@@ -137,11 +161,13 @@ void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& s
     seen[v] = true;
   }
   if (soup_vertex.size() > distinct) {
+    std::string along;
+    for (const auto& [present, name] : {std::pair{textured, "UV seams"},
+                                        {normals, "hard edges"}, {colored, "colour seams"}}) {
+      if (present) along += (along.empty() ? "" : ", ") + std::string(name);
+    }
     notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +
-                     (textured && normals ? "UV seams and hard edges"
-                      : textured          ? "UV seams"
-                                          : "hard edges") +
-                     " (kept in place when decimating)");
+                     along + " (kept in place when decimating)");
   }
 }
 
@@ -153,7 +179,12 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   if (c.element_detail.empty()) return mesh;
   std::vector<bool> wanted(c.components.size(), false);
   for (uint32_t id : c.element_detail) wanted[id] = true;
-  const bool colored = !soup.face_colors.empty();
+  // A corner's colour: its face's, else its vertex's.
+  const bool face_colored = !soup.face_colors.empty();
+  const bool colored = face_colored || !soup.vertex_colors.empty();
+  auto color_of = [&](size_t face, uint32_t vertex) {
+    return face_colored ? &soup.face_colors[3 * face] : &soup.vertex_colors[3 * size_t{vertex}];
+  };
   const bool textured = !soup.texcoord_indices.empty();
   bool normals = !soup.normal_indices.empty();
   auto normal_of = [&](size_t corner) {
@@ -191,12 +222,13 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
       }
     }
   }
-  // A mesh vertex per distinct (soup vertex, normal, uv), numbered in order of first use.
+  // A mesh vertex per distinct (soup vertex, normal, uv, colour), numbered in order of first
+  // use: values [0, 3) the normal, [3, 5) the uv, [5, 8) the colour.
   struct Key {
     uint32_t vertex;
-    float values[5];
+    float values[8];
     bool operator==(const Key& o) const {
-      return vertex == o.vertex && std::equal(values, values + 5, o.values);
+      return vertex == o.vertex && std::equal(values, values + 8, o.values);
     }
   };
   struct KeyHash {
@@ -212,24 +244,21 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   };
   std::unordered_map<Key, uint32_t, KeyHash> index_of;
   std::vector<uint32_t> soup_vertex;  // of each mesh vertex
-  std::vector<double> color_sum;      // per soup vertex
-  std::vector<uint32_t> color_count;
-  if (colored) {
-    color_sum.assign(3 * soup.vertex_count(), 0.0);
-    color_count.assign(soup.vertex_count(), 0);
-  }
   for (size_t f = 0; f < soup.face_count(); ++f) {
     if (!wanted[c.face_component[f]]) continue;
     for (int k = 0; k < 3; ++k) {
       const size_t corner = 3 * f + k;
       const uint32_t v = soup.indices[corner];
-      Key key{v, {0, 0, 0, 0, 0}};
+      Key key{v, {0, 0, 0, 0, 0, 0, 0, 0}};
       // + 0.0f: -0 and +0 are one value.
       if (normals) {
         for (int a = 0; a < 3; ++a) key.values[a] = normal_of(corner)[a] + 0.0f;
       }
       if (textured) {
         for (int a = 0; a < 2; ++a) key.values[3 + a] = texcoord_of(corner)[a] + 0.0f;
+      }
+      if (colored) {
+        for (int a = 0; a < 3; ++a) key.values[5 + a] = color_of(f, v)[a] + 0.0f;
       }
       const auto [it, inserted] = index_of.emplace(key, static_cast<uint32_t>(soup_vertex.size()));
       if (inserted) {
@@ -239,27 +268,14 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
         if (normals)
           mesh.vertex_normals.insert(mesh.vertex_normals.end(), key.values, key.values + 3);
         if (textured) mesh.texcoords.insert(mesh.texcoords.end(), key.values + 3, key.values + 5);
+        if (colored)
+          mesh.vertex_colors.insert(mesh.vertex_colors.end(), key.values + 5, key.values + 8);
       }
       mesh.indices.push_back(it->second);
-      if (colored) {
-        for (int a = 0; a < 3; ++a) color_sum[3 * size_t{v} + a] += soup.face_colors[3 * f + a];
-        ++color_count[v];
-      }
     }
   }
-  if (colored) {
-    // Every copy of a split vertex gets the colour of the whole vertex: colours have no seams.
-    mesh.vertex_colors.resize(mesh.positions.size());
-    for (size_t i = 0; i < soup_vertex.size(); ++i) {
-      const uint32_t v = soup_vertex[i];
-      for (int a = 0; a < 3; ++a) {
-        mesh.vertex_colors[3 * i + a] =
-            static_cast<float>(color_sum[3 * size_t{v} + a] / color_count[v]);
-      }
-    }
-  }
-  if (notes && (normals || textured))
-    note_vertex_copies(soup, soup_vertex, normals, textured, notes);
+  if (notes && (normals || textured || colored))
+    note_vertex_copies(soup, soup_vertex, normals, textured, colored, notes);
   return mesh;
 }
 

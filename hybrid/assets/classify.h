@@ -44,13 +44,13 @@ struct Classification {
 
 Classification classify(const TriangleSoup& soup, const ClassificationSettings& settings = {});
 
-// The element-detail components as one mesh (vertices compacted; face colours become vertex
-// colours by averaging over the faces around each vertex, when the soup has them).
-// Normals and texture coordinates (when the soup has them) become vertex attributes. A soup
-// vertex whose corners carry different values becomes one mesh vertex per distinct value, at
-// the same position: a UV seam or a hard edge is a boundary in the mesh's topology, which meshlod
-// keeps closed by locking it (meshlod::DecimationSettings::lock_seams). Texture coordinates are
-// always split so; normals are dropped instead when more than kMaxNormalSplitFraction of the
+// The element-detail components as one mesh (vertices compacted). Normals, texture coordinates
+// and colours (a face's colour on each of its corners, else the vertex's own) become vertex
+// attributes. A soup vertex whose corners carry different values becomes one mesh vertex per
+// distinct value, at the same position: a UV seam, a hard edge or a colour seam (faces of two
+// colours meeting) is a boundary in the mesh's topology, which meshlod
+// keeps closed by locking it (meshlod::DecimationSettings::lock_seams). Texture coordinates and
+// colours are always split so (a colour is never blended across faces); normals are dropped instead when more than kMaxNormalSplitFraction of the
 // vertices have several (a faceted mesh, e.g. flat-shaded per-face normals: they follow the
 // faces, which a renderer reproduces from the geometry, and splitting every vertex would leave
 // nothing to decimate). `notes` (optional) receives what was split or dropped, in words.

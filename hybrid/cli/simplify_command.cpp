@@ -35,6 +35,14 @@ SimplificationSettings without_occluders(SimplificationSettings settings) {
 
 bool is_hair_path(const std::string& path) { return lower_extension(path) == ".hair"; }
 
+// write_parts, saying what the format could not carry.
+void write_mesh(const std::string& path, const std::vector<const SimplifiedPart*>& parts,
+                const std::array<float, 3>& color) {
+  for (const std::string& dropped : write_parts(path, parts, color)) {
+    std::cerr << "note: " << path << ": " << dropped << "\n";
+  }
+}
+
 // Writes the parts to `path`: as a HAIR file (their kept curves) when `hair` is set, otherwise
 // as a mesh (their triangles). Says what the chosen format cannot hold.
 void write_simplified(const std::string& path, const std::vector<SimplifiedPart>& parts,
@@ -71,7 +79,7 @@ void write_simplified(const std::string& path, const std::vector<SimplifiedPart>
   }
   std::vector<const SimplifiedPart*> pointers;
   for (const auto& p : parts) pointers.push_back(&p);
-  write_parts(path, pointers, color);
+  write_mesh(path, pointers, color);
 }
 
 // Moves a part of an instance's copy to where the instance stands: another renderer gets each
@@ -95,6 +103,7 @@ struct Options {
   long long faces = -1;
   double error = -1;
   double lambda = -1;
+  double transition = 0;  // a static asset has no fade band (section 3.5 is for animation)
   double frame = 0;
   bool no_simplify = false;
   CommonFlags common;
@@ -105,6 +114,9 @@ void note_ineffective_flags(const Options& o, const PreparedObject& object) {
   if (!object.has_mesh() && (o.faces >= 0 || o.error > 0)) {
     note(std::string(o.faces >= 0 ? "--faces" : "--error") + " has no effect: " + o.input +
          " has no element detail (no connected mesh to decimate)");
+  }
+  if (!object.has_aggregate() && o.transition > 0) {
+    note("--transition has no effect: " + o.input + " has no aggregate detail");
   }
   if (!object.has_aggregate() && o.lambda > 0) {
     note("--lambda has no effect: " + o.input + " has no aggregate detail (no elements to keep "
@@ -182,6 +194,7 @@ int simplify_mesh(const Options& o, const std::string& cache) {
   }
   if (object.has_aggregate()) {
     stochastic::SimplifySettings settings;
+    settings.transition = o.transition;
     if (o.lambda > 0) {
       settings.lambda = o.lambda;
       settings.alpha = std::sqrt(o.lambda);  // Eq 22: no renderer limit is known here
@@ -225,6 +238,12 @@ int simplify_scene(const Options& o, const std::string& cache) {
   PrepareOptions prepare;
   prepare.cache_folder = cache;
   std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
+  // A static export keeps its objects' kept elements whole: --transition, not the scene's fade
+  // band for animation, decides the band.
+  scene.simplification.transition = o.transition;
+  for (PreparedObject& object : objects) {
+    if (object.simplification) object.simplification->transition = o.transition;
+  }
   // The frame's own plan, as `thicket render` makes it (render_frame): every object with its
   // own settings, the thin lens, shadows, and instances sharing copies by level.
   const FramePlan plan = plan_frame(objects, scene, !o.no_simplify);
@@ -244,7 +263,7 @@ int simplify_scene(const Options& o, const std::string& cache) {
     const std::string stem = names.stem_for(name);
     if (stem != name) std::cerr << name << ": written as " << stem << ".ply\n";
     const std::string path = o.out + "/" + stem + ".ply";
-    write_parts(path, pointers, object.color);
+    write_mesh(path, pointers, object.color);
     size_t segments = 0;
     for (const SimplifiedPart* p : pointers) segments += p->curve_indices.size();
     if (segments > 0) {
@@ -318,6 +337,13 @@ Command add_simplify_command(CLI::App& parent) {
   app->add_option("--lambda", o->lambda, "Aggregates: keep this fraction (alpha = sqrt(lambda))")
       ->check(CLI::Range(1e-12, 1.0))
       ->default_str("1: all");
+  app->add_option("--transition", o->transition,
+                  "Aggregates: also keep a fade band of half-width T past lambda (section 3.5: "
+                  "the elements from (lambda - T) N to (lambda + T) N shrink to nothing), as an "
+                  "animation rendered from the asset needs; without it the first lambda N "
+                  "elements are kept at full size and nothing else")
+      ->check(CLI::Range(0.0, 0.5))
+      ->default_str("0: no band");
   app->add_flag("--no-simplify", o->no_simplify, "Scene: write every object whole");
   app->add_option("--frame", o->frame, "Scene: the frame of the camera path to simplify for");
   o->common.add_to(app, true);

@@ -12,6 +12,7 @@
 #include "hybrid/input_error.h"
 #include "hybrid/io/obj_numbers.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
+#include "hybrid/io/srgb.h"
 #include "hybrid/io/weld.h"
 #include "stochastic/contrast.h"
 
@@ -56,16 +57,29 @@ void check_soup(const std::string& path, const TriangleSoup& soup) {
                        std::to_string(c) + ", outside [0, 1e6]");
     }
   }
+  if (!soup.vertex_colors.empty() && soup.vertex_colors.size() != soup.positions.size()) {
+    throw InputError(path + ": " + std::to_string(soup.vertex_colors.size() / 3) +
+                     " vertex colours for " + std::to_string(soup.vertex_count()) + " vertices");
+  }
+  for (size_t i = 0; i < soup.vertex_colors.size(); ++i) {
+    const float c = soup.vertex_colors[i];
+    if (!stochastic::valid_color_component(c)) {
+      throw InputError(path + ": vertex " + std::to_string(i / 3 + 1) + " has colour component " +
+                       std::to_string(c) + ", outside [0, 1e6]");
+    }
+  }
   check(soup.normals, 3, soup.normal_indices, "normal");
   check(soup.texcoords, 2, soup.texcoord_indices, "texture coordinate");
   if (soup.face_count() == 0) throw InputError(path + ": the mesh has no faces");
 }
 
 TriangleSoup load_obj(const std::string& path) {
-  check_obj_numbers(path);
+  const bool colored = check_obj_numbers(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
-  config.vertex_color = false;
+  // "v x y z r g b": tinyobjloader gives a vertex without one 1 1 1, so colours are kept only
+  // when every vertex line has them (check_obj_numbers).
+  config.vertex_color = true;
   config.mtl_search_path = std::filesystem::path(path).parent_path().string();
   tinyobj::ObjReader reader;
   if (!reader.ParseFromFile(path, config)) {
@@ -80,6 +94,11 @@ TriangleSoup load_obj(const std::string& path) {
   TriangleSoup soup;
   soup.positions = attrib.vertices;
   const size_t vertex_count = soup.vertex_count();
+  if (colored && attrib.colors.size() == attrib.vertices.size()) {
+    // OBJ vertex colours are sRGB-encoded floats in [0, 1], as Blender and MeshLab write them.
+    soup.vertex_colors.reserve(attrib.colors.size());
+    for (float c : attrib.colors) soup.vertex_colors.push_back(srgb_to_linear(c));
+  }
   // Normals and texture coordinates are kept only if every corner has one (a file that gives
   // them to some faces only has no usable per-vertex attribute).
   bool normals = !attrib.normals.empty(), texcoords = !attrib.texcoords.empty();
@@ -135,93 +154,6 @@ TriangleSoup load_obj(const std::string& path) {
   } else {
     soup.texcoord_indices.clear();
   }
-  return soup;
-}
-
-// OFF and COFF (Princeton's Object File Format, as used by CGAL's data set). Lines may carry
-// '#' comments; a face line may end with an RGB colour in 0..1 or 0..255.
-TriangleSoup load_off(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the file");
-  const auto file_size = std::filesystem::file_size(path);
-  size_t line_number = 0;
-  std::string line;
-  // Reads the next line that is not empty or a comment into `tokens`.
-  auto next_line = [&](std::istringstream& tokens) {
-    while (std::getline(in, line)) {
-      ++line_number;
-      const size_t hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      tokens.clear();
-      tokens.str(line);
-      return true;
-    }
-    return false;
-  };
-  auto fail = [&](const std::string& what) -> InputError {
-    return InputError(path + ":" + std::to_string(line_number) + ": " + what);
-  };
-  std::istringstream tokens;
-  if (!next_line(tokens)) throw InputError(path + ": empty file");
-  std::string header;
-  tokens >> header;
-  if (header.size() < 3 || header.compare(header.size() - 3, 3, "OFF") != 0) {
-    throw fail("expected an OFF header, found '" + header + "'");
-  }
-  long long nv = -1, nf = -1, ne = 0;
-  if (!(tokens >> nv)) {  // counts may follow the header on the same line
-    if (!next_line(tokens)) throw fail("missing vertex and face counts");
-    tokens >> nv;
-  }
-  if (!(tokens >> nf)) throw fail("missing the face count");
-  tokens >> ne;
-  // Each vertex needs at least 6 bytes ("0 0 0\n") and each face 8: counts beyond what the file
-  // can hold are rejected before anything is allocated from them.
-  if (nv < 0 || nf < 0 || static_cast<unsigned long long>(nv) * 6 > file_size ||
-      static_cast<unsigned long long>(nf) * 8 > file_size) {
-    throw fail("counts " + std::to_string(nv) + " vertices, " + std::to_string(nf) +
-               " faces do not fit in a file of " + std::to_string(file_size) + " bytes");
-  }
-  TriangleSoup soup;
-  soup.positions.reserve(3 * static_cast<size_t>(nv));
-  for (long long v = 0; v < nv; ++v) {
-    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(v) + " of " +
-                                       std::to_string(nv) + " vertices");
-    double x, y, z;
-    if (!(tokens >> x >> y >> z)) throw fail("expected three vertex coordinates");
-    soup.positions.insert(soup.positions.end(), {static_cast<float>(x), static_cast<float>(y),
-                                                 static_cast<float>(z)});
-  }
-  bool any_color = false;
-  std::vector<float> colors;
-  for (long long f = 0; f < nf; ++f) {
-    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(f) + " of " +
-                                       std::to_string(nf) + " faces");
-    long long count;
-    if (!(tokens >> count) || count < 3 || count > 1000000) {
-      throw fail("expected a face with at least 3 vertices");
-    }
-    std::vector<uint32_t> polygon(static_cast<size_t>(count));
-    for (auto& index : polygon) {
-      long long i;
-      if (!(tokens >> i)) throw fail("face has fewer indices than its count");
-      if (i < 0 || i >= nv) throw fail("vertex index " + std::to_string(i) + " out of range");
-      index = static_cast<uint32_t>(i);
-    }
-    float rgb[3] = {0.5f, 0.5f, 0.5f};
-    double c[3];
-    if (tokens >> c[0] >> c[1] >> c[2]) {
-      const bool bytes = c[0] > 1 || c[1] > 1 || c[2] > 1;
-      for (int k = 0; k < 3; ++k) rgb[k] = static_cast<float>(bytes ? c[k] / 255.0 : c[k]);
-      any_color = true;
-    }
-    for (size_t k = 1; k + 1 < polygon.size(); ++k) {  // fan triangulation
-      soup.indices.insert(soup.indices.end(), {polygon[0], polygon[k], polygon[k + 1]});
-      colors.insert(colors.end(), rgb, rgb + 3);
-    }
-  }
-  if (any_color) soup.face_colors = std::move(colors);
   return soup;
 }
 

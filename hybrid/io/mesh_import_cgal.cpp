@@ -1,7 +1,8 @@
-// PLY and STL import through CGAL's readers (CGAL/IO/PLY.h, CGAL/IO/STL.h), kept in this one
-// translation unit because CGAL's headers are heavy to compile. For PLY, CGAL's header parser and
-// property readers drive a loop of our own (CGAL's polygon-soup read_PLY does not return vertex
-// normals or texture coordinates).
+// PLY, OFF and STL import through CGAL's readers (CGAL/IO/PLY.h, CGAL/IO/OFF.h, CGAL/IO/STL.h),
+// kept in this one translation unit because CGAL's headers are heavy to compile. For PLY, CGAL's
+// header parser and property readers drive a loop of our own (CGAL's polygon-soup read_PLY does
+// not return vertex normals, texture coordinates or a face's group).
+#include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 #include <CGAL/Simple_cartesian.h>
@@ -11,10 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <algorithm>
+#include <limits>
 #include <sstream>
 
 #include "hybrid/input_error.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
+#include "hybrid/io/srgb.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -88,14 +93,31 @@ void check_ply_header(const std::string& path) {
 }
 
 // What a PLY file gives: CGAL's polygon soup and colours, plus per-vertex normals and texture
-// coordinates when the vertex element has them.
+// coordinates when the vertex element has them, and each face's group (thicket's own output).
 struct PlyContents {
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
-  std::vector<CGAL::IO::Color> face_colors, vertex_colors;
+  std::vector<CGAL::IO::Color> face_colors, vertex_colors;  // 8-bit: sRGB-encoded
+  std::vector<float> linear_vertex_colors;  // float red green blue: linear, 3 per point
   std::vector<float> normals;    // 3 per point, or empty
   std::vector<float> texcoords;  // 2 per point, or empty
+  std::vector<int64_t> face_groups;  // one per polygon, or empty
 };
+
+// One face element item's vertex indices, whichever of the names and integer types it uses.
+template <typename Index>
+bool read_indices(CGAL::IO::internal::PLY_element& element, const char* tag,
+                  std::vector<std::size_t>& polygon) {
+  if (!element.has_property<std::vector<Index>>(tag)) return false;
+  std::vector<Index> indices;
+  element.assign(indices, tag);
+  polygon.clear();
+  for (Index i : indices) {
+    // A negative index is out of range like any other (to_soup names it).
+    polygon.push_back(i < 0 ? std::numeric_limits<std::size_t>::max() : std::size_t(i));
+  }
+  return true;
+}
 
 // CGAL::IO::internal::read_PLY (CGAL 5.5, CGAL/IO/PLY.h) for the vertex and face elements, with
 // the vertex element also read for nx ny nz and a texture coordinate pair: s t, u v, texture_u
@@ -125,6 +147,7 @@ bool read_ply(std::istream& is, PlyContents& out) {
                           (has_byte("blue") || has_byte("b"));
       const bool long_names = has_byte("red");
       auto has_real = [&](const char* tag) { return element.has_property<double>(tag); };
+      const bool real_colors = !colors && has_real("red") && has_real("green") && has_real("blue");
       const bool normals = has_real("nx") && has_real("ny") && has_real("nz");
       const char* uv[2] = {nullptr, nullptr};
       for (const auto& tags : {std::array<const char*, 2>{"s", "t"},
@@ -147,6 +170,13 @@ bool read_ply(std::istream& is, PlyContents& out) {
           element.assign(b, long_names ? "blue" : "b");
           out.vertex_colors.emplace_back(r, g, b);
         }
+        if (real_colors) {
+          for (const char* tag : {"red", "green", "blue"}) {
+            double c;
+            element.assign(c, tag);
+            out.linear_vertex_colors.push_back(static_cast<float>(c));
+          }
+        }
         if (normals) {
           for (const char* tag : {"nx", "ny", "nz"}) {
             double n;
@@ -163,18 +193,36 @@ bool read_ply(std::istream& is, PlyContents& out) {
         }
       }
     } else if (element.name() == "face" || element.name() == "faces") {
-      auto faces = std::back_inserter(out.face_colors);
-      bool read = false;
-      if (element.has_property<std::vector<std::int32_t>>("vertex_indices")) {
-        read =
-            ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_indices");
-      } else if (element.has_property<std::vector<std::uint32_t>>("vertex_indices")) {
-        read =
-            ply::read_PLY_faces<std::uint32_t>(is, element, out.polygons, faces, "vertex_indices");
-      } else if (element.has_property<std::vector<std::int32_t>>("vertex_index")) {
-        read = ply::read_PLY_faces<std::int32_t>(is, element, out.polygons, faces, "vertex_index");
-      } else if (element.has_property<std::vector<std::uint32_t>>("vertex_index")) {
-        read = ply::read_PLY_faces<std::uint32_t>(is, element, out.polygons, faces, "vertex_index");
+      auto has_byte = [&](const char* tag) { return element.has_property<std::uint8_t>(tag); };
+      const bool colors = has_byte("red") && has_byte("green") && has_byte("blue");
+      const bool signed_group = element.has_property<std::int32_t>("group");
+      const bool unsigned_group = element.has_property<std::uint32_t>("group");
+      bool read = true;
+      for (std::size_t j = 0; j < element.number_of_items() && read; ++j) {
+        if (!read_item()) return false;
+        std::vector<std::size_t> polygon;
+        read = false;
+        for (const char* tag : {"vertex_indices", "vertex_index"}) {
+          read = read || read_indices<std::int32_t>(element, tag, polygon) ||
+                 read_indices<std::uint32_t>(element, tag, polygon);
+        }
+        out.polygons.push_back(std::move(polygon));
+        if (colors) {
+          std::uint8_t r, g, b;
+          element.assign(r, "red");
+          element.assign(g, "green");
+          element.assign(b, "blue");
+          out.face_colors.emplace_back(r, g, b);
+        }
+        if (signed_group) {
+          std::int32_t group;
+          element.assign(group, "group");
+          out.face_groups.push_back(group);
+        } else if (unsigned_group) {
+          std::uint32_t group;
+          element.assign(group, "group");
+          out.face_groups.push_back(group);
+        }
       }
       if (!read) return false;  // no vertex indices (or a failed read)
     } else {
@@ -186,10 +234,11 @@ bool read_ply(std::istream& is, PlyContents& out) {
   return !is.fail();
 }
 
-TriangleSoup to_soup(const std::string& path, const std::vector<Point>& points,
-                     const std::vector<std::vector<std::size_t>>& polygons,
-                     const std::vector<CGAL::IO::Color>& face_colors,
-                     const std::vector<CGAL::IO::Color>& vertex_colors) {
+// The soup of a file's polygons (fan-triangulated), its colours decoded to linear, its groups
+// numbered densely in the order of their ids.
+TriangleSoup to_soup(const std::string& path, const PlyContents& in) {
+  const auto& points = in.points;
+  const auto& polygons = in.polygons;
   TriangleSoup soup;
   soup.positions.reserve(3 * points.size());
   for (const Point& p : points) {
@@ -197,12 +246,31 @@ TriangleSoup to_soup(const std::string& path, const std::vector<Point>& points,
                                                  static_cast<float>(p.y()),
                                                  static_cast<float>(p.z())});
   }
-  const bool per_face = face_colors.size() == polygons.size() && !polygons.empty();
-  const bool per_vertex = !per_face && vertex_colors.size() == points.size() && !points.empty();
-  auto color_of = [](const CGAL::IO::Color& c, int k) {
-    const unsigned char v = k == 0 ? c.red() : k == 1 ? c.green() : c.blue();
-    return static_cast<float>(v) / 255.0f;  // 8-bit colours, taken as linear albedo
+  const bool per_face = in.face_colors.size() == polygons.size() && !polygons.empty();
+  auto linear = [](const CGAL::IO::Color& c) {
+    return std::array<float, 3>{srgb_byte_to_linear(c.red()), srgb_byte_to_linear(c.green()),
+                                srgb_byte_to_linear(c.blue())};
   };
+  if (in.vertex_colors.size() == points.size() && !points.empty()) {
+    for (const auto& c : in.vertex_colors) {
+      const auto rgb = linear(c);
+      soup.vertex_colors.insert(soup.vertex_colors.end(), rgb.begin(), rgb.end());
+    }
+  } else if (in.linear_vertex_colors.size() == 3 * points.size()) {
+    soup.vertex_colors = in.linear_vertex_colors;
+  }
+  // Groups: thicket writes -1 for faces of no group (element detail).
+  const bool grouped =
+      in.face_groups.size() == polygons.size() &&
+      std::any_of(in.face_groups.begin(), in.face_groups.end(), [](int64_t g) { return g >= 0; });
+  std::map<int64_t, uint32_t> dense_group;
+  if (grouped) {
+    for (int64_t g : in.face_groups) dense_group.emplace(g, 0);
+    for (auto& [id, dense] : dense_group) {
+      dense = static_cast<uint32_t>(soup.group_names.size());
+      soup.group_names.push_back(id < 0 ? "(no group)" : "group " + std::to_string(id));
+    }
+  }
   for (size_t f = 0; f < polygons.size(); ++f) {
     const auto& polygon = polygons[f];
     if (polygon.size() < 3) {
@@ -212,22 +280,28 @@ TriangleSoup to_soup(const std::string& path, const std::vector<Point>& points,
     for (size_t index : polygon) {
       if (index >= points.size()) {
         throw InputError(path + ": face " + std::to_string(f) + " uses vertex " +
-                         std::to_string(index) + " of " + std::to_string(points.size()));
+                         (index == std::numeric_limits<std::size_t>::max() ? std::string("-1")
+                                                                           : std::to_string(index)) +
+                         " of " + std::to_string(points.size()));
       }
     }
+    const std::array<float, 3> color = per_face ? linear(in.face_colors[f])
+                                                : std::array<float, 3>{0, 0, 0};
     for (size_t k = 1; k + 1 < polygon.size(); ++k) {  // fan triangulation
       const size_t corners[3] = {polygon[0], polygon[k], polygon[k + 1]};
       for (size_t v : corners) soup.indices.push_back(static_cast<uint32_t>(v));
-      for (int c = 0; c < 3; ++c) {
-        if (per_face) {
-          soup.face_colors.push_back(color_of(face_colors[f], c));
-        } else if (per_vertex) {
-          float sum = 0;
-          for (size_t v : corners) sum += color_of(vertex_colors[v], c);
-          soup.face_colors.push_back(sum / 3);
-        }
-      }
+      if (per_face) soup.face_colors.insert(soup.face_colors.end(), color.begin(), color.end());
+      if (grouped) soup.face_groups.push_back(dense_group.at(in.face_groups[f]));
     }
+  }
+  // Per-vertex attributes: each corner's is its vertex's (indices as read, before welding).
+  if (in.normals.size() == 3 * points.size() && !points.empty()) {
+    soup.normals = in.normals;
+    soup.normal_indices = soup.indices;
+  }
+  if (in.texcoords.size() == 2 * points.size() && !points.empty()) {
+    soup.texcoords = in.texcoords;
+    soup.texcoord_indices = soup.indices;
   }
   return soup;
 }
@@ -247,17 +321,39 @@ TriangleSoup load_ply(const std::string& path) {
     throw InputError(path + ": malformed PLY file (" + e.what() + ")");
   }
   if (!read) throw InputError(path + ": malformed or truncated PLY file");
-  TriangleSoup soup = to_soup(path, ply.points, ply.polygons, ply.face_colors, ply.vertex_colors);
-  // Per-vertex attributes: each corner's is its vertex's (indices as read, before welding).
-  if (!ply.normals.empty()) {
-    soup.normals = std::move(ply.normals);
-    soup.normal_indices = soup.indices;
+  return to_soup(path, ply);
+}
+
+TriangleSoup load_off(const std::string& path) {
+  const OffLayout layout = off_check(path);  // a well-formed file from here on, or InputError
+  std::ifstream file(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  // CGAL reads face colours only under a COFF header; a plain OFF whose faces end in a colour
+  // (as Princeton's files and older thicket output do) is read as the COFF it is.
+  if (layout.face_colors && !layout.colors && !layout.vertex_extras) {
+    text.insert(layout.header_offset + (layout.textures ? 2 : 0), "C");
   }
-  if (!ply.texcoords.empty()) {
-    soup.texcoords = std::move(ply.texcoords);
-    soup.texcoord_indices = soup.indices;
+  std::istringstream in(text);
+  PlyContents off;
+  std::vector<Kernel::Vector_3> normals;
+  std::vector<Kernel::Point_2> texcoords;
+  const bool read = CGAL::IO::read_OFF(
+      in, off.points, off.polygons,
+      CGAL::parameters::vertex_normal_output_iterator(std::back_inserter(normals))
+          .vertex_color_output_iterator(std::back_inserter(off.vertex_colors))
+          .vertex_texture_output_iterator(std::back_inserter(texcoords))
+          .face_color_output_iterator(std::back_inserter(off.face_colors))
+          .verbose(false));
+  if (!read) throw InputError(path + ": malformed OFF file (CGAL's reader stopped)");
+  for (const auto& n : normals) {
+    off.normals.insert(off.normals.end(), {static_cast<float>(n.x()), static_cast<float>(n.y()),
+                                           static_cast<float>(n.z())});
   }
-  return soup;
+  for (const auto& t : texcoords) {
+    off.texcoords.insert(off.texcoords.end(),
+                         {static_cast<float>(t.x()), static_cast<float>(t.y())});
+  }
+  return to_soup(path, off);
 }
 
 TriangleSoup load_stl(const std::string& path) {
@@ -273,10 +369,11 @@ TriangleSoup load_stl(const std::string& path) {
   if (!read || triangles.empty()) {
     throw InputError(path + ": malformed or truncated STL file (no complete facet)");
   }
-  std::vector<std::vector<std::size_t>> polygons;
-  polygons.reserve(triangles.size());
-  for (const auto& t : triangles) polygons.push_back({t[0], t[1], t[2]});
-  return to_soup(path, points, polygons, {}, {});
+  PlyContents stl;
+  stl.points = std::move(points);
+  stl.polygons.reserve(triangles.size());
+  for (const auto& t : triangles) stl.polygons.push_back({t[0], t[1], t[2]});
+  return to_soup(path, stl);
 }
 
 }  // namespace thicket::hybrid

@@ -68,8 +68,9 @@ void check_material_library(const std::string& obj, const std::string& name, siz
 
 }  // namespace
 
-void check_obj_numbers(const std::string& path) {
+bool check_obj_numbers(const std::string& path) {
   std::ifstream in(path);
+  bool all_colored = true;
   std::string text, keyword, token;
   Counts counts;
   std::vector<std::pair<size_t, std::string>> faces;  // checked once every count is known
@@ -77,12 +78,15 @@ void check_obj_numbers(const std::string& path) {
     std::istringstream tokens(text);
     if (!(tokens >> keyword)) continue;
     if (keyword == "v" || keyword == "vn" || keyword == "vt") {
+      int numbers = 0;
       while (tokens >> token) {
         if (!finite_number(token)) {
           throw InputError(path + ":" + std::to_string(line) + ": '" + token +
                            "' is not a finite number");
         }
+        ++numbers;
       }
+      if (keyword == "v") all_colored = all_colored && numbers >= 6;
       (keyword == "v" ? counts.v : keyword == "vn" ? counts.vn : counts.vt) += 1;
     } else if (keyword == "f" || keyword == "l" || keyword == "p") {
       faces.emplace_back(line, text);
@@ -98,6 +102,7 @@ void check_obj_numbers(const std::string& path) {
       if (!problem.empty()) throw InputError(path + ":" + std::to_string(line) + ": " + problem);
     }
   }
+  return all_colored && counts.v > 0;
 }
 
 }  // namespace thicket::hybrid

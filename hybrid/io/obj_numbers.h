@@ -11,7 +11,7 @@ namespace thicket::hybrid {
 // Throws InputError ("PATH:LINE: ...") when a v/vn/vt line holds a token that is not a finite
 // number, a face index is not an integer, is 0, or lies outside the vertices, normals or
 // texture coordinates the file defines, or an mtllib names something other than a regular file
-// of at most 256 MiB.
-void check_obj_numbers(const std::string& path);
+// of at most 256 MiB. Returns whether every vertex line carries a colour ("v x y z r g b").
+bool check_obj_numbers(const std::string& path);
 
 }  // namespace thicket::hybrid

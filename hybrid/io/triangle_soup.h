@@ -1,4 +1,5 @@
-// Imported geometry before classification: triangles with optional per-face colour and group.
+// Imported geometry before classification: triangles with optional per-face or per-vertex colour
+// and group.
 #pragma once
 
 #include <array>
@@ -12,6 +13,7 @@ struct TriangleSoup {
   std::vector<float> positions;     // 3 per vertex
   std::vector<uint32_t> indices;    // 3 per triangle
   std::vector<float> face_colors;   // 3 per triangle (linear RGB albedo), or empty
+  std::vector<float> vertex_colors;  // 3 per vertex (linear RGB albedo), or empty
   std::vector<uint32_t> face_groups;  // material / group id per triangle, or empty
   std::vector<std::string> group_names;
   // Optional per-corner attributes, indexed as OBJ stores them: corner k of triangle t has the
@@ -23,6 +25,9 @@ struct TriangleSoup {
   std::vector<uint32_t> normal_indices;
   std::vector<float> texcoords;  // 2 per texture coordinate (u, v)
   std::vector<uint32_t> texcoord_indices;
+  // A face colour is the face's and a vertex colour its vertex's: where either differs between
+  // the faces around a vertex (a colour seam), extract_element_detail splits the vertex as it
+  // does at a UV seam, so no colour is blended across the seam. With both, face_colors wins.
 
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return indices.size() / 3; }

@@ -49,7 +49,14 @@ size_t weld_vertices(TriangleSoup& soup, double relative_tolerance) {
   grid.reserve(n);
   std::vector<uint32_t> remap(n);
   std::vector<uint32_t> kept;  // representatives, in index order
+  std::vector<uint32_t> placed_at;  // of each representative: the vertex whose position it takes
   kept.reserve(n);
+  placed_at.reserve(n);
+  const bool colored = soup.vertex_colors.size() == 3 * n;
+  auto same_color = [&](size_t a, size_t b) {
+    return !colored || std::equal(&soup.vertex_colors[3 * a], &soup.vertex_colors[3 * a] + 3,
+                                  &soup.vertex_colors[3 * b]);
+  };
   const double t2 = tolerance * tolerance;
   for (size_t v = 0; v < n; ++v) {
     const float* p = &soup.positions[3 * v];
@@ -57,18 +64,20 @@ size_t weld_vertices(TriangleSoup& soup, double relative_tolerance) {
     for (int a = 0; a < 3; ++a) {
       cell[a] = static_cast<int64_t>(std::floor((p[a] - lo[a]) / tolerance));
     }
-    uint32_t match = UINT32_MAX;
+    uint32_t match = UINT32_MAX, near = UINT32_MAX;  // near: within the tolerance, any colour
     for (int dx = -1; dx <= 1 && match == UINT32_MAX; ++dx) {
       for (int dy = -1; dy <= 1 && match == UINT32_MAX; ++dy) {
         for (int dz = -1; dz <= 1 && match == UINT32_MAX; ++dz) {
           auto it = grid.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
           if (it == grid.end()) continue;
           for (uint32_t k : it->second) {
-            const float* q = &soup.positions[3 * size_t{kept[k]}];
+            const float* q = &soup.positions[3 * size_t{placed_at[k]}];
             const double d2 = (double(p[0]) - q[0]) * (double(p[0]) - q[0]) +
                               (double(p[1]) - q[1]) * (double(p[1]) - q[1]) +
                               (double(p[2]) - q[2]) * (double(p[2]) - q[2]);
-            if (d2 <= t2) {
+            if (d2 > t2) continue;
+            if (near == UINT32_MAX) near = k;
+            if (same_color(v, kept[k])) {
               match = k;
               break;
             }
@@ -79,6 +88,8 @@ size_t weld_vertices(TriangleSoup& soup, double relative_tolerance) {
     if (match == UINT32_MAX) {
       match = static_cast<uint32_t>(kept.size());
       kept.push_back(static_cast<uint32_t>(v));
+      // A colour seam's copy stands exactly where the vertex it is a copy of stands.
+      placed_at.push_back(near == UINT32_MAX ? static_cast<uint32_t>(v) : placed_at[near]);
       grid[cell].push_back(match);
     }
     remap[v] = match;
@@ -86,18 +97,23 @@ size_t weld_vertices(TriangleSoup& soup, double relative_tolerance) {
   // Compact: keep representatives that a face uses, in order.
   std::vector<uint32_t> final_index(kept.size(), UINT32_MAX);
   for (uint32_t& i : soup.indices) i = remap[i];
-  std::vector<float> positions;
+  std::vector<float> positions, colors;
   positions.reserve(3 * kept.size());
   for (uint32_t& i : soup.indices) {
     if (final_index[i] == UINT32_MAX) {
       final_index[i] = static_cast<uint32_t>(positions.size() / 3);
-      positions.insert(positions.end(), &soup.positions[3 * size_t{kept[i]}],
-                       &soup.positions[3 * size_t{kept[i]}] + 3);
+      positions.insert(positions.end(), &soup.positions[3 * size_t{placed_at[i]}],
+                       &soup.positions[3 * size_t{placed_at[i]}] + 3);
+      if (colored) {
+        colors.insert(colors.end(), &soup.vertex_colors[3 * size_t{kept[i]}],
+                      &soup.vertex_colors[3 * size_t{kept[i]}] + 3);
+      }
     }
     i = final_index[i];
   }
   const size_t removed = n - positions.size() / 3;
   soup.positions = std::move(positions);
+  if (colored) soup.vertex_colors = std::move(colors);
   return removed;
 }
 

@@ -11,7 +11,11 @@ namespace thicket::hybrid {
 // with its own corners, and many exporters split vertices at UV or normal seams: without this,
 // one mesh would classify as thousands of disconnected triangles. Only positions are merged:
 // the soup's per-corner normals and texture coordinates are untouched, and
-// extract_element_detail splits a vertex again where its corners' values differ.
+// extract_element_detail splits a vertex again where its corners' values differ. Per-vertex
+// colours are the exception, having no per-corner form: vertices merge only where their colours
+// are equal too, and one that differs from its neighbour within the tolerance is moved onto it
+// instead (exactly coincident, so classify still counts them as connected and decimation keeps
+// the pair as a colour seam).
 size_t weld_vertices(TriangleSoup& soup, double relative_tolerance = 1e-6);
 
 }  // namespace thicket::hybrid
