@@ -179,10 +179,72 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   if (c.element_detail.empty()) return mesh;
   std::vector<bool> wanted(c.components.size(), false);
   for (uint32_t id : c.element_detail) wanted[id] = true;
-  // A corner's colour: its face's, else its vertex's.
+  // A corner's colour: its face's, else its vertex's; or, for face colours that vary face to
+  // face (see kMaxSeamColors), the mean of the vertex's faces'.
   const bool face_colored = !soup.face_colors.empty();
   const bool colored = face_colored || !soup.vertex_colors.empty();
-  auto color_of = [&](size_t face, uint32_t vertex) {
+  std::vector<float> blended;  // per soup vertex, when face colours are blended
+  if (face_colored) {
+    std::vector<uint32_t> first(soup.vertex_count(), UINT32_MAX);  // a face of each vertex
+    std::vector<bool> split(soup.vertex_count(), false);
+    std::unordered_map<uint64_t, bool> distinct;  // hashes of the colours seen, up to the limit
+    size_t used = 0, splits = 0;
+    auto same = [&](uint32_t a, size_t b) {
+      return std::equal(&soup.face_colors[3 * size_t{a}], &soup.face_colors[3 * size_t{a}] + 3,
+                        &soup.face_colors[3 * b]);
+    };
+    for (size_t f = 0; f < soup.face_count(); ++f) {
+      if (!wanted[c.face_component[f]]) continue;
+      if (distinct.size() <= kMaxSeamColors) {
+        uint64_t h = 1469598103934665603ull;
+        for (int a = 0; a < 3; ++a) {
+          uint32_t bits;
+          const float x = soup.face_colors[3 * f + a] + 0.0f;
+          std::memcpy(&bits, &x, sizeof bits);
+          h = (h ^ bits) * 1099511628211ull;
+        }
+        distinct.emplace(h, true);
+      }
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = soup.indices[3 * f + k];
+        if (first[v] == UINT32_MAX) {
+          first[v] = static_cast<uint32_t>(f);
+          ++used;
+        } else if (!split[v] && !same(first[v], f)) {
+          split[v] = true;
+          ++splits;
+        }
+      }
+    }
+    if (distinct.size() > kMaxSeamColors &&
+        static_cast<double>(splits) > kMaxNormalSplitFraction * static_cast<double>(used)) {
+      std::vector<double> sum(3 * soup.vertex_count(), 0.0);
+      std::vector<uint32_t> count(soup.vertex_count(), 0);
+      for (size_t f = 0; f < soup.face_count(); ++f) {
+        if (!wanted[c.face_component[f]]) continue;
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t v = soup.indices[3 * f + k];
+          for (int a = 0; a < 3; ++a) sum[3 * size_t{v} + a] += soup.face_colors[3 * f + a];
+          ++count[v];
+        }
+      }
+      blended.assign(3 * soup.vertex_count(), 0.0f);
+      for (size_t v = 0; v < soup.vertex_count(); ++v) {
+        for (int a = 0; a < 3; ++a) {
+          if (count[v] > 0) blended[3 * v + a] = static_cast<float>(sum[3 * v + a] / count[v]);
+        }
+      }
+      if (notes) {
+        notes->push_back("face colours blended per vertex: more than " +
+                         std::to_string(kMaxSeamColors) + " colours, differing at " +
+                         std::to_string(splits) + " of " + std::to_string(used) +
+                         " vertices (a colour sampled face by face; splitting would leave "
+                         "nothing to decimate)");
+      }
+    }
+  }
+  auto color_of = [&](size_t face, uint32_t vertex) -> const float* {
+    if (!blended.empty()) return &blended[3 * size_t{vertex}];
     return face_colored ? &soup.face_colors[3 * face] : &soup.vertex_colors[3 * size_t{vertex}];
   };
   const bool textured = !soup.texcoord_indices.empty();

@@ -54,7 +54,13 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
 // vertices have several (a faceted mesh, e.g. flat-shaded per-face normals: they follow the
 // faces, which a renderer reproduces from the geometry, and splitting every vertex would leave
 // nothing to decimate). `notes` (optional) receives what was split or dropped, in words.
+// Face colours are split so when the element detail has at most kMaxSeamColors distinct face
+// colours (materials, labels, painted regions) or they differ at no more than
+// kMaxNormalSplitFraction of its vertices; otherwise they are a colour sampled face by face (the
+// generated rock and terrain), which is blended per vertex as the mean of its faces' colours,
+// since splitting nearly every vertex would leave nothing to decimate.
 constexpr double kMaxNormalSplitFraction = 0.1;
+constexpr size_t kMaxSeamColors = 256;
 meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c,
                                      std::vector<std::string>* notes = nullptr);
 

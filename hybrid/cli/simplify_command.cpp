@@ -103,7 +103,7 @@ struct Options {
   long long faces = -1;
   double error = -1;
   double lambda = -1;
-  double transition = 0;  // a static asset has no fade band (section 3.5 is for animation)
+  double transition = -1;  // not given: no fade band, which a static asset has no use for
   double frame = 0;
   bool no_simplify = false;
   CommonFlags common;
@@ -194,7 +194,7 @@ int simplify_mesh(const Options& o, const std::string& cache) {
   }
   if (object.has_aggregate()) {
     stochastic::SimplifySettings settings;
-    settings.transition = o.transition;
+    settings.transition = std::max(o.transition, 0.0);
     if (o.lambda > 0) {
       settings.lambda = o.lambda;
       settings.alpha = std::sqrt(o.lambda);  // Eq 22: no renderer limit is known here
@@ -228,9 +228,11 @@ int simplify_mesh(const Options& o, const std::string& cache) {
 
 // A scene: every object simplified for the scene's camera, one PLY per object in a folder.
 int simplify_scene(const Options& o, const std::string& cache) {
-  if (o.faces >= 0 || o.lambda > 0 || o.error > 0) {
+  if (o.faces >= 0 || o.lambda > 0 || o.error > 0 || o.transition >= 0) {
     throw InputError(o.input +
-                     ": --faces, --error and --lambda apply to a mesh; a scene's camera decides");
+                     ": --faces, --error, --lambda and --transition apply to a mesh; a scene's "
+                     "camera and its simplification.transition decide (a scene is written as "
+                     "render draws it)");
   }
   make_output_folder(o.out, "-o");
   SceneDescription scene = load_scene(o.input);
@@ -238,12 +240,6 @@ int simplify_scene(const Options& o, const std::string& cache) {
   PrepareOptions prepare;
   prepare.cache_folder = cache;
   std::vector<PreparedObject> objects = prepare_scene(scene, prepare);
-  // A static export keeps its objects' kept elements whole: --transition, not the scene's fade
-  // band for animation, decides the band.
-  scene.simplification.transition = o.transition;
-  for (PreparedObject& object : objects) {
-    if (object.simplification) object.simplification->transition = o.transition;
-  }
   // The frame's own plan, as `thicket render` makes it (render_frame): every object with its
   // own settings, the thin lens, shadows, and instances sharing copies by level.
   const FramePlan plan = plan_frame(objects, scene, !o.no_simplify);
@@ -338,10 +334,10 @@ Command add_simplify_command(CLI::App& parent) {
       ->check(CLI::Range(1e-12, 1.0))
       ->default_str("1: all");
   app->add_option("--transition", o->transition,
-                  "Aggregates: also keep a fade band of half-width T past lambda (section 3.5: "
-                  "the elements from (lambda - T) N to (lambda + T) N shrink to nothing), as an "
-                  "animation rendered from the asset needs; without it the first lambda N "
-                  "elements are kept at full size and nothing else")
+                  "Aggregates: keep a fade band of half-width T (section 3.5: the elements from "
+                  "(lambda - T) N to (lambda + T) N shrink to nothing), as an animation rendered "
+                  "from the asset needs; without it exactly the first lambda N elements are kept, "
+                  "all at full size. Scenes: the scene's simplification.transition")
       ->check(CLI::Range(0.0, 0.5))
       ->default_str("0: no band");
   app->add_flag("--no-simplify", o->no_simplify, "Scene: write every object whole");

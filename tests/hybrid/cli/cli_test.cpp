@@ -155,8 +155,8 @@ TEST(Cli, SimplifyMeshAndAggregateEachTheirOwnWay) {
   ASSERT_EQ(j["element_detail"].size(), 1u);
   EXPECT_LE(j["element_detail"][0]["faces"].get<int>(), 200);
   EXPECT_GE(j["element_detail"][0]["faces"].get<int>(), 180);  // decimation stops at the target
-  // lambda = 0.25 with the band's t = 0.1: elements with x < 0.35 are kept, 140 of 400.
-  EXPECT_EQ(j["aggregate"]["elements"], 140);
+  // lambda = 0.25 and no band (a static asset): the elements with x < 0.25, 100 of 400.
+  EXPECT_EQ(j["aggregate"]["elements"], 100);
 }
 
 TEST(Cli, SimplifySceneWritesOnePlyPerObject) {

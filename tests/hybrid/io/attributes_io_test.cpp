@@ -226,9 +226,11 @@ TEST(AttributesExport, PlyAndObjWriteThemAndReadBack) {
   const std::string mixed = read(temp("mixed.obj"));
   EXPECT_NE(mixed.find("f 1 2 3\n"), std::string::npos) << mixed;
   EXPECT_NE(mixed.find("f 5/1/1 6/2/2 7/3/3\n"), std::string::npos) << mixed;
-  // OFF has no place for them: written as before.
-  write_parts(temp("out.off"), {&p});
-  EXPECT_EQ(read(temp("out.off")).rfind("OFF\n4 2 0\n", 0), 0u);
+  // COFF has no place for them: left out, and said.
+  const std::vector<std::string> dropped = write_parts(temp("out.off"), {&p});
+  EXPECT_EQ(read(temp("out.off")).rfind("COFF\n4 2 0\n", 0), 0u);
+  ASSERT_EQ(dropped.size(), 2u);
+  EXPECT_NE(dropped[1].find("texture coordinates not written"), std::string::npos);
 }
 
 // thicket simplify on a textured OBJ grid: the output OBJ has vt and vn, and since the grid is

@@ -313,7 +313,7 @@ TEST(HairFile, PackAndSimplifyFromTheCommandLine) {
   ASSERT_EQ(p.code, 0) << p.output;
   for (const std::string& input : {hair, packed}) {
     const std::string out = temp("kept.hair");
-    const test::Outcome r = test::run_thicket("simplify " + input + " --lambda 0.25 -o " + out);
+    const test::Outcome r = test::run_thicket("simplify " + input + " --lambda 0.25 --transition 0.1 -o " + out);
     ASSERT_EQ(r.code, 0) << r.output;
     const stochastic::Aggregate kept = load_hair(out);
     // Every element of the band's prefix, x < lambda + t, is kept (at a scale that fades to 0

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -63,9 +64,11 @@ TEST(MeshImport, PlyWithFaceColours) {
   const TriangleSoup soup = load_mesh(temp("quad.ply"));
   EXPECT_EQ(soup.face_count(), 2u);  // the quad, triangulated
   ASSERT_EQ(soup.face_colors.size(), 6u);
+  // uchar colours are sRGB-encoded: 51/255 = 0.2 decodes to ((0.2 + 0.055) / 1.055)^2.4.
+  const float blue = static_cast<float>(std::pow((0.2 + 0.055) / 1.055, 2.4));
   EXPECT_FLOAT_EQ(soup.face_colors[0], 1.0f);
-  EXPECT_FLOAT_EQ(soup.face_colors[2], 0.2f);
-  EXPECT_FLOAT_EQ(soup.face_colors[5], 0.2f);
+  EXPECT_FLOAT_EQ(soup.face_colors[2], blue);
+  EXPECT_FLOAT_EQ(soup.face_colors[5], blue);
 }
 
 TEST(MeshImport, PlyErrors) {
