@@ -150,7 +150,8 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
 namespace {
 
 // What import did to the mesh's vertices, in words: how many vertices were copied so that each
-// copy carries one normal, one texture coordinate and one colour (soup_vertex: each mesh vertex's soup vertex).
+// copy carries one normal, one texture coordinate and one colour (soup_vertex: each mesh vertex's
+// soup vertex).
 void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& soup_vertex,
                         bool normals, bool textured, bool colored,
                         std::vector<std::string>* notes) {
@@ -162,8 +163,8 @@ void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& s
   }
   if (soup_vertex.size() > distinct) {
     std::string along;
-    for (const auto& [present, name] : {std::pair{textured, "UV seams"},
-                                        {normals, "hard edges"}, {colored, "colour seams"}}) {
+    for (const auto& [present, name] :
+         {std::pair{textured, "UV seams"}, {normals, "hard edges"}, {colored, "colour seams"}}) {
       if (present) along += (along.empty() ? "" : ", ") + std::string(name);
     }
     notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +

@@ -50,15 +50,15 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
 // distinct value, at the same position: a UV seam, a hard edge or a colour seam (faces of two
 // colours meeting) is a boundary in the mesh's topology, which meshlod
 // keeps closed by locking it (meshlod::DecimationSettings::lock_seams). Texture coordinates and
-// colours are always split so (a colour is never blended across faces); normals are dropped instead when more than kMaxNormalSplitFraction of the
-// vertices have several (a faceted mesh, e.g. flat-shaded per-face normals: they follow the
-// faces, which a renderer reproduces from the geometry, and splitting every vertex would leave
-// nothing to decimate). `notes` (optional) receives what was split or dropped, in words.
-// Face colours are split so when the element detail has at most kMaxSeamColors distinct face
-// colours (materials, labels, painted regions) or they differ at no more than
-// kMaxNormalSplitFraction of its vertices; otherwise they are a colour sampled face by face (the
-// generated rock and terrain), which is blended per vertex as the mean of its faces' colours,
-// since splitting nearly every vertex would leave nothing to decimate.
+// colours are always split so (a colour is never blended across faces); normals are dropped instead
+// when more than kMaxNormalSplitFraction of the vertices have several (a faceted mesh, e.g.
+// flat-shaded per-face normals: they follow the faces, which a renderer reproduces from the
+// geometry, and splitting every vertex would leave nothing to decimate). `notes` (optional)
+// receives what was split or dropped, in words. Face colours are split so when the element detail
+// has at most kMaxSeamColors distinct face colours (materials, labels, painted regions) or they
+// differ at no more than kMaxNormalSplitFraction of its vertices; otherwise they are a colour
+// sampled face by face (the generated rock and terrain), which is blended per vertex as the mean of
+// its faces' colours, since splitting nearly every vertex would leave nothing to decimate.
 constexpr double kMaxNormalSplitFraction = 0.1;
 constexpr size_t kMaxSeamColors = 256;
 meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c,

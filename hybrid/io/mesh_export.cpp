@@ -39,7 +39,8 @@ VertexColored vertex_colored(const SimplifiedPart& p, const std::array<float, 3>
     if (p.vertex_colors.size() == 3 * nv) {
       out.colors = p.vertex_colors;
     } else {
-      for (size_t v = 0; v < nv; ++v) out.colors.insert(out.colors.end(), fallback.begin(), fallback.end());
+      for (size_t v = 0; v < nv; ++v)
+        out.colors.insert(out.colors.end(), fallback.begin(), fallback.end());
     }
     return out;
   }
@@ -241,11 +242,13 @@ std::vector<std::string> write_parts(const std::string& path,
     const bool normals = !parts.empty() && with_normals == parts.size();
     const bool texcoords = !parts.empty() && with_texcoords == parts.size();
     if (with_normals > 0 && !normals)
-      dropped.push_back("normals not written (only some parts have them; a PLY property is on "
-                        "every vertex or none)");
+      dropped.push_back(
+          "normals not written (only some parts have them; a PLY property is on "
+          "every vertex or none)");
     if (with_texcoords > 0 && !texcoords)
-      dropped.push_back("texture coordinates not written (only some parts have them; a PLY "
-                        "property is on every vertex or none)");
+      dropped.push_back(
+          "texture coordinates not written (only some parts have them; a PLY "
+          "property is on every vertex or none)");
     out = ply_bytes(colored, normals, texcoords);
   } else if (ext == ".obj") {
     if (grouped_faces > 0)

@@ -7,14 +7,14 @@
 #include <CGAL/IO/STL.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <map>
-#include <algorithm>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "hybrid/input_error.h"
@@ -280,13 +280,14 @@ TriangleSoup to_soup(const std::string& path, const PlyContents& in) {
     for (size_t index : polygon) {
       if (index >= points.size()) {
         throw InputError(path + ": face " + std::to_string(f) + " uses vertex " +
-                         (index == std::numeric_limits<std::size_t>::max() ? std::string("-1")
-                                                                           : std::to_string(index)) +
+                         (index == std::numeric_limits<std::size_t>::max()
+                              ? std::string("-1")
+                              : std::to_string(index)) +
                          " of " + std::to_string(points.size()));
       }
     }
-    const std::array<float, 3> color = per_face ? linear(in.face_colors[f])
-                                                : std::array<float, 3>{0, 0, 0};
+    const std::array<float, 3> color =
+        per_face ? linear(in.face_colors[f]) : std::array<float, 3>{0, 0, 0};
     for (size_t k = 1; k + 1 < polygon.size(); ++k) {  // fan triangulation
       const size_t corners[3] = {polygon[0], polygon[k], polygon[k + 1]};
       for (size_t v : corners) soup.indices.push_back(static_cast<uint32_t>(v));

@@ -21,7 +21,8 @@ bool valid_color(const std::vector<double>& values, size_t first, size_t count) 
   if (count == 2 || count > 4) return false;
   if (count == 1) return values[first] >= 0 && values[first] <= 148;
   bool integral = true;
-  for (size_t k = first; k < first + 3; ++k) integral = integral && std::floor(values[k]) == values[k];
+  for (size_t k = first; k < first + 3; ++k)
+    integral = integral && std::floor(values[k]) == values[k];
   for (size_t k = first; k < first + count; ++k) {
     if (!(values[k] >= 0 && values[k] <= (integral ? 255.0 : 1.0))) return false;
   }
@@ -98,8 +99,9 @@ OffLayout off_check(const std::string& path) {
   }
   const size_t attributes = (layout.normals ? 3 : 0) + (layout.textures ? 2 : 0);
   for (long long v = 0; v < nv; ++v) {
-    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(v) + " of " +
-                                       std::to_string(nv) + " vertices");
+    if (!next_line(tokens))
+      throw fail("file ends after " + std::to_string(v) + " of " + std::to_string(nv) +
+                 " vertices");
     const std::vector<double> values = numbers(tokens);
     if (values.size() < 3) throw fail("expected three vertex coordinates");
     if (values.size() < 3 + attributes) {
@@ -111,7 +113,8 @@ OffLayout off_check(const std::string& path) {
       if (!std::isfinite(x)) throw fail("a vertex value is not a finite number");
     }
     const size_t color_count = layout.colors ? values.size() - 3 - attributes : 0;
-    layout.vertex_extras = layout.vertex_extras || (!layout.colors && values.size() > 3 + attributes);
+    layout.vertex_extras =
+        layout.vertex_extras || (!layout.colors && values.size() > 3 + attributes);
     if (!valid_color(values, 3 + (layout.normals ? 3 : 0), color_count)) {
       throw fail("vertex colour must be 1 colour-map index, or 3 or 4 values in 0..255 or 0..1");
     }
@@ -121,8 +124,8 @@ OffLayout off_check(const std::string& path) {
     }
   }
   for (long long f = 0; f < nf; ++f) {
-    if (!next_line(tokens)) throw fail("file ends after " + std::to_string(f) + " of " +
-                                       std::to_string(nf) + " faces");
+    if (!next_line(tokens))
+      throw fail("file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
     const std::vector<double> values = numbers(tokens);
     if (values.empty() || values[0] != std::floor(values[0]) || values[0] < 3 ||
         values[0] > 1000000) {

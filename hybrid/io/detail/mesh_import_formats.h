@@ -17,7 +17,7 @@ TriangleSoup load_off(const std::string& path);
 // What off_check found in a well-formed ASCII OFF file.
 struct OffLayout {
   bool textures = false, colors = false, normals = false;  // ST, C, N in the header
-  bool vertex_colors = false;  // vertex lines carry a colour (C only)
+  bool vertex_colors = false;                              // vertex lines carry a colour (C only)
   bool vertex_extras = false;  // vertex lines carry more numbers than the header's layout
   bool face_colors = false;    // some face line ends in a colour
   size_t header_offset = 0;    // byte offset of the header keyword in the file

@@ -43,15 +43,16 @@ TEST(SimplifyTransition, LambdaKeepsExactlyLambdaNFullSizeElementsAndTheFlagAdds
     std::ofstream obj(in);
     for (size_t e = 0; e < n; ++e) {
       const double x = double(e % 20), z = double(e / 20);
-      obj << "v " << x << " 0 " << z << "\nv " << x + 0.1 << " 0 " << z << "\nv " << x
-          << " 0.1 " << z << "\n";
+      obj << "v " << x << " 0 " << z << "\nv " << x + 0.1 << " 0 " << z << "\nv " << x << " 0.1 "
+          << z << "\n";
     }
-    for (size_t e = 0; e < n; ++e) obj << "f " << 3 * e + 1 << " " << 3 * e + 2 << " " << 3 * e + 3 << "\n";
+    for (size_t e = 0; e < n; ++e)
+      obj << "f " << 3 * e + 1 << " " << 3 * e + 2 << " " << 3 * e + 3 << "\n";
   }
   const double lambda = 0.25, t = 0.1;
 
-  const test::Outcome still = test::run_thicket("simplify " + in + " -o " + temp("still.ply") +
-                                                " --lambda 0.25");
+  const test::Outcome still =
+      test::run_thicket("simplify " + in + " -o " + temp("still.ply") + " --lambda 0.25");
   ASSERT_EQ(still.code, 0) << still.output;
   const std::vector<double> kept = triangle_areas(load_mesh(temp("still.ply")));
   // The elements with x_i = (i + 1/2) / N < lambda: i < lambda N - 1/2, ceil(lambda N - 1/2) of
@@ -76,9 +77,9 @@ TEST(SimplifyTransition, LambdaKeepsExactlyLambdaNFullSizeElementsAndTheFlagAdds
   EXPECT_NEAR(*most / *large, 1.0, 1e-4);
 
   // Scenes are written as render draws them: their simplification.transition decides.
-  const test::Outcome scene = test::run_thicket("simplify " + std::string(THICKET_SOURCE_DIR) +
-                                                "/data/demo.json -o " + temp("frame") +
-                                                " --transition 0.1");
+  const test::Outcome scene =
+      test::run_thicket("simplify " + std::string(THICKET_SOURCE_DIR) + "/data/demo.json -o " +
+                        temp("frame") + " --transition 0.1");
   EXPECT_EQ(scene.code, 2) << scene.output;
   EXPECT_NE(scene.output.find("--transition apply to a mesh"), std::string::npos) << scene.output;
 }

@@ -45,7 +45,8 @@ Rgb encoded_vertex_color(const TriangleSoup& s, uint32_t v) {
 
 // Reads `path` back with thicket's own reader and checks that every corner of every face has
 // the colour expected_at(face centroid): no face carries a blend of two colours.
-void expect_face_colors(const std::string& path, const std::function<Rgb(const float*)>& expected_at,
+void expect_face_colors(const std::string& path,
+                        const std::function<Rgb(const float*)>& expected_at,
                         size_t* faces = nullptr) {
   const TriangleSoup s = load_mesh(path);
   ASSERT_EQ(s.vertex_colors.size(), s.positions.size()) << path << ": no vertex colours";
@@ -170,9 +171,9 @@ TEST(Colors, TwoColourRegionsKeepASharpSeamThroughDecimation) {
   // Colours off the primaries, so that a linear/sRGB mix-up would show (0.8 encodes 0.604).
   const Rgb left{0.8f, 0.3f, 0.1f}, right{0.2f, 0.5f, 0.9f};
   auto expected = [&](const float* c) { return c[0] < 10 ? left : right; };
-  const std::pair<Carrier, const char*> inputs[] = {
-      {Carrier::face_ply, "grid.ply"}, {Carrier::vertex_off, "grid.off"},
-      {Carrier::vertex_obj, "grid.obj"}};
+  const std::pair<Carrier, const char*> inputs[] = {{Carrier::face_ply, "grid.ply"},
+                                                    {Carrier::vertex_off, "grid.off"},
+                                                    {Carrier::vertex_obj, "grid.obj"}};
   for (const auto& [carrier, name] : inputs) {
     const std::string in = temp(name);
     write_two_region_grid(in, carrier, left, right);
@@ -205,7 +206,7 @@ TEST(Colors, SixColourCubeRendersSixFlatColours) {
     // +y green, -x cyan, +x red.
     const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                              {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    const int colors[6][3] = {{255, 255, 0}, {0, 0, 255}, {255, 0, 255},
+    const int colors[6][3] = {{255, 255, 0}, {0, 0, 255},   {255, 0, 255},
                               {0, 255, 0},   {0, 255, 255}, {255, 0, 0}};
     std::ofstream out(cube);
     out << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
@@ -213,15 +214,15 @@ TEST(Colors, SixColourCubeRendersSixFlatColours) {
            "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
     for (const auto& p : v) out << p[0] << " " << p[1] << " " << p[2] << "\n";
     for (int f = 0; f < 6; ++f) {
-      out << "4 " << quads[f][0] << " " << quads[f][1] << " " << quads[f][2] << " "
-          << quads[f][3] << " " << colors[f][0] << " " << colors[f][1] << " " << colors[f][2]
-          << "\n";
+      out << "4 " << quads[f][0] << " " << quads[f][1] << " " << quads[f][2] << " " << quads[f][3]
+          << " " << colors[f][0] << " " << colors[f][1] << " " << colors[f][2] << "\n";
     }
   }
   // Seen from the (+x, +y, +z) corner: the red, green and blue faces. A white sun and sky, no
   // shadows: every pixel's colour is its face's albedo times a grey irradiance.
   const std::string scene = temp("cube.json");
-  std::ofstream(scene) << R"({"camera": {"eye": [3, 2.6, 2.2], "look_at": [0.5, 0.5, 0.5], "fov": 35},
+  std::ofstream(scene)
+      << R"({"camera": {"eye": [3, 2.6, 2.2], "look_at": [0.5, 0.5, 0.5], "fov": 35},
     "render": {"width": 64, "height": 64, "spp": 4, "shadows": false, "sky_samples": 0},
     "lights": {"sun": {"direction": [0.5, 0.8, 0.3], "irradiance": [2, 2, 2]},
                "sky": {"radiance": [0.3, 0.3, 0.3]}},
@@ -287,7 +288,8 @@ TEST(Colors, ThicketReadsItsOwnPlyObjAndOffWithColoursAndGroups) {
         const float x = s.positions[3 * v];
         if (f < 2) {  // the element's quad: the vertex at this position
           for (uint32_t w = 0; w < 4; ++w) {
-            if (element.positions[3 * w] == x && element.positions[3 * w + 1] == s.positions[3 * v + 1])
+            if (element.positions[3 * w] == x &&
+                element.positions[3 * w + 1] == s.positions[3 * v + 1])
               expect_color(v, &element.vertex_colors[3 * w]);
           }
         } else {
@@ -325,13 +327,15 @@ TEST(Colors, ContrastCorrectedAggregateColoursReachTheFile) {
   settings.transition = 0;
   const stochastic::AggregateView view = stochastic::view_of(a);
   const stochastic::AggregateStatistics statistics = stochastic::compute_statistics(a);
-  const SimplifiedPart part = aggregate_part(stochastic::simplify(view, statistics, settings), view);
+  const SimplifiedPart part =
+      aggregate_part(stochastic::simplify(view, statistics, settings), view);
   ASSERT_EQ(part.face_colors.size(), 3 * (part.indices.size() / 3));
   float largest_change = 0;
   for (size_t f = 0; f < part.indices.size() / 3; ++f) {
     for (int k = 0; k < 3; ++k)
-      largest_change = std::max(largest_change, std::abs(linear_to_srgb(part.face_colors[3 * f + k]) -
-                                                         linear_to_srgb(a.colors[f][k])));
+      largest_change = std::max(
+          largest_change,
+          std::abs(linear_to_srgb(part.face_colors[3 * f + k]) - linear_to_srgb(a.colors[f][k])));
   }
   EXPECT_GT(largest_change, 3 * kStep);  // the correction is visible in 8 bits
   for (const char* ext : {".ply", ".obj", ".off"}) {
