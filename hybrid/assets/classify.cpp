@@ -391,13 +391,18 @@ stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classifi
       area_sum += area;
       if (!soup.face_colors.empty()) {
         for (int k = 0; k < 3; ++k) rgb[k] += area * soup.face_colors[3 * size_t{f} + k];
+      } else if (!soup.vertex_colors.empty()) {  // the mean of its corners' colours
+        for (int corner = 0; corner < 3; ++corner) {
+          const uint32_t v = soup.indices[3 * size_t{f} + corner];
+          for (int k = 0; k < 3; ++k) rgb[k] += area / 3 * soup.vertex_colors[3 * size_t{v} + k];
+        }
       }
       group_area[soup.face_groups.empty() ? 0 : soup.face_groups[f]] += area + 1e-300;
     }
     a.vertex_offsets.push_back(static_cast<uint32_t>(a.positions.size() / 3));
     a.triangle_offsets.push_back(static_cast<uint32_t>(a.indices.size() / 3));
     stochastic::Color color = default_color;
-    if (!soup.face_colors.empty() && area_sum > 0) {
+    if ((!soup.face_colors.empty() || !soup.vertex_colors.empty()) && area_sum > 0) {
       for (int k = 0; k < 3; ++k) color[k] = static_cast<float>(rgb[k] / area_sum);
     }
     a.colors.push_back(color);

@@ -65,7 +65,7 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
                                      std::vector<std::string>* notes = nullptr);
 
 // The aggregate components as elements, in import order: colour = area-weighted mean face
-// colour (default_color when the soup has none), group = the most common face group, with
+// colour (a face's own, else the mean of its vertices'; default_color when the soup has none), group = the most common face group, with
 // group ids renumbered densely from 0, scaling kind by stochastic::choose_scaling (width only
 // for elements at least 4 times longer than wide). group_names receives each dense group's name.
 stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classification& c,
