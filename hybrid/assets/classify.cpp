@@ -33,6 +33,14 @@ class DisjointSets {
   std::vector<uint32_t> parent_, size_;
 };
 
+struct PositionHash {
+  size_t operator()(const std::array<uint32_t, 3>& p) const {
+    uint64_t h = 1469598103934665603ull;
+    for (uint32_t b : p) h = (h ^ b) * 1099511628211ull;
+    return static_cast<size_t>(h);
+  }
+};
+
 double diagonal(const std::array<float, 3>& lo, const std::array<float, 3>& hi) {
   double d2 = 0;
   for (int c = 0; c < 3; ++c) d2 += double(hi[c] - lo[c]) * double(hi[c] - lo[c]);
@@ -55,6 +63,21 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
   for (size_t f = 0; f < nf; ++f) {
     sets.unite(soup.indices[3 * f], soup.indices[3 * f + 1]);
     sets.unite(soup.indices[3 * f], soup.indices[3 * f + 2]);
+  }
+  if (!soup.vertex_colors.empty()) {
+    // Per-vertex colours keep a colour seam's two copies of a vertex apart (weld.h), at one
+    // position: they are connected all the same.
+    std::unordered_map<std::array<uint32_t, 3>, uint32_t, PositionHash> first_at;
+    first_at.reserve(nv);
+    for (uint32_t v = 0; v < nv; ++v) {
+      std::array<uint32_t, 3> bits;
+      for (int a = 0; a < 3; ++a) {
+        const float x = soup.positions[3 * size_t{v} + a] + 0.0f;  // -0 and +0 are one place
+        std::memcpy(&bits[a], &x, sizeof x);
+      }
+      const auto [it, inserted] = first_at.emplace(bits, v);
+      if (!inserted) sets.unite(it->second, v);
+    }
   }
   Classification c;
   c.face_component.resize(nf);
@@ -127,9 +150,11 @@ Classification classify(const TriangleSoup& soup, const ClassificationSettings& 
 namespace {
 
 // What import did to the mesh's vertices, in words: how many vertices were copied so that each
-// copy carries one normal and one texture coordinate (soup_vertex: each mesh vertex's soup vertex).
+// copy carries one normal, one texture coordinate and one colour (soup_vertex: each mesh vertex's
+// soup vertex).
 void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& soup_vertex,
-                        bool normals, bool textured, std::vector<std::string>* notes) {
+                        bool normals, bool textured, bool colored,
+                        std::vector<std::string>* notes) {
   std::vector<bool> seen(soup.vertex_count(), false);
   size_t distinct = 0;
   for (uint32_t v : soup_vertex) {
@@ -137,11 +162,13 @@ void note_vertex_copies(const TriangleSoup& soup, const std::vector<uint32_t>& s
     seen[v] = true;
   }
   if (soup_vertex.size() > distinct) {
+    std::string along;
+    for (const auto& [present, name] :
+         {std::pair{textured, "UV seams"}, {normals, "hard edges"}, {colored, "colour seams"}}) {
+      if (present) along += (along.empty() ? "" : ", ") + std::string(name);
+    }
     notes->push_back(std::to_string(soup_vertex.size() - distinct) + " vertex copies along " +
-                     (textured && normals ? "UV seams and hard edges"
-                      : textured          ? "UV seams"
-                                          : "hard edges") +
-                     " (kept in place when decimating)");
+                     along + " (kept in place when decimating)");
   }
 }
 
@@ -153,7 +180,74 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   if (c.element_detail.empty()) return mesh;
   std::vector<bool> wanted(c.components.size(), false);
   for (uint32_t id : c.element_detail) wanted[id] = true;
-  const bool colored = !soup.face_colors.empty();
+  // A corner's colour: its face's, else its vertex's; or, for face colours that vary face to
+  // face (see kMaxSeamColors), the mean of the vertex's faces'.
+  const bool face_colored = !soup.face_colors.empty();
+  const bool colored = face_colored || !soup.vertex_colors.empty();
+  std::vector<float> blended;  // per soup vertex, when face colours are blended
+  if (face_colored) {
+    std::vector<uint32_t> first(soup.vertex_count(), UINT32_MAX);  // a face of each vertex
+    std::vector<bool> split(soup.vertex_count(), false);
+    std::unordered_map<uint64_t, bool> distinct;  // hashes of the colours seen, up to the limit
+    size_t used = 0, splits = 0;
+    auto same = [&](uint32_t a, size_t b) {
+      return std::equal(&soup.face_colors[3 * size_t{a}], &soup.face_colors[3 * size_t{a}] + 3,
+                        &soup.face_colors[3 * b]);
+    };
+    for (size_t f = 0; f < soup.face_count(); ++f) {
+      if (!wanted[c.face_component[f]]) continue;
+      if (distinct.size() <= kMaxSeamColors) {
+        uint64_t h = 1469598103934665603ull;
+        for (int a = 0; a < 3; ++a) {
+          uint32_t bits;
+          const float x = soup.face_colors[3 * f + a] + 0.0f;
+          std::memcpy(&bits, &x, sizeof bits);
+          h = (h ^ bits) * 1099511628211ull;
+        }
+        distinct.emplace(h, true);
+      }
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = soup.indices[3 * f + k];
+        if (first[v] == UINT32_MAX) {
+          first[v] = static_cast<uint32_t>(f);
+          ++used;
+        } else if (!split[v] && !same(first[v], f)) {
+          split[v] = true;
+          ++splits;
+        }
+      }
+    }
+    if (distinct.size() > kMaxSeamColors &&
+        static_cast<double>(splits) > kMaxNormalSplitFraction * static_cast<double>(used)) {
+      std::vector<double> sum(3 * soup.vertex_count(), 0.0);
+      std::vector<uint32_t> count(soup.vertex_count(), 0);
+      for (size_t f = 0; f < soup.face_count(); ++f) {
+        if (!wanted[c.face_component[f]]) continue;
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t v = soup.indices[3 * f + k];
+          for (int a = 0; a < 3; ++a) sum[3 * size_t{v} + a] += soup.face_colors[3 * f + a];
+          ++count[v];
+        }
+      }
+      blended.assign(3 * soup.vertex_count(), 0.0f);
+      for (size_t v = 0; v < soup.vertex_count(); ++v) {
+        for (int a = 0; a < 3; ++a) {
+          if (count[v] > 0) blended[3 * v + a] = static_cast<float>(sum[3 * v + a] / count[v]);
+        }
+      }
+      if (notes) {
+        notes->push_back("face colours blended per vertex: more than " +
+                         std::to_string(kMaxSeamColors) + " colours, differing at " +
+                         std::to_string(splits) + " of " + std::to_string(used) +
+                         " vertices (a colour sampled face by face; splitting would leave "
+                         "nothing to decimate)");
+      }
+    }
+  }
+  auto color_of = [&](size_t face, uint32_t vertex) -> const float* {
+    if (!blended.empty()) return &blended[3 * size_t{vertex}];
+    return face_colored ? &soup.face_colors[3 * face] : &soup.vertex_colors[3 * size_t{vertex}];
+  };
   const bool textured = !soup.texcoord_indices.empty();
   bool normals = !soup.normal_indices.empty();
   auto normal_of = [&](size_t corner) {
@@ -191,12 +285,13 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
       }
     }
   }
-  // A mesh vertex per distinct (soup vertex, normal, uv), numbered in order of first use.
+  // A mesh vertex per distinct (soup vertex, normal, uv, colour), numbered in order of first
+  // use: values [0, 3) the normal, [3, 5) the uv, [5, 8) the colour.
   struct Key {
     uint32_t vertex;
-    float values[5];
+    float values[8];
     bool operator==(const Key& o) const {
-      return vertex == o.vertex && std::equal(values, values + 5, o.values);
+      return vertex == o.vertex && std::equal(values, values + 8, o.values);
     }
   };
   struct KeyHash {
@@ -212,24 +307,21 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
   };
   std::unordered_map<Key, uint32_t, KeyHash> index_of;
   std::vector<uint32_t> soup_vertex;  // of each mesh vertex
-  std::vector<double> color_sum;      // per soup vertex
-  std::vector<uint32_t> color_count;
-  if (colored) {
-    color_sum.assign(3 * soup.vertex_count(), 0.0);
-    color_count.assign(soup.vertex_count(), 0);
-  }
   for (size_t f = 0; f < soup.face_count(); ++f) {
     if (!wanted[c.face_component[f]]) continue;
     for (int k = 0; k < 3; ++k) {
       const size_t corner = 3 * f + k;
       const uint32_t v = soup.indices[corner];
-      Key key{v, {0, 0, 0, 0, 0}};
+      Key key{v, {0, 0, 0, 0, 0, 0, 0, 0}};
       // + 0.0f: -0 and +0 are one value.
       if (normals) {
         for (int a = 0; a < 3; ++a) key.values[a] = normal_of(corner)[a] + 0.0f;
       }
       if (textured) {
         for (int a = 0; a < 2; ++a) key.values[3 + a] = texcoord_of(corner)[a] + 0.0f;
+      }
+      if (colored) {
+        for (int a = 0; a < 3; ++a) key.values[5 + a] = color_of(f, v)[a] + 0.0f;
       }
       const auto [it, inserted] = index_of.emplace(key, static_cast<uint32_t>(soup_vertex.size()));
       if (inserted) {
@@ -239,27 +331,14 @@ meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classificat
         if (normals)
           mesh.vertex_normals.insert(mesh.vertex_normals.end(), key.values, key.values + 3);
         if (textured) mesh.texcoords.insert(mesh.texcoords.end(), key.values + 3, key.values + 5);
+        if (colored)
+          mesh.vertex_colors.insert(mesh.vertex_colors.end(), key.values + 5, key.values + 8);
       }
       mesh.indices.push_back(it->second);
-      if (colored) {
-        for (int a = 0; a < 3; ++a) color_sum[3 * size_t{v} + a] += soup.face_colors[3 * f + a];
-        ++color_count[v];
-      }
     }
   }
-  if (colored) {
-    // Every copy of a split vertex gets the colour of the whole vertex: colours have no seams.
-    mesh.vertex_colors.resize(mesh.positions.size());
-    for (size_t i = 0; i < soup_vertex.size(); ++i) {
-      const uint32_t v = soup_vertex[i];
-      for (int a = 0; a < 3; ++a) {
-        mesh.vertex_colors[3 * i + a] =
-            static_cast<float>(color_sum[3 * size_t{v} + a] / color_count[v]);
-      }
-    }
-  }
-  if (notes && (normals || textured))
-    note_vertex_copies(soup, soup_vertex, normals, textured, notes);
+  if (notes && (normals || textured || colored))
+    note_vertex_copies(soup, soup_vertex, normals, textured, colored, notes);
   return mesh;
 }
 
@@ -331,13 +410,18 @@ stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classifi
       area_sum += area;
       if (!soup.face_colors.empty()) {
         for (int k = 0; k < 3; ++k) rgb[k] += area * soup.face_colors[3 * size_t{f} + k];
+      } else if (!soup.vertex_colors.empty()) {  // the mean of its corners' colours
+        for (int corner = 0; corner < 3; ++corner) {
+          const uint32_t v = soup.indices[3 * size_t{f} + corner];
+          for (int k = 0; k < 3; ++k) rgb[k] += area / 3 * soup.vertex_colors[3 * size_t{v} + k];
+        }
       }
       group_area[soup.face_groups.empty() ? 0 : soup.face_groups[f]] += area + 1e-300;
     }
     a.vertex_offsets.push_back(static_cast<uint32_t>(a.positions.size() / 3));
     a.triangle_offsets.push_back(static_cast<uint32_t>(a.indices.size() / 3));
     stochastic::Color color = default_color;
-    if (!soup.face_colors.empty() && area_sum > 0) {
+    if ((!soup.face_colors.empty() || !soup.vertex_colors.empty()) && area_sum > 0) {
       for (int k = 0; k < 3; ++k) color[k] = static_cast<float>(rgb[k] / area_sum);
     }
     a.colors.push_back(color);

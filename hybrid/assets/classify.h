@@ -44,22 +44,28 @@ struct Classification {
 
 Classification classify(const TriangleSoup& soup, const ClassificationSettings& settings = {});
 
-// The element-detail components as one mesh (vertices compacted; face colours become vertex
-// colours by averaging over the faces around each vertex, when the soup has them).
-// Normals and texture coordinates (when the soup has them) become vertex attributes. A soup
-// vertex whose corners carry different values becomes one mesh vertex per distinct value, at
-// the same position: a UV seam or a hard edge is a boundary in the mesh's topology, which meshlod
-// keeps closed by locking it (meshlod::DecimationSettings::lock_seams). Texture coordinates are
-// always split so; normals are dropped instead when more than kMaxNormalSplitFraction of the
-// vertices have several (a faceted mesh, e.g. flat-shaded per-face normals: they follow the
-// faces, which a renderer reproduces from the geometry, and splitting every vertex would leave
-// nothing to decimate). `notes` (optional) receives what was split or dropped, in words.
+// The element-detail components as one mesh (vertices compacted). Normals, texture coordinates
+// and colours (a face's colour on each of its corners, else the vertex's own) become vertex
+// attributes. A soup vertex whose corners carry different values becomes one mesh vertex per
+// distinct value, at the same position: a UV seam, a hard edge or a colour seam (faces of two
+// colours meeting) is a boundary in the mesh's topology, which meshlod
+// keeps closed by locking it (meshlod::DecimationSettings::lock_seams). Texture coordinates and
+// colours are always split so (a colour is never blended across faces); normals are dropped instead
+// when more than kMaxNormalSplitFraction of the vertices have several (a faceted mesh, e.g.
+// flat-shaded per-face normals: they follow the faces, which a renderer reproduces from the
+// geometry, and splitting every vertex would leave nothing to decimate). `notes` (optional)
+// receives what was split or dropped, in words. Face colours are split so when the element detail
+// has at most kMaxSeamColors distinct face colours (materials, labels, painted regions) or they
+// differ at no more than kMaxNormalSplitFraction of its vertices; otherwise they are a colour
+// sampled face by face (the generated rock and terrain), which is blended per vertex as the mean of
+// its faces' colours, since splitting nearly every vertex would leave nothing to decimate.
 constexpr double kMaxNormalSplitFraction = 0.1;
+constexpr size_t kMaxSeamColors = 256;
 meshlod::Mesh extract_element_detail(const TriangleSoup& soup, const Classification& c,
                                      std::vector<std::string>* notes = nullptr);
 
 // The aggregate components as elements, in import order: colour = area-weighted mean face
-// colour (default_color when the soup has none), group = the most common face group, with
+// colour (a face's own, else the mean of its vertices'; default_color when the soup has none), group = the most common face group, with
 // group ids renumbered densely from 0, scaling kind by stochastic::choose_scaling (width only
 // for elements at least 4 times longer than wide). group_names receives each dense group's name.
 stochastic::Aggregate extract_aggregate(const TriangleSoup& soup, const Classification& c,

@@ -1,4 +1,5 @@
-// Imported geometry before classification: triangles with optional per-face colour and group.
+// Imported geometry before classification: triangles with optional per-face or per-vertex colour
+// and group.
 #pragma once
 
 #include <array>
@@ -35,6 +36,9 @@ struct TriangleSoup {
   std::vector<uint32_t> normal_indices;
   std::vector<float> texcoords;  // 2 per texture coordinate (u, v)
   std::vector<uint32_t> texcoord_indices;
+  // A face colour is the face's and a vertex colour its vertex's: where either differs between
+  // the faces around a vertex (a colour seam), extract_element_detail splits the vertex as it
+  // does at a UV seam, so no colour is blended across the seam. With both, face_colors wins.
 
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return indices.size() / 3; }

@@ -23,8 +23,17 @@ run(${THICKET} simplify ${WORK_DIR}/scene.json -o ${WORK_DIR}/frame --no-simplif
 # Far away (1000 units), the 4000-leaf plant must be simplified: fewer elements kept.
 run(${WORK_DIR}/build/simplify_for_camera ${WORK_DIR}/frame/plant.ply 1000)
 message(STATUS "${last_output}")
-if(NOT last_output MATCHES "aggregate: 4000 elements in 2 groups")
-  message(FATAL_ERROR "the example did not classify the plant as 4000 elements in 2 groups")
+# The library finds the same groups in the file as the command line does (thicket classify: its
+# materials, split by colour populations; the file's exact sRGB colours and group property).
+execute_process(COMMAND ${THICKET} classify ${WORK_DIR}/frame/plant.ply --json
+                OUTPUT_VARIABLE report RESULT_VARIABLE code)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "thicket classify failed on the written plant")
+endif()
+string(JSON groups LENGTH "${report}" aggregate groups)
+if(groups LESS 2 OR NOT last_output MATCHES "aggregate: 4000 elements in ${groups} groups")
+  message(FATAL_ERROR "the example did not classify the plant as 4000 elements in the ${groups} "
+                      "groups thicket classify finds (at least the generator's 2 materials)")
 endif()
 if(NOT last_output MATCHES "kept ([0-9]+) of 4000 \\(stochastic simplification\\)")
   message(FATAL_ERROR "the example did not simplify the far plant")
