@@ -15,23 +15,8 @@ namespace {
 
 using testing::horizontal_quad;
 using testing::looking_down;
-
-constexpr float kPi = 3.14159265358979323846f;
-
-Lighting overhead_sun() {
-  Lighting lighting;
-  lighting.sun_direction = {0.f, 1.f, 0.f};
-  lighting.sun_irradiance = {kPi, kPi, kPi};  // radiance rho where lit
-  lighting.sky_radiance = {0.f, 0.f, 0.f};
-  return lighting;
-}
-
-RenderSettings no_sky(int samples_per_axis) {
-  RenderSettings settings;
-  settings.sky_samples = 0;
-  settings.samples_per_axis = samples_per_axis;
-  return settings;
-}
+using testing::no_sky;
+using testing::overhead_sun;
 
 // Two prototypes, each a large horizontal quad: `low` at y = 1 (albedo 0.2) and `high` at y = 2
 // (albedo 0.8), each placed once at the origin, `high` seen by the paths [0, w), `low` by the

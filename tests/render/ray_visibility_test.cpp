@@ -16,20 +16,12 @@ namespace {
 
 using testing::horizontal_quad;
 using testing::looking_down;
-
-constexpr float kPi = 3.14159265358979323846f;
+using testing::no_sky;
+using testing::overhead_sun;
 
 // A floor lit by a vertical sun (E = pi, rho = 0.5: radiance 0.5 where lit), no sky, under a
 // large occluder at y = 1 between it and the sun. A camera below the occluder sees the floor; one
 // above it sees the occluder, or through it when the camera does not see it.
-Lighting overhead_sun() {
-  Lighting lighting;
-  lighting.sun_direction = {0.f, 1.f, 0.f};
-  lighting.sun_irradiance = {kPi, kPi, kPi};
-  lighting.sky_radiance = {0.f, 0.f, 0.f};
-  return lighting;
-}
-
 Scene floor_under_occluder(const RayVisibility& occluder) {
   Scene scene;
   scene.meshes.push_back(horizontal_quad(-100.f, 100.f, -100.f, 100.f, 0.f));
@@ -40,13 +32,6 @@ Scene floor_under_occluder(const RayVisibility& occluder) {
   scene.meshes.back().object_id = 2;
   scene.meshes.back().visibility = occluder;
   return scene;
-}
-
-RenderSettings no_sky(int samples_per_axis) {
-  RenderSettings settings;
-  settings.sky_samples = 0;
-  settings.samples_per_axis = samples_per_axis;
-  return settings;
 }
 
 TEST(RayVisibility, CameraOnlyGeometryIsSeenAndCastsNoShadow) {

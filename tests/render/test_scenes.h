@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "render/camera.h"
+#include "render/lighting.h"
 #include "render/mesh.h"
+#include "render/renderer.h"
 
 namespace thicket::render::testing {
 
@@ -22,6 +24,25 @@ inline void add_quad(TriangleMesh& mesh, const Vec3f& p0, const Vec3f& p1, const
   for (const Vec3f& p : {p0, p1, p2, p3})
     mesh.positions.insert(mesh.positions.end(), p.begin(), p.end());
   for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) mesh.indices.push_back(base + i);
+}
+
+// A vertical sun of irradiance pi and no sky: a lit surface of albedo rho has radiance rho, a
+// shadowed one 0.
+inline Lighting overhead_sun() {
+  Lighting lighting;
+  lighting.sun_direction = {0.f, 1.f, 0.f};
+  const float pi = 3.14159265358979323846f;
+  lighting.sun_irradiance = {pi, pi, pi};
+  lighting.sky_radiance = {0.f, 0.f, 0.f};
+  return lighting;
+}
+
+// Settings without sky rays (only the sun's shadow ray per sample), n x n samples per pixel.
+inline RenderSettings no_sky(int samples_per_axis) {
+  RenderSettings settings;
+  settings.sky_samples = 0;
+  settings.samples_per_axis = samples_per_axis;
+  return settings;
 }
 
 // A horizontal square at height y spanning [x0, x1] x [z0, z1].
