@@ -67,7 +67,14 @@ const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<Texture
                                    const std::string& name) {
   if (texture.empty()) return nullptr;
   if (!textures) textures = std::make_unique<TextureSampler>();
-  const TextureBinding* binding = textures->bind(texture, positions, texcoords, indices, quads, name);
+  const TextureBinding* binding = nullptr;
+  try {
+    binding = textures->bind(texture, positions, texcoords, indices, quads, name);
+  } catch (...) {
+    // A texture that cannot be read: the geometry is not attached yet, so nothing else holds it.
+    rtcReleaseGeometry(geometry);
+    throw;
+  }
   if (binding->alpha) {
     rtcSetGeometryUserData(geometry, const_cast<TextureBinding*>(binding));
     rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter);
