@@ -19,7 +19,8 @@ namespace thicket::hybrid {
 //         and MeshLab write them;
 //   .off  [ST][C][N]OFF through CGAL's reader: vertex and face colours (sRGB-encoded; bytes
 //         0..255 when all three are integers, else floats 0..1, as CGAL decides), normals and
-//         texture coordinates; a plain OFF whose faces end in a colour is read as COFF.
+//         texture coordinates; face colours need a COFF header (off_check.cpp refuses a plain OFF with
+//         them, and any line CGAL's scanner could read otherwise than it does).
 // Normals and texture coordinates are kept per face corner (TriangleSoup) from .obj (vn, vt: when
 // every corner has one), .ply (vertex nx ny nz; s t, u v, texture_u texture_v or texture_s
 // texture_t) and .off. Polygons are triangulated; coincident vertices are welded (weld.h:
