@@ -326,14 +326,9 @@ TriangleSoup load_ply(const std::string& path) {
 }
 
 TriangleSoup load_off(const std::string& path) {
-  const OffLayout layout = off_check(path);  // a well-formed file from here on, or InputError
+  off_check(path);  // a well-formed file from here on (as CGAL reads it), or InputError
   std::ifstream file(path, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  // CGAL reads face colours only under a COFF header; a plain OFF whose faces end in a colour
-  // (as Princeton's files and older thicket output do) is read as the COFF it is.
-  if (layout.face_colors && !layout.colors && !layout.vertex_extras) {
-    text.insert(layout.header_offset + (layout.textures ? 2 : 0), "C");
-  }
   std::istringstream in(text);
   PlyContents off;
   std::vector<Kernel::Vector_3> normals;
