@@ -326,9 +326,14 @@ TriangleSoup load_ply(const std::string& path) {
 }
 
 TriangleSoup load_off(const std::string& path) {
-  off_check(path);  // a well-formed file from here on (as CGAL reads it), or InputError
+  const OffLayout layout = off_check(path);  // a well-formed file from here on, or InputError
   std::ifstream file(path, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  // CGAL's File_scanner_OFF sets the index of a vertex's texture coordinates (first_color_index
+  // + color_entries) only under a C header, and reads them from uninitialised indices without
+  // one (found by fuzz_off: "STOFF" overran its buffer). Read as STCOFF, whose colour count it
+  // computes as 0 for these lines (off_check refused colours under a header without C).
+  if (layout.textures && !layout.colors) text.insert(layout.header_offset + 2, "C");
   std::istringstream in(text);
   PlyContents off;
   std::vector<Kernel::Vector_3> normals;

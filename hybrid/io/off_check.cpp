@@ -111,7 +111,10 @@ OffLayout off_check(const std::string& path) {
     tokens >> nv;
   }
   if (!(tokens >> nf)) throw fail("missing the face count");
-  tokens >> ne;
+  // The edge count is required: CGAL's header reader reads it with >>, across the line end, and a
+  // file without one has its first coordinate taken for it and every vertex line shifted by one
+  // value (found by fuzz_off: the shifted line overran the scanner's colour read).
+  if (!(tokens >> ne)) throw fail("missing the edge count (the counts line is: vertices faces edges)");
   {
     // Nothing after the counts: CGAL and this check must agree on where the vertices start.
     std::string extra;

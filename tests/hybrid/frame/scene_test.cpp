@@ -103,6 +103,10 @@ TEST(MeshImport, ErrorsNameTheFileAndLine) {
   EXPECT_EQ(message(dir + "/truncated.off"), dir + "/truncated.off:7: file ends after 1 of 2 faces");
   std::ofstream(dir + "/huge.off") << "OFF\n1000000000 1 0\n0 0 0\n";
   EXPECT_NE(message(dir + "/huge.off").find("do not fit in a file of"), std::string::npos);
+  // Without the edge count CGAL would take the first coordinate for it and misread every line.
+  std::ofstream(dir + "/two-counts.off") << "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(message(dir + "/two-counts.off"),
+            dir + "/two-counts.off:2: missing the edge count (the counts line is: vertices faces edges)");
   std::ofstream(dir + "/index.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
   EXPECT_EQ(message(dir + "/index.off"), dir + "/index.off:6: vertex index 7 out of range");
   std::ofstream(dir + "/nan.obj") << "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n";

@@ -71,6 +71,40 @@ TEST(MeshImport, PlyWithFaceColours) {
   EXPECT_FLOAT_EQ(soup.face_colors[5], blue);
 }
 
+// Texture coordinates under an ST header without C: CGAL's scanner finds them from indices it
+// sets only for C headers, so thicket reads such a file as STCOFF. Each vertex's (s, t) must be
+// the one written on its line, with and without normals before them.
+TEST(MeshImport, OffTextureCoordinatesWithoutColoursAreReadAsWritten) {
+  for (const std::string header : {"STOFF", "STNOFF"}) {
+    const bool normals = header == "STNOFF";
+    std::ofstream out(temp(header + ".off"));
+    out << header << "\n3 1 0\n";
+    const float st[3][2] = {{0.25f, 0.5f}, {0.75f, 0.125f}, {0.0625f, 1.0f}};
+    const float xyz[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    for (int v = 0; v < 3; ++v) {
+      out << xyz[v][0] << " " << xyz[v][1] << " " << xyz[v][2];
+      if (normals) out << " 0 0 1";
+      out << " " << st[v][0] << " " << st[v][1] << "\n";
+    }
+    out << "3 0 1 2\n";
+    out.close();
+    const TriangleSoup soup = load_mesh(temp(header + ".off"));
+    ASSERT_EQ(soup.face_count(), 1u) << header;
+    ASSERT_EQ(soup.texcoord_indices.size(), 3u) << header;
+    EXPECT_TRUE(soup.face_colors.empty() && soup.vertex_colors.empty()) << header;
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t t = soup.texcoord_indices[c];
+      const uint32_t p = soup.indices[c];
+      // The corner's uv belongs to the corner's point (welding may reorder vertices).
+      int v = 0;
+      while (v < 3 && !(soup.positions[3 * p] == xyz[v][0] && soup.positions[3 * p + 1] == xyz[v][1])) ++v;
+      ASSERT_LT(v, 3) << header;
+      EXPECT_FLOAT_EQ(soup.texcoords[2 * t], st[v][0]) << header << " corner " << c;
+      EXPECT_FLOAT_EQ(soup.texcoords[2 * t + 1], st[v][1]) << header << " corner " << c;
+    }
+  }
+}
+
 TEST(MeshImport, PlyErrors) {
   std::ofstream(temp("huge.ply")) << "ply\nformat ascii 1.0\nelement vertex 999999999\n"
                                      "property float x\nproperty float y\nproperty float z\n"
