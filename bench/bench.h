@@ -117,6 +117,10 @@ struct BenchOptions {
   // have their occluder set (SimplificationSettings::occluders; off: the kept elements occlude).
   int fidelity_samples_per_axis = 4;
   bool fidelity_occluders = false;
+  // fidelity: SimplificationSettings::visibility_correction, and the assets to run by name
+  // (select_fidelity_assets; empty: the suite's four).
+  bool fidelity_visibility_correction = false;
+  std::vector<std::string> fidelity_assets;
   // fidelity: the footprint lambda model instead of the paper's linear one
   // (simplification.lambda_model).
   bool fidelity_footprint_lambda = false;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/escape_weights.h"
 #include "render/ray_visibility.h"
 #include "render/vec3.h"
 
@@ -37,6 +38,9 @@ struct CurveSet {
   float lambda = 1.f;                 // detail level, for the lambda channel only
   std::vector<float> points_end;      // 4 floats per control point at frame time 1; or empty
   RayVisibility visibility;           // which rays see it (ray_visibility.h); default: all
+  // What an escaping secondary ray from this geometry is worth (escape_weights.h): set on a
+  // simplified aggregate's kept elements by the visibility calibration; default: 1.
+  EscapeWeights escape;
   size_t point_count() const { return points.size() / 4; }
   size_t segment_count() const { return indices.size(); }
   // Segments a and a + 1 are consecutive pieces of one curve (a chain) when they share their

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/escape_weights.h"
 #include "render/ray_visibility.h"
 #include "render/texture.h"
 #include "render/vec3.h"
@@ -25,6 +26,9 @@ struct QuadMesh {
   float lambda = 1.f;                // detail level, for the lambda channel only
   std::vector<float> positions_end;  // 3 floats per vertex at frame time 1; or empty (static)
   RayVisibility visibility;          // which rays see it (ray_visibility.h); default: all
+  // What an escaping secondary ray from this geometry is worth (escape_weights.h): set on a
+  // simplified aggregate's kept elements by the visibility calibration; default: 1.
+  EscapeWeights escape;
   // Smooth shading, as for TriangleMesh: 3 floats per vertex, or empty (flat); interpolated over
   // each of the quad's two triangles.
   std::vector<float> vertex_normals;

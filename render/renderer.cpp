@@ -220,17 +220,24 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     for (int k = 0; k < count; ++k) {
       if (!shadow_valid[k]) continue;
       ++rays;
-      if (shadow.tfar[k] < 0.f) sun_weight[k] = 0.f;  // Embree sets tfar to -inf on a hit
+      if (shadow.tfar[k] < 0.f) {
+        sun_weight[k] = 0.f;  // Embree sets tfar to -inf on a hit
+      } else if (hits[k].escape) {
+        sun_weight[k] *= hits[k].escape->at(-dot(directions[k], tracer.sun_l));
+      }
     }
   }
 
   // Sky: rho * L_sky * V_sky, V_sky estimated with cosine-weighted rays (the cosine and the pdf
   // cancel, so the estimate is the unoccluded fraction).
   const int sky_samples = tracer.settings.sky_samples;
-  int unoccluded[kPacket] = {};
+  // Escaped sky rays, each counted 1 or its escape weight (escape_weights.h). Small whole
+  // numbers are exact in a float, so geometry without weights shades as it did with a count.
+  float unoccluded[kPacket] = {};
   for (int round = 0; round < sky_samples; ++round) {
     alignas(64) RTCRay16 sky;
     alignas(64) int sky_valid[kPacket];
+    Vec3f d_sky[kPacket];
     bool any = false;
     const uint32_t dim = kDimSkyFirst + 2u * static_cast<uint32_t>(round);
     for (int k = 0; k < kPacket; ++k) {
@@ -239,6 +246,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       const uint32_t sample = static_cast<uint32_t>(first + k);
       const Vec3f d =
           cosine_direction(hits[k].n, random.uniform(sample, dim), random.uniform(sample, dim + 1));
+      d_sky[k] = d;
       set_ray(sky, k, hits[k].origin, d, 0.f, times[k],
               secondary_mask(tracer, random, sample,
                              kDimSkySlotFirst + static_cast<uint32_t>(round), paths[k]));
@@ -252,7 +260,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
     for (int k = 0; k < count; ++k) {
       if (!sky_valid[k]) continue;
       ++rays;
-      if (!(sky.tfar[k] < 0.f)) ++unoccluded[k];
+      if (sky.tfar[k] < 0.f) continue;
+      unoccluded[k] += hits[k].escape ? hits[k].escape->at(-dot(directions[k], d_sky[k])) : 1.f;
     }
   }
 
@@ -263,7 +272,7 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       continue;
     }
     const float sky_visibility =
-        sky_samples > 0 ? static_cast<float>(unoccluded[k]) / static_cast<float>(sky_samples) : 1.f;
+        sky_samples > 0 ? unoccluded[k] / static_cast<float>(sky_samples) : 1.f;
     for (int c = 0; c < 3; ++c) {
       sums.rgb[c] += s.rho[c] * (sun_weight[k] * tracer.lighting.sun_irradiance[c] +
                                  tracer.lighting.sky_radiance[c] * sky_visibility);

@@ -52,6 +52,8 @@ struct Shading {
   float distance = std::numeric_limits<float>::infinity();
   uint32_t object_id = kNoObject;
   float lambda = 0.f;
+  // The hit geometry's weights for escaping secondary rays (escape_weights.h), or null (1).
+  const EscapeWeights* escape = nullptr;
 };
 
 // The shading of a camera ray (origin, direction) that hit Embree geometry geom_id, primitive
@@ -199,17 +201,20 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
       s.rho = triangle_albedo(*ref->triangles, prim_id, u, v);
       object_id = ref->triangles->object_id;
       s.lambda = ref->triangles->lambda;
+      if (ref->triangles->escape.active) s.escape = &ref->triangles->escape;
       break;
     case GeometryRef::Kind::kQuads:
       s.rho = face_albedo(ref->quads->face_colors, ref->quads->color, prim_id);
       object_id = ref->quads->object_id;
       s.lambda = ref->quads->lambda;
+      if (ref->quads->escape.active) s.escape = &ref->quads->escape;
       break;
     case GeometryRef::Kind::kCurves: {
       const CurveSet& c = *ref->curves;
       s.rho = face_albedo(c.segment_colors, c.color, prim_id);
       object_id = c.object_id;
       s.lambda = c.lambda;
+      if (c.escape.active) s.escape = &c.escape;
       const uint32_t first = c.indices[prim_id];
       const uint32_t count = c.basis == CurveBasis::kBezier ? 4u : 2u;
       for (uint32_t k = 0; k < count; ++k)

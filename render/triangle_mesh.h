@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/escape_weights.h"
 #include "render/ray_visibility.h"
 #include "render/texture.h"
 #include "render/vec3.h"
@@ -35,6 +36,9 @@ struct TriangleMesh {
                        // only read for the lambda channel (Image::lambda), never for shading
   std::vector<float> positions_end;  // 3 floats per vertex at frame time 1; or empty (static)
   RayVisibility visibility;          // which rays see it (ray_visibility.h); default: all
+  // What an escaping secondary ray from this geometry is worth (escape_weights.h): set on a
+  // simplified aggregate's kept elements by the visibility calibration; default: 1.
+  EscapeWeights escape;
   // Smooth shading (see renderer.h): 3 floats per vertex, need not be unit, pointing to the front
   // side; interpolated over each triangle for shading. Empty: flat, every hit shaded with its
   // face's geometric normal. Read in place, never copied, under the lifetime rule above.

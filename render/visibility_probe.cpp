@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,7 @@ RTCScene build(EmbreeContext& embree, const TriangleMesh& mesh) {
 
 struct RayOutcome {
   bool hit = false, visible = false;
+  int bin = 0;  // of cos(v, w)
 };
 
 // Probe ray k: its direction and aim from four hashed numbers, then the cosine ray from two more.
@@ -81,13 +83,16 @@ RayOutcome trace(RTCScene seen, RTCScene occluding, const VisibilityProbe& probe
   shadow.dir_x = w[0], shadow.dir_y = w[1], shadow.dir_z = w[2];
   shadow.tnear = 0.f, shadow.tfar = 1e30f, shadow.mask = ~0u;
   rtcOccluded1(occluding, &context, &shadow);
-  return {true, shadow.tfar >= 0.f};  // Embree sets tfar to -inf when occluded
+  const float towards_viewer = -dot(d, w);
+  // Embree sets tfar to -inf when occluded.
+  return {true, shadow.tfar >= 0.f, view_cosine_bin(towards_viewer, probe.view_bins)};
 }
 
 }  // namespace
 
 ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occluding,
                              const VisibilityProbe& probe) {
+  if (probe.view_bins < 1) throw std::invalid_argument("probe_visibility: view_bins < 1");
   FlushDenormalsScope denormals;
   EmbreeContext embree;
   RTCScene a = build(embree, seen), b = build(embree, occluding);
@@ -103,8 +108,14 @@ ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occlu
   rtcReleaseScene(b);
   embree.check("probing visibility");
   ProbeResult result;
+  result.bin_hits.assign(size_t(probe.view_bins), 0);
+  result.bin_lit.assign(size_t(probe.view_bins), 0);
   size_t lit = 0;
-  for (const RayOutcome& o : outcomes) result.hits += o.hit, lit += o.visible;
+  for (const RayOutcome& o : outcomes) {
+    if (!o.hit) continue;
+    ++result.hits, lit += o.visible;
+    ++result.bin_hits[size_t(o.bin)], result.bin_lit[size_t(o.bin)] += o.visible;
+  }
   if (result.hits > 0) {
     const double p = double(lit) / double(result.hits);
     result.visibility = p;

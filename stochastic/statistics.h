@@ -46,6 +46,11 @@ struct AggregateStatistics {
   // per coverage level (occluders.h calibrated_share), measured with the renderer (hybrid's
   // occluder calibration); empty: not measured, the model's sqrt(lambda).
   std::vector<float> kept_shares;
+  // What an escaping secondary ray from a kept element is worth, per coverage level and bin of
+  // the angle between view and ray: kCoverageLevels rows of render::kEscapeBins weights, measured
+  // with the renderer (hybrid's escape calibration, escape_calibration.h); empty: not measured
+  // (the scene key simplification.visibility_correction measures it), every ray worth 1.
+  std::vector<float> escape_weights;
   double max_extent() const;  // the bounding box's largest side
 };
 

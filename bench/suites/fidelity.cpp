@@ -80,6 +80,40 @@ FidelityConfig fidelity_config(size_t leaves) {
   return c;
 }
 
+std::vector<FidelityAsset> fidelity_extra_assets(size_t leaves) {
+  const auto count = static_cast<uint32_t>(std::max<size_t>(1, leaves));
+  FidelityAsset dense{"shrub-dense", {}};
+  dense.object.name = "shrub-dense";
+  SagebrushSettings d;
+  d.seed = 7, d.leaves = count, d.height = 1.6f, d.width = 0.8f, d.leaves_per_twig = 256;
+  dense.object.source = d;
+  FidelityAsset scattered{"shrub-scattered", {}};
+  scattered.object.name = "shrub-scattered";
+  SagebrushSettings s;
+  s.seed = 3, s.leaves = count, s.leaves_per_twig = 1;
+  scattered.object.source = s;
+  return {dense, scattered};
+}
+
+void select_fidelity_assets(FidelityConfig& config, const std::vector<std::string>& names,
+                            size_t leaves) {
+  if (names.empty()) return;
+  std::vector<FidelityAsset> known = config.assets;
+  for (FidelityAsset& a : fidelity_extra_assets(leaves)) known.push_back(std::move(a));
+  std::vector<FidelityAsset> chosen;
+  for (const std::string& name : names) {
+    auto it = std::find_if(known.begin(), known.end(),
+                           [&](const FidelityAsset& a) { return a.name == name; });
+    if (it == known.end()) {
+      std::string list;
+      for (const FidelityAsset& a : known) list += (list.empty() ? "" : ", ") + a.name;
+      throw std::invalid_argument("unknown fidelity asset '" + name + "' (known: " + list + ")");
+    }
+    chosen.push_back(*it);
+  }
+  config.assets = std::move(chosen);
+}
+
 FidelityConfig fidelity_tiny_config() {
   FidelityConfig c = fidelity_config(1500);
   // Larger leaves, blades and hairs so that 1,500 still make a closed crown, field and coat.
@@ -155,6 +189,7 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   s.render.samples_per_axis = c.samples_per_axis;
   s.render.sky_samples = c.sky_samples;
   s.simplification.occluders = c.occluders;
+  s.simplification.visibility_correction = c.visibility_correction;
   if (c.footprint_lambda) {
     s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
   }
@@ -600,6 +635,8 @@ void fidelity(Runner& run, const BenchOptions& options) {
   FidelityConfig config = fidelity_config(options.fidelity_leaves);
   config.samples_per_axis = options.fidelity_samples_per_axis;
   config.occluders = options.fidelity_occluders;
+  config.visibility_correction = options.fidelity_visibility_correction;
+  select_fidelity_assets(config, options.fidelity_assets, options.fidelity_leaves);
   config.footprint_lambda = options.fidelity_footprint_lambda;
   const auto start = Clock::now();
   const std::vector<FidelityCell> cells = run_fidelity(run, config);
@@ -610,6 +647,12 @@ void fidelity(Runner& run, const BenchOptions& options) {
   if (config.samples_per_axis != 4)
     command += " --spp " + std::to_string(config.samples_per_axis * config.samples_per_axis);
   if (config.occluders) command += " --occluders on";
+  if (config.visibility_correction) command += " --visibility-correction on";
+  if (!options.fidelity_assets.empty()) {
+    std::string list;
+    for (const std::string& a : options.fidelity_assets) list += (list.empty() ? "" : ",") + a;
+    command += " --assets " + list;
+  }
   if (config.footprint_lambda) command += " --lambda-model footprint";
   std::string summary = fidelity_summary(cells, config, command);
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";

@@ -37,6 +37,7 @@ struct FidelityConfig {
   int order_seeds = 4;           // priority orders 1..order_seeds of the simplified object
   int samples_per_axis = 4;      // 16 samples per pixel
   bool occluders = false;        // SimplificationSettings::occluders of the scene
+  bool visibility_correction = false;  // SimplificationSettings::visibility_correction
   bool footprint_lambda = false;  // SimplificationSettings::lambda_model footprint, not linear
   int reference_factor = 2;      // the unsimplified reference: this times the samples per axis
   int sky_samples = 1;           // sky-visibility rays per camera sample
@@ -50,6 +51,14 @@ struct FidelityConfig {
 // the demo plant), the grass field and the furball with 5/8 as many blades and hairs (their
 // generators' 200,000 at the default).
 FidelityConfig fidelity_config(size_t leaves = 320000);
+// More shrubs, for measuring a correction on clumpings it was not made on, chosen by name
+// (thicket bench fidelity --assets): "shrub-dense", 256 leaves a twig, taller and narrower, and
+// "shrub-scattered", one leaf a twig; both with other seeds and `leaves` leaves.
+std::vector<FidelityAsset> fidelity_extra_assets(size_t leaves = 320000);
+// The config's assets, and the extra ones, named in `names` (in that order); all of the
+// config's when `names` is empty. Throws std::invalid_argument naming an unknown asset.
+void select_fidelity_assets(FidelityConfig& config, const std::vector<std::string>& names,
+                            size_t leaves = 320000);
 // A configuration small enough for a unit test (seconds): 1,500 leaves, blades and hairs, two b
 // values, two lights, two order seeds.
 FidelityConfig fidelity_tiny_config();

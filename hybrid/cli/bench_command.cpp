@@ -18,6 +18,8 @@ Command add_bench_command(CLI::App& parent) {
     std::string view = "both";
     int spp = 16;
     std::string occluders = "off";
+    std::string visibility_correction = "off";
+    std::vector<std::string> assets;
     std::string lambda_model = "linear";
   };
   auto options = std::make_shared<Options>();
@@ -61,12 +63,26 @@ Command add_bench_command(CLI::App& parent) {
                   "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
                   "shadow and sky rays their occluder set (the scene key simplification.occluders)")
       ->check(CLI::IsMember({"on", "off"}));
+  app->add_option("--visibility-correction", options->visibility_correction,
+                  "fidelity: on or off (default, as in scenes): whether the kept elements' "
+                  "escaping shadow and sky rays carry the asset's measured escape weights (the "
+                  "scene key simplification.visibility_correction)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app->add_option("--assets", options->assets,
+                  "fidelity: the assets to run, comma-separated (default: sagebrush, grass, "
+                  "furball, sagebrush-cards; also shrub-dense and shrub-scattered)")
+      ->delimiter(',');
   app->add_option("--lambda-model", options->lambda_model,
                   "fidelity: linear (default, as in scenes) or footprint, what Eq 2 takes in place "
                   "of b (the scene key simplification.lambda_model)")
       ->check(CLI::IsMember({"footprint", "linear"}));
   return {app, [options, leaves, common] {
             common->apply();
+            if (options->occluders == "on" && options->visibility_correction == "on") {
+              throw CLI::ValidationError("--visibility-correction",
+                                         "cannot be used with --occluders on (both correct the "
+                                         "kept elements' light, each its own way)");
+            }
             make_output_folder(options->out, "-o");
             bench::BenchOptions settings;
             settings.out_dir = options->out;
@@ -78,6 +94,8 @@ Command add_bench_command(CLI::App& parent) {
             settings.fidelity_samples_per_axis =
                 static_cast<int>(std::lround(std::sqrt(double(options->spp))));
             settings.fidelity_occluders = options->occluders == "on";
+            settings.fidelity_visibility_correction = options->visibility_correction == "on";
+            settings.fidelity_assets = options->assets;
             settings.fidelity_footprint_lambda = options->lambda_model == "footprint";
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;

@@ -196,6 +196,8 @@ void plan_at_detail_scale(FramePlan& frame, const std::vector<PreparedObject>& o
     own.detail_scale = frame.detail_scale;
     // Occluders are for shadow and sky rays: a frame that traces neither makes none.
     own.occluders = own.occluders && (scene.render.shadows || scene.render.sky_samples > 0);
+    own.visibility_correction =
+        own.visibility_correction && (scene.render.shadows || scene.render.sky_samples > 0);
     frame.settings.push_back(own);
     if (frame.prototype[i]) {
       // Nothing of a prototype is simplified or traced at its own place.

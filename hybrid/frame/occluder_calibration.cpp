@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hybrid/frame/detail/probe_setup.h"
 #include "render/visibility_probe.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
@@ -10,14 +11,6 @@
 
 namespace thicket::hybrid {
 namespace {
-
-render::TriangleMesh mesh_of(const std::vector<float>& positions,
-                             const std::vector<uint32_t>& indices) {
-  render::TriangleMesh m;
-  m.positions = positions;
-  m.indices = indices;
-  return m;
-}
 
 // The share at one level: the kept set and an independent set at the occluders' full weight.
 double share_at(const stochastic::Aggregate& a, const stochastic::AggregateStatistics& st,
@@ -30,8 +23,8 @@ double share_at(const stochastic::Aggregate& a, const stochastic::AggregateStati
   stochastic::SimplifiedAggregate independent;
   stochastic::simplify_occluders_into(stochastic::view_of(a), st, s, independent);
   if (kept.indices.empty() || independent.indices.empty()) return 1.0;
-  const render::TriangleMesh k = mesh_of(kept.positions, kept.indices);
-  const render::TriangleMesh i = mesh_of(independent.positions, independent.indices);
+  const render::TriangleMesh k = detail::probe_mesh(kept.positions, kept.indices);
+  const render::TriangleMesh i = detail::probe_mesh(independent.positions, independent.indices);
   const render::ProbeResult on_kept = render::probe_visibility(k, k, probe);
   const render::ProbeResult on_independent = render::probe_visibility(k, i, probe);
   const double spread = on_kept.visibility - on_independent.visibility;
@@ -46,12 +39,8 @@ double share_at(const stochastic::Aggregate& a, const stochastic::AggregateStati
 std::vector<float> measure_kept_shares(const stochastic::Aggregate& a,
                                        const stochastic::AggregateStatistics& st, bool coverage) {
   if (a.triangle_count() == 0) return {};
-  const render::TriangleMesh full = mesh_of(a.positions, a.indices);
-  render::VisibilityProbe probe;
-  for (int c = 0; c < 3; ++c) probe.centre[c] = 0.5f * (st.bounds_min[c] + st.bounds_max[c]);
-  float d2 = 0;
-  for (int c = 0; c < 3; ++c) d2 += std::pow(st.bounds_max[c] - st.bounds_min[c], 2.f);
-  probe.radius = std::max(0.5f * std::sqrt(d2), 1e-30f);
+  const render::TriangleMesh full = detail::probe_mesh(a.positions, a.indices);
+  const render::VisibilityProbe probe = detail::probe_around(st);
   const double v_full = render::probe_visibility(full, full, probe).visibility;
   // Measured at the odd levels (lambda 1/2, 1/4, ...), each even level between its neighbours.
   std::vector<float> shares(stochastic::kCoverageLevels, -1.f);

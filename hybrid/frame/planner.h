@@ -48,6 +48,9 @@ struct AggregatePlan {
   // element-weighted over patches).
   size_t occluder_elements = 0;
   double occluder_weight = 0;
+  // SimplificationSettings::visibility_correction applies: the kept triangle elements' escaping
+  // secondary rays carry the asset's escape weights at this plan's lambda (escape_calibration.h).
+  bool visibility_corrected = false;
   // Measured on the rendered frame (render_frame; 0 until then): the pixels that show the
   // aggregate (render::Image::object_id is its plan's id), and the kept elements per such pixel,
   // elements_rendered / covered_pixels (0 when no pixel shows it).

@@ -13,9 +13,11 @@
 #include "hybrid/assets/hair_asset.h"
 #include "hybrid/assets/vertex_normals.h"
 #include "hybrid/diagnostics.h"
+#include "hybrid/frame/escape_calibration.h"
 #include "hybrid/frame/occluder_calibration.h"
 #include "hybrid/frame/placement.h"
 #include "hybrid/frame/prepared_cache.h"
+#include "hybrid/frame/simplify_object.h"
 #include "hybrid/input_error.h"
 #include "hybrid/io/hair_file.h"
 #include "hybrid/io/mesh_import.h"
@@ -309,6 +311,13 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
           o.statistics.kept_shares.empty()) {
         o.statistics.kept_shares =
             measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
+      }
+      // The escape weights (escape_calibration.h), likewise for an aggregate in one prefix,
+      // measured with the kept elements built as this scene's frames build them.
+      if (settings.visibility_correction && one_prefix && o.has_triangle_elements() &&
+          o.statistics.escape_weights.empty()) {
+        o.statistics.escape_weights =
+            measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings));
       }
       if (!file.empty() && options.write_prepared) save_prepared_object(file, key, o);
     } catch (const InputError& e) {

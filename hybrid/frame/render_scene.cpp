@@ -4,6 +4,8 @@
 #include <optional>
 #include <utility>
 
+#include "hybrid/frame/escape_calibration.h"
+
 namespace thicket::hybrid {
 namespace {
 
@@ -53,6 +55,12 @@ render::TriangleMesh to_render_mesh(SimplifiedPart& part, const PreparedObject& 
   if (part.kind != SimplifiedPart::Kind::kElementDetail && plan.aggregate) {
     mesh.lambda = static_cast<float>(plan.aggregate->lambda);
   }
+  // The kept elements' escaping secondary rays weighted by the asset's measured ratio at the
+  // level rendered (escape_calibration.h); the occluder set and the mesh are never weighted.
+  if (part.kind == SimplifiedPart::Kind::kAggregate && plan.aggregate &&
+      plan.aggregate->visibility_corrected) {
+    mesh.escape = escape_weights_at(o.statistics.escape_weights, plan.aggregate->lambda);
+  }
   return mesh;
 }
 
@@ -96,6 +104,7 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
   quads.object_id = mesh.object_id;
   quads.lambda = mesh.lambda;
   quads.visibility = mesh.visibility;
+  quads.escape = mesh.escape;
   // Textures: the quad's vertices are the triangles' (same positions, same texture coordinates).
   quads.texture = mesh.texture;
   quads.texcoords = mesh.texcoords;

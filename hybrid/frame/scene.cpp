@@ -237,6 +237,11 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("coverage", x.coverage);
   s.get("contrast", x.contrast);
   s.get("occluders", x.occluders);
+  s.get("visibility_correction", x.visibility_correction);
+  if (x.occluders && x.visibility_correction) {
+    s.fail("visibility_correction",
+           "cannot be used with occluders: both correct the kept elements' light, each its own way");
+  }
   s.get("lambda", x.lambda_override);
   s.get("patches", x.patches);
   s.get("patch_blend", x.patch_blend);
@@ -627,6 +632,7 @@ json simplification_json(const SimplificationSettings& x) {
               {"coverage", x.coverage},
               {"contrast", x.contrast},
               {"occluders", x.occluders},
+              {"visibility_correction", x.visibility_correction},
               {"lambda", x.lambda_override},
               {"patches", x.patches},
               {"patch_blend", x.patch_blend},

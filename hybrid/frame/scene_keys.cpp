@@ -124,6 +124,10 @@ const SceneKey kTable[] = {
     key("simplification.occluders", T::boolean, "",
         "a share 1 - sqrt(lambda) of shadow and sky rays sees a disjoint subset of each "
         "simplified aggregate with leaves (stochastic/occluders.h)"),
+    key("simplification.visibility_correction", T::boolean, "",
+        "shadow and sky rays that leave a simplified aggregate's kept elements and escape are "
+        "weighted by the asset's measured escape ratio, whole over kept "
+        "(hybrid/frame/escape_calibration.h)"),
     key("simplification.lambda", T::number, "fraction of the elements",
         "the fraction kept of every aggregate that may be simplified, for experiments; 0: from "
         "the screen size (Eq 1-2)")

@@ -154,14 +154,7 @@ void simplify_by_patch(PreparedObject& o, const stochastic::SimplifySettings& s,
 // The aggregate's kept elements (and occluders) as `a` plans them.
 void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const SimplificationSettings& settings,
                         SimplifiedObject& out) {
-  stochastic::SimplifySettings s;
-  s.lambda = a.lambda;
-  s.transition = settings.transition;
-  s.area_correction = settings.area;
-  s.depth_correction = settings.depth;
-  s.coverage_correction = settings.coverage;
-  s.contrast_correction = settings.contrast;
-  s.alpha = a.alpha;
+  stochastic::SimplifySettings s = frame_simplify_settings(settings, a.lambda, a.alpha);
   // The asset's measured share of secondary rays for its kept elements (occluder calibration),
   // or the model's sqrt(lambda) when it has none.
   s.occluder_share = stochastic::calibrated_share(o.statistics.kept_shares, a.lambda);
@@ -177,6 +170,19 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
 }
 
 }  // namespace
+
+stochastic::SimplifySettings frame_simplify_settings(const SimplificationSettings& settings,
+                                                     double lambda, double alpha) {
+  stochastic::SimplifySettings s;
+  s.lambda = lambda;
+  s.transition = settings.transition;
+  s.area_correction = settings.area;
+  s.depth_correction = settings.depth;
+  s.coverage_correction = settings.coverage;
+  s.contrast_correction = settings.contrast;
+  s.alpha = alpha;
+  return s;
+}
 
 double record_progressive_mesh(PreparedObject& o) {
   if (o.progressive || !o.has_mesh()) return 0;

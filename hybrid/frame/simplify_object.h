@@ -47,6 +47,11 @@ SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCa
                                  const ShadowQuery* shadows = nullptr,
                                  const render::ThinLensCamera* lens = nullptr);
 
+// The stochastic step's settings as frames use them: `settings`' band and corrections, at
+// lambda and Eq 23's alpha (the occluder share left to the caller).
+stochastic::SimplifySettings frame_simplify_settings(const SimplificationSettings& settings,
+                                                     double lambda = 1.0, double alpha = 1.0);
+
 // Records the object's progressive mesh, or loads it from its cache file, unless it has one or
 // no mesh; returns the seconds it took (0 when there was nothing to do). simplify_object calls it
 // on the first decimated plan; thicket prepare calls it for every mesh, so that renders sharing

@@ -26,6 +26,7 @@ nlohmann::json to_json(const ObjectPlan& p) {
                       {"elements_rendered", a.elements_rendered},
                       {"occluder_elements", a.occluder_elements},
                       {"occluder_weight", a.occluder_weight},
+                      {"visibility_corrected", a.visibility_corrected},
                       {"covered_pixels", a.covered_pixels},
                       {"elements_per_pixel", a.elements_per_pixel}};
     // Infinite for an element file without the elements' length (the paper's linear model).

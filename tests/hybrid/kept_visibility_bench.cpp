@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "bench/demo.h"
 #include "hybrid/frame/prepared_object.h"
@@ -19,10 +20,14 @@
 namespace thicket::hybrid {
 namespace {
 
+// Bins of cos(view, light) the ratio is also reported in (bin 0: the light opposite the view).
+constexpr int kBins = 4;
+
 struct Shrub {
   PreparedObject object;
   render::VisibilityProbe probe;
   double v_full = 0;
+  render::ProbeResult full;
 };
 
 // The fidelity suite's sagebrush: 320,000 leaves in twigs, imported as a scene imports it.
@@ -41,10 +46,12 @@ const Shrub& shrub() {
     }
     out->probe.radius = 0.5f * std::sqrt(d2);
     out->probe.rays = 400000;  // standard error of each visibility about 0.0014
+    out->probe.view_bins = kBins;
     render::TriangleMesh full;
     full.positions = out->object.aggregate.positions;
     full.indices = out->object.aggregate.indices;
-    out->v_full = render::probe_visibility(full, full, out->probe).visibility;
+    out->full = render::probe_visibility(full, full, out->probe);
+    out->v_full = out->full.visibility;
     return out;
   }();
   return *s;
@@ -68,6 +75,14 @@ void BM_KeptVisibility(benchmark::State& state) {
   state.counters["v_kept"] = kept_result.visibility;
   state.counters["v_kept_error"] = kept_result.standard_error;
   state.counters["ratio_pct"] = 100.0 * (kept_result.visibility / s.v_full - 1.0);
+  for (int b = 0; b < kBins; ++b) {
+    auto p = [&](const render::ProbeResult& r) {
+      return double(r.bin_lit[size_t(b)]) / double(std::max<size_t>(1, r.bin_hits[size_t(b)]));
+    };
+    state.counters["bin" + std::to_string(b) + "_pct"] = 100.0 * (p(kept_result) / p(s.full) - 1.0);
+    state.counters["bin" + std::to_string(b) + "_share"] =
+        double(s.full.bin_hits[size_t(b)]) / double(std::max<size_t>(1, s.full.hits));
+  }
 }
 BENCHMARK(BM_KeptVisibility)
     ->ArgName("lambda_x1000")

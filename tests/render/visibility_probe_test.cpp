@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 namespace thicket::render {
 namespace {
 
@@ -33,6 +35,37 @@ TEST(VisibilityProbe, NothingAboveMeansLitAndARoofShadesTheUpperSide) {
   EXPECT_NEAR(roofed.visibility, 0.5, 4 * roofed.standard_error + 1e-3);
   // The rays are a hash of their index: the same numbers every time and on any thread count.
   EXPECT_EQ(probe_visibility(leaf, roof, probe).visibility, roofed.visibility);
+}
+
+// The bins of cos(v, w) add up to the totals and do not change them. A wall at x = 0.6 blocks
+// every cosine ray that heads towards +x: half of them, whatever the view.
+TEST(VisibilityProbe, ViewBinsAddUpToTheTotals) {
+  TriangleMesh leaf, walled;
+  add_square(leaf, 0.f, 0.5f);
+  walled = leaf;
+  const uint32_t b = static_cast<uint32_t>(walled.positions.size() / 3);
+  walled.positions.insert(walled.positions.end(),
+                          {0.6f, -1000.f, -1000.f, 0.6f, 1000.f, -1000.f, 0.6f, 1000.f, 1000.f,
+                           0.6f, -1000.f, 1000.f});
+  walled.indices.insert(walled.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+  VisibilityProbe probe;
+  probe.radius = 1.f;
+  probe.rays = 100000;
+  probe.view_bins = 4;
+  const ProbeResult r = probe_visibility(leaf, walled, probe);
+  ASSERT_GT(r.hits, 10000u);
+  ASSERT_EQ(r.bin_hits.size(), 4u);
+  size_t hits = 0, lit = 0;
+  for (size_t k = 0; k < 4; ++k) hits += r.bin_hits[k], lit += r.bin_lit[k];
+  EXPECT_EQ(hits, r.hits);
+  EXPECT_NEAR(double(lit) / double(hits), r.visibility, 1e-12);
+  probe.view_bins = 1;
+  const ProbeResult one = probe_visibility(leaf, walled, probe);
+  EXPECT_EQ(one.bin_hits[0], one.hits);
+  EXPECT_EQ(one.visibility, r.visibility);  // the same rays, however they are binned
+  EXPECT_NEAR(r.visibility, 0.5, 4 * r.standard_error + 1e-3);
+  probe.view_bins = 0;
+  EXPECT_THROW(probe_visibility(leaf, walled, probe), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,82 @@
+#include "hybrid/frame/escape_calibration.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "hybrid/frame/detail/probe_setup.h"
+#include "hybrid/frame/occluder_calibration.h"  // kCalibratedElements
+#include "render/visibility_probe.h"
+#include "stochastic/coverage_table.h"
+
+namespace thicket::hybrid {
+namespace {
+
+constexpr size_t kBins = static_cast<size_t>(render::kEscapeBins);
+
+double lit_fraction(size_t lit, size_t hits) { return hits > 0 ? double(lit) / double(hits) : 0.0; }
+
+// One level's row: P_full / P_kept per bin, the pooled ratio where a bin has too few hits.
+void weights_row(const render::ProbeResult& full, const render::ProbeResult& kept, float* row) {
+  const double pooled = kept.visibility > 0 ? full.visibility / kept.visibility : 1.0;
+  for (size_t b = 0; b < kBins; ++b) {
+    const size_t full_hits = full.bin_hits[b], kept_hits = kept.bin_hits[b];
+    const double p_full = lit_fraction(full.bin_lit[b], full_hits);
+    const double p_kept = lit_fraction(kept.bin_lit[b], kept_hits);
+    const bool enough = std::min(full_hits, kept_hits) >= kEscapeBinMinimumHits && p_kept > 0;
+    row[b] = static_cast<float>(enough ? p_full / p_kept : pooled);
+  }
+}
+
+}  // namespace
+
+std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
+                                          const stochastic::AggregateStatistics& st,
+                                          const stochastic::SimplifySettings& frame) {
+  if (a.triangle_count() == 0) return {};
+  render::VisibilityProbe probe = detail::probe_around(st);
+  probe.rays = kEscapeProbeRays;
+  probe.view_bins = render::kEscapeBins;
+  const render::TriangleMesh whole = detail::probe_mesh(a.positions, a.indices);
+  const render::ProbeResult full = render::probe_visibility(whole, whole, probe);
+  if (full.hits == 0) return {};
+  std::vector<float> table(size_t(stochastic::kCoverageLevels) * kBins, 1.f);
+  const double n = static_cast<double>(a.element_count());
+  int last = -1;
+  for (int k = 0; k < stochastic::kCoverageLevels; ++k) {
+    stochastic::SimplifySettings s = frame;
+    s.lambda = stochastic::coverage_level_lambda(k);
+    if (s.lambda * n < double(kCalibratedElements)) break;
+    const stochastic::SimplifiedAggregate kept = stochastic::simplify(a, st, s);
+    if (kept.indices.empty()) break;
+    const render::TriangleMesh mesh = detail::probe_mesh(kept.positions, kept.indices);
+    const render::ProbeResult on_kept = render::probe_visibility(mesh, mesh, probe);
+    if (on_kept.hits == 0) break;
+    weights_row(full, on_kept, &table[size_t(k) * kBins]);
+    last = k;
+  }
+  if (last < 0) return {};
+  for (int k = last + 1; k < stochastic::kCoverageLevels; ++k) {
+    std::copy_n(&table[size_t(last) * kBins], kBins, &table[size_t(k) * kBins]);
+  }
+  return table;
+}
+
+render::EscapeWeights escape_weights_at(const std::vector<float>& table, double lambda) {
+  render::EscapeWeights w;
+  if (table.empty()) return w;
+  if (table.size() != size_t(stochastic::kCoverageLevels) * kBins) {
+    throw std::invalid_argument("escape weights: a table of " + std::to_string(table.size()) +
+                                " values, expected " +
+                                std::to_string(stochastic::kCoverageLevels * render::kEscapeBins));
+  }
+  std::vector<float> column(size_t(stochastic::kCoverageLevels));
+  for (size_t b = 0; b < kBins; ++b) {
+    for (size_t k = 0; k < column.size(); ++k) column[k] = table[k * kBins + b];
+    w.by_view_cosine[b] = static_cast<float>(stochastic::coverage_factor(column, lambda));
+  }
+  w.active = lambda < 1.0;
+  return w;
+}
+
+}  // namespace thicket::hybrid

@@ -1,0 +1,52 @@
+// The escape weights of a simplified aggregate's kept elements (render/escape_weights.h),
+// measured once per asset with the renderer's ray caster: how much less often a secondary ray
+// leaving a point the camera sees escapes the whole aggregate than the kept elements.
+//
+// Why it is needed: the kept elements are lambda of the whole, each enlarged (Eq 3 / Eq 6), so
+// their gaps are larger, and the points the camera sees through them get more sun and sky than
+// the whole aggregate's points do (bench/fidelity-causes.md: render::probe_visibility's v_kept /
+// v_full tracks the rendered brightening to about 1.5 points at every lambda). The weight of an
+// escaping ray is the ratio of the two probabilities, P_full / P_kept, per bin of the angle
+// between the view and the ray; a ray that the kept elements block stays blocked. So the kept
+// elements are lit as the whole is, on average over the points the camera sees, while the rays
+// that cross the whole aggregate (the camera's, the shadows it casts on the ground) are
+// untouched, and they already see its area right (Eq 3 / Eq 6).
+//
+// What it does not know: the light's direction relative to the asset (the probe's views and
+// rays are isotropic; only the angle between view and ray is kept), and the scene around the
+// asset (an escaping ray that the ground or another object blocks still counts 0).
+#pragma once
+
+#include <vector>
+
+#include "render/escape_weights.h"
+#include "stochastic/aggregate.h"
+#include "stochastic/simplify.h"
+#include "stochastic/statistics.h"
+
+namespace thicket::hybrid {
+
+// Probe rays per measurement (the whole aggregate, and each level's kept elements): the
+// visibility's standard error is then about 0.0013, a few tenths of a percent of the weight.
+constexpr size_t kEscapeProbeRays = 400000;
+// A bin with fewer probe hits than this takes the level's pooled ratio (v_full / v_kept).
+constexpr size_t kEscapeBinMinimumHits = 4000;
+
+// The table, render::kEscapeBins weights per coverage level (stochastic::kCoverageLevels:
+// lambda = 2^(-(k + 1) / 2)), in AggregateStatistics::escape_weights' layout: each level's kept
+// elements built as frames build them (`frame` with its lambda replaced: the band, Eq 3 / Eq 6
+// and the coverage factor; the statistics' own coverage table), probed against themselves, and
+// the whole aggregate against itself, through the same probe rays. Measured while a level keeps
+// at least kCalibratedElements elements (occluder_calibration.h); lower levels take the last
+// measured row. `prioritized` in its final order with one prefix; only its triangle elements
+// count. Returns an empty table for an aggregate without triangles or too few elements.
+std::vector<float> measure_escape_weights(const stochastic::Aggregate& prioritized,
+                                          const stochastic::AggregateStatistics& statistics,
+                                          const stochastic::SimplifySettings& frame = {});
+
+// The weights at lambda from the table: each bin interpolated linearly in log lambda between
+// levels, as stochastic::coverage_factor does (weight 1 at lambda = 1). Inactive for an empty
+// table. Throws std::invalid_argument for a table of another size.
+render::EscapeWeights escape_weights_at(const std::vector<float>& table, double lambda);
+
+}  // namespace thicket::hybrid
