@@ -223,7 +223,8 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       if (shadow.tfar[k] < 0.f) {
         sun_weight[k] = 0.f;  // Embree sets tfar to -inf on a hit
       } else if (hits[k].escape) {
-        sun_weight[k] *= hits[k].escape->at(-dot(directions[k], tracer.sun_l));
+        sun_weight[k] *=
+            hits[k].escape->at(-dot(directions[k], tracer.sun_l), dot(hits[k].up, tracer.sun_l));
       }
     }
   }
@@ -261,7 +262,9 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
       if (!sky_valid[k]) continue;
       ++rays;
       if (sky.tfar[k] < 0.f) continue;
-      unoccluded[k] += hits[k].escape ? hits[k].escape->at(-dot(directions[k], d_sky[k])) : 1.f;
+      unoccluded[k] += hits[k].escape ? hits[k].escape->at(-dot(directions[k], d_sky[k]),
+                                                           dot(hits[k].up, d_sky[k]))
+                                      : 1.f;
     }
   }
 

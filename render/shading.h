@@ -52,8 +52,10 @@ struct Shading {
   float distance = std::numeric_limits<float>::infinity();
   uint32_t object_id = kNoObject;
   float lambda = 0.f;
-  // The hit geometry's weights for escaping secondary rays (escape_weights.h), or null (1).
+  // The hit geometry's weights for escaping secondary rays (escape_weights.h), or null (1), and
+  // the geometry's up axis in world space (an instance's transformed +y; unit).
   const EscapeWeights* escape = nullptr;
+  Vec3f up{0.f, 1.f, 0.f};
 };
 
 // The shading of a camera ray (origin, direction) that hit Embree geometry geom_id, primitive
@@ -236,6 +238,10 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
     if (smooth) transform_corners(m, corners);
     radius *= scale;
     if (inst->object_id != kNoObject) object_id = inst->object_id;
+    if (s.escape) {  // M (0, 1, 0), the second column; a degenerate transform keeps world +y
+      const Vec3f up{m[1], m[5], m[9]};
+      if (dot(up, up) > 0.f) s.up = normalize(up);
+    }
   }
   if (ref->texture) {  // textured (masked-out texels never get here: the filter skipped them)
     const Vec3f t = texture_albedo(*ref->texture, prim_id, u, v,

@@ -46,7 +46,7 @@ RTCScene build(EmbreeContext& embree, const TriangleMesh& mesh) {
 
 struct RayOutcome {
   bool hit = false, visible = false;
-  int bin = 0;  // of cos(v, w)
+  int bin = 0;  // of cos(v, w) and cos(up, w)
 };
 
 // Probe ray k: its direction and aim from four hashed numbers, then the cosine ray from two more.
@@ -83,16 +83,19 @@ RayOutcome trace(RTCScene seen, RTCScene occluding, const VisibilityProbe& probe
   shadow.dir_x = w[0], shadow.dir_y = w[1], shadow.dir_z = w[2];
   shadow.tnear = 0.f, shadow.tfar = 1e30f, shadow.mask = ~0u;
   rtcOccluded1(occluding, &context, &shadow);
-  const float towards_viewer = -dot(d, w);
+  const int bin = cosine_bin(-dot(d, w), probe.view_bins) * probe.elevation_bins +
+                  cosine_bin(dot(probe.up, w), probe.elevation_bins);
   // Embree sets tfar to -inf when occluded.
-  return {true, shadow.tfar >= 0.f, view_cosine_bin(towards_viewer, probe.view_bins)};
+  return {true, shadow.tfar >= 0.f, bin};
 }
 
 }  // namespace
 
 ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occluding,
                              const VisibilityProbe& probe) {
-  if (probe.view_bins < 1) throw std::invalid_argument("probe_visibility: view_bins < 1");
+  if (probe.view_bins < 1 || probe.elevation_bins < 1) {
+    throw std::invalid_argument("probe_visibility: fewer than 1 bin");
+  }
   FlushDenormalsScope denormals;
   EmbreeContext embree;
   RTCScene a = build(embree, seen), b = build(embree, occluding);
@@ -108,8 +111,9 @@ ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occlu
   rtcReleaseScene(b);
   embree.check("probing visibility");
   ProbeResult result;
-  result.bin_hits.assign(size_t(probe.view_bins), 0);
-  result.bin_lit.assign(size_t(probe.view_bins), 0);
+  const size_t bins = size_t(probe.view_bins) * size_t(probe.elevation_bins);
+  result.bin_hits.assign(bins, 0);
+  result.bin_lit.assign(bins, 0);
   size_t lit = 0;
   for (const RayOutcome& o : outcomes) {
     if (!o.hit) continue;

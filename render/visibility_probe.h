@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/escape_weights.h"  // view_cosine_bin
+#include "render/escape_weights.h"  // cosine_bin
 #include "render/triangle_mesh.h"
 #include "render/vec3.h"
 
@@ -23,22 +23,24 @@ struct VisibilityProbe {
   float radius = 1;
   size_t rays = 200000;
   uint64_t seed = 1;  // the rays are a hash of (seed, ray index): any thread count, same result
-  // The outcomes are also counted in this many bins of cos(v, w), v the direction back along the
-  // probe ray (towards its viewer) and w the cosine ray's, uniform over [-1, 1]: how the light a
-  // visible point gets depends on the angle between the view and the light (foliage's hot spot).
-  int view_bins = 1;
+  // The outcomes are also counted in view_bins x elevation_bins bins (view-major), uniform in
+  // cos(v, w) and cos(up, w) over [-1, 1]: v the direction back along the probe ray (towards its
+  // viewer), w the cosine ray's, `up` the geometry's up axis (render/escape_weights.h says why).
+  int view_bins = 1, elevation_bins = 1;
+  Vec3f up{0, 1, 0};  // unit
 };
 
 struct ProbeResult {
   size_t hits = 0;            // probe rays that hit `seen`
   double visibility = 0;      // the mean over those of the cosine ray's visibility (0 or 1)
   double standard_error = 0;  // of that mean
-  // Per bin of cos(v, w) (VisibilityProbe::view_bins): the hits whose cosine ray fell in it, and
-  // those of them that were unoccluded. They add up to hits and to visibility * hits.
+  // Per bin (VisibilityProbe::view_bins x elevation_bins, view-major): the hits whose cosine ray
+  // fell in it, and those of them that were unoccluded. They add up to hits and to
+  // visibility * hits.
   std::vector<size_t> bin_hits, bin_lit;
 };
 
-// Throws std::runtime_error if Embree reports an error, std::invalid_argument for view_bins < 1.
+// Throws std::runtime_error if Embree reports an error, std::invalid_argument for fewer than 1 bin.
 // Only positions and indices are read; every triangle is two-sided.
 ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occluding,
                              const VisibilityProbe& probe);

@@ -16,15 +16,25 @@ constexpr size_t kBins = static_cast<size_t>(render::kEscapeBins);
 
 double lit_fraction(size_t lit, size_t hits) { return hits > 0 ? double(lit) / double(hits) : 0.0; }
 
-// One level's row: P_full / P_kept per bin, the pooled ratio where a bin has too few hits.
+// One level's row: P_full / P_kept per bin; where a bin has too few hits, the same over its view
+// bin's elevations, and where that has too few, over every bin (v_full / v_kept).
 void weights_row(const render::ProbeResult& full, const render::ProbeResult& kept, float* row) {
   const double pooled = kept.visibility > 0 ? full.visibility / kept.visibility : 1.0;
-  for (size_t b = 0; b < kBins; ++b) {
-    const size_t full_hits = full.bin_hits[b], kept_hits = kept.bin_hits[b];
-    const double p_full = lit_fraction(full.bin_lit[b], full_hits);
-    const double p_kept = lit_fraction(kept.bin_lit[b], kept_hits);
-    const bool enough = std::min(full_hits, kept_hits) >= kEscapeBinMinimumHits && p_kept > 0;
-    row[b] = static_cast<float>(enough ? p_full / p_kept : pooled);
+  auto ratio = [&](size_t first, size_t count, double fallback) {
+    size_t full_hits = 0, full_lit = 0, kept_hits = 0, kept_lit = 0;
+    for (size_t b = first; b < first + count; ++b) {
+      full_hits += full.bin_hits[b], full_lit += full.bin_lit[b];
+      kept_hits += kept.bin_hits[b], kept_lit += kept.bin_lit[b];
+    }
+    const bool enough = std::min(full_hits, kept_hits) >= kEscapeBinMinimumHits && kept_lit > 0;
+    return enough ? lit_fraction(full_lit, full_hits) / lit_fraction(kept_lit, kept_hits) : fallback;
+  };
+  const size_t elevations = size_t(render::kEscapeElevationBins);
+  for (size_t v = 0; v < size_t(render::kEscapeViewBins); ++v) {
+    const double view_ratio = ratio(v * elevations, elevations, pooled);
+    for (size_t e = 0; e < elevations; ++e) {
+      row[v * elevations + e] = static_cast<float>(ratio(v * elevations + e, 1, view_ratio));
+    }
   }
 }
 
@@ -36,7 +46,8 @@ std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
   if (a.triangle_count() == 0) return {};
   render::VisibilityProbe probe = detail::probe_around(st);
   probe.rays = kEscapeProbeRays;
-  probe.view_bins = render::kEscapeBins;
+  probe.view_bins = render::kEscapeViewBins;
+  probe.elevation_bins = render::kEscapeElevationBins;
   const render::TriangleMesh whole = detail::probe_mesh(a.positions, a.indices);
   const render::ProbeResult full = render::probe_visibility(whole, whole, probe);
   if (full.hits == 0) return {};
@@ -73,7 +84,7 @@ render::EscapeWeights escape_weights_at(const std::vector<float>& table, double 
   std::vector<float> column(size_t(stochastic::kCoverageLevels));
   for (size_t b = 0; b < kBins; ++b) {
     for (size_t k = 0; k < column.size(); ++k) column[k] = table[k * kBins + b];
-    w.by_view_cosine[b] = static_cast<float>(stochastic::coverage_factor(column, lambda));
+    w.by_bin[b] = static_cast<float>(stochastic::coverage_factor(column, lambda));
   }
   w.active = lambda < 1.0;
   return w;

@@ -6,15 +6,16 @@
 // their gaps are larger, and the points the camera sees through them get more sun and sky than
 // the whole aggregate's points do (bench/fidelity-causes.md: render::probe_visibility's v_kept /
 // v_full tracks the rendered brightening to about 1.5 points at every lambda). The weight of an
-// escaping ray is the ratio of the two probabilities, P_full / P_kept, per bin of the angle
-// between the view and the ray; a ray that the kept elements block stays blocked. So the kept
+// escaping ray is the ratio of the two probabilities, P_full / P_kept, per bin of the ray's angles
+// to the view and to the object's up axis; a ray that the kept elements block stays blocked. So the kept
 // elements are lit as the whole is, on average over the points the camera sees, while the rays
 // that cross the whole aggregate (the camera's, the shadows it casts on the ground) are
 // untouched, and they already see its area right (Eq 3 / Eq 6).
 //
-// What it does not know: the light's direction relative to the asset (the probe's views and
-// rays are isotropic; only the angle between view and ray is kept), and the scene around the
-// asset (an escaping ray that the ground or another object blocks still counts 0).
+// What it does not know: the light's azimuth about the asset's up axis (the probe's views and
+// rays are isotropic; only the angles between view and ray and between up and ray are kept),
+// and the scene around the asset (an escaping ray that the ground or another object blocks
+// still counts 0).
 #pragma once
 
 #include <vector>
@@ -26,11 +27,12 @@
 
 namespace thicket::hybrid {
 
-// Probe rays per measurement (the whole aggregate, and each level's kept elements): the
-// visibility's standard error is then about 0.0013, a few tenths of a percent of the weight.
-constexpr size_t kEscapeProbeRays = 400000;
-// A bin with fewer probe hits than this takes the level's pooled ratio (v_full / v_kept).
-constexpr size_t kEscapeBinMinimumHits = 4000;
+// Probe rays per measurement (the whole aggregate, and each level's kept elements): about 60,000
+// hits in a typical bin of the 16, whose visibility then has a standard error under 1 % of itself.
+constexpr size_t kEscapeProbeRays = 1000000;
+// A bin with fewer probe hits than this (standard error about 1.5 % of a visibility of 0.3) takes
+// its view bin's ratio over every elevation, or failing that the level's pooled v_full / v_kept.
+constexpr size_t kEscapeBinMinimumHits = 10000;
 
 // The table, render::kEscapeBins weights per coverage level (stochastic::kCoverageLevels:
 // lambda = 2^(-(k + 1) / 2)), in AggregateStatistics::escape_weights' layout: each level's kept

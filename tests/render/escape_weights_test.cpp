@@ -32,14 +32,18 @@ Lighting sun_at_45_degrees() {
 }
 
 TEST(EscapeWeights, BinsAreUniformInTheCosine) {
-  EXPECT_EQ(view_cosine_bin(-1.f, 4), 0);
-  EXPECT_EQ(view_cosine_bin(-0.51f, 4), 0);
-  EXPECT_EQ(view_cosine_bin(-0.49f, 4), 1);
-  EXPECT_EQ(view_cosine_bin(0.01f, 4), 2);
-  EXPECT_EQ(view_cosine_bin(0.51f, 4), 3);
-  EXPECT_EQ(view_cosine_bin(1.f, 4), 3);  // the closed end belongs to the last bin
-  EXPECT_EQ(view_cosine_bin(1.5f, 4), 3);
-  EXPECT_EQ(view_cosine_bin(-7.f, 4), 0);
+  EXPECT_EQ(cosine_bin(-1.f, 4), 0);
+  EXPECT_EQ(cosine_bin(-0.51f, 4), 0);
+  EXPECT_EQ(cosine_bin(-0.49f, 4), 1);
+  EXPECT_EQ(cosine_bin(0.01f, 4), 2);
+  EXPECT_EQ(cosine_bin(0.51f, 4), 3);
+  EXPECT_EQ(cosine_bin(1.f, 4), 3);  // the closed end belongs to the last bin
+  EXPECT_EQ(cosine_bin(1.5f, 4), 3);
+  EXPECT_EQ(cosine_bin(-7.f, 4), 0);
+  // View-major: the view's bin picks the row, the elevation's the column.
+  EXPECT_EQ(escape_bin(-1.f, 1.f), kEscapeElevationBins - 1);
+  EXPECT_EQ(escape_bin(1.f, -1.f), (kEscapeViewBins - 1) * kEscapeElevationBins);
+  EXPECT_EQ(escape_bin(0.6f, 0.1f), 3 * kEscapeElevationBins + 2);
 }
 
 // Sky rays: with nothing to block them every one escapes, so the sky term is exactly
@@ -49,7 +53,7 @@ TEST(EscapeWeights, EveryEscapingRayCountsItsWeight) {
   scene.meshes.push_back(horizontal_quad(-100.f, 100.f, -100.f, 100.f, 0.f));
   scene.meshes.back().color = {0.5f, 0.5f, 0.5f};
   scene.meshes.back().escape.active = true;
-  scene.meshes.back().escape.by_view_cosine = {0.5f, 0.5f, 0.5f, 0.5f};
+  scene.meshes.back().escape.by_bin = EscapeWeights::filled(0.5f);
   const PinholeCamera camera = looking_down(5.f, 16, 40.f);
   RenderSettings settings;
   settings.sky_samples = 4;
@@ -61,18 +65,19 @@ TEST(EscapeWeights, EveryEscapingRayCountsItsWeight) {
   }
 }
 
-// The sun's bin is the angle between it and the way back to the camera: looking straight down
-// with a narrow view, cos(v, sun) is about cos 45 = 0.71 in every pixel, bin 3, whose weight alone
-// must be used. A second, unweighted floor beside it keeps its light, and the weighted quad's
+// The sun's bin is its angle to the way back to the camera and to the geometry's up axis: looking
+// straight down with a narrow view, cos(v, sun) is about cos 45 = 0.71 in every pixel (view bin 3)
+// and cos(up, sun) is cos 45 (elevation bin 3), whose weight alone must be used. A second, unweighted floor beside it keeps its light, and the weighted quad's
 // shadow on it stays whole (a shadow ray from unweighted geometry is never weighted).
-TEST(EscapeWeights, TheSunTakesItsViewAngleBinAndOtherGeometryIsUnchanged) {
+TEST(EscapeWeights, TheSunTakesItsBinAndOtherGeometryIsUnchanged) {
   Scene scene;
   scene.meshes.push_back(horizontal_quad(-100.f, 100.f, -100.f, 100.f, 0.f));  // unweighted
   scene.meshes.back().color = {0.5f, 0.5f, 0.5f};
   scene.meshes.push_back(horizontal_quad(0.2f, 1.f, -3.f, 3.f, 1.f));  // weighted, raised
   scene.meshes.back().color = {0.5f, 0.5f, 0.5f};
   scene.meshes.back().escape.active = true;
-  scene.meshes.back().escape.by_view_cosine = {4.f, 3.f, 2.f, 0.25f};
+  scene.meshes.back().escape.by_bin = EscapeWeights::filled(4.f);
+  scene.meshes.back().escape.by_bin[size_t(escape_bin(0.71f, 0.71f))] = 0.25f;
   const PinholeCamera camera = looking_down(8.f, 32, 16.f);
   RenderSettings settings;
   settings.sky_samples = 0;  // the sky term is exactly rho L_sky = 0.1
@@ -110,6 +115,41 @@ TEST(EscapeWeights, TheSunTakesItsViewAngleBinAndOtherGeometryIsUnchanged) {
   EXPECT_GT(on_quad, 20);
   EXPECT_GT(on_floor, 100);
   EXPECT_GT(in_shadow, 20);
+}
+
+// An instance's up axis is its transform's +y: a quad turned 30 degrees about z has up
+// (-sin 30, cos 30, 0), at cos(up, sun) = cos 75 = 0.26 (elevation bin 2, where world +y would
+// give bin 3), and it is lit by the sun at the same cosine, its normal being its up.
+TEST(EscapeWeights, AnInstanceTakesItsElevationFromItsOwnUpAxis) {
+  Scene scene;
+  Prototype quad;
+  quad.meshes.push_back(horizontal_quad(-3.f, 3.f, -3.f, 3.f, 0.f));
+  quad.meshes.back().color = {0.5f, 0.5f, 0.5f};
+  quad.meshes.back().escape.active = true;
+  quad.meshes.back().escape.by_bin = EscapeWeights::filled(4.f);
+  const float c = std::cos(kPi / 6.f), s = std::sin(kPi / 6.f);
+  const Vec3f up{-s, c, 0.f};
+  const Vec3f sun{std::sqrt(0.5f), std::sqrt(0.5f), 0.f};
+  const float cos_up = up[0] * sun[0] + up[1] * sun[1];
+  quad.meshes.back().escape.by_bin[size_t(escape_bin(0.71f, cos_up))] = 0.5f;
+  scene.prototypes.push_back(quad);
+  Instance instance;
+  instance.prototype = 0;
+  instance.transform = {c, -s, 0.f, 0.f, s, c, 0.f, 0.f, 0.f, 0.f, 1.f, 0.f};  // 30 deg about z
+  scene.instances.push_back(instance);
+  const PinholeCamera camera = looking_down(8.f, 16, 16.f);
+  RenderSettings settings;
+  settings.sky_samples = 0;
+  settings.shadows = true;
+  const Image image = render(scene, camera, sun_at_45_degrees(), settings);
+  const float expected = 0.5f * cos_up * 0.5f + 0.1f;
+  int covered = 0;
+  for (int p = 0; p < camera.width * camera.height; ++p) {
+    if (image.alpha[p] < 1.f) continue;
+    ++covered;
+    EXPECT_NEAR(image.rgb[3 * p], expected, kRoundingTolerance) << "pixel " << p;
+  }
+  EXPECT_GT(covered, 100);
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ TEST(EscapeCalibration, WeightedKeptElementsSeeTheWholeAggregatesLightThroughOth
   const stochastic::SimplifiedAggregate kept = stochastic::simplify(o.aggregate, o.statistics, s);
   render::VisibilityProbe probe = detail::probe_around(o.statistics);
   probe.rays = kEscapeProbeRays;
-  probe.view_bins = render::kEscapeBins;
+  probe.view_bins = render::kEscapeViewBins;
+  probe.elevation_bins = render::kEscapeElevationBins;
   probe.seed = 2;
   const render::TriangleMesh whole = detail::probe_mesh(o.aggregate.positions, o.aggregate.indices);
   const render::TriangleMesh k = detail::probe_mesh(kept.positions, kept.indices);
@@ -76,14 +77,14 @@ TEST(EscapeCalibration, WeightsAtLambdaInterpolateTheTableInLogLambda) {
   const render::EscapeWeights at_level = escape_weights_at(table, stochastic::coverage_level_lambda(3));
   EXPECT_TRUE(at_level.active);
   for (size_t b = 0; b < size_t(render::kEscapeBins); ++b) {
-    EXPECT_FLOAT_EQ(at_level.by_view_cosine[b], table[3 * render::kEscapeBins + b]);
+    EXPECT_FLOAT_EQ(at_level.by_bin[b], table[3 * render::kEscapeBins + b]);
   }
   // Halfway in log lambda between levels 3 and 4: the mean of their rows.
   const double between =
       std::sqrt(stochastic::coverage_level_lambda(3) * stochastic::coverage_level_lambda(4));
   const render::EscapeWeights mid = escape_weights_at(table, between);
   for (size_t b = 0; b < size_t(render::kEscapeBins); ++b) {
-    EXPECT_NEAR(mid.by_view_cosine[b],
+    EXPECT_NEAR(mid.by_bin[b],
                 0.5f * (table[3 * render::kEscapeBins + b] + table[4 * render::kEscapeBins + b]),
                 1e-6f);
   }
