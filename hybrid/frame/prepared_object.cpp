@@ -313,8 +313,10 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
             measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
       }
       // The escape weights (escape_calibration.h), likewise for an aggregate in one prefix,
-      // measured with the kept elements built as this scene's frames build them.
-      if (settings.visibility_correction && one_prefix && o.has_triangle_elements() &&
+      // measured with the kept elements built as this scene's frames build them, and only for a
+      // scene that traces the secondary rays they weight.
+      const bool secondary = scene.render.shadows || scene.render.sky_samples > 0;
+      if (settings.visibility_correction && secondary && one_prefix && o.has_triangle_elements() &&
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights =
             measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings));

@@ -1,0 +1,100 @@
+// The escape weights through the frame pipeline (SimplificationSettings::visibility_correction,
+// hybrid/frame/escape_calibration.h): the simplified plant's brightening under shadow and sky
+// rays is what they remove, camera rays see exactly what they saw, and the key is refused with
+// the occluders, which correct the same brightening another way.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "../small_scene.h"
+#include "hybrid/frame/pipeline.h"
+#include "hybrid/frame/stats_json.h"
+#include "hybrid/input_error.h"
+#include "stochastic/coverage_table.h"
+
+namespace thicket::hybrid {
+namespace {
+
+// A plant dense enough for its kept leaves to brighten (40,000 leaves in twigs of 64) on the
+// small demo terrain, close up, every aggregate kept to lambda 0.1.
+SceneDescription plant_scene(bool correction) {
+  SceneDescription s = thicket::test::small_demo_scene(4.0);
+  s.objects = {s.objects[0], s.objects[2]};
+  s.objects[0].get<SagebrushSettings>()->leaves = 40000;
+  s.camera.width = 64;
+  s.camera.height = 64;
+  s.render.samples_per_axis = 4;
+  s.simplification.lambda_override = 0.1;
+  s.simplification.visibility_correction = correction;
+  return s;
+}
+
+// Mean luminance over the pixels that show the plant (object id 0) in `f`, with the mask of
+// `mask_from` (the unsimplified frame), so that every frame is averaged over the same pixels.
+double plant_luminance(const FrameResult& f, const FrameResult& mask_from) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t p = 0; p < f.image.object_id.size(); ++p) {
+    if (mask_from.image.object_id[p] != 0) continue;
+    const float* c = &f.image.rgb[3 * p];
+    sum += 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    ++n;
+  }
+  return n > 0 ? sum / double(n) : 0.0;
+}
+
+TEST(VisibilityCorrection, TheKeptLeavesAreLitAsTheWholePlantIs) {
+  SceneDescription on = plant_scene(true), off = plant_scene(false);
+  std::vector<PreparedObject> objects = prepare_scene(on);
+  ASSERT_EQ(objects[0].statistics.escape_weights.size(),
+            size_t(stochastic::kCoverageLevels * render::kEscapeBins));
+  EXPECT_TRUE(objects[1].statistics.escape_weights.empty());  // the terrain has no aggregate
+  const FrameResult full = render_frame(objects, off, false);
+  const FrameResult without = render_frame(objects, off, true);
+  const FrameResult with = render_frame(objects, on, true);
+  ASSERT_TRUE(with.plans.at(0).aggregate->visibility_corrected);
+  EXPECT_FALSE(without.plans.at(0).aggregate->visibility_corrected);
+  EXPECT_TRUE(to_json(with).dump().find("\"visibility_corrected\":true") != std::string::npos);
+  // Camera rays hit what they hit without the weights.
+  EXPECT_EQ(with.image.object_id, without.image.object_id);
+  EXPECT_EQ(with.image.alpha, without.image.alpha);
+  EXPECT_EQ(with.image.depth, without.image.depth);
+  const double reference = plant_luminance(full, full);
+  const double bias_without = plant_luminance(without, full) / reference - 1.0;
+  const double bias_with = plant_luminance(with, full) / reference - 1.0;
+  // Measured: +5.9 % without the weights and +0.25 % with them (16 spp, the same sampling seed
+  // for all three). The weights must remove at least two thirds of the brightening.
+  EXPECT_GT(bias_without, 0.02) << "the brightening the weights are for";
+  EXPECT_LT(std::abs(bias_with), bias_without / 3) << bias_without << " -> " << bias_with;
+}
+
+TEST(VisibilityCorrection, ANeighbourWithoutWeightsAndAFrameWithoutSecondaryRaysAreUnchanged) {
+  // Without shadow and sky rays nothing is measured and the frame is the uncorrected one.
+  SceneDescription on = plant_scene(true), off = plant_scene(false);
+  on.render.shadows = off.render.shadows = false;
+  on.render.sky_samples = off.render.sky_samples = 0;
+  std::vector<PreparedObject> objects = prepare_scene(on);
+  EXPECT_TRUE(objects[0].statistics.escape_weights.empty());
+  const FrameResult a = render_frame(objects, on, true), b = render_frame(objects, off, true);
+  EXPECT_FALSE(a.plans.at(0).aggregate->visibility_corrected);
+  EXPECT_EQ(a.image.rgb, b.image.rgb);
+}
+
+TEST(VisibilityCorrection, RefusedWithTheOccluders) {
+  const std::string path = ::testing::TempDir() + "/visibility_and_occluders.json";
+  std::ofstream(path) << R"({"objects": [{"name": "plant", "generator": {"type": "sagebrush",
+    "leaves": 100}}], "simplification": {"occluders": true, "visibility_correction": true}})";
+  try {
+    load_scene(path);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("visibility_correction"), std::string::npos) << what;
+    EXPECT_NE(what.find("occluders"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
