@@ -51,6 +51,15 @@ struct CurveSet {
     return a + 1 < indices.size() &&
            indices[a + 1] == indices[a] + (basis == CurveBasis::kLinear ? 1u : 3u);
   }
+  // Segment b is segment a or the next or previous piece of a's chain: what a secondary ray
+  // leaving segment a ignores near its start (the array's neighbouring segment may belong to
+  // another curve).
+  bool same_or_adjacent(size_t a, size_t b) const {
+    if (b == a) return true;
+    if (b == a + 1) return continues(a);
+    if (b + 1 == a) return continues(b);
+    return false;
+  }
 };
 
 }  // namespace thicket::render

@@ -97,15 +97,6 @@ struct SecondaryContext {
   } own[kPacket];
 };
 
-// Segment prim is the own segment or the next or previous piece of its chain (CurveSet::
-// continues): the array's neighbouring segment may belong to another curve.
-bool own_chain(const SecondaryContext::OwnCurve& own, unsigned prim) {
-  if (prim == own.prim) return true;
-  if (prim == own.prim + 1) return own.curves->continues(own.prim);
-  if (prim + 1 == own.prim) return own.curves->continues(prim);
-  return false;
-}
-
 void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
   const auto* secondary = reinterpret_cast<const SecondaryContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
@@ -116,7 +107,7 @@ void ignore_own_curve(const RTCFilterFunctionNArguments* args) {
         RTCHitN_instID(args->hit, args->N, i, 0) != own.inst) {
       continue;
     }
-    if (own_chain(own, RTCHitN_primID(args->hit, args->N, i)) &&
+    if (own.curves->same_or_adjacent(own.prim, RTCHitN_primID(args->hit, args->N, i)) &&
         RTCRayN_tfar(args->ray, args->N, i) < own.distance) {
       args->valid[i] = 0;
     }

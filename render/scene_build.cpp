@@ -116,14 +116,6 @@ const TextureBinding* add_quads(EmbreeContext& embree, RTCScene scene, const Qua
   return binding;
 }
 
-RTCGeometryType curve_type(const CurveSet& c) {
-  const bool flat = c.shape == CurveShape::kFlat;
-  if (c.basis == CurveBasis::kLinear) {
-    // Round linear curves are cones joined by spheres, so a polyline has no gaps at its joints.
-    return flat ? RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE : RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE;
-  }
-  return flat ? RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE : RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE;
-}
 
 void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, unsigned id,
                 BuildResult& result) {
@@ -201,6 +193,15 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
 }
 
 }  // namespace
+
+RTCGeometryType curve_type(const CurveSet& c) {
+  const bool flat = c.shape == CurveShape::kFlat;
+  if (c.basis == CurveBasis::kLinear) {
+    // Round linear curves are cones joined by spheres, so a polyline has no gaps at its joints.
+    return flat ? RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE : RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE;
+  }
+  return flat ? RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE : RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE;
+}
 
 BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
   BuiltScene built;

@@ -46,6 +46,9 @@ struct BuiltScene {
   BuildResult result;
 };
 
+// The Embree geometry type of a curve set: its basis and shape (flat ribbons or round tubes).
+RTCGeometryType curve_type(const CurveSet& curves);
+
 // Builds the scene's Embree scenes in `embree` (its scene() and prototypes()). The tables point
 // into `scene`, which must outlive the result; vertex buffers are shared with Embree when they
 // have spare capacity (see triangle_mesh.h).

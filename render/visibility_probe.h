@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "render/escape_weights.h"  // cosine_bin
+#include "render/curve_set.h"
 #include "render/triangle_mesh.h"
 #include "render/vec3.h"
 
@@ -40,8 +41,20 @@ struct ProbeResult {
   std::vector<size_t> bin_hits, bin_lit;
 };
 
+// What the probe sees and tests against: triangles and curves, either may be null. Only
+// positions, indices and the curves' radii, basis and shape are read.
+struct ProbeGeometry {
+  const TriangleMesh* triangles = nullptr;
+  const CurveSet* curves = nullptr;
+};
+
 // Throws std::runtime_error if Embree reports an error, std::invalid_argument for fewer than 1 bin.
-// Only positions and indices are read; every triangle is two-sided.
+// Every triangle is two-sided, every curve is the renderer's (flat ribbons facing the ray); a
+// cosine ray leaving a curve of `seen` ignores that curve near its start, as the renderer's
+// secondary rays do, when `occluding` holds the same CurveSet (the same object).
+ProbeResult probe_visibility(const ProbeGeometry& seen, const ProbeGeometry& occluding,
+                             const VisibilityProbe& probe);
+// The same for triangles alone.
 ProbeResult probe_visibility(const TriangleMesh& seen, const TriangleMesh& occluding,
                              const VisibilityProbe& probe);
 

@@ -5,9 +5,11 @@
 #include <string>
 
 #include "hybrid/frame/detail/probe_setup.h"
+#include "hybrid/frame/detail/render_scene.h"
 #include "hybrid/frame/occluder_calibration.h"  // kCalibratedElements
 #include "render/visibility_probe.h"
 #include "stochastic/coverage_table.h"
+#include "stochastic/patches.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -18,7 +20,8 @@ double lit_fraction(size_t lit, size_t hits) { return hits > 0 ? double(lit) / d
 
 // One level's row: P_full / P_kept per bin; where a bin has too few hits, the same over its view
 // bin's elevations, and where that has too few, over every bin (v_full / v_kept).
-void weights_row(const render::ProbeResult& full, const render::ProbeResult& kept, float* row) {
+void weights_row(const render::ProbeResult& full, const render::ProbeResult& kept,
+                 size_t minimum_hits, float* row) {
   const double pooled = kept.visibility > 0 ? full.visibility / kept.visibility : 1.0;
   auto ratio = [&](size_t first, size_t count, double fallback) {
     size_t full_hits = 0, full_lit = 0, kept_hits = 0, kept_lit = 0;
@@ -26,7 +29,7 @@ void weights_row(const render::ProbeResult& full, const render::ProbeResult& kep
       full_hits += full.bin_hits[b], full_lit += full.bin_lit[b];
       kept_hits += kept.bin_hits[b], kept_lit += kept.bin_lit[b];
     }
-    const bool enough = std::min(full_hits, kept_hits) >= kEscapeBinMinimumHits && kept_lit > 0;
+    const bool enough = std::min(full_hits, kept_hits) >= minimum_hits && kept_lit > 0;
     return enough ? lit_fraction(full_lit, full_hits) / lit_fraction(kept_lit, kept_hits) : fallback;
   };
   const size_t elevations = size_t(render::kEscapeElevationBins);
@@ -38,32 +41,71 @@ void weights_row(const render::ProbeResult& full, const render::ProbeResult& kep
   }
 }
 
+// Simplified elements as the probe's geometry: the triangles as a mesh, the curves as the
+// renderer's curve set (detail/render_scene.h).
+class ProbeScene {
+ public:
+  explicit ProbeScene(stochastic::SimplifiedAggregate s) {
+    mesh_.positions = std::move(s.positions);
+    mesh_.indices = std::move(s.indices);
+    if (!s.curve_indices.empty()) {
+      curves_ = render_curves(s.curve_basis, std::move(s.curve_points), std::move(s.curve_indices));
+    }
+  }
+  render::ProbeGeometry geometry() const {
+    return {mesh_.indices.empty() ? nullptr : &mesh_, curves_.indices.empty() ? nullptr : &curves_};
+  }
+  bool empty() const { return mesh_.indices.empty() && curves_.indices.empty(); }
+
+ private:
+  render::TriangleMesh mesh_;
+  render::CurveSet curves_;
+};
+
 }  // namespace
 
 std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
                                           const stochastic::AggregateStatistics& st,
-                                          const stochastic::SimplifySettings& frame) {
-  if (a.triangle_count() == 0) return {};
+                                          const stochastic::SimplifySettings& frame,
+                                          const std::vector<uint32_t>& patch_offsets,
+                                          size_t probe_rays) {
+  if (a.element_count() == 0) return {};
   render::VisibilityProbe probe = detail::probe_around(st);
-  probe.rays = kEscapeProbeRays;
+  probe.rays = probe_rays;
+  const size_t minimum_hits = std::max<size_t>(
+      1, static_cast<size_t>(double(kEscapeBinMinimumHits) * double(probe_rays) /
+                             double(kEscapeProbeRays)));
   probe.view_bins = render::kEscapeViewBins;
   probe.elevation_bins = render::kEscapeElevationBins;
-  const render::TriangleMesh whole = detail::probe_mesh(a.positions, a.indices);
-  const render::ProbeResult full = render::probe_visibility(whole, whole, probe);
+  // The whole aggregate as frames render it unsimplified: simplify() at lambda 1 keeps every
+  // element at its own size and colour, in the renderer's geometry (curves as its curves).
+  stochastic::SimplifySettings all = frame;
+  all.lambda = 1.0;
+  all.alpha = 1.0;
+  ProbeScene whole(stochastic::simplify(a, st, all));
+  const render::ProbeResult full = render::probe_visibility(whole.geometry(), whole.geometry(), probe);
   if (full.hits == 0) return {};
   std::vector<float> table(size_t(stochastic::kCoverageLevels) * kBins, 1.f);
   const double n = static_cast<double>(a.element_count());
+  const bool patched = patch_offsets.size() > 2;
   int last = -1;
   for (int k = 0; k < stochastic::kCoverageLevels; ++k) {
     stochastic::SimplifySettings s = frame;
     s.lambda = stochastic::coverage_level_lambda(k);
+    s.alpha = 1.0;  // colours do not change visibility
     if (s.lambda * n < double(kCalibratedElements)) break;
-    const stochastic::SimplifiedAggregate kept = stochastic::simplify(a, st, s);
-    if (kept.indices.empty()) break;
-    const render::TriangleMesh mesh = detail::probe_mesh(kept.positions, kept.indices);
-    const render::ProbeResult on_kept = render::probe_visibility(mesh, mesh, probe);
+    // Every patch at the same lambda, each its own prefix, as a frame plans a patched object
+    // whose patches share one lambda.
+    const std::vector<stochastic::PatchLevel> levels(
+        patched ? patch_offsets.size() - 1 : 0, stochastic::PatchLevel{s.lambda, 1.0});
+    ProbeScene kept(patched ? stochastic::simplify_patches(stochastic::view_of(a), patch_offsets,
+                                                           levels, st, s)
+                            : stochastic::simplify(a, st, s));
+    if (kept.empty()) break;
+    const render::ProbeResult on_kept =
+        render::probe_visibility(kept.geometry(), kept.geometry(), probe);
     if (on_kept.hits == 0) break;
-    weights_row(full, on_kept, &table[size_t(k) * kBins]);
+    weights_row(full, on_kept, minimum_hits, &table[size_t(k) * kBins]);
     last = k;
   }
   if (last < 0) return {};

@@ -18,6 +18,7 @@
 // still counts 0).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "render/escape_weights.h"
@@ -31,20 +32,26 @@ namespace thicket::hybrid {
 // hits in a typical bin of the 16, whose visibility then has a standard error under 1 % of itself.
 constexpr size_t kEscapeProbeRays = 1000000;
 // A bin with fewer probe hits than this (standard error about 1.5 % of a visibility of 0.3) takes
-// its view bin's ratio over every elevation, or failing that the level's pooled v_full / v_kept.
+// its view bin's ratio over every elevation, or failing that the level's pooled v_full / v_kept;
+// in proportion for another number of rays.
 constexpr size_t kEscapeBinMinimumHits = 10000;
 
 // The table, render::kEscapeBins weights per coverage level (stochastic::kCoverageLevels:
 // lambda = 2^(-(k + 1) / 2)), in AggregateStatistics::escape_weights' layout: each level's kept
 // elements built as frames build them (`frame` with its lambda replaced: the band, Eq 3 / Eq 6
 // and the coverage factor; the statistics' own coverage table), probed against themselves, and
-// the whole aggregate against itself, through the same probe rays. Measured while a level keeps
-// at least kCalibratedElements elements (occluder_calibration.h); lower levels take the last
-// measured row. `prioritized` in its final order with one prefix; only its triangle elements
-// count. Returns an empty table for an aggregate without triangles or too few elements.
+// the whole aggregate against itself, through the same probe rays; triangles and curves alike
+// (curves as the renderer's flat ribbons, each cosine ray skipping its own curve as the
+// renderer's secondary rays do). Measured while a level keeps at least kCalibratedElements
+// elements (occluder_calibration.h); lower levels take the last measured row. `prioritized` in
+// its final order: one prefix, or with `patch_offsets` (PreparedObject::patch_offsets, more
+// than one patch) a prefix per patch, every patch at the level's lambda. Returns an empty table
+// for an aggregate without elements or too few.
 std::vector<float> measure_escape_weights(const stochastic::Aggregate& prioritized,
                                           const stochastic::AggregateStatistics& statistics,
-                                          const stochastic::SimplifySettings& frame = {});
+                                          const stochastic::SimplifySettings& frame = {},
+                                          const std::vector<uint32_t>& patch_offsets = {},
+                                          size_t probe_rays = kEscapeProbeRays);
 
 // The weights at lambda from the table: each bin interpolated linearly in log lambda between
 // levels, as stochastic::coverage_factor does (weight 1 at lambda = 1). Inactive for an empty

@@ -280,8 +280,9 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
   if (settings.occluders && a.simplified && o.has_triangle_elements()) {
     a.occluder_elements = planned_occluders(a, o, settings);
   }
-  // The table is measured for one prefix: a plan by patches renders without it.
-  a.visibility_corrected = settings.visibility_correction && a.simplified && a.patches.empty() &&
+  // A plan by patches takes the table at its element-weighted mean lambda: the table is measured
+  // with every patch at one lambda, and patch lambdas change smoothly (patch_blend).
+  a.visibility_corrected = settings.visibility_correction && a.simplified &&
                            !o.statistics.escape_weights.empty();
   return a;
 }

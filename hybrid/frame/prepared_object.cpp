@@ -312,14 +312,15 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
         o.statistics.kept_shares =
             measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
       }
-      // The escape weights (escape_calibration.h), likewise for an aggregate in one prefix,
-      // measured with the kept elements built as this scene's frames build them, and only for a
-      // scene that traces the secondary rays they weight.
+      // The escape weights (escape_calibration.h) of an aggregate held in memory, in one prefix
+      // or patch by patch, measured with the kept elements built as this scene's frames build
+      // them, and only for a scene that traces the secondary rays they weight.
       const bool secondary = scene.render.shadows || scene.render.sky_samples > 0;
-      if (settings.visibility_correction && secondary && one_prefix && o.has_triangle_elements() &&
+      if (settings.visibility_correction && secondary && !o.element_file && o.has_aggregate() &&
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights =
-            measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings));
+            measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings),
+                                   o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{});
       }
       if (!file.empty() && options.write_prepared) save_prepared_object(file, key, o);
     } catch (const InputError& e) {

@@ -111,33 +111,25 @@ std::optional<render::QuadMesh> as_quads(const render::TriangleMesh& mesh) {
   return quads;
 }
 
-// Curve elements as Embree flat curves (ribbons facing the ray: the curves' area statistic,
-// 2 r ds, is what a ribbon shows). Linear and Bezier control points go to the renderer as
-// stochastic holds them, (x, y, z, radius) floats, moved and never converted; a uniform cubic
-// B-spline segment is the Bezier segment with control points (P0 + 4 P1 + P2) / 6,
-// (2 P1 + P2) / 3, (P1 + 2 P2) / 3, (P1 + 4 P2 + P3) / 6 (radius included), so it is converted
-// exactly, segment by segment, consecutive segments of a curve sharing their joint.
-render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
-                              const ObjectPlan& plan) {
+}  // namespace
+
+render::CurveSet render_curves(stochastic::CurveBasis basis, std::vector<float>&& points_in,
+                               std::vector<uint32_t>&& indices) {
   render::CurveSet curves;
   curves.shape = render::CurveShape::kFlat;
-  curves.color = o.color;
-  curves.object_id = o.id;
-  if (plan.aggregate) curves.lambda = static_cast<float>(plan.aggregate->lambda);
-  curves.segment_colors = std::move(part.curve_colors);
-  const std::vector<float>& points = part.curve_points;
   auto emit = [&](const double p[4]) {
     curves.points.insert(curves.points.end(), {float(p[0]), float(p[1]), float(p[2]), float(p[3])});
   };
-  if (part.curve_basis == stochastic::CurveBasis::bspline) {
+  if (basis == stochastic::CurveBasis::bspline) {
+    const std::vector<float> points = std::move(points_in);
     curves.basis = render::CurveBasis::kBezier;
-    for (size_t g = 0; g < part.curve_indices.size(); ++g) {
-      const uint32_t first = part.curve_indices[g];
+    for (size_t g = 0; g < indices.size(); ++g) {
+      const uint32_t first = indices[g];
       const float* P = &points[4 * size_t{first}];
       // The next B-spline segment of a chain starts one control point later, and its Bezier
       // start is the previous segment's end (the same weights on the same points): shared, so
       // the chain stays one (render::CurveSet::continues) and its joints are stored once.
-      const bool continues = g > 0 && first == part.curve_indices[g - 1] + 1;
+      const bool continues = g > 0 && first == indices[g - 1] + 1;
       curves.indices.push_back(static_cast<uint32_t>(curves.point_count() - (continues ? 1 : 0)));
       for (int k = continues ? 1 : 0; k < 4; ++k) {
         static constexpr double kWeights[4][4] = {{1 / 6., 4 / 6., 1 / 6., 0},
@@ -153,10 +145,30 @@ render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
     }
     return curves;
   }
-  curves.basis = part.curve_basis == stochastic::CurveBasis::linear ? render::CurveBasis::kLinear
-                                                                    : render::CurveBasis::kBezier;
-  curves.points = std::move(part.curve_points);
-  curves.indices = std::move(part.curve_indices);
+  curves.basis = basis == stochastic::CurveBasis::linear ? render::CurveBasis::kLinear
+                                                         : render::CurveBasis::kBezier;
+  curves.points = std::move(points_in);
+  curves.indices = std::move(indices);
+  return curves;
+}
+
+namespace {
+
+// Curve elements as Embree flat curves (ribbons facing the ray: the curves' area statistic,
+// 2 r ds, is what a ribbon shows), tagged with the object and its plan.
+render::CurveSet to_curve_set(SimplifiedPart& part, const PreparedObject& o,
+                              const ObjectPlan& plan) {
+  render::CurveSet curves =
+      render_curves(part.curve_basis, std::move(part.curve_points), std::move(part.curve_indices));
+  curves.color = o.color;
+  curves.object_id = o.id;
+  if (plan.aggregate) curves.lambda = static_cast<float>(plan.aggregate->lambda);
+  curves.segment_colors = std::move(part.curve_colors);
+  // The kept curves' escaping secondary rays weighted as the kept triangles' (to_render_mesh).
+  if (part.kind == SimplifiedPart::Kind::kAggregate && plan.aggregate &&
+      plan.aggregate->visibility_corrected) {
+    curves.escape = escape_weights_at(o.statistics.escape_weights, plan.aggregate->lambda);
+  }
   return curves;
 }
 

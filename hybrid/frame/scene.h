@@ -60,10 +60,10 @@ struct SimplificationSettings {
   // Secondary rays leaving a simplified aggregate's kept elements are weighted, when they
   // escape, by the asset's measured ratio of the whole aggregate's escape probability to the
   // kept elements' (hybrid/frame/escape_calibration.h, render/escape_weights.h), so the points
-  // the camera sees are lit as the whole aggregate's are. Measured at import for aggregates with
-  // triangle elements held in memory in one prefix (not element files, not patches), about
-  // 0.25 s per 10,000 elements; others render without. Not with `occluders`, which corrects the
-  // same brightening another way.
+  // the camera sees are lit as the whole aggregate's are. Measured at import for aggregates held
+  // in memory (leaves and curves, in one prefix or in patches; not element files), for scenes
+  // with shadow or sky rays; a patched plan takes the weights at its mean lambda. Not with
+  // `occluders`, which corrects the same brightening another way.
   bool visibility_correction = false;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.

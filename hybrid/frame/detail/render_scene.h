@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "hybrid/frame/planner.h"
 #include "hybrid/frame/prepared_object.h"
@@ -23,5 +25,12 @@ size_t add_part(render::Scene& scene, SimplifiedPart& part, const PreparedObject
                 const ObjectPlan& plan, size_t& curve_segments);
 size_t add_part(render::Prototype& prototype, SimplifiedPart& part, const PreparedObject& object,
                 const ObjectPlan& plan, size_t& curve_segments);
+
+// Curve elements as the renderer's flat curves: linear and Bezier control points moved as
+// stochastic holds them, (x, y, z, radius); a uniform cubic B-spline segment converted exactly to
+// the Bezier segment with control points (P0 + 4 P1 + P2) / 6, (2 P1 + P2) / 3, (P1 + 2 P2) / 3,
+// (P1 + 4 P2 + P3) / 6 (radius included), consecutive segments of a curve sharing their joint.
+render::CurveSet render_curves(stochastic::CurveBasis basis, std::vector<float>&& points,
+                               std::vector<uint32_t>&& indices);
 
 }  // namespace thicket::hybrid
