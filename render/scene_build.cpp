@@ -56,33 +56,6 @@ RTCGeometry new_geometry(EmbreeContext& embree, RTCGeometryType type) {
   return geometry;
 }
 
-// Binds a mesh's textures (a sampler for the frame on the first one) and, for an alpha mask only,
-// installs the filter that makes its masked texels holes: geometry without a mask has no filter
-// and traces exactly as before.
-const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<TextureSampler>& textures,
-                                   const SurfaceTexture& texture,
-                                   const std::vector<float>& positions,
-                                   const std::vector<float>& texcoords,
-                                   const std::vector<uint32_t>& indices, bool quads,
-                                   const std::string& name) {
-  if (texture.empty()) return nullptr;
-  if (!textures) textures = std::make_unique<TextureSampler>();
-  const TextureBinding* binding = nullptr;
-  try {
-    binding = textures->bind(texture, positions, texcoords, indices, quads, name);
-  } catch (...) {
-    // A texture that cannot be read: the geometry is not attached yet, so nothing else holds it.
-    rtcReleaseGeometry(geometry);
-    throw;
-  }
-  if (binding->alpha) {
-    rtcSetGeometryUserData(geometry, const_cast<TextureBinding*>(binding));
-    rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter);
-    rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter);
-  }
-  return binding;
-}
-
 const TextureBinding* add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& mesh,
                                     unsigned id, BuildResult& result,
                                     std::unique_ptr<TextureSampler>& textures) {
@@ -193,6 +166,33 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
 }
 
 }  // namespace
+
+// Binds a mesh's textures (a sampler for the frame on the first one) and, for an alpha mask only,
+// installs the filter that makes its masked texels holes: geometry without a mask has no filter
+// and traces exactly as before.
+const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<TextureSampler>& textures,
+                                   const SurfaceTexture& texture,
+                                   const std::vector<float>& positions,
+                                   const std::vector<float>& texcoords,
+                                   const std::vector<uint32_t>& indices, bool quads,
+                                   const std::string& name) {
+  if (texture.empty()) return nullptr;
+  if (!textures) textures = std::make_unique<TextureSampler>();
+  const TextureBinding* binding = nullptr;
+  try {
+    binding = textures->bind(texture, positions, texcoords, indices, quads, name);
+  } catch (...) {
+    // A texture that cannot be read: the geometry is not attached yet, so nothing else holds it.
+    rtcReleaseGeometry(geometry);
+    throw;
+  }
+  if (binding->alpha) {
+    rtcSetGeometryUserData(geometry, const_cast<TextureBinding*>(binding));
+    rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter);
+    rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter);
+  }
+  return binding;
+}
 
 RTCGeometryType curve_type(const CurveSet& c) {
   const bool flat = c.shape == CurveShape::kFlat;

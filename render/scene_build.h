@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "render/embree_device.h"
@@ -45,6 +46,17 @@ struct BuiltScene {
   std::vector<GeometryTable> prototypes;  // empty table = prototype not used
   BuildResult result;
 };
+
+// Binds a mesh's textures in `textures` (created on the first) and, for an alpha mask, installs
+// the filter that makes its masked texels holes for every ray. Returns the binding, or null for
+// an untextured mesh. On an error (an image that cannot be read) releases `geometry`, not yet
+// attached, and throws.
+const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<TextureSampler>& textures,
+                                   const SurfaceTexture& texture,
+                                   const std::vector<float>& positions,
+                                   const std::vector<float>& texcoords,
+                                   const std::vector<uint32_t>& indices, bool quads,
+                                   const std::string& name);
 
 // The Embree geometry type of a curve set: its basis and shape (flat ribbons or round tubes).
 RTCGeometryType curve_type(const CurveSet& curves);

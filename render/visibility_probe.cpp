@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,7 +31,8 @@ constexpr unsigned kTriangleGeometry = 0, kCurveGeometry = 1;
 
 // One Embree scene of the geometry, in buffers of Embree's own (padded as it needs): triangles
 // two-sided, curves of the renderer's own type (flat ribbons facing the ray, scene_build.h).
-RTCScene build(EmbreeContext& embree, const ProbeGeometry& geometry) {
+RTCScene build(EmbreeContext& embree, const ProbeGeometry& geometry,
+               std::unique_ptr<detail::TextureSampler>& textures) {
   RTCScene scene = rtcNewScene(embree.device());
   const bool curves = geometry.curves && geometry.curves->segment_count() > 0;
   // The own-curve filter below runs through the intersect context, which needs the flag.
@@ -46,6 +48,9 @@ RTCScene build(EmbreeContext& embree, const ProbeGeometry& geometry) {
     auto* i = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangles));
     std::copy(mesh.indices.begin(), mesh.indices.end(), i);
+    // An alpha mask's holes are holes for the probe's rays too (cards), as for the renderer's.
+    detail::bind_texture(g, textures, mesh.texture, mesh.positions, mesh.texcoords, mesh.indices,
+                         false, "the probe's mesh");
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(scene, g, kTriangleGeometry);
     rtcReleaseGeometry(g);
@@ -167,7 +172,8 @@ ProbeResult probe_visibility(const ProbeGeometry& seen, const ProbeGeometry& occ
   }
   FlushDenormalsScope denormals;
   EmbreeContext embree;
-  RTCScene a = build(embree, seen), b = build(embree, occluding);
+  std::unique_ptr<detail::TextureSampler> textures;  // outlives the scenes that bind it
+  RTCScene a = build(embree, seen, textures), b = build(embree, occluding, textures);
   // The own-curve skip applies where the cosine ray leaves the curves it is tested against.
   const bool same_curves = seen.curves != nullptr && seen.curves == occluding.curves;
   std::vector<RayOutcome> outcomes(probe.rays);

@@ -42,14 +42,15 @@ struct ProbeResult {
 };
 
 // What the probe sees and tests against: triangles and curves, either may be null. Only
-// positions, indices and the curves' radii, basis and shape are read.
+// positions, indices, an alpha-masked mesh's texture and texture coordinates (its masked texels
+// are holes, as in the renderer) and the curves' radii, basis and shape are read.
 struct ProbeGeometry {
   const TriangleMesh* triangles = nullptr;
   const CurveSet* curves = nullptr;
 };
 
-// Throws std::runtime_error if Embree reports an error, std::invalid_argument for fewer than 1 bin.
-// Every triangle is two-sided, every curve is the renderer's (flat ribbons facing the ray); a
+// Throws std::runtime_error if Embree reports an error, std::invalid_argument for fewer than 1 bin
+// or a texture that cannot be read. Every triangle is two-sided, every curve is the renderer's (flat ribbons facing the ray); a
 // cosine ray leaving a curve of `seen` ignores that curve near its start, as the renderer's
 // secondary rays do, when `occluding` holds the same CurveSet (the same object).
 ProbeResult probe_visibility(const ProbeGeometry& seen, const ProbeGeometry& occluding,

@@ -45,9 +45,13 @@ void weights_row(const render::ProbeResult& full, const render::ProbeResult& kep
 // renderer's curve set (detail/render_scene.h).
 class ProbeScene {
  public:
-  explicit ProbeScene(stochastic::SimplifiedAggregate s) {
+  ProbeScene(stochastic::SimplifiedAggregate s, const render::SurfaceTexture& texture) {
     mesh_.positions = std::move(s.positions);
     mesh_.indices = std::move(s.indices);
+    if (!texture.empty() && !s.texcoords.empty()) {
+      mesh_.texcoords = std::move(s.texcoords);
+      mesh_.texture = texture;
+    }
     if (!s.curve_indices.empty()) {
       curves_ = render_curves(s.curve_basis, std::move(s.curve_points), std::move(s.curve_indices));
     }
@@ -68,6 +72,7 @@ std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
                                           const stochastic::AggregateStatistics& st,
                                           const stochastic::SimplifySettings& frame,
                                           const std::vector<uint32_t>& patch_offsets,
+                                          const render::SurfaceTexture& texture,
                                           size_t probe_rays) {
   if (a.element_count() == 0) return {};
   render::VisibilityProbe probe = detail::probe_around(st);
@@ -82,7 +87,7 @@ std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
   stochastic::SimplifySettings all = frame;
   all.lambda = 1.0;
   all.alpha = 1.0;
-  ProbeScene whole(stochastic::simplify(a, st, all));
+  ProbeScene whole(stochastic::simplify(a, st, all), texture);
   const render::ProbeResult full = render::probe_visibility(whole.geometry(), whole.geometry(), probe);
   if (full.hits == 0) return {};
   std::vector<float> table(size_t(stochastic::kCoverageLevels) * kBins, 1.f);
@@ -100,7 +105,8 @@ std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
         patched ? patch_offsets.size() - 1 : 0, stochastic::PatchLevel{s.lambda, 1.0});
     ProbeScene kept(patched ? stochastic::simplify_patches(stochastic::view_of(a), patch_offsets,
                                                            levels, st, s)
-                            : stochastic::simplify(a, st, s));
+                            : stochastic::simplify(a, st, s),
+                    texture);
     if (kept.empty()) break;
     const render::ProbeResult on_kept =
         render::probe_visibility(kept.geometry(), kept.geometry(), probe);

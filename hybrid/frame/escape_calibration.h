@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "render/escape_weights.h"
+#include "render/texture.h"
 #include "stochastic/aggregate.h"
 #include "stochastic/simplify.h"
 #include "stochastic/statistics.h"
@@ -45,12 +46,15 @@ constexpr size_t kEscapeBinMinimumHits = 10000;
 // renderer's secondary rays do). Measured while a level keeps at least kCalibratedElements
 // elements (occluder_calibration.h); lower levels take the last measured row. `prioritized` in
 // its final order: one prefix, or with `patch_offsets` (PreparedObject::patch_offsets, more
-// than one patch) a prefix per patch, every patch at the level's lambda. Returns an empty table
-// for an aggregate without elements or too few.
+// than one patch) a prefix per patch, every patch at the level's lambda. `texture`: the
+// aggregate's (PreparedObject::aggregate_texture), whose alpha mask makes holes in its cards for
+// the probe as for the renderer. Returns an empty table for an aggregate without elements or too
+// few. Throws std::invalid_argument for a texture that cannot be read.
 std::vector<float> measure_escape_weights(const stochastic::Aggregate& prioritized,
                                           const stochastic::AggregateStatistics& statistics,
                                           const stochastic::SimplifySettings& frame = {},
                                           const std::vector<uint32_t>& patch_offsets = {},
+                                          const render::SurfaceTexture& texture = {},
                                           size_t probe_rays = kEscapeProbeRays);
 
 // The weights at lambda from the table: each bin interpolated linearly in log lambda between

@@ -320,7 +320,8 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights =
             measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings),
-                                   o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{});
+                                   o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{},
+                                   o.aggregate_texture);
       }
       if (!file.empty() && options.write_prepared) save_prepared_object(file, key, o);
     } catch (const InputError& e) {

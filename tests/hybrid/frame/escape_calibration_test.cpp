@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bench/suites/fidelity.h"
 #include "hybrid/frame/detail/probe_setup.h"
 #include "hybrid/frame/detail/render_scene.h"
 #include "hybrid/frame/prepared_object.h"
@@ -49,6 +50,10 @@ Kept kept_at(const PreparedObject& o, double lambda) {
   }
   Kept out;
   out.mesh = detail::probe_mesh(k.positions, k.indices);
+  if (!o.aggregate_texture.empty() && !k.texcoords.empty()) {
+    out.mesh.texcoords = k.texcoords;
+    out.mesh.texture = o.aggregate_texture;
+  }
   if (!k.curve_indices.empty()) {
     out.curves = render_curves(k.curve_basis, std::move(k.curve_points), std::move(k.curve_indices));
   }
@@ -84,7 +89,7 @@ std::vector<float> check_on_other_rays(const PreparedObject& o, const std::vecto
 TEST(EscapeCalibration, WeightedKeptLeavesSeeTheWholePlantsLightThroughOtherRays) {
   const PreparedObject o = shrub(20000, 64);
   const size_t rays = kEscapeProbeRays / 2;  // the test's time; the tolerance follows the hits
-  const std::vector<float> table = measure_escape_weights(o.aggregate, o.statistics, {}, {}, rays);
+  const std::vector<float> table = measure_escape_weights(o.aggregate, o.statistics, {}, {}, {}, rays);
   ASSERT_EQ(table.size(), size_t(stochastic::kCoverageLevels * render::kEscapeBins));
   // Every weight darkens here (the kept elements' gaps are larger), none by more than half.
   for (float w : check_on_other_rays(o, table, 5, rays)) {  // lambda = 2^-3
@@ -92,7 +97,7 @@ TEST(EscapeCalibration, WeightedKeptLeavesSeeTheWholePlantsLightThroughOtherRays
     EXPECT_GT(w, 0.5f);
   }
   // The same asset, the same table: the probe's rays are a hash of their index.
-  EXPECT_EQ(measure_escape_weights(o.aggregate, o.statistics, {}, {}, rays), table);
+  EXPECT_EQ(measure_escape_weights(o.aggregate, o.statistics, {}, {}, {}, rays), table);
 }
 
 // Hair grown in patches, each patch its own prefix: the probe sees the renderer's ribbons, each
@@ -111,9 +116,30 @@ TEST(EscapeCalibration, WeightedKeptHairSeesTheWholeCoatsLightThroughOtherRays) 
   // A quarter of the rays: the bins' noise grows by 2, and so does the tolerance.
   const size_t rays = kEscapeProbeRays / 4;
   const std::vector<float> table =
-      measure_escape_weights(o.aggregate, o.statistics, {}, o.patch_offsets, rays);
+      measure_escape_weights(o.aggregate, o.statistics, {}, o.patch_offsets, {}, rays);
   ASSERT_EQ(table.size(), size_t(stochastic::kCoverageLevels * render::kEscapeBins));
   check_on_other_rays(o, table, 5, rays);
+}
+
+// Cards (each leaf its bounding rectangle, alpha-masked to the leaf): the probe's rays pass
+// through the masked texels as the renderer's do, so the table measured with the texture holds
+// on other rays with the texture, and differs from the one measured on solid rectangles.
+TEST(EscapeCalibration, CardsAreProbedThroughTheirAlphaMasks) {
+  bench::FidelityConfig c = bench::fidelity_config(20000);
+  c.assets.resize(1);
+  c.assets[0].object.get<SagebrushSettings>()->cards = true;
+  SceneDescription s = bench::fidelity_scene(c.assets[0], c, 1);
+  s.objects.resize(1);
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const PreparedObject& o = objects[0];
+  ASSERT_FALSE(o.aggregate_texture.alpha.empty());
+  const size_t rays = kEscapeProbeRays / 2;
+  const std::vector<float> masked =
+      measure_escape_weights(o.aggregate, o.statistics, {}, {}, o.aggregate_texture, rays);
+  const std::vector<float> solid = measure_escape_weights(o.aggregate, o.statistics, {}, {}, {}, rays);
+  ASSERT_EQ(masked.size(), size_t(stochastic::kCoverageLevels * render::kEscapeBins));
+  check_on_other_rays(o, masked, 5, rays);
+  EXPECT_NE(masked, solid);
 }
 
 TEST(EscapeCalibration, WeightsAtLambdaInterpolateTheTableInLogLambda) {
