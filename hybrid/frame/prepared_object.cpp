@@ -314,9 +314,8 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       }
       // The escape weights (escape_calibration.h) of an aggregate held in memory, in one prefix
       // or patch by patch, measured with the kept elements built as this scene's frames build
-      // them, and only for a scene that traces the secondary rays they weight.
-      const bool secondary = scene.render.shadows || scene.render.sky_samples > 0;
-      if (settings.visibility_correction && secondary && !o.element_file && o.has_aggregate() &&
+      // them (whatever the scene's render settings, as the cache key knows only these).
+      if (settings.visibility_correction && !o.element_file && o.has_aggregate() &&
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights =
             measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings),

@@ -69,13 +69,13 @@ TEST(VisibilityCorrection, TheKeptLeavesAreLitAsTheWholePlantIs) {
   EXPECT_LT(std::abs(bias_with), bias_without / 3) << bias_without << " -> " << bias_with;
 }
 
-TEST(VisibilityCorrection, ANeighbourWithoutWeightsAndAFrameWithoutSecondaryRaysAreUnchanged) {
-  // Without shadow and sky rays nothing is measured and the frame is the uncorrected one.
+TEST(VisibilityCorrection, AFrameWithoutSecondaryRaysIsTheUncorrectedOne) {
+  // Without shadow and sky rays the weights have nothing to weight: the frame is the uncorrected
+  // one.
   SceneDescription on = plant_scene(true), off = plant_scene(false);
   on.render.shadows = off.render.shadows = false;
   on.render.sky_samples = off.render.sky_samples = 0;
   std::vector<PreparedObject> objects = prepare_scene(on);
-  EXPECT_TRUE(objects[0].statistics.escape_weights.empty());
   const FrameResult a = render_frame(objects, on, true), b = render_frame(objects, off, true);
   EXPECT_FALSE(a.plans.at(0).aggregate->visibility_corrected);
   EXPECT_EQ(a.image.rgb, b.image.rgb);
