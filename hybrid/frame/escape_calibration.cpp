@@ -129,7 +129,7 @@ render::EscapeWeights escape_weights_at(const std::vector<float>& table, double 
                                 " values, expected " +
                                 std::to_string(stochastic::kCoverageLevels * render::kEscapeBins));
   }
-  std::vector<float> column(size_t(stochastic::kCoverageLevels));
+  std::vector<float> column(static_cast<size_t>(stochastic::kCoverageLevels));
   for (size_t b = 0; b < kBins; ++b) {
     for (size_t k = 0; k < column.size(); ++k) column[k] = table[k * kBins + b];
     w.by_bin[b] = static_cast<float>(stochastic::coverage_factor(column, lambda));
