@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "bench/bench.h"
+#include "bench/suites/fidelity.h"
+#include "hybrid/input_error.h"
 #include "hybrid/cli/cli_conventions.h"
 
 namespace thicket::hybrid::cli {
@@ -79,9 +81,16 @@ Command add_bench_command(CLI::App& parent) {
   return {app, [options, leaves, common] {
             common->apply();
             if (options->occluders == "on" && options->visibility_correction == "on") {
-              throw CLI::ValidationError("--visibility-correction",
-                                         "cannot be used with --occluders on (both correct the "
-                                         "kept elements' light, each its own way)");
+              throw InputError("--visibility-correction cannot be used with --occluders on (both "
+                               "correct the kept elements' light, each its own way)");
+            }
+            if (!options->assets.empty()) {  // the names, checked before anything runs
+              bench::FidelityConfig names = bench::fidelity_config(1);
+              try {
+                bench::select_fidelity_assets(names, options->assets, 1);
+              } catch (const std::invalid_argument& e) {
+                throw InputError(std::string("--assets: ") + e.what());
+              }
             }
             make_output_folder(options->out, "-o");
             bench::BenchOptions settings;

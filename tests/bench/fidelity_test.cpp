@@ -316,3 +316,39 @@ TEST(FidelitySkin, ASmoothFurballIsSimplifiedLikeAFlatOne) {
 
 }  // namespace
 }  // namespace thicket::bench
+
+namespace thicket::bench {
+namespace {
+
+// --assets: the suite's and the extra shrubs by name, in the order named; an unknown name is an
+// error that lists the known ones.
+TEST(FidelityAssets, ChosenByNameInTheOrderNamed) {
+  FidelityConfig c = fidelity_config(1000);
+  select_fidelity_assets(c, {"shrub-scattered", "grass", "shrub-dense"}, 1000);
+  ASSERT_EQ(c.assets.size(), 3u);
+  EXPECT_EQ(c.assets[0].name, "shrub-scattered");
+  EXPECT_EQ(c.assets[1].name, "grass");
+  EXPECT_EQ(c.assets[2].name, "shrub-dense");
+  // The extra shrubs are other clumpings of the generator, at the leaves asked for.
+  const auto* dense = c.assets[2].object.get<hybrid::SagebrushSettings>();
+  const auto* scattered = c.assets[0].object.get<hybrid::SagebrushSettings>();
+  ASSERT_TRUE(dense && scattered);
+  EXPECT_EQ(dense->leaves_per_twig, 256u);
+  EXPECT_EQ(scattered->leaves_per_twig, 1u);
+  EXPECT_EQ(dense->leaves, 1000u);
+  FidelityConfig all = fidelity_config(1000);
+  select_fidelity_assets(all, {}, 1000);
+  EXPECT_EQ(all.assets.size(), fidelity_config(1000).assets.size());  // none named: all
+  try {
+    select_fidelity_assets(all, {"oak"}, 1000);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'oak'"), std::string::npos) << what;
+    EXPECT_NE(what.find("shrub-dense"), std::string::npos) << what;
+    EXPECT_NE(what.find("furball"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace thicket::bench

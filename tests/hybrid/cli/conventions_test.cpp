@@ -132,6 +132,20 @@ TEST(CliConventions, FlagValuesAreCheckedBeforeAnyWork) {
   EXPECT_TRUE(contains(faces.output, ">= 1")) << faces.output;
 }
 
+// thicket bench fidelity's choices are checked before any asset is prepared.
+TEST(CliConventions, BenchFidelityChoicesAreCheckedBeforeAnyWork) {
+  const std::string dir = folder();
+  const Outcome unknown = run("bench fidelity --assets sagebrush,oak --out " + dir + "/out");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_TRUE(contains(unknown.output, "--assets: unknown fidelity asset 'oak'")) << unknown.output;
+  EXPECT_TRUE(contains(unknown.output, "shrub-dense")) << unknown.output;
+  const Outcome both =
+      run("bench fidelity --occluders on --visibility-correction on --out " + dir + "/out");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_TRUE(contains(both.output, "cannot be used with --occluders on")) << both.output;
+  EXPECT_FALSE(fs::exists(dir + "/out/fidelity-summary.md"));
+}
+
 TEST(CliConventions, OutputsAreCheckedBeforeTheInputIsRead) {
   const std::string dir = folder();
   // The input does not exist: an error about the output proves the output was checked first.
