@@ -5,10 +5,13 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cinttypes>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <random>
 #include <stdexcept>
 #include <system_error>
 
@@ -67,11 +70,23 @@ void release_slot(int slot) {
   g_in_use[slot].store(false);
 }
 
+// A fresh temporary name beside `path`: the process id, a counter and a random part, so a
+// temporary left by a crashed run (whose process id this one may have been given again) is never
+// the name tried, and when one is, the next try takes another (see open_temporary).
 std::string temporary_beside(const std::string& path) {
   static std::atomic<unsigned> counter{0};
+  static const uint64_t seed = (static_cast<uint64_t>(std::random_device{}()) << 32) ^
+                               static_cast<uint64_t>(std::random_device{}());
+  // splitmix64 of the seed and the counter: one draw per name, without a shared generator.
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull * (counter++ + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  char random[17];
+  std::snprintf(random, sizeof random, "%016" PRIx64, z);
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  const std::string name = ".thk-" + std::to_string(static_cast<long>(::getpid())) + "-" +
-                           std::to_string(counter++) + ".tmp";
+  const std::string name =
+      ".thk-" + std::to_string(static_cast<long>(::getpid())) + "-" + random + ".tmp";
   return folder.empty() ? name : (folder / name).string();
 }
 
@@ -79,16 +94,21 @@ std::string reason(int error) { return std::error_code(error, std::generic_categ
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string path)
-    : path_(std::move(path)), temporary_(temporary_beside(path_)) {
-  slot_ = claim_slot(temporary_);
-  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    const int error = errno;
-    release_slot(slot_);
-    slot_ = -1;
-    throw std::runtime_error(path_ + ": cannot write (" + reason(error) + ")");
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  // O_EXCL, so a temporary is never shared; a name that exists already (a leftover, or another
+  // writer's) is passed over for a new one. 0644 as open() would make any file (less the umask).
+  int error = EEXIST;
+  for (int attempt = 0; attempt < 100 && fd_ < 0 && error == EEXIST; ++attempt) {
+    temporary_ = temporary_beside(path_);
+    slot_ = claim_slot(temporary_);
+    fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      error = errno;
+      release_slot(slot_);
+      slot_ = -1;
+    }
   }
+  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot write (" + reason(error) + ")");
 }
 
 AtomicFile::~AtomicFile() {

@@ -3,8 +3,10 @@
 // folder, every write() is checked (a full disk is an error, never a short file), the data is
 // fsync()ed, and only then is the temporary renamed over the target: a failed, interrupted or
 // killed run never leaves a partial output and never replaces an earlier good one. Temporary
-// names are short and hidden (".thk-PID-N.tmp"), so a target name of any length that the file
-// system allows can be written, and two processes writing one target never share a temporary.
+// names are short, hidden and drawn at random (".thk-PID-RANDOM.tmp"; one that exists already is
+// passed over, so a temporary left by a crash never blocks a write), so a target name of any
+// length that the file system allows can be written, and two processes writing one target never
+// share a temporary.
 // SIGINT and SIGTERM remove the temporaries in flight before the process dies of the signal.
 #pragma once
 

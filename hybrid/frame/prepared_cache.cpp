@@ -1,8 +1,9 @@
 // The prepared-object file (.thkobj), little-endian as the machine is (a cache is read by the
 // machines of one cluster; another byte order would be another build, hence another key):
 //   char[8] "THKPOBJ1", u64 key bytes, key, u64 header bytes, header (JSON: names, reasons,
-//   counts and scalars), then each array as u64 bytes and its bytes, in the order of put_arrays,
-//   then u64 checksum (stochastic::element_file_checksum) of everything before it.
+//   counts and scalars; strings as their bytes read as Latin-1), then each array as u64 bytes and
+//   its bytes, in the order of put_arrays, then u64 checksum (stochastic::element_file_checksum) of
+//   everything before it.
 #include "hybrid/frame/prepared_cache.h"
 
 #include <sys/stat.h>
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <type_traits>
 
 #include "files/atomic_file.h"
@@ -50,6 +52,70 @@ json folder_stamps(const std::string& path) {
     stamps[entry.path().filename().string()] = stamp_of(entry.path().string());
   }
   return error ? json(nullptr) : stamps;
+}
+
+// JSON text holds only UTF-8, and json::dump() throws on anything else, but a path, a file name
+// or a material name is bytes (a Latin-1 name from an old exporter). Every string of the key and
+// the header goes through the file as its bytes read as Latin-1 (each byte one code point): valid
+// UTF-8 always, one to one, so two names never meet in one key, and undone on reading.
+std::string latin1_to_utf8(const std::string& bytes) {
+  std::string out;
+  out.reserve(bytes.size());
+  for (const char c : bytes) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b < 0x80) {
+      out += c;
+    } else {
+      out += static_cast<char>(0xC0 | (b >> 6));
+      out += static_cast<char>(0x80 | (b & 0x3F));
+    }
+  }
+  return out;
+}
+
+// The inverse; false when `text` holds a code point above U+00FF (not written by the above).
+bool utf8_to_latin1(const std::string& text, std::string& bytes) {
+  bytes.clear();
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b < 0x80) {
+      bytes += text[i];
+    } else if ((b == 0xC2 || b == 0xC3) && i + 1 < text.size()) {
+      bytes +=
+          static_cast<char>(((b & 0x03) << 6) | (static_cast<unsigned char>(text[++i]) & 0x3F));
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
+// `j` with every string and every object key mapped by `map`.
+template <typename Map>
+json map_strings(const json& j, Map&& map) {
+  if (j.is_string()) return map(j.get<std::string>());
+  if (j.is_array()) {
+    json out = json::array();
+    for (const json& e : j) out.push_back(map_strings(e, map));
+    return out;
+  }
+  if (j.is_object()) {
+    json out = json::object();
+    for (auto it = j.begin(); it != j.end(); ++it)
+      out[map(it.key())] = map_strings(it.value(), map);
+    return out;
+  }
+  return j;
+}
+
+json as_latin1_text(const json& j) { return map_strings(j, latin1_to_utf8); }
+
+json from_latin1_text(const json& j) {
+  return map_strings(j, [](const std::string& text) {
+    std::string bytes;
+    if (!utf8_to_latin1(text, bytes)) throw std::invalid_argument("not a Latin-1 text");
+    return bytes;
+  });
 }
 
 template <typename T>
@@ -192,7 +258,7 @@ std::string prepared_cache_key(const ObjectDescription& d, const SimplificationS
   json resolved = resolved_json(alone);
   json object = resolved.at("objects").at(0);
   for (const char* outside : {"name", "simplify", "motion"}) object.erase(outside);
-  json key = {{"format", 1},
+  json key = {{"format", 2},
               {"build", stamp_of("/proc/self/exe")},
               {"object", object},
               {"simplification", resolved.at("simplification")},
@@ -204,7 +270,7 @@ std::string prepared_cache_key(const ObjectDescription& d, const SimplificationS
     key["files"] = folder_stamps(file);
     if (key["files"].is_null()) return "";
   }
-  return key.dump();
+  return as_latin1_text(key).dump();
 }
 
 std::string prepared_cache_file(const std::string& folder, const std::string& key) {
@@ -216,6 +282,9 @@ std::string prepared_cache_file(const std::string& folder, const std::string& ke
 
 std::optional<PreparedObject> load_prepared_object(const std::string& file,
                                                    const std::string& key) {
+  // Only a regular file (a folder opens too, and its "size" may be anything).
+  std::error_code error;
+  if (!fs::is_regular_file(file, error)) return std::nullopt;
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return std::nullopt;
   // One read of the whole file (a render task's fixed cost: tens of megabytes for a plant).
@@ -235,8 +304,8 @@ std::optional<PreparedObject> load_prepared_object(const std::string& file,
   if (!r.get_bytes(stored_key) || stored_key != key || !r.get_bytes(header)) return std::nullopt;
   PreparedObject o;
   try {
-    read_header(json::parse(header), o);
-  } catch (const json::exception&) {
+    read_header(from_latin1_text(json::parse(header)), o);
+  } catch (const std::exception&) {  // json::exception, or a string not written by save
     return std::nullopt;
   }
   auto visit = [&r](auto& v) { return r.get_array(v); };
@@ -249,7 +318,7 @@ void save_prepared_object(const std::string& file, const std::string& key,
   std::string bytes(kMagic, sizeof kMagic);
   put(bytes, static_cast<uint64_t>(key.size()));
   bytes += key;
-  const std::string header = header_of(o).dump();
+  const std::string header = as_latin1_text(header_of(o)).dump();
   put(bytes, static_cast<uint64_t>(header.size()));
   bytes += header;
   auto visit = [&bytes](const auto& v) {

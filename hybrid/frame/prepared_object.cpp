@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <tuple>
 #include <utility>
@@ -70,11 +70,11 @@ static render::SurfaceTexture part_texture(const TriangleSoup& soup, const Class
     if (it->second > best->second) best = it;
   }
   if (faces.size() > 1 || untextured > 0) {
-    notes.push_back(std::string(what) + " rendered with one texture ('" +
-                    (std::get<0>(best->first).empty() ? std::get<1>(best->first)
-                                                      : std::get<0>(best->first)) +
-                    "', on " + std::to_string(best->second) + " faces) of its " +
-                    std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
+    notes.push_back(
+        std::string(what) + " rendered with one texture ('" +
+        (std::get<0>(best->first).empty() ? std::get<1>(best->first) : std::get<0>(best->first)) +
+        "', on " + std::to_string(best->second) + " faces) of its " +
+        std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
   }
   render::SurfaceTexture t;
   t.albedo = std::get<0>(best->first);
@@ -269,6 +269,34 @@ PreparedObject described_from_cache(PreparedObject o, const ObjectDescription& d
   return o;
 }
 
+// The cache is optional: what keeps an object from it (a folder that cannot be listed, a full
+// disk, a folder made read-only since it was checked) is said once per cache folder, and the
+// object is imported as if there were no cache. A user's error is still the user's error.
+void note_cache_failure(const std::string& cache, const std::string& what) {
+  note_once("prepared-cache:" + cache, what + "; imported without the cache");
+}
+
+std::string cache_key_or_none(const ObjectDescription& d, const SimplificationSettings& settings,
+                              const PrepareOptions& options, const std::string& cache) {
+  try {
+    return prepared_cache_key(d, settings, options);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    note_cache_failure(cache, d.name + ": no prepared-cache key (" + e.what() + ")");
+    return "";
+  }
+}
+
+void save_or_note(const std::string& file, const std::string& key, const PreparedObject& o,
+                  const std::string& cache) {
+  try {
+    save_prepared_object(file, key, o);
+  } catch (const std::exception& e) {  // files::AtomicFile names the file and the reason
+    note_cache_failure(cache, std::string("prepared cache not written: ") + e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
@@ -283,7 +311,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       const ObjectDescription& d = scene.objects[i];
       const SimplificationSettings& settings =
           d.simplification ? *d.simplification : scene.simplification;
-      const std::string key = cache.empty() ? "" : prepared_cache_key(d, settings, options);
+      const std::string key = cache.empty() ? "" : cache_key_or_none(d, settings, options, cache);
       const std::string file = key.empty() ? "" : prepared_cache_file(cache, key);
       if (!file.empty() && options.read_prepared) {
         if (std::optional<PreparedObject> cached = load_prepared_object(file, key)) {
@@ -322,7 +350,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
                                    o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{},
                                    o.aggregate_texture);
       }
-      if (!file.empty() && options.write_prepared) save_prepared_object(file, key, o);
+      if (!file.empty() && options.write_prepared) save_or_note(file, key, o, cache);
     } catch (const InputError& e) {
       // Name the scene file and the object as well as the mesh file and its problem.
       throw InputError(scene.source + ": objects[" + std::to_string(i) + "] ('" +

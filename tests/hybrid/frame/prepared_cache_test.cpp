@@ -8,6 +8,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
+
+#include "hybrid/diagnostics.h"
 
 namespace {
 
@@ -178,6 +182,71 @@ TEST_F(PreparedCache, KeyChangesWithWhatImportReads) {
   ObjectDescription elements = d;
   elements.source = ElementsSource{"plant.thkel"};
   EXPECT_EQ(prepared_cache_key(elements, settings, {}), "");
+}
+
+// A cache file that cannot be written (here its name is taken by a folder, which no rename
+// replaces, whoever runs the test; a full disk or a folder made read-only do the same) costs the
+// cache, not the run: the object is prepared and one note names the file and the reason.
+TEST_F(PreparedCache, AFileThatCannotBeWrittenIsANoteNotAnError) {
+  SagebrushSettings plant;
+  plant.leaves = 300;
+  SceneDescription scene;
+  scene.source = "scene.json";
+  scene.objects.push_back(generated("plant", plant));
+  PrepareOptions options;
+  options.cache_folder = dir_.string();
+  options.write_prepared = true;
+  options.read_prepared = true;
+  const std::string key = prepared_cache_key(scene.objects[0], scene.simplification, options);
+  const std::string file = prepared_cache_file(dir_.string(), key);
+  fs::create_directories(file);
+  std::vector<std::string> lines;
+  set_diagnostics_sink([&lines](const std::string& line) { lines.push_back(line); });
+  std::vector<PreparedObject> objects;
+  EXPECT_NO_THROW(objects = prepare_scene(scene, options));
+  set_diagnostics_sink(nullptr);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_TRUE(objects[0].has_aggregate());
+  size_t notes = 0;
+  for (const std::string& line : lines) {
+    if (line.find(file) != std::string::npos) {
+      ++notes;
+      EXPECT_NE(line.find("rename"), std::string::npos) << line;  // the reason
+    }
+  }
+  EXPECT_EQ(notes, 1u);
+}
+
+// Names are bytes: a Latin-1 material name or file name (invalid UTF-8) goes into the key and
+// the header and comes back as it was, and two such names are two keys.
+TEST_F(PreparedCache, NamesThatAreNotUtf8GoThroughTheFile) {
+  const std::string e_acute = "caf\xe9", e_grave = "caf\xe8";
+  SagebrushSettings plant;
+  plant.leaves = 300;
+  const ObjectDescription d = generated("plant", plant);
+  const SimplificationSettings settings;
+  PreparedObject o = prepare_object(d, 0, settings.classification);
+  o.group_names.push_back(e_acute);
+  o.import_notes.push_back("material '" + e_grave + "' has no texture; \xff\xfe end");
+  const std::string key = prepared_cache_key(d, settings, {});
+  const std::string file = prepared_cache_file(dir_.string(), key);
+  ASSERT_NO_THROW(save_prepared_object(file, key, o));
+  const std::optional<PreparedObject> read = load_prepared_object(file, key);
+  ASSERT_TRUE(read.has_value());
+  expect_same(o, *read);
+
+  // Mesh files named in Latin-1, beside one another: the folder's stamps name both.
+  for (const std::string& name : {e_acute, e_grave}) {
+    std::ofstream(dir_ / (name + ".obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  }
+  ObjectDescription mesh_acute = d, mesh_grave = d;
+  mesh_acute.source = MeshSource{(dir_ / (e_acute + ".obj")).string()};
+  mesh_grave.source = MeshSource{(dir_ / (e_grave + ".obj")).string()};
+  std::string key_acute, key_grave;
+  ASSERT_NO_THROW(key_acute = prepared_cache_key(mesh_acute, settings, {}));
+  ASSERT_NO_THROW(key_grave = prepared_cache_key(mesh_grave, settings, {}));
+  EXPECT_FALSE(key_acute.empty());
+  EXPECT_NE(key_acute, key_grave);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // files::write_file_atomically and files::AtomicFile: an output is whole or absent, an earlier
 // file survives every failure, and no temporary outlives the writer, even one killed by SIGTERM.
-#include <gtest/gtest.h>
+#include "files/atomic_file.h"
 
+#include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,8 +12,6 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include "files/atomic_file.h"
 
 namespace {
 
@@ -45,6 +44,24 @@ TEST(AtomicFile, WritesWholeFilesAndLeavesNoTemporary) {
   const std::string long_name = dir + "/" + std::string(250, 'n');
   thicket::files::write_file_atomically(long_name, "x");
   EXPECT_EQ(read(long_name), "x");
+}
+
+TEST(AtomicFile, LeftoverTemporariesOfACrashedRunDoNotBlockAWrite) {
+  // A run that crashed with this process id (ids are reused, a container's first process is
+  // always 1) left temporaries under every name of its process id and a count (one a folder).
+  const std::string dir = folder();
+  const std::string pid = std::to_string(static_cast<long>(::getpid()));
+  for (int n = 0; n < 4096; ++n) {
+    const std::string leftover = dir + "/.thk-" + pid + "-" + std::to_string(n) + ".tmp";
+    if (n == 0) {
+      fs::create_directory(leftover);
+    } else {
+      std::ofstream{leftover};
+    }
+  }
+  thicket::files::write_file_atomically(dir + "/a.txt", "written");
+  EXPECT_EQ(read(dir + "/a.txt"), "written");
+  EXPECT_EQ(entries(dir), 4096u + 1u);  // the leftovers and the file, no temporary
 }
 
 TEST(AtomicFile, AnAbandonedFileLeavesTheEarlierOne) {
