@@ -59,10 +59,13 @@ EmbreeContext::~EmbreeContext() {
 }
 
 void EmbreeContext::check(const std::string& what) {
-  std::lock_guard<std::mutex> lock(state_->monitor.mutex);
-  if (!state_->monitor.first_error.empty()) {
-    throw std::runtime_error("render: " + what + ": " + state_->monitor.first_error);
+  {
+    std::lock_guard<std::mutex> lock(state_->monitor.mutex);
+    if (!state_->monitor.first_error.empty()) {
+      throw std::runtime_error("render: " + what + ": " + state_->monitor.first_error);
+    }
   }
+  failures_.rethrow();
 }
 
 }  // namespace thicket::render::detail

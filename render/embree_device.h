@@ -1,6 +1,6 @@
-// internal: the Embree device of one render() call (or kept across frames by render::Device), with its error and memory callbacks, and the
-// floating-point mode Embree wants in every thread that builds or traces. Not part of the public
-// API.
+// internal: the Embree device of one render() call (or kept across frames by render::Device), with
+// its error and memory callbacks, and the floating-point mode Embree wants in every thread that
+// builds or traces. Not part of the public API.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -24,6 +25,29 @@ struct DeviceMonitor {
   std::string first_error;
   std::atomic<int64_t> current_bytes{0};
   std::atomic<int64_t> peak_bytes{0};
+};
+
+// The first failure of a frame's work where nothing may throw (Embree's filter functions, the
+// tiles' shading): recorded there, thrown by the next EmbreeContext::check, after the frame.
+class FrameFailure {
+ public:
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
+  // Keeps `failure` when it is the frame's first; cheap once one is kept.
+  void record(std::exception_ptr failure) {
+    if (failed()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!first_) first_ = std::move(failure);
+    failed_.store(true);
+  }
+  void rethrow() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (first_) std::rethrow_exception(first_);
+  }
+
+ private:
+  std::atomic<bool> failed_{false};
+  std::mutex mutex_;
+  std::exception_ptr first_;
 };
 
 // A device with its callbacks' state (render::Device holds one across frames).
@@ -47,8 +71,10 @@ class EmbreeContext {
   EmbreeContext(const EmbreeContext&) = delete;
   EmbreeContext& operator=(const EmbreeContext&) = delete;
 
-  // Throws if any Embree call since the last check reported an error.
+  // Throws if any Embree call since the last check reported an error, or what failures()
+  // recorded (as it was recorded: a TextureError stays one).
   void check(const std::string& what);
+  FrameFailure& failures() { return failures_; }
 
   RTCDevice device() const { return state_->device; }
   RTCScene& scene() { return scene_; }
@@ -64,6 +90,7 @@ class EmbreeContext {
   int64_t start_bytes_ = 0;
   RTCScene scene_ = nullptr;
   std::vector<RTCScene> prototypes_;
+  FrameFailure failures_;
 };
 
 // Embree wants flush-to-zero and denormals-are-zero in every thread that traces or builds. The

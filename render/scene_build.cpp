@@ -250,6 +250,8 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
   }
   rtcCommitScene(top);
   embree.check("rtcCommitScene");
+  // A texture lookup that fails while the frame is traced is thrown by the frame's check.
+  if (built.textures) built.textures->report_failures_to(embree.failures());
   return built;
 }
 

@@ -2,6 +2,7 @@
 // TextureSystem (mipmapped and filtered) with the mesh's per-vertex texture coordinates.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 namespace thicket::render {
@@ -25,6 +26,14 @@ struct SurfaceTexture {
   std::string alpha;
   float alpha_cutoff = 0.5f;  // in (0, 1]; glTF's alphaCutoff default
   bool empty() const { return albedo.empty() && alpha.empty(); }
+};
+
+// What render() throws when a texture cannot be read: when it is bound (a file that does not open)
+// and after a frame in which a lookup failed (a file whose header reads but whose pixels do not,
+// a truncated PNG). The message names the texture file and OpenImageIO's reason.
+class TextureError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 }  // namespace thicket::render

@@ -80,6 +80,17 @@ TextureSampler::TextureSampler() : serial_(next_serial++) {
 
 TextureSampler::~TextureSampler() { TextureSystem::destroy(static_cast<TextureSystem*>(system_)); }
 
+void TextureSampler::lookup_failed(const TextureBinding& b, bool albedo) const {
+  // The calling thread's error message (taking it also clears it: errors do not pile up over
+  // the frame's other failing lookups).
+  const std::string error = static_cast<TextureSystem*>(system_)->geterror();
+  if (failures_->failed()) return;
+  const std::string& file = albedo ? b.albedo_file : b.alpha_file;
+  failures_->record(std::make_exception_ptr(
+      TextureError("render: " + b.name + ": cannot read the " + (albedo ? "albedo" : "alpha") +
+                   " texture '" + file + "'" + (error.empty() ? "" : ": " + error))));
+}
+
 const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
                                            const std::vector<float>& positions,
                                            const std::vector<float>& texcoords,
@@ -93,14 +104,17 @@ const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
   b.texcoords = &texcoords;
   b.indices = &indices;
   b.alpha_cutoff = texture.alpha_cutoff;
+  b.name = name;
+  b.albedo_file = texture.albedo;
+  b.alpha_file = texture.alpha;
   auto open = [&](const std::string& file, const char* what) {
     TextureSystem::TextureHandle* handle = system->get_texture_handle(OIIO::ustring(file));
     const OIIO::ImageSpec* spec =
         handle && system->good(handle) ? system->imagespec(handle) : nullptr;
     if (!spec) {
       std::string error = system->geterror();
-      throw std::invalid_argument("render: " + name + ": cannot read the " + what + " texture '" +
-                                  file + "'" + (error.empty() ? "" : ": " + error));
+      throw TextureError("render: " + name + ": cannot read the " + what + " texture '" + file +
+                         "'" + (error.empty() ? "" : ": " + error));
     }
     return std::make_pair(handle, spec);
   };
@@ -154,8 +168,11 @@ Vec3f texture_albedo(const TextureBinding& b, unsigned prim, float u, float v, f
   const float d = std::isfinite(footprint * scale) ? footprint * scale : 0.f;
   TextureOpt opt = options(0);
   float rgb[4] = {0.f, 0.f, 0.f, 1.f};
-  ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.albedo), perthread(b), opt, h.st_s,
-                 h.st_t, d, 0.f, 0.f, d, b.albedo_channels, rgb);
+  if (!ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.albedo), perthread(b), opt,
+                      h.st_s, h.st_t, d, 0.f, 0.f, d, b.albedo_channels, rgb)) {
+    b.sampler->lookup_failed(b, true);
+    return {1.f, 1.f, 1.f};  // the frame fails (TextureSampler's constructor)
+  }
   if (b.albedo_channels == 1) rgb[1] = rgb[2] = rgb[0];
   if (b.albedo_channels == 4) {  // premultiplied: the alpha-weighted mean colour
     const float inv = rgb[3] > 0.f ? 1.f / rgb[3] : 0.f;
@@ -174,8 +191,11 @@ bool alpha_hole(const TextureBinding& b, unsigned prim, float u, float v) {
   opt.mipmode = TextureOpt::MipModeNoMIP;
   opt.interpmode = TextureOpt::InterpBilinear;
   float a = 1.f;
-  ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.alpha), perthread(b), opt, h.st_s,
-                 h.st_t, 0.f, 0.f, 0.f, 0.f, 1, &a);
+  if (!ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.alpha), perthread(b), opt,
+                      h.st_s, h.st_t, 0.f, 0.f, 0.f, 0.f, 1, &a)) {
+    b.sampler->lookup_failed(b, false);
+    return false;  // the frame fails (TextureSampler's constructor)
+  }
   return a < b.alpha_cutoff;
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "render/embree_device.h"
 #include "render/shading_normal.h"
 #include "render/texture.h"
 #include "render/vec3.h"
@@ -38,10 +39,15 @@ struct TextureBinding {
   const std::vector<float>* positions = nullptr;  // frame time 0, in the geometry's own space
   const std::vector<float>* texcoords = nullptr;  // 2 per vertex
   const std::vector<uint32_t>* indices = nullptr;
+  std::string name, albedo_file, alpha_file;  // for the message of a failed lookup
 };
 
 class TextureSampler {
  public:
+  // A lookup that fails (the file's pixels cannot be read) is recorded as a render::TextureError
+  // naming the file, the first one only, and the frame goes on: in failures(), or in the frame's
+  // record once report_failures_to() names it (build_scene names its EmbreeContext's, whose
+  // check after tracing throws it).
   TextureSampler();
   ~TextureSampler();
   TextureSampler(const TextureSampler&) = delete;
@@ -56,10 +62,16 @@ class TextureSampler {
 
   void* system() const { return system_; }  // the OIIO::TextureSystem*
   uint64_t serial() const { return serial_; }
+  // Records a failed lookup in `binding`'s albedo or alpha file (see the constructor).
+  void lookup_failed(const TextureBinding& binding, bool albedo) const;
+  void report_failures_to(FrameFailure& failures) { failures_ = &failures; }
+  FrameFailure& failures() const { return *failures_; }
 
  private:
   void* system_ = nullptr;
   uint64_t serial_ = 0;  // unique per sampler: keys each thread's cached Perthread handle
+  mutable FrameFailure own_failures_;
+  FrameFailure* failures_ = &own_failures_;
   std::deque<TextureBinding> bindings_;
 };
 

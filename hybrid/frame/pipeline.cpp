@@ -12,6 +12,7 @@
 #include "hybrid/frame/detail/render_scene.h"
 #include "hybrid/frame/simplify_object.h"
 #include "hybrid/input_error.h"
+#include "render/texture.h"
 
 namespace thicket::hybrid {
 namespace {
@@ -190,10 +191,16 @@ FrameResult render_planned(std::vector<PreparedObject>& objects, const SceneDesc
   if (!scene.instances.empty()) add_instances(frame, render_scene, objects, scene, plan);
   // Levels recorded on two threads at once overlap in time: never below zero.
   frame.simplify_seconds = std::max(0.0, seconds_since(start) - frame.new_level_seconds);
-  frame.image = plan.blurs ? render::render(render_scene, plan.lens, scene.lighting, scene.render,
-                                            &frame.render_stats, device)
-                           : render::render(render_scene, scene.camera, scene.lighting,
-                                            scene.render, &frame.render_stats, device);
+  try {
+    frame.image = plan.blurs ? render::render(render_scene, plan.lens, scene.lighting,
+                                              scene.render, &frame.render_stats, device)
+                             : render::render(render_scene, scene.camera, scene.lighting,
+                                              scene.render, &frame.render_stats, device);
+  } catch (const render::TextureError& e) {
+    // A texture the scene names whose pixels cannot be read (the file itself was found at
+    // import) is the user's to fix.
+    throw InputError(scene.source + ": " + e.what());
+  }
   frame.scene_bytes = frame.render_stats.geometry_bytes + frame.render_stats.embree_peak_bytes;
   measure_elements_per_pixel(frame);
   return frame;

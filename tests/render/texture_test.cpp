@@ -233,6 +233,53 @@ TEST(Texture, MissingTextureIsAnErrorNamingTheFile) {
   }
 }
 
+// A PNG whose header reads but whose pixels stop half way (a copy cut short): every lookup into
+// it fails. The render must fail naming the file, not show black albedo or, for a mask, a
+// surface that is all holes.
+std::string write_truncated_png(const std::string& path) {
+  OIIO::ImageBuf buf(OIIO::ImageSpec(64, 64, 4, OIIO::TypeDesc::UINT8));
+  std::mt19937 rng(3);  // noise, so that the pixels fill most of the file
+  std::uniform_real_distribution<float> value(0.f, 1.f);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const float px[4] = {value(rng), value(rng), value(rng), 1.f};
+      buf.setpixel(x, y, px);
+    }
+  }
+  EXPECT_TRUE(buf.write(path)) << buf.geterror();
+  const auto size = std::filesystem::file_size(path);
+  EXPECT_GT(size, 8000u);
+  std::filesystem::resize_file(path, size / 2);
+  return path;
+}
+
+TEST(Texture, TextureWhosePixelsCannotBeReadFailsTheRender) {
+  TempFolder folder;
+  for (const bool albedo : {true, false}) {
+    SCOPED_TRACE(albedo ? "albedo" : "alpha");
+    const std::string path =
+        write_truncated_png(folder.file(albedo ? "albedo_cut.png" : "alpha_cut.png"));
+    Scene scene;
+    TriangleMesh card;
+    add_card(card, 1.f, 0.f, false);
+    (albedo ? card.texture.albedo : card.texture.alpha) = path;
+    scene.meshes.push_back(card);
+    PinholeCamera camera;
+    camera.eye = {0.f, 0.f, 5.f};
+    camera.width = camera.height = 16;
+    camera.vertical_fov_degrees = 10.f;  // the card fills the frame: every pixel looks it up
+    RenderSettings settings;
+    settings.progress = false;
+    try {
+      render(scene, camera, Lighting{}, settings);
+      FAIL() << "rendered a texture whose pixels cannot be read";
+    } catch (const TextureError& e) {
+      std::printf("%s\n", e.what());
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 bool identical(const Image& a, const Image& b) {
   auto same = [](const auto& x, const auto& y) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;

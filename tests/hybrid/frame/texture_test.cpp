@@ -195,5 +195,25 @@ TEST(Texture, MissingMapKdIsBadInputNamingTheFile) {
   }
 }
 
+// A texture found at import whose pixels cannot be read (a PNG cut short) fails the frame as bad
+// input (the CLI's exit 2), naming the scene and the texture.
+TEST(Texture, TextureCutShortIsBadInputNamingTheFile) {
+  TempFolder folder;
+  write_texture(folder.path / "cut.png");
+  std::filesystem::resize_file(folder.path / "cut.png",
+                               std::filesystem::file_size(folder.path / "cut.png") / 2);
+  write_grid(folder.path, 4, "map_Kd cut.png\n");
+  SceneDescription scene = grid_scene(folder.path / "grid.obj");
+  scene.render.progress = false;
+  std::vector<PreparedObject> objects = prepare_scene(scene);
+  try {
+    render_frame(objects, scene, false);
+    FAIL() << "rendered a texture cut short";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cut.png"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace thicket::hybrid
