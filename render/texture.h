@@ -11,7 +11,9 @@ namespace thicket::render {
 // OBJ's convention: (0, 0) is the image's bottom-left corner, v up; both wrap periodically.
 // Image files are any format OpenImageIO reads; untiled or unmipped files are mipmapped on the
 // fly (the TextureSystem's automip). 8-bit and 16-bit images tagged sRGB (or untagged) are
-// decoded to linear after filtering; float images are taken as linear.
+// decoded to linear after filtering; float images are taken as linear. An albedo is a
+// reflectance: a filtered colour outside [0, 1] is clamped to it, and non-finite texels (NaN,
+// infinities in a float image) read as 0, in the albedo and in the mask alike.
 struct SurfaceTexture {
   // The albedo image: its RGB (a one-channel image's grey) multiplies the mesh's colours (face,
   // vertex or mesh colour, as OBJ's map_Kd multiplies Kd). An RGBA image is filtered with its

@@ -174,10 +174,18 @@ Vec3f texture_albedo(const TextureBinding& b, unsigned prim, float u, float v, f
     return {1.f, 1.f, 1.f};  // the frame fails (TextureSampler's constructor)
   }
   if (b.albedo_channels == 1) rgb[1] = rgb[2] = rgb[0];
+  // A float image may hold NaN, infinities or negative values (an EXR from a simulation or a
+  // bad bake): they read as 0, and the colour is a reflectance, [0, 1], so that no texel can
+  // make a pixel non-finite or brighter than white.
+  for (float& c : rgb) c = std::isfinite(c) ? c : 0.f;
   if (b.albedo_channels == 4) {  // premultiplied: the alpha-weighted mean colour
-    const float inv = rgb[3] > 0.f ? 1.f / rgb[3] : 0.f;
+    // Below kMinAlpha the footprint is all but transparent and the quotient only noise (or,
+    // for colour not premultiplied in the file, unbounded): black, as for alpha 0.
+    constexpr float kMinAlpha = 1e-6f;
+    const float inv = rgb[3] > kMinAlpha ? 1.f / rgb[3] : 0.f;
     for (int c = 0; c < 3; ++c) rgb[c] *= inv;
   }
+  for (float& c : rgb) c = std::clamp(c, 0.f, 1.f);
   if (b.albedo_srgb) {
     for (float& c : rgb) c = srgb_to_linear(c);
   }
@@ -196,6 +204,7 @@ bool alpha_hole(const TextureBinding& b, unsigned prim, float u, float v) {
     b.sampler->lookup_failed(b, false);
     return false;  // the frame fails (TextureSampler's constructor)
   }
+  if (!std::isfinite(a)) a = 0.f;  // a NaN or infinite texel is a hole, as alpha 0
   return a < b.alpha_cutoff;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -277,6 +278,62 @@ TEST(Texture, TextureWhosePixelsCannotBeReadFailsTheRender) {
       std::printf("%s\n", e.what());
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
+  }
+}
+
+// A float EXR albedo with NaN, infinite, negative and huge texels, RGB and RGBA (where a texel
+// of all but zero alpha divides its colour by that alpha): no pixel is non-finite, negative or
+// brighter than a white card (rho = 1: E / pi, the sun facing the card, no sky).
+TEST(Texture, NonFiniteTexelsNeverReachThePixels) {
+  TempFolder folder;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const int channels : {3, 4}) {
+    SCOPED_TRACE(channels);
+    const std::string path = folder.file("bad" + std::to_string(channels) + ".exr");
+    {
+      OIIO::ImageSpec spec(16, 16, channels, OIIO::TypeDesc::FLOAT);
+      if (channels == 4) spec.alpha_channel = 3;
+      OIIO::ImageBuf buf(spec);
+      const float values[] = {nan, inf, -inf, -2.f, 1e30f, 0.5f};
+      for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 16; ++x) {
+          const float v = values[(x + 3 * y) % 6];
+          const float alpha[] = {1.f, nan, 1e-30f, inf, 0.5f};
+          const float px[4] = {v, 0.5f, values[(x + y) % 6], alpha[(2 * x + y) % 5]};
+          buf.setpixel(x, y, px);
+        }
+      }
+      ASSERT_TRUE(buf.write(path)) << buf.geterror();
+    }
+    Scene scene;
+    TriangleMesh card;
+    add_card(card, 1.f, 0.f, false);
+    card.texture.albedo = path;
+    scene.meshes.push_back(card);
+    PinholeCamera camera;
+    camera.eye = {0.f, 0.f, 5.f};
+    camera.width = camera.height = 32;
+    camera.vertical_fov_degrees = 10.f;  // the card fills the frame
+    Lighting lighting;
+    lighting.sun_direction = {0.f, 0.f, 1.f};
+    lighting.sky_radiance = {0.f, 0.f, 0.f};
+    RenderSettings settings;
+    settings.samples_per_axis = 2;
+    settings.sky_samples = 0;
+    settings.progress = false;
+    const Image image = render(scene, camera, lighting, settings);
+    size_t bad = 0;
+    for (size_t i = 0; i < image.rgb.size(); ++i) {
+      const float white = lighting.sun_irradiance[i % 3] / kPi;
+      // 1e-5 relative: float rounding of the shading of a white card.
+      if (!std::isfinite(image.rgb[i]) || image.rgb[i] < 0.f ||
+          image.rgb[i] > white * (1.f + 1e-5f)) {
+        ++bad;
+      }
+    }
+    EXPECT_EQ(bad, 0u) << "e.g. pixel 0: " << image.rgb[0] << " " << image.rgb[1] << " "
+                       << image.rgb[2];
   }
 }
 
