@@ -10,8 +10,9 @@ namespace thicket::render {
 // Texture coordinates (TriangleMesh::texcoords, QuadMesh::texcoords) are (u, v) per vertex with
 // OBJ's convention: (0, 0) is the image's bottom-left corner, v up; both wrap periodically.
 // Image files are any format OpenImageIO reads; untiled or unmipped files are mipmapped on the
-// fly (the TextureSystem's automip). 8-bit and 16-bit images tagged sRGB (or untagged) are
-// decoded to linear after filtering; float images are taken as linear. An albedo is a
+// fly (the TextureSystem's automip). 8-bit and 16-bit images are decoded from sRGB to linear
+// after filtering unless their colour space is a linear one (an untagged image, "sRGB" and a
+// PNG's gAMA chunk, "Gamma2.2", are all decoded); float images are taken as linear. An albedo is a
 // reflectance: a filtered colour outside [0, 1] is clamped to it, and non-finite texels (NaN,
 // infinities in a float image) read as 0, in the albedo and in the mask alike.
 struct SurfaceTexture {

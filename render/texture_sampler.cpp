@@ -39,6 +39,18 @@ float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+// Whether an albedo image's values are sRGB-encoded: an 8- or 16-bit image is, unless its colour
+// space names a linear one ("linear", "scene_linear", "lin_srgb", ...). Untagged, "sRGB" and
+// the "GammaX.Y" that OpenImageIO gives a PNG with only a gAMA chunk (what most painting tools
+// write) are all decoded with the sRGB curve. Float and half images are linear (texture.h).
+bool srgb_encoded(const OIIO::ImageSpec& spec) {
+  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                       spec.format.basetype == OIIO::TypeDesc::UINT16;
+  if (!integer) return false;
+  const std::string space = OIIO::Strutil::lower(spec.get_string_attribute("oiio:ColorSpace"));
+  return space.find("linear") == std::string::npos && !OIIO::Strutil::starts_with(space, "lin_");
+}
+
 TextureOpt options(int first_channel) {
   TextureOpt opt;
   opt.firstchannel = first_channel;
@@ -122,10 +134,7 @@ const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
     const auto [handle, spec] = open(texture.albedo, "albedo");
     b.albedo = handle;
     b.albedo_channels = spec->nchannels >= 3 ? 3 : 1;
-    const std::string space = spec->get_string_attribute("oiio:ColorSpace");
-    const bool integer = spec->format.basetype == OIIO::TypeDesc::UINT8 ||
-                         spec->format.basetype == OIIO::TypeDesc::UINT16;
-    b.albedo_srgb = OIIO::Strutil::iequals(space, "sRGB") || (space.empty() && integer);
+    b.albedo_srgb = srgb_encoded(*spec);
     // An albedo with its own alpha is filtered premultiplied (OpenImageIO associates the alpha
     // of PNG and TGA files on reading; EXR and TIFF store it so): the colour is the filtered
     // colour over the filtered alpha, the alpha-weighted mean of the texels in the footprint,

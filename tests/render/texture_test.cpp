@@ -216,6 +216,60 @@ TEST(Texture, AlbedoComesFromTheTextureDecodedFromSrgb) {
   EXPECT_NEAR(image.rgb[1] * kPi / lighting.sun_irradiance[1], 0.5f * linear, 1e-4);
 }
 
+// The linear RGB of a card textured with `path`, lit like AlbedoComesFromTheTextureDecodedFromSrgb.
+float card_albedo(const std::string& path) {
+  Scene scene;
+  TriangleMesh card;
+  add_card(card, 1.f, 0.f, false);
+  card.color = {1.f, 1.f, 1.f};
+  card.texture.albedo = path;
+  scene.meshes.push_back(card);
+  PinholeCamera camera;
+  camera.eye = {0.f, 0.f, 5.f};
+  camera.width = camera.height = 16;
+  camera.vertical_fov_degrees = 10.f;
+  Lighting lighting;
+  lighting.sun_direction = {0.f, 0.f, 1.f};
+  lighting.sky_radiance = {0.f, 0.f, 0.f};
+  RenderSettings settings;
+  settings.samples_per_axis = 1;
+  settings.sky_samples = 0;
+  settings.progress = false;
+  return render(scene, camera, lighting, settings).rgb[0] * kPi / lighting.sun_irradiance[0];
+}
+
+// A PNG with a gAMA chunk and no sRGB chunk, as painting tools write them, is tagged "Gamma2.2"
+// by OpenImageIO, not "sRGB": it is still an 8-bit colour image, decoded like the sRGB one. A
+// PNG tagged linear is not decoded.
+TEST(Texture, GammaTaggedPngIsDecodedLikeSrgb) {
+  TempFolder folder;
+  auto write = [&](const std::string& name, const char* space) {
+    OIIO::ImageSpec spec(32, 32, 3, OIIO::TypeDesc::UINT8);
+    if (space) spec.attribute("oiio:ColorSpace", space);
+    OIIO::ImageBuf buf(spec);
+    const float v[3] = {128.f / 255.f, 128.f / 255.f, 128.f / 255.f};
+    OIIO::ImageBufAlgo::fill(buf, v);
+    EXPECT_TRUE(buf.write(folder.file(name))) << buf.geterror();
+    return folder.file(name);
+  };
+  const std::string srgb = write("srgb.png", "sRGB");
+  const std::string gamma = write("gamma.png", "Gamma2.2");
+  const std::string linear = write("linear.png", "Linear");
+  {  // the premise: the file reads back tagged otherwise than sRGB
+    OIIO::ImageBuf read(gamma);
+    ASSERT_TRUE(read.init_spec(gamma, 0, 0));
+    const std::string space = read.spec().get_string_attribute("oiio:ColorSpace");
+    ASSERT_FALSE(OIIO::Strutil::iequals(space, "sRGB")) << space;
+    std::printf("a PNG with a gAMA chunk reads back as oiio:ColorSpace '%s'\n", space.c_str());
+  }
+  const float c = 128.f / 255.f;
+  const float decoded = std::pow((c + 0.055f) / 1.055f, 2.4f);
+  // 1e-4 as in AlbedoComesFromTheTextureDecodedFromSrgb; taken as linear it is 0.502.
+  EXPECT_NEAR(card_albedo(srgb), decoded, 1e-4);
+  EXPECT_NEAR(card_albedo(gamma), decoded, 1e-4);
+  EXPECT_NEAR(card_albedo(linear), c, 1e-4);
+}
+
 TEST(Texture, MissingTextureIsAnErrorNamingTheFile) {
   Scene scene;
   QuadMesh card;
