@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -289,8 +290,71 @@ std::array<double, 4> base_color(const tinygltf::Model& model, int material,
   return {f[0], f[1], f[2], f[3]};
 }
 
-// One glTF mesh as a soup, in its own space.
-TriangleSoup read_mesh(const tinygltf::Model& model, size_t m, const std::string& path) {
+// The running totals of what the file asks for, checked against kGltfMaxVertices and
+// kGltfMaxTriangles before each allocation they size.
+struct Totals {
+  uint64_t read_vertices = 0, read_triangles = 0;      // the meshes, each once
+  uint64_t placed_vertices = 0, placed_triangles = 0;  // every instance of them
+
+  static std::string over(uint64_t vertices, uint64_t triangles) {
+    return std::to_string(vertices) + " vertices and " + std::to_string(triangles) +
+           " triangles, more than thicket reads (" + std::to_string(kGltfMaxVertices) +
+           " vertices, " + std::to_string(kGltfMaxTriangles) + " triangles)";
+  }
+  // Before reading a primitive of `vertices` and `triangles`.
+  void read(uint64_t vertices, uint64_t triangles, const std::string& what,
+            const std::string& path) {
+    if (vertices > kGltfMaxVertices - read_vertices ||
+        triangles > kGltfMaxTriangles - read_triangles) {
+      throw InputError(path + ": " + what + " brings the meshes to " +
+                       over(read_vertices + vertices, read_triangles + triangles));
+    }
+    read_vertices += vertices, read_triangles += triangles;
+  }
+  // Before placing `instances` copies of `mesh`.
+  void place(uint64_t instances, const TriangleSoup& mesh, const std::string& what,
+             const std::string& path) {
+    const uint64_t v = mesh.vertex_count(), t = mesh.face_count();
+    const bool fits = (v == 0 || instances <= (kGltfMaxVertices - placed_vertices) / v) &&
+                      (t == 0 || instances <= (kGltfMaxTriangles - placed_triangles) / t);
+    if (!fits) {
+      // The totals in long double: they may not fit 64 bits (or only just).
+      const auto total = [&](uint64_t placed, uint64_t each) {
+        const long double n = static_cast<long double>(placed) +
+                              static_cast<long double>(each) * static_cast<long double>(instances);
+        char text[48];
+        std::snprintf(text, sizeof text, "%.0Lf", n);
+        return std::string(text);
+      };
+      const std::string copies =
+          instances == 1 ? "a mesh of " : std::to_string(instances) + " instances of a mesh of ";
+      throw InputError(path + ": " + what + ": " + copies + std::to_string(v) + " vertices and " +
+                       std::to_string(t) + " triangles " + (instances == 1 ? "brings" : "bring") +
+                       " the scene to " + total(placed_vertices, v) + " vertices and " +
+                       total(placed_triangles, t) +
+                       " triangles once placed, more than thicket reads (" +
+                       std::to_string(kGltfMaxVertices) + " vertices, " +
+                       std::to_string(kGltfMaxTriangles) + " triangles)");
+    }
+    placed_vertices += instances * v, placed_triangles += instances * t;
+  }
+};
+
+// The file's materials as groups, as OBJ's are (mesh_import.h); their names are the file's.
+std::vector<std::string> group_names(const tinygltf::Model& model) {
+  std::vector<std::string> names;
+  names.reserve(model.materials.size() + 1);
+  for (const tinygltf::Material& material : model.materials) {
+    names.push_back(material.name.empty() ? "material " + std::to_string(names.size())
+                                          : material.name);
+  }
+  names.push_back("(no material)");
+  return names;
+}
+
+// One glTF mesh as a soup, in its own space (its face_groups index group_names(model)).
+TriangleSoup read_mesh(const tinygltf::Model& model, size_t m, const std::string& path,
+                       Totals& totals) {
   TriangleSoup soup;
   const std::string label = mesh_label(model, m);
   const auto& primitives = model.meshes[m].primitives;
@@ -300,13 +364,6 @@ TriangleSoup read_mesh(const tinygltf::Model& model, size_t m, const std::string
     texcoords = texcoords && attribute(p, "TEXCOORD_0") >= 0;
     colors = colors || attribute(p, "COLOR_0") >= 0;
   }
-  // Materials become groups, as OBJ's do (mesh_import.h); their names are the file's.
-  for (const tinygltf::Material& material : model.materials) {
-    soup.group_names.push_back(material.name.empty()
-                                   ? "material " + std::to_string(soup.group_names.size())
-                                   : material.name);
-  }
-  soup.group_names.push_back("(no material)");
   for (size_t k = 0; k < primitives.size(); ++k) {
     const tinygltf::Primitive& p = primitives[k];
     const std::string what = label + " primitive " + std::to_string(k);
@@ -321,28 +378,27 @@ TriangleSoup read_mesh(const tinygltf::Model& model, size_t m, const std::string
       throw InputError(path + ": " + what + ": POSITION must be float VEC3");
     }
     const size_t base = soup.vertex_count(), n = x.count();
-    if (base + n > std::numeric_limits<uint32_t>::max()) {
-      throw InputError(path + ": " + label + " has more than 2^32 vertices");
-    }
+    std::optional<AccessorReader> ix;
+    if (p.indices >= 0) ix.emplace(model, p.indices, what + " indices", path);
+    totals.read(n, (ix ? ix->count() : n) / 3, what, path);  // also bounds base + n by 2^32 - 1
     for (size_t i = 0; i < n; ++i) {
       for (int c = 0; c < 3; ++c) soup.positions.push_back(static_cast<float>(x.get(i, c)));
     }
     // Indices: given (any unsigned type), else the vertices in order.
     std::vector<uint32_t> corners;
-    if (p.indices >= 0) {
-      const AccessorReader ix(model, p.indices, what + " indices", path);
-      const int t = ix.component_type();
-      if (ix.components() != 1 ||
+    if (ix) {
+      const int t = ix->component_type();
+      if (ix->components() != 1 ||
           (t != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
            t != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
            t != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) ||
-          ix.normalized()) {
+          ix->normalized()) {
         throw InputError(path + ": " + what +
                          ": indices must be unsigned byte, short or int SCALAR");
       }
-      corners.resize(ix.count());
-      for (size_t i = 0; i < ix.count(); ++i) {
-        const double v = ix.get(i, 0);
+      corners.resize(ix->count());
+      for (size_t i = 0; i < ix->count(); ++i) {
+        const double v = ix->get(i, 0);
         if (v >= static_cast<double>(n)) {
           throw InputError(path + ": " + what + ": index " +
                            std::to_string(static_cast<uint64_t>(v)) + " out of range (" +
@@ -459,7 +515,8 @@ Mat4 local_transform(const tinygltf::Node& node, const std::string& what, const 
 
 // EXT_mesh_gpu_instancing: the instances' TRS transforms (empty without the extension).
 std::vector<Mat4> gpu_instances(const tinygltf::Model& model, const tinygltf::Node& node,
-                                const std::string& what, const std::string& path) {
+                                const std::string& what, const std::string& path,
+                                const TriangleSoup& mesh, Totals& totals) {
   auto it = node.extensions.find("EXT_mesh_gpu_instancing");
   if (it == node.extensions.end()) return {};
   const tinygltf::Value& attributes = it->second.Get("attributes");
@@ -486,6 +543,7 @@ std::vector<Mat4> gpu_instances(const tinygltf::Model& model, const tinygltf::No
   open("TRANSLATION", t, 3);
   open("ROTATION", r, 4);
   open("SCALE", s, 3);
+  totals.place(count, mesh, what, path);
   std::vector<Mat4> out;
   out.reserve(count);
   for (size_t i = 0; i < count; ++i) {
@@ -512,7 +570,8 @@ std::vector<Mat4> gpu_instances(const tinygltf::Model& model, const tinygltf::No
 // reached twice is a cycle or a second parent, both invalid, and either could multiply a small
 // file into an unbounded one).
 void place_nodes(const tinygltf::Model& model, const std::vector<int>& roots,
-                 const std::string& path, std::vector<int>& mesh_slot, GltfAsset& asset) {
+                 const std::string& path, std::vector<int>& mesh_slot, GltfAsset& asset,
+                 Totals& totals) {
   std::vector<bool> seen(model.nodes.size(), false);
   struct Pending {
     int node;
@@ -543,12 +602,14 @@ void place_nodes(const tinygltf::Model& model, const std::vector<int>& roots,
       }
       if (mesh_slot[node.mesh] < 0) {
         mesh_slot[node.mesh] = static_cast<int>(asset.meshes.size());
-        asset.meshes.push_back(read_mesh(model, static_cast<size_t>(node.mesh), path));
+        asset.meshes.push_back(read_mesh(model, static_cast<size_t>(node.mesh), path, totals));
         asset.mesh_names.push_back(model.meshes[node.mesh].name);
       }
       const auto slot = static_cast<size_t>(mesh_slot[node.mesh]);
-      const std::vector<Mat4> gpu = gpu_instances(model, node, what, path);
+      const TriangleSoup& mesh = asset.meshes[slot];
+      const std::vector<Mat4> gpu = gpu_instances(model, node, what, path, mesh, totals);
       if (gpu.empty() && node.extensions.count("EXT_mesh_gpu_instancing") == 0) {
+        totals.place(1, mesh, what, path);
         asset.instances.push_back({slot, row_major_3x4(world), node.name});
       }
       for (size_t i = 0; i < gpu.size(); ++i) {
@@ -586,8 +647,10 @@ GltfAsset read_gltf(const std::string& path) {
     }
   }
   GltfAsset asset;
+  asset.group_names = group_names(model);
   std::vector<int> mesh_slot(model.meshes.size(), -1);
-  place_nodes(model, roots, path, mesh_slot, asset);
+  Totals totals;
+  place_nodes(model, roots, path, mesh_slot, asset, totals);
   if (asset.instances.empty()) throw InputError(path + ": the scene shows no mesh");
   return asset;
 }
@@ -611,18 +674,31 @@ std::array<double, 9> normal_matrix(const std::array<double, 12>& m, double& det
 TriangleSoup flatten_gltf(const GltfAsset& asset, const std::string& path) {
   TriangleSoup out;
   bool normals = true, texcoords = true, vertex_colors = false;
-  size_t vertices = 0;
+  // The totals first (read_gltf checked them; an asset made otherwise is checked here), then
+  // every array allocated once at its size.
+  Totals totals;
   for (const GltfInstance& inst : asset.instances) {
     const TriangleSoup& s = asset.meshes[inst.mesh];
     normals = normals && !s.normal_indices.empty();
     texcoords = texcoords && !s.texcoord_indices.empty();
     vertex_colors = vertex_colors || !s.vertex_colors.empty();
-    vertices += s.vertex_count();
-    if (vertices > std::numeric_limits<uint32_t>::max()) {
-      throw InputError(path + ": more than 2^32 vertices once every instance is placed");
-    }
+    totals.place(1, s, "instance '" + inst.name + "'", path);
   }
-  out.group_names = asset.meshes.front().group_names;  // one list: the file's materials
+  const size_t vertices = totals.placed_vertices, faces = totals.placed_triangles;
+  out.positions.reserve(3 * vertices);
+  out.indices.reserve(3 * faces);
+  out.face_groups.reserve(faces);
+  if (normals) out.normals.reserve(3 * vertices), out.normal_indices.reserve(3 * faces);
+  if (texcoords) out.texcoords.reserve(2 * vertices), out.texcoord_indices.reserve(3 * faces);
+  if (vertex_colors) {
+    out.vertex_colors.reserve(3 * vertices);
+  } else {
+    out.face_colors.reserve(3 * faces);
+  }
+  // One list: the file's materials (an asset put together by hand may keep them in its meshes).
+  out.group_names = asset.group_names.empty() && !asset.meshes.empty()
+                        ? asset.meshes.front().group_names
+                        : asset.group_names;
   for (const GltfInstance& inst : asset.instances) {
     const TriangleSoup& s = asset.meshes[inst.mesh];
     const auto base = static_cast<uint32_t>(out.vertex_count());

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,15 +21,25 @@ struct GltfInstance {
   std::string name;  // the node's name (EXT_mesh_gpu_instancing: "name[k]")
 };
 
+// The most a glTF file may hold once read, counted over its meshes (each once) and again over
+// every placed instance: a TriangleSoup's vertex indices and face ids are uint32. A small file
+// can ask for more (one accessor read by many meshes, EXT_mesh_gpu_instancing with a long count,
+// many nodes): the totals are checked before anything of that size is allocated.
+constexpr uint64_t kGltfMaxVertices = 0xFFFFFFFFull;   // 2^32 - 1
+constexpr uint64_t kGltfMaxTriangles = 0xFFFFFFFFull;  // 2^32 - 1
+
 struct GltfAsset {
   // Every mesh the scene uses, once, in its own space: all its triangle primitives. Attributes
   // (TriangleSoup): POSITION; NORMAL and TEXCOORD_0 as per-corner attributes indexed like the
   // positions, kept when every primitive of the mesh has them (v flipped to OBJ's convention,
   // origin at the bottom); COLOR_0 (vec3 or vec4, float or normalized unsigned byte or short,
   // linear as glTF defines it) times the material's baseColorFactor as vertex_colors; without
-  // COLOR_0 in any primitive, baseColorFactor as face_colors. Each material is a group
-  // (group_names; "(no material)" for primitives without one).
+  // COLOR_0 in any primitive, baseColorFactor as face_colors. Each material is a group: the
+  // meshes' face_groups index group_names below, their own group_names are empty (one list per
+  // file, not one per mesh: 15,000 meshes of a file of 50,000 materials would copy it 15,000
+  // times).
   std::vector<TriangleSoup> meshes;
+  std::vector<std::string> group_names;  // the file's materials, then "(no material)"
   std::vector<std::string> mesh_names;
   std::vector<GltfInstance> instances;  // every node of the default scene that shows a mesh
 };
@@ -38,7 +49,8 @@ struct GltfAsset {
 // buffer, an index (accessor, buffer view, buffer, mesh, node, material) out of range, an
 // accessor reaching past its buffer view, sparse accessors or ones without a buffer view,
 // primitives that are not triangles, a node hierarchy with a cycle, non-finite values, no
-// triangles at all.
+// triangles at all, more vertices or triangles than kGltfMaxVertices / kGltfMaxTriangles in its
+// meshes or once its instances are placed.
 GltfAsset read_gltf(const std::string& path);
 
 // The asset flattened for load_mesh (mesh_import.h): every instance's triangles in world space,

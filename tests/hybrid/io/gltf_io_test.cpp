@@ -3,6 +3,8 @@
 // transforms. Hand-written files check the reader on what thicket never writes (normalized
 // colours, hierarchies, EXT_mesh_gpu_instancing) and on broken input.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -335,6 +337,109 @@ TEST_F(GltfIo, BrokenFilesNameTheProblem) {
   cycle.replace(cycle.find("\"mesh\": 0}"), 10, "\"mesh\": 0, \"children\": [0]}");
   expect_error("cycle.gltf", cycle, "reached twice");
   expect_error("truncated.glb", std::string("glTF\2\0\0\0\xff\0\0\0", 12), "GLB");
+}
+
+// A small file that asks for a huge scene: one buffer view of zeros read as a mesh of 3 vertices
+// and `triangles` degenerate triangles (unsigned byte indices, all 0) and, with `gpu_count`, as
+// EXT_mesh_gpu_instancing translations; `nodes` nodes show the mesh.
+std::string huge_scene_gltf(size_t bytes, size_t triangles, size_t gpu_count, size_t nodes) {
+  std::string node_list, scene_nodes;
+  for (size_t k = 0; k < nodes; ++k) {
+    node_list += std::string(k ? "," : "") + "{\"mesh\": 0" +
+                 (gpu_count ? ", \"extensions\": {\"EXT_mesh_gpu_instancing\": "
+                              "{\"attributes\": {\"TRANSLATION\": 2}}}"
+                            : "") +
+                 "}";
+    scene_nodes += (k ? "," : "") + std::to_string(k);
+  }
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [)" + scene_nodes +
+         R"(]}], "nodes": [)" + node_list + R"(],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "extensionsUsed": ["EXT_mesh_gpu_instancing"],
+    "buffers": [{"uri": "zeros.bin", "byteLength": )" +
+         std::to_string(bytes) + R"(}],
+    "bufferViews": [{"buffer": 0, "byteLength": )" +
+         std::to_string(bytes) + R"(}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [0,0,0]},
+      {"bufferView": 0, "componentType": 5121, "count": )" +
+         std::to_string(3 * triangles) + R"(, "type": "SCALAR"},
+      {"bufferView": 0, "componentType": 5126, "count": )" +
+         std::to_string(std::max<size_t>(gpu_count, 1)) + R"(, "type": "VEC3"}]})";
+}
+
+// Runs `load` in a child process whose address space may grow by only `headroom` bytes: 0 when
+// it threw an InputError naming `path` and containing every one of `words`, else why not.
+int exit_code_of_bounded_load(const std::string& path, const std::vector<std::string>& words,
+                              size_t headroom) {
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    long pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;  // the address space's size now, in pages
+    const rlim_t limit = static_cast<rlim_t>(pages) * ::sysconf(_SC_PAGESIZE) + headroom;
+    const rlimit r{limit, limit};
+    ::setrlimit(RLIMIT_AS, &r);
+    try {
+      load_mesh(path);
+      ::_exit(3);  // loaded
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      std::fprintf(stderr, "%s\n", m.c_str());
+      if (m.find(path) == std::string::npos) ::_exit(4);
+      for (const std::string& w : words) {
+        if (m.find(w) == std::string::npos) ::_exit(5);
+      }
+      ::_exit(0);
+    } catch (const std::bad_alloc&) {
+      ::_exit(6);  // the huge allocation was tried
+    } catch (...) {
+      ::_exit(7);
+    }
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// 1.2 MB of zeros and a little JSON: 400,000 triangles shown by 100,000 GPU instances (4e10
+// triangles), or by 11,000 nodes (4.4e9). Both are refused by name and totals before anything of
+// their size is allocated: the load runs with 256 MB of address space to spare (the file's
+// buffer and one copy of the mesh need under 40 MB; the scenes would need 500 GB and 50 GB).
+TEST_F(GltfIo, InstancesBeyondTheLimitsAreRefusedBeforeAllocating) {
+  const size_t bytes = 1200000, triangles = 400000;
+  save(path("zeros.bin"), std::string(bytes, '\0'));
+  save(path("gpu.gltf"), huge_scene_gltf(bytes, triangles, bytes / 12, 1));
+  save(path("nodes.gltf"), huge_scene_gltf(bytes, triangles, 0, 11000));
+  const size_t headroom = size_t{256} << 20;
+  EXPECT_EQ(exit_code_of_bounded_load(path("gpu.gltf"),
+                                      {"100000 instances", "40000000000 triangles"}, headroom),
+            0);
+  EXPECT_EQ(exit_code_of_bounded_load(path("nodes.gltf"), {"node 10737", "triangles"}, headroom),
+            0);
+  // Within the limits the same file loads (the check counts what is asked, not the file's size).
+  save(path("few.gltf"), huge_scene_gltf(bytes, triangles, 0, 3));
+  EXPECT_EQ(flatten_gltf(read_gltf(path("few.gltf")), path("few.gltf")).face_count(),
+            3 * triangles);
+}
+
+// The file's materials are one list for the asset, not one per mesh (a file of many meshes and
+// many materials would hold meshes x materials names).
+TEST_F(GltfIo, MaterialNamesAreOneListPerFile) {
+  HandMade h;
+  std::string json = triangle_gltf(h);
+  save(path("t.bin"), h.bin);
+  json.replace(json.find(R"("materials": [)"), 14,
+               R"("materials": [{"name": "bark"}, {"name": "leaf"}, )");
+  json.replace(json.find(R"("material": 0)"), 13, R"("material": 2)");
+  save(path("m.gltf"), json);
+  const GltfAsset asset = read_gltf(path("m.gltf"));
+  EXPECT_EQ(asset.group_names,
+            (std::vector<std::string>{"bark", "leaf", "material 2", "(no material)"}));
+  for (const TriangleSoup& mesh : asset.meshes) EXPECT_TRUE(mesh.group_names.empty());
+  const TriangleSoup flat = flatten_gltf(asset, path("m.gltf"));
+  EXPECT_EQ(flat.group_names, asset.group_names);
+  for (uint32_t g : flat.face_groups) EXPECT_EQ(g, 2u);  // the third material's group
 }
 
 }  // namespace
