@@ -399,11 +399,36 @@ void GltfWriter::set_camera(const render::PinholeCamera& camera) {
   impl_->camera = camera;
 }
 
+uint64_t glb_bytes(uint64_t json_bytes, uint64_t bin_bytes) {
+  const auto padded = [](uint64_t n) { return (n + 3) / 4 * 4; };
+  return 12 + 8 + padded(json_bytes) + (bin_bytes > 0 ? 8 + padded(bin_bytes) : 0);
+}
+
+namespace {
+
+void refuse_glb_of(const std::string& path, uint64_t bytes, uint64_t bin_bytes) {
+  if (bytes > kGlbMaxBytes) {
+    throw InputError(path + ": the .glb would be " + std::to_string(bytes) + " bytes (" +
+                     std::to_string(bin_bytes) + " of geometry), more than the " +
+                     std::to_string(kGlbMaxBytes) +
+                     " its uint32 lengths can hold: simplify further or write fewer objects");
+  }
+}
+
+}  // namespace
+
+void check_glb_size(const std::string& path, uint64_t json_bytes, uint64_t bin_bytes) {
+  refuse_glb_of(path, glb_bytes(json_bytes, bin_bytes), bin_bytes);
+}
+
 void GltfWriter::write(const std::string& path) const {
   const std::string ext = lower_extension(path);
   if (ext != ".gltf" && ext != ".glb") {
     throw InputError(path + ": output must be .gltf or .glb (got '" + ext + "')");
   }
+  // The geometry alone may be too much for a .glb: said before it is copied and serialized.
+  const size_t bin = impl_->model.buffers.empty() ? 0 : impl_->model.buffers[0].data.size();
+  if (ext == ".glb") check_glb_size(path, 0, bin);
   tinygltf::Model model =
       impl_->model;  // the camera is placed now, when the scene's extent is known
   if (impl_->has_camera) {
@@ -449,6 +474,8 @@ void GltfWriter::write(const std::string& path) const {
   if (!writer.WriteGltfSceneToStream(&model, out, false, ext == ".glb")) {
     throw std::runtime_error(path + ": tinygltf could not serialize the glTF");
   }
+  // With the JSON: tinygltf would write lengths cut to 32 bits, a file no reader can follow.
+  if (ext == ".glb") refuse_glb_of(path, static_cast<uint64_t>(out.tellp()), bin);
   files::write_file_atomically(path, out.str());
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +14,14 @@
 #include "render/camera.h"
 
 namespace thicket::hybrid {
+
+// GLB's header and chunk lengths are uint32: a .glb holds at most 2^32 - 1 bytes in all.
+constexpr uint64_t kGlbMaxBytes = 0xFFFFFFFFull;
+// The size of a .glb of a JSON chunk of `json_bytes` and a binary chunk of `bin_bytes` (none
+// when 0): the 12-byte header, and each chunk's 8-byte header and content padded to 4 bytes.
+uint64_t glb_bytes(uint64_t json_bytes, uint64_t bin_bytes);
+// Throws InputError naming `path` and the size when a .glb of these chunks is over kGlbMaxBytes.
+void check_glb_size(const std::string& path, uint64_t json_bytes, uint64_t bin_bytes);
 
 class GltfWriter {
  public:
@@ -43,7 +52,8 @@ class GltfWriter {
   size_t curve_segments() const;
 
   // Writes the file, format by extension (.gltf or .glb), atomically (files/atomic_file.h).
-  // Throws InputError for another extension, std::runtime_error for a failed write.
+  // Throws InputError for another extension or a .glb over kGlbMaxBytes (checked before
+  // anything is written), std::runtime_error for a failed write.
   void write(const std::string& path) const;
 
  private:

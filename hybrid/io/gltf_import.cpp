@@ -82,6 +82,10 @@ void check_glb(const std::string& path, const std::vector<unsigned char>& b) {
     throw InputError(path + ": the GLB header says " + std::to_string(length) +
                      " bytes, the file has " + std::to_string(b.size()));
   }
+  if (length < 20) {  // before length - 20 below
+    throw InputError(path + ": the GLB header says " + std::to_string(length) +
+                     " bytes, less than its own 20-byte header");
+  }
   if (u32_at(b, 16) != 0x4E4F534Au) throw InputError(path + ": the first GLB chunk is not JSON");
   if (json_length > length - 20) throw InputError(path + ": the GLB JSON chunk is truncated");
   const size_t bin_header = 20 + size_t{json_length};
@@ -150,7 +154,10 @@ tinygltf::Model parse(const std::string& path) {
   }
   if (!ok) {
     // tinygltf's messages, said in the terms of the file.
-    std::string problem = err.empty() ? "not a readable glTF file" : trimmed(err);
+    // tinygltf sometimes says why only in its warnings (an unknown required extension, ...).
+    std::string problem = !err.empty()    ? trimmed(err)
+                          : !warn.empty() ? "not a readable glTF file: " + trimmed(warn)
+                                          : "not a readable glTF file";
     const std::string json_error = "[json.exception.parse_error.101] ";
     if (const size_t at = problem.find(json_error); at != std::string::npos) {
       problem = "bad JSON: " + problem.substr(at + json_error.size());

@@ -337,6 +337,35 @@ TEST_F(GltfIo, BrokenFilesNameTheProblem) {
   cycle.replace(cycle.find("\"mesh\": 0}"), 10, "\"mesh\": 0, \"children\": [0]}");
   expect_error("cycle.gltf", cycle, "reached twice");
   expect_error("truncated.glb", std::string("glTF\2\0\0\0\xff\0\0\0", 12), "GLB");
+  // A GLB whose length (12) is less than its own header: refused before length - 20 wraps.
+  expect_error("short_length.glb", std::string("glTF\2\0\0\0\x0c\0\0\0\0\0\0\0JSON", 20),
+               "less than its own 20-byte header");
+}
+
+// A .glb holds at most 2^32 - 1 bytes (uint32 lengths): the size is computed as tinygltf writes
+// the file, and one over the limit is refused naming the path.
+TEST_F(GltfIo, GlbOverFourGigabytesIsRefusedBeforeWriting) {
+  const SimplifiedPart square = two_colour_square();
+  const std::string file = path("square.glb");
+  write_gltf(file, {&square}, {0.5f, 0.5f, 0.5f});
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 28u);
+  uint32_t json = 0, bin = 0;
+  std::memcpy(&json, bytes.data() + 12, 4);
+  std::memcpy(&bin, bytes.data() + 20 + json, 4);
+  EXPECT_EQ(glb_bytes(json, bin), bytes.size());
+  // Totals are multiples of 4: 2^32 - 4 is the largest that fits, 2^32 the next.
+  EXPECT_NO_THROW(check_glb_size(file, json, kGlbMaxBytes + 1 - 32 - json));
+  try {
+    check_glb_size(file, json, kGlbMaxBytes + 1 - 28 - json);
+    FAIL() << "a .glb over 2^32 - 1 bytes was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+  }
 }
 
 // A small file that asks for a huge scene: one buffer view of zeros read as a mesh of 3 vertices
