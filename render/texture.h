@@ -2,6 +2,7 @@
 // TextureSystem (mipmapped and filtered) with the mesh's per-vertex texture coordinates.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 namespace thicket::render {
@@ -9,8 +10,11 @@ namespace thicket::render {
 // Texture coordinates (TriangleMesh::texcoords, QuadMesh::texcoords) are (u, v) per vertex with
 // OBJ's convention: (0, 0) is the image's bottom-left corner, v up; both wrap periodically.
 // Image files are any format OpenImageIO reads; untiled or unmipped files are mipmapped on the
-// fly (the TextureSystem's automip). 8-bit and 16-bit images tagged sRGB (or untagged) are
-// decoded to linear after filtering; float images are taken as linear.
+// fly (the TextureSystem's automip). 8-bit and 16-bit images are decoded from sRGB to linear
+// after filtering unless their colour space is a linear one (an untagged image, "sRGB" and a
+// PNG's gAMA chunk, "Gamma2.2", are all decoded); float images are taken as linear. An albedo is a
+// reflectance: a filtered colour outside [0, 1] is clamped to it, and non-finite texels (NaN,
+// infinities in a float image) read as 0, in the albedo and in the mask alike.
 struct SurfaceTexture {
   // The albedo image: its RGB (a one-channel image's grey) multiplies the mesh's colours (face,
   // vertex or mesh colour, as OBJ's map_Kd multiplies Kd). An RGBA image is filtered with its
@@ -25,6 +29,14 @@ struct SurfaceTexture {
   std::string alpha;
   float alpha_cutoff = 0.5f;  // in (0, 1]; glTF's alphaCutoff default
   bool empty() const { return albedo.empty() && alpha.empty(); }
+};
+
+// What render() throws when a texture cannot be read: when it is bound (a file that does not open)
+// and after a frame in which a lookup failed (a file whose header reads but whose pixels do not,
+// a truncated PNG). The message names the texture file and OpenImageIO's reason.
+class TextureError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 }  // namespace thicket::render

@@ -39,6 +39,18 @@ float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+// Whether an albedo image's values are sRGB-encoded: an 8- or 16-bit image is, unless its colour
+// space names a linear one ("linear", "scene_linear", "lin_srgb", ...). Untagged, "sRGB" and
+// the "GammaX.Y" that OpenImageIO gives a PNG with only a gAMA chunk (what most painting tools
+// write) are all decoded with the sRGB curve. Float and half images are linear (texture.h).
+bool srgb_encoded(const OIIO::ImageSpec& spec) {
+  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                       spec.format.basetype == OIIO::TypeDesc::UINT16;
+  if (!integer) return false;
+  const std::string space = OIIO::Strutil::lower(spec.get_string_attribute("oiio:ColorSpace"));
+  return space.find("linear") == std::string::npos && !OIIO::Strutil::starts_with(space, "lin_");
+}
+
 TextureOpt options(int first_channel) {
   TextureOpt opt;
   opt.firstchannel = first_channel;
@@ -80,6 +92,17 @@ TextureSampler::TextureSampler() : serial_(next_serial++) {
 
 TextureSampler::~TextureSampler() { TextureSystem::destroy(static_cast<TextureSystem*>(system_)); }
 
+void TextureSampler::lookup_failed(const TextureBinding& b, bool albedo) const {
+  // The calling thread's error message (taking it also clears it: errors do not pile up over
+  // the frame's other failing lookups).
+  const std::string error = static_cast<TextureSystem*>(system_)->geterror();
+  if (failures_->failed()) return;
+  const std::string& file = albedo ? b.albedo_file : b.alpha_file;
+  failures_->record(std::make_exception_ptr(
+      TextureError("render: " + b.name + ": cannot read the " + (albedo ? "albedo" : "alpha") +
+                   " texture '" + file + "'" + (error.empty() ? "" : ": " + error))));
+}
+
 const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
                                            const std::vector<float>& positions,
                                            const std::vector<float>& texcoords,
@@ -93,14 +116,17 @@ const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
   b.texcoords = &texcoords;
   b.indices = &indices;
   b.alpha_cutoff = texture.alpha_cutoff;
+  b.name = name;
+  b.albedo_file = texture.albedo;
+  b.alpha_file = texture.alpha;
   auto open = [&](const std::string& file, const char* what) {
     TextureSystem::TextureHandle* handle = system->get_texture_handle(OIIO::ustring(file));
     const OIIO::ImageSpec* spec =
         handle && system->good(handle) ? system->imagespec(handle) : nullptr;
     if (!spec) {
       std::string error = system->geterror();
-      throw std::invalid_argument("render: " + name + ": cannot read the " + what + " texture '" +
-                                  file + "'" + (error.empty() ? "" : ": " + error));
+      throw TextureError("render: " + name + ": cannot read the " + what + " texture '" + file +
+                         "'" + (error.empty() ? "" : ": " + error));
     }
     return std::make_pair(handle, spec);
   };
@@ -108,10 +134,7 @@ const TextureBinding* TextureSampler::bind(const SurfaceTexture& texture,
     const auto [handle, spec] = open(texture.albedo, "albedo");
     b.albedo = handle;
     b.albedo_channels = spec->nchannels >= 3 ? 3 : 1;
-    const std::string space = spec->get_string_attribute("oiio:ColorSpace");
-    const bool integer = spec->format.basetype == OIIO::TypeDesc::UINT8 ||
-                         spec->format.basetype == OIIO::TypeDesc::UINT16;
-    b.albedo_srgb = OIIO::Strutil::iequals(space, "sRGB") || (space.empty() && integer);
+    b.albedo_srgb = srgb_encoded(*spec);
     // An albedo with its own alpha is filtered premultiplied (OpenImageIO associates the alpha
     // of PNG and TGA files on reading; EXR and TIFF store it so): the colour is the filtered
     // colour over the filtered alpha, the alpha-weighted mean of the texels in the footprint,
@@ -154,13 +177,24 @@ Vec3f texture_albedo(const TextureBinding& b, unsigned prim, float u, float v, f
   const float d = std::isfinite(footprint * scale) ? footprint * scale : 0.f;
   TextureOpt opt = options(0);
   float rgb[4] = {0.f, 0.f, 0.f, 1.f};
-  ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.albedo), perthread(b), opt, h.st_s,
-                 h.st_t, d, 0.f, 0.f, d, b.albedo_channels, rgb);
+  if (!ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.albedo), perthread(b), opt,
+                      h.st_s, h.st_t, d, 0.f, 0.f, d, b.albedo_channels, rgb)) {
+    b.sampler->lookup_failed(b, true);
+    return {1.f, 1.f, 1.f};  // the frame fails (TextureSampler's constructor)
+  }
   if (b.albedo_channels == 1) rgb[1] = rgb[2] = rgb[0];
+  // A float image may hold NaN, infinities or negative values (an EXR from a simulation or a
+  // bad bake): they read as 0, and the colour is a reflectance, [0, 1], so that no texel can
+  // make a pixel non-finite or brighter than white.
+  for (float& c : rgb) c = std::isfinite(c) ? c : 0.f;
   if (b.albedo_channels == 4) {  // premultiplied: the alpha-weighted mean colour
-    const float inv = rgb[3] > 0.f ? 1.f / rgb[3] : 0.f;
+    // Below kMinAlpha the footprint is all but transparent and the quotient only noise (or,
+    // for colour not premultiplied in the file, unbounded): black, as for alpha 0.
+    constexpr float kMinAlpha = 1e-6f;
+    const float inv = rgb[3] > kMinAlpha ? 1.f / rgb[3] : 0.f;
     for (int c = 0; c < 3; ++c) rgb[c] *= inv;
   }
+  for (float& c : rgb) c = std::clamp(c, 0.f, 1.f);
   if (b.albedo_srgb) {
     for (float& c : rgb) c = srgb_to_linear(c);
   }
@@ -174,8 +208,12 @@ bool alpha_hole(const TextureBinding& b, unsigned prim, float u, float v) {
   opt.mipmode = TextureOpt::MipModeNoMIP;
   opt.interpmode = TextureOpt::InterpBilinear;
   float a = 1.f;
-  ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.alpha), perthread(b), opt, h.st_s,
-                 h.st_t, 0.f, 0.f, 0.f, 0.f, 1, &a);
+  if (!ts(b)->texture(static_cast<TextureSystem::TextureHandle*>(b.alpha), perthread(b), opt,
+                      h.st_s, h.st_t, 0.f, 0.f, 0.f, 0.f, 1, &a)) {
+    b.sampler->lookup_failed(b, false);
+    return false;  // the frame fails (TextureSampler's constructor)
+  }
+  if (!std::isfinite(a)) a = 0.f;  // a NaN or infinite texel is a hole, as alpha 0
   return a < b.alpha_cutoff;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -215,6 +216,60 @@ TEST(Texture, AlbedoComesFromTheTextureDecodedFromSrgb) {
   EXPECT_NEAR(image.rgb[1] * kPi / lighting.sun_irradiance[1], 0.5f * linear, 1e-4);
 }
 
+// The linear RGB of a card textured with `path`, lit like AlbedoComesFromTheTextureDecodedFromSrgb.
+float card_albedo(const std::string& path) {
+  Scene scene;
+  TriangleMesh card;
+  add_card(card, 1.f, 0.f, false);
+  card.color = {1.f, 1.f, 1.f};
+  card.texture.albedo = path;
+  scene.meshes.push_back(card);
+  PinholeCamera camera;
+  camera.eye = {0.f, 0.f, 5.f};
+  camera.width = camera.height = 16;
+  camera.vertical_fov_degrees = 10.f;
+  Lighting lighting;
+  lighting.sun_direction = {0.f, 0.f, 1.f};
+  lighting.sky_radiance = {0.f, 0.f, 0.f};
+  RenderSettings settings;
+  settings.samples_per_axis = 1;
+  settings.sky_samples = 0;
+  settings.progress = false;
+  return render(scene, camera, lighting, settings).rgb[0] * kPi / lighting.sun_irradiance[0];
+}
+
+// A PNG with a gAMA chunk and no sRGB chunk, as painting tools write them, is tagged "Gamma2.2"
+// by OpenImageIO, not "sRGB": it is still an 8-bit colour image, decoded like the sRGB one. A
+// PNG tagged linear is not decoded.
+TEST(Texture, GammaTaggedPngIsDecodedLikeSrgb) {
+  TempFolder folder;
+  auto write = [&](const std::string& name, const char* space) {
+    OIIO::ImageSpec spec(32, 32, 3, OIIO::TypeDesc::UINT8);
+    if (space) spec.attribute("oiio:ColorSpace", space);
+    OIIO::ImageBuf buf(spec);
+    const float v[3] = {128.f / 255.f, 128.f / 255.f, 128.f / 255.f};
+    OIIO::ImageBufAlgo::fill(buf, v);
+    EXPECT_TRUE(buf.write(folder.file(name))) << buf.geterror();
+    return folder.file(name);
+  };
+  const std::string srgb = write("srgb.png", "sRGB");
+  const std::string gamma = write("gamma.png", "Gamma2.2");
+  const std::string linear = write("linear.png", "Linear");
+  {  // the premise: the file reads back tagged otherwise than sRGB
+    OIIO::ImageBuf read(gamma);
+    ASSERT_TRUE(read.init_spec(gamma, 0, 0));
+    const std::string space = read.spec().get_string_attribute("oiio:ColorSpace");
+    ASSERT_FALSE(OIIO::Strutil::iequals(space, "sRGB")) << space;
+    std::printf("a PNG with a gAMA chunk reads back as oiio:ColorSpace '%s'\n", space.c_str());
+  }
+  const float c = 128.f / 255.f;
+  const float decoded = std::pow((c + 0.055f) / 1.055f, 2.4f);
+  // 1e-4 as in AlbedoComesFromTheTextureDecodedFromSrgb; taken as linear it is 0.502.
+  EXPECT_NEAR(card_albedo(srgb), decoded, 1e-4);
+  EXPECT_NEAR(card_albedo(gamma), decoded, 1e-4);
+  EXPECT_NEAR(card_albedo(linear), c, 1e-4);
+}
+
 TEST(Texture, MissingTextureIsAnErrorNamingTheFile) {
   Scene scene;
   QuadMesh card;
@@ -230,6 +285,109 @@ TEST(Texture, MissingTextureIsAnErrorNamingTheFile) {
     FAIL() << "rendered a missing texture";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/leaf.png"), std::string::npos) << e.what();
+  }
+}
+
+// A PNG whose header reads but whose pixels stop half way (a copy cut short): every lookup into
+// it fails. The render must fail naming the file, not show black albedo or, for a mask, a
+// surface that is all holes.
+std::string write_truncated_png(const std::string& path) {
+  OIIO::ImageBuf buf(OIIO::ImageSpec(64, 64, 4, OIIO::TypeDesc::UINT8));
+  std::mt19937 rng(3);  // noise, so that the pixels fill most of the file
+  std::uniform_real_distribution<float> value(0.f, 1.f);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const float px[4] = {value(rng), value(rng), value(rng), 1.f};
+      buf.setpixel(x, y, px);
+    }
+  }
+  EXPECT_TRUE(buf.write(path)) << buf.geterror();
+  const auto size = std::filesystem::file_size(path);
+  EXPECT_GT(size, 8000u);
+  std::filesystem::resize_file(path, size / 2);
+  return path;
+}
+
+TEST(Texture, TextureWhosePixelsCannotBeReadFailsTheRender) {
+  TempFolder folder;
+  for (const bool albedo : {true, false}) {
+    SCOPED_TRACE(albedo ? "albedo" : "alpha");
+    const std::string path =
+        write_truncated_png(folder.file(albedo ? "albedo_cut.png" : "alpha_cut.png"));
+    Scene scene;
+    TriangleMesh card;
+    add_card(card, 1.f, 0.f, false);
+    (albedo ? card.texture.albedo : card.texture.alpha) = path;
+    scene.meshes.push_back(card);
+    PinholeCamera camera;
+    camera.eye = {0.f, 0.f, 5.f};
+    camera.width = camera.height = 16;
+    camera.vertical_fov_degrees = 10.f;  // the card fills the frame: every pixel looks it up
+    RenderSettings settings;
+    settings.progress = false;
+    try {
+      render(scene, camera, Lighting{}, settings);
+      FAIL() << "rendered a texture whose pixels cannot be read";
+    } catch (const TextureError& e) {
+      std::printf("%s\n", e.what());
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A float EXR albedo with NaN, infinite, negative and huge texels, RGB and RGBA (where a texel
+// of all but zero alpha divides its colour by that alpha): no pixel is non-finite, negative or
+// brighter than a white card (rho = 1: E / pi, the sun facing the card, no sky).
+TEST(Texture, NonFiniteTexelsNeverReachThePixels) {
+  TempFolder folder;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const int channels : {3, 4}) {
+    SCOPED_TRACE(channels);
+    const std::string path = folder.file("bad" + std::to_string(channels) + ".exr");
+    {
+      OIIO::ImageSpec spec(16, 16, channels, OIIO::TypeDesc::FLOAT);
+      if (channels == 4) spec.alpha_channel = 3;
+      OIIO::ImageBuf buf(spec);
+      const float values[] = {nan, inf, -inf, -2.f, 1e30f, 0.5f};
+      for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 16; ++x) {
+          const float v = values[(x + 3 * y) % 6];
+          const float alpha[] = {1.f, nan, 1e-30f, inf, 0.5f};
+          const float px[4] = {v, 0.5f, values[(x + y) % 6], alpha[(2 * x + y) % 5]};
+          buf.setpixel(x, y, px);
+        }
+      }
+      ASSERT_TRUE(buf.write(path)) << buf.geterror();
+    }
+    Scene scene;
+    TriangleMesh card;
+    add_card(card, 1.f, 0.f, false);
+    card.texture.albedo = path;
+    scene.meshes.push_back(card);
+    PinholeCamera camera;
+    camera.eye = {0.f, 0.f, 5.f};
+    camera.width = camera.height = 32;
+    camera.vertical_fov_degrees = 10.f;  // the card fills the frame
+    Lighting lighting;
+    lighting.sun_direction = {0.f, 0.f, 1.f};
+    lighting.sky_radiance = {0.f, 0.f, 0.f};
+    RenderSettings settings;
+    settings.samples_per_axis = 2;
+    settings.sky_samples = 0;
+    settings.progress = false;
+    const Image image = render(scene, camera, lighting, settings);
+    size_t bad = 0;
+    for (size_t i = 0; i < image.rgb.size(); ++i) {
+      const float white = lighting.sun_irradiance[i % 3] / kPi;
+      // 1e-5 relative: float rounding of the shading of a white card.
+      if (!std::isfinite(image.rgb[i]) || image.rgb[i] < 0.f ||
+          image.rgb[i] > white * (1.f + 1e-5f)) {
+        ++bad;
+      }
+    }
+    EXPECT_EQ(bad, 0u) << "e.g. pixel 0: " << image.rgb[0] << " " << image.rgb[1] << " "
+                       << image.rgb[2];
   }
 }
 
