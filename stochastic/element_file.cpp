@@ -31,10 +31,11 @@ namespace thicket::stochastic {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'K', 'T', 'E', 'L', 'E', 'M'};
-// Written; versions 1 to 3 are read. Version 3 has version 2's layout; its statistics add the
+// Written; versions 1 to 4 are read. Version 3 has version 2's layout; its statistics add the
 // element length (bytes 56-63, zero before) and hold the measured r and k1 (statistics.h), where
-// version 2 held the bounding-box estimates.
-constexpr uint32_t kVersion = 3;
+// version 2 held the bounding-box estimates. Version 4 adds the escape weights to the statistics,
+// the card sections (header byte 96) and the texture record (header byte 100).
+constexpr uint32_t kVersion = 4;
 constexpr size_t kHeaderBytes = 128;
 // The header checksum covers bytes [0, 120) and sits at 120; version 1's covered [0, 80) and
 // sat at 80.
@@ -42,12 +43,28 @@ constexpr size_t kHeaderChecksummed = 120;
 constexpr size_t kHeaderChecksummedV1 = 80;
 // The statistics block's fixed part: 64 bytes before version 3; version 3 adds two tables of
 // one f32 per coverage level (coverage_table.h), each u32 levels (0 or kCoverageLevels), u32
-// zero, f32 [kCoverageLevels]: the coverage factors, then the occluders' kept shares.
+// zero, f32 [kCoverageLevels]: the coverage factors, then the occluders' kept shares; version 4
+// adds the escape weights, u32 levels (0 or kCoverageLevels), u32 bins (0 or
+// kElementFileEscapeBins), f32 [kCoverageLevels * kElementFileEscapeBins].
 constexpr size_t kStatisticsFixedV2 = 64;
 constexpr size_t kLevelTableBytes = 8 + 4 * kCoverageLevels;
+constexpr size_t kEscapeEntries = size_t{kCoverageLevels} * kElementFileEscapeBins;
+constexpr size_t kEscapeTableBytes = 8 + 4 * kEscapeEntries;
 constexpr size_t statistics_fixed(uint32_t version) {
-  return version >= 3 ? kStatisticsFixedV2 + 2 * kLevelTableBytes : kStatisticsFixedV2;
+  return version >= 4   ? kStatisticsFixedV2 + 2 * kLevelTableBytes + kEscapeTableBytes
+         : version >= 3 ? kStatisticsFixedV2 + 2 * kLevelTableBytes
+                        : kStatisticsFixedV2;
 }
+// The largest escape weight a file may hold: the coverage table's bound (a weight is a ratio of
+// escape probabilities, near 1; 16 is far beyond anything measured and keeps radiance finite).
+constexpr float kMaxEscapeWeight = 16.f;
+// Header byte 96 (version 4): which card sections are present.
+constexpr uint32_t kCardTexcoords = 1, kCardCoverage = 2, kCardTextureMeans = 4;
+constexpr uint32_t kCardBits = kCardTexcoords | kCardCoverage | kCardTextureMeans;
+// The texture record (header byte 100 gives its size R): f32 cutoff, u32 albedo path bytes, u32
+// alpha path bytes, u32 zero, then the paths.
+constexpr size_t kTextureRecordFixed = 16;
+constexpr size_t kMaxTextureRecord = kTextureRecordFixed + 2 * kMaxTexturePath;
 
 constexpr size_t kGroupBytes = 32;
 constexpr size_t kAlign = 64;
@@ -106,40 +123,60 @@ enum Section {
   kIndices,
   kCurvePoints,
   kCurveIndices,
+  kTexcoords,
+  kCoverage,
+  kTextureMeans,
   kSectionCount
 };
-static_assert(kSectionCount == 11, "ElementFile::section_ holds the eleven sections");
+static_assert(kSectionCount == 14, "ElementFile::section_ holds the fourteen sections");
 constexpr bool is_curve_section(int s) {
   return s == kCurvePointOffsets || s == kCurveSegmentOffsets || s == kCurvePoints ||
          s == kCurveIndices;
 }
+// The card bit of a card section, 0 for the others.
+constexpr uint32_t card_bit(int s) {
+  return s == kTexcoords ? kCardTexcoords
+         : s == kCoverage ? kCardCoverage
+         : s == kTextureMeans ? kCardTextureMeans
+                              : 0;
+}
+// Whether section s is in a file with (or without) curves and these card sections.
+constexpr bool present(int s, bool curves, uint32_t cards) {
+  return (!is_curve_section(s) || curves) && (card_bit(s) == 0 || (cards & card_bit(s)) != 0);
+}
 
-// Sections in file order. The four curve sections are present only in a version 2 or 3 file with
-// curves (P > 0); an absent section takes no space and no alignment, so a file without curves
-// lays out its sections exactly as version 1 did.
+// Sections in file order. The four curve sections are present only in a file with curves
+// (P > 0), the three card sections only in a version 4 file whose header says so; an absent
+// section takes no space and no alignment, so a file without curves lays out its sections
+// exactly as version 1 did.
 struct Layout {
   size_t statistics = kHeaderBytes, statistics_bytes = 0;
+  size_t texture = 0;  // the texture record's offset, inside the statistics block
   size_t table = 0, chunks = 0;
   bool curves = false;
+  uint32_t cards = 0;
   size_t section[kSectionCount] = {};  // byte offsets; 0 for an absent section
   size_t total = 0;
 };
 
-// Only called with N < 2^32, V, T, P, S <= 2^32 - 1, G < 2^32, C >= 1: every size below is
-// < 2^40, so no sum overflows 64 bits.
+// Only called with N < 2^32, V, T, P, S <= 2^32 - 1, G < 2^32, C >= 1, R <= kMaxTextureRecord:
+// every size below is < 2^40, so no sum overflows 64 bits.
 Layout layout_of(uint32_t version, uint64_t n, uint64_t v, uint64_t t, uint64_t g, uint64_t c,
-                 uint64_t p, uint64_t s) {
+                 uint64_t p, uint64_t s, uint32_t cards, uint64_t texture_bytes) {
   Layout l;
-  l.statistics_bytes = statistics_fixed(version) + kGroupBytes * g;
+  l.texture = l.statistics + statistics_fixed(version) + kGroupBytes * g;
+  l.statistics_bytes = statistics_fixed(version) + kGroupBytes * g + texture_bytes;
   l.table = align_up(l.statistics + l.statistics_bytes);
   l.chunks = (n + c - 1) / c;
   l.curves = p > 0;
+  l.cards = cards;
   const size_t sizes[kSectionCount] = {4 * (n + 1), 4 * (n + 1), 4 * (n + 1), 4 * (n + 1),
                                        12 * n,      4 * n,       n,           12 * v,
-                                       12 * t,      16 * p,      4 * s};
+                                       12 * t,      16 * p,      4 * s,       8 * v,
+                                       4 * n,       12 * n};
   size_t at = l.table + 8 * l.chunks;
   for (int k = 0; k < kSectionCount; ++k) {
-    if (is_curve_section(k) && !l.curves) continue;
+    if (!present(k, l.curves, l.cards)) continue;
     l.section[k] = align_up(at);
     at = l.section[k] + sizes[k];
   }
@@ -159,6 +196,9 @@ struct Arrays {
   const uint32_t* indices;
   const float* curve_points;
   const uint32_t* curve_indices;
+  const float* texcoords;  // the three card arrays: each null when absent
+  const float* coverage;
+  const float* texture_means;
 };
 
 // The checksum of elements [e0, e1) over their slices of every section present, in file
@@ -176,8 +216,16 @@ uint64_t chunk_checksum(const Arrays& a, size_t e0, size_t e1, size_t* bytes) {
                                                           {a.positions + 3 * v0, 12 * (v1 - v0)},
                                                           {a.indices + 3 * t0, 12 * (t1 - t0)},
                                                           {nullptr, 0},
+                                                          {nullptr, 0},
+                                                          {nullptr, 0},
+                                                          {nullptr, 0},
                                                           {nullptr, 0}};
   const bool curves = a.cpo != nullptr;
+  const uint32_t cards = (a.texcoords ? kCardTexcoords : 0) | (a.coverage ? kCardCoverage : 0) |
+                         (a.texture_means ? kCardTextureMeans : 0);
+  if (a.texcoords) slices[kTexcoords] = {a.texcoords + 2 * v0, 8 * (v1 - v0)};
+  if (a.coverage) slices[kCoverage] = {a.coverage + e0, 4 * m};
+  if (a.texture_means) slices[kTextureMeans] = {a.texture_means + 3 * e0, 12 * m};
   if (curves) {
     const size_t p0 = a.cpo[e0], p1 = a.cpo[e1], s0 = a.cso[e0], s1 = a.cso[e1];
     slices[kCurvePointOffsets] = {a.cpo + e0, 4 * (m + 1)};
@@ -188,7 +236,7 @@ uint64_t chunk_checksum(const Arrays& a, size_t e0, size_t e1, size_t* bytes) {
   uint64_t h = e0;
   size_t total = 0;
   for (int k = 0; k < kSectionCount; ++k) {
-    if (is_curve_section(k) && !curves) continue;  // absent: not part of the chain
+    if (!present(k, curves, cards)) continue;  // absent: not part of the chain
     h = checksum(slices[k].first, slices[k].second, h);
     total += slices[k].second;
   }
@@ -233,6 +281,41 @@ std::vector<float> read_level_table(const unsigned char* s, float max, const std
   return table;
 }
 
+// The escape weights: u32 levels, u32 bins, then the weights level by level.
+void put_escape_table(unsigned char* out, const std::vector<float>& table) {
+  const bool measured = !table.empty();
+  put(out, static_cast<uint32_t>(measured ? kCoverageLevels : 0));
+  put(out + 4, static_cast<uint32_t>(measured ? kElementFileEscapeBins : 0));
+  for (size_t k = 0; k < table.size(); ++k) put(out + 8 + 4 * k, table[k]);
+}
+
+// The escape weights, or `fail` for a table of another shape or a weight that is not finite
+// and in (0, kMaxEscapeWeight]: the renderer multiplies radiance by them.
+template <class Fail>
+std::vector<float> read_escape_table(const unsigned char* s, Fail fail) {
+  const uint32_t levels = get<uint32_t>(s), bins = get<uint32_t>(s + 4);
+  const bool none = levels == 0 && bins == 0;
+  if (!none && !(levels == kCoverageLevels && bins == kElementFileEscapeBins)) {
+    fail("invalid escape weights (" + std::to_string(levels) + " levels of " +
+         std::to_string(bins) + " bins; the table holds 0, or " +
+         std::to_string(kCoverageLevels) + " levels of " + std::to_string(kElementFileEscapeBins) +
+         ")");
+  }
+  std::vector<float> table;
+  if (none) return table;
+  table.resize(kEscapeEntries);
+  for (size_t k = 0; k < kEscapeEntries; ++k) {
+    const float w = get<float>(s + 8 + 4 * k);
+    if (!(w > 0.f && w <= kMaxEscapeWeight)) {  // NaN fails both
+      fail("invalid escape weights (level " + std::to_string(k / kElementFileEscapeBins) +
+           ", bin " + std::to_string(k % kElementFileEscapeBins) + ": " + std::to_string(w) +
+           ", not in (0, " + std::to_string(static_cast<int>(kMaxEscapeWeight)) + "])");
+    }
+    table[k] = w;
+  }
+  return table;
+}
+
 void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   constexpr size_t fixed = statistics_fixed(kVersion);
   std::memset(out, 0, fixed + kGroupBytes * st.groups.size());
@@ -247,6 +330,7 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   put(out + 56, st.element_length);
   put_level_table(out + 64, st.coverage_factors);
   put_level_table(out + 64 + kLevelTableBytes, st.kept_shares);
+  put_escape_table(out + 64 + 2 * kLevelTableBytes, st.escape_weights);
   for (size_t g = 0; g < st.groups.size(); ++g) {
     unsigned char* p = out + fixed + kGroupBytes * g;
     put(p, static_cast<uint64_t>(st.groups[g].count));
@@ -276,11 +360,13 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   st.element_length = version >= 3 ? get<double>(s + 56) : 0.0;
   st.coverage_factors.clear();
   st.kept_shares.clear();
+  st.escape_weights.clear();
   if (version >= 3) {
     st.coverage_factors = read_level_table(s + 64, 16.f, "coverage table", fail);
     // A share of 0 is allowed: every secondary ray on the occluder set.
     st.kept_shares = read_level_table(s + 64 + kLevelTableBytes, 1.f, "occluder shares", fail);
   }
+  if (version >= 4) st.escape_weights = read_escape_table(s + 64 + 2 * kLevelTableBytes, fail);
   if (!(st.mean_element_area >= 0 && std::isfinite(st.mean_element_area)) ||
       !(st.r >= 0 && st.r <= 1) || !(st.k1 > 0 && std::isfinite(st.k1)) ||
       !(st.element_length >= 0 && std::isfinite(st.element_length))) {
@@ -323,6 +409,77 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   }
 }
 
+// A texture path as the file records it: relative to the element file's folder (both made
+// canonical as far as they exist, so that a symbolic link in either resolves as the reader's
+// folder / path will), absolute when no relative path exists.
+std::string recorded_texture_path(const std::string& texture, const std::string& file) {
+  namespace fs = std::filesystem;
+  if (texture.empty()) return "";
+  std::error_code folder_error, image_error;
+  const fs::path folder =
+      fs::weakly_canonical(fs::absolute(fs::path(file)).parent_path(), folder_error);
+  const fs::path image = fs::weakly_canonical(fs::absolute(fs::path(texture)), image_error);
+  if (folder_error || image_error) return fs::absolute(fs::path(texture)).lexically_normal().generic_string();
+  const fs::path relative = image.lexically_relative(folder);
+  return (relative.empty() ? image : relative).generic_string();
+}
+
+// The texture record's bytes (none for no texture).
+std::vector<unsigned char> encode_texture(const ElementFileTexture& texture,
+                                          const std::string& file) {
+  std::vector<unsigned char> out;
+  if (texture.empty()) return out;
+  const std::string albedo = recorded_texture_path(texture.albedo, file);
+  const std::string alpha = recorded_texture_path(texture.alpha, file);
+  if (albedo.size() > kMaxTexturePath || alpha.size() > kMaxTexturePath) {
+    throw std::invalid_argument("write_element_file: a texture path of more than " +
+                                std::to_string(kMaxTexturePath) + " bytes");
+  }
+  out.resize(kTextureRecordFixed + albedo.size() + alpha.size(), 0);
+  put(out.data(), texture.alpha_cutoff);
+  put(out.data() + 4, static_cast<uint32_t>(albedo.size()));
+  put(out.data() + 8, static_cast<uint32_t>(alpha.size()));
+  std::memcpy(out.data() + kTextureRecordFixed, albedo.data(), albedo.size());
+  std::memcpy(out.data() + kTextureRecordFixed + albedo.size(), alpha.data(), alpha.size());
+  return out;
+}
+
+// The texture record at r, of `bytes` bytes (the header's R, within the file: the layout was
+// checked), its paths resolved against the folder of `path`. Throws ElementFileError naming
+// `path` for a record whose lengths do not add up to R, a path with a NUL byte, no path at all or
+// a cutoff outside (0, 1].
+ElementFileTexture read_texture(const std::string& path, const unsigned char* r, size_t bytes) {
+  auto fail = [&](const std::string& what) {
+    throw ElementFileError(path + ": invalid texture record (" + what + ")");
+  };
+  ElementFileTexture t;
+  if (bytes == 0) return t;
+  const float cutoff = get<float>(r);
+  const uint32_t albedo = get<uint32_t>(r + 4), alpha = get<uint32_t>(r + 8);
+  if (albedo > kMaxTexturePath || alpha > kMaxTexturePath ||
+      kTextureRecordFixed + albedo + alpha != bytes || get<uint32_t>(r + 12) != 0) {
+    fail("path lengths " + std::to_string(albedo) + " and " + std::to_string(alpha) +
+         " in a record of " + std::to_string(bytes) + " bytes");
+  }
+  if (albedo == 0 && alpha == 0) fail("no path");
+  if (!(cutoff > 0.f && cutoff <= 1.f)) fail("alpha cutoff " + std::to_string(cutoff));
+  const std::string recorded[2] = {
+      std::string(reinterpret_cast<const char*>(r + kTextureRecordFixed), albedo),
+      std::string(reinterpret_cast<const char*>(r + kTextureRecordFixed + albedo), alpha)};
+  std::string resolved[2];
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (int k = 0; k < 2; ++k) {
+    if (recorded[k].find('\0') != std::string::npos) fail("a path with a NUL byte");
+    if (recorded[k].empty()) continue;
+    const std::filesystem::path p(recorded[k]);
+    resolved[k] = (p.is_absolute() ? p : folder / p).lexically_normal().string();
+  }
+  t.albedo = resolved[0];
+  t.alpha = resolved[1];
+  t.alpha_cutoff = cutoff;
+  return t;
+}
+
 // write_element_file's arguments, checked before anything is written: std::invalid_argument.
 void check_writable(const Aggregate& a, const AggregateStatistics& st,
                     const ElementFileSettings& settings) {
@@ -345,6 +502,42 @@ void check_writable(const Aggregate& a, const AggregateStatistics& st,
   if (settings.chunk_elements < 1) {
     throw std::invalid_argument("write_element_file: chunk_elements must be >= 1");
   }
+  for (const std::vector<float>* table : {&st.coverage_factors, &st.kept_shares}) {
+    if (!table->empty() && table->size() != size_t(kCoverageLevels)) {
+      throw std::invalid_argument("write_element_file: a table of " +
+                                  std::to_string(table->size()) + " levels, not " +
+                                  std::to_string(kCoverageLevels));
+    }
+  }
+  if (!st.escape_weights.empty() && st.escape_weights.size() != kEscapeEntries) {
+    throw std::invalid_argument("write_element_file: escape weights of " +
+                                std::to_string(st.escape_weights.size()) + " entries, not " +
+                                std::to_string(kEscapeEntries));
+  }
+  for (float w : st.escape_weights) {
+    if (!(w > 0.f && w <= kMaxEscapeWeight)) {
+      throw std::invalid_argument("write_element_file: an escape weight of " + std::to_string(w) +
+                                  ", not in (0, 16]");
+    }
+  }
+  if (!settings.texture.empty()) {
+    if (a.texcoords.empty()) {
+      throw std::invalid_argument("write_element_file: a texture without texture coordinates");
+    }
+    if (!(settings.texture.alpha_cutoff > 0.f && settings.texture.alpha_cutoff <= 1.f)) {
+      throw std::invalid_argument("write_element_file: alpha cutoff " +
+                                  std::to_string(settings.texture.alpha_cutoff) +
+                                  " outside (0, 1]");
+    }
+  }
+  for (const Color& c : a.texture_means) {
+    for (float x : c) {
+      if (!valid_color_component(x)) {
+        throw std::invalid_argument("write_element_file: a texture mean that is negative, not "
+                                    "finite or beyond " + std::to_string(kMaxColor));
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -360,14 +553,12 @@ void write_element_file(const std::string& path, const Aggregate& a,
   const size_t p = a.has_curves() ? a.curve_point_count() : 0;
   const size_t segments = p > 0 ? a.curve_segment_count() : 0;
   const size_t c = settings.chunk_elements;
-  for (const std::vector<float>* table : {&st.coverage_factors, &st.kept_shares}) {
-    if (!table->empty() && table->size() != size_t(kCoverageLevels)) {
-      throw std::invalid_argument("write_element_file: a table of " +
-                                  std::to_string(table->size()) + " levels, not " +
-                                  std::to_string(kCoverageLevels));
-    }
-  }
-  const Layout l = layout_of(kVersion, n, v, t, a.group_count, c, p, segments);
+  const std::vector<unsigned char> texture = encode_texture(settings.texture, path);
+  const uint32_t cards = (a.texcoords.empty() ? 0 : kCardTexcoords) |
+                         (a.coverage.empty() ? 0 : kCardCoverage) |
+                         (a.texture_means.empty() ? 0 : kCardTextureMeans);
+  const Layout l =
+      layout_of(kVersion, n, v, t, a.group_count, c, p, segments, cards, texture.size());
 
   // Without stored kinds: triangles scale in two dimensions, curves in width (validate() has
   // checked that stored kinds say width for every curve).
@@ -389,11 +580,19 @@ void write_element_file(const std::string& path, const Aggregate& a,
                       a.positions.data(),
                       a.indices.data(),
                       a.curve_points.data(),
-                      a.curve_indices.data()};
+                      a.curve_indices.data(),
+                      a.texcoords.empty() ? nullptr : a.texcoords.data(),
+                      a.coverage.empty() ? nullptr : a.coverage.data(),
+                      a.texture_means.empty()
+                          ? nullptr
+                          : reinterpret_cast<const float*>(a.texture_means.data())};
 
   // Statistics block and chunk table, then the header that checksums them.
   std::vector<unsigned char> metadata(l.section[0] - l.statistics, 0);
   encode_statistics(st, metadata.data());
+  if (!texture.empty()) {
+    std::memcpy(metadata.data() + (l.texture - l.statistics), texture.data(), texture.size());
+  }
   for (size_t k = 0; k < l.chunks; ++k) {
     put(metadata.data() + (l.table - l.statistics) + 8 * k,
         chunk_checksum(arrays, k * c, std::min(n, (k + 1) * c), nullptr));
@@ -416,6 +615,8 @@ void write_element_file(const std::string& path, const Aggregate& a,
   put(header + 72, checksum(metadata.data(), l.statistics_bytes, 0));
   put(header + 80, static_cast<uint64_t>(p));
   put(header + 88, static_cast<uint64_t>(segments));
+  put(header + 96, cards);
+  put(header + 100, static_cast<uint32_t>(texture.size()));
   put(header + kHeaderChecksummed, checksum(header, kHeaderChecksummed, 0));
 
   // files::AtomicFile: every write checked, fsynced, renamed into place; a failure (or an
@@ -435,11 +636,14 @@ void write_element_file(const std::string& path, const Aggregate& a,
         {arrays.positions, 12 * v},
         {arrays.indices, 12 * t},
         {arrays.curve_points, 16 * p},
-        {arrays.curve_indices, 4 * segments}};
+        {arrays.curve_indices, 4 * segments},
+        {arrays.texcoords, 8 * v},
+        {arrays.coverage, 4 * n},
+        {arrays.texture_means, 12 * n}};
     size_t at = l.section[0];
     const char zeros[kAlign] = {};
     for (int k = 0; k < kSectionCount; ++k) {
-      if (is_curve_section(k) && !l.curves) continue;
+      if (!present(k, l.curves, l.cards)) continue;
       out.write(zeros, l.section[k] - at);  // alignment padding
       out.write(sections[k].first, sections[k].second);
       at = l.section[k] + sections[k].second;
@@ -498,8 +702,11 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     if (get<uint64_t>(h + checksummed) != checksum(h, checksummed, 0)) {
       fail("header checksum mismatch: the header is corrupted");
     }
+    // Reserved: bytes 96-119 from version 2 on, 104-119 from version 4 (which uses 96-103).
     bool reserved_zero = true;
-    for (size_t k = 96; k < kHeaderChecksummed && version >= 2; ++k) reserved_zero &= h[k] == 0;
+    for (size_t k = version >= 4 ? 104 : 96; k < kHeaderChecksummed && version >= 2; ++k) {
+      reserved_zero &= h[k] == 0;
+    }
     if (get<uint32_t>(h + 12) != kHeaderBytes || (version == 1 && get<uint32_t>(h + 52) != 0) ||
         !reserved_zero) {
       fail("malformed header (header size or reserved field)");
@@ -512,6 +719,9 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     const uint32_t basis = version == 1 ? 0 : get<uint32_t>(h + 52);
     const uint64_t points = version == 1 ? 0 : get<uint64_t>(h + 80);
     const uint64_t segments = version == 1 ? 0 : get<uint64_t>(h + 88);
+    // Version 4's card sections and texture record (none before).
+    const uint32_t cards = version >= 4 ? get<uint32_t>(h + 96) : 0;
+    const uint32_t texture_bytes = version >= 4 ? get<uint32_t>(h + 100) : 0;
     if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || points > kMaxCount ||
         segments > kMaxCount) {
       fail("counts out of range: " + std::to_string(n) + " elements, " + std::to_string(v) +
@@ -529,9 +739,18 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
       fail(std::to_string(points) + " curve control points but " + std::to_string(segments) +
            " curve segments (both or neither are zero)");
     }
+    if ((cards & ~kCardBits) != 0) fail("unknown card sections " + std::to_string(cards));
+    if (texture_bytes != 0 &&
+        (texture_bytes < kTextureRecordFixed || texture_bytes > kMaxTextureRecord)) {
+      fail("texture record of " + std::to_string(texture_bytes) + " bytes (16 to " +
+           std::to_string(kMaxTextureRecord) + ")");
+    }
+    if (texture_bytes != 0 && (cards & kCardTexcoords) == 0) {
+      fail("a texture record but no texture coordinates section");
+    }
     // The layout follows from the counts alone: check it against the real size before any
     // count is used to allocate or index.
-    const Layout l = layout_of(version, n, v, t, g, c, points, segments);
+    const Layout l = layout_of(version, n, v, t, g, c, points, segments, cards, texture_bytes);
     const uint64_t recorded = get<uint64_t>(h + 64);
     if (recorded != l.total) {
       fail("header records " + std::to_string(recorded) + " bytes, its counts need " +
@@ -559,6 +778,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
     std::copy(std::begin(l.section), std::end(l.section), section_);
 
     read_statistics(path_, data_ + l.statistics, n, g, version, statistics_);
+    texture_ = read_texture(path_, data_ + l.texture, texture_bytes);
     bytes_touched_ = kHeaderBytes + l.statistics_bytes;
   } catch (...) {
     release();
@@ -602,6 +822,7 @@ ElementFile::ElementFile(ElementFile&& o) noexcept
       basis_(o.basis_),
       order_seed_(o.order_seed_),
       statistics_(std::move(o.statistics_)),
+      texture_(std::move(o.texture_)),
       table_offset_(o.table_offset_),
       chunk_verified_(std::move(o.chunk_verified_)),
       chunks_verified_(o.chunks_verified_),
@@ -623,6 +844,7 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
     basis_ = o.basis_;
     order_seed_ = o.order_seed_;
     statistics_ = std::move(o.statistics_);
+    texture_ = std::move(o.texture_);
     std::copy(std::begin(o.section_), std::end(o.section_), section_);
     table_offset_ = o.table_offset_;
     chunk_verified_ = std::move(o.chunk_verified_);
@@ -631,6 +853,15 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
   }
   return *this;
 }
+
+const float* ElementFile::float_section(int section) const {
+  return section_[section] != 0 ? reinterpret_cast<const float*>(data_ + section_[section])
+                                : nullptr;
+}
+
+bool ElementFile::has_texcoords() const { return section_[kTexcoords] != 0; }
+bool ElementFile::has_coverage() const { return section_[kCoverage] != 0; }
+bool ElementFile::has_texture_means() const { return section_[kTextureMeans] != 0; }
 
 const uint32_t* ElementFile::u32_section(int section) const {
   return curves_ || !is_curve_section(section)
@@ -679,7 +910,10 @@ void ElementFile::verify_chunk(size_t chunk) {
       reinterpret_cast<const float*>(data_ + section_[kPositions]),
       u32_section(kIndices),
       curves_ ? reinterpret_cast<const float*>(data_ + section_[kCurvePoints]) : nullptr,
-      u32_section(kCurveIndices)};
+      u32_section(kCurveIndices),
+      float_section(kTexcoords),
+      float_section(kCoverage),
+      float_section(kTextureMeans)};
   size_t bytes = 0;
   const uint64_t expected = get<uint64_t>(data_ + table_offset_ + 8 * chunk);
   if (chunk_checksum(arrays, e0, e1, &bytes) != expected) {
@@ -708,6 +942,26 @@ void ElementFile::verify_chunk(size_t chunk) {
     for (size_t i = 3 * size_t{to[e]}; i < 3 * size_t{to[e + 1]}; ++i) {
       if (arrays.indices[i] < vo[e] || arrays.indices[i] >= vo[e + 1]) {
         fail(element + " uses a vertex outside itself");
+      }
+    }
+    // The card sections (the renderer samples its texture at the coordinates; the statistics
+    // and grouping took the coverage and means as Aggregate::validate requires them).
+    if (arrays.texcoords) {
+      for (size_t i = 2 * size_t{vo[e]}; i < 2 * size_t{vo[e + 1]}; ++i) {
+        if (!std::isfinite(arrays.texcoords[i])) {
+          fail(element + " has a non-finite texture coordinate");
+        }
+      }
+    }
+    if (arrays.coverage && !(arrays.coverage[e] > 0.f && arrays.coverage[e] <= 1.f)) {
+      fail(element + " has a coverage of " + std::to_string(arrays.coverage[e]) +
+           ", not in (0, 1]");
+    }
+    if (arrays.texture_means) {
+      for (int ch = 0; ch < 3; ++ch) {
+        if (!valid_color_component(arrays.texture_means[3 * e + ch])) {
+          fail(element + " has a texture mean that is negative, not finite or beyond 1e6");
+        }
       }
     }
     if (!curves_ || (cpo[e + 1] == cpo[e] && cso[e + 1] == cso[e])) continue;
@@ -763,7 +1017,11 @@ void ElementFile::verify_chunks(size_t first, size_t end) {
       {section_[kPositions] + 12 * v0, 12 * vn},
       {section_[kIndices] + 12 * t0, 12 * tn},
       {0, 0},
-      {0, 0}};
+      {0, 0},
+      {has_texcoords() ? section_[kTexcoords] + 8 * v0 : 0, has_texcoords() ? 8 * vn : 0},
+      {has_coverage() ? section_[kCoverage] + 4 * e0 : 0, has_coverage() ? 4 * (e1 - e0) : 0},
+      {has_texture_means() ? section_[kTextureMeans] + 12 * e0 : 0,
+       has_texture_means() ? 12 * (e1 - e0) : 0}};
   if (curves_) {
     const auto [p0, pn] = range(u32_section(kCurvePointOffsets), e0, e1, p_);
     const auto [s0, sn] = range(u32_section(kCurveSegmentOffsets), e0, e1, s_);
@@ -825,6 +1083,9 @@ AggregateView ElementFile::range(size_t first, size_t count) {
     view.curve_point_offsets = u32_section(kCurvePointOffsets);
     view.curve_segment_offsets = u32_section(kCurveSegmentOffsets);
   }
+  view.texcoords = float_section(kTexcoords);
+  view.coverage = float_section(kCoverage);
+  view.texture_means = reinterpret_cast<const Color*>(float_section(kTextureMeans));
   return view;
 }
 

@@ -5,13 +5,13 @@
 // the method needs (section 3.3's r, section 3.4's k1 and group means) are computed at pack time
 // and stored in the header, so a frame needs nothing else from the file: never its middle.
 //
-// Format, version 3 (versions 2 and 1 are still read; see the end). Little-endian;
+// Format, version 4 (versions 3, 2 and 1 are still read; see the end). Little-endian;
 // every section starts at a multiple of 64 bytes (zero padding), and its offset follows from
 // the counts alone, so a reader checks the layout against the file size before it trusts any
 // count.
 //
 //   header (128 bytes)
-//     0  char[8] magic "THKTELEM"        8  u32 version = 3        12 u32 header bytes = 128
+//     0  char[8] magic "THKTELEM"        8  u32 version = 4        12 u32 header bytes = 128
 //    16  u64 N elements                 24  u64 V vertices        32  u64 T triangles
 //    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
 //    48  u32 order (0 random, 1 stratified, 2 other)
@@ -19,16 +19,25 @@
 //    56  u64 order seed                 64  u64 file bytes
 //    72  u64 checksum of the statistics block (a chunk's table entry is checked by the chunk)
 //    80  u64 P curve control points     88  u64 S curve segments (P and S both 0, or both > 0)
-//    96  zero to 120                   120  u64 checksum of header bytes [0, 120)
-//   statistics block (400 + 32 G bytes)
+//    96  u32 card sections: bit 0 texture coordinates, bit 1 coverage, bit 2 texture means
+//        (other bits 0)
+//   100  u32 R texture record bytes (0: no texture; else 16 + the two paths' lengths, each path
+//        at most kMaxTexturePath bytes)
+//   104  zero to 120                   120  u64 checksum of header bytes [0, 120)
+//   statistics block (1048 + 32 G + R bytes)
 //     f64 a (mean element area), f64 element size sqrt(a), f64 r (measured), f64 k1,
 //     f32[3] bounds min, f32[3] bounds max, f64 mean element length (statistics.h);
 //     two level tables (coverage_table.h), each u32 levels (0 or 40), u32 zero, f32[40]: the
 //     coverage factors, then the occluders' kept shares;
-//     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population)
+//     the escape weights (statistics.h): u32 levels (0 or 40), u32 bins (0, or 4 with 40
+//     levels), f32[40 * 4] (level-major; zero when not measured);
+//     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population);
+//     then, when R > 0, the texture record: f32 alpha cutoff in (0, 1], u32 albedo path bytes,
+//     u32 alpha path bytes, u32 zero, the albedo path, the alpha path (UTF-8, no terminator;
+//     relative to the element file's folder unless absolute)
 //   chunk table: u64 checksum per chunk of C elements, ceil(N / C) entries
-//   sections, in priority order; the four marked * only when P > 0 (a file without curves has
-//   none of them, and no padding for them):
+//   sections, in priority order; the four marked * only when P > 0, the three marked + only when
+//   their card bit is set (an absent section takes no space and no padding):
 //     u32 vertex offsets [N + 1]        u32 triangle offsets [N + 1]
 //   * u32 curve point offsets [N + 1] * u32 curve segment offsets [N + 1]
 //     f32 colours [3N] (linear RGB)     u32 group ids [N]     u8 scaling kinds [N]
@@ -36,6 +45,9 @@
 //     element)
 //   * f32 curve control points [4P] (x, y, z, radius: Embree's RTC_FORMAT_FLOAT4 vertex buffer)
 //   * u32 curve segment first control points [S] (global: Embree's RTC_FORMAT_UINT index buffer)
+//   + f32 texture coordinates [2V] (bit 0; finite)
+//   + f32 coverage [N] (bit 1; in (0, 1]: the fraction of the element the alpha mask keeps)
+//   + f32 texture means [3N] (bit 2; linear RGB, as colours)
 //
 // Element e owns vertices [vo[e], vo[e+1]), triangles [to[e], to[e+1]), control points
 // [cpo[e], cpo[e+1]) and segments [cso[e], cso[e+1]), as in Aggregate: either triangles or a
@@ -46,7 +58,9 @@
 // reader verifies exactly the chunks it reads. The checksum is a 64-bit multiply-rotate hash
 // over 8-byte words (detects corruption, not tampering).
 //
-// Version 2 differs only in the statistics block: 64 + 32 G bytes, r and k1 the bounding-box
+// Version 3 differs only in the header (bytes 96-119 are zero: no card sections, no texture)
+// and the statistics block (no escape weights: 400 + 32 G bytes). Version 2 differs from
+// version 3 only in the statistics block: 64 + 32 G bytes, r and k1 the bounding-box
 // estimates, zero where the element length is, no level tables (read as none). Version 1
 // differs from version 2 only in the header: bytes 52-55 are reserved (0), the header checksum
 // covers bytes [0, 80) and sits at 80, and there are no curve counts (P = S = 0): a version 1
@@ -73,12 +87,34 @@ class ElementFileError : public std::runtime_error {
 
 enum class PriorityOrderKind : uint32_t { random = 0, stratified = 1, other = 2 };
 
+// The escape weights' bins per coverage level (render::kEscapeBins; hybrid asserts they agree).
+constexpr uint32_t kElementFileEscapeBins = 4;
+
+// The longest texture path the texture record holds (bytes; Linux's PATH_MAX).
+constexpr size_t kMaxTexturePath = 4096;
+
+// The texture of textured elements (cards: Aggregate::texcoords), as render::SurfaceTexture
+// names it: albedo and alpha mask images, and the alpha cutoff. The file stores the paths
+// relative to its own folder (absolute only when there is no relative path, as across Windows
+// drives), so that an element file and its textures move together; it records them, it does
+// not copy the images.
+struct ElementFileTexture {
+  std::string albedo;  // empty: none
+  std::string alpha;   // empty: opaque
+  float alpha_cutoff = 0.5f;  // in (0, 1]
+  bool empty() const { return albedo.empty() && alpha.empty(); }
+};
+
 struct ElementFileSettings {
   PriorityOrderKind order = PriorityOrderKind::other;  // recorded, not applied: the caller
   uint64_t order_seed = 0;                             // stores the aggregate already ordered
   // The read granularity: a prefix is rounded up to whole chunks. 1024 elements (about 100 KB
   // of leaves) keeps the smallest read small; the chunk table costs 8 bytes per chunk.
   uint32_t chunk_elements = 1024;
+  // Written with the elements when not empty (it requires texture coordinates): paths as this
+  // process opens them (absolute, or relative to the working folder), stored relative to the
+  // element file's folder.
+  ElementFileTexture texture;
 };
 
 // The format's checksum: a 64-bit multiply-rotate hash of `bytes` bytes chained from `h`
@@ -88,8 +124,11 @@ uint64_t element_file_checksum(const void* data, size_t bytes, uint64_t h);
 
 // Writes `prioritized` (already in priority order) and its statistics to a temporary file
 // beside `path`, then renames it into place: a failed write never leaves a partial file or
-// destroys an earlier one. Throws std::invalid_argument for an inconsistent aggregate or
-// statistics that do not match it, ElementFileError if the file cannot be written.
+// destroys an earlier one. The aggregate's texcoords, coverage and texture_means are written
+// when present (each its own section). Throws std::invalid_argument for an inconsistent
+// aggregate, statistics that do not match it (a level or escape table of another size), a
+// texture without texture coordinates or with a path longer than kMaxTexturePath,
+// ElementFileError if the file cannot be written.
 void write_element_file(const std::string& path, const Aggregate& prioritized,
                         const AggregateStatistics& statistics,
                         const ElementFileSettings& settings = {});
@@ -109,9 +148,9 @@ struct ElementFileCounters {
 class ElementFile {
  public:
   // Throws ElementFileError naming the path: missing, not an element file, a version other
-  // than 1 or 2,
-  // truncated or padded, counts whose layout does not match the file size (checked before
-  // anything is allocated from them), a corrupted header or statistics block.
+  // than 1 to 4, truncated or padded, counts whose layout does not match the file size (checked
+  // before anything is allocated from them), a corrupted header or statistics block, a table
+  // or texture record out of range.
   explicit ElementFile(const std::string& path);
   ~ElementFile();
   ElementFile(ElementFile&& other) noexcept;
@@ -127,14 +166,22 @@ class ElementFile {
   size_t curve_point_count() const { return p_; }    // P
   size_t curve_segment_count() const { return s_; }  // S
   CurveBasis curve_basis() const { return basis_; }
-  uint32_t version() const { return version_; }  // of the file read: 1, 2 or 3
+  uint32_t version() const { return version_; }  // of the file read: 1 to 4
   PriorityOrderKind order() const { return order_; }
   uint64_t order_seed() const { return order_seed_; }
   uint32_t chunk_elements() const { return c_; }
   const AggregateStatistics& statistics() const { return statistics_; }
+  // The card sections present (version 4; none before): views carry them as texcoords,
+  // coverage and texture_means.
+  bool has_texcoords() const;
+  bool has_coverage() const;
+  bool has_texture_means() const;
+  // The recorded texture, its paths resolved against the file's folder (empty: none).
+  const ElementFileTexture& texture() const { return texture_; }
 
   // A view of the first `count` elements (count <= N; total_elements = N), valid while this
-  // object lives, its curve arrays set when the file has curves (P > 0). Verifies the chunks
+  // object lives, its curve arrays set when the file has curves (P > 0), its card arrays when
+  // the file has them. Verifies the chunks
   // not verified before; throws ElementFileError if one is corrupted.
   AggregateView prefix(size_t count);
   // The prefix simplify() needs for this lambda and band: TransitionBand(lambda, transition)
@@ -153,6 +200,7 @@ class ElementFile {
   void verify_chunk(size_t chunk);
   void verify_chunks(size_t first, size_t end);  // chunks [first, end) not verified yet
   const uint32_t* u32_section(int section) const;  // null for an absent curve section
+  const float* float_section(int section) const;   // null for an absent section
   [[noreturn]] void fail(const std::string& what) const;
   void release() noexcept;
   // Throws ElementFileError when the file shrank since it was opened: the mapping's pages past
@@ -173,7 +221,8 @@ class ElementFile {
   CurveBasis basis_ = CurveBasis::bezier;
   uint64_t order_seed_ = 0;
   AggregateStatistics statistics_;
-  size_t section_[11] = {};     // byte offsets of the eleven sections (0: absent)
+  ElementFileTexture texture_;
+  size_t section_[14] = {};     // byte offsets of the fourteen sections (0: absent)
   size_t table_offset_ = 0;     // chunk table
   std::vector<bool> chunk_verified_;  // one per chunk, sized on the first read
   size_t chunks_verified_ = 0;        // how many are true

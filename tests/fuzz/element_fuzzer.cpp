@@ -1,4 +1,4 @@
-// Fuzzes the element file reader (versions 1 to 3, triangles and curves): any bytes either
+// Fuzzes the element file reader (versions 1 to 4, triangles, curves and cards): any bytes either
 // open as an element file whose every prefix reads consistently and simplifies, or are
 // rejected with ElementFileError; nothing else may escape or crash.
 #include <unistd.h>

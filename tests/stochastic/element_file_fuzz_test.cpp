@@ -1,5 +1,6 @@
 // The element file reader against damaged and crafted files: deterministic random mutations of
-// valid files (leaves; leaves and hairs; a version 1 file), by byte flips, truncation, extreme
+// valid files (leaves; leaves and hairs; cards with escape weights and a texture; versions 1 and
+// 3), by byte flips, truncation, extreme
 // header fields with the header checksum forged so that the deeper checks are reached. Opening and
 // reading must either succeed or throw ElementFileError; never crash, hang, allocate from a bad
 // count or throw anything else.
@@ -113,6 +114,31 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
   // Also accepted: the curve basis changed between the two cubic bases (same layout, still
   // 4 points per segment), checksum forged. 1164 of 1200 rejected when written.
   EXPECT_GT(rejected, 1000) << "mixed: " << 1200 - rejected << " accepted";
+
+  // Cards (version 4's card sections and texture record) with escape weights; the fields add
+  // the card bits and the texture record's size R.
+  Aggregate cards = leaves;
+  for (size_t e = 0; e < cards.element_count(); ++e) {
+    cards.texcoords.insert(cards.texcoords.end(), {0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f, 1.f});
+    cards.coverage.push_back(0.5f);
+    cards.texture_means.push_back(Color{0.8f, 0.9f, 0.7f});
+  }
+  AggregateStatistics card_statistics = compute_statistics(cards);
+  card_statistics.escape_weights.assign(160, 0.9f);
+  ElementFileSettings textured = settings;
+  textured.texture.albedo = (dir / "leaf.png").string();
+  textured.texture.alpha = (dir / "leaf.png").string();
+  write_element_file(good, cards, card_statistics, textured);
+  std::vector<std::pair<size_t, size_t>> v4_fields = v2_fields;
+  v4_fields.insert(v4_fields.end(), {{96, 4}, {100, 4}, {104, 8}});
+  rejected = fuzz(read_bytes(good), bad, 120, v4_fields, 2027, 1200);
+  EXPECT_GT(rejected, 1000) << "cards: " << 1200 - rejected << " accepted";
+
+  // A version 3 file (before the card sections and escape weights).
+  const std::vector<char> v3 =
+      read_bytes(std::string(THICKET_SOURCE_DIR) + "/tests/stochastic/data/leaves-v3.thk");
+  rejected = fuzz(v3, bad, 120, v2_fields, 2028, 600);
+  EXPECT_GT(rejected, 500) << "version 3: " << 600 - rejected << " accepted";
 
   // A version 1 file (written before curves): its header checksum covers [0, 80) at 80.
   const std::vector<char> v1 =

@@ -20,11 +20,14 @@
 namespace thicket::stochastic {
 namespace {
 
-// The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 3:
-// 64 bytes and two level tables of 168; 64 before), each group's statistics; sections start on
-// 64-byte boundaries, so a file of 2 groups has its chunk table at kTable2.
-constexpr size_t kHeader = 128, kStatistics = 64 + 2 * 168, kStatisticsV2 = 64, kGroup = 32;
+// The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 4:
+// 64 bytes, two level tables of 168 and the escape table of 8 + 160 * 4; version 3 without the
+// escape table; 64 before), each group's statistics; sections start on 64-byte boundaries, so a
+// file of 2 groups has its chunk table at kTable2.
+constexpr size_t kHeader = 128, kStatistics = 64 + 2 * 168 + 648, kStatisticsV3 = 64 + 2 * 168,
+                 kStatisticsV2 = 64, kGroup = 32;
 constexpr size_t kTable2 = (kHeader + kStatistics + 2 * kGroup + 63) / 64 * 64;
+constexpr size_t kTable2V3 = (kHeader + kStatisticsV3 + 2 * kGroup + 63) / 64 * 64;
 constexpr size_t kTable2V2 = (kHeader + kStatisticsV2 + 2 * kGroup + 63) / 64 * 64;
 
 namespace fs = std::filesystem;
@@ -259,7 +262,7 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
     return error_of(path("bad.thk"));
   };
   EXPECT_NE(corrupt_at(0).find("not a thicket element file"), std::string::npos);
-  EXPECT_NE(corrupt_at(8).find("format version 19, this reader reads versions 1 to 3"),
+  EXPECT_NE(corrupt_at(8).find("format version 20, this reader reads versions 1 to 4"),
             std::string::npos)
       << corrupt_at(8);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
@@ -321,7 +324,7 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     settings.chunk_elements = 64;
     write_element_file(path("mixed.thk"), a, st, settings);
     ElementFile file(path("mixed.thk"));
-    EXPECT_EQ(file.version(), 3u);
+    EXPECT_EQ(file.version(), 4u);
     EXPECT_EQ(file.curve_basis(), basis);
     EXPECT_EQ(file.element_count(), 1000u);
     EXPECT_EQ(file.vertex_count(), a.positions.size() / 3);
@@ -380,7 +383,7 @@ TEST_F(ElementFileTest, TriangleOnlyFilesHaveNoCurveSections) {
   // a view without curve arrays.
   const std::string p = pack("leaves.thk");
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 3u);
+  EXPECT_EQ(file.version(), 4u);
   EXPECT_EQ(file.curve_point_count(), 0u);
   EXPECT_FALSE(file.prefix(10).has_curves());
   file.prefix(1000);
@@ -508,7 +511,7 @@ TEST_F(ElementFileTest, CurveCountsAreCheckedBeforeAnyAllocation) {
                 .find("header records " + std::to_string(bytes.size()) + " bytes, its counts need"),
             std::string::npos)
       << forged(80, 701, 8);
-  EXPECT_NE(forged(100, 1, 1).find("malformed header"), std::string::npos);
+  EXPECT_NE(forged(104, 1, 1).find("malformed header"), std::string::npos);  // reserved
   const std::vector<char> cut(bytes.begin(), bytes.end() - 4);
   write_bytes(path("cut.thk"), cut);
   EXPECT_NE(error_of(path("cut.thk"))
@@ -568,7 +571,7 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
   as_recorded.k1 = file.statistics().k1;
   as_recorded.element_length = 0;
   EXPECT_EQ(from_file.positions, simplify(a, as_recorded, s).positions);
-  // Rewriting it with those statistics gives a version 3 file with the same body.
+  // Rewriting it with those statistics gives a version 4 file with the same body.
   write_element_file(path("v2.thk"), a, as_recorded, [] {
     ElementFileSettings settings;
     settings.chunk_elements = 16;
@@ -577,7 +580,8 @@ TEST_F(ElementFileTest, Version1FilesStillRead) {
     return settings;
   }());
   const std::vector<char> v1 = read_bytes(kLeavesV1), v2 = read_bytes(path("v2.thk"));
-  // From the chunk table on (version 3's statistics block is longer by the coverage table).
+  // From the chunk table on (version 4's statistics block is longer by the level and escape
+  // tables).
   ASSERT_EQ(v1.size() - kTable2V2, v2.size() - kTable2);
   EXPECT_TRUE(std::equal(v1.begin() + kTable2V2, v1.end(), v2.begin() + kTable2));
   // Version 1's checks still apply: its header checksum (at 80) and its chunks.
