@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -167,6 +168,45 @@ void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& textu
     a.texture_means[e] = found->second.mean;
     for (int c = 0; c < 3; ++c) a.colors[e][c] *= found->second.mean[c];
   }
+}
+
+// The most common texture of the components' faces (card_texture.h).
+render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classification& c,
+                                           const std::vector<uint32_t>& components,
+                                           const char* what, std::vector<std::string>& notes) {
+  if (soup.group_textures.empty() || soup.face_groups.empty()) return {};
+  std::vector<bool> wanted(c.components.size(), false);
+  for (uint32_t id : components) wanted[id] = true;
+  // (albedo, alpha, cutoff) -> faces
+  std::map<std::tuple<std::string, std::string, float>, size_t> faces;
+  size_t untextured = 0;
+  for (size_t f = 0; f < soup.face_count(); ++f) {
+    if (!wanted[c.face_component[f]]) continue;
+    const uint32_t g = soup.face_groups[f];
+    if (g >= soup.group_textures.size() || soup.group_textures[g].empty()) {
+      ++untextured;
+      continue;
+    }
+    const GroupTexture& t = soup.group_textures[g];
+    ++faces[{t.albedo, t.alpha, t.alpha_cutoff}];
+  }
+  if (faces.empty()) return {};
+  auto best = faces.begin();
+  for (auto it = faces.begin(); it != faces.end(); ++it) {
+    if (it->second > best->second) best = it;
+  }
+  if (faces.size() > 1 || untextured > 0) {
+    notes.push_back(std::string(what) + " rendered with one texture ('" +
+                    (std::get<0>(best->first).empty() ? std::get<1>(best->first)
+                                                      : std::get<0>(best->first)) +
+                    "', on " + std::to_string(best->second) + " faces) of its " +
+                    std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
+  }
+  render::SurfaceTexture t;
+  t.albedo = std::get<0>(best->first);
+  t.alpha = std::get<1>(best->first);
+  t.alpha_cutoff = std::get<2>(best->first);
+  return t;
 }
 
 std::string write_leaf_card_texture(const std::string& folder) {

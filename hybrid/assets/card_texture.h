@@ -3,8 +3,12 @@
 // writes for itself.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
+#include "hybrid/assets/classify.h"
+#include "hybrid/io/triangle_soup.h"
 #include "render/texture.h"
 #include "stochastic/aggregate.h"
 
@@ -21,6 +25,13 @@ namespace thicket::hybrid {
 // coverage of 1e-6 (stochastic::Aggregate requires > 0). Throws InputError naming a texture
 // that cannot be read.
 void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& texture);
+
+// The texture of the faces of some components of `soup` (the element detail's, or the
+// aggregate's): their groups' (the one on most faces, when they differ; the other faces then
+// render with it too, which a note in `notes` says, naming `what`). Empty when none has one.
+render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classification& c,
+                                    const std::vector<uint32_t>& components, const char* what,
+                                    std::vector<std::string>& notes);
 
 // The card generator's leaf texture: 256 x 256 RGBA, linear half floats (EXR, colour
 // premultiplied by alpha as EXR stores it), alpha a diamond

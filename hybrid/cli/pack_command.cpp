@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "hybrid/assets/card_texture.h"
 #include "hybrid/assets/curve_generators.h"
 #include "hybrid/assets/generators.h"
 #include "hybrid/assets/hair_asset.h"
@@ -25,6 +26,7 @@ struct PackOptions {
   long long seed = 1;
   long long leaves = -1;
   long long chunk = 1024;
+  bool cards = false;
   CommonFlags common;
 };
 
@@ -43,6 +45,9 @@ int run(const PackOptions& o) {
   }
   if (o.leaves >= 0 && o.generator.empty()) {
     throw InputError("pack: --leaves is a setting of --generator; it was given without one");
+  }
+  if (o.cards && o.generator != "sagebrush") {
+    throw InputError("pack: --cards is a setting of --generator sagebrush");
   }
   check_output_file(o.out, "-o", {}, {o.input});
 
@@ -83,8 +88,17 @@ int run(const PackOptions& o) {
       }
       SagebrushSettings s;
       if (o.leaves >= 0) s.leaves = count;
+      s.cards = o.cards;
       soup = generate_sagebrush(s);
       source = "sagebrush generator";
+      if (s.cards) {
+        // The leaf texture beside the element file (the file records it relative to its own
+        // folder): both groups, leaf and flower, show it, as a scene's sagebrush does.
+        std::string folder = std::filesystem::path(o.out).parent_path().string();
+        if (folder.empty()) folder = ".";
+        const std::string texture = write_leaf_card_texture(folder);
+        soup.group_textures.assign(soup.group_names.size(), GroupTexture{texture, texture});
+      }
     } else {
       soup = load_mesh(o.input);  // throws InputError naming the file and line
     }
@@ -98,6 +112,12 @@ int run(const PackOptions& o) {
             << ", element length / size = "
             << packed.statistics.element_length / std::max(packed.statistics.element_size, 1e-300)
             << "\n";
+  if (!packed.texture.empty()) {
+    std::cerr << "  cards: texture " << (packed.texture.albedo.empty() ? "none" : packed.texture.albedo)
+              << ", alpha " << (packed.texture.alpha.empty() ? "none" : packed.texture.alpha)
+              << " (recorded relative to the element file's folder)\n";
+  }
+  for (const std::string& note : packed.notes) std::cerr << "  note: " << note << "\n";
   return 0;
 }
 
@@ -117,6 +137,9 @@ Command add_pack_command(CLI::App& parent) {
       ->check(integer_at_least(1));
   app->add_option("--generator", o->generator,
                   "Generate the asset instead: sagebrush (leaves), grass or furball (curves)");
+  app->add_flag("--cards", o->cards,
+               "Sagebrush leaves as textured, alpha-masked cards (the leaf texture is written "
+               "beside the output)");
   app->add_option("--leaves", o->leaves,
                   "Elements of the generator: leaves (default 320000), blades or hairs (200000)")
       ->check(integer_at_least(1))

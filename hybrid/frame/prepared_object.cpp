@@ -42,47 +42,6 @@ PreparedObject described_by(const ObjectDescription& d, uint32_t id) {
 
 }  // namespace
 
-// The texture of the faces of some components (the element detail's, or the aggregate's): their
-// groups' (the one on most faces, when they differ; the other faces then render with it too,
-// which a note says).
-static render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classification& c,
-                                           const std::vector<uint32_t>& components,
-                                           const char* what, std::vector<std::string>& notes) {
-  if (soup.group_textures.empty() || soup.face_groups.empty()) return {};
-  std::vector<bool> wanted(c.components.size(), false);
-  for (uint32_t id : components) wanted[id] = true;
-  // (albedo, alpha, cutoff) -> faces
-  std::map<std::tuple<std::string, std::string, float>, size_t> faces;
-  size_t untextured = 0;
-  for (size_t f = 0; f < soup.face_count(); ++f) {
-    if (!wanted[c.face_component[f]]) continue;
-    const uint32_t g = soup.face_groups[f];
-    if (g >= soup.group_textures.size() || soup.group_textures[g].empty()) {
-      ++untextured;
-      continue;
-    }
-    const GroupTexture& t = soup.group_textures[g];
-    ++faces[{t.albedo, t.alpha, t.alpha_cutoff}];
-  }
-  if (faces.empty()) return {};
-  auto best = faces.begin();
-  for (auto it = faces.begin(); it != faces.end(); ++it) {
-    if (it->second > best->second) best = it;
-  }
-  if (faces.size() > 1 || untextured > 0) {
-    notes.push_back(std::string(what) + " rendered with one texture ('" +
-                    (std::get<0>(best->first).empty() ? std::get<1>(best->first)
-                                                      : std::get<0>(best->first)) +
-                    "', on " + std::to_string(best->second) + " faces) of its " +
-                    std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
-  }
-  render::SurfaceTexture t;
-  t.albedo = std::get<0>(best->first);
-  t.alpha = std::get<1>(best->first);
-  t.alpha_cutoff = std::get<2>(best->first);
-  return t;
-}
-
 PreparedObject prepare_object(const ObjectDescription& d, TriangleSoup soup, uint32_t id,
                               const ClassificationSettings& classification) {
   PreparedObject o = described_by(d, id);
@@ -205,8 +164,24 @@ PreparedObject prepare_placed_object(const ObjectDescription& d, uint32_t id,
     } catch (const stochastic::ElementFileError& e) {
       throw InputError(e.what());
     }
+    // Its statistics as thicket pack measured them, the escape weights and occluder shares
+    // included (for the default simplification settings): frames of scenes that ask for them
+    // use them as they use an in-memory object's.
     o.statistics = o.element_file->statistics();
     ObjectPlacement{d.position, d.scale}.place_statistics(o.statistics);  // like its geometry
+    // Cards: the texture the file records (its paths resolved against the file's folder), for
+    // the texture coordinates its prefixes carry.
+    const stochastic::ElementFileTexture& texture = o.element_file->texture();
+    for (const std::string* image : {&texture.albedo, &texture.alpha}) {
+      if (!image->empty() && !std::filesystem::is_regular_file(*image)) {
+        throw InputError(elements->path + ": the texture '" + *image +
+                         "' it records does not exist (textures are found relative to the "
+                         "element file's folder)");
+      }
+    }
+    o.aggregate_texture.albedo = texture.albedo;
+    o.aggregate_texture.alpha = texture.alpha;
+    o.aggregate_texture.alpha_cutoff = texture.alpha_cutoff;
     o.group_names.resize(o.statistics.groups.size());
     for (size_t g = 0; g < o.group_names.size(); ++g)
       o.group_names[g] = "group " + std::to_string(g);

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <string>
 
+#include "hybrid/assets/card_texture.h"
+#include "hybrid/frame/prepared_object.h"
 #include "stochastic/element_file.h"
 
 namespace {
@@ -25,6 +27,14 @@ std::string temp(const std::string& name) {
 }
 
 TEST(PackCommand, GeneratorToElementFile) {
+  // Grouped by appearance as a scene's import groups the same shrub (leaf and flower, each
+  // split further by colour and size), so that an element-file object renders as it would.
+  thicket::hybrid::ObjectDescription shrub;
+  thicket::hybrid::SagebrushSettings settings;
+  settings.leaves = 3000;
+  shrub.source = settings;
+  const size_t groups = thicket::hybrid::prepare_object(shrub, 0, {}).statistics.groups.size();
+  ASSERT_GE(groups, 2u);
   for (const std::string order : {"random", "stratified"}) {
     const std::string out = temp(order + ".thk");
     const Outcome r = run_thicket("pack --generator sagebrush --leaves 3000 --order " + order +
@@ -36,8 +46,10 @@ TEST(PackCommand, GeneratorToElementFile) {
                                               : thicket::stochastic::PriorityOrderKind::stratified);
     EXPECT_EQ(file.order_seed(), 9u);
     EXPECT_EQ(file.chunk_elements(), 256u);
-    EXPECT_EQ(file.group_count(), 2u);  // leaf and flower
+    EXPECT_EQ(file.group_count(), groups);
     EXPECT_GT(file.statistics().r, 0.0);
+    // The escape weights, for scenes with simplification.visibility_correction.
+    EXPECT_EQ(file.statistics().escape_weights.size(), 160u);
     EXPECT_EQ(file.prefix(3000).available, 3000u);  // every chunk verifies
   }
 }
@@ -70,6 +82,78 @@ TEST(PackCommand, SoupFileToElementFile) {
   const Outcome r = run_thicket("pack " + temp("soup.off") + " -o " + temp("soup.thk"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(thicket::stochastic::ElementFile(temp("soup.thk")).element_count(), 200u);
+}
+
+// Cards from the generator: the leaf texture written beside the element file, recorded by its
+// name, and the card sections (coverage: the leaf's diamond, half the card).
+TEST(PackCommand, CardGeneratorWritesItsTextureBesideTheFile) {
+  const std::filesystem::path dir = temp("cards");
+  std::filesystem::create_directories(dir);
+  const Outcome r = run_thicket("pack --generator sagebrush --cards --leaves 500 -o " +
+                                (dir / "cards.thk").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "thicket-leaf-card-v2.exr"));
+  thicket::stochastic::ElementFile file((dir / "cards.thk").string());
+  ASSERT_TRUE(file.has_texcoords() && file.has_coverage() && file.has_texture_means());
+  EXPECT_TRUE(std::filesystem::equivalent(file.texture().albedo, dir / "thicket-leaf-card-v2.exr"));
+  const auto view = file.prefix(500);
+  EXPECT_NEAR(view.coverage[0], 0.5, 0.01);  // as Cards.ImportMeasuresHalfTheCard...
+  EXPECT_NE(r.output.find("cards: texture"), std::string::npos) << r.output;
+  EXPECT_EQ(run_thicket("pack --generator grass --cards -o " + (dir / "x.thk").string()).code, 2);
+}
+
+// An OBJ of cards (map_Kd and map_d on their material) packed into another folder: the file
+// records the texture relative to its own folder, and holds the cards as a scene's import of the
+// OBJ measures them.
+TEST(PackCommand, ObjCardsRecordTheirTextureRelativeToTheElementFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir = temp("obj-cards");
+  fs::create_directories(dir / "asset" / "textures");
+  fs::create_directories(dir / "packed");
+  const std::string texture = thicket::hybrid::write_leaf_card_texture((dir / "asset" / "textures").string());
+  {
+    std::ofstream mtl(dir / "asset" / "cards.mtl");
+    mtl << "newmtl leaf\nKd 0.3 0.6 0.2\nmap_Kd textures/thicket-leaf-card-v2.exr\n"
+           "map_d textures/thicket-leaf-card-v2.exr\n";
+    std::ofstream obj(dir / "asset" / "cards.obj");
+    obj << "mtllib cards.mtl\nusemtl leaf\n";
+    // 300 separate unit-texture cards, 0.2 across, on a 20 x 15 grid.
+    for (int i = 0; i < 300; ++i) {
+      const float x = float(i % 20), y = float(i / 20), z = 0.1f * float(i % 7);
+      obj << "v " << x << " " << y << " " << z << "\nv " << x + 0.2f << " " << y << " " << z
+          << "\nv " << x + 0.2f << " " << y + 0.2f << " " << z << "\nv " << x << " "
+          << y + 0.2f << " " << z << "\n";
+    }
+    obj << "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+    for (int i = 0; i < 300; ++i) {
+      const int v = 4 * i + 1;
+      obj << "f " << v << "/1 " << v + 1 << "/2 " << v + 2 << "/3 " << v + 3 << "/4\n";
+    }
+  }
+  const std::string out = (dir / "packed" / "cards.thk").string();
+  const Outcome r = run_thicket("pack " + (dir / "asset" / "cards.obj").string() + " -o " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  thicket::stochastic::ElementFile file(out);
+  ASSERT_EQ(file.element_count(), 300u);
+  ASSERT_TRUE(file.has_texcoords() && file.has_coverage() && file.has_texture_means());
+  EXPECT_TRUE(fs::equivalent(file.texture().albedo, texture)) << file.texture().albedo;
+  EXPECT_TRUE(fs::equivalent(file.texture().alpha, texture));
+  EXPECT_EQ(file.texture().albedo,
+            (dir / "packed" / "../asset/textures/thicket-leaf-card-v2.exr").lexically_normal().string());
+  // The same cards as the OBJ imported into a scene (the same priority order, seed 1): coverage,
+  // texture means and colours (the multiplier times the mean) bit for bit.
+  thicket::hybrid::ObjectDescription d;
+  d.source = thicket::hybrid::MeshSource{(dir / "asset" / "cards.obj").string()};
+  const thicket::hybrid::PreparedObject o = thicket::hybrid::prepare_object(d, 0, {});
+  ASSERT_EQ(o.aggregate.coverage.size(), 300u);
+  const auto view = file.prefix(300);
+  EXPECT_NEAR(view.coverage[0], 0.5, 0.01);
+  EXPECT_EQ(std::vector<float>(view.coverage, view.coverage + 300), o.aggregate.coverage);
+  for (size_t e = 0; e < 300; ++e) {
+    ASSERT_EQ(view.texture_means[e], o.aggregate.texture_means[e]) << e;
+    ASSERT_EQ(view.colors[e], o.aggregate.colors[e]) << e;
+  }
+  EXPECT_EQ(std::vector<float>(view.texcoords, view.texcoords + 2400), o.aggregate.texcoords);
 }
 
 TEST(PackCommand, BadInputExitsWithTwo) {
