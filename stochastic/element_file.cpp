@@ -480,6 +480,21 @@ ElementFileTexture read_texture(const std::string& path, const unsigned char* r,
   return t;
 }
 
+// Header bytes 96 and 100 (version 4), or `fail`: known card bits only, and R either 0 or a
+// record of bounded size (so that the layout cannot overflow) with texture coordinates to use it.
+template <class Fail>
+void check_card_fields(uint32_t cards, uint32_t texture_bytes, Fail fail) {
+  if ((cards & ~kCardBits) != 0) fail("unknown card sections " + std::to_string(cards));
+  if (texture_bytes != 0 &&
+      (texture_bytes < kTextureRecordFixed || texture_bytes > kMaxTextureRecord)) {
+    fail("texture record of " + std::to_string(texture_bytes) + " bytes (16 to " +
+         std::to_string(kMaxTextureRecord) + ")");
+  }
+  if (texture_bytes != 0 && (cards & kCardTexcoords) == 0) {
+    fail("a texture record but no texture coordinates section");
+  }
+}
+
 // write_element_file's arguments, checked before anything is written: std::invalid_argument.
 void check_writable(const Aggregate& a, const AggregateStatistics& st,
                     const ElementFileSettings& settings) {
@@ -739,15 +754,7 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
       fail(std::to_string(points) + " curve control points but " + std::to_string(segments) +
            " curve segments (both or neither are zero)");
     }
-    if ((cards & ~kCardBits) != 0) fail("unknown card sections " + std::to_string(cards));
-    if (texture_bytes != 0 &&
-        (texture_bytes < kTextureRecordFixed || texture_bytes > kMaxTextureRecord)) {
-      fail("texture record of " + std::to_string(texture_bytes) + " bytes (16 to " +
-           std::to_string(kMaxTextureRecord) + ")");
-    }
-    if (texture_bytes != 0 && (cards & kCardTexcoords) == 0) {
-      fail("a texture record but no texture coordinates section");
-    }
+    check_card_fields(cards, texture_bytes, [this](const std::string& what) { fail(what); });
     // The layout follows from the counts alone: check it against the real size before any
     // count is used to allocate or index.
     const Layout l = layout_of(version, n, v, t, g, c, points, segments, cards, texture_bytes);

@@ -414,5 +414,20 @@ TEST_F(ElementFileV4Test, Version3FilesStillRead) {
   EXPECT_NE(error_of(bad).find("malformed header"), std::string::npos) << error_of(bad);
 }
 
+// The fuzzing corpus's version 4 seed (40 cards, chunks of 8, escape weights 0.93 and a texture
+// record naming leaf.exr beside it) and version 3 seed (the file above) read.
+TEST_F(ElementFileV4Test, FuzzCorpusSeedsRead) {
+  const std::string corpus = std::string(THICKET_SOURCE_DIR) + "/tests/fuzz/corpus/elements/";
+  ElementFile cards(corpus + "cards-v4.elements");
+  EXPECT_EQ(cards.version(), 4u);
+  EXPECT_EQ(cards.statistics().escape_weights, std::vector<float>(160, 0.93f));
+  EXPECT_TRUE(cards.has_texcoords() && cards.has_coverage() && cards.has_texture_means());
+  EXPECT_EQ(cards.texture().albedo, (fs::path(corpus) / "leaf.exr").lexically_normal().string());
+  EXPECT_EQ(cards.prefix(cards.element_count()).available, 40u);
+  ElementFile v3(corpus + "leaves-v3.elements");
+  EXPECT_EQ(v3.version(), 3u);
+  EXPECT_EQ(v3.prefix(v3.element_count()).available, 100u);
+}
+
 }  // namespace
 }  // namespace thicket::stochastic
