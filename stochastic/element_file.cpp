@@ -135,8 +135,8 @@ constexpr bool is_curve_section(int s) {
 }
 // The card bit of a card section, 0 for the others.
 constexpr uint32_t card_bit(int s) {
-  return s == kTexcoords ? kCardTexcoords
-         : s == kCoverage ? kCardCoverage
+  return s == kTexcoords      ? kCardTexcoords
+         : s == kCoverage     ? kCardCoverage
          : s == kTextureMeans ? kCardTextureMeans
                               : 0;
 }
@@ -170,10 +170,9 @@ Layout layout_of(uint32_t version, uint64_t n, uint64_t v, uint64_t t, uint64_t 
   l.chunks = (n + c - 1) / c;
   l.curves = p > 0;
   l.cards = cards;
-  const size_t sizes[kSectionCount] = {4 * (n + 1), 4 * (n + 1), 4 * (n + 1), 4 * (n + 1),
-                                       12 * n,      4 * n,       n,           12 * v,
-                                       12 * t,      16 * p,      4 * s,       8 * v,
-                                       4 * n,       12 * n};
+  const size_t sizes[kSectionCount] = {4 * (n + 1), 4 * (n + 1), 4 * (n + 1), 4 * (n + 1), 12 * n,
+                                       4 * n,       n,           12 * v,      12 * t,      16 * p,
+                                       4 * s,       8 * v,       4 * n,       12 * n};
   size_t at = l.table + 8 * l.chunks;
   for (int k = 0; k < kSectionCount; ++k) {
     if (!present(k, l.curves, l.cards)) continue;
@@ -297,9 +296,8 @@ std::vector<float> read_escape_table(const unsigned char* s, Fail fail) {
   const bool none = levels == 0 && bins == 0;
   if (!none && !(levels == kCoverageLevels && bins == kElementFileEscapeBins)) {
     fail("invalid escape weights (" + std::to_string(levels) + " levels of " +
-         std::to_string(bins) + " bins; the table holds 0, or " +
-         std::to_string(kCoverageLevels) + " levels of " + std::to_string(kElementFileEscapeBins) +
-         ")");
+         std::to_string(bins) + " bins; the table holds 0, or " + std::to_string(kCoverageLevels) +
+         " levels of " + std::to_string(kElementFileEscapeBins) + ")");
   }
   std::vector<float> table;
   if (none) return table;
@@ -419,7 +417,8 @@ std::string recorded_texture_path(const std::string& texture, const std::string&
   const fs::path folder =
       fs::weakly_canonical(fs::absolute(fs::path(file)).parent_path(), folder_error);
   const fs::path image = fs::weakly_canonical(fs::absolute(fs::path(texture)), image_error);
-  if (folder_error || image_error) return fs::absolute(fs::path(texture)).lexically_normal().generic_string();
+  if (folder_error || image_error)
+    return fs::absolute(fs::path(texture)).lexically_normal().generic_string();
   const fs::path relative = image.lexically_relative(folder);
   return (relative.empty() ? image : relative).generic_string();
 }
@@ -548,8 +547,10 @@ void check_writable(const Aggregate& a, const AggregateStatistics& st,
   for (const Color& c : a.texture_means) {
     for (float x : c) {
       if (!valid_color_component(x)) {
-        throw std::invalid_argument("write_element_file: a texture mean that is negative, not "
-                                    "finite or beyond " + std::to_string(kMaxColor));
+        throw std::invalid_argument(
+            "write_element_file: a texture mean that is negative, not "
+            "finite or beyond " +
+            std::to_string(kMaxColor));
       }
     }
   }
@@ -585,22 +586,21 @@ void write_element_file(const std::string& path, const Aggregate& a,
     }
   }
   const std::vector<ElementScaling>& scaling = a.scaling.empty() ? defaults : a.scaling;
-  const Arrays arrays{a.vertex_offsets.data(),
-                      a.triangle_offsets.data(),
-                      l.curves ? a.curve_point_offsets.data() : nullptr,
-                      l.curves ? a.curve_segment_offsets.data() : nullptr,
-                      reinterpret_cast<const float*>(a.colors.data()),
-                      a.groups.data(),
-                      reinterpret_cast<const uint8_t*>(scaling.data()),
-                      a.positions.data(),
-                      a.indices.data(),
-                      a.curve_points.data(),
-                      a.curve_indices.data(),
-                      a.texcoords.empty() ? nullptr : a.texcoords.data(),
-                      a.coverage.empty() ? nullptr : a.coverage.data(),
-                      a.texture_means.empty()
-                          ? nullptr
-                          : reinterpret_cast<const float*>(a.texture_means.data())};
+  const Arrays arrays{
+      a.vertex_offsets.data(),
+      a.triangle_offsets.data(),
+      l.curves ? a.curve_point_offsets.data() : nullptr,
+      l.curves ? a.curve_segment_offsets.data() : nullptr,
+      reinterpret_cast<const float*>(a.colors.data()),
+      a.groups.data(),
+      reinterpret_cast<const uint8_t*>(scaling.data()),
+      a.positions.data(),
+      a.indices.data(),
+      a.curve_points.data(),
+      a.curve_indices.data(),
+      a.texcoords.empty() ? nullptr : a.texcoords.data(),
+      a.coverage.empty() ? nullptr : a.coverage.data(),
+      a.texture_means.empty() ? nullptr : reinterpret_cast<const float*>(a.texture_means.data())};
 
   // Statistics block and chunk table, then the header that checksums them.
   std::vector<unsigned char> metadata(l.section[0] - l.statistics, 0);

@@ -99,8 +99,8 @@ constexpr size_t kMaxTexturePath = 4096;
 // drives), so that an element file and its textures move together; it records them, it does
 // not copy the images.
 struct ElementFileTexture {
-  std::string albedo;  // empty: none
-  std::string alpha;   // empty: opaque
+  std::string albedo;         // empty: none
+  std::string alpha;          // empty: opaque
   float alpha_cutoff = 0.5f;  // in (0, 1]
   bool empty() const { return albedo.empty() && alpha.empty(); }
 };

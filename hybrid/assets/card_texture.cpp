@@ -9,8 +9,8 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "hybrid/input_error.h"
@@ -172,8 +172,8 @@ void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& textu
 
 // The most common texture of the components' faces (card_texture.h).
 render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classification& c,
-                                           const std::vector<uint32_t>& components,
-                                           const char* what, std::vector<std::string>& notes) {
+                                    const std::vector<uint32_t>& components, const char* what,
+                                    std::vector<std::string>& notes) {
   if (soup.group_textures.empty() || soup.face_groups.empty()) return {};
   std::vector<bool> wanted(c.components.size(), false);
   for (uint32_t id : components) wanted[id] = true;
@@ -196,11 +196,11 @@ render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classificati
     if (it->second > best->second) best = it;
   }
   if (faces.size() > 1 || untextured > 0) {
-    notes.push_back(std::string(what) + " rendered with one texture ('" +
-                    (std::get<0>(best->first).empty() ? std::get<1>(best->first)
-                                                      : std::get<0>(best->first)) +
-                    "', on " + std::to_string(best->second) + " faces) of its " +
-                    std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
+    notes.push_back(
+        std::string(what) + " rendered with one texture ('" +
+        (std::get<0>(best->first).empty() ? std::get<1>(best->first) : std::get<0>(best->first)) +
+        "', on " + std::to_string(best->second) + " faces) of its " +
+        std::to_string(faces.size() + (untextured > 0 ? 1 : 0)) + " materials");
   }
   render::SurfaceTexture t;
   t.albedo = std::get<0>(best->first);

@@ -11,11 +11,11 @@
 #include "hybrid/assets/curve_generators.h"
 #include "hybrid/assets/generators.h"
 #include "hybrid/assets/hair_asset.h"
-#include "hybrid/io/hair_file.h"
+#include "hybrid/assets/pack.h"
 #include "hybrid/cli/cli_conventions.h"
 #include "hybrid/input_error.h"
+#include "hybrid/io/hair_file.h"
 #include "hybrid/io/mesh_import.h"
-#include "hybrid/assets/pack.h"
 #include "stochastic/element_file.h"
 
 namespace thicket::hybrid::cli {
@@ -113,8 +113,9 @@ int run(const PackOptions& o) {
             << packed.statistics.element_length / std::max(packed.statistics.element_size, 1e-300)
             << "\n";
   if (!packed.texture.empty()) {
-    std::cerr << "  cards: texture " << (packed.texture.albedo.empty() ? "none" : packed.texture.albedo)
-              << ", alpha " << (packed.texture.alpha.empty() ? "none" : packed.texture.alpha)
+    std::cerr << "  cards: texture "
+              << (packed.texture.albedo.empty() ? "none" : packed.texture.albedo) << ", alpha "
+              << (packed.texture.alpha.empty() ? "none" : packed.texture.alpha)
               << " (recorded relative to the element file's folder)\n";
   }
   for (const std::string& note : packed.notes) std::cerr << "  note: " << note << "\n";
@@ -138,8 +139,8 @@ Command add_pack_command(CLI::App& parent) {
   app->add_option("--generator", o->generator,
                   "Generate the asset instead: sagebrush (leaves), grass or furball (curves)");
   app->add_flag("--cards", o->cards,
-               "Sagebrush leaves as textured, alpha-masked cards (the leaf texture is written "
-               "beside the output)");
+                "Sagebrush leaves as textured, alpha-masked cards (the leaf texture is written "
+                "beside the output)");
   app->add_option("--leaves", o->leaves,
                   "Elements of the generator: leaves (default 320000), blades or hairs (200000)")
       ->check(integer_at_least(1))

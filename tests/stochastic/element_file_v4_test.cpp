@@ -225,8 +225,8 @@ TEST_F(ElementFileV4Test, FilesWithoutCardsOrEscapeWeightsHaveNone) {
   EXPECT_EQ(v.coverage, nullptr);
   EXPECT_EQ(v.texture_means, nullptr);
   const std::vector<char> b = read_bytes(p);
-  EXPECT_EQ(get<uint32_t>(b, 96), 0u);   // no card sections
-  EXPECT_EQ(get<uint32_t>(b, 100), 0u);  // no texture record
+  EXPECT_EQ(get<uint32_t>(b, 96), 0u);         // no card sections
+  EXPECT_EQ(get<uint32_t>(b, 100), 0u);        // no texture record
   EXPECT_EQ(get<uint32_t>(b, kEscapeAt), 0u);  // the escape table: 0 levels
 }
 
@@ -280,10 +280,9 @@ TEST_F(ElementFileV4Test, CraftedEscapeWeightsAndTextureRecordsAreRefusedByName)
   // The texture record: lengths that do not add up to R, a NUL in a path, a cutoff out of
   // range, an R out of range or without texture coordinates, unknown card bits.
   const size_t record = kHeader + kFixed + kGroup * 2;
-  expect_error(crafted([&](std::vector<char>& b) {
-                 set(b, record + 4, get<uint32_t>(b, record + 4) + 1);
-               }),
-               "invalid texture record (path lengths");
+  expect_error(
+      crafted([&](std::vector<char>& b) { set(b, record + 4, get<uint32_t>(b, record + 4) + 1); }),
+      "invalid texture record (path lengths");
   expect_error(crafted([&](std::vector<char>& b) { b[record + 16 + 3] = '\0'; }),
                "invalid texture record (a path with a NUL byte)");
   expect_error(crafted([&](std::vector<char>& b) { set(b, record, 1.5f); }),
@@ -305,12 +304,16 @@ TEST_F(ElementFileV4Test, CraftedEscapeWeightsAndTextureRecordsAreRefusedByName)
 uint64_t forged_chunk_checksum(const std::vector<char>& b, const std::vector<size_t>& sections,
                                size_t e0, size_t e1) {
   const size_t m = e1 - e0, v0 = 4 * e0, v1 = 4 * e1, t0 = 2 * e0, t1 = 2 * e1;
-  const std::pair<size_t, size_t> slices[] = {
-      {sections[0] + 4 * e0, 4 * (m + 1)}, {sections[1] + 4 * e0, 4 * (m + 1)},
-      {sections[2] + 12 * e0, 12 * m},     {sections[3] + 4 * e0, 4 * m},
-      {sections[4] + e0, m},               {sections[5] + 12 * v0, 12 * (v1 - v0)},
-      {sections[6] + 12 * t0, 12 * (t1 - t0)}, {sections[7] + 8 * v0, 8 * (v1 - v0)},
-      {sections[8] + 4 * e0, 4 * m},       {sections[9] + 12 * e0, 12 * m}};
+  const std::pair<size_t, size_t> slices[] = {{sections[0] + 4 * e0, 4 * (m + 1)},
+                                              {sections[1] + 4 * e0, 4 * (m + 1)},
+                                              {sections[2] + 12 * e0, 12 * m},
+                                              {sections[3] + 4 * e0, 4 * m},
+                                              {sections[4] + e0, m},
+                                              {sections[5] + 12 * v0, 12 * (v1 - v0)},
+                                              {sections[6] + 12 * t0, 12 * (t1 - t0)},
+                                              {sections[7] + 8 * v0, 8 * (v1 - v0)},
+                                              {sections[8] + 4 * e0, 4 * m},
+                                              {sections[9] + 12 * e0, 12 * m}};
   uint64_t h = e0;
   for (const auto& [at, bytes] : slices) h = element_file_checksum(&b[at], bytes, h);
   return h;

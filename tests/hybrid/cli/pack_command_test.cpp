@@ -1,8 +1,6 @@
 // thicket pack, run as a user would: the element file it writes opens and holds the asset in
 // the requested order; bad input exits with 2 and names the problem.
 #include <gtest/gtest.h>
-
-#include "../run_thicket.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -11,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "../run_thicket.h"
 #include "hybrid/assets/card_texture.h"
 #include "hybrid/frame/prepared_object.h"
 #include "stochastic/element_file.h"
@@ -110,7 +109,8 @@ TEST(PackCommand, ObjCardsRecordTheirTextureRelativeToTheElementFile) {
   const fs::path dir = temp("obj-cards");
   fs::create_directories(dir / "asset" / "textures");
   fs::create_directories(dir / "packed");
-  const std::string texture = thicket::hybrid::write_leaf_card_texture((dir / "asset" / "textures").string());
+  const std::string texture =
+      thicket::hybrid::write_leaf_card_texture((dir / "asset" / "textures").string());
   {
     std::ofstream mtl(dir / "asset" / "cards.mtl");
     mtl << "newmtl leaf\nKd 0.3 0.6 0.2\nmap_Kd textures/thicket-leaf-card-v2.exr\n"
@@ -121,8 +121,8 @@ TEST(PackCommand, ObjCardsRecordTheirTextureRelativeToTheElementFile) {
     for (int i = 0; i < 300; ++i) {
       const float x = float(i % 20), y = float(i / 20), z = 0.1f * float(i % 7);
       obj << "v " << x << " " << y << " " << z << "\nv " << x + 0.2f << " " << y << " " << z
-          << "\nv " << x + 0.2f << " " << y + 0.2f << " " << z << "\nv " << x << " "
-          << y + 0.2f << " " << z << "\n";
+          << "\nv " << x + 0.2f << " " << y + 0.2f << " " << z << "\nv " << x << " " << y + 0.2f
+          << " " << z << "\n";
     }
     obj << "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
     for (int i = 0; i < 300; ++i) {
@@ -138,8 +138,9 @@ TEST(PackCommand, ObjCardsRecordTheirTextureRelativeToTheElementFile) {
   ASSERT_TRUE(file.has_texcoords() && file.has_coverage() && file.has_texture_means());
   EXPECT_TRUE(fs::equivalent(file.texture().albedo, texture)) << file.texture().albedo;
   EXPECT_TRUE(fs::equivalent(file.texture().alpha, texture));
-  EXPECT_EQ(file.texture().albedo,
-            (dir / "packed" / "../asset/textures/thicket-leaf-card-v2.exr").lexically_normal().string());
+  EXPECT_EQ(
+      file.texture().albedo,
+      (dir / "packed" / "../asset/textures/thicket-leaf-card-v2.exr").lexically_normal().string());
   // The same cards as the OBJ imported into a scene (the same priority order, seed 1): coverage,
   // texture means and colours (the multiplier times the mean) bit for bit.
   thicket::hybrid::ObjectDescription d;

@@ -46,10 +46,9 @@ SceneDescription plant_scene(bool cards) {
 // `thicket pack` of the scene's plant, run as a user would.
 std::string pack(const SceneDescription& s, const fs::path& out) {
   const SagebrushSettings& plant = *s.objects[0].get<SagebrushSettings>();
-  const test::Outcome r = test::run_thicket("pack --generator sagebrush --leaves " +
-                                            std::to_string(plant.leaves) +
-                                            (plant.cards ? " --cards" : "") + " -o " +
-                                            out.string());
+  const test::Outcome r =
+      test::run_thicket("pack --generator sagebrush --leaves " + std::to_string(plant.leaves) +
+                        (plant.cards ? " --cards" : "") + " -o " + out.string());
   EXPECT_EQ(r.code, 0) << r.output;
   return out.string();
 }
@@ -155,8 +154,7 @@ TEST(ElementFileObjects, PackedEscapeWeightsCorrectTheElementFileObject) {
 
   std::vector<PreparedObject> memory_objects = prepare_scene(in_memory);
   std::vector<PreparedObject> file_objects = prepare_scene(corrected);
-  EXPECT_EQ(file_objects[0].statistics.escape_weights,
-            memory_objects[0].statistics.escape_weights);
+  EXPECT_EQ(file_objects[0].statistics.escape_weights, memory_objects[0].statistics.escape_weights);
 
   const FrameResult with = render_frame(file_objects, corrected, true);
   const FrameResult without = render_frame(file_objects, uncorrected, true);
