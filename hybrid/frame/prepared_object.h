@@ -51,7 +51,8 @@ struct PreparedObject {
   render::SurfaceTexture texture;
   // The aggregate's textures (cards: an albedo and alpha mask on each element, with the
   // elements' texture coordinates, stochastic::Aggregate::texcoords); empty when untextured.
-  // Each element's covered area and mean texel colour are measured at import (card_texture.h).
+  // Each element's covered area and mean texel colour are measured at import (card_texture.h);
+  // an element file carries them, and records its texture (stochastic/element_file.h).
   render::SurfaceTexture aggregate_texture;
   // The collapse sequence, recorded once on the first frame that needs a decimated level (null
   // until then: a mesh large on screen in every frame is never decimated); every level after

@@ -30,15 +30,29 @@ std::vector<char> read_bytes(const std::string& path) {
 
 // Mutates `bytes` `trials` times and opens, reads and simplifies each result; returns how many
 // were rejected. header_checksum_at: where this version's header checksum sits (it covers the
-// bytes before it); fields: header fields (offset, size) worth setting to extreme values.
+// bytes before it); fields: header fields (offset, size) worth setting to extreme values;
+// statistics_bytes: when not 0, the statistics block's size (from byte 128), and a fifth kind of
+// mutation sets a word in it to an extreme value with both checksums forged, so that the table
+// and texture record checks behind the statistics checksum are reached.
 int fuzz(const std::vector<char>& bytes, const std::string& bad, size_t header_checksum_at,
-         const std::vector<std::pair<size_t, size_t>>& fields, uint64_t seed, int trials) {
+         const std::vector<std::pair<size_t, size_t>>& fields, uint64_t seed, int trials,
+         size_t statistics_bytes = 0) {
   Random random(seed);
   int rejected = 0;
   for (int trial = 0; trial < trials; ++trial) {
     std::vector<char> b = bytes;
-    const int kind = static_cast<int>(random.below(4));
-    if (kind == 0) {  // flip bits anywhere
+    const int kind = static_cast<int>(random.below(statistics_bytes > 0 ? 5 : 4));
+    if (kind == 4) {  // a statistics word: 0, 1, -1, a NaN, 17.0f, 0.5f or random
+      const uint32_t values[] = {0,           1,          0xFFFFFFFFu,
+                                 0x7FC00000u, 0x41880000u, 0x3F000000u,
+                                 static_cast<uint32_t>(random.next_u64())};
+      const uint32_t v = values[random.below(7)];
+      std::memcpy(&b[128 + 4 * random.below(statistics_bytes / 4)], &v, 4);
+      const uint64_t stats = element_file_checksum(&b[128], statistics_bytes, 0);
+      std::memcpy(&b[72], &stats, 8);
+      const uint64_t h = element_file_checksum(b.data(), header_checksum_at, 0);
+      std::memcpy(&b[header_checksum_at], &h, 8);
+    } else if (kind == 0) {  // flip bits anywhere
       for (int k = 0; k < 1 + static_cast<int>(random.below(4)); ++k) {
         b[random.below(b.size())] ^= static_cast<char>(1u << random.below(8));
       }
@@ -131,8 +145,14 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
   write_element_file(good, cards, card_statistics, textured);
   std::vector<std::pair<size_t, size_t>> v4_fields = v2_fields;
   v4_fields.insert(v4_fields.end(), {{96, 4}, {100, 4}, {104, 8}});
-  rejected = fuzz(read_bytes(good), bad, 120, v4_fields, 2027, 1200);
-  EXPECT_GT(rejected, 1000) << "cards: " << 1200 - rejected << " accepted";
+  const std::vector<char> card_bytes = read_bytes(good);
+  uint32_t record = 0;  // R
+  std::memcpy(&record, &card_bytes[100], 4);
+  rejected = fuzz(card_bytes, bad, 120, v4_fields, 2027, 1500, 1048 + 32 * 2 + record);
+  // A statistics word set to a value in range (a share, a bound, a colour) is accepted: about
+  // a fifth of the trials change the statistics block, a few of them harmlessly (1318 of 1500
+  // rejected when written).
+  EXPECT_GT(rejected, 1150) << "cards: " << 1500 - rejected << " accepted";
 
   // A version 3 file (before the card sections and escape weights).
   const std::vector<char> v3 =
