@@ -85,8 +85,10 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
   result.statistics.kept_shares = measure_kept_shares(prioritized, result.statistics);
   // The escape weights for scenes that ask for them (simplification.visibility_correction),
   // measured for the kept elements as frames of the default settings build them.
-  result.statistics.escape_weights = measure_escape_weights(
-      prioritized, result.statistics, frame_simplify_settings(SimplificationSettings{}));
+  if (settings.escape_weights) {
+    result.statistics.escape_weights = measure_escape_weights(
+        prioritized, result.statistics, frame_simplify_settings(SimplificationSettings{}));
+  }
   stochastic::ElementFileSettings file;
   file.order = settings.order;
   file.order_seed = settings.seed;

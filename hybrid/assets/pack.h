@@ -21,6 +21,10 @@ struct PackSettings {
   stochastic::PriorityOrderKind order = stochastic::PriorityOrderKind::random;
   uint64_t seed = 1;
   uint32_t chunk_elements = 1024;
+  // Measure the escape weights (hybrid/frame/escape_calibration.h) for scenes with
+  // simplification.visibility_correction: 400,000 probe rays per coverage level, about 3 s of a
+  // 320,000-leaf sagebrush's 11 s. Without them such scenes render the file uncorrected.
+  bool escape_weights = true;
 };
 
 struct PackResult {

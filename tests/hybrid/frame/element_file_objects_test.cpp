@@ -10,6 +10,8 @@
 
 #include "../run_thicket.h"
 #include "../small_scene.h"
+#include "hybrid/assets/generators.h"
+#include "hybrid/assets/pack.h"
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/prepared_object.h"
 #include "hybrid/frame/stats_json.h"
@@ -171,6 +173,25 @@ TEST(ElementFileObjects, PackedEscapeWeightsCorrectTheElementFileObject) {
   ASSERT_EQ(w.pixels, u.pixels);
   ASSERT_GT(w.pixels, 100u);
   for (int c = 0; c < 3; ++c) EXPECT_LT(w.rgb[c], u.rgb[c]) << "channel " << c;
+}
+
+// Packing without the escape weights (PackSettings::escape_weights, for packs that do not need
+// them): the file has none, and a scene asking for the correction renders it uncorrected.
+TEST(ElementFileObjects, EscapeWeightsCanBeLeftOutOfAPack) {
+  SagebrushSettings plant;
+  plant.leaves = 3000;
+  PackSettings settings;
+  settings.escape_weights = false;
+  const std::string file = (folder() / "plain.thk").string();
+  pack_elements(generate_sagebrush(plant), "sagebrush", file, settings);
+  EXPECT_TRUE(stochastic::ElementFile(file).statistics().escape_weights.empty());
+  SceneDescription s = plant_scene(false);
+  s.simplification.visibility_correction = true;
+  s.objects[0].source = ElementsSource{file};
+  std::vector<PreparedObject> objects = prepare_scene(s);
+  const FrameResult f = render_frame(objects, s, true);
+  ASSERT_TRUE(f.plans[0].aggregate);
+  EXPECT_FALSE(f.plans[0].aggregate->visibility_corrected);
 }
 
 }  // namespace
