@@ -287,12 +287,15 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
         o.statistics.kept_shares =
             measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
       }
-      // The escape weights (escape_calibration.h), likewise for an aggregate in one prefix,
-      // measured with the kept elements built as this scene's frames build them.
-      if (settings.visibility_correction && one_prefix && o.has_triangle_elements() &&
+      // The escape weights (escape_calibration.h) of an aggregate held in memory, in one prefix
+      // or patch by patch, measured with the kept elements built as this scene's frames build
+      // them (whatever the scene's render settings, as the cache key knows only these).
+      if (settings.visibility_correction && !o.element_file && o.has_aggregate() &&
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights =
-            measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings));
+            measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings),
+                                   o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{},
+                                   o.aggregate_texture);
       }
       if (!file.empty() && options.write_prepared) save_prepared_object(file, key, o);
     } catch (const InputError& e) {
