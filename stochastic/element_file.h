@@ -24,13 +24,14 @@
 //   100  u32 R texture record bytes (0: no texture; else 16 + the two paths' lengths, each path
 //        at most kMaxTexturePath bytes)
 //   104  zero to 120                   120  u64 checksum of header bytes [0, 120)
-//   statistics block (1048 + 32 G + R bytes)
+//   statistics block (2968 + 32 G + R bytes)
 //     f64 a (mean element area), f64 element size sqrt(a), f64 r (measured), f64 k1,
 //     f32[3] bounds min, f32[3] bounds max, f64 mean element length (statistics.h);
 //     two level tables (coverage_table.h), each u32 levels (0 or 40), u32 zero, f32[40]: the
 //     coverage factors, then the occluders' kept shares;
-//     the escape weights (statistics.h): u32 levels (0 or 40), u32 bins (0, or 4 with 40
-//     levels), f32[40 * 4] (level-major; zero when not measured);
+//     the escape weights (statistics.h): u32 levels (0 or 40), u32 bins (0, or 16 with 40
+//     levels), f32[40 * 16] (level-major, each level's bins as render::escape_bin orders them;
+//     zero when not measured);
 //     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population);
 //     then, when R > 0, the texture record: f32 alpha cutoff in (0, 1], u32 albedo path bytes,
 //     u32 alpha path bytes, u32 zero, the albedo path, the alpha path (UTF-8, no terminator;
@@ -87,8 +88,9 @@ class ElementFileError : public std::runtime_error {
 
 enum class PriorityOrderKind : uint32_t { random = 0, stratified = 1, other = 2 };
 
-// The escape weights' bins per coverage level (render::kEscapeBins; hybrid asserts they agree).
-constexpr uint32_t kElementFileEscapeBins = 4;
+// The escape weights' bins per coverage level (render::kEscapeBins: 4 cosines to the view times 4
+// to the object's up axis, view-major; hybrid asserts they agree).
+constexpr uint32_t kElementFileEscapeBins = 16;
 
 // The longest texture path the texture record holds (bytes; Linux's PATH_MAX).
 constexpr size_t kMaxTexturePath = 4096;

@@ -85,9 +85,11 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
   result.statistics.kept_shares = measure_kept_shares(prioritized, result.statistics);
   // The escape weights for scenes that ask for them (simplification.visibility_correction),
   // measured for the kept elements as frames of the default settings build them.
+  // Cards are probed through their alpha mask, as the renderer sees them.
   if (settings.escape_weights) {
     result.statistics.escape_weights = measure_escape_weights(
-        prioritized, result.statistics, frame_simplify_settings(SimplificationSettings{}));
+        prioritized, result.statistics, frame_simplify_settings(SimplificationSettings{}), {},
+        prioritized.texcoords.empty() ? render::SurfaceTexture{} : texture);
   }
   stochastic::ElementFileSettings file;
   file.order = settings.order;

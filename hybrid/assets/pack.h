@@ -22,8 +22,9 @@ struct PackSettings {
   uint64_t seed = 1;
   uint32_t chunk_elements = 1024;
   // Measure the escape weights (hybrid/frame/escape_calibration.h) for scenes with
-  // simplification.visibility_correction: 400,000 probe rays per coverage level, about 3 s of a
-  // 320,000-leaf sagebrush's 11 s. Without them such scenes render the file uncorrected.
+  // simplification.visibility_correction: a million probe rays per measured coverage level,
+  // about 11 s of a 320,000-leaf sagebrush's 21 s (9 s without). Without them such scenes render
+  // the file uncorrected.
   bool escape_weights = true;
 };
 

@@ -43,8 +43,12 @@ int fuzz(const std::vector<char>& bytes, const std::string& bad, size_t header_c
     std::vector<char> b = bytes;
     const int kind = static_cast<int>(random.below(statistics_bytes > 0 ? 5 : 4));
     if (kind == 4) {  // a statistics word: 0, 1, -1, a NaN, 17.0f, 0.5f or random
-      const uint32_t values[] = {0,           1,          0xFFFFFFFFu,
-                                 0x7FC00000u, 0x41880000u, 0x3F000000u,
+      const uint32_t values[] = {0,
+                                 1,
+                                 0xFFFFFFFFu,
+                                 0x7FC00000u,
+                                 0x41880000u,
+                                 0x3F000000u,
                                  static_cast<uint32_t>(random.next_u64())};
       const uint32_t v = values[random.below(7)];
       std::memcpy(&b[128 + 4 * random.below(statistics_bytes / 4)], &v, 4);
@@ -138,7 +142,7 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
     cards.texture_means.push_back(Color{0.8f, 0.9f, 0.7f});
   }
   AggregateStatistics card_statistics = compute_statistics(cards);
-  card_statistics.escape_weights.assign(160, 0.9f);
+  card_statistics.escape_weights.assign(40 * 16, 0.9f);
   ElementFileSettings textured = settings;
   textured.texture.albedo = (dir / "leaf.png").string();
   textured.texture.alpha = (dir / "leaf.png").string();
@@ -148,9 +152,9 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
   const std::vector<char> card_bytes = read_bytes(good);
   uint32_t record = 0;  // R
   std::memcpy(&record, &card_bytes[100], 4);
-  rejected = fuzz(card_bytes, bad, 120, v4_fields, 2027, 1500, 1048 + 32 * 2 + record);
+  rejected = fuzz(card_bytes, bad, 120, v4_fields, 2027, 1500, 2968 + 32 * 2 + record);
   // A statistics word set to a value in range (a share, a bound, a colour) is accepted: about
-  // a fifth of the trials change the statistics block, a few of them harmlessly (1318 of 1500
+  // a fifth of the trials change the statistics block, a few of them harmlessly (1354 of 1500
   // rejected when written).
   EXPECT_GT(rejected, 1150) << "cards: " << 1500 - rejected << " accepted";
 

@@ -21,10 +21,10 @@ namespace thicket::stochastic {
 namespace {
 
 // The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 4:
-// 64 bytes, two level tables of 168 and the escape table of 8 + 160 * 4; version 3 without the
+// 64 bytes, two level tables of 168 and the escape table of 8 + 640 * 4; version 3 without the
 // escape table; 64 before), each group's statistics; sections start on 64-byte boundaries, so a
 // file of 2 groups has its chunk table at kTable2.
-constexpr size_t kHeader = 128, kStatistics = 64 + 2 * 168 + 648, kStatisticsV3 = 64 + 2 * 168,
+constexpr size_t kHeader = 128, kStatistics = 64 + 2 * 168 + 2568, kStatisticsV3 = 64 + 2 * 168,
                  kStatisticsV2 = 64, kGroup = 32;
 constexpr size_t kTable2 = (kHeader + kStatistics + 2 * kGroup + 63) / 64 * 64;
 constexpr size_t kTable2V3 = (kHeader + kStatisticsV3 + 2 * kGroup + 63) / 64 * 64;

@@ -26,10 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // Version 4's fixed sizes (element_file.md): the header, the statistics' fixed part (64 bytes,
-// two level tables of 8 + 40 * 4, the escape table of 8 + 160 * 4), each group's 32 bytes.
-constexpr size_t kHeader = 128, kFixed = 64 + 2 * 168 + 648, kGroup = 32;
+// two level tables of 8 + 40 * 4, the escape table of 8 + 40 * 16 * 4), each group's 32 bytes.
+constexpr size_t kHeader = 128, kFixed = 64 + 2 * 168 + 2568, kGroup = 32;
 constexpr size_t kEscapeAt = kHeader + 64 + 2 * 168;  // the escape table's file offset
-constexpr size_t kEscape = 40 * 4;
+constexpr size_t kEscape = 40 * 16;
 
 std::vector<char> read_bytes(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
@@ -265,16 +265,16 @@ TEST_F(ElementFileV4Test, CraftedEscapeWeightsAndTextureRecordsAreRefusedByName)
     EXPECT_NE(message.find(bad + ": "), std::string::npos) << message;  // names the file
     EXPECT_NE(message.find(part), std::string::npos) << message;
   };
-  const size_t weight = kEscapeAt + 8 + 4 * (3 * 4 + 2);  // level 3, bin 2
+  const size_t weight = kEscapeAt + 8 + 4 * (3 * 16 + 9);  // level 3, bin 9
   for (float w : {0.f, -1.f, 16.5f, std::numeric_limits<float>::quiet_NaN(),
                   std::numeric_limits<float>::infinity()}) {
     expect_error(crafted([&](std::vector<char>& b) { set(b, weight, w); }),
-                 "invalid escape weights (level 3, bin 2");
+                 "invalid escape weights (level 3, bin 9");
   }
   // 16 is the largest weight allowed.
   EXPECT_EQ(crafted([&](std::vector<char>& b) { set(b, weight, 16.f); }), "");
   expect_error(crafted([&](std::vector<char>& b) { set(b, kEscapeAt, uint32_t{39}); }),
-               "invalid escape weights (39 levels of 4 bins");
+               "invalid escape weights (39 levels of 16 bins");
   expect_error(crafted([&](std::vector<char>& b) { set(b, kEscapeAt + 4, uint32_t{0}); }),
                "invalid escape weights (40 levels of 0 bins");
   // The texture record: lengths that do not add up to R, a NUL in a path, a cutoff out of
@@ -423,7 +423,7 @@ TEST_F(ElementFileV4Test, FuzzCorpusSeedsRead) {
   const std::string corpus = std::string(THICKET_SOURCE_DIR) + "/tests/fuzz/corpus/elements/";
   ElementFile cards(corpus + "cards-v4.elements");
   EXPECT_EQ(cards.version(), 4u);
-  EXPECT_EQ(cards.statistics().escape_weights, std::vector<float>(160, 0.93f));
+  EXPECT_EQ(cards.statistics().escape_weights, std::vector<float>(640, 0.93f));
   EXPECT_TRUE(cards.has_texcoords() && cards.has_coverage() && cards.has_texture_means());
   EXPECT_EQ(cards.texture().albedo, (fs::path(corpus) / "leaf.exr").lexically_normal().string());
   EXPECT_EQ(cards.prefix(cards.element_count()).available, 40u);

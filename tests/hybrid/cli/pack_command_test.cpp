@@ -48,7 +48,7 @@ TEST(PackCommand, GeneratorToElementFile) {
     EXPECT_EQ(file.group_count(), groups);
     EXPECT_GT(file.statistics().r, 0.0);
     // The escape weights, for scenes with simplification.visibility_correction.
-    EXPECT_EQ(file.statistics().escape_weights.size(), 160u);
+    EXPECT_EQ(file.statistics().escape_weights.size(), 40u * 16);  // levels x bins
     EXPECT_EQ(file.prefix(3000).available, 3000u);  // every chunk verifies
   }
 }

@@ -12,10 +12,14 @@
 #include "../small_scene.h"
 #include "hybrid/assets/generators.h"
 #include "hybrid/assets/pack.h"
+#include "hybrid/frame/escape_calibration.h"
 #include "hybrid/frame/pipeline.h"
 #include "hybrid/frame/prepared_object.h"
+#include "hybrid/frame/simplify_object.h"
 #include "hybrid/frame/stats_json.h"
 #include "hybrid/input_error.h"
+#include "render/escape_weights.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/element_file.h"
 
 namespace thicket::hybrid {
@@ -98,6 +102,14 @@ TEST(ElementFileObjects, PackedCardTreeRendersAsTheInMemoryCardTree) {
   EXPECT_EQ(file_objects[0].statistics.mean_element_area,
             memory_objects[0].statistics.mean_element_area);
 
+  // Its escape weights probed through the cards' alpha mask, as a scene's import measures them.
+  ASSERT_EQ(file_objects[0].statistics.escape_weights.size(),
+            size_t(stochastic::kCoverageLevels * render::kEscapeBins));
+  EXPECT_EQ(file_objects[0].statistics.escape_weights,
+            measure_escape_weights(memory_objects[0].aggregate, memory_objects[0].statistics,
+                                   frame_simplify_settings(SimplificationSettings{}), {},
+                                   memory_objects[0].aggregate_texture));
+
   const FrameResult memory = render_frame(memory_objects, in_memory, true);
   const FrameResult packed = render_frame(file_objects, from_file, true);
   ASSERT_TRUE(memory.plans[0].aggregate && packed.plans[0].aggregate);
@@ -148,7 +160,8 @@ TEST(ElementFileObjects, PackedEscapeWeightsCorrectTheElementFileObject) {
   SceneDescription in_memory = plant_scene(false);
   in_memory.simplification.visibility_correction = true;
   const std::string file = pack(in_memory, folder() / "plant.thk");
-  ASSERT_EQ(stochastic::ElementFile(file).statistics().escape_weights.size(), 160u);
+  ASSERT_EQ(stochastic::ElementFile(file).statistics().escape_weights.size(),
+            size_t(stochastic::kCoverageLevels * render::kEscapeBins));
   SceneDescription corrected = in_memory;
   corrected.objects[0].source = ElementsSource{file};
   SceneDescription uncorrected = corrected;
