@@ -291,6 +291,9 @@ double pack_plants(Runner& run, std::vector<LandscapePlant>& plants, const Plant
     } else {
       PackSettings settings;
       settings.seed = order_seed;
+      // The landscape's scene renders without simplification.visibility_correction: its plants'
+      // escape weights would double the packing time for nothing.
+      settings.escape_weights = false;
       pack_elements(generate_sagebrush(p.settings), "landscape plant " + std::to_string(i),
                     p.file, settings);
     }
