@@ -27,6 +27,7 @@ struct PackOptions {
   long long leaves = -1;
   long long chunk = 1024;
   bool cards = false;
+  std::string escape_weights = "on";
   CommonFlags common;
 };
 
@@ -56,6 +57,7 @@ int run(const PackOptions& o) {
                                            : stochastic::PriorityOrderKind::random;
   settings.seed = static_cast<uint64_t>(o.seed);
   settings.chunk_elements = static_cast<uint32_t>(o.chunk);
+  settings.escape_weights = o.escape_weights == "on";
   if (o.leaves >= 0 && (o.leaves < 1 || o.leaves > UINT32_MAX)) {
     throw InputError("pack: --leaves must be in [1, 2^32 - 1]");
   }
@@ -141,6 +143,10 @@ Command add_pack_command(CLI::App& parent) {
   app->add_flag("--cards", o->cards,
                 "Sagebrush leaves as textured, alpha-masked cards (the leaf texture is written "
                 "beside the output)");
+  app->add_option("--escape-weights", o->escape_weights,
+                  "on (default) or off: measure the escape weights that scenes with "
+                  "simplification.visibility_correction use (about half the packing time)")
+      ->check(CLI::IsMember({"on", "off"}));
   app->add_option("--leaves", o->leaves,
                   "Elements of the generator: leaves (default 320000), blades or hairs (200000)")
       ->check(integer_at_least(1))

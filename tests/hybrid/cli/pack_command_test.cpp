@@ -51,6 +51,12 @@ TEST(PackCommand, GeneratorToElementFile) {
     EXPECT_EQ(file.statistics().escape_weights.size(), 40u * 16);  // levels x bins
     EXPECT_EQ(file.prefix(3000).available, 3000u);  // every chunk verifies
   }
+  // --escape-weights off: the same file without the table (scenes then render it uncorrected).
+  const std::string out = temp("no-escape.thk");
+  const Outcome r = run_thicket("pack --generator sagebrush --leaves 3000 --escape-weights off -o " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(thicket::stochastic::ElementFile(out).statistics().escape_weights.empty());
+  EXPECT_EQ(run_thicket("pack --generator sagebrush --escape-weights maybe -o " + out).code, 2);
 }
 
 // Curves from the curve generators: one element per blade or hair, and a prefix for a lambda
