@@ -69,6 +69,39 @@ TEST(VisibilityCorrection, TheKeptLeavesAreLitAsTheWholePlantIs) {
   EXPECT_LT(std::abs(bias_with), bias_without / 3) << bias_without << " -> " << bias_with;
 }
 
+// The same for hair grown in patches: a furball's coat, every patch kept to lambda 0.1, probed as
+// the renderer's ribbons.
+TEST(VisibilityCorrection, TheKeptHairIsLitAsTheWholeCoatIs) {
+  auto coat = [](bool correction) {
+    SceneDescription s = plant_scene(correction);
+    FurballSettings f;
+    f.hairs = 12000;
+    f.hair_width = 0.004f;
+    f.rings = 3;
+    f.segments = 4;
+    s.objects[0].source = f;
+    s.objects[0].name = "furball";
+    return s;
+  };
+  SceneDescription on = coat(true), off = coat(false);
+  std::vector<PreparedObject> objects = prepare_scene(on);
+  ASSERT_GT(objects[0].patch_count(), 1u);
+  ASSERT_FALSE(objects[0].statistics.escape_weights.empty());
+  const FrameResult full = render_frame(objects, off, false);
+  const FrameResult without = render_frame(objects, off, true);
+  const FrameResult with = render_frame(objects, on, true);
+  ASSERT_TRUE(with.plans.at(0).aggregate->visibility_corrected);
+  const double reference = plant_luminance(full, full);
+  const double bias_without = plant_luminance(without, full) / reference - 1.0;
+  const double bias_with = plant_luminance(with, full) / reference - 1.0;
+  // Measured: +20.2 % without the weights, +9.1 % with them: hair is only about half corrected
+  // (bench/fidelity-causes.md), so what this holds is that the weights remove a large share of
+  // the brightening, and never turn it into a darkening.
+  EXPECT_GT(bias_without, 0.05) << "the brightening the weights are for";
+  EXPECT_LT(bias_with, 0.7 * bias_without) << bias_without << " -> " << bias_with;
+  EXPECT_GT(bias_with, -0.01) << bias_without << " -> " << bias_with;
+}
+
 TEST(VisibilityCorrection, AFrameWithoutSecondaryRaysIsTheUncorrectedOne) {
   // Without shadow and sky rays the weights have nothing to weight: the frame is the uncorrected
   // one.
