@@ -15,6 +15,7 @@ namespace thicket::hybrid {
 namespace {
 
 constexpr size_t kBins = static_cast<size_t>(render::kEscapeBins);
+constexpr double kMinimumEscapeWeight = 1e-3;
 
 double lit_fraction(size_t lit, size_t hits) { return hits > 0 ? double(lit) / double(hits) : 0.0; }
 
@@ -36,7 +37,11 @@ void weights_row(const render::ProbeResult& full, const render::ProbeResult& kep
   for (size_t v = 0; v < size_t(render::kEscapeViewBins); ++v) {
     const double view_ratio = ratio(v * elevations, elevations, pooled);
     for (size_t e = 0; e < elevations; ++e) {
-      row[v * elevations + e] = static_cast<float>(ratio(v * elevations + e, 1, view_ratio));
+      // Within the element file's range (stochastic/element_file.h): a bin the whole aggregate
+      // closes all but completely (a ratio of 0) or the kept elements nearly so (above 16) is
+      // as dark, or as bright, in an image at these bounds.
+      const double w = ratio(v * elevations + e, 1, view_ratio);
+      row[v * elevations + e] = static_cast<float>(std::clamp(w, kMinimumEscapeWeight, 16.0));
     }
   }
 }
