@@ -101,9 +101,19 @@ OffLayout off_check(const std::string& path) {
                "' (expected [ST][C][N]OFF: homogeneous and n-dimensional OFF are not read)");
   }
   {
+    // Only counts may follow the header on its line: CGAL's header reader takes any word there
+    // for a keyword, and one that starts with BINARY (as "BINARY\xcc...") switches it to binary
+    // counts, read from the text's bytes (found by fuzz_off: a 4 GB allocation).
     std::istringstream rest(line.substr(line.find(header) + header.size()));
     std::string word;
-    if (rest >> word && word == "BINARY") throw fail("binary OFF is not supported");
+    if (rest >> word) {
+      if (word.compare(0, 6, "BINARY") == 0) throw fail("binary OFF is not supported");
+      char* end = nullptr;
+      std::strtoll(word.c_str(), &end, 10);
+      if (end != word.c_str() + word.size()) {
+        throw fail("unexpected '" + word.substr(0, 40) + "' after the " + header + " header");
+      }
+    }
   }
   long long nv = -1, nf = -1, ne = 0;
   if (!(tokens >> nv)) {  // counts may follow the header on the same line

@@ -103,6 +103,11 @@ TEST(MeshImport, ErrorsNameTheFileAndLine) {
   EXPECT_EQ(message(dir + "/truncated.off"), dir + "/truncated.off:7: file ends after 1 of 2 faces");
   std::ofstream(dir + "/huge.off") << "OFF\n1000000000 1 0\n0 0 0\n";
   EXPECT_NE(message(dir + "/huge.off").find("do not fit in a file of"), std::string::npos);
+  // A word after the header is a keyword to CGAL ("BINARY..." switches it to binary counts).
+  std::ofstream(dir + "/word.off") << "OFF BINARYX\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(message(dir + "/word.off"), dir + "/word.off:1: binary OFF is not supported");
+  std::ofstream(dir + "/word2.off") << "OFF x\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(message(dir + "/word2.off"), dir + "/word2.off:1: unexpected 'x' after the OFF header");
   // Without the edge count CGAL would take the first coordinate for it and misread every line.
   std::ofstream(dir + "/two-counts.off") << "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   EXPECT_EQ(message(dir + "/two-counts.off"),
