@@ -61,8 +61,9 @@ struct SimplificationSettings {
   // escape, by the asset's measured ratio of the whole aggregate's escape probability to the
   // kept elements' (hybrid/frame/escape_calibration.h, render/escape_weights.h), so the points
   // the camera sees are lit as the whole aggregate's are. Measured at import for aggregates held
-  // in memory (leaves, cards and curves, in one prefix or in patches; not element files), and
-  // kept in the prepared cache; a patched plan takes the weights at its mean lambda. Not with
+  // in memory (leaves, cards and curves, in one prefix or in patches) and kept in the prepared
+  // cache; an element file carries what thicket pack measured (default frame settings); a
+  // patched plan takes the weights at its mean lambda. Not with
   // `occluders`, which corrects the same brightening another way.
   bool visibility_correction = false;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
