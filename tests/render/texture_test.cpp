@@ -86,6 +86,31 @@ void add_card(Mesh& mesh, float h, float z, bool horizontal) {
   }
 }
 
+// A sun straight behind the camera of render_card_frame, and no sky: a card pixel is its
+// albedo times E / pi.
+Lighting sun_behind_camera() {
+  Lighting lighting;
+  lighting.sun_direction = {0.f, 0.f, 1.f};
+  lighting.sky_radiance = {0.f, 0.f, 0.f};
+  return lighting;
+}
+
+// `card` (add_card's, vertical at z = 0) filling a size x size frame seen from z = 5, under
+// sun_behind_camera(), samples_per_axis^2 samples a pixel.
+Image render_card_frame(const TriangleMesh& card, int size, int samples_per_axis) {
+  Scene scene;
+  scene.meshes.push_back(card);
+  PinholeCamera camera;
+  camera.eye = {0.f, 0.f, 5.f};
+  camera.width = camera.height = size;
+  camera.vertical_fov_degrees = 10.f;  // the card fills the frame: every pixel looks it up
+  RenderSettings settings;
+  settings.samples_per_axis = samples_per_axis;
+  settings.sky_samples = 0;
+  settings.progress = false;
+  return render(scene, camera, sun_behind_camera(), settings);
+}
+
 // Pixels per world unit on a plane facing the camera at depth d.
 float pixels_per_unit(const PinholeCamera& camera, float d) {
   const float focal = static_cast<float>(camera.height) /
@@ -190,24 +215,12 @@ TEST(Texture, AlbedoComesFromTheTextureDecodedFromSrgb) {
     OIIO::ImageBufAlgo::fill(buf, v);
     ASSERT_TRUE(buf.write(path)) << buf.geterror();
   }
-  Scene scene;
   TriangleMesh card;
   add_card(card, 1.f, 0.f, false);
   card.color = {1.f, 0.5f, 1.f};
   card.texture.albedo = path;
-  scene.meshes.push_back(card);
-  PinholeCamera camera;
-  camera.eye = {0.f, 0.f, 5.f};
-  camera.width = camera.height = 16;
-  camera.vertical_fov_degrees = 10.f;  // the card fills the frame
-  Lighting lighting;
-  lighting.sun_direction = {0.f, 0.f, 1.f};
-  lighting.sky_radiance = {0.f, 0.f, 0.f};
-  RenderSettings settings;
-  settings.samples_per_axis = 1;
-  settings.sky_samples = 0;
-  settings.progress = false;
-  const Image image = render(scene, camera, lighting, settings);
+  const Image image = render_card_frame(card, 16, 1);
+  const Lighting lighting = sun_behind_camera();
   const float c = 128.f / 255.f;
   const float linear = std::pow((c + 0.055f) / 1.055f, 2.4f);
   // 1e-4: float rounding of the lookup and the shading; an undecoded 0.502 or a missed
@@ -218,24 +231,11 @@ TEST(Texture, AlbedoComesFromTheTextureDecodedFromSrgb) {
 
 // The linear RGB of a card textured with `path`, lit like AlbedoComesFromTheTextureDecodedFromSrgb.
 float card_albedo(const std::string& path) {
-  Scene scene;
   TriangleMesh card;
   add_card(card, 1.f, 0.f, false);
   card.color = {1.f, 1.f, 1.f};
   card.texture.albedo = path;
-  scene.meshes.push_back(card);
-  PinholeCamera camera;
-  camera.eye = {0.f, 0.f, 5.f};
-  camera.width = camera.height = 16;
-  camera.vertical_fov_degrees = 10.f;
-  Lighting lighting;
-  lighting.sun_direction = {0.f, 0.f, 1.f};
-  lighting.sky_radiance = {0.f, 0.f, 0.f};
-  RenderSettings settings;
-  settings.samples_per_axis = 1;
-  settings.sky_samples = 0;
-  settings.progress = false;
-  return render(scene, camera, lighting, settings).rgb[0] * kPi / lighting.sun_irradiance[0];
+  return render_card_frame(card, 16, 1).rgb[0] * kPi / sun_behind_camera().sun_irradiance[0];
 }
 
 // A PNG with a gAMA chunk and no sRGB chunk, as painting tools write them, is tagged "Gamma2.2"
@@ -314,19 +314,11 @@ TEST(Texture, TextureWhosePixelsCannotBeReadFailsTheRender) {
     SCOPED_TRACE(albedo ? "albedo" : "alpha");
     const std::string path =
         write_truncated_png(folder.file(albedo ? "albedo_cut.png" : "alpha_cut.png"));
-    Scene scene;
     TriangleMesh card;
     add_card(card, 1.f, 0.f, false);
     (albedo ? card.texture.albedo : card.texture.alpha) = path;
-    scene.meshes.push_back(card);
-    PinholeCamera camera;
-    camera.eye = {0.f, 0.f, 5.f};
-    camera.width = camera.height = 16;
-    camera.vertical_fov_degrees = 10.f;  // the card fills the frame: every pixel looks it up
-    RenderSettings settings;
-    settings.progress = false;
     try {
-      render(scene, camera, Lighting{}, settings);
+      render_card_frame(card, 16, 1);
       FAIL() << "rendered a texture whose pixels cannot be read";
     } catch (const TextureError& e) {
       std::printf("%s\n", e.what());
@@ -360,23 +352,11 @@ TEST(Texture, NonFiniteTexelsNeverReachThePixels) {
       }
       ASSERT_TRUE(buf.write(path)) << buf.geterror();
     }
-    Scene scene;
     TriangleMesh card;
     add_card(card, 1.f, 0.f, false);
     card.texture.albedo = path;
-    scene.meshes.push_back(card);
-    PinholeCamera camera;
-    camera.eye = {0.f, 0.f, 5.f};
-    camera.width = camera.height = 32;
-    camera.vertical_fov_degrees = 10.f;  // the card fills the frame
-    Lighting lighting;
-    lighting.sun_direction = {0.f, 0.f, 1.f};
-    lighting.sky_radiance = {0.f, 0.f, 0.f};
-    RenderSettings settings;
-    settings.samples_per_axis = 2;
-    settings.sky_samples = 0;
-    settings.progress = false;
-    const Image image = render(scene, camera, lighting, settings);
+    const Image image = render_card_frame(card, 32, 2);
+    const Lighting lighting = sun_behind_camera();
     size_t bad = 0;
     for (size_t i = 0; i < image.rgb.size(); ++i) {
       const float white = lighting.sun_irradiance[i % 3] / kPi;
