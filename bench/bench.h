@@ -124,6 +124,11 @@ struct BenchOptions {
   // fidelity: the footprint lambda model instead of the paper's linear one
   // (simplification.lambda_model).
   bool fidelity_footprint_lambda = false;
+  // fidelity: the asset's measured silhouette factor on Eq 6 (simplification.coverage).
+  bool fidelity_coverage = false;
+  // fidelity: smaller images get more samples per pixel, up to the largest image's samples in
+  // all (FidelityConfig::equal_samples).
+  bool fidelity_equal_samples = true;
 };
 
 // The suites' names, in the order of the header comment.

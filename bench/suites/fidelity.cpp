@@ -190,6 +190,7 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   s.render.sky_samples = c.sky_samples;
   s.simplification.occluders = c.occluders;
   s.simplification.visibility_correction = c.visibility_correction;
+  s.simplification.coverage = c.coverage;
   if (c.footprint_lambda) {
     s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
   }
@@ -209,6 +210,14 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   return s;
 }
 
+int fidelity_samples_per_axis(const FidelityConfig& c, int width, int height) {
+  if (!c.equal_samples || width <= 0 || height <= 0) return c.samples_per_axis;
+  const double largest = double(c.max_height) * double((4 * c.max_height + 2) / 3);
+  const double axis = std::ceil(double(c.samples_per_axis) *
+                                std::sqrt(std::max(1.0, largest / (double(width) * double(height)))));
+  return std::clamp(int(axis), c.samples_per_axis, std::max(c.samples_per_axis, c.max_samples_per_axis));
+}
+
 FidelityFraming fidelity_frame(const std::vector<PreparedObject>& objects, SceneDescription s,
                                double b, const FidelityConfig& c) {
   const PreparedObject& o = objects[0];
@@ -221,6 +230,7 @@ FidelityFraming fidelity_frame(const std::vector<PreparedObject>& objects, Scene
   const int height = std::clamp(int(std::ceil(c.margin * b * B0)) + 8, c.min_height, c.max_height);
   s.camera.height = height;
   s.camera.width = (4 * height + 2) / 3;
+  s.render.samples_per_axis = fidelity_samples_per_axis(c, s.camera.width, height);
   FidelityFraming f;
   f.distance = distance_for_b(objects, s, b, middle);
   place_camera(s, f.distance, middle);
@@ -289,7 +299,7 @@ void fidelity_b(Runner& run, const FidelityConfig& c, const FidelityAsset& asset
       // mean is several % at 16 spp (a plant's sun-lit samples are few and bright), which would
       // otherwise be every cell's bias.
       SceneDescription reference = s;
-      reference.render.samples_per_axis = c.samples_per_axis * c.reference_factor;
+      reference.render.samples_per_axis = s.render.samples_per_axis * c.reference_factor;
       const Measured full = measure(prepared.seeds[0], reference, false, nullptr);
       run.add(name, "full", frame, framing.distance, s, full, &full.frame, ids, prepared.seconds);
       SceneDescription other = s;
@@ -301,6 +311,7 @@ void fidelity_b(Runner& run, const FidelityConfig& c, const FidelityAsset& asset
       cell.asset = asset.name, cell.light = light.name, cell.variant = variant;
       cell.b = b, cell.B = framing.B;
       cell.width = s.camera.width, cell.height = s.camera.height;
+      cell.samples_per_pixel = s.render.samples_per_axis * s.render.samples_per_axis;
       cell.full_scene_bytes = full.frame.scene_bytes;
       FidelityImages images{&full.frame.image,
                             &noise.frame.image,
@@ -405,7 +416,8 @@ std::string fidelity_csv(const std::vector<FidelityCell>& cells) {
          "stddev_ratio,stddev_ratio_min,stddev_ratio_max,rmse,rmse_min,rmse_max,noise_rmse,"
          "rmse_over_noise,rmse_over_noise_min,rmse_over_noise_max,shadow_pixels,"
          "shadow_luminance_diff_pct,shadow_luminance_diff_pct_min,shadow_luminance_diff_pct_max,"
-         "noise_luminance_diff_pct,noise_shadow_luminance_diff_pct,object_pixels,seeds,flagged\n";
+         "noise_luminance_diff_pct,noise_shadow_luminance_diff_pct,object_pixels,seeds,flagged,"
+         "samples_per_pixel\n";
   const auto num = [&](double v) {
     if (std::isfinite(v)) out << format("%.6g", v);
     out << ',';
@@ -446,7 +458,8 @@ std::string fidelity_csv(const std::vector<FidelityCell>& cells) {
     const Spread shadow = spread(c.seeds, [](const FidelityMetrics& m) { return m.shadow; });
     num(shadow.mean), num(shadow.min), num(shadow.max);
     num(c.noise.luminance), num(c.noise.shadow);
-    out << c.noise.object_pixels << ',' << c.seeds.size() << ',' << (c.flagged ? 1 : 0) << '\n';
+    out << c.noise.object_pixels << ',' << c.seeds.size() << ',' << (c.flagged ? 1 : 0) << ','
+      << c.samples_per_pixel << '\n';
   }
   return out.str();
 }
@@ -471,10 +484,15 @@ std::string fidelity_summary(const std::vector<FidelityCell>& cells, const Fidel
          "sky light\n\n"
       << "Command: `" << command << "`\n\n"
       << "Each asset on a flat ground, " << config.samples_per_axis * config.samples_per_axis
-      << " samples per pixel (the unsimplified reference "
-      << config.samples_per_axis * config.samples_per_axis * config.reference_factor *
-             config.reference_factor
-      << "), " << config.sky_samples
+      << " samples per pixel"
+      << (config.equal_samples
+              ? " in the largest image and more in smaller ones, up to as many samples per image "
+                "(*image* says each one's; at most " +
+                    std::to_string(config.max_samples_per_axis * config.max_samples_per_axis) +
+                    " per pixel)"
+              : std::string())
+      << " (the unsimplified reference " << config.reference_factor * config.reference_factor
+      << " x as many), " << config.sky_samples
       << " sky ray(s) per sample, the image sized to the object (" << format("%g", config.margin)
       << " x its size B on screen, " << config.min_height << " to " << config.max_height
       << " rows). Every cell is the mean over " << config.order_seeds
@@ -502,10 +520,11 @@ std::string fidelity_summary(const std::vector<FidelityCell>& cells, const Fidel
       char line[1024];
       std::snprintf(
           line, sizeof line,
-          "| %s | %g%s | %dx%d | %.3g | %.0f | %.3g (%.3g) | %.2f (%.2f) | %s | %s %s %s | %s | %s "
+          "| %s | %g%s | %dx%d @ %d | %.3g | %.0f | %.3g (%.3g) | %.2f (%.2f) | %s | %s %s %s | %s | %s "
           "| "
           "%s | %s | %s | %s / %s |\n",
-          c.light.c_str(), c.b, c.flagged ? "*" : "", c.width, c.height, c.lambda, mean_of(c.kept),
+          c.light.c_str(), c.b, c.flagged ? "*" : "", c.width, c.height, c.samples_per_pixel,
+          c.lambda, mean_of(c.kept),
           epp.mean,
           c.noise.covered_reference > 0 ? double(c.elements) / c.noise.covered_reference : kNaN,
           megabytes(size_t(mean_of(c.scene_bytes))), megabytes(c.full_scene_bytes),
@@ -638,6 +657,8 @@ void fidelity(Runner& run, const BenchOptions& options) {
   config.visibility_correction = options.fidelity_visibility_correction;
   select_fidelity_assets(config, options.fidelity_assets, options.fidelity_leaves);
   config.footprint_lambda = options.fidelity_footprint_lambda;
+  config.coverage = options.fidelity_coverage;
+  config.equal_samples = options.fidelity_equal_samples;
   const auto start = Clock::now();
   const std::vector<FidelityCell> cells = run_fidelity(run, config);
   std::string command = "thicket bench fidelity --out " +
@@ -654,6 +675,8 @@ void fidelity(Runner& run, const BenchOptions& options) {
     command += " --assets " + list;
   }
   if (config.footprint_lambda) command += " --lambda-model footprint";
+  if (config.coverage) command += " --coverage on";
+  if (!config.equal_samples) command += " --equal-samples off";
   std::string summary = fidelity_summary(cells, config, command);
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";
   run.summary() << summary;

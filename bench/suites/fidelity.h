@@ -39,6 +39,15 @@ struct FidelityConfig {
   bool occluders = false;        // SimplificationSettings::occluders of the scene
   bool visibility_correction = false;  // SimplificationSettings::visibility_correction
   bool footprint_lambda = false;  // SimplificationSettings::lambda_model footprint, not linear
+  bool coverage = false;          // SimplificationSettings::coverage (Eq 6's measured r)
+  // Images smaller than the largest (max_height rows) get more samples per pixel, up to as many
+  // samples in all as the largest has at samples_per_axis (and at most max_samples_per_axis):
+  // a far object covers tens of pixels, where 64 spp leave several % of sampling noise in its
+  // mean (the same for every order seed, which share the sampling seed), far above the 1 % to
+  // be measured. False (the default here; thicket bench fidelity's is true): samples_per_axis
+  // everywhere.
+  bool equal_samples = false;
+  int max_samples_per_axis = 48;
   int reference_factor = 2;      // the unsimplified reference: this times the samples per axis
   int sky_samples = 1;           // sky-visibility rays per camera sample
   // The image is sized to the object: margin x its size on screen B = b B0 (4:3), plus 8
@@ -75,6 +84,8 @@ struct FidelityFraming {
   hybrid::SceneDescription scene;
   double B = 0, distance = 0;  // the object's size on screen (pixels), the camera's distance
 };
+// The samples per axis of a width x height image (FidelityConfig::equal_samples).
+int fidelity_samples_per_axis(const FidelityConfig& config, int width, int height);
 FidelityFraming fidelity_frame(const std::vector<hybrid::PreparedObject>& objects,
                                hybrid::SceneDescription scene, double b,
                                const FidelityConfig& config);
@@ -115,6 +126,7 @@ struct FidelityCell {
   std::string asset, light, variant;
   double b = 0, B = 0, lambda = 1;
   int width = 0, height = 0;
+  int samples_per_pixel = 0;        // of the simplified frames (the reference: reference_factor^2 x)
   size_t elements = 0;              // of the unsimplified object
   std::vector<size_t> kept;         // per seed
   std::vector<size_t> scene_bytes;  // per seed, the simplified frame's

@@ -23,6 +23,8 @@ Command add_bench_command(CLI::App& parent) {
     std::string visibility_correction = "off";
     std::vector<std::string> assets;
     std::string lambda_model = "linear";
+    std::string coverage = "off";
+    std::string equal_samples = "on";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -78,6 +80,15 @@ Command add_bench_command(CLI::App& parent) {
                   "fidelity: linear (default, as in scenes) or footprint, what Eq 2 takes in place "
                   "of b (the scene key simplification.lambda_model)")
       ->check(CLI::IsMember({"footprint", "linear"}));
+  app->add_option("--coverage", options->coverage,
+                  "fidelity: on or off (default, as in scenes): whether Eq 6 takes the asset's "
+                  "measured silhouette factor (the scene key simplification.coverage)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app->add_option("--equal-samples", options->equal_samples,
+                  "fidelity: on (default) or off: whether images smaller than the largest get "
+                  "more samples per pixel (--spp is the largest's), up to as many samples in all, "
+                  "so that a far object's mean is measured as precisely as a near one's")
+      ->check(CLI::IsMember({"on", "off"}));
   return {app, [options, leaves, common] {
             common->apply();
             if (options->occluders == "on" && options->visibility_correction == "on") {
@@ -106,6 +117,8 @@ Command add_bench_command(CLI::App& parent) {
             settings.fidelity_visibility_correction = options->visibility_correction == "on";
             settings.fidelity_assets = options->assets;
             settings.fidelity_footprint_lambda = options->lambda_model == "footprint";
+            settings.fidelity_coverage = options->coverage == "on";
+            settings.fidelity_equal_samples = options->equal_samples == "on";
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;
             for (const std::string& file : report.files) {

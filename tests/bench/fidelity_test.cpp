@@ -352,3 +352,28 @@ TEST(FidelityAssets, ChosenByNameInTheOrderNamed) {
 
 }  // namespace
 }  // namespace thicket::bench
+
+namespace thicket::bench {
+namespace {
+
+// Equal samples per image (FidelityConfig::equal_samples): the largest image keeps --spp, an
+// image of a quarter of its area gets twice the samples per axis (the same samples in all), one
+// of a hundredth stops at the cap; off, every image has the configured samples.
+TEST(FidelitySamples, SmallerImagesGetAsManySamplesInAllUpToTheCap) {
+  FidelityConfig c;
+  c.samples_per_axis = 8;
+  c.max_height = 240;  // the largest image: 320 x 240
+  c.max_samples_per_axis = 48;
+  EXPECT_EQ(fidelity_samples_per_axis(c, 320, 240), 8);
+  c.equal_samples = true;
+  EXPECT_EQ(fidelity_samples_per_axis(c, 320, 240), 8);
+  EXPECT_EQ(fidelity_samples_per_axis(c, 160, 120), 16);
+  EXPECT_EQ(fidelity_samples_per_axis(c, 80, 60), 32);
+  EXPECT_EQ(fidelity_samples_per_axis(c, 32, 24), 48);  // 80 asked, the cap
+  EXPECT_EQ(fidelity_samples_per_axis(c, 400, 300), 8);  // never fewer than asked
+  c.max_samples_per_axis = 4;  // a cap below the asked samples does not lower them
+  EXPECT_EQ(fidelity_samples_per_axis(c, 32, 24), 8);
+}
+
+}  // namespace
+}  // namespace thicket::bench
