@@ -116,7 +116,8 @@ RayOutcome trace(RTCScene seen, RTCScene occluding, const ProbeGeometry& seen_ge
   auto u = [&](uint32_t d) { return random.uniform(0, d); };
   const float z = 1.f - 2.f * u(0), phi = 6.2831853f * u(1);
   const float s = std::sqrt(std::max(0.f, 1.f - z * z));
-  const Vec3f d{s * std::cos(phi), s * std::sin(phi), z};
+  const bool fixed = dot(probe.view_direction, probe.view_direction) > 0.f;
+  const Vec3f d = fixed ? probe.view_direction : Vec3f{s * std::cos(phi), s * std::sin(phi), z};
   Vec3f a, b;
   orthonormal_basis(d, a, b);
   const float r = probe.radius * std::sqrt(u(2)), t = 6.2831853f * u(3);
@@ -173,7 +174,12 @@ ProbeResult probe_visibility(const ProbeGeometry& seen, const ProbeGeometry& occ
   FlushDenormalsScope denormals;
   EmbreeContext embree;
   std::unique_ptr<detail::TextureSampler> textures;  // outlives the scenes that bind it
-  RTCScene a = build(embree, seen, textures), b = build(embree, occluding, textures);
+  // One scene when the probe looks at what it tests against (an aggregate's own visibility):
+  // half the build.
+  const bool same_geometry =
+      seen.triangles == occluding.triangles && seen.curves == occluding.curves;
+  RTCScene a = build(embree, seen, textures);
+  RTCScene b = same_geometry ? a : build(embree, occluding, textures);
   // The own-curve skip applies where the cosine ray leaves the curves it is tested against.
   const bool same_curves = seen.curves != nullptr && seen.curves == occluding.curves;
   std::vector<RayOutcome> outcomes(probe.rays);
@@ -185,7 +191,7 @@ ProbeResult probe_visibility(const ProbeGeometry& seen, const ProbeGeometry& occ
                       }
                     });
   rtcReleaseScene(a);
-  rtcReleaseScene(b);
+  if (b != a) rtcReleaseScene(b);
   embree.check("probing visibility");
   ProbeResult result;
   const size_t bins = size_t(probe.view_bins) * size_t(probe.elevation_bins);

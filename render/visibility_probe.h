@@ -29,6 +29,10 @@ struct VisibilityProbe {
   // viewer), w the cosine ray's, `up` the geometry's up axis (render/escape_weights.h says why).
   int view_bins = 1, elevation_bins = 1;
   Vec3f up{0, 1, 0};  // unit
+  // Zero: the probe rays' directions are uniform over the sphere. Otherwise (unit) every probe
+  // ray has this direction: the points one distant camera sees (what weights measured over every
+  // view leave at one, BM_EscapeWeightsAtOneView).
+  Vec3f view_direction{0, 0, 0};
 };
 
 struct ProbeResult {

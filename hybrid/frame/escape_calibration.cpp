@@ -98,12 +98,12 @@ std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
   std::vector<float> table(size_t(stochastic::kCoverageLevels) * kBins, 1.f);
   const double n = static_cast<double>(a.element_count());
   const bool patched = patch_offsets.size() > 2;
-  int last = -1;
-  for (int k = 0; k < stochastic::kCoverageLevels; ++k) {
+  // Level k's row, or false when the level keeps too few elements to measure.
+  auto measure_level = [&](int k) {
     stochastic::SimplifySettings s = frame;
     s.lambda = stochastic::coverage_level_lambda(k);
     s.alpha = 1.0;  // colours do not change visibility
-    if (s.lambda * n < double(kCalibratedElements)) break;
+    if (s.lambda * n < double(kCalibratedElements)) return false;
     // Every patch at the same lambda, each its own prefix, as a frame plans a patched object
     // whose patches share one lambda.
     const std::vector<stochastic::PatchLevel> levels(
@@ -112,14 +112,33 @@ std::vector<float> measure_escape_weights(const stochastic::Aggregate& a,
                                                            levels, st, s)
                             : stochastic::simplify(a, st, s),
                     texture);
-    if (kept.empty()) break;
+    if (kept.empty()) return false;
     const render::ProbeResult on_kept =
         render::probe_visibility(kept.geometry(), kept.geometry(), probe);
-    if (on_kept.hits == 0) break;
+    if (on_kept.hits == 0) return false;
     weights_row(full, on_kept, minimum_hits, &table[size_t(k) * kBins]);
-    last = k;
+    return true;
+  };
+  // Every other level is probed (one per halving of lambda), and the levels between take the
+  // mean of their neighbours' rows: linear in log lambda, as escape_weights_at reads the table.
+  // The weights change smoothly with lambda (the kept sets are nested prefixes), and half the
+  // levels is half the import's probe time.
+  int last = -1;
+  for (int k = 0; k < stochastic::kCoverageLevels; k += 2) {
+    if (measure_level(k)) {
+      last = k;
+      continue;
+    }
+    if (k - 1 > last && measure_level(k - 1)) last = k - 1;  // the deepest level still measurable
+    break;
   }
   if (last < 0) return {};
+  for (int k = 1; k < last; k += 2) {
+    for (size_t b = 0; b < kBins; ++b) {
+      table[size_t(k) * kBins + b] =
+          0.5f * (table[size_t(k - 1) * kBins + b] + table[size_t(k + 1) * kBins + b]);
+    }
+  }
   for (int k = last + 1; k < stochastic::kCoverageLevels; ++k) {
     std::copy_n(&table[size_t(last) * kBins], kBins, &table[size_t(k) * kBins]);
   }

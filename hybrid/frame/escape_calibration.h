@@ -43,7 +43,8 @@ constexpr size_t kEscapeBinMinimumHits = 10000;
 // and the coverage factor; the statistics' own coverage table), probed against themselves, and
 // the whole aggregate against itself, through the same probe rays; triangles and curves alike
 // (curves as the renderer's flat ribbons, each cosine ray skipping its own curve as the
-// renderer's secondary rays do). Measured while a level keeps at least kCalibratedElements
+// renderer's secondary rays do). Every other level is measured (one per halving of lambda; the
+// levels between take their neighbours' mean), while a level keeps at least kCalibratedElements
 // elements (occluder_calibration.h); lower levels take the last measured row. `prioritized` in
 // its final order: one prefix, or with `patch_offsets` (PreparedObject::patch_offsets, more
 // than one patch) a prefix per patch, every patch at the level's lambda. `texture`: the

@@ -12,9 +12,12 @@
 #include <string>
 
 #include "bench/demo.h"
+#include "hybrid/frame/detail/probe_setup.h"
+#include "hybrid/frame/escape_calibration.h"
 #include "hybrid/frame/prepared_object.h"
 #include "hybrid/frame/scene.h"
 #include "render/visibility_probe.h"
+#include "stochastic/coverage_table.h"
 #include "stochastic/simplify.h"
 
 namespace thicket::hybrid {
@@ -91,6 +94,77 @@ BENCHMARK(BM_KeptVisibility)
     ->Arg(100)
     ->Arg(50)
     ->Arg(20)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+// The import's cost of the escape weights (hybrid/frame/escape_calibration.h) on the 320,000-leaf
+// sagebrush: the whole table, as prepare_scene measures it with simplification.visibility_correction.
+void BM_EscapeWeightsImport(benchmark::State& state) {
+  const Shrub& s = shrub();
+  std::vector<float> table;
+  for (auto _ : state) {
+    table = measure_escape_weights(s.object.aggregate, s.object.statistics);
+    benchmark::DoNotOptimize(table.data());
+  }
+  state.counters["levels"] = double(table.size()) / double(render::kEscapeBins);
+}
+BENCHMARK(BM_EscapeWeightsImport)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// The weights are measured over views from every direction; a frame has one camera. The error
+// they leave at one view: the kept elements' weighted visibility of upward rays (those a ground
+// does not block) over the whole plant's, seen from one distant camera at 14.5 degrees of
+// elevation (the fidelity suite's), at the azimuth of the argument (degrees), in %. Counters
+// per lambda: `weighted_pct` with the weights, `unweighted_pct` without.
+void BM_EscapeWeightsAtOneView(benchmark::State& state) {
+  const Shrub& s = shrub();
+  const double azimuth = double(state.range(0)) * M_PI / 180.0, elevation = 14.5 * M_PI / 180.0;
+  render::VisibilityProbe iso = detail::probe_around(s.object.statistics);
+  iso.view_bins = render::kEscapeViewBins;
+  iso.elevation_bins = render::kEscapeElevationBins;
+  render::VisibilityProbe camera = iso;
+  camera.view_direction = {-float(std::cos(elevation) * std::sin(azimuth)),
+                           -float(std::sin(elevation)),
+                           -float(std::cos(elevation) * std::cos(azimuth))};
+  camera.seed = 3;
+  camera.rays = 400000;
+  auto mesh = [&](double lambda) {
+    stochastic::SimplifySettings settings;
+    settings.lambda = lambda;
+    const stochastic::SimplifiedAggregate k =
+        stochastic::simplify(s.object.aggregate, s.object.statistics, settings);
+    return detail::probe_mesh(k.positions, k.indices);
+  };
+  static const std::vector<float> table =
+      measure_escape_weights(s.object.aggregate, s.object.statistics);  // once for every view
+  for (auto _ : state) benchmark::DoNotOptimize(table.data());
+  const render::TriangleMesh whole = mesh(1.0);
+  const render::ProbeResult full = render::probe_visibility(whole, whole, camera);
+  for (int level : {6, 10, 14}) {  // lambda 0.088, 0.022, 0.0055
+    const double lambda = stochastic::coverage_level_lambda(level);
+    const render::EscapeWeights w = escape_weights_at(table, lambda);
+    const render::TriangleMesh k = mesh(lambda);
+    const render::ProbeResult kept = render::probe_visibility(k, k, camera);
+    double full_lit = 0, full_hits = 0, kept_lit = 0, kept_weighted = 0, kept_hits = 0;
+    for (int v = 0; v < render::kEscapeViewBins; ++v) {
+      for (int e = render::kEscapeElevationBins / 2; e < render::kEscapeElevationBins; ++e) {
+        const size_t b = size_t(v * render::kEscapeElevationBins + e);
+        full_lit += double(full.bin_lit[b]), full_hits += double(full.bin_hits[b]);
+        kept_lit += double(kept.bin_lit[b]), kept_hits += double(kept.bin_hits[b]);
+        kept_weighted += double(w.by_bin[b]) * double(kept.bin_lit[b]);
+      }
+    }
+    const double v_full = full_lit / full_hits;
+    const std::string name = "lambda" + std::to_string(level);
+    state.counters[name + "_weighted_pct"] = 100.0 * (kept_weighted / kept_hits / v_full - 1.0);
+    state.counters[name + "_unweighted_pct"] = 100.0 * (kept_lit / kept_hits / v_full - 1.0);
+  }
+}
+BENCHMARK(BM_EscapeWeightsAtOneView)
+    ->ArgName("azimuth")
+    ->Arg(0)
+    ->Arg(90)
+    ->Arg(180)
+    ->Arg(270)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

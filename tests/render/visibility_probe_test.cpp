@@ -68,5 +68,27 @@ TEST(VisibilityProbe, ViewBinsAddUpToTheTotals) {
   EXPECT_THROW(probe_visibility(leaf, walled, probe), std::invalid_argument);
 }
 
+// A fixed view direction: every probe ray comes from one side. Seen from above (-z), every hit is
+// on the leaf's upper side, which the roof shades completely; seen from below, the lower side,
+// open to below; and edge-on, the probe meets no leaf at all. Rays over the probe's disk of
+// radius 1 hit the unit square 1 / pi of the time.
+TEST(VisibilityProbe, AViewDirectionShowsOneSide) {
+  TriangleMesh leaf, roof;
+  add_square(leaf, 0.f, 0.5f);
+  roof = leaf;
+  add_square(roof, 0.05f, 1000.f);
+  VisibilityProbe probe;
+  probe.radius = 1.f;
+  probe.rays = 20000;
+  probe.view_direction = {0, 0, -1};
+  const ProbeResult above = probe_visibility(leaf, roof, probe);
+  EXPECT_NEAR(double(above.hits) / double(probe.rays), 1.0 / 3.14159265, 0.02);
+  EXPECT_EQ(above.visibility, 0.0);
+  probe.view_direction = {0, 0, 1};
+  EXPECT_EQ(probe_visibility(leaf, roof, probe).visibility, 1.0);
+  probe.view_direction = {1, 0, 0};
+  EXPECT_EQ(probe_visibility(leaf, roof, probe).hits, 0u);
+}
+
 }  // namespace
 }  // namespace thicket::render
