@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "render/camera_rays_inline.h"
 #include "render/embree_device.h"
 #include "render/progress.h"
 #include "render/sampling.h"
@@ -68,12 +69,6 @@ void set_ray(RTCRay16& r, int k, const Vec3f& origin, const Vec3f& direction, fl
   r.mask[k] = mask;
   r.id[k] = static_cast<unsigned>(k);
   r.flags[k] = 0;
-}
-
-// A sample's path bit (ray_visibility.h), carried by all of its rays, when some instance is seen
-// by a share of the paths only; otherwise none (every instance's mask is all ones).
-uint32_t path_mask(const Tracer& tracer, const PixelRandom& random, uint32_t sample) {
-  return tracer.path_masks ? path_ray_mask(random.uniform(sample, kDimPathSlot)) : 0u;
 }
 
 // A secondary ray's mask: its slot, drawn from its own random dimension, when some geometry is
@@ -143,39 +138,146 @@ struct PixelSums {
   double distance = 0, lambda = 0;
   int hits = 0;
   std::vector<std::pair<uint32_t, int>> id_counts;  // (object id, hits)
+  size_t last_id = 0;  // the entry the last hit counted: a pixel's hits are mostly one object's
   void reset() {  // keeps id_counts' capacity: no allocation per pixel
     rgb[0] = rgb[1] = rgb[2] = 0;
     distance = lambda = 0;
     hits = 0;
     id_counts.clear();
+    last_id = 0;
+  }
+  void count_id(uint32_t id) {
+    if (last_id < id_counts.size() && id_counts[last_id].first == id) {
+      ++id_counts[last_id].second;
+      return;
+    }
+    auto it = std::find_if(id_counts.begin(), id_counts.end(),
+                           [&](const auto& e) { return e.first == id; });
+    if (it == id_counts.end()) {
+      id_counts.emplace_back(id, 1);
+      last_id = id_counts.size() - 1;
+    } else {
+      ++it->second;
+      last_id = static_cast<size_t>(it - id_counts.begin());
+    }
+  }
+  // A hit sample: albedo rho times the sun's weight (max(0, n.l) V_sun / pi) and the sky's
+  // visibility.
+  void add_hit(const Tracer& tracer, const Vec3f& rho, float sun_weight, float sky_visibility,
+               float hit_distance, float hit_lambda, uint32_t object_id) {
+    for (int c = 0; c < 3; ++c) {
+      rgb[c] += rho[c] * (sun_weight * tracer.lighting.sun_irradiance[c] +
+                          tracer.lighting.sky_radiance[c] * sky_visibility);
+    }
+    ++hits;
+    distance += hit_distance;
+    lambda += hit_lambda;
+    count_id(object_id);
+  }
+  void add_hit(const Tracer& tracer, const Shading& s, float sun_weight, float sky_visibility) {
+    add_hit(tracer, s.rho, sun_weight, sky_visibility, s.distance, s.lambda, s.object_id);
+  }
+  void add_miss(const Tracer& tracer) {
+    for (int c = 0; c < 3; ++c) rgb[c] += tracer.lighting.sky_radiance[c];
+  }
+};
+
+// What a pixel's samples share with every other pixel's: each sample's stratum and the
+// pixel-independent halves of its random numbers (PixelRandom::sample_key), once per render()
+// instead of once per pixel and sample. camera_sample() computes the same numbers whole.
+struct SamplePattern {
+  struct Sample {
+    float stratum_x, stratum_y;  // the sub-cell's column and row
+    uint64_t jitter_x, jitter_y, lens_u, lens_v, time, path;
+  };
+  std::vector<Sample> samples;  // n * n, row by row
+  float inv_n = 1.f;            // 1 / samples per axis, as camera_sample() computes it
+
+  explicit SamplePattern(int n) : inv_n(1.f / static_cast<float>(n)) {
+    for (int sample = 0; sample < n * n; ++sample) {
+      const uint32_t s = static_cast<uint32_t>(sample);
+      samples.push_back({static_cast<float>(sample % n), static_cast<float>(sample / n),
+                         PixelRandom::sample_key(s, kDimJitterX),
+                         PixelRandom::sample_key(s, kDimJitterY),
+                         PixelRandom::sample_key(s, kDimLensU), PixelRandom::sample_key(s, kDimLensV),
+                         PixelRandom::sample_key(s, kDimTime),
+                         PixelRandom::sample_key(s, kDimPathSlot)});
+    }
   }
 };
 
 // Traces samples [first, first + count) of pixel (x, y), count <= kPacket, as packets.
-uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, int y, int first,
-                      int count, PixelSums& sums) {
-  const int n = tracer.settings.samples_per_axis;
+uint64_t trace_packet(const Tracer& tracer, const SamplePattern& pattern,
+                      const PixelRandom& random, int x, int y, int first, int count,
+                      PixelSums& sums) {
   alignas(64) int valid[kPacket];
   alignas(64) RTCRayHit16 rh;
   Vec3f origins[kPacket], directions[kPacket];
   float times[kPacket];
   uint32_t paths[kPacket] = {};  // each sample's path bit, or 0
+  const CameraRays& camera = tracer.camera;
+  const float fx = static_cast<float>(x), fy = static_cast<float>(y);
   for (int k = 0; k < kPacket; ++k) {
     valid[k] = k < count ? -1 : 0;
     if (k >= count) continue;
-    const CameraSample cs = camera_sample(random, x, y, first + k, n);
-    tracer.camera.generate(cs.px, cs.py, cs.lens_u, cs.lens_v, cs.time_u, origins[k], directions[k],
-                           times[k]);
-    paths[k] = path_mask(tracer, random, static_cast<uint32_t>(first + k));
+    // camera_sample() and CameraRays::generate(), bit for bit, without the lens and time numbers
+    // of a pinhole with a closed shutter.
+    const SamplePattern::Sample& p = pattern.samples[static_cast<size_t>(first + k)];
+    const float px = fx + (p.stratum_x + random.uniform_keyed(p.jitter_x)) * pattern.inv_n;
+    const float py = fy + (p.stratum_y + random.uniform_keyed(p.jitter_y)) * pattern.inv_n;
+    if (camera.fixed()) {
+      origins[k] = camera.fixed_origin();
+      directions[k] = camera.pinhole_direction(px, py);
+      times[k] = camera.fixed_time();
+    } else {
+      camera.generate(px, py, random.uniform_keyed(p.lens_u), random.uniform_keyed(p.lens_v),
+                      random.uniform_keyed(p.time), origins[k], directions[k], times[k]);
+    }
+    // The sample's path bit (ray_visibility.h), carried by all of its rays, when some instance
+    // is seen by a share of the paths only; otherwise none (every instance's mask is all ones).
+    if (tracer.path_masks) paths[k] = path_ray_mask(random.uniform_keyed(p.path));
     set_ray(rh.ray, k, origins[k], directions[k], 0.f, times[k], kCameraRayMask | paths[k]);
     rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  if (tracer.camera.coherent()) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  if (camera.coherent()) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect16(valid, tracer.scene, &context, &rh);
   uint64_t rays = static_cast<uint64_t>(count);
+
+  if (!tracer.secondary_rays) {
+    // Primary rays only: the sun unoccluded, the sky fully visible; each sample shaded and
+    // added at once, as the general path below adds it.
+    detail::PrimaryGeometry geometry;  // of the last hit: a packet's hits are mostly on one
+    for (int k = 0; k < count; ++k) {
+      const unsigned geom_id = rh.hit.geomID[k], inst_id = rh.hit.instID[0][k];
+      if (geom_id == RTC_INVALID_GEOMETRY_ID) {
+        sums.add_miss(tracer);
+        continue;
+      }
+      if (geom_id != geometry.geom_id || inst_id != geometry.inst_id) {
+        geometry = detail::primary_geometry(tracer, geom_id, inst_id);
+      }
+      if (geometry.simple) {
+        Vec3f rho, n;
+        detail::shade_primary(geometry, directions[k],
+                              {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, rh.hit.primID[k],
+                              rho, n);
+        const float cos_sun = dot(n, tracer.sun_l);
+        sums.add_hit(tracer, rho, cos_sun > 0.f ? cos_sun / kPi : 0.f, 1.f, rh.ray.tfar[k],
+                     geometry.lambda, geometry.object_id);
+        continue;
+      }
+      const Shading s = detail::shade_hit(
+          tracer, origins[k], directions[k], rh.ray.tfar[k], times[k],
+          {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, rh.hit.geomID[k], rh.hit.primID[k],
+          rh.hit.instID[0][k], rh.hit.u[k], rh.hit.v[k]);
+      const float cos_sun = dot(s.n, tracer.sun_l);
+      sums.add_hit(tracer, s, cos_sun > 0.f ? cos_sun / kPi : 0.f, 1.f);
+    }
+    return rays;
+  }
 
   Shading hits[kPacket];
   for (int k = 0; k < count; ++k) {
@@ -262,32 +364,20 @@ uint64_t trace_packet(const Tracer& tracer, const PixelRandom& random, int x, in
   for (int k = 0; k < count; ++k) {
     const Shading& s = hits[k];
     if (!s.hit) {
-      for (int c = 0; c < 3; ++c) sums.rgb[c] += tracer.lighting.sky_radiance[c];
+      sums.add_miss(tracer);
       continue;
     }
     const float sky_visibility =
         sky_samples > 0 ? unoccluded[k] / static_cast<float>(sky_samples) : 1.f;
-    for (int c = 0; c < 3; ++c) {
-      sums.rgb[c] += s.rho[c] * (sun_weight[k] * tracer.lighting.sun_irradiance[c] +
-                                 tracer.lighting.sky_radiance[c] * sky_visibility);
-    }
-    ++sums.hits;
-    sums.distance += s.distance;
-    sums.lambda += s.lambda;
-    auto it = std::find_if(sums.id_counts.begin(), sums.id_counts.end(),
-                           [&](const auto& e) { return e.first == s.object_id; });
-    if (it == sums.id_counts.end()) {
-      sums.id_counts.emplace_back(s.object_id, 1);
-    } else {
-      ++it->second;
-    }
+    sums.add_hit(tracer, s, sun_weight[k], sky_visibility);
   }
   return rays;
 }
 
 // ---- tiles ---------------------------------------------------------------------------------
 
-uint64_t render_tile(const Tracer& tracer, int x0, int y0, int x1, int y1, Image& image) {
+uint64_t render_tile(const Tracer& tracer, const SamplePattern& pattern, int x0, int y0, int x1,
+                     int y1, Image& image) {
   const int n = tracer.settings.samples_per_axis;
   const int samples = n * n;
   PixelSums sums;
@@ -298,7 +388,8 @@ uint64_t render_tile(const Tracer& tracer, int x0, int y0, int x1, int y1, Image
                                static_cast<uint32_t>(y));
       sums.reset();
       for (int first = 0; first < samples; first += kPacket) {
-        rays += trace_packet(tracer, random, x, y, first, std::min(kPacket, samples - first), sums);
+        rays += trace_packet(tracer, pattern, random, x, y, first,
+                             std::min(kPacket, samples - first), sums);
       }
       const size_t pixel =
           static_cast<size_t>(y - image.y) * static_cast<size_t>(image.width) + (x - image.x);
@@ -397,6 +488,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
                         built.result.partial_visibility,
                         built.result.path_shares,
                         spread};
+    const SamplePattern pattern(settings.samples_per_axis);
     const int ts = settings.tile_size;
     const int tiles_x = (width + ts - 1) / ts;
     const int tiles_y = (height + ts - 1) / ts;
@@ -408,7 +500,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
       FlushDenormalsScope tile_denormals;
       for (int t = range.begin(); t != range.end(); ++t) {
         const int x0 = region.x0 + (t % tiles_x) * ts, y0 = region.y0 + (t / tiles_x) * ts;
-        rays += render_tile(tracer, x0, y0, std::min(x0 + ts, region.x1),
+        rays += render_tile(tracer, pattern, x0, y0, std::min(x0 + ts, region.x1),
                             std::min(y0 + ts, region.y1), image);
         progress.advance();
       }

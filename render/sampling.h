@@ -22,7 +22,15 @@ class PixelRandom {
   PixelRandom(uint64_t seed, uint32_t x, uint32_t y)
       : key_(mix64(mix64(seed) ^ ((uint64_t{x} << 32) | y))) {}
   float uniform(uint32_t sample, uint32_t dimension) const {
-    const uint64_t h = mix64(key_ ^ mix64((uint64_t{sample} << 32) | dimension));
+    return uniform_keyed(sample_key(sample, dimension));
+  }
+  // uniform() in two halves: the hash of (sample, dimension) alone, the same in every pixel (a
+  // render computes it once per sample, not once per pixel and sample), then the pixel's.
+  static uint64_t sample_key(uint32_t sample, uint32_t dimension) {
+    return mix64((uint64_t{sample} << 32) | dimension);
+  }
+  float uniform_keyed(uint64_t sample_key) const {
+    const uint64_t h = mix64(key_ ^ sample_key);
     return static_cast<float>(h >> 40) * 0x1p-24f;  // 24 bits: exactly representable, < 1
   }
 

@@ -282,4 +282,74 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
   return s;
 }
 
+// A render without secondary rays needs of a camera hit only its albedo, its normal's side and
+// the extra channels; on geometry without vertex colours, vertex normals, textures or an instance
+// those come from the geometry's constants and the face colours alone. PrimaryGeometry holds
+// them, resolved once for a run of hits on the same geometry, and shade_primary() shades such a
+// hit as shade_hit() does, bit for bit, without its per-hit lookups and branches (a fifth of the
+// primary-ray time on a 1M-triangle mesh, BM_PrimaryRatio in tests/render/render_bench.cpp).
+struct PrimaryGeometry {
+  unsigned geom_id = RTC_INVALID_GEOMETRY_ID, inst_id = RTC_INVALID_GEOMETRY_ID;
+  bool simple = false;                 // false: shade with shade_hit()
+  const float* face_colors = nullptr;  // 3 per primitive, or null for `color`
+  Vec3f color{0.f, 0.f, 0.f};
+  uint32_t object_id = 0;
+  float lambda = 0.f;
+};
+
+inline PrimaryGeometry primary_geometry(const Tracer& tracer, unsigned geom_id,
+                                        unsigned inst_id) {
+  PrimaryGeometry g;
+  g.geom_id = geom_id;
+  g.inst_id = inst_id;
+  if (inst_id != RTC_INVALID_GEOMETRY_ID) return g;  // transformed normals: shade_hit()
+  const GeometryRef& ref = tracer.built->top[geom_id];
+  const auto set = [&](const std::vector<float>& face_colors, const Vec3f& color,
+                       uint32_t object_id, float lambda) {
+    g.simple = true;
+    g.face_colors = face_colors.empty() ? nullptr : face_colors.data();
+    g.color = color;
+    g.object_id = object_id;
+    g.lambda = lambda;
+  };
+  switch (ref.kind) {
+    case GeometryRef::Kind::kTriangles: {
+      const TriangleMesh& m = *ref.triangles;
+      // triangle_albedo(): face colours first, then vertex colours (interpolated: shade_hit()).
+      if (ref.texture || !m.vertex_normals.empty() ||
+          (m.face_colors.empty() && !m.vertex_colors.empty())) {
+        break;
+      }
+      set(m.face_colors, m.color, m.object_id, m.lambda);
+      break;
+    }
+    case GeometryRef::Kind::kQuads:
+      if (ref.texture || !ref.quads->vertex_normals.empty()) break;
+      set(ref.quads->face_colors, ref.quads->color, ref.quads->object_id, ref.quads->lambda);
+      break;
+    case GeometryRef::Kind::kCurves:  // the radius matters to secondary rays only
+      set(ref.curves->segment_colors, ref.curves->color, ref.curves->object_id,
+          ref.curves->lambda);
+      break;
+    case GeometryRef::Kind::kInstance:
+    case GeometryRef::Kind::kNone:
+      break;
+  }
+  return g;
+}
+
+// shade_hit()'s albedo and normal for a hit on simple geometry g (g.simple), without secondary
+// rays: the rest of its Shading is g's constants and the distance.
+inline void shade_primary(const PrimaryGeometry& g, const Vec3f& direction, const Vec3f& ng,
+                          unsigned prim_id, Vec3f& rho, Vec3f& n) {
+  if (g.face_colors) {
+    const float* c = g.face_colors + 3 * size_t{prim_id};
+    rho = {c[0], c[1], c[2]};
+  } else {
+    rho = g.color;
+  }
+  n = normalize(ng);
+  if (dot(n, direction) > 0.f) n = -1.f * n;
+}
+
 }  // namespace thicket::render::detail

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/camera_rays_inline.h"
 #include "render/vec_math.h"
 
 namespace thicket::render {
@@ -98,21 +99,25 @@ CameraRays::CameraRays(const ThinLensCamera& camera)
   const bool moving =
       close_ > open_ && (velocity_[0] != 0.f || velocity_[1] != 0.f || velocity_[2] != 0.f);
   coherent_ = lens_radius_ == 0.f && !moving;
+  // A closed shutter: generate()'s time is open_ + 0 * time_u for every time_u in [0, 1).
+  fixed_ = lens_radius_ == 0.f && close_ == open_;
+  fixed_time_ = open_ + (close_ - open_) * 0.f;
+  fixed_origin_ = fixed_time_ == 0.f ? eye_ : eye_ + fixed_time_ * velocity_;
 }
 
 void CameraRays::generate(float px, float py, float lens_u, float lens_v, float time_u,
                           Vec3f& origin, Vec3f& direction, float& time) const {
   time = open_ + (close_ - open_) * time_u;
+  const Vec3f eye = time == 0.f ? eye_ : eye_ + time * velocity_;
+  if (lens_radius_ == 0.f) {
+    origin = eye;
+    direction = pinhole_direction(px, py);
+    return;
+  }
   const float x = (px - half_width_) / frame_.focal_pixels;
   const float y = (half_height_ - py) / frame_.focal_pixels;
   // The pinhole direction, unnormalised: unit depth along the view axis.
   const Vec3f d = frame_.forward + x * frame_.right + y * frame_.up;
-  const Vec3f eye = time == 0.f ? eye_ : eye_ + time * velocity_;
-  if (lens_radius_ == 0.f) {
-    origin = eye;
-    direction = normalize(d);
-    return;
-  }
   float dx, dy;
   concentric_disk(lens_u, lens_v, dx, dy);
   const Vec3f lens = (lens_radius_ * dx) * frame_.right + (lens_radius_ * dy) * frame_.up;

@@ -63,12 +63,23 @@ class CameraRays {
   // True when every ray starts at one point at one time (pinhole, no camera motion): the rays of
   // a pixel are then coherent, which Embree's coherent mode exploits.
   bool coherent() const { return coherent_; }
+  // True when every ray starts at fixed_origin() at fixed_time() (pinhole, shutter closed): only
+  // the direction varies, pinhole_direction(px, py), and lens_u, lens_v and time_u are unused.
+  bool fixed() const { return fixed_; }
+  const Vec3f& fixed_origin() const { return fixed_origin_; }
+  float fixed_time() const { return fixed_time_; }
+  // generate()'s direction for a pinhole (lens_radius 0), bit for bit. Defined in
+  // render/camera_rays_inline.h (internal), for the renderer's per-sample loop to inline.
+  inline Vec3f pinhole_direction(float px, float py) const;
 
  private:
   CameraFrame frame_;
   Vec3f eye_, velocity_;
   float half_width_, half_height_, lens_radius_, focus_, open_, close_;
   bool coherent_;
+  bool fixed_;
+  Vec3f fixed_origin_;
+  float fixed_time_;
 };
 
 }  // namespace thicket::render
