@@ -283,11 +283,13 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
 }
 
 // A render without secondary rays needs of a camera hit only its albedo, its normal's side and
-// the extra channels; on geometry without vertex colours, vertex normals, textures or an instance
-// those come from the geometry's constants and the face colours alone. PrimaryGeometry holds
-// them, resolved once for a run of hits on the same geometry, and shade_primary() shades such a
-// hit as shade_hit() does, bit for bit, without its per-hit lookups and branches (a fifth of the
-// primary-ray time on a 1M-triangle mesh, BM_PrimaryRatio in tests/render/render_bench.cpp).
+// the extra channels; on geometry without vertex colours, vertex normals or textures, at the top
+// level or under an instance that does not move, those come from the geometry's constants, the
+// face colours and the instance's normal transform alone. PrimaryGeometry holds them, resolved
+// once for a run of hits on the same geometry, and shade_primary() shades such a hit as
+// shade_hit() does, bit for bit, without its per-hit lookups, branches and transform arithmetic
+// (a fifth of the primary-ray time on a 1M-triangle mesh, BM_PrimaryRatio in
+// tests/render/render_bench.cpp).
 struct PrimaryGeometry {
   unsigned geom_id = RTC_INVALID_GEOMETRY_ID, inst_id = RTC_INVALID_GEOMETRY_ID;
   bool simple = false;                 // false: shade with shade_hit()
@@ -295,6 +297,10 @@ struct PrimaryGeometry {
   Vec3f color{0.f, 0.f, 0.f};
   uint32_t object_id = 0;
   float lambda = 0.f;
+  // Under an instance: the rows of transform_normal()'s cofactor matrix, r1 x r2, r2 x r0 and
+  // r0 x r1 of the instance's (fixed) transform.
+  bool transformed = false;
+  Vec3f cofactor[3] = {};
 };
 
 inline PrimaryGeometry primary_geometry(const Tracer& tracer, unsigned geom_id,
@@ -302,8 +308,21 @@ inline PrimaryGeometry primary_geometry(const Tracer& tracer, unsigned geom_id,
   PrimaryGeometry g;
   g.geom_id = geom_id;
   g.inst_id = inst_id;
-  if (inst_id != RTC_INVALID_GEOMETRY_ID) return g;  // transformed normals: shade_hit()
-  const GeometryRef& ref = tracer.built->top[geom_id];
+  const Instance* inst = nullptr;
+  const GeometryRef* found = &tracer.built->top[geom_id];
+  if (inst_id != RTC_INVALID_GEOMETRY_ID) {
+    inst = tracer.built->top[inst_id].instance;
+    // A moving instance's transform depends on the hit's time: shade_hit().
+    if (inst->transform_end) return g;
+    found = &tracer.built->prototypes[inst->prototype][geom_id];
+    const Transform3x4& m = inst->transform;
+    const Vec3f r0{m[0], m[1], m[2]}, r1{m[4], m[5], m[6]}, r2{m[8], m[9], m[10]};
+    g.transformed = true;
+    g.cofactor[0] = cross(r1, r2);
+    g.cofactor[1] = cross(r2, r0);
+    g.cofactor[2] = cross(r0, r1);
+  }
+  const GeometryRef& ref = *found;
   const auto set = [&](const std::vector<float>& face_colors, const Vec3f& color,
                        uint32_t object_id, float lambda) {
     g.simple = true;
@@ -335,6 +354,7 @@ inline PrimaryGeometry primary_geometry(const Tracer& tracer, unsigned geom_id,
     case GeometryRef::Kind::kNone:
       break;
   }
+  if (inst && inst->object_id != kNoObject) g.object_id = inst->object_id;
   return g;
 }
 
@@ -348,7 +368,9 @@ inline void shade_primary(const PrimaryGeometry& g, const Vec3f& direction, cons
   } else {
     rho = g.color;
   }
-  n = normalize(ng);
+  n = g.transformed ? normalize(Vec3f{dot(g.cofactor[0], ng), dot(g.cofactor[1], ng),
+                                      dot(g.cofactor[2], ng)})
+                    : normalize(ng);
   if (dot(n, direction) > 0.f) n = -1.f * n;
 }
 
