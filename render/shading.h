@@ -288,8 +288,8 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
 // face colours and the instance's normal transform alone. PrimaryGeometry holds them, resolved
 // once for a run of hits on the same geometry, and shade_primary() shades such a hit as
 // shade_hit() does, bit for bit, without its per-hit lookups, branches and transform arithmetic
-// (a fifth of the primary-ray time on a 1M-triangle mesh, BM_PrimaryRatio in
-// tests/render/render_bench.cpp).
+// (on a 1M-triangle mesh, 0.87 -> 0.97-0.99 of a bare Embree loop's primary-ray rate,
+// BM_PrimaryRatio in tests/render/render_bench.cpp, bench/render.md).
 struct PrimaryGeometry {
   unsigned geom_id = RTC_INVALID_GEOMETRY_ID, inst_id = RTC_INVALID_GEOMETRY_ID;
   bool simple = false;                 // false: shade with shade_hit()
