@@ -264,7 +264,7 @@ uint64_t trace_packet(const Tracer& tracer, const SamplePattern& pattern,
         detail::shade_primary(geometry, directions[k],
                               {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, rh.hit.primID[k],
                               rho, n);
-        // max(0, n.l) / pi, as below (0 / pi is 0), without a branch on the leaves' random sides.
+        // max(0, n.l) / pi, as below (0 / pi is 0), without a branch (detail::positive_part).
         const float sun_weight = detail::positive_part(dot(n, tracer.sun_l)) / kPi;
         sums.add_hit(tracer, rho, sun_weight, 1.f, rh.ray.tfar[k], geometry.lambda,
                      geometry.object_id);

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <xmmintrin.h>
 
@@ -373,20 +372,15 @@ inline void shade_primary(const PrimaryGeometry& g, const Vec3f& direction, cons
   n = g.transformed ? normalize(Vec3f{dot(g.cofactor[0], ng), dot(g.cofactor[1], ng),
                                       dot(g.cofactor[2], ng)})
                     : normalize(ng);
-  // Turned to face the ray as shade_hit() turns it (-1 * n: the sign bit flipped, n being
-  // finite), without a branch: on loose leaves either side faces the camera at random, and a
-  // mispredicted branch per hit costs a tenth of the bare loop's time (BM_PrimaryRatio/leaves_1M).
-  const uint32_t flip = static_cast<uint32_t>(dot(n, direction) > 0.f) << 31;
-  for (int i = 0; i < 3; ++i) {
-    uint32_t bits;
-    std::memcpy(&bits, &n[i], sizeof bits);
-    bits ^= flip;
-    std::memcpy(&n[i], &bits, sizeof bits);
-  }
+  // Turned to face the ray as shade_hit() turns it. (Without a branch, by the sign bit in an
+  // SSE register, it cost the mesh more than it gained the leaves, BM_PrimaryRatio.)
+  if (dot(n, direction) > 0.f) n = -1.f * n;
 }
 
 // max(0, x), 0 for a NaN, as `x > 0 ? x : 0` gives it, without a branch (maxss returns its second
-// operand when the comparison fails).
+// operand when the comparison fails): the sun's cosine on loose leaves is positive or not at
+// random, and the branch's mispredictions cost 0.93 -> 0.95 of the bare loop's rate
+// (BM_PrimaryRatio/leaves_1M).
 inline float positive_part(float x) {
   return _mm_cvtss_f32(_mm_max_ss(_mm_set_ss(x), _mm_setzero_ps()));
 }

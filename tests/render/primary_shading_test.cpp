@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "render/camera_rays_inline.h"
@@ -140,6 +142,16 @@ TEST(PrimaryShading, FixedPinholeRaysAreGenerateBitForBit) {
   c.shutter_close = c.shutter_open;
   c.lens_radius = 0.01f;
   EXPECT_FALSE(CameraRays(c).fixed());
+}
+
+// The sun's weight without a branch: max(0, x) as the general path's `x > 0 ? x : 0`, a NaN and
+// -0 included.
+TEST(PrimaryShading, PositivePartIsTheGeneralPathsClamp) {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (float x : {-1.f, -0.f, 0.f, 1e-30f, 2.f, inf, -inf, std::nanf("")}) {
+    const float expected = x > 0.f ? x : 0.f, got = detail::positive_part(x);
+    EXPECT_EQ(std::memcmp(&expected, &got, sizeof got), 0) << x;
+  }
 }
 
 }  // namespace
