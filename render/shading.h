@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <xmmintrin.h>
 
 #include "render/image.h"
 #include "render/lighting.h"
@@ -280,6 +281,108 @@ inline Shading shade_hit(const Tracer& tracer, const Vec3f& origin, const Vec3f&
     }
   }
   return s;
+}
+
+// A render without secondary rays needs of a camera hit only its albedo, its normal's side and
+// the extra channels; on geometry without vertex colours, vertex normals or textures, at the top
+// level or under an instance that does not move, those come from the geometry's constants, the
+// face colours and the instance's normal transform alone. PrimaryGeometry holds them, resolved
+// once for a run of hits on the same geometry, and shade_primary() shades such a hit as
+// shade_hit() does, bit for bit, without its per-hit lookups, branches and transform arithmetic
+// (on a 1M-triangle mesh, 0.87 -> 0.97-0.99 of a bare Embree loop's primary-ray rate,
+// BM_PrimaryRatio in tests/render/render_bench.cpp, bench/render.md).
+struct PrimaryGeometry {
+  unsigned geom_id = RTC_INVALID_GEOMETRY_ID, inst_id = RTC_INVALID_GEOMETRY_ID;
+  bool simple = false;                 // false: shade with shade_hit()
+  const float* face_colors = nullptr;  // 3 per primitive, or null for `color`
+  Vec3f color{0.f, 0.f, 0.f};
+  uint32_t object_id = 0;
+  float lambda = 0.f;
+  // Under an instance: the rows of transform_normal()'s cofactor matrix, r1 x r2, r2 x r0 and
+  // r0 x r1 of the instance's (fixed) transform.
+  bool transformed = false;
+  Vec3f cofactor[3] = {};
+};
+
+inline PrimaryGeometry primary_geometry(const Tracer& tracer, unsigned geom_id,
+                                        unsigned inst_id) {
+  PrimaryGeometry g;
+  g.geom_id = geom_id;
+  g.inst_id = inst_id;
+  const Instance* inst = nullptr;
+  const GeometryRef* found = &tracer.built->top[geom_id];
+  if (inst_id != RTC_INVALID_GEOMETRY_ID) {
+    inst = tracer.built->top[inst_id].instance;
+    // A moving instance's transform depends on the hit's time: shade_hit().
+    if (inst->transform_end) return g;
+    found = &tracer.built->prototypes[inst->prototype][geom_id];
+    const Transform3x4& m = inst->transform;
+    const Vec3f r0{m[0], m[1], m[2]}, r1{m[4], m[5], m[6]}, r2{m[8], m[9], m[10]};
+    g.transformed = true;
+    g.cofactor[0] = cross(r1, r2);
+    g.cofactor[1] = cross(r2, r0);
+    g.cofactor[2] = cross(r0, r1);
+  }
+  const GeometryRef& ref = *found;
+  const auto set = [&](const std::vector<float>& face_colors, const Vec3f& color,
+                       uint32_t object_id, float lambda) {
+    g.simple = true;
+    g.face_colors = face_colors.empty() ? nullptr : face_colors.data();
+    g.color = color;
+    g.object_id = object_id;
+    g.lambda = lambda;
+  };
+  switch (ref.kind) {
+    case GeometryRef::Kind::kTriangles: {
+      const TriangleMesh& m = *ref.triangles;
+      // triangle_albedo(): face colours first, then vertex colours (interpolated: shade_hit()).
+      if (ref.texture || !m.vertex_normals.empty() ||
+          (m.face_colors.empty() && !m.vertex_colors.empty())) {
+        break;
+      }
+      set(m.face_colors, m.color, m.object_id, m.lambda);
+      break;
+    }
+    case GeometryRef::Kind::kQuads:
+      if (ref.texture || !ref.quads->vertex_normals.empty()) break;
+      set(ref.quads->face_colors, ref.quads->color, ref.quads->object_id, ref.quads->lambda);
+      break;
+    case GeometryRef::Kind::kCurves:  // the radius matters to secondary rays only
+      set(ref.curves->segment_colors, ref.curves->color, ref.curves->object_id,
+          ref.curves->lambda);
+      break;
+    case GeometryRef::Kind::kInstance:
+    case GeometryRef::Kind::kNone:
+      break;
+  }
+  if (inst && inst->object_id != kNoObject) g.object_id = inst->object_id;
+  return g;
+}
+
+// shade_hit()'s albedo and normal for a hit on simple geometry g (g.simple), without secondary
+// rays: the rest of its Shading is g's constants and the distance.
+inline void shade_primary(const PrimaryGeometry& g, const Vec3f& direction, const Vec3f& ng,
+                          unsigned prim_id, Vec3f& rho, Vec3f& n) {
+  if (g.face_colors) {
+    const float* c = g.face_colors + 3 * size_t{prim_id};
+    rho = {c[0], c[1], c[2]};
+  } else {
+    rho = g.color;
+  }
+  n = g.transformed ? normalize(Vec3f{dot(g.cofactor[0], ng), dot(g.cofactor[1], ng),
+                                      dot(g.cofactor[2], ng)})
+                    : normalize(ng);
+  // Turned to face the ray as shade_hit() turns it. (Without a branch, by the sign bit in an
+  // SSE register, it cost the mesh more than it gained the leaves, BM_PrimaryRatio.)
+  if (dot(n, direction) > 0.f) n = -1.f * n;
+}
+
+// max(0, x), 0 for a NaN, as `x > 0 ? x : 0` gives it, without a branch (maxss returns its second
+// operand when the comparison fails): the sun's cosine on loose leaves is positive or not at
+// random, and the branch's mispredictions cost 0.93 -> 0.95 of the bare loop's rate
+// (BM_PrimaryRatio/leaves_1M).
+inline float positive_part(float x) {
+  return _mm_cvtss_f32(_mm_max_ss(_mm_set_ss(x), _mm_setzero_ps()));
 }
 
 }  // namespace thicket::render::detail
