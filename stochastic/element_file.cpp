@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "files/atomic_file.h"
+#include "files/mapped_read.h"
 #include "stochastic/contrast.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
@@ -705,92 +706,97 @@ ElementFile::ElementFile(const std::string& path) : path_(path) {
   // No read-ahead: pages are brought in only when a prefix asks for them (prefix() advises
   // the ranges it will read), so the excluded tail is not read from disk either.
   ::madvise(map, size_, MADV_RANDOM);
+  // Guarded as every read of the mapping is: the file may shrink between fstat and the reads.
   try {
-    const unsigned char* h = data_;
-    if (std::memcmp(h, kMagic, 8) != 0) fail("not a thicket element file (bad magic)");
-    const uint32_t version = get<uint32_t>(h + 8);
-    if (version < 1 || version > kVersion) {
-      fail("format version " + std::to_string(version) + ", this reader reads versions 1 to " +
-           std::to_string(kVersion));
-    }
-    const size_t checksummed = version == 1 ? kHeaderChecksummedV1 : kHeaderChecksummed;
-    if (get<uint64_t>(h + checksummed) != checksum(h, checksummed, 0)) {
-      fail("header checksum mismatch: the header is corrupted");
-    }
-    // Reserved: bytes 96-119 from version 2 on, 104-119 from version 4 (which uses 96-103).
-    bool reserved_zero = true;
-    for (size_t k = version >= 4 ? 104 : 96; k < kHeaderChecksummed && version >= 2; ++k) {
-      reserved_zero &= h[k] == 0;
-    }
-    if (get<uint32_t>(h + 12) != kHeaderBytes || (version == 1 && get<uint32_t>(h + 52) != 0) ||
-        !reserved_zero) {
-      fail("malformed header (header size or reserved field)");
-    }
-    const uint64_t n = get<uint64_t>(h + 16), v = get<uint64_t>(h + 24), t = get<uint64_t>(h + 32);
-    const uint32_t g = get<uint32_t>(h + 40), c = get<uint32_t>(h + 44);
-    const uint32_t order = get<uint32_t>(h + 48);
-    // Version 1 has no curves: its bytes 52 (reserved) and 80 (the header checksum) mean
-    // something else.
-    const uint32_t basis = version == 1 ? 0 : get<uint32_t>(h + 52);
-    const uint64_t points = version == 1 ? 0 : get<uint64_t>(h + 80);
-    const uint64_t segments = version == 1 ? 0 : get<uint64_t>(h + 88);
-    // Version 4's card sections and texture record (none before).
-    const uint32_t cards = version >= 4 ? get<uint32_t>(h + 96) : 0;
-    const uint32_t texture_bytes = version >= 4 ? get<uint32_t>(h + 100) : 0;
-    if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || points > kMaxCount ||
-        segments > kMaxCount) {
-      fail("counts out of range: " + std::to_string(n) + " elements, " + std::to_string(v) +
-           " vertices, " + std::to_string(t) + " triangles, " + std::to_string(points) +
-           " curve points, " + std::to_string(segments) + " curve segments (at most 2^32 - 1)");
-    }
-    if (c < 1) fail("chunk size 0");
-    if (order > static_cast<uint32_t>(PriorityOrderKind::other)) {
-      fail("unknown priority order kind " + std::to_string(order));
-    }
-    if (basis > static_cast<uint32_t>(CurveBasis::bspline)) {
-      fail("unknown curve basis " + std::to_string(basis));
-    }
-    if ((points == 0) != (segments == 0)) {
-      fail(std::to_string(points) + " curve control points but " + std::to_string(segments) +
-           " curve segments (both or neither are zero)");
-    }
-    check_card_fields(cards, texture_bytes, [this](const std::string& what) { fail(what); });
-    // The layout follows from the counts alone: check it against the real size before any
-    // count is used to allocate or index.
-    const Layout l = layout_of(version, n, v, t, g, c, points, segments, cards, texture_bytes);
-    const uint64_t recorded = get<uint64_t>(h + 64);
-    if (recorded != l.total) {
-      fail("header records " + std::to_string(recorded) + " bytes, its counts need " +
-           std::to_string(l.total));
-    }
-    if (size_ < l.total) {
-      fail("truncated: " + std::to_string(size_) + " bytes, the header's counts (" +
-           std::to_string(n) + " elements, " + std::to_string(v) + " vertices, " +
-           std::to_string(t) + " triangles, " + std::to_string(points) + " curve points, " +
-           std::to_string(segments) + " curve segments) need " + std::to_string(l.total));
-    }
-    if (size_ > l.total) {
-      fail(std::to_string(size_ - l.total) + " unexpected bytes past the end of the data");
-    }
-    if (get<uint64_t>(h + 72) != checksum(data_ + l.statistics, l.statistics_bytes, 0)) {
-      fail("statistics checksum mismatch: the file is corrupted");
-    }
-    version_ = version;
-    n_ = n, v_ = v, t_ = t, g_ = g, c_ = c, p_ = points, s_ = segments;
-    order_ = static_cast<PriorityOrderKind>(order);
-    basis_ = static_cast<CurveBasis>(basis);
-    order_seed_ = get<uint64_t>(h + 56);
-    table_offset_ = l.table;
-    curves_ = l.curves;
-    std::copy(std::begin(l.section), std::end(l.section), section_);
-
-    read_statistics(path_, data_ + l.statistics, n, g, version, statistics_);
-    texture_ = read_texture(path_, data_ + l.texture, texture_bytes);
-    bytes_touched_ = kHeaderBytes + l.statistics_bytes;
+    read_guarded([&] { read_header_and_statistics(); });
   } catch (...) {
     release();
     throw;
   }
+}
+
+void ElementFile::read_header_and_statistics() {
+  const unsigned char* h = data_;
+  if (std::memcmp(h, kMagic, 8) != 0) fail("not a thicket element file (bad magic)");
+  const uint32_t version = get<uint32_t>(h + 8);
+  if (version < 1 || version > kVersion) {
+    fail("format version " + std::to_string(version) + ", this reader reads versions 1 to " +
+         std::to_string(kVersion));
+  }
+  const size_t checksummed = version == 1 ? kHeaderChecksummedV1 : kHeaderChecksummed;
+  if (get<uint64_t>(h + checksummed) != checksum(h, checksummed, 0)) {
+    fail("header checksum mismatch: the header is corrupted");
+  }
+  // Reserved: bytes 96-119 from version 2 on, 104-119 from version 4 (which uses 96-103).
+  bool reserved_zero = true;
+  for (size_t k = version >= 4 ? 104 : 96; k < kHeaderChecksummed && version >= 2; ++k) {
+    reserved_zero &= h[k] == 0;
+  }
+  if (get<uint32_t>(h + 12) != kHeaderBytes || (version == 1 && get<uint32_t>(h + 52) != 0) ||
+      !reserved_zero) {
+    fail("malformed header (header size or reserved field)");
+  }
+  const uint64_t n = get<uint64_t>(h + 16), v = get<uint64_t>(h + 24), t = get<uint64_t>(h + 32);
+  const uint32_t g = get<uint32_t>(h + 40), c = get<uint32_t>(h + 44);
+  const uint32_t order = get<uint32_t>(h + 48);
+  // Version 1 has no curves: its bytes 52 (reserved) and 80 (the header checksum) mean
+  // something else.
+  const uint32_t basis = version == 1 ? 0 : get<uint32_t>(h + 52);
+  const uint64_t points = version == 1 ? 0 : get<uint64_t>(h + 80);
+  const uint64_t segments = version == 1 ? 0 : get<uint64_t>(h + 88);
+  // Version 4's card sections and texture record (none before).
+  const uint32_t cards = version >= 4 ? get<uint32_t>(h + 96) : 0;
+  const uint32_t texture_bytes = version >= 4 ? get<uint32_t>(h + 100) : 0;
+  if (n >= kMaxCount || v > kMaxCount || t > kMaxCount || points > kMaxCount ||
+      segments > kMaxCount) {
+    fail("counts out of range: " + std::to_string(n) + " elements, " + std::to_string(v) +
+         " vertices, " + std::to_string(t) + " triangles, " + std::to_string(points) +
+         " curve points, " + std::to_string(segments) + " curve segments (at most 2^32 - 1)");
+  }
+  if (c < 1) fail("chunk size 0");
+  if (order > static_cast<uint32_t>(PriorityOrderKind::other)) {
+    fail("unknown priority order kind " + std::to_string(order));
+  }
+  if (basis > static_cast<uint32_t>(CurveBasis::bspline)) {
+    fail("unknown curve basis " + std::to_string(basis));
+  }
+  if ((points == 0) != (segments == 0)) {
+    fail(std::to_string(points) + " curve control points but " + std::to_string(segments) +
+         " curve segments (both or neither are zero)");
+  }
+  check_card_fields(cards, texture_bytes, [this](const std::string& what) { fail(what); });
+  // The layout follows from the counts alone: check it against the real size before any
+  // count is used to allocate or index.
+  const Layout l = layout_of(version, n, v, t, g, c, points, segments, cards, texture_bytes);
+  const uint64_t recorded = get<uint64_t>(h + 64);
+  if (recorded != l.total) {
+    fail("header records " + std::to_string(recorded) + " bytes, its counts need " +
+         std::to_string(l.total));
+  }
+  if (size_ < l.total) {
+    fail("truncated: " + std::to_string(size_) + " bytes, the header's counts (" +
+         std::to_string(n) + " elements, " + std::to_string(v) + " vertices, " + std::to_string(t) +
+         " triangles, " + std::to_string(points) + " curve points, " + std::to_string(segments) +
+         " curve segments) need " + std::to_string(l.total));
+  }
+  if (size_ > l.total) {
+    fail(std::to_string(size_ - l.total) + " unexpected bytes past the end of the data");
+  }
+  if (get<uint64_t>(h + 72) != checksum(data_ + l.statistics, l.statistics_bytes, 0)) {
+    fail("statistics checksum mismatch: the file is corrupted");
+  }
+  version_ = version;
+  n_ = n, v_ = v, t_ = t, g_ = g, c_ = c, p_ = points, s_ = segments;
+  order_ = static_cast<PriorityOrderKind>(order);
+  basis_ = static_cast<CurveBasis>(basis);
+  order_seed_ = get<uint64_t>(h + 56);
+  table_offset_ = l.table;
+  curves_ = l.curves;
+  std::copy(std::begin(l.section), std::end(l.section), section_);
+
+  read_statistics(path_, data_ + l.statistics, n, g, version, statistics_);
+  texture_ = read_texture(path_, data_ + l.texture, texture_bytes);
+  bytes_touched_ = kHeaderBytes + l.statistics_bytes;
 }
 
 ElementFile::~ElementFile() { release(); }
@@ -804,10 +810,29 @@ void ElementFile::release() noexcept {
 
 void ElementFile::check_not_truncated() const {
   struct stat info;
-  if (fd_ >= 0 && ::fstat(fd_, &info) == 0 && static_cast<size_t>(info.st_size) < size_) {
-    fail("truncated while in use (" + std::to_string(info.st_size) + " of " +
-         std::to_string(size_) + " bytes): write a new file and rename it over the old one "
-         "instead");
+  if (shrunk_ ||
+      (fd_ >= 0 && ::fstat(fd_, &info) == 0 && static_cast<size_t>(info.st_size) < size_)) {
+    fail_shrunk();
+  }
+}
+
+void ElementFile::fail_shrunk() const {
+  struct stat info;
+  const std::string now = fd_ >= 0 && ::fstat(fd_, &info) == 0
+                              ? std::to_string(info.st_size) + " of "
+                              : std::string("less than ");
+  fail("truncated while in use (" + now + std::to_string(size_) +
+       " bytes): write a new file and rename it over the old one instead");
+}
+
+void ElementFile::read_guarded(void (*read)(void*), void* context) {
+  // The file shrunk before the read is found without touching a page; the guard catches the
+  // rest, a shrinking during the read. The whole mapping is declared: any page of it may be one
+  // the file no longer backs.
+  check_not_truncated();
+  if (!files::guarded_mapped_read(data_, size_, read, context)) {
+    shrunk_ = true;
+    fail_shrunk();
   }
 }
 
@@ -833,7 +858,8 @@ ElementFile::ElementFile(ElementFile&& o) noexcept
       table_offset_(o.table_offset_),
       chunk_verified_(std::move(o.chunk_verified_)),
       chunks_verified_(o.chunks_verified_),
-      bytes_touched_(o.bytes_touched_) {
+      bytes_touched_(o.bytes_touched_),
+      shrunk_(o.shrunk_) {
   std::copy(std::begin(o.section_), std::end(o.section_), section_);
 }
 
@@ -857,6 +883,7 @@ ElementFile& ElementFile::operator=(ElementFile&& o) noexcept {
     chunk_verified_ = std::move(o.chunk_verified_);
     chunks_verified_ = o.chunks_verified_;
     bytes_touched_ = o.bytes_touched_;
+    shrunk_ = o.shrunk_;
   }
   return *this;
 }
@@ -1064,13 +1091,12 @@ AggregateView ElementFile::prefix(size_t count) {
 }
 
 AggregateView ElementFile::range(size_t first, size_t count) {
-  check_not_truncated();
   if (first > n_ || count > n_ - first) {
     throw std::invalid_argument(path_ + ": elements " + std::to_string(first) + " to " +
                                 std::to_string(first + count) + ", the file has " +
                                 std::to_string(n_));
   }
-  verify_chunks(first / c_, (first + count + c_ - 1) / c_);
+  read_guarded([&] { verify_chunks(first / c_, (first + count + c_ - 1) / c_); });
   AggregateView view;
   view.total_elements = n_;
   view.first = first;

@@ -72,6 +72,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "stochastic/aggregate.h"
@@ -198,6 +199,19 @@ class ElementFile {
 
   ElementFileCounters counters() const;
 
+  // Runs read(), which reads views of this file, so that the file shrinking under its mapping
+  // meanwhile (truncated in place by another program: the kernel's SIGBUS on the pages past the
+  // new end) throws ElementFileError naming the file instead of killing the process
+  // (files/mapped_read.h). read() must not hold locks or start parallel work that reads the
+  // views, since the fault leaves it without running its destructors (what it allocated is
+  // lost); a file found shrunk stays an error for every later read. prefix(), range() and the
+  // constructor guard their own reads; this is for the reads of the views they return.
+  template <class Read>
+  void read_guarded(Read&& read) {
+    read_guarded([](void* r) { (*static_cast<std::remove_reference_t<Read>*>(r))(); },
+                 const_cast<void*>(static_cast<const void*>(&read)));
+  }
+
  private:
   void verify_chunk(size_t chunk);
   void verify_chunks(size_t first, size_t end);  // chunks [first, end) not verified yet
@@ -205,11 +219,14 @@ class ElementFile {
   const float* float_section(int section) const;   // null for an absent section
   [[noreturn]] void fail(const std::string& what) const;
   void release() noexcept;
-  // Throws ElementFileError when the file shrank since it was opened: the mapping's pages past
-  // the new end would raise SIGBUS when read. Checked before each read, so a file truncated
-  // between the frames of a render is an error naming it; one truncated during a read still
-  // kills the process (memory mapping has no other answer).
+  // Throws ElementFileError when the file shrank since it was opened (or a guarded read found
+  // it shrunk): the mapping's pages past the new end would raise SIGBUS when read. Checked
+  // before each read, so a file truncated between the frames of a render is an error before
+  // any page is touched; one truncated during a read is caught by the guard (read_guarded).
   void check_not_truncated() const;
+  void read_guarded(void (*read)(void*), void* context);
+  void read_header_and_statistics();  // the constructor's checks, guarded
+  [[noreturn]] void fail_shrunk() const;
 
   std::string path_;
   int fd_ = -1;  // kept open to see whether the file shrinks under the mapping
@@ -229,6 +246,7 @@ class ElementFile {
   std::vector<bool> chunk_verified_;  // one per chunk, sized on the first read
   size_t chunks_verified_ = 0;        // how many are true
   size_t bytes_touched_ = 0;
+  bool shrunk_ = false;  // a guarded read faulted: the mapping is no longer whole
 };
 
 }  // namespace thicket::stochastic

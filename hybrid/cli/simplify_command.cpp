@@ -234,30 +234,44 @@ int simplify_mesh(const Options& o, const std::string& cache) {
       settings.lambda = o.lambda;
       settings.alpha = std::sqrt(o.lambda);  // Eq 22: no renderer limit is known here
     }
-    // From an element file only the prefix this lambda needs is read.
-    stochastic::AggregateView view;
-    try {
-      view = object.element_file
-                 ? object.element_file->prefix_for(settings.lambda, settings.transition)
-                 : stochastic::view_of(object.aggregate);
-    } catch (const stochastic::ElementFileError& e) {
-      throw InputError(e.what());  // a corrupted chunk is the file's fault, found when read
-    }
+    // From an element file only the prefix this lambda needs is read, guarded: the view points
+    // into its mapping, which a truncation of the file would turn into a SIGBUS.
     // An asset stored patch by patch (a hair model) keeps the same fraction of every patch; a
     // plain prefix would be its first patches whole and nothing of the rest.
     const bool patched = object.patch_count() > 1;
-    stochastic::SimplifiedAggregate s =
-        patched ? stochastic::simplify_patches(
-                      view, object.patch_offsets,
-                      std::vector<stochastic::PatchLevel>(object.patch_count(),
-                                                          {settings.lambda, settings.alpha}),
-                      object.statistics, settings)
-                : stochastic::simplify(view, object.statistics, settings);
-    plan["thicket"]["aggregate"] = {{"lambda", settings.lambda}, {"alpha", settings.alpha},
-                                    {"elements", s.elements_rendered}, {"of", object.element_count()}};
-    std::cerr << "aggregate: " << object.element_count() << " -> " << s.elements_rendered
+    SimplifiedPart aggregate;
+    size_t elements_rendered = 0;
+    auto simplify = [&] {
+      const stochastic::AggregateView view =
+          object.element_file
+              ? object.element_file->prefix_for(settings.lambda, settings.transition)
+              : stochastic::view_of(object.aggregate);
+      stochastic::SimplifiedAggregate s =
+          patched ? stochastic::simplify_patches(
+                        view, object.patch_offsets,
+                        std::vector<stochastic::PatchLevel>(object.patch_count(),
+                                                            {settings.lambda, settings.alpha}),
+                        object.statistics, settings)
+                  : stochastic::simplify(view, object.statistics, settings);
+      elements_rendered = s.elements_rendered;
+      aggregate = aggregate_part(std::move(s), view, !patched);
+    };
+    try {
+      if (object.element_file) {
+        object.element_file->read_guarded(simplify);
+      } else {
+        simplify();
+      }
+    } catch (const stochastic::ElementFileError& e) {
+      throw InputError(e.what());  // a corrupted or truncated file's fault, found when read
+    }
+    plan["thicket"]["aggregate"] = {{"lambda", settings.lambda},
+                                    {"alpha", settings.alpha},
+                                    {"elements", elements_rendered},
+                                    {"of", object.element_count()}};
+    std::cerr << "aggregate: " << object.element_count() << " -> " << elements_rendered
               << " elements (lambda " << settings.lambda << ")\n";
-    parts.push_back(aggregate_part(std::move(s), view, !patched));
+    parts.push_back(std::move(aggregate));
   }
   write_simplified(o.out, parts, object.color, hair_out, false, plan);
   return 0;

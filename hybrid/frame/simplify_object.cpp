@@ -158,14 +158,26 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
   // The asset's measured share of secondary rays for its kept elements (occluder calibration),
   // or the model's sqrt(lambda) when it has none.
   s.occluder_share = stochastic::calibrated_share(o.statistics.kept_shares, a.lambda);
-  const stochastic::AggregateView view = elements_for(o, s, false);
-  a.elements_read = a.elements_rendered = a.occluder_elements = 0;
-  a.occluder_weight = 0;
-  const bool occluders = settings.occluders && o.has_triangle_elements();
-  if (a.patches.empty()) {
-    simplify_whole(o, s, view, occluders, a, out);
-  } else {
-    simplify_by_patch(o, s, view, occluders, a, out);
+  auto simplify = [&] {
+    const stochastic::AggregateView view = elements_for(o, s, false);
+    a.elements_read = a.elements_rendered = a.occluder_elements = 0;
+    a.occluder_weight = 0;
+    const bool occluders = settings.occluders && o.has_triangle_elements();
+    if (a.patches.empty()) {
+      simplify_whole(o, s, view, occluders, a, out);
+    } else {
+      simplify_by_patch(o, s, view, occluders, a, out);
+    }
+  };
+  if (!o.element_file) return simplify();
+  // The views point into the element file's mapping, read here and nowhere else (the parts
+  // hold copies): a file truncated while this runs is an error naming it, not a SIGBUS. This
+  // runs on one thread (objects are simplified in parallel, each by one task), as the guard
+  // requires.
+  try {
+    o.element_file->read_guarded(simplify);
+  } catch (const stochastic::ElementFileError& e) {
+    throw InputError(e.what());
   }
 }
 

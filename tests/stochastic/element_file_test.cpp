@@ -658,3 +658,50 @@ TEST_F(ElementFileTest, ColoursAndStatisticsThatAreNotFiniteAreRefusedDespiteThe
 
 }  // namespace
 }  // namespace thicket::stochastic
+
+namespace thicket::stochastic {
+namespace {
+
+// The window check_not_truncated cannot close: the file shrinks after the frame's read began.
+// The views point into the mapping, so without the guard the loop below dies of SIGBUS.
+TEST_F(ElementFileTest, ATruncationDuringAGuardedReadIsAnErrorNotSigbus) {
+  const std::string p = pack("leaves.thk", 20000, 1000);
+  const auto bytes = fs::file_size(p);
+  ElementFile file(p);
+  const AggregateView view = file.prefix(file.element_count());  // verified, as a frame does
+  double sum = 0;
+  try {
+    file.read_guarded([&] {
+      fs::resize_file(p, 128);  // another program rewrites the file in place meanwhile
+      for (size_t e = 0; e < view.available; ++e) sum += view.colors[e][0];
+    });
+    FAIL() << "a truncated file was read to its end (sum " << sum << ")";
+  } catch (const ElementFileError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  p + ": truncated while in use (128 of " + std::to_string(bytes) + " bytes)", 0),
+              0u)
+        << e.what();
+  }
+  // Found shrunk, the mapping is never trusted again, even once the file has its size back.
+  fs::resize_file(p, bytes);
+  EXPECT_THROW(file.prefix(10), ElementFileError);
+  EXPECT_THROW(file.read_guarded([] {}), ElementFileError);
+}
+
+TEST_F(ElementFileTest, AGuardedReadOfAWholeFileRunsToItsEnd) {
+  ElementFile file(pack("leaves.thk"));
+  const AggregateView view = file.prefix(file.element_count());
+  double sum = 0, expected = 0;
+  file.read_guarded([&] {
+    for (size_t e = 0; e < view.available; ++e) sum += view.colors[e][0];
+  });
+  for (const Color& c : aggregate_.colors) expected += c[0];
+  EXPECT_EQ(sum, expected);  // the same elements in the same order: the same bits
+  // An exception from the read passes through, and the file stays usable.
+  EXPECT_THROW(file.read_guarded([] { throw std::out_of_range("from the read"); }),
+               std::out_of_range);
+  EXPECT_EQ(file.prefix(10).available, 10u);
+}
+
+}  // namespace
+}  // namespace thicket::stochastic
