@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -94,6 +95,19 @@ class Reader {
     } else if constexpr (std::is_integral_v<T>) {
       if (!v.is_number_integer() || (std::is_unsigned_v<T> && v.get<long long>() < 0)) {
         fail(key, std::is_unsigned_v<T> ? "must be a non-negative integer" : "must be an integer");
+      }
+      // Within T before the conversion, which wraps ("spp": 4294967300 would read as 4): the
+      // JSON value is compared exactly, as an unsigned or a signed 64-bit integer.
+      const bool fits = v.is_number_unsigned()
+                            ? v.get<uint64_t>() <= uint64_t(std::numeric_limits<T>::max())
+                            : v.get<int64_t>() >= int64_t(std::numeric_limits<T>::min()) &&
+                                  (std::is_unsigned_v<T> ||
+                                   v.get<int64_t>() <= int64_t(std::numeric_limits<T>::max()));
+      if (!fits) {
+        // A key's own range, where it has one inside T, says what it takes.
+        if (k.max <= double(std::numeric_limits<T>::max())) fail(key, k.range_error);
+        fail(key, "is " + v.dump() + ", beyond the largest integer it takes (" +
+                      std::to_string(std::numeric_limits<T>::max()) + ")");
       }
       value = v.get<T>();
       check_range(k, key, v.get<double>());
