@@ -3,6 +3,7 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -10,9 +11,10 @@
 #include <sstream>
 
 #include "hybrid/input_error.h"
+#include "hybrid/io/detail/mesh_import_formats.h"
 #include "hybrid/io/gltf_import.h"
 #include "hybrid/io/obj_numbers.h"
-#include "hybrid/io/detail/mesh_import_formats.h"
+#include "hybrid/io/polygon_triangulation.h"
 #include "hybrid/io/srgb.h"
 #include "hybrid/io/weld.h"
 #include "stochastic/contrast.h"
@@ -101,9 +103,11 @@ std::vector<GroupTexture> obj_material_textures(const std::string& path,
 }
 
 TriangleSoup load_obj(const std::string& path) {
-  const bool colored = check_obj_numbers(path);
+  std::vector<uint32_t> face_corners;  // the true counts (num_face_vertices is a byte)
+  const bool colored = check_obj_numbers(path, &face_corners);
   tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
+  // Polygons are triangulated here (polygon_triangulation.h), not by tinyobjloader's fan.
+  config.triangulate = false;
   // "v x y z r g b": tinyobjloader gives a vertex without one 1 1 1, so colours are kept only
   // when every vertex line has them (check_obj_numbers).
   config.vertex_color = true;
@@ -135,41 +139,64 @@ TriangleSoup load_obj(const std::string& path) {
     soup.group_names.push_back("(no material)");
     soup.group_textures = obj_material_textures(path, materials);
   }
+  size_t file_face = 0;  // the face's number among the file's faces (face_corners)
   for (const auto& shape : reader.GetShapes()) {
     const auto& mesh = shape.mesh;
-    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
-      if (mesh.num_face_vertices[f] != 3) {
-        throw InputError(path + ": face " + std::to_string(f + 1) +
-                         (shape.name.empty() ? "" : " of '" + shape.name + "'") +
-                         " could not be triangulated");
+    size_t first = 0;  // the face's first corner in mesh.indices
+    std::vector<std::array<double, 3>> corners;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++file_face) {
+      const std::string face = path + ": face " + std::to_string(f + 1) +
+                               (shape.name.empty() ? "" : " of '" + shape.name + "'");
+      // tinyobjloader's count is the true one modulo 256; the file's line says the rest.
+      if (file_face >= face_corners.size() ||
+          face_corners[file_face] % 256 != mesh.num_face_vertices[f] ||
+          first + face_corners[file_face] > mesh.indices.size()) {
+        throw InputError(face + ": its corners do not match the file's face lines");
       }
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.indices[3 * f + k].vertex_index;
+      const size_t n = face_corners[file_face];
+      corners.clear();
+      for (size_t k = 0; k < n; ++k) {
+        const int v = mesh.indices[first + k].vertex_index;
         if (v < 0 || static_cast<size_t>(v) >= vertex_count) {
-          throw InputError(path + ": face " + std::to_string(f + 1) +
-                           (shape.name.empty() ? "" : " of '" + shape.name + "'") +
-                           " uses vertex " + std::to_string(v + 1) + " of " +
+          throw InputError(face + " uses vertex " + std::to_string(v + 1) + " of " +
                            std::to_string(vertex_count));
         }
-        soup.indices.push_back(static_cast<uint32_t>(v));
-        const int n = mesh.indices[3 * f + k].normal_index;
-        const int t = mesh.indices[3 * f + k].texcoord_index;
-        normals = normals && n >= 0;
-        texcoords = texcoords && t >= 0;
-        if (normals) soup.normal_indices.push_back(static_cast<uint32_t>(n));
-        if (texcoords) soup.texcoord_indices.push_back(static_cast<uint32_t>(t));
+        const float* x = &attrib.vertices[3 * size_t(v)];
+        corners.push_back({x[0], x[1], x[2]});
       }
+      std::vector<std::array<uint32_t, 3>> triangles;
+      try {
+        triangles = triangulate_polygon(corners);
+      } catch (const std::length_error& e) {
+        throw InputError(face + ": " + e.what());
+      }
+      uint32_t group = 0;
+      const float* kd = nullptr;
       if (has_materials) {
         const int m = mesh.material_ids[f];
         const bool valid = m >= 0 && static_cast<size_t>(m) < materials.size();
-        const uint32_t group = valid ? static_cast<uint32_t>(m)
-                                     : static_cast<uint32_t>(materials.size());
-        soup.face_groups.push_back(group);
+        group = valid ? static_cast<uint32_t>(m) : static_cast<uint32_t>(materials.size());
         // MTL diffuse colours are taken as linear albedo.
-        const float* kd = valid ? materials[m].diffuse : nullptr;
-        soup.face_colors.insert(soup.face_colors.end(),
-                                {kd ? kd[0] : 0.5f, kd ? kd[1] : 0.5f, kd ? kd[2] : 0.5f});
+        kd = valid ? materials[m].diffuse : nullptr;
       }
+      for (const auto& triangle : triangles) {
+        for (uint32_t k : triangle) {
+          const tinyobj::index_t& corner = mesh.indices[first + k];
+          soup.indices.push_back(static_cast<uint32_t>(corner.vertex_index));
+          normals = normals && corner.normal_index >= 0;
+          texcoords = texcoords && corner.texcoord_index >= 0;
+          if (normals) soup.normal_indices.push_back(static_cast<uint32_t>(corner.normal_index));
+          if (texcoords) {
+            soup.texcoord_indices.push_back(static_cast<uint32_t>(corner.texcoord_index));
+          }
+        }
+        if (has_materials) {
+          soup.face_groups.push_back(group);
+          soup.face_colors.insert(soup.face_colors.end(),
+                                  {kd ? kd[0] : 0.5f, kd ? kd[1] : 0.5f, kd ? kd[2] : 0.5f});
+        }
+      }
+      first += n;
     }
   }
   if (normals) {

@@ -19,6 +19,7 @@
 
 #include "hybrid/input_error.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
+#include "hybrid/io/polygon_triangulation.h"
 #include "hybrid/io/srgb.h"
 
 namespace thicket::hybrid {
@@ -234,8 +235,8 @@ bool read_ply(std::istream& is, PlyContents& out) {
   return !is.fail();
 }
 
-// The soup of a file's polygons (fan-triangulated), its colours decoded to linear, its groups
-// numbered densely in the order of their ids.
+// The soup of a file's polygons (triangulated: polygon_triangulation.h), its colours decoded to
+// linear, its groups numbered densely in the order of their ids.
 TriangleSoup to_soup(const std::string& path, const PlyContents& in) {
   const auto& points = in.points;
   const auto& polygons = in.polygons;
@@ -288,9 +289,19 @@ TriangleSoup to_soup(const std::string& path, const PlyContents& in) {
     }
     const std::array<float, 3> color =
         per_face ? linear(in.face_colors[f]) : std::array<float, 3>{0, 0, 0};
-    for (size_t k = 1; k + 1 < polygon.size(); ++k) {  // fan triangulation
-      const size_t corners[3] = {polygon[0], polygon[k], polygon[k + 1]};
-      for (size_t v : corners) soup.indices.push_back(static_cast<uint32_t>(v));
+    std::vector<std::array<double, 3>> corners;
+    corners.reserve(polygon.size());
+    for (size_t index : polygon) {
+      corners.push_back({points[index].x(), points[index].y(), points[index].z()});
+    }
+    std::vector<std::array<uint32_t, 3>> triangles;
+    try {
+      triangles = triangulate_polygon(corners);
+    } catch (const std::length_error& e) {
+      throw InputError(path + ": face " + std::to_string(f) + ": " + e.what());
+    }
+    for (const auto& triangle : triangles) {
+      for (uint32_t k : triangle) soup.indices.push_back(static_cast<uint32_t>(polygon[k]));
       if (per_face) soup.face_colors.insert(soup.face_colors.end(), color.begin(), color.end());
       if (grouped) soup.face_groups.push_back(dense_group.at(in.face_groups[f]));
     }

@@ -68,7 +68,7 @@ void check_material_library(const std::string& obj, const std::string& name, siz
 
 }  // namespace
 
-bool check_obj_numbers(const std::string& path) {
+bool check_obj_numbers(const std::string& path, std::vector<uint32_t>* face_corners) {
   std::ifstream in(path);
   bool all_colored = true;
   std::string text, keyword, token;
@@ -94,13 +94,17 @@ bool check_obj_numbers(const std::string& path) {
       while (tokens >> token) check_material_library(path, token, line);
     }
   }
+  if (face_corners) face_corners->clear();
   for (const auto& [line, face] : faces) {
     std::istringstream tokens(face);
     tokens >> keyword;
+    uint32_t corners = 0;
     while (tokens >> token) {
       const std::string problem = bad_face_corner(token, counts);
       if (!problem.empty()) throw InputError(path + ":" + std::to_string(line) + ": " + problem);
+      ++corners;
     }
+    if (face_corners && keyword == "f" && corners >= 3) face_corners->push_back(corners);
   }
   return all_colored && counts.v > 0;
 }

@@ -499,3 +499,34 @@ TEST(CliReliability, AHugeImageHeaderIsRefusedBeforeAllocating) {
 }
 
 }  // namespace
+
+namespace {
+
+// One big polygon: simplify --error measured a 100-gon for 17.6 s and a 1,000-gon for minutes
+// (a fan of slivers through one corner, sampled by CGAL's grid at 60,000 points each and queried
+// against boxes that all held the centre). Triangulated in layers and measured with bounded
+// samples, both take seconds: the timeout below (ten times the slowest measured run on a loaded
+// machine, 3.7 s) fails the old way.
+TEST(CliReliability, OneBigPolygonSimplifiesToAnErrorBoundInSeconds) {
+  const std::string dir = folder();
+  std::ofstream obj(dir + "/disc.obj");
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    obj << "v " << std::cos(a) << " " << std::sin(a) << " 0\n";
+  }
+  obj << "f";
+  for (int i = 1; i <= n; ++i) obj << " " << i;
+  obj << "\n";
+  obj.close();
+  // Every corner kept: tinyobjloader counts a face's corners in a byte (1,000 read as 232).
+  Outcome r = run("classify " + dir + "/disc.obj");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "with 998 faces")) << r.output;
+  r = run_command("timeout 40 " + std::string(THICKET_EXECUTABLE) + " simplify " + dir +
+                  "/disc.obj -o " + dir + "/out.obj --error 0.01 --no-cache");
+  EXPECT_EQ(r.code, 0) << r.output;  // timeout exits 124
+  EXPECT_TRUE(contains(r.output, "998 -> ")) << r.output;
+}
+
+}  // namespace
