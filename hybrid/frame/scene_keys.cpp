@@ -86,11 +86,11 @@ const SceneKey kTable[] = {
         .in(1, 65536, "must be in [1, 65536]"),
     key("render.spp", T::integer, "samples per pixel",
         "a perfect square n * n: n x n stratified jittered samples per pixel (k_max of Eq 23)")
-        .in(1, kInfinity, "must be a perfect square (1, 4, 9, 16, ...)"),
+        .in(1, 65536, "must be a perfect square in [1, 65536] (1, 4, 9, 16, ...)"),
     seed("render.seed",
          "every random number is a hash of the seed, the pixel, the sample and the dimension"),
     key("render.threads", T::integer, "threads", "0: all cores; changes the speed, never the image")
-        .in(0, kInfinity, "must be >= 0 (0: all cores)"),
+        .in(0, 65536, "must be in [0, 65536] (0: all cores)"),
     key("render.shadows", T::boolean, "", "false: the sun is never occluded"),
     key("render.sky_samples", T::integer, "rays per camera sample",
         "cosine-weighted sky-visibility rays; 0: an unoccluded sky")

@@ -34,7 +34,7 @@ TEST(Scene, UnknownKeysAreReportedWithTheirPathAndASuggestion) {
 
 TEST(Scene, WrongTypesAndRangesNameTheKey) {
   EXPECT_EQ(error_of(json::parse(R"({"render": {"spp": 12}})")),
-            "scene.json: render.spp must be a perfect square (1, 4, 9, 16, ...)");
+            "scene.json: render.spp must be a perfect square in [1, 65536] (1, 4, 9, 16, ...)");
   EXPECT_EQ(error_of(json::parse(R"({"camera": {"eye": [0, 1]}})")),
             "scene.json: camera.eye must be an array of three numbers");
   EXPECT_EQ(error_of(json::parse(R"({"simplification": {"h": 0.7}})")),
