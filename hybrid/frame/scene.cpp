@@ -403,7 +403,8 @@ void read_render(Reader& r, SceneDescription& scene) {
   int spp = scene.render.samples_per_axis * scene.render.samples_per_axis;
   r.get("spp", spp);
   const int n = static_cast<int>(std::lround(std::sqrt(std::max(spp, 0))));
-  if (spp < 1 || n * n != spp) r.fail("spp", "must be a perfect square in [1, 65536] (1, 4, 9, 16, ...)");
+  if (spp < 1 || n * n != spp)
+    r.fail("spp", "must be a perfect square in [1, 65536] (1, 4, 9, 16, ...)");
   scene.render.samples_per_axis = n;
   r.get("seed", scene.render.seed);
   r.get("threads", scene.render.threads);
