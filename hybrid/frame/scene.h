@@ -43,7 +43,11 @@ struct SimplificationSettings {
   // default: it makes the silhouette and the shadows cast through the aggregate exact (coverage
   // +0.7 -> -0.1 %, ground shadow -0.4 -> +0.2 % at b = 0.1 on the sagebrush), but the smaller
   // kept area also lets more light into the crown, which shadow and sky rays already see too
-  // bright (+12.6 -> +15.8 %; bench/fidelity-causes.md).
+  // bright (+12.6 -> +15.8 %; bench/fidelity-causes.md). With visibility_correction, whose
+  // weights are measured with the frame's settings and so remove that brightening too, it is
+  // the pair that keeps both the mean and the silhouette (the sagebrush and a shrub of dense
+  // clumps within 2 % and their coverage within 0.4 % from b = 0.5 to 0.02, against 1-7 % dark
+  // with the weights alone; bench/fidelity-causes.md, "Equal samples per image").
   bool coverage = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
@@ -64,7 +68,9 @@ struct SimplificationSettings {
   // in memory (leaves, cards and curves, in one prefix or in patches) and kept in the prepared
   // cache; an element file carries what thicket pack measured (default frame settings); a
   // patched plan takes the weights at its mean lambda. Not with
-  // `occluders`, which corrects the same brightening another way.
+  // `occluders`, which corrects the same brightening another way. Best with `coverage` (above);
+  // an element file's weights were measured with pack's settings (coverage off), so with
+  // `coverage` on they are those of a slightly larger silhouette.
   bool visibility_correction = false;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
