@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "bench/bench.h"
 #include "bench/suites/fidelity.h"
@@ -10,6 +11,15 @@
 #include "hybrid/cli/cli_conventions.h"
 
 namespace thicket::hybrid::cli {
+namespace {
+
+// A fidelity switch: "on" or "off", into `value` (its default stays as set).
+void add_switch(CLI::App* app, const std::string& name, std::string& value,
+                const std::string& description) {
+  app->add_option(name, value, description)->check(CLI::IsMember({"on", "off"}));
+}
+
+}  // namespace
 
 Command add_bench_command(CLI::App& parent) {
   struct Options {
@@ -63,15 +73,13 @@ Command add_bench_command(CLI::App& parent) {
                   "fidelity: samples per pixel, a square (default 16; 64 or more to measure "
                   "biases of 1 %: the renderer's own noise in a plant's mean is several % at 16)")
       ->check(perfect_square());
-  app->add_option("--occluders", options->occluders,
-                  "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
-                  "shadow and sky rays their occluder set (the scene key simplification.occluders)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app->add_option("--visibility-correction", options->visibility_correction,
-                  "fidelity: on or off (default, as in scenes): whether the kept elements' "
-                  "escaping shadow and sky rays carry the asset's measured escape weights (the "
-                  "scene key simplification.visibility_correction)")
-      ->check(CLI::IsMember({"on", "off"}));
+  add_switch(app, "--occluders", options->occluders,
+             "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
+             "shadow and sky rays their occluder set (the scene key simplification.occluders)");
+  add_switch(app, "--visibility-correction", options->visibility_correction,
+             "fidelity: on or off (default, as in scenes): whether the kept elements' "
+             "escaping shadow and sky rays carry the asset's measured escape weights (the "
+             "scene key simplification.visibility_correction)");
   app->add_option("--assets", options->assets,
                   "fidelity: the assets to run, comma-separated (default: sagebrush, grass, "
                   "furball, sagebrush-cards; also shrub-dense and shrub-scattered)")
@@ -80,15 +88,13 @@ Command add_bench_command(CLI::App& parent) {
                   "fidelity: linear (default, as in scenes) or footprint, what Eq 2 takes in place "
                   "of b (the scene key simplification.lambda_model)")
       ->check(CLI::IsMember({"footprint", "linear"}));
-  app->add_option("--coverage", options->coverage,
-                  "fidelity: on or off (default, as in scenes): whether Eq 6 takes the asset's "
-                  "measured silhouette factor (the scene key simplification.coverage)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app->add_option("--equal-samples", options->equal_samples,
-                  "fidelity: on (default) or off: whether images smaller than the largest get "
-                  "more samples per pixel (--spp is the largest's), up to as many samples in all, "
-                  "so that a far object's mean is measured as precisely as a near one's")
-      ->check(CLI::IsMember({"on", "off"}));
+  add_switch(app, "--coverage", options->coverage,
+             "fidelity: on or off (default, as in scenes): whether Eq 6 takes the asset's "
+             "measured silhouette factor (the scene key simplification.coverage)");
+  add_switch(app, "--equal-samples", options->equal_samples,
+             "fidelity: on (default) or off: whether images smaller than the largest get more "
+             "samples per pixel (--spp is the largest's), up to as many samples in all, so that "
+             "a far object's mean is measured as precisely as a near one's");
   return {app, [options, leaves, common] {
             common->apply();
             if (options->occluders == "on" && options->visibility_correction == "on") {
