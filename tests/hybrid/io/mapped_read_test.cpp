@@ -17,6 +17,22 @@ namespace {
 namespace fs = std::filesystem;
 namespace files = thicket::files;
 
+// What an unguarded SIGBUS ends the process with: the signal itself, or under AddressSanitizer,
+// whose handler was installed before thicket's and so is the one chained to, its report and an
+// abort (scripts/test-sanitizers sets abort_on_error=1).
+#if defined(__SANITIZE_ADDRESS__)
+#define THICKET_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define THICKET_UNDER_ASAN 1
+#endif
+#endif
+#ifdef THICKET_UNDER_ASAN
+constexpr int kUnguardedFaultSignal = SIGABRT;
+#else
+constexpr int kUnguardedFaultSignal = SIGBUS;
+#endif
+
 // A file of four pages, mapped, then cut to one page: pages 1 to 3 are no longer backed.
 class MappedReadTest : public ::testing::Test {
  protected:
@@ -81,16 +97,17 @@ TEST_F(MappedReadTest, ExceptionsPassThroughAndUnguardedFaultsStillKill) {
                                           [] { throw std::runtime_error("from the read"); }),
                std::runtime_error);
   // The guard the exception left is gone: a fault after it, outside every guard, dies of
-  // SIGBUS as it would without thicket's handler (installed by the reads above).
-  EXPECT_EXIT((void)data_[2 * page_], testing::KilledBySignal(SIGBUS), "");
+  // SIGBUS as it would without thicket's handler (installed by the reads above), or of what
+  // the handler before it does (kUnguardedFaultSignal).
+  EXPECT_EXIT((void)data_[2 * page_], testing::KilledBySignal(kUnguardedFaultSignal), "");
   // So does a fault outside the declared range, inside a guard.
   EXPECT_EXIT(files::guarded_mapped_read(const_cast<const char*>(data_), page_,
                                          [&] { (void)data_[2 * page_]; }),
-              testing::KilledBySignal(SIGBUS), "");
+              testing::KilledBySignal(kUnguardedFaultSignal), "");
   // And a SIGBUS sent by another process.
   EXPECT_EXIT(files::guarded_mapped_read(const_cast<const char*>(data_), 4 * page_,
                                          [] { ::kill(::getpid(), SIGBUS); }),
-              testing::KilledBySignal(SIGBUS), "");
+              testing::KilledBySignal(kUnguardedFaultSignal), "");
 }
 
 }  // namespace
