@@ -45,9 +45,10 @@ struct SimplificationSettings {
   // kept area also lets more light into the crown, which shadow and sky rays already see too
   // bright (+12.6 -> +15.8 %; bench/fidelity-causes.md). With visibility_correction, whose
   // weights are measured with the frame's settings and so remove that brightening too, it is
-  // the pair that keeps both the mean and the silhouette (the sagebrush and a shrub of dense
-  // clumps within 2 % and their coverage within 0.4 % from b = 0.5 to 0.02, against 1-7 % dark
-  // with the weights alone; bench/fidelity-causes.md, "Equal samples per image").
+  // the pair that keeps both the mean and the silhouette (three leaf shrubs within 2 % and their
+  // coverage within 0.4 % from b = 0.5 to 0.02, against 1-7 % dark with the weights alone;
+  // bench/fidelity-causes.md, "Equal samples per image"). Not yet for alpha-masked cards: the
+  // factor is measured on their triangles without the masks (2-8 % bright).
   bool coverage = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
