@@ -82,6 +82,8 @@ TEST(VisibilityProbe, AViewDirectionShowsOneSide) {
   probe.rays = 20000;
   probe.view_direction = {0, 0, -1};
   const ProbeResult above = probe_visibility(leaf, roof, probe);
+  // The hit fraction's standard deviation over 20,000 rays is 0.0033: 0.02 is 6 of them, and
+  // isotropic rays (the view direction ignored) would hit about half as often, 0.16.
   EXPECT_NEAR(double(above.hits) / double(probe.rays), 1.0 / 3.14159265, 0.02);
   EXPECT_EQ(above.visibility, 0.0);
   probe.view_direction = {0, 0, 1};
