@@ -39,7 +39,8 @@ struct ViewBox {
   }
 };
 
-double covered_area(const SilhouetteGeometry& g, const ViewBox& box) {
+double covered_area(SilhouetteGeometry g, const ViewBox& box, const AlphaMask* mask) {
+  if (g.texcoords) g.mask = mask;
   double covered = 0;
   for (int axis = 0; axis < 3; ++axis) {
     covered += rasterise_silhouette(g, box.lo, box.hi, axis, kCoverageResolution).covered;
@@ -54,13 +55,14 @@ struct PrefixCoverage {
   AggregateStatistics statistics;
   SimplifySettings settings;
   const ViewBox& box;
+  const AlphaMask* mask;
   SimplifiedAggregate out;
   double operator()(double lambda, double f) {
     statistics.coverage_factors.assign(1, static_cast<float>(f));
     settings.lambda = lambda;
     settings.coverage_correction = true;
     simplify_into(view_of(prioritized), statistics, settings, out);
-    return covered_area(SilhouetteGeometry::of(out), box);
+    return covered_area(SilhouetteGeometry::of(out), box, mask);
   }
 };
 
@@ -106,13 +108,14 @@ double solve_factor(Coverage& coverage, double lambda, double target, double sta
 
 std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
                                             const AggregateStatistics& statistics,
-                                            const SimplifySettings& settings) {
+                                            const SimplifySettings& settings,
+                                            const AlphaMask* mask) {
   const size_t n = prioritized.element_count();
   if (n == 0) return {};
   const ViewBox box(statistics);
-  const double target = covered_area(SilhouetteGeometry::of(prioritized), box);
+  const double target = covered_area(SilhouetteGeometry::of(prioritized), box, mask);
   if (target <= 0) return {};  // every element edge-on along every axis: nothing to keep
-  PrefixCoverage coverage{prioritized, statistics, settings, box, {}};
+  PrefixCoverage coverage{prioritized, statistics, settings, box, mask, {}};
   std::vector<float> factors;
   double f = 1.0;
   for (int k = 0; k < kCoverageLevels; ++k) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "stochastic/aggregate.h"
+#include "stochastic/alpha_mask.h"
 #include "stochastic/simplify.h"
 #include "stochastic/statistics.h"
 
@@ -36,10 +37,15 @@ double coverage_factor(const std::vector<float>& factors, double lambda);
 // that keep fewer than kMinimumCalibrated elements take the last measured factor; f stays in
 // [1/8, 2]. `prioritized` must be in its final priority order with one prefix for the whole
 // aggregate (not patch by patch, patches.h); `statistics` its own (r, groups), whose
-// coverage_factors are ignored. Returns an empty table for an aggregate without elements.
+// coverage_factors are ignored. Cards (elements with texture coordinates) are rasterised as
+// `mask` cuts them, when given: without it a card covers its whole rectangle, kept and whole
+// alike, and the factor that matches rectangles shrinks the kept leaves too much (the kept cards
+// overlap each other less than the whole tree's, as leaves do, but their rectangles' overlap is
+// not the leaves'). Returns an empty table for an aggregate without elements.
 constexpr size_t kMinimumCalibrated = 16;
 std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
                                             const AggregateStatistics& statistics,
-                                            const SimplifySettings& settings = {});
+                                            const SimplifySettings& settings = {},
+                                            const AlphaMask* mask = nullptr);
 
 }  // namespace thicket::stochastic

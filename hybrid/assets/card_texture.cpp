@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "hybrid/input_error.h"
@@ -77,7 +78,28 @@ struct Measure {
   stochastic::Color mean{1, 1, 1};
 };
 
+class TexelMask final : public stochastic::AlphaMask {
+ public:
+  TexelMask(Texels alpha, int channel, float cutoff)
+      : alpha_(std::move(alpha)), channel_(channel), cutoff_(cutoff) {}
+  bool keeps(float u, float v) const override {
+    return !(alpha_.bilinear(u, 1.f - v, channel_) < cutoff_);  // OBJ's v up, the image's t down
+  }
+
+ private:
+  Texels alpha_;
+  int channel_;
+  float cutoff_;
+};
+
 }  // namespace
+
+std::unique_ptr<stochastic::AlphaMask> card_alpha_mask(const render::SurfaceTexture& texture) {
+  if (texture.alpha.empty()) return nullptr;
+  Texels alpha = load(texture.alpha);
+  const int channel = alpha_channel(texture.alpha, alpha);
+  return std::make_unique<TexelMask>(std::move(alpha), channel, texture.alpha_cutoff);
+}
 
 void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& texture) {
   const size_t n = a.element_count();

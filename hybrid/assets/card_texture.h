@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "hybrid/io/triangle_soup.h"
 #include "render/texture.h"
 #include "stochastic/aggregate.h"
+#include "stochastic/alpha_mask.h"
 
 namespace thicket::hybrid {
 
@@ -25,6 +27,12 @@ namespace thicket::hybrid {
 // coverage of 1e-6 (stochastic::Aggregate requires > 0). Throws InputError naming a texture
 // that cannot be read.
 void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& texture);
+
+// The alpha mask of `texture` as the silhouette measurements see cards (stochastic/alpha_mask.h):
+// kept where measure_cards counts a point covered (the mask's bilinear alpha at least the
+// cutoff). Null when the texture has no alpha mask. Throws InputError naming a mask that cannot
+// be read.
+std::unique_ptr<stochastic::AlphaMask> card_alpha_mask(const render::SurfaceTexture& texture);
 
 // The texture of the faces of some components of `soup` (the element detail's, or the
 // aggregate's): their groups' (the one on most faces, when they differ; the other faces then

@@ -304,8 +304,11 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       // what thicket pack measured; patched aggregates have one prefix per patch, not one).
       const bool one_prefix = !o.element_file && o.patch_count() <= 1 && o.has_aggregate();
       if (settings.coverage && one_prefix && o.statistics.coverage_factors.empty()) {
-        o.statistics.coverage_factors =
-            stochastic::measure_coverage_factors(o.aggregate, o.statistics);
+        // Cards are rasterised through their alpha mask, as the renderer sees them.
+        const std::unique_ptr<stochastic::AlphaMask> mask =
+            o.aggregate.texcoords.empty() ? nullptr : card_alpha_mask(o.aggregate_texture);
+        o.statistics.coverage_factors = stochastic::measure_coverage_factors(
+            o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
       }
       // The occluder set's share, measured for an aggregate held in memory in one prefix (an
       // element file carries what thicket pack measured, for the default coverage setting;

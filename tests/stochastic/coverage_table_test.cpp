@@ -98,5 +98,86 @@ TEST(CoverageTable, TheFittedFactorKeepsTheSilhouette) {
   EXPECT_NEAR(fitted / whole, 1.0, 0.03);
 }
 
+// A mask keeping the diamond with corners at the middles of the texture's sides (half of it),
+// or the strip u < 1/4 (a quarter, on the side of the texture's u = 0).
+class DiamondMask final : public AlphaMask {
+ public:
+  bool keeps(float u, float v) const override {
+    return std::abs(u - 0.5f) + std::abs(v - 0.5f) <= 0.5f;
+  }
+};
+class StripMask final : public AlphaMask {
+ public:
+  bool keeps(float u, float) const override { return u < 0.25f; }
+};
+
+// The squares as cards: texture coordinates (0, 0) .. (1, 1) over each square (x along u, y
+// along v) and the coverage a diamond mask keeps (half).
+Aggregate as_cards(Aggregate a) {
+  for (size_t e = 0; e < a.element_count(); ++e) {
+    for (auto [u, v] : {std::pair{0.f, 0.f}, {1.f, 0.f}, {1.f, 1.f}, {0.f, 1.f}}) {
+      a.texcoords.insert(a.texcoords.end(), {u, v});
+    }
+  }
+  a.coverage.assign(a.element_count(), 0.5f);
+  return a;
+}
+
+TEST(Silhouette, ACardCoversWhatItsMaskKeepsWhereTheMaskKeepsIt) {
+  // One 1 x 1 card facing z, rasterised over a 2 x 2 box at 397 x 397 samples (about 200 across
+  // the card, an odd count so that no row of samples lies on the diamond's edges): the edges
+  // cross ~800 samples, so its area is right to well under 1 %.
+  const Aggregate card = as_cards(testing::make_square_leaves(1, 7, 0.f));
+  const std::array<float, 3> lo{-1, -1, -1}, hi{1, 1, 1};
+  SilhouetteGeometry g = SilhouetteGeometry::of(card);
+  ASSERT_NE(g.texcoords, nullptr);
+  const double bare = rasterise_silhouette(g, lo, hi, 2, 400).covered;
+  EXPECT_NEAR(bare, 1.0, 0.01);
+  const DiamondMask diamond;
+  g.mask = &diamond;
+  const AxisCoverage cut = rasterise_silhouette(g, lo, hi, 2, 397);
+  EXPECT_NEAR(cut.covered, 0.5, 0.005);
+  EXPECT_NEAR(cut.projected, 1.0, 1e-6);  // the triangles' own area, mask or not
+  // The strip u < 1/4 is the quarter at the card's low x (texture u runs along x): its
+  // silhouette is inside the box's x < -0.25 half, so rasterising only x in [-1, -0.25] finds
+  // all of it, and only x in [-0.25, 1] none.
+  const StripMask strip;
+  g.mask = &strip;
+  EXPECT_NEAR(rasterise_silhouette(g, lo, hi, 2, 400).covered, 0.25, 0.005);
+  EXPECT_NEAR(rasterise_silhouette(g, lo, {-0.25f, 1, 1}, 2, 300).covered, 0.25, 0.005);
+  EXPECT_EQ(rasterise_silhouette(g, {-0.25f, -1, -1}, hi, 2, 500).covered, 0.0);
+}
+
+TEST(CoverageTable, CardsAreFittedThroughTheirMasks) {
+  // Clumped cards whose masks keep a diamond: the factor fitted through the masks keeps the
+  // masked silhouette (along z, as TheFittedFactorKeepsTheSilhouette), where the factor fitted
+  // on the bare rectangles does not. Rectangles in clumps overlap more than their diamonds, so
+  // their factor is too small for what the renderer shows (measured: the kept diamonds then
+  // cover 16 % too little at lambda 0.1 and 27 % at 0.02; through the masks, within 0.3 %).
+  const Aggregate cards = as_cards(squares(20000, true, 5));
+  AggregateStatistics st = compute_statistics(cards);
+  const DiamondMask mask;
+  SilhouetteGeometry whole_g = SilhouetteGeometry::of(cards);
+  whole_g.mask = &mask;
+  const double whole =
+      rasterise_silhouette(whole_g, st.bounds_min, st.bounds_max, 2, kCoverageResolution).covered;
+  auto kept = [&](const std::vector<float>& factors, double lambda) {
+    AggregateStatistics with = st;
+    with.coverage_factors = factors;
+    SimplifySettings s;
+    s.lambda = lambda;
+    const SimplifiedAggregate out = simplify(cards, with, s);
+    SilhouetteGeometry g = SilhouetteGeometry::of(out);
+    g.mask = &mask;
+    return rasterise_silhouette(g, st.bounds_min, st.bounds_max, 2, kCoverageResolution).covered;
+  };
+  const std::vector<float> masked = measure_coverage_factors(cards, st, {}, &mask);
+  const std::vector<float> bare = measure_coverage_factors(cards, st);
+  for (double lambda : {0.1, 0.02}) {
+    EXPECT_NEAR(kept(masked, lambda) / whole, 1.0, 0.02) << lambda;
+    EXPECT_LT(kept(bare, lambda) / whole, 0.95) << lambda;
+  }
+}
+
 }  // namespace
 }  // namespace thicket::stochastic
