@@ -170,7 +170,9 @@ void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& textu
               for (int c = 0; c < 3; ++c) {
                 float x = 1.f;
                 if (!albedo.data.empty()) {
-                  x = albedo.bilinear(s, tt, albedo_rgb == 3 ? c : 0) * weight;
+                  // Clamped as the renderer clamps its filtered albedo (a reflectance).
+                  x = std::clamp(albedo.bilinear(s, tt, albedo_rgb == 3 ? c : 0) * weight, 0.f,
+                                 1.f);
                   if (albedo.srgb) x = srgb_to_linear(x);
                 }
                 rgb[c] += w * x;
@@ -232,7 +234,7 @@ render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classificati
 }
 
 std::string write_leaf_card_texture(const std::string& folder) {
-  const std::filesystem::path path = std::filesystem::path(folder) / "thicket-leaf-card-v2.exr";
+  const std::filesystem::path path = std::filesystem::path(folder) / kLeafCardTextureName;
   if (std::filesystem::is_regular_file(path)) return path.string();
   const int size = 256;
   OIIO::ImageSpec spec(size, size, 4, OIIO::TypeDesc::HALF);
@@ -240,7 +242,8 @@ std::string write_leaf_card_texture(const std::string& folder) {
   spec.attribute("oiio:ColorSpace", "Linear");
   OIIO::ImageBuf buf(spec);
   // Albedo: 1 + 0.15 cos(veins) - 0.25 near the midrib, then scaled so that its mean over the
-  // diamond is 1 (measured below on the texel centres the diamond covers).
+  // diamond is kLeafCardTextureMean (measured below on the texel centres the diamond covers);
+  // its largest texel, 1.15 x 1.02 x the scale, stays below 1.
   std::vector<float> shade(static_cast<size_t>(size) * size), alpha(shade.size());
   double sum = 0, count = 0;
   for (int y = 0; y < size; ++y) {
@@ -261,7 +264,7 @@ std::string write_leaf_card_texture(const std::string& folder) {
       }
     }
   }
-  const float scale = static_cast<float>(count / sum);
+  const float scale = static_cast<float>(kLeafCardTextureMean * count / sum);
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
       const size_t i = static_cast<size_t>(y) * size + x;

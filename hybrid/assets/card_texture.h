@@ -25,7 +25,8 @@ namespace thicket::hybrid {
 // use. Each triangle is sampled at the centroids of a 16 x 16 subdivision (256 points); elements
 // with the same texture coordinates are measured once. An element fully masked out keeps a
 // coverage of 1e-6 (stochastic::Aggregate requires > 0). Throws InputError naming a texture
-// that cannot be read.
+// that cannot be read. Each colour sample is clamped to [0, 1] after its premultiplied alpha is
+// divided out, as the renderer clamps it.
 void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& texture);
 
 // The alpha mask of `texture` as the silhouette measurements see cards (stochastic/alpha_mask.h):
@@ -42,12 +43,18 @@ render::SurfaceTexture part_texture(const TriangleSoup& soup, const Classificati
                                     std::vector<std::string>& notes);
 
 // The card generator's leaf texture: 256 x 256 RGBA, linear half floats (EXR, colour
-// premultiplied by alpha as EXR stores it), alpha a diamond
-// with corners at the middles of the image's sides (the modelled leaf's shape when the card is
-// the leaf's bounding rectangle: half the card's area), its edge a one-texel ramp, and an albedo
-// around 1 with a darker midrib and veins whose mean over the diamond is 1 to within 1e-3 (so a
-// card's colour is its face colour, as a modelled leaf's is). Written once into `folder` under
-// a name that says its version, through a temporary file renamed into place; returns its path.
+// premultiplied by alpha as EXR stores it), alpha a diamond with corners at the middles of the
+// image's sides (the modelled leaf's shape when the card is the leaf's bounding rectangle: half
+// the card's area), its edge a one-texel ramp, and an albedo with a darker midrib and veins, tinted
+// (1, 1.02, 0.97), whose mean over the diamond is kLeafCardTextureMean times the tint to within
+// 1e-3. Every texel is a reflectance, at most 1: the renderer clamps the albedo it filters
+// (render/texture_sampler.cpp), so texels above 1 would show a colour that depends on the mip
+// level, brighter near than far. The generator divides its cards' face colours by the mean, so
+// that a card shows its modelled leaf's colour (times the tint). Written once into `folder` as
+// kLeafCardTextureName (which says its version), through a temporary file renamed into place;
+// returns its path.
+constexpr float kLeafCardTextureMean = 0.8f;
+constexpr const char* kLeafCardTextureName = "thicket-leaf-card-v3.exr";
 std::string write_leaf_card_texture(const std::string& folder);
 
 }  // namespace thicket::hybrid

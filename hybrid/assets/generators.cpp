@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hybrid/assets/card_texture.h"
 #include "stochastic/random.h"
 
 namespace thicket::hybrid {
@@ -18,7 +19,9 @@ V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 V3 operator*(float s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
 float dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 cross(V3 a, V3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 V3 normalize(V3 a) {
   const float l = std::sqrt(dot(a, a));
   return l > 0 ? (1.0f / l) * a : V3{0, 1, 0};
@@ -32,7 +35,9 @@ V3 random_direction(Random& random) {
           static_cast<float>(s * std::sin(phi))};
 }
 
-void push_vertex(TriangleSoup& soup, V3 p) { soup.positions.insert(soup.positions.end(), {p.x, p.y, p.z}); }
+void push_vertex(TriangleSoup& soup, V3 p) {
+  soup.positions.insert(soup.positions.end(), {p.x, p.y, p.z});
+}
 
 }  // namespace
 
@@ -99,7 +104,13 @@ TriangleSoup generate_sagebrush(const SagebrushSettings& s) {
       } else {
         rgb[0] = 0.20f, rgb[1] = 0.33f, rgb[2] = 0.14f;
       }
-      for (float& c : rgb) c = std::clamp(c * shade * static_cast<float>(random.uniform(0.9, 1.1)), 0.f, 1.f);
+      for (float& c : rgb)
+        c = std::clamp(c * shade * static_cast<float>(random.uniform(0.9, 1.1)), 0.f, 1.f);
+      // A card's face colour multiplies its texture (OBJ's Kd times map_Kd), whose mean is
+      // kLeafCardTextureMean: divided by it, the card shows the modelled leaf's colour.
+      if (s.cards) {
+        for (float& c : rgb) c /= kLeafCardTextureMean;
+      }
       for (int f = 0; f < 2; ++f) {
         soup.face_colors.insert(soup.face_colors.end(), rgb, rgb + 3);
         soup.face_groups.push_back(flower ? 1 : 0);
@@ -132,8 +143,7 @@ float value_noise(uint64_t seed, float x, float y, float z) {
   float w = z - fz;
   w = w * w * (3 - 2 * w);
   const float a = value_noise(seed ^ (static_cast<uint64_t>(k) * 0xD6E8FEB86659FD93ull), x, y);
-  const float b =
-      value_noise(seed ^ (static_cast<uint64_t>(k + 1) * 0xD6E8FEB86659FD93ull), x, y);
+  const float b = value_noise(seed ^ (static_cast<uint64_t>(k + 1) * 0xD6E8FEB86659FD93ull), x, y);
   return a + (b - a) * w;
 }
 }  // namespace
@@ -170,7 +180,8 @@ TriangleSoup generate_terrain(const TerrainSettings& s) {
       const uint32_t tris[2][3] = {{v, v + n, v + 1}, {v + 1, v + n, v + n + 1}};
       for (const auto& t : tris) {
         soup.indices.insert(soup.indices.end(), {t[0], t[1], t[2]});
-        const float h = (heights[t[0]] + heights[t[1]] + heights[t[2]]) / (3 * std::max(s.height, 1e-6f));
+        const float h =
+            (heights[t[0]] + heights[t[1]] + heights[t[2]]) / (3 * std::max(s.height, 1e-6f));
         const float g = std::clamp(0.5f + 0.5f * h, 0.f, 1.f);
         soup.face_colors.insert(soup.face_colors.end(),
                                 {0.36f - 0.12f * g, 0.30f + 0.04f * g, 0.20f - 0.06f * g});
@@ -208,7 +219,9 @@ TriangleSoup generate_rock(const RockSettings& s) {
   }
   push_vertex(soup, displaced(static_cast<float>(M_PI), 0));
   const uint32_t south = static_cast<uint32_t>(soup.vertex_count() - 1);
-  auto ring_vertex = [&](uint32_t r, uint32_t k) { return 1 + (r - 1) * s.segments + k % s.segments; };
+  auto ring_vertex = [&](uint32_t r, uint32_t k) {
+    return 1 + (r - 1) * s.segments + k % s.segments;
+  };
   for (uint32_t k = 0; k < s.segments; ++k) {
     soup.indices.insert(soup.indices.end(), {0, ring_vertex(1, k + 1), ring_vertex(1, k)});
   }
@@ -226,7 +239,8 @@ TriangleSoup generate_rock(const RockSettings& s) {
   // Lichen-like variation, so the decimated rock's colours are worth carrying.
   for (size_t f = 0; f < soup.face_count(); ++f) {
     const float* p = &soup.positions[3 * size_t{soup.indices[3 * f]}];
-    const float v = 0.85f + 0.3f * (0.5f + 0.5f * value_noise(s.seed + 99, 6 * p[0], 6 * p[1], 6 * p[2]));
+    const float v =
+        0.85f + 0.3f * (0.5f + 0.5f * value_noise(s.seed + 99, 6 * p[0], 6 * p[1], 6 * p[2]));
     soup.face_colors.insert(soup.face_colors.end(),
                             {s.color[0] * v, s.color[1] * v, s.color[2] * std::min(v, 1.f)});
   }

@@ -97,10 +97,10 @@ TEST(PackCommand, CardGeneratorWritesItsTextureBesideTheFile) {
   const Outcome r = run_thicket("pack --generator sagebrush --cards --leaves 500 -o " +
                                 (dir / "cards.thk").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "thicket-leaf-card-v2.exr"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "thicket-leaf-card-v3.exr"));
   thicket::stochastic::ElementFile file((dir / "cards.thk").string());
   ASSERT_TRUE(file.has_texcoords() && file.has_coverage() && file.has_texture_means());
-  EXPECT_TRUE(std::filesystem::equivalent(file.texture().albedo, dir / "thicket-leaf-card-v2.exr"));
+  EXPECT_TRUE(std::filesystem::equivalent(file.texture().albedo, dir / "thicket-leaf-card-v3.exr"));
   const auto view = file.prefix(500);
   EXPECT_NEAR(view.coverage[0], 0.5, 0.01);  // as Cards.ImportMeasuresHalfTheCard...
   EXPECT_NE(r.output.find("cards: texture"), std::string::npos) << r.output;
@@ -119,8 +119,8 @@ TEST(PackCommand, ObjCardsRecordTheirTextureRelativeToTheElementFile) {
       thicket::hybrid::write_leaf_card_texture((dir / "asset" / "textures").string());
   {
     std::ofstream mtl(dir / "asset" / "cards.mtl");
-    mtl << "newmtl leaf\nKd 0.3 0.6 0.2\nmap_Kd textures/thicket-leaf-card-v2.exr\n"
-           "map_d textures/thicket-leaf-card-v2.exr\n";
+    mtl << "newmtl leaf\nKd 0.3 0.6 0.2\nmap_Kd textures/thicket-leaf-card-v3.exr\n"
+           "map_d textures/thicket-leaf-card-v3.exr\n";
     std::ofstream obj(dir / "asset" / "cards.obj");
     obj << "mtllib cards.mtl\nusemtl leaf\n";
     // 300 separate unit-texture cards, 0.2 across, on a 20 x 15 grid.
@@ -146,7 +146,7 @@ TEST(PackCommand, ObjCardsRecordTheirTextureRelativeToTheElementFile) {
   EXPECT_TRUE(fs::equivalent(file.texture().alpha, texture));
   EXPECT_EQ(
       file.texture().albedo,
-      (dir / "packed" / "../asset/textures/thicket-leaf-card-v2.exr").lexically_normal().string());
+      (dir / "packed" / "../asset/textures/thicket-leaf-card-v3.exr").lexically_normal().string());
   // The same cards as the OBJ imported into a scene (the same priority order, seed 1): coverage,
   // texture means and colours (the multiplier times the mean) bit for bit.
   thicket::hybrid::ObjectDescription d;

@@ -23,6 +23,7 @@ bench::FidelityConfig config(bool cards) {
   c.assets.resize(1);
   c.assets[0].object.get<SagebrushSettings>()->cards = cards;
   c.samples_per_axis = 4;
+  c.equal_samples = true;
   return c;
 }
 

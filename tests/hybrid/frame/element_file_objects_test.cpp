@@ -85,7 +85,7 @@ TEST(ElementFileObjects, PackedCardTreeRendersAsTheInMemoryCardTree) {
     EXPECT_EQ(packed.version(), 4u);
     EXPECT_TRUE(packed.has_texcoords() && packed.has_coverage() && packed.has_texture_means());
     // The leaf texture beside the file, recorded by its name alone.
-    EXPECT_TRUE(fs::equivalent(packed.texture().albedo, dir / "thicket-leaf-card-v2.exr"))
+    EXPECT_TRUE(fs::equivalent(packed.texture().albedo, dir / "thicket-leaf-card-v3.exr"))
         << packed.texture().albedo;
     EXPECT_EQ(packed.texture().alpha, packed.texture().albedo);
   }
@@ -137,7 +137,7 @@ TEST(ElementFileObjects, PackedCardTreeRendersAsTheInMemoryCardTree) {
 TEST(ElementFileObjects, AMissingTextureIsBadInputNamingTheFile) {
   const fs::path dir = folder();
   const std::string file = pack(plant_scene(true), dir / "cards.thk");
-  fs::remove(dir / "thicket-leaf-card-v2.exr");
+  fs::remove(dir / "thicket-leaf-card-v3.exr");
   SceneDescription s = plant_scene(true);
   s.objects[0].source = ElementsSource{file};
   try {
@@ -146,7 +146,7 @@ TEST(ElementFileObjects, AMissingTextureIsBadInputNamingTheFile) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(file + ": the texture '"), std::string::npos) << what;
-    EXPECT_NE(what.find("thicket-leaf-card-v2.exr' it records does not exist"), std::string::npos)
+    EXPECT_NE(what.find("thicket-leaf-card-v3.exr' it records does not exist"), std::string::npos)
         << what;
   }
 }
