@@ -12,12 +12,24 @@ namespace thicket::stochastic {
 double coverage_level_lambda(int k) { return std::exp2(-0.5 * (k + 1)); }
 
 double coverage_factor(const std::vector<float>& factors, double lambda) {
-  if (factors.empty() || !(lambda < 1.0)) return 1.0;
+  return coverage_factor(factors.data(), factors.size(), lambda);
+}
+
+double group_coverage_factor(const AggregateStatistics& st, size_t g, double lambda) {
+  const size_t levels = kCoverageLevels;
+  if (st.group_coverage_factors.size() >= (g + 1) * levels) {
+    return coverage_factor(st.group_coverage_factors.data() + g * levels, levels, lambda);
+  }
+  return coverage_factor(st.coverage_factors, lambda);
+}
+
+double coverage_factor(const float* factors, size_t size, double lambda) {
+  if (size == 0 || !(lambda < 1.0)) return 1.0;
   // Position in the table: lambda_k = 2^(-(k + 1) / 2), so k = -2 log2(lambda) - 1, and
   // k = -1 stands for lambda = 1 (factor 1).
   const double k = -2.0 * std::log2(std::max(lambda, 1e-300)) - 1.0;
-  const int last = static_cast<int>(factors.size()) - 1;
-  if (k >= last) return factors.back();
+  const int last = static_cast<int>(size) - 1;
+  if (k >= last) return factors[size - 1];
   const int k0 = static_cast<int>(std::floor(k));
   const double w = k - k0;
   const double f0 = k0 < 0 ? 1.0 : factors[size_t(k0)];
@@ -51,7 +63,7 @@ double covered_area(SilhouetteGeometry g, const ViewBox& box, const AlphaMask* m
 // The covered area of the prefix simplified at `lambda` with its area times f (a one-entry
 // table that applies f at every lambda).
 struct PrefixCoverage {
-  const Aggregate& prioritized;
+  AggregateView prioritized;
   AggregateStatistics statistics;
   SimplifySettings settings;
   const ViewBox& box;
@@ -59,9 +71,10 @@ struct PrefixCoverage {
   SimplifiedAggregate out;
   double operator()(double lambda, double f) {
     statistics.coverage_factors.assign(1, static_cast<float>(f));
+    statistics.group_coverage_factors.clear();
     settings.lambda = lambda;
     settings.coverage_correction = true;
-    simplify_into(view_of(prioritized), statistics, settings, out);
+    simplify_into(prioritized, statistics, settings, out);
     return covered_area(SilhouetteGeometry::of(out), box, mask);
   }
 };
@@ -104,17 +117,13 @@ double solve_factor(Coverage& coverage, double lambda, double target, double sta
   return std::exp(x);
 }
 
-}  // namespace
-
-std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
-                                            const AggregateStatistics& statistics,
-                                            const SimplifySettings& settings,
-                                            const AlphaMask* mask) {
-  const size_t n = prioritized.element_count();
-  if (n == 0) return {};
-  const ViewBox box(statistics);
-  const double target = covered_area(SilhouetteGeometry::of(prioritized), box, mask);
-  if (target <= 0) return {};  // every element edge-on along every axis: nothing to keep
+// The table of the elements `prioritized` holds (total_elements of them, in priority order),
+// whose silhouette alone is `target`.
+std::vector<float> measure_table(const AggregateView& prioritized, double target,
+                                 const AggregateStatistics& statistics,
+                                 const SimplifySettings& settings, const ViewBox& box,
+                                 const AlphaMask* mask) {
+  const size_t n = prioritized.total_elements;
   PrefixCoverage coverage{prioritized, statistics, settings, box, mask, {}};
   std::vector<float> factors;
   double f = 1.0;
@@ -126,6 +135,63 @@ std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
     factors.push_back(static_cast<float>(f));
   }
   return factors;
+}
+
+}  // namespace
+
+std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
+                                            const AggregateStatistics& statistics,
+                                            const SimplifySettings& settings,
+                                            const AlphaMask* mask) {
+  const size_t n = prioritized.element_count();
+  if (n == 0) return {};
+  const ViewBox box(statistics);
+  const double target = covered_area(SilhouetteGeometry::of(prioritized), box, mask);
+  if (target <= 0) return {};  // every element edge-on along every axis: nothing to keep
+  return measure_table(view_of(prioritized), target, statistics, settings, box, mask);
+}
+
+std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
+                                                  const AggregateStatistics& statistics,
+                                                  const std::vector<float>& whole,
+                                                  const SimplifySettings& settings,
+                                                  const AlphaMask* mask) {
+  const size_t n = prioritized.element_count(), groups = prioritized.group_count;
+  if (n == 0 || groups <= 1 || whole.size() != size_t(kCoverageLevels)) return {};
+  const ViewBox box(statistics);
+  std::vector<float> tables;
+  tables.reserve(groups * kCoverageLevels);
+  for (size_t g = 0; g < groups; ++g) {
+    // The group's elements first, in their priority order (a random order of the whole is one
+    // of each group), the rest after them; the view holds only the group's.
+    std::vector<uint32_t> order;
+    order.reserve(n);
+    for (size_t e = 0; e < n; ++e) {
+      if (prioritized.groups[e] == g) order.push_back(static_cast<uint32_t>(e));
+    }
+    const size_t count = order.size();
+    double target = 0;
+    Aggregate grouped;
+    if (double(count) * coverage_level_lambda(0) >= double(kMinimumCalibrated)) {
+      for (size_t e = 0; e < n; ++e) {
+        if (prioritized.groups[e] != g) order.push_back(static_cast<uint32_t>(e));
+      }
+      grouped = reorder(prioritized, order);
+      SilhouetteGeometry alone = SilhouetteGeometry::of(grouped);
+      alone.triangles = grouped.triangle_offsets[count];
+      alone.curve_segments = grouped.has_curves() ? grouped.curve_segment_offsets[count] : 0;
+      target = covered_area(alone, box, mask);
+    }
+    if (target <= 0) {  // too few to calibrate, or edge-on along every axis
+      tables.insert(tables.end(), whole.begin(), whole.end());
+      continue;
+    }
+    AggregateView view = view_of(grouped);
+    view.total_elements = view.available = count;
+    const std::vector<float> table = measure_table(view, target, statistics, settings, box, mask);
+    tables.insert(tables.end(), table.begin(), table.end());
+  }
+  return tables;
 }
 
 }  // namespace thicket::stochastic

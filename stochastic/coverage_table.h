@@ -8,7 +8,10 @@
 // measured or estimated alike). The factor that removes this is measured, per asset, by
 // rasterising the kept prefix as simplify() builds it against the whole aggregate, along the
 // three axes, at levels of lambda in steps of sqrt(2), and kept in its statistics (and its
-// element file) like the rest.
+// element file) like the rest. Groups of elements (colour groups: leaves and flowers, green and
+// dead leaves) clump differently, so one factor for the whole leaves each group's share of the
+// silhouette wrong (the denser clumps gain, in what the camera sees and in the mean colour): the
+// importers measure one table per group too, each on its group's own silhouette.
 #pragma once
 
 #include <vector>
@@ -28,6 +31,11 @@ double coverage_level_lambda(int k);
 // coverage_factors): 1 for an empty table and at lambda = 1, interpolated linearly in log
 // lambda between levels (and between lambda = 1 and the first level), the last level's below it.
 double coverage_factor(const std::vector<float>& factors, double lambda);
+double coverage_factor(const float* factors, size_t size, double lambda);
+
+// The factor of element group g at lambda: its own table's (group_coverage_factors) when
+// measured, else the aggregate's (coverage_factors).
+double group_coverage_factor(const AggregateStatistics& statistics, size_t g, double lambda);
 
 // Measures the table: at each level, the factor f on simplify()'s area (Eq 3 or 6 with
 // `settings`' band and corrections, the elements' own scaling) for which the kept prefix covers
@@ -47,5 +55,17 @@ std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
                                             const AggregateStatistics& statistics,
                                             const SimplifySettings& settings = {},
                                             const AlphaMask* mask = nullptr);
+
+// Measures one table per group (AggregateStatistics::group_coverage_factors), as
+// measure_coverage_factors does for the whole, with each group's elements alone (in their
+// priority order) against that group's own silhouette, over the whole aggregate's box. A group
+// too small to calibrate at the first level takes the whole aggregate's table
+// (`whole`, measure_coverage_factors' result, which must be given). Returns an empty table for
+// an aggregate of one group (the whole's table is its table).
+std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
+                                                  const AggregateStatistics& statistics,
+                                                  const std::vector<float>& whole,
+                                                  const SimplifySettings& settings = {},
+                                                  const AlphaMask* mask = nullptr);
 
 }  // namespace thicket::stochastic

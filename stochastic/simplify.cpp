@@ -66,13 +66,29 @@ namespace {
 
 // The area factor that multiplies the band's s(x) (which contains Eq 3's 1/lambda): Eq 6
 // replaces 1/lambda by multiplying with s_hat = lambda * s_Eq6 (Eq 7), and the asset's measured
-// silhouette factor (coverage_table.h) multiplies that; without area correction the 1/lambda is
-// divided out again, leaving the band's fade alone.
-double area_factor(const SimplifySettings& settings, double lambda,
-                   const AggregateStatistics& st) {
-  if (!settings.area_correction) return lambda;
+// silhouette factor (coverage_table.h) multiplies that, one for the aggregate or one per group;
+// without area correction the 1/lambda is divided out again, leaving the band's fade alone.
+struct AreaFactor {
+  double common = 1.0;
+  std::vector<double> by_group;  // empty: `common` for every element
+  double of(const AggregateView& a, size_t e) const {
+    return by_group.empty() ? common : by_group[a.groups[e]];
+  }
+};
+
+AreaFactor area_factor(const SimplifySettings& settings, double lambda,
+                       const AggregateStatistics& st) {
+  if (!settings.area_correction) return {lambda, {}};
   const double eq6 = settings.depth_correction ? depth_correction(lambda, st.r) : 1.0;
-  return settings.coverage_correction ? eq6 * coverage_factor(st.coverage_factors, lambda) : eq6;
+  if (!settings.coverage_correction) return {eq6, {}};
+  AreaFactor f{eq6 * coverage_factor(st.coverage_factors, lambda), {}};
+  if (!st.group_coverage_factors.empty()) {
+    f.by_group.resize(st.groups.size());
+    for (size_t g = 0; g < st.groups.size(); ++g) {
+      f.by_group[g] = eq6 * group_coverage_factor(st, g, lambda);
+    }
+  }
+  return f;
 }
 
 void check_groups(const AggregateView& a, const AggregateStatistics& st) {
@@ -212,12 +228,12 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   check_groups(a, st);
   const size_t n = a.total_elements;
   // Every element read has x < lambda + t, where s(x) > 0.
-  const double factor = area_factor(settings, settings.lambda, st);
+  const AreaFactor factor = area_factor(settings, settings.lambda, st);
   const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
   write_range(
       a, st, 0, band.elements_read(n),
       [&](size_t e) {
-        return std::pair{factor * band.scale_at(TransitionBand::position(e, n)), alpha};
+        return std::pair{factor.of(a, e) * band.scale_at(TransitionBand::position(e, n)), alpha};
       },
       out);
 }
@@ -230,7 +246,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   // Most elements of a patch share its own level (the blend reaches only its border zone): the
   // band and Eq 6's factor are rebuilt only when lambda changes.
   std::optional<TransitionBand> band;
-  double factor = 0;
+  AreaFactor factor;
   write_range(
       a, st, 0, levels.size(),
       [&](size_t e) {
@@ -239,7 +255,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
           band.emplace(l.lambda, settings.transition);  // validates lambda
           factor = area_factor(settings, l.lambda, st);
         }
-        const double s = factor * band->scale_at(TransitionBand::position(e, n));
+        const double s = factor.of(a, e) * band->scale_at(TransitionBand::position(e, n));
         return std::pair{s, settings.contrast_correction ? l.alpha : 1.0};
       },
       out);
@@ -254,17 +270,23 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
   const size_t read =
       occluder_elements_read(n, settings.lambda, settings.transition, settings.occluder_share);
   if (read == 0) {
-    write_range(a, st, a.first, a.first, [](size_t) { return std::pair{0.0, 1.0}; }, out, false);
+    write_range(
+        a, st, a.first, a.first,
+        [](size_t) {
+          return std::pair{0.0, 1.0};
+        },
+        out, false);
     return;
   }
   const TransitionBand band(level.lambda, settings.transition);
-  const double factor = area_factor(settings, level.lambda, st);
+  const AreaFactor factor = area_factor(settings, level.lambda, st);
   // Element e sits at x = position(e) in the kept order and at 1 - x in the occluders' order
   // (the order read from its far end). No colours: no ray shades an occluder.
   write_range(
       a, st, n - read, n,
       [&](size_t e) {
-        return std::pair{factor * band.scale_at(TransitionBand::position(n - 1 - e, n)), 1.0};
+        return std::pair{factor.of(a, e) * band.scale_at(TransitionBand::position(n - 1 - e, n)),
+                         1.0};
       },
       out, false);
 }
@@ -281,7 +303,8 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
   const size_t first = n - far_levels.size();
   // Most elements share their patch's level: the occluder level, its band and Eq 6's factor
   // are rebuilt only when lambda changes.
-  double lambda = -1, factor = 0;
+  double lambda = -1;
+  AreaFactor factor;
   std::optional<TransitionBand> band;
   write_range(
       a, st, first, n,
@@ -298,10 +321,10 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
           }
         }
         if (!band) return std::pair{0.0, 1.0};
-        return std::pair{factor * band->scale_at(TransitionBand::position(n - 1 - e, n)), 1.0};
+        return std::pair{factor.of(a, e) * band->scale_at(TransitionBand::position(n - 1 - e, n)),
+                         1.0};
       },
       out, false);
 }
 
 }  // namespace thicket::stochastic
-

@@ -42,6 +42,13 @@ struct AggregateStatistics {
   // is the whole's (coverage_table.h); empty: not measured (compute_statistics does not; the
   // importers and thicket pack do), which applies no factor.
   std::vector<float> coverage_factors;
+  // The same for each group, each fitted on its group's own silhouette (coverage_table.h
+  // measure_group_coverage_factors): kCoverageLevels factors for group 0, then group 1, and so
+  // on; empty: not measured (element files do not hold it; the importers measure it with
+  // simplification.coverage). When present it replaces coverage_factors, so that groups that
+  // clump differently keep their own share of the silhouette (flowers, wider and in dense
+  // clusters at a crown's top, gain on scattered leaves when all share one factor).
+  std::vector<float> group_coverage_factors;
   // The share of secondary rays that should see the kept elements rather than the occluder set,
   // per coverage level (occluders.h calibrated_share), measured with the renderer (hybrid's
   // occluder calibration); empty: not measured, the model's sqrt(lambda).

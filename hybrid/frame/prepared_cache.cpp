@@ -178,7 +178,8 @@ bool arrays(Visit&& visit, PreparedObject& o) {
          visit(a.curve_point_offsets) && visit(a.curve_segment_offsets) && visit(o.patch_offsets) &&
          visit(o.patch_bounds) && visit(p.lo) && visit(p.hi) && visit(p.reach) &&
          visit(p.neighbor_offsets) && visit(p.neighbors) && visit(o.statistics.coverage_factors) &&
-         visit(o.statistics.kept_shares) && visit(o.statistics.escape_weights);
+         visit(o.statistics.group_coverage_factors) && visit(o.statistics.kept_shares) &&
+         visit(o.statistics.escape_weights);
 }
 
 json header_of(const PreparedObject& o) {

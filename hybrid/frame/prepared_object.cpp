@@ -309,6 +309,9 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
             o.aggregate.texcoords.empty() ? nullptr : card_alpha_mask(o.aggregate_texture);
         o.statistics.coverage_factors = stochastic::measure_coverage_factors(
             o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
+        o.statistics.group_coverage_factors = stochastic::measure_group_coverage_factors(
+            o.aggregate, o.statistics, o.statistics.coverage_factors,
+            stochastic::SimplifySettings{}, mask.get());
       }
       // The occluder set's share, measured for an aggregate held in memory in one prefix (an
       // element file carries what thicket pack measured, for the default coverage setting;
@@ -323,10 +326,9 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       // them (whatever the scene's render settings, as the cache key knows only these).
       if (settings.visibility_correction && !o.element_file && o.has_aggregate() &&
           o.statistics.escape_weights.empty()) {
-        o.statistics.escape_weights =
-            measure_escape_weights(o.aggregate, o.statistics, frame_simplify_settings(settings),
-                                   o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{},
-                                   o.aggregate_texture);
+        o.statistics.escape_weights = measure_escape_weights(
+            o.aggregate, o.statistics, frame_simplify_settings(settings),
+            o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{}, o.aggregate_texture);
       }
       if (!file.empty() && options.write_prepared) save_or_note(file, key, o, cache);
     } catch (const InputError& e) {

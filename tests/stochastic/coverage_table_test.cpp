@@ -179,5 +179,100 @@ TEST(CoverageTable, CardsAreFittedThroughTheirMasks) {
   }
 }
 
+// Squares of two groups (make_square_leaves' e % 2): group 0 at random in the 100-unit cube,
+// group 1 in clumps of 32 around random centres, each clump 3 units across: a shrub's scattered
+// leaves and its flowers in dense clusters.
+Aggregate two_clumpings(size_t n, uint64_t seed) {
+  Aggregate a = testing::make_square_leaves(n, seed);
+  Random random(seed + 1);
+  float centre[3] = {0, 0, 0};
+  for (size_t e = 1, m = 0; e < n; e += 2, ++m) {
+    if (m % 32 == 0) {
+      for (float& c : centre) c = float(random.uniform(0, 100));
+    }
+    float mean[3] = {0, 0, 0};
+    for (uint32_t v = a.vertex_offsets[e]; v < a.vertex_offsets[e + 1]; ++v) {
+      for (int c = 0; c < 3; ++c) mean[c] += 0.25f * a.positions[3 * v + c];
+    }
+    float to[3];
+    for (int c = 0; c < 3; ++c) to[c] = centre[c] + float(random.uniform(-1.5, 1.5));
+    for (uint32_t v = a.vertex_offsets[e]; v < a.vertex_offsets[e + 1]; ++v) {
+      for (int c = 0; c < 3; ++c) a.positions[3 * v + c] += to[c] - mean[c];
+    }
+  }
+  return reorder(a, random_priority_order(n, seed + 2));
+}
+
+// The silhouette of group g's elements of `a` alone, along z.
+double group_silhouette(const Aggregate& a, uint32_t g, const AggregateStatistics& st) {
+  Aggregate alone;
+  alone.group_count = a.group_count;
+  for (size_t e = 0; e < a.element_count(); ++e) {
+    if (a.groups[e] != g) continue;
+    const uint32_t base = static_cast<uint32_t>(alone.positions.size() / 3);
+    const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+    alone.positions.insert(alone.positions.end(), &a.positions[3 * v0], &a.positions[3 * v1]);
+    for (uint32_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
+      for (int k = 0; k < 3; ++k) alone.indices.push_back(a.indices[3 * t + k] - v0 + base);
+    }
+    alone.vertex_offsets.push_back(static_cast<uint32_t>(alone.positions.size() / 3));
+    alone.triangle_offsets.push_back(static_cast<uint32_t>(alone.indices.size() / 3));
+    alone.colors.push_back(a.colors[e]);
+    alone.groups.push_back(g);
+  }
+  return rasterise_silhouette(SilhouetteGeometry::of(alone), st.bounds_min, st.bounds_max, 2,
+                              kCoverageResolution)
+      .covered;
+}
+
+// The simplified elements as an aggregate with their groups: simplify() writes every element it
+// renders in prefix order, each with its two triangles, so while it renders every element it
+// reads, output element e is input element e.
+Aggregate kept_as_aggregate(const Aggregate& a, const SimplifiedAggregate& out) {
+  EXPECT_EQ(out.elements_rendered, out.elements_read);
+  Aggregate kept;
+  kept.group_count = a.group_count;
+  kept.positions = out.positions;
+  kept.indices = out.indices;
+  for (size_t e = 0; e < out.indices.size() / 6; ++e) {
+    kept.vertex_offsets.push_back(static_cast<uint32_t>(4 * (e + 1)));
+    kept.triangle_offsets.push_back(static_cast<uint32_t>(2 * (e + 1)));
+    kept.colors.push_back(a.colors[e]);
+    kept.groups.push_back(a.groups[e]);
+  }
+  return kept;
+}
+
+TEST(CoverageTable, EachGroupKeepsItsOwnSilhouetteWithItsOwnTable) {
+  // One table fits the whole silhouette, which the scattered group dominates; the clumped group
+  // then sticks out by far more (its kept squares no longer overlap as its clumps do). With one
+  // table per group each keeps its own silhouette, to the solver's 0.2 % (the squares face z:
+  // the other two views see them edge-on) and the rasterising's 1 %; with the one table the
+  // clumped group is more than 10 % off at lambda 0.1 and below (measured: +21 % at 0.1, +41 %
+  // at 0.03, and the scattered group -6 % and -13 %; with its own tables each within 0.5 %).
+  const Aggregate a = two_clumpings(20000, 9);
+  AggregateStatistics st = compute_statistics(a);
+  st.coverage_factors = measure_coverage_factors(a, st);
+  const std::vector<float> groups = measure_group_coverage_factors(a, st, st.coverage_factors);
+  ASSERT_EQ(groups.size(), size_t(2 * kCoverageLevels));
+  const double whole[2] = {group_silhouette(a, 0, st), group_silhouette(a, 1, st)};
+  for (double lambda : {0.1, 0.03}) {
+    SimplifySettings s;
+    s.lambda = lambda;
+    AggregateStatistics with = st;
+    const Aggregate one = kept_as_aggregate(a, simplify(a, with, s));
+    with.group_coverage_factors = groups;
+    const Aggregate own = kept_as_aggregate(a, simplify(a, with, s));
+    for (uint32_t g = 0; g < 2; ++g) {
+      const double by_one = group_silhouette(one, g, st) / whole[g];
+      const double by_own = group_silhouette(own, g, st) / whole[g];
+      EXPECT_NEAR(by_own, 1.0, 0.015) << lambda << " group " << g;
+      if (g == 1) {
+        EXPECT_GT(std::abs(by_one - 1.0), 0.1) << lambda;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace thicket::stochastic
