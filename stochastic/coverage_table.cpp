@@ -153,11 +153,11 @@ std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
 
 std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
                                                   const AggregateStatistics& statistics,
-                                                  const std::vector<float>& whole,
                                                   const SimplifySettings& settings,
                                                   const AlphaMask* mask) {
   const size_t n = prioritized.element_count(), groups = prioritized.group_count;
-  if (n == 0 || groups <= 1 || whole.size() != size_t(kCoverageLevels)) return {};
+  if (n == 0 || groups <= 1) return {};
+  std::vector<float> whole;  // measured only for a group that needs it
   const ViewBox box(statistics);
   std::vector<float> tables;
   tables.reserve(groups * kCoverageLevels);
@@ -183,6 +183,8 @@ std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
       target = covered_area(alone, box, mask);
     }
     if (target <= 0) {  // too few to calibrate, or edge-on along every axis
+      if (whole.empty()) whole = measure_coverage_factors(prioritized, statistics, settings, mask);
+      if (whole.empty()) whole.assign(kCoverageLevels, 1.f);  // nothing covers: no factor
       tables.insert(tables.end(), whole.begin(), whole.end());
       continue;
     }

@@ -59,12 +59,11 @@ std::vector<float> measure_coverage_factors(const Aggregate& prioritized,
 // Measures one table per group (AggregateStatistics::group_coverage_factors), as
 // measure_coverage_factors does for the whole, with each group's elements alone (in their
 // priority order) against that group's own silhouette, over the whole aggregate's box. A group
-// too small to calibrate at the first level takes the whole aggregate's table
-// (`whole`, measure_coverage_factors' result, which must be given). Returns an empty table for
-// an aggregate of one group (the whole's table is its table).
+// too small to calibrate at the first level takes the whole aggregate's table (measured then,
+// once). Returns an empty table for an aggregate of one group: measure_coverage_factors' table
+// is then its table.
 std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
                                                   const AggregateStatistics& statistics,
-                                                  const std::vector<float>& whole,
                                                   const SimplifySettings& settings = {},
                                                   const AlphaMask* mask = nullptr);
 

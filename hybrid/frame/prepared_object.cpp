@@ -303,15 +303,18 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       // The silhouette factor, measured only for a scene that uses it (an element file carries
       // what thicket pack measured; patched aggregates have one prefix per patch, not one).
       const bool one_prefix = !o.element_file && o.patch_count() <= 1 && o.has_aggregate();
-      if (settings.coverage && one_prefix && o.statistics.coverage_factors.empty()) {
-        // Cards are rasterised through their alpha mask, as the renderer sees them.
+      if (settings.coverage && one_prefix && o.statistics.coverage_factors.empty() &&
+          o.statistics.group_coverage_factors.empty()) {
+        // One table per group (of several groups), else one for the whole; cards are
+        // rasterised through their alpha mask, as the renderer sees them.
         const std::unique_ptr<stochastic::AlphaMask> mask =
             o.aggregate.texcoords.empty() ? nullptr : card_alpha_mask(o.aggregate_texture);
-        o.statistics.coverage_factors = stochastic::measure_coverage_factors(
-            o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
         o.statistics.group_coverage_factors = stochastic::measure_group_coverage_factors(
-            o.aggregate, o.statistics, o.statistics.coverage_factors,
-            stochastic::SimplifySettings{}, mask.get());
+            o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
+        if (o.statistics.group_coverage_factors.empty()) {
+          o.statistics.coverage_factors = stochastic::measure_coverage_factors(
+              o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
+        }
       }
       // The occluder set's share, measured for an aggregate held in memory in one prefix (an
       // element file carries what thicket pack measured, for the default coverage setting;

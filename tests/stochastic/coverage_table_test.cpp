@@ -253,7 +253,7 @@ TEST(CoverageTable, EachGroupKeepsItsOwnSilhouetteWithItsOwnTable) {
   const Aggregate a = two_clumpings(20000, 9);
   AggregateStatistics st = compute_statistics(a);
   st.coverage_factors = measure_coverage_factors(a, st);
-  const std::vector<float> groups = measure_group_coverage_factors(a, st, st.coverage_factors);
+  const std::vector<float> groups = measure_group_coverage_factors(a, st);
   ASSERT_EQ(groups.size(), size_t(2 * kCoverageLevels));
   const double whole[2] = {group_silhouette(a, 0, st), group_silhouette(a, 1, st)};
   for (double lambda : {0.1, 0.03}) {

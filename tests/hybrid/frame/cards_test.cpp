@@ -18,8 +18,9 @@ namespace {
 // lit by the sun only (no shadows, no sky rays): the image is then albedo times one light, so its
 // mean colour measures Eq 13/22/23's colour preservation and nothing of the secondary rays'
 // known brightening (README, "Where the paper stops").
-bench::FidelityConfig config(bool cards) {
+bench::FidelityConfig config(bool cards, bool coverage = false) {
   bench::FidelityConfig c = bench::fidelity_config(40000);
+  c.coverage = coverage;  // simplification.coverage: the measured silhouette, group by group
   c.assets.resize(1);
   c.assets[0].object.get<SagebrushSettings>()->cards = cards;
   c.samples_per_axis = 4;
@@ -91,19 +92,18 @@ TEST(Cards, ImportMeasuresHalfTheCardAndTheLeafColour) {
   }
 }
 
-// Mean colour of the card tree simplified at b = 0.1, averaged over three priority orders,
+// Mean colour of the card tree simplified at b = 0.1, averaged over `seeds` priority orders,
 // against the unsimplified card tree; and the unsimplified card tree against the modelled leaves
 // (coverage and colour).
 struct AtOneTenth {
   Measured full, modelled;
   double mean[3] = {0, 0, 0}, covered = 0, lambda = 0;
 };
-AtOneTenth card_tree_at_one_tenth() {
-  const bench::FidelityConfig cards = config(true), leaves = config(false);
+AtOneTenth card_tree_at_one_tenth(int seeds, bool coverage) {
+  const bench::FidelityConfig cards = config(true, coverage), leaves = config(false);
   AtOneTenth r;
   r.full = render_at(cards, 1, 0.1, false);
   r.modelled = render_at(leaves, 1, 0.1, false);
-  const int seeds = 3;
   for (int seed = 1; seed <= seeds; ++seed) {
     const Measured m = render_at(cards, static_cast<uint64_t>(seed), 0.1, true);
     for (int c = 0; c < 3; ++c) r.mean[c] += m.rgb[c] / seeds;
@@ -119,13 +119,12 @@ AtOneTenth card_tree_at_one_tenth() {
   return r;
 }
 
-// What holds today (measured: the simplified card tree +3.2 % red, +1.5 % green, +0.7 % blue
-// over orders 1-3, +4.1 / +2.7 / +0.6 % over orders 1-6, where the modelled leaves give
-// +1.0 / -0.3 / -1.3 %): the unsimplified cards look like the leaves, and simplified they keep
-// their colour within 5 %, which an unpulled texture or a card colour taken from its whole
-// rectangle (the texture's mean outside the leaf) or coverage (cards unmasked cover 2x) misses.
+// With the default settings (one silhouette factor, Eq 6's, for leaves and flowers alike) the
+// simplified card tree keeps its colour within 5 %; an unpulled texture, a card colour taken
+// from its whole rectangle (the texture's mean outside the leaf) or coverage from unmasked cards
+// (2x) misses that. The unsimplified cards look like the leaves.
 TEST(Cards, CardTreeLooksLikeTheModelledLeavesAndKeepsItsColourWithinFivePercent) {
-  const AtOneTenth r = card_tree_at_one_tenth();
+  const AtOneTenth r = card_tree_at_one_tenth(3, false);
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(r.mean[c] / r.full.rgb[c], 1.0, 0.05) << "channel " << c;
     // Cards against modelled leaves: the texture's tint (+2 %, -3 %) and the samples' noise.
@@ -135,12 +134,17 @@ TEST(Cards, CardTreeLooksLikeTheModelledLeavesAndKeepsItsColourWithinFivePercent
   EXPECT_NEAR(r.full.covered / r.modelled.covered, 1.0, 0.03);
 }
 
-// The acceptance bound, 1 %, not reached yet (see above: red is 3 % bright where the
-// modelled leaves are 1 %); disabled so that the suite stays green, run with
-// --gtest_also_run_disabled_tests.
-TEST(Cards, DISABLED_CardTreeKeepsItsMeanColourWithinOnePercentAtBOneTenth) {
-  const AtOneTenth r = card_tree_at_one_tenth();
+// The 1 % of the mean colour, with the silhouette measured through the masks group by group
+// (simplification.coverage), over 16 priority orders: one order's mean scatters by about 1.5 %
+// (the few hundred cards the 45 pixels show), so 16 put the mean within 0.4 % (one standard
+// deviation). Measured: +0.55 / +0.54 / +0.53 %, covered -0.5 %. It fails with one factor for
+// leaves and flowers (red +1.7 %: the wider, clustered flowers gain on the leaves), with the
+// factor fitted on the cards' bare rectangles (coverage +5 %), and with a texture above 1 that
+// the renderer clamps more on near, enlarged cards than on far ones (green +2.3 %).
+TEST(Cards, CardTreeWithItsMeasuredSilhouetteKeepsItsMeanColourWithinOnePercentAtBOneTenth) {
+  const AtOneTenth r = card_tree_at_one_tenth(16, true);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.mean[c] / r.full.rgb[c], 1.0, 0.01) << c;
+  EXPECT_NEAR(r.covered / r.full.covered, 1.0, 0.01);
 }
 
 }  // namespace
