@@ -18,14 +18,14 @@ namespace thicket::bench {
 using namespace hybrid;
 
 std::vector<std::string> bench_suites() {
-  return {"receding", "mixed", "landscape", "hair", "quick", "blur", "fidelity", "meshes"};
+  return {"receding", "mixed", "landscape", "forest", "hair", "quick", "blur", "fidelity", "meshes"};
 }
 
 BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   const std::vector<std::string> suites = bench_suites();
   if (std::find(suites.begin(), suites.end(), suite) == suites.end()) {
     throw InputError("bench: unknown suite \"" + suite +
-                     "\" (receding, mixed, landscape, hair, quick, blur, fidelity or meshes)");
+                     "\" (receding, mixed, landscape, forest, hair, quick, blur, fidelity or meshes)");
   }
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
   Runner run(suite, options);
@@ -45,6 +45,8 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
     hair(run);
   } else if (suite == "blur") {
     blur_amounts(run);
+  } else if (suite == "forest") {
+    forest(run, options);
   } else if (suite == "fidelity") {
     fidelity(run, options);
   } else {

@@ -20,6 +20,11 @@
 //              simplified. Every plant is packed into its own element file and streamed from it,
 //              so the field can hold 100 million leaves and more; the unsimplified frame is left
 //              out when it would not fit in memory.
+//   forest     at least 100,000 instances of 20 sagebrush prototypes of 100,000 leaves each (10^10
+//              leaves) over the landscape's horizon view, each instance planned by its own size
+//              on screen and sharing one simplified copy per prototype and level: leaves in the
+//              scene, leaves and triangles traced, distinct copies, memory and the time split,
+//              beside what the flattened scene would need.
 //   hair       a furball of 200,000 hairs grown in 96 patches, sharp, with motion blur and with
 //              defocus, at two sizes: unsimplified, one lambda for the whole creature, a lambda
 //              per patch (section 3.1), and h_blur swept where the camera blurs.
@@ -65,6 +70,7 @@ struct BenchRow {
   // (once per asset and level), kept out of frame_seconds.
   double prepare_seconds = 0, load_seconds = 0, simplify_seconds = 0, new_level_seconds = 0;
   double build_seconds = 0, trace_seconds = 0;
+  double plan_seconds = 0;  // the part of simplify that is planning (forest only; 0 elsewhere)
   double frame_seconds() const {
     return load_seconds + simplify_seconds + build_seconds + trace_seconds;
   }
@@ -110,6 +116,8 @@ struct BenchOptions {
   // its near edge), "horizon" (the same plants spread evenly over the ground out to near the
   // horizon) or "both".
   std::string landscape_view = "both";
+  // forest: instances, prototypes, and leaves per prototype (the cache folder is cache_dir).
+  size_t forest_instances = 100000, forest_prototypes = 20, forest_leaves = 100000;
   // fidelity: leaves of the sagebrush (the grass field and the furball get 5/8 as many blades
   // and hairs); the default is the demo plant's 320,000.
   size_t fidelity_leaves = 320000;

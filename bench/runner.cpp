@@ -228,7 +228,7 @@ std::string bench_csv(const std::vector<BenchRow>& rows) {
          "embree_peak_bytes,scene_bytes,peak_rss_bytes,peak_rss_per_frame,elements,"
          "elements_read,elements_rendered,faces_rendered,object_pixels,rmse,ssim,rmse_image,"
          "ssim_image,mean_r,mean_g,mean_b,std_r,std_g,std_b,ref_mean_r,ref_mean_g,ref_mean_b,"
-         "ref_std_r,ref_std_g,ref_std_b,frame_difference,popping_pixels\n";
+         "ref_std_r,ref_std_g,ref_std_b,frame_difference,popping_pixels,plan_s\n";
   auto num = [&](double v) {
     if (std::isfinite(v)) out << format("%.6g", v);
   };
@@ -248,7 +248,9 @@ std::string bench_csv(const std::vector<BenchRow>& rows) {
       for (double v : *a) num(v), out << ',';
     }
     num(r.frame_difference);
-    out << ',' << r.popping_pixels << '\n';
+    out << ',' << r.popping_pixels << ',';
+    num(r.plan_seconds);
+    out << '\n';
   }
   return out.str();
 }

@@ -92,6 +92,7 @@ void blur_amounts(Runner& run);
 void mixed(Runner& run);
 void meshes(Runner& run);
 void landscape(Runner& run, const BenchOptions& options);
+void forest(Runner& run, const BenchOptions& options);
 void hair(Runner& run);
 
 }  // namespace thicket::bench

@@ -26,6 +26,8 @@ Command add_bench_command(CLI::App& parent) {
     std::string suite;
     std::string out = "thicket-bench";
     double leaves = 4e6;
+    double instances = 1e5;
+    size_t prototypes = 20;
     std::string cache;
     std::string view = "both";
     int spp = 16;
@@ -43,6 +45,7 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("suite", options->suite,
                   "receding (Figures 2 and 11, time against error sharp and blurred, dolly), "
                   "mixed (the demo scene), landscape (many plants: a field, and to the horizon), "
+                  "forest (100,000 instances of 20 prototypes to the horizon, 10^10 leaves), "
                   "hair (a furball with motion blur, defocus and its own spin), blur (the best "
                   "h_blur against the amount of blur), fidelity (the sagebrush, grass and furball "
                   "against their unsimplified selves with shadows and sky light, over order seeds "
@@ -58,12 +61,18 @@ Command add_bench_command(CLI::App& parent) {
   CLI::Option* leaves =
       app->add_option("--leaves", options->leaves,
                       "landscape: leaves in all, e.g. 1e8 (default 4e6; plants of at most "
-                      "320,000); fidelity: leaves of the sagebrush, the grass and the furball "
+                      "320,000); forest: leaves per prototype (default 100,000); fidelity: leaves of the sagebrush, the grass and the furball "
                       "get 5/8 as many blades and hairs (default 320,000)")
           ->check(CLI::Range(1e3, 1e11));
+  app->add_option("--instances", options->instances,
+                  "forest: instances placed, e.g. 1e5 (the default)")
+      ->check(CLI::Range(1.0, 1e8));
+  app->add_option("--prototypes", options->prototypes,
+                  "forest: distinct plant prototypes the instances are drawn from (default 20)")
+      ->check(CLI::Range(1, 10000));
   app->add_option("--cache", options->cache,
-                  "landscape: folder the plants are packed into, kept and reused by later runs "
-                  "(default: a temporary folder, removed)");
+                  "landscape and forest: folder the plants are packed into, kept and reused by "
+                  "later runs (default: a temporary folder, removed)");
   app->add_option("--view", options->view,
                   "landscape: field (a square field of plants seen across from its near edge), "
                   "horizon (the same plants spread evenly over the ground out to near the "
@@ -115,6 +124,10 @@ Command add_bench_command(CLI::App& parent) {
             settings.progress = &std::cerr;
             settings.landscape_leaves = static_cast<size_t>(options->leaves);
             if (leaves->count() > 0) settings.fidelity_leaves = static_cast<size_t>(options->leaves);
+            settings.forest_instances = static_cast<size_t>(options->instances);
+            settings.forest_prototypes = options->prototypes;
+            settings.forest_leaves =
+                leaves->count() > 0 ? static_cast<size_t>(options->leaves) : 100000;
             settings.cache_dir = options->cache;
             settings.landscape_view = options->view;
             settings.fidelity_samples_per_axis =

@@ -99,6 +99,9 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
     PreparedObject& o = objects[group.object];
     SimplifiedObject simplified = simplify_as_planned(o, group.plan, plan.settings[group.object]);
     count(frame, simplified);
+    if (simplified.plan.aggregate) {
+      frame.instance_copy_elements += simplified.plan.aggregate->elements_rendered;
+    }
     render::Prototype copy;
     for (SimplifiedPart& part : simplified.parts) {
       frame.triangles += add_part(copy, part, o, simplified.plan, frame.curve_segments);
@@ -185,6 +188,7 @@ FrameResult render_planned(std::vector<PreparedObject>& objects, const SceneDesc
   FrameResult frame;
   const auto start = std::chrono::steady_clock::now();
   const FramePlan plan = plan_frame(objects, scene, simplify, target);
+  frame.plan_seconds = seconds_since(start);
   frame.detail_scale = plan.detail_scale;
   render::Scene render_scene;
   add_objects(frame, render_scene, objects, plan, scene.render.threads);

@@ -17,6 +17,7 @@ struct FrameResult {
   render::RenderStats render_stats;
   std::vector<ObjectPlan> plans;
   double simplify_seconds = 0;   // planning, stochastic simplification, cached mesh levels
+  double plan_seconds = 0;       // of which planning (plan_frame)
   double new_level_seconds = 0;  // recording progressive meshes (once per asset, then cached)
   size_t triangles = 0;         // triangles handed to the renderer
   size_t curve_segments = 0;    // curve segments handed to the renderer (hair, grass)
@@ -27,6 +28,7 @@ struct FrameResult {
   // Scene instances (SceneDescription::instances): how many were traced, and how many distinct
   // simplified copies they shared (one per object and level). `triangles` counts each copy once.
   size_t instances = 0, instance_copies = 0;
+  size_t instance_copy_elements = 0;  // aggregate elements kept in those copies, each copy once
 };
 
 // Renders the scene as plan_frame plans it for scene.camera (the same arguments, the same

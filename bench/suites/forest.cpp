@@ -1,0 +1,205 @@
+// Forest: a few plant prototypes placed as many instances over the horizon view, every instance
+// planned by its own size on screen, the instances at one level of one prototype sharing one
+// simplified copy (SimplificationSettings::instance_levels), beside what the same scene would
+// need flattened (every instance its own geometry).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/plot.h"
+#include "bench/demo.h"
+#include "bench/runner.h"
+#include "bench/suites/plants.h"
+#include "bench/suites/suite.h"
+#include "hybrid/input_error.h"
+#include "render/image_io.h"
+
+namespace thicket::bench {
+using namespace hybrid;
+
+namespace {
+
+// Prototype i: its own generator seed and a shape of its own (height, width, leaf size, twigs,
+// flowers) from a low-discrepancy sequence in i, so no two prototypes look alike.
+PackedPlant forest_prototype(size_t i, uint32_t leaves) {
+  const auto f = [&](double a) { return std::fmod(a * static_cast<double>(i + 1), 1.0); };
+  PackedPlant p;
+  p.order_seed = 1 + i;
+  SagebrushSettings& s = p.settings;
+  s.seed = 7000 + static_cast<uint64_t>(i);
+  s.leaves = leaves;
+  s.height = static_cast<float>(0.7 + 0.9 * f(0.618034));
+  s.width = static_cast<float>(0.8 + 1.0 * f(0.754878));
+  s.leaf_length = static_cast<float>(0.016 + 0.010 * f(0.569840));
+  s.leaf_width = 0.4f * s.leaf_length;
+  s.flower_fraction = static_cast<float>(0.4 * f(0.362123));
+  s.leaves_per_twig = 32 + 16 * static_cast<uint32_t>(4.0 * f(0.822700));
+  return p;
+}
+
+struct ForestSize {
+  size_t instances = 0, prototypes = 0;
+  uint32_t leaves = 0;  // per prototype
+};
+
+ForestSize forest_size(const BenchOptions& options) {
+  ForestSize size{options.forest_instances, options.forest_prototypes,
+                  static_cast<uint32_t>(options.forest_leaves)};
+  if (size.prototypes < 1 || size.instances < size.prototypes) {
+    throw InputError("bench forest: --instances (" + std::to_string(size.instances) +
+                     ") must be at least --prototypes (" + std::to_string(size.prototypes) +
+                     "), and that at least 1");
+  }
+  if (options.forest_leaves < 100 || options.forest_leaves > 10000000) {
+    throw InputError("bench forest: --leaves (leaves per prototype) must be from 100 to "
+                     "10,000,000, not " + std::to_string(options.forest_leaves));
+  }
+  return size;
+}
+
+}  // namespace
+
+void forest(Runner& run, const BenchOptions& options) {
+  const ForestSize size = forest_size(options);
+  const auto suite_start = Clock::now();
+  std::vector<PackedPlant> prototypes;
+  for (size_t i = 0; i < size.prototypes; ++i) prototypes.push_back(forest_prototype(i, size.leaves));
+  PlantCache cache(options.cache_dir);
+  size_t reused = 0;
+  const double pack_seconds =
+      pack_plants(run, prototypes, cache, options.cache_dir, "forest prototype", reused);
+
+  SceneDescription base = demo_scene(10.0);
+  base.source = "<bench forest>";
+  base.render.progress = false;
+  base.objects.clear();
+  base.camera.vertical_fov_degrees = 45.f;
+  SceneDescription scene = horizon_scene(base);  // objects[0]: the terrain
+  const size_t first_prototype = scene.objects.size();
+  for (size_t i = 0; i < size.prototypes; ++i) {
+    ObjectDescription plant;
+    plant.name = "prototype-" + std::to_string(i);
+    plant.source = ElementsSource{prototypes[i].file};
+    scene.objects.push_back(plant);
+  }
+  // Every instance a prototype (by a hash of its index), turned about y and scaled by 0.75 to
+  // 1.25, at its place of the horizon view's uniform layout.
+  const std::vector<std::array<float, 3>> places = horizon_places(scene.camera, size.instances);
+  scene.instances.resize(size.instances);
+  for (size_t k = 0; k < size.instances; ++k) {
+    InstanceDescription& instance = scene.instances[k];
+    instance.name = "tree-" + std::to_string(k);
+    instance.object = first_prototype + static_cast<size_t>(unit_hash(3 * k + 1) *
+                                                            static_cast<double>(size.prototypes));
+    const float turn = static_cast<float>(360.0 * unit_hash(3 * k + 2));
+    const float scale = static_cast<float>(0.75 + 0.5 * unit_hash(3 * k + 3));
+    instance.transform = compose_transform(places[k], {0.f, turn, 0.f}, {scale, scale, scale});
+  }
+
+  run.note("preparing " + std::to_string(size.prototypes) + " prototypes and the terrain");
+  Timed prepared = prepare_timed(scene);
+  std::vector<PreparedObject>& objects = prepared.objects;
+
+  // The scene as placed, and what it would take flattened: every instance its prototype's whole
+  // geometry, the pipeline's bytes per triangle (geometry and BVH).
+  size_t leaves = 0, flat_triangles = 0, prototype_bytes = 0;
+  for (const InstanceDescription& instance : scene.instances) {
+    const PreparedObject& o = objects[instance.object];
+    leaves += o.element_file->element_count();
+    flat_triangles += o.element_file->triangle_count();
+  }
+  for (size_t i = first_prototype; i < objects.size(); ++i) {
+    prototype_bytes += objects[i].element_file->counters().file_bytes;
+  }
+  for (size_t i = 0; i < first_prototype; ++i) flat_triangles += objects[i].mesh.face_count();
+  const double flat_bytes = static_cast<double>(flat_triangles) * kBytesPerTriangle;
+
+  reopen_element_files(objects);
+  Measured simple = measure(objects, scene, true, nullptr);
+  simple.load_bytes = element_bytes_touched(objects);
+  std::set<uint32_t> instance_ids;
+  for (size_t k = 0; k < size.instances; ++k) {
+    instance_ids.insert(static_cast<uint32_t>(objects.size() + k));
+  }
+  BenchRow& row = run.add("forest", "simplified", 0, 0, scene, simple, nullptr, instance_ids,
+                          prepared.seconds);
+  row.plan_seconds = simple.frame.plan_seconds;
+  row.load_seconds = 0;  // the prefixes' reads are inside simplify (warm page cache)
+  const double total_seconds = seconds_since(suite_start);
+
+  // What the instances show (each counted at its own place) against what is traced (each
+  // shared copy once), and how the copies spread over prototypes and levels.
+  const FrameResult& f = simple.frame;
+  size_t shown_leaves = 0, shown_triangles = 0, skipped = 0, blended = 0;
+  std::map<size_t, std::set<double>> levels_of;  // per prototype, the lambda levels of its copies
+  for (size_t k = 0; k < size.instances; ++k) {
+    const ObjectPlan& p = f.plans[objects.size() + k];
+    if (p.skipped || !p.aggregate) {
+      skipped += p.skipped ? 1 : 0;
+      continue;
+    }
+    const PreparedObject& o = objects[scene.instances[k].object];
+    shown_leaves += p.aggregate->elements_rendered;
+    shown_triangles += static_cast<size_t>(
+        std::llround(double(p.aggregate->elements_rendered) * double(o.element_file->triangle_count()) /
+                     double(std::max<size_t>(o.element_count(), 1))));
+    blended += p.aggregate->shared_levels.size() > 1 ? 1 : 0;
+    for (const AggregatePlan::SharedLevel& l : p.aggregate->shared_levels) {
+      levels_of[scene.instances[k].object].insert(l.lambda);
+    }
+  }
+  size_t level_slots = 0;
+  for (const auto& [object, levels] : levels_of) level_slots += levels.size();
+  const size_t copy_leaves = f.instance_copy_elements;
+
+  std::ostringstream text;
+  text << "### Forest: " << size.instances << " instances of " << size.prototypes
+       << " prototypes of " << size.leaves << " leaves (" << leaves
+       << " leaves in the scene) over the horizon view\n\n"
+       << "Each prototype a sagebrush of its own seed and shape, packed into its own element file ("
+       << format("%.2f", prototype_bytes / 1e9) << " GB in all) in " << format("%.0f", pack_seconds)
+       << " s (" << reused << " reused from the cache). The instances spread with uniform area "
+       << "density over the view's ground wedge from " << format("%g", kHorizonNear) << " to "
+       << format("%g", kHorizonFar) << " units, each a prototype turned about y and scaled by "
+       << "0.75 to 1.25; every instance planned by its own size on screen, those on one level of "
+       << "one prototype sharing one simplified copy (instance_levels "
+       << scene.simplification.instance_levels << " per halving of lambda), an instance between "
+       << "two levels drawn with both. Whole run (pack, prepare, frame) "
+       << format("%.1f", total_seconds) << " s.\n\n"
+       << "| | instanced, simplified | flattened, unsimplified |\n|---|---|---|\n"
+       << "| leaves | " << copy_leaves << " in " << f.instance_copies << " shared copies; "
+       << shown_leaves << " drawn through the instances | " << leaves << " |\n"
+       << "| triangles traced | " << f.triangles << " | " << flat_triangles << " |\n"
+       << "| scene memory (MB) | " << format("%.0f", megabytes(f.scene_bytes)) << " | "
+       << format("%.0f", flat_bytes / 1e6) << " (by the pipeline's " << kBytesPerTriangle
+       << " B per triangle; the simplified instances flattened: "
+       << format("%.0f", double(shown_triangles) * kBytesPerTriangle / 1e6) << ") |\n"
+       << "| peak RSS (MB) | " << format("%.0f", megabytes(row.peak_rss_bytes)) << " | |\n\n"
+       << "| prepare (s) | plan (s) | simplify (s) | build (s) | trace (s) | frame (s) |\n"
+       << "|---|---|---|---|---|---|\n"
+       << "| " << format("%.2f", prepared.seconds) << " | " << format("%.2f", f.plan_seconds)
+       << " | " << format("%.2f", f.simplify_seconds - f.plan_seconds) << " | "
+       << format("%.2f", f.render_stats.build_seconds) << " | "
+       << format("%.2f", f.render_stats.trace_seconds) << " | "
+       << format("%.2f", row.frame_seconds()) << " |\n\n"
+       << "Instances traced " << f.instances << " (skipped: " << skipped << "), " << blended
+       << " blended between two levels; distinct copies " << f.instance_copies << ", on "
+       << level_slots << " (prototype, level) pairs of at most " << size.prototypes
+       << " prototypes x the levels used. Read from the element files: "
+       << format("%.0f", megabytes(simple.load_bytes)) << " MB.\n\n";
+  run.summary() << text.str();
+  const std::string path = run.output(run.suite() + ".png");
+  if (!path.empty()) {
+    render::Image image = half(f.image);
+    draw_text(image, 6, 16, "forest, simplified", 13, {1.f, 1.f, 1.f});
+    render::write_image(path, image);
+  }
+}
+
+}  // namespace thicket::bench
