@@ -95,20 +95,47 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
     std::vector<AggregatePlan::SharedLevel> levels;
   };
   std::vector<Shown> shown(plans.size());
-  for (const InstanceGroup& group : plan.groups) {
-    PreparedObject& o = objects[group.object];
-    SimplifiedObject simplified = simplify_as_planned(o, group.plan, plan.settings[group.object]);
+  // Every copy simplified into its prototype in parallel, one task per scene object (its
+  // copies in group order: a task touches only its own PreparedObject, as add_objects'), then
+  // added to the scene in group order, so the frame is the same on any thread count. A forest
+  // has a thousand copies: simplified one after another they took longer than the trace.
+  struct Copy {
+    SimplifiedObject simplified;  // its plan and counts; the geometry moved into `prototype`
+    render::Prototype prototype;
+    size_t triangles = 0, curve_segments = 0;
+  };
+  std::vector<Copy> copies(plan.groups.size());
+  std::vector<std::vector<size_t>> groups_of(objects.size());
+  for (size_t g = 0; g < plan.groups.size(); ++g) groups_of.at(plan.groups[g].object).push_back(g);
+  tbb::task_arena arena(scene.render.threads > 0 ? scene.render.threads
+                                                 : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(size_t{0}, objects.size(), [&](size_t i) {
+      for (size_t g : groups_of[i]) {
+        const InstanceGroup& group = plan.groups[g];
+        Copy& c = copies[g];
+        c.simplified = simplify_as_planned(objects[i], group.plan, plan.settings[i]);
+        for (SimplifiedPart& part : c.simplified.parts) {
+          c.triangles += add_part(c.prototype, part, objects[i], c.simplified.plan, c.curve_segments);
+        }
+        add_occluders(c.prototype, c.simplified, objects[i]);
+        c.simplified.parts.clear();
+        c.simplified.occluders.clear();
+      }
+    });
+  });
+  for (size_t g = 0; g < plan.groups.size(); ++g) {
+    const InstanceGroup& group = plan.groups[g];
+    Copy& c = copies[g];
+    const SimplifiedObject& simplified = c.simplified;
     count(frame, simplified);
     if (simplified.plan.aggregate) {
       frame.instance_copy_elements += simplified.plan.aggregate->elements_rendered;
     }
-    render::Prototype copy;
-    for (SimplifiedPart& part : simplified.parts) {
-      frame.triangles += add_part(copy, part, o, simplified.plan, frame.curve_segments);
-    }
-    add_occluders(copy, simplified, o);
+    frame.triangles += c.triangles;
+    frame.curve_segments += c.curve_segments;
     const auto prototype_index = static_cast<uint32_t>(render_scene.prototypes.size());
-    render_scene.prototypes.push_back(std::move(copy));
+    render_scene.prototypes.push_back(std::move(c.prototype));
     for (size_t m = 0; m < group.members.size(); ++m) {
       const size_t k = group.members[m];
       const render::PathShare paths = group.member_paths.at(m);
