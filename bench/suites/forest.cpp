@@ -17,6 +17,8 @@
 #include "bench/runner.h"
 #include "bench/suites/plants.h"
 #include "bench/suites/suite.h"
+#include "files/atomic_file.h"
+#include "hybrid/frame/scene_json.h"
 #include "hybrid/input_error.h"
 #include "render/image_io.h"
 
@@ -199,6 +201,15 @@ void forest(Runner& run, const BenchOptions& options) {
     render::Image image = half(f.image);
     draw_text(image, 6, 16, "forest, simplified", 13, {1.f, 1.f, 1.f});
     render::write_image(path, image);
+  }
+  // The scene as a file, for `thicket render` and `thicket slurm`, and the frame it gives, every
+  // channel: only with a kept cache folder, since the scene names its element files.
+  if (!options.cache_dir.empty()) {
+    const std::string scene_path = run.output(run.suite() + "-scene.json");
+    if (!scene_path.empty()) {
+      files::write_file_atomically(scene_path, resolved_json(scene).dump() + "\n");
+      render::write_image(run.output(run.suite() + ".exr"), f.image);
+    }
   }
 }
 
