@@ -156,8 +156,15 @@ void forest(Runner& run, const BenchOptions& options) {
       levels_of[scene.instances[k].object].insert(l.lambda);
     }
   }
-  size_t level_slots = 0;
-  for (const auto& [object, levels] : levels_of) level_slots += levels.size();
+  // Copies are bounded by the levels each prototype's instances span: 2^(-j / levels) from
+  // the largest lambda's j to the smallest's.
+  size_t level_slots = 0, level_span = 0;
+  const int per_halving = scene.simplification.instance_levels;
+  for (const auto& [object, levels] : levels_of) {
+    level_slots += levels.size();
+    const auto j = [&](double lambda) { return std::llround(-std::log2(lambda) * per_halving); };
+    level_span += static_cast<size_t>(j(*levels.begin()) - j(*levels.rbegin())) + 1;
+  }
   const size_t copy_leaves = f.instance_copy_elements;
 
   std::ostringstream text;
@@ -191,9 +198,10 @@ void forest(Runner& run, const BenchOptions& options) {
        << format("%.2f", f.render_stats.trace_seconds) << " | "
        << format("%.2f", row.frame_seconds()) << " |\n\n"
        << "Instances traced " << f.instances << " (skipped: " << skipped << "), " << blended
-       << " blended between two levels; distinct copies " << f.instance_copies << ", on "
-       << level_slots << " (prototype, level) pairs of at most " << size.prototypes
-       << " prototypes x the levels used. Read from the element files: "
+       << " blended between two levels; distinct copies " << f.instance_copies << ", one per "
+       << "(prototype, level) pair the instances use (" << level_slots << "), of the "
+       << level_span << " levels the " << levels_of.size() << " prototypes' instances span. "
+       << "Read from the element files: "
        << format("%.0f", megabytes(simple.load_bytes)) << " MB.\n\n";
   run.summary() << text.str();
   const std::string path = run.output(run.suite() + ".png");
