@@ -85,8 +85,11 @@ void add_objects(FrameResult& frame, render::Scene& render_scene,
 // The scene's instances: one simplified copy per group, traced through each member.
 void add_instances(FrameResult& frame, render::Scene& render_scene,
                    std::vector<PreparedObject>& objects, const SceneDescription& scene,
-                   const FramePlan& plan) {
-  std::vector<ObjectPlan> plans = plan.instances;
+                   FramePlan& plan) {
+  // The instances' plans move into the frame's (a copy would hold a second 1 KB a instance
+  // while the BVH is built: 1 GB at a million instances).
+  std::vector<ObjectPlan> plans = std::move(plan.instances);
+  plan.instances.clear();
   // What each member shows: the shared copies' counts, weighted by the share of the paths that
   // see each (one copy, or the two a blended member is placed with).
   struct Shown {
@@ -183,9 +186,10 @@ void add_instances(FrameResult& frame, render::Scene& render_scene,
   // The scene's instances and their shared copies (moving objects are traced as instances
   // too, but are objects of the scene).
   frame.instances = 0;
-  frame.instances = plan.instances.size();
-  for (const ObjectPlan& p : plan.instances) frame.instances -= p.skipped ? 1 : 0;
+  frame.instances = plans.size();
+  for (const ObjectPlan& p : plans) frame.instances -= p.skipped ? 1 : 0;
   frame.instance_copies = plan.groups.size();
+  frame.plans.reserve(frame.plans.size() + plans.size());
   for (ObjectPlan& p : plans) frame.plans.push_back(std::move(p));
 }
 
@@ -214,7 +218,7 @@ FrameResult render_planned(std::vector<PreparedObject>& objects, const SceneDesc
                            bool simplify, size_t target, render::Device* device) {
   FrameResult frame;
   const auto start = std::chrono::steady_clock::now();
-  const FramePlan plan = plan_frame(objects, scene, simplify, target);
+  FramePlan plan = plan_frame(objects, scene, simplify, target);
   frame.plan_seconds = seconds_since(start);
   frame.detail_scale = plan.detail_scale;
   render::Scene render_scene;
