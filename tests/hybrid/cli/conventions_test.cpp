@@ -146,6 +146,20 @@ TEST(CliConventions, BenchFidelityChoicesAreCheckedBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(dir + "/out/fidelity-summary.md"));
 }
 
+// thicket bench forest's sizes are checked before any prototype is packed.
+TEST(CliConventions, BenchForestSizesAreCheckedBeforeAnyWork) {
+  const std::string dir = folder();
+  const Outcome few = run("bench forest --instances 3 --prototypes 5 --cache " + dir +
+                          "/plants --out " + dir + "/out");
+  EXPECT_EQ(few.code, 2);
+  EXPECT_TRUE(contains(few.output, "--instances (3) must be at least --prototypes (5)"))
+      << few.output;
+  EXPECT_FALSE(fs::exists(dir + "/plants"));
+  EXPECT_FALSE(fs::exists(dir + "/out/forest-summary.md"));
+  const Outcome none = run("bench forest --prototypes 0 --out " + dir + "/out");
+  EXPECT_EQ(none.code, 2);
+}
+
 TEST(CliConventions, OutputsAreCheckedBeforeTheInputIsRead) {
   const std::string dir = folder();
   // The input does not exist: an error about the output proves the output was checked first.
