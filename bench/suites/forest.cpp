@@ -65,6 +65,78 @@ ForestSize forest_size(const BenchOptions& options) {
   return size;
 }
 
+// The horizon view with the terrain first, then the prototypes (rendered only through their
+// instances): every instance a prototype (by a hash of its index), turned about y and scaled
+// by 0.75 to 1.25, at its place of the horizon view's uniform layout.
+SceneDescription forest_scene(const std::vector<PackedPlant>& prototypes, size_t instances) {
+  SceneDescription base = demo_scene(10.0);
+  base.source = "<bench forest>";
+  base.render.progress = false;
+  base.objects.clear();
+  base.camera.vertical_fov_degrees = 45.f;
+  SceneDescription scene = horizon_scene(base);
+  const size_t first_prototype = scene.objects.size();
+  for (size_t i = 0; i < prototypes.size(); ++i) {
+    ObjectDescription plant;
+    plant.name = "prototype-" + std::to_string(i);
+    plant.source = ElementsSource{prototypes[i].file};
+    scene.objects.push_back(plant);
+  }
+  const Places places = horizon_places(scene.camera, instances);
+  scene.instances.resize(instances);
+  for (size_t k = 0; k < instances; ++k) {
+    InstanceDescription& instance = scene.instances[k];
+    instance.name = "tree-" + std::to_string(k);
+    instance.object = first_prototype + static_cast<size_t>(unit_hash(3 * k + 1) *
+                                                            static_cast<double>(prototypes.size()));
+    const float turn = static_cast<float>(360.0 * unit_hash(3 * k + 2));
+    const float scale = static_cast<float>(0.75 + 0.5 * unit_hash(3 * k + 3));
+    instance.transform = compose_transform(places[k], {0.f, turn, 0.f}, {scale, scale, scale});
+  }
+  return scene;
+}
+
+// What the instances show (each counted at its own place) and how their copies spread over
+// prototypes and levels.
+struct InstanceTally {
+  size_t shown_leaves = 0, shown_triangles = 0, skipped = 0, blended = 0;
+  size_t prototypes = 0;   // with an instance drawn
+  size_t level_slots = 0;  // (prototype, level) pairs the instances are drawn with
+  // The levels each prototype's instances span, 2^(-j / levels) from the largest lambda's j to
+  // the smallest's, summed over the prototypes: a bound on the copies.
+  size_t level_span = 0;
+};
+
+InstanceTally tally_instances(const FrameResult& f, const std::vector<PreparedObject>& objects,
+                              const SceneDescription& scene) {
+  InstanceTally t;
+  std::map<size_t, std::set<double>> levels_of;  // per prototype, the lambda levels of its copies
+  for (size_t k = 0; k < scene.instances.size(); ++k) {
+    const ObjectPlan& p = f.plans[objects.size() + k];
+    if (p.skipped || !p.aggregate) {
+      t.skipped += p.skipped ? 1 : 0;
+      continue;
+    }
+    const PreparedObject& o = objects[scene.instances[k].object];
+    t.shown_leaves += p.aggregate->elements_rendered;
+    t.shown_triangles += static_cast<size_t>(
+        std::llround(double(p.aggregate->elements_rendered) * double(o.element_file->triangle_count()) /
+                     double(std::max<size_t>(o.element_count(), 1))));
+    t.blended += p.aggregate->shared_levels.size() > 1 ? 1 : 0;
+    for (const AggregatePlan::SharedLevel& l : p.aggregate->shared_levels) {
+      levels_of[scene.instances[k].object].insert(l.lambda);
+    }
+  }
+  const int per_halving = scene.simplification.instance_levels;
+  const auto j = [&](double lambda) { return std::llround(-std::log2(lambda) * per_halving); };
+  for (const auto& [object, levels] : levels_of) {
+    t.level_slots += levels.size();
+    t.level_span += static_cast<size_t>(j(*levels.begin()) - j(*levels.rbegin())) + 1;
+  }
+  t.prototypes = levels_of.size();
+  return t;
+}
+
 }  // namespace
 
 void forest(Runner& run, const BenchOptions& options) {
@@ -77,32 +149,8 @@ void forest(Runner& run, const BenchOptions& options) {
   const double pack_seconds =
       pack_plants(run, prototypes, cache, options.cache_dir, "forest prototype", reused);
 
-  SceneDescription base = demo_scene(10.0);
-  base.source = "<bench forest>";
-  base.render.progress = false;
-  base.objects.clear();
-  base.camera.vertical_fov_degrees = 45.f;
-  SceneDescription scene = horizon_scene(base);  // objects[0]: the terrain
-  const size_t first_prototype = scene.objects.size();
-  for (size_t i = 0; i < size.prototypes; ++i) {
-    ObjectDescription plant;
-    plant.name = "prototype-" + std::to_string(i);
-    plant.source = ElementsSource{prototypes[i].file};
-    scene.objects.push_back(plant);
-  }
-  // Every instance a prototype (by a hash of its index), turned about y and scaled by 0.75 to
-  // 1.25, at its place of the horizon view's uniform layout.
-  const std::vector<std::array<float, 3>> places = horizon_places(scene.camera, size.instances);
-  scene.instances.resize(size.instances);
-  for (size_t k = 0; k < size.instances; ++k) {
-    InstanceDescription& instance = scene.instances[k];
-    instance.name = "tree-" + std::to_string(k);
-    instance.object = first_prototype + static_cast<size_t>(unit_hash(3 * k + 1) *
-                                                            static_cast<double>(size.prototypes));
-    const float turn = static_cast<float>(360.0 * unit_hash(3 * k + 2));
-    const float scale = static_cast<float>(0.75 + 0.5 * unit_hash(3 * k + 3));
-    instance.transform = compose_transform(places[k], {0.f, turn, 0.f}, {scale, scale, scale});
-  }
+  SceneDescription scene = forest_scene(prototypes, size.instances);
+  const size_t first_prototype = scene.objects.size() - size.prototypes;
 
   run.note("preparing " + std::to_string(size.prototypes) + " prototypes and the terrain");
   Timed prepared = prepare_timed(scene);
@@ -138,33 +186,7 @@ void forest(Runner& run, const BenchOptions& options) {
   // What the instances show (each counted at its own place) against what is traced (each
   // shared copy once), and how the copies spread over prototypes and levels.
   const FrameResult& f = simple.frame;
-  size_t shown_leaves = 0, shown_triangles = 0, skipped = 0, blended = 0;
-  std::map<size_t, std::set<double>> levels_of;  // per prototype, the lambda levels of its copies
-  for (size_t k = 0; k < size.instances; ++k) {
-    const ObjectPlan& p = f.plans[objects.size() + k];
-    if (p.skipped || !p.aggregate) {
-      skipped += p.skipped ? 1 : 0;
-      continue;
-    }
-    const PreparedObject& o = objects[scene.instances[k].object];
-    shown_leaves += p.aggregate->elements_rendered;
-    shown_triangles += static_cast<size_t>(
-        std::llround(double(p.aggregate->elements_rendered) * double(o.element_file->triangle_count()) /
-                     double(std::max<size_t>(o.element_count(), 1))));
-    blended += p.aggregate->shared_levels.size() > 1 ? 1 : 0;
-    for (const AggregatePlan::SharedLevel& l : p.aggregate->shared_levels) {
-      levels_of[scene.instances[k].object].insert(l.lambda);
-    }
-  }
-  // Copies are bounded by the levels each prototype's instances span: 2^(-j / levels) from
-  // the largest lambda's j to the smallest's.
-  size_t level_slots = 0, level_span = 0;
-  const int per_halving = scene.simplification.instance_levels;
-  for (const auto& [object, levels] : levels_of) {
-    level_slots += levels.size();
-    const auto j = [&](double lambda) { return std::llround(-std::log2(lambda) * per_halving); };
-    level_span += static_cast<size_t>(j(*levels.begin()) - j(*levels.rbegin())) + 1;
-  }
+  const InstanceTally t = tally_instances(f, objects, scene);
   const size_t copy_leaves = f.instance_copy_elements;
 
   std::ostringstream text;
@@ -183,12 +205,12 @@ void forest(Runner& run, const BenchOptions& options) {
        << format("%.1f", total_seconds) << " s.\n\n"
        << "| | instanced, simplified | flattened, unsimplified |\n|---|---|---|\n"
        << "| leaves | " << copy_leaves << " in " << f.instance_copies << " shared copies; "
-       << shown_leaves << " drawn through the instances | " << leaves << " |\n"
+       << t.shown_leaves << " drawn through the instances | " << leaves << " |\n"
        << "| triangles traced | " << f.triangles << " | " << flat_triangles << " |\n"
        << "| scene memory (MB) | " << format("%.0f", megabytes(f.scene_bytes)) << " | "
        << format("%.0f", flat_bytes / 1e6) << " (by the pipeline's " << kBytesPerTriangle
        << " B per triangle; the simplified instances flattened: "
-       << format("%.0f", double(shown_triangles) * kBytesPerTriangle / 1e6) << ") |\n"
+       << format("%.0f", double(t.shown_triangles) * kBytesPerTriangle / 1e6) << ") |\n"
        << "| peak RSS (MB) | " << format("%.0f", megabytes(row.peak_rss_bytes)) << " | |\n\n"
        << "| prepare (s) | plan (s) | simplify (s) | build (s) | trace (s) | frame (s) |\n"
        << "|---|---|---|---|---|---|\n"
@@ -197,10 +219,10 @@ void forest(Runner& run, const BenchOptions& options) {
        << format("%.2f", f.render_stats.build_seconds) << " | "
        << format("%.2f", f.render_stats.trace_seconds) << " | "
        << format("%.2f", row.frame_seconds()) << " |\n\n"
-       << "Instances traced " << f.instances << " (skipped: " << skipped << "), " << blended
+       << "Instances traced " << f.instances << " (skipped: " << t.skipped << "), " << t.blended
        << " blended between two levels; distinct copies " << f.instance_copies << ", one per "
-       << "(prototype, level) pair the instances use (" << level_slots << "), of the "
-       << level_span << " levels the " << levels_of.size() << " prototypes' instances span. "
+       << "(prototype, level) pair the instances use (" << t.level_slots << "), of the "
+       << t.level_span << " levels the " << t.prototypes << " prototypes' instances span. "
        << "Read from the element files: "
        << format("%.0f", megabytes(simple.load_bytes)) << " MB.\n\n";
   run.summary() << text.str();

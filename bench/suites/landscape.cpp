@@ -38,9 +38,8 @@ struct LandscapeView {
 };
 
 void landscape_view(Runner& run, const LandscapeView& view, SceneDescription scene,
-                    const std::vector<PackedPlant>& plants,
-                    const std::vector<std::array<float, 3>>& positions, size_t leaves_per_plant,
-                    double pack_seconds, size_t reused) {
+                    const std::vector<PackedPlant>& plants, const Places& positions,
+                    size_t leaves_per_plant, double pack_seconds, size_t reused) {
   const size_t plant_count = plants.size();
   for (size_t i = 0; i < plant_count; ++i) {
     ObjectDescription plant;
@@ -185,7 +184,7 @@ void landscape(Runner& run, const BenchOptions& options) {
   const float field = kSpacing * static_cast<float>(side);
 
   std::vector<PackedPlant> plants(plant_count);
-  std::vector<std::array<float, 3>> field_places(plant_count);
+  Places field_places(plant_count);
   for (size_t i = 0; i < plant_count; ++i) {
     PackedPlant& p = plants[i];
     p.order_seed = 1 + i;

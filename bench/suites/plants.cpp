@@ -143,11 +143,11 @@ SceneDescription horizon_scene(SceneDescription scene) {
   return scene;
 }
 
-std::vector<std::array<float, 3>> horizon_places(const render::PinholeCamera& camera, size_t count) {
+Places horizon_places(const render::PinholeCamera& camera, size_t count) {
   const double aspect = double(camera.width) / double(camera.height);
   const double half_angle =
       std::atan(std::tan(0.5 * camera.vertical_fov_degrees * 3.14159265358979 / 180.0) * aspect);
-  std::vector<std::array<float, 3>> places(count);
+  Places places(count);
   const double n = static_cast<double>(count);
   const double r0 = kHorizonNear, r1 = kHorizonFar;
   for (size_t i = 0; i < count; ++i) {

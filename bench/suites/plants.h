@@ -68,7 +68,8 @@ hybrid::SceneDescription horizon_scene(hybrid::SceneDescription base);
 // view about -z) from kHorizonNear to kHorizonFar: a jittered Hammersley set, place i at area
 // fraction (i + xi) / n of the wedge and at angle fraction radical_inverse_2(i) (plus xi' / n),
 // xi and xi' hashes of i; radius sqrt(r0^2 + u (r1^2 - r0^2)).
-std::vector<std::array<float, 3>> horizon_places(const render::PinholeCamera& camera, size_t n);
+using Places = std::vector<std::array<float, 3>>;
+Places horizon_places(const render::PinholeCamera& camera, size_t n);
 
 // [0, 1) from x, for deterministic jitter (render's mixer).
 double unit_hash(uint64_t x);

@@ -19,6 +19,15 @@ void add_switch(CLI::App* app, const std::string& name, std::string& value,
   app->add_option(name, value, description)->check(CLI::IsMember({"on", "off"}));
 }
 
+// The forest's instances and prototypes (its leaves per prototype are --leaves).
+void add_forest_sizes(CLI::App* app, double& instances, size_t& prototypes) {
+  app->add_option("--instances", instances, "forest: instances placed, e.g. 1e5 (the default)")
+      ->check(CLI::Range(1.0, 1e8));
+  app->add_option("--prototypes", prototypes,
+                  "forest: distinct plant prototypes the instances are drawn from (default 20)")
+      ->check(CLI::Range(1, 10000));
+}
+
 }  // namespace
 
 Command add_bench_command(CLI::App& parent) {
@@ -64,12 +73,7 @@ Command add_bench_command(CLI::App& parent) {
                       "320,000); forest: leaves per prototype (default 100,000); fidelity: leaves of the sagebrush, the grass and the furball "
                       "get 5/8 as many blades and hairs (default 320,000)")
           ->check(CLI::Range(1e3, 1e11));
-  app->add_option("--instances", options->instances,
-                  "forest: instances placed, e.g. 1e5 (the default)")
-      ->check(CLI::Range(1.0, 1e8));
-  app->add_option("--prototypes", options->prototypes,
-                  "forest: distinct plant prototypes the instances are drawn from (default 20)")
-      ->check(CLI::Range(1, 10000));
+  add_forest_sizes(app, options->instances, options->prototypes);
   app->add_option("--cache", options->cache,
                   "landscape and forest: folder the plants are packed into, kept and reused by "
                   "later runs (default: a temporary folder, removed)");
