@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/plot.h"
 #include "bench/demo.h"
+#include "bench/plot.h"
 #include "bench/runner.h"
 #include "bench/suites/plants.h"
 #include "bench/suites/suite.h"
