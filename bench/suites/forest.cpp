@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -137,6 +138,81 @@ InstanceTally tally_instances(const FrameResult& f, const std::vector<PreparedOb
   return t;
 }
 
+// The scene's size and how it was made, for the summary.
+struct ForestScale {
+  size_t leaves = 0, flat_triangles = 0, prototype_bytes = 0, reused = 0;
+  double pack_seconds = 0, total_seconds = 0;
+};
+
+// One frame's column of the summary's table, and its times.
+std::string time_line(const char* name, const FrameResult& f, const BenchRow& r,
+                      double prepare_seconds) {
+  return std::string("| ") + name + " | " + format("%.2f", prepare_seconds) + " | " +
+         format("%.2f", f.plan_seconds) + " | " + format("%.2f", f.simplify_seconds - f.plan_seconds) +
+         " | " + format("%.2f", f.render_stats.build_seconds) + " | " +
+         format("%.2f", f.render_stats.trace_seconds) + " | " + format("%.2f", r.frame_seconds()) +
+         " |\n";
+}
+
+std::string forest_summary(const ForestSize& size, const SceneDescription& scene,
+                           const std::vector<PreparedObject>& objects, const ForestScale& scale,
+                           const Measured& simple, const Measured* full,
+                           const std::vector<BenchRow>& rows) {
+  const FrameResult& f = simple.frame;
+  const InstanceTally t = tally_instances(f, objects, scene);
+  const BenchRow& s = *find_row(rows, "forest", "simplified", 0);
+  const BenchRow* r = find_row(rows, "forest", "full", 0);
+  const auto mb = [](double bytes) { return format("%.0f", bytes / (1024.0 * 1024.0)); };
+  std::ostringstream text;
+  text << "### Forest: " << size.instances << " instances of " << size.prototypes
+       << " prototypes of " << size.leaves << " leaves (" << scale.leaves
+       << " leaves in the scene) over the horizon view\n\n"
+       << "Each prototype a sagebrush of its own seed and shape, packed into its own element file ("
+       << format("%.2f", scale.prototype_bytes / 1e9) << " GB in all) in "
+       << format("%.0f", scale.pack_seconds) << " s (" << scale.reused << " reused from the "
+       << "cache). The instances spread with uniform area density over the view's ground wedge "
+       << "from " << format("%g", kHorizonNear) << " to " << format("%g", kHorizonFar)
+       << " units, each a prototype turned about y and scaled by 0.75 to 1.25; every instance "
+       << "planned by its own size on screen, those on one level of one prototype sharing one "
+       << "simplified copy (instance_levels " << scene.simplification.instance_levels
+       << " per halving of lambda), an instance between two levels drawn with both. Whole run "
+       << "(pack, prepare, frames) " << format("%.1f", scale.total_seconds) << " s.\n\n"
+       << "| | instanced, simplified | instanced, unsimplified | flattened, unsimplified |\n"
+       << "|---|---|---|---|\n"
+       << "| leaves | " << f.instance_copy_elements << " in " << f.instance_copies
+       << " shared copies; " << t.shown_leaves << " drawn through the instances | "
+       << (full ? std::to_string(full->frame.instance_copy_elements) + " in " +
+                      std::to_string(full->frame.instance_copies) + " copies; " +
+                      std::to_string(r->elements_rendered) + " drawn"
+                : std::string("not rendered"))
+       << " | " << scale.leaves << " |\n"
+       << "| triangles traced | " << f.triangles << " | "
+       << (full ? std::to_string(full->frame.triangles) : std::string("-")) << " | "
+       << scale.flat_triangles << " |\n"
+       << "| scene memory (MB) | " << mb(double(f.scene_bytes)) << " | "
+       << (full ? mb(double(full->frame.scene_bytes)) : std::string("-")) << " | "
+       << mb(double(scale.flat_triangles) * kBytesPerTriangle) << " (by the pipeline's "
+       << kBytesPerTriangle << " B per triangle; the simplified instances flattened: "
+       << mb(double(t.shown_triangles) * kBytesPerTriangle) << ") |\n"
+       << "| peak RSS (MB) | " << mb(double(s.peak_rss_bytes)) << " | "
+       << (r ? mb(double(r->peak_rss_bytes)) : std::string("-")) << " | |\n";
+  if (r) {
+    text << "| against the unsimplified frame | RMSE " << format("%.4f", s.rmse)
+         << " over the instances' pixels, SSIM " << format("%.4f", s.ssim_image)
+         << " over the image | | |\n";
+  }
+  text << "\n| frame | prepare (s) | plan (s) | simplify (s) | build (s) | trace (s) | frame (s) |\n"
+       << "|---|---|---|---|---|---|---|\n"
+       << time_line("instanced, simplified", f, s, s.prepare_seconds);
+  if (r) text << time_line("instanced, unsimplified", full->frame, *r, r->prepare_seconds);
+  text << "\nInstances traced " << f.instances << " (skipped: " << t.skipped << "), " << t.blended
+       << " blended between two levels; distinct copies " << f.instance_copies << ", one per "
+       << "(prototype, level) pair the instances use (" << t.level_slots << "), of the "
+       << t.level_span << " levels the " << t.prototypes << " prototypes' instances span. "
+       << "Read from the element files: " << mb(double(simple.load_bytes)) << " MB.\n\n";
+  return text.str();
+}
+
 }  // namespace
 
 void forest(Runner& run, const BenchOptions& options) {
@@ -158,77 +234,51 @@ void forest(Runner& run, const BenchOptions& options) {
 
   // The scene as placed, and what it would take flattened: every instance its prototype's whole
   // geometry, the pipeline's bytes per triangle (geometry and BVH).
-  size_t leaves = 0, flat_triangles = 0, prototype_bytes = 0;
+  ForestScale scale;
   for (const InstanceDescription& instance : scene.instances) {
     const PreparedObject& o = objects[instance.object];
-    leaves += o.element_file->element_count();
-    flat_triangles += o.element_file->triangle_count();
+    scale.leaves += o.element_file->element_count();
+    scale.flat_triangles += o.element_file->triangle_count();
   }
-  for (size_t i = first_prototype; i < objects.size(); ++i) {
-    prototype_bytes += objects[i].element_file->counters().file_bytes;
+  size_t instanced_triangles = 0;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const size_t triangles =
+        i < first_prototype ? objects[i].mesh.face_count() : objects[i].element_file->triangle_count();
+    instanced_triangles += triangles;
+    if (i < first_prototype) scale.flat_triangles += triangles;
+    if (i >= first_prototype) scale.prototype_bytes += objects[i].element_file->counters().file_bytes;
   }
-  for (size_t i = 0; i < first_prototype; ++i) flat_triangles += objects[i].mesh.face_count();
-  const double flat_bytes = static_cast<double>(flat_triangles) * kBytesPerTriangle;
-
-  reopen_element_files(objects);
-  Measured simple = measure(objects, scene, true, nullptr);
-  simple.load_bytes = element_bytes_touched(objects);
   std::set<uint32_t> instance_ids;
   for (size_t k = 0; k < size.instances; ++k) {
     instance_ids.insert(static_cast<uint32_t>(objects.size() + k));
   }
-  BenchRow& row = run.add("forest", "simplified", 0, 0, scene, simple, nullptr, instance_ids,
+
+  // Unsimplified through the instances (one whole copy per prototype) when that fits in 60 % of
+  // the machine's memory by the pipeline's estimate, as the reference of the simplified frame.
+  std::optional<Measured> full;
+  if (double(instanced_triangles) * kBytesPerTriangle < 0.6 * double(physical_memory_bytes())) {
+    reopen_element_files(objects);
+    full = measure(objects, scene, false, nullptr);
+    full->load_bytes = element_bytes_touched(objects);
+    BenchRow& r = run.add("forest", "full", 0, 0, scene, *full, nullptr, instance_ids,
                           prepared.seconds);
+    r.plan_seconds = full->frame.plan_seconds;
+  }
+  reopen_element_files(objects);
+  Measured simple = measure(objects, scene, true, nullptr);
+  simple.load_bytes = element_bytes_touched(objects);
+  BenchRow& row = run.add("forest", "simplified", 0, 0, scene, simple,
+                          full ? &full->frame : nullptr, instance_ids, prepared.seconds);
   row.plan_seconds = simple.frame.plan_seconds;
-  row.load_seconds = 0;  // the prefixes' reads are inside simplify (warm page cache)
-  const double total_seconds = seconds_since(suite_start);
+  scale.total_seconds = seconds_since(suite_start);
+  scale.pack_seconds = pack_seconds;
+  scale.reused = reused;
 
-  // What the instances show (each counted at its own place) against what is traced (each
-  // shared copy once), and how the copies spread over prototypes and levels.
-  const FrameResult& f = simple.frame;
-  const InstanceTally t = tally_instances(f, objects, scene);
-  const size_t copy_leaves = f.instance_copy_elements;
-
-  std::ostringstream text;
-  text << "### Forest: " << size.instances << " instances of " << size.prototypes
-       << " prototypes of " << size.leaves << " leaves (" << leaves
-       << " leaves in the scene) over the horizon view\n\n"
-       << "Each prototype a sagebrush of its own seed and shape, packed into its own element file ("
-       << format("%.2f", prototype_bytes / 1e9) << " GB in all) in " << format("%.0f", pack_seconds)
-       << " s (" << reused << " reused from the cache). The instances spread with uniform area "
-       << "density over the view's ground wedge from " << format("%g", kHorizonNear) << " to "
-       << format("%g", kHorizonFar) << " units, each a prototype turned about y and scaled by "
-       << "0.75 to 1.25; every instance planned by its own size on screen, those on one level of "
-       << "one prototype sharing one simplified copy (instance_levels "
-       << scene.simplification.instance_levels << " per halving of lambda), an instance between "
-       << "two levels drawn with both. Whole run (pack, prepare, frame) "
-       << format("%.1f", total_seconds) << " s.\n\n"
-       << "| | instanced, simplified | flattened, unsimplified |\n|---|---|---|\n"
-       << "| leaves | " << copy_leaves << " in " << f.instance_copies << " shared copies; "
-       << t.shown_leaves << " drawn through the instances | " << leaves << " |\n"
-       << "| triangles traced | " << f.triangles << " | " << flat_triangles << " |\n"
-       << "| scene memory (MB) | " << format("%.0f", megabytes(f.scene_bytes)) << " | "
-       << format("%.0f", flat_bytes / 1e6) << " (by the pipeline's " << kBytesPerTriangle
-       << " B per triangle; the simplified instances flattened: "
-       << format("%.0f", double(t.shown_triangles) * kBytesPerTriangle / 1e6) << ") |\n"
-       << "| peak RSS (MB) | " << format("%.0f", megabytes(row.peak_rss_bytes)) << " | |\n\n"
-       << "| prepare (s) | plan (s) | simplify (s) | build (s) | trace (s) | frame (s) |\n"
-       << "|---|---|---|---|---|---|\n"
-       << "| " << format("%.2f", prepared.seconds) << " | " << format("%.2f", f.plan_seconds)
-       << " | " << format("%.2f", f.simplify_seconds - f.plan_seconds) << " | "
-       << format("%.2f", f.render_stats.build_seconds) << " | "
-       << format("%.2f", f.render_stats.trace_seconds) << " | "
-       << format("%.2f", row.frame_seconds()) << " |\n\n"
-       << "Instances traced " << f.instances << " (skipped: " << t.skipped << "), " << t.blended
-       << " blended between two levels; distinct copies " << f.instance_copies << ", one per "
-       << "(prototype, level) pair the instances use (" << t.level_slots << "), of the "
-       << t.level_span << " levels the " << t.prototypes << " prototypes' instances span. "
-       << "Read from the element files: "
-       << format("%.0f", megabytes(simple.load_bytes)) << " MB.\n\n";
-  run.summary() << text.str();
+  run.summary() << forest_summary(size, scene, objects, scale, simple,
+                                  full ? &*full : nullptr, run.rows());
   const std::string path = run.output(run.suite() + ".png");
   if (!path.empty()) {
-    render::Image image = half(f.image);
+    render::Image image = half(simple.frame.image);
     draw_text(image, 6, 16, "forest, simplified", 13, {1.f, 1.f, 1.f});
     render::write_image(path, image);
   }
@@ -238,7 +288,7 @@ void forest(Runner& run, const BenchOptions& options) {
     const std::string scene_path = run.output(run.suite() + "-scene.json");
     if (!scene_path.empty()) {
       files::write_file_atomically(scene_path, resolved_json(scene).dump() + "\n");
-      render::write_image(run.output(run.suite() + ".exr"), f.image);
+      render::write_image(run.output(run.suite() + ".exr"), simple.frame.image);
     }
   }
 }

@@ -1,10 +1,12 @@
 // The forest suite shrunk for CI: 1,500 instances of 3 prototypes of 3,000 leaves over the
-// horizon view. Its row counts every instance's leaves, its copies are shared, and the scene it
-// writes renders through the scene file to the very frame the suite rendered.
+// horizon view. Its rows count every instance's leaves, the simplified frame is compared with
+// the unsimplified one, its copies are shared, and the scene it writes renders through the scene
+// file to the very frame the suite rendered.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -49,11 +51,19 @@ class SmallForestBench : public ::testing::Test {
 std::filesystem::path* SmallForestBench::dir_ = nullptr;
 BenchReport* SmallForestBench::report_ = nullptr;
 
-TEST_F(SmallForestBench, TheRowCountsEveryInstancesLeavesAndTracesFarFewer) {
-  ASSERT_EQ(report_->rows.size(), 1u);
-  const BenchRow& r = report_->rows[0];
+TEST_F(SmallForestBench, TheRowsCountEveryInstancesLeavesAndTheSimplifiedTracesFarFewer) {
+  // The unsimplified frame through the instances (it fits), then the simplified one.
+  ASSERT_EQ(report_->rows.size(), 2u);
+  const BenchRow& full = report_->rows[0];
+  const BenchRow& r = report_->rows[1];
+  EXPECT_EQ(full.setting, "full");
   EXPECT_EQ(r.setting, "simplified");
-  EXPECT_EQ(r.elements, kInstances * kLeaves);  // every instance, its prototype's leaves
+  EXPECT_EQ(full.elements, kInstances * kLeaves);  // every instance, its prototype's leaves
+  EXPECT_EQ(full.elements_rendered, full.elements);
+  EXPECT_EQ(r.elements, kInstances * kLeaves);
+  // Compared with the unsimplified frame over the instances' pixels.
+  EXPECT_TRUE(std::isfinite(r.rmse));
+  EXPECT_GT(r.object_pixels, 0u);
   EXPECT_GT(r.elements_rendered, 0u);
   // Far instances keep a few % of their leaves: what they show is a small part of the scene.
   EXPECT_LT(r.elements_rendered, r.elements / 5);
