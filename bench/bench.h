@@ -22,9 +22,10 @@
 //              out when it would not fit in memory.
 //   forest     at least 100,000 instances of 20 sagebrush prototypes of 100,000 leaves each (10^10
 //              leaves) over the landscape's horizon view, each instance planned by its own size
-//              on screen and sharing one simplified copy per prototype and level: leaves in the
-//              scene, leaves and triangles traced, distinct copies, memory and the time split,
-//              beside what the flattened scene would need.
+//              on screen and sharing one simplified copy per prototype and level; unsimplified
+//              through the instances (one whole copy per prototype, when it fits) against
+//              simplified: leaves in the scene, leaves and triangles traced, distinct copies,
+//              memory and the time split, beside what the flattened scene would need.
 //   hair       a furball of 200,000 hairs grown in 96 patches, sharp, with motion blur and with
 //              defocus, at two sizes: unsimplified, one lambda for the whole creature, a lambda
 //              per patch (section 3.1), and h_blur swept where the camera blurs.
