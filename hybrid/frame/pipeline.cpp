@@ -86,8 +86,8 @@ void add_objects(FrameResult& frame, render::Scene& render_scene,
 void add_instances(FrameResult& frame, render::Scene& render_scene,
                    std::vector<PreparedObject>& objects, const SceneDescription& scene,
                    FramePlan& plan) {
-  // The instances' plans move into the frame's (a copy would hold a second 1 KB a instance
-  // while the BVH is built: 1 GB at a million instances).
+  // The instances' plans move into the frame's: a copy held a second plan per instance while
+  // the BVH was built (570 MB more peak at a million instances, bench/forest.md).
   std::vector<ObjectPlan> plans = std::move(plan.instances);
   plan.instances.clear();
   // What each member shows: the shared copies' counts, weighted by the share of the paths that
