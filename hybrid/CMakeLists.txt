@@ -28,6 +28,15 @@ target_include_directories(thicket-engine PRIVATE ${generated})
 target_link_libraries(thicket-engine PRIVATE thicket::hybrid thicket_bench CLI11::CLI11
                       PkgConfig::OIIO thicket_warnings)
 
+# thicket-simplify: `thicket simplify` for meshes without OpenImageIO's libraries, handing
+# scenes, textures and usage errors to thicket-engine (lean/main.cpp). --as-needed drops the
+# shared libraries none of its code calls; tests/hybrid/cli/simplify_engine_test.cpp checks that
+# OpenImageIO is not among them.
+add_executable(thicket-simplify lean/main.cpp lean/deferred.cpp lean/hand_over.cpp
+               cli/simplify_command.cpp cli/cli_conventions.cpp)
+target_link_libraries(thicket-simplify PRIVATE thicket::hybrid CLI11::CLI11 thicket_warnings)
+target_link_options(thicket-simplify PRIVATE -Wl,--as-needed)
+
 # thicket is what users run: a launcher that links none of the engine's libraries, answers
 # --help and --version at once and executes the engine for everything else (launcher/). Its
 # top-level help is the engine's own, captured when the engine is built.
@@ -36,7 +45,7 @@ add_custom_command(OUTPUT ${generated}/thicket_help.inc
           -DOUT=${generated}/thicket_help.inc -P ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake
   DEPENDS thicket-engine ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake VERBATIM)
 add_executable(thicket launcher/launcher.cpp ${generated}/thicket_help.inc)
-add_dependencies(thicket thicket_version)
+add_dependencies(thicket thicket_version thicket-simplify)  # executes it for `simplify`
 target_include_directories(thicket PRIVATE ${generated})
 include(GNUInstallDirs)
 target_compile_definitions(thicket PRIVATE THICKET_LIBEXEC_DIR="${CMAKE_INSTALL_LIBEXECDIR}")

@@ -1,7 +1,6 @@
 // Cards' measurements at import and the generator's leaf texture (see card_texture.h).
 #include "hybrid/assets/card_texture.h"
 
-#include <OpenImageIO/imagebuf.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "hybrid/assets/texture_file.h"
 #include "hybrid/input_error.h"
 
 namespace thicket::hybrid {
@@ -23,6 +23,7 @@ namespace {
 struct Texels {
   int width = 0, height = 0, channels = 0;
   bool srgb = false;
+  int alpha_channel = -1;  // the file's own, if it names one
   std::vector<float> data;
   float at(int x, int y, int c) const {
     x = ((x % width) + width) % width;
@@ -40,30 +41,20 @@ struct Texels {
 };
 
 Texels load(const std::string& path) {
-  // Read as the renderer's TextureSystem reads it: alpha associated (premultiplied).
-  OIIO::ImageBuf buf(path);
-  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-    throw InputError(path + ": cannot read the texture: " + buf.geterror());
-  }
+  TextureTexels file = read_texture_texels(path);
   Texels t;
-  const OIIO::ImageSpec& spec = buf.spec();
-  t.width = spec.width;
-  t.height = spec.height;
-  t.channels = spec.nchannels;
-  const std::string space = buf.nativespec().get_string_attribute("oiio:ColorSpace");
-  const auto base = buf.nativespec().format.basetype;
-  const bool integer = base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::UINT16;
-  t.srgb = OIIO::Strutil::iequals(space, "sRGB") || (space.empty() && integer);
-  t.data.resize(static_cast<size_t>(t.width) * t.height * t.channels);
-  buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, t.data.data());
+  t.width = file.width;
+  t.height = file.height;
+  t.channels = file.channels;
+  t.srgb = file.srgb;
+  t.alpha_channel = file.alpha_channel;
+  t.data = std::move(file.data);
   return t;
 }
 
 // The alpha channel the renderer reads (render::SurfaceTexture::alpha).
-int alpha_channel(const std::string& path, const Texels& t) {
-  OIIO::ImageBuf buf(path);
-  const int named = buf.spec().alpha_channel;
-  if (named >= 0) return named;
+int alpha_channel(const Texels& t) {
+  if (t.alpha_channel >= 0) return t.alpha_channel;
   return t.channels == 2 || t.channels == 4 ? t.channels - 1 : 0;
 }
 
@@ -87,7 +78,7 @@ void measure_cards(stochastic::Aggregate& a, const render::SurfaceTexture& textu
   if (!texture.albedo.empty()) albedo = load(texture.albedo);
   if (!texture.alpha.empty()) {
     alpha = load(texture.alpha);
-    alpha_c = alpha_channel(texture.alpha, alpha);
+    alpha_c = alpha_channel(alpha);
   }
   const int albedo_rgb = albedo.channels >= 3 ? 3 : 1;
   // An RGBA albedo is premultiplied: its colour at a point is rgb / alpha, as the renderer
@@ -213,10 +204,7 @@ std::string write_leaf_card_texture(const std::string& folder) {
   const std::filesystem::path path = std::filesystem::path(folder) / "thicket-leaf-card-v2.exr";
   if (std::filesystem::is_regular_file(path)) return path.string();
   const int size = 256;
-  OIIO::ImageSpec spec(size, size, 4, OIIO::TypeDesc::HALF);
-  spec.alpha_channel = 3;
-  spec.attribute("oiio:ColorSpace", "Linear");
-  OIIO::ImageBuf buf(spec);
+  std::vector<float> rgba(4 * static_cast<size_t>(size) * size);
   // Albedo: 1 + 0.15 cos(veins) - 0.25 near the midrib, then scaled so that its mean over the
   // diamond is 1 (measured below on the texel centres the diamond covers).
   std::vector<float> shade(static_cast<size_t>(size) * size), alpha(shade.size());
@@ -247,16 +235,16 @@ std::string write_leaf_card_texture(const std::string& folder) {
       // Premultiplied, as EXR stores colour with alpha.
       const float a = alpha[i];
       const float px[4] = {s * a, s * 1.02f * a, s * 0.97f * a, a};
-      buf.setpixel(x, y, px);
+      std::copy(px, px + 4, &rgba[4 * i]);
     }
   }
   // A temporary of this process's own, renamed into place: two processes writing the same
   // texture write the same bytes under the same name.
   const std::filesystem::path temporary =
       path.string() + ".tmp" + std::to_string(static_cast<long>(::getpid())) + ".exr";
-  if (!buf.write(temporary.string())) {
-    throw InputError(temporary.string() +
-                     ": cannot write the leaf card texture: " + buf.geterror());
+  if (const std::string error = write_linear_rgba_half(temporary.string(), size, size, rgba);
+      !error.empty()) {
+    throw InputError(temporary.string() + ": cannot write the leaf card texture: " + error);
   }
   std::filesystem::rename(temporary, path);
   return path.string();

@@ -33,14 +33,19 @@ bool valid_color(const std::vector<double>& values, size_t first, size_t count) 
 }  // namespace
 
 OffLayout off_check(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);  // tellg() is the byte offset
+  std::ifstream in(path, std::ios::binary);  // byte offsets are the bytes read
   if (!in) throw InputError(path + ": cannot open the file");
   const auto file_size = std::filesystem::file_size(path);
   size_t line_number = 0;
   std::string line;
-  std::streamoff line_start = 0;
+  // The offset of the line just read, counted rather than asked of the stream: tellg() is a
+  // system call (lseek) on every line, 78,000 of them and a third of the time of a one-off
+  // `thicket simplify` on a 52,000-face mesh.
+  size_t line_start = 0, next_start = 0;
   auto next_line = [&](std::istringstream& tokens) {
-    while (line_start = in.tellg(), std::getline(in, line)) {
+    while (std::getline(in, line)) {
+      line_start = next_start;
+      next_start += line.size() + (in.eof() ? 0 : 1);  // and its '\n', unless it ended the file
       ++line_number;
       if (line.find('\0') != std::string::npos) {
         throw InputError(path + ":" + std::to_string(line_number) +
@@ -90,7 +95,7 @@ OffLayout off_check(const std::string& path) {
     throw fail("expected an OFF header, found '" + header + "'");
   }
   OffLayout layout;
-  layout.header_offset = static_cast<size_t>(line_start) + line.find(header);
+  layout.header_offset = line_start + line.find(header);
   const std::string prefix = header.substr(0, header.size() - 3);
   size_t at = 0;
   if (prefix.compare(0, 2, "ST") == 0) layout.textures = true, at = 2;

@@ -4,7 +4,8 @@
 // perf: mostly the dynamic loader's symbol lookups); the launcher links none of them, so
 // `thicket --help` and `thicket --version` answer at once, and it sets the process up for the
 // subcommands that need it before the one exec into the engine (the engine used to execute
-// itself a second time for that, 0.4 s more on every run).
+// itself a second time for that, 0.4 s more on every run); `simplify` goes to thicket-simplify
+// instead, the engine's mesh path without OpenImageIO.
 #include <unistd.h>
 
 #include <cerrno>
@@ -50,8 +51,9 @@ void use_huge_pages_for(const char* subcommand) {
   ::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
 }
 
-// The engine beside the launcher (the build tree), or where `cmake --install` puts it.
-std::string engine_path() {
+// `program` (thicket-engine, thicket-simplify) beside the launcher (the build tree), or where
+// `cmake --install` puts it.
+std::string program_path(const std::string& program) {
   char self[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
   std::string folder = ".";
@@ -60,9 +62,9 @@ std::string engine_path() {
     folder = std::string(self);
     folder = folder.substr(0, folder.rfind('/'));
   }
-  const std::string beside = folder + "/thicket-engine";
+  const std::string beside = folder + "/" + program;
   if (::access(beside.c_str(), X_OK) == 0) return beside;
-  return folder + "/../" THICKET_LIBEXEC_DIR "/thicket/thicket-engine";
+  return folder + "/../" THICKET_LIBEXEC_DIR "/thicket/" + program;
 }
 
 }  // namespace
@@ -76,8 +78,13 @@ int main(int argc, char** argv) {
     std::fputs(kTopLevelHelp, stdout);
     return 0;
   }
-  if (argc >= 2 && argv[1][0] != '-' && !asks_for_help(argc, argv)) use_huge_pages_for(argv[1]);
-  const std::string engine = engine_path();
+  const bool runs = argc >= 2 && argv[1][0] != '-' && !asks_for_help(argc, argv);
+  if (runs) use_huge_pages_for(argv[1]);
+  // `simplify` runs in thicket-simplify, which links none of OpenImageIO's libraries (0.3-0.4 s
+  // of the engine's start-up) and hands the engine whatever it does not do itself
+  // (hybrid/lean/main.cpp).
+  const bool lean = runs && std::strcmp(argv[1], "simplify") == 0;
+  const std::string engine = program_path(lean ? "thicket-simplify" : "thicket-engine");
   argv[0] = const_cast<char*>("thicket");  // the engine names itself as users call it
   ::execv(engine.c_str(), argv);
   std::fprintf(stderr, "thicket: cannot run %s: %s\n", engine.c_str(), std::strerror(errno));

@@ -26,11 +26,13 @@
 #include <cstdlib>
 #include <ctime>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "meshlod/decimate.h"
@@ -303,15 +305,37 @@ void print_breadth_summary(const std::vector<BreadthRow>& rows,
 // --one-off THICKET: the total time of `THICKET simplify MESH -o OUT --faces N` (10 % of the
 // faces; a process, start-up and file I/O included) against CGAL GH's decimation of the same
 // mesh (arrays to arrays, in this process) and against reading the OFF file here, on the data
-// set's meshes over 40,000 faces. Each time is the best of 3 runs (the machine is shared).
+// set's meshes over 40,000 faces. Each time is the best of 3 runs (the machine is shared), as
+// wall-clock time and as CPU time (the command's: its processes', from getrusage; the in-process
+// calls': this process's), which a loaded machine inflates less.
+struct Timing {
+  double wall_ms = 1e300, cpu_ms = 1e300;
+};
+
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
+double children_cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return 1e3 * double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-3 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 template <class F>
-double best_of_3_ms(F&& f) {
-  double best = 1e300;
+Timing best_of_3(F&& f, bool child) {
+  Timing best;
   for (int k = 0; k < 3; ++k) {
+    const double cpu0 = child ? children_cpu_ms() : process_cpu_ms();
     const auto start = std::chrono::steady_clock::now();
     f();
-    best = std::min(best, 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                              start).count());
+    const double wall =
+        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best.wall_ms = std::min(best.wall_ms, wall);
+    best.cpu_ms = std::min(best.cpu_ms, (child ? children_cpu_ms() : process_cpu_ms()) - cpu0);
   }
   return best;
 }
@@ -320,32 +344,43 @@ int run_one_off(const std::string& dir, const std::string& thicket) {
   char folder[] = "/tmp/thicket-one-off-XXXXXX";
   if (!mkdtemp(folder)) return 1;
   const std::string out = std::string(folder) + "/out.ply";
-  const double startup = best_of_3_ms([&] {
-    if (std::system((thicket + " --help > /dev/null").c_str()) != 0) std::abort();
-  });
-  std::printf("| mesh | faces in | target | `thicket simplify --faces` ms | of which start-up "
-              "(`thicket --help`) ms | meshlod::simplify in-process ms | CGAL GH ms | reading the "
-              "OFF ms | thicket / CGAL GH |\n|---|---|---|---|---|---|---|---|---|\n");
+  // The start-up: the same command on a tetrahedron.
+  const std::string tetrahedron = std::string(folder) + "/tetrahedron.off";
+  std::ofstream(tetrahedron) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const Timing startup = best_of_3([&] {
+    const std::string command = thicket + " simplify " + tetrahedron + " -o " + out +
+                                " --faces 2 2> /dev/null";
+    if (std::system(command.c_str()) != 0) std::abort();
+  }, true);
+  std::printf("| mesh | faces in | target | `thicket simplify --faces` ms (CPU) | of which start-up "
+              "(the same on a tetrahedron) ms (CPU) | meshlod::simplify in-process ms (CPU) | "
+              "CGAL GH ms (CPU) | reading the OFF ms | thicket / CGAL GH, wall (CPU) |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
   for (const char* file : {"diplodocus.off", "armadillo.off", "bunny00.off",
                            "refined_elephant.off"}) {
     const std::string path = dir + "/" + file;
     Mesh in;
-    const double read_ms = best_of_3_ms([&] { in = test_meshes::read_off(path); });
+    const Timing read = best_of_3([&] { in = test_meshes::read_off(path); }, false);
     const size_t target = in.face_count() / 10;
     const std::string command = thicket + " simplify " + path + " -o " + out + " --faces " +
                                 std::to_string(target) + " 2> /dev/null";
-    const double total = best_of_3_ms([&] {
+    const Timing total = best_of_3([&] {
       if (std::system(command.c_str()) != 0) std::abort();
-    });
+    }, true);
     SimplifyRequest request;
     request.target_faces = target;
-    const double in_process = best_of_3_ms([&] { simplify(in, request); });
-    const double cgal = best_of_3_ms([&] { cgal_garland_heckbert(in, target); });
-    std::printf("| %s | %zu | %zu | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f |\n", file,
-                in.face_count(), target, total, startup, in_process, cgal, read_ms, total / cgal);
+    const Timing in_process = best_of_3([&] { simplify(in, request); }, false);
+    const Timing cgal = best_of_3([&] { cgal_garland_heckbert(in, target); }, false);
+    std::printf("| %s | %zu | %zu | %.0f (%.0f) | %.0f (%.0f) | %.0f (%.0f) | %.0f (%.0f) | %.0f | "
+                "%.2f (%.2f) |\n",
+                file, in.face_count(), target, total.wall_ms, total.cpu_ms, startup.wall_ms,
+                startup.cpu_ms, in_process.wall_ms, in_process.cpu_ms, cgal.wall_ms, cgal.cpu_ms,
+                read.wall_ms, total.wall_ms / cgal.wall_ms, total.cpu_ms / cgal.cpu_ms);
     std::fflush(stdout);
   }
   std::remove(out.c_str());
+  std::remove(tetrahedron.c_str());
   rmdir(folder);
   return 0;
 }
