@@ -189,6 +189,7 @@ class Engine {
     const size_t nv = om_.n_vertices(), nf = om_.n_faces();
     quadric_.assign(nv, Quadric());
     input_normal_.assign(nf, Vec3(0.0));
+    surface_normal_.assign(nv, Vec3(0.0));
     for (const FH fh : om_.faces()) {
       const uint32_t* t = &corners_[3 * size_t(fh.idx())];
       const Vec3 p0 = point(t[0]), p1 = point(t[1]), p2 = point(t[2]);
@@ -197,6 +198,7 @@ class Engine {
       if (!(twice_area > 0)) continue;  // zero area: no plane, no normal to keep
       n /= twice_area;
       input_normal_[size_t(fh.idx())] = n;
+      for (int k = 0; k < 3; ++k) surface_normal_[t[k]] += 0.5 * twice_area * n;
       const Quadric q =
           Quadric::plane(n, -(p0 | n), s_.area_weighted_quadrics ? 0.5 * twice_area : 1.0);
       for (int k = 0; k < 3; ++k) quadric_[t[k]] += q;
@@ -379,6 +381,7 @@ class Engine {
     const int uv = layout_.texcoord;
     if (uv >= 0) surface_.attributes_at(v0, v1, x, attributes_x);
 
+    const Vec3 merged = surface_normal_[size_t(v0.idx())] + surface_normal_[size_t(v1.idx())];
     double worst_before = 0, worst_after = 0;
     for (const VH v : {v0, v1})
       for (const FH fh : om_.vf_range(v)) {
@@ -395,8 +398,7 @@ class Engine {
         const double after = m.norm();
         if (!(after > 0)) return Veto::zero_area;  // a collapse must not create one
         if (before > 0 && (m | n) < cos_max_ * after * before) return Veto::normal;  // flips
-        const Vec3& n_in = input_normal_[size_t(fh.idx())];
-        if ((m | n_in) < cos_max_ * after && n_in.sqrnorm() > 0) return Veto::normal;  // drifts
+        if (drifts(m, after, fh, t, v0, v1, merged)) return Veto::normal;
         worst_after = std::max(worst_after, aspect(q[0], q[1], q[2], after));
         if (uv >= 0) {
           // Folds over in texture space (or collapses to zero area there): the texture would be
@@ -415,6 +417,30 @@ class Engine {
     if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x))
       return Veto::intersection;
     return Veto::none;
+  }
+
+  // The cumulative half of the normal limit (DecimationSettings::max_normal_deviation_degrees):
+  // does face `fh` (corners t, v0 and v1 merging), with new normal m of length `after`, turn
+  // more than the limit from every normal of the input surface it stands for? Those are its own
+  // input normal and, for each corner, the summed normal of the input faces around the vertices
+  // collapsed into that corner (`merged` for v0 and v1 together). The face's own input normal
+  // alone stood for less and less of the surface as the face grew: at 2 % of the faces a face
+  // spans hundreds of input faces, and holding it within 45 degrees of one of them refused the
+  // collapses of thin parts (CGAL's elk.off at 2 %: 1.77x CGAL GH's Hausdorff distance with it,
+  // 1.05x without it). Each reference is a positive sum of input normals, so on a heightfield
+  // whose input normals tilt at most T from up every one of them tilts at most T as well and the
+  // output's faces at most T + the limit (Decimate.NoNormalFlipsOnTerrain).
+  bool drifts(const Vec3& m, double after, FH fh, const uint32_t* t, VH v0, VH v1,
+              const Vec3& merged) const {
+    const Vec3& n_in = input_normal_[size_t(fh.idx())];
+    if (!(n_in.sqrnorm() > 0) || (m | n_in) >= cos_max_ * after) return false;
+    for (int k = 0; k < 3; ++k) {
+      const bool moved = t[k] == uint32_t(v0.idx()) || t[k] == uint32_t(v1.idx());
+      const Vec3& r = moved ? merged : surface_normal_[t[k]];
+      const double length = r.norm();
+      if (length > 0 && (m | r) >= cos_max_ * after * length) return false;
+    }
+    return true;
   }
 
   // Would a face around the merged vertex at x cut through a face of the surrounding 2-ring that
@@ -546,6 +572,7 @@ class Engine {
     else if (!(x == p1))
       for (int k = 0; k < 3; ++k) positions_[3 * i1 + k] = static_cast<float>(x[k] + centre_[k]);
     quadric_[i1] += quadric_[i0];
+    surface_normal_[i1] += surface_normal_[i0];
     // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
     // changed shape, so collapses vetoed there may have become legal.
     for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
@@ -578,7 +605,10 @@ class Engine {
   double cos_max_ = -2.0;
   size_t faces_alive_ = 0;
   std::vector<Quadric> quadric_;
-  std::vector<Vec3> input_normal_;
+  std::vector<Vec3> input_normal_;  // of each input face (0 for a zero-area one)
+  // Per vertex: the area-weighted normals of the input faces around it, summed over the vertices
+  // collapsed into it (drifts()).
+  std::vector<Vec3> surface_normal_;
   std::vector<uint32_t> stamp_;
   std::vector<uint8_t> blocked_, remove_from_, fallback_;
   bool inherited_ = false;  // the last legal() let an overlap pass that was there before

@@ -24,8 +24,9 @@ namespace {
 constexpr uint32_t kFormatVersion = 3;
 // The collapse engine's rules, hashed into the fingerprint: bumped whenever the same mesh and
 // settings would record another collapse sequence. 2: boundary_weight, fallback placements,
-// inherited overlaps, no seams without attributes (issue 21).
-constexpr uint32_t kEngineRevision = 2;
+// inherited overlaps, no seams without attributes (issue 21); 3: the cumulative normal limit
+// against the surface a face stands for (collapse_engine.cpp, drifts()).
+constexpr uint32_t kEngineRevision = 3;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 

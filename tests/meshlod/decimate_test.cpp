@@ -192,6 +192,46 @@ TEST(Decimate, NoNormalFlipsOnTerrain) {
   }
 }
 
+// A thin ring meshed unevenly, as scans are: a uv sphere's 80 x 160 grid (its faces shrinking
+// towards the poles) mapped onto a torus of radii 1 and 0.08, the sphere's longitude going round
+// the ring and twice its latitude round the tube.
+Mesh uneven_thin_ring() {
+  Mesh m = test_meshes::uv_sphere(1.0, 80, 160);
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    float* p = &m.positions[3 * v];
+    const double around = std::atan2(p[1], p[0]);
+    const double tube = 2 * std::acos(std::clamp(double(p[2]), -1.0, 1.0));
+    const double rho = 1 + 0.08 * std::cos(tube);
+    p[0] = static_cast<float>(rho * std::cos(around));
+    p[1] = static_cast<float>(rho * std::sin(around));
+    p[2] = static_cast<float>(0.08 * std::sin(tube));
+  }
+  return m;
+}
+
+// At coarse levels a face stands for hundreds of input faces: the cumulative normal limit holds
+// it within 45 degrees of the surface it stands for (its corners' summed input normals, or its
+// own input normal), not of its own input normal alone, which refused the collapses that follow
+// a thin part round (CGAL's elk.off at 2 %: 1.77x CGAL GH's Hausdorff distance, 1.05x after).
+// Measured on this ring, Hausdorff with the limit over without it: 1.01 at 64 faces and 0.71 at
+// 16 (with the face's own input normal as the only reference: 1.02 and 1.31, which fails).
+TEST(Decimate, NormalLimitFollowsTheSurfaceACoarseFaceStandsFor) {
+  const Mesh in = uneven_thin_ring();
+  for (const size_t target : {size_t(64), size_t(16)}) {
+    const DecimationResult limited = decimate_to(in, target);
+    DecimationSettings unlimited;
+    unlimited.max_normal_deviation_degrees = 180.0;
+    const DecimationResult free = decimate_to(in, target, unlimited);
+    ASSERT_EQ(limited.faces_after, target) << limited.stopped_because;
+    ASSERT_EQ(free.faces_after, target);
+    const double ratio = measure_error(in, limited.mesh).hausdorff /
+                         measure_error(in, free.mesh).hausdorff;
+    std::printf("thin ring at %zu faces: Hausdorff with the normal limit / without %.3f\n", target,
+                ratio);
+    EXPECT_LE(ratio, 1.05) << target;
+  }
+}
+
 // Without normal-flip protection (180 degrees disables it) quadric collapses do fold this terrain
 // over: evidence that NoNormalFlipsOnTerrain can fail, and that the setting reaches OpenMesh.
 // (With the default optimal placement this terrain does not fold even unprotected: the optimal
