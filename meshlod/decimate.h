@@ -41,7 +41,10 @@ struct DecimationSettings {
   // Normal-flip protection: a collapse is refused if it turns a remaining face's normal by more
   // than this many degrees from its current normal (OpenMesh ModNormalFlippingT; the same test in
   // collapse_engine.cpp for Placement::optimal, which also refuses any collapse creating a zero-area
-  // face) or from the normal that face had in the input (cumulative, so faces cannot drift over in steps). On a
+  // face) or from the input surface it stands for (cumulative, so faces cannot drift over in
+  // steps; for Placement::optimal: from its own input normal and from each of its corners' summed
+  // input normals, the area-weighted normals of the input faces around the vertices collapsed
+  // into it; for DecimaterT: from its own input normal). On a
   // heightfield whose input normals tilt at most T from up, T + this < 90 guarantees no face of
   // the output points down. In (0, 180]; 180 disables both checks.
   double max_normal_deviation_degrees = 45.0;
