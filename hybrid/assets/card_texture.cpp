@@ -88,7 +88,7 @@ class TexelMask final : public stochastic::AlphaMask {
 std::unique_ptr<stochastic::AlphaMask> card_alpha_mask(const render::SurfaceTexture& texture) {
   if (texture.alpha.empty()) return nullptr;
   Texels alpha = load(texture.alpha);
-  const int channel = alpha_channel(texture.alpha, alpha);
+  const int channel = alpha_channel(alpha);
   return std::make_unique<TexelMask>(std::move(alpha), channel, texture.alpha_cutoff);
 }
 
