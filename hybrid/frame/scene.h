@@ -47,8 +47,11 @@ struct SimplificationSettings {
   // weights are measured with the frame's settings and so remove that brightening too, it is
   // the pair that keeps both the mean and the silhouette (three leaf shrubs within 2 % and their
   // coverage within 0.4 % from b = 0.5 to 0.02, against 1-7 % dark with the weights alone;
-  // bench/fidelity-causes.md, "Equal samples per image"). Not yet for alpha-masked cards: the
-  // factor is measured on their triangles without the masks (2-8 % bright).
+  // bench/fidelity-causes.md, "Equal samples per image"). Measured per colour group (groups
+  // that clump differently keep their shares: a crown's flowers no longer gain on its leaves)
+  // and, for alpha-masked cards, through the masks (the card tree within 2 % with both keys;
+  // its mean colour within 1 % at b = 0.1, bench/fidelity-causes.md, "Cards through their
+  // masks").
   bool coverage = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the

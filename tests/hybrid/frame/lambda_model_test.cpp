@@ -132,10 +132,11 @@ TEST(LambdaModel, TheSilhouetteOfAClumpedAggregateDoesNotGrow) {
     SceneDescription s = plant_at(40000, lambda);
     std::vector<PreparedObject> objects = prepare_scene(s);
     stochastic::AggregateStatistics& st = objects[0].statistics;
-    ASSERT_EQ(st.coverage_factors.size(), size_t(stochastic::kCoverageLevels));
+    // Leaves and flowers: one table per group (coverage_table.h), none for the whole.
+    ASSERT_EQ(st.group_coverage_factors.size(), 2 * size_t(stochastic::kCoverageLevels));
     EXPECT_NEAR(coverage_ratio(objects, s), 1.0, 0.03) << lambda;
     if (lambda == 0.01) {
-      st.coverage_factors.clear();
+      st.group_coverage_factors.clear();
       EXPECT_GT(coverage_ratio(objects, s), 1.10);
       ASSERT_GT(st.r, 1.5 * st.r_estimate);  // measured r is 2x the estimate on this plant
       st.r = st.r_estimate;
