@@ -12,6 +12,7 @@
 #include "stochastic/area.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
+#include "stochastic/scale_block.h"
 #include "stochastic/transition.h"
 
 namespace thicket::stochastic {
@@ -82,14 +83,193 @@ void check_groups(const AggregateView& a, const AggregateStatistics& st) {
   }
 }
 
+// Where the next kept element's arrays go in the output, and how many have been written.
+struct Cursor {
+  size_t vertex = 0, triangle = 0, point = 0, segment = 0, rendered = 0;
+};
+
+// Elements are written in blocks whose levels are computed first, into arrays on the stack:
+// a block of kept triangle (or curve) elements is then written array by array, each a
+// straight pass (the positions by scale_triangle_elements, the indices one shift for the
+// whole block, the colours), and only a block that drops an element or mixes triangles and
+// curves goes element by element.
+// 64 elements: two to four times faster than 256 or 1024 on the development machine at 1e6
+// elements (bench/stochastic.md), where every block's arrays stay in L1.
+constexpr size_t kBlock = 64;
+
+// Eq 13 for element e at alpha (a float, as correct_contrast rounds it), and with texture
+// means (kPulled) the multiplier and offset of SimplifiedAggregate::face_offsets.
+template <bool kPulled>
+void element_color(const AggregateView& a, const AggregateStatistics& st, size_t e, float alpha,
+                   Color& color, Color& offset) {
+  const Color& mean = st.groups[a.groups[e]].mean;
+  color = correct_contrast(a.colors[e], mean, alpha);
+  if (kPulled) {  // albedo = offset + color * texel (SimplifiedAggregate::face_offsets)
+    const Color& t = a.texture_means[e];
+    for (int k = 0; k < 3; ++k) {
+      offset[k] = (1.f - alpha) * mean[k];
+      color[k] = t[k] > 0.f ? alpha * a.colors[e][k] / t[k] : 0.f;
+    }
+  }
+}
+
+// One element with a positive scale s, of either kind: the general case.
+template <bool kColors, bool kPulled>
+void write_element(const AggregateView& a, const AggregateStatistics& st, size_t e, double s,
+                   float alpha, Cursor& c, SimplifiedAggregate& out) {
+  ++c.rendered;
+  if (a.has_curves() && a.curve_point_offsets[e + 1] > a.curve_point_offsets[e]) {
+    // A curve: one-dimensional, its radii times s (a curve element has no triangles).
+    const uint32_t p0 = a.curve_point_offsets[e], p1 = a.curve_point_offsets[e + 1];
+    scale_curve(&a.curve_points[4 * size_t{p0}], p1 - p0, s, &out.curve_points[4 * c.point]);
+    Color color{}, unused{};
+    if (kColors) element_color<false>(a, st, e, alpha, color, unused);
+    const uint32_t shift = static_cast<uint32_t>(c.point) - p0;
+    for (size_t g = a.curve_segment_offsets[e]; g < a.curve_segment_offsets[e + 1]; ++g) {
+      out.curve_indices[c.segment] = a.curve_indices[g] + shift;
+      if (kColors) {
+        for (int k = 0; k < 3; ++k) out.curve_segment_colors[3 * c.segment + k] = color[k];
+      }
+      ++c.segment;
+    }
+    c.point += p1 - p0;
+    return;
+  }
+  const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+  const ElementScaling kind = a.scaling ? a.scaling[e] : ElementScaling::area;
+  scale_element(&a.positions[3 * size_t{v0}], v1 - v0, s, kind, &out.positions[3 * c.vertex]);
+  if (a.texcoords) {
+    std::copy(&a.texcoords[2 * size_t{v0}], &a.texcoords[2 * size_t{v1}],
+              &out.texcoords[2 * c.vertex]);
+  }
+  Color color{}, offset{};
+  if (kColors) element_color<kPulled>(a, st, e, alpha, color, offset);
+  const uint32_t shift = static_cast<uint32_t>(c.vertex) - v0;
+  for (size_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      out.indices[3 * c.triangle + k] = a.indices[3 * t + k] + shift;
+      if (kColors) out.face_colors[3 * c.triangle + k] = color[k];
+      if (kPulled) out.face_offsets[3 * c.triangle + k] = offset[k];
+    }
+    ++c.triangle;
+  }
+  c.vertex += v1 - v0;
+}
+
+// Elements [first, first + count), every one kept and none a curve.
+template <bool kColors, bool kPulled>
+void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st, size_t first,
+                          size_t count, const double* s, const float* alpha, Cursor& c,
+                          SimplifiedAggregate& out) {
+  const size_t last = first + count;
+  const uint32_t v_begin = a.vertex_offsets[first], v_end = a.vertex_offsets[last];
+  const uint32_t t_begin = a.triangle_offsets[first], t_end = a.triangle_offsets[last];
+  scale_triangle_elements(a, first, count, s, &out.positions[3 * c.vertex]);
+  if (a.texcoords) {
+    std::copy(&a.texcoords[2 * size_t{v_begin}], &a.texcoords[2 * size_t{v_end}],
+              &out.texcoords[2 * c.vertex]);
+  }
+  // Nothing dropped: every index moves by the same shift.
+  const uint32_t shift = static_cast<uint32_t>(c.vertex) - v_begin;
+  const uint32_t* in_indices = &a.indices[3 * size_t{t_begin}];
+  uint32_t* out_indices = &out.indices[3 * c.triangle];
+  for (size_t j = 0; j < 3 * size_t{t_end - t_begin}; ++j) out_indices[j] = in_indices[j] + shift;
+  if (kColors) {
+    float* colors = &out.face_colors[3 * c.triangle];
+    float* offsets = kPulled ? &out.face_offsets[3 * c.triangle] : nullptr;
+    for (size_t i = 0; i < count; ++i) {
+      const size_t e = first + i;
+      Color color, offset;
+      element_color<kPulled>(a, st, e, alpha[i], color, offset);
+      const uint32_t t0 = a.triangle_offsets[e] - t_begin, t1 = a.triangle_offsets[e + 1] - t_begin;
+      if (!kPulled && t1 - t0 == 2) {  // a quad: two stores of the colour, no loop
+        float* o = &colors[3 * size_t{t0}];
+        o[0] = o[3] = color[0];
+        o[1] = o[4] = color[1];
+        o[2] = o[5] = color[2];
+        continue;
+      }
+      for (uint32_t t = t0; t < t1; ++t) {
+        for (int k = 0; k < 3; ++k) colors[3 * size_t{t} + k] = color[k];
+        if (kPulled) {
+          for (int k = 0; k < 3; ++k) offsets[3 * size_t{t} + k] = offset[k];
+        }
+      }
+    }
+  }
+  c.vertex += v_end - v_begin;
+  c.triangle += t_end - t_begin;
+  c.rendered += count;
+}
+
+// Elements [first, first + count), every one kept and none with triangles.
+template <bool kColors>
+void write_kept_curves(const AggregateView& a, const AggregateStatistics& st, size_t first,
+                       size_t count, const double* s, const float* alpha, Cursor& c,
+                       SimplifiedAggregate& out) {
+  const size_t last = first + count;
+  const uint32_t p_begin = a.curve_point_offsets[first], p_end = a.curve_point_offsets[last];
+  const uint32_t g_begin = a.curve_segment_offsets[first], g_end = a.curve_segment_offsets[last];
+  float* points = &out.curve_points[4 * c.point];
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t p0 = a.curve_point_offsets[first + i], p1 = a.curve_point_offsets[first + i + 1];
+    scale_curve(&a.curve_points[4 * size_t{p0}], p1 - p0, s[i], &points[4 * size_t{p0 - p_begin}]);
+  }
+  const uint32_t shift = static_cast<uint32_t>(c.point) - p_begin;
+  const uint32_t* in_indices = &a.curve_indices[g_begin];
+  uint32_t* out_indices = &out.curve_indices[c.segment];
+  for (size_t j = 0; j < size_t{g_end - g_begin}; ++j) out_indices[j] = in_indices[j] + shift;
+  if (kColors) {
+    float* colors = &out.curve_segment_colors[3 * c.segment];
+    for (size_t i = 0; i < count; ++i) {
+      const size_t e = first + i;
+      Color color, unused;
+      element_color<false>(a, st, e, alpha[i], color, unused);
+      for (uint32_t g = a.curve_segment_offsets[e] - g_begin;
+           g < a.curve_segment_offsets[e + 1] - g_begin; ++g) {
+        for (int k = 0; k < 3; ++k) colors[3 * size_t{g} + k] = color[k];
+      }
+    }
+  }
+  c.point += p_end - p_begin;
+  c.segment += g_end - g_begin;
+  c.rendered += count;
+}
+
+template <bool kColors, bool kPulled, class FillLevels>
+void write_blocks(const AggregateView& a, const AggregateStatistics& st, size_t begin, size_t end,
+                  FillLevels& fill, Cursor& c, SimplifiedAggregate& out) {
+  double s[kBlock];
+  float alpha[kBlock];
+  for (size_t first = begin; first < end; first += kBlock) {
+    const size_t count = std::min(kBlock, end - first), last = first + count;
+    fill(first, count, s, alpha);
+    size_t dropped = 0;  // zero past the element's band, or if the factor underflows
+    for (size_t i = 0; i < count; ++i) dropped += !(s[i] > 0.0);
+    const bool curves = a.has_curves() && a.curve_point_offsets[last] > a.curve_point_offsets[first];
+    const bool triangles = a.vertex_offsets[last] > a.vertex_offsets[first] ||
+                           a.triangle_offsets[last] > a.triangle_offsets[first];
+    if (dropped == 0 && !curves) {
+      write_kept_triangles<kColors, kPulled>(a, st, first, count, s, alpha, c, out);
+    } else if (dropped == 0 && !triangles) {
+      write_kept_curves<kColors>(a, st, first, count, s, alpha, c, out);
+    } else {
+      for (size_t i = 0; i < count; ++i) {
+        if (s[i] > 0.0) write_element<kColors, kPulled>(a, st, first + i, s[i], alpha[i], c, out);
+      }
+    }
+  }
+}
+
 // Writes the kept elements of [begin, end): element e enlarged so its area is multiplied by
-// level.first and recoloured by Eq 13 at alpha level.second, where level = level_of(e). One loop
-// for the object-wide and the per-element levels and the occluders, so all scale and recolour
-// exactly alike. elements_read is end - begin. Without `colors` (occluders, which no ray
-// shades) Eq 13 is skipped and the colour arrays are left empty.
-template <class LevelOf>
+// s_e and recoloured by Eq 13 at alpha_e, where fill(first, count, s, alpha) writes s and alpha
+// of elements [first, first + count) (count at most kBlock). One loop for the object-wide and
+// the per-element levels and the occluders, so all scale and recolour exactly alike.
+// elements_read is end - begin. Without `colors` (occluders, which no ray shades) Eq 13 is
+// skipped and the colour arrays are left empty.
+template <class FillLevels>
 void write_range(const AggregateView& a, const AggregateStatistics& st, size_t begin, size_t end,
-                 LevelOf level_of, SimplifiedAggregate& out, bool colors = true) {
+                 FillLevels fill, SimplifiedAggregate& out, bool colors = true) {
   out.elements_rendered = 0;
   out.elements_read = end - begin;
   if (end > a.available || begin < a.first) {
@@ -140,68 +320,35 @@ void write_range(const AggregateView& a, const AggregateStatistics& st, size_t b
   out.curve_indices.resize(segments);
   out.curve_segment_colors.resize(3 * colored_segments);
 
-  size_t vertex_cursor = 0, triangle_cursor = 0, point_cursor = 0, segment_cursor = 0;
-  for (size_t e = begin; e < end; ++e) {
-    const auto [s, alpha] = level_of(e);
-    // Zero past the element's band, or if the factor underflows: the element vanishes.
-    if (!(s > 0.0)) continue;
-    ++out.elements_rendered;
-    if (curves && a.curve_point_offsets[e + 1] > a.curve_point_offsets[e]) {
-      // A curve: one-dimensional, its radii times s (a curve element has no triangles).
-      const uint32_t p0 = a.curve_point_offsets[e], p1 = a.curve_point_offsets[e + 1];
-      scale_curve(&a.curve_points[4 * size_t{p0}], p1 - p0, s, &out.curve_points[4 * point_cursor]);
-      const Color color =
-          colors ? correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha) : Color{};
-      const uint32_t shift = static_cast<uint32_t>(point_cursor) - p0;
-      for (size_t g = a.curve_segment_offsets[e]; g < a.curve_segment_offsets[e + 1]; ++g) {
-        out.curve_indices[segment_cursor] = a.curve_indices[g] + shift;
-        if (colors) {
-          for (int k = 0; k < 3; ++k) out.curve_segment_colors[3 * segment_cursor + k] = color[k];
-        }
-        ++segment_cursor;
-      }
-      point_cursor += p1 - p0;
-      continue;
-    }
-    const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
-    const ElementScaling kind = a.scaling ? a.scaling[e] : ElementScaling::area;
-    scale_element(&a.positions[3 * size_t{v0}], v1 - v0, s, kind,
-                  &out.positions[3 * vertex_cursor]);
-    if (textured) {
-      std::copy(&a.texcoords[2 * size_t{v0}], &a.texcoords[2 * size_t{v1}],
-                &out.texcoords[2 * vertex_cursor]);
-    }
-    Color color =
-        colors ? correct_contrast(a.colors[e], st.groups[a.groups[e]].mean, alpha) : Color{};
-    Color offset{0, 0, 0};
-    if (pulled) {  // albedo = offset + color * texel (SimplifiedAggregate::face_offsets)
-      const Color& mean = st.groups[a.groups[e]].mean;
-      const Color& t = a.texture_means[e];
-      const float al = static_cast<float>(alpha);
-      for (int k = 0; k < 3; ++k) {
-        offset[k] = (1.f - al) * mean[k];
-        color[k] = t[k] > 0.f ? al * a.colors[e][k] / t[k] : 0.f;
-      }
-    }
-    const uint32_t shift = static_cast<uint32_t>(vertex_cursor) - v0;
-    for (size_t t = a.triangle_offsets[e]; t < a.triangle_offsets[e + 1]; ++t) {
-      for (int k = 0; k < 3; ++k) {
-        out.indices[3 * triangle_cursor + k] = a.indices[3 * t + k] + shift;
-        if (colors) out.face_colors[3 * triangle_cursor + k] = color[k];
-        if (pulled) out.face_offsets[3 * triangle_cursor + k] = offset[k];
-      }
-      ++triangle_cursor;
-    }
-    vertex_cursor += v1 - v0;
+  Cursor c;
+  if (pulled) {
+    write_blocks<true, true>(a, st, begin, end, fill, c, out);
+  } else if (colors) {
+    write_blocks<true, false>(a, st, begin, end, fill, c, out);
+  } else {
+    write_blocks<false, false>(a, st, begin, end, fill, c, out);
   }
-  out.positions.resize(3 * vertex_cursor);
-  out.indices.resize(3 * triangle_cursor);
-  out.face_colors.resize(colors ? 3 * triangle_cursor : 0);
-  out.texcoords.resize(textured ? 2 * vertex_cursor : 0);
-  out.face_offsets.resize(pulled ? 3 * triangle_cursor : 0);
-  out.curve_points.resize(4 * point_cursor);
-  out.curve_indices.resize(segment_cursor);
-  out.curve_segment_colors.resize(colors ? 3 * segment_cursor : 0);
+  out.elements_rendered = c.rendered;
+  out.positions.resize(3 * c.vertex);
+  out.indices.resize(3 * c.triangle);
+  out.face_colors.resize(colors ? 3 * c.triangle : 0);
+  out.texcoords.resize(textured ? 2 * c.vertex : 0);
+  out.face_offsets.resize(pulled ? 3 * c.triangle : 0);
+  out.curve_points.resize(4 * c.point);
+  out.curve_indices.resize(c.segment);
+  out.curve_segment_colors.resize(colors ? 3 * c.segment : 0);
+}
+
+// A fill for write_range from level_of(e), a (scale, alpha) pair per element.
+template <class LevelOf>
+auto each_element(LevelOf level_of) {
+  return [level_of](size_t first, size_t count, double* s, float* alpha) mutable {
+    for (size_t i = 0; i < count; ++i) {
+      const auto [scale, a] = level_of(first + i);
+      s[i] = scale;
+      alpha[i] = static_cast<float>(a);
+    }
+  };
 }
 
 }  // namespace
@@ -214,10 +361,12 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   // Every element read has x < lambda + t, where s(x) > 0.
   const double factor = area_factor(settings, settings.lambda, st);
   const double alpha = settings.contrast_correction ? settings.alpha : 1.0;
+  const auto alpha_f = static_cast<float>(alpha);
   write_range(
       a, st, 0, band.elements_read(n),
-      [&](size_t e) {
-        return std::pair{factor * band.scale_at(TransitionBand::position(e, n)), alpha};
+      [&](size_t first, size_t count, double* s, float* alphas) {
+        band.scales(first, count, n, s);
+        for (size_t i = 0; i < count; ++i) s[i] *= factor, alphas[i] = alpha_f;
       },
       out);
 }
@@ -233,7 +382,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
   double factor = 0;
   write_range(
       a, st, 0, levels.size(),
-      [&](size_t e) {
+      each_element([&](size_t e) {
         const DetailLevel& l = levels[e];
         if (!band || band->lambda() != l.lambda) {
           band.emplace(l.lambda, settings.transition);  // validates lambda
@@ -241,7 +390,7 @@ void simplify_into(const AggregateView& a, const AggregateStatistics& st,
         }
         const double s = factor * band->scale_at(TransitionBand::position(e, n));
         return std::pair{s, settings.contrast_correction ? l.alpha : 1.0};
-      },
+      }),
       out);
 }
 
@@ -254,7 +403,9 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
   const size_t read =
       occluder_elements_read(n, settings.lambda, settings.transition, settings.occluder_share);
   if (read == 0) {
-    write_range(a, st, a.first, a.first, [](size_t) { return std::pair{0.0, 1.0}; }, out, false);
+    write_range(
+        a, st, a.first, a.first, each_element([](size_t) { return std::pair{0.0, 1.0}; }), out,
+        false);
     return;
   }
   const TransitionBand band(level.lambda, settings.transition);
@@ -263,9 +414,9 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
   // (the order read from its far end). No colours: no ray shades an occluder.
   write_range(
       a, st, n - read, n,
-      [&](size_t e) {
+      each_element([&](size_t e) {
         return std::pair{factor * band.scale_at(TransitionBand::position(n - 1 - e, n)), 1.0};
-      },
+      }),
       out, false);
 }
 
@@ -285,7 +436,7 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
   std::optional<TransitionBand> band;
   write_range(
       a, st, first, n,
-      [&](size_t e) {
+      each_element([&](size_t e) {
         const DetailLevel& l = far_levels[e - first];
         if (l.lambda != lambda) {
           lambda = l.lambda;
@@ -299,7 +450,7 @@ void simplify_occluders_into(const AggregateView& a, const AggregateStatistics& 
         }
         if (!band) return std::pair{0.0, 1.0};
         return std::pair{factor * band->scale_at(TransitionBand::position(n - 1 - e, n)), 1.0};
-      },
+      }),
       out, false);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +40,35 @@ double TransitionBand::scale_at(double x) const {
     return 0.0;  // past the band: excluded, never read
   }
   return s_min_ + (s_max_ - s_min_) * s_lerp;
+}
+
+void TransitionBand::scales(size_t first, size_t count, size_t n, double* out) const {
+  if (count == 0) return;
+  // scale_at's arithmetic term by term, so the same bits.
+  const double low = lambda_ - t_, high = lambda_ + t_, width = 2.0 * t_;
+  const double range = s_max_ - s_min_;
+  // x grows with i (a correctly rounded division by n is monotone): the last element before
+  // the band puts the whole range there.
+  if (position(first + count - 1, n) < low) {
+    const double flat = s_min_ + range * 1.0;
+    for (size_t i = 0; i < count; ++i) out[i] = flat;
+    return;
+  }
+  // (first + i) + 0.5 in doubles is exact (integers below 2^52 and their halves are), and i
+  // as a 32-bit integer converts in vector registers.
+  const double n_d = static_cast<double>(n);
+  constexpr size_t kRun = size_t{1} << 30;
+  for (size_t done = 0; done < count; done += kRun) {
+    const double first_d = static_cast<double>(first + done);
+    const auto run = static_cast<int32_t>(std::min(kRun, count - done));
+    double* o = out + done;
+    for (int32_t i = 0; i < run; ++i) {
+      const double x = (first_d + static_cast<double>(i) + 0.5) / n_d;
+      const double ramp = (high - x) / width;  // unused (and maybe 0 / 0) outside the band
+      const double s_lerp = x < low ? 1.0 : ramp;
+      o[i] = x < high ? s_min_ + range * s_lerp : 0.0;
+    }
+  }
 }
 
 size_t TransitionBand::elements_read(size_t n) const {

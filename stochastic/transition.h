@@ -18,6 +18,10 @@ class TransitionBand {
   // over [0, 1] is 1 for every lambda (total area preserved).
   double scale_at(double x) const;
 
+  // scale_at(position(first + i, n)) for i in [0, count), into out: the same values, without
+  // a branch per element, and without a division where the whole range is before the band.
+  void scales(size_t first, size_t count, size_t n, double* out) const;
+
   // Position in priority order of element i of n: x = (i + 0.5) / n.
   static double position(size_t i, size_t n) {
     return (static_cast<double>(i) + 0.5) / static_cast<double>(n);

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace thicket::stochastic {
 namespace {
@@ -24,6 +27,28 @@ TEST(Transition, Figure7b) {
   EXPECT_EQ(band.scale_at(0.4 + 1e-12), 0.0);
   EXPECT_EQ(band.scale_at(0.9), 0.0);
   EXPECT_EQ(band.elements_read(1000), 400u);  // exactly the elements with x < 0.4
+}
+
+// scales() is what simplify reads for a whole object: it must give scale_at's bits for every
+// element, before, in and past the band, near lambda = 1 (s_min > 0) and without a band.
+TEST(Transition, ScalesOfARangeAreScaleAtOfEachPosition) {
+  const size_t n = 10007;
+  for (const auto& [lambda, trans] : {std::pair{0.3, 0.1}, {0.05, 0.1}, {0.95, 0.1}, {1.0, 0.1},
+                                     {0.5, 0.0}, {0.001, 0.1}}) {
+    const TransitionBand band(lambda, trans);
+    for (const size_t first : {size_t{0}, size_t{1}, size_t{1900}, size_t{3950}, size_t{9000}}) {
+      for (const size_t count : {size_t{1}, size_t{64}, size_t{1007}}) {
+        std::vector<double> got(count, -1.0);
+        band.scales(first, count, n, got.data());
+        for (size_t i = 0; i < count; ++i) {
+          const double want = band.scale_at(TransitionBand::position(first + i, n));
+          ASSERT_EQ(std::memcmp(&got[i], &want, sizeof(double)), 0)
+              << "lambda " << lambda << " trans " << trans << " element " << first + i << ": "
+              << got[i] << " against " << want;
+        }
+      }
+    }
+  }
 }
 
 TEST(Transition, TotalAreaPreservedForEveryLambda) {

@@ -1,0 +1,20 @@
+// Internal to stochastic (simplify.cpp): the enlargement of many kept triangle elements at once,
+// bit-identical to scale_element on each. Quads scaled by area (the common leaf) take a vector
+// path on processors with AVX; every other element goes through scale_element itself.
+#pragma once
+
+#include <cstddef>
+
+#include "stochastic/aggregate.h"
+
+namespace thicket::stochastic {
+
+// Writes the vertices of the consecutive triangle elements [first, first + count) of `a`,
+// element first + i enlarged by s[i] > 0 with its own scaling kind, as scale_element(...,
+// s[i], kind, ...) would write them, one after another into `out` (the block's vertices in
+// order: a.vertex_offsets[first + count] - a.vertex_offsets[first] of them). None of the
+// elements may be a curve. out may not alias the view.
+void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
+                             float* out);
+
+}  // namespace thicket::stochastic
