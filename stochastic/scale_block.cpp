@@ -1,5 +1,6 @@
 #include "stochastic/scale_block.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -64,25 +65,36 @@ __attribute__((target("avx"), always_inline)) inline void scale_quad_area(const 
   _mm_storeu_ps(out + 8, w2);
 }
 
+constexpr size_t kAcross = 64;
+
 template <bool kKinds>
 __attribute__((target("avx"))) void scale_each_avx(const AggregateView& a, size_t first,
                                                    size_t count, const double* s, float* out) {
   const uint32_t base = a.vertex_offsets[first];
-  for (size_t i = 0; i < count; ++i) {
-    const size_t e = first + i;
-    const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
-    const ElementScaling kind = kKinds ? a.scaling[e] : ElementScaling::area;
-    const float* in = &a.positions[3 * size_t{v0}];
-    float* o = &out[3 * size_t{v0 - base}];
-    if (v1 - v0 == 4 && kind == ElementScaling::area) {
-      // s > 0 and finite: sqrt is scale_element's std::sqrt, without its errno branch.
-      scale_quad_area(in, _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(s[i]))), o);
-    } else {
-      scale_element(in, v1 - v0, s[i], kind, o);
+  // sqrt(s), four at a time: s > 0, so this is scale_element's std::sqrt without its errno
+  // branch (one vector square root costs about what a scalar one does).
+  for (size_t done = 0; done < count; done += kAcross) {
+    const size_t run = std::min(kAcross, count - done);
+    alignas(32) double across[kAcross];
+    size_t i = 0;
+    for (; i + 4 <= run; i += 4) {
+      _mm256_store_pd(&across[i], _mm256_sqrt_pd(_mm256_loadu_pd(&s[done + i])));
+    }
+    for (; i < run; ++i) across[i] = std::sqrt(s[done + i]);
+    for (i = 0; i < run; ++i) {
+      const size_t e = first + done + i;
+      const uint32_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+      const ElementScaling kind = kKinds ? a.scaling[e] : ElementScaling::area;
+      const float* in = &a.positions[3 * size_t{v0}];
+      float* o = &out[3 * size_t{v0 - base}];
+      if (v1 - v0 == 4 && kind == ElementScaling::area) {
+        scale_quad_area(in, across[i], o);
+      } else {
+        scale_element(in, v1 - v0, s[done + i], kind, o);
+      }
     }
   }
 }
-
 bool has_avx() {
   static const bool avx = __builtin_cpu_supports("avx");
   return avx;
