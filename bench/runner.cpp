@@ -202,6 +202,17 @@ Timed prepare_timed(const SceneDescription& scene) {
   return t;
 }
 
+std::string frame_shares(const BenchRow& r) {
+  const double total = r.frame_seconds();
+  const double share = total > 0 ? 100.0 / total : 0.0;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "load %.1f %%, simplify %.1f %%, build %.1f %%, trace %.1f %% of %.3f s",
+                share * r.load_seconds, share * r.simplify_seconds, share * r.build_seconds,
+                share * r.trace_seconds, total);
+  return text;
+}
+
 const BenchRow* find_row(const std::vector<BenchRow>& rows, const std::string& scene,
                          const std::string& setting, int frame) {
   for (const BenchRow& r : rows) {

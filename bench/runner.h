@@ -123,6 +123,10 @@ struct Timed {
 // The scene prepared as `thicket render` prepares it (no texture coordinates), timed.
 Timed prepare_timed(const hybrid::SceneDescription& scene);
 
+// Where a frame's time goes, as its summary prints it: "load 1.0 %, simplify 0.7 %, build 2.3 %,
+// trace 96.1 % of 0.094 s" (the shares of frame_seconds()).
+std::string frame_shares(const BenchRow& row);
+
 // The row of (scene, setting, frame), or null.
 const BenchRow* find_row(const std::vector<BenchRow>& rows, const std::string& scene,
                          const std::string& setting, int frame);

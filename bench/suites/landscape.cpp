@@ -253,7 +253,8 @@ void landscape_view(Runner& run, const LandscapeView& view, SceneDescription sce
        << " / " << format("%.3g", quantile(0.5)) << " / " << format("%.3g", quantile(0.75))
        << ", max " << format("%.3g", quantile(1.0)) << "; leaves rendered "
        << format("%.1f", 100.0 * double(s->elements_rendered) / double(std::max<size_t>(leaves, 1)))
-       << " % of " << leaves << ".\n\n";
+       << " % of " << leaves << ".\n\nShare of frame time, simplified: " << frame_shares(*s)
+       << " (load is 0 here: each plant's prefix is read inside simplify).\n\n";
   run.summary() << text.str();
   const std::string path = run.output(run.suite() + "-" + view.image + ".png");
   if (!path.empty()) {

@@ -105,6 +105,13 @@ void receding(Runner& run, const SuiteConfig& c) {
                 100.0 * far_simple->frame_seconds() / far_full->frame_seconds(),
                 far_full->frame_seconds());
   out << line;
+  // Where the time goes, so the next bottleneck shows: the near frame is mostly its BVH build,
+  // the far simplified frame mostly the trace of the sky around it.
+  const BenchRow* far_removed = find_row(rows, "receding", "removed", last);
+  out << "Share of frame time: near unsimplified " << frame_shares(*near_full)
+      << "; far unsimplified " << frame_shares(*far_full) << "; far simplified "
+      << frame_shares(*far_simple) << "; far, plant removed " << frame_shares(*far_removed)
+      << ".\n\n";
   const std::string path = run.output(run.suite() + "-figure11.png");
   if (!path.empty()) {
     Plot plot;
