@@ -18,6 +18,7 @@
 
 #include "bench/bench.h"
 #include "bench/demo.h"
+#include "bench/runner.h"
 #include "hybrid/input_error.h"
 #include "hybrid/frame/planner.h"
 #include "hybrid/frame/prepared_object.h"
@@ -85,6 +86,20 @@ TEST_F(QuickBench, WritesTheCsvSummaryAndSmallPlots) {
     EXPECT_LT(std::filesystem::file_size(path), 300u * 1024u) << path;
   }
   EXPECT_NE(report_->summary.find("Figure 11"), std::string::npos);
+}
+
+// The summary says where a frame's time goes: shares of load + simplify + build + trace.
+TEST(FrameShares, AreEachStageOverTheWholeFrame) {
+  BenchRow r;
+  r.load_seconds = 0.25, r.simplify_seconds = 0.5, r.build_seconds = 1.25, r.trace_seconds = 3.0;
+  r.prepare_seconds = r.new_level_seconds = 7.0;  // not part of a frame's time
+  EXPECT_EQ(frame_shares(r), "load 5.0 %, simplify 10.0 %, build 25.0 %, trace 60.0 % of 5.000 s");
+}
+
+TEST_F(QuickBench, TheSummarySaysWhereTheFarFrameSpendsItsTime) {
+  EXPECT_NE(report_->summary.find("Share of frame time: near unsimplified load "),
+            std::string::npos);
+  EXPECT_NE(report_->summary.find("; far simplified load "), std::string::npos);
 }
 
 TEST_F(QuickBench, RecedingPlantStaysWithinTheRenderersNoise) {
