@@ -246,7 +246,8 @@ void write_blocks(const AggregateView& a, const AggregateStatistics& st, size_t 
     fill(first, count, s, alpha);
     size_t dropped = 0;  // zero past the element's band, or if the factor underflows
     for (size_t i = 0; i < count; ++i) dropped += !(s[i] > 0.0);
-    const bool curves = a.has_curves() && a.curve_point_offsets[last] > a.curve_point_offsets[first];
+    const bool curves =
+        a.has_curves() && a.curve_point_offsets[last] > a.curve_point_offsets[first];
     const bool triangles = a.vertex_offsets[last] > a.vertex_offsets[first] ||
                            a.triangle_offsets[last] > a.triangle_offsets[first];
     if (dropped == 0 && !curves) {

@@ -1,10 +1,10 @@
 // The simplify step against the machine's copy bandwidth, measured interleaved in one run:
 // every iteration times simplify_into (the reported time) and then a memcpy of as many bytes
 // as simplify read and wrote, between buffers of the same size (so both see the same caches),
-// and reports both rates and their ratio, in this thread's CPU time. Paths: the aggregate in memory, a mapped element
-// file kept open across frames (its prefix verified once, as a renderer keeping the file
-// does; warm page cache), and the file opened and its prefix verified every frame.
-// Results: bench/stochastic.md.
+// and reports both rates and their ratio, in this thread's CPU time. Paths: the aggregate in
+// memory, a mapped element file kept open across frames (its prefix verified once, as a
+// renderer keeping the file does; warm page cache), and the file opened and its prefix
+// verified every frame. Results: bench/stochastic.md.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
