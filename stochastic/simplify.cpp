@@ -2,6 +2,10 @@
 
 #include <sys/mman.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -113,6 +117,32 @@ void element_color(const AggregateView& a, const AggregateStatistics& st, size_t
   }
 }
 
+#ifdef __SSE2__
+// x, y, z and 0, without reading past z.
+inline __m128 load3(const float* p) {
+  return _mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))),
+                       _mm_load_ss(p + 2));
+}
+#endif
+
+// Eq 13 for an element of two triangles (a quad), written to both: 6 floats. correct_contrast's
+// operations lane by lane, so the same bits.
+inline void quad_color(const Color& c, const Color& mean, float alpha, float* out) {
+#ifdef __SSE2__
+  const __m128 m = load3(mean.data());
+  const __m128 pulled =
+      _mm_add_ps(m, _mm_mul_ps(_mm_set1_ps(alpha), _mm_sub_ps(load3(c.data()), m)));
+  _mm_storeu_ps(out, _mm_shuffle_ps(pulled, pulled, _MM_SHUFFLE(0, 2, 1, 0)));  // r g b r
+  _mm_storel_pi(reinterpret_cast<__m64*>(out + 4),
+                _mm_shuffle_ps(pulled, pulled, _MM_SHUFFLE(0, 0, 2, 1)));  // g b
+#else
+  const Color color = correct_contrast(c, mean, alpha);
+  out[0] = out[3] = color[0];
+  out[1] = out[4] = color[1];
+  out[2] = out[5] = color[2];
+#endif
+}
+
 // One element with a positive scale s, of either kind: the general case.
 template <bool kColors, bool kPulled>
 void write_element(const AggregateView& a, const AggregateStatistics& st, size_t e, double s,
@@ -179,16 +209,13 @@ void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st,
     float* offsets = kPulled ? &out.face_offsets[3 * c.triangle] : nullptr;
     for (size_t i = 0; i < count; ++i) {
       const size_t e = first + i;
-      Color color, offset;
-      element_color<kPulled>(a, st, e, alpha[i], color, offset);
       const uint32_t t0 = a.triangle_offsets[e] - t_begin, t1 = a.triangle_offsets[e + 1] - t_begin;
-      if (!kPulled && t1 - t0 == 2) {  // a quad: two stores of the colour, no loop
-        float* o = &colors[3 * size_t{t0}];
-        o[0] = o[3] = color[0];
-        o[1] = o[4] = color[1];
-        o[2] = o[5] = color[2];
+      if (!kPulled && t1 - t0 == 2) {
+        quad_color(a.colors[e], st.groups[a.groups[e]].mean, alpha[i], &colors[3 * size_t{t0}]);
         continue;
       }
+      Color color, offset;
+      element_color<kPulled>(a, st, e, alpha[i], color, offset);
       for (uint32_t t = t0; t < t1; ++t) {
         for (int k = 0; k < 3; ++k) colors[3 * size_t{t} + k] = color[k];
         if (kPulled) {
