@@ -49,9 +49,10 @@ struct SimplificationSettings {
   // coverage within 0.4 % from b = 0.5 to 0.02, against 1-7 % dark with the weights alone;
   // bench/fidelity-causes.md, "Equal samples per image"). Measured per colour group (groups
   // that clump differently keep their shares: a crown's flowers no longer gain on its leaves)
-  // and, for alpha-masked cards, through the masks (the card tree within 2 % with both keys;
-  // its mean colour within 1 % at b = 0.1, bench/fidelity-causes.md, "Cards through their
-  // masks").
+  // and, for alpha-masked cards, through the masks (with both keys the card tree's mean over
+  // three lights is within 1.5 % and the sagebrush's within 1.1 % from b = 0.5 to 0.02; the
+  // card tree's mean colour within 1 % at b = 0.1; bench/fidelity-causes.md, "Cards through
+  // their masks").
   bool coverage = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
