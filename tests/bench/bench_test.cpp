@@ -266,7 +266,7 @@ TEST_F(QuickBench, TheTransitionBandRemovesPopping) {
 }
 
 TEST(Bench, UnknownSuiteIsAnInputError) {
-  EXPECT_THROW(run_bench("forest"), InputError);
+  EXPECT_THROW(run_bench("no-such-suite"), InputError);
 }
 
 TEST(LambdaOverride, FixesLambdaWhereverTheObjectMayBeSimplified) {
