@@ -46,7 +46,7 @@ add_custom_command(OUTPUT ${generated}/thicket_help.inc
   DEPENDS thicket-engine ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake VERBATIM)
 add_executable(thicket launcher/launcher.cpp ${generated}/thicket_help.inc)
 add_dependencies(thicket thicket_version thicket-simplify)  # executes it for `simplify`
-target_include_directories(thicket PRIVATE ${generated})
+target_include_directories(thicket PRIVATE ${generated} ${PROJECT_SOURCE_DIR})
 include(GNUInstallDirs)
 target_compile_definitions(thicket PRIVATE THICKET_LIBEXEC_DIR="${CMAKE_INSTALL_LIBEXECDIR}")
 target_link_libraries(thicket PRIVATE thicket_warnings)

@@ -48,6 +48,7 @@ AxisCoverage rasterise_silhouette(const SilhouetteGeometry& g, const std::array<
     projected += 0.5 * std::abs(area2) * du * dv;
     if (area2 == 0.0) return;  // edge-on: covers no sample
     const double sign = area2 > 0 ? 1.0 : -1.0;
+    const double inverse_area2 = 1.0 / std::abs(area2);  // barycentrics for the mask
     const int i0 = std::max(0, static_cast<int>(std::floor(std::min({p[0][0], p[1][0], p[2][0]}))));
     const int i1 = std::min(resolution - 1,
                             static_cast<int>(std::floor(std::max({p[0][0], p[1][0], p[2][0]}))));
@@ -68,8 +69,7 @@ AxisCoverage rasterise_silhouette(const SilhouetteGeometry& g, const std::array<
         }
         if (inside && uv) {
           // Corner k's barycentric is the weight of the edge opposite it, (k + 1, k + 2).
-          const double b[3] = {w[1] / std::abs(area2), w[2] / std::abs(area2),
-                               w[0] / std::abs(area2)};
+          const double b[3] = {w[1] * inverse_area2, w[2] * inverse_area2, w[0] * inverse_area2};
           const float s = static_cast<float>(b[0] * uv[0][0] + b[1] * uv[1][0] + b[2] * uv[2][0]);
           const float t = static_cast<float>(b[0] * uv[0][1] + b[1] * uv[1][1] + b[2] * uv[2][1]);
           inside = g.mask->keeps(s, t);

@@ -4,8 +4,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
+#include <exception>
 #include <functional>
+#include <iostream>
+
+#include "hybrid/input_error.h"
 
 namespace thicket::hybrid::cli {
 
@@ -13,5 +16,19 @@ struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
 };
+
+// Runs a parsed command with the exit codes above: InputError and any other exception are
+// reported on stderr as "thicket: <what>" and give 2 and 1.
+inline int run_reporting_errors(const Command& command) {
+  try {
+    return command.run();
+  } catch (const InputError& e) {
+    std::cerr << "thicket: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "thicket: " << e.what() << "\n";
+    return 1;
+  }
+}
 
 }  // namespace thicket::hybrid::cli

@@ -2,7 +2,6 @@
 // it). Exit codes: 0 success, 2 bad usage or bad input (the message names the file and what is
 // wrong), 1 any other failure. Each subcommand lives in hybrid/cli/.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <string>
 #include <vector>
@@ -78,9 +77,10 @@ std::string unexpected_arguments(const CLI::App& app, const std::vector<std::str
 
 int main(int argc, char** argv) {
   using namespace thicket::hybrid;
-  CLI::App app{"thicket: renders scenes with enormous geometric detail, simplifying connected "
-               "meshes by decimation and aggregates (leaves, grass, hair) stochastically",
-               "thicket"};
+  CLI::App app{
+      "thicket: renders scenes with enormous geometric detail, simplifying connected "
+      "meshes by decimation and aggregates (leaves, grass, hair) stochastically",
+      "thicket"};
   app.set_version_flag("-V,--version", cli::version_text());
   app.require_subcommand(1);
   // Every --help shows each option's default (inherited by the subcommands added below).
@@ -111,16 +111,8 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  try {
-    for (const cli::Command& command : commands) {
-      if (command.app->parsed()) return command.run();
-    }
-  } catch (const InputError& e) {
-    std::cerr << "thicket: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "thicket: " << e.what() << "\n";
-    return 1;
+  for (const cli::Command& command : commands) {
+    if (command.app->parsed()) return cli::run_reporting_errors(command);
   }
   return 1;
 }

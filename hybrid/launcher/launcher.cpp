@@ -9,15 +9,15 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
 
-#include "thicket_help.inc"     // kTopLevelHelp: the engine's own `--help`, captured at build time
-#include "thicket_version.h"    // THICKET_VERSION, THICKET_COMMIT
+#include "hybrid/launcher/own_folder.h"
+#include "thicket_help.inc"   // kTopLevelHelp: the engine's own `--help`, captured at build time
+#include "thicket_version.h"  // THICKET_VERSION, THICKET_COMMIT
 
 namespace {
 
@@ -54,14 +54,7 @@ void use_huge_pages_for(const char* subcommand) {
 // `program` (thicket-engine, thicket-simplify) beside the launcher (the build tree), or where
 // `cmake --install` puts it.
 std::string program_path(const std::string& program) {
-  char self[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-  std::string folder = ".";
-  if (n > 0) {
-    self[n] = '\0';
-    folder = std::string(self);
-    folder = folder.substr(0, folder.rfind('/'));
-  }
+  const std::string folder = thicket::hybrid::own_folder();
   const std::string beside = folder + "/" + program;
   if (::access(beside.c_str(), X_OK) == 0) return beside;
   return folder + "/../" THICKET_LIBEXEC_DIR "/thicket/" + program;

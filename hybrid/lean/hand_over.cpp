@@ -3,30 +3,22 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
 
+#include "hybrid/launcher/own_folder.h"
+
 namespace thicket::hybrid::lean {
 namespace {
 
 char** arguments = nullptr;
 
-// The launcher's rule (hybrid/launcher/launcher.cpp): beside this program, else installed.
-std::string engine_path() {
-  char self[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-  std::string folder = ".";
-  if (n > 0) {
-    self[n] = '\0';
-    folder = std::string(self);
-    folder = folder.substr(0, folder.rfind('/'));
-  }
-  return folder + "/thicket-engine";
-}
+// thicket-simplify is installed beside thicket-engine (the build tree's hybrid/, or
+// libexec/thicket), where the launcher found it.
+std::string engine_path() { return own_folder() + "/thicket-engine"; }
 
 }  // namespace
 

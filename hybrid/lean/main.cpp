@@ -10,10 +10,7 @@
 // (hybrid/cli/simplify_command.cpp), so the outputs are the same.
 #include <CLI/CLI.hpp>
 
-#include <iostream>
-
 #include "hybrid/cli/simplify_command.h"
-#include "hybrid/input_error.h"
 #include "hybrid/lean/hand_over.h"
 
 int main(int argc, char** argv) {
@@ -28,14 +25,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError&) {
     lean::hand_over_to_engine();  // --help, --version, any usage error: the engine says it
   }
-  try {
-    if (simplify.app->parsed()) return simplify.run();
-  } catch (const InputError& e) {
-    std::cerr << "thicket: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "thicket: " << e.what() << "\n";
-    return 1;
-  }
+  if (simplify.app->parsed()) return cli::run_reporting_errors(simplify);
   lean::hand_over_to_engine();
 }

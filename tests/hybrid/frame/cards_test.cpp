@@ -144,6 +144,8 @@ TEST(Cards, CardTreeLooksLikeTheModelledLeavesAndKeepsItsColourWithinFivePercent
 TEST(Cards, CardTreeWithItsMeasuredSilhouetteKeepsItsMeanColourWithinOnePercentAtBOneTenth) {
   const AtOneTenth r = card_tree_at_one_tenth(16, true);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.mean[c] / r.full.rgb[c], 1.0, 0.01) << c;
+  // The factor is fitted to 0.2 % on three orthographic views; this camera sees in perspective
+  // from the side, through the masks at their mip levels: 1 %.
   EXPECT_NEAR(r.covered / r.full.covered, 1.0, 0.01);
 }
 
