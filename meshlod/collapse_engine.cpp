@@ -54,6 +54,7 @@ class Engine {
     layout_ = detail::AttributeLayout(mesh);
     attributes_ = layout_.interleave(mesh);
     if (layout_.stride > 0) surface_.capture(layout_);
+    defer_slivers_ = s_.max_aspect_ratio > 0 && std::isfinite(s_.aspect_penalty);
     cos_max_ = s.max_normal_deviation_degrees < 180.0
                    ? std::cos(s.max_normal_deviation_degrees * kPi / 180.0)
                    : -2.0;  // below any cosine: no check
@@ -76,7 +77,16 @@ class Engine {
       if (veto == Veto::none) {
         fallback_collapses_ += fallback_[c.edge] > 0;
         inherited_overlaps_ += inherited_;
-        collapse(hh, target_[c.edge], c.cost);
+        deferred_collapses_ += deferred_[c.edge];
+        collapse(hh, target_[c.edge], cost_[c.edge]);
+      } else if (veto == Veto::aspect && defer_slivers_ && !deferred_[c.edge]) {
+        // The aspect-ratio limit as a price, not a ban (DecimationSettings::aspect_penalty):
+        // the collapse goes back into the queue at aspect_penalty times its cost and, when it
+        // comes off again, only the aspect-ratio limit is waived. A collapse of no error (inside
+        // a flat piece of a CAD surface) stays free; one along a crease waits until the
+        // collapses within the limit cost aspect_penalty times as much.
+        deferred_[c.edge] = 1;
+        heap_.push(Candidate{c.cost * s_.aspect_penalty, c.edge, ++stamp_[c.edge]});
       } else if (veto == Veto::aspect || !queue_fallback(eh, c.cost)) {
         // (An aspect-ratio veto is not retried at other positions: on meshes with slivers, such
         // as CGAL's blade.off, it is most of the vetoes, and retrying tripled the time for no
@@ -118,6 +128,7 @@ class Engine {
     r.faces_alive = faces_alive_;
     r.fallback_collapses = fallback_collapses_;
     r.inherited_overlaps = inherited_overlaps_;
+    r.deferred_collapses = deferred_collapses_;
     return r;
   }
 
@@ -143,6 +154,15 @@ class Engine {
   using Heap = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>;
 
   Vec3 point(uint32_t v) const { return om_.point(VH(int(v))); }
+  // x where the output will have it: rounded to float (positions_) and centred again. Every
+  // test in legal() then sees the triangles the output will have; with slivers taken beyond
+  // the aspect-ratio limit, rounding afterwards turned a legal collapse into a zero-area or
+  // folded face (CGAL's blade.off at 10 %).
+  Vec3 as_output(const Vec3& x) const {
+    Vec3 r;
+    for (int c = 0; c < 3; ++c) r[c] = double(static_cast<float>(x[c] + centre_[c])) - centre_[c];
+    return r;
+  }
   bool locked(VH v) const { return om_.status(v).locked(); }
 
   // om_ holds the mesh centred on its bounding box; positions_ and corners_ its floats and
@@ -162,6 +182,12 @@ class Engine {
         hi[c] = std::max(hi[c], double(mesh.positions[3 * v + c]));
       }
     centre_ = nv ? 0.5 * (lo + hi) : Vec3(0.0);
+    // 64 float steps (2^-24 relative) of the largest output coordinate.
+    const double magnitude = nv ? std::max(lo.max_abs(), hi.max_abs()) : 0.0;
+    min_height2_ = std::pow(64.0 * magnitude / 16777216.0, 2);
+    // A float centre: a float coordinate minus it is exact in double, so om_ holds the output's
+    // geometry exactly, shifted (as_output()).
+    for (int c = 0; c < 3; ++c) centre_[c] = double(static_cast<float>(centre_[c]));
     om_.reserve(nv, 3 * nf, nf);
     for (size_t v = 0; v < nv; ++v)
       om_.add_vertex(
@@ -181,6 +207,7 @@ class Engine {
     }
     faces_alive_ = nf;
     face_visit_.assign(nf, 0);
+    vertex_visit_.assign(nv, 0);
   }
 
   // Each vertex's quadric: the planes of its faces, and of the boundary edges it ends
@@ -242,6 +269,8 @@ class Engine {
     stamp_.assign(ne, 0);
     blocked_.assign(ne, 0);
     fallback_.assign(ne, 0);
+    deferred_.assign(ne, 0);
+    cost_.assign(ne, 0.0);
     target_.assign(ne, Vec3(0.0));
     remove_from_.assign(ne, 0);
     std::vector<Candidate> initial;
@@ -296,9 +325,11 @@ class Engine {
         x = pa + t * edge;
       }
     }
-    target_[e] = x;
+    target_[e] = as_output(x);
     remove_from_[e] = uint8_t(remove);
     out.cost = std::max(0.0, q(x));
+    cost_[e] = out.cost;
+    deferred_[e] = 0;
     out.edge = e;
     out.stamp = stamp_[e];
     return true;
@@ -344,13 +375,15 @@ class Engine {
     for (int k = 0; k < 3; ++k) order[k] = {std::max(0.0, q(options[k])), k};
     std::sort(order, order + 3);
     const auto [cost, k] = order[fallback_[e]++];
-    target_[e] = options[k];
+    target_[e] = as_output(options[k]);
     // Halfedge 0 (a -> b) removes a: keeping b's position removes a, keeping a's removes b. An
     // interior end next to a boundary one is the one removed (evaluate()'s rule), whatever the
     // position.
     const bool ba = om_.is_boundary(a), bb = om_.is_boundary(b);
     remove_from_[e] = uint8_t(ba != bb ? (ba ? 1 : 0) : (k == 1 ? 1 : 0));
-    heap_.push(Candidate{std::max(cost, vetoed_cost), uint32_t(e), ++stamp_[e]});
+    cost_[e] = std::max(cost, vetoed_cost);
+    deferred_[e] = 0;  // a new position: the aspect-ratio limit applies to it afresh
+    heap_.push(Candidate{cost_[e], uint32_t(e), ++stamp_[e]});
     return true;
   }
 
@@ -397,9 +430,14 @@ class Engine {
         const Vec3 m = (q[1] - q[0]) % (q[2] - q[0]);
         const double after = m.norm();
         if (!(after > 0)) return Veto::zero_area;  // a collapse must not create one
+        const double shape = aspect(q[0], q[1], q[2], after);
+        // Nor one flat in the output's floats: lower than a few float steps of its coordinates
+        // (height^2 = twice the area / aspect), its normal is rounding noise and the rounded
+        // face may be degenerate or folded.
+        if (after < min_height2_ * shape) return Veto::zero_area;
         if (before > 0 && (m | n) < cos_max_ * after * before) return Veto::normal;  // flips
         if (drifts(m, after, fh, t, v0, v1, merged)) return Veto::normal;
-        worst_after = std::max(worst_after, aspect(q[0], q[1], q[2], after));
+        worst_after = std::max(worst_after, shape);
         if (uv >= 0) {
           // Folds over in texture space (or collapses to zero area there): the texture would be
           // mirrored or smeared on this face. A face already without texture area is left alone.
@@ -412,9 +450,10 @@ class Engine {
             return Veto::texture;
         }
       }
-    if (s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio && worst_after > worst_before)
-      return Veto::aspect;
-    if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x))
+    const bool sliver = s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio &&
+                        worst_after > worst_before;
+    if (sliver && !deferred_[size_t(om_.edge_handle(hh).idx())]) return Veto::aspect;
+    if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x, sliver))
       return Veto::intersection;
     return Veto::none;
   }
@@ -451,30 +490,68 @@ class Engine {
   // intersection the input had, every collapse would be refused otherwise (CGAL's mask_cone.off
   // stopped at 77 faces for 46 asked), and letting it pass creates no intersection the input did
   // not have.
-  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
+  //
+  // A collapse taken beyond the aspect-ratio limit (`wide`) makes long faces, which reach past
+  // the two rings: there the search follows the surface outwards from every vertex inside the
+  // fan's bounding box, up to kWideRings rings (CGAL's blade.off, a CAD surface of flat pieces,
+  // intersected itself at 10 % with the two rings only). A search that would visit more than
+  // kWideVertices vertices refuses the collapse rather than test part of the box.
+  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x, bool wide) {
     collect_fan(v0, v1, fl, fr, x);
     ++visit_stamp_;
     for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
     inherited_ = false;
+    // The vertices whose faces are tested: the 1-ring of v0 and v1, and for a wide search the
+    // rings beyond reached through vertices inside the fan's box.
+    ring_.clear();
+    ++vertex_stamp_;
+    for (const VH v : {v0, v1}) vertex_visit_[size_t(v.idx())] = vertex_stamp_;
     for (const VH v : {v0, v1})
       for (const VH w : om_.vv_range(v))
-        for (const FH fh : om_.vf_range(w)) {
-          const uint32_t g = uint32_t(fh.idx());
-          if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
-          face_visit_[g] = visit_stamp_;
-          const uint32_t* t = &corners_[3 * size_t(g)];
-          const Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
-          Vec3 lo = q[0], hi = q[0];
-          for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
-          for (const FanFace& f : fan_) {
-            if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
-                f.hi[2] < lo[2] || hi[2] < f.lo[2])
-              continue;
-            if (!faces_cross(f.p, f.v, q, t)) continue;
-            if (!faces_cross(f.before, &corners_[3 * size_t(f.face)], q, t)) return true;
-            inherited_ = true;
+        if (vertex_visit_[size_t(w.idx())] != vertex_stamp_) {
+          vertex_visit_[size_t(w.idx())] = vertex_stamp_;
+          ring_.push_back(w);
+        }
+    if (wide) {
+      Vec3 box_lo = fan_.empty() ? x : fan_[0].lo, box_hi = fan_.empty() ? x : fan_[0].hi;
+      for (const FanFace& f : fan_) box_lo.minimize(f.lo), box_hi.maximize(f.hi);
+      const auto inside = [&](const Vec3& p) {
+        return box_lo[0] <= p[0] && p[0] <= box_hi[0] && box_lo[1] <= p[1] &&
+               p[1] <= box_hi[1] && box_lo[2] <= p[2] && p[2] <= box_hi[2];
+      };
+      size_t begin = 0;
+      for (int ring = 1; ring < kWideRings && begin < ring_.size(); ++ring) {
+        const size_t end = ring_.size();
+        for (size_t i = begin; i < end; ++i) {
+          if (!inside(om_.point(ring_[i]))) continue;
+          for (const VH w : om_.vv_range(ring_[i])) {
+            if (vertex_visit_[size_t(w.idx())] == vertex_stamp_) continue;
+            vertex_visit_[size_t(w.idx())] = vertex_stamp_;
+            ring_.push_back(w);
           }
         }
+        if (ring_.size() > kWideVertices) return true;
+        begin = end;
+      }
+    }
+    for (const VH w : ring_)
+      for (const FH fh : om_.vf_range(w)) {
+        const uint32_t g = uint32_t(fh.idx());
+        if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
+        face_visit_[g] = visit_stamp_;
+        const uint32_t* t = &corners_[3 * size_t(g)];
+        const Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
+        Vec3 lo = q[0], hi = q[0];
+        for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
+        for (const FanFace& f : fan_) {
+          if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
+              f.hi[2] < lo[2] || hi[2] < f.lo[2])
+            continue;
+          if (!faces_cross(f.p, f.v, q, t)) continue;
+          if (!faces_cross(f.before, &corners_[3 * size_t(f.face)], q, t)) return true;
+          inherited_ = true;
+        }
+      }
     return false;
   }
 
@@ -591,6 +668,12 @@ class Engine {
   };
   std::vector<FanFace> fan_;
   std::vector<uint32_t> face_visit_;
+  // creates_local_intersection's search: vertices found, and their visit stamps.
+  static constexpr int kWideRings = 8;
+  static constexpr size_t kWideVertices = 4096;
+  std::vector<VH> ring_;
+  std::vector<uint32_t> vertex_visit_;
+  uint32_t vertex_stamp_ = 0;
   uint32_t visit_stamp_ = 0;
   DecimationSettings s_;
   bool record_;
@@ -603,6 +686,8 @@ class Engine {
   detail::InputSurface surface_{om_, corners_, attributes_};  // only with attributes
   size_t seam_vertices_ = 0;
   double cos_max_ = -2.0;
+  double min_height2_ = 0;  // the squared height below which a new face counts as zero-area
+  bool defer_slivers_ = false;  // aspect_penalty finite: the aspect-ratio limit defers
   size_t faces_alive_ = 0;
   std::vector<Quadric> quadric_;
   std::vector<Vec3> input_normal_;  // of each input face (0 for a zero-area one)
@@ -612,7 +697,11 @@ class Engine {
   std::vector<uint32_t> stamp_;
   std::vector<uint8_t> blocked_, remove_from_, fallback_;
   bool inherited_ = false;  // the last legal() let an overlap pass that was there before
-  size_t fallback_collapses_ = 0, inherited_overlaps_ = 0;
+  size_t fallback_collapses_ = 0, inherited_overlaps_ = 0, deferred_collapses_ = 0;
+  // Per edge: deferred_ 1 once its collapse has been requeued at aspect_penalty times its cost
+  // (the aspect-ratio limit no longer applies to it); cost_ its quadric cost before that.
+  std::vector<uint8_t> deferred_;
+  std::vector<double> cost_;
   std::vector<Vec3> target_;
   Heap heap_;
   detail::CollapseRun run_;
@@ -677,6 +766,7 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
   result.stopped_because = run.stopped_because;
   result.fallback_collapses = run.fallback_collapses;
   result.inherited_overlaps = run.inherited_overlaps;
+  result.deferred_collapses = run.deferred_collapses;
 }
 
 }  // namespace detail

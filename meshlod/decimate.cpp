@@ -156,6 +156,10 @@ void validate_settings(const DecimationSettings& s) {
   if (!(a == 0.0 || (a >= 1.2 && std::isfinite(a))))
     throw std::invalid_argument("thicket::meshlod::decimate: max_aspect_ratio = " +
                                 std::to_string(a) + " must be 0 (no limit) or in [1.2, inf)");
+  if (!(s.aspect_penalty >= 1.0))
+    throw std::invalid_argument("thicket::meshlod::decimate: aspect_penalty = " +
+                                std::to_string(s.aspect_penalty) +
+                                " must be >= 1 (INFINITY: the aspect-ratio limit refuses)");
   if (!(s.boundary_weight > 0.0 && std::isfinite(s.boundary_weight)))
     throw std::invalid_argument("thicket::meshlod::decimate: boundary_weight = " +
                                 std::to_string(s.boundary_weight) + " must be finite and > 0");

@@ -57,6 +57,12 @@ struct DecimationSettings {
   // from 48 to 19 (optimal placement) at 10 % of the faces, with the same Hausdorff and RMS
   // error; slivers hurt shading and ray-tracing BVHs.
   double max_aspect_ratio = 20.0;
+  // Placement::optimal only: what max_aspect_ratio does to a collapse beyond it. Finite: the
+  // collapse is deferred, not refused: it goes back into the queue at this many times its
+  // quadric cost and is then taken unless another veto (normals, topology, the local
+  // intersection test) refuses it. INFINITY: refused, as DecimaterT's ModAspectRatioT does.
+  // >= 1.
+  double aspect_penalty = 1.5;
   // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
   // boundary is decimated too, held near its place by the boundary planes but not exactly.
   bool lock_boundary = false;
@@ -120,6 +126,9 @@ struct DecimationResult {
   // intersection test let pass because the same two faces already overlapped before the collapse
   // (an intersection the input had).
   size_t fallback_collapses = 0, inherited_overlaps = 0;
+  // Placement::optimal: collapses taken beyond max_aspect_ratio after their deferral
+  // (DecimationSettings::aspect_penalty).
+  size_t deferred_collapses = 0;
 };
 
 // Decimates `mesh` to at most settings.target_faces faces, unless the constraints (normal flips,

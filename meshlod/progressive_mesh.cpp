@@ -25,8 +25,9 @@ constexpr uint32_t kFormatVersion = 3;
 // The collapse engine's rules, hashed into the fingerprint: bumped whenever the same mesh and
 // settings would record another collapse sequence. 2: boundary_weight, fallback placements,
 // inherited overlaps, no seams without attributes (issue 21); 3: the cumulative normal limit
-// against the surface a face stands for (collapse_engine.cpp, drifts()).
-constexpr uint32_t kEngineRevision = 3;
+// against the surface a face stands for (collapse_engine.cpp, drifts()); 4: the aspect-ratio limit
+// defers (DecimationSettings::aspect_penalty).
+constexpr uint32_t kEngineRevision = 4;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 
@@ -61,6 +62,7 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   const DecimationSettings& d = settings.decimation;
   f.value(d.max_normal_deviation_degrees);
   f.value(d.max_aspect_ratio);
+  f.value(d.aspect_penalty);
   f.value(uint8_t(d.lock_boundary));
   f.value(uint8_t(d.placement));
   f.value(uint8_t(d.area_weighted_quadrics));

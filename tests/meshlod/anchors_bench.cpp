@@ -385,7 +385,29 @@ int run_one_off(const std::string& dir, const std::string& thicket) {
   return 0;
 }
 
-int run_breadth(const std::string& dir, const std::vector<std::pair<std::string, Method>>& methods) {
+// "a,b,c" -> {"a", "b", "c"}
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  for (std::string rest = list; !rest.empty();) {
+    const size_t comma = rest.find(',');
+    out.push_back(rest.substr(0, comma));
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+  }
+  return out;
+}
+
+int run_breadth(const std::string& dir, std::vector<std::pair<std::string, Method>> methods) {
+  // THICKET_BREADTH_METHODS="meshlod,CGAL GH plane" runs only those (by name; the summary needs
+  // CGAL GH plane, its reference).
+  if (const char* list = std::getenv("THICKET_BREADTH_METHODS")) {
+    const std::vector<std::string> wanted = split_list(list);
+    methods.erase(std::remove_if(methods.begin(), methods.end(),
+                                 [&](const auto& m) {
+                                   return std::find(wanted.begin(), wanted.end(), m.first) ==
+                                          wanted.end();
+                                 }),
+                  methods.end());
+  }
   std::vector<BreadthRow> rows;
   std::vector<std::string> names;
   for (const auto& m : methods) names.push_back(m.first);
@@ -394,14 +416,7 @@ int run_breadth(const std::string& dir, const std::vector<std::pair<std::string,
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   // THICKET_BREADTH_MESHES=a.off,b.off runs those instead (to split a run across processes).
   std::vector<std::string> files(std::begin(kBreadthMeshes), std::end(kBreadthMeshes));
-  if (const char* list = std::getenv("THICKET_BREADTH_MESHES")) {
-    files.clear();
-    for (std::string rest = list; !rest.empty();) {
-      const size_t comma = rest.find(',');
-      files.push_back(rest.substr(0, comma));
-      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-    }
-  }
+  if (const char* list = std::getenv("THICKET_BREADTH_MESHES")) files = split_list(list);
   for (const std::string& name : files) {
     const char* file = name.c_str();
     Mesh in;

@@ -342,21 +342,95 @@ double worst_aspect(const Mesh& m) {
 
 TEST(Decimate, AspectRatioLimitBoundsWorstTriangle) {
   const Mesh& in = bumpy_terrain();
-  const DecimationSettings defaults;  // limit 20
+  DecimationSettings strict;  // limit 20, refused beyond it
+  strict.aspect_penalty = INFINITY;
   // Grid right triangles: aspect 2, up to ~2.3 where the slope stretches them.
   ASSERT_LT(worst_aspect(in), 2.5);
   DecimationSettings unlimited;
   unlimited.max_aspect_ratio = 0;
   const DecimationResult a = decimate_to(in, in.face_count() / 10, unlimited);
-  const DecimationResult b = decimate_to(in, in.face_count() / 10, defaults);
-  std::printf("terrain at 10 %%: worst aspect %.1f unlimited, %.1f with limit %.0f\n",
-              worst_aspect(a.mesh), worst_aspect(b.mesh), defaults.max_aspect_ratio);
-  // No collapse may create a triangle worse than the limit unless it improves the worst one
-  // around it, so from an input within the limit the output stays within it (0.1 %: the module
-  // works in float).
-  EXPECT_LE(worst_aspect(b.mesh), defaults.max_aspect_ratio * 1.001);
-  EXPECT_GT(worst_aspect(a.mesh), defaults.max_aspect_ratio);  // the limit is what binds
+  const DecimationResult b = decimate_to(in, in.face_count() / 10, strict);
+  const DecimationResult c = decimate_to(in, in.face_count() / 10);  // deferred (the default)
+  std::printf("terrain at 10 %%: worst aspect %.1f unlimited, %.1f refused beyond %.0f, %.1f "
+              "deferred (%zu deferred collapses taken)\n",
+              worst_aspect(a.mesh), worst_aspect(b.mesh), strict.max_aspect_ratio,
+              worst_aspect(c.mesh), c.deferred_collapses);
+  // Refused: no collapse may create a triangle worse than the limit unless it improves the
+  // worst one around it, so from an input within the limit the output stays within it (0.1 %:
+  // the module works in float).
+  EXPECT_LE(worst_aspect(b.mesh), strict.max_aspect_ratio * 1.001);
+  EXPECT_EQ(b.deferred_collapses, 0u);
+  EXPECT_GT(worst_aspect(a.mesh), strict.max_aspect_ratio);  // the limit is what binds
   EXPECT_LE(b.faces_after, in.face_count() / 10);
+  // Deferred: a collapse beyond the limit is taken only when nothing queued is cheaper than
+  // aspect_penalty times its cost, so on a smooth surface, where some collapse within the
+  // limit is always nearly as cheap, the limit still bounds the output... (measured here, not a
+  // guarantee: see DecimationSettings::aspect_penalty)
+  EXPECT_LT(worst_aspect(c.mesh), worst_aspect(a.mesh));
+  EXPECT_LE(c.faces_after, in.face_count() / 10);
+}
+
+// A closed box of flat pieces, each a grid of squares of side `cell`: size[0] x size[1] x size[2]
+// cells. Every vertex is a lattice point, shared by the pieces meeting there.
+Mesh gridded_box(const int size[3], float cell) {
+  Mesh m;
+  std::map<std::array<int, 3>, uint32_t> index;
+  const auto vertex = [&](std::array<int, 3> p) {
+    const auto [it, added] = index.emplace(p, uint32_t(m.vertex_count()));
+    if (added)
+      for (int c = 0; c < 3; ++c) m.positions.push_back(cell * float(p[c]));
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int b = (axis + 1) % 3, c = (axis + 2) % 3;  // e_b x e_c = e_axis
+      for (int i = 0; i < size[b]; ++i)
+        for (int j = 0; j < size[c]; ++j) {
+          std::array<uint32_t, 4> q;
+          const int corner[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
+          for (int k = 0; k < 4; ++k) {
+            std::array<int, 3> p;
+            p[axis] = side * size[axis];
+            p[b] = corner[k][0];
+            p[c] = corner[k][1];
+            q[size_t(k)] = vertex(p);
+          }
+          if (side == 0) std::swap(q[1], q[3]);  // facing -axis
+          m.indices.insert(m.indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+        }
+    }
+  return m;
+}
+
+TEST(Decimate, AspectRatioLimitDefersSliversThatCostNothing) {
+  // A thin plate of flat pieces (a CAD part): 40 x 10 x 1 cells, 1,800 faces. Its long narrow
+  // sides are 40 cells by 1, so the 12 triangles that keep it exactly have aspect 40 there,
+  // beyond the limit of 20; every collapse inside a flat piece costs nothing.
+  const int size[3] = {40, 10, 1};
+  const Mesh in = gridded_box(size, 0.1f);
+  ASSERT_LT(worst_aspect(in), 2.5);
+  const size_t target = 12;  // the box itself: two triangles per side
+  DecimationSettings strict;
+  strict.aspect_penalty = INFINITY;  // the limit refuses (before: the only rule)
+  const DecimationResult refused = decimate_to(in, target, strict);
+  const DecimationResult deferred = decimate_to(in, target);
+  const double e_refused = measure_error(in, refused.mesh).hausdorff;
+  const double e_deferred = measure_error(in, deferred.mesh).hausdorff;
+  std::printf("plate to %zu faces: %zu faces, Hausdorff %.2e refused; %zu faces, %.2e deferred "
+              "(%zu deferred collapses, worst aspect %.1f)\n",
+              target, refused.faces_after, e_refused, deferred.faces_after, e_deferred,
+              deferred.deferred_collapses, worst_aspect(deferred.mesh));
+  EXPECT_LE(deferred.faces_after, target);
+  // Free collapses stay free: the plate is kept to float rounding (1e-6 of the diagonal) ...
+  EXPECT_LT(e_deferred, 1e-6);
+  EXPECT_GT(deferred.deferred_collapses, 0u);
+  // ... where refusing them leaves an error of percents of the diagonal.
+  EXPECT_GT(e_refused, 1e-2);
+  // And the slivers are a valid surface.
+  expect_closed_manifold(deferred.mesh);
+  const MeshCheck check = check_mesh(deferred.mesh);
+  EXPECT_TRUE(check.manifold);
+  EXPECT_FALSE(check.self_intersects);
 }
 
 TEST(Decimate, TargetAtOrAboveFaceCountPassesThrough) {
