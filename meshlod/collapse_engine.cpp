@@ -11,8 +11,8 @@
 // is refused like one that flips its normal.
 // OpenMesh provides the halfedge structure, the collapse and its topological legality test
 // (is_collapse_ok, plus the extra tests of its DecimaterT); the loop, the priority queue and the
-// geometric vetoes (normal flips, input normals, aspect ratio) are here because OpenMesh's
-// DecimaterT evaluates a collapse at one of the edge's endpoints only.
+// geometric vetoes (normal flips, input normals, aspect ratio, deferred or refused) are here
+// because OpenMesh's DecimaterT evaluates a collapse at one of the edge's endpoints only.
 #include "meshlod/collapse_engine.h"
 
 #include <algorithm>
@@ -84,13 +84,14 @@ class Engine {
         // the collapse goes back into the queue at aspect_penalty times its cost and, when it
         // comes off again, only the aspect-ratio limit is waived. A collapse of no error (inside
         // a flat piece of a CAD surface) stays free; one along a crease waits until the
-        // collapses within the limit cost aspect_penalty times as much.
+        // collapses within the limit cost aspect_penalty times as much. (A change around the edge
+        // re-evaluates it, and the limit applies again to its new position.)
         deferred_[c.edge] = 1;
         heap_.push(Candidate{c.cost * s_.aspect_penalty, c.edge, ++stamp_[c.edge]});
       } else if (veto == Veto::aspect || !queue_fallback(eh, c.cost)) {
-        // (An aspect-ratio veto is not retried at other positions: on meshes with slivers, such
-        // as CGAL's blade.off, it is most of the vetoes, and retrying tripled the time for no
-        // measured gain in error.)
+        // (An aspect-ratio veto, with aspect_penalty = INFINITY, is not retried at other
+        // positions: on meshes with slivers, such as CGAL's blade.off, it is most of the vetoes,
+        // and retrying tripled the time for no measured gain in error.)
         blocked_[c.edge] = uint8_t(veto);  // looked at again when its neighbourhood changes
       }
     }

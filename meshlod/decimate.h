@@ -50,19 +50,28 @@ struct DecimationSettings {
   double max_normal_deviation_degrees = 45.0;
   // Triangle-quality limit (OpenMesh ModAspectRatioT, or its rule in collapse_engine.cpp for
   // Placement::optimal; aspect = longest edge / its height, 1.15 for
-  // an equilateral triangle, 2 for a grid's right triangle): a collapse is refused if it makes the
-  // worst triangle around it worse than this and worse than before, so an input without worse
-  // triangles gives an output without them. 0 = no limit; otherwise >= 1.2.
-  // Default 20: on the test terrain it cuts the worst output aspect from 85 to 19 (DecimaterT) and
-  // from 48 to 19 (optimal placement) at 10 % of the faces, with the same Hausdorff and RMS
-  // error; slivers hurt shading and ray-tracing BVHs.
+  // an equilateral triangle, 2 for a grid's right triangle): a collapse that makes the worst
+  // triangle around it worse than this and worse than before is refused (Placement::input_vertex)
+  // or deferred (Placement::optimal, see aspect_penalty). 0 = no limit; otherwise >= 1.2.
+  // Default 20: on the test terrain at 10 % of the faces, where unlimited collapses leave a worst
+  // aspect of 47.5 (optimal placement; 85 with DecimaterT), the limit gives 18.8 (deferring or
+  // refusing; 19 with DecimaterT), with the same Hausdorff and RMS error; slivers hurt shading
+  // and ray-tracing BVHs.
   double max_aspect_ratio = 20.0;
   // Placement::optimal only: what max_aspect_ratio does to a collapse beyond it. Finite: the
   // collapse is deferred, not refused: it goes back into the queue at this many times its
-  // quadric cost and is then taken unless another veto (normals, topology, the local
-  // intersection test) refuses it. INFINITY: refused, as DecimaterT's ModAspectRatioT does.
-  // >= 1.
-  double aspect_penalty = 1.5;
+  // quadric cost, so it is taken only when nothing queued is cheaper than that, and then only
+  // the aspect-ratio limit is waived (normals, topology, zero area and the local intersection
+  // test still apply, the last with a wider search). A collapse of no error (inside a flat piece
+  // of a CAD surface) stays free; one along a crease waits until the collapses within the limit
+  // cost twice as much. So an output can have triangles beyond the limit where they are much
+  // cheaper in error than the alternatives: refusing them held CGAL's blade.off (flat pieces) at
+  // 4,000-16,000x CGAL Garland-Heckbert's Hausdorff distance at 10 % and 2 % of the faces;
+  // deferred, 1.02x (bench/meshlod.md). On a smooth surface the limit still binds (the
+  // terrain above). 1.5 let the terrain's worst triangle reach 29.4. INFINITY: refused, as
+  // DecimaterT's ModAspectRatioT does; then an input without worse triangles gives an output
+  // without them. >= 1.
+  double aspect_penalty = 2.0;
   // Keep boundary vertices fixed (terrain tile edges, cracks between tiles). Without it the
   // boundary is decimated too, held near its place by the boundary planes but not exactly.
   bool lock_boundary = false;
@@ -127,7 +136,7 @@ struct DecimationResult {
   // (an intersection the input had).
   size_t fallback_collapses = 0, inherited_overlaps = 0;
   // Placement::optimal: collapses taken beyond max_aspect_ratio after their deferral
-  // (DecimationSettings::aspect_penalty).
+  // (DecimationSettings::aspect_penalty), which made slivers.
   size_t deferred_collapses = 0;
 };
 

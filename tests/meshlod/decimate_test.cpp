@@ -215,11 +215,17 @@ Mesh uneven_thin_ring() {
 // a thin part round (CGAL's elk.off at 2 %: 1.77x CGAL GH's Hausdorff distance, 1.05x after).
 // Measured on this ring, Hausdorff with the limit over without it: 1.01 at 64 faces and 0.71 at
 // 16 (with the face's own input normal as the only reference: 1.02 and 1.31, which fails).
+// Both runs refuse collapses beyond the aspect-ratio limit, as when this was measured: deferring
+// them (the default aspect_penalty) changes which collapses the normal limit meets, and the
+// ratios become 1.07 and 1.17 (Hausdorff 0.039 and 0.073 of the diagonal with the normal limit,
+// 0.036 and 0.046 when refusing), so this isolates the normal limit's rule.
 TEST(Decimate, NormalLimitFollowsTheSurfaceACoarseFaceStandsFor) {
   const Mesh in = uneven_thin_ring();
   for (const size_t target : {size_t(64), size_t(16)}) {
-    const DecimationResult limited = decimate_to(in, target);
-    DecimationSettings unlimited;
+    DecimationSettings refusing;
+    refusing.aspect_penalty = INFINITY;
+    const DecimationResult limited = decimate_to(in, target, refusing);
+    DecimationSettings unlimited = refusing;
     unlimited.max_normal_deviation_degrees = 180.0;
     const DecimationResult free = decimate_to(in, target, unlimited);
     ASSERT_EQ(limited.faces_after, target) << limited.stopped_because;
@@ -363,10 +369,10 @@ TEST(Decimate, AspectRatioLimitBoundsWorstTriangle) {
   EXPECT_GT(worst_aspect(a.mesh), strict.max_aspect_ratio);  // the limit is what binds
   EXPECT_LE(b.faces_after, in.face_count() / 10);
   // Deferred: a collapse beyond the limit is taken only when nothing queued is cheaper than
-  // aspect_penalty times its cost, so on a smooth surface, where some collapse within the
-  // limit is always nearly as cheap, the limit still bounds the output... (measured here, not a
-  // guarantee: see DecimationSettings::aspect_penalty)
-  EXPECT_LT(worst_aspect(c.mesh), worst_aspect(a.mesh));
+  // aspect_penalty times its cost. On a smooth surface some collapse within the limit is always
+  // about as cheap, so the limit still binds there (documented as measured on this terrain; a
+  // smaller penalty, 1.5, lets the worst triangle reach 29.4).
+  EXPECT_LE(worst_aspect(c.mesh), strict.max_aspect_ratio * 1.001);
   EXPECT_LE(c.faces_after, in.face_count() / 10);
 }
 
