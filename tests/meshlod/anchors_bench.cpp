@@ -144,6 +144,10 @@ Mesh meshlod_with(const Mesh& in, size_t target, Placement placement) {
   DecimationSettings s;
   s.target_faces = target;
   s.placement = placement;
+  // THICKET_MESHLOD_ASPECT_PENALTY=inf: the aspect-ratio limit refuses (bench/meshlod.md's
+  // comparison of deferring and refusing).
+  if (const char* penalty = std::getenv("THICKET_MESHLOD_ASPECT_PENALTY"))
+    s.aspect_penalty = std::strtod(penalty, nullptr);
   return decimate(in, s).mesh;
 }
 
