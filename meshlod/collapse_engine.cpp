@@ -494,9 +494,9 @@ class Engine {
   //
   // A collapse taken beyond the aspect-ratio limit (`wide`) makes long faces, which reach past
   // the two rings: there the search follows the surface outwards from every vertex inside the
-  // fan's bounding box, up to kWideRings rings (CGAL's blade.off, a CAD surface of flat pieces,
-  // intersected itself at 10 % with the two rings only). A search that would visit more than
-  // kWideVertices vertices refuses the collapse rather than test part of the box.
+  // fan's bounding box, up to kWideRings rings (CGAL's turbine.off at 0.5 %: 9 pairs of crossing
+  // faces with the two rings only). A search that would visit more than kWideVertices vertices
+  // refuses the collapse rather than test part of the box.
   bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x, bool wide) {
     collect_fan(v0, v1, fl, fr, x);
     ++visit_stamp_;

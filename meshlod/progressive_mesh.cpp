@@ -26,7 +26,7 @@ constexpr uint32_t kFormatVersion = 3;
 // settings would record another collapse sequence. 2: boundary_weight, fallback placements,
 // inherited overlaps, no seams without attributes (issue 21); 3: the cumulative normal limit
 // against the surface a face stands for (collapse_engine.cpp, drifts()); 4: the aspect-ratio limit
-// defers (DecimationSettings::aspect_penalty).
+// defers (DecimationSettings::aspect_penalty), positions rounded to float when chosen.
 constexpr uint32_t kEngineRevision = 4;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;

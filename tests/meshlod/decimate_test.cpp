@@ -514,6 +514,13 @@ TEST(Decimate, RejectsMalformedInput) {
   bad_aspect.max_aspect_ratio = 0.5;
   EXPECT_NE(invalid_argument_message(uv_sphere(1.0, 4, 4), bad_aspect).find("max_aspect_ratio"),
             std::string::npos);
+  for (const double penalty : {0.5, double(NAN)}) {  // below 1 would favour slivers
+    DecimationSettings bad_penalty;
+    bad_penalty.aspect_penalty = penalty;
+    EXPECT_NE(invalid_argument_message(uv_sphere(1.0, 4, 4), bad_penalty).find("aspect_penalty"),
+              std::string::npos)
+        << penalty;
+  }
 }
 
 }  // namespace
