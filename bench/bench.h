@@ -128,7 +128,8 @@ struct BenchOptions {
   bool fidelity_occluders = false;
   // fidelity: SimplificationSettings::visibility_correction, and the assets to run by name
   // (select_fidelity_assets; empty: the suite's four).
-  bool fidelity_visibility_correction = false;
+  bool fidelity_visibility_correction = true;
+  bool fidelity_visibility_correction_curves = false;  // ::visibility_correction_curves
   std::vector<std::string> fidelity_assets;
   // fidelity: the footprint lambda model instead of the paper's linear one
   // (simplification.lambda_model).

@@ -196,4 +196,15 @@ std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
   return tables;
 }
 
+void measure_silhouette_factors(const Aggregate& prioritized, AggregateStatistics& statistics,
+                                const AlphaMask* mask) {
+  statistics.group_coverage_factors =
+      measure_group_coverage_factors(prioritized, statistics, SimplifySettings{}, mask);
+  statistics.coverage_factors.clear();
+  if (statistics.group_coverage_factors.empty()) {
+    statistics.coverage_factors =
+        measure_coverage_factors(prioritized, statistics, SimplifySettings{}, mask);
+  }
+}
+
 }  // namespace thicket::stochastic

@@ -67,4 +67,11 @@ std::vector<float> measure_group_coverage_factors(const Aggregate& prioritized,
                                                   const SimplifySettings& settings = {},
                                                   const AlphaMask* mask = nullptr);
 
+// What an importer stores (thicket pack into the element file, the scene importers into the
+// prepared cache): one table per group for an aggregate of several groups
+// (statistics.group_coverage_factors), else the whole aggregate's (statistics.coverage_factors),
+// so that an asset is enlarged the same way whatever it came from.
+void measure_silhouette_factors(const Aggregate& prioritized, AggregateStatistics& statistics,
+                                const AlphaMask* mask = nullptr);
+
 }  // namespace thicket::stochastic

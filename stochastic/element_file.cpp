@@ -32,11 +32,12 @@ namespace thicket::stochastic {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'K', 'T', 'E', 'L', 'E', 'M'};
-// Written; versions 1 to 4 are read. Version 3 has version 2's layout; its statistics add the
+// Written; versions 1 to 5 are read. Version 3 has version 2's layout; its statistics add the
 // element length (bytes 56-63, zero before) and hold the measured r and k1 (statistics.h), where
 // version 2 held the bounding-box estimates. Version 4 adds the escape weights to the statistics,
-// the card sections (header byte 96) and the texture record (header byte 100).
-constexpr uint32_t kVersion = 4;
+// the card sections (header byte 96) and the texture record (header byte 100). Version 5 adds
+// each group's own coverage table to its group record (group_bytes).
+constexpr uint32_t kVersion = 5;
 constexpr size_t kHeaderBytes = 128;
 // The header checksum covers bytes [0, 120) and sits at 120; version 1's covered [0, 80) and
 // sat at 80.
@@ -67,7 +68,11 @@ constexpr uint32_t kCardBits = kCardTexcoords | kCardCoverage | kCardTextureMean
 constexpr size_t kTextureRecordFixed = 16;
 constexpr size_t kMaxTextureRecord = kTextureRecordFixed + 2 * kMaxTexturePath;
 
-constexpr size_t kGroupBytes = 32;
+// A group record: u64 count, f32 mean colour [3], f32 colour variance [3]; from version 5 also
+// the group's coverage table (AggregateStatistics::group_coverage_factors), a level table.
+constexpr size_t group_bytes(uint32_t version) {
+  return version >= 5 ? 32 + kLevelTableBytes : 32;
+}
 constexpr size_t kAlign = 64;
 constexpr uint64_t kMaxCount = UINT32_MAX;  // offsets and indices are u32
 
@@ -165,8 +170,8 @@ struct Layout {
 Layout layout_of(uint32_t version, uint64_t n, uint64_t v, uint64_t t, uint64_t g, uint64_t c,
                  uint64_t p, uint64_t s, uint32_t cards, uint64_t texture_bytes) {
   Layout l;
-  l.texture = l.statistics + statistics_fixed(version) + kGroupBytes * g;
-  l.statistics_bytes = statistics_fixed(version) + kGroupBytes * g + texture_bytes;
+  l.texture = l.statistics + statistics_fixed(version) + group_bytes(version) * g;
+  l.statistics_bytes = statistics_fixed(version) + group_bytes(version) * g + texture_bytes;
   l.table = align_up(l.statistics + l.statistics_bytes);
   l.chunks = (n + c - 1) / c;
   l.curves = p > 0;
@@ -317,7 +322,8 @@ std::vector<float> read_escape_table(const unsigned char* s, Fail fail) {
 
 void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   constexpr size_t fixed = statistics_fixed(kVersion);
-  std::memset(out, 0, fixed + kGroupBytes * st.groups.size());
+  constexpr size_t record = group_bytes(kVersion);
+  std::memset(out, 0, fixed + record * st.groups.size());
   put(out + 0, st.mean_element_area);
   put(out + 8, st.element_size);
   put(out + 16, st.r);
@@ -331,11 +337,15 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   put_level_table(out + 64 + kLevelTableBytes, st.kept_shares);
   put_escape_table(out + 64 + 2 * kLevelTableBytes, st.escape_weights);
   for (size_t g = 0; g < st.groups.size(); ++g) {
-    unsigned char* p = out + fixed + kGroupBytes * g;
+    unsigned char* p = out + fixed + record * g;
     put(p, static_cast<uint64_t>(st.groups[g].count));
     for (int c = 0; c < 3; ++c) {
       put(p + 8 + 4 * c, st.groups[g].mean[c]);
       put(p + 20 + 4 * c, st.groups[g].variance[c]);
+    }
+    if (!st.group_coverage_factors.empty()) {  // every group's table, or none (checked)
+      const auto first = st.group_coverage_factors.begin() + std::ptrdiff_t(g * kCoverageLevels);
+      put_level_table(p + 32, std::vector<float>(first, first + kCoverageLevels));
     }
   }
 }
@@ -371,16 +381,28 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
       !(st.element_length >= 0 && std::isfinite(st.element_length))) {
     fail("invalid statistics (a, r, k1 or the element length out of range)");
   }
-  st.groups.resize(g);  // g * 32 bytes are inside the file: ElementFile checked the layout
+  st.groups.resize(g);  // g group records are inside the file: ElementFile checked the layout
+  st.group_coverage_factors.clear();
   uint64_t counted = 0;
+  size_t tabled = 0;  // groups with their own coverage table
   for (size_t k = 0; k < g; ++k) {
-    const unsigned char* p = s + statistics_fixed(version) + kGroupBytes * k;
+    const unsigned char* p = s + statistics_fixed(version) + group_bytes(version) * k;
     st.groups[k].count = get<uint64_t>(p);
     counted += st.groups[k].count;
     for (int ch = 0; ch < 3; ++ch) {
       st.groups[k].mean[ch] = get<float>(p + 8 + 4 * ch);
       st.groups[k].variance[ch] = get<float>(p + 20 + 4 * ch);
     }
+    if (version >= 5) {
+      const std::vector<float> table = read_level_table(
+          p + 32, 16.f, "coverage table of group " + std::to_string(k), fail);
+      tabled += table.empty() ? 0 : 1;
+      st.group_coverage_factors.insert(st.group_coverage_factors.end(), table.begin(), table.end());
+    }
+  }
+  if (tabled != 0 && tabled != g) {
+    fail(std::to_string(tabled) + " of " + std::to_string(g) +
+         " groups have a coverage table: every group or none");
   }
   if (counted != n) {
     fail("group counts add up to " + std::to_string(counted) + ", not " + std::to_string(n));
@@ -516,6 +538,18 @@ void check_writable(const Aggregate& a, const AggregateStatistics& st,
   }
   if (settings.chunk_elements < 1) {
     throw std::invalid_argument("write_element_file: chunk_elements must be >= 1");
+  }
+  if (!st.group_coverage_factors.empty() &&
+      st.group_coverage_factors.size() != a.group_count * size_t(kCoverageLevels)) {
+    throw std::invalid_argument("write_element_file: group coverage tables of " +
+                                std::to_string(st.group_coverage_factors.size()) +
+                                " values for " + std::to_string(a.group_count) + " groups");
+  }
+  for (float f : st.group_coverage_factors) {
+    if (!(f > 0.f && f <= 16.f)) {
+      throw std::invalid_argument("write_element_file: a group coverage factor of " +
+                                  std::to_string(f) + ", not in (0, 16]");
+    }
   }
   for (const std::vector<float>* table : {&st.coverage_factors, &st.kept_shares}) {
     if (!table->empty() && table->size() != size_t(kCoverageLevels)) {

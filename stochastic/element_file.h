@@ -5,13 +5,13 @@
 // the method needs (section 3.3's r, section 3.4's k1 and group means) are computed at pack time
 // and stored in the header, so a frame needs nothing else from the file: never its middle.
 //
-// Format, version 4 (versions 3, 2 and 1 are still read; see the end). Little-endian;
+// Format, version 5 (versions 4, 3, 2 and 1 are still read; see the end). Little-endian;
 // every section starts at a multiple of 64 bytes (zero padding), and its offset follows from
 // the counts alone, so a reader checks the layout against the file size before it trusts any
 // count.
 //
 //   header (128 bytes)
-//     0  char[8] magic "THKTELEM"        8  u32 version = 4        12 u32 header bytes = 128
+//     0  char[8] magic "THKTELEM"        8  u32 version = 5        12 u32 header bytes = 128
 //    16  u64 N elements                 24  u64 V vertices        32  u64 T triangles
 //    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
 //    48  u32 order (0 random, 1 stratified, 2 other)
@@ -24,7 +24,7 @@
 //   100  u32 R texture record bytes (0: no texture; else 16 + the two paths' lengths, each path
 //        at most kMaxTexturePath bytes)
 //   104  zero to 120                   120  u64 checksum of header bytes [0, 120)
-//   statistics block (2968 + 32 G + R bytes)
+//   statistics block (2968 + 200 G + R bytes)
 //     f64 a (mean element area), f64 element size sqrt(a), f64 r (measured), f64 k1,
 //     f32[3] bounds min, f32[3] bounds max, f64 mean element length (statistics.h);
 //     two level tables (coverage_table.h), each u32 levels (0 or 40), u32 zero, f32[40]: the
@@ -32,7 +32,9 @@
 //     the escape weights (statistics.h): u32 levels (0 or 40), u32 bins (0, or 16 with 40
 //     levels), f32[40 * 16] (level-major, each level's bins as render::escape_bin orders them;
 //     zero when not measured);
-//     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population);
+//     then per group: u64 count, f32[3] mean colour, f32[3] colour variance (population), and
+//     the group's own coverage factors (coverage_table.h measure_group_coverage_factors), a
+//     level table as above (every group 40 levels, or every group 0);
 //     then, when R > 0, the texture record: f32 alpha cutoff in (0, 1], u32 albedo path bytes,
 //     u32 alpha path bytes, u32 zero, the albedo path, the alpha path (UTF-8, no terminator;
 //     relative to the element file's folder unless absolute)
@@ -59,7 +61,8 @@
 // reader verifies exactly the chunks it reads. The checksum is a 64-bit multiply-rotate hash
 // over 8-byte words (detects corruption, not tampering).
 //
-// Version 3 differs only in the header (bytes 96-119 are zero: no card sections, no texture)
+// Version 4 differs only in the group records: 32 bytes, without their coverage tables (read as
+// none). Version 3 differs from version 4 only in the header (bytes 96-119 are zero: no card sections, no texture)
 // and the statistics block (no escape weights: 400 + 32 G bytes). Version 2 differs from
 // version 3 only in the statistics block: 64 + 32 G bytes, r and k1 the bounding-box
 // estimates, zero where the element length is, no level tables (read as none). Version 1

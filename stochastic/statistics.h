@@ -44,8 +44,9 @@ struct AggregateStatistics {
   std::vector<float> coverage_factors;
   // The same for each group, each fitted on its group's own silhouette (coverage_table.h
   // measure_group_coverage_factors): kCoverageLevels factors for group 0, then group 1, and so
-  // on; empty: not measured (element files do not hold it; the importers measure it with
-  // simplification.coverage). When present it replaces coverage_factors, so that groups that
+  // on; empty: not measured (the importers measure it with simplification.coverage, thicket
+  // pack always, into the element file's group records). When present it replaces
+  // coverage_factors, which is then not measured either, so that groups that
   // clump differently keep their own share of the silhouette (flowers, wider and in dense
   // clusters at a crown's top, gain on scattered leaves when all share one factor).
   std::vector<float> group_coverage_factors;

@@ -190,6 +190,7 @@ SceneDescription fidelity_scene(const FidelityAsset& asset, const FidelityConfig
   s.render.sky_samples = c.sky_samples;
   s.simplification.occluders = c.occluders;
   s.simplification.visibility_correction = c.visibility_correction;
+  s.simplification.visibility_correction_curves = c.visibility_correction_curves;
   s.simplification.coverage = c.coverage;
   if (c.footprint_lambda) {
     s.simplification.lambda_model = SimplificationSettings::LambdaModel::footprint;
@@ -655,6 +656,7 @@ void fidelity(Runner& run, const BenchOptions& options) {
   config.samples_per_axis = options.fidelity_samples_per_axis;
   config.occluders = options.fidelity_occluders;
   config.visibility_correction = options.fidelity_visibility_correction;
+  config.visibility_correction_curves = options.fidelity_visibility_correction_curves;
   select_fidelity_assets(config, options.fidelity_assets, options.fidelity_leaves);
   config.footprint_lambda = options.fidelity_footprint_lambda;
   config.coverage = options.fidelity_coverage;
@@ -668,7 +670,12 @@ void fidelity(Runner& run, const BenchOptions& options) {
   if (config.samples_per_axis != 4)
     command += " --spp " + std::to_string(config.samples_per_axis * config.samples_per_axis);
   if (config.occluders) command += " --occluders on";
-  if (config.visibility_correction) command += " --visibility-correction on";
+  // The default is on without occluders, off with them.
+  if (config.visibility_correction == config.occluders) {
+    command += config.visibility_correction ? " --visibility-correction on"
+                                            : " --visibility-correction off";
+  }
+  if (config.visibility_correction_curves) command += " --visibility-correction-curves on";
   if (!options.fidelity_assets.empty()) {
     std::string list;
     for (const std::string& a : options.fidelity_assets) list += (list.empty() ? "" : ",") + a;

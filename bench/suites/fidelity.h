@@ -37,7 +37,8 @@ struct FidelityConfig {
   int order_seeds = 4;           // priority orders 1..order_seeds of the simplified object
   int samples_per_axis = 4;      // 16 samples per pixel
   bool occluders = false;        // SimplificationSettings::occluders of the scene
-  bool visibility_correction = false;  // SimplificationSettings::visibility_correction
+  bool visibility_correction = true;  // SimplificationSettings::visibility_correction
+  bool visibility_correction_curves = false;  // and ::visibility_correction_curves
   bool footprint_lambda = false;  // SimplificationSettings::lambda_model footprint, not linear
   bool coverage = false;          // SimplificationSettings::coverage (Eq 6's measured r)
   // Images smaller than the largest (max_height rows) get more samples per pixel, up to as many

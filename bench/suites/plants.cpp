@@ -85,8 +85,9 @@ double pack_plants(Runner& run, std::vector<PackedPlant>& plants, const PlantCac
     } else {
       PackSettings settings;
       settings.seed = p.order_seed;
-      // The suites' scenes render without simplification.visibility_correction: the plants'
-      // escape weights would double the packing time for nothing.
+      // No escape weights: they would double the packing time of hundreds of plants, and these
+      // suites measure time and memory (the fidelity suite measures the correction); a plant
+      // packed without them renders uncorrected whatever simplification.visibility_correction.
       settings.escape_weights = false;
       pack_elements(generate_sagebrush(p.settings), what + " " + std::to_string(i), p.file,
                     settings);

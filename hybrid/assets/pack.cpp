@@ -81,8 +81,7 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
   // Cards are rasterised through their alpha mask, as the renderer sees them.
   const std::unique_ptr<stochastic::AlphaMask> mask =
       prioritized.texcoords.empty() ? nullptr : card_alpha_mask(texture);
-  result.statistics.coverage_factors = stochastic::measure_coverage_factors(
-      prioritized, result.statistics, stochastic::SimplifySettings{}, mask.get());
+  stochastic::measure_silhouette_factors(prioritized, result.statistics, mask.get());
   // The occluder set's share for scenes that ask for it (simplification.occluders), measured
   // once here so that a frame never reads the whole file for it.
   result.statistics.kept_shares = measure_kept_shares(prioritized, result.statistics);

@@ -41,7 +41,8 @@ Command add_bench_command(CLI::App& parent) {
     std::string view = "both";
     int spp = 16;
     std::string occluders = "off";
-    std::string visibility_correction = "off";
+    std::string visibility_correction;  // on or off; unset: on unless --occluders on
+    std::string visibility_correction_curves = "off";
     std::vector<std::string> assets;
     std::string lambda_model = "linear";
     std::string coverage = "off";
@@ -90,9 +91,12 @@ Command add_bench_command(CLI::App& parent) {
              "fidelity: on or off (default, as in scenes): whether simplified aggregates hand "
              "shadow and sky rays their occluder set (the scene key simplification.occluders)");
   add_switch(app, "--visibility-correction", options->visibility_correction,
-             "fidelity: on or off (default, as in scenes): whether the kept elements' "
-             "escaping shadow and sky rays carry the asset's measured escape weights (the "
-             "scene key simplification.visibility_correction)");
+             "fidelity: on (default, as in scenes, unless --occluders on) or off: whether the "
+             "kept elements' escaping shadow and sky rays carry the asset's measured escape "
+             "weights (the scene key simplification.visibility_correction)");
+  add_switch(app, "--visibility-correction-curves", options->visibility_correction_curves,
+             "fidelity: on or off (default, as in scenes): the escape weights for aggregates of "
+             "curves alone too (the scene key simplification.visibility_correction_curves)");
   app->add_option("--assets", options->assets,
                   "fidelity: the assets to run, comma-separated (default: sagebrush, grass, "
                   "furball, sagebrush-cards; also shrub-dense and shrub-scattered)")
@@ -110,6 +114,9 @@ Command add_bench_command(CLI::App& parent) {
              "a far object's mean is measured as precisely as a near one's");
   return {app, [options, leaves, common] {
             common->apply();
+            if (options->visibility_correction.empty()) {  // as a scene that names only occluders
+              options->visibility_correction = options->occluders == "on" ? "off" : "on";
+            }
             if (options->occluders == "on" && options->visibility_correction == "on") {
               throw InputError("--visibility-correction cannot be used with --occluders on (both "
                                "correct the kept elements' light, each its own way)");
@@ -138,6 +145,8 @@ Command add_bench_command(CLI::App& parent) {
                 static_cast<int>(std::lround(std::sqrt(double(options->spp))));
             settings.fidelity_occluders = options->occluders == "on";
             settings.fidelity_visibility_correction = options->visibility_correction == "on";
+            settings.fidelity_visibility_correction_curves =
+                options->visibility_correction_curves == "on";
             settings.fidelity_assets = options->assets;
             settings.fidelity_footprint_lambda = options->lambda_model == "footprint";
             settings.fidelity_coverage = options->coverage == "on";

@@ -282,7 +282,10 @@ AggregatePlan plan_aggregate(const PreparedObject& o, const Placement& at,
   }
   // A plan by patches takes the table at its element-weighted mean lambda: the table is measured
   // with every patch at one lambda, and patch lambdas change smoothly (patch_blend).
+  // Curves alone only with visibility_correction_curves, whether the weights were measured at
+  // import or by thicket pack.
   a.visibility_corrected = settings.visibility_correction && a.simplified &&
+                           (o.has_triangle_elements() || settings.visibility_correction_curves) &&
                            !o.statistics.escape_weights.empty();
   return a;
 }

@@ -309,12 +309,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
         // rasterised through their alpha mask, as the renderer sees them.
         const std::unique_ptr<stochastic::AlphaMask> mask =
             o.aggregate.texcoords.empty() ? nullptr : card_alpha_mask(o.aggregate_texture);
-        o.statistics.group_coverage_factors = stochastic::measure_group_coverage_factors(
-            o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
-        if (o.statistics.group_coverage_factors.empty()) {
-          o.statistics.coverage_factors = stochastic::measure_coverage_factors(
-              o.aggregate, o.statistics, stochastic::SimplifySettings{}, mask.get());
-        }
+        stochastic::measure_silhouette_factors(o.aggregate, o.statistics, mask.get());
       }
       // The occluder set's share, measured for an aggregate held in memory in one prefix (an
       // element file carries what thicket pack measured, for the default coverage setting;
@@ -328,6 +323,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       // or patch by patch, measured with the kept elements built as this scene's frames build
       // them (whatever the scene's render settings, as the cache key knows only these).
       if (settings.visibility_correction && !o.element_file && o.has_aggregate() &&
+          (o.has_triangle_elements() || settings.visibility_correction_curves) &&
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights = measure_escape_weights(
             o.aggregate, o.statistics, frame_simplify_settings(settings),

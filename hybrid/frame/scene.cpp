@@ -252,6 +252,12 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("contrast", x.contrast);
   s.get("occluders", x.occluders);
   s.get("visibility_correction", x.visibility_correction);
+  s.get("visibility_correction_curves", x.visibility_correction_curves);
+  // Both correct the kept elements' light: a section that asks for occluders without naming
+  // visibility_correction (on by default) means the occluders alone.
+  if (s.has("occluders") && x.occluders && !s.has("visibility_correction")) {
+    x.visibility_correction = false;
+  }
   if (x.occluders && x.visibility_correction) {
     s.fail("visibility_correction",
            "cannot be used with occluders: both correct the kept elements' light, each its own way");
@@ -648,6 +654,7 @@ json simplification_json(const SimplificationSettings& x) {
               {"contrast", x.contrast},
               {"occluders", x.occluders},
               {"visibility_correction", x.visibility_correction},
+              {"visibility_correction_curves", x.visibility_correction_curves},
               {"lambda", x.lambda_override},
               {"patches", x.patches},
               {"patch_blend", x.patch_blend},

@@ -39,20 +39,17 @@ struct SimplificationSettings {
   double transition = 0.1;  // section 3.5: half-width of the fade band
   bool area = true;         // Eq 3
   bool depth = true;        // Eq 6
-  // The asset's measured silhouette factor on Eq 6 (stochastic/coverage_table.h). Off by
-  // default: it makes the silhouette and the shadows cast through the aggregate exact (coverage
-  // +0.7 -> -0.1 %, ground shadow -0.4 -> +0.2 % at b = 0.1 on the sagebrush), but the smaller
-  // kept area also lets more light into the crown, which shadow and sky rays already see too
-  // bright (+12.6 -> +15.8 %; bench/fidelity-causes.md). With visibility_correction, whose
-  // weights are measured with the frame's settings and so remove that brightening too, it is
-  // the pair that keeps both the mean and the silhouette (three leaf shrubs within 2 % and their
-  // coverage within 0.4 % from b = 0.5 to 0.02, against 1-7 % dark with the weights alone;
-  // bench/fidelity-causes.md, "Equal samples per image"). Measured per colour group (groups
-  // that clump differently keep their shares: a crown's flowers no longer gain on its leaves)
-  // and, for alpha-masked cards, through the masks (with both keys the card tree's mean over
-  // three lights is within 1.5 % and the sagebrush's within 1.1 % from b = 0.5 to 0.02; the
-  // card tree's mean colour within 1 % at b = 0.1; bench/fidelity-causes.md, "Cards through
-  // their masks").
+  // The asset's measured silhouette factor on Eq 6 (stochastic/coverage_table.h), one table per
+  // colour group (groups that clump differently keep their shares: a crown's flowers no longer
+  // gain on its leaves) and, for alpha-masked cards, rasterised through the masks. It makes the
+  // silhouette and the shadows cast through the aggregate exact (coverage within 0.4 % from
+  // b = 0.5 to 0.02, where the escape weights alone leave it +0.5 to +5 % at b <= 0.1), but the
+  // smaller kept area lets more light into the crown. With visibility_correction (below), whose
+  // weights are measured with the frame's settings, the pair keeps the mean of four 320,000-leaf
+  // shrubs within 1.8 % over three lights (bench/fidelity-causes.md, "Cards through their
+  // masks"); but on a 40,000-leaf plant at lambda 0.1 the weights remove only half of what the
+  // factor adds (+13.7 -> +6.1 %, against +5.9 -> +0.3 % with the weights alone;
+  // tests/hybrid/frame/visibility_correction_test.cpp), so it is off by default.
   bool coverage = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
@@ -72,11 +69,19 @@ struct SimplificationSettings {
   // the camera sees are lit as the whole aggregate's are. Measured at import for aggregates held
   // in memory (leaves, cards and curves, in one prefix or in patches) and kept in the prepared
   // cache; an element file carries what thicket pack measured (default frame settings); a
-  // patched plan takes the weights at its mean lambda. Not with
-  // `occluders`, which corrects the same brightening another way. Best with `coverage` (above);
-  // an element file's weights were measured with pack's settings (coverage off), so with
-  // `coverage` on they are those of a slightly larger silhouette.
-  bool visibility_correction = false;
+  // patched plan takes the weights at its mean lambda. On by default: measured through the
+  // fidelity suite it takes four shrubs of leaves and cards from +3 to +14 % bright to within
+  // 1.5 % for b >= 0.05 (bench/fidelity-causes.md, "Equal samples per image"; darker by up to
+  // 7 % at b = 0.02, where the silhouette grows: `coverage` removes that for such shrubs).
+  // Not with `occluders`, which corrects the same brightening another way: a scene that turns
+  // occluders on without naming this key gets it off.
+  bool visibility_correction = true;
+  // visibility_correction for aggregates of curves alone (hair, grass blades) as well. Off by
+  // default: measured through the fidelity suite (bench/fidelity-causes.md, "The escape weights
+  // by default"), the weights take the furball from +12 % to within 1-3.5 % at b = 0.1 but turn
+  // the grass field's +4.4 % into -3.5 to -7.2 %, and their probe, which traces a million rays
+  // through the curves at every other lambda level, costs 20x the furball's import.
+  bool visibility_correction_curves = false;
   // Aggregates grown in patches (grass, furball): each patch its own lambda from its own screen
   // size and blur (section 3.1); false plans the whole object at one lambda.
   bool patches = true;

@@ -127,7 +127,11 @@ const SceneKey kTable[] = {
     key("simplification.visibility_correction", T::boolean, "",
         "shadow and sky rays that leave a simplified aggregate's kept elements and escape are "
         "weighted by the asset's measured escape ratio, whole over kept "
-        "(hybrid/frame/escape_calibration.h)"),
+        "(hybrid/frame/escape_calibration.h); off where a section turns occluders on without "
+        "naming it"),
+    key("simplification.visibility_correction_curves", T::boolean, "",
+        "visibility_correction for aggregates of curves alone (hair, grass) too: measured to "
+        "help fur and over-darken grass, at 20x the import (bench/fidelity-causes.md)"),
     key("simplification.lambda", T::number, "fraction of the elements",
         "the fraction kept of every aggregate that may be simplified, for experiments; 0: from "
         "the screen size (Eq 1-2)")

@@ -255,6 +255,10 @@ TEST(FidelityOccluders, ClumpedLeavesKeepTheirMeanLuminanceUnderShadowsAndSky) {
   FidelityConfig config = fidelity_config(320000);
   config.assets.resize(1);  // the sagebrush
   config.samples_per_axis = 6;
+  // Without the escape weights (on by default), which correct the same brightening their own way
+  // and cannot be used with the occluders: this compares the occluders with the kept leaves as
+  // their own occluders.
+  config.visibility_correction = false;
   const FidelityAsset& asset = config.assets[0];
   double bias[2] = {0, 0};  // occluders off, on
   const int orders = 3;

@@ -152,7 +152,7 @@ TEST(ElementFileFuzz, DamagedFilesAreRejectedCleanly) {
   const std::vector<char> card_bytes = read_bytes(good);
   uint32_t record = 0;  // R
   std::memcpy(&record, &card_bytes[100], 4);
-  rejected = fuzz(card_bytes, bad, 120, v4_fields, 2027, 1500, 2968 + 32 * 2 + record);
+  rejected = fuzz(card_bytes, bad, 120, v4_fields, 2027, 1500, 2968 + (32 + 168) * 2 + record);
   // A statistics word set to a value in range (a share, a bound, a colour) is accepted: about
   // a fifth of the trials change the statistics block, a few of them harmlessly (1354 of 1500
   // rejected when written).

@@ -20,15 +20,16 @@
 namespace thicket::stochastic {
 namespace {
 
-// The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 4:
-// 64 bytes, two level tables of 168 and the escape table of 8 + 640 * 4; version 3 without the
-// escape table; 64 before), each group's statistics; sections start on 64-byte boundaries, so a
-// file of 2 groups has its chunk table at kTable2.
+// The layout's fixed sizes (element_file.md): the header, the statistics' fixed part (version 4
+// on: 64 bytes, two level tables of 168 and the escape table of 8 + 640 * 4; version 3 without
+// the escape table; 64 before), each group's record (version 5: 32 bytes and its coverage
+// table of 168; 32 before); sections start on 64-byte boundaries, so a file of 2 groups has its
+// chunk table at kTable2.
 constexpr size_t kHeader = 128, kStatistics = 64 + 2 * 168 + 2568, kStatisticsV3 = 64 + 2 * 168,
-                 kStatisticsV2 = 64, kGroup = 32;
+                 kStatisticsV2 = 64, kGroup = 32 + 168, kGroupV4 = 32;
 constexpr size_t kTable2 = (kHeader + kStatistics + 2 * kGroup + 63) / 64 * 64;
-constexpr size_t kTable2V3 = (kHeader + kStatisticsV3 + 2 * kGroup + 63) / 64 * 64;
-constexpr size_t kTable2V2 = (kHeader + kStatisticsV2 + 2 * kGroup + 63) / 64 * 64;
+constexpr size_t kTable2V3 = (kHeader + kStatisticsV3 + 2 * kGroupV4 + 63) / 64 * 64;
+constexpr size_t kTable2V2 = (kHeader + kStatisticsV2 + 2 * kGroupV4 + 63) / 64 * 64;
 
 namespace fs = std::filesystem;
 
@@ -262,7 +263,7 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
     return error_of(path("bad.thk"));
   };
   EXPECT_NE(corrupt_at(0).find("not a thicket element file"), std::string::npos);
-  EXPECT_NE(corrupt_at(8).find("format version 20, this reader reads versions 1 to 4"),
+  EXPECT_NE(corrupt_at(8).find("format version 21, this reader reads versions 1 to 5"),
             std::string::npos)
       << corrupt_at(8);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
@@ -324,7 +325,7 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     settings.chunk_elements = 64;
     write_element_file(path("mixed.thk"), a, st, settings);
     ElementFile file(path("mixed.thk"));
-    EXPECT_EQ(file.version(), 4u);
+    EXPECT_EQ(file.version(), 5u);
     EXPECT_EQ(file.curve_basis(), basis);
     EXPECT_EQ(file.element_count(), 1000u);
     EXPECT_EQ(file.vertex_count(), a.positions.size() / 3);
@@ -383,7 +384,7 @@ TEST_F(ElementFileTest, TriangleOnlyFilesHaveNoCurveSections) {
   // a view without curve arrays.
   const std::string p = pack("leaves.thk");
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 4u);
+  EXPECT_EQ(file.version(), 5u);
   EXPECT_EQ(file.curve_point_count(), 0u);
   EXPECT_FALSE(file.prefix(10).has_curves());
   file.prefix(1000);

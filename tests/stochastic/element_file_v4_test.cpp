@@ -25,9 +25,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Version 4's fixed sizes (element_file.md): the header, the statistics' fixed part (64 bytes,
-// two level tables of 8 + 40 * 4, the escape table of 8 + 40 * 16 * 4), each group's 32 bytes.
-constexpr size_t kHeader = 128, kFixed = 64 + 2 * 168 + 2568, kGroup = 32;
+// The fixed sizes of version 4 on (element_file.md): the header, the statistics' fixed part (64
+// bytes, two level tables of 8 + 40 * 4, the escape table of 8 + 40 * 16 * 4), each group's
+// record (version 5, written now: 32 bytes and the group's coverage table of 8 + 40 * 4; 32
+// before).
+constexpr size_t kHeader = 128, kFixed = 64 + 2 * 168 + 2568, kGroup = 32 + 168, kGroupV4 = 32;
 constexpr size_t kEscapeAt = kHeader + 64 + 2 * 168;  // the escape table's file offset
 constexpr size_t kEscape = 40 * 16;
 
@@ -128,7 +130,7 @@ class ElementFileV4Test : public ::testing::Test {
 TEST_F(ElementFileV4Test, EscapeWeightsCardSectionsAndTextureRoundTrip) {
   const std::string p = pack();
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 4u);
+  EXPECT_EQ(file.version(), 5u);
   EXPECT_EQ(file.statistics().escape_weights, statistics_.escape_weights);  // bit for bit
   EXPECT_TRUE(file.has_texcoords());
   EXPECT_TRUE(file.has_coverage());
@@ -211,12 +213,57 @@ TEST_F(ElementFileV4Test, TexturePathsAreRelativeToTheFileSoTheyMoveWithIt) {
   fs::rename(moved, dir_);
 }
 
+// Version 5: each group's own coverage table (statistics.h group_coverage_factors) in its
+// group record, read back exactly; every group has one or none, and a crafted file that gives
+// one to some groups only, or a factor out of range, is refused by name.
+TEST_F(ElementFileV4Test, GroupCoverageTablesRoundTripAndComeForEveryGroupOrNone) {
+  Aggregate a = reorder(testing::make_square_leaves(100, 3), random_priority_order(100, 1));
+  ASSERT_GE(a.group_count, 2u);
+  AggregateStatistics st = compute_statistics(a);
+  for (size_t g = 0; g < a.group_count; ++g) {
+    for (int k = 0; k < kCoverageLevels; ++k) {
+      st.group_coverage_factors.push_back(1.f + k / 64.f + 0.5f * float(g));
+    }
+  }
+  const std::string p = (dir_ / "packed" / "groups.thk").string();
+  write_element_file(p, a, st);
+  {
+    ElementFile file(p);
+    EXPECT_EQ(file.statistics().group_coverage_factors, st.group_coverage_factors);
+  }
+  const std::string plain = (dir_ / "packed" / "plain.thk").string();
+  write_element_file(plain, a, compute_statistics(a));
+  EXPECT_TRUE(ElementFile(plain).statistics().group_coverage_factors.empty());
+
+  const std::vector<char> good = read_bytes(p);
+  const std::string bad = (dir_ / "packed" / "bad.thk").string();
+  auto crafted = [&](size_t at, auto value) {
+    std::vector<char> b = good;
+    set(b, at, value);
+    forge_metadata(b);
+    write_bytes(bad, b);
+    return error_of(bad);
+  };
+  const size_t group1 = kHeader + kFixed + kGroup;  // group 1's record
+  const std::string some = crafted(group1 + 32, uint32_t{0});
+  EXPECT_NE(some.find("1 of " + std::to_string(a.group_count) +
+                      " groups have a coverage table: every group or none"),
+            std::string::npos)
+      << some;
+  const std::string negative = crafted(group1 + 32 + 8 + 4 * 3, -1.f);
+  EXPECT_NE(negative.find("invalid coverage table of group 1 (value"), std::string::npos)
+      << negative;
+
+  st.group_coverage_factors.pop_back();  // one value short
+  EXPECT_THROW(write_element_file(p, a, st), std::invalid_argument);
+}
+
 TEST_F(ElementFileV4Test, FilesWithoutCardsOrEscapeWeightsHaveNone) {
   Aggregate a = reorder(testing::make_square_leaves(100, 3), random_priority_order(100, 1));
   const std::string p = (dir_ / "packed" / "plain.thk").string();
   write_element_file(p, a, compute_statistics(a));
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 4u);
+  EXPECT_EQ(file.version(), 5u);
   EXPECT_TRUE(file.statistics().escape_weights.empty());
   EXPECT_FALSE(file.has_texcoords() || file.has_coverage() || file.has_texture_means());
   EXPECT_TRUE(file.texture().empty());
@@ -395,8 +442,8 @@ TEST_F(ElementFileV4Test, Version3FilesStillRead) {
   EXPECT_EQ(0, std::memcmp(v.positions, a.positions.data(), 4 * a.positions.size()));
   EXPECT_EQ(0, std::memcmp(v.colors, a.colors.data(), 12 * 100));
   EXPECT_EQ(0, std::memcmp(v.scaling, a.scaling.data(), 100));
-  // Rewritten with its statistics, version 4 has the same body from the chunk table on (its
-  // statistics block is longer by the escape table).
+  // Rewritten with its statistics, version 5 has the same body from the chunk table on (its
+  // statistics block is longer by the escape table and the groups' coverage tables).
   const std::string v4 = (dir_ / "packed" / "v4.thk").string();
   ElementFileSettings settings;
   settings.chunk_elements = 16;
@@ -404,7 +451,7 @@ TEST_F(ElementFileV4Test, Version3FilesStillRead) {
   settings.order_seed = 3;
   write_element_file(v4, a, file.statistics(), settings);
   const std::vector<char> b3 = read_bytes(v3), b4 = read_bytes(v4);
-  const size_t table3 = (kHeader + 64 + 2 * 168 + 2 * kGroup + 63) / 64 * 64;
+  const size_t table3 = (kHeader + 64 + 2 * 168 + 2 * kGroupV4 + 63) / 64 * 64;
   const size_t table4 = (kHeader + kFixed + 2 * kGroup + 63) / 64 * 64;
   ASSERT_EQ(b3.size() - table3, b4.size() - table4);
   EXPECT_TRUE(std::equal(b3.begin() + long(table3), b3.end(), b4.begin() + long(table4)));

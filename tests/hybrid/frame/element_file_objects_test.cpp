@@ -82,7 +82,7 @@ TEST(ElementFileObjects, PackedCardTreeRendersAsTheInMemoryCardTree) {
   const std::string file = pack(in_memory, dir / "cards.thk");
   {
     stochastic::ElementFile packed(file);
-    EXPECT_EQ(packed.version(), 4u);
+    EXPECT_EQ(packed.version(), 5u);
     EXPECT_TRUE(packed.has_texcoords() && packed.has_coverage() && packed.has_texture_means());
     // The leaf texture beside the file, recorded by its name alone.
     EXPECT_TRUE(fs::equivalent(packed.texture().albedo, dir / "thicket-leaf-card-v3.exr"))

@@ -130,13 +130,18 @@ namespace {
 
 TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
   // Pack the plant (elements in priority order, with its statistics) and use it from a scene.
+  // Its statistics are the scene import's (with the escape weights it measures by default), so
+  // that the frame from the file can be compared with the in-memory one.
   SceneDescription s = small_scene(60.0);
   s.objects[0].get<SagebrushSettings>()->leaves = 20000;
-  const PreparedObject packed = prepare_object(s.objects[0], 0, {});
+  const SceneDescription in_memory = s;
+  std::vector<PreparedObject> memory_objects = prepare_scene(in_memory);
+  ASSERT_FALSE(memory_objects[0].statistics.escape_weights.empty());
   const std::string path = testing::TempDir() + "/pipeline_plant.elements";
   stochastic::ElementFileSettings chunks;
   chunks.chunk_elements = 256;
-  stochastic::write_element_file(path, packed.aggregate, packed.statistics, chunks);
+  stochastic::write_element_file(path, memory_objects[0].aggregate, memory_objects[0].statistics,
+                                 chunks);
   s.objects[0].source = ElementsSource{path};
   std::vector<PreparedObject> objects = prepare_scene(s);
   ASSERT_TRUE(objects[0].element_file);
@@ -152,9 +157,6 @@ TEST(Pipeline, ElementFileObjectsReadOnlyThePrefixEachFrameNeeds) {
   EXPECT_EQ(verified, std::min<size_t>(20000, (a.elements_read + 255) / 256 * 256));
   EXPECT_LT(verified, 20000u);
   // And the frame is the same as from the in-memory aggregate.
-  SceneDescription in_memory = small_scene(60.0);
-  in_memory.objects[0].get<SagebrushSettings>()->leaves = 20000;
-  std::vector<PreparedObject> memory_objects = prepare_scene(in_memory);
   EXPECT_EQ(render_frame(memory_objects, in_memory, true).image.rgb, far.image.rgb);
 }
 

@@ -81,9 +81,19 @@ TEST(VisibilityCorrection, TheKeptHairIsLitAsTheWholeCoatIs) {
     f.segments = 4;
     s.objects[0].source = f;
     s.objects[0].name = "furball";
+    s.simplification.visibility_correction_curves = correction;
     return s;
   };
   SceneDescription on = coat(true), off = coat(false);
+  {
+    // Curves alone are corrected only when asked for (visibility_correction_curves): by
+    // default the coat is neither probed at import nor corrected in the frame.
+    SceneDescription by_default = coat(true);
+    by_default.simplification.visibility_correction_curves = false;
+    std::vector<PreparedObject> plain = prepare_scene(by_default);
+    EXPECT_TRUE(plain[0].statistics.escape_weights.empty());
+    EXPECT_FALSE(render_frame(plain, by_default, true).plans.at(0).aggregate->visibility_corrected);
+  }
   std::vector<PreparedObject> objects = prepare_scene(on);
   ASSERT_GT(objects[0].patch_count(), 1u);
   ASSERT_FALSE(objects[0].statistics.escape_weights.empty());
@@ -112,6 +122,32 @@ TEST(VisibilityCorrection, AFrameWithoutSecondaryRaysIsTheUncorrectedOne) {
   const FrameResult a = render_frame(objects, on, true), b = render_frame(objects, off, true);
   EXPECT_FALSE(a.plans.at(0).aggregate->visibility_corrected);
   EXPECT_EQ(a.image.rgb, b.image.rgb);
+}
+
+// On by default; a section that asks for the occluders without naming the key means the
+// occluders alone, at the scene's level or an object's.
+TEST(VisibilityCorrection, OnByDefaultAndOffWhereASectionAsksForTheOccludersAlone) {
+  const std::string path = ::testing::TempDir() + "/visibility_default.json";
+  auto load = [&](const std::string& scene_section, const std::string& object_section) {
+    std::ofstream(path) << R"({"objects": [{"name": "plant", "generator": {"type": "sagebrush",
+      "leaves": 100})" + object_section + "}]" + scene_section + "}";
+    return load_scene(path);
+  };
+  const SceneDescription plain = load("", "");
+  EXPECT_TRUE(plain.simplification.visibility_correction);
+  EXPECT_FALSE(plain.simplification.visibility_correction_curves);
+  EXPECT_FALSE(plain.simplification.occluders);
+  const SceneDescription occluded = load(R"(, "simplification": {"occluders": true})", "");
+  EXPECT_TRUE(occluded.simplification.occluders);
+  EXPECT_FALSE(occluded.simplification.visibility_correction);
+  const SceneDescription own = load("", R"(, "simplification": {"occluders": true})");
+  EXPECT_TRUE(own.simplification.visibility_correction);  // the scene's
+  ASSERT_TRUE(own.objects[0].simplification.has_value());
+  EXPECT_TRUE(own.objects[0].simplification->occluders);
+  EXPECT_FALSE(own.objects[0].simplification->visibility_correction);
+  const SceneDescription off =
+      load(R"(, "simplification": {"occluders": false, "visibility_correction": false})", "");
+  EXPECT_FALSE(off.simplification.visibility_correction);
 }
 
 TEST(VisibilityCorrection, RefusedWithTheOccluders) {
