@@ -1,9 +1,14 @@
 // The prepared-object file (.thkobj), little-endian as the machine is (a cache is read by the
 // machines of one cluster; another byte order would be another build, hence another key):
-//   char[8] "THKPOBJ1", u64 key bytes, key, u64 header bytes, header (JSON: names, reasons,
+//   char[8] "THKPOBJ2", u64 key bytes, key, u64 header bytes, header (JSON: names, reasons,
 //   counts and scalars; strings as their bytes read as Latin-1), then each array as u64 bytes and
 //   its bytes, in the order of put_arrays, then u64 checksum (stochastic::element_file_checksum) of
 //   everything before it.
+// An aggregate's elements are not in it: they go to an element file beside it (the same name,
+// .thkelem; stochastic/element_file.h), which a render task maps and of which it reads only the
+// prefix its plan keeps, as it reads a packed asset. Read into memory, the elements cost every
+// task a copy of the whole aggregate in fresh pages, and its checksum, before the first ray
+// (bench/tiles.md). The header names that file and what binds it to this one.
 #include "hybrid/frame/prepared_cache.h"
 
 #include <sys/stat.h>
@@ -14,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <type_traits>
@@ -28,7 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'O', 'B', 'J', '1'};
+constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'O', 'B', 'J', '2'};
 // A mesh's folder is stamped file by file (a .mtl, textures); one larger than this is not
 // worth stamping on every render and the object is imported as before.
 constexpr size_t kMaxStampedFiles = 256;
@@ -165,17 +171,14 @@ class Reader {
   size_t at_, end_;
 };
 
-// The arrays of an object, in the file's order; one function for both ways, so they agree.
+// The arrays of an object, in the file's order; one function for both ways, so they agree. The
+// aggregate's own arrays are in its element file.
 template <typename Visit>
 bool arrays(Visit&& visit, PreparedObject& o) {
   meshlod::Mesh& m = o.mesh;
-  stochastic::Aggregate& a = o.aggregate;
   stochastic::PatchBlend& p = o.patch_blend;
   return visit(m.positions) && visit(m.indices) && visit(m.vertex_colors) &&
-         visit(m.vertex_normals) && visit(m.texcoords) && visit(a.positions) && visit(a.indices) &&
-         visit(a.vertex_offsets) && visit(a.triangle_offsets) && visit(a.colors) &&
-         visit(a.groups) && visit(a.scaling) && visit(a.curve_points) && visit(a.curve_indices) &&
-         visit(a.curve_point_offsets) && visit(a.curve_segment_offsets) && visit(o.patch_offsets) &&
+         visit(m.vertex_normals) && visit(m.texcoords) && visit(o.patch_offsets) &&
          visit(o.patch_bounds) && visit(p.lo) && visit(p.hi) && visit(p.reach) &&
          visit(p.neighbor_offsets) && visit(p.neighbors) && visit(o.statistics.coverage_factors) &&
          visit(o.statistics.group_coverage_factors) && visit(o.statistics.kept_shares) &&
@@ -246,6 +249,60 @@ void read_header(const json& h, PreparedObject& o) {
   j.at("k1").get_to(s.k1);
 }
 
+
+// What binds an element file to the object file naming it: the fingerprint of the object's key,
+// recorded as the file's order seed (recorded, never applied: stochastic/element_file.h) and so
+// covered by its header checksum, and its size. The key holds the build of thicket, so an
+// element file left by another build, another object's, or one rewritten since is refused.
+uint64_t key_fingerprint(const std::string& key) {
+  return stochastic::element_file_checksum(key.data(), key.size(), 0);
+}
+
+// Writes the in-memory aggregate of `o` as the element file of `file` (atomically); returns
+// the header entry that names it.
+json write_elements(const std::string& file, const std::string& key, const PreparedObject& o) {
+  const std::string path = prepared_elements_file(file);
+  stochastic::ElementFileSettings settings;
+  settings.order_seed = key_fingerprint(key);
+  // Cards: the texture their coordinates map, recorded as a packed asset records it.
+  if (!o.aggregate.texcoords.empty()) {
+    settings.texture = {o.aggregate_texture.albedo, o.aggregate_texture.alpha,
+                        o.aggregate_texture.alpha_cutoff};
+  }
+  stochastic::write_element_file(path, o.aggregate, o.statistics, settings);
+  return {{"file", fs::path(path).filename().string()},
+          {"bytes", static_cast<uint64_t>(fs::file_size(path))}};
+}
+
+// Maps the element file the header entry `elements` names into `o`; false when it is missing,
+// not whole (its header; each chunk is checked when first read) or not this object's.
+bool map_elements(const std::string& file, const std::string& key, const json& elements,
+                  PreparedObject& o) {
+  std::shared_ptr<stochastic::ElementFile> mapped;
+  try {
+    const std::string name = elements.at("file").get<std::string>();
+    if (name != fs::path(prepared_elements_file(file)).filename().string()) return false;
+    mapped = std::make_shared<stochastic::ElementFile>(prepared_elements_file(file));
+    if (mapped->order_seed() != key_fingerprint(key) ||
+        mapped->counters().file_bytes != elements.at("bytes").get<uint64_t>() ||
+        mapped->element_count() != o.statistics.element_count) {
+      return false;
+    }
+  } catch (const std::exception&) {  // stochastic::ElementFileError, json::exception
+    return false;
+  }
+  // Its elements are in world space already (placed at import): position and scale stay the
+  // identity, so nothing is placed twice.
+  const stochastic::ElementFileTexture& texture = mapped->texture();
+  if (!texture.empty()) {
+    o.aggregate_texture.albedo = texture.albedo;
+    o.aggregate_texture.alpha = texture.alpha;
+    o.aggregate_texture.alpha_cutoff = texture.alpha_cutoff;
+  }
+  o.element_file = std::move(mapped);
+  return true;
+}
+
 }  // namespace
 
 std::string prepared_cache_key(const ObjectDescription& d, const SimplificationSettings& settings,
@@ -259,7 +316,7 @@ std::string prepared_cache_key(const ObjectDescription& d, const SimplificationS
   json resolved = resolved_json(alone);
   json object = resolved.at("objects").at(0);
   for (const char* outside : {"name", "simplify", "motion"}) object.erase(outside);
-  json key = {{"format", 2},
+  json key = {{"format", 3},
               {"build", stamp_of("/proc/self/exe")},
               {"object", object},
               {"simplification", resolved.at("simplification")},
@@ -288,7 +345,7 @@ std::optional<PreparedObject> load_prepared_object(const std::string& file,
   if (!fs::is_regular_file(file, error)) return std::nullopt;
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return std::nullopt;
-  // One read of the whole file (a render task's fixed cost: tens of megabytes for a plant).
+  // One read of the whole file: the mesh and the small arrays (the elements are mapped).
   std::string bytes(static_cast<size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
   in.seekg(0);
   if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return std::nullopt;
@@ -304,22 +361,29 @@ std::optional<PreparedObject> load_prepared_object(const std::string& file,
   std::string stored_key, header;
   if (!r.get_bytes(stored_key) || stored_key != key || !r.get_bytes(header)) return std::nullopt;
   PreparedObject o;
+  json elements;
   try {
-    read_header(from_latin1_text(json::parse(header)), o);
+    const json h = from_latin1_text(json::parse(header));
+    read_header(h, o);
+    if (h.contains("elements")) elements = h.at("elements");
   } catch (const std::exception&) {  // json::exception, or a string not written by save
     return std::nullopt;
   }
   auto visit = [&r](auto& v) { return r.get_array(v); };
   if (!arrays(visit, o) || !r.done()) return std::nullopt;
+  if (!elements.is_null() && !map_elements(file, key, elements, o)) return std::nullopt;
   return o;
 }
 
 void save_prepared_object(const std::string& file, const std::string& key,
                           const PreparedObject& o) {
+  json h = header_of(o);
+  // The elements first: an object file is never seen before the element file it names.
+  if (o.aggregate.element_count() > 0) h["elements"] = write_elements(file, key, o);
   std::string bytes(kMagic, sizeof kMagic);
   put(bytes, static_cast<uint64_t>(key.size()));
   bytes += key;
-  const std::string header = as_latin1_text(header_of(o)).dump();
+  const std::string header = as_latin1_text(h).dump();
   put(bytes, static_cast<uint64_t>(header.size()));
   bytes += header;
   auto visit = [&bytes](const auto& v) {
@@ -329,6 +393,10 @@ void save_prepared_object(const std::string& file, const std::string& key,
   arrays(visit, const_cast<PreparedObject&>(o));  // visit only reads
   put(bytes, stochastic::element_file_checksum(bytes.data(), bytes.size(), 0));
   files::write_file_atomically(file, bytes);
+}
+
+std::string prepared_elements_file(const std::string& file) {
+  return fs::path(file).replace_extension(".thkelem").string();
 }
 
 }  // namespace thicket::hybrid

@@ -12,6 +12,12 @@
 // (files/atomic_file.h): two processes preparing one object at once write the same bytes under
 // the same name, and a reader sees a whole file or none. A file that is not whole (checksum) is
 // a miss too.
+//
+// An aggregate's elements are kept in an element file beside the object's (stochastic/
+// element_file.h, named by prepared_elements_file): a render task maps it and reads only the
+// prefix its frame keeps, as it reads a packed asset, instead of copying the whole aggregate
+// into memory. The object file names it and checks that it is the one written with it (the
+// key's fingerprint, its size); one that is not is a miss, like a file not whole.
 #pragma once
 
 #include <optional>
@@ -30,12 +36,17 @@ std::string prepared_cache_key(const ObjectDescription& d, const SimplificationS
 // The file that holds the object of `key` in `folder`.
 std::string prepared_cache_file(const std::string& folder, const std::string& key);
 
-// The object stored under `key`, or nothing when the file is missing, of another key or not
-// whole. What the description sets outside import (id, name, simplify, the object's own
+// The object stored under `key`, or nothing when the file (or its element file) is missing, of
+// another key or not whole. An aggregate comes back as its mapped element file
+// (PreparedObject::element_file), in world space (position 0, scale 1), with its statistics as
+// stored: simplified, it gives the same elements, bit for bit, as the imported object. What the description sets outside import (id, name, simplify, the object's own
 // simplification, motion) is the caller's to set.
 std::optional<PreparedObject> load_prepared_object(const std::string& file, const std::string& key);
 
-// Stores `o` under `key` (atomically). Throws std::runtime_error when the file cannot be written.
+// The element file beside the object file `file`: the same name, .thkelem.
+std::string prepared_elements_file(const std::string& file);
+
+// Stores `o` under `key` (atomically; its aggregate first, into prepared_elements_file(file)). Throws std::runtime_error when the file cannot be written.
 void save_prepared_object(const std::string& file, const std::string& key, const PreparedObject& o);
 
 }  // namespace thicket::hybrid

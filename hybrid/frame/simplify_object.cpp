@@ -57,6 +57,9 @@ stochastic::AggregateView elements_for(PreparedObject& o, const stochastic::Simp
                                        bool far_end) {
   if (!o.element_file) return stochastic::view_of(o.aggregate);
   try {
+    // Patches lie one after another, each in its own priority order (a cached import's element
+    // file, prepared_cache.h): every patch reads its own prefix, so the view spans them all.
+    if (!o.patch_offsets.empty()) return o.element_file->prefix(o.element_count());
     return far_end ? o.element_file->occluders_for(s.lambda, s.transition, s.occluder_share)
                    : o.element_file->prefix_for(s.lambda, s.transition);
   } catch (const stochastic::ElementFileError& e) {

@@ -79,11 +79,13 @@ TEST_F(Prepare, RenderAfterPrepareOnlyReadsTheCache) {
   ASSERT_EQ(r.code, 0) << r.output;
   const Snapshot prepared = snapshot(path("cache"));
   // What the render recorded, under the same content-addressed name, and the terrain's too;
-  // and every object's import (a render only reads those: the cold one left none).
+  // and every object's import (a render only reads those: the cold one left none), the plant's
+  // elements in their element file.
   EXPECT_EQ(cold.size(), 1u);
   EXPECT_EQ(with_extension(prepared, ".thkpm"), 2u);
   EXPECT_EQ(with_extension(prepared, ".thkobj"), 3u);
-  EXPECT_EQ(prepared.size(), 5u);
+  EXPECT_EQ(with_extension(prepared, ".thkelem"), 1u);
+  EXPECT_EQ(prepared.size(), 6u);
   for (const auto& [name, file] : cold) EXPECT_EQ(prepared.count(name), 1u) << name;
 
   // The render imports nothing: every object is read from the cache.
@@ -138,9 +140,10 @@ TEST_F(Prepare, TwoPreparesAtOnceLeaveACacheRendersUse) {
   const Snapshot cache = snapshot(path("cache"));
   ASSERT_FALSE(cache.empty());
   for (const auto& [name, file] : cache) {
-    // No temporary left behind: progressive meshes and imports only.
+    // No temporary left behind: progressive meshes, imports and their elements only.
     const std::string extension = fs::path(name).extension().string();
-    EXPECT_TRUE(extension == ".thkpm" || extension == ".thkobj") << name;
+    EXPECT_TRUE(extension == ".thkpm" || extension == ".thkobj" || extension == ".thkelem")
+        << name;
   }
   Outcome r = thicket::test::run_thicket("render " + path("scene.json") + " -o " +
                                          path("cached.exr") + " --cache-dir " + path("cache"));

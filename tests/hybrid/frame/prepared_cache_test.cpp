@@ -1,6 +1,7 @@
 // The prepared-object cache: what is read back is exactly what import made (every array bit for
-// bit, every statistic), a file that is not whole or holds another key is a miss, and the key
-// changes with anything import reads.
+// bit, every statistic; an aggregate as its mapped element file, simplified to the same bytes),
+// a file that is not whole or holds another key is a miss, an element file that is not the one
+// written with its object file is a miss, and the key changes with anything import reads.
 #include "hybrid/frame/prepared_cache.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,8 @@
 #include <vector>
 
 #include "hybrid/diagnostics.h"
+#include "hybrid/frame/simplify_object.h"
+#include "hybrid/input_error.h"
 
 namespace {
 
@@ -22,6 +25,36 @@ template <typename T>
 bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() &&
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+template <typename T>
+bool same_bytes(const std::vector<T>& a, const T* b, size_t n) {
+  return a.size() == n && (n == 0 || std::memcmp(a.data(), b, n * sizeof(T)) == 0);
+}
+
+void expect_same_elements(const thicket::stochastic::Aggregate& x,
+                          const thicket::stochastic::AggregateView& y) {
+  const size_t n = x.element_count();
+  ASSERT_EQ(y.total_elements, n);
+  ASSERT_EQ(y.available, n);
+  EXPECT_TRUE(same_bytes(x.vertex_offsets, y.vertex_offsets, n + 1));
+  EXPECT_TRUE(same_bytes(x.triangle_offsets, y.triangle_offsets, n + 1));
+  EXPECT_TRUE(same_bytes(x.positions, y.positions, x.positions.size()));
+  EXPECT_TRUE(same_bytes(x.indices, y.indices, x.indices.size()));
+  EXPECT_TRUE(same_bytes(x.colors, y.colors, n));
+  EXPECT_TRUE(same_bytes(x.groups, y.groups, n));
+  if (!x.scaling.empty()) {
+    EXPECT_TRUE(same_bytes(x.scaling, y.scaling, n));
+  }
+  EXPECT_EQ(x.group_count, y.group_count);
+  EXPECT_EQ(x.has_curves(), y.has_curves());
+  if (x.has_curves()) {
+    EXPECT_EQ(x.curve_basis, y.curve_basis);
+    EXPECT_TRUE(same_bytes(x.curve_point_offsets, y.curve_point_offsets, n + 1));
+    EXPECT_TRUE(same_bytes(x.curve_segment_offsets, y.curve_segment_offsets, n + 1));
+    EXPECT_TRUE(same_bytes(x.curve_points, y.curve_points, x.curve_points.size()));
+    EXPECT_TRUE(same_bytes(x.curve_indices, y.curve_indices, x.curve_indices.size()));
+  }
 }
 
 void expect_same(const PreparedObject& a, const PreparedObject& b) {
@@ -37,20 +70,12 @@ void expect_same(const PreparedObject& a, const PreparedObject& b) {
   EXPECT_EQ(a.mesh_bounds.lo, b.mesh_bounds.lo);
   EXPECT_EQ(a.mesh_bounds.hi, b.mesh_bounds.hi);
   EXPECT_EQ(a.color, b.color);
-  const thicket::stochastic::Aggregate &x = a.aggregate, &y = b.aggregate;
-  EXPECT_TRUE(same_bytes(x.positions, y.positions));
-  EXPECT_TRUE(same_bytes(x.indices, y.indices));
-  EXPECT_TRUE(same_bytes(x.vertex_offsets, y.vertex_offsets));
-  EXPECT_TRUE(same_bytes(x.triangle_offsets, y.triangle_offsets));
-  EXPECT_TRUE(same_bytes(x.colors, y.colors));
-  EXPECT_TRUE(same_bytes(x.groups, y.groups));
-  EXPECT_TRUE(same_bytes(x.scaling, y.scaling));
-  EXPECT_TRUE(same_bytes(x.curve_points, y.curve_points));
-  EXPECT_TRUE(same_bytes(x.curve_indices, y.curve_indices));
-  EXPECT_TRUE(same_bytes(x.curve_point_offsets, y.curve_point_offsets));
-  EXPECT_TRUE(same_bytes(x.curve_segment_offsets, y.curve_segment_offsets));
-  EXPECT_EQ(x.group_count, y.group_count);
-  EXPECT_EQ(x.curve_basis, y.curve_basis);
+  // The aggregate comes back as its element file, mapped: its elements are the imported ones.
+  EXPECT_EQ(a.has_aggregate(), b.element_file != nullptr);
+  EXPECT_EQ(b.aggregate.element_count(), 0u);  // never copied into memory
+  if (b.element_file) expect_same_elements(a.aggregate, b.element_file->prefix(a.element_count()));
+  EXPECT_EQ(b.position, (std::array<float, 3>{0, 0, 0}));  // placed at import: never twice
+  EXPECT_EQ(b.scale, 1.0f);
   EXPECT_TRUE(same_bytes(a.patch_offsets, b.patch_offsets));
   EXPECT_TRUE(same_bytes(a.patch_bounds, b.patch_bounds));
   EXPECT_TRUE(same_bytes(a.patch_blend.lo, b.patch_blend.lo));
@@ -151,6 +176,135 @@ TEST_F(PreparedCache, AFileNotWholeIsAMiss) {
   std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 9);
   EXPECT_FALSE(load_prepared_object(file, key).has_value());
   EXPECT_FALSE(load_prepared_object((dir_ / "none.thkobj").string(), key).has_value());
+}
+
+void expect_same_parts(const std::vector<SimplifiedPart>& a, const std::vector<SimplifiedPart>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE("part " + std::to_string(i));
+    EXPECT_EQ(a[i].kind, b[i].kind);
+    EXPECT_EQ(a[i].occluder_slots, b[i].occluder_slots);
+    EXPECT_TRUE(same_bytes(a[i].positions, b[i].positions));
+    EXPECT_TRUE(same_bytes(a[i].indices, b[i].indices));
+    EXPECT_TRUE(same_bytes(a[i].face_colors, b[i].face_colors));
+    EXPECT_TRUE(same_bytes(a[i].face_groups, b[i].face_groups));
+    EXPECT_TRUE(same_bytes(a[i].curve_points, b[i].curve_points));
+    EXPECT_TRUE(same_bytes(a[i].curve_indices, b[i].curve_indices));
+    EXPECT_TRUE(same_bytes(a[i].curve_colors, b[i].curve_colors));
+  }
+}
+
+// What a render task does with a cached object: simplify it for its frame. From the mapped
+// element file it must give the imported object's parts byte for byte (the tiles of a frame are
+// then the frame's), at a level that reads a prefix, with occluders (the far end of the order),
+// patch by patch (grass: each patch's own prefix) and for curves (fur).
+TEST_F(PreparedCache, AMappedAggregateSimplifiesToTheImportedBytes) {
+  SagebrushSettings plant;
+  plant.leaves = 6000;
+  GrassSettings grass;
+  grass.blades = 4000;
+  grass.patches = 4;
+  FurballSettings fur;
+  fur.hairs = 3000;
+  SimplificationSettings settings;
+  settings.occluders = true;
+  PrepareOptions options;
+  options.texcoords = false;
+  thicket::render::PinholeCamera camera;
+  camera.eye = {0, 1, 12};  // far enough that every aggregate is simplified (lambda < 1)
+  camera.look_at = {0, 0.5f, 0};
+  camera.width = 160;
+  camera.height = 120;
+  for (const ObjectDescription& d :
+       {generated("plant", plant), generated("grass", grass), generated("fur", fur)}) {
+    SCOPED_TRACE(d.name);
+    PreparedObject imported = prepare_object(d, 0, settings.classification, options);
+    const std::string key = prepared_cache_key(d, settings, options);
+    const std::string file = prepared_cache_file(dir_.string(), key);
+    save_prepared_object(file, key, imported);
+    std::optional<PreparedObject> read = load_prepared_object(file, key);
+    ASSERT_TRUE(read.has_value());
+    ASSERT_TRUE(read->element_file);
+    const SimplifiedObject a = simplify_object(imported, camera, settings, 16);
+    const SimplifiedObject b = simplify_object(*read, camera, settings, 16);
+    ASSERT_TRUE(a.plan.aggregate);
+    ASSERT_TRUE(b.plan.aggregate);
+    EXPECT_LT(a.plan.aggregate->lambda, 1.0);
+    EXPECT_EQ(a.plan.aggregate->lambda, b.plan.aggregate->lambda);
+    EXPECT_EQ(a.plan.aggregate->elements_rendered, b.plan.aggregate->elements_rendered);
+    EXPECT_GT(a.plan.aggregate->elements_rendered, 0u);
+    expect_same_parts(a.parts, b.parts);
+    expect_same_parts(a.occluders, b.occluders);
+    if (d.name == "plant") {
+      EXPECT_FALSE(a.occluders.empty());  // the far end was read too
+    } else {
+      EXPECT_FALSE(a.plan.aggregate->patches.empty());  // grass and fur grow in patches
+    }
+  }
+}
+
+// The element file is bound to the object file that names it: missing, cut short, damaged in
+// its header, or another object's under this name (each written with its own key), it is a
+// miss, so the object is imported again; damaged in the elements a frame reads, the frame
+// fails naming the file. Never another object's elements, never damaged ones.
+TEST_F(PreparedCache, AnElementFileNotItsObjectsIsNeverUsed) {
+  SagebrushSettings plant;
+  plant.leaves = 3000;
+  SagebrushSettings other_plant = plant;
+  other_plant.seed = 7;
+  const SimplificationSettings settings;
+  const ObjectDescription d = generated("plant", plant), e = generated("other", other_plant);
+  const std::string key = prepared_cache_key(d, settings, {});
+  const std::string other_key = prepared_cache_key(e, settings, {});
+  const std::string file = prepared_cache_file(dir_.string(), key);
+  const std::string other_file = prepared_cache_file((dir_ / "other").string(), other_key);
+  fs::create_directories(dir_ / "other");
+  save_prepared_object(file, key, prepare_object(d, 0, settings.classification));
+  save_prepared_object(other_file, other_key, prepare_object(e, 0, settings.classification));
+  const std::string elements = prepared_elements_file(file);
+  ASSERT_TRUE(fs::is_regular_file(elements));
+  ASSERT_EQ(fs::path(elements).extension(), ".thkelem");
+  ASSERT_TRUE(load_prepared_object(file, key).has_value());
+  std::string bytes;
+  {
+    std::ifstream in(elements, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto write = [&elements](const std::string& content) {
+    std::ofstream(elements, std::ios::binary | std::ios::trunc) << content;
+  };
+  // Another object's element file under this one's name (the same size: 3000 leaves each).
+  fs::copy_file(prepared_elements_file(other_file), elements, fs::copy_options::overwrite_existing);
+  EXPECT_FALSE(load_prepared_object(file, key).has_value());
+  // Missing.
+  fs::remove(elements);
+  EXPECT_FALSE(load_prepared_object(file, key).has_value());
+  // Cut short.
+  write(bytes.substr(0, bytes.size() / 2));
+  EXPECT_FALSE(load_prepared_object(file, key).has_value());
+  // Its header damaged (the element count).
+  std::string damaged = bytes;
+  damaged[16] ^= 0x01;
+  write(damaged);
+  EXPECT_FALSE(load_prepared_object(file, key).has_value());
+  // Whole again: read.
+  write(bytes);
+  ASSERT_TRUE(load_prepared_object(file, key).has_value());
+  // Damaged in its first elements' positions, which every frame reads: the frame fails, naming
+  // the file (each chunk is verified when first read).
+  damaged = bytes;
+  damaged[damaged.size() / 2] ^= 0x40;
+  write(damaged);
+  std::optional<PreparedObject> read = load_prepared_object(file, key);
+  ASSERT_TRUE(read.has_value());  // the header is whole; the elements are checked when read
+  SimplificationSettings whole = settings;
+  whole.enabled = false;  // every element read
+  try {
+    simplify_object(*read, thicket::render::PinholeCamera{}, whole, 16);
+    ADD_FAILURE() << "a damaged element was read";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(elements), std::string::npos) << error.what();
+  }
 }
 
 TEST_F(PreparedCache, KeyChangesWithWhatImportReads) {
