@@ -99,7 +99,7 @@ if(TARGET thicket_hybrid)
   install(TARGETS ${THICKET_LIBRARIES} thicket_warnings EXPORT thicketTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(TARGETS thicket RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(TARGETS thicket-engine thicket-simplify RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/thicket)
+  install(TARGETS thicket-engine thicket-simplify thicket-render RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/thicket)
   install(EXPORT thicketTargets NAMESPACE thicket::
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/thicket)
   configure_package_config_file(cmake/thicketConfig.cmake.in

@@ -37,6 +37,18 @@ add_executable(thicket-simplify lean/main.cpp lean/deferred.cpp lean/hand_over.c
 target_link_libraries(thicket-simplify PRIVATE thicket::hybrid CLI11::CLI11 thicket_warnings)
 target_link_options(thicket-simplify PRIVATE -Wl,--as-needed)
 
+# thicket-render: `thicket render --tile` / `--region` (the tasks of a split frame) without
+# OpenImageIO's libraries, handing whole frames, textured scenes and usage errors to
+# thicket-engine (lean/render_main.cpp); tests/hybrid/cli/render_engine_test.cpp checks that
+# OpenImageIO is not among them.
+add_executable(thicket-render lean/render_main.cpp lean/render_deferred.cpp lean/exr_part.cpp
+               lean/hand_over.cpp cli/render_command.cpp cli/cli_conventions.cpp
+               cli/frame_tiles.cpp cli/prepare_command.cpp)
+add_dependencies(thicket-render thicket_version)
+target_include_directories(thicket-render PRIVATE ${generated})
+target_link_libraries(thicket-render PRIVATE thicket::hybrid CLI11::CLI11 thicket_warnings)
+target_link_options(thicket-render PRIVATE -Wl,--as-needed)
+
 # thicket is what users run: a launcher that links none of the engine's libraries, answers
 # --help and --version at once and executes the engine for everything else (launcher/). Its
 # top-level help is the engine's own, captured when the engine is built.
@@ -45,7 +57,7 @@ add_custom_command(OUTPUT ${generated}/thicket_help.inc
           -DOUT=${generated}/thicket_help.inc -P ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake
   DEPENDS thicket-engine ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake VERBATIM)
 add_executable(thicket launcher/launcher.cpp ${generated}/thicket_help.inc)
-add_dependencies(thicket thicket_version thicket-simplify)  # executes it for `simplify`
+add_dependencies(thicket thicket_version thicket-simplify thicket-render)  # executes them
 target_include_directories(thicket PRIVATE ${generated} ${PROJECT_SOURCE_DIR})
 include(GNUInstallDirs)
 target_compile_definitions(thicket PRIVATE THICKET_LIBEXEC_DIR="${CMAKE_INSTALL_LIBEXECDIR}")

@@ -12,6 +12,7 @@
 #include "hybrid/cli/cli_conventions.h"
 #include "hybrid/cli/frame_tiles.h"
 #include "hybrid/cli/prepare_command.h"
+#include "hybrid/cli/texture_support.h"
 #include "hybrid/cli/version.h"
 #include "hybrid/diagnostics.h"
 #include "hybrid/frame/framing_camera.h"
@@ -184,6 +185,7 @@ int run(const RenderOptions& o) {
   }
   // Import once; every frame reuses the classification, priority orders and mesh levels.
   std::vector<PreparedObject> objects = prepare_scene(scene, rendering_prepare_options(cache));
+  require_texture_support(objects);
   const double import_seconds = seconds_since(start);
   if (!camera_given) {
     scene.camera = framing_camera(rendered_bounds(objects, scene), scene.camera);

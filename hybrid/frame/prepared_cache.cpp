@@ -26,6 +26,7 @@
 
 #include "files/atomic_file.h"
 #include "hybrid/frame/scene_json.h"
+#include "hybrid/launcher/own_folder.h"
 #include "stochastic/element_file.h"
 
 namespace thicket::hybrid {
@@ -45,6 +46,15 @@ json stamp_of(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0) return nullptr;
   return json::array({static_cast<uint64_t>(st.st_size),
                       static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec});
+}
+
+// The build of thicket that imports: thicket-engine's stamp, which thicket-render and
+// thicket-simplify, built with it from the same sources and installed beside it, share (a render
+// task in thicket-render reads what thicket prepare, in the engine, stored); a program of a
+// library user, with no engine beside it, stamps itself.
+json build_stamp() {
+  const json engine = stamp_of(own_folder() + "/thicket-engine");
+  return engine.is_null() ? stamp_of("/proc/self/exe") : engine;
 }
 
 // Every regular file beside `path`, stamped; null when there are too many to stamp.
@@ -317,7 +327,7 @@ std::string prepared_cache_key(const ObjectDescription& d, const SimplificationS
   json object = resolved.at("objects").at(0);
   for (const char* outside : {"name", "simplify", "motion"}) object.erase(outside);
   json key = {{"format", 3},
-              {"build", stamp_of("/proc/self/exe")},
+              {"build", build_stamp()},
               {"object", object},
               {"simplification", resolved.at("simplification")},
               {"texcoords", options.texcoords}};

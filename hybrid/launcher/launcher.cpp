@@ -5,7 +5,8 @@
 // `thicket --help` and `thicket --version` answer at once, and it sets the process up for the
 // subcommands that need it before the one exec into the engine (the engine used to execute
 // itself a second time for that, 0.4 s more on every run); `simplify` goes to thicket-simplify
-// instead, the engine's mesh path without OpenImageIO.
+// instead, the engine's mesh path without OpenImageIO, and the render of a part of a frame (a
+// task of a split frame) to thicket-render, the engine's render path without OpenImageIO.
 #include <unistd.h>
 
 #include <cerrno>
@@ -24,6 +25,20 @@ namespace {
 bool asks_for_help(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) return true;
+  }
+  return false;
+}
+
+// `thicket render --tile I/N` or `--region ...` (either spelling, `--tile=I/N` too): one task of
+// a split frame.
+bool renders_a_part(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    for (const char* flag : {"--tile", "--region"}) {
+      const size_t n = std::strlen(flag);
+      if (std::strncmp(argv[i], flag, n) == 0 && (argv[i][n] == '\0' || argv[i][n] == '=')) {
+        return true;
+      }
+    }
   }
   return false;
 }
@@ -51,7 +66,7 @@ void use_huge_pages_for(const char* subcommand) {
   ::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
 }
 
-// `program` (thicket-engine, thicket-simplify) beside the launcher (the build tree), or where
+// `program` (thicket-engine, thicket-simplify, thicket-render) beside the launcher (the build tree), or where
 // `cmake --install` puts it.
 std::string program_path(const std::string& program) {
   const std::string folder = thicket::hybrid::own_folder();
@@ -73,11 +88,15 @@ int main(int argc, char** argv) {
   }
   const bool runs = argc >= 2 && argv[1][0] != '-' && !asks_for_help(argc, argv);
   if (runs) use_huge_pages_for(argv[1]);
-  // `simplify` runs in thicket-simplify, which links none of OpenImageIO's libraries (0.3-0.4 s
-  // of the engine's start-up) and hands the engine whatever it does not do itself
-  // (hybrid/lean/main.cpp).
-  const bool lean = runs && std::strcmp(argv[1], "simplify") == 0;
-  const std::string engine = program_path(lean ? "thicket-simplify" : "thicket-engine");
+  // `simplify` runs in thicket-simplify and the render of a part of a frame in thicket-render,
+  // which link none of OpenImageIO's libraries (0.3-0.4 s of the engine's start-up) and hand the
+  // engine whatever they do not do themselves (hybrid/lean/main.cpp, render_main.cpp).
+  const char* program = "thicket-engine";
+  if (runs && std::strcmp(argv[1], "simplify") == 0) program = "thicket-simplify";
+  if (runs && std::strcmp(argv[1], "render") == 0 && renders_a_part(argc, argv)) {
+    program = "thicket-render";
+  }
+  const std::string engine = program_path(program);
   argv[0] = const_cast<char*>("thicket");  // the engine names itself as users call it
   ::execv(engine.c_str(), argv);
   std::fprintf(stderr, "thicket: cannot run %s: %s\n", engine.c_str(), std::strerror(errno));

@@ -16,8 +16,8 @@ namespace {
 
 char** arguments = nullptr;
 
-// thicket-simplify is installed beside thicket-engine (the build tree's hybrid/, or
-// libexec/thicket), where the launcher found it.
+// thicket-simplify and thicket-render are installed beside thicket-engine (the build tree's
+// hybrid/, or libexec/thicket), where the launcher found them.
 std::string engine_path() { return own_folder() + "/thicket-engine"; }
 
 }  // namespace
