@@ -259,7 +259,6 @@ void read_header(const json& h, PreparedObject& o) {
   j.at("k1").get_to(s.k1);
 }
 
-
 // What binds an element file to the object file naming it: the fingerprint of the object's key,
 // recorded as the file's order seed (recorded, never applied: stochastic/element_file.h) and so
 // covered by its header checksum, and its size. The key holds the build of thicket, so an
