@@ -201,7 +201,12 @@ json header_of(const PreparedObject& o) {
   for (const stochastic::GroupColorStatistics& g : s.groups) {
     groups.push_back({{"count", g.count}, {"mean", g.mean}, {"variance", g.variance}});
   }
+  const auto texture = [](const render::SurfaceTexture& t) {
+    return json{{"albedo", t.albedo}, {"alpha", t.alpha}, {"alpha_cutoff", t.alpha_cutoff}};
+  };
   return {{"smooth", o.smooth},
+          {"texture", texture(o.texture)},
+          {"aggregate_texture", texture(o.aggregate_texture)},
           {"normals_computed", o.normals_computed},
           {"component_count", o.component_count},
           {"reasons", o.reasons},
@@ -227,7 +232,16 @@ json header_of(const PreparedObject& o) {
 
 void read_header(const json& h, PreparedObject& o) {
   stochastic::AggregateStatistics& s = o.statistics;
+  const auto texture = [](const json& t, render::SurfaceTexture& out) {
+    t.at("albedo").get_to(out.albedo);
+    t.at("alpha").get_to(out.alpha);
+    t.at("alpha_cutoff").get_to(out.alpha_cutoff);
+  };
   h.at("smooth").get_to(o.smooth);
+  // The textures' paths (render::SurfaceTexture): the images are read where they are, when the
+  // frame is rendered; their size and time are in the key (a mesh's folder, folder_stamps).
+  texture(h.at("texture"), o.texture);
+  texture(h.at("aggregate_texture"), o.aggregate_texture);
   h.at("normals_computed").get_to(o.normals_computed);
   h.at("component_count").get_to(o.component_count);
   h.at("reasons").get_to(o.reasons);
@@ -273,11 +287,7 @@ json write_elements(const std::string& file, const std::string& key, const Prepa
   const std::string path = prepared_elements_file(file);
   stochastic::ElementFileSettings settings;
   settings.order_seed = key_fingerprint(key);
-  // Cards: the texture their coordinates map, recorded as a packed asset records it.
-  if (!o.aggregate.texcoords.empty()) {
-    settings.texture = {o.aggregate_texture.albedo, o.aggregate_texture.alpha,
-                        o.aggregate_texture.alpha_cutoff};
-  }
+  // (A card aggregate's texture is in the object file's header, with the mesh's.)
   stochastic::write_element_file(path, o.aggregate, o.statistics, settings);
   return {{"file", fs::path(path).filename().string()},
           {"bytes", static_cast<uint64_t>(fs::file_size(path))}};
@@ -302,12 +312,6 @@ bool map_elements(const std::string& file, const std::string& key, const json& e
   }
   // Its elements are in world space already (placed at import): position and scale stay the
   // identity, so nothing is placed twice.
-  const stochastic::ElementFileTexture& texture = mapped->texture();
-  if (!texture.empty()) {
-    o.aggregate_texture.albedo = texture.albedo;
-    o.aggregate_texture.alpha = texture.alpha;
-    o.aggregate_texture.alpha_cutoff = texture.alpha_cutoff;
-  }
   o.element_file = std::move(mapped);
   return true;
 }
@@ -325,7 +329,7 @@ std::string prepared_cache_key(const ObjectDescription& d, const SimplificationS
   json resolved = resolved_json(alone);
   json object = resolved.at("objects").at(0);
   for (const char* outside : {"name", "simplify", "motion"}) object.erase(outside);
-  json key = {{"format", 3},
+  json key = {{"format", 4},
               {"build", build_stamp()},
               {"object", object},
               {"simplification", resolved.at("simplification")},

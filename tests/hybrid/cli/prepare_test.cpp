@@ -2,6 +2,8 @@
 // then only read; two prepares of one scene at once leave a cache that renders can use.
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imagebuf.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -108,6 +110,55 @@ TEST_F(Prepare, RenderAfterPrepareOnlyReadsTheCache) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("importing plant"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("rock: its import read from "), std::string::npos) << r.output;
+}
+
+// A textured mesh (map_Kd): its texture goes through the cache with the mesh, so a render that
+// reads the cache is the render that imported the mesh, byte for byte, whole or in tiles (the
+// tiles are read back into the frame by thicket assemble). The outputs go to another folder than
+// the mesh's: files written beside a mesh are stamped into its key.
+TEST_F(Prepare, ATexturedMeshKeepsItsTextureThroughTheCache) {
+  const fs::path asset = dir_ / "asset";
+  fs::create_directories(asset);
+  fs::create_directories(dir_ / "out");
+  {
+    OIIO::ImageBuf checker(OIIO::ImageSpec(16, 16, 3, OIIO::TypeDesc::UINT8));
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) {
+        const float v = ((x / 4 + y / 4) % 2) ? 1.f : 0.1f;
+        const float px[3] = {v, 0.5f * v, 0.2f};
+        checker.setpixel(x, y, px);
+      }
+    ASSERT_TRUE(checker.write((asset / "checker.png").string())) << checker.geterror();
+  }
+  std::ofstream(asset / "quad.mtl") << "newmtl m\nKd 1 1 1\nmap_Kd checker.png\n";
+  std::ofstream(asset / "quad.obj")
+      << "mtllib quad.mtl\nv -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\n"
+         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
+  std::ofstream(path("textured.json")) << R"({
+    "camera": {"eye": [0, 2, 2], "look_at": [0, 0, 0], "fov": 50},
+    "render": {"width": 48, "height": 40, "spp": 4, "seed": 1},
+    "objects": [{"name": "quad", "mesh": ")" << (asset / "quad.obj").string() << R"("}]})";
+  const std::string scene = path("textured.json");
+  const std::string out = path("out") + "/";
+  Outcome r = thicket::test::run_thicket("render " + scene + " -o " + out + "cold.exr --cache-dir " +
+                                         path("cold"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = thicket::test::run_thicket("prepare " + scene + " --cache-dir " + path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = thicket::test::run_thicket("render " + scene + " -o " + out + "warm.exr --verbose --cache-dir " +
+                                 path("cache"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("quad: its import read from "), std::string::npos) << r.output;
+  EXPECT_EQ(contents(out + "warm.exr"), contents(out + "cold.exr"));
+  for (const char* tile : {"0/2", "1/2"}) {
+    r = thicket::test::run_thicket("render " + scene + " --tile " + tile + " -o " + out + "t" +
+                                   tile[0] + ".exr --cache-dir " + path("cache"));
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  r = thicket::test::run_thicket("assemble -o " + out + "tiled.exr " + out + "t0.exr " + out +
+                                 "t1.exr");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(contents(out + "tiled.exr"), contents(out + "cold.exr"));
 }
 
 TEST_F(Prepare, ForItsFramesRecordsOnlyWhatTheyDecimate) {

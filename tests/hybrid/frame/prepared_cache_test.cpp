@@ -70,6 +70,12 @@ void expect_same(const PreparedObject& a, const PreparedObject& b) {
   EXPECT_EQ(a.mesh_bounds.lo, b.mesh_bounds.lo);
   EXPECT_EQ(a.mesh_bounds.hi, b.mesh_bounds.hi);
   EXPECT_EQ(a.color, b.color);
+  for (const auto& [x, y] : {std::pair{&a.texture, &b.texture},
+                            std::pair{&a.aggregate_texture, &b.aggregate_texture}}) {
+    EXPECT_EQ(x->albedo, y->albedo);
+    EXPECT_EQ(x->alpha, y->alpha);
+    EXPECT_EQ(x->alpha_cutoff, y->alpha_cutoff);
+  }
   // The aggregate comes back as its element file, mapped: its elements are the imported ones.
   EXPECT_EQ(a.has_aggregate(), b.element_file != nullptr);
   EXPECT_EQ(b.aggregate.element_count(), 0u);  // never copied into memory
@@ -381,6 +387,9 @@ TEST_F(PreparedCache, NamesThatAreNotUtf8GoThroughTheFile) {
   const SimplificationSettings settings;
   PreparedObject o = prepare_object(d, 0, settings.classification);
   o.group_names.push_back(e_acute);
+  // Texture paths are names too (and round-trip with their cutoff).
+  o.texture = {"/textures/" + e_acute + ".png", "/textures/" + e_grave + "-mask.png", 0.25f};
+  o.aggregate_texture = {"/textures/leaf.png", "", 0.75f};
   o.import_notes.push_back("material '" + e_grave + "' has no texture; \xff\xfe end");
   const std::string key = prepared_cache_key(d, settings, {});
   const std::string file = prepared_cache_file(dir_.string(), key);
