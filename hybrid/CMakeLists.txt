@@ -46,7 +46,10 @@ add_executable(thicket-render lean/render_main.cpp lean/render_deferred.cpp lean
                cli/frame_tiles.cpp cli/prepare_command.cpp)
 add_dependencies(thicket-render thicket_version)
 target_include_directories(thicket-render PRIVATE ${generated})
-target_link_libraries(thicket-render PRIVATE thicket::hybrid CLI11::CLI11 thicket_warnings)
+# The part is written with OpenEXR's own library (a few libraries, not OpenImageIO's plugins).
+find_package(OpenEXR 3 CONFIG REQUIRED)
+target_link_libraries(thicket-render PRIVATE thicket::hybrid CLI11::CLI11 OpenEXR::OpenEXR
+                      thicket_warnings)
 target_link_options(thicket-render PRIVATE -Wl,--as-needed)
 
 # thicket is what users run: a launcher that links none of the engine's libraries, answers
