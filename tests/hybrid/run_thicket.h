@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace thicket::test {
@@ -29,6 +31,14 @@ inline Outcome run_command(const std::string& command) {
 inline Outcome run_thicket(const std::string& arguments, const std::string& environment = "") {
   return run_command((environment.empty() ? "" : "env " + environment + " ") +
                      std::string(THICKET_EXECUTABLE) + " " + arguments);
+}
+
+// A file's bytes ("" if it cannot be read), for comparing outputs byte for byte.
+inline std::string contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace thicket::test

@@ -34,12 +34,7 @@ size_t with_extension(const Snapshot& files, const std::string& extension) {
   return n;
 }
 
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using thicket::test::contents;
 
 class Prepare : public ::testing::Test {
  protected:

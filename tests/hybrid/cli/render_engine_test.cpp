@@ -25,12 +25,7 @@ std::string beside_launcher(const std::string& program) {
   return (fs::path(THICKET_EXECUTABLE).parent_path() / program).string();
 }
 
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using thicket::test::contents;
 
 template <typename T>
 bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {

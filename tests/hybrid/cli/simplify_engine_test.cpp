@@ -27,12 +27,7 @@ std::string temp(const std::string& name) {
          ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
 }
 
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using thicket::test::contents;
 
 // A bumpy closed surface, a 60 x 40 grid on a torus (4,800 faces), as OFF.
 void write_torus(const std::string& path) {

@@ -20,12 +20,7 @@ using thicket::test::Outcome;
 using thicket::test::run_command;
 using thicket::test::run_thicket;
 
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using thicket::test::contents;
 
 const std::string kCluster = std::string(THICKET_SOURCE_DIR) + "/scripts/slurm-cluster";
 

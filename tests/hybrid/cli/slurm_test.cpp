@@ -16,12 +16,7 @@ using thicket::test::Outcome;
 using thicket::test::run_command;
 using thicket::test::run_thicket;
 
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using thicket::test::contents;
 
 // The printed scripts by name, from their "# ==== NAME ====" lines.
 std::map<std::string, std::string> scripts_of(const std::string& printed) {

@@ -52,12 +52,7 @@ class Tiles : public ::testing::Test {
   fs::path dir_;
 };
 
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using thicket::test::contents;
 
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
