@@ -467,7 +467,14 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
     FlushDenormalsScope denormals;  // this thread builds the BVH and also runs tiles
     const auto build_start = std::chrono::steady_clock::now();
     EmbreeContext embree(device ? &device->state() : nullptr);
-    const BuiltScene built = detail::build_scene(embree, scene);
+    // The whole frame's rays, never the region's: every tile of a frame builds the same BVH.
+    const double samples = static_cast<double>(frame_width) * frame_height *
+                           settings.samples_per_axis * settings.samples_per_axis;
+    const double rays_per_hit = 1.0 + (settings.shadows ? 1.0 : 0.0) + settings.sky_samples;
+    const BvhQuality quality = resolve_bvh_quality(settings.bvh_quality, samples * rays_per_hit,
+                                                   detail::built_primitives(scene));
+    const BuiltScene built = detail::build_scene(embree, scene, quality);
+    local.bvh_quality = quality;
     local.build_seconds = seconds_since(build_start);
     local.geometry_bytes = built.result.geometry_bytes;
     local.copied_geometry_bytes = built.result.copied_bytes;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "render/bvh_quality.h"
 #include "render/camera.h"
 #include "render/device.h"
 #include "render/image.h"
@@ -37,6 +38,9 @@ struct RenderSettings {
                          // where). Every pixel's samples are seeded by the pixel, so the region's
                          // pixels are bit-identical to the same pixels of a whole-frame render.
                          // Must lie inside the camera's frame.
+  BvhQuality bvh_quality = BvhQuality::kAuto;  // Embree's build (bvh_quality.h); kAuto decides by
+                                               // the whole frame's rays per primitive, never the
+                                               // region's, so a tile builds the frame's BVH
 };
 
 struct RenderStats {
@@ -52,6 +56,7 @@ struct RenderStats {
   size_t quads = 0, curve_segments = 0;  // top level plus each used prototype once
   size_t instances = 0;                  // instances traced (a BVH leaf each, no geometry copy)
   uint64_t primary_rays = 0;             // camera rays alone (rays - primary_rays = shadow + sky)
+  BvhQuality bvh_quality = BvhQuality::kMedium;  // the quality built (never kAuto)
   double trace_cpu_seconds = 0;  // CPU time of the whole process while tracing: on cores shared
                                  // with other work this, not trace_seconds, measures the cost
 };

@@ -39,11 +39,19 @@ uint32_t seen_by(const RayVisibility& visibility, BuildResult& result) {
   return embree_geometry_mask(visibility);
 }
 
+RTCBuildQuality embree_quality(BvhQuality quality) {
+  switch (quality) {
+    case BvhQuality::kLow: return RTC_BUILD_QUALITY_LOW;
+    case BvhQuality::kHigh: return RTC_BUILD_QUALITY_HIGH;
+    default: return RTC_BUILD_QUALITY_MEDIUM;
+  }
+}
+
 // Attaches the geometry with Embree mask `mask` (every ray by default; ray_visibility.h).
 void attach(EmbreeContext& embree, RTCScene scene, RTCGeometry geometry, unsigned id,
-            const std::string& name, uint32_t mask = 0xFFFFFFFFu) {
+            const std::string& name, BvhQuality quality, uint32_t mask = 0xFFFFFFFFu) {
   rtcSetGeometryMask(geometry, mask);
-  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_MEDIUM);
+  rtcSetGeometryBuildQuality(geometry, embree_quality(quality));
   rtcCommitGeometry(geometry);
   rtcAttachGeometryByID(scene, geometry, id);
   rtcReleaseGeometry(geometry);  // the scene holds the reference now
@@ -57,7 +65,7 @@ RTCGeometry new_geometry(EmbreeContext& embree, RTCGeometryType type) {
 }
 
 const TextureBinding* add_triangles(EmbreeContext& embree, RTCScene scene, const TriangleMesh& mesh,
-                                    unsigned id, BuildResult& result,
+                                    unsigned id, BvhQuality quality, BuildResult& result,
                                     std::unique_ptr<TextureSampler>& textures) {
   RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_TRIANGLE);
   const TextureBinding* binding =
@@ -66,14 +74,15 @@ const TextureBinding* add_triangles(EmbreeContext& embree, RTCScene scene, const
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                              mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
-  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), seen_by(mesh.visibility, result));
+  attach(embree, scene, geometry, id, "mesh " + std::to_string(id), quality,
+         seen_by(mesh.visibility, result));
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.triangles += mesh.triangle_count();
   return binding;
 }
 
 const TextureBinding* add_quads(EmbreeContext& embree, RTCScene scene, const QuadMesh& mesh,
-                                unsigned id, BuildResult& result,
+                                unsigned id, BvhQuality quality, BuildResult& result,
                                 std::unique_ptr<TextureSampler>& textures) {
   RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_QUAD);
   const TextureBinding* binding =
@@ -82,7 +91,7 @@ const TextureBinding* add_quads(EmbreeContext& embree, RTCScene scene, const Qua
   set_motion_vertices(geometry, mesh.positions, mesh.positions_end, result);
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
                              mesh.indices.data(), 0, 4 * sizeof(uint32_t), mesh.quad_count());
-  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id),
+  attach(embree, scene, geometry, id, "quad mesh at geometry id " + std::to_string(id), quality,
          seen_by(mesh.visibility, result));
   result.geometry_bytes += mesh.indices.size() * sizeof(uint32_t);
   result.quads += mesh.quad_count();
@@ -91,7 +100,7 @@ const TextureBinding* add_quads(EmbreeContext& embree, RTCScene scene, const Qua
 
 
 void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, unsigned id,
-                BuildResult& result) {
+                BvhQuality quality, BuildResult& result) {
   RTCGeometry geometry = new_geometry(embree, curve_type(curves));
   const size_t points = curves.point_count();
   const int steps = curves.points_end.empty() ? 1 : 2;
@@ -105,7 +114,7 @@ void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, u
   }
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
                              curves.indices.data(), 0, sizeof(uint32_t), curves.segment_count());
-  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id),
+  attach(embree, scene, geometry, id, "curve set at geometry id " + std::to_string(id), quality,
          seen_by(curves.visibility, result));
   result.geometry_bytes += curves.indices.size() * sizeof(uint32_t);
   result.curve_segments += curves.segment_count();
@@ -115,27 +124,27 @@ void add_curves(EmbreeContext& embree, RTCScene scene, const CurveSet& curves, u
 // ignore their own curve through the context filter (renderer.cpp). Embree wants the flag on
 // every scene a filtered ray traverses, so it is all of the frame's scenes or none: frames
 // without curves do not pay for the filter's check.
-RTCScene new_scene(EmbreeContext& embree, bool with_curves) {
+RTCScene new_scene(EmbreeContext& embree, bool with_curves, BvhQuality quality) {
   RTCScene scene = rtcNewScene(embree.device());
   embree.check("rtcNewScene");
   // Robust: watertight traversal, so meshes that tile the view leave no cracks on shared edges.
   rtcSetSceneFlags(scene, with_curves
                               ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
                               : RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  rtcSetSceneBuildQuality(scene, embree_quality(quality));
   return scene;
 }
 
 // Adds meshes, quads and curves with consecutive geometry ids from 0; returns the next free id.
 template <class Source>
 unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& source,
-                      GeometryTable& table, BuildResult& result,
+                      BvhQuality quality, GeometryTable& table, BuildResult& result,
                       std::unique_ptr<TextureSampler>& textures) {
   unsigned id = 0;
   for (const TriangleMesh& m : source.meshes) {
     GeometryRef ref;
     if (m.triangle_count() > 0) {
-      ref.texture = add_triangles(embree, scene, m, id, result, textures);
+      ref.texture = add_triangles(embree, scene, m, id, quality, result, textures);
       ref.kind = GeometryRef::Kind::kTriangles;
       ref.triangles = &m;
     }
@@ -145,7 +154,7 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const QuadMesh& q : source.quads) {
     GeometryRef ref;
     if (q.quad_count() > 0) {
-      ref.texture = add_quads(embree, scene, q, id, result, textures);
+      ref.texture = add_quads(embree, scene, q, id, quality, result, textures);
       ref.kind = GeometryRef::Kind::kQuads;
       ref.quads = &q;
     }
@@ -155,7 +164,7 @@ unsigned add_geometry(EmbreeContext& embree, RTCScene scene, const Source& sourc
   for (const CurveSet& c : source.curves) {
     GeometryRef ref;
     if (c.segment_count() > 0) {
-      add_curves(embree, scene, c, id, result);
+      add_curves(embree, scene, c, id, quality, result);
       ref.kind = GeometryRef::Kind::kCurves;
       ref.curves = &c;
     }
@@ -203,12 +212,37 @@ RTCGeometryType curve_type(const CurveSet& c) {
   return flat ? RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE : RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE;
 }
 
-BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
-  BuiltScene built;
-  BuildResult& result = built.result;
-  // Prototypes first, and only those an instance uses: a scene never pays for an unused asset.
+// Prototypes first, and only those an instance uses: a scene never pays for an unused asset.
+std::vector<bool> used_prototypes(const Scene& scene) {
   std::vector<bool> used(scene.prototypes.size(), false);
   for (const Instance& inst : scene.instances) used[inst.prototype] = true;
+  return used;
+}
+
+template <class Source>
+size_t own_primitives(const Source& source) {
+  size_t n = 0;
+  for (const TriangleMesh& m : source.meshes) n += m.triangle_count();
+  for (const QuadMesh& q : source.quads) n += q.quad_count();
+  for (const CurveSet& c : source.curves) n += c.segment_count();
+  return n;
+}
+
+size_t built_primitives(const Scene& scene) {
+  const std::vector<bool> used = used_prototypes(scene);
+  size_t n = own_primitives(scene) + scene.instances.size();
+  for (size_t p = 0; p < scene.prototypes.size(); ++p) {
+    if (used[p]) n += own_primitives(scene.prototypes[p]);
+  }
+  return n;
+}
+
+BuiltScene build_scene(EmbreeContext& embree, const Scene& scene, BvhQuality quality) {
+  quality = quality == BvhQuality::kAuto ? BvhQuality::kMedium : quality;
+  BuiltScene built;
+  built.result.quality = quality;
+  BuildResult& result = built.result;
+  const std::vector<bool> used = used_prototypes(scene);
   bool with_curves = !scene.curves.empty();
   for (size_t p = 0; p < scene.prototypes.size(); ++p) {
     with_curves |= used[p] && !scene.prototypes[p].curves.empty();
@@ -217,16 +251,17 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
   built.prototypes.resize(scene.prototypes.size());
   for (size_t p = 0; p < scene.prototypes.size(); ++p) {
     if (!used[p]) continue;
-    RTCScene proto = new_scene(embree, with_curves);
+    RTCScene proto = new_scene(embree, with_curves, quality);
     embree.prototypes()[p] = proto;
-    add_geometry(embree, proto, scene.prototypes[p], built.prototypes[p], result, built.textures);
+    add_geometry(embree, proto, scene.prototypes[p], quality, built.prototypes[p], result,
+                 built.textures);
     rtcCommitScene(proto);
     embree.check("building prototype " + std::to_string(p));
   }
 
-  embree.scene() = new_scene(embree, with_curves);
+  embree.scene() = new_scene(embree, with_curves, quality);
   RTCScene top = embree.scene();
-  unsigned id = add_geometry(embree, top, scene, built.top, result, built.textures);
+  unsigned id = add_geometry(embree, top, scene, quality, built.top, result, built.textures);
   for (const Instance& inst : scene.instances) {
     RTCGeometry geometry = new_geometry(embree, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(geometry, embree.prototypes()[inst.prototype]);
@@ -238,7 +273,7 @@ BuiltScene build_scene(EmbreeContext& embree, const Scene& scene) {
     rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, inst.transform.data());
     // An instance's mask holds path bits only, so the test Embree makes before entering it sees
     // only which paths it belongs to.
-    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id),
+    attach(embree, top, geometry, id, "instance at geometry id " + std::to_string(id), quality,
            embree_instance_mask(inst.paths));
     result.path_shares |= !inst.paths.everything();
     GeometryRef ref;

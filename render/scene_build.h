@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "render/bvh_quality.h"
 #include "render/embree_device.h"
 #include "render/mesh.h"
 #include "render/texture_sampler.h"
@@ -36,6 +37,7 @@ struct BuildResult {
   // Some instance is seen by a share of the camera paths only: every ray then carries its
   // sample's path slot too.
   bool path_shares = false;
+  BvhQuality quality = BvhQuality::kMedium;  // what Embree built with
 };
 
 struct BuiltScene {
@@ -61,9 +63,15 @@ const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<Texture
 // The Embree geometry type of a curve set: its basis and shape (flat ribbons or round tubes).
 RTCGeometryType curve_type(const CurveSet& curves);
 
-// Builds the scene's Embree scenes in `embree` (its scene() and prototypes()). The tables point
-// into `scene`, which must outlive the result; vertex buffers are shared with Embree when they
-// have spare capacity (see triangle_mesh.h).
-BuiltScene build_scene(EmbreeContext& embree, const Scene& scene);
+// The primitives build_scene() hands Embree: triangles, quads and curve segments of the top level
+// and of each prototype an instance uses (once), and one per instance.
+size_t built_primitives(const Scene& scene);
+
+// Builds the scene's Embree scenes in `embree` (its scene() and prototypes()) at `quality`
+// (kAuto builds MEDIUM: the renderer resolves kAuto, bvh_quality.h). The tables point into
+// `scene`, which must outlive the result; vertex buffers are shared with Embree when they have
+// spare capacity (see triangle_mesh.h).
+BuiltScene build_scene(EmbreeContext& embree, const Scene& scene,
+                       BvhQuality quality = BvhQuality::kMedium);
 
 }  // namespace thicket::render::detail

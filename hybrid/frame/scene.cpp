@@ -416,6 +416,9 @@ void read_render(Reader& r, SceneDescription& scene) {
   r.get("threads", scene.render.threads);
   r.get("shadows", scene.render.shadows);
   r.get("sky_samples", scene.render.sky_samples);
+  std::string quality;
+  r.get("bvh_quality", quality);  // one of the key table's choices, or absent
+  if (!quality.empty()) scene.render.bvh_quality = *render::parse_bvh_quality(quality);
   r.finish();
 }
 
@@ -749,7 +752,8 @@ json render_json(const SceneDescription& s, bool complete) {
                  {"spp", s.render.samples_per_axis * s.render.samples_per_axis},
                  {"seed", s.render.seed},
                  {"shadows", s.render.shadows},
-                 {"sky_samples", s.render.sky_samples}};
+                 {"sky_samples", s.render.sky_samples},
+                 {"bvh_quality", render::bvh_quality_name(s.render.bvh_quality)}};
   if (complete) render["threads"] = s.render.threads;
   return render;
 }

@@ -95,6 +95,11 @@ const SceneKey kTable[] = {
     key("render.sky_samples", T::integer, "rays per camera sample",
         "cosine-weighted sky-visibility rays; 0: an unoccluded sky")
         .in(0, 1024, "must be in [0, 1024]"),
+    key("render.bvh_quality", T::string, "",
+        "Embree's BVH build: low (Morton, fastest to build), medium (binned SAH), high (spatial "
+        "splits), or auto: low below 3 rays of the whole frame per primitive, else medium "
+        "(render/bvh_quality.h); the image stays within float rounding of another quality's")
+        .one_of_values("auto|low|medium|high"),
     key("lights", T::section, "", "a sun and a uniform sky"),
     key("lights.sun", T::section, "", "a directional light"),
     key("lights.sun.direction", T::vec3, "direction", "towards the sun (normalised when rendered)"),

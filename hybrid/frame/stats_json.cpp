@@ -68,6 +68,7 @@ nlohmann::json to_json(const FrameResult& f) {
           {"simplify_seconds", f.simplify_seconds},
           {"new_level_seconds", f.new_level_seconds},
           {"build_seconds", r.build_seconds},
+          {"bvh_quality", render::bvh_quality_name(r.bvh_quality)},
           {"trace_seconds", r.trace_seconds},
           {"rays", r.rays},
           {"rays_per_second", r.rays_per_second},

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -116,6 +117,7 @@ void BM_Renderer(benchmark::State& state, Kind kind) {
   settings.samples_per_axis = kSamplesPerAxis;
   settings.shadows = false;
   settings.sky_samples = 0;  // primary rays only: what the bare loop traces
+  settings.bvh_quality = BvhQuality::kMedium;  // the bare loop's build
   settings.threads = 1;
   settings.progress = false;
   double rays = 0, seconds = 0;
@@ -303,6 +305,7 @@ void BM_PrimaryRatio(benchmark::State& state, Kind kind, bool lens) {
   settings.samples_per_axis = kSamplesPerAxis;
   settings.shadows = false;
   settings.sky_samples = 0;
+  settings.bvh_quality = BvhQuality::kMedium;  // the bare loop's build: the ratio is per sample
   settings.threads = 1;
   settings.progress = false;
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -405,6 +408,7 @@ void BM_InstancedBuild(benchmark::State& state) {
   camera.pinhole.width = camera.pinhole.height = 4;  // the build is measured, not the trace
   RenderSettings settings;
   settings.samples_per_axis = 1;
+  settings.bvh_quality = BvhQuality::kMedium;  // the build this benchmark's records measured
   settings.threads = threads;
   settings.progress = false;
   RenderStats stats;
@@ -415,6 +419,53 @@ void BM_InstancedBuild(benchmark::State& state) {
   state.counters["embree_MB"] = static_cast<double>(stats.embree_peak_bytes) * 1e-6;
   state.counters["geometry_MB"] = static_cast<double>(stats.geometry_bytes) * 1e-6;
   state.counters["triangles_traced"] = static_cast<double>(instances) * plant.triangle_count();
+}
+
+// ---- BVH build quality ------------------------------------------------------------------------
+
+// Which build makes the cheaper frame, by the rays each primitive gets: the 1M-primitive scenes
+// rendered whole (build and trace, CPU time, one thread) at LOW, MEDIUM and HIGH back to back in
+// each iteration, with the sun's shadow and one sky ray per hit, 256 x 256 at 1 to 256 samples
+// per pixel. "rays/primitive" is the frame's rays (camera, shadow and sky, as traced) over its
+// primitives; "low/medium" and "high/medium" are the frame CPU times' ratios; *_build_s and
+// *_trace_s the parts. kLowQualityBelowRaysPerPrimitive (render/bvh_quality.h) is the crossover
+// read from these rows (bench/render.md, "BVH build quality").
+void BM_BvhQuality(benchmark::State& state, Kind kind) {
+  const Scene& s = scene(kind);
+  ThinLensCamera camera = bench_camera();
+  camera.pinhole.width = camera.pinhole.height = 256;
+  Lighting light;
+  light.sun_direction = {0.4f, 0.5f, 0.77f};
+  RenderSettings settings;
+  settings.samples_per_axis = static_cast<int>(state.range(0));
+  settings.threads = 1;
+  settings.progress = false;
+  const BvhQuality qualities[3] = {BvhQuality::kLow, BvhQuality::kMedium, BvhQuality::kHigh};
+  double frame[3] = {0, 0, 0}, build[3] = {0, 0, 0}, trace[3] = {0, 0, 0};
+  double rays = 0, primitives = 0;
+  for (auto _ : state) {
+    for (int q = 0; q < 3; ++q) {
+      settings.bvh_quality = qualities[q];
+      RenderStats stats;
+      const double t0 = process_cpu_seconds();
+      render(s, camera, light, settings, &stats);
+      const double cpu = process_cpu_seconds() - t0;
+      frame[q] += cpu;
+      trace[q] += stats.trace_cpu_seconds;
+      build[q] += cpu - stats.trace_cpu_seconds;
+      rays = static_cast<double>(stats.rays);
+      primitives = static_cast<double>(stats.triangles + stats.quads + stats.curve_segments);
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["rays/primitive"] = rays / primitives;
+  state.counters["low/medium"] = frame[0] / frame[1];
+  state.counters["high/medium"] = frame[2] / frame[1];
+  const char* names[3] = {"low", "medium", "high"};
+  for (int q = 0; q < 3; ++q) {
+    state.counters[std::string(names[q]) + "_build_s"] = build[q] / n;
+    state.counters[std::string(names[q]) + "_trace_s"] = trace[q] / n;
+  }
 }
 
 BENCHMARK_CAPTURE(BM_Renderer, mesh_1M, Kind::kMesh)->UseManualTime()->Iterations(3);
@@ -441,6 +492,12 @@ BENCHMARK_CAPTURE(BM_PrimaryRatio, mesh_1M_depth_of_field, Kind::kMesh, true)
 BENCHMARK_CAPTURE(BM_PrimaryRatio, curves_1M, Kind::kCurves, false)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_BvhQuality, mesh_1M, Kind::kMesh)
+    ->DenseRange(1, 4, 1)->Arg(8)->Arg(16)->Iterations(2)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_BvhQuality, leaves_1M, Kind::kLeaves)
+    ->DenseRange(1, 4, 1)->Arg(8)->Arg(16)->Iterations(2)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_BvhQuality, curves_1M, Kind::kCurves)
+    ->DenseRange(1, 4, 1)->Arg(8)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_InstancedBuild)
     ->Args({1, 0})
     ->Args({1000, 0})
