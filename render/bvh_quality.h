@@ -9,10 +9,12 @@
 // the whole frame's rays (never a tile's, so that every tile of a frame builds the same BVH and
 // the assembled frame is the whole render's), against the primitives of every scene built.
 //
-// The choice never changes which surfaces a ray hits, but LOW stores triangles in another layout
-// (Embree's Triangle4v against Triangle4), whose arithmetic rounds differently in the last bits;
-// so an image is bit-identical for a given quality, scene and settings, on any thread count,
-// and within float rounding of the other quality's.
+// The choice changes a ray's hit only where two surfaces lie at exactly the same distance (a ray
+// through an edge two triangles share, coplanar faces that overlap): which of them the traversal
+// meets first depends on the tree. So an image is bit-identical for a given quality, scene and
+// settings, on any thread count, and the same as another quality's but for such ties (the
+// landscape's simplified field: RMSE against its unsimplified frame 0.0423061 at MEDIUM,
+// 0.0423063 at LOW).
 #pragma once
 
 #include <cstddef>

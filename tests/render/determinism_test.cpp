@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -233,6 +235,88 @@ TEST(Determinism, RegionIsTheWholeFramesPixels) {
   }
   settings.region = PixelRegion{0, 0, 46, 37};  // one column past the frame
   EXPECT_THROW(render(scene, test_camera(), Lighting{}, settings), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace thicket::render
+
+namespace thicket::render {
+namespace {
+
+// Embree's build is chosen per frame (bvh_quality.h): each quality is bit-identical on any thread
+// count, and kAuto decides by the whole frame, so a region of the frame builds what the whole
+// frame builds and its pixels are the whole frame's.
+TEST(Determinism, EveryBvhQualityIsBitIdenticalForAnyThreadCountAndRegion) {
+  const Scene scene = cluttered_scene();
+  RenderSettings settings;
+  settings.samples_per_axis = 2;
+  settings.sky_samples = 1;
+  for (BvhQuality q : {BvhQuality::kLow, BvhQuality::kMedium, BvhQuality::kHigh}) {
+    settings.bvh_quality = q;
+    settings.threads = 1;
+    RenderStats stats;
+    const Image one = render(scene, test_camera(), Lighting{}, settings, &stats);
+    EXPECT_EQ(stats.bvh_quality, q);
+    settings.threads = 2;
+    settings.tile_size = 5;
+    EXPECT_TRUE(identical(one, render(scene, test_camera(), Lighting{}, settings)))
+        << bvh_quality_name(q);
+    settings.tile_size = 16;
+  }
+}
+
+TEST(Determinism, AutoBvhQualityIsTheWholeFramesChoiceInARegion) {
+  const Scene scene = cluttered_scene();  // 602 triangles
+  RenderSettings settings;
+  settings.samples_per_axis = 1;
+  settings.shadows = false;
+  settings.sky_samples = 0;
+  PinholeCamera camera = test_camera();
+  camera.width = 40;  // 40 x 37 camera rays: 2.5 per triangle, below kLowQualityBelow...
+  RenderStats whole_stats, region_stats;
+  const Image whole = render(scene, camera, Lighting{}, settings, &whole_stats);
+  EXPECT_EQ(whole_stats.bvh_quality, BvhQuality::kLow);
+  settings.region = {8, 4, 20, 30};  // 312 rays of its own: still the frame's choice
+  const Image region = render(scene, camera, Lighting{}, settings, &region_stats);
+  EXPECT_EQ(region_stats.bvh_quality, BvhQuality::kLow);
+  for (int y = settings.region.y0; y < settings.region.y1; ++y) {
+    for (int x = settings.region.x0; x < settings.region.x1; ++x) {
+      const size_t w = static_cast<size_t>(y) * whole.width + x;
+      const size_t r = static_cast<size_t>(y - region.y) * region.width + (x - region.x);
+      ASSERT_EQ(std::memcmp(&whole.rgb[3 * w], &region.rgb[3 * r], 3 * sizeof(float)), 0)
+          << x << "," << y;
+    }
+  }
+  // Four times the samples and shadow and sky rays: 12 x 2.5 rays per triangle, MEDIUM.
+  settings.region = {};
+  settings.samples_per_axis = 2;
+  settings.shadows = true;
+  settings.sky_samples = 1;
+  render(scene, camera, Lighting{}, settings, &whole_stats);
+  EXPECT_EQ(whole_stats.bvh_quality, BvhQuality::kMedium);
+}
+
+// The qualities trace the same surfaces: the tree changes only which of two surfaces at exactly
+// the same distance a ray meets first, and these loose triangles share no edge, so the images
+// are the same (a tolerance of 1e-3 leaves room for a tie on the floor's diagonal).
+TEST(Determinism, BvhQualitiesSeeTheSameSurfaces) {
+  const Scene scene = cluttered_scene();
+  RenderSettings settings;
+  settings.samples_per_axis = 3;
+  settings.sky_samples = 1;
+  settings.bvh_quality = BvhQuality::kLow;
+  const Image low = render(scene, test_camera(), Lighting{}, settings);
+  settings.bvh_quality = BvhQuality::kMedium;
+  const Image medium = render(scene, test_camera(), Lighting{}, settings);
+  ASSERT_EQ(low.object_id.size(), medium.object_id.size());
+  size_t same_object = 0;
+  double largest = 0;
+  for (size_t p = 0; p < low.object_id.size(); ++p) same_object += low.object_id[p] == medium.object_id[p];
+  for (size_t i = 0; i < low.rgb.size(); ++i) {
+    largest = std::max(largest, static_cast<double>(std::abs(low.rgb[i] - medium.rgb[i])));
+  }
+  EXPECT_EQ(same_object, low.object_id.size());
+  EXPECT_LT(largest, 1e-3);
 }
 
 }  // namespace
