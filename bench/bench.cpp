@@ -29,7 +29,12 @@ BenchReport run_bench(const std::string& suite, const BenchOptions& options) {
   }
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
   Runner run(suite, options);
+  measure_with_bvh_quality(options.bvh_quality);
   run.summary() << "## Suite `" << suite << "`\n\n";
+  if (options.bvh_quality) {
+    run.summary() << "Every timed frame built with Embree's " << render::bvh_quality_name(*options.bvh_quality)
+                  << " quality (`--bvh-quality`), not its scene's own.\n\n";
+  }
   if (suite == "receding" || suite == "quick") {
     const SuiteConfig c = suite == "quick" ? quick_config() : receding_config();
     receding(run, c);

@@ -47,8 +47,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <ostream>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "render/bvh_quality.h"
 
 namespace thicket::bench {
 
@@ -139,6 +142,9 @@ struct BenchOptions {
   // fidelity: smaller images get more samples per pixel, up to the largest image's samples in
   // all (FidelityConfig::equal_samples).
   bool fidelity_equal_samples = true;
+  // every suite: Embree's build for every frame measured (render.bvh_quality), in place of the
+  // suite's scenes' own; none: theirs (auto).
+  std::optional<render::BvhQuality> bvh_quality;
 };
 
 // The suites' names, in the order of the header comment.

@@ -64,8 +64,22 @@ void Packs::add(const PreparedObject& o) {
   paths_[o.id] = path;
 }
 
-Measured measure(std::vector<PreparedObject>& objects, const SceneDescription& scene,
+namespace {
+std::optional<render::BvhQuality> measured_bvh_quality;  // measure_with_bvh_quality's
+}  // namespace
+
+void measure_with_bvh_quality(std::optional<render::BvhQuality> quality) {
+  measured_bvh_quality = quality;
+}
+
+Measured measure(std::vector<PreparedObject>& objects, const SceneDescription& described,
                  bool simplify, const Packs* packs, int repeats) {
+  SceneDescription with_quality;
+  if (measured_bvh_quality) {
+    with_quality = described;
+    with_quality.render.bvh_quality = *measured_bvh_quality;
+  }
+  const SceneDescription& scene = measured_bvh_quality ? with_quality : described;
   Measured m;
   m.peak_rss_per_frame = reset_peak_rss();
   m.frame = render_frame(objects, scene, simplify);

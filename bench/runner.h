@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -57,6 +58,11 @@ struct Measured {
   size_t peak_rss = 0;
   bool peak_rss_per_frame = false;
 };
+
+// The build every measure() renders with, in place of its scene's render.bvh_quality (none: the
+// scene's own). run_bench sets it from BenchOptions::bvh_quality for the suite it runs, so that
+// every suite's frames can be measured at one build without each suite passing it along.
+void measure_with_bvh_quality(std::optional<render::BvhQuality> quality);
 
 // Renders the frame `repeats` times and keeps the fastest (the images are identical: renders
 // are deterministic): on a shared machine the minimum is the time least disturbed by others.

@@ -3,12 +3,14 @@
 
 namespace thicket::render {
 
-BvhQuality resolve_bvh_quality(BvhQuality requested, double frame_rays, size_t primitives) {
+BvhQuality resolve_bvh_quality(BvhQuality requested, double frame_rays,
+                               const BvhPrimitives& primitives) {
   if (requested != BvhQuality::kAuto) return requested;
-  if (primitives == 0) return BvhQuality::kMedium;
-  const double rays_per_primitive = frame_rays / static_cast<double>(primitives);
-  return rays_per_primitive < kLowQualityBelowRaysPerPrimitive ? BvhQuality::kLow
-                                                               : BvhQuality::kMedium;
+  // Each primitive's build time saved against the rays that trace more slowly through it: the
+  // costs add up per primitive, so the frame's break-even is the sum of the primitives'.
+  const double break_even = kLowBreakEvenConnected * static_cast<double>(primitives.connected) +
+                            kLowBreakEvenLoose * static_cast<double>(primitives.loose);
+  return frame_rays < break_even ? BvhQuality::kLow : BvhQuality::kMedium;
 }
 
 const char* bvh_quality_name(BvhQuality quality) {

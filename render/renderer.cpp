@@ -472,7 +472,7 @@ Image render(const Scene& scene, const ThinLensCamera& camera, const Lighting& l
                            settings.samples_per_axis * settings.samples_per_axis;
     const double rays_per_hit = 1.0 + (settings.shadows ? 1.0 : 0.0) + settings.sky_samples;
     const BvhQuality quality = resolve_bvh_quality(settings.bvh_quality, samples * rays_per_hit,
-                                                   detail::built_primitives(scene));
+                                                   detail::bvh_primitives(scene));
     const BuiltScene built = detail::build_scene(embree, scene, quality);
     local.bvh_quality = quality;
     local.build_seconds = seconds_since(build_start);

@@ -212,6 +212,8 @@ RTCGeometryType curve_type(const CurveSet& c) {
   return flat ? RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE : RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE;
 }
 
+namespace {
+
 // Prototypes first, and only those an instance uses: a scene never pays for an unused asset.
 std::vector<bool> used_prototypes(const Scene& scene) {
   std::vector<bool> used(scene.prototypes.size(), false);
@@ -219,20 +221,30 @@ std::vector<bool> used_prototypes(const Scene& scene) {
   return used;
 }
 
-template <class Source>
-size_t own_primitives(const Source& source) {
-  size_t n = 0;
-  for (const TriangleMesh& m : source.meshes) n += m.triangle_count();
-  for (const QuadMesh& q : source.quads) n += q.quad_count();
-  for (const CurveSet& c : source.curves) n += c.segment_count();
-  return n;
+// Connected or loose (bvh_quality.h): more than two faces a vertex on average, or at most two.
+void count(size_t faces, size_t corners, size_t vertices, BvhPrimitives& n) {
+  (corners > 2 * vertices ? n.connected : n.loose) += faces;
 }
 
-size_t built_primitives(const Scene& scene) {
+template <class Source>
+void count_primitives(const Source& source, BvhPrimitives& n) {
+  for (const TriangleMesh& m : source.meshes) {
+    count(m.triangle_count(), m.indices.size(), m.positions.size() / 3, n);
+  }
+  for (const QuadMesh& q : source.quads) {
+    count(q.quad_count(), q.indices.size(), q.positions.size() / 3, n);
+  }
+}
+
+}  // namespace
+
+BvhPrimitives bvh_primitives(const Scene& scene) {
   const std::vector<bool> used = used_prototypes(scene);
-  size_t n = own_primitives(scene) + scene.instances.size();
+  BvhPrimitives n;
+  count_primitives(scene, n);
+  n.connected += scene.instances.size();
   for (size_t p = 0; p < scene.prototypes.size(); ++p) {
-    if (used[p]) n += own_primitives(scene.prototypes[p]);
+    if (used[p]) count_primitives(scene.prototypes[p], n);
   }
   return n;
 }

@@ -63,9 +63,10 @@ const TextureBinding* bind_texture(RTCGeometry geometry, std::unique_ptr<Texture
 // The Embree geometry type of a curve set: its basis and shape (flat ribbons or round tubes).
 RTCGeometryType curve_type(const CurveSet& curves);
 
-// The primitives build_scene() hands Embree: triangles, quads and curve segments of the top level
-// and of each prototype an instance uses (once), and one per instance.
-size_t built_primitives(const Scene& scene);
+// The primitives build_scene() hands Embree whose BVH the quality changes (bvh_quality.h):
+// triangles and quads of the top level and of each prototype an instance uses (once), and one
+// per instance.
+BvhPrimitives bvh_primitives(const Scene& scene);
 
 // Builds the scene's Embree scenes in `embree` (its scene() and prototypes()) at `quality`
 // (kAuto builds MEDIUM: the renderer resolves kAuto, bvh_quality.h). The tables point into

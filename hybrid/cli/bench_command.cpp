@@ -47,6 +47,7 @@ Command add_bench_command(CLI::App& parent) {
     std::string lambda_model = "linear";
     std::string coverage = "off";
     std::string equal_samples = "on";
+    std::string bvh_quality;  // empty: each scene's own (render.bvh_quality)
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -112,6 +113,11 @@ Command add_bench_command(CLI::App& parent) {
              "fidelity: on (default) or off: whether images smaller than the largest get more "
              "samples per pixel (--spp is the largest's), up to as many samples in all, so that "
              "a far object's mean is measured as precisely as a near one's");
+  app->add_option("--bvh-quality", options->bvh_quality,
+                  "every suite: Embree's build for every frame, auto, low, medium or high "
+                  "(default: the scenes' own, auto; the scene key render.bvh_quality), to measure "
+                  "the build's trade on the suites' frames")
+      ->check(CLI::IsMember({"auto", "low", "medium", "high"}));
   return {app, [options, leaves, common] {
             common->apply();
             if (options->visibility_correction.empty()) {  // as a scene that names only occluders
@@ -151,6 +157,9 @@ Command add_bench_command(CLI::App& parent) {
             settings.fidelity_footprint_lambda = options->lambda_model == "footprint";
             settings.fidelity_coverage = options->coverage == "on";
             settings.fidelity_equal_samples = options->equal_samples == "on";
+            if (!options->bvh_quality.empty()) {
+              settings.bvh_quality = render::parse_bvh_quality(options->bvh_quality);
+            }
             const bench::BenchReport report = bench::run_bench(options->suite, settings);
             std::cout << report.summary;
             for (const std::string& file : report.files) {

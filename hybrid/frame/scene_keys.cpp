@@ -97,8 +97,9 @@ const SceneKey kTable[] = {
         .in(0, 1024, "must be in [0, 1024]"),
     key("render.bvh_quality", T::string, "",
         "Embree's BVH build: low (Morton, fastest to build), medium (binned SAH), high (spatial "
-        "splits), or auto: low below 3 rays of the whole frame per primitive, else medium "
-        "(render/bvh_quality.h); the image stays within float rounding of another quality's")
+        "splits), or auto: low when the whole frame traces fewer than 2.8 rays per connected and 6.5 per "
+        "loose triangle or quad, else medium (render/bvh_quality.h); another quality's image "
+        "differs only where two surfaces tie for a ray")
         .one_of_values("auto|low|medium|high"),
     key("lights", T::section, "", "a sun and a uniform sky"),
     key("lights.sun", T::section, "", "a directional light"),

@@ -266,13 +266,13 @@ TEST(Determinism, EveryBvhQualityIsBitIdenticalForAnyThreadCountAndRegion) {
 }
 
 TEST(Determinism, AutoBvhQualityIsTheWholeFramesChoiceInARegion) {
-  const Scene scene = cluttered_scene();  // 602 triangles
+  const Scene scene = cluttered_scene();  // 600 loose triangles and a floor of 2
   RenderSettings settings;
   settings.samples_per_axis = 1;
   settings.shadows = false;
   settings.sky_samples = 0;
   PinholeCamera camera = test_camera();
-  camera.width = 40;  // 40 x 37 camera rays: 2.5 per triangle, below kLowQualityBelow...
+  camera.width = 40;  // 40 x 37 camera rays: 2.5 per loose triangle, below kLowBreakEvenLoose
   RenderStats whole_stats, region_stats;
   const Image whole = render(scene, camera, Lighting{}, settings, &whole_stats);
   EXPECT_EQ(whole_stats.bvh_quality, BvhQuality::kLow);
@@ -288,6 +288,7 @@ TEST(Determinism, AutoBvhQualityIsTheWholeFramesChoiceInARegion) {
     }
   }
   // Four times the samples and shadow and sky rays: 12 x 2.5 rays per triangle, MEDIUM.
+  static_assert(12 * 2.5 > kLowBreakEvenLoose && 2.5 < kLowBreakEvenLoose);
   settings.region = {};
   settings.samples_per_axis = 2;
   settings.shadows = true;

@@ -428,8 +428,9 @@ void BM_InstancedBuild(benchmark::State& state) {
 // each iteration, with the sun's shadow and one sky ray per hit, 256 x 256 at 1 to 256 samples
 // per pixel. "rays/primitive" is the frame's rays (camera, shadow and sky, as traced) over its
 // primitives; "low/medium" and "high/medium" are the frame CPU times' ratios; *_build_s and
-// *_trace_s the parts. kLowQualityBelowRaysPerPrimitive (render/bvh_quality.h) is the crossover
-// read from these rows (bench/render.md, "BVH build quality").
+// *_trace_s the parts. kLowBreakEvenConnected (the mesh) and kLowBreakEvenLoose (the leaves) in
+// render/bvh_quality.h are the crossovers read from these rows (bench/render.md, "BVH build
+// quality").
 void BM_BvhQuality(benchmark::State& state, Kind kind) {
   const Scene& s = scene(kind);
   ThinLensCamera camera = bench_camera();
