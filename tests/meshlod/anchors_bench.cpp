@@ -8,6 +8,9 @@
 //
 // Needs THICKET_MESH_DIR = the CGAL data set's data/meshes folder (see bench/meshlod.md).
 // This is the benchmark's only CGAL translation unit.
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -35,7 +38,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "meshlod/collapse_engine.h"
 #include "meshlod/decimate.h"
+#include "meshlod/repair.h"
 #include "meshlod/error.h"
 #include "meshlod/simplify.h"
 #include "off_reader.h"
@@ -389,6 +394,182 @@ int run_one_off(const std::string& dir, const std::string& thicket) {
   return 0;
 }
 
+
+// --worst MESH PERMILLE: where the largest distance of meshlod's output (and CGAL GH's) lies.
+// Diagnostic for a mesh whose Hausdorff ratio is high: the worst sample in each direction
+// (input -> output and output -> input), the output face nearest it, and for that face's
+// vertices the collapse that last placed them (its quadric cost against the vertex's real
+// distance to the input surface).
+struct Sampled {
+  std::vector<K::Triangle_3> tris;
+  std::vector<size_t> face;  // tris[i] is face face[i]
+};
+Sampled soup_of(const Mesh& m) {
+  Sampled s;
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    K::Point_3 p[3];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.indices[3 * f + k];
+      p[k] = K::Point_3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+    }
+    K::Triangle_3 t(p[0], p[1], p[2]);
+    if (t.is_degenerate()) continue;
+    s.tris.push_back(t);
+    s.face.push_back(f);
+  }
+  return s;
+}
+using DiagPrimitive = CGAL::AABB_triangle_primitive<K, std::vector<K::Triangle_3>::const_iterator>;
+using DiagTree = CGAL::AABB_tree<CGAL::AABB_traits<K, DiagPrimitive>>;
+
+struct Worst {
+  double d = 0;
+  K::Point_3 at, nearest;
+  size_t from_face = 0, to_face = 0;  // the face sampled, the face nearest
+};
+// The farthest sample of `from` from `to` (vertices and a grid of about `spacing`).
+Worst farthest(const Sampled& from, const Sampled& to, double spacing,
+               const DiagTree* given = nullptr) {
+  DiagTree own;
+  if (!given) {
+    own.insert(to.tris.begin(), to.tris.end());
+    own.accelerate_distance_queries();
+  }
+  const DiagTree& tree = given ? *given : own;
+  Worst w;
+  for (size_t i = 0; i < from.tris.size(); ++i) {
+    const K::Triangle_3& t = from.tris[i];
+    double longest = 0;
+    for (int k = 0; k < 3; ++k)
+      longest = std::max(longest, std::sqrt(CGAL::squared_distance(t[k], t[(k + 1) % 3])));
+    const int n = std::max(1, std::min(200, int(std::ceil(longest / spacing))));
+    for (int a = 0; a <= n; ++a)
+      for (int b = 0; a + b <= n; ++b) {
+        const double u = double(a) / n, v = double(b) / n;
+        const K::Point_3 p = t[0] + u * (t[1] - t[0]) + v * (t[2] - t[0]);
+        const auto [q, prim] = tree.closest_point_and_primitive(p);
+        const double d = std::sqrt(CGAL::squared_distance(p, q));
+        if (d > w.d) {
+          w.d = d, w.at = p, w.nearest = q, w.from_face = from.face[i];
+          w.to_face = to.face[size_t(prim - to.tris.begin())];
+        }
+      }
+  }
+  return w;
+}
+
+int run_worst(const std::string& dir, const std::string& file, int permille) {
+  const Mesh in = test_meshes::read_off(dir + "/" + file);
+  const size_t target = std::max<size_t>(1, in.face_count() * size_t(permille) / 1000);
+  RepairSettings lenient;
+  lenient.max_nonmanifold_fraction = 1.0;
+  const RepairedMesh repaired = repair_mesh(in, lenient);
+  DecimationSettings s;
+  s.target_faces = target;
+  if (const char* penalty = std::getenv("THICKET_MESHLOD_ASPECT_PENALTY"))
+    s.aspect_penalty = std::strtod(penalty, nullptr);
+  const detail::CollapseRun run = detail::run_collapses(repaired.mesh, s, target, true);
+  Mesh out;  // the run's output, vertex indices kept
+  out.positions = run.positions;
+  for (size_t f = 0; f < run.face_alive.size(); ++f)
+    if (run.face_alive[f])
+      for (int k = 0; k < 3; ++k) out.indices.push_back(run.corners[3 * f + k]);
+  const Sampled a = soup_of(in), b = soup_of(out), c = soup_of(cgal_garland_heckbert(in, target));
+  double area = 0;
+  for (const auto& t : a.tris) area += std::sqrt(t.squared_area());
+  const double spacing = std::sqrt(area / 1e5);
+  const MeshError e = measure_error(in, out);
+  const double diag = e.diagonal;
+  // The last collapse that placed each vertex, and each vertex's position history.
+  std::vector<long> last(run.positions.size() / 3, -1);
+  std::vector<int> merged(last.size(), 1);
+  for (size_t i = 0; i < run.collapses.size(); ++i) {
+    last[run.collapses[i].kept] = long(i);
+    merged[run.collapses[i].kept] += merged[run.collapses[i].removed];
+  }
+  DiagTree in_tree(a.tris.begin(), a.tris.end());
+  in_tree.accelerate_distance_queries();
+  auto describe = [&](const char* what, const Worst& w, bool forward) {
+    std::printf("  %s: %.4e of the diagonal at (%.4g %.4g %.4g), nearest (%.4g %.4g %.4g)\n", what,
+                w.d / diag, w.at.x(), w.at.y(), w.at.z(), w.nearest.x(), w.nearest.y(),
+                w.nearest.z());
+    const size_t face = forward ? w.to_face : w.from_face;
+    // out.indices are packed: face index -> its corners.
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = out.indices[3 * face + k];
+      const K::Point_3 p(run.positions[3 * v], run.positions[3 * v + 1], run.positions[3 * v + 2]);
+      const double d = std::sqrt(in_tree.squared_distance(p));
+      if (last[v] < 0) {
+        std::printf("    vertex %u: never moved, distance %.3e\n", v, d / diag);
+        continue;
+      }
+      const detail::Collapse& col = run.collapses[size_t(last[v])];
+      std::printf("    vertex %u: %d input vertices, distance %.3e; last placed by collapse %ld of "
+                  "%zu, sqrt(cost) %.3e\n",
+                  v, merged[v], d / diag, last[v], run.collapses.size(), std::sqrt(col.cost) / diag);
+    }
+  };
+  std::printf("%s at %.1f %% (%zu faces): meshlod %zu faces, Hausdorff %.4e\n", file.c_str(),
+              permille / 10.0, target, out.face_count(), e.hausdorff);
+  describe("input -> meshlod", farthest(a, b, spacing), true);
+  describe("meshlod -> input", farthest(b, a, spacing), false);
+  const Worst cf = farthest(a, c, spacing), cb = farthest(c, a, spacing);
+  std::printf("  CGAL GH: input -> output %.4e at (%.4g %.4g %.4g), output -> input %.4e at "
+              "(%.4g %.4g %.4g)\n",
+              cf.d / diag, cf.at.x(), cf.at.y(), cf.at.z(), cb.d / diag, cb.at.x(), cb.at.y(),
+              cb.at.z());
+  // The output faces farthest from the input (output -> input), with their shape.
+  auto top_faces = [&](const char* who, const Mesh& m, const Sampled& sm) {
+    std::vector<std::pair<double, size_t>> fd;
+    for (size_t i = 0; i < sm.tris.size(); ++i) {
+      Sampled one;
+      one.tris = {sm.tris[i]};
+      one.face = {sm.face[i]};
+      const Worst w = farthest(one, a, spacing, &in_tree);
+      fd.push_back({w.d, i});
+    }
+    std::sort(fd.rbegin(), fd.rend());
+    std::printf("  %s: output faces farthest from the input:\n", who);
+    for (size_t j = 0; j < std::min<size_t>(6, fd.size()); ++j) {
+      const K::Triangle_3& t = sm.tris[fd[j].second];
+      double l[3];
+      for (int k = 0; k < 3; ++k) l[k] = std::sqrt(CGAL::squared_distance(t[k], t[(k + 1) % 3]));
+      const double longest = std::max({l[0], l[1], l[2]});
+      const double aspect_ratio = longest * longest / (2 * std::sqrt(t.squared_area()));
+      std::printf("    face %zu: %.3e, longest edge %.3e, aspect %.1f", sm.face[fd[j].second],
+                  fd[j].first / diag, longest / diag, aspect_ratio);
+      if (&m == &out) {
+        long latest = -1;
+        for (int k = 0; k < 3; ++k) latest = std::max(latest, last[out.indices[3 * sm.face[fd[j].second] + k]]);
+        std::printf(", shaped by collapse %ld (sqrt cost %.3e)", latest,
+                    latest >= 0 ? std::sqrt(run.collapses[size_t(latest)].cost) / diag : 0.0);
+      }
+      std::printf("\n");
+    }
+  };
+  top_faces("meshlod", out, b);
+  const Mesh cgal_out = cgal_garland_heckbert(in, target);
+  top_faces("CGAL GH", cgal_out, c);
+  // How the quadric cost of the collapses compares with the real distance of the vertex they
+  // place, over the whole run: the ratio distance / sqrt(cost) of the final vertices.
+  std::vector<double> ratio;
+  double worst_ratio = 0;
+  uint32_t worst_v = 0;
+  for (size_t v = 0; v < last.size(); ++v) {
+    if (!run.vertex_alive[v] || last[v] < 0) continue;
+    const K::Point_3 p(run.positions[3 * v], run.positions[3 * v + 1], run.positions[3 * v + 2]);
+    const double d = std::sqrt(in_tree.squared_distance(p));
+    const double q = std::sqrt(run.collapses[size_t(last[v])].cost);
+    if (q > 0) ratio.push_back(d / q);
+    if (d / diag > 0.5 * e.hausdorff && (q == 0 || d / q > worst_ratio))
+      worst_ratio = q > 0 ? d / q : 1e9, worst_v = uint32_t(v);
+  }
+  std::printf("  vertex distance / sqrt(last cost): median %.3f over %zu moved vertices; among "
+              "vertices farther than half the Hausdorff distance the largest is %.3f (vertex %u)\n",
+              median(ratio), ratio.size(), worst_ratio, worst_v);
+  return 0;
+}
+
 // "a,b,c" -> {"a", "b", "c"}
 std::vector<std::string> split_list(const std::string& list) {
   std::vector<std::string> out;
@@ -474,6 +655,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     return run_one_off(dir, argv[2]);
+  }
+  if (argc > 3 && std::string(argv[1]) == "--worst") {
+    if (dir.empty()) return 1;
+    for (int i = 2; i + 1 < argc; i += 2) run_worst(dir, argv[i], std::atoi(argv[i + 1]));
+    return 0;
   }
   if (breadth) {
     if (dir.empty()) {
