@@ -19,11 +19,13 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "meshlod/fan_distance.h"
 #include "meshlod/input_surface.h"
 #include "meshlod/om_mesh.h"
 #include "meshlod/quadric.h"
@@ -59,6 +61,7 @@ class Engine {
                    ? std::cos(s.max_normal_deviation_degrees * kPi / 180.0)
                    : -2.0;  // below any cosine: no check
     add_quadrics();
+    if (s_.distance_hold > 0) capture_input();
     lock_vertices(mesh);
     queue_every_edge();
   }
@@ -74,6 +77,24 @@ class Engine {
       if (om_.status(eh).deleted()) continue;
       HH hh;
       const Veto veto = try_edge(eh, target_[c.edge], hh);
+      if (veto == Veto::none && distance_ && !held_[c.edge]) {
+        // The distance hold (DecimationSettings::distance_hold): a collapse whose new faces lie
+        // much farther from the input than any collapse's so far goes back into the queue once,
+        // at kHoldPenalty times its cost, so that collapses cheaper than that which keep the
+        // surface closer come first; when it comes off again it is taken (and a change around
+        // the edge measures it afresh).
+        const double d = fan_distance(hh, target_[c.edge]);
+        if (d > floor_ && d > s_.distance_hold * max_distance_) {
+          held_[c.edge] = 1;
+          held_distance_[c.edge] = d;
+          heap_.push(Candidate{c.cost * kHoldPenalty, c.edge, ++stamp_[c.edge]});
+          continue;
+        }
+        max_distance_ = std::max(max_distance_, d);
+      } else if (veto == Veto::none && held_[c.edge]) {
+        max_distance_ = std::max(max_distance_, held_distance_[c.edge]);
+        ++held_collapses_;
+      }
       if (veto == Veto::none) {
         fallback_collapses_ += fallback_[c.edge] > 0;
         inherited_overlaps_ += inherited_;
@@ -130,6 +151,7 @@ class Engine {
     r.fallback_collapses = fallback_collapses_;
     r.inherited_overlaps = inherited_overlaps_;
     r.deferred_collapses = deferred_collapses_;
+    r.held_collapses = held_collapses_;
     return r;
   }
 
@@ -271,6 +293,8 @@ class Engine {
     blocked_.assign(ne, 0);
     fallback_.assign(ne, 0);
     deferred_.assign(ne, 0);
+    held_.assign(ne, 0);
+    held_distance_.assign(ne, 0.0);
     cost_.assign(ne, 0.0);
     target_.assign(ne, Vec3(0.0));
     remove_from_.assign(ne, 0);
@@ -331,6 +355,7 @@ class Engine {
     out.cost = std::max(0.0, q(x));
     cost_[e] = out.cost;
     deferred_[e] = 0;
+    held_[e] = 0;
     out.edge = e;
     out.stamp = stamp_[e];
     return true;
@@ -384,6 +409,7 @@ class Engine {
     remove_from_[e] = uint8_t(ba != bb ? (ba ? 1 : 0) : (k == 1 ? 1 : 0));
     cost_[e] = std::max(cost, vetoed_cost);
     deferred_[e] = 0;  // a new position: the aspect-ratio limit applies to it afresh
+    held_[e] = 0;
     heap_.push(Candidate{cost_[e], uint32_t(e), ++stamp_[e]});
     return true;
   }
@@ -457,6 +483,75 @@ class Engine {
     if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x, sliver))
       return Veto::intersection;
     return Veto::none;
+  }
+
+  // The input surface for the distance hold, and its scale.
+  void capture_input() {
+    std::vector<Vec3> points(om_.n_vertices());
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (size_t v = 0; v < points.size(); ++v) {
+      points[v] = om_.point(VH(int(v)));
+      lo.minimize(points[v]), hi.maximize(points[v]);
+    }
+    distance_ = std::make_unique<detail::InputDistance>(points, corners_);
+    floor_ = points.empty() ? 0.0 : kDistanceFloor * (hi - lo).norm();
+  }
+
+  // How far the faces the collapse of hh into x makes lie from the input surface: the largest
+  // distance of a few points of each (x, and the thirds of the fan's faces that move with it)
+  // from the input faces around the input vertices merged into the fan's corners. Only a
+  // distance above max_distance_ is needed exactly (it is what the hold compares and the
+  // running maximum keeps); below it, max_distance_ is returned, which lets most points stop at
+  // the first input face within it.
+  double fan_distance(HH hh, const Vec3& x) {
+    const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
+    const FH fl = om_.face_handle(hh), fr = om_.face_handle(om_.opposite_halfedge_handle(hh));
+    const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
+    samples_.clear();
+    samples_.push_back(x);
+    for (const VH v : {v0, v1})
+      for (const HH h : om_.voh_range(v)) {
+        const FH fh = om_.face_handle(h);
+        if (!fh.is_valid() || fh == fl || fh == fr) continue;
+        // The face (v, a, b) becomes (x, a, b): the thirds of edge x a and its centre; those of
+        // edge x b are the next face's x a, unless that edge is on the boundary.
+        const HH next = om_.next_halfedge_handle(h);
+        const Vec3 a = om_.point(om_.to_vertex_handle(h)), b = om_.point(om_.to_vertex_handle(next));
+        samples_.push_back((2.0 * x + a) / 3.0);
+        samples_.push_back((x + 2.0 * a) / 3.0);
+        samples_.push_back((x + a + b) / 3.0);
+        if (om_.is_boundary(om_.opposite_halfedge_handle(om_.next_halfedge_handle(next)))) {
+          samples_.push_back((2.0 * x + b) / 3.0);
+          samples_.push_back((x + 2.0 * b) / 3.0);
+        }
+      }
+    // First the input faces around the input vertices merged into v0 and v1: most points lie
+    // within max_distance_ of one of them, which settles them.
+    const double enough = max_distance_ * max_distance_;
+    distance_->start();
+    distance_->add(i0);
+    distance_->add(i1);
+    open_.clear();
+    for (const Vec3& p : samples_) {
+      const double d2 = distance_->nearest(p, 0, distance_->patch_size(),
+                                           std::numeric_limits<double>::max(), enough);
+      if (d2 > enough) open_.push_back({p, d2});
+    }
+    if (open_.empty()) return max_distance_;
+    // Then those around the fan's other corners, for the points still farther than that.
+    const size_t first = distance_->patch_size();
+    ++vertex_stamp_;
+    vertex_visit_[i0] = vertex_visit_[i1] = vertex_stamp_;
+    for (const VH v : {v0, v1})
+      for (const VH w : om_.vv_range(v))
+        if (vertex_visit_[size_t(w.idx())] != vertex_stamp_) {
+          vertex_visit_[size_t(w.idx())] = vertex_stamp_;
+          distance_->add(uint32_t(w.idx()));
+        }
+    double worst = enough;
+    for (const auto& [p, d2] : open_)
+      worst = std::max(worst, distance_->nearest(p, first, distance_->patch_size(), d2, worst));
+    return std::sqrt(worst);
   }
 
   // The cumulative half of the normal limit (DecimationSettings::max_normal_deviation_degrees):
@@ -651,6 +746,7 @@ class Engine {
       for (int k = 0; k < 3; ++k) positions_[3 * i1 + k] = static_cast<float>(x[k] + centre_[k]);
     quadric_[i1] += quadric_[i0];
     surface_normal_[i1] += surface_normal_[i0];
+    if (distance_) distance_->merge(i0, i1);
     // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
     // changed shape, so collapses vetoed there may have become legal.
     for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
@@ -703,6 +799,20 @@ class Engine {
   // (the aspect-ratio limit no longer applies to it); cost_ its quadric cost before that.
   std::vector<uint8_t> deferred_;
   std::vector<double> cost_;
+  // The distance hold: per edge, held_ 1 once its collapse has gone back into the queue at
+  // kHoldPenalty times its cost, with the distance measured then; the largest distance of the
+  // collapses taken; distances below floor_ (kDistanceFloor of the diagonal) are never held.
+  // (1e-5: far below any error a decimation to a visible level makes, so that the first
+  // collapses of a flat region, where the largest distance so far is 0, are not all held.)
+  static constexpr double kHoldPenalty = 2.0;
+  static constexpr double kDistanceFloor = 1e-5;
+  std::unique_ptr<detail::InputDistance> distance_;
+  std::vector<uint8_t> held_;
+  std::vector<double> held_distance_;
+  double max_distance_ = 0, floor_ = 0;
+  size_t held_collapses_ = 0;
+  std::vector<Vec3> samples_;
+  std::vector<std::pair<Vec3, double>> open_;
   std::vector<Vec3> target_;
   Heap heap_;
   detail::CollapseRun run_;
@@ -768,6 +878,7 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
   result.fallback_collapses = run.fallback_collapses;
   result.inherited_overlaps = run.inherited_overlaps;
   result.deferred_collapses = run.deferred_collapses;
+  result.held_collapses = run.held_collapses;
 }
 
 }  // namespace detail

@@ -44,7 +44,7 @@ struct CollapseRun {
   size_t seam_vertices = 0;  // vertices locked by DecimationSettings::lock_seams
   // As in DecimationResult (for the target given to run_collapses).
   std::string stopped_because;
-  size_t fallback_collapses = 0, inherited_overlaps = 0, deferred_collapses = 0;
+  size_t fallback_collapses = 0, inherited_overlaps = 0, deferred_collapses = 0, held_collapses = 0;
 };
 
 // Runs quadric collapses with optimal placement on `mesh`, which must be a repair_mesh output

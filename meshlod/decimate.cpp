@@ -160,6 +160,9 @@ void validate_settings(const DecimationSettings& s) {
     throw std::invalid_argument("thicket::meshlod::decimate: aspect_penalty = " +
                                 std::to_string(s.aspect_penalty) +
                                 " must be >= 1 (INFINITY: the aspect-ratio limit refuses)");
+  if (!(s.distance_hold == 0.0 || (s.distance_hold >= 1.0 && std::isfinite(s.distance_hold))))
+    throw std::invalid_argument("thicket::meshlod::decimate: distance_hold = " +
+                                std::to_string(s.distance_hold) + " must be 0 (off) or in [1, inf)");
   if (!(s.boundary_weight > 0.0 && std::isfinite(s.boundary_weight)))
     throw std::invalid_argument("thicket::meshlod::decimate: boundary_weight = " +
                                 std::to_string(s.boundary_weight) + " must be finite and > 0");

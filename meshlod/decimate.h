@@ -109,6 +109,19 @@ struct DecimationSettings {
   // does not count (DecimationResult::inherited_overlaps): it creates no intersection the input
   // did not have, and counting it froze the neighbourhood of every intersection in the input.
   bool prevent_local_intersections = true;
+  // Placement::optimal only: the distance hold. Each collapse the other rules allow is measured
+  // against the input surface: the largest distance from a few points of its new faces (the
+  // kept vertex and the thirds of the fan's faces) to the input faces under them. A collapse
+  // farther than this many times the largest distance of the collapses taken so far goes back
+  // into the queue once, at twice its quadric cost, and is taken when it comes off again. The
+  // quadric cost measures the kept vertex against its planes, not the new faces against the
+  // surface: a fan can cut across a curved region with its corners on the surface. Near the end
+  // of a decimation, where costs are close together, one such collapse set the Hausdorff
+  // distance alone (CGAL's turbine.off at 10 % of the faces: 1.34x CGAL Garland-Heckbert's,
+  // with every other face within 1.0x; bull.off at 2 %: 1.34x); held back, cheaper collapses
+  // that keep the surface closer come first (1.00x and 1.03x, bench/meshlod.md). 0 = off;
+  // otherwise >= 1. Costs ~X % of the decimation time.
+  double distance_hold = 1.25;
 };
 
 struct DecimationResult {
@@ -138,6 +151,9 @@ struct DecimationResult {
   // Placement::optimal: collapses taken beyond max_aspect_ratio after their deferral
   // (DecimationSettings::aspect_penalty), which made slivers.
   size_t deferred_collapses = 0;
+  // Placement::optimal: collapses taken after the distance hold sent them back once
+  // (DecimationSettings::distance_hold).
+  size_t held_collapses = 0;
 };
 
 // Decimates `mesh` to at most settings.target_faces faces, unless the constraints (normal flips,

@@ -26,8 +26,9 @@ constexpr uint32_t kFormatVersion = 3;
 // settings would record another collapse sequence. 2: boundary_weight, fallback placements,
 // inherited overlaps, no seams without attributes (issue 21); 3: the cumulative normal limit
 // against the surface a face stands for (collapse_engine.cpp, drifts()); 4: the aspect-ratio limit
-// defers (DecimationSettings::aspect_penalty), positions rounded to float when chosen.
-constexpr uint32_t kEngineRevision = 4;
+// defers (DecimationSettings::aspect_penalty), positions rounded to float when chosen; 5: the
+// distance hold (DecimationSettings::distance_hold).
+constexpr uint32_t kEngineRevision = 5;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 
@@ -69,6 +70,7 @@ uint64_t progressive_fingerprint(const Mesh& mesh, const ProgressiveSettings& se
   f.value(uint8_t(d.prevent_local_intersections));
   f.value(uint8_t(d.lock_seams));
   f.value(d.boundary_weight);
+  f.value(d.distance_hold);
   f.value(uint8_t(settings.measure_errors));
   // The collapse rules themselves: a cache recorded by an engine with other rules (before
   // fallback placements, inherited overlaps and attribute-free seams) is stale.

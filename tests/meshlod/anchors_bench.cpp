@@ -656,6 +656,16 @@ int main(int argc, char** argv) {
     }
     return run_one_off(dir, argv[2]);
   }
+  if (argc > 3 && std::string(argv[1]) == "--cpu") {
+    // --cpu MESH PERMILLE ...: meshlod's CPU time per call (best of 3), nothing else.
+    for (int i = 2; i + 1 < argc; i += 2) {
+      const Mesh in = test_meshes::read_off(dir + "/" + argv[i]);
+      const size_t target = std::max<size_t>(1, in.face_count() * size_t(std::atoi(argv[i + 1])) / 1000);
+      const Timing t = best_of_3([&] { meshlod_with(in, target, Placement::optimal); }, false);
+      std::printf("%s %s: %.1f ms CPU\n", argv[i], argv[i + 1], t.cpu_ms);
+    }
+    return 0;
+  }
   if (argc > 3 && std::string(argv[1]) == "--worst") {
     if (dir.empty()) return 1;
     for (int i = 2; i + 1 < argc; i += 2) run_worst(dir, argv[i], std::atoi(argv[i + 1]));
