@@ -16,6 +16,7 @@
 #include "meshlod/collapse_engine.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -49,6 +50,14 @@ using detail::VH;
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The distance hold's two directions, each with its own running maximum: the new fan's points
+// from the input (`out`) and the input vertices merged into the collapsed edge from the new fan
+// (`in`).
+struct Distances {
+  double out = 0, in = 0;
+  void raise(const Distances& d) { out = std::max(out, d.out), in = std::max(in, d.in); }
+};
+
 class Engine {
  public:
   Engine(const Mesh& mesh, const DecimationSettings& s, bool record) : s_(s), record_(record) {
@@ -77,22 +86,23 @@ class Engine {
       if (om_.status(eh).deleted()) continue;
       HH hh;
       const Veto veto = try_edge(eh, target_[c.edge], hh);
-      if (veto == Veto::none && distance_ && !held_[c.edge]) {
+      if (veto == Veto::none && distance_ && !held_[c.edge] && stands_for(eh) >= kMeasuredFrom) {
         // The distance hold (DecimationSettings::distance_hold): a collapse whose new faces lie
         // much farther from the input than any collapse's so far goes back into the queue once,
         // at kHoldPenalty times its cost, so that collapses cheaper than that which keep the
         // surface closer come first; when it comes off again it is taken (and a change around
         // the edge measures it afresh).
-        const double d = fan_distance(hh, target_[c.edge]);
-        if (d > floor_ && d > s_.distance_hold * max_distance_) {
+        const Distances d = fan_distance(hh, target_[c.edge]);
+        if ((d.out > floor_ && d.out > s_.distance_hold * max_distance_.out) ||
+            (d.in > floor_ && d.in > s_.distance_hold * max_distance_.in)) {
           held_[c.edge] = 1;
           held_distance_[c.edge] = d;
           heap_.push(Candidate{c.cost * kHoldPenalty, c.edge, ++stamp_[c.edge]});
           continue;
         }
-        max_distance_ = std::max(max_distance_, d);
+        max_distance_.raise(d);
       } else if (veto == Veto::none && held_[c.edge]) {
-        max_distance_ = std::max(max_distance_, held_distance_[c.edge]);
+        max_distance_.raise(held_distance_[c.edge]);
         ++held_collapses_;
       }
       if (veto == Veto::none) {
@@ -294,7 +304,7 @@ class Engine {
     fallback_.assign(ne, 0);
     deferred_.assign(ne, 0);
     held_.assign(ne, 0);
-    held_distance_.assign(ne, 0.0);
+    held_distance_.assign(ne, Distances());
     cost_.assign(ne, 0.0);
     target_.assign(ne, Vec3(0.0));
     remove_from_.assign(ne, 0);
@@ -494,6 +504,7 @@ class Engine {
       lo.minimize(points[v]), hi.maximize(points[v]);
     }
     distance_ = std::make_unique<detail::InputDistance>(points, corners_);
+    stands_.assign(points.size(), 1);
     floor_ = points.empty() ? 0.0 : kDistanceFloor * (hi - lo).norm();
   }
 
@@ -503,12 +514,13 @@ class Engine {
   // distance above max_distance_ is needed exactly (it is what the hold compares and the
   // running maximum keeps); below it, max_distance_ is returned, which lets most points stop at
   // the first input face within it.
-  double fan_distance(HH hh, const Vec3& x) {
+  Distances fan_distance(HH hh, const Vec3& x) {
     const VH v0 = om_.from_vertex_handle(hh), v1 = om_.to_vertex_handle(hh);
     const FH fl = om_.face_handle(hh), fr = om_.face_handle(om_.opposite_halfedge_handle(hh));
     const uint32_t i0 = uint32_t(v0.idx()), i1 = uint32_t(v1.idx());
     samples_.clear();
     samples_.push_back(x);
+    fan_faces_.clear();
     for (const VH v : {v0, v1})
       for (const HH h : om_.voh_range(v)) {
         const FH fh = om_.face_handle(h);
@@ -517,6 +529,7 @@ class Engine {
         // edge x b are the next face's x a, unless that edge is on the boundary.
         const HH next = om_.next_halfedge_handle(h);
         const Vec3 a = om_.point(om_.to_vertex_handle(h)), b = om_.point(om_.to_vertex_handle(next));
+        if (((a - x) % (b - x)).sqrnorm() > 0) fan_faces_.push_back({x, a, b});
         samples_.push_back((2.0 * x + a) / 3.0);
         samples_.push_back((x + 2.0 * a) / 3.0);
         samples_.push_back((x + a + b) / 3.0);
@@ -525,9 +538,26 @@ class Engine {
           samples_.push_back((x + 2.0 * b) / 3.0);
         }
       }
-    // First the input faces around the input vertices merged into v0 and v1: most points lie
-    // within max_distance_ of one of them, which settles them.
-    const double enough = max_distance_ * max_distance_;
+    // The other direction first: the input vertices merged into v0 and v1 against the new fan
+    // (a fan that stays on the surface can still leave a protrusion of the input behind).
+    double worst = max_distance_.in * max_distance_.in;
+    for (const uint32_t v : {i0, i1})
+      distance_->for_each_merged(v, [&](const Vec3& p) {
+        double best = std::numeric_limits<double>::max();
+        for (size_t k = 0; k < fan_faces_.size() && best > worst; ++k) {
+          double w[3];
+          const std::array<Vec3, 3>& t = fan_faces_[k];
+          best = std::min(best, detail::closest_on_triangle(p, t[0], t[1], t[2], w));
+        }
+        if (!fan_faces_.empty()) worst = std::max(worst, best);
+      });
+    // Then the fan's points against the input faces around the input vertices merged into v0
+    // and v1: most points lie within the largest distance so far of one of them, which settles
+    // them.
+    Distances d;
+    d.in = std::sqrt(worst);
+    worst = max_distance_.out * max_distance_.out;
+    const double enough = worst;
     distance_->start();
     distance_->add(i0);
     distance_->add(i1);
@@ -537,7 +567,8 @@ class Engine {
                                            std::numeric_limits<double>::max(), enough);
       if (d2 > enough) open_.push_back({p, d2});
     }
-    if (open_.empty()) return max_distance_;
+    d.out = std::sqrt(worst);
+    if (open_.empty()) return d;
     // Then those around the fan's other corners, for the points still farther than that.
     const size_t first = distance_->patch_size();
     ++vertex_stamp_;
@@ -548,10 +579,10 @@ class Engine {
           vertex_visit_[size_t(w.idx())] = vertex_stamp_;
           distance_->add(uint32_t(w.idx()));
         }
-    double worst = enough;
     for (const auto& [p, d2] : open_)
       worst = std::max(worst, distance_->nearest(p, first, distance_->patch_size(), d2, worst));
-    return std::sqrt(worst);
+    d.out = std::sqrt(worst);
+    return d;
   }
 
   // The cumulative half of the normal limit (DecimationSettings::max_normal_deviation_degrees):
@@ -746,7 +777,10 @@ class Engine {
       for (int k = 0; k < 3; ++k) positions_[3 * i1 + k] = static_cast<float>(x[k] + centre_[k]);
     quadric_[i1] += quadric_[i0];
     surface_normal_[i1] += surface_normal_[i0];
-    if (distance_) distance_->merge(i0, i1);
+    if (distance_) {
+      distance_->merge(i0, i1);
+      stands_[i1] += stands_[i0];
+    }
     // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
     // changed shape, so collapses vetoed there may have become legal.
     for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
@@ -808,10 +842,24 @@ class Engine {
   static constexpr double kDistanceFloor = 1e-5;
   std::unique_ptr<detail::InputDistance> distance_;
   std::vector<uint8_t> held_;
-  std::vector<double> held_distance_;
-  double max_distance_ = 0, floor_ = 0;
+  std::vector<Distances> held_distance_;
+  Distances max_distance_;
+  double floor_ = 0;
   size_t held_collapses_ = 0;
+  // Collapses whose two ends stand for fewer input vertices than this together are not
+  // measured: at the input's own resolution the new fan's faces lie over the input faces whose
+  // planes the kept vertex's quadric holds, so the cost measures them; measuring every collapse
+  // cost ~50 % of the decimation time (bunny00.off at 10 %), from 4 on ~25 % (from 8, the
+  // largest distance so far is measured too late to catch turbine.off's collapse at 10 %).
+  static constexpr uint32_t kMeasuredFrom = 4;
+  std::vector<uint32_t> stands_;  // how many input vertices each vertex stands for
+  uint32_t stands_for(EH eh) const {
+    const HH h = om_.halfedge_handle(eh, 0);
+    return stands_[size_t(om_.from_vertex_handle(h).idx())] +
+           stands_[size_t(om_.to_vertex_handle(h).idx())];
+  }
   std::vector<Vec3> samples_;
+  std::vector<std::array<Vec3, 3>> fan_faces_;
   std::vector<std::pair<Vec3, double>> open_;
   std::vector<Vec3> target_;
   Heap heap_;

@@ -3,26 +3,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "meshlod/triangle_geometry.h"
 
 namespace thicket::meshlod::detail {
 
 namespace {
-constexpr uint32_t kEnd = 0xffffffffu;
+Vec3 to_float(const Vec3& p) { return Vec3(float(p[0]), float(p[1]), float(p[2])); }
+Vec3 point(const float* p) { return Vec3(p[0], p[1], p[2]); }
 }
 
 InputDistance::InputDistance(const std::vector<Vec3>& points, const std::vector<uint32_t>& corners) {
   const size_t nv = points.size(), nf = corners.size() / 3;
+  points_ = points;
   faces_.resize(nf);
-  usable_.assign(nf, 0);
   for (size_t f = 0; f < nf; ++f) {
     Face& t = faces_[f];
-    t.a = points[corners[3 * f]], t.b = points[corners[3 * f + 1]], t.c = points[corners[3 * f + 2]];
-    t.centre = (t.a + t.b + t.c) / 3.0;
-    t.radius = std::sqrt(std::max(
-        {(t.a - t.centre).sqrnorm(), (t.b - t.centre).sqrnorm(), (t.c - t.centre).sqrnorm()}));
-    usable_[f] = ((t.b - t.a) % (t.c - t.a)).sqrnorm() > 0;  // closest_on_triangle needs an area
+    const Vec3 a = to_float(points[corners[3 * f]]), b = to_float(points[corners[3 * f + 1]]),
+               c = to_float(points[corners[3 * f + 2]]);
+    const Vec3 centre = (a + b + c) / 3.0;
+    for (int k = 0; k < 3; ++k)
+      t.a[k] = float(a[k]), t.b[k] = float(b[k]), t.c[k] = float(c[k]), t.centre[k] = float(centre[k]);
+    // Rounded up, so that the sphere holds the float triangle.
+    t.radius = std::nextafter(float(std::sqrt(std::max({(a - centre).sqrnorm(), (b - centre).sqrnorm(),
+                                                        (c - centre).sqrnorm()}))),
+                              std::numeric_limits<float>::max());
+    if (!(((b - a) % (c - a)).sqrnorm() > 0)) t.radius = -1;  // closest_on_triangle needs an area
   }
   face_begin_.assign(nv + 1, 0);
   for (const uint32_t v : corners) ++face_begin_[v + 1];
@@ -54,7 +61,7 @@ void InputDistance::add(uint32_t v) {
       const uint32_t g = faces_of_[i];
       if (stamp_[g] == current_) continue;
       stamp_[g] = current_;
-      if (usable_[g]) patch_.push_back(g);
+      if (faces_[g].radius >= 0) patch_.push_back(g);
     }
 }
 
@@ -69,9 +76,9 @@ double InputDistance::nearest(const Vec3& p, size_t begin, size_t end, double be
     const size_t i = j == 0 ? first : (j <= first - begin ? begin + j - 1 : begin + j);
     const Face& t = faces_[patch_[i]];
     const double bound = t.radius + reach;
-    if ((p - t.centre).sqrnorm() >= bound * bound) continue;  // the sphere is farther than best
+    if ((p - point(t.centre)).sqrnorm() >= bound * bound) continue;  // farther than best
     double w[3];
-    const double d2 = closest_on_triangle(p, t.a, t.b, t.c, w);
+    const double d2 = closest_on_triangle(p, point(t.a), point(t.b), point(t.c), w);
     if (d2 < best) best = d2, reach = std::sqrt(d2), hint_ = i;
   }
   return best;

@@ -31,17 +31,27 @@ class InputDistance {
   void add(uint32_t v);
   size_t patch_size() const { return patch_.size(); }
 
+  // Calls f(p) with the position of every input vertex merged into current vertex v.
+  template <class F>
+  void for_each_merged(uint32_t v, F&& f) const {
+    for (uint32_t u = v; u != kEnd; u = next_[u]) f(points_[u]);
+  }
+
   // The squared distance from p to the nearest of the patch's faces [begin, end), if below
   // `best` (else `best`); the search stops as soon as it is at or below `enough`.
   double nearest(const Vec3& p, size_t begin, size_t end, double best, double enough);
 
  private:
+  // In float, 52 bytes a face: the queries are bound by memory (the input's faces, visited in
+  // the order the merge lists give), and the distances they compare are far above float
+  // rounding of the centred coordinates.
   struct Face {
-    Vec3 a, b, c, centre;
-    double radius;  // of a sphere about centre holding the triangle
+    float a[3], b[3], c[3], centre[3];
+    float radius;  // of a sphere about centre holding the triangle; < 0: zero area, skipped
   };
+  static constexpr uint32_t kEnd = 0xffffffffu;
   std::vector<Face> faces_;
-  std::vector<uint8_t> usable_;  // non-zero area
+  std::vector<Vec3> points_;
   std::vector<uint32_t> face_begin_, faces_of_;  // each input vertex's faces
   std::vector<uint32_t> next_, tail_;            // merge lists: next_[u] after u, tail_[v] the last
   std::vector<uint32_t> stamp_;

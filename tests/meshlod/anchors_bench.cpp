@@ -153,6 +153,9 @@ Mesh meshlod_with(const Mesh& in, size_t target, Placement placement) {
   // comparison of deferring and refusing).
   if (const char* penalty = std::getenv("THICKET_MESHLOD_ASPECT_PENALTY"))
     s.aspect_penalty = std::strtod(penalty, nullptr);
+  // THICKET_MESHLOD_DISTANCE_HOLD=0: without the distance hold (bench/meshlod.md's before rows).
+  if (const char* hold = std::getenv("THICKET_MESHLOD_DISTANCE_HOLD"))
+    s.distance_hold = std::strtod(hold, nullptr);
   return decimate(in, s).mesh;
 }
 
@@ -468,6 +471,8 @@ int run_worst(const std::string& dir, const std::string& file, int permille) {
   s.target_faces = target;
   if (const char* penalty = std::getenv("THICKET_MESHLOD_ASPECT_PENALTY"))
     s.aspect_penalty = std::strtod(penalty, nullptr);
+  if (const char* hold = std::getenv("THICKET_MESHLOD_DISTANCE_HOLD"))
+    s.distance_hold = std::strtod(hold, nullptr);
   const detail::CollapseRun run = detail::run_collapses(repaired.mesh, s, target, true);
   Mesh out;  // the run's output, vertex indices kept
   out.positions = run.positions;
