@@ -667,7 +667,13 @@ int main(int argc, char** argv) {
       const Mesh in = test_meshes::read_off(dir + "/" + argv[i]);
       const size_t target = std::max<size_t>(1, in.face_count() * size_t(std::atoi(argv[i + 1])) / 1000);
       const Timing t = best_of_3([&] { meshlod_with(in, target, Placement::optimal); }, false);
-      std::printf("%s %s: %.1f ms CPU\n", argv[i], argv[i + 1], t.cpu_ms);
+      DecimationSettings s;
+      s.target_faces = target;
+      if (const char* hold = std::getenv("THICKET_MESHLOD_DISTANCE_HOLD"))
+        s.distance_hold = std::strtod(hold, nullptr);
+      const DecimationResult r = decimate(in, s);
+      std::printf("%s %s: %.1f ms CPU, %zu collapses taken after the distance hold\n", argv[i],
+                  argv[i + 1], t.cpu_ms, r.held_collapses);
     }
     return 0;
   }

@@ -170,10 +170,12 @@ struct BoundaryResult {
   double hole_area;          // worst relative change of a hole's area
 };
 
-BoundaryResult decimate_sheet(const Mesh& in, int holes, size_t target, double boundary_weight) {
+BoundaryResult decimate_sheet(const Mesh& in, int holes, size_t target, double boundary_weight,
+                              double distance_hold = DecimationSettings{}.distance_hold) {
   DecimationSettings s;
   s.target_faces = target;
   s.boundary_weight = boundary_weight;
+  s.distance_hold = distance_hold;
   const DecimationResult r = decimate(in, s);
   const MeshError e = measure_error(in, r.mesh);
   return {r.faces_after, boundary_segments(r.mesh).size(), e.hausdorff,
@@ -186,13 +188,23 @@ TEST(Boundary, HolesKeepTheirShapeWhileTheirEdgesAreDecimated) {
   const size_t boundary_in = boundary_segments(in).size();
   for (const double fraction : {0.1, 0.02}) {
     const size_t target = size_t(fraction * double(in.face_count()));
-    const BoundaryResult r = decimate_sheet(in, 5, target, DecimationSettings{}.boundary_weight);
-    const BoundaryResult weak = decimate_sheet(in, 5, target, 1.0);
-    for (const BoundaryResult* x : {&r, &weak})
+    // The boundary planes' weight alone is compared with the distance hold off in both runs
+    // (DecimationSettings::distance_hold, which measures the rims too: with it, weight 1 erodes
+    // them less); the defaults must keep the holes as well.
+    const BoundaryResult r = decimate_sheet(in, 5, target, DecimationSettings{}.boundary_weight, 0);
+    const BoundaryResult weak = decimate_sheet(in, 5, target, 1.0, 0);
+    const BoundaryResult defaults = decimate_sheet(in, 5, target, DecimationSettings{}.boundary_weight);
+    for (const BoundaryResult* x : {&r, &weak, &defaults})
       std::printf("sheet with 25 holes at %4.1f %%, boundary weight %s: %zu faces, boundary edges "
                   "%zu -> %zu, hausdorff surface %.3e boundary %.3e, worst hole area change %.3f\n",
-                  100 * fraction, x == &r ? "default" : "1", x->faces, boundary_in,
-                  x->boundary_edges, x->surface, x->boundary, x->hole_area);
+                  100 * fraction,
+                  x == &r ? "default, no distance hold" : x == &weak ? "1, no distance hold" : "default, distance hold",
+                  x->faces, boundary_in, x->boundary_edges, x->surface, x->boundary, x->hole_area);
+    EXPECT_LE(defaults.faces, target);
+    EXPECT_LT(defaults.boundary_edges, boundary_in * (fraction > 0.05 ? 6 : 2) / 10);
+    if (fraction > 0.05) {
+      EXPECT_LT(defaults.hole_area, 0.005);
+    }
     EXPECT_LE(r.faces, target);
     // Simplified, not frozen: fewer boundary edges in proportion to the faces' reduction
     // (measured 846 of 1,696 at 10 %, 178 at 2 %; lock_boundary would keep all 1,696).

@@ -218,12 +218,15 @@ Mesh uneven_thin_ring() {
 // Both runs refuse collapses beyond the aspect-ratio limit, as when this was measured: deferring
 // them (the default aspect_penalty) changes which collapses the normal limit meets, and the
 // ratios become 1.07 and 1.17 (Hausdorff 0.039 and 0.073 of the diagonal with the normal limit,
-// 0.036 and 0.046 when refusing), so this isolates the normal limit's rule.
+// 0.036 and 0.046 when refusing), so this isolates the normal limit's rule. The distance hold
+// (DecimationSettings::distance_hold) is off in both runs for the same reason (with it the
+// ratios are 1.13 and 1.16).
 TEST(Decimate, NormalLimitFollowsTheSurfaceACoarseFaceStandsFor) {
   const Mesh in = uneven_thin_ring();
   for (const size_t target : {size_t(64), size_t(16)}) {
     DecimationSettings refusing;
     refusing.aspect_penalty = INFINITY;
+    refusing.distance_hold = 0;
     const DecimationResult limited = decimate_to(in, target, refusing);
     DecimationSettings unlimited = refusing;
     unlimited.max_normal_deviation_degrees = 180.0;

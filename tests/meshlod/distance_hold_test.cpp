@@ -58,7 +58,7 @@ TEST(DistanceHold, KeepsCoarseLevelsCloserToTheSurface) {
                 in == &ground ? "terrain 101 x 101" : "rounded box", c.with_hold, c.held,
                 c.without_hold);
     EXPECT_GT(c.held, 0u);
-    // Measured: 0.62x (terrain) and 0.60x (rounded box).
+    // Measured: 0.62x (terrain) and 0.64x (rounded box).
     EXPECT_LT(c.with_hold, 0.75 * c.without_hold);
   }
 }
