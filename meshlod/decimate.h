@@ -110,17 +110,21 @@ struct DecimationSettings {
   // did not have, and counting it froze the neighbourhood of every intersection in the input.
   bool prevent_local_intersections = true;
   // Placement::optimal only: the distance hold. Each collapse the other rules allow is measured
-  // against the input surface: the largest distance from a few points of its new faces (the
-  // kept vertex and the thirds of the fan's faces) to the input faces under them. A collapse
-  // farther than this many times the largest distance of the collapses taken so far goes back
-  // into the queue once, at twice its quadric cost, and is taken when it comes off again. The
-  // quadric cost measures the kept vertex against its planes, not the new faces against the
-  // surface: a fan can cut across a curved region with its corners on the surface. Near the end
-  // of a decimation, where costs are close together, one such collapse set the Hausdorff
-  // distance alone (CGAL's turbine.off at 10 % of the faces: 1.34x CGAL Garland-Heckbert's,
-  // with every other face within 1.0x; bull.off at 2 %: 1.34x); held back, cheaper collapses
-  // that keep the surface closer come first (1.00x and 1.03x, bench/meshlod.md). 0 = off;
-  // otherwise >= 1. Costs ~X % of the decimation time.
+  // against the input surface, both ways: the largest distance from a few points of its new
+  // faces (the kept vertex and the thirds of the fan's faces) to the input faces under them,
+  // and from the input vertices merged into the collapsed edge to the new faces. A collapse
+  // farther, either way, than this many times the largest such distance of the collapses taken
+  // so far goes back into the queue once, at twice its quadric cost, and is taken when it comes
+  // off again. The quadric cost measures the kept vertex against the planes merged into it,
+  // not the new faces against the surface: a fan can cut across a curved region with its
+  // corners on the surface. Near the end of a decimation, where costs are close together, one
+  // such collapse set the Hausdorff distance alone (CGAL's turbine.off at 10 % of the faces:
+  // 1.34x CGAL Garland-Heckbert's, with every other face within CGAL's error; bull.off at 2 %:
+  // 1.34x); held back, collapses that keep the surface closer come first (1.00x and 1.03x;
+  // over 29 meshes of CGAL's data set the worst ratio at 10 % and 2 % went from 1.34x to 1.09x,
+  // bench/meshlod.md). Collapses whose ends stand for fewer than 4 input vertices together are
+  // not measured. Costs 25-38 % of the decimation time (CGAL's meshes over 40,000 faces, 10 %).
+  // 0 = off; otherwise >= 1.
   double distance_hold = 1.25;
 };
 
