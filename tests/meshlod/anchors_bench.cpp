@@ -6,6 +6,11 @@
 // are computed once on the last output, outside the timing. At the end a markdown table of all
 // rows is printed (bench/meshlod.md is that table).
 //
+// Other modes (bench/meshlod.md): --breadth (29 meshes, every method once), --one-off THICKET
+// (the command's total time), --worst MESH PERMILLE ... (where meshlod's largest distance lies
+// and which collapse put it there), --cpu MESH PERMILLE ... (meshlod's CPU time per call).
+// THICKET_MESHLOD_ASPECT_PENALTY and THICKET_MESHLOD_DISTANCE_HOLD override those settings.
+//
 // Needs THICKET_MESH_DIR = the CGAL data set's data/meshes folder (see bench/meshlod.md).
 // This is the benchmark's only CGAL translation unit.
 #include <CGAL/AABB_traits.h>
@@ -661,6 +666,11 @@ int main(int argc, char** argv) {
     }
     return run_one_off(dir, argv[2]);
   }
+  if (argc > 3 && (std::string(argv[1]) == "--cpu" || std::string(argv[1]) == "--worst") &&
+      dir.empty()) {
+    std::fprintf(stderr, "%s needs THICKET_MESH_DIR (see bench/meshlod.md)\n", argv[1]);
+    return 1;
+  }
   if (argc > 3 && std::string(argv[1]) == "--cpu") {
     // --cpu MESH PERMILLE ...: meshlod's CPU time per call (best of 3), nothing else.
     for (int i = 2; i + 1 < argc; i += 2) {
@@ -678,7 +688,6 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc > 3 && std::string(argv[1]) == "--worst") {
-    if (dir.empty()) return 1;
     for (int i = 2; i + 1 < argc; i += 2) run_worst(dir, argv[i], std::atoi(argv[i + 1]));
     return 0;
   }
