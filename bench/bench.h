@@ -135,7 +135,7 @@ struct BenchOptions {
   // (simplification.lambda_model).
   bool fidelity_footprint_lambda = false;
   // fidelity: the asset's measured silhouette factor on Eq 6 (simplification.coverage).
-  bool fidelity_coverage = false;
+  bool fidelity_coverage = true;
   // fidelity: smaller images get more samples per pixel, up to the largest image's samples in
   // all (FidelityConfig::equal_samples).
   bool fidelity_equal_samples = true;

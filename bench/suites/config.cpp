@@ -68,9 +68,10 @@ SceneDescription plant_scene(const SuiteConfig& c) {
   s.render.samples_per_axis = c.samples_per_axis;
   s.render.progress = false;  // the bench draws its own progress
   // The paper's corrections alone, as its figures and ablations (subset, area, area + contrast)
-  // were made: the escape weights, on by default in scenes, are measured for the kept set of the
-  // default corrections, and the fidelity suite measures what they change.
+  // were made: the escape weights and the silhouette factor, on by default in scenes, are what
+  // the fidelity suite measures.
   s.simplification.visibility_correction = false;
+  s.simplification.coverage = false;
   return s;
 }
 

@@ -682,7 +682,10 @@ void fidelity(Runner& run, const BenchOptions& options) {
     command += " --assets " + list;
   }
   if (config.footprint_lambda) command += " --lambda-model footprint";
-  if (config.coverage) command += " --coverage on";
+  // The default follows --visibility-correction.
+  if (config.coverage != config.visibility_correction) {
+    command += config.coverage ? " --coverage on" : " --coverage off";
+  }
   if (!config.equal_samples) command += " --equal-samples off";
   std::string summary = fidelity_summary(cells, config, command);
   summary += "Run time: " + format("%.0f", seconds_since(start)) + " s.\n\n";

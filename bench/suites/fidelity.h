@@ -40,7 +40,7 @@ struct FidelityConfig {
   bool visibility_correction = true;  // SimplificationSettings::visibility_correction
   bool visibility_correction_curves = false;  // and ::visibility_correction_curves
   bool footprint_lambda = false;  // SimplificationSettings::lambda_model footprint, not linear
-  bool coverage = false;          // SimplificationSettings::coverage (Eq 6's measured r)
+  bool coverage = true;           // SimplificationSettings::coverage (the silhouette factor)
   // Images smaller than the largest (max_height rows) get more samples per pixel, up to as many
   // samples in all as the largest has at samples_per_axis (and at most max_samples_per_axis):
   // a far object covers tens of pixels, where 64 spp leave several % of sampling noise in its

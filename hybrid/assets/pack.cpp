@@ -90,7 +90,8 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
   // Cards are probed through their alpha mask, as the renderer sees them.
   if (settings.escape_weights) {
     result.statistics.escape_weights = measure_escape_weights(
-        prioritized, result.statistics, frame_simplify_settings(SimplificationSettings{}), {},
+        prioritized, result.statistics,
+        frame_simplify_settings(SimplificationSettings{}, prioritized.triangle_count() > 0), {},
         prioritized.texcoords.empty() ? render::SurfaceTexture{} : texture);
   }
   stochastic::ElementFileSettings file;

@@ -45,7 +45,7 @@ Command add_bench_command(CLI::App& parent) {
     std::string visibility_correction_curves = "off";
     std::vector<std::string> assets;
     std::string lambda_model = "linear";
-    std::string coverage = "off";
+    std::string coverage;  // on or off; unset: as --visibility-correction
     std::string equal_samples = "on";
   };
   auto options = std::make_shared<Options>();
@@ -106,8 +106,9 @@ Command add_bench_command(CLI::App& parent) {
                   "of b (the scene key simplification.lambda_model)")
       ->check(CLI::IsMember({"footprint", "linear"}));
   add_switch(app, "--coverage", options->coverage,
-             "fidelity: on or off (default, as in scenes): whether Eq 6 takes the asset's "
-             "measured silhouette factor (the scene key simplification.coverage)");
+             "fidelity: on or off (default: as --visibility-correction, as in scenes): whether "
+             "Eq 6 takes the asset's measured silhouette factor (the scene key "
+             "simplification.coverage)");
   add_switch(app, "--equal-samples", options->equal_samples,
              "fidelity: on (default) or off: whether images smaller than the largest get more "
              "samples per pixel (--spp is the largest's), up to as many samples in all, so that "
@@ -117,6 +118,7 @@ Command add_bench_command(CLI::App& parent) {
             if (options->visibility_correction.empty()) {  // as a scene that names only occluders
               options->visibility_correction = options->occluders == "on" ? "off" : "on";
             }
+            if (options->coverage.empty()) options->coverage = options->visibility_correction;
             if (options->occluders == "on" && options->visibility_correction == "on") {
               throw InputError("--visibility-correction cannot be used with --occluders on (both "
                                "correct the kept elements' light, each its own way)");

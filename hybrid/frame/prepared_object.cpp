@@ -303,7 +303,8 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       // The silhouette factor, measured only for a scene that uses it (an element file carries
       // what thicket pack measured; patched aggregates have one prefix per patch, not one).
       const bool one_prefix = !o.element_file && o.patch_count() <= 1 && o.has_aggregate();
-      if (settings.coverage && one_prefix && o.statistics.coverage_factors.empty() &&
+      if (uses_coverage(settings, o.has_triangle_elements()) && one_prefix &&
+          o.statistics.coverage_factors.empty() &&
           o.statistics.group_coverage_factors.empty()) {
         // One table per group (of several groups), else one for the whole; cards are
         // rasterised through their alpha mask, as the renderer sees them.
@@ -317,7 +318,8 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       if (settings.occluders && one_prefix && o.has_triangle_elements() &&
           o.statistics.kept_shares.empty()) {
         o.statistics.kept_shares =
-            measure_kept_shares(o.aggregate, o.statistics, settings.coverage);
+            measure_kept_shares(o.aggregate, o.statistics,
+                                uses_coverage(settings, o.has_triangle_elements()));
       }
       // The escape weights (escape_calibration.h) of an aggregate held in memory, in one prefix
       // or patch by patch, measured with the kept elements built as this scene's frames build
@@ -326,7 +328,7 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
           (o.has_triangle_elements() || settings.visibility_correction_curves) &&
           o.statistics.escape_weights.empty()) {
         o.statistics.escape_weights = measure_escape_weights(
-            o.aggregate, o.statistics, frame_simplify_settings(settings),
+            o.aggregate, o.statistics, frame_simplify_settings(settings, o.has_triangle_elements()),
             o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{}, o.aggregate_texture);
       }
       if (!file.empty() && options.write_prepared) save_or_note(file, key, o, cache);

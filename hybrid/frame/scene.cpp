@@ -249,6 +249,7 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   s.get("area", x.area);
   s.get("depth", x.depth);
   s.get("coverage", x.coverage);
+  s.get("coverage_curves", x.coverage_curves);
   s.get("contrast", x.contrast);
   s.get("occluders", x.occluders);
   s.get("visibility_correction", x.visibility_correction);
@@ -257,6 +258,12 @@ void read_simplification(Reader& s, SimplificationSettings& x) {
   // visibility_correction (on by default) means the occluders alone.
   if (s.has("occluders") && x.occluders && !s.has("visibility_correction")) {
     x.visibility_correction = false;
+  }
+  // The silhouette factor's smaller kept leaves let more light into the crown, which the
+  // weights remove: a section that turns them off without naming coverage means it off too.
+  if (!x.visibility_correction && !s.has("coverage") &&
+      (s.has("visibility_correction") || s.has("occluders"))) {
+    x.coverage = false;
   }
   if (x.occluders && x.visibility_correction) {
     s.fail("visibility_correction",
@@ -651,6 +658,7 @@ json simplification_json(const SimplificationSettings& x) {
               {"area", x.area},
               {"depth", x.depth},
               {"coverage", x.coverage},
+              {"coverage_curves", x.coverage_curves},
               {"contrast", x.contrast},
               {"occluders", x.occluders},
               {"visibility_correction", x.visibility_correction},

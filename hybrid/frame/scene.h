@@ -41,16 +41,20 @@ struct SimplificationSettings {
   bool depth = true;        // Eq 6
   // The asset's measured silhouette factor on Eq 6 (stochastic/coverage_table.h), one table per
   // colour group (groups that clump differently keep their shares: a crown's flowers no longer
-  // gain on its leaves) and, for alpha-masked cards, rasterised through the masks. It makes the
-  // silhouette and the shadows cast through the aggregate exact (coverage within 0.4 % from
-  // b = 0.5 to 0.02, where the escape weights alone leave it +0.5 to +5 % at b <= 0.1), but the
-  // smaller kept area lets more light into the crown. With visibility_correction (below), whose
-  // weights are measured with the frame's settings, the pair keeps the mean of four 320,000-leaf
-  // shrubs within 1.8 % over three lights (bench/fidelity-causes.md, "Cards through their
-  // masks"); but on a 40,000-leaf plant at lambda 0.1 the weights remove only half of what the
-  // factor adds (+13.7 -> +6.1 %, against +5.9 -> +0.3 % with the weights alone;
-  // tests/hybrid/frame/visibility_correction_test.cpp), so it is off by default.
-  bool coverage = false;
+  // gain on its leaves) and, for alpha-masked cards, rasterised through the masks. It keeps the
+  // silhouette and the shadows cast through the aggregate from growing as lambda falls (the
+  // escape weights alone leave the coverage +0.5 to +5 % at b <= 0.1 and the mean 4-6 % dark at
+  // b = 0.02), and the escape weights, measured with the frame's settings, light its smaller
+  // kept leaves as the whole (bench/fidelity-causes.md, "The silhouette factor by default").
+  // On by default for aggregates of leaves and cards (with or without curves among them);
+  // aggregates of curves alone take it with coverage_curves. Without the weights it lets more
+  // light into the crown: a section that turns visibility_correction off (by name, or by asking
+  // for the occluders) without naming this key gets it off.
+  bool coverage = true;
+  // coverage for aggregates of curves alone (hair, grass blades) as well: not measured through
+  // the fidelity suite (its grass and fur grow in patches, which carry no factor), so off by
+  // default.
+  bool coverage_curves = false;
   bool contrast = true;     // Eq 23
   // A share 1 - sqrt(lambda) of the shadow and sky rays sees a second, disjoint set of the
   // aggregate's elements instead of the kept ones (stochastic/occluders.h), so that what the
@@ -72,7 +76,7 @@ struct SimplificationSettings {
   // patched plan takes the weights at its mean lambda. On by default: measured through the
   // fidelity suite it takes four shrubs of leaves and cards from +3 to +14 % bright to within
   // 1.5 % for b >= 0.05 (bench/fidelity-causes.md, "Equal samples per image"; darker by up to
-  // 7 % at b = 0.02, where the silhouette grows: `coverage` removes that for such shrubs).
+  // 7 % at b = 0.02, where the silhouette grows: `coverage`, on with it, removes that).
   // Not with `occluders`, which corrects the same brightening another way: a scene that turns
   // occluders on without naming this key gets it off.
   bool visibility_correction = true;

@@ -119,7 +119,11 @@ const SceneKey kTable[] = {
     key("simplification.area", T::boolean, "", "Eq 3's area correction"),
     key("simplification.depth", T::boolean, "", "Eq 6's depth correction"),
     key("simplification.coverage", T::boolean, "",
-        "the asset's measured silhouette factor on Eq 6 (stochastic/coverage_table.h)"),
+        "the asset's measured silhouette factor on Eq 6 (stochastic/coverage_table.h), for "
+        "aggregates of leaves and cards; off where a section turns visibility_correction off "
+        "without naming it"),
+    key("simplification.coverage_curves", T::boolean, "",
+        "coverage for aggregates of curves alone (hair, grass) too"),
     key("simplification.contrast", T::boolean, "", "Eq 23's contrast correction"),
     key("simplification.occluders", T::boolean, "",
         "a share 1 - sqrt(lambda) of shadow and sky rays sees a disjoint subset of each "

@@ -157,7 +157,7 @@ void simplify_by_patch(PreparedObject& o, const stochastic::SimplifySettings& s,
 // The aggregate's kept elements (and occluders) as `a` plans them.
 void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const SimplificationSettings& settings,
                         SimplifiedObject& out) {
-  stochastic::SimplifySettings s = frame_simplify_settings(settings, a.lambda, a.alpha);
+  stochastic::SimplifySettings s = frame_simplify_settings(settings, o.has_triangle_elements(), a.lambda, a.alpha);
   // The asset's measured share of secondary rays for its kept elements (occluder calibration),
   // or the model's sqrt(lambda) when it has none.
   s.occluder_share = stochastic::calibrated_share(o.statistics.kept_shares, a.lambda);
@@ -186,14 +186,19 @@ void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const Simplificatio
 
 }  // namespace
 
+bool uses_coverage(const SimplificationSettings& settings, bool triangle_elements) {
+  return settings.coverage && (triangle_elements || settings.coverage_curves);
+}
+
 stochastic::SimplifySettings frame_simplify_settings(const SimplificationSettings& settings,
-                                                     double lambda, double alpha) {
+                                                     bool triangle_elements, double lambda,
+                                                     double alpha) {
   stochastic::SimplifySettings s;
   s.lambda = lambda;
   s.transition = settings.transition;
   s.area_correction = settings.area;
   s.depth_correction = settings.depth;
-  s.coverage_correction = settings.coverage;
+  s.coverage_correction = uses_coverage(settings, triangle_elements);
   s.contrast_correction = settings.contrast;
   s.alpha = alpha;
   return s;

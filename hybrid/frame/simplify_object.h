@@ -47,10 +47,17 @@ SimplifiedObject simplify_object(PreparedObject& object, const render::PinholeCa
                                  const ShadowQuery* shadows = nullptr,
                                  const render::ThinLensCamera* lens = nullptr);
 
-// The stochastic step's settings as frames use them: `settings`' band and corrections, at
-// lambda and Eq 23's alpha (the occluder share left to the caller).
+// Whether frames of `settings` take an aggregate's measured silhouette factor: `coverage` for
+// aggregates with triangle elements (leaves, cards, with or without curves), and for curves
+// alone with coverage_curves as well.
+bool uses_coverage(const SimplificationSettings& settings, bool triangle_elements);
+
+// The stochastic step's settings as frames use them for an aggregate with (or without) triangle
+// elements: `settings`' band and corrections (uses_coverage), at lambda and Eq 23's alpha (the
+// occluder share left to the caller).
 stochastic::SimplifySettings frame_simplify_settings(const SimplificationSettings& settings,
-                                                     double lambda = 1.0, double alpha = 1.0);
+                                                     bool triangle_elements, double lambda = 1.0,
+                                                     double alpha = 1.0);
 
 // Records the object's progressive mesh, or loads it from its cache file, unless it has one or
 // no mesh; returns the seconds it took (0 when there was nothing to do). simplify_object calls it

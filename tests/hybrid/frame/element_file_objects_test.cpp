@@ -107,7 +107,7 @@ TEST(ElementFileObjects, PackedCardTreeRendersAsTheInMemoryCardTree) {
             size_t(stochastic::kCoverageLevels * render::kEscapeBins));
   EXPECT_EQ(file_objects[0].statistics.escape_weights,
             measure_escape_weights(memory_objects[0].aggregate, memory_objects[0].statistics,
-                                   frame_simplify_settings(SimplificationSettings{}), {},
+                                   frame_simplify_settings(SimplificationSettings{}, true), {},
                                    memory_objects[0].aggregate_texture));
 
   const FrameResult memory = render_frame(memory_objects, in_memory, true);
