@@ -257,8 +257,10 @@ TEST(FidelityOccluders, ClumpedLeavesKeepTheirMeanLuminanceUnderShadowsAndSky) {
   config.samples_per_axis = 6;
   // Without the escape weights (on by default), which correct the same brightening their own way
   // and cannot be used with the occluders: this compares the occluders with the kept leaves as
-  // their own occluders.
+  // their own occluders. The silhouette factor goes off with them, as in a scene that asks for
+  // the occluders (scene.h, SimplificationSettings::coverage).
   config.visibility_correction = false;
+  config.coverage = false;
   const FidelityAsset& asset = config.assets[0];
   double bias[2] = {0, 0};  // occluders off, on
   const int orders = 3;
