@@ -157,7 +157,8 @@ void simplify_by_patch(PreparedObject& o, const stochastic::SimplifySettings& s,
 // The aggregate's kept elements (and occluders) as `a` plans them.
 void simplify_aggregate(PreparedObject& o, AggregatePlan& a, const SimplificationSettings& settings,
                         SimplifiedObject& out) {
-  stochastic::SimplifySettings s = frame_simplify_settings(settings, o.has_triangle_elements(), a.lambda, a.alpha);
+  stochastic::SimplifySettings s =
+      frame_simplify_settings(settings, o.has_triangle_elements(), a.lambda, a.alpha);
   // The asset's measured share of secondary rays for its kept elements (occluder calibration),
   // or the model's sqrt(lambda) when it has none.
   s.occluder_share = stochastic::calibrated_share(o.statistics.kept_shares, a.lambda);

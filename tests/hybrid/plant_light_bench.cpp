@@ -106,8 +106,9 @@ void BM_PlantLightDecomposition(benchmark::State& state) {
       // The ground seen within the whole plant's pixels: those pixels less the plant's cover.
       double pixels = 0;
       for (uint32_t id : full.image.object_id) pixels += id == 0;
-      ground_own += 100 * ((pixels - alpha_sum(simple_alone, &full)) /
-                               (pixels - alpha_sum(full_alone, &full)) - 1) / kOrders;
+      const double seen = pixels - alpha_sum(simple_alone, &full);
+      const double seen_whole = pixels - alpha_sum(full_alone, &full);
+      ground_own += 100 * (seen / seen_whole - 1) / kOrders;
     }
   }
   state.counters["lum_pct"] = lum;
@@ -126,4 +127,3 @@ BENCHMARK(BM_PlantLightDecomposition)
 
 }  // namespace
 }  // namespace thicket::hybrid
-
