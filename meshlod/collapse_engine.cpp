@@ -77,7 +77,12 @@ class Engine {
   Engine(const Engine&) = delete;  // surface_ refers to om_, corners_ and attributes_
   Engine& operator=(const Engine&) = delete;
 
-  void run(size_t target_faces) {
+  // `one_off`: the distance hold measures only the end of the run (kMeasureWindow).
+  void run(size_t target_faces, bool one_off) {
+    const double measure_below =
+        one_off && target_faces > 0 ? kMeasureWindow * double(target_faces) : HUGE_VAL;
+    const double hold_below =
+        one_off && target_faces > 0 ? kHoldWindow * double(target_faces) : HUGE_VAL;
     while (faces_alive_ > target_faces && !heap_.empty()) {
       const Candidate c = heap_.top();
       heap_.pop();
@@ -86,15 +91,17 @@ class Engine {
       if (om_.status(eh).deleted()) continue;
       HH hh;
       const Veto veto = try_edge(eh, target_[c.edge], hh);
-      if (veto == Veto::none && distance_ && !held_[c.edge] && stands_for(eh) >= kMeasuredFrom) {
+      if (veto == Veto::none && distance_ && !held_[c.edge] && stands_for(eh) >= kMeasuredFrom &&
+          double(faces_alive_) <= measure_below) {
         // The distance hold (DecimationSettings::distance_hold): a collapse whose new faces lie
         // much farther from the input than any collapse's so far goes back into the queue once,
         // at kHoldPenalty times its cost, so that collapses cheaper than that which keep the
         // surface closer come first; when it comes off again it is taken (and a change around
         // the edge measures it afresh).
         const Distances d = fan_distance(hh, target_[c.edge]);
-        if ((d.out > floor_ && d.out > s_.distance_hold * max_distance_.out) ||
-            (d.in > floor_ && d.in > s_.distance_hold * max_distance_.in)) {
+        if (double(faces_alive_) <= hold_below &&
+            ((d.out > floor_ && d.out > s_.distance_hold * max_distance_.out) ||
+             (d.in > floor_ && d.in > s_.distance_hold * max_distance_.in))) {
           held_[c.edge] = 1;
           held_distance_[c.edge] = d;
           heap_.push(Candidate{c.cost * kHoldPenalty, c.edge, ++stamp_[c.edge]});
@@ -852,6 +859,16 @@ class Engine {
   // cost ~50 % of the decimation time (bunny00.off at 10 %), from 4 on ~25 % (from 8, the
   // largest distance so far is measured too late to catch turbine.off's collapse at 10 %).
   static constexpr uint32_t kMeasuredFrom = 4;
+  // For a one-off decimation to a face target (simplify()), collapses are measured only once the
+  // faces left are within kMeasureWindow times the target, and held only within kHoldWindow
+  // times it (the collapses between set the running maximum the hold compares with). The
+  // collapses the hold is for come in the last percent of the run, where the quadric costs are
+  // close together; measuring the whole run costs 25-38 % of the decimation time. (decimate()
+  // and build_progressive_mesh measure every collapse: a level extracted from a progressive
+  // mesh is the mesh decimate() makes for its face count, which a window relative to the
+  // target would break.) At 1.5 and 1.25, bull.off at 2 % went back to 1.34x CGAL GH's
+  // Hausdorff distance.
+  static constexpr double kMeasureWindow = 2.0, kHoldWindow = 1.5;
   std::vector<uint32_t> stands_;  // how many input vertices each vertex stands for
   uint32_t stands_for(EH eh) const {
     const HH h = om_.halfedge_handle(eh, 0);
@@ -871,9 +888,9 @@ class Engine {
 namespace detail {
 
 CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, size_t target_faces,
-                          bool record) {
+                          bool record, bool one_off) {
   Engine engine(mesh, settings, record);
-  engine.run(target_faces);
+  engine.run(target_faces, one_off);
   std::string why = engine.stopped_because(target_faces);
   CollapseRun run = engine.finish();
   run.stopped_because = std::move(why);
@@ -899,10 +916,20 @@ void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
   }
   RepairSettings lenient;
   lenient.max_nonmanifold_fraction = 1.0;
-  RepairedMesh repaired = repair_mesh(mesh, lenient);
+  const RepairedMesh repaired = repair_mesh(mesh, lenient);
+  decimate_repaired(repaired.mesh, settings, result, false);
+  result.faces_before = mesh.face_count();
   result.faces_rejected_on_import = repaired.report.faces_removed();
-  const CollapseRun run = run_collapses(repaired.mesh, settings, settings.target_faces, false);
-  const size_t nv = repaired.mesh.vertex_count();
+}
+
+void decimate_repaired(const Mesh& mesh, const DecimationSettings& settings,
+                       DecimationResult& result, bool one_off) {
+  result.faces_before = mesh.face_count();
+  result.source_vertex.clear();
+  result.mesh = Mesh();
+  result.faces_rejected_on_import = 0;
+  const CollapseRun run = run_collapses(mesh, settings, settings.target_faces, false, one_off);
+  const size_t nv = mesh.vertex_count();
   std::vector<uint32_t> remap(nv, kNone);
   Mesh& out = result.mesh;
   out.indices.reserve(3 * run.faces_alive);

@@ -49,14 +49,22 @@ struct CollapseRun {
 
 // Runs quadric collapses with optimal placement on `mesh`, which must be a repair_mesh output
 // (OpenMesh imports every face), until at most target_faces faces remain or no legal collapse is
-// left. Records every collapse iff `record`. Settings as validated by decimate().
+// left. Records every collapse iff `record`. Settings as validated by decimate(). `one_off`: the
+// distance hold measures only the end of the run (collapse_engine.cpp, kMeasureWindow).
 CollapseRun run_collapses(const Mesh& mesh, const DecimationSettings& settings, size_t target_faces,
-                          bool record);
+                          bool record, bool one_off = false);
 
 // decimate() for Placement::optimal: repair, run_collapses, export. Fills every field of `result`
 // except seconds.
 void decimate_optimal(const Mesh& mesh, const DecimationSettings& settings,
                       DecimationResult& result);
+
+// decimate_optimal without the repair, for a repair_mesh output (simplify() repairs first, with
+// its own non-manifold limit; repairing that again would change nothing and cost a tenth of the
+// decimation time). Settings as validated by decimate(); target_faces below the face count.
+// `one_off` as for run_collapses: simplify() passes true, decimate() false.
+void decimate_repaired(const Mesh& mesh, const DecimationSettings& settings,
+                       DecimationResult& result, bool one_off);
 
 // The separating-axis overlap test (triangle_geometry.cpp) behind DecimationSettings::prevent_local_intersections:
 // true if triangles a and b (9 coordinates each) share any point, touching included.

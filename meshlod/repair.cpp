@@ -11,6 +11,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "meshlod/attribute_transfer.h"
@@ -64,15 +65,35 @@ std::vector<uint32_t> drop_degenerate_and_duplicate_faces(const Mesh& mesh, Repa
 std::vector<uint8_t> orient_consistently(const Mesh& mesh, const std::vector<uint32_t>& kept_faces,
                                          RepairReport& report) {
   std::vector<uint8_t> flipped(mesh.face_count(), 0);
-  std::unordered_map<uint64_t, std::vector<uint32_t>> edge_faces;  // slots in kept_faces
-  edge_faces.reserve(3 * kept_faces.size() / 2);
-  auto key = [](uint32_t a, uint32_t b) {
-    return (uint64_t(std::min(a, b)) << 32) | uint64_t(std::max(a, b));
-  };
-  for (uint32_t i = 0; i < kept_faces.size(); ++i) {
-    const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
-    for (int k = 0; k < 3; ++k) edge_faces[key(t[k], t[(k + 1) % 3])].push_back(i);
+  // Each vertex's face slots (a flat array, not a map of edges to lists: this runs on every
+  // input, before each decimation); the faces on edge a b are those of a's that contain b.
+  std::vector<uint32_t> begin(mesh.vertex_count() + 1, 0), slots(3 * kept_faces.size());
+  for (const uint32_t f : kept_faces)
+    for (int k = 0; k < 3; ++k) ++begin[mesh.indices[3 * size_t(f) + k] + 1];
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) begin[v + 1] += begin[v];
+  {
+    std::vector<uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (uint32_t i = 0; i < kept_faces.size(); ++i)
+      for (int k = 0; k < 3; ++k) slots[fill[mesh.indices[3 * size_t(kept_faces[i]) + k]]++] = i;
   }
+  auto has = [&](uint32_t i, uint32_t v) {
+    const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
+    return t[0] == v || t[1] == v || t[2] == v;
+  };
+  // The other face on edge a b of face slot i if the edge has exactly two faces, else kNoFace.
+  constexpr uint32_t kNoFace = std::numeric_limits<uint32_t>::max();
+  // (The shorter of the two lists is searched: a fan's apex can hold thousands of faces.)
+  auto other_face = [&](uint32_t i, uint32_t a, uint32_t b) {
+    if (begin[b + 1] - begin[b] < begin[a + 1] - begin[a]) std::swap(a, b);
+    uint32_t other = kNoFace, count = 0;
+    for (uint32_t s = begin[a]; s < begin[a + 1]; ++s) {
+      const uint32_t j = slots[s];
+      if (!has(j, b)) continue;
+      if (++count > 2) return kNoFace;
+      if (j != i) other = j;
+    }
+    return count == 2 ? other : kNoFace;
+  };
   // Does face slot i run the edge a -> b?
   auto runs = [&](uint32_t i, uint32_t a, uint32_t b) {
     const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
@@ -93,9 +114,8 @@ std::vector<uint8_t> orient_consistently(const Mesh& mesh, const std::vector<uin
       const uint32_t* t = &mesh.indices[3 * size_t(kept_faces[i])];
       for (int k = 0; k < 3; ++k) {
         const uint32_t a = t[k], b = t[(k + 1) % 3];
-        const auto& faces = edge_faces[key(a, b)];
-        if (faces.size() != 2) continue;  // boundary or non-manifold: no constraint
-        const uint32_t j = faces[0] == i ? faces[1] : faces[0];
+        const uint32_t j = other_face(i, a, b);
+        if (j == kNoFace) continue;  // boundary or non-manifold: no constraint
         // j must run b -> a once both are in their final orientation.
         const int8_t want = int8_t(flip[i] ^ int8_t(runs(j, a, b)));
         if (flip[j] < 0) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "meshlod/collapse_engine.h"
 #include "meshlod/progressive_mesh.h"
 
 namespace thicket::meshlod {
@@ -29,7 +30,15 @@ SimplifyResult simplify(const Mesh& mesh, const SimplifyRequest& request) {
     // always returns a repaired mesh.
     RepairedMesh repaired = repair_mesh(mesh);
     r.repair = repaired.report;
-    DecimationResult dr = decimate(repaired.mesh, d);
+    // decimate() would repair the repaired mesh again (to no effect): the collapses directly,
+    // with the distance hold measuring only the end of the run (a one-off request keeps no
+    // other level).
+    detail::validate_decimation_settings(d);
+    DecimationResult dr;
+    if (d.target_faces >= repaired.mesh.face_count())
+      dr.mesh = std::move(repaired.mesh);
+    else
+      detail::decimate_repaired(repaired.mesh, d, dr, true);
     r.mesh = std::move(dr.mesh);
     if (!dr.stopped_because.empty())
       r.notes.push_back("stopped above the " + std::to_string(request.target_faces) +

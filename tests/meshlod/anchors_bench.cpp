@@ -696,8 +696,16 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "--breadth needs THICKET_MESH_DIR (see bench/meshlod.md)\n");
       return 1;
     }
-    return run_breadth(dir, {methods[0], methods[3], {"CGAL GH probabilistic", cgal_probabilistic},
-                             methods[2], methods[4]});
+    // "meshlod simplify": `thicket simplify --faces`'s path (simplify(): the strict repair, the
+    // distance hold measuring only the end of the run), against decimate()'s "meshlod".
+    const Method one_off = [](const Mesh& m, size_t t) {
+      SimplifyRequest request;
+      request.target_faces = t;
+      return simplify(m, request).mesh;
+    };
+    return run_breadth(dir, {methods[0], {"meshlod simplify", one_off}, methods[3],
+                             {"CGAL GH probabilistic", cgal_probabilistic}, methods[2],
+                             methods[4]});
   }
   benchmark::Initialize(&argc, argv);
   for (const char* file : {"armadillo.off", "fandisk.off", "refined_elephant.off"}) {
