@@ -124,6 +124,9 @@ struct DecimationSettings {
   // over 29 meshes of CGAL's data set the worst ratio at 10 % and 2 % went from 1.34x to 1.09x,
   // bench/meshlod.md). Collapses whose ends stand for fewer than 4 input vertices together are
   // not measured. Costs 25-38 % of the decimation time (CGAL's meshes over 40,000 faces, 10 %).
+  // simplify() (a one-off target) measures only the collapses from 2x the target faces on, and
+  // holds from 1.5x (`thicket simplify --faces`: 18-23 % less CPU time over 50,000 faces, the
+  // worst ratios over the 29 meshes still within 1.2x).
   // 0 = off; otherwise >= 1.
   double distance_hold = 1.25;
 };

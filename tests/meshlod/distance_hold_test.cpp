@@ -11,6 +11,7 @@
 
 #include "meshlod/decimate.h"
 #include "meshlod/error.h"
+#include "meshlod/simplify.h"
 #include "test_meshes.h"
 
 namespace thicket::meshlod {
@@ -74,6 +75,31 @@ TEST(DistanceHold, OffChangesNothingElseAndIsValidated) {
   for (const double bad : {0.5, -1.0, double(NAN), double(INFINITY)}) {
     s.distance_hold = bad;
     EXPECT_THROW(decimate(sphere, s), std::invalid_argument) << bad;
+  }
+}
+
+// simplify() (thicket simplify --faces) measures only the end of the run (the one-off window,
+// collapse_engine.cpp) and does not repair twice; with the hold off it must make decimate()'s
+// mesh exactly, and with it the checks of a decimation still hold.
+TEST(DistanceHold, SimplifyDiffersFromDecimateOnlyByTheWindow) {
+  const Mesh ground = test_meshes::terrain(101);
+  const Mesh box = rounded_box(40, 80);
+  for (const Mesh* in : {&ground, &box}) {
+    SimplifyRequest q;
+    q.target_faces = size_t(0.02 * double(in->face_count()));
+    q.decimation.distance_hold = 0;
+    DecimationSettings s;
+    s.target_faces = q.target_faces;
+    s.distance_hold = 0;
+    const Mesh decimated = decimate(*in, s).mesh;
+    const Mesh simplified = simplify(*in, q).mesh;
+    EXPECT_EQ(simplified.indices, decimated.indices);
+    EXPECT_EQ(simplified.positions, decimated.positions);
+    q.decimation.distance_hold = 1.25;
+    const SimplifyResult held = simplify(*in, q);
+    EXPECT_LE(held.mesh.face_count(), q.target_faces);
+    EXPECT_TRUE(check_mesh(held.mesh).manifold);
+    EXPECT_FALSE(check_mesh(held.mesh).self_intersects);
   }
 }
 
