@@ -32,12 +32,14 @@ namespace thicket::stochastic {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'H', 'K', 'T', 'E', 'L', 'E', 'M'};
-// Written; versions 1 to 5 are read. Version 3 has version 2's layout; its statistics add the
+// Written; versions 1 to 6 are read. Version 3 has version 2's layout; its statistics add the
 // element length (bytes 56-63, zero before) and hold the measured r and k1 (statistics.h), where
 // version 2 held the bounding-box estimates. Version 4 adds the escape weights to the statistics,
 // the card sections (header byte 96) and the texture record (header byte 100). Version 5 adds
-// each group's own coverage table to its group record (group_bytes).
-constexpr uint32_t kVersion = 5;
+// each group's own coverage table to its group record (group_bytes). Version 6 records in the
+// whole-file coverage table's second word (zero before) whether the escape weights were measured
+// with the silhouette factor (AggregateStatistics::escape_weights_with_silhouette).
+constexpr uint32_t kVersion = 6;
 constexpr size_t kHeaderBytes = 128;
 // The header checksum covers bytes [0, 120) and sits at 120; version 1's covered [0, 80) and
 // sat at 80.
@@ -269,9 +271,9 @@ void put_level_table(unsigned char* out, const std::vector<float>& table) {
 // positive and at most `max`, or at most 1 and possibly 0 for max = 1 (the kept shares).
 template <class Fail>
 std::vector<float> read_level_table(const unsigned char* s, float max, const std::string& name,
-                                    Fail fail) {
+                                    Fail fail, uint32_t second_word_max = 0) {
   const uint32_t levels = get<uint32_t>(s);
-  if ((levels != 0 && levels != kCoverageLevels) || get<uint32_t>(s + 4) != 0) {
+  if ((levels != 0 && levels != kCoverageLevels) || get<uint32_t>(s + 4) > second_word_max) {
     fail("invalid " + name + " (" + std::to_string(levels) + " levels)");
   }
   std::vector<float> table;
@@ -334,6 +336,7 @@ void encode_statistics(const AggregateStatistics& st, unsigned char* out) {
   }
   put(out + 56, st.element_length);
   put_level_table(out + 64, st.coverage_factors);
+  put(out + 68, static_cast<uint32_t>(st.escape_weights_with_silhouette ? 1 : 0));  // version 6
   put_level_table(out + 64 + kLevelTableBytes, st.kept_shares);
   put_escape_table(out + 64 + 2 * kLevelTableBytes, st.escape_weights);
   for (size_t g = 0; g < st.groups.size(); ++g) {
@@ -370,8 +373,12 @@ void read_statistics(const std::string& path, const unsigned char* s, uint64_t n
   st.coverage_factors.clear();
   st.kept_shares.clear();
   st.escape_weights.clear();
+  st.escape_weights_with_silhouette = false;  // before version 6: measured without the factor
   if (version >= 3) {
-    st.coverage_factors = read_level_table(s + 64, 16.f, "coverage table", fail);
+    // Version 6's flag (0 or 1) in the table's second word, zero before.
+    st.coverage_factors =
+        read_level_table(s + 64, 16.f, "coverage table", fail, version >= 6 ? 1u : 0u);
+    st.escape_weights_with_silhouette = version >= 6 && get<uint32_t>(s + 68) == 1;
     // A share of 0 is allowed: every secondary ray on the occluder set.
     st.kept_shares = read_level_table(s + 64 + kLevelTableBytes, 1.f, "occluder shares", fail);
   }

@@ -5,13 +5,13 @@
 // the method needs (section 3.3's r, section 3.4's k1 and group means) are computed at pack time
 // and stored in the header, so a frame needs nothing else from the file: never its middle.
 //
-// Format, version 5 (versions 4, 3, 2 and 1 are still read; see the end). Little-endian;
+// Format, version 6 (versions 5, 4, 3, 2 and 1 are still read; see the end). Little-endian;
 // every section starts at a multiple of 64 bytes (zero padding), and its offset follows from
 // the counts alone, so a reader checks the layout against the file size before it trusts any
 // count.
 //
 //   header (128 bytes)
-//     0  char[8] magic "THKTELEM"        8  u32 version = 5        12 u32 header bytes = 128
+//     0  char[8] magic "THKTELEM"        8  u32 version = 6        12 u32 header bytes = 128
 //    16  u64 N elements                 24  u64 V vertices        32  u64 T triangles
 //    40  u32 G groups                   44  u32 C elements per checksummed chunk (>= 1)
 //    48  u32 order (0 random, 1 stratified, 2 other)
@@ -28,7 +28,8 @@
 //     f64 a (mean element area), f64 element size sqrt(a), f64 r (measured), f64 k1,
 //     f32[3] bounds min, f32[3] bounds max, f64 mean element length (statistics.h);
 //     two level tables (coverage_table.h), each u32 levels (0 or 40), u32 zero, f32[40]: the
-//     coverage factors, then the occluders' kept shares;
+//     coverage factors, then the occluders' kept shares; the coverage factors' second word is
+//     instead 1 if the escape weights were measured with the silhouette factor, else 0;
 //     the escape weights (statistics.h): u32 levels (0 or 40), u32 bins (0, or 16 with 40
 //     levels), f32[40 * 16] (level-major, each level's bins as render::escape_bin orders them;
 //     zero when not measured);
@@ -61,8 +62,9 @@
 // reader verifies exactly the chunks it reads. The checksum is a 64-bit multiply-rotate hash
 // over 8-byte words (detects corruption, not tampering).
 //
-// Version 4 differs only in the group records: 32 bytes, without their coverage tables (read as
-// none). Version 3 differs from version 4 only in the header (bytes 96-119 are zero: no card sections, no texture)
+// Version 5 differs only in the coverage factors' second word, always 0: its escape weights were
+// measured without the silhouette factor. Version 4 differs from version 5 only in the group
+// records: 32 bytes, without their coverage tables (read as none). Version 3 differs from version 4 only in the header (bytes 96-119 are zero: no card sections, no texture)
 // and the statistics block (no escape weights: 400 + 32 G bytes). Version 2 differs from
 // version 3 only in the statistics block: 64 + 32 G bytes, r and k1 the bounding-box
 // estimates, zero where the element length is, no level tables (read as none). Version 1
@@ -172,7 +174,7 @@ class ElementFile {
   size_t curve_point_count() const { return p_; }    // P
   size_t curve_segment_count() const { return s_; }  // S
   CurveBasis curve_basis() const { return basis_; }
-  uint32_t version() const { return version_; }  // of the file read: 1 to 4
+  uint32_t version() const { return version_; }  // of the file read: 1 to 6
   PriorityOrderKind order() const { return order_; }
   uint64_t order_seed() const { return order_seed_; }
   uint32_t chunk_elements() const { return c_; }

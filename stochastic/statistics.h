@@ -59,6 +59,11 @@ struct AggregateStatistics {
   // with the renderer (hybrid's escape calibration, escape_calibration.h); empty: not measured
   // (the scene key simplification.visibility_correction measures it), every ray worth 1.
   std::vector<float> escape_weights;
+  // Whether escape_weights were measured on kept elements enlarged with the silhouette factor
+  // (simplification.coverage) or without it: the factor's smaller kept elements let more light
+  // through, so weights measured one way under- or over-correct frames built the other way.
+  // Element files before version 6 hold weights measured without it.
+  bool escape_weights_with_silhouette = false;
   double max_extent() const;  // the bounding box's largest side
 };
 

@@ -89,10 +89,12 @@ PackResult pack_aggregate(stochastic::Aggregate imported, const std::string& sou
   // measured for the kept elements as frames of the default settings build them.
   // Cards are probed through their alpha mask, as the renderer sees them.
   if (settings.escape_weights) {
+    const stochastic::SimplifySettings frames =
+        frame_simplify_settings(SimplificationSettings{}, prioritized.triangle_count() > 0);
     result.statistics.escape_weights = measure_escape_weights(
-        prioritized, result.statistics,
-        frame_simplify_settings(SimplificationSettings{}, prioritized.triangle_count() > 0), {},
+        prioritized, result.statistics, frames, {},
         prioritized.texcoords.empty() ? render::SurfaceTexture{} : texture);
+    result.statistics.escape_weights_with_silhouette = frames.coverage_correction;
   }
   stochastic::ElementFileSettings file;
   file.order = settings.order;

@@ -327,9 +327,28 @@ std::vector<PreparedObject> prepare_scene(const SceneDescription& scene,
       if (settings.visibility_correction && !o.element_file && o.has_aggregate() &&
           (o.has_triangle_elements() || settings.visibility_correction_curves) &&
           o.statistics.escape_weights.empty()) {
+        const stochastic::SimplifySettings frames =
+            frame_simplify_settings(settings, o.has_triangle_elements());
         o.statistics.escape_weights = measure_escape_weights(
-            o.aggregate, o.statistics, frame_simplify_settings(settings, o.has_triangle_elements()),
+            o.aggregate, o.statistics, frames,
             o.patch_count() > 1 ? o.patch_offsets : std::vector<uint32_t>{}, o.aggregate_texture);
+        o.statistics.escape_weights_with_silhouette = frames.coverage_correction;
+      }
+      // An element file's weights were measured as thicket pack's frames build the kept
+      // elements; a scene that builds them the other way (the silhouette factor on or off) is
+      // told, since its weights then under- or over-correct.
+      if (o.element_file && settings.visibility_correction && o.has_triangle_elements() &&
+          !o.statistics.escape_weights.empty()) {
+        const bool frames_use_it = uses_coverage(settings, true);
+        if (frames_use_it != o.statistics.escape_weights_with_silhouette) {
+          note(d.name + ": " + o.element_file->path() +
+              ": its escape weights were measured " +
+              (frames_use_it ? "without" : "with") +
+              " the silhouette factor and this scene's frames build the kept elements " +
+              (frames_use_it ? "with" : "without") + " it (simplification.coverage), so they " +
+              (frames_use_it ? "under" : "over") +
+              "-correct the kept elements' light; pack the file again (thicket pack) to match");
+        }
       }
       if (!file.empty() && options.write_prepared) save_or_note(file, key, o, cache);
     } catch (const InputError& e) {

@@ -263,7 +263,7 @@ TEST_F(ElementFileTest, CorruptionAnywhereIsNamed) {
     return error_of(path("bad.thk"));
   };
   EXPECT_NE(corrupt_at(0).find("not a thicket element file"), std::string::npos);
-  EXPECT_NE(corrupt_at(8).find("format version 21, this reader reads versions 1 to 5"),
+  EXPECT_NE(corrupt_at(8).find("format version 22, this reader reads versions 1 to 6"),
             std::string::npos)
       << corrupt_at(8);
   EXPECT_NE(corrupt_at(20).find("header checksum mismatch"), std::string::npos);
@@ -325,7 +325,7 @@ TEST_F(ElementFileTest, MixedTrianglesAndCurvesRoundTrip) {
     settings.chunk_elements = 64;
     write_element_file(path("mixed.thk"), a, st, settings);
     ElementFile file(path("mixed.thk"));
-    EXPECT_EQ(file.version(), 5u);
+    EXPECT_EQ(file.version(), 6u);
     EXPECT_EQ(file.curve_basis(), basis);
     EXPECT_EQ(file.element_count(), 1000u);
     EXPECT_EQ(file.vertex_count(), a.positions.size() / 3);
@@ -384,7 +384,7 @@ TEST_F(ElementFileTest, TriangleOnlyFilesHaveNoCurveSections) {
   // a view without curve arrays.
   const std::string p = pack("leaves.thk");
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 5u);
+  EXPECT_EQ(file.version(), 6u);
   EXPECT_EQ(file.curve_point_count(), 0u);
   EXPECT_FALSE(file.prefix(10).has_curves());
   file.prefix(1000);

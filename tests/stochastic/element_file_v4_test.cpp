@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 
 // The fixed sizes of version 4 on (element_file.md): the header, the statistics' fixed part (64
 // bytes, two level tables of 8 + 40 * 4, the escape table of 8 + 40 * 16 * 4), each group's
-// record (version 5, written now: 32 bytes and the group's coverage table of 8 + 40 * 4; 32
+// record (version 5 and 6, written now: 32 bytes and the group's coverage table of 8 + 40 * 4; 32
 // before).
 constexpr size_t kHeader = 128, kFixed = 64 + 2 * 168 + 2568, kGroup = 32 + 168, kGroupV4 = 32;
 constexpr size_t kEscapeAt = kHeader + 64 + 2 * 168;  // the escape table's file offset
@@ -130,7 +130,7 @@ class ElementFileV4Test : public ::testing::Test {
 TEST_F(ElementFileV4Test, EscapeWeightsCardSectionsAndTextureRoundTrip) {
   const std::string p = pack();
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 5u);
+  EXPECT_EQ(file.version(), 6u);
   EXPECT_EQ(file.statistics().escape_weights, statistics_.escape_weights);  // bit for bit
   EXPECT_TRUE(file.has_texcoords());
   EXPECT_TRUE(file.has_coverage());
@@ -263,7 +263,7 @@ TEST_F(ElementFileV4Test, FilesWithoutCardsOrEscapeWeightsHaveNone) {
   const std::string p = (dir_ / "packed" / "plain.thk").string();
   write_element_file(p, a, compute_statistics(a));
   ElementFile file(p);
-  EXPECT_EQ(file.version(), 5u);
+  EXPECT_EQ(file.version(), 6u);
   EXPECT_TRUE(file.statistics().escape_weights.empty());
   EXPECT_FALSE(file.has_texcoords() || file.has_coverage() || file.has_texture_means());
   EXPECT_TRUE(file.texture().empty());
@@ -442,7 +442,7 @@ TEST_F(ElementFileV4Test, Version3FilesStillRead) {
   EXPECT_EQ(0, std::memcmp(v.positions, a.positions.data(), 4 * a.positions.size()));
   EXPECT_EQ(0, std::memcmp(v.colors, a.colors.data(), 12 * 100));
   EXPECT_EQ(0, std::memcmp(v.scaling, a.scaling.data(), 100));
-  // Rewritten with its statistics, version 5 has the same body from the chunk table on (its
+  // Rewritten with its statistics, version 6 has the same body from the chunk table on (its
   // statistics block is longer by the escape table and the groups' coverage tables).
   const std::string v4 = (dir_ / "packed" / "v4.thk").string();
   ElementFileSettings settings;
@@ -477,6 +477,50 @@ TEST_F(ElementFileV4Test, FuzzCorpusSeedsRead) {
   ElementFile v3(corpus + "leaves-v3.elements");
   EXPECT_EQ(v3.version(), 3u);
   EXPECT_EQ(v3.prefix(v3.element_count()).available, 100u);
+}
+
+}  // namespace
+}  // namespace thicket::stochastic
+
+namespace thicket::stochastic {
+namespace {
+
+// Version 6 records whether the escape weights were measured with the silhouette factor (the
+// whole-file coverage table's second word), so a scene that builds its kept elements the other
+// way can be told; a version 5 file's weights were measured without it, and its word must be 0.
+TEST_F(ElementFileV4Test, EscapeWeightsRecordWhetherTheSilhouetteFactorWasOn) {
+  Aggregate a = reorder(testing::make_square_leaves(100, 3), random_priority_order(100, 1));
+  AggregateStatistics st = compute_statistics(a);
+  st.escape_weights.assign(size_t{kCoverageLevels} * kElementFileEscapeBins, 0.9f);
+  const std::string with = (dir_ / "packed" / "with.thk").string();
+  const std::string without = (dir_ / "packed" / "without.thk").string();
+  st.escape_weights_with_silhouette = true;
+  write_element_file(with, a, st);
+  st.escape_weights_with_silhouette = false;
+  write_element_file(without, a, st);
+  EXPECT_EQ(ElementFile(with).version(), 6u);
+  EXPECT_TRUE(ElementFile(with).statistics().escape_weights_with_silhouette);
+  EXPECT_FALSE(ElementFile(without).statistics().escape_weights_with_silhouette);
+
+  // The same bytes as version 5: the word is reserved there (0: read as measured without).
+  const std::string old = (dir_ / "packed" / "old.thk").string();
+  std::vector<char> b = read_bytes(without);
+  set(b, 8, uint32_t{5});
+  forge_metadata(b);
+  write_bytes(old, b);
+  EXPECT_EQ(ElementFile(old).version(), 5u);
+  EXPECT_FALSE(ElementFile(old).statistics().escape_weights_with_silhouette);
+  b = read_bytes(with);
+  set(b, 8, uint32_t{5});
+  forge_metadata(b);
+  write_bytes(old, b);
+  EXPECT_NE(error_of(old).find("invalid coverage table"), std::string::npos) << error_of(old);
+  // In version 6 only 0 and 1 mean something.
+  b = read_bytes(with);
+  set(b, kHeader + 68, uint32_t{2});
+  forge_metadata(b);
+  write_bytes(old, b);
+  EXPECT_NE(error_of(old).find("invalid coverage table"), std::string::npos) << error_of(old);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "../run_thicket.h"
 #include "../small_scene.h"
 #include "hybrid/assets/generators.h"
+#include "hybrid/diagnostics.h"
 #include "hybrid/assets/pack.h"
 #include "hybrid/frame/escape_calibration.h"
 #include "hybrid/frame/pipeline.h"
@@ -82,7 +83,7 @@ TEST(ElementFileObjects, PackedCardTreeRendersAsTheInMemoryCardTree) {
   const std::string file = pack(in_memory, dir / "cards.thk");
   {
     stochastic::ElementFile packed(file);
-    EXPECT_EQ(packed.version(), 5u);
+    EXPECT_EQ(packed.version(), 6u);
     EXPECT_TRUE(packed.has_texcoords() && packed.has_coverage() && packed.has_texture_means());
     // The leaf texture beside the file, recorded by its name alone.
     EXPECT_TRUE(fs::equivalent(packed.texture().albedo, dir / "thicket-leaf-card-v3.exr"))
@@ -205,6 +206,41 @@ TEST(ElementFileObjects, EscapeWeightsCanBeLeftOutOfAPack) {
   const FrameResult f = render_frame(objects, s, true);
   ASSERT_TRUE(f.plans[0].aggregate);
   EXPECT_FALSE(f.plans[0].aggregate->visibility_corrected);
+}
+
+}  // namespace
+}  // namespace thicket::hybrid
+
+namespace thicket::hybrid {
+namespace {
+
+// pack measures the escape weights with the silhouette factor on, as frames of the default
+// settings build the kept elements, and says so in the file (format version 6); a scene that
+// turns the factor off is told its weights will over-correct, and one that keeps it is not.
+TEST(ElementFileObjects, AMismatchedSilhouetteSettingIsNamed) {
+  const SceneDescription in_memory = plant_scene(false);
+  const fs::path dir = folder() / "packed";
+  fs::create_directories(dir);
+  const std::string file = pack(in_memory, dir / "leaves.thk");
+  ASSERT_TRUE(stochastic::ElementFile(file).statistics().escape_weights_with_silhouette);
+  auto notes_of = [&](bool coverage) {
+    SceneDescription s = in_memory;
+    s.objects[0].source = ElementsSource{file};
+    s.simplification.coverage = coverage;
+    std::vector<std::string> lines;
+    set_diagnostics_sink([&lines](const std::string& line) { lines.push_back(line); });
+    std::vector<PreparedObject> objects = prepare_scene(s);
+    set_diagnostics_sink(nullptr);
+    size_t named = 0;
+    for (const std::string& line : lines) {
+      named += line.find(file) != std::string::npos &&
+               line.find("measured with the silhouette factor") != std::string::npos &&
+               line.find("over-correct") != std::string::npos;
+    }
+    return named;
+  };
+  EXPECT_EQ(notes_of(false), 1u);
+  EXPECT_EQ(notes_of(true), 0u);
 }
 
 }  // namespace
