@@ -196,6 +196,24 @@ TEST(Determinism, AllPrimitivesAndBlursBitIdentical) {
 namespace thicket::render {
 namespace {
 
+// The pixels of a region's image (Image::x, y say where) not bit for bit the whole frame's there,
+// in any channel.
+size_t pixels_unlike_the_whole(const Image& part, const Image& whole) {
+  size_t differing = 0;
+  for (int y = 0; y < part.height; ++y) {
+    for (int x = 0; x < part.width; ++x) {
+      const size_t p = size_t(y) * part.width + x;
+      const size_t q = size_t(y + part.y) * whole.width + (x + part.x);
+      differing += std::memcmp(&part.rgb[3 * p], &whole.rgb[3 * q], 3 * sizeof(float)) != 0 ||
+                   std::memcmp(&part.alpha[p], &whole.alpha[q], sizeof(float)) != 0 ||
+                   std::memcmp(&part.depth[p], &whole.depth[q], sizeof(float)) != 0 ||
+                   std::memcmp(&part.lambda[p], &whole.lambda[q], sizeof(float)) != 0 ||
+                   part.object_id[p] != whole.object_id[q];
+    }
+  }
+  return differing;
+}
+
 // A region (thicket render --tile) is the whole frame's pixels there, bit for bit, for any
 // thread count and region, including regions that start inside a 16-pixel tile; the image says
 // where it goes.
@@ -219,19 +237,8 @@ TEST(Determinism, RegionIsTheWholeFramesPixels) {
     EXPECT_EQ(part.full_width, 45);
     EXPECT_EQ(part.full_height, 37);
     EXPECT_EQ(stats.primary_rays, uint64_t(part.width) * part.height * 9);
-    size_t differing = 0;
-    for (int y = 0; y < part.height; ++y) {
-      for (int x = 0; x < part.width; ++x) {
-        const size_t p = size_t(y) * part.width + x;
-        const size_t q = size_t(y + r.y0) * whole.width + (x + r.x0);
-        differing += std::memcmp(&part.rgb[3 * p], &whole.rgb[3 * q], 3 * sizeof(float)) != 0 ||
-                     std::memcmp(&part.alpha[p], &whole.alpha[q], sizeof(float)) != 0 ||
-                     std::memcmp(&part.depth[p], &whole.depth[q], sizeof(float)) != 0 ||
-                     std::memcmp(&part.lambda[p], &whole.lambda[q], sizeof(float)) != 0 ||
-                     part.object_id[p] != whole.object_id[q];
-      }
-    }
-    EXPECT_EQ(differing, 0u) << r.x0 << "," << r.y0 << "," << r.x1 << "," << r.y1;
+    EXPECT_EQ(pixels_unlike_the_whole(part, whole), 0u)
+        << r.x0 << "," << r.y0 << "," << r.x1 << "," << r.y1;
   }
   settings.region = PixelRegion{0, 0, 46, 37};  // one column past the frame
   EXPECT_THROW(render(scene, test_camera(), Lighting{}, settings), std::invalid_argument);
@@ -279,14 +286,7 @@ TEST(Determinism, AutoBvhQualityIsTheWholeFramesChoiceInARegion) {
   settings.region = {8, 4, 20, 30};  // 312 rays of its own: still the frame's choice
   const Image region = render(scene, camera, Lighting{}, settings, &region_stats);
   EXPECT_EQ(region_stats.bvh_quality, BvhQuality::kLow);
-  for (int y = settings.region.y0; y < settings.region.y1; ++y) {
-    for (int x = settings.region.x0; x < settings.region.x1; ++x) {
-      const size_t w = static_cast<size_t>(y) * whole.width + x;
-      const size_t r = static_cast<size_t>(y - region.y) * region.width + (x - region.x);
-      ASSERT_EQ(std::memcmp(&whole.rgb[3 * w], &region.rgb[3 * r], 3 * sizeof(float)), 0)
-          << x << "," << y;
-    }
-  }
+  EXPECT_EQ(pixels_unlike_the_whole(region, whole), 0u);
   // Four times the samples and shadow and sky rays: 12 x 2.5 rays per triangle, MEDIUM.
   static_assert(12 * 2.5 > kLowBreakEvenLoose && 2.5 < kLowBreakEvenLoose);
   settings.region = {};
