@@ -250,9 +250,7 @@ BvhPrimitives bvh_primitives(const Scene& scene) {
 }
 
 BuiltScene build_scene(EmbreeContext& embree, const Scene& scene, BvhQuality quality) {
-  quality = quality == BvhQuality::kAuto ? BvhQuality::kMedium : quality;
   BuiltScene built;
-  built.result.quality = quality;
   BuildResult& result = built.result;
   const std::vector<bool> used = used_prototypes(scene);
   bool with_curves = !scene.curves.empty();

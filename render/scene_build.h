@@ -37,7 +37,6 @@ struct BuildResult {
   // Some instance is seen by a share of the camera paths only: every ray then carries its
   // sample's path slot too.
   bool path_shares = false;
-  BvhQuality quality = BvhQuality::kMedium;  // what Embree built with
 };
 
 struct BuiltScene {
