@@ -16,6 +16,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <type_traits>
+#include <vector>
 
 #include "hybrid/input_error.h"
 #include "hybrid/io/detail/mesh_import_formats.h"
@@ -29,8 +31,9 @@ using Kernel = CGAL::Simple_cartesian<double>;
 using Point = Kernel::Point_3;
 
 // CGAL sizes its arrays from the header's counts. Check them against what the file can hold
-// first, so a corrupt header is an error instead of a huge allocation.
-void check_ply_header(const std::string& path) {
+// first, so a corrupt header is an error instead of a huge allocation. Returns whether the file
+// is ASCII (read_ply bounds its lists' counts by that).
+bool check_ply_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
@@ -38,12 +41,17 @@ void check_ply_header(const std::string& path) {
   }
   const auto file_size = std::filesystem::file_size(path);
   size_t line_number = 1;
-  bool ended = false, any_element = false, in_vertex = false;
+  bool ended = false, any_element = false, in_vertex = false, ascii = false;
   while (std::getline(in, line)) {
     ++line_number;
     std::istringstream tokens(line);
     std::string keyword, name;
     tokens >> keyword;
+    if (keyword == "format") {
+      std::string format;
+      tokens >> format;
+      ascii = format == "ascii";
+    }
     if (keyword == "end_header") {
       // CGAL ends the header only on a line that is exactly "end_header" and reads on past
       // one with more on it; such a line is an error here, so both agree where the header ends.
@@ -91,6 +99,7 @@ void check_ply_header(const std::string& path) {
     }
   }
   if (!ended) throw InputError(path + ": PLY header has no end_header");
+  return ascii;
 }
 
 // What a PLY file gives: CGAL's polygon soup and colours, plus per-vertex normals and texture
@@ -120,12 +129,88 @@ bool read_indices(CGAL::IO::internal::PLY_element& element, const char* tag,
   return true;
 }
 
+namespace ply = CGAL::IO::internal;
+
+// How to peek at the count of a list property of CGAL's reader before it reads the list: the
+// count is read and the stream put back (cheap: read_ply's stream is in memory).
+struct ListCount {
+  std::uint64_t (*peek)(const ply::PLY_read_number&, std::istream&) = nullptr;
+  std::size_t item_bytes = 0;
+};
+
+template <typename Size, typename Item>
+bool match_list(const ply::PLY_read_number& property, ListCount& list) {
+  if (!dynamic_cast<const ply::PLY_read_typed_list_with_typed_size<Size, Item>*>(&property)) {
+    return false;
+  }
+  list.peek = [](const ply::PLY_read_number& p, std::istream& is) -> std::uint64_t {
+    const auto at = is.tellg();
+    const Size n = p.template read<Size>(is);
+    const bool read = !is.fail();
+    is.clear();
+    is.seekg(at);
+    if (!read) return 0;  // the list's own read fails on it
+    if constexpr (std::is_signed_v<Size>) {
+      if (n < 0) return std::numeric_limits<std::uint64_t>::max();
+    }
+    return std::uint64_t(n);
+  };
+  list.item_bytes = sizeof(Item);
+  return true;
+}
+
+template <typename Size>
+bool match_list_of_any_item(const ply::PLY_read_number& property, ListCount& list) {
+  // The item types CGAL 5.5's header parser makes lists of (TRY_TO_GENERATE_LIST_PROPERTY).
+  return match_list<Size, std::int8_t>(property, list) ||
+         match_list<Size, std::uint8_t>(property, list) ||
+         match_list<Size, std::int16_t>(property, list) ||
+         match_list<Size, std::uint16_t>(property, list) ||
+         match_list<Size, std::int32_t>(property, list) ||
+         match_list<Size, std::uint32_t>(property, list) ||
+         match_list<Size, float>(property, list) || match_list<Size, double>(property, list);
+}
+
+// CGAL's list reader resizes its buffer to the count it reads before reading the items, so a
+// corrupt count is a huge allocation (found by fuzz_ply: 7 GB from a uint count). Only a 32-bit
+// count can ask for more than a few hundred kilobytes (a negative 8- or 16-bit one throws
+// std::length_error, which load_ply reports), so those lists are found once per element and
+// their counts checked against what is left of the file: in binary every item takes its type's
+// bytes, in ASCII at least a digit and a separator.
+std::vector<ListCount> wide_list_counts(const ply::PLY_element& element) {
+  std::vector<ListCount> lists(element.number_of_properties());
+  for (std::size_t k = 0; k < lists.size(); ++k) {
+    const auto& property = *const_cast<ply::PLY_element&>(element).property(k);
+    match_list_of_any_item<std::uint32_t>(property, lists[k]) ||
+        match_list_of_any_item<std::int32_t>(property, lists[k]);
+  }
+  return lists;
+}
+
+void check_list_fits(const std::string& path, const ply::PLY_element& element, std::size_t item,
+                     const ply::PLY_read_number& property, const ListCount& list,
+                     std::istream& is, bool ascii, std::uint64_t file_size) {
+  if (!list.peek) return;
+  const std::uint64_t count = list.peek(property, is);
+  const auto at = is.tellg();
+  const std::uint64_t left =
+      at < 0 ? 0 : file_size - std::min<std::uint64_t>(file_size, std::uint64_t(at));
+  const std::uint64_t most = ascii ? (left + 1) / 2 : left / list.item_bytes;
+  if (count <= most) return;
+  const std::string what = count == std::numeric_limits<std::uint64_t>::max()
+                               ? "a negative count"
+                               : std::to_string(count) + " entries";
+  throw InputError(path + ": malformed PLY file (element '" + element.name() + "' item " +
+                   std::to_string(item) + ": list '" + property.name() + "' has " + what +
+                   ", more than the " + std::to_string(left) + " bytes left in the file hold)");
+}
+
 // CGAL::IO::internal::read_PLY (CGAL 5.5, CGAL/IO/PLY.h) for the vertex and face elements, with
 // the vertex element also read for nx ny nz and a texture coordinate pair: s t, u v, texture_u
 // texture_v or texture_s texture_t (float or double). Other elements (CGAL's own "halfedge" uvs
 // included) are read and ignored, as CGAL's reader does when not asked for them.
-bool read_ply(std::istream& is, PlyContents& out) {
-  namespace ply = CGAL::IO::internal;
+bool read_ply(const std::string& path, std::istream& is, std::uint64_t file_size, bool ascii,
+              PlyContents& out) {
   if (!is.good()) return false;
   ply::PLY_reader reader(false);
   if (!reader.init(is)) {
@@ -134,11 +219,16 @@ bool read_ply(std::istream& is, PlyContents& out) {
   }
   for (std::size_t i = 0; i < reader.number_of_elements(); ++i) {
     ply::PLY_element& element = reader.element(i);
+    const std::vector<ListCount> lists = wide_list_counts(element);
+    std::size_t item = 0;
     auto read_item = [&] {
       for (std::size_t k = 0; k < element.number_of_properties(); ++k) {
+        check_list_fits(path, element, item, *element.property(k), lists[k], is, ascii,
+                        file_size);
         element.property(k)->get(is);
         if (is.fail()) return false;
       }
+      ++item;
       return true;
     };
     if (element.name() == "vertex" || element.name() == "vertices") {
@@ -321,14 +411,20 @@ TriangleSoup to_soup(const std::string& path, const PlyContents& in) {
 }  // namespace
 
 TriangleSoup load_ply(const std::string& path) {
-  check_ply_header(path);
-  std::ifstream in(path, std::ios::binary);
+  const bool ascii = check_ply_header(path);
+  // In memory, so that read_ply's look at a list's count and back is cheap.
+  std::ifstream file(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::uint64_t file_size = bytes.size();
+  std::istringstream in(std::move(bytes));
   PlyContents ply;
   // CGAL's reader throws for some malformed lists (a negative count: std::length_error; a huge
   // one: std::bad_alloc; found by fuzz_ply): those are the file's fault too.
   bool read = false;
   try {
-    read = read_ply(in, ply);
+    read = read_ply(path, in, file_size, ascii, ply);
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
     throw InputError(path + ": malformed PLY file (" + e.what() + ")");
   }
