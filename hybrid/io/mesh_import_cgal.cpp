@@ -15,6 +15,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 #include <vector>
@@ -47,7 +48,8 @@ bool check_ply_header(const std::string& path) {
     std::istringstream tokens(line);
     std::string keyword, name;
     tokens >> keyword;
-    if (keyword == "format") {
+    // CGAL takes the format from the second word of the second line, whatever the first is.
+    if (line_number == 2) {
       std::string format;
       tokens >> format;
       ascii = format == "ascii";
@@ -134,7 +136,8 @@ namespace ply = CGAL::IO::internal;
 // How to peek at the count of a list property of CGAL's reader before it reads the list: the
 // count is read and the stream put back (cheap: read_ply's stream is in memory).
 struct ListCount {
-  std::uint64_t (*peek)(const ply::PLY_read_number&, std::istream&) = nullptr;
+  // The count, the largest count for a negative one, or nothing where it cannot be read.
+  std::optional<std::uint64_t> (*peek)(const ply::PLY_read_number&, std::istream&) = nullptr;
   std::size_t item_bytes = 0;
 };
 
@@ -143,13 +146,11 @@ bool match_list(const ply::PLY_read_number& property, ListCount& list) {
   if (!dynamic_cast<const ply::PLY_read_typed_list_with_typed_size<Size, Item>*>(&property)) {
     return false;
   }
-  list.peek = [](const ply::PLY_read_number& p, std::istream& is) -> std::uint64_t {
+  list.peek = [](const ply::PLY_read_number& p, std::istream& is) -> std::optional<std::uint64_t> {
     const auto at = is.tellg();
     const Size n = p.template read<Size>(is);
-    const bool read = !is.fail();
-    is.clear();
+    if (is.fail()) return std::nullopt;
     is.seekg(at);
-    if (!read) return 0;  // the list's own read fails on it
     if constexpr (std::is_signed_v<Size>) {
       if (n < 0) return std::numeric_limits<std::uint64_t>::max();
     }
@@ -187,16 +188,20 @@ std::vector<ListCount> wide_list_counts(const ply::PLY_element& element) {
   return lists;
 }
 
-void check_list_fits(const std::string& path, const ply::PLY_element& element, std::size_t item,
+// False where the count cannot be read: CGAL's reader would then size the list from an
+// uninitialised count (found by fuzz_ply: an ASCII file ending before a list).
+bool check_list_fits(const std::string& path, const ply::PLY_element& element, std::size_t item,
                      const ply::PLY_read_number& property, const ListCount& list,
                      std::istream& is, bool ascii, std::uint64_t file_size) {
-  if (!list.peek) return;
-  const std::uint64_t count = list.peek(property, is);
+  if (!list.peek) return true;
+  const std::optional<std::uint64_t> read = list.peek(property, is);
+  if (!read) return false;
+  const std::uint64_t count = *read;
   const auto at = is.tellg();
   const std::uint64_t left =
       at < 0 ? 0 : file_size - std::min<std::uint64_t>(file_size, std::uint64_t(at));
   const std::uint64_t most = ascii ? (left + 1) / 2 : left / list.item_bytes;
-  if (count <= most) return;
+  if (count <= most) return true;
   const std::string what = count == std::numeric_limits<std::uint64_t>::max()
                                ? "a negative count"
                                : std::to_string(count) + " entries";
@@ -223,8 +228,10 @@ bool read_ply(const std::string& path, std::istream& is, std::uint64_t file_size
     std::size_t item = 0;
     auto read_item = [&] {
       for (std::size_t k = 0; k < element.number_of_properties(); ++k) {
-        check_list_fits(path, element, item, *element.property(k), lists[k], is, ascii,
-                        file_size);
+        if (!check_list_fits(path, element, item, *element.property(k), lists[k], is, ascii,
+                             file_size)) {
+          return false;
+        }
         element.property(k)->get(is);
         if (is.fail()) return false;
       }
