@@ -481,6 +481,131 @@ BENCHMARK_CAPTURE(BM_Renderer, curves_1M, Kind::kCurves)->UseManualTime()->Itera
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_single, Kind::kCurves, Mode::kSingle)->Iterations(1);
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_packet16, Kind::kCurves, Mode::kPacket)->Iterations(1);
 BENCHMARK_CAPTURE(BM_BareEmbree, curves_1M_stream, Kind::kCurves, Mode::kStream)->Iterations(1);
+// ---- refitting against rebuilding, for frames whose topology does not change --------------
+
+// The one-thread device every MovingMesh builds on (a device's creation is not a build's cost).
+RTCDevice moving_device() {
+  static const RTCDevice device = rtcNewDevice("threads=1,verbose=0");
+  return device;
+}
+
+// One triangle geometry at a scene build quality and a geometry build quality, over positions
+// (padded with one float for Embree's 16-byte vertex reads) this object owns and Embree reads in
+// place; commit() builds again or, with RTC_BUILD_QUALITY_REFIT (honoured only under a LOW
+// scene, Embree's two-level build), refits after the positions change.
+class MovingMesh {
+ public:
+  MovingMesh(std::vector<float> padded_positions, const std::vector<uint32_t>& indices,
+             RTCBuildQuality scene_quality, RTCBuildQuality geometry_quality)
+      : positions_(std::move(padded_positions)) {
+    device_ = moving_device();
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene_, scene_quality);
+    geometry_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                               positions_.data(), 0, 12, (positions_.size() - 1) / 3);
+    rtcSetSharedGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               indices.data(), 0, 12, indices.size() / 3);
+    rtcSetGeometryBuildQuality(geometry_, geometry_quality);
+    rtcCommitGeometry(geometry_);
+    rtcAttachGeometry(scene_, geometry_);
+    rtcCommitScene(scene_);
+    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw std::runtime_error("Embree failed");
+  }
+  ~MovingMesh() {
+    rtcReleaseGeometry(geometry_);
+    rtcReleaseScene(scene_);
+  }
+  std::vector<float>& positions() { return positions_; }
+  void commit() {
+    rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(geometry_);
+    rtcCommitScene(scene_);
+  }
+  RTCScene get() const { return scene_; }
+
+ private:
+  std::vector<float> positions_;
+  RTCDevice device_;
+  RTCScene scene_;
+  RTCGeometry geometry_;
+};
+
+// What a frame of an animation changes without changing its topology: every triangle scaled
+// about its centroid by `factor` (the transition band's enlargement as lambda moves, Eq 3), for
+// the heightfield its heights (a surface that deforms).
+void move(std::vector<float>& p, Kind kind, float factor) {
+  const size_t n = (p.size() - 1) / 3;  // without the padding float
+  if (kind == Kind::kMesh) {
+    for (size_t v = 0; v < n; ++v) p[3 * v + 2] *= factor;
+    return;
+  }
+  for (size_t t = 0; t < n / 3; ++t) {
+    float* q = &p[9 * t];
+    for (int a = 0; a < 3; ++a) {
+      const float c = (q[a] + q[3 + a] + q[6 + a]) / 3.f;
+      for (int v = 0; v < 3; ++v) q[3 * v + a] = c + factor * (q[3 * v + a] - c);
+    }
+  }
+}
+
+// Each iteration moves the geometry one frame (state.range(0) per mille of enlargement, then
+// back the next iteration, so the refitted BVH keeps the same shape over the run) and, back to
+// back on the same positions: refits the LOW two-level scene built at frame 0, rebuilds it at LOW
+// quality (what render.bvh_quality low builds), and rebuilds a MEDIUM scene; each then traces the
+// image's primary rays (16-ray packets, as the renderer). Counters: CPU seconds of each build and
+// trace per frame, and the frame (build + trace) of refit and LOW over MEDIUM.
+void BM_RefitAgainstRebuild(benchmark::State& state, Kind kind) {
+  const TriangleMesh& mesh = scene(kind).meshes.at(0);
+  std::vector<float> positions = mesh.positions;
+  positions.push_back(0.f);
+  MovingMesh refit(positions, mesh.indices, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_REFIT);
+  const float factor = 1.f + 1e-3f * static_cast<float>(state.range(0));
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  double build[3] = {0, 0, 0}, trace[3] = {0, 0, 0};
+  size_t hits[3] = {0, 0, 0};
+  bool out = true;
+  for (auto _ : state) {
+    move(positions, kind, out ? factor : 1.f / factor);
+    out = !out;
+    refit.positions() = positions;  // the same buffer address: Embree keeps reading it
+    double t0 = process_cpu_seconds();
+    refit.commit();
+    build[0] += process_cpu_seconds() - t0;
+    t0 = process_cpu_seconds();
+    hits[0] = trace_image(refit.get(), Mode::kPacket);
+    trace[0] += process_cpu_seconds() - t0;
+    const RTCBuildQuality rebuilt[2][2] = {{RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_LOW},
+                                           {RTC_BUILD_QUALITY_MEDIUM, RTC_BUILD_QUALITY_MEDIUM}};
+    for (int q = 0; q < 2; ++q) {
+      std::vector<float> copy = positions;
+      t0 = process_cpu_seconds();
+      const MovingMesh built(std::move(copy), mesh.indices, rebuilt[q][0], rebuilt[q][1]);
+      build[q + 1] += process_cpu_seconds() - t0;
+      t0 = process_cpu_seconds();
+      hits[q + 1] = trace_image(built.get(), Mode::kPacket);
+      trace[q + 1] += process_cpu_seconds() - t0;
+    }
+    // The same surfaces whichever way the BVH was made: the same number of primary hits.
+    if (hits[0] != hits[2] || hits[1] != hits[2]) state.SkipWithError("the BVHs disagree");
+  }
+  const double n = static_cast<double>(state.iterations());
+  const char* names[3] = {"refit", "low", "medium"};
+  for (int q = 0; q < 3; ++q) {
+    state.counters[std::string(names[q]) + "_build_s"] = build[q] / n;
+    state.counters[std::string(names[q]) + "_trace_s"] = trace[q] / n;
+  }
+  state.counters["refit/medium"] = (build[0] + trace[0]) / (build[2] + trace[2]);
+  state.counters["low/medium"] = (build[1] + trace[1]) / (build[2] + trace[2]);
+  state.counters["refit_trace/medium"] = trace[0] / trace[2];
+}
+BENCHMARK_CAPTURE(BM_RefitAgainstRebuild, mesh_1M, Kind::kMesh)
+    ->Arg(10)->Arg(100)->Iterations(4)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_RefitAgainstRebuild, leaves_1M, Kind::kLeaves)
+    ->Arg(10)->Arg(100)->Iterations(4)->Unit(benchmark::kSecond);
+
 BENCHMARK_CAPTURE(BM_PrimaryRatio, mesh_1M, Kind::kMesh, false)
     ->Iterations(5)
     ->Unit(benchmark::kSecond);
