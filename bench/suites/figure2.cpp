@@ -1,5 +1,6 @@
 // The paper's Figure 2: the plant far away at lambda = 0.1, the corrections one by one (subset,
-// area, area and contrast), as a table and a sheet of enlarged crops.
+// area, area and contrast, then the scene defaults' escape weights and silhouette factor), as a
+// table and a sheet of enlarged crops.
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +49,21 @@ void figure2(Runner& run, const SuiteConfig& c) {
     frames.push_back(measure(objects, s, true, nullptr));
     run.add("figure2", v.setting, 0, d, s, frames.back(), &full.frame, plant, prepared.seconds);
   }
+  // (e) what a scene renders by default on top of (d): the escape weights and the silhouette
+  // factor (simplification.visibility_correction and coverage), which plant_scene turns off for
+  // the paper's own figures; both are measured when the plant is imported, so it is prepared
+  // again with them.
+  {
+    SceneDescription s = scene;
+    s.simplification.visibility_correction = true;
+    s.simplification.coverage = true;
+    Timed with_tables = prepare_timed(s);
+    s.simplification.lambda_override = 0.1;
+    s.simplification.transition = 0.0;
+    frames.push_back(measure(with_tables.objects, s, true, nullptr));
+    run.add("figure2", "defaults", 0, d, s, frames.back(), &full.frame, plant,
+            with_tables.seconds);
+  }
 
   // Luminance statistics over the plant's pixels in the unsimplified image or this one.
   std::ostringstream& out = run.summary();
@@ -62,8 +78,8 @@ void figure2(Runner& run, const SuiteConfig& c) {
   std::vector<const render::Image*> images{&full.frame.image};
   for (const Measured& m : frames) images.push_back(&m.frame.image);
   const char* captions[] = {"(a) unsimplified", variants[0].caption, variants[1].caption,
-                            variants[2].caption};
-  const char* settings[] = {"full", "subset", "area", "area+contrast"};
+                            variants[2].caption, "(e) the scene defaults"};
+  const char* settings[] = {"full", "subset", "area", "area+contrast", "defaults"};
   std::vector<std::string> labels;
   for (size_t i = 0; i < images.size(); ++i) {
     const auto mask = object_mask(full.frame.image, *images[i], plant);

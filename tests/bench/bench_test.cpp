@@ -138,11 +138,14 @@ TEST_F(QuickBench, Figure2AreaCorrectionKeepsTheMeanContrastTheSpread) {
   const BenchRow& subset = row("figure2", "subset", 0);
   const BenchRow& area = row("figure2", "area", 0);
   const BenchRow& contrast = row("figure2", "area+contrast", 0);
+  const BenchRow& defaults = row("figure2", "defaults", 0);
   // lambda = 0.1 forced (SimplificationSettings::lambda_override), no band: exactly 10 %.
   EXPECT_EQ(subset.elements_rendered, full.elements / 10);
+  EXPECT_EQ(defaults.elements_rendered, full.elements / 10);
   const double y = luminance(full.mean);
-  std::printf("mean Y: full %.4f subset %.4f area %.4f area+contrast %.4f\n", y,
-              luminance(subset.mean), luminance(area.mean), luminance(contrast.mean));
+  std::printf("mean Y: full %.4f subset %.4f area %.4f area+contrast %.4f defaults %.4f\n", y,
+              luminance(subset.mean), luminance(area.mean), luminance(contrast.mean),
+              luminance(defaults.mean));
   // (b) 90 % excluded without correction lets the sky through: the plant brightens by a third
   // (measured +34 %). Area correction restores the coverage: measured within 2.3 %. 5 % allows
   // for the enlarged leaves' slightly different self-shadowing; 5x separates the two cases.
