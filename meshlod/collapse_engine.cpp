@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "meshlod/face_tree.h"
 #include "meshlod/fan_distance.h"
 #include "meshlod/input_surface.h"
 #include "meshlod/om_mesh.h"
@@ -247,6 +248,7 @@ class Engine {
     }
     faces_alive_ = nf;
     face_visit_.assign(nf, 0);
+    near_visit_.assign(nf, 0);
     vertex_visit_.assign(nv, 0);
   }
 
@@ -497,7 +499,7 @@ class Engine {
     const bool sliver = s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio &&
                         worst_after > worst_before;
     if (sliver && !deferred_[size_t(om_.edge_handle(hh).idx())]) return Veto::aspect;
-    if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x, sliver))
+    if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x))
       return Veto::intersection;
     return Veto::none;
   }
@@ -616,77 +618,111 @@ class Engine {
     return true;
   }
 
-  // Would a face around the merged vertex at x cut through a face of the surrounding 2-ring that
-  // shares no vertex with it? The flip tests above catch folds between neighbours; this catches a
-  // moved fan passing through the faces one ring further out (measured on CGAL's joint.off,
-  // rotor.off and femur.off, whose 10 % outputs self-intersected without it). A crossing counts
-  // only if the same two faces did not already cross before the collapse: next to an
-  // intersection the input had, every collapse would be refused otherwise (CGAL's mask_cone.off
-  // stopped at 77 faces for 46 asked), and letting it pass creates no intersection the input did
-  // not have.
-  //
-  // A collapse taken beyond the aspect-ratio limit (`wide`) makes long faces, which reach past
-  // the two rings: there the search follows the surface outwards from every vertex inside the
-  // fan's bounding box, up to kWideRings rings (CGAL's turbine.off at 0.5 %: 9 pairs of crossing
-  // faces with the two rings only). A search that would visit more than kWideVertices vertices
-  // refuses the collapse rather than test part of the box.
-  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x, bool wide) {
+  // Would a face around the merged vertex at x cut through another face of the mesh? The flip
+  // tests above catch folds between neighbours; this catches a moved fan passing through any
+  // other face: one or two rings further out (measured on CGAL's joint.off, rotor.off and
+  // femur.off, whose 10 % outputs self-intersected without it), or one far away on the surface
+  // but near in space, which coarse faces reach: another strand of a knot, the other wall of a
+  // thin part, another component. The candidates are the faces whose boxes in tree_ (all the
+  // current faces) overlap the fan's box. Testing only the faces of the two rings around the
+  // edge (before the tree) let CGAL's knot1.off at 0.5 % self-intersect, and a collapse taken
+  // beyond the aspect-ratio limit, whose long faces reach past the two rings, needed a search
+  // along the surface (CGAL's turbine.off at 0.5 %: 9 pairs of crossing faces with the two rings
+  // only). A crossing counts only if the same two faces did not already cross before the
+  // collapse: next to an intersection the input had, every collapse would be refused otherwise
+  // (CGAL's mask_cone.off stopped at 77 faces for 46 asked), and letting it pass creates no
+  // intersection the input did not have.
+  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
     collect_fan(v0, v1, fl, fr, x);
+    gone_v_[0] = v0, gone_v_[1] = v1;
     ++visit_stamp_;
     for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
+    if (fl.is_valid()) face_visit_[size_t(fl.idx())] = visit_stamp_;
+    if (fr.is_valid()) face_visit_[size_t(fr.idx())] = visit_stamp_;
     inherited_ = false;
-    // The vertices whose faces are tested: the 1-ring of v0 and v1, and for a wide search the
-    // rings beyond reached through vertices inside the fan's box.
-    ring_.clear();
+    if (fan_.empty()) return false;
+    if (tree_.empty() || kRebuildFraction * faces_alive_ <= tree_.built_over()) build_tree();
+    detail::Box fan_box{fan_[0].lo, fan_[0].hi};
+    for (const FanFace& f : fan_) fan_box.include(detail::Box{f.lo, f.hi});
+    return tree_.any_overlapping(fan_box, [&](uint32_t g) {
+      return face_visit_[g] != visit_stamp_ && fan_crosses(g);
+    });
+  }
+
+  // Does a face of fan_ cross face g (and not cross it before the collapse: then it sets
+  // inherited_ instead)?
+  bool fan_crosses(uint32_t g) {
+    const uint32_t* t = &corners_[3 * size_t(g)];
+    const Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
+    Vec3 lo = q[0], hi = q[0];
+    for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
+    const Vec3 n = (q[1] - q[0]) % (q[2] - q[0]);
+    for (const FanFace& f : fan_) {
+      if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
+          f.hi[2] < lo[2] || hi[2] < f.lo[2])
+        continue;
+      // Either face strictly on one side of the other's plane: faces_cross's first two axes
+      // would separate them; most pairs end here, at a fraction of its cost.
+      const bool shared = shares_corner(f.v, t);
+      if (one_side(f.n, f.p[0], q, shared) || one_side(n, q[0], f.p, shared)) continue;
+      if (!faces_cross(f.p, f.v, q, t)) continue;
+      if (!crossed_before(g, q, t)) return true;
+      inherited_ = true;
+      return false;  // every crossing with g continues one the input had
+    }
+    return false;
+  }
+
+  // Did face g (points q, corners t) cross, before the collapse, another face the collapse
+  // changes or one next to them (the faces of v0, v1 and the vertices next to them)? Then a crossing of g
+  // and the new fan moves an intersection the mesh had nearby rather than making one.
+  // (Requiring the same face before and after froze a thin ring whose input pole fans cross its
+  // tube far from their own vertices, Decimate.NormalLimitFollowsTheSurfaceACoarseFaceStandsFor,
+  // at 1,062 faces for 64 asked; the fan's own faces only let an unwelded crack's sides, which
+  // touch along it, hold each other back, ImperfectInput.AnUnweldedCrackIsDecimatedLikeAnyBoundary.)
+  bool crossed_before(uint32_t g, const Vec3* q, const uint32_t* t) {
     ++vertex_stamp_;
-    for (const VH v : {v0, v1}) vertex_visit_[size_t(v.idx())] = vertex_stamp_;
-    for (const VH v : {v0, v1})
+    ++near_stamp_;
+    const auto crossed_around = [&](VH w) {
+      for (const FH fh : om_.vf_range(w)) {
+        const size_t h = size_t(fh.idx());
+        if (near_visit_[h] == near_stamp_ || h == g) continue;
+        near_visit_[h] = near_stamp_;
+        const uint32_t* c = &corners_[3 * h];
+        const Vec3 p[3] = {point(c[0]), point(c[1]), point(c[2])};
+        if (faces_cross(p, c, q, t)) return true;
+      }
+      return false;
+    };
+    for (const VH v : {gone_v_[0], gone_v_[1]}) vertex_visit_[size_t(v.idx())] = vertex_stamp_;
+    for (const VH v : {gone_v_[0], gone_v_[1]}) {
+      if (crossed_around(v)) return true;
       for (const VH w : om_.vv_range(v))
         if (vertex_visit_[size_t(w.idx())] != vertex_stamp_) {
           vertex_visit_[size_t(w.idx())] = vertex_stamp_;
-          ring_.push_back(w);
+          if (crossed_around(w)) return true;
         }
-    if (wide) {
-      Vec3 box_lo = fan_.empty() ? x : fan_[0].lo, box_hi = fan_.empty() ? x : fan_[0].hi;
-      for (const FanFace& f : fan_) box_lo.minimize(f.lo), box_hi.maximize(f.hi);
-      const auto inside = [&](const Vec3& p) {
-        return box_lo[0] <= p[0] && p[0] <= box_hi[0] && box_lo[1] <= p[1] &&
-               p[1] <= box_hi[1] && box_lo[2] <= p[2] && p[2] <= box_hi[2];
-      };
-      size_t begin = 0;
-      for (int ring = 1; ring < kWideRings && begin < ring_.size(); ++ring) {
-        const size_t end = ring_.size();
-        for (size_t i = begin; i < end; ++i) {
-          if (!inside(om_.point(ring_[i]))) continue;
-          for (const VH w : om_.vv_range(ring_[i])) {
-            if (vertex_visit_[size_t(w.idx())] == vertex_stamp_) continue;
-            vertex_visit_[size_t(w.idx())] = vertex_stamp_;
-            ring_.push_back(w);
-          }
-        }
-        if (ring_.size() > kWideVertices) return true;
-        begin = end;
-      }
     }
-    for (const VH w : ring_)
-      for (const FH fh : om_.vf_range(w)) {
-        const uint32_t g = uint32_t(fh.idx());
-        if (face_visit_[g] == visit_stamp_ || fh == fl || fh == fr) continue;
-        face_visit_[g] = visit_stamp_;
-        const uint32_t* t = &corners_[3 * size_t(g)];
-        const Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
-        Vec3 lo = q[0], hi = q[0];
-        for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
-        for (const FanFace& f : fan_) {
-          if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
-              f.hi[2] < lo[2] || hi[2] < f.lo[2])
-            continue;
-          if (!faces_cross(f.p, f.v, q, t)) continue;
-          if (!faces_cross(f.before, &corners_[3 * size_t(f.face)], q, t)) return true;
-          inherited_ = true;
-        }
-      }
     return false;
+  }
+
+  detail::Box face_box(FH fh) const {
+    const uint32_t* t = &corners_[3 * size_t(fh.idx())];
+    detail::Box b{point(t[0]), point(t[0])};
+    for (int k = 1; k < 3; ++k) b.lo.minimize(point(t[k])), b.hi.maximize(point(t[k]));
+    return b;
+  }
+
+  // tree_ over the faces alive now (FaceTree: rebuilt when half of them are gone).
+  void build_tree() {
+    std::vector<uint32_t> faces;
+    faces.reserve(faces_alive_);
+    std::vector<detail::Box> boxes(om_.n_faces());
+    for (const FH fh : om_.faces()) {  // skips deleted faces
+      faces.push_back(uint32_t(fh.idx()));
+      boxes[size_t(fh.idx())] = face_box(fh);
+    }
+    tree_.build(faces, boxes);
   }
 
   // fan_: the faces around v0 and v1 that survive the collapse, before and after it.
@@ -703,11 +739,32 @@ class Engine {
           f.before[k] = point(t[k]);
           f.p[k] = f.v[k] == i1 ? x : f.before[k];
         }
+        f.n = (f.p[1] - f.p[0]) % (f.p[2] - f.p[0]);
         f.lo = f.hi = f.p[0];
         for (int k = 1; k < 3; ++k) f.lo.minimize(f.p[k]), f.hi.maximize(f.p[k]);
         f.face = uint32_t(fh.idx());
         fan_.push_back(f);
       }
+  }
+
+  static bool shares_corner(const uint32_t* ia, const uint32_t* ib) {
+    for (int k = 0; k < 3; ++k)
+      if (ib[k] == ia[0] || ib[k] == ia[1] || ib[k] == ia[2]) return true;
+    return false;
+  }
+
+  // Do the points b (shrunk towards their centroid as faces_cross shrinks them if `shrunk`) lie
+  // strictly on one side of the plane through `origin` with normal n? Then a triangle in that
+  // plane and b do not cross: faces_cross's first axis (or second) separates them; this is the
+  // same test from the plane's normal computed once per face instead of once per pair.
+  static bool one_side(const Vec3& n, const Vec3& origin, const Vec3* b, bool shrunk) {
+    double d[3];
+    for (int k = 0; k < 3; ++k) d[k] = n | (b[k] - origin);
+    if (shrunk) {
+      const double centre = (d[0] + d[1] + d[2]) / 3.0;
+      for (double& dk : d) dk += kShrink * (centre - dk);
+    }
+    return (d[0] > 0 && d[1] > 0 && d[2] > 0) || (d[0] < 0 && d[1] < 0 && d[2] < 0);
   }
 
   // Do triangles a and b (corner ids ia, ib) cross? Neighbours touch at their shared corners:
@@ -790,6 +847,11 @@ class Engine {
     }
     // v1's quadric and position changed: its edges get new costs. Around its neighbours, faces
     // changed shape, so collapses vetoed there may have become legal.
+    if (!tree_.empty()) {
+      for (const FH fh : {fl, fr})
+        if (fh.is_valid()) tree_.remove(uint32_t(fh.idx()));
+      for (const FH fh : om_.vf_range(v1)) tree_.update(uint32_t(fh.idx()), face_box(fh));
+    }
     for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
     for (const VH w : om_.vv_range(v1))
       for (const EH eh : om_.ve_range(w))
@@ -802,14 +864,19 @@ class Engine {
     uint32_t v[3];
     Vec3 p[3], before[3];  // after and before the collapse
     Vec3 lo, hi;
+    Vec3 n;  // (p[1] - p[0]) x (p[2] - p[0])
     uint32_t face;
   };
   std::vector<FanFace> fan_;
+  VH gone_v_[2];  // the ends of the edge being tested (crossed_before)
+  std::vector<uint32_t> near_visit_;  // per face: near_stamp_ when crossed_before tested it
+  uint32_t near_stamp_ = 0;
   std::vector<uint32_t> face_visit_;
-  // creates_local_intersection's search: vertices found, and their visit stamps.
-  static constexpr int kWideRings = 8;
-  static constexpr size_t kWideVertices = 4096;
-  std::vector<VH> ring_;
+  // creates_local_intersection's candidates: the current faces' boxes (built at its first call,
+  // rebuilt once the faces alive are 1 / kRebuildFraction of those it was built over: grown
+  // inner boxes make queries slower, a rebuild costs about as much as 10 % of the collapses).
+  static constexpr size_t kRebuildFraction = 4;
+  detail::FaceTree tree_;
   std::vector<uint32_t> vertex_visit_;
   uint32_t vertex_stamp_ = 0;
   uint32_t visit_stamp_ = 0;

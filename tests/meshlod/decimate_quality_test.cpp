@@ -10,6 +10,7 @@
 
 #include "meshlod/decimate.h"
 #include "meshlod/error.h"
+#include "meshlod/progressive_mesh.h"
 #include "meshlod/simplify.h"
 #include "test_meshes.h"
 
@@ -208,6 +209,73 @@ TEST(DecimateQuality, LocalIntersectionVetoOnRealMeshes) {
     intersecting_without += check_mesh(decimate(in, s).mesh).self_intersects;
   }
   EXPECT_GT(intersecting_without, 0u) << "the veto is what keeps these outputs clean";
+}
+
+// Two concentric spheres, 4 % apart: no vertex of one is any number of rings from the other, so
+// only a test of every face near a collapse's new faces in space sees them. Decimated far, each
+// sphere's faces are chords that cut inside it by much more than 4 %: the outer sphere's new
+// faces would pass through the inner sphere's vertices.
+Mesh nested_spheres() {
+  Mesh m = uv_sphere(1.0, 30, 60);
+  const Mesh inner = uv_sphere(0.96, 30, 60);
+  const uint32_t offset = uint32_t(m.vertex_count());
+  m.positions.insert(m.positions.end(), inner.positions.begin(), inner.positions.end());
+  for (const uint32_t v : inner.indices) m.indices.push_back(v + offset);
+  return m;
+}
+
+TEST(DecimateQuality, NoSelfIntersectionBetweenFacesFarApartOnTheSurface) {
+  const Mesh in = nested_spheres();
+  ASSERT_FALSE(check_mesh(in).self_intersects);
+  for (const size_t target : {size_t(700), size_t(140), size_t(36)}) {
+    DecimationSettings s;
+    s.target_faces = target;
+    const DecimationResult r = decimate(in, s);
+    EXPECT_LE(r.faces_after, 2 * target) << target;  // it decimates, not just refuses
+    const MeshCheck c = check_mesh(r.mesh);
+    EXPECT_TRUE(c.manifold) << target;
+    EXPECT_FALSE(c.self_intersects) << target << " faces asked, " << r.faces_after << " out";
+  }
+}
+
+// Every level of the progressive mesh is a prefix of the collapses, each tested against the
+// mesh as it was: none of them intersects itself, the coarse ones included.
+TEST(DecimateQuality, ProgressiveLevelsStayFreeOfSelfIntersections) {
+  const Mesh in = nested_spheres();
+  ProgressiveSettings s;
+  s.measure_errors = false;
+  const ProgressiveMesh pm = build_progressive_mesh(in, s);
+  ASSERT_LT(pm.base_face_count, 100u);
+  size_t checked = 0;
+  for (size_t level = 0; level < pm.level_count(); level += level < 300 ? 1 : 97) {
+    const MeshCheck c = check_mesh(extract_level(pm, level));
+    EXPECT_FALSE(c.self_intersects) << "level " << level << ", " << pm.face_count(level) << " faces";
+    EXPECT_TRUE(c.manifold) << "level " << level;
+    ++checked;
+  }
+  EXPECT_GT(checked, 300u);
+}
+
+// CGAL's knot1.off at 0.5 % of its faces: its strands come close to each other, and its coarse
+// faces crossed a strand more than two rings away when only those were tested. Needs
+// THICKET_MESH_DIR (bench/meshlod.md).
+TEST(DecimateQuality, IntersectionTestOnAKnotAtCoarseLevels) {
+  const std::string dir = test_meshes::mesh_dir();
+  if (dir.empty()) GTEST_SKIP() << "THICKET_MESH_DIR not set";
+  const Mesh in = test_meshes::read_off(dir + "/knot1.off");
+  ASSERT_FALSE(check_mesh(in).self_intersects);
+  for (const double fraction : {0.02, 0.005}) {
+    DecimationSettings s;
+    s.target_faces = static_cast<size_t>(fraction * double(in.face_count()));
+    const DecimationResult r = decimate(in, s);
+    EXPECT_FALSE(check_mesh(r.mesh).self_intersects) << fraction << ": " << r.faces_after;
+  }
+  ProgressiveSettings ps;
+  ps.measure_errors = false;
+  const ProgressiveMesh pm = build_progressive_mesh(in, ps);
+  for (size_t level = 0; level < pm.level_count() && pm.face_count(level) <= 400; ++level)
+    EXPECT_FALSE(check_mesh(extract_level(pm, level)).self_intersects)
+        << "level " << level << ", " << pm.face_count(level) << " faces";
 }
 
 }  // namespace

@@ -33,12 +33,15 @@ TEST(ImperfectInput, AnUnweldedCrackIsDecimatedLikeAnyBoundary) {
   EXPECT_LE(r.faces_after, target);
   EXPECT_TRUE(r.stopped_because.empty()) << r.stopped_because;
   EXPECT_TRUE(check_mesh(r.mesh).manifold);
-  // The crack's two sides are held by their boundary planes: at 124 faces the error is that of
-  // a welded sphere's at the same count (measured 1.8e-2 against 1.5e-2), not of a frozen band.
+  // The crack's two sides are held by their boundary planes: at 124 faces the error is near a
+  // welded sphere's at the same count (measured 1.76e-2 against 1.17e-2), not that of a frozen
+  // band (6.1e-2). (1.72e-2 while the intersection test looked only two rings around a
+  // collapse: it did not see the crack's other side, whose faces a collapse next to the crack
+  // can now no longer cross.)
   const MeshError welded = measure_error(
       test_meshes::uv_sphere(1.0, 40, 80),
       decimate_to(test_meshes::uv_sphere(1.0, 40, 80), target).mesh);
-  EXPECT_LT(e.hausdorff, 1.5 * welded.hausdorff);
+  EXPECT_LT(e.hausdorff, 1.6 * welded.hausdorff);
 }
 
 TEST(ImperfectInput, AnIntersectionInTheInputDoesNotStopDecimation) {
