@@ -499,7 +499,7 @@ class Engine {
     const bool sliver = s_.max_aspect_ratio > 0 && worst_after > s_.max_aspect_ratio &&
                         worst_after > worst_before;
     if (sliver && !deferred_[size_t(om_.edge_handle(hh).idx())]) return Veto::aspect;
-    if (s_.prevent_local_intersections && creates_local_intersection(v0, v1, fl, fr, x))
+    if (s_.prevent_local_intersections && creates_local_intersection(hh, v0, v1, fl, fr, x))
       return Veto::intersection;
     return Veto::none;
   }
@@ -619,21 +619,31 @@ class Engine {
   }
 
   // Would a face around the merged vertex at x cut through another face of the mesh? The flip
-  // tests above catch folds between neighbours; this catches a moved fan passing through any
-  // other face: one or two rings further out (measured on CGAL's joint.off, rotor.off and
-  // femur.off, whose 10 % outputs self-intersected without it), or one far away on the surface
-  // but near in space, which coarse faces reach: another strand of a knot, the other wall of a
-  // thin part, another component. The candidates are the faces whose boxes in tree_ (all the
-  // current faces) overlap the fan's box. Testing only the faces of the two rings around the
-  // edge (before the tree) let CGAL's knot1.off at 0.5 % self-intersect, and a collapse taken
-  // beyond the aspect-ratio limit, whose long faces reach past the two rings, needed a search
-  // along the surface (CGAL's turbine.off at 0.5 %: 9 pairs of crossing faces with the two rings
-  // only). A crossing counts only if the same two faces did not already cross before the
-  // collapse: next to an intersection the input had, every collapse would be refused otherwise
-  // (CGAL's mask_cone.off stopped at 77 faces for 46 asked), and letting it pass creates no
-  // intersection the input did not have.
-  bool creates_local_intersection(VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
+  // tests above catch folds between neighbours; this catches a moved fan passing through other
+  // faces: one or two rings further out (measured on CGAL's joint.off, rotor.off and femur.off,
+  // whose 10 % outputs self-intersected without it), or far away on the surface but near in
+  // space, which coarse faces reach: another strand of a knot, the other wall of a thin part,
+  // another component.
+  //
+  // First the faces of the vertices next to v0 and v1 (the two rings around the edge), from the
+  // mesh's own lists, which legal() has just read. Then every other face whose box meets a new
+  // face's box (tree_), when the faces are few (at most kEveryFaceBelow alive) or the new faces
+  // reach out of the box of the faces just tested (long faces, e.g. a collapse taken beyond the
+  // aspect-ratio limit: CGAL's turbine.off at 0.5 % had 9 pairs of crossing faces with the two
+  // rings only). Above kEveryFaceBelow faces a face of another part of the surface that lies
+  // inside the two rings' box is not seen: testing every collapse against the tree cost 18-25 %
+  // of the decimation time (bench/meshlod.md, "The intersection test"), and no such crossing
+  // was found in the outputs of bench/meshlod.md's 29 meshes at 10 % and 2 % with the two rings
+  // alone; the crossings the two rings missed came at coarse levels (CGAL's knot1.off at 0.5 %,
+  // 58 faces; the nested spheres of DecimateQuality.NoSelfIntersectionBetweenFacesFarApartOnTheSurface).
+  //
+  // A crossing counts only if the other face did not already cross a face around the collapse
+  // before it (crossed_before): next to an intersection the input had, every collapse would be
+  // refused otherwise (CGAL's mask_cone.off stopped at 77 faces for 46 asked), and letting it
+  // pass creates no intersection the input did not have.
+  bool creates_local_intersection(HH hh, VH v0, VH v1, FH fl, FH fr, const Vec3& x) {
     collect_fan(v0, v1, fl, fr, x);
+    fan_of_ = {hh.idx(), x};
     gone_v_[0] = v0, gone_v_[1] = v1;
     ++visit_stamp_;
     for (const FanFace& f : fan_) face_visit_[f.face] = visit_stamp_;
@@ -641,21 +651,44 @@ class Engine {
     if (fr.is_valid()) face_visit_[size_t(fr.idx())] = visit_stamp_;
     inherited_ = false;
     if (fan_.empty()) return false;
-    if (tree_.empty() || kRebuildFraction * faces_alive_ <= tree_.built_over()) build_tree();
+    ring_.clear();
+    ++vertex_stamp_;
+    for (const VH v : {v0, v1}) vertex_visit_[size_t(v.idx())] = vertex_stamp_;
+    for (const VH v : {v0, v1})
+      for (const VH w : om_.vv_range(v))
+        if (vertex_visit_[size_t(w.idx())] != vertex_stamp_) {
+          vertex_visit_[size_t(w.idx())] = vertex_stamp_;
+          ring_.push_back(w);
+        }
+    detail::Box tested{fan_[0].lo, fan_[0].lo};  // the box of the faces tested
+    for (const VH w : ring_)
+      for (const FH fh : om_.vf_range(w)) {
+        const uint32_t g = uint32_t(fh.idx());
+        if (face_visit_[g] == visit_stamp_) continue;
+        face_visit_[g] = visit_stamp_;
+        if (fan_crosses(g, &tested)) return true;
+      }
+    fan_boxes_.clear();
     detail::Box fan_box{fan_[0].lo, fan_[0].hi};
-    for (const FanFace& f : fan_) fan_box.include(detail::Box{f.lo, f.hi});
-    return tree_.any_overlapping(fan_box, [&](uint32_t g) {
-      return face_visit_[g] != visit_stamp_ && fan_crosses(g);
+    for (const FanFace& f : fan_) {
+      fan_boxes_.push_back(detail::Box{f.lo, f.hi});
+      fan_box.include(fan_boxes_.back());
+    }
+    if (faces_alive_ > kEveryFaceBelow && tested.contains(fan_box)) return false;
+    if (tree_.empty() || kRebuildFraction * faces_alive_ <= tree_.built_over()) build_tree();
+    return tree_.any_overlapping(fan_boxes_.data(), fan_boxes_.size(), [&](uint32_t g) {
+      return face_visit_[g] != visit_stamp_ && fan_crosses(g, nullptr);
     });
   }
 
   // Does a face of fan_ cross face g (and not cross it before the collapse: then it sets
-  // inherited_ instead)?
-  bool fan_crosses(uint32_t g) {
+  // inherited_ instead)? Adds g's box to *box if given.
+  bool fan_crosses(uint32_t g, detail::Box* box) {
     const uint32_t* t = &corners_[3 * size_t(g)];
     const Vec3 q[3] = {point(t[0]), point(t[1]), point(t[2])};
     Vec3 lo = q[0], hi = q[0];
     for (int k = 1; k < 3; ++k) lo.minimize(q[k]), hi.maximize(q[k]);
+    if (box) box->include(detail::Box{lo, hi});
     const Vec3 n = (q[1] - q[0]) % (q[2] - q[0]);
     for (const FanFace& f : fan_) {
       if (f.hi[0] < lo[0] || hi[0] < f.lo[0] || f.hi[1] < lo[1] || hi[1] < f.lo[1] ||
@@ -674,12 +707,14 @@ class Engine {
   }
 
   // Did face g (points q, corners t) cross, before the collapse, another face the collapse
-  // changes or one next to them (the faces of v0, v1 and the vertices next to them)? Then a crossing of g
-  // and the new fan moves an intersection the mesh had nearby rather than making one.
-  // (Requiring the same face before and after froze a thin ring whose input pole fans cross its
-  // tube far from their own vertices, Decimate.NormalLimitFollowsTheSurfaceACoarseFaceStandsFor,
-  // at 1,062 faces for 64 asked; the fan's own faces only let an unwelded crack's sides, which
-  // touch along it, hold each other back, ImperfectInput.AnUnweldedCrackIsDecimatedLikeAnyBoundary.)
+  // changes or one next to them (the faces of v0, v1 and of the vertices next to them)? Then a
+  // crossing of g and the new fan continues an intersection the mesh had there rather than
+  // making one. Requiring the same pair of faces before and after (enough while only the two
+  // rings were tested) froze a thin ring whose input's pole fans cross its tube far from their
+  // own vertices at 1,062 faces for 64 asked
+  // (Decimate.NormalLimitFollowsTheSurfaceACoarseFaceStandsFor): the fan's faces there cross
+  // faces the old ones did not, an intersection curve moving along the surface. Only reached
+  // for a crossing, so its cost is that of meshes with intersections.
   bool crossed_before(uint32_t g, const Vec3* q, const uint32_t* t) {
     ++vertex_stamp_;
     ++near_stamp_;
@@ -713,7 +748,7 @@ class Engine {
     return b;
   }
 
-  // tree_ over the faces alive now (FaceTree: rebuilt when half of them are gone).
+  // tree_ over the faces alive now.
   void build_tree() {
     std::vector<uint32_t> faces;
     faces.reserve(faces_alive_);
@@ -850,7 +885,12 @@ class Engine {
     if (!tree_.empty()) {
       for (const FH fh : {fl, fr})
         if (fh.is_valid()) tree_.remove(uint32_t(fh.idx()));
-      for (const FH fh : om_.vf_range(v1)) tree_.update(uint32_t(fh.idx()), face_box(fh));
+      // fan_ holds the new faces' boxes when legal() tested this collapse last (it always does
+      // before a collapse when the tree exists: the intersection test is its last rule).
+      if (fan_of_ == std::make_pair(hh.idx(), x))
+        for (const FanFace& f : fan_) tree_.update(f.face, detail::Box{f.lo, f.hi});
+      else
+        for (const FH fh : om_.vf_range(v1)) tree_.update(uint32_t(fh.idx()), face_box(fh));
     }
     for (const EH eh : om_.ve_range(v1)) reevaluate(eh);
     for (const VH w : om_.vv_range(v1))
@@ -868,15 +908,22 @@ class Engine {
     uint32_t face;
   };
   std::vector<FanFace> fan_;
+  std::pair<int, Vec3> fan_of_{-1, Vec3(0.0)};  // the halfedge and position fan_ was made for
   VH gone_v_[2];  // the ends of the edge being tested (crossed_before)
   std::vector<uint32_t> near_visit_;  // per face: near_stamp_ when crossed_before tested it
   uint32_t near_stamp_ = 0;
   std::vector<uint32_t> face_visit_;
   // creates_local_intersection's candidates: the current faces' boxes (built at its first call,
-  // rebuilt once the faces alive are 1 / kRebuildFraction of those it was built over: grown
-  // inner boxes make queries slower, a rebuild costs about as much as 10 % of the collapses).
+  // rebuilt once the faces alive are 1 / kRebuildFraction of those it was built over: the
+  // faces grow as they go, and with them the inner boxes, which makes queries visit more
+  // nodes; a rebuild costs a few milliseconds per 10,000 faces).
   static constexpr size_t kRebuildFraction = 4;
+  // Below this many faces every collapse is tested against every face its new faces' box meets
+  // (creates_local_intersection).
+  static constexpr size_t kEveryFaceBelow = 4096;
   detail::FaceTree tree_;
+  std::vector<detail::Box> fan_boxes_;
+  std::vector<VH> ring_;  // the vertices next to the edge being tested
   std::vector<uint32_t> vertex_visit_;
   uint32_t vertex_stamp_ = 0;
   uint32_t visit_stamp_ = 0;

@@ -61,8 +61,8 @@ struct DecimationSettings {
   // Placement::optimal only: what max_aspect_ratio does to a collapse beyond it. Finite: the
   // collapse is deferred, not refused: it goes back into the queue at this many times its
   // quadric cost, so it is taken only when nothing queued is cheaper than that, and then only
-  // the aspect-ratio limit is waived (normals, topology, zero area and the local intersection
-  // test still apply, the last with a wider search). A collapse of no error (inside a flat piece
+  // the aspect-ratio limit is waived (normals, topology, zero area and the intersection test
+  // still apply). A collapse of no error (inside a flat piece
   // of a CAD surface) stays free; one along a crease waits until the collapses within the limit
   // cost twice as much. So an output can have triangles beyond the limit where they are much
   // cheaper in error than the alternatives: refusing them held CGAL's blade.off (flat pieces) at
@@ -99,15 +99,21 @@ struct DecimationSettings {
   // details go first (Hausdorff higher). Measured on armadillo at 50 / 10 / 1 % (bench/meshlod.md):
   // Hausdorff 6.5e-4 / 3.0e-3 / 2.0e-2 unweighted, 8.5e-4 / 3.5e-3 / 2.1e-2 area-weighted.
   bool area_weighted_quadrics = false;
-  // Placement::optimal only: refuse a collapse whose new faces would cut through a face of the
-  // surrounding two rings (separating-axis test; neighbours sharing a corner are shrunk by 1e-4
-  // towards their centroids first, so only real crossings count). Not a global guarantee (faces
-  // farther apart are not tested) but, with the normal tests, it kept every output in
-  // bench/meshlod.md, and 92 clean meshes of CGAL's data set at 50 / 10 / 1 %, free of
-  // self-intersections (without it: joint.off, rotor.off, femur.off at 10 %). Costs ~1.5-2x the
-  // decimation time. A crossing between two faces that already crossed before the collapse
-  // does not count (DecimationResult::inherited_overlaps): it creates no intersection the input
-  // did not have, and counting it froze the neighbourhood of every intersection in the input.
+  // Placement::optimal only: refuse a collapse whose new faces would cut through another face
+  // of the mesh: every current face whose bounding box meets the new faces' is tested
+  // (separating-axis test; neighbours sharing a corner are shrunk by 1e-4 towards their
+  // centroids first, so only real crossings count), wherever it is on the surface: the next
+  // rings, another strand of a knot, the other wall of a thin part, another component. So an
+  // input without self-intersections gives outputs, and progressive-mesh levels, without them
+  // (up to the test's double-precision arithmetic; CGAL's exact
+  // Polygon_mesh_processing::does_self_intersect finds none in bench/meshlod.md's 29 meshes at
+  // 10 / 2 / 0.5 %). Before, only the faces two rings around the collapse were tested, and
+  // CGAL's knot1.off at 0.5 % gained an intersection; without the test at all, joint.off,
+  // rotor.off and femur.off at 10 % do. A crossing with a face that already crossed a face
+  // around the collapse before it does not count (DecimationResult::inherited_overlaps): it
+  // continues an intersection the input had, and counting it froze the neighbourhood of every
+  // intersection in the input. Cost: see bench/meshlod.md ("The intersection test").
+  // The name is historical: the test is no longer local.
   bool prevent_local_intersections = true;
   // Placement::optimal only: the distance hold. Each collapse the other rules allow is measured
   // against the input surface, both ways: the largest distance from a few points of its new
@@ -151,9 +157,9 @@ struct DecimationResult {
   // target was reached.
   std::string stopped_because;
   // Placement::optimal: collapses taken at a fallback position (an end or the midpoint of the
-  // edge) because the quadric-optimal one was vetoed, and overlaps between faces the local
-  // intersection test let pass because the same two faces already overlapped before the collapse
-  // (an intersection the input had).
+  // edge) because the quadric-optimal one was vetoed, and collapses whose new faces cross a face
+  // the intersection test let pass because that face already crossed a face around the collapse
+  // before it (an intersection the input had).
   size_t fallback_collapses = 0, inherited_overlaps = 0;
   // Placement::optimal: collapses taken beyond max_aspect_ratio after their deferral
   // (DecimationSettings::aspect_penalty), which made slivers.

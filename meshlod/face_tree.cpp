@@ -50,7 +50,8 @@ void FaceTree::build(const std::vector<uint32_t>& faces, const std::vector<Box>&
   if (faces.empty()) return;
   // The faces in the order of their boxes' centres along a Morton curve (ties by face id:
   // deterministic), then halved recursively: a balanced tree whose leaves are runs of the order.
-  // (Median splits along the longest axis made queries no faster and the build 3x slower.)
+  // (Median splits along the longest axis, nth_element at every level, took about 4 % of a
+  // decimation to 10 % of bunny00.off's faces, perf; this, under 1 %.)
   Vec3 lo = boxes[faces[0]].lo + boxes[faces[0]].hi, hi = lo;
   for (const uint32_t f : faces) {
     const Vec3 c = boxes[f].lo + boxes[f].hi;

@@ -6,9 +6,9 @@
 //
 // Kept up to date cheaply rather than exactly: a face whose box changes grows its leaf's box and
 // those above it (grow()), so every box still contains its faces and a query misses nothing; a
-// deleted face stays in its leaf (the caller skips it). The engine rebuilds the hierarchy when
-// half of the faces it was built over are gone, which keeps the grown boxes within a small
-// factor of their faces.
+// deleted face is removed from its leaf's list of boxes (remove()). The engine rebuilds the
+// hierarchy when most of the faces it was built over are gone, which keeps the grown boxes
+// within a small factor of their faces.
 #pragma once
 
 #include <algorithm>
@@ -23,6 +23,10 @@ namespace thicket::meshlod::detail {
 struct Box {
   Vec3 lo, hi;
   void include(const Box& o) { lo.minimize(o.lo), hi.maximize(o.hi); }
+  bool contains(const Box& o) const {
+    return lo[0] <= o.lo[0] && lo[1] <= o.lo[1] && lo[2] <= o.lo[2] && o.hi[0] <= hi[0] &&
+           o.hi[1] <= hi[1] && o.hi[2] <= hi[2];
+  }
 };
 
 class FaceTree {
@@ -44,20 +48,30 @@ class FaceTree {
   // Face f is gone: no query finds it again.
   void remove(uint32_t f) { boxes_[slot_of_[f]] = FBox::none(); }
 
-  // Calls visit(face) for every face (of those built over, not removed) whose box overlaps q,
-  // until visit returns true; returns whether it did.
+  // Calls visit(face) for every face (of those built over, not removed) whose box overlaps one
+  // of boxes[0 .. count) (count >= 1), until visit returns true; returns whether it did. (One
+  // walk down the tree with their union, then each face's box against each of them: a fan's
+  // union box holds many faces that meet none of its faces' boxes, and the test here, on the
+  // tree's own copy of the face's box, spares the caller reading their corners.)
   template <class Visit>
-  bool any_overlapping(const Box& box, Visit&& visit) const {
-    if (nodes_.empty()) return false;
-    const FBox q = FBox::around(box);
+  bool any_overlapping(const Box* boxes, size_t count, Visit&& visit) const {
+    if (nodes_.empty() || count == 0) return false;
+    query_.resize(count);
+    Box all = boxes[0];
+    for (size_t k = 0; k < count; ++k) query_[k] = FBox::around(boxes[k]), all.include(boxes[k]);
+    const FBox q = FBox::around(all);
     stack_.clear();
     if (nodes_[0].box.overlaps(q)) stack_.push_back(0);
     while (!stack_.empty()) {
       const Node& n = nodes_[stack_.back()];
       stack_.pop_back();
       if (n.count > 0) {
-        for (uint32_t i = n.first; i < n.first + n.count; ++i)
-          if (boxes_[i].overlaps(q) && visit(faces_[i])) return true;
+        for (uint32_t i = n.first; i < n.first + n.count; ++i) {
+          if (!boxes_[i].overlaps(q)) continue;
+          bool near = false;
+          for (size_t k = 0; k < count && !near; ++k) near = boxes_[i].overlaps(query_[k]);
+          if (near && visit(faces_[i])) return true;
+        }
         continue;
       }
       for (const uint32_t child : {n.first, n.first + 1})
@@ -99,6 +113,7 @@ class FaceTree {
   std::vector<uint32_t> leaf_of_, slot_of_;  // per face id (built over)
   size_t built_over_ = 0;
   mutable std::vector<uint32_t> stack_;
+  mutable std::vector<FBox> query_;
 };
 
 }  // namespace thicket::meshlod::detail

@@ -27,8 +27,9 @@ constexpr uint32_t kFormatVersion = 3;
 // inherited overlaps, no seams without attributes (issue 21); 3: the cumulative normal limit
 // against the surface a face stands for (collapse_engine.cpp, drifts()); 4: the aspect-ratio limit
 // defers (DecimationSettings::aspect_penalty), positions rounded to float when chosen; 5: the
-// distance hold (DecimationSettings::distance_hold).
-constexpr uint32_t kEngineRevision = 5;
+// distance hold (DecimationSettings::distance_hold); 6: the intersection test against every face
+// the new faces' box meets (face_tree.h), crossings inherited from the faces around a collapse.
+constexpr uint32_t kEngineRevision = 6;
 constexpr char kMagic[8] = {'T', 'H', 'K', 'P', 'M', '\r', '\n', '\x1a'};  // catches text mangling
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 
