@@ -182,7 +182,7 @@ class Engine {
   static constexpr const char* kVetoNames[kVetoKinds] = {
       "", "locked vertices", "topology (OpenMesh's link condition, boundary rules)",
       "zero-area faces", "the normal limit", "the aspect-ratio limit", "texture folds",
-      "the local intersection test"};
+      "the intersection test"};
 
   struct Candidate {
     double cost;

@@ -100,20 +100,23 @@ struct DecimationSettings {
   // Hausdorff 6.5e-4 / 3.0e-3 / 2.0e-2 unweighted, 8.5e-4 / 3.5e-3 / 2.1e-2 area-weighted.
   bool area_weighted_quadrics = false;
   // Placement::optimal only: refuse a collapse whose new faces would cut through another face
-  // of the mesh: every current face whose bounding box meets the new faces' is tested
-  // (separating-axis test; neighbours sharing a corner are shrunk by 1e-4 towards their
-  // centroids first, so only real crossings count), wherever it is on the surface: the next
-  // rings, another strand of a knot, the other wall of a thin part, another component. So an
-  // input without self-intersections gives outputs, and progressive-mesh levels, without them
-  // (up to the test's double-precision arithmetic; CGAL's exact
-  // Polygon_mesh_processing::does_self_intersect finds none in bench/meshlod.md's 29 meshes at
-  // 10 / 2 / 0.5 %). Before, only the faces two rings around the collapse were tested, and
-  // CGAL's knot1.off at 0.5 % gained an intersection; without the test at all, joint.off,
-  // rotor.off and femur.off at 10 % do. A crossing with a face that already crossed a face
-  // around the collapse before it does not count (DecimationResult::inherited_overlaps): it
-  // continues an intersection the input had, and counting it froze the neighbourhood of every
-  // intersection in the input. Cost: see bench/meshlod.md ("The intersection test").
-  // The name is historical: the test is no longer local.
+  // of the mesh (separating-axis test; neighbours sharing a corner are shrunk by 1e-4 towards
+  // their centroids first, so only real crossings count). Tested: the faces of the two rings
+  // around the collapsed edge and, when at most 4,096 faces are left or the new faces reach out
+  // of those faces' box, every face whose bounding box meets a new face's, wherever it is on the
+  // surface: another strand of a knot, the other wall of a thin part, another component
+  // (collapse_engine.cpp, face_tree.h). So below 4,096 faces an input without self-intersections
+  // gives outputs, and progressive-mesh levels, without them (up to the test's double-precision
+  // arithmetic); above, a face of another part of the surface inside the two rings' box is not
+  // seen (testing every collapse so cost 18-25 % of the decimation time). CGAL's exact
+  // Polygon_mesh_processing::does_self_intersect finds no new intersection in bench/meshlod.md's
+  // 29 meshes at 10 / 2 / 0.5 %, where the two rings alone left one (knot1.off at 0.5 %) and no
+  // test at all several (joint.off, rotor.off, femur.off at 10 %). A crossing with a face that
+  // already crossed a face around the collapse before it does not count
+  // (DecimationResult::inherited_overlaps): it continues an intersection the input had, and
+  // counting it froze the neighbourhood of every intersection in the input. Cost: see
+  // bench/meshlod.md ("The intersection test"). (The name is from when only the two rings were
+  // tested.)
   bool prevent_local_intersections = true;
   // Placement::optimal only: the distance hold. Each collapse the other rules allow is measured
   // against the input surface, both ways: the largest distance from a few points of its new
