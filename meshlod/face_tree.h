@@ -4,11 +4,11 @@
 // component, the other wall of a thin part), not only those a few rings around the collapse.
 // Not part of the public API.
 //
-// Kept up to date cheaply rather than exactly: a face whose box changes grows its leaf's box and
-// those above it (grow()), so every box still contains its faces and a query misses nothing; a
-// deleted face is removed from its leaf's list of boxes (remove()). The engine rebuilds the
-// hierarchy when most of the faces it was built over are gone, which keeps the grown boxes
-// within a small factor of their faces.
+// Kept up to date cheaply rather than exactly: a face whose box changes gets its new box, and its
+// leaf's box and those above it grow to contain it (update()), so every node's box still contains
+// its faces and a query misses nothing; a deleted face's box becomes empty (remove()). Nodes'
+// boxes never shrink: the engine rebuilds the hierarchy when most of the faces it was built over
+// are gone, which keeps them within a small factor of their faces'.
 #pragma once
 
 #include <algorithm>
@@ -32,7 +32,8 @@ struct Box {
 class FaceTree {
  public:
   // Builds the hierarchy over `faces` (ids below boxes.size()), boxes[f] being face f's box:
-  // median splits along the longest axis of the boxes' centres, up to kLeafSize faces a leaf.
+  // the faces in the Morton order of their boxes' centres, halved recursively, up to kLeafSize
+  // faces a leaf.
   void build(const std::vector<uint32_t>& faces, const std::vector<Box>& boxes);
   bool empty() const { return nodes_.empty(); }
   size_t built_over() const { return built_over_; }
