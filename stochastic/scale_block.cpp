@@ -65,7 +65,104 @@ __attribute__((target("avx"), always_inline)) inline void scale_quad_area(const 
   _mm_storeu_ps(out + 8, w2);
 }
 
+// Two consecutive quads scaled by area, 24 floats in and out, in 8-double (AVX-512) registers
+// that hold the floats in their order, so no lane is wasted and the output needs no shuffle:
+// q0 = a.x0 a.y0 a.z0 a.x1 a.y1 a.z1 a.x2 a.y2, q1 = a.z2 a.x3 a.y3 a.z3 b.x0 b.y0 b.z0 b.x1,
+// q2 = b.y1 ... b.z3. The centroids are summed as scale_quad_area sums them, from four
+// registers r_v = (vertex v of a, its x again, vertex v of b, its x again) gathered from the
+// loaded floats by permutes, and then spread into q's pattern of axes (c_a x y z x y z x y,
+// c_a z x y z, c_b x y z x, c_b y z x y z x y z). Every lane then goes through the same IEEE
+// operations as scale_quad_area's (c + k (p - c), in doubles, rounded to float once), so the
+// same bits. The arithmetic uses the _round_ forms (in the current rounding mode, as scalar
+// code), which a compiler cannot contract into FMA whatever -ffp-contract says.
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*, which -Wmaybe-uninitialized
+// reports inside the headers (GCC bug 105593, fixed in 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define THICKET_AVX512 __attribute__((target("avx512f"), always_inline)) inline
+// The rounding mode of MXCSR, as scalar code uses.
+constexpr int kRound = _MM_FROUND_CUR_DIRECTION;
+
+// r_v: in[3v..3v+2], in[3v], in[12+3v..14+3v], in[12+3v] in doubles, from f = in[0..15] and
+// g = in[16..23].
+template <int v>
+THICKET_AVX512 __m512d pair_vertex(__m512 f, __m512 g) {
+  constexpr int a = 3 * v, b = 12 + 3 * v;
+  const __m512i idx =
+      _mm512_setr_epi32(a, a + 1, a + 2, a, b, b + 1, b + 2, b, 0, 0, 0, 0, 0, 0, 0, 0);
+  return _mm512_cvtps_pd(_mm512_castps512_ps256(_mm512_permutex2var_ps(f, idx, g)));
+}
+
+// float(c + k (p - c)) for the 8 floats at p.
+THICKET_AVX512 __m256 pair_scaled(const float* p, __m512d c, __m512d k) {
+  const __m512d d = _mm512_sub_round_pd(_mm512_cvtps_pd(_mm256_loadu_ps(p)), c, kRound);
+  return _mm512_cvt_roundpd_ps(_mm512_add_round_pd(c, _mm512_mul_round_pd(k, d, kRound), kRound),
+                               kRound);
+}
+
+THICKET_AVX512 void scale_quad_pair_area(const float* in, const double* across, float* out) {
+  const __m512 f = _mm512_loadu_ps(in);
+  const __m512 g = _mm512_castps256_ps512(_mm256_loadu_ps(in + 16));
+  __m512d c = _mm512_add_round_pd(_mm512_setzero_pd(), pair_vertex<0>(f, g), kRound);
+  c = _mm512_add_round_pd(c, pair_vertex<1>(f, g), kRound);
+  c = _mm512_add_round_pd(c, pair_vertex<2>(f, g), kRound);
+  c = _mm512_add_round_pd(c, pair_vertex<3>(f, g), kRound);
+  c = _mm512_mul_round_pd(c, _mm512_set1_pd(0.25), kRound);  // a.x a.y a.z - b.x b.y b.z -
+  const __m512d c0 = _mm512_permutexvar_pd(_mm512_setr_epi64(0, 1, 2, 0, 1, 2, 0, 1), c);
+  const __m512d c1 = _mm512_permutexvar_pd(_mm512_setr_epi64(2, 0, 1, 2, 4, 5, 6, 4), c);
+  const __m512d c2 = _mm512_permutexvar_pd(_mm512_setr_epi64(5, 6, 4, 5, 6, 4, 5, 6), c);
+  const __m512d k0 = _mm512_set1_pd(across[0]), k2 = _mm512_set1_pd(across[1]);
+  const __m512d k1 = _mm512_mask_blend_pd(0xF0, k0, k2);
+  _mm256_storeu_ps(out, pair_scaled(in, c0, k0));
+  _mm256_storeu_ps(out + 8, pair_scaled(in + 8, c1, k1));
+  _mm256_storeu_ps(out + 16, pair_scaled(in + 16, c2, k2));
+}
+#undef THICKET_AVX512
+
 constexpr size_t kAcross = 64;
+
+// The AVX-512 block: pairs of area quads by scale_quad_pair_area, a lone one by
+// scale_quad_area, the rest by scale_element.
+template <bool kKinds>
+__attribute__((target("avx512f"))) void scale_each_avx512(const AggregateView& a, size_t first,
+                                                         size_t count, const double* s,
+                                                         float* out) {
+  const uint32_t base = a.vertex_offsets[first];
+  const uint32_t* offsets = a.vertex_offsets;
+  auto area_quad = [&](size_t e) {
+    return offsets[e + 1] - offsets[e] == 4 &&
+           (!kKinds || a.scaling[e] == ElementScaling::area);
+  };
+  for (size_t done = 0; done < count; done += kAcross) {
+    const size_t run = std::min(kAcross, count - done);
+    // sqrt(s), as in scale_each_avx: s > 0, so std::sqrt's bits without its errno branch.
+    alignas(64) double across[kAcross];
+    size_t i = 0;
+    for (; i + 8 <= run; i += 8) {
+      _mm512_store_pd(&across[i], _mm512_sqrt_round_pd(_mm512_loadu_pd(&s[done + i]), kRound));
+    }
+    for (; i < run; ++i) across[i] = std::sqrt(s[done + i]);
+    const size_t e0 = first + done;
+    for (i = 0; i < run;) {
+      const size_t e = e0 + i;
+      const uint32_t v0 = offsets[e];
+      const float* in = &a.positions[3 * size_t{v0}];
+      float* o = &out[3 * size_t{v0 - base}];
+      if (area_quad(e)) {
+        if (i + 1 < run && area_quad(e + 1)) {
+          scale_quad_pair_area(in, &across[i], o);
+          i += 2;
+          continue;
+        }
+        scale_quad_area(in, across[i], o);
+      } else {
+        const ElementScaling kind = kKinds ? a.scaling[e] : ElementScaling::area;
+        scale_element(in, offsets[e + 1] - v0, s[done + i], kind, o);
+      }
+      ++i;
+    }
+  }
+}
 
 template <bool kKinds>
 __attribute__((target("avx"))) void scale_each_avx(const AggregateView& a, size_t first,
@@ -95,9 +192,15 @@ __attribute__((target("avx"))) void scale_each_avx(const AggregateView& a, size_
     }
   }
 }
+#pragma GCC diagnostic pop
+
 bool has_avx() {
   static const bool avx = __builtin_cpu_supports("avx");
   return avx;
+}
+bool has_avx512() {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  return avx512;
 }
 
 #endif
@@ -107,6 +210,14 @@ bool has_avx() {
 void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
                              float* out) {
 #ifdef THICKET_SCALE_BLOCK_AVX
+  if (has_avx512()) {
+    if (a.scaling) {
+      scale_each_avx512<true>(a, first, count, s, out);
+    } else {
+      scale_each_avx512<false>(a, first, count, s, out);
+    }
+    return;
+  }
   if (has_avx()) {
     if (a.scaling) {
       scale_each_avx<true>(a, first, count, s, out);

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "stochastic/area.h"
+#include "stochastic/block_kernels.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
 #include "stochastic/scale_block.h"
@@ -204,9 +205,9 @@ void write_element(const AggregateView& a, const AggregateStatistics& st, size_t
 
 // Elements [first, first + count), every one kept and none a curve.
 template <bool kColors, bool kPulled>
-void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st, size_t first,
-                          size_t count, const double* s, const float* alpha, Cursor& c,
-                          SimplifiedAggregate& out) {
+void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st,
+                          const GroupMeans& means, size_t first, size_t count, const double* s,
+                          const float* alpha, Cursor& c, SimplifiedAggregate& out) {
   const size_t last = first + count;
   const uint32_t v_begin = a.vertex_offsets[first], v_end = a.vertex_offsets[last];
   const uint32_t t_begin = a.triangle_offsets[first], t_end = a.triangle_offsets[last];
@@ -217,12 +218,25 @@ void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st,
   }
   // Nothing dropped: every index moves by the same shift.
   const uint32_t shift = static_cast<uint32_t>(c.vertex) - v_begin;
-  const uint32_t* in_indices = &a.indices[3 * size_t{t_begin}];
-  uint32_t* out_indices = &out.indices[3 * c.triangle];
-  for (size_t j = 0; j < 3 * size_t{t_end - t_begin}; ++j) out_indices[j] = in_indices[j] + shift;
+  shift_indices(&a.indices[3 * size_t{t_begin}], 3 * size_t{t_end - t_begin}, shift,
+                &out.indices[3 * c.triangle]);
   if (kColors) {
     float* colors = &out.face_colors[3 * c.triangle];
     float* offsets = kPulled ? &out.face_offsets[3 * c.triangle] : nullptr;
+    // Two triangles each (the common leaf): one pass for the block.
+    bool quads = !kPulled;
+    for (size_t i = 0; quads && i <= count; i += 16) {
+      for (size_t j = i; j < std::min(i + 16, count + 1); ++j) {
+        quads &= a.triangle_offsets[first + j] - t_begin == 2 * j;
+      }
+    }
+    if (quads) {
+      pull_quad_colors(&a.colors[first], &a.groups[first], st, means, alpha, count, colors);
+      c.vertex += v_end - v_begin;
+      c.triangle += t_end - t_begin;
+      c.rendered += count;
+      return;
+    }
     for (size_t i = 0; i < count; ++i) {
       const size_t e = first + i;
       const uint32_t t0 = a.triangle_offsets[e] - t_begin, t1 = a.triangle_offsets[e + 1] - t_begin;
@@ -282,6 +296,7 @@ void write_kept_curves(const AggregateView& a, const AggregateStatistics& st, si
 template <bool kColors, bool kPulled, class FillLevels>
 void write_blocks(const AggregateView& a, const AggregateStatistics& st, size_t begin, size_t end,
                   FillLevels& fill, Cursor& c, SimplifiedAggregate& out) {
+  const GroupMeans means = kColors ? group_means(st) : GroupMeans{};
   double s[kBlock];
   float alpha[kBlock];
   for (size_t first = begin; first < end; first += kBlock) {
@@ -294,7 +309,7 @@ void write_blocks(const AggregateView& a, const AggregateStatistics& st, size_t 
     const bool triangles = a.vertex_offsets[last] > a.vertex_offsets[first] ||
                            a.triangle_offsets[last] > a.triangle_offsets[first];
     if (dropped == 0 && !curves) {
-      write_kept_triangles<kColors, kPulled>(a, st, first, count, s, alpha, c, out);
+      write_kept_triangles<kColors, kPulled>(a, st, means, first, count, s, alpha, c, out);
     } else if (dropped == 0 && !triangles) {
       write_kept_curves<kColors>(a, st, first, count, s, alpha, c, out);
     } else {
