@@ -29,6 +29,23 @@ bool has_avx512() {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+__attribute__((target("avx512f"))) bool uniform_offsets_avx512(const uint32_t* offsets,
+                                                                size_t count, uint32_t step) {
+  const __m512i base = _mm512_set1_epi32(static_cast<int>(offsets[0]));
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i stride = _mm512_set1_epi32(static_cast<int>(16 * step));
+  __m512i want = _mm512_add_epi32(base, _mm512_mullo_epi32(iota, _mm512_set1_epi32(step)));
+  const size_t n = count + 1;
+  __mmask16 wrong = 0;
+  size_t j = 0;
+  for (; j + 16 <= n; j += 16, want = _mm512_add_epi32(want, stride)) {
+    wrong |= _mm512_cmpneq_epi32_mask(_mm512_loadu_si512(offsets + j), want);
+  }
+  const auto rest = static_cast<__mmask16>((1u << (n - j)) - 1);
+  wrong |= _mm512_mask_cmpneq_epi32_mask(rest, _mm512_maskz_loadu_epi32(rest, offsets + j), want);
+  return wrong == 0;
+}
+
 __attribute__((target("avx512f"))) void shift_indices_avx512(const uint32_t* in, size_t n,
                                                              uint32_t shift, uint32_t* out) {
   const __m512i s = _mm512_set1_epi32(static_cast<int>(shift));
@@ -92,6 +109,23 @@ __attribute__((target("avx512f"))) void pull_quad_colors_avx512(
 #endif
 
 }  // namespace
+
+bool uniform_offsets(const uint32_t* offsets, size_t count, uint32_t step) {
+#ifdef THICKET_BLOCK_KERNELS_AVX512
+  if (has_avx512()) return uniform_offsets_avx512(offsets, count, step);
+#endif
+  bool uniform = true;  // offsets[j] - offsets[0] wraps as the offsets do (uint32_t)
+  for (size_t j = 0; j <= count; ++j) {
+    uniform &= offsets[j] - offsets[0] == static_cast<uint32_t>(j * step);
+  }
+  return uniform;
+}
+
+bool all_area(const ElementScaling* kinds, size_t count) {
+  bool area = true;
+  for (size_t i = 0; i < count; ++i) area &= kinds[i] == ElementScaling::area;
+  return area;
+}
 
 void shift_indices(const uint32_t* in, size_t n, uint32_t shift, uint32_t* out) {
 #ifdef THICKET_BLOCK_KERNELS_AVX512

@@ -7,9 +7,17 @@
 #include <cstdint>
 
 #include "stochastic/contrast.h"
+#include "stochastic/element_scaling.h"
 #include "stochastic/statistics.h"
 
 namespace thicket::stochastic {
+
+// Whether offsets[j] = offsets[0] + j * step for j <= count: a block whose elements all have
+// `step` vertices (or triangles).
+bool uniform_offsets(const uint32_t* offsets, size_t count, uint32_t step);
+
+// Whether none of the count kinds is width scaling.
+bool all_area(const ElementScaling* kinds, size_t count);
 
 // out[j] = in[j] + shift for j < n (the indices of a block whose elements are all kept).
 void shift_indices(const uint32_t* in, size_t n, uint32_t shift, uint32_t* out);

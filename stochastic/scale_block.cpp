@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "stochastic/block_kernels.h"
 #include "stochastic/element_scaling.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -100,7 +101,9 @@ THICKET_AVX512 __m256 pair_scaled(const float* p, __m512d c, __m512d k) {
                                kRound);
 }
 
-THICKET_AVX512 void scale_quad_pair_area(const float* in, const double* across, float* out) {
+// k0 = (k_a x 8), k1 = (k_a x 4, k_b x 4), k2 = (k_b x 8): the pair's sqrt(s) in q's pattern.
+THICKET_AVX512 void scale_quad_pair_area(const float* in, __m512d k0, __m512d k1, __m512d k2,
+                                         float* out) {
   const __m512 f = _mm512_loadu_ps(in);
   const __m512 g = _mm512_castps256_ps512(_mm256_loadu_ps(in + 16));
   __m512d c = _mm512_add_round_pd(_mm512_setzero_pd(), pair_vertex<0>(f, g), kRound);
@@ -111,11 +114,14 @@ THICKET_AVX512 void scale_quad_pair_area(const float* in, const double* across, 
   const __m512d c0 = _mm512_permutexvar_pd(_mm512_setr_epi64(0, 1, 2, 0, 1, 2, 0, 1), c);
   const __m512d c1 = _mm512_permutexvar_pd(_mm512_setr_epi64(2, 0, 1, 2, 4, 5, 6, 4), c);
   const __m512d c2 = _mm512_permutexvar_pd(_mm512_setr_epi64(5, 6, 4, 5, 6, 4, 5, 6), c);
-  const __m512d k0 = _mm512_set1_pd(across[0]), k2 = _mm512_set1_pd(across[1]);
-  const __m512d k1 = _mm512_mask_blend_pd(0xF0, k0, k2);
   _mm256_storeu_ps(out, pair_scaled(in, c0, k0));
   _mm256_storeu_ps(out + 8, pair_scaled(in + 8, c1, k1));
   _mm256_storeu_ps(out + 16, pair_scaled(in + 16, c2, k2));
+}
+
+THICKET_AVX512 void scale_quad_pair_area(const float* in, const double* across, float* out) {
+  const __m512d k0 = _mm512_set1_pd(across[0]), k2 = _mm512_set1_pd(across[1]);
+  scale_quad_pair_area(in, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2, out);
 }
 #undef THICKET_AVX512
 
@@ -133,6 +139,35 @@ __attribute__((target("avx512f"))) void scale_each_avx512(const AggregateView& a
     return offsets[e + 1] - offsets[e] == 4 &&
            (!kKinds || a.scaling[e] == ElementScaling::area);
   };
+  // Every element an area quad (the common leaf): pairs with no per-element test, and one
+  // square root for a block at one scale (before the band).
+  if (uniform_offsets(offsets + first, count, 4) &&
+      (!kKinds || all_area(a.scaling + first, count))) {
+    const float* in = &a.positions[3 * size_t{base}];
+    const __m512d s0 = _mm512_set1_pd(s[0]);
+    __mmask8 differ = 0;
+    size_t j = 0;
+    for (; j + 8 <= count; j += 8) differ |= _mm512_cmp_pd_mask(_mm512_loadu_pd(&s[j]), s0, _CMP_NEQ_UQ);
+    const auto rest = static_cast<__mmask8>((1u << (count - j)) - 1);
+    differ |= _mm512_mask_cmp_pd_mask(rest, _mm512_maskz_loadu_pd(rest, &s[j]), s0, _CMP_NEQ_UQ);
+    const bool flat = differ == 0;  // as s[i] == s[0] for every i (false for NaN)
+    size_t i = 0;
+    if (flat) {
+      const __m512d k = _mm512_set1_pd(std::sqrt(s[0]));
+      for (; i + 2 <= count; i += 2) scale_quad_pair_area(in + 12 * i, k, k, k, out + 12 * i);
+    } else {
+      for (; i + 2 <= count; i += 2) {
+        const __m128d pair =
+            _mm_sqrt_pd(_mm_loadu_pd(&s[i]));  // s > 0: std::sqrt's bits, no errno branch
+        const __m512d k0 = _mm512_broadcastsd_pd(pair);
+        const __m512d k2 = _mm512_broadcastsd_pd(_mm_unpackhi_pd(pair, pair));
+        scale_quad_pair_area(in + 12 * i, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2,
+                             out + 12 * i);
+      }
+    }
+    if (i < count) scale_quad_area(in + 12 * i, std::sqrt(s[i]), out + 12 * i);
+    return;
+  }
   for (size_t done = 0; done < count; done += kAcross) {
     const size_t run = std::min(kAcross, count - done);
     // sqrt(s), as in scale_each_avx: s > 0, so std::sqrt's bits without its errno branch.

@@ -224,13 +224,7 @@ void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st,
     float* colors = &out.face_colors[3 * c.triangle];
     float* offsets = kPulled ? &out.face_offsets[3 * c.triangle] : nullptr;
     // Two triangles each (the common leaf): one pass for the block.
-    bool quads = !kPulled;
-    for (size_t i = 0; quads && i <= count; i += 16) {
-      for (size_t j = i; j < std::min(i + 16, count + 1); ++j) {
-        quads &= a.triangle_offsets[first + j] - t_begin == 2 * j;
-      }
-    }
-    if (quads) {
+    if (!kPulled && uniform_offsets(&a.triangle_offsets[first], count, 2)) {
       pull_quad_colors(&a.colors[first], &a.groups[first], st, means, alpha, count, colors);
       c.vertex += v_end - v_begin;
       c.triangle += t_end - t_begin;
