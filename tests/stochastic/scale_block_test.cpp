@@ -79,6 +79,50 @@ TEST(ScaleBlock, WritesEveryElementAsScaleElementDoes) {
   }
 }
 
+// Blocks whose elements are all quads scaled by area, which go pair by pair: odd and even
+// counts, a block at one scale (one square root) and at scales that differ, with and without
+// per-element kinds; coordinates of every magnitude, and -0 (a -0 centroid).
+TEST(ScaleBlock, BlocksOfAreaQuadsAsScaleElementDoes) {
+  Aggregate a;
+  a.group_count = 1;
+  Random random(5);
+  for (size_t e = 0; e < 501; ++e) {
+    const size_t shape = random.below(4);
+    const float size = shape == 1 ? 1e30f : shape == 2 ? 1e-40f : 1.0f;
+    float p[12];
+    for (int j = 0; j < 12; ++j) {
+      p[j] = shape == 3 && j % 3 == 1 ? -0.0f : size * static_cast<float>(random.uniform(-1, 1));
+    }
+    const uint32_t fan[6] = {0, 1, 2, 0, 2, 3};
+    append_triangle_element(a, p, 4, fan, 2, Color{0.5f, 0.5f, 0.5f}, 0);
+  }
+  const size_t n = a.element_count();
+  std::vector<double> varied(n), flat(n, 2.25);
+  for (double& x : varied) x = random.uniform(1e-3, 10.0);
+  for (const bool kinds : {false, true}) {
+    if (kinds) a.scaling.assign(n, ElementScaling::area);
+    const AggregateView view = view_of(a);
+    for (const std::vector<double>* s : {&varied, &flat}) {
+      std::vector<float> want(a.positions.size());
+      for (size_t e = 0; e < n; ++e) {
+        scale_element(&a.positions[12 * e], 4, (*s)[e], ElementScaling::area, &want[12 * e]);
+      }
+      for (const size_t block : {n, size_t{64}, size_t{7}, size_t{2}, size_t{1}}) {
+        std::vector<float> got(a.positions.size(), std::nanf(""));
+        for (size_t first = 0; first < n; first += block) {
+          scale_triangle_elements(view, first, std::min(block, n - first), &(*s)[first],
+                                  &got[12 * first]);
+        }
+        for (size_t e = 0; e < n; ++e) {
+          ASSERT_TRUE(same_bits(&got[12 * e], &want[12 * e], 12))
+              << "element " << e << ", blocks of " << block << (kinds ? ", kinds" : "")
+              << (s == &flat ? ", one scale" : "");
+        }
+      }
+    }
+  }
+}
+
 // The whole step, element by element from the public pieces: Eq 6 and the silhouette factor
 // off, so an element's area factor is the band's s(x) itself; scale_element, Eq 13 and the
 // index shift of each kept element in order.
