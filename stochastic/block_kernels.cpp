@@ -30,7 +30,7 @@ bool has_avx512() {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 __attribute__((target("avx512f"))) bool uniform_offsets_avx512(const uint32_t* offsets,
-                                                                size_t count, uint32_t step) {
+                                                               size_t count, uint32_t step) {
   const __m512i base = _mm512_set1_epi32(static_cast<int>(offsets[0]));
   const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m512i stride = _mm512_set1_epi32(static_cast<int>(16 * step));
@@ -83,8 +83,8 @@ __attribute__((target("avx512f"))) void pull_quad_colors_avx512(
   for (; i + 8 <= count; i += 8) {
     const __m512 c0 = _mm512_loadu_ps(in + 3 * i);
     const __m512 c1 = _mm512_castps256_ps512(_mm256_loadu_ps(in + 3 * i + 16));
-    const __m512i g = _mm512_castsi256_si512(
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(groups + i)));
+    const __m512i g =
+        _mm512_castsi256_si512(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(groups + i)));
     const __m512 a = _mm512_castps256_ps512(_mm256_loadu_ps(alpha + i));
     for (int j = 0; j < 3; ++j) {
       const __m512 c = _mm512_permutex2var_ps(c0, colour[j], c1);

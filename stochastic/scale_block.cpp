@@ -66,16 +66,6 @@ __attribute__((target("avx"), always_inline)) inline void scale_quad_area(const 
   _mm_storeu_ps(out + 8, w2);
 }
 
-// Two consecutive quads scaled by area, 24 floats in and out, in 8-double (AVX-512) registers
-// that hold the floats in their order, so no lane is wasted and the output needs no shuffle:
-// q0 = a.x0 a.y0 a.z0 a.x1 a.y1 a.z1 a.x2 a.y2, q1 = a.z2 a.x3 a.y3 a.z3 b.x0 b.y0 b.z0 b.x1,
-// q2 = b.y1 ... b.z3. The centroids are summed as scale_quad_area sums them, from four
-// registers r_v = (vertex v of a, its x again, vertex v of b, its x again) gathered from the
-// loaded floats by permutes, and then spread into q's pattern of axes (c_a x y z x y z x y,
-// c_a z x y z, c_b x y z x, c_b y z x y z x y z). Every lane then goes through the same IEEE
-// operations as scale_quad_area's (c + k (p - c), in doubles, rounded to float once), so the
-// same bits. The arithmetic uses the _round_ forms (in the current rounding mode, as scalar
-// code), which a compiler cannot contract into FMA whatever -ffp-contract says.
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*, which -Wmaybe-uninitialized
 // reports inside the headers (GCC bug 105593, fixed in 13).
 #pragma GCC diagnostic push
@@ -101,6 +91,16 @@ THICKET_AVX512 __m256 pair_scaled(const float* p, __m512d c, __m512d k) {
                                kRound);
 }
 
+// Two consecutive quads scaled by area, 24 floats in and out, in 8-double (AVX-512) registers
+// that hold the floats in their order, so no lane is wasted and the output needs no shuffle:
+// q0 = a.x0 a.y0 a.z0 a.x1 a.y1 a.z1 a.x2 a.y2, q1 = a.z2 a.x3 a.y3 a.z3 b.x0 b.y0 b.z0 b.x1,
+// q2 = b.y1 ... b.z3. The centroids are summed as scale_quad_area sums them, from four
+// registers r_v = (vertex v of a, its x again, vertex v of b, its x again) gathered from the
+// loaded floats by permutes, and then spread into q's pattern of axes (c_a x y z x y z x y,
+// c_a z x y z, c_b x y z x, c_b y z x y z x y z). Every lane then goes through the same IEEE
+// operations as scale_quad_area's (c + k (p - c), in doubles, rounded to float once), so the
+// same bits. The arithmetic uses the _round_ forms (in the current rounding mode, as scalar
+// code), which a compiler cannot contract into FMA whatever -ffp-contract says.
 // k0 = (k_a x 8), k1 = (k_a x 4, k_b x 4), k2 = (k_b x 8): the pair's sqrt(s) in q's pattern.
 THICKET_AVX512 void scale_quad_pair_area(const float* in, __m512d k0, __m512d k1, __m512d k2,
                                          float* out) {
@@ -119,6 +119,7 @@ THICKET_AVX512 void scale_quad_pair_area(const float* in, __m512d k0, __m512d k1
   _mm256_storeu_ps(out + 16, pair_scaled(in + 16, c2, k2));
 }
 
+// k_a = across[0], k_b = across[1].
 THICKET_AVX512 void scale_quad_pair_area(const float* in, const double* across, float* out) {
   const __m512d k0 = _mm512_set1_pd(across[0]), k2 = _mm512_set1_pd(across[1]);
   scale_quad_pair_area(in, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2, out);
@@ -133,24 +134,27 @@ template <bool kKinds>
 __attribute__((target("avx512f"))) void scale_each_avx512(const AggregateView& a, size_t first,
                                                          size_t count, const double* s,
                                                          float* out) {
+  if (count == 0) return;
   const uint32_t base = a.vertex_offsets[first];
   const uint32_t* offsets = a.vertex_offsets;
   auto area_quad = [&](size_t e) {
-    return offsets[e + 1] - offsets[e] == 4 &&
-           (!kKinds || a.scaling[e] == ElementScaling::area);
+    return offsets[e + 1] - offsets[e] == 4 && (!kKinds || a.scaling[e] == ElementScaling::area);
   };
   // Every element an area quad (the common leaf): pairs with no per-element test, and one
   // square root for a block at one scale (before the band).
   if (uniform_offsets(offsets + first, count, 4) &&
       (!kKinds || all_area(a.scaling + first, count))) {
     const float* in = &a.positions[3 * size_t{base}];
+    // flat: s[i] == s[0] for every i (not for a NaN).
     const __m512d s0 = _mm512_set1_pd(s[0]);
     __mmask8 differ = 0;
     size_t j = 0;
-    for (; j + 8 <= count; j += 8) differ |= _mm512_cmp_pd_mask(_mm512_loadu_pd(&s[j]), s0, _CMP_NEQ_UQ);
+    for (; j + 8 <= count; j += 8) {
+      differ |= _mm512_cmp_pd_mask(_mm512_loadu_pd(&s[j]), s0, _CMP_NEQ_UQ);
+    }
     const auto rest = static_cast<__mmask8>((1u << (count - j)) - 1);
     differ |= _mm512_mask_cmp_pd_mask(rest, _mm512_maskz_loadu_pd(rest, &s[j]), s0, _CMP_NEQ_UQ);
-    const bool flat = differ == 0;  // as s[i] == s[0] for every i (false for NaN)
+    const bool flat = differ == 0;
     size_t i = 0;
     if (flat) {
       const __m512d k = _mm512_set1_pd(std::sqrt(s[0]));
@@ -161,8 +165,7 @@ __attribute__((target("avx512f"))) void scale_each_avx512(const AggregateView& a
             _mm_sqrt_pd(_mm_loadu_pd(&s[i]));  // s > 0: std::sqrt's bits, no errno branch
         const __m512d k0 = _mm512_broadcastsd_pd(pair);
         const __m512d k2 = _mm512_broadcastsd_pd(_mm_unpackhi_pd(pair, pair));
-        scale_quad_pair_area(in + 12 * i, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2,
-                             out + 12 * i);
+        scale_quad_pair_area(in + 12 * i, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2, out + 12 * i);
       }
     }
     if (i < count) scale_quad_area(in + 12 * i, std::sqrt(s[i]), out + 12 * i);

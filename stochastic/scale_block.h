@@ -1,6 +1,7 @@
 // Internal to stochastic (simplify.cpp): the enlargement of many kept triangle elements at once,
 // bit-identical to scale_element on each. Quads scaled by area (the common leaf) take a vector
-// path on processors with AVX; every other element goes through scale_element itself.
+// path on processors with AVX (one quad at a time) or AVX-512 (two at a time, and a block of
+// nothing else with no per-element test); every other element goes through scale_element.
 #pragma once
 
 #include <cstddef>

@@ -74,8 +74,8 @@ __attribute__((target("avx512f"))) void band_scales_avx512(const BandTerms& b, d
   constexpr int kRound = _MM_FROUND_CUR_DIRECTION;
   const __m512d low = _mm512_set1_pd(b.low), high = _mm512_set1_pd(b.high),
                 width = _mm512_set1_pd(b.width), s_min = _mm512_set1_pd(b.s_min),
-                range = _mm512_set1_pd(b.range), n = _mm512_set1_pd(b.n),
-                f = _mm512_set1_pd(first), half = _mm512_set1_pd(0.5), one = _mm512_set1_pd(1.0);
+                range = _mm512_set1_pd(b.range), n = _mm512_set1_pd(b.n), f = _mm512_set1_pd(first),
+                half = _mm512_set1_pd(0.5), one = _mm512_set1_pd(1.0);
   const __m256i step = _mm256_set1_epi32(8);
   __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   int32_t i = 0;
@@ -86,7 +86,8 @@ __attribute__((target("avx512f"))) void band_scales_avx512(const BandTerms& b, d
         n, kRound);
     const __m512d ramp = _mm512_div_round_pd(_mm512_sub_round_pd(high, x, kRound), width, kRound);
     const __m512d s_lerp = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(x, low, _CMP_LT_OQ), ramp, one);
-    const __m512d s = _mm512_add_round_pd(s_min, _mm512_mul_round_pd(range, s_lerp, kRound), kRound);
+    const __m512d s =
+        _mm512_add_round_pd(s_min, _mm512_mul_round_pd(range, s_lerp, kRound), kRound);
     _mm512_storeu_pd(o + i, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(x, high, _CMP_LT_OQ), s));
   }
   band_scales(b, first + static_cast<double>(i), run - i, o + i);
@@ -103,8 +104,8 @@ bool has_avx512() {
 
 void TransitionBand::scales(size_t first, size_t count, size_t n, double* out) const {
   if (count == 0) return;
-  const BandTerms b{lambda_ - t_, lambda_ + t_, 2.0 * t_, s_min_, s_max_ - s_min_,
-                    static_cast<double>(n)};
+  const BandTerms b{lambda_ - t_, lambda_ + t_,    2.0 * t_,
+                    s_min_,       s_max_ - s_min_, static_cast<double>(n)};
   // x grows with i (a correctly rounded division by n is monotone): the last element before
   // the band puts the whole range there.
   if (position(first + count - 1, n) < b.low) {
