@@ -245,10 +245,25 @@ bool has_avx512() {
 
 }  // namespace
 
-void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
-                             float* out) {
+bool scale_path_supported(ScalePath path) {
+  switch (path) {
+    case ScalePath::portable:
+      return true;
 #ifdef THICKET_SCALE_BLOCK_AVX
-  if (has_avx512()) {
+    case ScalePath::avx:
+      return has_avx();
+    case ScalePath::avx512:
+      return has_avx512();
+#endif
+    default:
+      return false;
+  }
+}
+
+void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
+                             float* out, ScalePath path) {
+#ifdef THICKET_SCALE_BLOCK_AVX
+  if (path == ScalePath::avx512) {
     if (a.scaling) {
       scale_each_avx512<true>(a, first, count, s, out);
     } else {
@@ -256,7 +271,7 @@ void scale_triangle_elements(const AggregateView& a, size_t first, size_t count,
     }
     return;
   }
-  if (has_avx()) {
+  if (path == ScalePath::avx) {
     if (a.scaling) {
       scale_each_avx<true>(a, first, count, s, out);
     } else {
@@ -266,6 +281,14 @@ void scale_triangle_elements(const AggregateView& a, size_t first, size_t count,
   }
 #endif
   scale_each(a, first, count, s, out);
+}
+
+void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
+                             float* out) {
+  static const ScalePath best = scale_path_supported(ScalePath::avx512) ? ScalePath::avx512
+                                : scale_path_supported(ScalePath::avx)  ? ScalePath::avx
+                                                                        : ScalePath::portable;
+  scale_triangle_elements(a, first, count, s, out, best);
 }
 
 }  // namespace thicket::stochastic

@@ -18,4 +18,12 @@ namespace thicket::stochastic {
 void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
                              float* out);
 
+// The paths, so that tests can hold each one the processor runs to scale_element's bits:
+// portable (scale_element per element), avx and avx512. scale_triangle_elements above takes
+// the fastest the processor supports.
+enum class ScalePath { portable, avx, avx512 };
+bool scale_path_supported(ScalePath path);
+void scale_triangle_elements(const AggregateView& a, size_t first, size_t count, const double* s,
+                             float* out, ScalePath path);
+
 }  // namespace thicket::stochastic

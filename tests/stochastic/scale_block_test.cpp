@@ -47,6 +47,8 @@ Aggregate varied_elements(size_t n, uint64_t seed) {
   return a;
 }
 
+constexpr ScalePath kPaths[] = {ScalePath::portable, ScalePath::avx, ScalePath::avx512};
+
 bool same_bits(const float* a, const float* b, size_t n) {
   return std::memcmp(a, b, n * sizeof(float)) == 0;
 }
@@ -63,18 +65,22 @@ TEST(ScaleBlock, WritesEveryElementAsScaleElementDoes) {
     scale_element(&a.positions[3 * size_t{v0}], a.vertex_offsets[e + 1] - v0, s[e], a.scaling[e],
                   &want[3 * size_t{v0}]);
   }
-  // Whole, and in blocks that start anywhere.
-  for (const size_t block : {a.element_count(), size_t{64}, size_t{7}}) {
-    std::vector<float> got(a.positions.size(), std::nanf(""));
-    for (size_t first = 0; first < a.element_count(); first += block) {
-      const size_t count = std::min(block, a.element_count() - first);
-      scale_triangle_elements(view, first, count, &s[first],
-                              &got[3 * size_t{a.vertex_offsets[first]}]);
-    }
-    for (size_t e = 0; e < a.element_count(); ++e) {
-      const size_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
-      ASSERT_TRUE(same_bits(&got[3 * v0], &want[3 * v0], 3 * (v1 - v0)))
-          << "element " << e << " (" << v1 - v0 << " vertices), blocks of " << block;
+  // Whole, and in blocks that start anywhere, on every path this processor runs.
+  for (const ScalePath path : kPaths) {
+    if (!scale_path_supported(path)) continue;
+    for (const size_t block : {a.element_count(), size_t{64}, size_t{7}}) {
+      std::vector<float> got(a.positions.size(), std::nanf(""));
+      for (size_t first = 0; first < a.element_count(); first += block) {
+        const size_t count = std::min(block, a.element_count() - first);
+        scale_triangle_elements(view, first, count, &s[first],
+                                &got[3 * size_t{a.vertex_offsets[first]}], path);
+      }
+      for (size_t e = 0; e < a.element_count(); ++e) {
+        const size_t v0 = a.vertex_offsets[e], v1 = a.vertex_offsets[e + 1];
+        ASSERT_TRUE(same_bits(&got[3 * v0], &want[3 * v0], 3 * (v1 - v0)))
+            << "element " << e << " (" << v1 - v0 << " vertices), blocks of " << block
+            << ", path " << static_cast<int>(path);
+      }
     }
   }
 }
@@ -107,16 +113,19 @@ TEST(ScaleBlock, BlocksOfAreaQuadsAsScaleElementDoes) {
       for (size_t e = 0; e < n; ++e) {
         scale_element(&a.positions[12 * e], 4, (*s)[e], ElementScaling::area, &want[12 * e]);
       }
-      for (const size_t block : {n, size_t{64}, size_t{7}, size_t{2}, size_t{1}}) {
-        std::vector<float> got(a.positions.size(), std::nanf(""));
-        for (size_t first = 0; first < n; first += block) {
-          scale_triangle_elements(view, first, std::min(block, n - first), &(*s)[first],
-                                  &got[12 * first]);
-        }
-        for (size_t e = 0; e < n; ++e) {
-          ASSERT_TRUE(same_bits(&got[12 * e], &want[12 * e], 12))
-              << "element " << e << ", blocks of " << block << (kinds ? ", kinds" : "")
-              << (s == &flat ? ", one scale" : "");
+      for (const ScalePath path : kPaths) {
+        if (!scale_path_supported(path)) continue;
+        for (const size_t block : {n, size_t{64}, size_t{7}, size_t{2}, size_t{1}}) {
+          std::vector<float> got(a.positions.size(), std::nanf(""));
+          for (size_t first = 0; first < n; first += block) {
+            scale_triangle_elements(view, first, std::min(block, n - first), &(*s)[first],
+                                    &got[12 * first], path);
+          }
+          for (size_t e = 0; e < n; ++e) {
+            ASSERT_TRUE(same_bits(&got[12 * e], &want[12 * e], 12))
+                << "element " << e << ", blocks of " << block << (kinds ? ", kinds" : "")
+                << (s == &flat ? ", one scale" : "") << ", path " << static_cast<int>(path);
+          }
         }
       }
     }
