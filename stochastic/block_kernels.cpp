@@ -46,6 +46,18 @@ __attribute__((target("avx512f"))) bool uniform_offsets_avx512(const uint32_t* o
   return wrong == 0;
 }
 
+__attribute__((target("avx512f"))) bool all_positive_avx512(const double* s, size_t count) {
+  const __m512d zero = _mm512_setzero_pd();
+  __mmask8 positive = 0xFF;
+  size_t i = 0;
+  for (; i + 8 <= count; i += 8)
+    positive &= _mm512_cmp_pd_mask(_mm512_loadu_pd(s + i), zero, _CMP_GT_OQ);
+  const auto rest = static_cast<__mmask8>((1u << (count - i)) - 1);
+  const __mmask8 tail =
+      _mm512_mask_cmp_pd_mask(rest, _mm512_maskz_loadu_pd(rest, s + i), zero, _CMP_GT_OQ);
+  return positive == 0xFF && tail == rest;
+}
+
 __attribute__((target("avx512f"))) void shift_indices_avx512(const uint32_t* in, size_t n,
                                                              uint32_t shift, uint32_t* out) {
   const __m512i s = _mm512_set1_epi32(static_cast<int>(shift));
@@ -119,6 +131,15 @@ bool uniform_offsets(const uint32_t* offsets, size_t count, uint32_t step) {
     uniform &= offsets[j] - offsets[0] == static_cast<uint32_t>(j * step);
   }
   return uniform;
+}
+
+bool all_positive(const double* s, size_t count) {
+#ifdef THICKET_BLOCK_KERNELS_AVX512
+  if (has_avx512()) return all_positive_avx512(s, count);
+#endif
+  bool positive = true;
+  for (size_t i = 0; i < count; ++i) positive &= s[i] > 0.0;
+  return positive;
 }
 
 bool all_area(const ElementScaling* kinds, size_t count) {

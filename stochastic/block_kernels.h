@@ -19,6 +19,9 @@ bool uniform_offsets(const uint32_t* offsets, size_t count, uint32_t step);
 // Whether none of the count kinds is width scaling.
 bool all_area(const ElementScaling* kinds, size_t count);
 
+// Whether s[i] > 0 for every i < count (false for a NaN): no element of the block dropped.
+bool all_positive(const double* s, size_t count);
+
 // out[j] = in[j] + shift for j < n (the indices of a block whose elements are all kept).
 void shift_indices(const uint32_t* in, size_t n, uint32_t shift, uint32_t* out);
 

@@ -296,15 +296,15 @@ void write_blocks(const AggregateView& a, const AggregateStatistics& st, size_t 
   for (size_t first = begin; first < end; first += kBlock) {
     const size_t count = std::min(kBlock, end - first), last = first + count;
     fill(first, count, s, alpha);
-    size_t dropped = 0;  // zero past the element's band, or if the factor underflows
-    for (size_t i = 0; i < count; ++i) dropped += !(s[i] > 0.0);
+    // s is zero past the element's band, or if the factor underflows: the element is dropped.
+    const bool kept = all_positive(s, count);
     const bool curves =
         a.has_curves() && a.curve_point_offsets[last] > a.curve_point_offsets[first];
     const bool triangles = a.vertex_offsets[last] > a.vertex_offsets[first] ||
                            a.triangle_offsets[last] > a.triangle_offsets[first];
-    if (dropped == 0 && !curves) {
+    if (kept && !curves) {
       write_kept_triangles<kColors, kPulled>(a, st, means, first, count, s, alpha, c, out);
-    } else if (dropped == 0 && !triangles) {
+    } else if (kept && !triangles) {
       write_kept_curves<kColors>(a, st, first, count, s, alpha, c, out);
     } else {
       for (size_t i = 0; i < count; ++i) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -33,6 +34,20 @@ TEST(BlockKernels, UniformOffsetsFindsEveryOffsetOutOfStep) {
         ASSERT_FALSE(uniform_offsets(offsets.data(), count, step)) << count << " at " << j;
         --offsets[j];
       }
+    }
+  }
+}
+
+TEST(BlockKernels, AllPositiveFindsAnyScaleNotAboveZero) {
+  for (size_t count = 0; count < 20; ++count) {
+    std::vector<double> s(count, 0.5);
+    EXPECT_TRUE(all_positive(s.data(), count)) << count;
+    for (size_t i = 0; i < count; ++i) {
+      for (const double bad : {0.0, -0.0, -1.0, std::nan("")}) {
+        s[i] = bad;
+        EXPECT_FALSE(all_positive(s.data(), count)) << count << " at " << i << ": " << bad;
+      }
+      s[i] = 0.5;
     }
   }
 }
