@@ -101,16 +101,22 @@ THICKET_AVX512 __m256 pair_scaled(const float* p, __m512d c, __m512d k) {
 // operations as scale_quad_area's (c + k (p - c), in doubles, rounded to float once), so the
 // same bits. The arithmetic uses the _round_ forms (in the current rounding mode, as scalar
 // code), which a compiler cannot contract into FMA whatever -ffp-contract says.
-// k0 = (k_a x 8), k1 = (k_a x 4, k_b x 4), k2 = (k_b x 8): the pair's sqrt(s) in q's pattern.
-THICKET_AVX512 void scale_quad_pair_area(const float* in, __m512d k0, __m512d k1, __m512d k2,
-                                         float* out) {
+// In two steps, so that a loop can start the next pair's centroids before this pair's output
+// (the two dependency chains then overlap: 12 % faster on 64 leaves in L1): the centroids
+// (a.x a.y a.z - b.x b.y b.z -), and the output from them, with k0 = (k_a x 8),
+// k1 = (k_a x 4, k_b x 4), k2 = (k_b x 8), the pair's sqrt(s) in q's pattern.
+THICKET_AVX512 __m512d pair_centroids(const float* in) {
   const __m512 f = _mm512_loadu_ps(in);
   const __m512 g = _mm512_castps256_ps512(_mm256_loadu_ps(in + 16));
   __m512d c = _mm512_add_round_pd(_mm512_setzero_pd(), pair_vertex<0>(f, g), kRound);
   c = _mm512_add_round_pd(c, pair_vertex<1>(f, g), kRound);
   c = _mm512_add_round_pd(c, pair_vertex<2>(f, g), kRound);
   c = _mm512_add_round_pd(c, pair_vertex<3>(f, g), kRound);
-  c = _mm512_mul_round_pd(c, _mm512_set1_pd(0.25), kRound);  // a.x a.y a.z - b.x b.y b.z -
+  return _mm512_mul_round_pd(c, _mm512_set1_pd(0.25), kRound);
+}
+
+THICKET_AVX512 void pair_output(const float* in, __m512d c, __m512d k0, __m512d k1, __m512d k2,
+                                float* out) {
   const __m512d c0 = _mm512_permutexvar_pd(_mm512_setr_epi64(0, 1, 2, 0, 1, 2, 0, 1), c);
   const __m512d c1 = _mm512_permutexvar_pd(_mm512_setr_epi64(2, 0, 1, 2, 4, 5, 6, 4), c);
   const __m512d c2 = _mm512_permutexvar_pd(_mm512_setr_epi64(5, 6, 4, 5, 6, 4, 5, 6), c);
@@ -122,7 +128,42 @@ THICKET_AVX512 void scale_quad_pair_area(const float* in, __m512d k0, __m512d k1
 // k_a = across[0], k_b = across[1].
 THICKET_AVX512 void scale_quad_pair_area(const float* in, const double* across, float* out) {
   const __m512d k0 = _mm512_set1_pd(across[0]), k2 = _mm512_set1_pd(across[1]);
-  scale_quad_pair_area(in, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2, out);
+  pair_output(in, pair_centroids(in), k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2, out);
+}
+
+// Scale registers for scale_quad_pairs: one sqrt(s) for every quad, or one per quad from s
+// (s > 0: std::sqrt's bits without its errno branch).
+struct OneScale {
+  __m512d k;
+  THICKET_AVX512 void operator()(size_t, __m512d& k0, __m512d& k1, __m512d& k2) const {
+    k0 = k1 = k2 = k;
+  }
+};
+struct ScalePerQuad {
+  const double* s;
+  THICKET_AVX512 void operator()(size_t pair, __m512d& k0, __m512d& k1, __m512d& k2) const {
+    const __m128d roots = _mm_sqrt_pd(_mm_loadu_pd(&s[2 * pair]));
+    k0 = _mm512_broadcastsd_pd(roots);
+    k2 = _mm512_broadcastsd_pd(_mm_unpackhi_pd(roots, roots));
+    k1 = _mm512_mask_blend_pd(0xF0, k0, k2);
+  }
+};
+
+// The pairs of quads [0, 2 * pairs) at in, each one's centroids computed one pair ahead;
+// k(i, k0, k1, k2) gives pair i's scale registers.
+template <class Scales>
+THICKET_AVX512 void scale_quad_pairs(const float* in, size_t pairs, Scales k, float* out) {
+  if (pairs == 0) return;
+  __m512d c = pair_centroids(in), k0, k1, k2;
+  size_t i = 0;
+  for (; i + 1 < pairs; ++i) {
+    const __m512d next = pair_centroids(in + 24 * (i + 1));
+    k(i, k0, k1, k2);
+    pair_output(in + 24 * i, c, k0, k1, k2, out + 24 * i);
+    c = next;
+  }
+  k(i, k0, k1, k2);
+  pair_output(in + 24 * i, c, k0, k1, k2, out + 24 * i);
 }
 #undef THICKET_AVX512
 
@@ -155,19 +196,13 @@ __attribute__((target("avx512f"))) void scale_each_avx512(const AggregateView& a
     const auto rest = static_cast<__mmask8>((1u << (count - j)) - 1);
     differ |= _mm512_mask_cmp_pd_mask(rest, _mm512_maskz_loadu_pd(rest, &s[j]), s0, _CMP_NEQ_UQ);
     const bool flat = differ == 0;
-    size_t i = 0;
+    const size_t pairs = count / 2;
     if (flat) {
-      const __m512d k = _mm512_set1_pd(std::sqrt(s[0]));
-      for (; i + 2 <= count; i += 2) scale_quad_pair_area(in + 12 * i, k, k, k, out + 12 * i);
+      scale_quad_pairs(in, pairs, OneScale{_mm512_set1_pd(std::sqrt(s[0]))}, out);
     } else {
-      for (; i + 2 <= count; i += 2) {
-        const __m128d pair =
-            _mm_sqrt_pd(_mm_loadu_pd(&s[i]));  // s > 0: std::sqrt's bits, no errno branch
-        const __m512d k0 = _mm512_broadcastsd_pd(pair);
-        const __m512d k2 = _mm512_broadcastsd_pd(_mm_unpackhi_pd(pair, pair));
-        scale_quad_pair_area(in + 12 * i, k0, _mm512_mask_blend_pd(0xF0, k0, k2), k2, out + 12 * i);
-      }
+      scale_quad_pairs(in, pairs, ScalePerQuad{s}, out);
     }
+    const size_t i = 2 * pairs;
     if (i < count) scale_quad_area(in + 12 * i, std::sqrt(s[i]), out + 12 * i);
     return;
   }
