@@ -101,8 +101,9 @@ THICKET_AVX512 __m256 pair_scaled(const float* p, __m512d c, __m512d k) {
 // operations as scale_quad_area's (c + k (p - c), in doubles, rounded to float once), so the
 // same bits. The arithmetic uses the _round_ forms (in the current rounding mode, as scalar
 // code), which a compiler cannot contract into FMA whatever -ffp-contract says.
+//
 // In two steps, so that a loop can start the next pair's centroids before this pair's output
-// (the two dependency chains then overlap: 12 % faster on 64 leaves in L1): the centroids
+// (the two dependency chains then overlap: 12-18 % faster on 64 leaves in L1): the centroids
 // (a.x a.y a.z - b.x b.y b.z -), and the output from them, with k0 = (k_a x 8),
 // k1 = (k_a x 4, k_b x 4), k2 = (k_b x 8), the pair's sqrt(s) in q's pattern.
 THICKET_AVX512 __m512d pair_centroids(const float* in) {
@@ -169,8 +170,9 @@ THICKET_AVX512 void scale_quad_pairs(const float* in, size_t pairs, Scales k, fl
 
 constexpr size_t kAcross = 64;
 
-// The AVX-512 block: pairs of area quads by scale_quad_pair_area, a lone one by
-// scale_quad_area, the rest by scale_element.
+// The AVX-512 block: a block of nothing but area quads by scale_quad_pairs; otherwise pairs of
+// area quads by scale_quad_pair_area, a lone one by scale_quad_area, the rest by
+// scale_element.
 template <bool kKinds>
 __attribute__((target("avx512f"))) void scale_each_avx512(const AggregateView& a, size_t first,
                                                          size_t count, const double* s,
