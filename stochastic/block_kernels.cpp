@@ -8,6 +8,8 @@
 namespace thicket::stochastic {
 namespace {
 
+static_assert(sizeof(Color) == 3 * sizeof(float), "colours are read as packed floats");
+
 void pull_quad_colors_scalar(const Color* colors, const uint32_t* groups,
                              const AggregateStatistics& st, const float* alpha, size_t count,
                              float* out) {
@@ -50,8 +52,9 @@ __attribute__((target("avx512f"))) bool all_positive_avx512(const double* s, siz
   const __m512d zero = _mm512_setzero_pd();
   __mmask8 positive = 0xFF;
   size_t i = 0;
-  for (; i + 8 <= count; i += 8)
+  for (; i + 8 <= count; i += 8) {
     positive &= _mm512_cmp_pd_mask(_mm512_loadu_pd(s + i), zero, _CMP_GT_OQ);
+  }
   const auto rest = static_cast<__mmask8>((1u << (count - i)) - 1);
   const __mmask8 tail =
       _mm512_mask_cmp_pd_mask(rest, _mm512_maskz_loadu_pd(rest, s + i), zero, _CMP_GT_OQ);
@@ -90,7 +93,7 @@ __attribute__((target("avx512f"))) void pull_quad_colors_avx512(
     component[j] = _mm512_load_si512(k);
     colour[j] = _mm512_load_si512(c);
   }
-  const float* in = colors[0].data();
+  const float* in = reinterpret_cast<const float*>(colors);  // Color: 3 floats, no padding
   size_t i = 0;
   for (; i + 8 <= count; i += 8) {
     const __m512 c0 = _mm512_loadu_ps(in + 3 * i);
