@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "stochastic/area.h"
+#include "stochastic/block_kernels.h"
 #include "stochastic/coverage_table.h"
 #include "stochastic/occluders.h"
 #include "stochastic/scale_block.h"
@@ -204,9 +205,9 @@ void write_element(const AggregateView& a, const AggregateStatistics& st, size_t
 
 // Elements [first, first + count), every one kept and none a curve.
 template <bool kColors, bool kPulled>
-void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st, size_t first,
-                          size_t count, const double* s, const float* alpha, Cursor& c,
-                          SimplifiedAggregate& out) {
+void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st,
+                          const GroupMeans& means, size_t first, size_t count, const double* s,
+                          const float* alpha, Cursor& c, SimplifiedAggregate& out) {
   const size_t last = first + count;
   const uint32_t v_begin = a.vertex_offsets[first], v_end = a.vertex_offsets[last];
   const uint32_t t_begin = a.triangle_offsets[first], t_end = a.triangle_offsets[last];
@@ -217,12 +218,19 @@ void write_kept_triangles(const AggregateView& a, const AggregateStatistics& st,
   }
   // Nothing dropped: every index moves by the same shift.
   const uint32_t shift = static_cast<uint32_t>(c.vertex) - v_begin;
-  const uint32_t* in_indices = &a.indices[3 * size_t{t_begin}];
-  uint32_t* out_indices = &out.indices[3 * c.triangle];
-  for (size_t j = 0; j < 3 * size_t{t_end - t_begin}; ++j) out_indices[j] = in_indices[j] + shift;
+  shift_indices(&a.indices[3 * size_t{t_begin}], 3 * size_t{t_end - t_begin}, shift,
+                &out.indices[3 * c.triangle]);
   if (kColors) {
     float* colors = &out.face_colors[3 * c.triangle];
     float* offsets = kPulled ? &out.face_offsets[3 * c.triangle] : nullptr;
+    // Two triangles each (the common leaf): one pass for the block.
+    if (!kPulled && uniform_offsets(&a.triangle_offsets[first], count, 2)) {
+      pull_quad_colors(&a.colors[first], &a.groups[first], st, means, alpha, count, colors);
+      c.vertex += v_end - v_begin;
+      c.triangle += t_end - t_begin;
+      c.rendered += count;
+      return;
+    }
     for (size_t i = 0; i < count; ++i) {
       const size_t e = first + i;
       const uint32_t t0 = a.triangle_offsets[e] - t_begin, t1 = a.triangle_offsets[e + 1] - t_begin;
@@ -282,20 +290,21 @@ void write_kept_curves(const AggregateView& a, const AggregateStatistics& st, si
 template <bool kColors, bool kPulled, class FillLevels>
 void write_blocks(const AggregateView& a, const AggregateStatistics& st, size_t begin, size_t end,
                   FillLevels& fill, Cursor& c, SimplifiedAggregate& out) {
+  const GroupMeans means = kColors ? group_means(st) : GroupMeans{};
   double s[kBlock];
   float alpha[kBlock];
   for (size_t first = begin; first < end; first += kBlock) {
     const size_t count = std::min(kBlock, end - first), last = first + count;
     fill(first, count, s, alpha);
-    size_t dropped = 0;  // zero past the element's band, or if the factor underflows
-    for (size_t i = 0; i < count; ++i) dropped += !(s[i] > 0.0);
+    // s is zero past the element's band, or if the factor underflows: the element is dropped.
+    const bool kept = all_positive(s, count);
     const bool curves =
         a.has_curves() && a.curve_point_offsets[last] > a.curve_point_offsets[first];
     const bool triangles = a.vertex_offsets[last] > a.vertex_offsets[first] ||
                            a.triangle_offsets[last] > a.triangle_offsets[first];
-    if (dropped == 0 && !curves) {
-      write_kept_triangles<kColors, kPulled>(a, st, first, count, s, alpha, c, out);
-    } else if (dropped == 0 && !triangles) {
+    if (kept && !curves) {
+      write_kept_triangles<kColors, kPulled>(a, st, means, first, count, s, alpha, c, out);
+    } else if (kept && !triangles) {
       write_kept_curves<kColors>(a, st, first, count, s, alpha, c, out);
     } else {
       for (size_t i = 0; i < count; ++i) {
