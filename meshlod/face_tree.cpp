@@ -79,10 +79,10 @@ void FaceTree::build(const std::vector<uint32_t>& faces, const std::vector<Box>&
   struct Range {
     uint32_t node, begin, end;
   };
-  std::vector<Range> todo{{0, 0, uint32_t(faces_.size())}};
-  while (!todo.empty()) {
-    const Range r = todo.back();
-    todo.pop_back();
+  std::vector<Range> pending{{0, 0, uint32_t(faces_.size())}};
+  while (!pending.empty()) {
+    const Range r = pending.back();
+    pending.pop_back();
     if (r.end - r.begin <= kLeafSize) {
       Node& leaf = nodes_[r.node];
       leaf.first = r.begin;
@@ -101,8 +101,8 @@ void FaceTree::build(const std::vector<uint32_t>& faces, const std::vector<Box>&
     nodes_[left].parent = nodes_[left + 1].parent = r.node;
     nodes_[r.node].first = left;
     nodes_[r.node].count = 0;
-    todo.push_back({left + 1, mid, r.end});
-    todo.push_back({left, r.begin, mid});
+    pending.push_back({left + 1, mid, r.end});
+    pending.push_back({left, r.begin, mid});
   }
   // Children come after their parents: their boxes are complete when the parent is reached.
   for (size_t n = nodes_.size(); n-- > 0;)
